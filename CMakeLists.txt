@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(ptnsb VERSION 0.1.0 LANGUAGES CXX)
+
+# ptnsb: prescribed-time formation tracking with null-space-based collision avoidance on Box2D.
+# Dependencies point one way: model <- controller <- scene, checks; plant (Box2D) <- sim <- app;
+# render depends on model/sim snapshots only, never on Box2D.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PTNSB_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(PTNSB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PTNSB_BUILD_TESTS "Build the tests" ON)
+option(PTNSB_BUILD_BENCH "Build the benchmarks" ON)
+option(PTNSB_BUILD_RENDER "Build the OSMesa renderer" ON)
+
+add_library(ptnsb_warnings INTERFACE)
+target_compile_options(ptnsb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${PTNSB_WARNINGS_AS_ERRORS}>:-Werror>)
+if(PTNSB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(muparser REQUIRED)
+find_package(box2d REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(src)
+if(PTNSB_BUILD_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()
+add_subdirectory(src/app)
+if(PTNSB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PTNSB_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,41 @@
+#pragma once
+/// The two behaviours of Sec. III and their null-space composition (8), for one follower.
+#include "ptnsb/model/parameters.hpp"
+#include "ptnsb/model/types.hpp"
+
+namespace ptnsb {
+
+/// The collision-avoidance task function f_io of (6) for centre distance d and r_ij = r_i + r_j:
+/// R exp((R - d)/(d - r_ij)) for r_ij < d <= R, R otherwise (also for d <= r_ij, where the paper
+/// leaves it undefined). Infinite when the exponent overflows.
+double avoidance_function(double d, double r_ij, double R);
+
+/// J_io = df_io/dp_i, a 1x2 row, for follower i at p_i and its nearest neighbour at p_other. Zero
+/// outside r_ij < d <= R.
+Eigen::RowVector2d avoidance_jacobian(const Vec2& p_i, const Vec2& p_other, double r_ij, double R);
+
+/// What (6) gives for one follower, computed without overflow (see behaviours.cpp).
+struct AvoidanceVelocity {
+  Vec2 velocity{0, 0};        ///< v_io
+  Mat2 projector = Mat2::Identity();  ///< I_2 - J_io^+ J_io
+  bool conflict = false;      ///< J_io != 0: d <= R (the zone, including its edge)
+  bool contact = false;       ///< d <= r_ij: the bodies overlap; (6) is undefined, a safe push is used
+};
+
+/// v_io of (6) against the nearest other follower.
+/// `gain` is the sampled c_io + k_io mu_2; `direction` is n = (p_i - p*)/d, chosen by the caller
+/// when d = 0.
+AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& direction,
+                                     double r_ij, double gain, double dt);
+
+/// v_if of (7): psi f~_if + phat_i' + k_w sign(f~_if), with J_if = I_2.
+/// `gain` is the sampled psi_i; `estimate_rate` is phat_i' over the same step.
+Vec2 formation_velocity(const Parameters& p, const Vec2& formation_error,
+                        const Vec2& estimate_rate, double gain, double dt);
+
+/// (8): u_i = v_io + (I_2 - J_io^+ J_io) v_if.
+inline Vec2 compose(const AvoidanceVelocity& avoidance, const Vec2& formation) {
+  return avoidance.velocity + avoidance.projector * formation;
+}
+
+}  // namespace ptnsb

@@ -1,0 +1,41 @@
+#pragma once
+/// The parameters of the paper's equations (3)-(8), with the Sec. IV values as defaults.
+#include <string>
+#include <string_view>
+
+namespace ptnsb {
+
+/// How the discontinuous sign() terms of (5), (6) and (7) are evaluated in discrete time.
+enum class SignMode {
+  sign,            ///< the paper's sign(): chatters with amplitude ~ gain * dt
+  implicit,        ///< implicit (set-valued) discretization: sign resolved against the next error
+  boundary_layer,  ///< sat(x / boundary_layer): continuous, leaves an O(boundary_layer) band
+};
+
+std::string_view to_string(SignMode mode);
+/// Parses "sign", "implicit" or "boundary_layer"; returns false on anything else.
+bool parse_sign_mode(std::string_view text, SignMode* mode);
+
+/// Every constant of (3)-(8). Defaults are the paper's Sec. IV values (gamma as printed, 3).
+struct Parameters {
+  double t0 = 0.0;     ///< initial time of (3)
+  double T = 1.0;      ///< prescribed-time unit: observer by t0+T, avoidance t0+2T, formation t0+3T
+  double h = 2.0;      ///< exponent of the scale function (3), h > 1 (not given in the paper)
+  double alpha = 13;   ///< observer gain (5)
+  double c = 1.3;      ///< observer constant gain (5)
+  double gamma = 3;    ///< observer sign gain (5); must bound every component of u_L
+  double c_io = 1.8;   ///< collision-avoidance constant gain (6)
+  double k_io = 2.5;   ///< collision-avoidance prescribed-time gain (6), > 1
+  double R = 0.5;      ///< activation radius of the collision-avoidance behaviour
+  double k_w = 2;      ///< disturbance-rejection gain of (6) and (7), >= sigma_1
+  double c_if = 4.2;   ///< formation constant gain (7)
+  double k_if = 3;     ///< formation prescribed-time gain (7), > 1
+  SignMode sign_mode = SignMode::sign;
+  double boundary_layer = 1e-2;  ///< width used by SignMode::boundary_layer
+  bool avoidance = true;         ///< false switches (6) off: only for showing that contacts are caught
+
+  /// Prescribed time t0 + l T of the scale function eta_l.
+  double prescribed_time(int l) const { return t0 + l * T; }
+};
+
+}  // namespace ptnsb

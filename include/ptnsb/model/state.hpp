@@ -1,0 +1,22 @@
+#pragma once
+/// The mutable state of a run, as MuJoCo's mjData: everything a step changes.
+#include <cstdint>
+#include <vector>
+
+#include "ptnsb/model/model.hpp"
+
+namespace ptnsb {
+
+struct State {
+  long step = 0;                      ///< steps taken since t0
+  double time = 0;                    ///< t0 + step dt
+  std::vector<Vec2> position;         ///< p_i, read back from the plant
+  std::vector<Vec2> estimate;         ///< phat_i, the observer (5)
+  std::vector<std::uint8_t> conflict_latch;  ///< 1 once follower i has had J_io != 0: psi uses mu_3
+  Vec2 leader_position{0, 0};         ///< p_L
+
+  /// The state at t0: starts, initial estimates, no latch set.
+  static State initial(const Model& model);
+};
+
+}  // namespace ptnsb

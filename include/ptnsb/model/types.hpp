@@ -1,0 +1,18 @@
+#pragma once
+/// Basic types shared by every part of ptnsb.
+#include <Eigen/Core>
+#include <limits>
+
+namespace ptnsb {
+
+/// A point or vector in the plane (n = 2 in the paper).
+using Vec2 = Eigen::Vector2d;
+/// A 2x2 matrix, e.g. the null-space projector I_2 - J^+ J of (8).
+using Mat2 = Eigen::Matrix2d;
+
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// Index of the leader where a follower index is expected (edges, contacts): followers are 0..N-1.
+inline constexpr int kLeader = -1;
+
+}  // namespace ptnsb

@@ -1,0 +1,31 @@
+#pragma once
+/// Per-step monitors, as Drake's: they read each snapshot and may ask the run to stop.
+#include <string>
+
+#include "ptnsb/sim/snapshot.hpp"
+
+namespace ptnsb {
+
+/// How a run ended.
+enum class RunStatus { completed, failed, interrupted };
+
+struct RunEnd {
+  RunStatus status = RunStatus::completed;
+  std::string reason;  ///< empty when completed
+  long steps = 0;      ///< steps taken
+  double wall_seconds = 0;
+};
+
+/// Sees every step's snapshot. Recorders (CSV, summary, frames) are monitors that never stop the
+/// run; checks may stop it by returning a reason.
+class Monitor {
+ public:
+  virtual ~Monitor() = default;
+  /// Called once per step, before the plant moves. A non-empty return value stops the run as failed
+  /// with that reason.
+  virtual std::string on_step(const Snapshot& snapshot) = 0;
+  /// Called once at the end with the final snapshot (state at the last time reached).
+  virtual void on_end(const Snapshot& /*final_snapshot*/, const RunEnd& /*end*/) {}
+};
+
+}  // namespace ptnsb
