@@ -1,5 +1,6 @@
 #pragma once
 /// Nearest-neighbour queries for the collision-avoidance behaviour (6), near O(N) per step.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +23,10 @@ class NeighbourGrid {
   /// outwards until no closer point can exist, so it is exact at any distance.
   Nearest nearest(int i) const;
 
+  /// Calls fn(j, distance) for every other point within `radius` of points[i] (any order).
+  template <class Fn>
+  void for_each_within(int i, double radius, Fn&& fn) const;
+
   /// Brute-force reference for tests: O(N).
   static Nearest nearest_brute_force(const std::vector<Vec2>& points, int i);
 
@@ -33,6 +38,29 @@ class NeighbourGrid {
   std::vector<std::int64_t> cell_start_;  // size nx*ny + 1
   std::vector<int> sorted_;               // point indices by cell
   std::vector<std::int64_t> point_cell_;
+  std::vector<std::int64_t> scratch_;
 };
+
+template <class Fn>
+void NeighbourGrid::for_each_within(int i, double radius, Fn&& fn) const {
+  const std::vector<Vec2>& points = *points_;
+  const Vec2& p = points[i];
+  const std::int64_t home = point_cell_[i];
+  const std::int64_t hx = home % nx_, hy = home / nx_;
+  const auto reach = static_cast<std::int64_t>(radius / cell_) + 1;
+  for (std::int64_t cy = std::max<std::int64_t>(0, hy - reach);
+       cy <= std::min<std::int64_t>(ny_ - 1, hy + reach); ++cy) {
+    for (std::int64_t cx = std::max<std::int64_t>(0, hx - reach);
+         cx <= std::min<std::int64_t>(nx_ - 1, hx + reach); ++cx) {
+      const std::int64_t key = cell_key(cx, cy);
+      for (std::int64_t s = cell_start_[key]; s < cell_start_[key + 1]; ++s) {
+        const int j = sorted_[s];
+        if (j == i) continue;
+        const double d = (points[j] - p).norm();
+        if (d <= radius) fn(j, d);
+      }
+    }
+  }
+}
 
 }  // namespace ptnsb

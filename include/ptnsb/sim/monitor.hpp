@@ -14,6 +14,8 @@ struct RunEnd {
   std::string reason;  ///< empty when completed
   long steps = 0;      ///< steps taken
   double wall_seconds = 0;
+  long clipped_steps = 0;            ///< steps where some |u_i + w_i| dt exceeded b2_maxTranslation
+  double max_step_displacement = 0;  ///< largest |u_i + w_i| dt
 };
 
 /// Sees every step's snapshot. Recorders (CSV, summary, frames) are monitors that never stop the

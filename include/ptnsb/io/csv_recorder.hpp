@@ -1,0 +1,59 @@
+#pragma once
+/// Tidy CSV of a run, one row per recorded step and agent (docs/outputs.md).
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "ptnsb/sim/monitor.hpp"
+
+namespace ptnsb {
+
+/// Streams `trajectory.csv`: t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,
+/// conflict. Agent 0 is the leader (phat = its position, formation error 0, nearest distance to the
+/// nearest follower); agents 1..N are the followers in scene order. Every `every`-th step is
+/// recorded, and always the last one. Numbers are shortest round-trip decimals, so two identical
+/// runs give byte-identical files. Rows are written whole; an I/O error stops the run.
+class TrajectoryRecorder : public Monitor {
+ public:
+  /// Opens `path` for writing; throws std::runtime_error if it cannot.
+  TrajectoryRecorder(const std::filesystem::path& path, long every = 1);
+  ~TrajectoryRecorder() override;
+  TrajectoryRecorder(const TrajectoryRecorder&) = delete;
+  TrajectoryRecorder& operator=(const TrajectoryRecorder&) = delete;
+
+  std::string on_step(const Snapshot& snapshot) override;
+  void on_end(const Snapshot& final_snapshot, const RunEnd& end) override;
+  /// Error from writing or closing the file (empty if none).
+  const std::string& error() const { return error_; }
+
+ private:
+  void write(const Snapshot& snapshot);
+  std::filesystem::path path_;
+  std::FILE* file_ = nullptr;
+  long every_ = 1;
+  long last_written_ = -1;
+  std::string line_;
+  std::string error_;
+};
+
+/// Writes contacts.csv at the end of the run (write_contacts_csv); never stops the run.
+class ContactsRecorder : public Monitor {
+ public:
+  explicit ContactsRecorder(std::filesystem::path path) : path_(std::move(path)) {}
+  std::string on_step(const Snapshot&) override { return {}; }
+  void on_end(const Snapshot& final_snapshot, const RunEnd& end) override;
+  const std::string& error() const { return error_; }
+
+ private:
+  std::filesystem::path path_;
+  std::string error_;
+};
+
+/// Writes `contacts.csv` (step,t,a,b,name_a,name_b,x,y), one row per Box2D contact, atomically.
+void write_contacts_csv(const std::filesystem::path& path, const Model& model,
+                        std::span<const ContactEvent> contacts);
+
+/// Appends `value` as a shortest round-trip decimal.
+void append_number(std::string& out, double value);
+
+}  // namespace ptnsb

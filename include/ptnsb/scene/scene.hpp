@@ -1,0 +1,61 @@
+#pragma once
+/// Scene files: YAML that compiles into an immutable Model (MuJoCo's mjModel from MJCF).
+///
+/// Every error names the file, the line and column, and the key path of the element at fault
+/// (`followers[2].offset`), and says what was expected. The format is described in docs/scenes.md.
+#include <filesystem>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ptnsb/model/model.hpp"
+
+namespace ptnsb {
+
+/// A scene that cannot be compiled. what() is "file:line:column: path: message".
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(std::string file, int line, int column, std::string path, std::string message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }      ///< 1-based; 0 if unknown (e.g. a --set override)
+  int column() const { return column_; }  ///< 1-based; 0 if unknown
+  const std::string& path() const { return path_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string file_, path_, message_;
+  int line_, column_;
+};
+
+/// A `--set key=value` override, applied to the YAML tree before it is compiled, so it is checked
+/// exactly like the file. `key` is a dotted path (`parameters.gamma`, `time.dt`) or a bare name of
+/// `parameters` or `time` (`gamma`, `dt`).
+struct Override {
+  std::string key;
+  std::string value;
+};
+/// Parses "key=value"; throws SceneError (file "--set") if there is no '='.
+Override parse_override(std::string_view text);
+
+/// Compiles a scene from YAML text; `source` names it in errors.
+Model load_scene_text(std::string_view yaml, const std::string& source,
+                      std::span<const Override> overrides = {});
+/// Reads and compiles a scene file.
+Model load_scene_file(const std::filesystem::path& path, std::span<const Override> overrides = {});
+
+/// Scenes built into the binary (from scenes/): name -> YAML text.
+struct EmbeddedScene {
+  std::string_view name;
+  std::string_view yaml;
+};
+std::span<const EmbeddedScene> embedded_scenes();
+/// The scene `ptnsb run` uses when none is given.
+inline constexpr std::string_view kDefaultScene = "paper-corrected";
+
+/// Resolves a user's SCENE argument: an existing file, else a built-in name (with or without
+/// ".yaml"). Throws SceneError listing the built-in names when neither matches.
+Model load_scene(const std::string& name_or_path, std::span<const Override> overrides = {});
+
+}  // namespace ptnsb

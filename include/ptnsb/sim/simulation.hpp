@@ -1,0 +1,25 @@
+#pragma once
+/// The closed loop of (1)-(8) on Box2D: leader, disturbance, controller plug-in, world step.
+#include <atomic>
+#include <span>
+
+#include "ptnsb/sim/monitor.hpp"
+
+namespace ptnsb {
+
+struct RunOptions {
+  /// Set (e.g. from a signal handler) to stop after the current step with RunStatus::interrupted.
+  const std::atomic<bool>* stop_requested = nullptr;
+};
+
+/// Runs `model` for model.step_count() steps. Every monitor sees step_count() + 1 snapshots
+/// (t0 .. t0 + duration; the last one's commands are not applied). A monitor's non-empty reply
+/// stops the run as failed.
+///
+/// Per step: u_L(t) and w_i(t) are evaluated; the plug-in reads positions from Box2D and computes
+/// every command from that one snapshot; monitors see it; velocities u_i + w_i are set; the world
+/// steps by dt; the leader moves by dt u_L(t).
+RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
+                         const RunOptions& options = {});
+
+}  // namespace ptnsb

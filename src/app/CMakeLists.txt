@@ -1,0 +1,7 @@
+add_executable(ptnsb main.cpp)
+target_link_libraries(ptnsb PRIVATE ptnsb_core CLI11::CLI11 ptnsb_warnings)
+if(TARGET ptnsb_render)
+  target_link_libraries(ptnsb PRIVATE ptnsb_render)
+  target_compile_definitions(ptnsb PRIVATE PTNSB_HAVE_RENDER=1)
+endif()
+set_target_properties(ptnsb PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

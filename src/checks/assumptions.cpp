@@ -1,0 +1,245 @@
+#include "ptnsb/checks/assumptions.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <box2d/b2_common.h>
+#include <cmath>
+#include <sstream>
+
+#include "ptnsb/controller/neighbours.hpp"
+#include "ptnsb/controller/scale.hpp"
+
+namespace ptnsb {
+
+std::string_view to_string(Severity severity) {
+  switch (severity) {
+    case Severity::error: return "error";
+    case Severity::warning: return "warning";
+    case Severity::note: return "note";
+  }
+  return "note";
+}
+
+namespace {
+
+std::string fmt(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+std::string names(const Model& m, const std::vector<int>& indices, std::size_t limit = 10) {
+  std::string out;
+  for (std::size_t k = 0; k < indices.size() && k < limit; ++k) {
+    out += (k ? ", '" : "'") + m.followers[indices[k]].name + "'";
+  }
+  if (indices.size() > limit) out += " and " + std::to_string(indices.size() - limit) + " more";
+  return out;
+}
+
+}  // namespace
+
+Lemma1 compute_lemma1(const Model& model, int max_followers) {
+  Lemma1 out;
+  const int n = model.follower_count();
+  if (n > max_followers) {
+    out.why_not = "N = " + std::to_string(n) + " > " + std::to_string(max_followers) +
+                  ": the dense eigenvalue computation is skipped";
+    return out;
+  }
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  for (const Edge& e : model.graph.edges()) {
+    H(e.receiver, e.receiver) += e.weight;
+    if (e.sender != kLeader) H(e.receiver, e.sender) -= e.weight;
+  }
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(H.transpose());
+  if (!lu.isInvertible()) {
+    out.why_not = "H = L + B is singular (some follower is not reachable from the leader)";
+    return out;
+  }
+  out.p = lu.solve(Eigen::VectorXd::Ones(n));
+  const Eigen::MatrixXd P = out.p.asDiagonal();
+  const Eigen::MatrixXd Q = P * H + H.transpose() * P;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> q_eigen(Q, Eigen::EigenvaluesOnly);
+  out.lambda_max_P = out.p.maxCoeff();
+  out.lambda_min_Q = q_eigen.eigenvalues().minCoeff();
+  out.lambda_max_Q = q_eigen.eigenvalues().maxCoeff();
+  out.Q_positive_definite = out.lambda_min_Q > 0 && out.p.minCoeff() > 0;
+  out.alpha_bound_paper = out.lambda_max_P / out.lambda_max_Q;
+  out.alpha_bound_usual = out.Q_positive_definite ? out.lambda_max_P / out.lambda_min_Q : kInfinity;
+  out.computed = true;
+  return out;
+}
+
+SampledBounds sample_bounds(const Model& model, long max_samples) {
+  SampledBounds b;
+  const long steps = model.step_count();
+  const int n = model.follower_count();
+  const long stride = std::max(1L, (steps + 1) / std::max(1L, max_samples));
+  auto track = [&](double value, double& sup) {
+    if (!std::isfinite(value)) b.finite = false;
+    sup = std::max(sup, std::abs(value));
+  };
+  // Followers with their own disturbance, or a scene-wide one that depends on i, are sampled per
+  // follower; the budget is shared so a swarm does not take minutes.
+  bool per_follower = model.disturbance.x->depends_on_follower() ||
+                      model.disturbance.y->depends_on_follower();
+  for (const Follower& f : model.followers) per_follower = per_follower || f.disturbance.x;
+  const long follower_stride =
+      per_follower ? std::max(1L, static_cast<long>(n) * ((steps + 1) / stride) / max_samples) : 1;
+  for (long k = 0; k <= steps; k += stride) {
+    const double t = model.time_at(k);
+    const double ux = (*model.leader_input.x)(t), uy = (*model.leader_input.y)(t);
+    track(ux, b.leader_input_x);
+    track(uy, b.leader_input_y);
+    track(std::hypot(ux, uy), b.leader_speed);
+    const int count = per_follower ? n : 1;
+    for (long i = (k / stride) % follower_stride; i < count; i += follower_stride) {
+      const Follower& f = model.followers[i];
+      const VectorExpression& w = f.disturbance.x ? f.disturbance : model.disturbance;
+      track(std::hypot((*w.x)(t, static_cast<double>(i + 1)), (*w.y)(t, static_cast<double>(i + 1))),
+            b.disturbance);
+    }
+  }
+  return b;
+}
+
+std::vector<Finding> check_model(const Model& m) {
+  std::vector<Finding> out;
+  const Parameters& p = m.params;
+  auto add = [&](Severity s, std::string code, std::string message) {
+    out.push_back({s, std::move(code), std::move(message)});
+  };
+
+  // Assumption 1: a directed spanning tree rooted at the leader.
+  const std::vector<int> unreachable = m.graph.unreachable_from_leader();
+  if (!unreachable.empty()) {
+    add(Severity::warning, "assumption1_unreachable",
+        "Assumption 1 fails: the leader cannot reach follower" +
+            std::string(unreachable.size() > 1 ? "s " : " ") + names(m, unreachable) +
+            " by a directed path; their estimates never converge");
+  }
+
+  // Lemma 1 and the observer gain.
+  const Lemma1 lemma = compute_lemma1(m);
+  if (lemma.computed) {
+    if (!lemma.Q_positive_definite) {
+      add(Severity::warning, "lemma1_q_not_positive",
+          "Lemma 1: Q = P H + H^T P is not positive definite (lambda_min(Q) = " +
+              fmt(lemma.lambda_min_Q) + ")");
+    }
+    if (p.alpha < lemma.alpha_bound_paper) {
+      add(Severity::warning, "alpha_below_paper_bound",
+          "alpha = " + fmt(p.alpha) + " is below the paper's bound lambda_max(P)/lambda_max(Q) = " +
+              fmt(lemma.alpha_bound_paper));
+    }
+    if (p.alpha < lemma.alpha_bound_usual) {
+      add(Severity::warning, "alpha_below_usual_bound",
+          "alpha = " + fmt(p.alpha) + " is below lambda_max(P)/lambda_min(Q) = " +
+              fmt(lemma.alpha_bound_usual) + " (the usual form of the bound in Lemma 1)");
+    }
+  }
+
+  // Assumption 2 and the sign gains, from the formulas sampled at the run's sample times.
+  const SampledBounds bounds = sample_bounds(m);
+  if (!bounds.finite) {
+    add(Severity::error, "formula_not_finite",
+        "the leader input or the disturbance gives a non-finite value at some sample time");
+  }
+  const double sup_component = std::max(bounds.leader_input_x, bounds.leader_input_y);
+  if (p.gamma < sup_component) {
+    add(Severity::warning, "gamma_below_leader_input",
+        "gamma = " + fmt(p.gamma) + " is below sup_t |u_L,k(t)| = " + fmt(sup_component) +
+            " (sampled): the observer (5) needs gamma >= every component of the leader input");
+  }
+  if (p.k_w < bounds.disturbance) {
+    add(Severity::warning, "k_w_below_disturbance",
+        "k_w = " + fmt(p.k_w) + " is below sup_t |w_i(t)| = " + fmt(bounds.disturbance) +
+            " (sampled): (6) and (7) need k_w >= sigma_1");
+  }
+
+  // Gains of (3)-(8).
+  if (!(p.h > 1)) add(Severity::warning, "h_not_above_1", "h = " + fmt(p.h) + ": (3) needs h > 1");
+  if (!(p.k_io > 1)) {
+    add(Severity::warning, "k_io_not_above_1", "k_io = " + fmt(p.k_io) + ": (6) needs k_io > 1");
+  }
+  if (!(p.k_if > 1)) {
+    add(Severity::warning, "k_if_not_above_1", "k_if = " + fmt(p.k_if) + ": (7) needs k_if > 1");
+  }
+  for (auto [name, value] : {std::pair{"c", p.c}, {"c_io", p.c_io}, {"c_if", p.c_if}}) {
+    if (!(value > 0)) {
+      add(Severity::warning, std::string(name) + "_not_positive",
+          std::string(name) + " = " + fmt(value) + ": the paper needs it > 0");
+    }
+  }
+  if (!(p.alpha > 0)) add(Severity::warning, "alpha_not_positive", "alpha must be > 0");
+
+  // R against the bodies and against the formation.
+  double max_rij = 0;
+  {
+    std::vector<double> radii;
+    for (const Follower& f : m.followers) radii.push_back(f.radius);
+    std::sort(radii.rbegin(), radii.rend());
+    if (radii.size() >= 2) max_rij = radii[0] + radii[1];
+  }
+  if (m.follower_count() >= 2 && !(p.R > max_rij)) {
+    add(Severity::error, "R_not_above_rij",
+        "R = " + fmt(p.R) + " must exceed every r_i + r_j (largest " + fmt(max_rij) + ")");
+  }
+  if (m.follower_count() >= 2) {
+    std::vector<Vec2> offsets;
+    for (const Follower& f : m.followers) offsets.push_back(f.offset);
+    NeighbourGrid grid;
+    grid.build(offsets, p.R);
+    double min_offset = kInfinity;
+    int a = 0, b = 0;
+    for (int i = 0; i < m.follower_count(); ++i) {
+      const auto nearest = grid.nearest(i);
+      if (nearest.distance < min_offset) {
+        min_offset = nearest.distance;
+        a = i;
+        b = nearest.index;
+      }
+    }
+    if (!(p.R < min_offset)) {
+      add(Severity::warning, "R_not_below_offsets",
+          "R = " + fmt(p.R) + " is not below min |delta_i - delta_j| = " + fmt(min_offset) +
+              " (followers '" + m.followers[a].name + "' and '" + m.followers[b].name +
+              "'): the formation itself keeps them in each other's avoidance zone");
+    }
+    // Followers that start inside each other's zone: (6) is active from the first step.
+    std::vector<Vec2> starts;
+    for (const Follower& f : m.followers) starts.push_back(f.start);
+    grid.build(starts, p.R);
+    std::vector<int> in_zone;
+    for (int i = 0; i < m.follower_count(); ++i) {
+      if (grid.nearest(i).distance <= p.R) in_zone.push_back(i);
+    }
+    if (!in_zone.empty()) {
+      add(Severity::note, "starts_in_zone",
+          std::to_string(in_zone.size()) + " follower(s) start within R of another (" +
+              names(m, in_zone) + "): collision avoidance is active from t0");
+    }
+  }
+
+  // Box2D moves a body at most b2_maxTranslation per step. The first step's speed is about the
+  // leader's plus k_w plus the disturbance plus the formation gain times the largest start error.
+  double max_start_error = 0;
+  for (const Follower& f : m.followers) {
+    max_start_error =
+        std::max(max_start_error, (f.initial_estimate + f.offset - f.start).norm());
+  }
+  const double g0 = PrescribedGain{p.c_if, p.k_if, 2}.sampled(p, p.t0, m.dt);
+  const double speed = bounds.leader_speed + p.k_w * std::sqrt(2.0) + bounds.disturbance +
+                       g0 * max_start_error;
+  if (speed * m.dt > b2_maxTranslation) {
+    add(Severity::warning, "dt_exceeds_box2d_translation",
+        "dt = " + fmt(m.dt) + " times the estimated first-step speed " + fmt(speed) +
+            " m/s exceeds Box2D's limit of " + fmt(b2_maxTranslation) +
+            " m per step: Box2D would clip the motion; reduce dt");
+  }
+  return out;
+}
+
+}  // namespace ptnsb

@@ -1,0 +1,82 @@
+#include "ptnsb/checks/run_metrics.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace ptnsb {
+namespace {
+
+// Whether t has reached tau, with the same round-off allowance as the gains.
+bool reached(double t, double tau, double dt) { return t >= tau - 1e-9 * dt; }
+
+}  // namespace
+
+double formation_error(const Model& model, const State& state, int i) {
+  return (state.position[i] - state.leader_position - model.followers[i].offset).norm();
+}
+
+std::string MetricsMonitor::on_step(const Snapshot& s) {
+  const Model& model = s.model;
+  const State& state = s.state;
+  const int n = model.follower_count();
+  if (had_conflict_.empty()) had_conflict_.assign(n, 0);
+  RunMetrics& m = metrics_;
+  m.final_time = state.time;
+  m.contacts = static_cast<long>(s.contacts.size());
+
+  const double prescribed = model.params.prescribed_time(3);
+  const double observer_time = model.params.prescribed_time(1);
+  const bool after_prescribed = reached(state.time, prescribed, model.dt);
+  const bool after_T = reached(state.time, observer_time, model.dt);
+  double max_formation = 0, max_observer = 0;
+  std::string failure;
+  auto check = [&](double value, int i, const char* what) {
+    if (std::isfinite(value)) return;
+    ++m.nonfinite_values;
+    if (failure.empty()) {
+      std::ostringstream msg;
+      msg << "non-finite " << what << " of follower '" << model.followers[i].name << "' at step "
+          << state.step << " (t = " << state.time << ")";
+      failure = msg.str();
+    }
+  };
+  for (int i = 0; i < n; ++i) {
+    const FollowerCommand& c = s.commands[i];
+    check(state.position[i].x(), i, "position x");
+    check(state.position[i].y(), i, "position y");
+    check(state.estimate[i].x(), i, "estimate phat_x");
+    check(state.estimate[i].y(), i, "estimate phat_y");
+    check(c.input.x(), i, "input u_x");
+    check(c.input.y(), i, "input u_y");
+    m.max_input_norm = std::max(m.max_input_norm, c.input.norm());
+    if (c.nearest >= 0) {
+      m.min_distance = std::min(m.min_distance, c.nearest_distance);
+      const double r_ij = model.followers[i].radius + model.followers[c.nearest].radius;
+      m.min_clearance = std::min(m.min_clearance, c.nearest_distance - r_ij);
+    }
+    if (c.conflict && !had_conflict_[i]) {
+      had_conflict_[i] = 1;
+      ++m.conflict_followers;
+    }
+    if (c.contact) ++m.controller_contact_samples;
+    max_formation = std::max(max_formation, formation_error(model, state, i));
+    max_observer = std::max(max_observer, (state.estimate[i] - state.leader_position).norm());
+  }
+  if (after_prescribed) {
+    if (!m.formation_error_at_prescribed_time) m.formation_error_at_prescribed_time = max_formation;
+    m.max_formation_error_after_prescribed_time =
+        std::max(m.max_formation_error_after_prescribed_time, max_formation);
+  }
+  if (after_T) {
+    if (!m.observer_error_at_T) m.observer_error_at_T = max_observer;
+    m.max_observer_error_after_T = std::max(m.max_observer_error_after_T, max_observer);
+  }
+  m.max_formation_error_final = max_formation;
+  return failure;
+}
+
+void MetricsMonitor::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*/) {
+  metrics_.contacts = static_cast<long>(final_snapshot.contacts.size());
+}
+
+}  // namespace ptnsb

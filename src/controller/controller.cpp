@@ -1,0 +1,78 @@
+#include "ptnsb/controller/controller.hpp"
+
+#include "ptnsb/controller/behaviours.hpp"
+#include "ptnsb/controller/observer.hpp"
+#include "ptnsb/controller/scale.hpp"
+
+namespace ptnsb {
+namespace {
+
+// The sampled gains of one step; the same for every follower.
+struct StepGains {
+  double avoidance;          // c_io + k_io mu_2
+  double formation_free;     // psi before the first conflict: c_if + k_if mu_2
+  double formation_latched;  // psi from the first conflict on: c_if + k_if mu_3
+};
+
+StepGains gains_at(const Parameters& p, double t, double dt) {
+  return {PrescribedGain{p.c_io, p.k_io, 2}.sampled(p, t, dt),
+          PrescribedGain{p.c_if, p.k_if, 2}.sampled(p, t, dt),
+          PrescribedGain{p.c_if, p.k_if, 3}.sampled(p, t, dt)};
+}
+
+FollowerCommand command_for(const Model& model, const State& state, const NeighbourGrid& grid,
+                            const StepGains& gains, int i) {
+  const Parameters& p = model.params;
+  const double dt = model.dt;
+  FollowerCommand cmd;
+
+  // (5): the observer, from the snapshot estimates.
+  cmd.next_estimate = observer_step(model, state.estimate, state.leader_position, i, state.time);
+  const Vec2 estimate_rate = (cmd.next_estimate - state.estimate[i]) / dt;
+
+  // (6): collision avoidance against the nearest other follower p*_i.
+  AvoidanceVelocity avoidance;
+  if (model.follower_count() > 1) {
+    const NeighbourGrid::Nearest nearest = grid.nearest(i);
+    cmd.nearest = nearest.index;
+    cmd.nearest_distance = nearest.distance;
+    const int j = nearest.index;
+    const Vec2 diff = state.position[i] - state.position[j];
+    // Coincident centres have no direction: split them along x, in opposite senses for i and j.
+    const Vec2 direction = nearest.distance > 0 ? Vec2(diff / nearest.distance)
+                                                : Vec2(i < j ? 1.0 : -1.0, 0.0);
+    const double r_ij = model.followers[i].radius + model.followers[j].radius;
+    avoidance = avoidance_velocity(p, nearest.distance, direction, r_ij, gains.avoidance, dt);
+    cmd.conflict = avoidance.conflict;
+    cmd.contact = nearest.distance <= r_ij;
+  }
+
+  // (7): formation, with the per-follower gain switch latched at the first conflict.
+  const bool latched = state.conflict_latch[i] != 0 || cmd.conflict;
+  const double psi = latched ? gains.formation_latched : gains.formation_free;
+  const Vec2 formation_error = state.estimate[i] + model.followers[i].offset - state.position[i];
+  const Vec2 formation = formation_velocity(p, formation_error, estimate_rate, psi, dt);
+
+  // (8): null-space composition.
+  cmd.input = compose(avoidance, formation);
+  return cmd;
+}
+
+}  // namespace
+
+void compute_commands(const Model& model, const State& state, ControllerWorkspace& workspace,
+                      std::span<FollowerCommand> out) {
+  const int n = model.follower_count();
+  if (n > 1) workspace.grid.build(state.position, model.params.R);
+  const StepGains gains = gains_at(model.params, state.time, model.dt);
+  for (int i = 0; i < n; ++i) out[i] = command_for(model, state, workspace.grid, gains, i);
+}
+
+void commit_commands(std::span<const FollowerCommand> commands, State& state) {
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    state.estimate[i] = commands[i].next_estimate;
+    if (commands[i].conflict) state.conflict_latch[i] = 1;
+  }
+}
+
+}  // namespace ptnsb

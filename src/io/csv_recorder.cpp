@@ -1,0 +1,106 @@
+#include "ptnsb/io/csv_recorder.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <stdexcept>
+
+#include "ptnsb/checks/run_metrics.hpp"
+#include "ptnsb/io/atomic_file.hpp"
+
+namespace ptnsb {
+
+void append_number(std::string& out, double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
+}
+
+TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long every)
+    : path_(path), every_(std::max(1L, every)) {
+  file_ = std::fopen(path.c_str(), "wb");
+  if (file_ == nullptr) {
+    throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
+  }
+  static constexpr char kHeader[] =
+      "t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict\n";
+  if (std::fputs(kHeader, file_) < 0) error_ = "cannot write " + path.string();
+}
+
+TrajectoryRecorder::~TrajectoryRecorder() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+void TrajectoryRecorder::write(const Snapshot& s) {
+  const Model& model = s.model;
+  const State& state = s.state;
+  line_.clear();
+  auto row = [&](int agent, const Vec2& p, const Vec2& u, const Vec2& phat, double error,
+                 double nearest, bool conflict) {
+    append_number(line_, state.time);
+    line_ += ',';
+    line_ += std::to_string(agent);
+    for (double v : {p.x(), p.y(), u.x(), u.y(), phat.x(), phat.y(), error, nearest}) {
+      line_ += ',';
+      append_number(line_, v);
+    }
+    line_ += conflict ? ",1\n" : ",0\n";
+  };
+  double leader_nearest = kInfinity;
+  for (const Vec2& p : state.position) {
+    leader_nearest = std::min(leader_nearest, (p - state.leader_position).norm());
+  }
+  row(0, state.leader_position, s.leader_input, state.leader_position, 0.0, leader_nearest, false);
+  for (int i = 0; i < model.follower_count(); ++i) {
+    const FollowerCommand& c = s.commands[i];
+    row(i + 1, state.position[i], c.input, state.estimate[i], formation_error(model, state, i),
+        c.nearest_distance, c.conflict);
+  }
+  // One fwrite per step: a run stopped between steps leaves only whole lines.
+  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) {
+    error_ = "cannot write " + path_.string() + ": " + std::strerror(errno);
+  }
+  last_written_ = state.step;
+}
+
+std::string TrajectoryRecorder::on_step(const Snapshot& s) {
+  if (!error_.empty()) return error_;
+  const bool last = s.state.step == s.model.step_count();
+  if (s.state.step % every_ == 0 || last) write(s);
+  return error_;
+}
+
+void TrajectoryRecorder::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*/) {
+  if (file_ == nullptr) return;
+  if (error_.empty() && last_written_ != final_snapshot.state.step) write(final_snapshot);
+  if (std::fclose(file_) != 0 && error_.empty()) {
+    error_ = "cannot close " + path_.string() + ": " + std::strerror(errno);
+  }
+  file_ = nullptr;
+}
+
+void ContactsRecorder::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*/) {
+  try {
+    write_contacts_csv(path_, final_snapshot.model, final_snapshot.contacts);
+  } catch (const std::exception& e) {
+    error_ = e.what();
+  }
+}
+
+void write_contacts_csv(const std::filesystem::path& path, const Model& model,
+                        std::span<const ContactEvent> contacts) {
+  std::string out = "step,t,a,b,name_a,name_b,x,y\n";
+  for (const ContactEvent& c : contacts) {
+    out += std::to_string(c.step) + ',';
+    append_number(out, c.time);
+    out += ',' + std::to_string(c.a + 1) + ',' + std::to_string(c.b + 1) + ',' +
+           model.followers[c.a].name + ',' + model.followers[c.b].name + ',';
+    append_number(out, c.point.x());
+    out += ',';
+    append_number(out, c.point.y());
+    out += '\n';
+  }
+  write_file_atomically(path, out);
+}
+
+}  // namespace ptnsb

@@ -1,0 +1,79 @@
+#include "ptnsb/io/summary.hpp"
+
+#include "ptnsb/io/atomic_file.hpp"
+
+namespace ptnsb {
+namespace {
+
+std::string_view to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::completed: return "completed";
+    case RunStatus::failed: return "failed";
+    case RunStatus::interrupted: return "interrupted";
+  }
+  return "failed";
+}
+
+nlohmann::json optional_number(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const RunEnd& end,
+                            const std::vector<Finding>& findings) {
+  using nlohmann::json;
+  json violations = json::array();
+  json all = json::array();
+  for (const Finding& f : findings) {
+    if (f.severity != Severity::note) violations.push_back(f.message);
+    all.push_back({{"severity", to_string(f.severity)}, {"code", f.code}, {"message", f.message}});
+  }
+  const Parameters& p = model.params;
+  json summary = {
+      {"status", to_string(end.status)},
+      {"reason", end.reason},
+      {"scene", model.name},
+      {"source", model.source},
+      {"followers", model.follower_count()},
+      {"contacts", metrics.contacts},
+      {"min_distance", metrics.min_distance},
+      {"min_clearance", metrics.min_clearance},
+      {"formation_error_at_prescribed_time",
+       optional_number(metrics.formation_error_at_prescribed_time)},
+      {"max_formation_error_after_prescribed_time",
+       metrics.formation_error_at_prescribed_time
+           ? json(metrics.max_formation_error_after_prescribed_time)
+           : json(nullptr)},
+      {"observer_error_at_T", optional_number(metrics.observer_error_at_T)},
+      {"max_observer_error_after_T", metrics.observer_error_at_T
+                                         ? json(metrics.max_observer_error_after_T)
+                                         : json(nullptr)},
+      {"formation_error_final", metrics.max_formation_error_final},
+      {"max_input_norm", metrics.max_input_norm},
+      {"nonfinite_values", metrics.nonfinite_values},
+      {"conflict_followers", metrics.conflict_followers},
+      {"controller_contact_samples", metrics.controller_contact_samples},
+      {"clipped_steps", end.clipped_steps},
+      {"max_step_displacement", end.max_step_displacement},
+      {"steps", end.steps},
+      {"final_time", metrics.final_time},
+      {"dt", model.dt},
+      {"duration", model.duration},
+      {"prescribed_times",
+       {{"observer", p.prescribed_time(1)},
+        {"avoidance", p.prescribed_time(2)},
+        {"formation", p.prescribed_time(3)}}},
+      {"sign_mode", to_string(p.sign_mode)},
+      {"wall_seconds", end.wall_seconds},
+      {"assumption_violations", violations},
+      {"findings", all},
+  };
+  return summary;
+}
+
+void write_summary(const std::filesystem::path& path, const nlohmann::json& summary) {
+  write_file_atomically(path, summary.dump(2) + "\n");
+}
+
+}  // namespace ptnsb

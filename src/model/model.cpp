@@ -1,0 +1,34 @@
+#include "ptnsb/model/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ptnsb/model/state.hpp"
+
+namespace ptnsb {
+
+long Model::step_count() const { return std::lround(duration / dt); }
+
+double Model::max_radius() const {
+  double r = 0;
+  for (const Follower& f : followers) r = std::max(r, f.radius);
+  return r;
+}
+
+State State::initial(const Model& model) {
+  State s;
+  s.step = 0;
+  s.time = model.params.t0;
+  const int n = model.follower_count();
+  s.position.reserve(n);
+  s.estimate.reserve(n);
+  for (const Follower& f : model.followers) {
+    s.position.push_back(f.start);
+    s.estimate.push_back(f.initial_estimate);
+  }
+  s.conflict_latch.assign(n, 0);
+  s.leader_position = model.leader_start;
+  return s;
+}
+
+}  // namespace ptnsb

@@ -1,0 +1,425 @@
+#include "ptnsb/scene/scene.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "ptnsb/controller/neighbours.hpp"
+
+namespace ptnsb {
+
+SceneError::SceneError(std::string file, int line, int column, std::string path,
+                       std::string message)
+    : std::runtime_error([&] {
+        std::string where = file;
+        if (line > 0) where += ":" + std::to_string(line) + ":" + std::to_string(column);
+        return where + ": " + (path.empty() ? "" : path + ": ") + message;
+      }()),
+      file_(std::move(file)),
+      path_(std::move(path)),
+      message_(std::move(message)),
+      line_(line),
+      column_(column) {}
+
+namespace {
+
+std::string describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null: return "nothing (null)";
+    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a sequence";
+    case YAML::NodeType::Map: return "a mapping";
+    default: return "nothing";
+  }
+}
+
+std::string child(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+std::string item(const std::string& path, std::size_t index) {
+  return path + "[" + std::to_string(index) + "]";
+}
+
+/// Reads typed values out of a YAML tree, failing with file, line, column and key path.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& message,
+                         int extra_columns = 0) const {
+    const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
+    if (mark.line < 0) throw SceneError(file_ + " (or a --set override)", 0, 0, path, message);
+    throw SceneError(file_, mark.line + 1, mark.column + 1 + extra_columns, path, message);
+  }
+
+  void expect_map(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsMap()) fail(node, path, "expected a mapping, got " + describe(node));
+  }
+
+  /// Fails on keys outside `allowed` and on repeated keys.
+  void check_keys(const YAML::Node& map, const std::string& path,
+                  std::initializer_list<std::string_view> allowed) const {
+    expect_map(map, path);
+    std::set<std::string> seen;
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      if (!it->first.IsScalar()) fail(it->first, path, "expected a plain key");
+      const std::string key = it->first.Scalar();
+      bool known = false;
+      for (std::string_view a : allowed) known = known || key == a;
+      if (!known) {
+        std::string list;
+        for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(it->first, child(path, key), "unknown key; expected one of: " + list);
+      }
+      if (!seen.insert(key).second) fail(it->first, child(path, key), "key given twice");
+    }
+  }
+
+  YAML::Node required(const YAML::Node& map, const std::string& path, const std::string& key) const {
+    const YAML::Node value = map[key];
+    if (!value.IsDefined()) fail(map, child(path, key), "missing required key '" + key + "'");
+    return value;
+  }
+
+  double number(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsScalar()) fail(node, path, "expected a number, got " + describe(node));
+    double value = 0;
+    if (!YAML::convert<double>::decode(node, value)) {
+      fail(node, path, "expected a number, got " + describe(node));
+    }
+    if (!std::isfinite(value)) fail(node, path, "expected a finite number, got " + describe(node));
+    return value;
+  }
+
+  double number_or(const YAML::Node& map, const std::string& path, const std::string& key,
+                   double fallback) const {
+    const YAML::Node value = map[key];
+    return value.IsDefined() ? number(value, child(path, key)) : fallback;
+  }
+
+  double positive(const YAML::Node& node, const std::string& path) const {
+    const double value = number(node, path);
+    if (!(value > 0)) fail(node, path, "expected a number > 0, got " + describe(node));
+    return value;
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& path) const {
+    bool value = false;
+    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value)) {
+      fail(node, path, "expected true or false, got " + describe(node));
+    }
+    return value;
+  }
+
+  std::string text(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsScalar()) fail(node, path, "expected a string, got " + describe(node));
+    return node.Scalar();
+  }
+
+  Vec2 vec2(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsSequence() || node.size() != 2) {
+      fail(node, path, "expected a sequence of 2 numbers [x, y], got " + describe(node));
+    }
+    return Vec2(number(node[0], item(path, 0)), number(node[1], item(path, 1)));
+  }
+
+  std::shared_ptr<const Expression> formula(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsScalar()) fail(node, path, "expected a formula of t, got " + describe(node));
+    try {
+      return std::make_shared<const Expression>(node.Scalar());
+    } catch (const ExpressionError& error) {
+      // A quoted scalar's text starts one column after its mark.
+      const int quote = node.Tag() == "!" ? 1 : 0;
+      fail(node, path, "in formula '" + node.Scalar() + "': " + error.message, quote + error.position);
+    }
+  }
+
+  VectorExpression vector_formula(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsSequence() || node.size() != 2) {
+      fail(node, path, "expected a sequence of 2 formulas [x(t), y(t)], got " + describe(node));
+    }
+    return {formula(node[0], item(path, 0)), formula(node[1], item(path, 1))};
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+constexpr std::string_view kLeaderName = "L";
+
+void read_time(const Reader& r, const YAML::Node& node, Model& m) {
+  const std::string path = "time";
+  r.check_keys(node, path, {"t0", "dt", "duration"});
+  m.params.t0 = r.number_or(node, path, "t0", 0.0);
+  m.dt = r.positive(r.required(node, path, "dt"), child(path, "dt"));
+  m.duration = r.positive(r.required(node, path, "duration"), child(path, "duration"));
+  if (m.duration / m.dt > 1e9) {
+    r.fail(node["dt"], child(path, "dt"), "duration / dt exceeds 1e9 steps");
+  }
+}
+
+void read_parameters(const Reader& r, const YAML::Node& node, Parameters& p) {
+  const std::string path = "parameters";
+  r.check_keys(node, path,
+               {"T", "h", "alpha", "c", "gamma", "c_io", "k_io", "R", "k_w", "c_if", "k_if",
+                "sign_mode", "boundary_layer", "avoidance"});
+  struct Field {
+    const char* key;
+    double* value;
+    bool positive;
+  };
+  const Field fields[] = {{"T", &p.T, true},         {"h", &p.h, true},
+                          {"alpha", &p.alpha, false}, {"c", &p.c, false},
+                          {"gamma", &p.gamma, false}, {"c_io", &p.c_io, false},
+                          {"k_io", &p.k_io, false},   {"R", &p.R, true},
+                          {"k_w", &p.k_w, false},     {"c_if", &p.c_if, false},
+                          {"k_if", &p.k_if, false},   {"boundary_layer", &p.boundary_layer, true}};
+  for (const Field& f : fields) {
+    const YAML::Node value = node[f.key];
+    if (!value.IsDefined()) continue;
+    *f.value = f.positive ? r.positive(value, child(path, f.key))
+                          : r.number(value, child(path, f.key));
+    // Gains may violate the paper's bounds (the check reports it), but a negative gain makes
+    // the loop unstable by construction.
+    if (!f.positive && *f.value < 0) {
+      r.fail(value, child(path, f.key), "expected a number >= 0, got " + describe(value));
+    }
+  }
+  if (const YAML::Node mode = node["sign_mode"]; mode.IsDefined()) {
+    if (!parse_sign_mode(r.text(mode, child(path, "sign_mode")), &p.sign_mode)) {
+      r.fail(mode, child(path, "sign_mode"),
+             "expected sign, implicit or boundary_layer, got " + describe(mode));
+    }
+  }
+  if (const YAML::Node on = node["avoidance"]; on.IsDefined()) {
+    p.avoidance = r.boolean(on, child(path, "avoidance"));
+  }
+}
+
+void read_leader(const Reader& r, const YAML::Node& node, Model& m) {
+  const std::string path = "leader";
+  r.check_keys(node, path, {"start", "input"});
+  if (node["start"].IsDefined()) m.leader_start = r.vec2(node["start"], child(path, "start"));
+  m.leader_input = r.vector_formula(r.required(node, path, "input"), child(path, "input"));
+}
+
+// Returns, per follower, the YAML node of its entry (for later error positions).
+std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, Model& m) {
+  const std::string path = "followers";
+  if (!node.IsSequence() || node.size() == 0) {
+    r.fail(node, path, "expected a non-empty sequence of followers, got " + describe(node));
+  }
+  std::vector<YAML::Node> entries;
+  std::map<std::string, std::size_t> by_name;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node entry = node[i];
+    const std::string p = item(path, i);
+    r.check_keys(entry, p, {"name", "start", "offset", "radius", "initial_estimate", "disturbance"});
+    Follower f;
+    f.name = entry["name"].IsDefined() ? r.text(entry["name"], child(p, "name"))
+                                       : std::to_string(i + 1);
+    if (f.name == kLeaderName) {
+      r.fail(entry["name"], child(p, "name"), "the name 'L' is reserved for the leader");
+    }
+    if (auto [it, fresh] = by_name.emplace(f.name, i); !fresh) {
+      r.fail(entry["name"].IsDefined() ? entry["name"] : entry, child(p, "name"),
+             "duplicate follower name '" + f.name + "' (also followers[" +
+                 std::to_string(it->second) + "])");
+    }
+    f.start = r.vec2(r.required(entry, p, "start"), child(p, "start"));
+    f.offset = r.vec2(r.required(entry, p, "offset"), child(p, "offset"));
+    if (entry["radius"].IsDefined()) f.radius = r.positive(entry["radius"], child(p, "radius"));
+    if (entry["initial_estimate"].IsDefined()) {
+      f.initial_estimate = r.vec2(entry["initial_estimate"], child(p, "initial_estimate"));
+    }
+    if (entry["disturbance"].IsDefined()) {
+      f.disturbance = r.vector_formula(entry["disturbance"], child(p, "disturbance"));
+    }
+    m.followers.push_back(std::move(f));
+    entries.push_back(entry);
+  }
+  return entries;
+}
+
+int follower_by_name(const Reader& r, const Model& m, const YAML::Node& node,
+                     const std::string& path) {
+  const std::string name = r.text(node, path);
+  if (name == kLeaderName) return kLeader;
+  for (int i = 0; i < m.follower_count(); ++i) {
+    if (m.followers[i].name == name) return i;
+  }
+  r.fail(node, path, "unknown follower '" + name + "' (followers are named by their 'name', " +
+                         "1-based position by default; the leader is 'L')");
+}
+
+void read_graph(const Reader& r, const YAML::Node& node, Model& m) {
+  const std::string path = "graph";
+  r.check_keys(node, path, {"type", "edges"});
+  std::vector<Edge> edges;
+  const YAML::Node type = node["type"];
+  const YAML::Node list = node["edges"];
+  if (type.IsDefined() == list.IsDefined()) {
+    r.fail(node, path, "expected exactly one of 'type' (chain) or 'edges'");
+  }
+  if (type.IsDefined()) {
+    const std::string t = r.text(type, child(path, "type"));
+    if (t != "chain") r.fail(type, child(path, "type"), "expected 'chain', got " + describe(type));
+    // L -> 1 -> 2 -> ... -> N, in follower order.
+    for (int i = 0; i < m.follower_count(); ++i) edges.push_back({i - 1, i, 1.0});
+  } else {
+    const std::string lp = child(path, "edges");
+    if (!list.IsSequence()) r.fail(list, lp, "expected a sequence of edges, got " + describe(list));
+    std::set<std::pair<int, int>> seen;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const YAML::Node e = list[k];
+      const std::string ep = item(lp, k);
+      Edge edge;
+      // A default YAML::Node is a defined null: start from undefined so "no weight" is visible.
+      YAML::Node from, to, weight(YAML::NodeType::Undefined);
+      if (e.IsSequence() && (e.size() == 2 || e.size() == 3)) {
+        from = e[0];
+        to = e[1];
+        if (e.size() == 3) weight = e[2];
+      } else if (e.IsMap()) {
+        r.check_keys(e, ep, {"from", "to", "weight"});
+        from = r.required(e, ep, "from");
+        to = r.required(e, ep, "to");
+        weight = e["weight"];
+      } else {
+        r.fail(e, ep, "expected [sender, receiver], [sender, receiver, weight] or "
+                      "{from, to, weight}, got " + describe(e));
+      }
+      edge.sender = follower_by_name(r, m, from, ep + ".from");
+      edge.receiver = follower_by_name(r, m, to, ep + ".to");
+      if (edge.receiver == kLeader) {
+        r.fail(to, ep + ".to", "the leader receives nothing: expected a follower");
+      }
+      if (edge.sender == edge.receiver) r.fail(e, ep, "self-loop: a follower cannot receive itself");
+      if (weight.IsDefined()) edge.weight = r.positive(weight, ep + ".weight");
+      if (!seen.insert({edge.sender, edge.receiver}).second) r.fail(e, ep, "edge given twice");
+      edges.push_back(edge);
+    }
+  }
+  m.graph = Graph(m.follower_count(), edges);
+}
+
+// Two followers whose bodies overlap at t0 make (6) undefined from the first step.
+void check_starts(const Reader& r, const Model& m, const std::vector<YAML::Node>& entries) {
+  std::vector<Vec2> starts;
+  starts.reserve(m.followers.size());
+  for (const Follower& f : m.followers) starts.push_back(f.start);
+  if (starts.size() < 2) return;
+  NeighbourGrid grid;
+  const double reach = 2 * m.max_radius();
+  grid.build(starts, std::max(reach, 1e-9));
+  for (int i = 0; i < m.follower_count(); ++i) {
+    grid.for_each_within(i, reach, [&](int j, double d) {
+      const double r_ij = m.followers[i].radius + m.followers[j].radius;
+      if (j < i && d <= r_ij) {
+        std::ostringstream msg;
+        msg << "follower '" << m.followers[i].name << "' starts overlapping follower '"
+            << m.followers[j].name << "': distance " << d << " <= r_i + r_j = " << r_ij;
+        r.fail(entries[i]["start"], item("followers", i) + ".start", msg.str());
+      }
+    });
+  }
+}
+
+void apply_override(YAML::Node& root, const Override& o) {
+  std::vector<std::string> parts;
+  std::stringstream ss(o.key);
+  for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+  if (parts.size() == 1) {
+    static const std::set<std::string> time_keys = {"t0", "dt", "duration"};
+    parts.insert(parts.begin(), time_keys.count(parts[0]) ? "time" : "parameters");
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception&) {
+    value = YAML::Node(o.value);
+  }
+  // Walk (creating maps) down to the parent, then assign.
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    YAML::Node next = chain.back()[parts[k]];
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = value;
+}
+
+}  // namespace
+
+Override parse_override(std::string_view text) {
+  const auto eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0) {
+    throw SceneError("--set", 0, 0, std::string(text), "expected key=value, e.g. gamma=6");
+  }
+  return {std::string(text.substr(0, eq)), std::string(text.substr(eq + 1))};
+}
+
+Model load_scene_text(std::string_view yaml, const std::string& source,
+                      std::span<const Override> overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml));
+  } catch (const YAML::ParserException& error) {
+    throw SceneError(source, error.mark.line + 1, error.mark.column + 1, "", error.msg);
+  }
+  const Reader r(source);
+  if (!root.IsMap()) r.fail(root, "", "expected a mapping at the top of the scene");
+  for (const Override& o : overrides) apply_override(root, o);
+
+  r.check_keys(root, "", {"name", "description", "time", "parameters", "leader", "disturbance",
+                          "followers", "graph"});
+  Model m;
+  m.source = source;
+  m.name = root["name"].IsDefined() ? r.text(root["name"], "name") : source;
+  if (root["description"].IsDefined()) r.text(root["description"], "description");
+  read_time(r, r.required(root, "", "time"), m);
+  if (root["parameters"].IsDefined()) read_parameters(r, root["parameters"], m.params);
+  read_leader(r, r.required(root, "", "leader"), m);
+  if (root["disturbance"].IsDefined()) {
+    m.disturbance = r.vector_formula(root["disturbance"], "disturbance");
+  } else {
+    m.disturbance = {std::make_shared<const Expression>("0"),
+                     std::make_shared<const Expression>("0")};
+  }
+  const std::vector<YAML::Node> entries = read_followers(r, r.required(root, "", "followers"), m);
+  read_graph(r, r.required(root, "", "graph"), m);
+  check_starts(r, m, entries);
+  return m;
+}
+
+Model load_scene_file(const std::filesystem::path& path, std::span<const Override> overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path.string(), 0, 0, "", "cannot open the scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return load_scene_text(text.str(), path.string(), overrides);
+}
+
+Model load_scene(const std::string& name_or_path, std::span<const Override> overrides) {
+  if (std::filesystem::is_regular_file(name_or_path)) {
+    return load_scene_file(name_or_path, overrides);
+  }
+  std::string name = name_or_path;
+  if (name.size() > 5 && name.ends_with(".yaml")) name.resize(name.size() - 5);
+  std::string known;
+  for (const EmbeddedScene& scene : embedded_scenes()) {
+    if (scene.name == name) {
+      return load_scene_text(scene.yaml, "<built-in " + name + ">", overrides);
+    }
+    known += (known.empty() ? "" : ", ") + std::string(scene.name);
+  }
+  throw SceneError(name_or_path, 0, 0, "",
+                   "no such scene file, and not a built-in scene (built-in: " + known + ")");
+}
+
+}  // namespace ptnsb

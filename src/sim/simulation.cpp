@@ -1,0 +1,83 @@
+#include "ptnsb/sim/simulation.hpp"
+
+#include <chrono>
+
+#include "ptnsb/plant/box2d_plant.hpp"
+#include "ptnsb/plant/contact_listener.hpp"
+#include "ptnsb/plant/formation_plugin.hpp"
+
+namespace ptnsb {
+namespace {
+
+// w_i(t) for every follower; formulas that do not use i are evaluated once.
+void evaluate_disturbance(const Model& model, double t, std::vector<Vec2>& out) {
+  const VectorExpression& shared = model.disturbance;
+  const bool shared_per_follower =
+      shared.x->depends_on_follower() || shared.y->depends_on_follower();
+  const Vec2 common = shared_per_follower ? Vec2::Zero() : Vec2((*shared.x)(t), (*shared.y)(t));
+  for (int i = 0; i < model.follower_count(); ++i) {
+    const VectorExpression& own = model.followers[i].disturbance;
+    const double number = static_cast<double>(i + 1);
+    if (own.x) {
+      out[i] = Vec2((*own.x)(t, number), (*own.y)(t, number));
+    } else if (shared_per_follower) {
+      out[i] = Vec2((*shared.x)(t, number), (*shared.y)(t, number));
+    } else {
+      out[i] = common;
+    }
+  }
+}
+
+}  // namespace
+
+RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
+                         const RunOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  Box2DPlant plant(model);
+  ContactListener listener;
+  plant.world().SetContactListener(&listener);
+  FormationPlugin plugin(model, plant.bodies());
+
+  std::vector<Vec2> disturbance(model.follower_count(), Vec2::Zero());
+  Vec2 leader = model.leader_start;
+  const long steps = model.step_count();
+  RunEnd end;
+
+  for (long k = 0;; ++k) {
+    const double t = model.time_at(k);
+    const Vec2 leader_input((*model.leader_input.x)(t), (*model.leader_input.y)(t));
+    evaluate_disturbance(model, t, disturbance);
+    const auto commands = plugin.before_step(leader, disturbance);
+    const Snapshot snapshot{model, plugin.state(), commands, leader_input, listener.events()};
+    for (Monitor* m : monitors) {
+      std::string reason = m->on_step(snapshot);
+      if (!reason.empty() && end.status == RunStatus::completed) {
+        end.status = RunStatus::failed;
+        end.reason = std::move(reason);
+      }
+    }
+    end.steps = k;
+    if (end.status != RunStatus::completed || k == steps) break;
+    if (options.stop_requested != nullptr && options.stop_requested->load()) {
+      end.status = RunStatus::interrupted;
+      end.reason = "interrupted by a signal after step " + std::to_string(k);
+      break;
+    }
+    listener.set_step(k, model.time_at(k + 1));
+    plant.step(model.dt);
+    leader += model.dt * leader_input;  // (2), zero-order hold on u_L
+  }
+
+  end.clipped_steps = plugin.clipped_steps();
+  end.max_step_displacement = plugin.max_step_displacement();
+  end.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const Vec2 leader_input((*model.leader_input.x)(plugin.state().time),
+                          (*model.leader_input.y)(plugin.state().time));
+  const Snapshot final_snapshot{model, plugin.state(), plugin.commands(), leader_input,
+                                listener.events()};
+  for (Monitor* m : monitors) m->on_end(final_snapshot, end);
+  return end;
+}
+
+}  // namespace ptnsb
