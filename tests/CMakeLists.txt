@@ -14,3 +14,9 @@ target_compile_definitions(ptnsb_tests PRIVATE
   PTNSB_BINARY="$<TARGET_FILE:ptnsb>")
 add_dependencies(ptnsb_tests ptnsb)
 gtest_discover_tests(ptnsb_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+target_compile_definitions(ptnsb_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The README's plug-in example, built and run: it exits non-zero if the formation did not form.
+add_executable(own_world_example ${PROJECT_SOURCE_DIR}/docs/examples/own_world.cpp)
+target_link_libraries(own_world_example PRIVATE ptnsb_plant ptnsb_warnings)
+add_test(NAME example.own_world COMMAND own_world_example)

@@ -1,1 +1,126 @@
+// The paper's closed loop on Box2D: what Theorem 1 promises, measured as dt changes.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "ptnsb/checks/assumptions.hpp"
+#include "test_support.hpp"
+
+namespace ptnsb {
+namespace {
+
+RunMetrics corrected_at(double dt, const std::string& sign_mode = "sign") {
+  return testing::run_metrics(testing::scene(
+      "paper-corrected", {{"time.dt", std::to_string(dt)}, {"sign_mode", sign_mode}}));
+}
+
+TEST(PaperCorrected, NoContactsAndTheFormationBandHalvesWithDt) {
+  double previous_band = 0, first_input = 0;
+  for (double dt : {1e-3, 5e-4, 2.5e-4}) {
+    const RunMetrics m = corrected_at(dt);
+    EXPECT_EQ(m.contacts, 0) << "dt = " << dt;
+    EXPECT_EQ(m.nonfinite_values, 0);
+    EXPECT_EQ(m.controller_contact_samples, 0);
+    EXPECT_GT(m.min_distance, 0.2) << "dt = " << dt;
+    ASSERT_TRUE(m.formation_error_at_prescribed_time.has_value());
+    ASSERT_TRUE(m.observer_error_at_T.has_value());
+    const double band = m.max_formation_error_after_prescribed_time;
+    EXPECT_LT(band, 40 * dt) << "dt = " << dt;
+    EXPECT_LT(*m.formation_error_at_prescribed_time, 40 * dt);
+    EXPECT_LT(*m.observer_error_at_T, 60 * dt);
+    if (previous_band > 0) {
+      EXPECT_GT(band / previous_band, 0.3) << "dt = " << dt;
+      EXPECT_LT(band / previous_band, 0.7) << "dt = " << dt;
+    }
+    previous_band = band;
+    // Bounded inputs: the bound does not grow as dt shrinks.
+    if (first_input == 0) first_input = m.max_input_norm;
+    EXPECT_LT(m.max_input_norm, 1.3 * first_input) << "dt = " << dt;
+    EXPECT_LT(m.max_input_norm, 200);
+  }
+}
+
+TEST(PaperCorrected, ImplicitSignRemovesChattering) {
+  const RunMetrics sign = corrected_at(1e-3, "sign");
+  const RunMetrics implicit = corrected_at(1e-3, "implicit");
+  EXPECT_EQ(implicit.contacts, 0);
+  EXPECT_EQ(implicit.nonfinite_values, 0);
+  EXPECT_LT(implicit.max_formation_error_after_prescribed_time,
+            sign.max_formation_error_after_prescribed_time);
+}
+
+TEST(PaperCorrected, CoarseDtStaysStableAndFinite) {
+  for (double dt : {1e-2, 2e-2}) {
+    const RunMetrics m = corrected_at(dt);
+    EXPECT_EQ(m.nonfinite_values, 0);
+    EXPECT_LT(m.max_input_norm, 200) << "dt = " << dt;
+    EXPECT_LT(m.max_formation_error_after_prescribed_time, 40 * dt) << "dt = " << dt;
+  }
+}
+
+TEST(Paper, GammaViolationIsReportedAndTheObserverDoesNotConverge) {
+  const Model paper = testing::scene("paper");
+  bool flagged = false;
+  for (const Finding& f : check_model(paper)) flagged = flagged || f.code == "gamma_below_leader_input";
+  EXPECT_TRUE(flagged);
+  bool corrected_flagged = false;
+  for (const Finding& f : check_model(testing::scene("paper-corrected"))) {
+    corrected_flagged = corrected_flagged || f.severity != Severity::note;
+  }
+  EXPECT_FALSE(corrected_flagged);
+  const RunMetrics m = testing::run_metrics(paper);
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_GT(m.max_formation_error_after_prescribed_time, 0.1);
+}
+
+// Two followers whose formation targets overlap: with (6) off, Box2D must report contacts.
+const char* const kCollisionCourse = R"(name: collision-course
+time: {dt: 1.0e-3, duration: 3}
+parameters: {R: 0.5, avoidance: %s}
+leader: {start: [0, 0], input: ["0", "0"]}
+followers:
+  - {start: [-1, 0], offset: [0, 0], radius: 0.1, initial_estimate: [0, 0]}
+  - {start: [1, 0], offset: [0.05, 0], radius: 0.1, initial_estimate: [0, 0]}
+graph: {edges: [[L, "1"], [L, "2"]]}
+)";
+
+Model collision_course(bool avoidance) {
+  char yaml[1024];
+  std::snprintf(yaml, sizeof yaml, kCollisionCourse, avoidance ? "true" : "false");
+  return load_scene_text(yaml, "collision-course");
+}
+
+TEST(CollisionCheck, BoxTwoDReportsContactsWhenAvoidanceIsOff) {
+  const RunMetrics off = testing::run_metrics(collision_course(false));
+  EXPECT_GT(off.contacts, 0);
+  EXPECT_LT(off.min_distance, 0.2 + 1e-3);
+  const RunMetrics on = testing::run_metrics(collision_course(true));
+  EXPECT_EQ(on.contacts, 0);
+  EXPECT_GT(on.min_distance, 0.2);
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Program, SameSceneTwiceGivesIdenticalTrajectories) {
+  const std::string base = ::testing::TempDir() + "/ptnsb_determinism_";
+  for (const char* run : {"a", "b"}) {
+    const std::string command = std::string(PTNSB_BINARY) + " run --duration 1.5 --force --out " +
+                                base + run + " 2>/dev/null";
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  }
+  const std::string a = read_file(base + "a/trajectory.csv");
+  EXPECT_GT(a.size(), 10000u);
+  EXPECT_EQ(a, read_file(base + "b/trajectory.csv"));
+  EXPECT_EQ(a.substr(0, a.find('\n')),
+            "t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict");
+}
+
+}  // namespace
+}  // namespace ptnsb

@@ -25,6 +25,11 @@ Expression::Expression(std::string text) : text_(std::move(text)), impl_(std::ma
     const auto& used = impl_->parser.GetUsedVar();
     depends_on_follower_ = used.count("i") != 0;
   } catch (const mu::Parser::exception_type& error) {
+    if (error.GetCode() == mu::ecUNASSIGNABLE_TOKEN) {
+      throw ExpressionError{"unknown name '" + error.GetToken() +
+                                "' (a formula may use t, i, pi, e and muparser's functions)",
+                            static_cast<int>(error.GetPos())};
+    }
     throw ExpressionError{error.GetMsg(), static_cast<int>(error.GetPos())};
   }
 }
