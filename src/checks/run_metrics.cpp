@@ -3,14 +3,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "ptnsb/controller/scale.hpp"
+
 namespace ptnsb {
-namespace {
-
-// Whether t has reached tau, with the same round-off allowance as the gains.
-bool reached(double t, double tau, double dt) { return t >= tau - 1e-9 * dt; }
-
-}  // namespace
-
 double formation_error(const Model& model, const State& state, int i) {
   return (state.position[i] - state.leader_position - model.followers[i].offset).norm();
 }
@@ -26,8 +21,8 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
 
   const double prescribed = model.params.prescribed_time(3);
   const double observer_time = model.params.prescribed_time(1);
-  const bool after_prescribed = reached(state.time, prescribed, model.dt);
-  const bool after_T = reached(state.time, observer_time, model.dt);
+  const bool after_prescribed = has_reached(state.time, prescribed, model.dt);
+  const bool after_T = has_reached(state.time, observer_time, model.dt);
   double max_formation = 0, max_observer = 0;
   std::string failure;
   auto check = [&](double value, int i, const char* what) {

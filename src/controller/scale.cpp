@@ -1,15 +1,15 @@
 #include "ptnsb/controller/scale.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace ptnsb {
-namespace {
-
-// Steps are computed as t0 + k dt; a sample within this of tau counts as having reached it, so
-// a dt that divides T reaches tau on the intended step despite round-off.
-double time_tolerance(double tau, double dt) { return 1e-9 * std::max(dt, 1e-12 * std::abs(tau)); }
-
-}  // namespace
+bool has_reached(double t, double tau, double dt) {
+  // Sample times are t0 + k dt; allow for their round-off so that a dt that divides T reaches tau
+  // on the intended step.
+  const double tolerance = 1e-9 * dt + 8 * std::numeric_limits<double>::epsilon() * std::abs(tau);
+  return t >= tau - tolerance;
+}
 
 double eta(const Parameters& p, int l, double t) {
   const double tau = p.prescribed_time(l);
@@ -25,10 +25,9 @@ double mu(const Parameters& p, int l, double t) {
 
 double PrescribedGain::decay(const Parameters& p, double t, double dt) const {
   const double tau = p.prescribed_time(l);
-  const double tol = time_tolerance(tau, dt);
   const double constant = std::exp(-c * dt);
-  if (t >= tau - tol) return constant;  // mu_l = 0 from tau on
-  if (t + dt >= tau - tol) return 0.0;  // this step reaches tau: the exact flow ends at zero
+  if (has_reached(t, tau, dt)) return constant;       // mu_l = 0 from tau on
+  if (has_reached(t + dt, tau, dt)) return 0.0;       // this step reaches tau: the flow ends at 0
   // exp(-int_t^{t+dt} k mu_l) = ((tau - t - dt)/(tau - t))^(k h)
   return constant * std::pow((tau - t - dt) / (tau - t), k * p.h);
 }

@@ -17,6 +17,9 @@
 
 namespace ptnsb {
 
+/// Whether sample time t (= t0 + k dt) has reached tau, allowing for the round-off of t.
+bool has_reached(double t, double tau, double dt);
+
 /// eta_l(t) of (3): (lT)^h / (t0 + lT - t)^h before t0 + lT, 1 afterwards (infinite at t0 + lT-).
 double eta(const Parameters& p, int l, double t);
 
