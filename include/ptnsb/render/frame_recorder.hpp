@@ -1,0 +1,73 @@
+#pragma once
+/// The Monitor that turns a run into PNG frames and/or an MP4, off the simulation thread.
+#include <memory>
+#include <string>
+
+#include "ptnsb/render/async_frame_writer.hpp"
+#include "ptnsb/render/camera.hpp"
+#include "ptnsb/render/frame.hpp"
+#include "ptnsb/render/render_options.hpp"
+#include "ptnsb/sim/monitor.hpp"
+
+namespace ptnsb::render {
+
+/// Number of frames of a run of `duration` simulated seconds at `fps`: frames are taken at
+/// t0 + k / fps for k = 0, 1, ..., floor(duration * fps), i.e. the frame at t0 and the frame at
+/// t0 + duration are both included: floor(duration * fps) + 1 frames (181 for 6 s at 30 fps; the
+/// video then lasts 181 / 30 s, one frame period longer than the run).
+long expected_frame_count(double duration, double fps);
+
+/// Records frames of a run. Purely passive: it copies positions, leader, errors and new contact
+/// points out of each due snapshot and never writes to the model or state, so a run gives the
+/// same results with or without it.
+///
+/// Usage from the app:
+///
+///     render::RenderOptions options;
+///     options.out_dir = run_dir;  options.video = true;  // and/or options.png = true
+///     options.leader_path = sampled_leader_path;          // for the fitted camera
+///     render::FrameRecorder recorder(model, options);    // throws RenderError on bad options
+///     ... add &recorder to the run's monitors, run ...
+///     if (!recorder.error().empty()) report(recorder.error());
+///
+/// Frame k (see expected_frame_count) is taken at the first snapshot (on_step, or on_end's final
+/// snapshot) whose time is >= t0 + k / fps; if one step passes several frame times (dt > 1/fps),
+/// that snapshot fills each of them, so the video keeps simulated time.
+class FrameRecorder : public Monitor {
+ public:
+  /// Validates options (RenderError) and starts the worker (OSMesa context, ffmpeg).
+  FrameRecorder(const Model& model, RenderOptions options);
+  ~FrameRecorder() override;
+
+  /// Copies the snapshot if a frame is due. Returns "" unless options.stop_run_on_error and a
+  /// sink has failed.
+  std::string on_step(const Snapshot& snapshot) override;
+  /// Takes the last frame if due, flushes, joins the worker and finalizes the MP4.
+  void on_end(const Snapshot& final_snapshot, const RunEnd& end) override;
+
+  /// The first error of the worker ("" if none); final after on_end.
+  std::string error() const;
+  long frames_taken() const { return next_frame_; }
+  long frames_written() const { return writer_->frames_written(); }
+  const Camera& fixed_camera() const { return camera_; }
+  std::string context_description() const { return writer_->context_description(); }
+
+  /// The static frame data of `model` (edges from options.edges when set, else the graph's).
+  static FrameScene scene_from(const Model& model, const RenderOptions& options);
+  /// The fit-mode camera: starts, leader start, leader_path (+ offsets) and extra_points.
+  static Camera fit_camera(const Model& model, const RenderOptions& options);
+
+ private:
+  void take(const Snapshot& snapshot);
+
+  RenderOptions options_;
+  double t0_ = 0;
+  Camera camera_;
+  std::unique_ptr<AsyncFrameWriter> writer_;
+  long next_frame_ = 0;
+  std::size_t contacts_sent_ = 0;
+  bool ended_ = false;
+  std::string end_error_;
+};
+
+}  // namespace ptnsb::render

@@ -1,0 +1,66 @@
+#pragma once
+/// Everything that configures a recording: outputs, image size, frame rate, camera, decorations.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ptnsb/model/graph.hpp"
+#include "ptnsb/model/types.hpp"
+
+namespace ptnsb::render {
+
+/// How the view is chosen.
+enum class CameraMode {
+  fit,     ///< one fixed view for the whole run, fitted before the run (see RenderOptions)
+  follow,  ///< centred on the formation (leader + mean offset) each frame, fixed zoom
+};
+
+/// Options of a FrameRecorder, Box2D-style: every field has a usable default. Frames are taken on
+/// simulated time: frame k shows the first snapshot whose time is >= t0 + k / fps.
+struct RenderOptions {
+  std::filesystem::path out_dir;  ///< PNGs go to out_dir/frames/, the video to out_dir/video_file
+  bool png = false;               ///< write out_dir/frames/frame_000000.png, ...
+  bool video = false;             ///< pipe frames into ffmpeg to write an H.264 MP4
+  int width = 1280;               ///< pixels, 16..8192
+  int height = 720;               ///< pixels, 16..8192
+  double fps = 30;                ///< frames per simulated second, (0, 1000]
+  CameraMode camera = CameraMode::fit;
+
+  /// Fit mode: points the leader is expected to visit (e.g. its path sampled from u_L before the
+  /// run). The view contains each of them and, around each, the formation (point + every offset).
+  std::vector<Vec2> leader_path;
+  /// Fit mode: further world points the view must contain.
+  std::vector<Vec2> extra_points;
+  /// Free border around the fitted box, in pixels.
+  double margin_pixels = 24;
+  /// Follow mode: metres shown along the shorter image side; 0 = three times the formation size.
+  double follow_span = 0;
+
+  double trail_seconds = 2;  ///< length of the fading trails, >= 0 (0: no trails)
+  bool show_activation_rings = true;  ///< faint ring of radius R around each follower
+  bool show_edges = true;             ///< directed communication edges sender -> receiver
+  /// Edges to draw; when unset, the model's graph edges (model.graph.edges()) are drawn.
+  std::optional<std::vector<Edge>> edges;
+  std::string title;  ///< first overlay line; empty: the model's name
+
+  int msaa_samples = 4;       ///< multisample anti-aliasing (0 = off); falls back to 0 if refused
+  int queue_capacity = 6;     ///< frames in flight between simulation and worker, 1..64
+  int png_compression_level = 2;  ///< stb zlib effort 1..9 (stb's default is 8; 2 is ~3x faster)
+  int png_threads = 2;            ///< PNG encoder threads, 1..16 (files are still written in order)
+
+  std::string video_file = "video.mp4";  ///< name inside out_dir
+  std::string video_preset = "veryfast";  ///< x264 preset
+  int video_crf = 23;                     ///< x264 constant rate factor, 0..51
+
+  /// When true, a failed sink (disk full, ffmpeg died) makes on_step return the error, which
+  /// stops the run; by default the run goes on and the error is reported by error().
+  bool stop_run_on_error = false;
+};
+
+/// Throws RenderError naming the first invalid field, what was expected and what was given,
+/// e.g. "render: width must be between 16 and 8192, got 0". Also checks that ffmpeg is on PATH
+/// when `video` is set.
+void validate(const RenderOptions& options);
+
+}  // namespace ptnsb::render

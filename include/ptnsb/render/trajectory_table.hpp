@@ -1,0 +1,37 @@
+#pragma once
+/// Reading the run's trajectory.csv back for the figures.
+#include <filesystem>
+#include <vector>
+
+#include "ptnsb/model/types.hpp"
+
+namespace ptnsb::render {
+
+/// One row of trajectory.csv:
+/// t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict
+struct TrajectoryRow {
+  Vec2 position{0, 0};
+  Vec2 input{0, 0};
+  Vec2 estimate{0, 0};
+  double formation_error = 0;
+  double nearest_distance = 0;
+  bool conflict = false;
+};
+
+/// The whole file: agent 0 is the leader, 1..N the followers; every recorded step has one row
+/// per agent, consecutive, agents in order.
+struct TrajectoryTable {
+  std::vector<double> times;       ///< one per recorded step
+  int agent_count = 0;             ///< N + 1
+  std::vector<TrajectoryRow> rows;  ///< times.size() * agent_count, step-major
+  const TrajectoryRow& at(std::size_t step, int agent) const {
+    return rows[step * static_cast<std::size_t>(agent_count) + static_cast<std::size_t>(agent)];
+  }
+  int follower_count() const { return agent_count - 1; }
+};
+
+/// Throws RenderError ("figures: trajectory.csv line 12: ...") on a missing file, a wrong header,
+/// a malformed number, agents out of order or an incomplete step.
+TrajectoryTable read_trajectory_csv(const std::filesystem::path& file);
+
+}  // namespace ptnsb::render

@@ -1,0 +1,44 @@
+#pragma once
+/// H.264 MP4 output through an ffmpeg child process fed raw RGBA frames on a pipe.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "ptnsb/render/external_program.hpp"
+
+namespace ptnsb::render {
+
+struct VideoSettings {
+  std::filesystem::path file;  ///< final name, e.g. run/video.mp4
+  int width = 1280, height = 720;
+  double fps = 30;                  ///< the file's frame rate: video time = simulated time
+  std::string preset = "veryfast";  ///< x264 preset
+  int crf = 23;
+};
+
+/// Runs `ffmpeg -f rawvideo -pix_fmt rgba -s WxH -r fps -i - -c:v libx264 -pix_fmt yuv420p
+/// -movflags +faststart -f mp4 FILE.tmp` (odd sizes are padded to even, as yuv420p needs).
+/// finish() closes the pipe, checks ffmpeg's exit status and renames FILE.tmp to FILE; on any
+/// failure the .tmp is removed and an earlier FILE is left untouched. ffmpeg's messages go to
+/// FILE.log (removed on success).
+class VideoEncoder {
+ public:
+  /// Throws RenderError if ffmpeg is not on PATH or cannot be started.
+  explicit VideoEncoder(VideoSettings settings);
+  ~VideoEncoder();  ///< without finish(): stops ffmpeg and removes the partial file
+  /// Throws RenderError if ffmpeg has stopped reading (its log is quoted).
+  void write(const std::uint8_t* rgba);
+  /// Throws RenderError if ffmpeg fails.
+  void finish();
+  long frames_written() const { return frames_; }
+
+ private:
+  VideoSettings settings_;
+  std::filesystem::path temporary_, log_;
+  std::unique_ptr<ChildProcess> ffmpeg_;
+  long frames_ = 0;
+  bool finished_ = false;
+};
+
+}  // namespace ptnsb::render

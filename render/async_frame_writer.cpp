@@ -1,0 +1,270 @@
+#include "ptnsb/render/async_frame_writer.hpp"
+
+#include <atomic>
+#include <exception>
+#include <future>
+
+#include "ptnsb/render/frame_geometry.hpp"
+#include "ptnsb/render/offscreen_context.hpp"
+#include "ptnsb/render/png_sequence_writer.hpp"
+#include "ptnsb/render/render_error.hpp"
+#include "ptnsb/render/text_overlay.hpp"
+#include "ptnsb/render/video_encoder.hpp"
+
+namespace ptnsb::render {
+
+namespace {
+
+/// An image waiting for a PNG encoder thread.
+struct PngJob {
+  long index = 0;
+  std::shared_ptr<const std::vector<std::uint8_t>> pixels;
+};
+
+Camera camera_for(const FrameScene& scene, const FrameState& state, const RenderOptions& options,
+                  const Camera& fixed) {
+  if (options.camera == CameraMode::fit) return fixed;
+  // Follow: centre on the formation (leader + mean offset), zoom fixed by the formation's size.
+  Vec2 mean(0, 0);
+  for (const Vec2& offset : scene.offsets) mean += offset;
+  if (!scene.offsets.empty()) mean /= static_cast<double>(scene.offsets.size());
+  double span = options.follow_span;
+  if (span <= 0) {
+    double extent = 0;
+    for (const Vec2& offset : scene.offsets) extent = std::max(extent, (offset - mean).norm());
+    double radius = 0;
+    for (double r : scene.radii) radius = std::max(radius, r);
+    span = 3 * 2 * (extent + radius + scene.activation_radius);
+  }
+  return Camera::centred(state.leader + mean, span, options.width, options.height);
+}
+
+}  // namespace
+
+struct AsyncFrameWriter::Shared {
+  FrameScene scene;
+  RenderOptions options;
+  Camera fixed_camera;
+
+  std::mutex mutex;  // guards queue, closing, aborting
+  std::condition_variable queue_not_full, queue_not_empty;
+  std::deque<FrameRequest> queue;
+  bool closing = false, aborting = false;
+
+  std::mutex png_mutex;  // guards png_queue, png_closing
+  std::condition_variable png_not_full, png_not_empty;
+  std::deque<PngJob> png_queue;
+  std::size_t png_capacity = 4;
+  bool png_closing = false;
+
+  std::unique_ptr<PngSequenceWriter> png;
+  std::unique_ptr<VideoEncoder> video;  // used by the render thread only
+
+  std::atomic<long> frames_written{0};
+  std::atomic<bool> failed{false};
+  mutable std::mutex error_mutex;
+  std::string error;
+  std::string description;  // written before the constructor returns
+
+  void fail(const std::string& message) {
+    std::lock_guard lock(error_mutex);
+    if (error.empty()) error = message;
+    failed = true;
+  }
+
+  void push_png(PngJob job) {
+    std::unique_lock lock(png_mutex);
+    png_not_full.wait(lock, [&] { return png_queue.size() < png_capacity; });
+    png_queue.push_back(std::move(job));
+    png_not_empty.notify_one();
+  }
+
+  void png_loop() {
+    for (;;) {
+      PngJob job;
+      {
+        std::unique_lock lock(png_mutex);
+        png_not_empty.wait(lock, [&] { return png_closing || !png_queue.empty(); });
+        if (png_queue.empty()) return;
+        job = std::move(png_queue.front());
+        png_queue.pop_front();
+        png_not_full.notify_one();
+      }
+      if (failed) continue;
+      try {
+        png->write(job.index, job.pixels->data());
+        ++frames_written;
+      } catch (const std::exception& e) {
+        fail(e.what());
+      }
+    }
+  }
+
+  void render_loop(std::promise<void> started) {
+    std::unique_ptr<OffscreenContext> context;
+    try {
+      context = std::make_unique<OffscreenContext>(options.width, options.height,
+                                                   options.msaa_samples);
+      description = context->description();
+      started.set_value();
+    } catch (...) {
+      started.set_exception(std::current_exception());
+      return;
+    }
+    std::deque<TrailSample> trail;
+    std::vector<Vec2> contact_points;
+    Mesh mesh;
+    const std::size_t image_bytes =
+        static_cast<std::size_t>(options.width) * static_cast<std::size_t>(options.height) * 4;
+    for (;;) {
+      FrameRequest request;
+      {
+        std::unique_lock lock(mutex);
+        queue_not_empty.wait(lock, [&] { return closing || aborting || !queue.empty(); });
+        if (aborting || queue.empty()) break;
+        request = std::move(queue.front());
+        queue.pop_front();
+        queue_not_full.notify_one();
+      }
+      if (failed) continue;  // keep draining so that submit() never blocks for ever
+      try {
+        const FrameState& state = request.state;
+        contact_points.insert(contact_points.end(), request.new_contact_points.begin(),
+                              request.new_contact_points.end());
+        const Camera camera = camera_for(scene, state, options, fixed_camera);
+        mesh.clear();
+        build_world_layer(scene, state, trail, options.trail_seconds, contact_points, camera,
+                          options.show_activation_rings, options.show_edges, mesh);
+        build_overlay(scene, state, options.width, options.height, mesh);
+        context->draw(mesh, kBackground);
+        std::shared_ptr<std::vector<std::uint8_t>> copy;
+        if (png)
+          copy = std::make_shared<std::vector<std::uint8_t>>(context->pixels(),
+                                                             context->pixels() + image_bytes);
+        for (int r = 0; r < request.repeat; ++r) {
+          if (video) {
+            video->write(context->pixels());
+            if (!png) ++frames_written;
+          }
+          if (png) push_png({request.first_index + r, copy});
+        }
+        if (options.trail_seconds > 0) {
+          trail.push_back({state.time, state.positions, state.leader});
+          // Keep one sample older than the window so the faded tail reaches alpha 0.
+          while (trail.size() > 1 && trail[1].time < state.time - options.trail_seconds)
+            trail.pop_front();
+        }
+      } catch (const std::exception& e) {
+        fail(e.what());
+      }
+    }
+    bool abort_now;
+    {
+      std::lock_guard lock(mutex);
+      abort_now = aborting;
+    }
+    if (video && !failed && !abort_now) {
+      try {
+        video->finish();
+      } catch (const std::exception& e) {
+        fail(e.what());
+      }
+    }
+    video.reset();  // without finish(): stops ffmpeg and removes the partial file
+    context.reset();
+  }
+};
+
+AsyncFrameWriter::AsyncFrameWriter(FrameScene scene, RenderOptions options, Camera fixed_camera)
+    : shared_(std::make_shared<Shared>()) {
+  Shared& s = *shared_;
+  s.scene = std::move(scene);
+  s.options = std::move(options);
+  s.fixed_camera = fixed_camera;
+  validate(s.options);
+  if (s.options.png)
+    s.png = std::make_unique<PngSequenceWriter>(s.options.out_dir / "frames", s.options.width,
+                                                s.options.height,
+                                                s.options.png_compression_level);
+  if (s.options.video)
+    s.video = std::make_unique<VideoEncoder>(VideoSettings{
+        s.options.out_dir / s.options.video_file, s.options.width, s.options.height,
+        s.options.fps, s.options.video_preset, s.options.video_crf});
+  if (s.png) {
+    s.png_capacity = static_cast<std::size_t>(2 * s.options.png_threads);
+    for (int k = 0; k < s.options.png_threads; ++k)
+      png_threads_.emplace_back([shared = shared_] { shared->png_loop(); });
+  }
+  std::promise<void> started;
+  std::future<void> ready = started.get_future();
+  render_thread_ = std::thread([shared = shared_, promise = std::move(started)]() mutable {
+    shared->render_loop(std::move(promise));
+  });
+  try {
+    ready.get();
+  } catch (...) {
+    render_thread_.join();
+    {
+      std::lock_guard lock(s.png_mutex);
+      s.png_closing = true;
+    }
+    s.png_not_empty.notify_all();
+    for (auto& t : png_threads_) t.join();
+    s.video.reset();
+    throw;
+  }
+}
+
+AsyncFrameWriter::~AsyncFrameWriter() {
+  if (finished_) return;
+  {
+    std::lock_guard lock(shared_->mutex);
+    shared_->aborting = true;
+  }
+  shared_->queue_not_empty.notify_all();
+  shared_->fail("render: recording abandoned before finish()");
+  finish();
+}
+
+void AsyncFrameWriter::submit(FrameRequest request) {
+  Shared& s = *shared_;
+  if (s.failed || finished_) return;
+  std::unique_lock lock(s.mutex);
+  s.queue_not_full.wait(lock, [&] {
+    return s.failed || s.queue.size() < static_cast<std::size_t>(s.options.queue_capacity);
+  });
+  if (s.failed) return;
+  s.queue.push_back(std::move(request));
+  s.queue_not_empty.notify_one();
+}
+
+std::string AsyncFrameWriter::finish() {
+  if (finished_) return final_error_;
+  finished_ = true;
+  Shared& s = *shared_;
+  {
+    std::lock_guard lock(s.mutex);
+    s.closing = true;
+  }
+  s.queue_not_empty.notify_all();
+  if (render_thread_.joinable()) render_thread_.join();
+  {
+    std::lock_guard lock(s.png_mutex);
+    s.png_closing = true;
+  }
+  s.png_not_empty.notify_all();
+  for (auto& t : png_threads_) t.join();
+  final_error_ = error();
+  return final_error_;
+}
+
+std::string AsyncFrameWriter::error() const {
+  std::lock_guard lock(shared_->error_mutex);
+  return shared_->error;
+}
+
+long AsyncFrameWriter::frames_written() const { return shared_->frames_written; }
+
+std::string AsyncFrameWriter::context_description() const { return shared_->description; }
+
+}  // namespace ptnsb::render

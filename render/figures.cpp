@@ -1,0 +1,405 @@
+#include "ptnsb/render/figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <system_error>
+
+#include "ptnsb/render/external_program.hpp"
+#include "ptnsb/render/palette.hpp"
+#include "ptnsb/render/render_error.hpp"
+#include "ptnsb/render/trajectory_table.hpp"
+
+namespace ptnsb::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A gnuplot single-quoted string (only ' needs escaping, as '').
+std::string quoted(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) {
+    if (c == '\'') out += "''";
+    else out += c;
+  }
+  return out + "'";
+}
+std::string quoted(const fs::path& path) { return quoted(path.string()); }
+std::string quoted(const char* text) { return quoted(std::string(text)); }
+
+std::string hex(Colour c) {
+  char buffer[16];
+  std::snprintf(buffer, sizeof buffer, "#%02x%02x%02x", c.r, c.g, c.b);
+  return buffer;
+}
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", value);
+  return buffer;
+}
+
+/// Writes `text` to `path` through path.tmp + rename.
+void write_file(const fs::path& path, const std::string& text) {
+  fs::path temporary = path;
+  temporary += ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) throw RenderError("figures: cannot write " + temporary.string());
+  }
+  std::error_code ec;
+  fs::rename(temporary, path, ec);
+  if (ec) throw RenderError("figures: cannot rename " + temporary.string() + ": " + ec.message());
+}
+
+std::size_t nearest_step(const TrajectoryTable& table, double time) {
+  const auto it = std::lower_bound(table.times.begin(), table.times.end(), time);
+  if (it == table.times.end()) return table.times.size() - 1;
+  const std::size_t k = static_cast<std::size_t>(it - table.times.begin());
+  if (k > 0 && time - table.times[k - 1] < *it - time) return k - 1;
+  return k;
+}
+
+/// The data files gnuplot reads; returns their paths.
+struct DataFiles {
+  fs::path trajectories, starts, polygons, errors, inputs, distances;
+  std::vector<std::string> distance_titles;
+  std::vector<double> polygon_times;
+  bool pairwise = true;
+};
+
+DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
+                     const FigureOptions& options) {
+  DataFiles files{dir / "trajectories.dat", dir / "starts.dat", dir / "polygons.dat",
+                  dir / "formation_error.dat", dir / "inputs.dat", dir / "distances.dat",
+                  {}, {}, true};
+  const int n = table.follower_count();
+  const std::size_t steps = table.times.size();
+
+  // Fig. 2: one gnuplot data block (index) per agent, leader first; starts; polygons.
+  std::ostringstream trajectories;
+  trajectories << "# x y; index 0 = leader, index i = follower i\n";
+  for (int a = 0; a <= n; ++a) {
+    trajectories << "# agent " << a << "\n";
+    for (std::size_t k = 0; k < steps; ++k) {
+      const Vec2& p = table.at(k, a).position;
+      trajectories << number(p.x()) << ' ' << number(p.y()) << '\n';
+    }
+    trajectories << "\n\n";
+  }
+  write_file(files.trajectories, trajectories.str());
+
+  std::ostringstream starts;
+  starts << "# agent x y at t = " << number(table.times.front()) << "\n";
+  for (int a = 0; a <= n; ++a)
+    starts << a << ' ' << number(table.at(0, a).position.x()) << ' '
+           << number(table.at(0, a).position.y()) << '\n';
+  write_file(files.starts, starts.str());
+
+  // Formation polygons: followers ordered by angle around their centroid, closed.
+  std::vector<double> marks = {table.times.front()};
+  for (int l = 1; l <= 3; ++l) marks.push_back(options.t0 + l * options.T);
+  marks.push_back(table.times.back());
+  std::ostringstream polygons;
+  polygons << "# x y; one block per time\n";
+  for (double mark : marks) {
+    if (mark < table.times.front() - 1e-12 || mark > table.times.back() + 1e-12) continue;
+    const std::size_t k = nearest_step(table, mark);
+    if (!files.polygon_times.empty() && table.times[k] == files.polygon_times.back()) continue;
+    files.polygon_times.push_back(table.times[k]);
+    Vec2 centroid(0, 0);
+    for (int a = 1; a <= n; ++a) centroid += table.at(k, a).position;
+    centroid /= n;
+    std::vector<int> order(static_cast<std::size_t>(n));
+    std::iota(order.begin(), order.end(), 1);
+    std::sort(order.begin(), order.end(), [&](int i, int j) {
+      const Vec2 di = table.at(k, i).position - centroid, dj = table.at(k, j).position - centroid;
+      return std::atan2(di.y(), di.x()) < std::atan2(dj.y(), dj.x());
+    });
+    polygons << "# t = " << number(table.times[k]) << "\n";
+    for (std::size_t m = 0; m <= order.size(); ++m) {
+      const Vec2& p = table.at(k, order[m % order.size()]).position;
+      polygons << number(p.x()) << ' ' << number(p.y()) << '\n';
+    }
+    polygons << "\n\n";
+  }
+  write_file(files.polygons, polygons.str());
+
+  // Fig. 3 and 4: one row per step.
+  std::ostringstream errors, inputs;
+  errors << "# t";
+  for (int a = 1; a <= n; ++a) errors << " e_" << a;
+  errors << '\n';
+  inputs << "# t ux_leader uy_leader";
+  for (int a = 1; a <= n; ++a) inputs << " ux_" << a << " uy_" << a;
+  inputs << '\n';
+  for (std::size_t k = 0; k < steps; ++k) {
+    errors << number(table.times[k]);
+    inputs << number(table.times[k]);
+    for (int a = 0; a <= n; ++a) {
+      const TrajectoryRow& row = table.at(k, a);
+      if (a > 0) errors << ' ' << number(row.formation_error);
+      inputs << ' ' << number(row.input.x()) << ' ' << number(row.input.y());
+    }
+    errors << '\n';
+    inputs << '\n';
+  }
+  write_file(files.errors, errors.str());
+  write_file(files.inputs, inputs.str());
+
+  // Fig. 5: pairwise distances computed here (or the CSV's nearest distance for large N).
+  files.pairwise = n <= options.max_followers_for_pairs;
+  std::ostringstream distances;
+  distances << "# t";
+  if (files.pairwise) {
+    for (int i = 1; i <= n; ++i)
+      for (int j = i + 1; j <= n; ++j) {
+        files.distance_titles.push_back("|p_" + std::to_string(i) + " - p_" + std::to_string(j) +
+                                        "|");
+        distances << " d_" << i << '_' << j;
+      }
+  } else {
+    for (int i = 1; i <= n; ++i) {
+      files.distance_titles.push_back("nearest to " + std::to_string(i));
+      distances << " nearest_" << i;
+    }
+  }
+  distances << '\n';
+  for (std::size_t k = 0; k < steps; ++k) {
+    distances << number(table.times[k]);
+    if (files.pairwise) {
+      for (int i = 1; i <= n; ++i)
+        for (int j = i + 1; j <= n; ++j)
+          distances << ' ' << number((table.at(k, i).position - table.at(k, j).position).norm());
+    } else {
+      for (int i = 1; i <= n; ++i) distances << ' ' << number(table.at(k, i).nearest_distance);
+    }
+    distances << '\n';
+  }
+  write_file(files.distances, distances.str());
+  return files;
+}
+
+/// Vertical dashed lines at t0 + lT (the last one, t0+3T, red and labelled).
+std::string time_marks(const FigureOptions& o, double t_end) {
+  std::ostringstream s;
+  s << "unset arrow; unset label\n";
+  for (int l = 1; l <= 3; ++l) {
+    const double t = o.t0 + l * o.T;
+    if (t > t_end) continue;
+    s << "set arrow from " << number(t) << ", graph 0 to " << number(t)
+      << ", graph 1 nohead dt 2 lw " << (l == 3 ? "1.5" : "1") << " lc rgb "
+      << (l == 3 ? "'#cc0000'" : "'#999999'") << " front\n";
+    s << "set label " << quoted(l == 1 ? "t_0+T" : l == 2 ? "t_0+2T" : "t_0+3T") << " at "
+      << number(t) << ", graph 1.03 center tc rgb " << (l == 3 ? "'#cc0000'" : "'#666666'")
+      << "\n";
+  }
+  return s.str();
+}
+
+std::string follower_colour_hex(int follower_1_based) {
+  return hex(follower_colour(follower_1_based - 1));
+}
+
+std::string fig2(const DataFiles& d, int n) {
+  std::ostringstream s;
+  s << "set title 'Fig. 2: formation trajectories'\n"
+       "set xlabel 'x (m)'; set ylabel 'y (m)'\nset size ratio -1\nset key outside right top\n"
+       "set grid lc rgb '#dddddd'\n";
+  s << "plot ";
+  for (std::size_t m = 0; m < d.polygon_times.size(); ++m) {
+    std::string title;
+    if (m == 0) {
+      title = "formation at t =";
+      for (double t : d.polygon_times) {
+        title += ' ';
+        title += number(std::round(t * 1000) / 1000);
+      }
+    }
+    s << quoted(d.polygons) << " index " << m << " with linespoints dt 2 lw 1 pt 6 ps 0.8 "
+      << "lc rgb '#888888' title " << quoted(title) << ", \\\n  ";
+  }
+  for (int a = 1; a <= n; ++a)
+    s << quoted(d.trajectories) << " index " << a << " with lines lw 2 lc rgb '"
+      << follower_colour_hex(a) << "' title 'follower " << a << "', \\\n  ";
+  s << quoted(d.trajectories) << " index 0 with lines lw 2.5 lc rgb 'black' title 'leader', \\\n  "
+    << quoted(d.starts) << " using 2:3 every ::1 with points pt 7 ps 1.3 lc rgb '#333333' "
+    << "title 'follower starts', \\\n  "
+    << quoted(d.starts) << " using 2:3 every ::0::0 with points pt 5 ps 1.5 lc rgb 'black' "
+    << "title 'leader start'\n";
+  s << "set size noratio\n";
+  return s.str();
+}
+
+std::string fig3(const DataFiles& d, int n, const FigureOptions& o, double t_end) {
+  std::ostringstream s;
+  s << "set multiplot layout 2,1 title 'Fig. 3: formation tracking errors ||p_i - p_0 - "
+       "{/Symbol d}_i||'\n";
+  s << "set key outside right top\nset grid lc rgb '#dddddd'\nset xlabel 't (s)'\n";
+  for (int panel = 0; panel < 2; ++panel) {
+    s << time_marks(o, t_end);
+    if (panel == 0) s << "unset logscale y\nset ylabel 'error (m)'\n";
+    else s << "set logscale y\nset format y '10^{%L}'\nset ylabel 'error (m), log scale'\n";
+    s << "plot ";
+    for (int a = 1; a <= n; ++a) {
+      const int column = a + 1;
+      s << quoted(d.errors) << " using 1:";
+      if (panel == 0) s << column;
+      else s << "($" << column << " > 1e-9 ? $" << column << " : 1e-9)";
+      s
+        << " with lines lw 1.5 lc rgb '" << follower_colour_hex(a) << "' title 'follower " << a
+        << "'" << (a < n ? ", \\\n  " : "\n");
+    }
+  }
+  s << "unset logscale y\nset format y '% h'\nunset multiplot\n";
+  return s.str();
+}
+
+std::string fig4(const DataFiles& d, int n, const FigureOptions& o, double t_end) {
+  std::ostringstream s;
+  s << "set multiplot layout 2,1 title 'Fig. 4: control inputs u_i(t)'\n";
+  s << "set key outside right top\nset grid lc rgb '#dddddd'\nset xlabel 't (s)'\n";
+  for (int axis = 0; axis < 2; ++axis) {
+    s << time_marks(o, t_end);
+    s << "set ylabel " << quoted(axis == 0 ? "u_x (m/s)" : "u_y (m/s)") << "\nplot ";
+    for (int a = 1; a <= n; ++a)
+      s << quoted(d.inputs) << " using 1:" << (2 + 2 * a + axis) << " with lines lw 1.5 lc rgb '"
+        << follower_colour_hex(a) << "' title 'follower " << a << "', \\\n  ";
+    s << quoted(d.inputs) << " using 1:" << (2 + axis)
+      << " with lines dt 2 lw 2 lc rgb 'black' title 'leader u_0'\n";
+  }
+  s << "unset multiplot\n";
+  return s.str();
+}
+
+std::string fig5(const DataFiles& d, int n, const FigureOptions& o, double t_end) {
+  std::ostringstream s;
+  s << "set title " << quoted(d.pairwise ? "Fig. 5: distances between followers"
+                                         : "Fig. 5: distance to the nearest follower")
+    << "\nset key outside right top\nset grid lc rgb '#dddddd'\nset xlabel 't (s)'\n"
+       "set ylabel 'distance (m)'\nset yrange [0:*]\n";
+  s << time_marks(o, t_end);
+  s << "plot ";
+  for (std::size_t c = 0; c < d.distance_titles.size(); ++c)
+    s << quoted(d.distances) << " using 1:" << (c + 2) << " with lines lw 1.5 lc "
+      << ((c < kFollowerPalette.size()) ? "rgb '" + hex(kFollowerPalette[c]) + "'"
+                                        : std::to_string(c + 1))
+      << " title " << quoted(d.distance_titles[c]) << ", \\\n  ";
+  // Contact distances r_i + r_j (distinct values, at most 3; else the smallest).
+  std::vector<double> contact;
+  for (int i = 0; i < n && !o.radii.empty(); ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const double v = o.radii[static_cast<std::size_t>(i)] + o.radii[static_cast<std::size_t>(j)];
+      if (std::none_of(contact.begin(), contact.end(),
+                       [&](double c) { return std::abs(c - v) < 1e-12; }))
+        contact.push_back(v);
+    }
+  std::sort(contact.begin(), contact.end());
+  if (contact.size() > 3) contact.erase(contact.begin() + 1, contact.end());
+  for (std::size_t c = 0; c < contact.size(); ++c)
+    s << number(contact[c]) << " with lines dt 3 lw 2 lc rgb '#cc0000' title "
+      << quoted((contact.size() == 1 && n > 2 && o.radii.size() > 2 &&
+                         std::adjacent_find(o.radii.begin(), o.radii.end(),
+                                            std::not_equal_to<>()) != o.radii.end()
+                     ? std::string("min r_i + r_j = ")
+                     : std::string("r_i + r_j = ")) +
+                number(contact[c]))
+      << ", \\\n  ";
+  s << number(o.R) << " with lines dt 2 lw 2 lc rgb '#555555' title " << quoted("R = " + number(o.R))
+    << "\nset yrange [*:*]\n";
+  return s.str();
+}
+
+}  // namespace
+
+FigureFiles make_figures(const fs::path& run_dir, const FigureOptions& options) {
+  if (!(options.T > 0)) throw RenderError("figures: T must be > 0, got " + number(options.T));
+  if (options.width < 100 || options.height < 100 || options.width > 8000 ||
+      options.height > 8000)
+    throw RenderError("figures: width and height must be between 100 and 8000 pixels");
+  const fs::path gnuplot = require_program("figures", "gnuplot", "gnuplot-nox");
+  const TrajectoryTable table = read_trajectory_csv(run_dir / "trajectory.csv");
+  const int n = table.follower_count();
+  if (!options.radii.empty() && static_cast<int>(options.radii.size()) != n)
+    throw RenderError("figures: radii has " + std::to_string(options.radii.size()) +
+                      " entries but trajectory.csv has " + std::to_string(n) + " followers");
+
+  const fs::path dir = run_dir / "figures";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw RenderError("figures: cannot create " + dir.string() + ": " + ec.message());
+  const DataFiles data = write_data(table, dir, options);
+  const double t_end = table.times.back();
+
+  struct Figure {
+    std::string name, body;
+  };
+  const std::vector<Figure> figures = {{"fig2_trajectories", fig2(data, n)},
+                                       {"fig3_formation_error", fig3(data, n, options, t_end)},
+                                       {"fig4_inputs", fig4(data, n, options, t_end)},
+                                       {"fig5_distances", fig5(data, n, options, t_end)}};
+  FigureFiles result;
+  std::ostringstream script;
+  script << "# Generated by ptnsb (render/figures.cpp) from " << (run_dir / "trajectory.csv").string()
+         << "\nset encoding utf8\n";
+  const std::string size = std::to_string(options.width) + "," + std::to_string(options.height);
+  std::vector<fs::path> outputs;
+  for (const Figure& f : figures) {
+    for (const char* extension : {".png", ".svg"}) {
+      const fs::path output = dir / (f.name + extension);
+      fs::path temporary = output;
+      temporary += ".tmp";
+      outputs.push_back(output);
+      script << "\n# " << output.filename().string() << "\nreset\n";
+      if (std::string(extension) == ".png")
+        script << "set terminal pngcairo size " << size
+               << " enhanced font 'sans,12' background rgb 'white'\n";
+      else
+        script << "set terminal svg size " << size
+               << " enhanced font 'sans,12' background rgb 'white'\n";
+      script << "set output " << quoted(temporary) << "\n" << f.body << "unset output\n";
+    }
+  }
+  result.script = dir / "figures.gp";
+  write_file(result.script, script.str());
+
+  const fs::path log = dir / "gnuplot.log";
+  int status = 0;
+  std::string tail;
+  {
+    ChildProcess process(gnuplot, {result.script.string()}, log, false);
+    status = process.wait();
+    tail = process.log_tail();
+  }
+  if (status != 0) {
+    for (const fs::path& output : outputs) {
+      fs::path temporary = output;
+      temporary += ".tmp";
+      fs::remove(temporary, ec);
+    }
+    throw RenderError("figures: gnuplot failed with exit status " + std::to_string(status) +
+                      " on " + result.script.string() + ": " + tail);
+  }
+  for (const fs::path& output : outputs) {
+    fs::path temporary = output;
+    temporary += ".tmp";
+    if (!fs::exists(temporary))
+      throw RenderError("figures: gnuplot did not write " + temporary.string() + " (log: " +
+                        log.string() + ")");
+    fs::rename(temporary, output, ec);
+    if (ec) throw RenderError("figures: cannot rename " + temporary.string() + ": " + ec.message());
+    (output.extension() == ".png" ? result.png : result.svg).push_back(output);
+  }
+  if (tail.empty()) fs::remove(log, ec);
+  result.data = {data.trajectories, data.starts, data.polygons, data.errors, data.inputs,
+                 data.distances};
+  return result;
+}
+
+}  // namespace ptnsb::render

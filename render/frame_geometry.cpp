@@ -1,0 +1,183 @@
+#include "ptnsb/render/frame_geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace ptnsb::render {
+namespace {
+
+Vertex vertex(const Vec2& p, Colour colour) {
+  return {static_cast<float>(p.x()), static_cast<float>(p.y()), colour};
+}
+
+/// Enough segments that the polygon's edge is within ~0.1 pixel of the true circle.
+int segments_for(double radius_pixels) {
+  const int n = static_cast<int>(std::ceil(std::numbers::pi / std::sqrt(0.2 / std::max(radius_pixels, 1.0))));
+  return std::clamp(n, 12, 256);
+}
+
+std::uint8_t scaled_alpha(Colour colour, double factor) {
+  return static_cast<std::uint8_t>(std::clamp(colour.a * factor, 0.0, 255.0));
+}
+
+Vec2 leader_or_follower(const FrameState& state, int index) {
+  return index == kLeader ? state.leader : state.positions[static_cast<std::size_t>(index)];
+}
+
+}  // namespace
+
+void Mesh::triangle(Vec2 a, Vec2 b, Vec2 c, Colour colour) {
+  vertices.push_back(vertex(a, colour));
+  vertices.push_back(vertex(b, colour));
+  vertices.push_back(vertex(c, colour));
+}
+
+void Mesh::quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Colour colour) {
+  triangle(a, b, c, colour);
+  triangle(a, c, d, colour);
+}
+
+void Mesh::disc(Vec2 centre, double radius, Colour colour) {
+  const int n = segments_for(radius);
+  Vec2 previous = centre + Vec2(radius, 0);
+  for (int k = 1; k <= n; ++k) {
+    const double angle = 2 * std::numbers::pi * k / n;
+    const Vec2 next = centre + radius * Vec2(std::cos(angle), std::sin(angle));
+    triangle(centre, previous, next, colour);
+    previous = next;
+  }
+}
+
+void Mesh::ring(Vec2 centre, double inner, double outer, Colour colour) {
+  const int n = segments_for(outer);
+  for (int k = 0; k < n; ++k) {
+    const double a0 = 2 * std::numbers::pi * k / n;
+    const double a1 = 2 * std::numbers::pi * (k + 1) / n;
+    const Vec2 u0(std::cos(a0), std::sin(a0)), u1(std::cos(a1), std::sin(a1));
+    quad(centre + inner * u0, centre + outer * u0, centre + outer * u1, centre + inner * u1,
+         colour);
+  }
+}
+
+void Mesh::line(Vec2 a, Vec2 b, double width, Colour ca, Colour cb) {
+  const Vec2 d = b - a;
+  const double length = d.norm();
+  if (!(length > 1e-9)) return;
+  const Vec2 n = Vec2(-d.y(), d.x()) * (0.5 * width / length);
+  vertices.push_back(vertex(a - n, ca));
+  vertices.push_back(vertex(b - n, cb));
+  vertices.push_back(vertex(b + n, cb));
+  vertices.push_back(vertex(a - n, ca));
+  vertices.push_back(vertex(b + n, cb));
+  vertices.push_back(vertex(a + n, ca));
+}
+
+void build_world_layer(const FrameScene& scene, const FrameState& state,
+                       const std::deque<TrailSample>& trail, double trail_seconds,
+                       const std::vector<Vec2>& contact_points, const Camera& camera,
+                       bool show_rings, bool show_edges, Mesh& mesh) {
+  const int n = scene.follower_count();
+  const double s = camera.scale;
+  // Pixel sizes of the decorations grow gently with the image, so 4K frames stay readable.
+  const double unit = std::max(1.0, camera.height / 720.0);
+
+  if (show_rings) {
+    for (int i = 0; i < n; ++i) {
+      const Vec2 c = camera.to_pixel(state.positions[static_cast<std::size_t>(i)]);
+      const double r = scene.activation_radius * s;
+      mesh.ring(c, r - 0.75 * unit, r + 0.75 * unit, follower_colour(i).with_alpha(90));
+    }
+  }
+
+  // Trails: segments between consecutive samples, alpha rising from 0 (oldest) to 0.8 (now).
+  if (trail_seconds > 0 && !trail.empty()) {
+    auto alpha_of = [&](double t) {
+      return std::clamp(1.0 - (state.time - t) / trail_seconds, 0.0, 1.0) * 0.8;
+    };
+    for (std::size_t k = 0; k + 1 <= trail.size(); ++k) {
+      const TrailSample& from = trail[k];
+      const bool last = k + 1 == trail.size();
+      const double t1 = last ? state.time : trail[k + 1].time;
+      const double a0 = alpha_of(from.time), a1 = alpha_of(t1);
+      for (int i = 0; i < n; ++i) {
+        const auto fi = static_cast<std::size_t>(i);
+        const Vec2 p1 = last ? state.positions[fi] : trail[k + 1].positions[fi];
+        const Colour c = follower_colour(i);
+        mesh.line(camera.to_pixel(from.positions[fi]), camera.to_pixel(p1), 2 * unit,
+                  c.with_alpha(scaled_alpha(c, a0)), c.with_alpha(scaled_alpha(c, a1)));
+      }
+      const Vec2 l1 = last ? state.leader : trail[k + 1].leader;
+      mesh.line(camera.to_pixel(from.leader), camera.to_pixel(l1), 2 * unit,
+                kLeaderColour.with_alpha(scaled_alpha(kLeaderColour, a0)),
+                kLeaderColour.with_alpha(scaled_alpha(kLeaderColour, a1)));
+    }
+  }
+
+  // Directed edges sender -> receiver: a thin line from the sender's rim to the receiver's rim
+  // with an arrowhead at the receiver.
+  if (show_edges) {
+    for (const Edge& edge : scene.edges) {
+      if (edge.receiver < 0 || edge.receiver >= n || edge.sender < kLeader || edge.sender >= n)
+        continue;
+      const Vec2 a = camera.to_pixel(leader_or_follower(state, edge.sender));
+      const Vec2 b = camera.to_pixel(leader_or_follower(state, edge.receiver));
+      const Vec2 d = b - a;
+      const double length = d.norm();
+      const double ra = edge.sender == kLeader ? 6 * unit
+                                               : scene.radii[static_cast<std::size_t>(edge.sender)] * s;
+      const double rb = scene.radii[static_cast<std::size_t>(edge.receiver)] * s;
+      const double head = 9 * unit;
+      if (length <= ra + rb + head) continue;
+      const Vec2 u = d / length;
+      const Vec2 start = a + ra * u, tip = b - rb * u, base = tip - head * u;
+      const Vec2 side(-u.y(), u.x());
+      mesh.line(start, base, 1.5 * unit, kEdgeColour);
+      mesh.triangle(tip, base + 0.45 * head * side, base - 0.45 * head * side, kEdgeColour);
+    }
+  }
+
+  // Formation targets p_L + delta_i: a small cross in the follower's colour.
+  for (int i = 0; i < n; ++i) {
+    const Vec2 c = camera.to_pixel(state.leader + scene.offsets[static_cast<std::size_t>(i)]);
+    const double h = 6 * unit;
+    const Colour colour = follower_colour(i).with_alpha(200);
+    mesh.line(c - Vec2(h, h), c + Vec2(h, h), 1.5 * unit, colour);
+    mesh.line(c - Vec2(h, -h), c + Vec2(h, -h), 1.5 * unit, colour);
+  }
+
+  // Followers: a filled disc of the true radius with a thin darker rim (drawn inside the disc,
+  // so the covered area is exactly radius r_i).
+  for (int i = 0; i < n; ++i) {
+    const auto fi = static_cast<std::size_t>(i);
+    const Vec2 c = camera.to_pixel(state.positions[fi]);
+    const double r = scene.radii[fi] * s;
+    const Colour colour = follower_colour(i);
+    mesh.disc(c, r, colour);
+    if (r > 6 * unit) {
+      const Colour rim{static_cast<std::uint8_t>(colour.r * 0.6),
+                       static_cast<std::uint8_t>(colour.g * 0.6),
+                       static_cast<std::uint8_t>(colour.b * 0.6), 255};
+      mesh.ring(c, r - 1.5 * unit, r, rim);
+    }
+  }
+
+  // Leader: a dark diamond with a white core, fixed pixel size.
+  {
+    const Vec2 c = camera.to_pixel(state.leader);
+    const double h = 9 * unit;
+    mesh.quad(c + Vec2(0, -h), c + Vec2(h, 0), c + Vec2(0, h), c + Vec2(-h, 0), kLeaderColour);
+    const double k = 3.5 * unit;
+    mesh.quad(c + Vec2(0, -k), c + Vec2(k, 0), c + Vec2(0, k), c + Vec2(-k, 0),
+              Colour{255, 255, 255, 255});
+  }
+
+  // Contacts so far: red dots with a dark outline.
+  for (const Vec2& point : contact_points) {
+    const Vec2 c = camera.to_pixel(point);
+    mesh.disc(c, 5 * unit, Colour{90, 0, 0, 255});
+    mesh.disc(c, 3.8 * unit, kContactColour);
+  }
+}
+
+}  // namespace ptnsb::render
