@@ -3,6 +3,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(ZLIB REQUIRED)
 
 add_library(ptnsb_render STATIC
   camera.cpp
@@ -21,7 +22,7 @@ add_library(ptnsb_render STATIC
 target_include_directories(ptnsb_render PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ptnsb_render
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE PkgConfig::OSMESA PkgConfig::STB ptnsb_warnings)
+  PRIVATE PkgConfig::OSMESA PkgConfig::STB ZLIB::ZLIB ptnsb_warnings)
 if(TARGET ptnsb_core)
   target_link_libraries(ptnsb_render PUBLIC ptnsb_core)
 endif()

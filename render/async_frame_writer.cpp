@@ -103,8 +103,8 @@ struct AsyncFrameWriter::Shared {
   void render_loop(std::promise<void> started) {
     std::unique_ptr<OffscreenContext> context;
     try {
-      context = std::make_unique<OffscreenContext>(options.width, options.height,
-                                                   options.msaa_samples);
+      context =
+          std::make_unique<OffscreenContext>(options.width, options.height, options.msaa_samples);
       description = context->description();
       started.set_value();
     } catch (...) {
@@ -114,6 +114,9 @@ struct AsyncFrameWriter::Shared {
     std::deque<TrailSample> trail;
     std::vector<Vec2> contact_points;
     Mesh mesh;
+    // With multisampling the edges are already smooth; without, a fringe of ~1 pixel (more on
+    // large images) smooths them.
+    mesh.feather = context->samples() > 0 ? 0.0 : std::max(1.0, options.height / 720.0);
     const std::size_t image_bytes =
         static_cast<std::size_t>(options.width) * static_cast<std::size_t>(options.height) * 4;
     for (;;) {
@@ -184,12 +187,11 @@ AsyncFrameWriter::AsyncFrameWriter(FrameScene scene, RenderOptions options, Came
   validate(s.options);
   if (s.options.png)
     s.png = std::make_unique<PngSequenceWriter>(s.options.out_dir / "frames", s.options.width,
-                                                s.options.height,
-                                                s.options.png_compression_level);
+                                                s.options.height, s.options.png_compression_level);
   if (s.options.video)
-    s.video = std::make_unique<VideoEncoder>(VideoSettings{
-        s.options.out_dir / s.options.video_file, s.options.width, s.options.height,
-        s.options.fps, s.options.video_preset, s.options.video_crf});
+    s.video = std::make_unique<VideoEncoder>(
+        VideoSettings{s.options.out_dir / s.options.video_file, s.options.width, s.options.height,
+                      s.options.fps, s.options.video_preset, s.options.video_crf});
   if (s.png) {
     s.png_capacity = static_cast<std::size_t>(2 * s.options.png_threads);
     for (int k = 0; k < s.options.png_threads; ++k)
@@ -263,8 +265,12 @@ std::string AsyncFrameWriter::error() const {
   return shared_->error;
 }
 
-long AsyncFrameWriter::frames_written() const { return shared_->frames_written; }
+long AsyncFrameWriter::frames_written() const {
+  return shared_->frames_written;
+}
 
-std::string AsyncFrameWriter::context_description() const { return shared_->description; }
+std::string AsyncFrameWriter::context_description() const {
+  return shared_->description;
+}
 
 }  // namespace ptnsb::render

@@ -26,7 +26,8 @@ std::filesystem::path find_program(const std::string& name) {
   std::string dir;
   while (std::getline(entries, dir, ':')) {
     // An empty PATH entry means the current directory.
-    const std::filesystem::path base = dir.empty() ? std::filesystem::current_path() : std::filesystem::path(dir);
+    const std::filesystem::path base =
+        dir.empty() ? std::filesystem::current_path() : std::filesystem::path(dir);
     const std::filesystem::path candidate = base / name;
     std::error_code ec;
     if (std::filesystem::is_regular_file(candidate, ec) && access(candidate.c_str(), X_OK) == 0)
@@ -39,8 +40,9 @@ std::filesystem::path require_program(const std::string& who, const std::string&
                                       const std::string& debian_package) {
   std::filesystem::path found = find_program(name);
   if (found.empty())
-    throw RenderError(who + ": program '" + name + "' not found on PATH; install the Debian package '" +
-                      debian_package + "' (apt-get install " + debian_package + ")");
+    throw RenderError(who + ": program '" + name +
+                      "' not found on PATH; install the Debian package '" + debian_package +
+                      "' (apt-get install " + debian_package + ")");
   return found;
 }
 
@@ -53,8 +55,10 @@ ChildProcess::ChildProcess(const std::filesystem::path& program,
     throw RenderError("render: cannot create a pipe: " + std::string(std::strerror(errno)));
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  if (pipe_stdin) posix_spawn_file_actions_adddup2(&actions, pipe_fds[0], STDIN_FILENO);
-  else posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  if (pipe_stdin)
+    posix_spawn_file_actions_adddup2(&actions, pipe_fds[0], STDIN_FILENO);
+  else
+    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_file.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
@@ -128,9 +132,12 @@ int ChildProcess::wait() {
   while (waitpid(pid_, &raw, 0) < 0) {
     if (errno != EINTR) return status_ = 127;
   }
-  if (WIFEXITED(raw)) status_ = WEXITSTATUS(raw);
-  else if (WIFSIGNALED(raw)) status_ = 128 + WTERMSIG(raw);
-  else status_ = 127;
+  if (WIFEXITED(raw))
+    status_ = WEXITSTATUS(raw);
+  else if (WIFSIGNALED(raw))
+    status_ = 128 + WTERMSIG(raw);
+  else
+    status_ = 127;
   return status_;
 }
 

@@ -23,13 +23,19 @@ namespace fs = std::filesystem;
 std::string quoted(const std::string& text) {
   std::string out = "'";
   for (char c : text) {
-    if (c == '\'') out += "''";
-    else out += c;
+    if (c == '\'')
+      out += "''";
+    else
+      out += c;
   }
   return out + "'";
 }
-std::string quoted(const fs::path& path) { return quoted(path.string()); }
-std::string quoted(const char* text) { return quoted(std::string(text)); }
+std::string quoted(const fs::path& path) {
+  return quoted(path.string());
+}
+std::string quoted(const char* text) {
+  return quoted(std::string(text));
+}
 
 std::string hex(Colour c) {
   char buffer[16];
@@ -76,9 +82,15 @@ struct DataFiles {
 
 DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
                      const FigureOptions& options) {
-  DataFiles files{dir / "trajectories.dat", dir / "starts.dat", dir / "polygons.dat",
-                  dir / "formation_error.dat", dir / "inputs.dat", dir / "distances.dat",
-                  {}, {}, true};
+  DataFiles files{dir / "trajectories.dat",
+                  dir / "starts.dat",
+                  dir / "polygons.dat",
+                  dir / "formation_error.dat",
+                  dir / "inputs.dat",
+                  dir / "distances.dat",
+                  {},
+                  {},
+                  true};
   const int n = table.follower_count();
   const std::size_t steps = table.times.size();
 
@@ -196,9 +208,12 @@ std::string time_marks(const FigureOptions& o, double t_end) {
     s << "set arrow from " << number(t) << ", graph 0 to " << number(t)
       << ", graph 1 nohead dt 2 lw " << (l == 3 ? "1.5" : "1") << " lc rgb "
       << (l == 3 ? "'#cc0000'" : "'#999999'") << " front\n";
-    s << "set label " << quoted(l == 1 ? "t_0+T" : l == 2 ? "t_0+2T" : "t_0+3T") << " at "
-      << number(t) << ", graph 1.03 center tc rgb " << (l == 3 ? "'#cc0000'" : "'#666666'")
-      << "\n";
+    s << "set label "
+      << quoted(l == 1   ? "t_0+T"
+                : l == 2 ? "t_0+2T"
+                         : "t_0+3T")
+      << " at " << number(t) << ", graph 1.03 center tc rgb "
+      << (l == 3 ? "'#cc0000'" : "'#666666'") << "\n";
   }
   return s.str();
 }
@@ -230,8 +245,8 @@ std::string fig2(const DataFiles& d, int n) {
       << follower_colour_hex(a) << "' title 'follower " << a << "', \\\n  ";
   s << quoted(d.trajectories) << " index 0 with lines lw 2.5 lc rgb 'black' title 'leader', \\\n  "
     << quoted(d.starts) << " using 2:3 every ::1 with points pt 7 ps 1.3 lc rgb '#333333' "
-    << "title 'follower starts', \\\n  "
-    << quoted(d.starts) << " using 2:3 every ::0::0 with points pt 5 ps 1.5 lc rgb 'black' "
+    << "title 'follower starts', \\\n  " << quoted(d.starts)
+    << " using 2:3 every ::0::0 with points pt 5 ps 1.5 lc rgb 'black' "
     << "title 'leader start'\n";
   s << "set size noratio\n";
   return s.str();
@@ -244,16 +259,19 @@ std::string fig3(const DataFiles& d, int n, const FigureOptions& o, double t_end
   s << "set key outside right top\nset grid lc rgb '#dddddd'\nset xlabel 't (s)'\n";
   for (int panel = 0; panel < 2; ++panel) {
     s << time_marks(o, t_end);
-    if (panel == 0) s << "unset logscale y\nset ylabel 'error (m)'\n";
-    else s << "set logscale y\nset format y '10^{%L}'\nset ylabel 'error (m), log scale'\n";
+    if (panel == 0)
+      s << "unset logscale y\nset ylabel 'error (m)'\n";
+    else
+      s << "set logscale y\nset format y '10^{%L}'\nset ylabel 'error (m), log scale'\n";
     s << "plot ";
     for (int a = 1; a <= n; ++a) {
       const int column = a + 1;
       s << quoted(d.errors) << " using 1:";
-      if (panel == 0) s << column;
-      else s << "($" << column << " > 1e-9 ? $" << column << " : 1e-9)";
-      s
-        << " with lines lw 1.5 lc rgb '" << follower_colour_hex(a) << "' title 'follower " << a
+      if (panel == 0)
+        s << column;
+      else
+        s << "($" << column << " > 1e-9 ? $" << column << " : 1e-9)";
+      s << " with lines lw 1.5 lc rgb '" << follower_colour_hex(a) << "' title 'follower " << a
         << "'" << (a < n ? ", \\\n  " : "\n");
     }
   }
@@ -280,8 +298,9 @@ std::string fig4(const DataFiles& d, int n, const FigureOptions& o, double t_end
 
 std::string fig5(const DataFiles& d, int n, const FigureOptions& o, double t_end) {
   std::ostringstream s;
-  s << "set title " << quoted(d.pairwise ? "Fig. 5: distances between followers"
-                                         : "Fig. 5: distance to the nearest follower")
+  s << "set title "
+    << quoted(d.pairwise ? "Fig. 5: distances between followers"
+                         : "Fig. 5: distance to the nearest follower")
     << "\nset key outside right top\nset grid lc rgb '#dddddd'\nset xlabel 't (s)'\n"
        "set ylabel 'distance (m)'\nset yrange [0:*]\n";
   s << time_marks(o, t_end);
@@ -311,8 +330,8 @@ std::string fig5(const DataFiles& d, int n, const FigureOptions& o, double t_end
                      : std::string("r_i + r_j = ")) +
                 number(contact[c]))
       << ", \\\n  ";
-  s << number(o.R) << " with lines dt 2 lw 2 lc rgb '#555555' title " << quoted("R = " + number(o.R))
-    << "\nset yrange [*:*]\n";
+  s << number(o.R) << " with lines dt 2 lw 2 lc rgb '#555555' title "
+    << quoted("R = " + number(o.R)) << "\nset yrange [*:*]\n";
   return s.str();
 }
 
@@ -320,8 +339,7 @@ std::string fig5(const DataFiles& d, int n, const FigureOptions& o, double t_end
 
 FigureFiles make_figures(const fs::path& run_dir, const FigureOptions& options) {
   if (!(options.T > 0)) throw RenderError("figures: T must be > 0, got " + number(options.T));
-  if (options.width < 100 || options.height < 100 || options.width > 8000 ||
-      options.height > 8000)
+  if (options.width < 100 || options.height < 100 || options.width > 8000 || options.height > 8000)
     throw RenderError("figures: width and height must be between 100 and 8000 pixels");
   const fs::path gnuplot = require_program("figures", "gnuplot", "gnuplot-nox");
   const TrajectoryTable table = read_trajectory_csv(run_dir / "trajectory.csv");
@@ -346,8 +364,8 @@ FigureFiles make_figures(const fs::path& run_dir, const FigureOptions& options) 
                                        {"fig5_distances", fig5(data, n, options, t_end)}};
   FigureFiles result;
   std::ostringstream script;
-  script << "# Generated by ptnsb (render/figures.cpp) from " << (run_dir / "trajectory.csv").string()
-         << "\nset encoding utf8\n";
+  script << "# Generated by ptnsb (render/figures.cpp) from "
+         << (run_dir / "trajectory.csv").string() << "\nset encoding utf8\n";
   const std::string size = std::to_string(options.width) + "," + std::to_string(options.height);
   std::vector<fs::path> outputs;
   for (const Figure& f : figures) {
@@ -390,15 +408,15 @@ FigureFiles make_figures(const fs::path& run_dir, const FigureOptions& options) 
     fs::path temporary = output;
     temporary += ".tmp";
     if (!fs::exists(temporary))
-      throw RenderError("figures: gnuplot did not write " + temporary.string() + " (log: " +
-                        log.string() + ")");
+      throw RenderError("figures: gnuplot did not write " + temporary.string() +
+                        " (log: " + log.string() + ")");
     fs::rename(temporary, output, ec);
     if (ec) throw RenderError("figures: cannot rename " + temporary.string() + ": " + ec.message());
     (output.extension() == ".png" ? result.png : result.svg).push_back(output);
   }
   if (tail.empty()) fs::remove(log, ec);
-  result.data = {data.trajectories, data.starts, data.polygons, data.errors, data.inputs,
-                 data.distances};
+  result.data = {data.trajectories, data.starts, data.polygons,
+                 data.errors,       data.inputs, data.distances};
   return result;
 }
 

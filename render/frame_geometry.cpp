@@ -13,7 +13,8 @@ Vertex vertex(const Vec2& p, Colour colour) {
 
 /// Enough segments that the polygon's edge is within ~0.1 pixel of the true circle.
 int segments_for(double radius_pixels) {
-  const int n = static_cast<int>(std::ceil(std::numbers::pi / std::sqrt(0.2 / std::max(radius_pixels, 1.0))));
+  const int n =
+      static_cast<int>(std::ceil(std::numbers::pi / std::sqrt(0.2 / std::max(radius_pixels, 1.0))));
   return std::clamp(n, 12, 256);
 }
 
@@ -38,25 +39,48 @@ void Mesh::quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Colour colour) {
   triangle(a, c, d, colour);
 }
 
+void Mesh::quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Colour cab, Colour ccd) {
+  vertices.push_back(vertex(a, cab));
+  vertices.push_back(vertex(b, cab));
+  vertices.push_back(vertex(c, ccd));
+  vertices.push_back(vertex(a, cab));
+  vertices.push_back(vertex(c, ccd));
+  vertices.push_back(vertex(d, ccd));
+}
+
 void Mesh::disc(Vec2 centre, double radius, Colour colour) {
   const int n = segments_for(radius);
-  Vec2 previous = centre + Vec2(radius, 0);
+  const double half = 0.5 * std::min(feather, radius);
+  const double core = radius - half;
+  const Colour clear = colour.with_alpha(0);
+  Vec2 u_previous(1, 0);
   for (int k = 1; k <= n; ++k) {
     const double angle = 2 * std::numbers::pi * k / n;
-    const Vec2 next = centre + radius * Vec2(std::cos(angle), std::sin(angle));
-    triangle(centre, previous, next, colour);
-    previous = next;
+    const Vec2 u(std::cos(angle), std::sin(angle));
+    triangle(centre, centre + core * u_previous, centre + core * u, colour);
+    if (half > 0)
+      quad(centre + core * u, centre + core * u_previous, centre + (radius + half) * u_previous,
+           centre + (radius + half) * u, colour, clear);
+    u_previous = u;
   }
 }
 
 void Mesh::ring(Vec2 centre, double inner, double outer, Colour colour) {
   const int n = segments_for(outer);
+  const double half = 0.5 * std::min(feather, outer - inner);
+  const Colour clear = colour.with_alpha(0);
   for (int k = 0; k < n; ++k) {
     const double a0 = 2 * std::numbers::pi * k / n;
     const double a1 = 2 * std::numbers::pi * (k + 1) / n;
     const Vec2 u0(std::cos(a0), std::sin(a0)), u1(std::cos(a1), std::sin(a1));
-    quad(centre + inner * u0, centre + outer * u0, centre + outer * u1, centre + inner * u1,
-         colour);
+    const double i = inner + half, o = outer - half;
+    quad(centre + i * u0, centre + o * u0, centre + o * u1, centre + i * u1, colour);
+    if (half > 0) {
+      quad(centre + o * u1, centre + o * u0, centre + (outer + half) * u0,
+           centre + (outer + half) * u1, colour, clear);
+      quad(centre + i * u0, centre + i * u1, centre + (inner - half) * u1,
+           centre + (inner - half) * u0, colour, clear);
+    }
   }
 }
 
@@ -64,13 +88,30 @@ void Mesh::line(Vec2 a, Vec2 b, double width, Colour ca, Colour cb) {
   const Vec2 d = b - a;
   const double length = d.norm();
   if (!(length > 1e-9)) return;
-  const Vec2 n = Vec2(-d.y(), d.x()) * (0.5 * width / length);
+  const Vec2 unit_normal = Vec2(-d.y(), d.x()) / length;
+  // Thin lines keep their total ink: the solid core shrinks, the fringe is `feather` wide.
+  const double core = std::max(0.0, width - feather);
+  const double outer = 0.5 * width + 0.5 * feather;
+  const Vec2 n = unit_normal * (0.5 * core), m = unit_normal * outer;
   vertices.push_back(vertex(a - n, ca));
   vertices.push_back(vertex(b - n, cb));
   vertices.push_back(vertex(b + n, cb));
   vertices.push_back(vertex(a - n, ca));
   vertices.push_back(vertex(b + n, cb));
   vertices.push_back(vertex(a + n, ca));
+  if (feather > 0) {
+    const Colour ca0 = ca.with_alpha(0), cb0 = cb.with_alpha(0);
+    for (const double side : {1.0, -1.0}) {
+      const Vec2 a_in = a + side * n, b_in = b + side * n;
+      const Vec2 a_out = a + side * m, b_out = b + side * m;
+      vertices.push_back(vertex(a_in, ca));
+      vertices.push_back(vertex(b_in, cb));
+      vertices.push_back(vertex(b_out, cb0));
+      vertices.push_back(vertex(a_in, ca));
+      vertices.push_back(vertex(b_out, cb0));
+      vertices.push_back(vertex(a_out, ca0));
+    }
+  }
 }
 
 void build_world_layer(const FrameScene& scene, const FrameState& state,
@@ -124,8 +165,9 @@ void build_world_layer(const FrameScene& scene, const FrameState& state,
       const Vec2 b = camera.to_pixel(leader_or_follower(state, edge.receiver));
       const Vec2 d = b - a;
       const double length = d.norm();
-      const double ra = edge.sender == kLeader ? 6 * unit
-                                               : scene.radii[static_cast<std::size_t>(edge.sender)] * s;
+      const double ra = edge.sender == kLeader
+                            ? 6 * unit
+                            : scene.radii[static_cast<std::size_t>(edge.sender)] * s;
       const double rb = scene.radii[static_cast<std::size_t>(edge.receiver)] * s;
       const double head = 9 * unit;
       if (length <= ra + rb + head) continue;

@@ -17,7 +17,9 @@ long frames_due(double time, double t0, double fps) {
 
 }  // namespace
 
-long expected_frame_count(double duration, double fps) { return frames_due(duration, 0, fps); }
+long expected_frame_count(double duration, double fps) {
+  return frames_due(duration, 0, fps);
+}
 
 FrameScene FrameRecorder::scene_from(const Model& model, const RenderOptions& options) {
   FrameScene scene;
@@ -85,8 +87,8 @@ void FrameRecorder::take(const Snapshot& snapshot) {
   double max_error = 0;
   const auto& followers = snapshot.model.followers;
   for (std::size_t i = 0; i < followers.size() && i < state.position.size(); ++i)
-    max_error = std::max(
-        max_error, (state.position[i] - state.leader_position - followers[i].offset).norm());
+    max_error = std::max(max_error,
+                         (state.position[i] - state.leader_position - followers[i].offset).norm());
   request.state.max_formation_error = max_error;
   request.state.contact_count = static_cast<long>(snapshot.contacts.size());
   for (std::size_t c = contacts_sent_; c < snapshot.contacts.size(); ++c)
@@ -109,6 +111,8 @@ void FrameRecorder::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*/
   end_error_ = writer_->finish();
 }
 
-std::string FrameRecorder::error() const { return ended_ ? end_error_ : writer_->error(); }
+std::string FrameRecorder::error() const {
+  return ended_ ? end_error_ : writer_->error();
+}
 
 }  // namespace ptnsb::render

@@ -1,10 +1,11 @@
 #include "ptnsb/render/offscreen_context.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -72,6 +73,7 @@ struct OffscreenContext::Impl {
   GLuint program = 0, vertex_array = 0, vertex_buffer = 0;
   GLuint framebuffer = 0, colour_buffer = 0;  // multisampled target, 0 if none
   GLint viewport_location = -1;
+  int samples = 0;
   std::string description;
 
   ~Impl() {
@@ -86,13 +88,20 @@ struct OffscreenContext::Impl {
   }
 
   void create_context() {
-    const int core_attributes[] = {OSMESA_FORMAT,        OSMESA_RGBA,
-                                   OSMESA_DEPTH_BITS,    0,
-                                   OSMESA_STENCIL_BITS,  0,
-                                   OSMESA_ACCUM_BITS,    0,
-                                   OSMESA_PROFILE,       OSMESA_CORE_PROFILE,
-                                   OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                                   OSMESA_CONTEXT_MINOR_VERSION, 3,
+    const int core_attributes[] = {OSMESA_FORMAT,
+                                   OSMESA_RGBA,
+                                   OSMESA_DEPTH_BITS,
+                                   0,
+                                   OSMESA_STENCIL_BITS,
+                                   0,
+                                   OSMESA_ACCUM_BITS,
+                                   0,
+                                   OSMESA_PROFILE,
+                                   OSMESA_CORE_PROFILE,
+                                   OSMESA_CONTEXT_MAJOR_VERSION,
+                                   3,
+                                   OSMESA_CONTEXT_MINOR_VERSION,
+                                   3,
                                    0};
     context = OSMesaCreateContextAttribs(core_attributes, nullptr);
     core = context != nullptr;
@@ -128,19 +137,18 @@ struct OffscreenContext::Impl {
   }
 
   /// A multisampled colour target; returns the samples obtained (0 if refused).
-  int create_multisample_target(int samples) {
-    if (samples <= 0) return 0;
+  int create_multisample_target(int requested) {
+    if (requested <= 0) return 0;
     GLint max_samples = 0;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
     if (max_samples <= 1) return 0;
-    if (samples > max_samples) samples = max_samples;
+    const int count = std::min(requested, static_cast<int>(max_samples));
     glGenFramebuffers(1, &framebuffer);
     glGenRenderbuffers(1, &colour_buffer);
     glBindRenderbuffer(GL_RENDERBUFFER, colour_buffer);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, count, GL_RGBA8, width, height);
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                              colour_buffer);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_buffer);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE ||
         glGetError() != GL_NO_ERROR) {
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -150,7 +158,7 @@ struct OffscreenContext::Impl {
       return 0;
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    return samples;
+    return count;
   }
 };
 
@@ -160,7 +168,7 @@ OffscreenContext::OffscreenContext(int width, int height, int msaa_samples)
   impl_->height = height;
   impl_->create_context();
   impl_->create_program();
-  const int samples = impl_->create_multisample_target(msaa_samples);
+  const int samples = impl_->samples = impl_->create_multisample_target(msaa_samples);
   const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
   const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   impl_->description = std::string("OpenGL ") + (version ? version : "?") + ", " +
@@ -208,9 +216,20 @@ void OffscreenContext::draw(const Mesh& mesh, Colour background) {
     throw RenderError("render: OpenGL error " + std::to_string(error) + " while drawing a frame");
 }
 
-const std::uint8_t* OffscreenContext::pixels() const { return impl_->buffer.data(); }
-int OffscreenContext::width() const { return impl_->width; }
-int OffscreenContext::height() const { return impl_->height; }
-const std::string& OffscreenContext::description() const { return impl_->description; }
+const std::uint8_t* OffscreenContext::pixels() const {
+  return impl_->buffer.data();
+}
+int OffscreenContext::width() const {
+  return impl_->width;
+}
+int OffscreenContext::height() const {
+  return impl_->height;
+}
+int OffscreenContext::samples() const {
+  return impl_->samples;
+}
+const std::string& OffscreenContext::description() const {
+  return impl_->description;
+}
 
 }  // namespace ptnsb::render

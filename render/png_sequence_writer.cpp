@@ -6,10 +6,59 @@
 #include <string>
 #include <system_error>
 
+#include <zlib.h>
+
+#include <cstdlib>
+#include <vector>
+
+namespace {
+
+/// stb_image_write's own deflate is slow (~30-60 ms for a 1280x720 frame, whatever its level);
+/// zlib at level 1 on Sub-filtered RGB rows takes ~9 ms. stb calls this through
+/// STBIW_ZLIB_COMPRESS and frees the result with STBIW_FREE (free).
+int g_zlib_level = 1;
+
+unsigned char* zlib_compress(unsigned char* data, int data_length, int* out_length, int) {
+  z_stream stream{};
+  if (deflateInit2(&stream, g_zlib_level, Z_DEFLATED, 15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    return nullptr;
+  const uLong bound = deflateBound(&stream, static_cast<uLong>(data_length));
+  auto* out = static_cast<unsigned char*>(std::malloc(bound));
+  if (!out) {
+    deflateEnd(&stream);
+    return nullptr;
+  }
+  stream.next_in = data;
+  stream.avail_in = static_cast<uInt>(data_length);
+  stream.next_out = out;
+  stream.avail_out = static_cast<uInt>(bound);
+  const int status = deflate(&stream, Z_FINISH);
+  *out_length = static_cast<int>(stream.total_out);
+  deflateEnd(&stream);
+  if (status != Z_STREAM_END) {
+    std::free(out);
+    return nullptr;
+  }
+  return out;
+}
+
+}  // namespace
+
+// This translation unit's private copy of stb_image_write (static functions, so no clash with
+// libstb), with zlib as its deflate.
+#define STBIW_ZLIB_COMPRESS zlib_compress
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wconversion"
 #pragma GCC diagnostic ignored "-Wsign-conversion"
-#include <stb_image_write.h>  // implementation in libstb (Debian libstb-dev)
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wdouble-promotion"
+#pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#include <stb_image_write.h>
 #pragma GCC diagnostic pop
 
 #include "ptnsb/render/render_error.hpp"
@@ -30,8 +79,10 @@ PngSequenceWriter::PngSequenceWriter(std::filesystem::path directory, int width,
         (entry.path().extension() == ".png" || entry.path().extension() == ".tmp"))
       std::filesystem::remove(entry.path(), ec);
   }
-  // stb keeps the level in a global; every writer of a process uses the same setting.
-  stbi_write_png_compression_level = compression_level;
+  // The level is a global of this file; every writer of a process uses the same setting.
+  g_zlib_level = compression_level;
+  // Sub filter on every row: the flat background becomes zeros, and no per-row filter search.
+  stbi_write_force_png_filter = 1;
 }
 
 std::filesystem::path PngSequenceWriter::path_of(long index) const {
@@ -44,7 +95,15 @@ void PngSequenceWriter::write(long index, const std::uint8_t* rgba) const {
   const std::filesystem::path final_path = path_of(index);
   std::filesystem::path temporary = final_path;
   temporary += ".tmp";
-  if (!stbi_write_png(temporary.c_str(), width_, height_, 4, rgba, width_ * 4)) {
+  // The frames are opaque: write RGB (a quarter less data to deflate than RGBA).
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(width_) *
+                                static_cast<std::size_t>(height_) * 3);
+  for (std::size_t p = 0, q = 0; q < rgb.size(); p += 4, q += 3) {
+    rgb[q] = rgba[p];
+    rgb[q + 1] = rgba[p + 1];
+    rgb[q + 2] = rgba[p + 2];
+  }
+  if (!stbi_write_png(temporary.c_str(), width_, height_, 3, rgb.data(), width_ * 3)) {
     const std::string reason = std::strerror(errno);
     std::error_code ec;
     std::filesystem::remove(temporary, ec);
@@ -53,8 +112,8 @@ void PngSequenceWriter::write(long index, const std::uint8_t* rgba) const {
   std::error_code ec;
   std::filesystem::rename(temporary, final_path, ec);
   if (ec)
-    throw RenderError("render: cannot rename " + temporary.string() + " to " +
-                      final_path.string() + ": " + ec.message());
+    throw RenderError("render: cannot rename " + temporary.string() + " to " + final_path.string() +
+                      ": " + ec.message());
 }
 
 }  // namespace ptnsb::render

@@ -49,12 +49,14 @@ void validate(const RenderOptions& options) {
     throw RenderError("render: out_dir must be set when png or video output is requested");
   if (options.video) {
     if (options.video_file.empty() || options.video_file.find('/') != std::string::npos)
-      throw RenderError("render: video_file must be a plain file name, got '" +
-                        options.video_file + "'");
+      throw RenderError("render: video_file must be a plain file name, got '" + options.video_file +
+                        "'");
     if (options.video_preset.empty() ||
         options.video_preset.find_first_not_of("abcdefghijklmnopqrstuvwxyz") != std::string::npos)
-      throw RenderError("render: video_preset must be an x264 preset name such as 'veryfast', "
-                        "got '" + options.video_preset + "'");
+      throw RenderError(
+          "render: video_preset must be an x264 preset name such as 'veryfast', "
+          "got '" +
+          options.video_preset + "'");
     require_program("render", "ffmpeg", "ffmpeg");
   }
 }

@@ -45,9 +45,8 @@ double draw_text(Mesh& mesh, std::string_view text, double x, double y, double s
   // About 270 bytes of vertices per character at most; size the buffer from the text.
   std::vector<EasyFontVertex> buffer(copy.size() * 70 + 64);
   unsigned char rgba[4] = {colour.r, colour.g, colour.b, colour.a};
-  const int quads =
-      stb_easy_font_print(0, 0, copy.data(), rgba, buffer.data(),
-                          static_cast<int>(buffer.size() * sizeof(EasyFontVertex)));
+  const int quads = stb_easy_font_print(0, 0, copy.data(), rgba, buffer.data(),
+                                        static_cast<int>(buffer.size() * sizeof(EasyFontVertex)));
   for (int q = 0; q < quads; ++q) {
     Vec2 corner[4];
     for (int k = 0; k < 4; ++k) {
@@ -79,8 +78,8 @@ void build_overlay(const FrameScene& scene, const FrameState& state, int width, 
   const Vec2 p1(pad + panel_w + 2 * pad, pad + static_cast<double>(lines.size()) * line + pad);
   mesh.quad(p0, Vec2(p1.x(), p0.y()), p1, Vec2(p0.x(), p1.y()), panel);
   for (std::size_t k = 0; k < lines.size(); ++k) {
-    const Colour c = (k == lines.size() - 1 && state.contact_count > 0) ? kContactColour
-                                                                         : kTextColour;
+    const Colour c =
+        (k == lines.size() - 1 && state.contact_count > 0) ? kContactColour : kTextColour;
     draw_text(mesh, lines[k], 2 * pad, 1.6 * pad + static_cast<double>(k) * line, scale, c);
   }
 
@@ -148,8 +147,7 @@ void build_overlay(const FrameScene& scene, const FrameState& state, int width, 
       mesh.quad(Vec2(x - 0.75 * scale, y - 2.5 * bar), Vec2(x + 0.75 * scale, y - 2.5 * bar),
                 Vec2(x + 0.75 * scale, y + 2.5 * bar), Vec2(x - 0.75 * scale, y + 2.5 * bar), c);
       const double w = text_width(names[l - 1], scale);
-      draw_text(mesh, names[l - 1], x - 0.5 * w, y - 1.45 * line, scale,
-                passed ? c : kTextColour);
+      draw_text(mesh, names[l - 1], x - 0.5 * w, y - 1.45 * line, scale, passed ? c : kTextColour);
     }
     // Cursor: a dark triangle pointing at the bar and a line through it.
     mesh.quad(Vec2(xc - scale, y - 2 * bar), Vec2(xc + scale, y - 2 * bar),

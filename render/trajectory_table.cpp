@@ -104,8 +104,7 @@ TrajectoryTable read_trajectory_csv(const std::filesystem::path& file) {
   }
   if (table.times.empty()) fail(file, line_number, "no data rows");
   if (table.agent_count == 0) table.agent_count = expected_agent;
-  if (expected_agent != table.agent_count)
-    fail(file, line_number, "the last step is incomplete");
+  if (expected_agent != table.agent_count) fail(file, line_number, "the last step is incomplete");
   if (table.agent_count < 2) fail(file, line_number, "no follower rows (agents 1..N)");
   return table;
 }

@@ -25,8 +25,8 @@ VideoEncoder::VideoEncoder(VideoSettings settings) : settings_(std::move(setting
       "-hide_banner", "-nostats", "-loglevel", "error", "-y",
       // input: raw RGBA frames on stdin, row 0 on top
       "-f", "rawvideo", "-pix_fmt", "rgba", "-s",
-      std::to_string(settings_.width) + "x" + std::to_string(settings_.height), "-framerate",
-      rate, "-i", "-",
+      std::to_string(settings_.width) + "x" + std::to_string(settings_.height), "-framerate", rate,
+      "-i", "-",
       // output: H.264, yuv420p (needs even sizes), moov atom first
       "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", settings_.preset,
       "-crf", std::to_string(settings_.crf), "-pix_fmt", "yuv420p", "-r", rate, "-movflags",
@@ -43,8 +43,8 @@ VideoEncoder::~VideoEncoder() {
 }
 
 void VideoEncoder::write(const std::uint8_t* rgba) {
-  const std::size_t size = static_cast<std::size_t>(settings_.width) *
-                           static_cast<std::size_t>(settings_.height) * 4;
+  const std::size_t size =
+      static_cast<std::size_t>(settings_.width) * static_cast<std::size_t>(settings_.height) * 4;
   if (!ffmpeg_->write_all(rgba, size)) {
     const int status = ffmpeg_->wait();
     finished_ = true;

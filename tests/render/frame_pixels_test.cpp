@@ -86,8 +86,11 @@ TEST_P(FramePixels, MatchTheCameraMapping) {
   // Leader: the white core of the diamond at its position, dark just beside it.
   EXPECT_EQ(image.at(camera.to_pixel(Vec2(0, 0))), (Colour{255, 255, 255, 255}));
   EXPECT_EQ(image.at(camera.to_pixel(Vec2(0, 0)) + Vec2(6, 0)), kLeaderColour);
-  // Every pixel is opaque.
+  // Every pixel is opaque (RGB file).
   for (std::size_t k = 3; k < image.rgba.size(); k += 4) ASSERT_EQ(image.rgba[k], 255);
+  int w = 0, h = 0, channels = 0;
+  ASSERT_TRUE(stbi_info((options.out_dir / "frames/frame_000000.png").c_str(), &w, &h, &channels));
+  EXPECT_EQ(channels, 3) << "frames are written as opaque RGB";
 }
 
 INSTANTIATE_TEST_SUITE_P(WithAndWithoutMsaa, FramePixels, ::testing::Values(0, 4));

@@ -19,7 +19,9 @@ std::string message_of(const RenderOptions& options) {
   return "";
 }
 
-TEST(RenderOptions, DefaultsAreValid) { EXPECT_EQ(message_of(RenderOptions{}), ""); }
+TEST(RenderOptions, DefaultsAreValid) {
+  EXPECT_EQ(message_of(RenderOptions{}), "");
+}
 
 TEST(RenderOptions, InvalidFieldsAreNamedWithTheValue) {
   RenderOptions options;

@@ -92,9 +92,9 @@ inline void drive(Monitor& recorder, const Model& model, double dt, long steps,
 /// A fresh, empty directory under the build's temporary area.
 inline std::filesystem::path fresh_directory(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ptnsb_render_tests" /
-                                    (std::string(info->test_suite_name()) + "." + info->name() +
-                                     "." + name);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "ptnsb_render_tests" /
+      (std::string(info->test_suite_name()) + "." + info->name() + "." + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -106,7 +106,8 @@ struct Image {
   std::vector<std::uint8_t> rgba;
   Colour at(int x, int y) const {
     const std::size_t k = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                           static_cast<std::size_t>(x)) * 4;
+                           static_cast<std::size_t>(x)) *
+                          4;
     return {rgba[k], rgba[k + 1], rgba[k + 2], rgba[k + 3]};
   }
   /// The pixel whose square contains the pixel coordinates p (see Camera).

@@ -9,8 +9,8 @@ namespace ptnsb::render {
 struct FigureOptions {
   double t0 = 0;  ///< prescribed-time marks at t0 + T, t0 + 2T, t0 + 3T
   double T = 1;
-  double R = 0.5;              ///< activation radius (Fig. 5 line)
-  std::vector<double> radii;   ///< r_i per follower; Fig. 5 marks r_i + r_j (omitted if empty)
+  double R = 0.5;                  ///< activation radius (Fig. 5 line)
+  std::vector<double> radii;       ///< r_i per follower; Fig. 5 marks r_i + r_j (omitted if empty)
   int width = 1100, height = 800;  ///< PNG size in pixels (SVGs get the same size)
   /// Followers up to this count get all pairwise distances in Fig. 5; above, nearest distances.
   int max_followers_for_pairs = 12;

@@ -24,8 +24,8 @@ struct FrameScene {
 /// One simulated instant as the renderer sees it.
 struct FrameState {
   double time = 0;
-  std::vector<Vec2> positions;  ///< p_i
-  Vec2 leader{0, 0};            ///< p_L
+  std::vector<Vec2> positions;     ///< p_i
+  Vec2 leader{0, 0};               ///< p_L
   double max_formation_error = 0;  ///< max_i |p_i - p_L - delta_i|
   long contact_count = 0;          ///< contacts begun so far
 };

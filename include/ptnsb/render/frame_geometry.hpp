@@ -16,11 +16,19 @@ struct Vertex {
 };
 
 /// Triangles (three vertices each) drawn in order, blended "over" the previous ones.
+///
+/// Anti-aliasing without multisampling (which costs llvmpipe ~5x per frame): discs, rings and
+/// lines get a fringe `feather` pixels wide, centred on their true edge, whose alpha falls
+/// linearly to 0. The shape's edge (alpha 1/2) stays where the geometry says; pixels more than
+/// feather/2 inside are exactly the shape's colour.
 struct Mesh {
   std::vector<Vertex> vertices;
+  double feather = 1.0;  ///< pixels; 0 = hard edges
   void clear() { vertices.clear(); }
   void triangle(Vec2 a, Vec2 b, Vec2 c, Colour colour);
   void quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Colour colour);  ///< a b c d in order around
+  /// A quad whose edge a-b has colour `cab` and edge c-d colour `ccd` (a b c d in order).
+  void quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Colour cab, Colour ccd);
   void disc(Vec2 centre, double radius, Colour colour);
   void ring(Vec2 centre, double inner, double outer, Colour colour);
   /// A segment of `width` pixels with colours `ca` at a and `cb` at b.

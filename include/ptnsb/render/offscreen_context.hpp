@@ -30,6 +30,8 @@ class OffscreenContext {
   const std::uint8_t* pixels() const;
   int width() const;
   int height() const;
+  /// Multisample count in use (0: none).
+  int samples() const;
   /// E.g. "OpenGL 4.5 (Core Profile) Mesa 22.3.6, llvmpipe (LLVM 15.0.6, 256 bits), 4x MSAA".
   const std::string& description() const;
 

@@ -37,21 +37,23 @@ struct RenderOptions {
   /// Follow mode: metres shown along the shorter image side; 0 = three times the formation size.
   double follow_span = 0;
 
-  double trail_seconds = 2;  ///< length of the fading trails, >= 0 (0: no trails)
+  double trail_seconds = 2;           ///< length of the fading trails, >= 0 (0: no trails)
   bool show_activation_rings = true;  ///< faint ring of radius R around each follower
   bool show_edges = true;             ///< directed communication edges sender -> receiver
   /// Edges to draw; when unset, the model's graph edges (model.graph.edges()) are drawn.
   std::optional<std::vector<Edge>> edges;
   std::string title;  ///< first overlay line; empty: the model's name
 
-  int msaa_samples = 4;       ///< multisample anti-aliasing (0 = off); falls back to 0 if refused
-  int queue_capacity = 6;     ///< frames in flight between simulation and worker, 1..64
-  int png_compression_level = 2;  ///< stb zlib effort 1..9 (stb's default is 8; 2 is ~3x faster)
+  /// Multisample anti-aliasing samples; 0 (default) uses the mesh's 1-pixel alpha fringe instead,
+  /// which looks alike and is ~5x cheaper on llvmpipe. Falls back to 0 if refused.
+  int msaa_samples = 0;
+  int queue_capacity = 6;         ///< frames in flight between simulation and worker, 1..64
+  int png_compression_level = 1;  ///< zlib level 1..9 (1: fastest, ~9 ms per 1280x720 frame)
   int png_threads = 2;            ///< PNG encoder threads, 1..16 (files are still written in order)
 
-  std::string video_file = "video.mp4";  ///< name inside out_dir
-  std::string video_preset = "veryfast";  ///< x264 preset
-  int video_crf = 23;                     ///< x264 constant rate factor, 0..51
+  std::string video_file = "video.mp4";    ///< name inside out_dir
+  std::string video_preset = "ultrafast";  ///< x264 preset (ultrafast: ~1.7x veryfast speed)
+  int video_crf = 23;                      ///< x264 constant rate factor, 0..51
 
   /// When true, a failed sink (disk full, ffmpeg died) makes on_step return the error, which
   /// stops the run; by default the run goes on and the error is reported by error().

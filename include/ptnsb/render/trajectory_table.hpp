@@ -21,8 +21,8 @@ struct TrajectoryRow {
 /// The whole file: agent 0 is the leader, 1..N the followers; every recorded step has one row
 /// per agent, consecutive, agents in order.
 struct TrajectoryTable {
-  std::vector<double> times;       ///< one per recorded step
-  int agent_count = 0;             ///< N + 1
+  std::vector<double> times;        ///< one per recorded step
+  int agent_count = 0;              ///< N + 1
   std::vector<TrajectoryRow> rows;  ///< times.size() * agent_count, step-major
   const TrajectoryRow& at(std::size_t step, int agent) const {
     return rows[step * static_cast<std::size_t>(agent_count) + static_cast<std::size_t>(agent)];

@@ -12,8 +12,8 @@ namespace ptnsb::render {
 struct VideoSettings {
   std::filesystem::path file;  ///< final name, e.g. run/video.mp4
   int width = 1280, height = 720;
-  double fps = 30;                  ///< the file's frame rate: video time = simulated time
-  std::string preset = "veryfast";  ///< x264 preset
+  double fps = 30;                   ///< the file's frame rate: video time = simulated time
+  std::string preset = "ultrafast";  ///< x264 preset
   int crf = 23;
 };
 
