@@ -212,7 +212,7 @@ std::string time_marks(const FigureOptions& o, double t_end) {
       << quoted(l == 1   ? "t_0+T"
                 : l == 2 ? "t_0+2T"
                          : "t_0+3T")
-      << " at " << number(t) << ", graph 1.03 center tc rgb "
+      << " at " << number(t) << ", graph 0.93 left offset character 0.4, 0 front tc rgb "
       << (l == 3 ? "'#cc0000'" : "'#666666'") << "\n";
   }
   return s.str();

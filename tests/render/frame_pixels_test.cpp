@@ -35,6 +35,16 @@ KnownFrame known_frame() {
   return f;
 }
 
+/// The mapping documented in camera.hpp, written out here so that the test does not trust
+/// Camera::to_pixel: pixel x = (X - cx) s + W/2, pixel y = H/2 - (Y - cy) s.
+struct DocumentedMapping {
+  Camera camera;
+  Vec2 to_pixel(const Vec2& world) const {
+    return {(world.x() - camera.centre.x()) * camera.scale + camera.width / 2.0,
+            camera.height / 2.0 - (world.y() - camera.centre.y()) * camera.scale};
+  }
+};
+
 class FramePixels : public ::testing::TestWithParam<int> {};
 
 TEST_P(FramePixels, MatchTheCameraMapping) {
@@ -47,10 +57,10 @@ TEST_P(FramePixels, MatchTheCameraMapping) {
   options.msaa_samples = GetParam();
   options.edges = std::vector<Edge>{};  // no edge lines crossing the probed pixels
   options.extra_points = {Vec2(-2.5, -2.5), Vec2(2.5, 2.5)};
-  Camera camera;
+  DocumentedMapping camera;
   {
     FrameRecorder recorder(f.model, options);
-    camera = recorder.fixed_camera();
+    camera.camera = recorder.fixed_camera();
     std::vector<FollowerCommand> commands(4);
     const Snapshot snapshot{f.model, f.state, commands, Vec2(0, 0), f.contacts};
     recorder.on_end(snapshot, RunEnd{});
@@ -94,6 +104,42 @@ TEST_P(FramePixels, MatchTheCameraMapping) {
 }
 
 INSTANTIATE_TEST_SUITE_P(WithAndWithoutMsaa, FramePixels, ::testing::Values(0, 4));
+
+}  // namespace
+}  // namespace ptnsb::render
+
+namespace ptnsb::render {
+namespace {
+
+TEST(FrameEdges, DirectedEdgesAreDrawnBetweenSenderAndReceiver) {
+  KnownFrame f = known_frame();
+  RenderOptions options;
+  options.out_dir = testing::fresh_directory("out");
+  options.png = true;
+  options.width = 640;
+  options.height = 480;
+  // The chain L -> 1 -> 2 of the default scene (followers 0-based).
+  options.edges = std::vector<Edge>{{kLeader, 0, 1.0}, {0, 1, 1.0}};
+  Camera camera;
+  {
+    FrameRecorder recorder(f.model, options);
+    camera = recorder.fixed_camera();
+    std::vector<FollowerCommand> commands(4);
+    const Snapshot snapshot{f.model, f.state, commands, Vec2(0, 0), {}};
+    recorder.on_end(snapshot, RunEnd{});
+    ASSERT_EQ(recorder.error(), "");
+  }
+  const testing::Image image = testing::load_png(options.out_dir / "frames/frame_000000.png");
+  ASSERT_EQ(image.width, 640);
+  // Midpoints of the two edges are covered; the midpoint of a pair without an edge is not.
+  auto midpoint_pixel = [&](const Vec2& a, const Vec2& b) {
+    return image.at(camera.to_pixel(0.5 * (a + b)));
+  };
+  EXPECT_NE(midpoint_pixel(f.state.leader_position, f.state.position[0]), kBackground);
+  // 1 -> 2 runs along y = 0.5 from x = 1.5 to -1.5: its midpoint (0, 0.5) is on the line.
+  EXPECT_NE(midpoint_pixel(f.state.position[0], f.state.position[1]), kBackground);
+  EXPECT_EQ(midpoint_pixel(f.state.position[1], f.state.position[2]), kBackground);
+}
 
 }  // namespace
 }  // namespace ptnsb::render
