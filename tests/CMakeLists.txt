@@ -20,3 +20,7 @@ target_compile_definitions(ptnsb_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURC
 add_executable(own_world_example ${PROJECT_SOURCE_DIR}/docs/examples/own_world.cpp)
 target_link_libraries(own_world_example PRIVATE ptnsb_plant ptnsb_warnings)
 add_test(NAME example.own_world COMMAND own_world_example)
+
+if(TARGET ptnsb_render)
+  add_subdirectory(render)
+endif()

@@ -1,0 +1,119 @@
+#include "ptnsb/render/png_sequence_writer.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <system_error>
+
+#include <zlib.h>
+
+#include <cstdlib>
+#include <vector>
+
+namespace {
+
+/// stb_image_write's own deflate is slow (~30-60 ms for a 1280x720 frame, whatever its level);
+/// zlib at level 1 on Sub-filtered RGB rows takes ~9 ms. stb calls this through
+/// STBIW_ZLIB_COMPRESS and frees the result with STBIW_FREE (free).
+int g_zlib_level = 1;
+
+unsigned char* zlib_compress(unsigned char* data, int data_length, int* out_length, int) {
+  z_stream stream{};
+  if (deflateInit2(&stream, g_zlib_level, Z_DEFLATED, 15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    return nullptr;
+  const uLong bound = deflateBound(&stream, static_cast<uLong>(data_length));
+  auto* out = static_cast<unsigned char*>(std::malloc(bound));
+  if (!out) {
+    deflateEnd(&stream);
+    return nullptr;
+  }
+  stream.next_in = data;
+  stream.avail_in = static_cast<uInt>(data_length);
+  stream.next_out = out;
+  stream.avail_out = static_cast<uInt>(bound);
+  const int status = deflate(&stream, Z_FINISH);
+  *out_length = static_cast<int>(stream.total_out);
+  deflateEnd(&stream);
+  if (status != Z_STREAM_END) {
+    std::free(out);
+    return nullptr;
+  }
+  return out;
+}
+
+}  // namespace
+
+// This translation unit's private copy of stb_image_write (static functions, so no clash with
+// libstb), with zlib as its deflate.
+#define STBIW_ZLIB_COMPRESS zlib_compress
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wsign-conversion"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wdouble-promotion"
+#pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#include <stb_image_write.h>
+#pragma GCC diagnostic pop
+
+#include "ptnsb/render/render_error.hpp"
+
+namespace ptnsb::render {
+
+PngSequenceWriter::PngSequenceWriter(std::filesystem::path directory, int width, int height,
+                                     int compression_level)
+    : directory_(std::move(directory)), width_(width), height_(height) {
+  std::error_code ec;
+  std::filesystem::create_directories(directory_, ec);
+  if (ec)
+    throw RenderError("render: cannot create frame directory " + directory_.string() + ": " +
+                      ec.message());
+  for (const auto& entry : std::filesystem::directory_iterator(directory_, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("frame_", 0) == 0 &&
+        (entry.path().extension() == ".png" || entry.path().extension() == ".tmp"))
+      std::filesystem::remove(entry.path(), ec);
+  }
+  // The level is a global of this file; every writer of a process uses the same setting.
+  g_zlib_level = compression_level;
+  // Sub filter on every row: the flat background becomes zeros, and no per-row filter search.
+  stbi_write_force_png_filter = 1;
+}
+
+std::filesystem::path PngSequenceWriter::path_of(long index) const {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%06ld.png", index);
+  return directory_ / name;
+}
+
+void PngSequenceWriter::write(long index, const std::uint8_t* rgba) const {
+  const std::filesystem::path final_path = path_of(index);
+  std::filesystem::path temporary = final_path;
+  temporary += ".tmp";
+  // The frames are opaque: write RGB (a quarter less data to deflate than RGBA).
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(width_) *
+                                static_cast<std::size_t>(height_) * 3);
+  for (std::size_t p = 0, q = 0; q < rgb.size(); p += 4, q += 3) {
+    rgb[q] = rgba[p];
+    rgb[q + 1] = rgba[p + 1];
+    rgb[q + 2] = rgba[p + 2];
+  }
+  if (!stbi_write_png(temporary.c_str(), width_, height_, 3, rgb.data(), width_ * 3)) {
+    const std::string reason = std::strerror(errno);
+    std::error_code ec;
+    std::filesystem::remove(temporary, ec);
+    throw RenderError("render: cannot write " + temporary.string() + " (" + reason + ")");
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, final_path, ec);
+  if (ec)
+    throw RenderError("render: cannot rename " + temporary.string() + " to " + final_path.string() +
+                      ": " + ec.message());
+}
+
+}  // namespace ptnsb::render
