@@ -23,4 +23,10 @@ add_test(NAME example.own_world COMMAND own_world_example)
 
 if(TARGET ptnsb_render)
   add_subdirectory(render)
+  add_executable(ptnsb_render_loop_tests render_loop_test.cpp)
+  target_link_libraries(ptnsb_render_loop_tests PRIVATE ptnsb_core ptnsb_render GTest::gtest_main
+    ptnsb_warnings)
+  target_compile_definitions(ptnsb_render_loop_tests PRIVATE
+    PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+  gtest_discover_tests(ptnsb_render_loop_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
 endif()
