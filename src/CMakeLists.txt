@@ -8,8 +8,9 @@ target_link_libraries(ptnsb_model PUBLIC Eigen3::Eigen PRIVATE muparser::muparse
 
 add_library(ptnsb_controller STATIC
   controller/behaviours.cpp controller/controller.cpp controller/neighbours.cpp
-  controller/observer.cpp controller/scale.cpp controller/switching.cpp)
-target_link_libraries(ptnsb_controller PUBLIC ptnsb_model PRIVATE ptnsb_warnings)
+  controller/observer.cpp controller/scale.cpp controller/switching.cpp
+  controller/thread_pool.cpp)
+target_link_libraries(ptnsb_controller PUBLIC ptnsb_model Threads::Threads PRIVATE ptnsb_warnings)
 
 # Built-in scenes: scenes/*.yaml compiled into the binary, so `ptnsb run` works with no files.
 set(PTNSB_EMBEDDED_SCENES paper paper-corrected)

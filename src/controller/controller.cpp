@@ -65,7 +65,17 @@ void compute_commands(const Model& model, const State& state, ControllerWorkspac
   const int n = model.follower_count();
   if (n > 1) workspace.grid.build(state.position, model.params.R);
   const StepGains gains = gains_at(model.params, state.time, model.dt);
-  for (int i = 0; i < n; ++i) out[i] = command_for(model, state, workspace.grid, gains, i);
+  const NeighbourGrid& grid = workspace.grid;
+  auto block = [&](std::int64_t begin, std::int64_t end) {
+    for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
+      out[i] = command_for(model, state, grid, gains, i);
+    }
+  };
+  if (workspace.pool) {
+    workspace.pool->parallel_for(n, block);
+  } else {
+    block(0, n);
+  }
 }
 
 void commit_commands(std::span<const FollowerCommand> commands, State& state) {

@@ -69,10 +69,13 @@ Model model_from_def(const FormationDef& def) {
 }  // namespace
 
 FormationPlugin::FormationPlugin(const FormationDef& def)
-    : FormationPlugin(model_from_def(def), def.bodies) {}
+    : FormationPlugin(model_from_def(def), def.bodies, def.threads) {}
 
-FormationPlugin::FormationPlugin(Model model, std::vector<b2Body*> bodies)
+FormationPlugin::FormationPlugin(Model model, std::vector<b2Body*> bodies, int threads)
     : model_(std::move(model)), bodies_(std::move(bodies)) {
+  if (threads < 0) throw std::invalid_argument("FormationPlugin: expected threads >= 0");
+  const int count = ThreadPool::resolve(threads);
+  if (count > 1) workspace_.pool = std::make_shared<ThreadPool>(count);
   if (static_cast<int>(bodies_.size()) != model_.follower_count()) {
     throw std::invalid_argument("FormationPlugin: expected one body per follower");
   }

@@ -36,7 +36,7 @@ RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
   Box2DPlant plant(model);
   ContactListener listener;
   plant.world().SetContactListener(&listener);
-  FormationPlugin plugin(model, plant.bodies());
+  FormationPlugin plugin(model, plant.bodies(), options.threads);
 
   std::vector<Vec2> disturbance(model.follower_count(), Vec2::Zero());
   Vec2 leader = model.leader_start;
@@ -68,6 +68,7 @@ RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
     leader += model.dt * leader_input;  // (2), zero-order hold on u_L
   }
 
+  end.threads = plugin.threads();
   end.clipped_steps = plugin.clipped_steps();
   end.max_step_displacement = plugin.max_step_displacement();
   end.wall_seconds =

@@ -1,9 +1,11 @@
 #pragma once
 /// The prescribed-time NSB controller: a pure function of (model, state) -> commands.
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "ptnsb/controller/neighbours.hpp"
+#include "ptnsb/controller/thread_pool.hpp"
 #include "ptnsb/model/state.hpp"
 
 namespace ptnsb {
@@ -18,10 +20,13 @@ struct FollowerCommand {
   bool contact = false;      ///< the controller saw d <= r_i + r_j (Box2D's listener is the check)
 };
 
-/// Scratch memory reused across steps (the neighbour grid). Holds no state of the run: the commands
-/// depend only on the model and the state.
+/// Scratch memory reused across steps (the neighbour grid) and the threads the per-follower loop
+/// runs on. Holds no state of the run: the commands depend only on the model and the state, and are
+/// bit-identical for any thread count.
 struct ControllerWorkspace {
   NeighbourGrid grid;
+  /// Threads for the loop over followers; null runs it on the calling thread.
+  std::shared_ptr<ThreadPool> pool;
 };
 
 /// Computes every follower's command from one snapshot (RVO2's two-phase step: nothing is written

@@ -36,14 +36,21 @@ struct FormationDef {
   Parameters params;                    ///< gains of (3)-(8)
   double dt = 1e-3;                     ///< the step the world will be stepped with
   Vec2 leader_start{0, 0};
+  /// Threads for the controller's loop over followers (1: the calling thread only; 0: the hardware
+  /// concurrency). The commands are bit-identical for any value; Box2D stays single-threaded.
+  int threads = 1;
 };
 
 class FormationPlugin {
  public:
   /// Validates the definition; throws std::invalid_argument naming what is wrong.
   explicit FormationPlugin(const FormationDef& def);
-  /// From a compiled scene: `bodies` are the followers of `model`, in order.
-  FormationPlugin(Model model, std::vector<b2Body*> bodies);
+  /// From a compiled scene: `bodies` are the followers of `model`, in order; `threads` as in
+  /// FormationDef::threads.
+  FormationPlugin(Model model, std::vector<b2Body*> bodies, int threads = 1);
+
+  /// Threads the controller's loop runs on.
+  int threads() const { return workspace_.pool ? workspace_.pool->threads() : 1; }
 
   /// Runs one controller step at the bodies' current positions; see the file comment.
   std::span<const FollowerCommand> before_step(const Vec2& leader_position,

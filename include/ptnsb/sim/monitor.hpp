@@ -16,6 +16,7 @@ struct RunEnd {
   double wall_seconds = 0;
   long clipped_steps = 0;            ///< steps where some |u_i + w_i| dt exceeded b2_maxTranslation
   double max_step_displacement = 0;  ///< largest |u_i + w_i| dt
+  int threads = 1;                   ///< threads the controller's loop ran on
 };
 
 /// Sees every step's snapshot. Recorders (CSV, summary, frames) are monitors that never stop the

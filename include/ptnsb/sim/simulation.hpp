@@ -10,6 +10,9 @@ namespace ptnsb {
 struct RunOptions {
   /// Set (e.g. from a signal handler) to stop after the current step with RunStatus::interrupted.
   const std::atomic<bool>* stop_requested = nullptr;
+  /// Threads for the controller's loop over followers (0: the hardware concurrency). Results are
+  /// bit-identical for any value.
+  int threads = 1;
 };
 
 /// Runs `model` for model.step_count() steps. Every monitor sees step_count() + 1 snapshots

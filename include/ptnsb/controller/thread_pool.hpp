@@ -1,0 +1,46 @@
+#pragma once
+/// A small persistent pool of threads for the controller's per-follower loops.
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace ptnsb {
+
+/// Runs `fn(begin, end)` over a static split of [0, n) into `threads()` contiguous blocks, one per
+/// thread, the calling thread taking block 0; returns when every block is done. The split depends
+/// only on n and the thread count, and the controller's loop bodies read one snapshot and write
+/// only their own output slot, so the result is the same, bit for bit, for any number of threads.
+/// Workers sleep on a condition variable between calls (no spinning on a shared machine).
+class ThreadPool {
+ public:
+  /// `threads` >= 1; 1 runs everything on the calling thread and starts no thread.
+  explicit ThreadPool(int threads);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  int threads() const { return count_; }
+
+  /// Calls fn(begin, end) for each block of [0, n); not reentrant.
+  void parallel_for(std::int64_t n, const std::function<void(std::int64_t, std::int64_t)>& fn);
+
+  /// Threads to use for `requested`: requested itself if >= 1, else the hardware concurrency.
+  static int resolve(int requested);
+
+ private:
+  void worker(int index);
+  int count_ = 1;
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable start_, done_;
+  const std::function<void(std::int64_t, std::int64_t)>* job_ = nullptr;
+  std::int64_t n_ = 0;
+  std::uint64_t generation_ = 0;
+  int pending_ = 0;
+  bool stop_ = false;
+};
+
+}  // namespace ptnsb
