@@ -33,7 +33,8 @@ ${embedded_entries}  };
 }  // namespace ptnsb
 " @ONLY)
 
-add_library(ptnsb_scene STATIC scene/scene.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
+add_library(ptnsb_scene STATIC scene/scene.cpp scene/procedural.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
 target_link_libraries(ptnsb_scene PUBLIC ptnsb_model PRIVATE ptnsb_controller yaml-cpp ptnsb_warnings)
 
 add_library(ptnsb_checks STATIC checks/assumptions.cpp checks/run_metrics.cpp)
@@ -46,7 +47,8 @@ target_link_libraries(ptnsb_plant PUBLIC ptnsb_controller box2d::box2d PRIVATE p
 add_library(ptnsb_sim STATIC sim/simulation.cpp)
 target_link_libraries(ptnsb_sim PUBLIC ptnsb_plant PRIVATE ptnsb_warnings)
 
-add_library(ptnsb_io STATIC io/atomic_file.cpp io/csv_recorder.cpp io/summary.cpp)
+add_library(ptnsb_io STATIC io/atomic_file.cpp io/csv_recorder.cpp io/summary.cpp
+  io/peak_memory.cpp)
 target_link_libraries(ptnsb_io PUBLIC ptnsb_checks nlohmann_json::nlohmann_json
   PRIVATE ptnsb_warnings)
 

@@ -5,11 +5,14 @@
 // closed and valid).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <vector>
 
 #include "progress.hpp"
@@ -78,10 +81,31 @@ bool has(const std::vector<ptnsb::Finding>& findings, ptnsb::Severity severity) 
 struct RunCommand {
   SceneOptions scene;
   std::string out;
-  long every = 1;
+  long every = 0;  // 0: automatic (see --every)
+  bool no_trajectory = false;
+  int threads = 1;
   bool force = false;
   bool strict = false;
 };
+
+// Rows of trajectory.csv above which --every is chosen automatically (about 100 MB of CSV).
+constexpr double kAutoTrajectoryRows = 1e6;
+
+// The --every to record with; 0 records no trajectory. Says on stderr when it decimates by itself.
+long trajectory_every(const ptnsb::Model& model, long requested, bool none) {
+  if (none) return 0;
+  if (requested > 0) return requested;
+  const double rows = static_cast<double>(model.follower_count() + 1) *
+                      static_cast<double>(model.step_count() + 1);
+  const auto every = static_cast<long>(std::ceil(rows / kAutoTrajectoryRows));
+  if (every > 1) {
+    std::fprintf(stderr,
+                 "ptnsb: %d followers x %ld steps: recording every %ld-th step in trajectory.csv "
+                 "(choose with --every K, or --no-trajectory)\n",
+                 model.follower_count(), model.step_count() + 1, every);
+  }
+  return std::max(1L, every);
+}
 
 int run(const RunCommand& c) {
   if (c.scene.scene.empty()) {
@@ -124,10 +148,13 @@ int run(const RunCommand& c) {
   }
 
   ptnsb::MetricsMonitor metrics;
-  ptnsb::TrajectoryRecorder trajectory(out / "trajectory.csv", c.every);
+  const long every = trajectory_every(model, c.every, c.no_trajectory);
+  std::optional<ptnsb::TrajectoryRecorder> trajectory;
+  if (every > 0) trajectory.emplace(out / "trajectory.csv", every);
   ptnsb::ContactsRecorder contacts(out / "contacts.csv");
   ptnsb::ProgressMonitor progress;
-  std::vector<ptnsb::Monitor*> monitors{&metrics, &trajectory, &contacts, &progress};
+  std::vector<ptnsb::Monitor*> monitors{&metrics, &contacts, &progress};
+  if (trajectory) monitors.insert(monitors.begin() + 1, &*trajectory);
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -136,8 +163,10 @@ int run(const RunCommand& c) {
                out.c_str());
   ptnsb::RunOptions options;
   options.stop_requested = &g_stop;
+  options.threads = c.threads;
   ptnsb::RunEnd end = ptnsb::run_simulation(model, monitors, options);
-  for (const std::string& error : {trajectory.error(), contacts.error()}) {
+  for (const std::string& error :
+       {trajectory ? trajectory->error() : std::string(), contacts.error()}) {
     if (!error.empty() && end.status == ptnsb::RunStatus::completed) {
       end.status = ptnsb::RunStatus::failed;
       end.reason = error;
@@ -168,7 +197,8 @@ int run(const RunCommand& c) {
                  "(largest %.3g m) and was clipped; reduce dt\n",
                  end.clipped_steps, end.max_step_displacement);
   }
-  std::fprintf(stderr, "  outputs: %s/{trajectory.csv,contacts.csv,summary.json}\n", out.c_str());
+  std::fprintf(stderr, "  outputs: %s/{%scontacts.csv,summary.json}\n", out.c_str(),
+               trajectory ? "trajectory.csv," : "");
   switch (end.status) {
     case ptnsb::RunStatus::completed: return 0;
     case ptnsb::RunStatus::failed: return 1;
@@ -188,8 +218,15 @@ int main(int argc, char** argv) {
   auto* run_app = app.add_subcommand("run", "run a scene headless and write its outputs");
   add_scene_options(run_app, run_command.scene, true);
   run_app->add_option("--out,-o", run_command.out, "output directory (default: runs/<scene name>)");
-  run_app->add_option("--every", run_command.every, "record every K-th step in trajectory.csv")
+  run_app->add_option("--every", run_command.every,
+                      "record every K-th step in trajectory.csv (default: every step, or fewer so "
+                      "that large swarms write about 1e6 rows)")
       ->check(CLI::PositiveNumber);
+  run_app->add_flag("--no-trajectory", run_command.no_trajectory, "do not write trajectory.csv");
+  run_app->add_option("--threads", run_command.threads,
+                      "threads for the controller's loop over followers (0: all cores); results "
+                      "are identical for any value")
+      ->check(CLI::NonNegativeNumber);
   run_app->add_flag("--force", run_command.force, "overwrite the files of a non-empty --out");
   run_app->add_flag("--strict", run_command.strict,
                     "refuse to run a scene that violates the paper's assumptions");

@@ -29,6 +29,9 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
   const bool after_prescribed = reached(state.time, prescribed, model.dt);
   const bool after_T = reached(state.time, observer_time, model.dt);
   double max_formation = 0, max_observer = 0;
+  const double tolerance = model.params.convergence_tolerance_or_default();
+  m.convergence_tolerance = tolerance;
+  long converged = 0;
   std::string failure;
   auto check = [&](double value, int i, const char* what) {
     if (std::isfinite(value)) return;
@@ -59,11 +62,17 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
       ++m.conflict_followers;
     }
     if (c.contact) ++m.controller_contact_samples;
-    max_formation = std::max(max_formation, formation_error(model, state, i));
+    const double error = formation_error(model, state, i);
+    max_formation = std::max(max_formation, error);
+    if (error <= tolerance) ++converged;
     max_observer = std::max(max_observer, (state.estimate[i] - state.leader_position).norm());
   }
   if (after_prescribed) {
-    if (!m.formation_error_at_prescribed_time) m.formation_error_at_prescribed_time = max_formation;
+    if (!m.formation_error_at_prescribed_time) {
+      m.formation_error_at_prescribed_time = max_formation;
+      m.converged_fraction_at_prescribed_time =
+          n > 0 ? static_cast<double>(converged) / n : 1.0;
+    }
     m.max_formation_error_after_prescribed_time =
         std::max(m.max_formation_error_after_prescribed_time, max_formation);
   }

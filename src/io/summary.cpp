@@ -1,6 +1,7 @@
 #include "ptnsb/io/summary.hpp"
 
 #include "ptnsb/io/atomic_file.hpp"
+#include "ptnsb/io/peak_memory.hpp"
 
 namespace ptnsb {
 namespace {
@@ -53,6 +54,11 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
       {"max_input_norm", metrics.max_input_norm},
       {"nonfinite_values", metrics.nonfinite_values},
       {"conflict_followers", metrics.conflict_followers},
+      {"converged_fraction_at_prescribed_time",
+       optional_number(metrics.converged_fraction_at_prescribed_time)},
+      {"convergence_tolerance", p.convergence_tolerance_or_default()},
+      {"peak_rss_bytes", peak_rss_bytes()},
+      {"threads", end.threads},
       {"controller_contact_samples", metrics.controller_contact_samples},
       {"clipped_steps", end.clipped_steps},
       {"max_step_displacement", end.max_step_displacement},

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "procedural_reader.hpp"
 #include "ptnsb/controller/neighbours.hpp"
 
 namespace ptnsb {
@@ -168,7 +169,7 @@ void read_parameters(const Reader& r, const YAML::Node& node, Parameters& p) {
   const std::string path = "parameters";
   r.check_keys(node, path,
                {"T", "h", "alpha", "c", "gamma", "c_io", "k_io", "R", "k_w", "c_if", "k_if",
-                "sign_mode", "boundary_layer", "avoidance"});
+                "sign_mode", "boundary_layer", "avoidance", "convergence_tolerance"});
   struct Field {
     const char* key;
     double* value;
@@ -179,7 +180,8 @@ void read_parameters(const Reader& r, const YAML::Node& node, Parameters& p) {
                           {"gamma", &p.gamma, false}, {"c_io", &p.c_io, false},
                           {"k_io", &p.k_io, false},   {"R", &p.R, true},
                           {"k_w", &p.k_w, false},     {"c_if", &p.c_if, false},
-                          {"k_if", &p.k_if, false},   {"boundary_layer", &p.boundary_layer, true}};
+                          {"k_if", &p.k_if, false},   {"boundary_layer", &p.boundary_layer, true},
+                          {"convergence_tolerance", &p.convergence_tolerance, false}};
   for (const Field& f : fields) {
     const YAML::Node value = node[f.key];
     if (!value.IsDefined()) continue;
@@ -377,7 +379,7 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
   for (const Override& o : overrides) apply_override(root, o);
 
   r.check_keys(root, "", {"name", "description", "time", "parameters", "leader", "disturbance",
-                          "followers", "graph"});
+                          "followers", "graph", "generate"});
   Model m;
   m.source = source;
   m.name = root["name"].IsDefined() ? r.text(root["name"], "name") : source;
@@ -391,8 +393,18 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
     m.disturbance = {std::make_shared<const Expression>("0"),
                      std::make_shared<const Expression>("0")};
   }
-  const std::vector<YAML::Node> entries = read_followers(r, r.required(root, "", "followers"), m);
-  read_graph(r, r.required(root, "", "graph"), m);
+  // Followers and graph: explicit, or generated (src/scene/procedural_reader.hpp).
+  const YAML::Node generate = root["generate"];
+  const procedural::GenerateSpec spec =
+      generate.IsDefined() ? procedural::read_generate(r, generate, root) : procedural::GenerateSpec{};
+  const std::vector<YAML::Node> entries =
+      spec.followers ? procedural::generate_followers(r, generate, spec, m)
+                     : read_followers(r, r.required(root, "", "followers"), m);
+  if (spec.graph) {
+    procedural::generate_graph(r, generate, spec, m);
+  } else {
+    read_graph(r, r.required(root, "", "graph"), m);
+  }
   check_starts(r, m, entries);
   return m;
 }

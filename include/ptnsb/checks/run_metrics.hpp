@@ -20,6 +20,10 @@ struct RunMetrics {
   double max_input_norm = 0;           ///< max over time and followers of |u_i|
   long nonfinite_values = 0;           ///< non-finite numbers seen in positions, estimates, inputs
   long conflict_followers = 0;         ///< followers that ever had J_io != 0
+  /// Share of followers with |p_i - p_L - delta_i| <= convergence_tolerance at the first sample at
+  /// or after t0 + 3T (none if not reached)
+  std::optional<double> converged_fraction_at_prescribed_time;
+  double convergence_tolerance = 0;    ///< the tolerance used (parameters, default R / 10)
   long controller_contact_samples = 0; ///< follower-samples where the controller saw d <= r_ij
   double final_time = 0;               ///< time of the last snapshot
   double max_formation_error_final = 0;

@@ -33,6 +33,11 @@ struct Parameters {
   SignMode sign_mode = SignMode::sign;
   double boundary_layer = 1e-2;  ///< width used by SignMode::boundary_layer
   bool avoidance = true;         ///< false switches (6) off: only for showing that contacts are caught
+  /// A follower counts as converged when its formation error is within this; 0 means R / 10.
+  double convergence_tolerance = 0;
+  double convergence_tolerance_or_default() const {
+    return convergence_tolerance > 0 ? convergence_tolerance : R / 10;
+  }
 
   /// Prescribed time t0 + l T of the scale function eta_l.
   double prescribed_time(int l) const { return t0 + l * T; }

@@ -1,0 +1,174 @@
+#pragma once
+// The `generate:` section of a scene file (docs/scenes.md, "Procedural scenes"), read with the scene
+// loader's own Reader so every error names file:line:column and the key path, and unknown keys are
+// errors. A template on the Reader (defined in scene.cpp) so the loader keeps one Reader.
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "ptnsb/scene/procedural.hpp"
+
+namespace ptnsb::procedural {
+
+/// What `generate:` asks for: followers, graph, or both.
+struct GenerateSpec {
+  std::uint64_t seed = 1;
+  std::optional<FollowerPattern> followers;
+  std::optional<GraphPattern> graph;
+};
+
+template <class Reader>
+long integer(const Reader& r, const YAML::Node& node, const std::string& path, long lo, long hi) {
+  const double value = r.number(node, path);
+  if (value != std::floor(value) || value < static_cast<double>(lo) ||
+      value > static_cast<double>(hi)) {
+    r.fail(node, path, "expected an integer in [" + std::to_string(lo) + ", " +
+                           std::to_string(hi) + "], got '" + node.Scalar() + "'");
+  }
+  return static_cast<long>(value);
+}
+
+template <class Reader>
+OffsetPattern read_offsets(const Reader& r, const YAML::Node& node, const std::string& path) {
+  r.check_keys(node, path, {"shape", "spacing", "columns"});
+  OffsetPattern o;
+  const std::string shape = r.text(r.required(node, path, "shape"), path + ".shape");
+  if (shape == "grid") {
+    o.shape = OffsetPattern::Shape::grid;
+  } else if (shape == "circle") {
+    o.shape = OffsetPattern::Shape::circle;
+  } else if (shape == "rings") {
+    o.shape = OffsetPattern::Shape::rings;
+  } else {
+    r.fail(node["shape"], path + ".shape", "expected grid, circle or rings, got '" + shape + "'");
+  }
+  o.spacing = r.positive(r.required(node, path, "spacing"), path + ".spacing");
+  if (node["columns"].IsDefined()) {
+    if (o.shape != OffsetPattern::Shape::grid) {
+      r.fail(node["columns"], path + ".columns", "only a grid has columns");
+    }
+    o.columns = static_cast<int>(integer(r, node["columns"], path + ".columns", 1, 100000000));
+  }
+  return o;
+}
+
+template <class Reader>
+StartPattern read_starts(const Reader& r, const YAML::Node& node, const std::string& path) {
+  StartPattern s;
+  if (!node.IsMap()) r.fail(node, path, "expected a mapping with 'shape'");
+  const std::string shape = r.text(r.required(node, path, "shape"), path + ".shape");
+  if (shape == "jittered_grid") {
+    r.check_keys(node, path, {"shape", "center", "spacing", "jitter", "columns"});
+    s.shape = StartPattern::Shape::jittered_grid;
+    s.spacing = r.positive(r.required(node, path, "spacing"), path + ".spacing");
+    s.jitter = r.number_or(node, path, "jitter", 0.0);
+    if (s.jitter < 0) r.fail(node["jitter"], path + ".jitter", "expected a number >= 0");
+    if (node["columns"].IsDefined()) {
+      s.columns = static_cast<int>(integer(r, node["columns"], path + ".columns", 1, 100000000));
+    }
+  } else if (shape == "random_box") {
+    r.check_keys(node, path, {"shape", "center", "size", "min_spacing"});
+    s.shape = StartPattern::Shape::random_box;
+    s.size = r.vec2(r.required(node, path, "size"), path + ".size");
+    if (!(s.size.x() > 0 && s.size.y() > 0)) {
+      r.fail(node["size"], path + ".size", "expected a width and a height > 0");
+    }
+    s.min_spacing = r.positive(r.required(node, path, "min_spacing"), path + ".min_spacing");
+  } else {
+    r.fail(node["shape"], path + ".shape",
+           "expected jittered_grid or random_box, got '" + shape + "'");
+  }
+  if (node["center"].IsDefined()) s.center = r.vec2(node["center"], path + ".center");
+  return s;
+}
+
+template <class Reader>
+FollowerPattern read_follower_pattern(const Reader& r, const YAML::Node& node,
+                                      const std::string& path) {
+  r.check_keys(node, path, {"count", "radius", "offsets", "starts"});
+  FollowerPattern f;
+  f.count = static_cast<int>(integer(r, r.required(node, path, "count"), path + ".count", 1,
+                                     10000000));
+  if (node["radius"].IsDefined()) f.radius = r.positive(node["radius"], path + ".radius");
+  f.offsets = read_offsets(r, r.required(node, path, "offsets"), path + ".offsets");
+  f.starts = read_starts(r, r.required(node, path, "starts"), path + ".starts");
+  return f;
+}
+
+template <class Reader>
+GraphPattern read_graph_pattern(const Reader& r, const YAML::Node& node, const std::string& path) {
+  r.check_keys(node, path, {"type", "k"});
+  GraphPattern g;
+  const std::string type = r.text(r.required(node, path, "type"), path + ".type");
+  if (type == "chain") {
+    g.type = GraphPattern::Type::chain;
+  } else if (type == "k_ary_tree") {
+    g.type = GraphPattern::Type::k_ary_tree;
+    g.k = static_cast<int>(integer(r, r.required(node, path, "k"), path + ".k", 1, 1000000));
+  } else if (type == "random_tree") {
+    g.type = GraphPattern::Type::random_tree;
+  } else {
+    r.fail(node["type"], path + ".type",
+           "expected chain, k_ary_tree or random_tree, got '" + type + "'");
+  }
+  if (g.type != GraphPattern::Type::k_ary_tree && node["k"].IsDefined()) {
+    r.fail(node["k"], path + ".k", "only a k_ary_tree has k");
+  }
+  return g;
+}
+
+/// Reads `generate:`; `root` is the scene, checked so that followers and the graph are each given
+/// exactly once (explicitly or generated).
+template <class Reader>
+GenerateSpec read_generate(const Reader& r, const YAML::Node& node, const YAML::Node& root) {
+  const std::string path = "generate";
+  r.check_keys(node, path, {"seed", "followers", "graph"});
+  GenerateSpec spec;
+  if (node["seed"].IsDefined()) {
+    spec.seed = static_cast<std::uint64_t>(
+        integer(r, node["seed"], path + ".seed", 0, 9007199254740992L));  // 2^53: exact in YAML
+  }
+  if (node["followers"].IsDefined()) {
+    if (root["followers"].IsDefined()) {
+      r.fail(root["followers"], "followers", "given twice: explicitly and in generate.followers");
+    }
+    spec.followers = read_follower_pattern(r, node["followers"], path + ".followers");
+  }
+  if (node["graph"].IsDefined()) {
+    if (root["graph"].IsDefined()) {
+      r.fail(root["graph"], "graph", "given twice: explicitly and in generate.graph");
+    }
+    spec.graph = read_graph_pattern(r, node["graph"], path + ".graph");
+  }
+  if (!spec.followers && !spec.graph) {
+    r.fail(node, path, "expected 'followers', 'graph' or both");
+  }
+  return spec;
+}
+
+/// Fills m.followers from spec.followers; returns, per follower, the node errors about it point at.
+template <class Reader>
+std::vector<YAML::Node> generate_followers(const Reader& r, const YAML::Node& node,
+                                           const GenerateSpec& spec, Model& m) {
+  const YAML::Node at = node["followers"]["starts"];
+  try {
+    m.followers = ptnsb::generate_followers(*spec.followers, spec.seed);
+  } catch (const PatternError& error) {
+    r.fail(at, "generate.followers.starts", error.what());
+  }
+  return std::vector<YAML::Node>(m.followers.size(), at);
+}
+
+/// Fills m.graph from spec.graph over the followers already in m.
+template <class Reader>
+void generate_graph(const Reader& r, const YAML::Node& node, const GenerateSpec& spec, Model& m) {
+  try {
+    m.graph = Graph(m.follower_count(), generate_edges(*spec.graph, m.follower_count(), spec.seed));
+  } catch (const PatternError& error) {
+    r.fail(node["graph"], "generate.graph", error.what());
+  }
+}
+
+}  // namespace ptnsb::procedural
