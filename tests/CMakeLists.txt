@@ -7,7 +7,8 @@ add_executable(ptnsb_tests
   graph_test.cpp
   scene_test.cpp
   closed_loop_test.cpp
-  plugin_test.cpp)
+  plugin_test.cpp
+  scale_test.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 target_compile_definitions(ptnsb_tests PRIVATE
   PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
@@ -20,3 +21,9 @@ target_compile_definitions(ptnsb_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURC
 add_executable(own_world_example ${PROJECT_SOURCE_DIR}/docs/examples/own_world.cpp)
 target_link_libraries(own_world_example PRIVATE ptnsb_plant ptnsb_warnings)
 add_test(NAME example.own_world COMMAND own_world_example)
+
+# The 10k swarm: label `long`, excluded from `ctest --preset release`; `ctest --preset long` runs it.
+add_executable(ptnsb_long_tests scale_long_test.cpp)
+target_link_libraries(ptnsb_long_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
+target_compile_definitions(ptnsb_long_tests PRIVATE PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+gtest_discover_tests(ptnsb_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)

@@ -6,7 +6,9 @@ namespace ptnsb {
 namespace {
 
 // Block k of [0, n) split into `parts` near-equal contiguous blocks.
-std::int64_t block_start(std::int64_t n, int parts, int k) { return n * k / parts; }
+std::int64_t block_start(std::int64_t n, int parts, int k) {
+  return n * k / parts;
+}
 
 }  // namespace
 

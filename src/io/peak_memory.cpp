@@ -27,6 +27,8 @@ std::int64_t peak_rss_bytes() {
   return 0;
 }
 
-std::int64_t current_rss_bytes() { return std::max<std::int64_t>(0, status_kilobytes("VmRSS")); }
+std::int64_t current_rss_bytes() {
+  return std::max<std::int64_t>(0, status_kilobytes("VmRSS"));
+}
 
 }  // namespace ptnsb

@@ -60,8 +60,8 @@ std::vector<Vec2> make_offsets(const OffsetPattern& o, int count) {
       // Ring k has radius k s and holds at most floor(pi / asin(1/(2k))) points, so neighbours on
       // a ring are at least s apart (chord 2 k s sin(pi/n) >= s); rings are s apart radially.
       for (int ring = 1; static_cast<int>(out.size()) < count; ++ring) {
-        const int capacity = static_cast<int>(
-            std::floor(std::numbers::pi / std::asin(1.0 / (2.0 * ring)) + 1e-9));
+        const int capacity =
+            static_cast<int>(std::floor(std::numbers::pi / std::asin(1.0 / (2.0 * ring)) + 1e-9));
         const int here = std::min(capacity, count - static_cast<int>(out.size()));
         for (int j = 0; j < here; ++j) {
           const double a = 2 * std::numbers::pi * j / here;
@@ -94,6 +94,26 @@ std::vector<Vec2> jittered_grid(const FollowerPattern& f, Random& random) {
     const double jx = random.uniform(-st.jitter, st.jitter);
     const double jy = random.uniform(-st.jitter, st.jitter);
     out.push_back(st.center + grid_point(i, f.count, columns, st.spacing) + Vec2(jx, jy));
+  }
+  return out;
+}
+
+std::vector<Vec2> jittered_offsets(const FollowerPattern& f, const std::vector<Vec2>& offsets,
+                                   Random& random) {
+  const StartPattern& st = f.starts;
+  // Every shape keeps offsets at least `spacing` apart.
+  if (f.offsets.spacing - 2 * std::sqrt(2.0) * st.jitter <= 2 * f.radius) {
+    throw PatternError("offset spacing - 2 sqrt(2) jitter = " +
+                       std::to_string(f.offsets.spacing - 2 * std::sqrt(2.0) * st.jitter) +
+                       " must exceed 2 radius = " + std::to_string(2 * f.radius) +
+                       ", or two bodies could start overlapping");
+  }
+  std::vector<Vec2> out;
+  out.reserve(f.count);
+  for (int i = 0; i < f.count; ++i) {
+    const double jx = random.uniform(-st.jitter, st.jitter);
+    const double jy = random.uniform(-st.jitter, st.jitter);
+    out.push_back(st.center + offsets[i] + Vec2(jx, jy));
   }
   return out;
 }
@@ -153,9 +173,18 @@ std::vector<Follower> generate_followers(const FollowerPattern& pattern, std::ui
   if (!(pattern.offsets.spacing > 0)) throw PatternError("offset spacing must be > 0");
   Random random(seed ^ kStartStream);
   const std::vector<Vec2> offsets = make_offsets(pattern.offsets, pattern.count);
-  const std::vector<Vec2> starts = pattern.starts.shape == StartPattern::Shape::jittered_grid
-                                       ? jittered_grid(pattern, random)
-                                       : random_box(pattern, random);
+  std::vector<Vec2> starts;
+  switch (pattern.starts.shape) {
+    case StartPattern::Shape::jittered_grid:
+      starts = jittered_grid(pattern, random);
+      break;
+    case StartPattern::Shape::jittered_offsets:
+      starts = jittered_offsets(pattern, offsets, random);
+      break;
+    case StartPattern::Shape::random_box:
+      starts = random_box(pattern, random);
+      break;
+  }
   std::vector<Follower> out(pattern.count);
   for (int i = 0; i < pattern.count; ++i) {
     out[i].name = std::to_string(i + 1);
@@ -174,7 +203,9 @@ std::vector<Edge> generate_edges(const GraphPattern& pattern, int follower_count
   for (int i = 0; i < follower_count; ++i) {
     int sender = kLeader;
     switch (pattern.type) {
-      case GraphPattern::Type::chain: sender = i - 1; break;
+      case GraphPattern::Type::chain:
+        sender = i - 1;
+        break;
       case GraphPattern::Type::k_ary_tree:
         if (pattern.k < 1) throw PatternError("k must be >= 1");
         sender = i / pattern.k - 1;  // 1-based: floor((i - 1) / k), 0 is the leader

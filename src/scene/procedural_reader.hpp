@@ -1,7 +1,7 @@
 #pragma once
-// The `generate:` section of a scene file (docs/scenes.md, "Procedural scenes"), read with the scene
-// loader's own Reader so every error names file:line:column and the key path, and unknown keys are
-// errors. A template on the Reader (defined in scene.cpp) so the loader keeps one Reader.
+// The `generate:` section of a scene file (docs/scenes.md, "Procedural scenes"), read with the
+// scene loader's own Reader so every error names file:line:column and the key path, and unknown
+// keys are errors. A template on the Reader (defined in scene.cpp) so the loader keeps one Reader.
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -24,8 +24,9 @@ long integer(const Reader& r, const YAML::Node& node, const std::string& path, l
   const double value = r.number(node, path);
   if (value != std::floor(value) || value < static_cast<double>(lo) ||
       value > static_cast<double>(hi)) {
-    r.fail(node, path, "expected an integer in [" + std::to_string(lo) + ", " +
-                           std::to_string(hi) + "], got '" + node.Scalar() + "'");
+    r.fail(node, path,
+           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+               "], got '" + node.Scalar() + "'");
   }
   return static_cast<long>(value);
 }
@@ -68,6 +69,11 @@ StartPattern read_starts(const Reader& r, const YAML::Node& node, const std::str
     if (node["columns"].IsDefined()) {
       s.columns = static_cast<int>(integer(r, node["columns"], path + ".columns", 1, 100000000));
     }
+  } else if (shape == "jittered_offsets") {
+    r.check_keys(node, path, {"shape", "center", "jitter"});
+    s.shape = StartPattern::Shape::jittered_offsets;
+    s.jitter = r.number(r.required(node, path, "jitter"), path + ".jitter");
+    if (s.jitter < 0) r.fail(node["jitter"], path + ".jitter", "expected a number >= 0");
   } else if (shape == "random_box") {
     r.check_keys(node, path, {"shape", "center", "size", "min_spacing"});
     s.shape = StartPattern::Shape::random_box;
@@ -78,7 +84,7 @@ StartPattern read_starts(const Reader& r, const YAML::Node& node, const std::str
     s.min_spacing = r.positive(r.required(node, path, "min_spacing"), path + ".min_spacing");
   } else {
     r.fail(node["shape"], path + ".shape",
-           "expected jittered_grid or random_box, got '" + shape + "'");
+           "expected jittered_grid, jittered_offsets or random_box, got '" + shape + "'");
   }
   if (node["center"].IsDefined()) s.center = r.vec2(node["center"], path + ".center");
   return s;
@@ -89,8 +95,8 @@ FollowerPattern read_follower_pattern(const Reader& r, const YAML::Node& node,
                                       const std::string& path) {
   r.check_keys(node, path, {"count", "radius", "offsets", "starts"});
   FollowerPattern f;
-  f.count = static_cast<int>(integer(r, r.required(node, path, "count"), path + ".count", 1,
-                                     10000000));
+  f.count =
+      static_cast<int>(integer(r, r.required(node, path, "count"), path + ".count", 1, 10000000));
   if (node["radius"].IsDefined()) f.radius = r.positive(node["radius"], path + ".radius");
   f.offsets = read_offsets(r, r.required(node, path, "offsets"), path + ".offsets");
   f.starts = read_starts(r, r.required(node, path, "starts"), path + ".starts");

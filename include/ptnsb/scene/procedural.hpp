@@ -3,7 +3,8 @@
 /// swarm of 100,000 followers needs no 100,000-line file (docs/scenes.md, "Procedural scenes").
 ///
 /// Everything here is deterministic: the same pattern and seed give the same followers and edges on
-/// every platform (a fixed 64-bit generator and our own conversion to doubles, no std distributions).
+/// every platform (a fixed 64-bit generator and our own conversion to doubles, no std
+/// distributions).
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -32,6 +33,10 @@ struct StartPattern {
     /// point moved by a uniform random amount in [-jitter, jitter] per axis. With a grid formation
     /// the swarm expands into the formation without followers crossing each other.
     jittered_grid,
+    /// Each follower's own offset (around `center`), moved by a uniform random amount in
+    /// [-jitter, jitter] per axis: the formation, disordered. Every follower needs to move at most
+    /// sqrt(2) jitter whatever the swarm's size.
+    jittered_offsets,
     /// Uniformly random in the box `size` around `center`, rejecting points closer than
     /// `min_spacing` to an earlier one.
     random_box,
@@ -39,7 +44,7 @@ struct StartPattern {
   Shape shape = Shape::jittered_grid;
   Vec2 center{0, 0};
   double spacing = 1.0;      ///< jittered_grid
-  double jitter = 0.0;       ///< jittered_grid
+  double jitter = 0.0;       ///< jittered_grid, jittered_offsets
   int columns = 0;           ///< jittered_grid; 0 means the offset grid's columns
   Vec2 size{10, 10};         ///< random_box: width and height
   double min_spacing = 0.3;  ///< random_box
