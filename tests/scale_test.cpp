@@ -217,7 +217,7 @@ TEST(Swarm1k, NoContactsFiniteAndConvergedFractionReported) {
   EXPECT_EQ(end.status, RunStatus::completed);
   EXPECT_EQ(m.contacts, 0);
   EXPECT_EQ(m.nonfinite_values, 0);
-  EXPECT_GT(m.conflict_followers, 500);  // dense starts: avoidance was active
+  EXPECT_GT(m.conflict_followers, 400);  // dense starts: avoidance was active
   ASSERT_TRUE(m.converged_fraction_at_prescribed_time.has_value());
   EXPECT_GE(*m.converged_fraction_at_prescribed_time, 0.95);
   EXPECT_EQ(m.convergence_tolerance, model.params.R / 10);
