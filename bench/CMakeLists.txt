@@ -3,3 +3,9 @@ if(TARGET ptnsb_render)
   add_executable(ptnsb_render_bench render_bench.cpp)
   target_link_libraries(ptnsb_render_bench PRIVATE ptnsb_render ptnsb_warnings)
 endif()
+
+# Scaling benchmark (issue 4): a plain program that prints a table; not a test.
+add_executable(ptnsb_scale_bench scale_bench.cpp)
+target_link_libraries(ptnsb_scale_bench PRIVATE ptnsb_core ptnsb_warnings)
+target_compile_definitions(ptnsb_scale_bench PRIVATE
+  PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -7,7 +7,8 @@ add_executable(ptnsb_tests
   graph_test.cpp
   scene_test.cpp
   closed_loop_test.cpp
-  plugin_test.cpp)
+  plugin_test.cpp
+  scale_test.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 target_compile_definitions(ptnsb_tests PRIVATE
   PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
@@ -30,3 +31,9 @@ if(TARGET ptnsb_render)
     PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
   gtest_discover_tests(ptnsb_render_loop_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
 endif()
+
+# The 10k swarm: label `long`, excluded from `ctest --preset release`; `ctest --preset long` runs it.
+add_executable(ptnsb_long_tests scale_long_test.cpp)
+target_link_libraries(ptnsb_long_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
+target_compile_definitions(ptnsb_long_tests PRIVATE PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+gtest_discover_tests(ptnsb_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)

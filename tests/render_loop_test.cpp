@@ -22,8 +22,8 @@ std::string read_file(const fs::path& path) {
   return s.str();
 }
 
-// Runs the scene into `dir`, optionally with PNG frames and video; returns the summary without its
-// wall-clock time.
+// Runs the scene into `dir`, optionally with PNG frames and video; returns the summary without
+// its measurements of the machine (wall-clock time and peak memory, which rendering does change).
 nlohmann::json run_into(const Model& model, const fs::path& dir, bool render) {
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -47,6 +47,7 @@ nlohmann::json run_into(const Model& model, const fs::path& dir, bool render) {
   }
   nlohmann::json summary = make_summary(model, metrics.metrics(), end, check_model(model));
   summary.erase("wall_seconds");
+  summary.erase("peak_rss_bytes");
   return summary;
 }
 
