@@ -48,42 +48,67 @@ void NeighbourGrid::build(const std::vector<Vec2>& points, double cell) {
   std::vector<std::int64_t>& fill = scratch_;
   fill.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::int64_t i = 0; i < n; ++i) sorted_[fill[point_cell_[i]]++] = static_cast<int>(i);
+  sorted_points_.resize(n);
+  for (std::int64_t s = 0; s < n; ++s) sorted_points_[s] = points[sorted_[s]];
 }
 
-NeighbourGrid::Nearest NeighbourGrid::nearest(int i) const {
-  const std::vector<Vec2>& points = *points_;
-  const Vec2& p = points[i];
-  Nearest best;
-  const std::int64_t home = point_cell_[i];
-  const std::int64_t hx = home % nx_, hy = home / nx_;
-  const std::int64_t max_ring = std::max(nx_, ny_);
-  auto visit = [&](std::int64_t cx, std::int64_t cy) {
-    if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return;
-    const std::int64_t key = cell_key(cx, cy);
-    for (std::int64_t s = cell_start_[key]; s < cell_start_[key + 1]; ++s) {
+void NeighbourGrid::scan(std::int64_t begin, std::int64_t end, int i, const Vec2& p,
+                         double& best_d2, int& best) const {
+  for (std::int64_t s = begin; s < end; ++s) {
+    const double d2 = (sorted_points_[s] - p).squaredNorm();
+    if (d2 < best_d2 || (d2 == best_d2 && sorted_[s] < best)) {
       const int j = sorted_[s];
       if (j == i) continue;
-      const double d = (points[j] - p).norm();
-      if (d < best.distance || (d == best.distance && j < best.index)) best = {j, d};
+      best_d2 = d2;
+      best = j;
     }
-  };
-  for (std::int64_t ring = 0; ring <= max_ring; ++ring) {
-    if (ring == 0) {
-      visit(hx, hy);
-    } else {
-      for (std::int64_t dx = -ring; dx <= ring; ++dx) {
-        visit(hx + dx, hy - ring);
-        visit(hx + dx, hy + ring);
-      }
-      for (std::int64_t dy = -ring + 1; dy <= ring - 1; ++dy) {
-        visit(hx - ring, hy + dy);
-        visit(hx + ring, hy + dy);
-      }
-    }
-    // Any point in ring + 1 or beyond is at least ring * cell away.
-    if (best.distance <= static_cast<double>(ring) * cell_) break;
   }
-  return best;
+}
+
+// Searches squares of cells of half-width k = 1, 2, ... around the home cell. Rows of cells are
+// contiguous in the sorted order, so a square is a few linear scans. After the square of half-width
+// k, every unscanned point lies beyond one of its sides that is not the grid's border: once the best
+// distance is within the distance from p to the nearest such side, it is the exact nearest.
+NeighbourGrid::Nearest NeighbourGrid::nearest(int i) const {
+  const Vec2& p = (*points_)[i];
+  if (!p.allFinite()) return {};  // the run's non-finite check reports it
+  const std::int64_t home = point_cell_[i];
+  const std::int64_t hx = home % nx_, hy = home / nx_;
+  double best_d2 = kInfinity;
+  int best = -1;
+  auto scan_row = [&](std::int64_t cy, std::int64_t x0, std::int64_t x1) {
+    if (cy < 0 || cy >= ny_) return;
+    x0 = std::max<std::int64_t>(0, x0);
+    x1 = std::min<std::int64_t>(nx_ - 1, x1);
+    if (x0 > x1) return;
+    scan(cell_start_[cell_key(x0, cy)], cell_start_[cell_key(x1, cy) + 1], i, p, best_d2, best);
+  };
+  for (std::int64_t k = 1;; ++k) {
+    if (k == 1) {
+      for (std::int64_t cy = hy - 1; cy <= hy + 1; ++cy) scan_row(cy, hx - 1, hx + 1);
+    } else {
+      scan_row(hy - k, hx - k, hx + k);
+      scan_row(hy + k, hx - k, hx + k);
+      for (std::int64_t cy = hy - k + 1; cy <= hy + k - 1; ++cy) {
+        scan_row(cy, hx - k, hx - k);
+        scan_row(cy, hx + k, hx + k);
+      }
+    }
+    // Distance from p to the nearest side of the scanned square beyond which points may remain.
+    double margin = kInfinity;
+    if (hx - k > 0) margin = std::min(margin, p.x() - (min_x_ + static_cast<double>(hx - k) * cell_));
+    if (hx + k < nx_ - 1) {
+      margin = std::min(margin, min_x_ + static_cast<double>(hx + k + 1) * cell_ - p.x());
+    }
+    if (hy - k > 0) margin = std::min(margin, p.y() - (min_y_ + static_cast<double>(hy - k) * cell_));
+    if (hy + k < ny_ - 1) {
+      margin = std::min(margin, min_y_ + static_cast<double>(hy + k + 1) * cell_ - p.y());
+    }
+    if (margin == kInfinity || best_d2 <= margin * margin) break;
+  }
+  Nearest out;
+  if (best >= 0) out = {best, std::sqrt(best_d2)};
+  return out;
 }
 
 NeighbourGrid::Nearest NeighbourGrid::nearest_brute_force(const std::vector<Vec2>& points, int i) {

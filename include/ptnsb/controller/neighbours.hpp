@@ -32,33 +32,36 @@ class NeighbourGrid {
 
  private:
   std::int64_t cell_key(std::int64_t cx, std::int64_t cy) const { return cy * nx_ + cx; }
+  /// Closest point to p (squared distance, index) among sorted slots [begin, end), skipping i.
+  void scan(std::int64_t begin, std::int64_t end, int i, const Vec2& p, double& best_d2,
+            int& best) const;
   const std::vector<Vec2>* points_ = nullptr;
   double cell_ = 1, min_x_ = 0, min_y_ = 0;
   std::int64_t nx_ = 1, ny_ = 1;
   std::vector<std::int64_t> cell_start_;  // size nx*ny + 1
   std::vector<int> sorted_;               // point indices by cell
+  std::vector<Vec2> sorted_points_;       // points in the same order: queries read them linearly
   std::vector<std::int64_t> point_cell_;
   std::vector<std::int64_t> scratch_;
 };
 
 template <class Fn>
 void NeighbourGrid::for_each_within(int i, double radius, Fn&& fn) const {
-  const std::vector<Vec2>& points = *points_;
-  const Vec2& p = points[i];
+  const Vec2& p = (*points_)[i];
   const std::int64_t home = point_cell_[i];
   const std::int64_t hx = home % nx_, hy = home / nx_;
   const auto reach = static_cast<std::int64_t>(radius / cell_) + 1;
+  const std::int64_t x0 = std::max<std::int64_t>(0, hx - reach);
+  const std::int64_t x1 = std::min<std::int64_t>(nx_ - 1, hx + reach);
   for (std::int64_t cy = std::max<std::int64_t>(0, hy - reach);
        cy <= std::min<std::int64_t>(ny_ - 1, hy + reach); ++cy) {
-    for (std::int64_t cx = std::max<std::int64_t>(0, hx - reach);
-         cx <= std::min<std::int64_t>(nx_ - 1, hx + reach); ++cx) {
-      const std::int64_t key = cell_key(cx, cy);
-      for (std::int64_t s = cell_start_[key]; s < cell_start_[key + 1]; ++s) {
-        const int j = sorted_[s];
-        if (j == i) continue;
-        const double d = (points[j] - p).norm();
-        if (d <= radius) fn(j, d);
-      }
+    // The cells of one row are contiguous in the sorted order.
+    for (std::int64_t s = cell_start_[cell_key(x0, cy)]; s < cell_start_[cell_key(x1, cy) + 1];
+         ++s) {
+      const int j = sorted_[s];
+      if (j == i) continue;
+      const double d = (sorted_points_[s] - p).norm();
+      if (d <= radius) fn(j, d);
     }
   }
 }
