@@ -8,7 +8,7 @@ target_link_libraries(ptnsb_model PUBLIC Eigen3::Eigen PRIVATE muparser::muparse
 
 add_library(ptnsb_controller STATIC
   controller/behaviours.cpp controller/controller.cpp controller/neighbours.cpp
-  controller/observer.cpp controller/scale.cpp controller/switching.cpp
+  controller/observer.cpp controller/scale.cpp
   controller/thread_pool.cpp)
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model Threads::Threads PRIVATE ptnsb_warnings)
 

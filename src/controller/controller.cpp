@@ -9,13 +9,14 @@ namespace {
 
 // The sampled gains of one step; the same for every follower.
 struct StepGains {
+  double observer_unit_decay;  // (5), for in-weight 1
   double avoidance;          // c_io + k_io mu_2
   double formation_free;     // psi before the first conflict: c_if + k_if mu_2
   double formation_latched;  // psi from the first conflict on: c_if + k_if mu_3
 };
 
 StepGains gains_at(const Parameters& p, double t, double dt) {
-  return {PrescribedGain{p.c_io, p.k_io, 2}.sampled(p, t, dt),
+  return {observer_unit_decay(p, t, dt), PrescribedGain{p.c_io, p.k_io, 2}.sampled(p, t, dt),
           PrescribedGain{p.c_if, p.k_if, 2}.sampled(p, t, dt),
           PrescribedGain{p.c_if, p.k_if, 3}.sampled(p, t, dt)};
 }
@@ -27,7 +28,8 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
   FollowerCommand cmd;
 
   // (5): the observer, from the snapshot estimates.
-  cmd.next_estimate = observer_step(model, state.estimate, state.leader_position, i, state.time);
+  cmd.next_estimate = observer_step_with_decay(model, state.estimate, state.leader_position, i,
+                                               gains.observer_unit_decay);
   const Vec2 estimate_rate = (cmd.next_estimate - state.estimate[i]) / dt;
 
   // (6): collision avoidance against the nearest other follower p*_i.

@@ -1,5 +1,7 @@
 #include "ptnsb/controller/observer.hpp"
 
+#include <cmath>
+
 #include "ptnsb/controller/scale.hpp"
 #include "ptnsb/controller/switching.hpp"
 
@@ -18,15 +20,20 @@ ReceivedMean received_mean(const Model& model, const std::vector<Vec2>& estimate
   return r;
 }
 
-Vec2 observer_step(const Model& model, const std::vector<Vec2>& estimates,
-                   const Vec2& leader_position, int i, double t) {
+double observer_unit_decay(const Parameters& p, double t, double dt) {
+  return PrescribedGain{p.alpha * p.c, p.alpha, 1}.decay(p, t, dt);
+}
+
+Vec2 observer_step_with_decay(const Model& model, const std::vector<Vec2>& estimates,
+                              const Vec2& leader_position, int i, double unit_decay) {
   const Parameters& p = model.params;
   const ReceivedMean received = received_mean(model, estimates, leader_position, i);
   const Vec2& estimate = estimates[i];
   if (received.weight <= 0) return estimate;  // receives nothing: Assumption 1 fails, reported
-  // zeta_i = w_i (phat_i - m_i): the linear part of (5) is e' = -alpha w_i (c + mu_1) e.
-  const PrescribedGain gain{p.alpha * received.weight * p.c, p.alpha * received.weight, 1};
-  const double decay = gain.decay(p, t, model.dt);
+  // zeta_i = w_i (phat_i - m_i): the linear part of (5) is e' = -alpha w_i (c + mu_1) e, whose
+  // decay over the step is unit_decay^w_i.
+  const double decay =
+      received.weight == 1.0 ? unit_decay : std::pow(unit_decay, received.weight);
   const Vec2 deviation = estimate - received.mean;  // zeta_i / w_i
   Vec2 next = received.mean + decay * deviation;
   const double dt_gamma = model.dt * p.gamma;

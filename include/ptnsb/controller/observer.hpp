@@ -22,8 +22,20 @@ struct ReceivedMean {
 ReceivedMean received_mean(const Model& model, const std::vector<Vec2>& estimates,
                            const Vec2& leader_position, int i);
 
+/// Decay over [t, t + dt] of the own-estimate error of a follower with in-weight w_i = 1. The
+/// exponent of PrescribedGain::decay is linear in c and k, so in-weight w gives this to the power w:
+/// one pow per step instead of one per follower.
+double observer_unit_decay(const Parameters& p, double t, double dt);
+
+/// phat_i at t + dt from the snapshot estimates at t, given observer_unit_decay(p, t, dt).
+Vec2 observer_step_with_decay(const Model& model, const std::vector<Vec2>& estimates,
+                              const Vec2& leader_position, int i, double unit_decay);
+
 /// phat_i at t + dt from the snapshot estimates at t.
-Vec2 observer_step(const Model& model, const std::vector<Vec2>& estimates,
-                   const Vec2& leader_position, int i, double t);
+inline Vec2 observer_step(const Model& model, const std::vector<Vec2>& estimates,
+                          const Vec2& leader_position, int i, double t) {
+  return observer_step_with_decay(model, estimates, leader_position, i,
+                                  observer_unit_decay(model.params, t, model.dt));
+}
 
 }  // namespace ptnsb
