@@ -48,7 +48,8 @@ RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
     const Vec2 leader_input((*model.leader_input.x)(t), (*model.leader_input.y)(t));
     evaluate_disturbance(model, t, disturbance);
     const auto commands = plugin.before_step(leader, disturbance);
-    const Snapshot snapshot{model, plugin.state(), commands, leader_input, listener.events()};
+    const Snapshot snapshot{model,        plugin.state(),    commands,
+                            leader_input, listener.events(), disturbance};
     for (Monitor* m : monitors) {
       std::string reason = m->on_step(snapshot);
       if (!reason.empty() && end.status == RunStatus::completed) {

@@ -16,6 +16,7 @@ struct Snapshot {
   std::span<const FollowerCommand> commands;  ///< u_i(t) etc., computed from `state`
   Vec2 leader_input{0, 0};                    ///< u_L(t)
   std::span<const ContactEvent> contacts;     ///< every Box2D contact begun so far, oldest first
+  std::span<const Vec2> disturbance = {};     ///< w_i(t), applied with u_i (empty if unknown)
 };
 
 }  // namespace ptnsb
