@@ -71,7 +71,7 @@ TEST(NeighbourGrid, AgreesWithBruteForceAtExactlyR) {
 TEST(ThreadPool, CoversEveryIndexOnceWithAStaticSplit) {
   for (int threads : {1, 2, 3}) {
     ThreadPool pool(threads);
-    for (std::int64_t n : {0, 1, 2, 5, 1000}) {
+    for (std::int64_t n : {0, 1, 2, 5, 1000, 5000}) {  // 5000: above the inline threshold
       std::vector<std::atomic<int>> hits(static_cast<std::size_t>(n));
       for (int repeat = 0; repeat < 3; ++repeat) {
         pool.parallel_for(n, [&](std::int64_t begin, std::int64_t end) {

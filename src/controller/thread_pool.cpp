@@ -5,6 +5,10 @@
 namespace ptnsb {
 namespace {
 
+// Below this many items per thread the hand-off costs more than it saves (a 4-follower scene
+// would pay it every step); the result is the same either way.
+constexpr std::int64_t kMinimumPerThread = 512;
+
 // Block k of [0, n) split into `parts` near-equal contiguous blocks.
 std::int64_t block_start(std::int64_t n, int parts, int k) {
   return n * k / parts;
@@ -34,7 +38,7 @@ int ThreadPool::resolve(int requested) {
 void ThreadPool::parallel_for(std::int64_t n,
                               const std::function<void(std::int64_t, std::int64_t)>& fn) {
   const int parts = threads();
-  if (parts == 1 || n < parts) {
+  if (parts == 1 || n < parts * kMinimumPerThread) {
     if (n > 0) fn(0, n);
     return;
   }
