@@ -18,12 +18,23 @@ option(PTNSB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(PTNSB_BUILD_TESTS "Build the tests" ON)
 option(PTNSB_BUILD_BENCH "Build the benchmarks" ON)
 option(PTNSB_BUILD_RENDER "Build the OSMesa renderer" ON)
+option(PTNSB_BUILD_FUZZ "Build the libFuzzer targets (clang only; the fuzz preset)" OFF)
 
 add_library(ptnsb_warnings INTERFACE)
 target_compile_options(ptnsb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${PTNSB_WARNINGS_AS_ERRORS}>:-Werror>)
 if(PTNSB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(PTNSB_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PTNSB_BUILD_FUZZ needs clang (libFuzzer): use `cmake --preset fuzz`")
+  endif()
+  # Our code is instrumented for coverage; yaml-cpp and muparser are the uninstrumented system
+  # libraries, so coverage guidance comes from the loader and the check.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -43,6 +54,9 @@ add_subdirectory(src/app)
 if(PTNSB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(PTNSB_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(PTNSB_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

@@ -1,0 +1,24 @@
+// libFuzzer target: the scene loader and the pre-run check on arbitrary bytes.
+//
+// Any input must either compile into a Model that check_model() accepts without crashing, or be
+// rejected with a SceneError; anything else (a crash, a sanitizer report, another exception
+// escaping) is a bug. Build and run: see "Fuzzing" in README.md.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "ptnsb/checks/assumptions.hpp"
+#include "ptnsb/scene/scene.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  try {
+    const ptnsb::Model model = ptnsb::load_scene_text(text, "fuzz.yaml");
+    // The check samples the formulas over the run; keep each input fast enough for fuzzing by
+    // bounding the samples the way check_model does (it caps them itself).
+    (void)ptnsb::check_model(model);
+  } catch (const ptnsb::SceneError&) {
+    // Rejected with a message: the expected outcome for most inputs.
+  }
+  return 0;
+}
