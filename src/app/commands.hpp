@@ -1,0 +1,45 @@
+#pragma once
+/// The `ptnsb` subcommands, one file each; main.cpp only wires the command line to them.
+///
+/// Exit status: 0 success; 1 the run failed (non-finite value, I/O error); 2 bad input (scene,
+/// options, output directory), nothing written; 130/143 interrupted by SIGINT/SIGTERM (outputs
+/// closed and valid).
+#include <string>
+#include <vector>
+
+#include "ptnsb/model/model.hpp"
+
+namespace ptnsb::app {
+
+/// The scene argument and the options that change it, shared by `run` and `check`.
+struct SceneOptions {
+  std::string scene;
+  std::vector<std::string> sets;
+  double dt = 0, duration = 0;
+};
+
+/// Loads the scene named by `o` (the built-in default when empty) with its overrides applied.
+/// Throws SceneError.
+Model load(const SceneOptions& o);
+
+struct RunCommand {
+  SceneOptions scene;
+  std::string out;
+  long every = 1;
+  bool force = false;
+  bool strict = false;
+};
+/// `ptnsb run`: checks the scene, runs it and writes its outputs.
+int run(const RunCommand& command);
+
+struct CheckCommand {
+  SceneOptions scene;
+  bool json = false;
+};
+/// `ptnsb check`: prints the check of a scene against the paper's assumptions.
+int check(const CheckCommand& command);
+
+/// `ptnsb scene NAME`: prints a built-in scene's YAML.
+int print_scene(const std::string& name);
+
+}  // namespace ptnsb::app
