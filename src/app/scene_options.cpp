@@ -1,15 +1,26 @@
+#include <charconv>
 #include <string>
 
 #include "commands.hpp"
 #include "ptnsb/scene/scene.hpp"
 
 namespace ptnsb::app {
+namespace {
+
+// Shortest round-trip decimal: std::to_string would print 1e-7 as "0.000000".
+std::string exact(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+}  // namespace
 
 Model load(const SceneOptions& o) {
   std::vector<Override> overrides;
   for (const std::string& s : o.sets) overrides.push_back(parse_override(s));
-  if (o.dt > 0) overrides.push_back({"time.dt", std::to_string(o.dt)});
-  if (o.duration > 0) overrides.push_back({"time.duration", std::to_string(o.duration)});
+  if (o.dt > 0) overrides.push_back({"time.dt", exact(o.dt)});
+  if (o.duration > 0) overrides.push_back({"time.duration", exact(o.duration)});
   const std::string name = o.scene.empty() ? std::string(kDefaultScene) : o.scene;
   return load_scene(name, overrides);
 }

@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <set>
@@ -47,12 +49,21 @@ std::string item(const std::string& path, std::size_t index) {
 /// Reads typed values out of a YAML tree, failing with file, line, column and key path.
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  /// `overrides` are the --set overrides already applied to the tree, as (dotted path, "k=v"):
+  /// an error at or below an overridden key, or at a key an override created, names the override
+  /// instead of a position in the file.
+  explicit Reader(std::string file, std::vector<std::pair<std::string, std::string>> overrides = {})
+      : file_(std::move(file)), overrides_(std::move(overrides)) {}
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& message,
                          int extra_columns = 0) const {
     const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
-    if (mark.line < 0) throw SceneError(file_ + " (or a --set override)", 0, 0, path, message);
+    for (const auto& [key, text] : overrides_) {
+      const bool below = path == key || path.starts_with(key + ".") || path.starts_with(key + "[");
+      const bool created = mark.line < 0 && key.starts_with(path + ".");
+      if (below || created) throw SceneError("--set " + text, 0, 0, path, message);
+    }
+    if (mark.line < 0) throw SceneError(file_, 0, 0, path, message);
     throw SceneError(file_, mark.line + 1, mark.column + 1 + extra_columns, path, message);
   }
 
@@ -149,6 +160,7 @@ class Reader {
 
  private:
   std::string file_;
+  std::vector<std::pair<std::string, std::string>> overrides_;
 };
 
 constexpr std::string_view kLeaderName = "L";
@@ -331,10 +343,20 @@ void check_starts(const Reader& r, const Model& m, const std::vector<YAML::Node>
   }
 }
 
-void apply_override(YAML::Node& root, const Override& o) {
+// Applies `o` to the tree and returns the dotted path it set (bare names completed).
+std::string apply_override(YAML::Node& root, const Override& o) {
   std::vector<std::string> parts;
   std::stringstream ss(o.key);
-  for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) {
+      throw SceneError("--set " + o.key + "=" + o.value, 0, 0, o.key,
+                       "empty key component; expected a dotted path such as parameters.gamma");
+    }
+    parts.push_back(part);
+  }
+  if (parts.empty()) {
+    throw SceneError("--set " + o.key + "=" + o.value, 0, 0, o.key, "expected key=value");
+  }
   if (parts.size() == 1) {
     static const std::set<std::string> time_keys = {"t0", "dt", "duration"};
     parts.insert(parts.begin(), time_keys.count(parts[0]) ? "time" : "parameters");
@@ -347,11 +369,53 @@ void apply_override(YAML::Node& root, const Override& o) {
   }
   // Walk (creating maps) down to the parent, then assign.
   std::vector<YAML::Node> chain{root};
-  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
-    YAML::Node next = chain.back()[parts[k]];
-    chain.push_back(next);
+  std::string path;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    path += (k ? "." : "") + parts[k];
+    if (chain.back().IsDefined() && !chain.back().IsMap() && !chain.back().IsNull()) {
+      throw SceneError("--set " + o.key + "=" + o.value, 0, 0, path.substr(0, path.rfind('.')),
+                       "cannot set a key inside " + describe(chain.back()) + "; expected a mapping");
+    }
+    if (k + 1 < parts.size()) chain.push_back(chain.back()[parts[k]]);
   }
   chain.back()[parts.back()] = value;
+  return path;
+}
+
+// yaml-cpp's messages for the commonest hand-editing slips, made to say what to do.
+std::string parser_message(const std::string& msg) {
+  if (msg == "illegal map value") {
+    return "illegal map value (a ':' where YAML does not expect one: check the indentation, or "
+           "quote a value that contains ': ')";
+  }
+  if (msg == "end of map not found") return "end of map not found (a '{' without its '}')";
+  if (msg == "end of sequence not found") return "end of sequence not found (a '[' without its ']')";
+  return msg;
+}
+
+// Problems yaml-cpp reports badly or not at all: tabs used for indentation (YAML forbids them;
+// yaml-cpp says "illegal map value" somewhere later) and NUL bytes.
+void check_text(std::string_view text, const std::string& source) {
+  int line = 1, column = 1;
+  bool indentation = true;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (c == '\0') {
+      throw SceneError(source, line, column, "", "NUL byte: a scene file is UTF-8 text");
+    }
+    if (c == '\t' && indentation) {
+      throw SceneError(source, line, column, "",
+                       "tab character in indentation: YAML indents with spaces only");
+    }
+    if (c == '\n') {
+      ++line;
+      column = 1;
+      indentation = true;
+      continue;
+    }
+    if (c != ' ' && c != '\t') indentation = false;
+    ++column;
+  }
 }
 
 }  // namespace
@@ -366,15 +430,30 @@ Override parse_override(std::string_view text) {
 
 Model load_scene_text(std::string_view yaml, const std::string& source,
                       std::span<const Override> overrides) {
+  check_text(yaml, source);
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml));
   } catch (const YAML::ParserException& error) {
-    throw SceneError(source, error.mark.line + 1, error.mark.column + 1, "", error.msg);
+    throw SceneError(source, error.mark.line + 1, error.mark.column + 1, "",
+                     parser_message(error.msg));
+  } catch (const YAML::Exception& error) {
+    throw SceneError(source, 0, 0, "", "not valid YAML: " + error.msg);
   }
-  const Reader r(source);
-  if (!root.IsMap()) r.fail(root, "", "expected a mapping at the top of the scene");
-  for (const Override& o : overrides) apply_override(root, o);
+  if (root.IsNull() || !root.IsDefined()) {
+    throw SceneError(source, 1, 1, "",
+                     "the scene is empty; expected a mapping with at least time, leader, "
+                     "followers and graph (`ptnsb scene paper` prints a complete one)");
+  }
+  if (!root.IsMap()) {
+    Reader(source).fail(root, "", "expected a mapping at the top of the scene, got " +
+                                      describe(root));
+  }
+  std::vector<std::pair<std::string, std::string>> applied;
+  for (const Override& o : overrides) {
+    applied.emplace_back(apply_override(root, o), o.key + "=" + o.value);
+  }
+  const Reader r(source, applied);
 
   r.check_keys(root, "", {"name", "description", "time", "parameters", "leader", "disturbance",
                           "followers", "graph"});
@@ -398,17 +477,30 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
 }
 
 Model load_scene_file(const std::filesystem::path& path, std::span<const Override> overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw SceneError(path.string(), 0, 0, "", "is a directory; expected a scene file (.yaml)");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(path.string(), 0, 0, "", "cannot open the scene file");
+  if (!in) {
+    throw SceneError(path.string(), 0, 0, "",
+                     std::string("cannot open the scene file: ") + std::strerror(errno));
+  }
   std::ostringstream text;
   text << in.rdbuf();
-  return load_scene_text(text.str(), path.string(), overrides);
+  if (in.bad()) {
+    throw SceneError(path.string(), 0, 0, "",
+                     std::string("cannot read the scene file: ") + std::strerror(errno));
+  }
+  std::string content = text.str();
+  // A UTF-8 byte-order mark, as some editors write: YAML allows it, and positions stay right.
+  if (content.starts_with("\xEF\xBB\xBF")) content.erase(0, 3);
+  return load_scene_text(content, path.string(), overrides);
 }
 
 Model load_scene(const std::string& name_or_path, std::span<const Override> overrides) {
-  if (std::filesystem::is_regular_file(name_or_path)) {
-    return load_scene_file(name_or_path, overrides);
-  }
+  std::error_code ec;
+  if (std::filesystem::exists(name_or_path, ec)) return load_scene_file(name_or_path, overrides);
   std::string name = name_or_path;
   if (name.size() > 5 && name.ends_with(".yaml")) name.resize(name.size() - 5);
   std::string known;
