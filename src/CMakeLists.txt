@@ -45,7 +45,7 @@ target_link_libraries(ptnsb_plant PUBLIC ptnsb_controller box2d::box2d PRIVATE p
 add_library(ptnsb_sim STATIC sim/simulation.cpp)
 target_link_libraries(ptnsb_sim PUBLIC ptnsb_plant PRIVATE ptnsb_warnings)
 
-add_library(ptnsb_io STATIC io/atomic_file.cpp io/csv_recorder.cpp io/summary.cpp)
+add_library(ptnsb_io STATIC io/atomic_file.cpp io/check_report.cpp io/csv_recorder.cpp io/summary.cpp)
 target_link_libraries(ptnsb_io PUBLIC ptnsb_checks nlohmann_json::nlohmann_json
   PRIVATE ptnsb_warnings)
 

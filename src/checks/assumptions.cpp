@@ -1,8 +1,8 @@
 #include "ptnsb/checks/assumptions.hpp"
 
+#include <box2d/b2_common.h>
 #include <Eigen/Dense>
 #include <algorithm>
-#include <box2d/b2_common.h>
 #include <cmath>
 #include <sstream>
 
@@ -13,9 +13,12 @@ namespace ptnsb {
 
 std::string_view to_string(Severity severity) {
   switch (severity) {
-    case Severity::error: return "error";
-    case Severity::warning: return "warning";
-    case Severity::note: return "note";
+    case Severity::error:
+      return "error";
+    case Severity::warning:
+      return "warning";
+    case Severity::note:
+      return "note";
   }
   return "note";
 }
@@ -23,6 +26,7 @@ std::string_view to_string(Severity severity) {
 namespace {
 
 std::string fmt(double x) {
+  if (std::isnan(x)) return "NaN";
   std::ostringstream s;
   s.precision(6);
   s << x;
@@ -62,6 +66,7 @@ Lemma1 compute_lemma1(const Model& model, int max_followers) {
   const Eigen::MatrixXd P = out.p.asDiagonal();
   const Eigen::MatrixXd Q = P * H + H.transpose() * P;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> q_eigen(Q, Eigen::EigenvaluesOnly);
+  out.q_eigenvalues = q_eigen.eigenvalues();
   out.lambda_max_P = out.p.maxCoeff();
   out.lambda_min_Q = q_eigen.eigenvalues().minCoeff();
   out.lambda_max_Q = q_eigen.eigenvalues().maxCoeff();
@@ -77,43 +82,72 @@ SampledBounds sample_bounds(const Model& model, long max_samples) {
   const long steps = model.step_count();
   const int n = model.follower_count();
   const long stride = std::max(1L, (steps + 1) / std::max(1L, max_samples));
-  auto track = [&](double value, double& sup) {
-    if (!std::isfinite(value)) b.finite = false;
-    sup = std::max(sup, std::abs(value));
+  b.stride = stride;
+  long k = 0;
+  double t = 0;
+  // Records the first non-finite value with the formula that gave it.
+  auto track = [&](double value, double& sup, const char* key, const Expression& formula,
+                   int follower) {
+    if (!std::isfinite(value) && b.finite) {
+      b.finite = false;
+      b.first_nonfinite = NonFiniteSample{
+          key, formula.text(), follower >= 0 ? model.followers[follower].name : "", k, t, value};
+    }
+    if (std::isfinite(value)) sup = std::max(sup, std::abs(value));
   };
   // Followers with their own disturbance, or a scene-wide one that depends on i, are sampled per
   // follower; the budget is shared so a swarm does not take minutes.
-  bool per_follower = model.disturbance.x->depends_on_follower() ||
-                      model.disturbance.y->depends_on_follower();
+  bool per_follower =
+      model.disturbance.x->depends_on_follower() || model.disturbance.y->depends_on_follower();
   for (const Follower& f : model.followers) per_follower = per_follower || f.disturbance.x;
   const long follower_stride =
       per_follower ? std::max(1L, static_cast<long>(n) * ((steps + 1) / stride) / max_samples) : 1;
-  for (long k = 0; k <= steps; k += stride) {
-    const double t = model.time_at(k);
+  std::string key;
+  for (k = 0; k <= steps; k += stride) {
+    t = model.time_at(k);
+    ++b.samples;
     const double ux = (*model.leader_input.x)(t), uy = (*model.leader_input.y)(t);
-    track(ux, b.leader_input_x);
-    track(uy, b.leader_input_y);
-    track(std::hypot(ux, uy), b.leader_speed);
+    track(ux, b.leader_input_x, "leader.input[0]", *model.leader_input.x, -1);
+    track(uy, b.leader_input_y, "leader.input[1]", *model.leader_input.y, -1);
+    if (std::isfinite(ux) && std::isfinite(uy))
+      b.leader_speed = std::max(b.leader_speed, std::hypot(ux, uy));
     const int count = per_follower ? n : 1;
     for (long i = (k / stride) % follower_stride; i < count; i += follower_stride) {
       const Follower& f = model.followers[i];
-      const VectorExpression& w = f.disturbance.x ? f.disturbance : model.disturbance;
-      track(std::hypot((*w.x)(t, static_cast<double>(i + 1)), (*w.y)(t, static_cast<double>(i + 1))),
-            b.disturbance);
+      const bool own = static_cast<bool>(f.disturbance.x);
+      const VectorExpression& w = own ? f.disturbance : model.disturbance;
+      const double number = static_cast<double>(i + 1);
+      const double wx = (*w.x)(t, number), wy = (*w.y)(t, number);
+      double unused = 0;
+      for (int c = 0; c < 2 && b.finite; ++c) {
+        key = (own ? "followers[" + std::to_string(i) + "].disturbance"
+                   : std::string("disturbance")) +
+              "[" + std::to_string(c) + "]";
+        track(c == 0 ? wx : wy, unused, key.c_str(), c == 0 ? *w.x : *w.y,
+              per_follower ? static_cast<int>(i) : -1);
+      }
+      if (std::isfinite(wx) && std::isfinite(wy))
+        b.disturbance = std::max(b.disturbance, std::hypot(wx, wy));
     }
   }
   return b;
 }
 
 std::vector<Finding> check_model(const Model& m) {
-  std::vector<Finding> out;
+  return check_scene(m).findings;
+}
+
+CheckReport check_scene(const Model& m) {
+  CheckReport report;
+  std::vector<Finding>& out = report.findings;
   const Parameters& p = m.params;
   auto add = [&](Severity s, std::string code, std::string message) {
     out.push_back({s, std::move(code), std::move(message)});
   };
 
   // Assumption 1: a directed spanning tree rooted at the leader.
-  const std::vector<int> unreachable = m.graph.unreachable_from_leader();
+  report.unreachable = m.graph.unreachable_from_leader();
+  const std::vector<int>& unreachable = report.unreachable;
   if (!unreachable.empty()) {
     add(Severity::warning, "assumption1_unreachable",
         "Assumption 1 fails: the leader cannot reach follower" +
@@ -122,7 +156,8 @@ std::vector<Finding> check_model(const Model& m) {
   }
 
   // Lemma 1 and the observer gain.
-  const Lemma1 lemma = compute_lemma1(m);
+  report.lemma1 = compute_lemma1(m);
+  const Lemma1& lemma = report.lemma1;
   if (lemma.computed) {
     if (!lemma.Q_positive_definite) {
       add(Severity::warning, "lemma1_q_not_positive",
@@ -142,10 +177,15 @@ std::vector<Finding> check_model(const Model& m) {
   }
 
   // Assumption 2 and the sign gains, from the formulas sampled at the run's sample times.
-  const SampledBounds bounds = sample_bounds(m);
+  report.bounds = sample_bounds(m);
+  const SampledBounds& bounds = report.bounds;
   if (!bounds.finite) {
+    const NonFiniteSample& bad = *bounds.first_nonfinite;
     add(Severity::error, "formula_not_finite",
-        "the leader input or the disturbance gives a non-finite value at some sample time");
+        bad.key + " '" + bad.formula + "' gives " + fmt(bad.value) + " at t = " + fmt(bad.time) +
+            " (step " + std::to_string(bad.step) +
+            (bad.follower.empty() ? std::string() : ", follower '" + bad.follower + "'") +
+            "): expected a finite value at every sample time");
   }
   const double sup_component = std::max(bounds.leader_input_x, bounds.leader_input_y);
   if (p.gamma < sup_component) {
@@ -183,6 +223,7 @@ std::vector<Finding> check_model(const Model& m) {
     std::sort(radii.rbegin(), radii.rend());
     if (radii.size() >= 2) max_rij = radii[0] + radii[1];
   }
+  report.max_rij = max_rij;
   if (m.follower_count() >= 2 && !(p.R > max_rij)) {
     add(Severity::error, "R_not_above_rij",
         "R = " + fmt(p.R) + " must exceed every r_i + r_j (largest " + fmt(max_rij) + ")");
@@ -202,6 +243,9 @@ std::vector<Finding> check_model(const Model& m) {
         b = nearest.index;
       }
     }
+    report.min_offset_distance = min_offset;
+    report.offset_pair[0] = a;
+    report.offset_pair[1] = b;
     if (!(p.R < min_offset)) {
       add(Severity::warning, "R_not_below_offsets",
           "R = " + fmt(p.R) + " is not below min |delta_i - delta_j| = " + fmt(min_offset) +
@@ -216,6 +260,7 @@ std::vector<Finding> check_model(const Model& m) {
     for (int i = 0; i < m.follower_count(); ++i) {
       if (grid.nearest(i).distance <= p.R) in_zone.push_back(i);
     }
+    report.start_in_zone = in_zone;
     if (!in_zone.empty()) {
       add(Severity::note, "starts_in_zone",
           std::to_string(in_zone.size()) + " follower(s) start within R of another (" +
@@ -227,19 +272,21 @@ std::vector<Finding> check_model(const Model& m) {
   // leader's plus k_w plus the disturbance plus the formation gain times the largest start error.
   double max_start_error = 0;
   for (const Follower& f : m.followers) {
-    max_start_error =
-        std::max(max_start_error, (f.initial_estimate + f.offset - f.start).norm());
+    max_start_error = std::max(max_start_error, (f.initial_estimate + f.offset - f.start).norm());
   }
   const double g0 = PrescribedGain{p.c_if, p.k_if, 2}.sampled(p, p.t0, m.dt);
-  const double speed = bounds.leader_speed + p.k_w * std::sqrt(2.0) + bounds.disturbance +
-                       g0 * max_start_error;
+  const double speed =
+      bounds.leader_speed + p.k_w * std::sqrt(2.0) + bounds.disturbance + g0 * max_start_error;
+  report.first_step_speed = speed;
+  report.first_step_move = speed * m.dt;
+  report.max_translation = b2_maxTranslation;
   if (speed * m.dt > b2_maxTranslation) {
     add(Severity::warning, "dt_exceeds_box2d_translation",
         "dt = " + fmt(m.dt) + " times the estimated first-step speed " + fmt(speed) +
             " m/s exceeds Box2D's limit of " + fmt(b2_maxTranslation) +
             " m per step: Box2D would clip the motion; reduce dt");
   }
-  return out;
+  return report;
 }
 
 }  // namespace ptnsb

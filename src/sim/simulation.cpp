@@ -1,6 +1,9 @@
 #include "ptnsb/sim/simulation.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <sstream>
+#include <string>
 
 #include "ptnsb/plant/box2d_plant.hpp"
 #include "ptnsb/plant/contact_listener.hpp"
@@ -28,10 +31,44 @@ void evaluate_disturbance(const Model& model, double t, std::vector<Vec2>& out) 
   }
 }
 
+// The formulas are checked by sampling before a run (check_model), but a sampled check can miss
+// an isolated point: each step's values are checked again here, before anything uses them, so a
+// formula that gives NaN or infinity stops the run naming itself rather than as a non-finite
+// position one step later. Returns the reason, empty if every value is finite.
+std::string check_inputs(const Model& model, long k, double t, const Vec2& leader_input,
+                         const std::vector<Vec2>& w) {
+  auto where = [&](const std::string& what, double value, const Expression& formula) {
+    std::ostringstream msg;
+    msg << "non-finite " << what << " = "
+        << (std::isnan(value) ? "NaN"
+            : value > 0       ? "inf"
+                              : "-inf")
+        << " at step " << k << " (t = " << t << "): formula '" << formula.text() << "'";
+    return msg.str();
+  };
+  for (int c = 0; c < 2; ++c) {
+    if (!std::isfinite(leader_input[c])) {
+      const Expression& f = c == 0 ? *model.leader_input.x : *model.leader_input.y;
+      return where(std::string("leader input u_L,") + (c == 0 ? "x" : "y"), leader_input[c], f);
+    }
+  }
+  for (int i = 0; i < model.follower_count(); ++i) {
+    for (int c = 0; c < 2; ++c) {
+      if (std::isfinite(w[i][c])) continue;
+      const VectorExpression& own = model.followers[i].disturbance;
+      const VectorExpression& e = own.x ? own : model.disturbance;
+      return where(std::string("disturbance w_") + (c == 0 ? "x" : "y") + " of follower '" +
+                       model.followers[i].name + "'",
+                   w[i][c], c == 0 ? *e.x : *e.y);
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
-                         const RunOptions& options) {
+                      const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   Box2DPlant plant(model);
   ContactListener listener;
@@ -47,6 +84,13 @@ RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
     const double t = model.time_at(k);
     const Vec2 leader_input((*model.leader_input.x)(t), (*model.leader_input.y)(t));
     evaluate_disturbance(model, t, disturbance);
+    if (std::string reason = check_inputs(model, k, t, leader_input, disturbance);
+        !reason.empty()) {
+      end.status = RunStatus::failed;
+      end.reason = std::move(reason);
+      end.steps = k;
+      break;
+    }
     const auto commands = plugin.before_step(leader, disturbance);
     const Snapshot snapshot{model, plugin.state(), commands, leader_input, listener.events()};
     for (Monitor* m : monitors) {

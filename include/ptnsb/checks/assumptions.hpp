@@ -1,6 +1,7 @@
 #pragma once
 /// The paper's assumptions and parameter bounds, checked against a compiled model before a run.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct Lemma1 {
   bool computed = false;  ///< false when H is singular (Assumption 1 fails) or N is too large
   std::string why_not;    ///< reason when not computed
   Eigen::VectorXd p;      ///< diagonal of P
+  Eigen::VectorXd q_eigenvalues;  ///< eigenvalues of Q, ascending
   double lambda_max_P = 0, lambda_min_Q = 0, lambda_max_Q = 0;
   bool Q_positive_definite = false;
   double alpha_bound_paper = 0;  ///< lambda_max(P)/lambda_max(Q), as printed
@@ -34,16 +36,47 @@ struct Lemma1 {
 /// Dense computation: done for N <= max_followers only.
 Lemma1 compute_lemma1(const Model& model, int max_followers = 2000);
 
-/// Sampled suprema over the run's sample times t0 + k dt (at most `max_samples` of them).
+/// The first sample at which a formula gave NaN or infinity.
+struct NonFiniteSample {
+  std::string key;  ///< scene key of the formula: "leader.input[0]", "followers[2].disturbance[1]"
+  std::string formula;   ///< its text
+  std::string follower;  ///< follower name for a disturbance, empty for the leader input
+  long step = 0;
+  double time = 0, value = 0;
+};
+
+/// Sampled suprema over the run's sample times t0 + k dt (at most `max_samples` of them, so with
+/// more steps than that an isolated bad point can be missed; the run checks every step again).
 struct SampledBounds {
-  double leader_input_x = 0, leader_input_y = 0;  ///< sup |u_L,x|, sup |u_L,y|
-  double leader_speed = 0;                        ///< sup |u_L| (sigma_2)
-  double disturbance = 0;                         ///< sup_i |w_i| (sigma_1)
-  bool finite = true;                             ///< false if a formula gave NaN or infinity
+  double leader_input_x = 0, leader_input_y = 0;   ///< sup |u_L,x|, sup |u_L,y|
+  double leader_speed = 0;                         ///< sup |u_L| (sigma_2)
+  double disturbance = 0;                          ///< sup_i |w_i| (sigma_1)
+  long stride = 1;                                 ///< every stride-th step was sampled
+  long samples = 0;                                ///< sample times evaluated
+  bool finite = true;                              ///< false if a formula gave NaN or infinity
+  std::optional<NonFiniteSample> first_nonfinite;  ///< set when !finite
 };
 SampledBounds sample_bounds(const Model& model, long max_samples = 200000);
 
-/// Every check of the parameters against the paper's assumptions (see docs/checks.md).
+/// The check of a scene with the numbers behind every verdict, for `ptnsb check` (text and
+/// --json) and summary.json.
+struct CheckReport {
+  std::vector<int> unreachable;  ///< followers the leader cannot reach (Assumption 1)
+  Lemma1 lemma1;
+  SampledBounds bounds;
+  double max_rij = 0;                      ///< largest r_i + r_j (0 with one follower)
+  double min_offset_distance = kInfinity;  ///< min_{i != j} |delta_i - delta_j|
+  int offset_pair[2] = {-1, -1};           ///< the followers that achieve it
+  std::vector<int> start_in_zone;          ///< followers starting within R of another
+  double first_step_speed = 0;             ///< estimated largest |u_i + w_i| on the first step
+  double first_step_move = 0;              ///< first_step_speed * dt
+  double max_translation = 0;              ///< Box2D's b2_maxTranslation, m per step
+  std::vector<Finding> findings;
+};
+CheckReport check_scene(const Model& model);
+
+/// Every check of the parameters against the paper's assumptions (see docs/checks.md): the
+/// findings of check_scene().
 std::vector<Finding> check_model(const Model& model);
 
 }  // namespace ptnsb

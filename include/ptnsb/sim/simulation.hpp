@@ -16,7 +16,8 @@ struct RunOptions {
 /// (t0 .. t0 + duration; the last one's commands are not applied). A monitor's non-empty reply
 /// stops the run as failed.
 ///
-/// Per step: u_L(t) and w_i(t) are evaluated; the plug-in reads positions from Box2D and computes
+/// Per step: u_L(t) and w_i(t) are evaluated (a non-finite value stops the run as failed, naming
+/// the step, the leader input or the follower's disturbance, and the formula); the plug-in reads positions from Box2D and computes
 /// every command from that one snapshot; monitors see it; velocities u_i + w_i are set; the world
 /// steps by dt; the leader moves by dt u_L(t).
 RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,

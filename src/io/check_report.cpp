@@ -1,0 +1,167 @@
+#include "ptnsb/io/check_report.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace ptnsb {
+namespace {
+
+// JSON has no infinity or NaN: those become null.
+nlohmann::json number(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+
+nlohmann::json numbers(const Eigen::VectorXd& v) {
+  nlohmann::json out = nlohmann::json::array();
+  for (Eigen::Index k = 0; k < v.size(); ++k) out.push_back(number(v[k]));
+  return out;
+}
+
+nlohmann::json names(const Model& m, const std::vector<int>& indices) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int i : indices) out.push_back(m.followers[i].name);
+  return out;
+}
+
+std::string fmt(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+const char* mark(bool ok) {
+  return ok ? "ok" : "VIOLATED";
+}
+
+}  // namespace
+
+std::string_view verdict(const std::vector<Finding>& findings) {
+  bool warning = false, note = false;
+  for (const Finding& f : findings) {
+    if (f.severity == Severity::error) return "errors";
+    warning = warning || f.severity == Severity::warning;
+    note = note || f.severity == Severity::note;
+  }
+  return warning ? "warnings" : note ? "notes" : "ok";
+}
+
+nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
+  using nlohmann::json;
+  const Parameters& p = m.params;
+  json findings = json::array();
+  for (const Finding& f : r.findings) {
+    findings.push_back(
+        {{"severity", to_string(f.severity)}, {"code", f.code}, {"message", f.message}});
+  }
+  const Lemma1& l = r.lemma1;
+  json lemma1 = {{"computed", l.computed}, {"why_not", l.why_not}, {"alpha", p.alpha}};
+  if (l.computed) {
+    lemma1["P_diagonal"] = numbers(l.p);
+    lemma1["lambda_max_P"] = number(l.lambda_max_P);
+    lemma1["Q_eigenvalues"] = numbers(l.q_eigenvalues);
+    lemma1["lambda_min_Q"] = number(l.lambda_min_Q);
+    lemma1["lambda_max_Q"] = number(l.lambda_max_Q);
+    lemma1["Q_positive_definite"] = l.Q_positive_definite;
+    lemma1["alpha_bound_paper"] = number(l.alpha_bound_paper);
+    lemma1["alpha_bound_usual"] = number(l.alpha_bound_usual);
+  }
+  const SampledBounds& b = r.bounds;
+  json first_nonfinite = nullptr;
+  if (b.first_nonfinite) {
+    const NonFiniteSample& s = *b.first_nonfinite;
+    first_nonfinite = {{"key", s.key},
+                       {"formula", s.formula},
+                       {"follower", s.follower},
+                       {"step", s.step},
+                       {"t", s.time}};
+  }
+  return {
+      {"scene", m.name},
+      {"source", m.source},
+      {"verdict", verdict(r.findings)},
+      {"findings", findings},
+      {"assumption1", {{"holds", r.unreachable.empty()}, {"unreachable", names(m, r.unreachable)}}},
+      {"lemma1", lemma1},
+      {"sampling",
+       {{"samples", b.samples},
+        {"stride", b.stride},
+        {"finite", b.finite},
+        {"first_nonfinite", first_nonfinite}}},
+      {"leader_input",
+       {{"gamma", p.gamma},
+        {"sup_abs_x", number(b.leader_input_x)},
+        {"sup_abs_y", number(b.leader_input_y)},
+        {"sup_norm", number(b.leader_speed)}}},
+      {"disturbance", {{"k_w", p.k_w}, {"sup_norm", number(b.disturbance)}}},
+      {"gains",
+       {{"h", p.h},
+        {"k_io", p.k_io},
+        {"k_if", p.k_if},
+        {"c", p.c},
+        {"c_io", p.c_io},
+        {"c_if", p.c_if}}},
+      {"radii",
+       {{"R", p.R},
+        {"max_rij", number(r.max_rij)},
+        {"min_offset_distance", number(r.min_offset_distance)},
+        {"min_offset_pair",
+         r.offset_pair[0] >= 0
+             ? json::array({m.followers[r.offset_pair[0]].name, m.followers[r.offset_pair[1]].name})
+             : json(nullptr)},
+        {"start_in_zone", names(m, r.start_in_zone)}}},
+      {"box2d",
+       {{"dt", m.dt},
+        {"first_step_speed", number(r.first_step_speed)},
+        {"first_step_move", number(r.first_step_move)},
+        {"max_translation", r.max_translation}}},
+  };
+}
+
+std::string check_report_text(const Model& m, const CheckReport& r) {
+  const Parameters& p = m.params;
+  const Lemma1& l = r.lemma1;
+  const SampledBounds& b = r.bounds;
+  std::ostringstream o;
+  o << "scene '" << m.name << "' (" << m.source << "): " << m.follower_count() << " followers, dt "
+    << fmt(m.dt) << ", " << m.step_count() << " steps\n";
+  o << "  Assumption 1 (leader reaches every follower): "
+    << (r.unreachable.empty() ? "ok" : "VIOLATED") << "\n";
+  if (l.computed) {
+    o << "  Lemma 1: lambda_max(P) = " << fmt(l.lambda_max_P) << ", lambda(Q) in ["
+      << fmt(l.lambda_min_Q) << ", " << fmt(l.lambda_max_Q)
+      << "], Q > 0: " << (l.Q_positive_definite ? "yes" : "NO") << "\n";
+    o << "    alpha = " << fmt(p.alpha)
+      << " vs lambda_max(P)/lambda_max(Q) = " << fmt(l.alpha_bound_paper)
+      << " (paper): " << mark(p.alpha >= l.alpha_bound_paper)
+      << "; vs lambda_max(P)/lambda_min(Q) = " << fmt(l.alpha_bound_usual)
+      << " (usual): " << mark(p.alpha >= l.alpha_bound_usual) << "\n";
+  } else {
+    o << "  Lemma 1: not computed: " << l.why_not << "\n";
+  }
+  o << "  gamma = " << fmt(p.gamma) << " vs sampled sup |u_L,x| = " << fmt(b.leader_input_x)
+    << ", sup |u_L,y| = " << fmt(b.leader_input_y) << ": "
+    << mark(p.gamma >= std::max(b.leader_input_x, b.leader_input_y)) << "\n";
+  o << "  k_w = " << fmt(p.k_w) << " vs sampled sup |w_i| = " << fmt(b.disturbance) << ": "
+    << mark(p.k_w >= b.disturbance) << "\n";
+  o << "  h = " << fmt(p.h) << ", k_io = " << fmt(p.k_io) << ", k_if = " << fmt(p.k_if)
+    << " (each > 1): " << mark(p.h > 1 && p.k_io > 1 && p.k_if > 1) << "; c = " << fmt(p.c)
+    << ", c_io = " << fmt(p.c_io) << ", c_if = " << fmt(p.c_if)
+    << " (each > 0): " << mark(p.c > 0 && p.c_io > 0 && p.c_if > 0) << "\n";
+  o << "  R = " << fmt(p.R) << " vs max r_ij = " << fmt(r.max_rij) << ": "
+    << mark(m.follower_count() < 2 || p.R > r.max_rij)
+    << "; vs min |delta_i - delta_j| = " << fmt(r.min_offset_distance) << ": "
+    << mark(p.R < r.min_offset_distance) << "\n";
+  o << "  first step: ~" << fmt(r.first_step_speed) << " m/s * dt = " << fmt(r.first_step_move)
+    << " m vs Box2D's " << fmt(r.max_translation)
+    << " m per step: " << mark(r.first_step_move <= r.max_translation) << "\n";
+  o << "  sampled " << b.samples << " times (every " << b.stride << " step"
+    << (b.stride > 1 ? "s" : "") << ")\n";
+  for (const Finding& f : r.findings) {
+    o << to_string(f.severity) << ": " << f.message << " [" << f.code << "]\n";
+  }
+  o << "verdict: " << verdict(r.findings) << "\n";
+  return o.str();
+}
+
+}  // namespace ptnsb
