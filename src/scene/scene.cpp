@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -31,11 +32,16 @@ namespace {
 
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Null: return "nothing (null)";
-    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a sequence";
-    case YAML::NodeType::Map: return "a mapping";
-    default: return "nothing";
+    case YAML::NodeType::Null:
+      return "nothing (null)";
+    case YAML::NodeType::Scalar:
+      return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a sequence";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    default:
+      return "nothing";
   }
 }
 
@@ -55,8 +61,8 @@ class Reader {
   explicit Reader(std::string file, std::vector<std::pair<std::string, std::string>> overrides = {})
       : file_(std::move(file)), overrides_(std::move(overrides)) {}
 
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& message,
-                         int extra_columns = 0) const {
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
+                         const std::string& message, int extra_columns = 0) const {
     const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
     for (const auto& [key, text] : overrides_) {
       const bool below = path == key || path.starts_with(key + ".") || path.starts_with(key + "[");
@@ -90,7 +96,8 @@ class Reader {
     }
   }
 
-  YAML::Node required(const YAML::Node& map, const std::string& path, const std::string& key) const {
+  YAML::Node required(const YAML::Node& map, const std::string& path,
+                      const std::string& key) const {
     const YAML::Node value = map[key];
     if (!value.IsDefined()) fail(map, child(path, key), "missing required key '" + key + "'");
     return value;
@@ -145,7 +152,8 @@ class Reader {
     } catch (const ExpressionError& error) {
       // A quoted scalar's text starts one column after its mark.
       const int quote = node.Tag() == "!" ? 1 : 0;
-      fail(node, path, "in formula '" + node.Scalar() + "': " + error.message, quote + error.position);
+      fail(node, path, "in formula '" + node.Scalar() + "': " + error.message,
+           quote + std::clamp(error.position, 0, static_cast<int>(node.Scalar().size())));
     }
   }
 
@@ -186,7 +194,7 @@ void read_parameters(const Reader& r, const YAML::Node& node, Parameters& p) {
     double* value;
     bool positive;
   };
-  const Field fields[] = {{"T", &p.T, true},         {"h", &p.h, true},
+  const Field fields[] = {{"T", &p.T, true},          {"h", &p.h, true},
                           {"alpha", &p.alpha, false}, {"c", &p.c, false},
                           {"gamma", &p.gamma, false}, {"c_io", &p.c_io, false},
                           {"k_io", &p.k_io, false},   {"R", &p.R, true},
@@ -195,8 +203,8 @@ void read_parameters(const Reader& r, const YAML::Node& node, Parameters& p) {
   for (const Field& f : fields) {
     const YAML::Node value = node[f.key];
     if (!value.IsDefined()) continue;
-    *f.value = f.positive ? r.positive(value, child(path, f.key))
-                          : r.number(value, child(path, f.key));
+    *f.value =
+        f.positive ? r.positive(value, child(path, f.key)) : r.number(value, child(path, f.key));
     // Gains may violate the paper's bounds (the check reports it), but a negative gain makes
     // the loop unstable by construction.
     if (!f.positive && *f.value < 0) {
@@ -232,10 +240,11 @@ std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, 
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node entry = node[i];
     const std::string p = item(path, i);
-    r.check_keys(entry, p, {"name", "start", "offset", "radius", "initial_estimate", "disturbance"});
+    r.check_keys(entry, p,
+                 {"name", "start", "offset", "radius", "initial_estimate", "disturbance"});
     Follower f;
-    f.name = entry["name"].IsDefined() ? r.text(entry["name"], child(p, "name"))
-                                       : std::to_string(i + 1);
+    f.name =
+        entry["name"].IsDefined() ? r.text(entry["name"], child(p, "name")) : std::to_string(i + 1);
     if (f.name == kLeaderName) {
       r.fail(entry["name"], child(p, "name"), "the name 'L' is reserved for the leader");
     }
@@ -266,8 +275,9 @@ int follower_by_name(const Reader& r, const Model& m, const YAML::Node& node,
   for (int i = 0; i < m.follower_count(); ++i) {
     if (m.followers[i].name == name) return i;
   }
-  r.fail(node, path, "unknown follower '" + name + "' (followers are named by their 'name', " +
-                         "1-based position by default; the leader is 'L')");
+  r.fail(node, path,
+         "unknown follower '" + name + "' (followers are named by their 'name', " +
+             "1-based position by default; the leader is 'L')");
 }
 
 void read_graph(const Reader& r, const YAML::Node& node, Model& m) {
@@ -304,15 +314,18 @@ void read_graph(const Reader& r, const YAML::Node& node, Model& m) {
         to = r.required(e, ep, "to");
         weight = e["weight"];
       } else {
-        r.fail(e, ep, "expected [sender, receiver], [sender, receiver, weight] or "
-                      "{from, to, weight}, got " + describe(e));
+        r.fail(e, ep,
+               "expected [sender, receiver], [sender, receiver, weight] or "
+               "{from, to, weight}, got " +
+                   describe(e));
       }
       edge.sender = follower_by_name(r, m, from, ep + ".from");
       edge.receiver = follower_by_name(r, m, to, ep + ".to");
       if (edge.receiver == kLeader) {
         r.fail(to, ep + ".to", "the leader receives nothing: expected a follower");
       }
-      if (edge.sender == edge.receiver) r.fail(e, ep, "self-loop: a follower cannot receive itself");
+      if (edge.sender == edge.receiver)
+        r.fail(e, ep, "self-loop: a follower cannot receive itself");
       if (weight.IsDefined()) edge.weight = r.positive(weight, ep + ".weight");
       if (!seen.insert({edge.sender, edge.receiver}).second) r.fail(e, ep, "edge given twice");
       edges.push_back(edge);
@@ -373,8 +386,9 @@ std::string apply_override(YAML::Node& root, const Override& o) {
   for (std::size_t k = 0; k < parts.size(); ++k) {
     path += (k ? "." : "") + parts[k];
     if (chain.back().IsDefined() && !chain.back().IsMap() && !chain.back().IsNull()) {
-      throw SceneError("--set " + o.key + "=" + o.value, 0, 0, path.substr(0, path.rfind('.')),
-                       "cannot set a key inside " + describe(chain.back()) + "; expected a mapping");
+      throw SceneError(
+          "--set " + o.key + "=" + o.value, 0, 0, path.substr(0, path.rfind('.')),
+          "cannot set a key inside " + describe(chain.back()) + "; expected a mapping");
     }
     if (k + 1 < parts.size()) chain.push_back(chain.back()[parts[k]]);
   }
@@ -388,8 +402,17 @@ std::string parser_message(const std::string& msg) {
     return "illegal map value (a ':' where YAML does not expect one: check the indentation, or "
            "quote a value that contains ': ')";
   }
-  if (msg == "end of map not found") return "end of map not found (a '{' without its '}')";
-  if (msg == "end of sequence not found") return "end of sequence not found (a '[' without its ']')";
+  if (msg == "end of map not found") {
+    return "end of map not found (a '{' without its '}', or a key indented differently from the "
+           "keys before it)";
+  }
+  if (msg == "end of sequence not found") {
+    return "end of sequence not found (a '[' without its ']', or a '- ' item indented "
+           "differently from the items before it)";
+  }
+  if (msg == "illegal flow end") {
+    return "illegal flow end (a ']' or '}' that does not match the bracket it closes)";
+  }
   return msg;
 }
 
@@ -446,8 +469,8 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
                      "followers and graph (`ptnsb scene paper` prints a complete one)");
   }
   if (!root.IsMap()) {
-    Reader(source).fail(root, "", "expected a mapping at the top of the scene, got " +
-                                      describe(root));
+    Reader(source).fail(root, "",
+                        "expected a mapping at the top of the scene, got " + describe(root));
   }
   std::vector<std::pair<std::string, std::string>> applied;
   for (const Override& o : overrides) {
@@ -455,8 +478,9 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
   }
   const Reader r(source, applied);
 
-  r.check_keys(root, "", {"name", "description", "time", "parameters", "leader", "disturbance",
-                          "followers", "graph"});
+  r.check_keys(
+      root, "",
+      {"name", "description", "time", "parameters", "leader", "disturbance", "followers", "graph"});
   Model m;
   m.source = source;
   m.name = root["name"].IsDefined() ? r.text(root["name"], "name") : source;

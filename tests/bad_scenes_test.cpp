@@ -1,0 +1,194 @@
+// The table of bad scenes: each hand-editing mistake gives one message with file, line, column and
+// key path (what was wrong, what was expected), `ptnsb run` exits 2 and creates no output.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "ptnsb/scene/scene.hpp"
+#include "test_support.hpp"
+
+namespace ptnsb {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* const kBase = R"(time: {dt: 0.01, duration: 1}
+parameters: {gamma: 1, R: 0.5}
+leader: {input: ["0", "0"]}
+followers:
+  - {name: a, start: [0, 0], offset: [1, 0], radius: 0.1}
+  - {name: b, start: [1, 1], offset: [-1, 0]}
+  - {name: c, start: [2, 2], offset: [0, 1]}
+graph:
+  edges: [[L, a], [a, b], [b, c]]
+)";
+
+/// kBase with the first occurrence of `from` replaced by `to` (must occur).
+std::string edit(const std::string& from, const std::string& to) {
+  std::string yaml = kBase;
+  const auto at = yaml.find(from);
+  if (at == std::string::npos) throw std::logic_error("not in the base scene: " + from);
+  return yaml.replace(at, from.size(), to);
+}
+
+struct BadScene {
+  const char* name;
+  std::string yaml;
+  const char* expected;  ///< SceneError::what() for a file named bad.yaml
+};
+
+std::vector<BadScene> bad_scenes() {
+  return {
+      {"unclosed_bracket", edit("[1, 0], radius", "[1, 0, radius"),
+       "bad.yaml:5:56: illegal flow end (a ']' or '}' that does not match the bracket it closes)"},
+      {"key_misindented", edit("{gamma: 1, R: 0.5}", "\n  gamma: 1\n   R: 0.5"),
+       "bad.yaml:4:5: illegal map value (a ':' where YAML does not expect one: check the "
+       "indentation, or quote a value that contains ': ')"},
+      {"list_item_misindented", edit("  - {name: b", "   - {name: b"),
+       "bad.yaml:6:4: end of sequence not found (a '[' without its ']', or a '- ' item indented "
+       "differently from the items before it)"},
+      {"flow_key_misindented", edit("[\"0\", \"0\"]}", "[\"0\", \"0\"]}\n  start: [0, 0]"),
+       "bad.yaml:4:3: end of map not found (a '{' without its '}', or a key indented differently "
+       "from the keys before it)"},
+      {"tab_indentation", edit("graph:\n  edges", "graph:\n\tedges"),
+       "bad.yaml:9:1: tab character in indentation: YAML indents with spaces only"},
+      {"nul_byte", edit("leader", std::string("le\0ader", 7)),
+       "bad.yaml:3:3: NUL byte: a scene file is UTF-8 text"},
+      {"empty_file", "",
+       "bad.yaml:1:1: the scene is empty; expected a mapping with at least time, leader, followers "
+       "and graph (`ptnsb scene paper` prints a complete one)"},
+      {"top_level_sequence", "- 1\n- 2\n",
+       "bad.yaml:1:1: expected a mapping at the top of the scene, got a sequence"},
+      {"unknown_top_key", std::string(kBase) + "colour: red\n",
+       "bad.yaml:10:1: colour: unknown key; expected one of: name, description, time, parameters, "
+       "leader, disturbance, followers, graph"},
+      {"unknown_parameter", edit("gamma: 1", "gama: 1"),
+       "bad.yaml:2:14: parameters.gama: unknown key; expected one of: T, h, alpha, c, gamma, c_io, "
+       "k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance"},
+      {"unknown_follower_key", edit("offset: [-1, 0]", "ofset: [-1, 0]"),
+       "bad.yaml:6:30: followers[1].ofset: unknown key; expected one of: name, start, offset, "
+       "radius, initial_estimate, disturbance"},
+      {"key_given_twice", edit("gamma: 1", "gamma: 1, gamma: 2"),
+       "bad.yaml:2:24: parameters.gamma: key given twice"},
+      {"dt_not_a_number", edit("dt: 0.01", "dt: fast"),
+       "bad.yaml:1:12: time.dt: expected a number, got 'fast'"},
+      {"offset_scalar", edit("offset: [-1, 0]", "offset: 1"),
+       "bad.yaml:6:38: followers[1].offset: expected a sequence of 2 numbers [x, y], got '1'"},
+      {"offset_three_numbers", edit("offset: [-1, 0]", "offset: [-1, 0, 0]"),
+       "bad.yaml:6:38: followers[1].offset: expected a sequence of 2 numbers [x, y], got a "
+       "sequence"},
+      {"followers_mapping",
+       "time: {dt: 1, duration: 1}\nleader: {input: [\"0\", \"0\"]}\n"
+       "followers: {a: 1}\ngraph: {type: chain}\n",
+       "bad.yaml:3:12: followers: expected a non-empty sequence of followers, got a mapping"},
+      {"followers_empty",
+       "time: {dt: 1, duration: 1}\nleader: {input: [\"0\", \"0\"]}\n"
+       "followers: []\ngraph: {type: chain}\n",
+       "bad.yaml:3:12: followers: expected a non-empty sequence of followers, got a sequence"},
+      {"missing_time", edit("time: {dt: 0.01, duration: 1}\n", ""),
+       "bad.yaml:1:1: time: missing required key 'time'"},
+      {"missing_dt", edit("dt: 0.01, ", ""), "bad.yaml:1:7: time.dt: missing required key 'dt'"},
+      {"missing_start", edit("start: [1, 1], ", ""),
+       "bad.yaml:6:5: followers[1].start: missing required key 'start'"},
+      {"missing_leader_input", edit("{input: [\"0\", \"0\"]}", "{start: [0, 0]}"),
+       "bad.yaml:3:9: leader.input: missing required key 'input'"},
+      {"nan", edit("gamma: 1", "gamma: .nan"),
+       "bad.yaml:2:21: parameters.gamma: expected a finite number, got '.nan'"},
+      {"infinity", edit("[2, 2]", "[2, .inf]"),
+       "bad.yaml:7:26: followers[2].start[1]: expected a finite number, got '.inf'"},
+      {"negative_radius", edit("radius: 0.1", "radius: -0.1"),
+       "bad.yaml:5:54: followers[0].radius: expected a number > 0, got '-0.1'"},
+      {"zero_radius", edit("radius: 0.1", "radius: 0"),
+       "bad.yaml:5:54: followers[0].radius: expected a number > 0, got '0'"},
+      {"zero_dt", edit("dt: 0.01", "dt: 0"),
+       "bad.yaml:1:12: time.dt: expected a number > 0, got '0'"},
+      {"negative_dt", edit("dt: 0.01", "dt: -1e-3"),
+       "bad.yaml:1:12: time.dt: expected a number > 0, got '-1e-3'"},
+      {"too_many_steps", edit("dt: 0.01, duration: 1", "dt: 1e-9, duration: 10"),
+       "bad.yaml:1:12: time.dt: duration / dt exceeds 1e9 steps"},
+      {"zero_R", edit("R: 0.5", "R: 0"),
+       "bad.yaml:2:27: parameters.R: expected a number > 0, got '0'"},
+      {"negative_gain", edit("gamma: 1", "gamma: 1, alpha: -13"),
+       "bad.yaml:2:31: parameters.alpha: expected a number >= 0, got '-13'"},
+      {"bad_sign_mode", edit("gamma: 1", "gamma: 1, sign_mode: smooth"),
+       "bad.yaml:2:35: parameters.sign_mode: expected sign, implicit or boundary_layer, got "
+       "'smooth'"},
+      {"bad_boolean", edit("gamma: 1", "gamma: 1, avoidance: maybe"),
+       "bad.yaml:2:35: parameters.avoidance: expected true or false, got 'maybe'"},
+      {"duplicate_follower", edit("name: c", "name: a"),
+       "bad.yaml:7:12: followers[2].name: duplicate follower name 'a' (also followers[0])"},
+      {"follower_named_L", edit("name: c", "name: L"),
+       "bad.yaml:7:12: followers[2].name: the name 'L' is reserved for the leader"},
+      {"overlapping_starts", edit("[1, 1]", "[0.15, 0]"),
+       "bad.yaml:6:22: followers[1].start: follower 'b' starts overlapping follower 'a': distance "
+       "0.15 <= r_i + r_j = 0.2"},
+      {"edge_unknown_follower", edit("[b, c]", "[b, d]"),
+       "bad.yaml:9:31: graph.edges[2].to: unknown follower 'd' (followers are named by their "
+       "'name', 1-based position by default; the leader is 'L')"},
+      {"self_loop", edit("[a, b]", "[a, a]"),
+       "bad.yaml:9:19: graph.edges[1]: self-loop: a follower cannot receive itself"},
+      {"edge_to_leader", edit("[a, b]", "[a, L]"),
+       "bad.yaml:9:23: graph.edges[1].to: the leader receives nothing: expected a follower"},
+      {"edge_twice", edit("[b, c]", "[a, b]"), "bad.yaml:9:27: graph.edges[2]: edge given twice"},
+      {"edge_bad_weight", edit("[b, c]", "[b, c, 0]"),
+       "bad.yaml:9:34: graph.edges[2].weight: expected a number > 0, got '0'"},
+      {"graph_type_and_edges", edit("graph:\n", "graph:\n  type: chain\n"),
+       "bad.yaml:9:3: graph: expected exactly one of 'type' (chain) or 'edges'"},
+      {"formula_syntax", edit("[\"0\", \"0\"]", "[\"0\", \"sin(t\"]"),
+       "bad.yaml:3:29: leader.input[1]: in formula 'sin(t': Missing parenthesis"},
+      {"formula_unknown_variable", edit("[\"0\", \"0\"]", "[\"x*t\", \"0\"]"),
+       "bad.yaml:3:19: leader.input[0]: in formula 'x*t': unknown name 'x' (a formula may use t, "
+       "i, pi, e and muparser's functions)"},
+      {"formula_not_a_string", edit("[\"0\", \"0\"]", "[[0], \"0\"]"),
+       "bad.yaml:3:18: leader.input[0]: expected a formula of t, got a sequence"},
+  };
+}
+
+std::string error_of(const std::string& yaml) {
+  try {
+    load_scene_text(yaml, "bad.yaml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(BadScenes, TheBaseSceneIsGood) {
+  EXPECT_EQ(error_of(kBase), "no error");
+}
+
+TEST(BadScenes, EachGivesOneMessageWithLineColumnAndKeyPath) {
+  const std::vector<BadScene> table = bad_scenes();
+  EXPECT_GE(table.size(), 30u);
+  for (const BadScene& bad : table) {
+    EXPECT_EQ(error_of(bad.yaml), bad.expected) << bad.name;
+  }
+}
+
+// Through the real program: exit status 2, the message on stderr, and no output directory.
+TEST(BadScenes, RunExitsTwoAndCreatesNoOutputDirectory) {
+  const fs::path dir = fs::temp_directory_path() / ("ptnsb_bad_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const BadScene& bad : bad_scenes()) {
+    std::ofstream(dir / "bad.yaml", std::ios::binary) << bad.yaml;
+    const std::string command =
+        "cd '" + dir.string() + "' && '" PTNSB_BINARY "' run bad.yaml --out out 2> err.txt";
+    const int status = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << bad.name;
+    EXPECT_EQ(WEXITSTATUS(status), 2) << bad.name;
+    EXPECT_FALSE(fs::exists(dir / "out")) << bad.name;
+    std::ifstream err(dir / "err.txt");
+    std::stringstream text;
+    text << err.rdbuf();
+    EXPECT_EQ(text.str(), "ptnsb: " + std::string(bad.expected) + "\n") << bad.name;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ptnsb
