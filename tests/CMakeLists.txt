@@ -7,6 +7,8 @@ add_executable(ptnsb_tests
   graph_test.cpp
   scene_test.cpp
   bad_scenes_test.cpp
+  check_test.cpp
+  faults_test.cpp
   closed_loop_test.cpp
   plugin_test.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)

@@ -24,7 +24,9 @@ TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long e
   }
   static constexpr char kHeader[] =
       "t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict\n";
-  if (std::fputs(kHeader, file_) < 0) error_ = "cannot write " + path.string();
+  if (std::fputs(kHeader, file_) < 0) {
+    error_ = "cannot write " + path.string() + ": " + std::strerror(errno);
+  }
 }
 
 TrajectoryRecorder::~TrajectoryRecorder() {

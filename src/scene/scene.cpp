@@ -372,7 +372,11 @@ std::string apply_override(YAML::Node& root, const Override& o) {
   }
   if (parts.size() == 1) {
     static const std::set<std::string> time_keys = {"t0", "dt", "duration"};
-    parts.insert(parts.begin(), time_keys.count(parts[0]) ? "time" : "parameters");
+    static const std::set<std::string> top_keys = {
+        "name", "description", "time", "parameters", "leader", "disturbance", "followers", "graph"};
+    if (!top_keys.count(parts[0])) {
+      parts.insert(parts.begin(), time_keys.count(parts[0]) ? "time" : "parameters");
+    }
   }
   YAML::Node value;
   try {

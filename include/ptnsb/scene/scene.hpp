@@ -30,8 +30,8 @@ class SceneError : public std::runtime_error {
 };
 
 /// A `--set key=value` override, applied to the YAML tree before it is compiled, so it is checked
-/// exactly like the file. `key` is a dotted path (`parameters.gamma`, `time.dt`) or a bare name of
-/// `parameters` or `time` (`gamma`, `dt`).
+/// exactly like the file. `key` is a dotted path (`parameters.gamma`, `time.dt`), a top-level key
+/// (`disturbance`, `graph`), or a bare name of `parameters` or `time` (`gamma`, `dt`).
 struct Override {
   std::string key;
   std::string value;

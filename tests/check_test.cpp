@@ -1,0 +1,108 @@
+// `check_model`: the verdict on the shipped scenes, and every check shown able to fail.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "ptnsb/checks/assumptions.hpp"
+#include "ptnsb/io/check_report.hpp"
+#include "test_support.hpp"
+
+namespace ptnsb {
+namespace {
+
+std::vector<std::string> codes(const std::vector<Finding>& findings, Severity severity) {
+  std::vector<std::string> out;
+  for (const Finding& f : findings) {
+    if (f.severity == severity) out.push_back(f.code);
+  }
+  return out;
+}
+
+TEST(Check, PaperSceneFlagsGammaOnly) {
+  const CheckReport report = check_scene(testing::scene("paper"));
+  EXPECT_EQ(codes(report.findings, Severity::warning),
+            std::vector<std::string>{"gamma_below_leader_input"});
+  EXPECT_TRUE(codes(report.findings, Severity::error).empty());
+  EXPECT_EQ(verdict(report.findings), "warnings");
+  EXPECT_DOUBLE_EQ(report.bounds.leader_input_x, 5);  // 5 sin(pi t / 3) reaches 5 at t = 1.5
+  EXPECT_DOUBLE_EQ(report.bounds.leader_input_y, 5);  // 5 cos(pi t / 3) at t = 0
+}
+
+TEST(Check, CorrectedSceneIsClean) {
+  const CheckReport report = check_scene(testing::scene("paper-corrected"));
+  EXPECT_TRUE(codes(report.findings, Severity::warning).empty());
+  EXPECT_TRUE(codes(report.findings, Severity::error).empty());
+  // p1 and p2 start exactly R apart (DESIGN.md section 2): a note, not a violation.
+  EXPECT_EQ(codes(report.findings, Severity::note), std::vector<std::string>{"starts_in_zone"});
+}
+
+TEST(Check, Lemma1OfTheChainIsReportedInJson) {
+  const Model m = testing::scene("paper-corrected");
+  const nlohmann::json j = check_report_json(m, check_scene(m));
+  // Chain L -> 1 -> 2 -> 3 -> 4: H^T is upper bidiagonal with 1 on the diagonal, -1 above, so
+  // (H^T)^-1 1 = (4, 3, 2, 1).
+  EXPECT_EQ(j["lemma1"]["P_diagonal"], nlohmann::json({4.0, 3.0, 2.0, 1.0}));
+  EXPECT_EQ(j["lemma1"]["Q_eigenvalues"].size(), 4u);
+  EXPECT_GT(j["lemma1"]["lambda_min_Q"].get<double>(), 0);
+  EXPECT_NEAR(j["lemma1"]["alpha_bound_paper"].get<double>(),
+              4 / j["lemma1"]["lambda_max_Q"].get<double>(), 1e-12);
+  EXPECT_NEAR(j["lemma1"]["alpha_bound_usual"].get<double>(),
+              4 / j["lemma1"]["lambda_min_Q"].get<double>(), 1e-12);
+  EXPECT_EQ(j["leader_input"]["sup_abs_x"], 5.0);
+  EXPECT_EQ(j["leader_input"]["gamma"], 6.0);
+  EXPECT_EQ(j["disturbance"]["sup_norm"], 1.0);
+  EXPECT_EQ(j["verdict"], "notes");
+  EXPECT_EQ(j["assumption1"]["holds"], true);
+}
+
+struct Violation {
+  std::vector<Override> overrides;
+  std::string code;
+  Severity severity;
+};
+
+// Each check fires on a scene made to break it, and only then (the corrected scene is clean).
+TEST(Check, EveryCheckCanFail) {
+  const std::vector<Violation> cases = {
+      {{{"graph.edges", "[[L, \"1\"], [\"1\", \"2\"], [\"4\", \"3\"], [\"3\", \"4\"]]"}},
+       "assumption1_unreachable",
+       Severity::warning},
+      {{{"alpha", "0.3"}}, "alpha_below_paper_bound", Severity::warning},
+      {{{"alpha", "1"}}, "alpha_below_usual_bound", Severity::warning},
+      {{{"alpha", "0"}}, "alpha_not_positive", Severity::warning},
+      {{{"gamma", "4.9"}}, "gamma_below_leader_input", Severity::warning},
+      {{{"k_w", "0.9"}}, "k_w_below_disturbance", Severity::warning},
+      {{{"h", "1"}}, "h_not_above_1", Severity::warning},
+      {{{"k_io", "1"}}, "k_io_not_above_1", Severity::warning},
+      {{{"k_if", "0.5"}}, "k_if_not_above_1", Severity::warning},
+      {{{"c", "0"}}, "c_not_positive", Severity::warning},
+      {{{"c_io", "0"}}, "c_io_not_positive", Severity::warning},
+      {{{"c_if", "0"}}, "c_if_not_positive", Severity::warning},
+      {{{"R", "0.2"}}, "R_not_above_rij", Severity::error},
+      {{{"R", "1.5"}}, "R_not_below_offsets", Severity::warning},
+      {{{"dt", "0.15"}}, "dt_exceeds_box2d_translation", Severity::warning},
+      {{{"disturbance", "[\"sin(t)\", \"1/(t-2)\"]"}}, "formula_not_finite", Severity::error},
+  };
+  for (const Violation& v : cases) {
+    const std::vector<Finding> findings =
+        check_model(testing::scene("paper-corrected", v.overrides));
+    const auto found = std::find_if(findings.begin(), findings.end(),
+                                    [&](const Finding& f) { return f.code == v.code; });
+    ASSERT_NE(found, findings.end()) << v.code;
+    EXPECT_EQ(found->severity, v.severity) << v.code;
+    EXPECT_FALSE(found->message.empty());
+  }
+}
+
+TEST(Check, NonFiniteFormulaIsNamedWithItsTimeAndFollower) {
+  const std::vector<Finding> findings = check_model(
+      testing::scene("paper-corrected", {{"disturbance", "[\"sin(t)\", \"sqrt(2.5-i)\"]"}}));
+  ASSERT_FALSE(findings.empty());
+  EXPECT_EQ(findings[0].code, "formula_not_finite");
+  EXPECT_EQ(findings[0].message,
+            "disturbance[1] 'sqrt(2.5-i)' gives NaN at t = 0 (step 0, follower '3'): expected a "
+            "finite value at every sample time");
+}
+
+}  // namespace
+}  // namespace ptnsb

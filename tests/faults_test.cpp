@@ -1,0 +1,273 @@
+// Faults during a run, through the real program: signals, non-finite values, full disks and
+// unwritable directories. Every output a run leaves must be whole and parseable.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ptnsb/checks/assumptions.hpp"
+#include "ptnsb/io/atomic_file.hpp"
+#include "ptnsb/io/csv_recorder.hpp"
+#include "test_support.hpp"
+
+namespace ptnsb {
+namespace {
+
+namespace fs = std::filesystem;
+using std::chrono::steady_clock;
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// A fresh, empty directory for one test.
+fs::path scratch(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("ptnsb_faults_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+/// The real binary as a child process, stdout and stderr to files in `dir`.
+class Child {
+ public:
+  Child(const fs::path& dir, std::vector<std::string> args) : dir_(dir) {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      if (!std::freopen((dir / "stdout.txt").c_str(), "w", stdout) ||
+          !std::freopen((dir / "stderr.txt").c_str(), "w", stderr)) {
+        ::_exit(127);
+      }
+      std::vector<char*> argv;
+      static std::string binary = PTNSB_BINARY;
+      argv.push_back(binary.data());
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(binary.c_str(), argv.data());
+      ::_exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0 && !waited_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  pid_t pid() const { return pid_; }
+  /// Exit status, or -1 if it did not exit within `timeout`; -2 - signal if killed by a signal.
+  int wait(std::chrono::seconds timeout) {
+    const auto deadline = steady_clock::now() + timeout;
+    while (steady_clock::now() < deadline) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        waited_ = true;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -2 - WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1;
+  }
+  std::string err() const { return read(dir_ / "stderr.txt"); }
+
+ private:
+  fs::path dir_;
+  pid_t pid_ = -1;
+  bool waited_ = false;
+};
+
+/// Rows of a CSV that must end with a newline, each with `fields` fields.
+void expect_whole_csv(const fs::path& path, std::size_t fields, std::size_t min_rows) {
+  const std::string text = read(path);
+  ASSERT_FALSE(text.empty()) << path;
+  EXPECT_EQ(text.back(), '\n') << path << " ends inside a line";
+  std::stringstream lines(text);
+  std::size_t rows = 0;
+  for (std::string line; std::getline(lines, line); ++rows) {
+    const auto commas = static_cast<std::size_t>(std::count(line.begin(), line.end(), ','));
+    ASSERT_EQ(commas + 1, fields) << path << " row " << rows << ": " << line;
+  }
+  EXPECT_GE(rows, min_rows) << path;
+}
+
+nlohmann::json summary_of(const fs::path& out) {
+  return nlohmann::json::parse(read(out / "summary.json"));  // throws if half-written
+}
+
+void interrupt_with(int signal_number, int expected_status) {
+  const fs::path dir = scratch("signal" + std::to_string(signal_number));
+  const fs::path out = dir / "out";
+  Child child(dir, {"run", "paper-corrected", "--duration", "1000", "--out", out.string()});
+  // Wait (on a loaded machine, possibly long) until the run has written some whole steps.
+  const auto deadline = steady_clock::now() + std::chrono::seconds(120);
+  while (steady_clock::now() < deadline) {
+    std::error_code ec;
+    if (fs::file_size(out / "trajectory.csv", ec) > 64 * 1024 && !ec) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(::kill(child.pid(), signal_number), 0);
+  ASSERT_EQ(child.wait(std::chrono::seconds(120)), expected_status) << child.err();
+  expect_whole_csv(out / "trajectory.csv", 11, 10);
+  expect_whole_csv(out / "contacts.csv", 8, 1);
+  const nlohmann::json summary = summary_of(out);
+  EXPECT_EQ(summary["status"], "interrupted");
+  EXPECT_NE(summary["reason"].get<std::string>().find("interrupted by a signal after step"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "summary.json.tmp"));
+  fs::remove_all(dir);
+}
+
+TEST(Faults, SigintLeavesWholeOutputsAndExits130) {
+  interrupt_with(SIGINT, 130);
+}
+TEST(Faults, SigtermLeavesWholeOutputsAndExits143) {
+  interrupt_with(SIGTERM, 143);
+}
+
+// A scene whose follower '3' has a disturbance that is NaN at step 1 only. With 400001 steps the
+// pre-run check samples every 2nd step (it samples at most 200000 times) and cannot see it: the
+// run must catch it and stop, naming the follower, the step and the formula.
+const char* const kNanAtStepOne = R"(time: {dt: 1.0e-3, duration: 400}
+parameters: {gamma: 1}
+leader: {input: ["0", "0"]}
+followers:
+  - {start: [1, 0], offset: [1, 0]}
+  - {start: [-1, 0], offset: [-1, 0]}
+  - {start: [0, -1], offset: [0, -1], disturbance: ["0", "(t > 0.0005 && t < 0.0015) ? sqrt(-1) : 0"]}
+  - {start: [0, 1], offset: [0, 1]}
+graph: {type: chain}
+)";
+
+TEST(Faults, NonFiniteFormulaMissedBySamplingStopsTheRunNamingTheFollower) {
+  const fs::path dir = scratch("nan");
+  std::ofstream(dir / "nan.yaml") << kNanAtStepOne;
+  const Model model = load_scene_file(dir / "nan.yaml");
+  const SampledBounds bounds = sample_bounds(model);
+  ASSERT_EQ(bounds.stride, 2);
+  ASSERT_TRUE(bounds.finite) << "the pre-run check was meant to miss this one";
+
+  const fs::path out = dir / "out";
+  Child child(dir, {"run", (dir / "nan.yaml").string(), "--out", out.string()});
+  ASSERT_EQ(child.wait(std::chrono::seconds(120)), 1) << child.err();
+  const std::string reason =
+      "non-finite disturbance w_y of follower '3' = NaN at step 1 (t = 0.001): formula "
+      "'(t > 0.0005 && t < 0.0015) ? sqrt(-1) : 0'";
+  EXPECT_NE(child.err().find(reason), std::string::npos) << child.err();
+  const nlohmann::json summary = summary_of(out);
+  EXPECT_EQ(summary["status"], "failed");
+  EXPECT_EQ(summary["reason"], reason);
+  expect_whole_csv(out / "trajectory.csv", 11, 1 + 5);  // header and step 0 of L and 4 followers
+  fs::remove_all(dir);
+}
+
+TEST(Faults, NonFiniteLeaderInputStopsTheLibraryRunNamingIt) {
+  const Model model =
+      testing::scene("paper-corrected", {{"leader.input", "[\"5*sin(pi*t/3)\", \"1/(t-0.5)\"]"}});
+  RunEnd end;
+  testing::run_metrics(model, &end);
+  EXPECT_EQ(end.status, RunStatus::failed);
+  EXPECT_EQ(end.steps, 500);
+  EXPECT_EQ(end.reason,
+            "non-finite leader input u_L,y = inf at step 500 (t = 0.5): formula '1/(t-0.5)'");
+}
+
+TEST(Faults, ScenesWithErrorsAreRefusedBeforeTheOutputDirectory) {
+  const fs::path dir = scratch("refused");
+  const fs::path out = dir / "out";
+  Child child(dir, {"run", "paper-corrected", "--set", "disturbance=[\"0\", \"1/(t-1)\"]", "--out",
+                    out.string()});
+  ASSERT_EQ(child.wait(std::chrono::seconds(60)), 2) << child.err();
+  EXPECT_NE(child.err().find("error: disturbance[1] '1/(t-1)' gives inf at t = 1 (step 1000)"),
+            std::string::npos)
+      << child.err();
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+TEST(Faults, StrictRefusesAssumptionViolations) {
+  const fs::path dir = scratch("strict");
+  Child child(dir, {"run", "paper", "--strict", "--out", (dir / "out").string()});
+  ASSERT_EQ(child.wait(std::chrono::seconds(60)), 2) << child.err();
+  EXPECT_NE(child.err().find("--strict"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST(Faults, ExistingOutputIsKeptWithoutForce) {
+  const fs::path dir = scratch("force");
+  fs::create_directories(dir / "out");
+  std::ofstream(dir / "out" / "summary.json") << "precious\n";
+  Child child(dir,
+              {"run", "paper-corrected", "--duration", "0.01", "--out", (dir / "out").string()});
+  ASSERT_EQ(child.wait(std::chrono::seconds(60)), 2) << child.err();
+  EXPECT_NE(child.err().find("pass --force"), std::string::npos);
+  EXPECT_EQ(read(dir / "out" / "summary.json"), "precious\n");
+  Child forced(dir, {"run", "paper-corrected", "--duration", "0.01", "--force", "--out",
+                     (dir / "out").string()});
+  ASSERT_EQ(forced.wait(std::chrono::seconds(60)), 0) << forced.err();
+  EXPECT_EQ(summary_of(dir / "out")["status"], "completed");
+  fs::remove_all(dir);
+}
+
+TEST(Faults, UnwritableOutputDirectoryIsAClearError) {
+  const fs::path dir = scratch("unwritable");
+  // /proc refuses new directories even to root (the tests run as root in CI).
+  Child child(dir, {"run", "paper-corrected", "--duration", "0.01", "--out", "/proc/ptnsb/out"});
+  ASSERT_EQ(child.wait(std::chrono::seconds(60)), 2) << child.err();
+  EXPECT_NE(child.err().find("ptnsb: cannot create output directory /proc/ptnsb/out: "),
+            std::string::npos)
+      << child.err();
+  std::ofstream(dir / "a-file") << "x";
+  Child file(dir, {"run", "paper-corrected", "--out", (dir / "a-file").string()});
+  ASSERT_EQ(file.wait(std::chrono::seconds(60)), 2);
+  EXPECT_NE(file.err().find("exists and is not a directory"), std::string::npos) << file.err();
+  fs::remove_all(dir);
+}
+
+// A full disk: trajectory.csv is a symlink to /dev/full, where every write fails with ENOSPC.
+TEST(Faults, FullDiskFailsTheRunWithAClearMessage) {
+  const fs::path dir = scratch("full");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  fs::create_symlink("/dev/full", out / "trajectory.csv");
+  Child child(dir, {"run", "paper-corrected", "--force", "--out", out.string()});
+  ASSERT_EQ(child.wait(std::chrono::seconds(120)), 1) << child.err();
+  const std::string reason =
+      "cannot write " + (out / "trajectory.csv").string() + ": No space left on device";
+  EXPECT_NE(child.err().find(reason), std::string::npos) << child.err();
+  const nlohmann::json summary = summary_of(out);
+  EXPECT_EQ(summary["status"], "failed");
+  EXPECT_EQ(summary["reason"], reason);
+  fs::remove_all(dir);
+}
+
+TEST(Faults, AtomicWriteOnAFullDiskKeepsThePreviousFile) {
+  const fs::path dir = scratch("atomic");
+  const fs::path path = dir / "summary.json";
+  write_file_atomically(path, "old\n");
+  fs::create_symlink("/dev/full", dir / "summary.json.tmp");
+  try {
+    write_file_atomically(path, std::string(1 << 16, 'x'));
+    ADD_FAILURE() << "writing to /dev/full succeeded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write " + path.string() + ": No space left on device");
+  }
+  EXPECT_EQ(read(path), "old\n");
+  EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "summary.json.tmp")));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ptnsb
