@@ -58,6 +58,10 @@ std::vector<BadScene> bad_scenes() {
        "bad.yaml:9:1: tab character in indentation: YAML indents with spaces only"},
       {"nul_byte", edit("leader", std::string("le\0ader", 7)),
        "bad.yaml:3:3: NUL byte: a scene file is UTF-8 text"},
+      {"deep_nesting", std::string(3000, '[') + std::string(3000, ']') + "\n",
+       "bad.yaml:1:65: nesting deeper than 64 levels of [ ] and { }; a scene nests at most 4"},
+      {"deep_nesting_in_a_value", edit("offset: [1, 0]", "offset: " + std::string(100, '{')),
+       "bad.yaml:5:101: nesting deeper than 64 levels of [ ] and { }; a scene nests at most 4"},
       {"empty_file", "",
        "bad.yaml:1:1: the scene is empty; expected a mapping with at least time, leader, followers "
        "and graph (`ptnsb scene paper` prints a complete one)"},

@@ -1,5 +1,6 @@
 #include "ptnsb/scene/scene.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -421,10 +422,14 @@ std::string parser_message(const std::string& msg) {
 }
 
 // Problems yaml-cpp reports badly or not at all: tabs used for indentation (YAML forbids them;
-// yaml-cpp says "illegal map value" somewhere later) and NUL bytes.
+// yaml-cpp says "illegal map value" somewhere later), NUL bytes, and flow nesting deep enough to
+// reach yaml-cpp's recursion guard (which reports "bad file" at the end of the input).
+constexpr int kMaxFlowDepth = 64;
+
 void check_text(std::string_view text, const std::string& source) {
-  int line = 1, column = 1;
-  bool indentation = true;
+  int line = 1, column = 1, depth = 0;
+  bool indentation = true, comment = false;
+  char quote = 0;
   for (std::size_t k = 0; k < text.size(); ++k) {
     const char c = text[k];
     if (c == '\0') {
@@ -438,9 +443,27 @@ void check_text(std::string_view text, const std::string& source) {
       ++line;
       column = 1;
       indentation = true;
+      comment = false;
       continue;
     }
     if (c != ' ' && c != '\t') indentation = false;
+    if (!comment) {
+      if (quote != 0) {
+        if (c == quote) quote = 0;
+      } else if (c == '"' || c == '\'') {
+        quote = c;
+      } else if (c == '#' && (k == 0 || text[k - 1] == ' ' || text[k - 1] == '\t')) {
+        comment = true;
+      } else if (c == '[' || c == '{') {
+        if (++depth > kMaxFlowDepth) {
+          throw SceneError(source, line, column, "",
+                           "nesting deeper than " + std::to_string(kMaxFlowDepth) +
+                               " levels of [ ] and { }; a scene nests at most 4");
+        }
+      } else if (c == ']' || c == '}') {
+        depth = std::max(0, depth - 1);
+      }
+    }
     ++column;
   }
 }
@@ -461,6 +484,11 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml));
+  } catch (const YAML::DeepRecursion& error) {
+    // yaml-cpp stops at 2000 levels (its guard against stack overflow) and says "bad file".
+    throw SceneError(source, error.mark.line + 1, error.mark.column + 1, "",
+                     "nesting too deep for the YAML parser; a scene nests at most 4 levels of "
+                     "mappings and sequences");
   } catch (const YAML::ParserException& error) {
     throw SceneError(source, error.mark.line + 1, error.mark.column + 1, "",
                      parser_message(error.msg));
