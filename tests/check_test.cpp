@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/io/check_report.hpp"
@@ -102,6 +104,21 @@ TEST(Check, NonFiniteFormulaIsNamedWithItsTimeAndFollower) {
   EXPECT_EQ(findings[0].message,
             "disturbance[1] 'sqrt(2.5-i)' gives NaN at t = 0 (step 0, follower '3'): expected a "
             "finite value at every sample time");
+}
+
+}  // namespace
+}  // namespace ptnsb
+
+namespace ptnsb {
+namespace {
+
+// The README shows `ptnsb check paper`; it must be what the program prints.
+TEST(Check, ReadmeShowsTheRealOutputForThePaperScene) {
+  std::ifstream in(PTNSB_SOURCE_DIR "/README.md");
+  std::stringstream readme;
+  readme << in.rdbuf();
+  const Model m = load_scene("paper");
+  EXPECT_NE(readme.str().find(check_report_text(m, check_scene(m))), std::string::npos);
 }
 
 }  // namespace
