@@ -205,6 +205,20 @@ TEST(Faults, StrictRefusesAssumptionViolations) {
   fs::remove_all(dir);
 }
 
+TEST(Faults, WarningsAreRunAndRecordedInTheSummary) {
+  const fs::path dir = scratch("warnings");
+  Child child(dir, {"run", "paper", "--duration", "0.01", "--out", (dir / "out").string()});
+  ASSERT_EQ(child.wait(std::chrono::seconds(60)), 0) << child.err();
+  EXPECT_NE(child.err().find("ptnsb: warning: gamma = 3 is below"), std::string::npos);
+  const nlohmann::json summary = summary_of(dir / "out");
+  EXPECT_EQ(summary["status"], "completed");
+  ASSERT_EQ(summary["assumption_violations"].size(), 1u);
+  EXPECT_EQ(summary["check"]["verdict"], "warnings");
+  EXPECT_EQ(summary["check"]["leader_input"]["sup_abs_x"], 5.0);
+  EXPECT_EQ(summary["check"]["lemma1"]["P_diagonal"].size(), 4u);
+  fs::remove_all(dir);
+}
+
 TEST(Faults, ExistingOutputIsKeptWithoutForce) {
   const fs::path dir = scratch("force");
   fs::create_directories(dir / "out");

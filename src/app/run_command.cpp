@@ -9,6 +9,7 @@
 #include "progress.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/checks/run_metrics.hpp"
+#include "ptnsb/io/check_report.hpp"
 #include "ptnsb/io/csv_recorder.hpp"
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/scene/scene.hpp"
@@ -22,9 +23,12 @@ namespace {
 std::atomic<bool> g_stop{false};
 std::atomic<int> g_signal{0};
 
+// The first SIGINT/SIGTERM asks the run to stop after its step; the handler then steps aside, so
+// a second one terminates at once (for a step that never ends).
 extern "C" void on_signal(int signal_number) {
   g_signal.store(signal_number);
   g_stop.store(true);
+  std::signal(signal_number, SIG_DFL);
 }
 
 void print_findings(const std::vector<Finding>& findings) {
@@ -51,7 +55,12 @@ int run(const RunCommand& c) {
                  std::string(kDefaultScene).c_str(), std::string(kDefaultScene).c_str());
   }
   const Model model = load(c.scene);
-  const std::vector<Finding> findings = check_model(model);
+  // Signals are caught from here on: one that arrives during the check stops before anything
+  // is written.
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const CheckReport report = check_scene(model);
+  const std::vector<Finding>& findings = report.findings;
   print_findings(findings);
   if (has(findings, Severity::error)) {
     std::fprintf(stderr, "ptnsb: the scene has errors; nothing was run\n");
@@ -61,6 +70,11 @@ int run(const RunCommand& c) {
     std::fprintf(stderr,
                  "ptnsb: --strict: the scene violates the paper's assumptions; nothing was run\n");
     return 2;
+  }
+
+  if (g_stop.load()) {
+    std::fprintf(stderr, "ptnsb: interrupted before the run; nothing was written\n");
+    return 128 + g_signal.load();
   }
 
   const fs::path out = c.out.empty() ? fs::path("runs") / model.name : fs::path(c.out);
@@ -89,8 +103,6 @@ int run(const RunCommand& c) {
   ProgressMonitor progress;
   std::vector<Monitor*> monitors{&metrics, &trajectory, &contacts, &progress};
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   std::fprintf(stderr, "ptnsb: running '%s': %d followers, dt = %g, %ld steps -> %s\n",
                model.name.c_str(), model.follower_count(), model.dt, model.step_count(),
                out.c_str());
@@ -103,7 +115,8 @@ int run(const RunCommand& c) {
       end.reason = error;
     }
   }
-  const nlohmann::json summary = make_summary(model, metrics.metrics(), end, findings);
+  nlohmann::json summary = make_summary(model, metrics.metrics(), end, findings);
+  summary["check"] = check_report_json(model, report);  // the numbers behind the findings
   try {
     write_summary(out / "summary.json", summary);
   } catch (const std::exception& e) {
