@@ -214,7 +214,7 @@ TEST(Faults, WarningsAreRunAndRecordedInTheSummary) {
   EXPECT_EQ(summary["status"], "completed");
   ASSERT_EQ(summary["assumption_violations"].size(), 1u);
   EXPECT_EQ(summary["check"]["verdict"], "warnings");
-  EXPECT_EQ(summary["check"]["leader_input"]["sup_abs_x"], 5.0);
+  EXPECT_EQ(summary["check"]["leader_input"]["sup_abs_y"], 5.0);  // 5 cos(pi t / 3) at t = 0
   EXPECT_EQ(summary["check"]["lemma1"]["P_diagonal"].size(), 4u);
   fs::remove_all(dir);
 }
