@@ -173,6 +173,56 @@ TEST(BadScenes, EachGivesOneMessageWithLineColumnAndKeyPath) {
   }
 }
 
+std::string error_of_load(const std::string& name, std::vector<Override> overrides = {}) {
+  try {
+    load_scene(name, overrides);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(BadScenes, OverridesNameTheOverrideNotAPositionInTheFile) {
+  EXPECT_EQ(error_of_load("paper", {{"gamma", "nan"}}),
+            "--set gamma=nan: parameters.gamma: expected a number, got 'nan'");
+  EXPECT_EQ(error_of_load("paper", {{"time.dt", "-1"}}),
+            "--set time.dt=-1: time.dt: expected a number > 0, got '-1'");
+  EXPECT_EQ(error_of_load("paper", {{"gamm", "6"}}),
+            "--set gamm=6: parameters.gamm: unknown key; expected one of: T, h, alpha, c, gamma, "
+            "c_io, k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance");
+  EXPECT_EQ(error_of_load("paper", {{"foo.bar", "1"}}),
+            "--set foo.bar=1: foo: unknown key; expected one of: name, description, time, "
+            "parameters, leader, disturbance, followers, graph");
+  EXPECT_EQ(error_of_load("paper", {{"name.x", "1"}}),
+            "--set name.x=1: name: cannot set a key inside 'paper'; expected a mapping");
+  EXPECT_EQ(error_of_load("paper", {{"leader.input", "[\"sin(q)\", \"0\"]"}}),
+            "--set leader.input=[\"sin(q)\", \"0\"]: leader.input[0]: in formula 'sin(q)': "
+            "unknown name 'q' (a formula may use t, i, pi, e and muparser's functions)");
+}
+
+TEST(BadScenes, MissingFilesAndDirectoriesAreNamed) {
+  EXPECT_EQ(error_of_load("no/such.yaml"),
+            "no/such.yaml: no such scene file, and not a built-in scene (built-in: paper, "
+            "paper-corrected)");
+  const std::string dir = fs::temp_directory_path().string();
+  EXPECT_EQ(error_of_load(dir), dir + ": is a directory; expected a scene file (.yaml)");
+}
+
+TEST(BadScenes, AByteOrderMarkIsAccepted) {
+  const fs::path path = fs::temp_directory_path() / ("ptnsb_bom_" + std::to_string(::getpid()));
+  std::ofstream(path, std::ios::binary) << "\xEF\xBB\xBF" << kBase;
+  EXPECT_EQ(load_scene_file(path).follower_count(), 3);
+  std::ofstream(path, std::ios::binary) << "\xEF\xBB\xBF" << edit("dt: 0.01", "dt: 0");
+  try {
+    load_scene_file(path);
+    ADD_FAILURE();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.line(), 1);  // the mark does not shift positions
+    EXPECT_EQ(e.column(), 12);
+  }
+  fs::remove(path);
+}
+
 // Through the real program: exit status 2, the message on stderr, and no output directory.
 TEST(BadScenes, RunExitsTwoAndCreatesNoOutputDirectory) {
   const fs::path dir = fs::temp_directory_path() / ("ptnsb_bad_" + std::to_string(::getpid()));
