@@ -84,6 +84,7 @@ TEST(Check, EveryCheckCanFail) {
       {{{"R", "1.5"}}, "R_not_below_offsets", Severity::warning},
       {{{"dt", "0.15"}}, "dt_exceeds_box2d_translation", Severity::warning},
       {{{"disturbance", "[\"sin(t)\", \"1/(t-2)\"]"}}, "formula_not_finite", Severity::error},
+      {{{"leader.start", "[0, 1e300]"}}, "coordinate_too_large", Severity::error},
   };
   for (const Violation& v : cases) {
     const std::vector<Finding> findings =

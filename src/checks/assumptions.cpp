@@ -268,6 +268,29 @@ CheckReport check_scene(const Model& m) {
     }
   }
 
+  // Box2D stores positions as float: beyond 1e6 m its resolution (1/16 m) is coarser than any
+  // body, and beyond FLT_MAX the conversion is undefined behaviour.
+  constexpr double kMaxCoordinate = 1e6;
+  auto too_far = [&](const Vec2& v) { return v.cwiseAbs().maxCoeff() > kMaxCoordinate; };
+  for (int i = 0; i < m.follower_count(); ++i) {
+    const Follower& f = m.followers[i];
+    for (auto [key, v] : {std::pair{"start", f.start},
+                          {"offset", f.offset},
+                          {"initial_estimate", f.initial_estimate}}) {
+      if (!too_far(v)) continue;
+      add(Severity::error, "coordinate_too_large",
+          "followers[" + std::to_string(i) + "]." + key + " = (" + fmt(v.x()) + ", " + fmt(v.y()) +
+              ") of follower '" + f.name + "': expected |x|, |y| <= " + fmt(kMaxCoordinate) +
+              " m (Box2D stores positions as float)");
+    }
+  }
+  if (too_far(m.leader_start)) {
+    add(Severity::error, "coordinate_too_large",
+        "leader.start = (" + fmt(m.leader_start.x()) + ", " + fmt(m.leader_start.y()) +
+            "): expected |x|, |y| <= " + fmt(kMaxCoordinate) +
+            " m (Box2D stores positions as float)");
+  }
+
   // Box2D moves a body at most b2_maxTranslation per step. The first step's speed is about the
   // leader's plus k_w plus the disturbance plus the formation gain times the largest start error.
   double max_start_error = 0;
