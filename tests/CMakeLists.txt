@@ -6,6 +6,9 @@ add_executable(ptnsb_tests
   observer_test.cpp
   graph_test.cpp
   scene_test.cpp
+  bad_scenes_test.cpp
+  check_test.cpp
+  faults_test.cpp
   closed_loop_test.cpp
   plugin_test.cpp
   scale_test.cpp)

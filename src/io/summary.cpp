@@ -71,10 +71,32 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
         {"avoidance", p.prescribed_time(2)},
         {"formation", p.prescribed_time(3)}}},
       {"sign_mode", to_string(p.sign_mode)},
+      {"parameters",
+       {{"t0", p.t0},
+        {"T", p.T},
+        {"h", p.h},
+        {"alpha", p.alpha},
+        {"c", p.c},
+        {"gamma", p.gamma},
+        {"c_io", p.c_io},
+        {"k_io", p.k_io},
+        {"R", p.R},
+        {"k_w", p.k_w},
+        {"c_if", p.c_if},
+        {"k_if", p.k_if},
+        {"sign_mode", to_string(p.sign_mode)},
+        {"boundary_layer", p.boundary_layer},
+        {"avoidance", p.avoidance}}},
       {"wall_seconds", end.wall_seconds},
       {"assumption_violations", violations},
       {"findings", all},
   };
+  // Radii of small scenes, for figures drawn later from the run directory alone.
+  if (model.follower_count() <= kMaxFollowersWithRadii) {
+    json radii = json::array();
+    for (const Follower& f : model.followers) radii.push_back(f.radius);
+    summary["radii"] = radii;
+  }
   return summary;
 }
 

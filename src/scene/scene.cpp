@@ -1,8 +1,12 @@
 #include "ptnsb/scene/scene.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <set>
@@ -30,11 +34,16 @@ namespace {
 
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Null: return "nothing (null)";
-    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a sequence";
-    case YAML::NodeType::Map: return "a mapping";
-    default: return "nothing";
+    case YAML::NodeType::Null:
+      return "nothing (null)";
+    case YAML::NodeType::Scalar:
+      return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a sequence";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    default:
+      return "nothing";
   }
 }
 
@@ -48,12 +57,21 @@ std::string item(const std::string& path, std::size_t index) {
 /// Reads typed values out of a YAML tree, failing with file, line, column and key path.
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  /// `overrides` are the --set overrides already applied to the tree, as (dotted path, "k=v"):
+  /// an error at or below an overridden key, or at a key an override created, names the override
+  /// instead of a position in the file.
+  explicit Reader(std::string file, std::vector<std::pair<std::string, std::string>> overrides = {})
+      : file_(std::move(file)), overrides_(std::move(overrides)) {}
 
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& message,
-                         int extra_columns = 0) const {
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
+                         const std::string& message, int extra_columns = 0) const {
     const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
-    if (mark.line < 0) throw SceneError(file_ + " (or a --set override)", 0, 0, path, message);
+    for (const auto& [key, text] : overrides_) {
+      const bool below = path == key || path.starts_with(key + ".") || path.starts_with(key + "[");
+      const bool created = mark.line < 0 && key.starts_with(path + ".");
+      if (below || created) throw SceneError("--set " + text, 0, 0, path, message);
+    }
+    if (mark.line < 0) throw SceneError(file_, 0, 0, path, message);
     throw SceneError(file_, mark.line + 1, mark.column + 1 + extra_columns, path, message);
   }
 
@@ -64,6 +82,10 @@ class Reader {
   /// Fails on keys outside `allowed` and on repeated keys.
   void check_keys(const YAML::Node& map, const std::string& path,
                   std::initializer_list<std::string_view> allowed) const {
+    check_keys(map, path, std::span<const std::string_view>(allowed.begin(), allowed.size()));
+  }
+  void check_keys(const YAML::Node& map, const std::string& path,
+                  std::span<const std::string_view> allowed) const {
     expect_map(map, path);
     std::set<std::string> seen;
     for (auto it = map.begin(); it != map.end(); ++it) {
@@ -80,7 +102,8 @@ class Reader {
     }
   }
 
-  YAML::Node required(const YAML::Node& map, const std::string& path, const std::string& key) const {
+  YAML::Node required(const YAML::Node& map, const std::string& path,
+                      const std::string& key) const {
     const YAML::Node value = map[key];
     if (!value.IsDefined()) fail(map, child(path, key), "missing required key '" + key + "'");
     return value;
@@ -135,7 +158,8 @@ class Reader {
     } catch (const ExpressionError& error) {
       // A quoted scalar's text starts one column after its mark.
       const int quote = node.Tag() == "!" ? 1 : 0;
-      fail(node, path, "in formula '" + node.Scalar() + "': " + error.message, quote + error.position);
+      fail(node, path, "in formula '" + node.Scalar() + "': " + error.message,
+           quote + std::clamp(error.position, 0, static_cast<int>(node.Scalar().size())));
     }
   }
 
@@ -150,9 +174,13 @@ class Reader {
 
  private:
   std::string file_;
+  std::vector<std::pair<std::string, std::string>> overrides_;
 };
 
 constexpr std::string_view kLeaderName = "L";
+constexpr std::string_view kTopLevelKeys[] = {"name",        "description", "time",
+                                              "parameters",  "leader",      "disturbance",
+                                              "followers",   "graph",       "generate"};
 
 void read_time(const Reader& r, const YAML::Node& node, Model& m) {
   const std::string path = "time";
@@ -175,7 +203,7 @@ void read_parameters(const Reader& r, const YAML::Node& node, Parameters& p) {
     double* value;
     bool positive;
   };
-  const Field fields[] = {{"T", &p.T, true},         {"h", &p.h, true},
+  const Field fields[] = {{"T", &p.T, true},          {"h", &p.h, true},
                           {"alpha", &p.alpha, false}, {"c", &p.c, false},
                           {"gamma", &p.gamma, false}, {"c_io", &p.c_io, false},
                           {"k_io", &p.k_io, false},   {"R", &p.R, true},
@@ -185,8 +213,8 @@ void read_parameters(const Reader& r, const YAML::Node& node, Parameters& p) {
   for (const Field& f : fields) {
     const YAML::Node value = node[f.key];
     if (!value.IsDefined()) continue;
-    *f.value = f.positive ? r.positive(value, child(path, f.key))
-                          : r.number(value, child(path, f.key));
+    *f.value =
+        f.positive ? r.positive(value, child(path, f.key)) : r.number(value, child(path, f.key));
     // Gains may violate the paper's bounds (the check reports it), but a negative gain makes
     // the loop unstable by construction.
     if (!f.positive && *f.value < 0) {
@@ -222,10 +250,11 @@ std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, 
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node entry = node[i];
     const std::string p = item(path, i);
-    r.check_keys(entry, p, {"name", "start", "offset", "radius", "initial_estimate", "disturbance"});
+    r.check_keys(entry, p,
+                 {"name", "start", "offset", "radius", "initial_estimate", "disturbance"});
     Follower f;
-    f.name = entry["name"].IsDefined() ? r.text(entry["name"], child(p, "name"))
-                                       : std::to_string(i + 1);
+    f.name =
+        entry["name"].IsDefined() ? r.text(entry["name"], child(p, "name")) : std::to_string(i + 1);
     if (f.name == kLeaderName) {
       r.fail(entry["name"], child(p, "name"), "the name 'L' is reserved for the leader");
     }
@@ -256,8 +285,9 @@ int follower_by_name(const Reader& r, const Model& m, const YAML::Node& node,
   for (int i = 0; i < m.follower_count(); ++i) {
     if (m.followers[i].name == name) return i;
   }
-  r.fail(node, path, "unknown follower '" + name + "' (followers are named by their 'name', " +
-                         "1-based position by default; the leader is 'L')");
+  r.fail(node, path,
+         "unknown follower '" + name + "' (followers are named by their 'name', " +
+             "1-based position by default; the leader is 'L')");
 }
 
 void read_graph(const Reader& r, const YAML::Node& node, Model& m) {
@@ -294,15 +324,18 @@ void read_graph(const Reader& r, const YAML::Node& node, Model& m) {
         to = r.required(e, ep, "to");
         weight = e["weight"];
       } else {
-        r.fail(e, ep, "expected [sender, receiver], [sender, receiver, weight] or "
-                      "{from, to, weight}, got " + describe(e));
+        r.fail(e, ep,
+               "expected [sender, receiver], [sender, receiver, weight] or "
+               "{from, to, weight}, got " +
+                   describe(e));
       }
       edge.sender = follower_by_name(r, m, from, ep + ".from");
       edge.receiver = follower_by_name(r, m, to, ep + ".to");
       if (edge.receiver == kLeader) {
         r.fail(to, ep + ".to", "the leader receives nothing: expected a follower");
       }
-      if (edge.sender == edge.receiver) r.fail(e, ep, "self-loop: a follower cannot receive itself");
+      if (edge.sender == edge.receiver)
+        r.fail(e, ep, "self-loop: a follower cannot receive itself");
       if (weight.IsDefined()) edge.weight = r.positive(weight, ep + ".weight");
       if (!seen.insert({edge.sender, edge.receiver}).second) r.fail(e, ep, "edge given twice");
       edges.push_back(edge);
@@ -333,13 +366,27 @@ void check_starts(const Reader& r, const Model& m, const std::vector<YAML::Node>
   }
 }
 
-void apply_override(YAML::Node& root, const Override& o) {
+// Applies `o` to the tree and returns the dotted path it set (bare names completed).
+std::string apply_override(YAML::Node& root, const Override& o) {
   std::vector<std::string> parts;
   std::stringstream ss(o.key);
-  for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) {
+      throw SceneError("--set " + o.key + "=" + o.value, 0, 0, o.key,
+                       "empty key component; expected a dotted path such as parameters.gamma");
+    }
+    parts.push_back(part);
+  }
+  if (parts.empty()) {
+    throw SceneError("--set " + o.key + "=" + o.value, 0, 0, o.key, "expected key=value");
+  }
   if (parts.size() == 1) {
     static const std::set<std::string> time_keys = {"t0", "dt", "duration"};
-    parts.insert(parts.begin(), time_keys.count(parts[0]) ? "time" : "parameters");
+    const bool top_level = std::find(std::begin(kTopLevelKeys), std::end(kTopLevelKeys),
+                                     parts[0]) != std::end(kTopLevelKeys);
+    if (!top_level) {
+      parts.insert(parts.begin(), time_keys.count(parts[0]) ? "time" : "parameters");
+    }
   }
   YAML::Node value;
   try {
@@ -349,11 +396,85 @@ void apply_override(YAML::Node& root, const Override& o) {
   }
   // Walk (creating maps) down to the parent, then assign.
   std::vector<YAML::Node> chain{root};
-  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
-    YAML::Node next = chain.back()[parts[k]];
-    chain.push_back(next);
+  std::string path;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    path += (k ? "." : "") + parts[k];
+    if (chain.back().IsDefined() && !chain.back().IsMap() && !chain.back().IsNull()) {
+      throw SceneError(
+          "--set " + o.key + "=" + o.value, 0, 0, path.substr(0, path.rfind('.')),
+          "cannot set a key inside " + describe(chain.back()) + "; expected a mapping");
+    }
+    if (k + 1 < parts.size()) chain.push_back(chain.back()[parts[k]]);
   }
   chain.back()[parts.back()] = value;
+  return path;
+}
+
+// yaml-cpp's messages for the commonest hand-editing slips, made to say what to do.
+std::string parser_message(const std::string& msg) {
+  if (msg == "illegal map value") {
+    return "illegal map value (a ':' where YAML does not expect one: check the indentation, or "
+           "quote a value that contains ': ')";
+  }
+  if (msg == "end of map not found") {
+    return "end of map not found (a '{' without its '}', or a key indented differently from the "
+           "keys before it)";
+  }
+  if (msg == "end of sequence not found") {
+    return "end of sequence not found (a '[' without its ']', or a '- ' item indented "
+           "differently from the items before it)";
+  }
+  if (msg == "illegal flow end") {
+    return "illegal flow end (a ']' or '}' that does not match the bracket it closes)";
+  }
+  return msg;
+}
+
+// Problems yaml-cpp reports badly or not at all: tabs used for indentation (YAML forbids them;
+// yaml-cpp says "illegal map value" somewhere later), NUL bytes, and flow nesting deep enough to
+// reach yaml-cpp's recursion guard (which reports "bad file" at the end of the input).
+constexpr int kMaxFlowDepth = 64;
+
+void check_text(std::string_view text, const std::string& source) {
+  int line = 1, column = 1, depth = 0;
+  bool indentation = true, comment = false;
+  char quote = 0;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (c == '\0') {
+      throw SceneError(source, line, column, "", "NUL byte: a scene file is UTF-8 text");
+    }
+    if (c == '\t' && indentation) {
+      throw SceneError(source, line, column, "",
+                       "tab character in indentation: YAML indents with spaces only");
+    }
+    if (c == '\n') {
+      ++line;
+      column = 1;
+      indentation = true;
+      comment = false;
+      continue;
+    }
+    if (c != ' ' && c != '\t') indentation = false;
+    if (!comment) {
+      if (quote != 0) {
+        if (c == quote) quote = 0;
+      } else if (c == '"' || c == '\'') {
+        quote = c;
+      } else if (c == '#' && (k == 0 || text[k - 1] == ' ' || text[k - 1] == '\t')) {
+        comment = true;
+      } else if (c == '[' || c == '{') {
+        if (++depth > kMaxFlowDepth) {
+          throw SceneError(source, line, column, "",
+                           "nesting deeper than " + std::to_string(kMaxFlowDepth) +
+                               " levels of [ ] and { }; a scene nests at most 4");
+        }
+      } else if (c == ']' || c == '}') {
+        depth = std::max(0, depth - 1);
+      }
+    }
+    ++column;
+  }
 }
 
 }  // namespace
@@ -368,18 +489,37 @@ Override parse_override(std::string_view text) {
 
 Model load_scene_text(std::string_view yaml, const std::string& source,
                       std::span<const Override> overrides) {
+  check_text(yaml, source);
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml));
+  } catch (const YAML::DeepRecursion& error) {
+    // yaml-cpp stops at 2000 levels (its guard against stack overflow) and says "bad file".
+    throw SceneError(source, error.mark.line + 1, error.mark.column + 1, "",
+                     "nesting too deep for the YAML parser; a scene nests at most 4 levels of "
+                     "mappings and sequences");
   } catch (const YAML::ParserException& error) {
-    throw SceneError(source, error.mark.line + 1, error.mark.column + 1, "", error.msg);
+    throw SceneError(source, error.mark.line + 1, error.mark.column + 1, "",
+                     parser_message(error.msg));
+  } catch (const YAML::Exception& error) {
+    throw SceneError(source, 0, 0, "", "not valid YAML: " + error.msg);
   }
-  const Reader r(source);
-  if (!root.IsMap()) r.fail(root, "", "expected a mapping at the top of the scene");
-  for (const Override& o : overrides) apply_override(root, o);
+  if (root.IsNull() || !root.IsDefined()) {
+    throw SceneError(source, 1, 1, "",
+                     "the scene is empty; expected a mapping with at least time, leader, "
+                     "followers and graph (`ptnsb scene paper` prints a complete one)");
+  }
+  if (!root.IsMap()) {
+    Reader(source).fail(root, "",
+                        "expected a mapping at the top of the scene, got " + describe(root));
+  }
+  std::vector<std::pair<std::string, std::string>> applied;
+  for (const Override& o : overrides) {
+    applied.emplace_back(apply_override(root, o), o.key + "=" + o.value);
+  }
+  const Reader r(source, applied);
 
-  r.check_keys(root, "", {"name", "description", "time", "parameters", "leader", "disturbance",
-                          "followers", "graph", "generate"});
+  r.check_keys(root, "", kTopLevelKeys);
   Model m;
   m.source = source;
   m.name = root["name"].IsDefined() ? r.text(root["name"], "name") : source;
@@ -410,17 +550,30 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
 }
 
 Model load_scene_file(const std::filesystem::path& path, std::span<const Override> overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw SceneError(path.string(), 0, 0, "", "is a directory; expected a scene file (.yaml)");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(path.string(), 0, 0, "", "cannot open the scene file");
+  if (!in) {
+    throw SceneError(path.string(), 0, 0, "",
+                     std::string("cannot open the scene file: ") + std::strerror(errno));
+  }
   std::ostringstream text;
   text << in.rdbuf();
-  return load_scene_text(text.str(), path.string(), overrides);
+  if (in.bad()) {
+    throw SceneError(path.string(), 0, 0, "",
+                     std::string("cannot read the scene file: ") + std::strerror(errno));
+  }
+  std::string content = text.str();
+  // A UTF-8 byte-order mark, as some editors write: YAML allows it, and positions stay right.
+  if (content.starts_with("\xEF\xBB\xBF")) content.erase(0, 3);
+  return load_scene_text(content, path.string(), overrides);
 }
 
 Model load_scene(const std::string& name_or_path, std::span<const Override> overrides) {
-  if (std::filesystem::is_regular_file(name_or_path)) {
-    return load_scene_file(name_or_path, overrides);
-  }
+  std::error_code ec;
+  if (std::filesystem::exists(name_or_path, ec)) return load_scene_file(name_or_path, overrides);
   std::string name = name_or_path;
   if (name.size() > 5 && name.ends_with(".yaml")) name.resize(name.size() - 5);
   std::string known;

@@ -9,6 +9,9 @@
 
 namespace ptnsb {
 
+/// Scenes up to this size list every follower's radius in the summary ("radii").
+inline constexpr int kMaxFollowersWithRadii = 1000;
+
 /// The summary as JSON. Fields that a run did not reach (e.g. the error at t0 + 3T of a run
 /// stopped earlier) are null.
 nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const RunEnd& end,

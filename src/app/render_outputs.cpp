@@ -1,0 +1,159 @@
+#include "render_outputs.hpp"
+
+#include <stdexcept>
+
+#include "ptnsb/io/summary.hpp"
+
+#if PTNSB_HAVE_RENDER
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+#include "ptnsb/render/external_program.hpp"
+#include "ptnsb/render/figures.hpp"
+#include "ptnsb/render/frame_recorder.hpp"
+#include "ptnsb/render/render_error.hpp"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace ptnsb::app {
+
+#if PTNSB_HAVE_RENDER
+namespace {
+
+// The leader's path over the run, integrated as the run does (p_L += dt u_L(t)), with at most
+// ~4000 samples: the fitted camera must contain it.
+std::vector<Vec2> sample_leader_path(const Model& model) {
+  const long steps = model.step_count();
+  const long stride = std::max(1L, steps / 4000);
+  std::vector<Vec2> path;
+  Vec2 leader = model.leader_start;
+  path.push_back(leader);
+  for (long k = 0; k < steps; k += stride) {
+    const double t = model.time_at(k);
+    const long span = std::min(stride, steps - k);
+    leader += static_cast<double>(span) * model.dt *
+              Vec2((*model.leader_input.x)(t), (*model.leader_input.y)(t));
+    path.push_back(leader);
+  }
+  return path;
+}
+
+bool decide(Output wanted, bool small_enough, bool tool_found, const std::string& what,
+            const std::string& tool, const std::string& package, int followers,
+            std::vector<std::string>& notes) {
+  if (wanted == Output::off) return false;
+  if (!tool_found) {
+    if (wanted == Output::on) {
+      throw std::invalid_argument(what + " needs the program '" + tool +
+                                  "', which is not on PATH; install the Debian package '" +
+                                  package + "'");
+    }
+    notes.push_back("no " + what + ": '" + tool + "' is not installed (Debian package '" +
+                    package + "')");
+    return false;
+  }
+  if (wanted == Output::automatic && !small_enough) {
+    notes.push_back("no " + what + " by default for " + std::to_string(followers) +
+                    " followers (more than " + std::to_string(kMaxFollowersToDraw) +
+                    "); ask for it with --" + (what == "video" ? "video" : "figures"));
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+RenderPlan plan_render(const RunCommand& c, const Model& model, bool have_trajectory) {
+  RenderPlan plan;
+  const bool small = model.follower_count() <= kMaxFollowersToDraw;
+  plan.video = decide(c.video, small, !render::find_program("ffmpeg").empty(), "video", "ffmpeg",
+                      "ffmpeg", model.follower_count(), plan.notes);
+  plan.frames = c.frames;
+  Output figures = c.figures;
+  if (!have_trajectory && figures != Output::off) {
+    if (figures == Output::on) {
+      throw std::invalid_argument("--figures needs trajectory.csv: drop --no-trajectory");
+    }
+    figures = Output::off;
+  }
+  plan.figures = decide(figures, small, !render::find_program("gnuplot").empty(), "figures",
+                        "gnuplot", "gnuplot-nox", model.follower_count(), plan.notes);
+  if (plan.video || plan.frames) {
+    render::RenderOptions o;
+    o.out_dir = ".";  // the real one is made only after every check has passed
+    o.video = plan.video;
+    o.png = plan.frames;
+    o.width = c.width;
+    o.height = c.height;
+    o.fps = c.fps;
+    if (c.camera != "fit" && c.camera != "follow") {
+      throw std::invalid_argument("--camera: expected fit or follow, got '" + c.camera + "'");
+    }
+    try {
+      render::validate(o);
+    } catch (const render::RenderError& e) {
+      throw std::invalid_argument(e.what());
+    }
+  }
+  return plan;
+}
+
+std::unique_ptr<Monitor> make_frame_recorder(const RunCommand& c, const Model& model,
+                                             const fs::path& out, const RenderPlan& plan) {
+  if (!plan.video && !plan.frames) return nullptr;
+  render::RenderOptions o;
+  o.out_dir = out;
+  o.video = plan.video;
+  o.png = plan.frames;
+  o.width = c.width;
+  o.height = c.height;
+  o.fps = c.fps;
+  o.camera = c.camera == "follow" ? render::CameraMode::follow : render::CameraMode::fit;
+  o.leader_path = sample_leader_path(model);
+  return std::make_unique<render::FrameRecorder>(model, std::move(o));
+}
+
+std::string frame_recorder_error(const Monitor* recorder) {
+  const auto* frames = dynamic_cast<const render::FrameRecorder*>(recorder);
+  return frames != nullptr ? frames->error() : std::string();
+}
+
+std::string make_run_figures(const fs::path& out) {
+  try {
+    std::ifstream in(out / "summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    const nlohmann::json& p = summary.at("parameters");
+    render::FigureOptions options;
+    options.t0 = p.at("t0").get<double>();
+    options.T = p.at("T").get<double>();
+    options.R = p.at("R").get<double>();
+    if (summary.contains("radii")) options.radii = summary.at("radii").get<std::vector<double>>();
+    render::make_figures(out, options);
+    return {};
+  } catch (const std::exception& e) {
+    return std::string("figures: ") + e.what();
+  }
+}
+
+#else  // built without the renderer (-DPTNSB_BUILD_RENDER=OFF)
+
+RenderPlan plan_render(const RunCommand& c, const Model&, bool) {
+  if (c.video == Output::on || c.figures == Output::on || c.frames) {
+    throw std::invalid_argument("this ptnsb was built without the renderer (PTNSB_BUILD_RENDER)");
+  }
+  return {};
+}
+std::unique_ptr<Monitor> make_frame_recorder(const RunCommand&, const Model&, const fs::path&,
+                                             const RenderPlan&) {
+  return nullptr;
+}
+std::string frame_recorder_error(const Monitor*) { return {}; }
+std::string make_run_figures(const fs::path&) {
+  return "figures: this ptnsb was built without the renderer (PTNSB_BUILD_RENDER)";
+}
+
+#endif
+
+}  // namespace ptnsb::app

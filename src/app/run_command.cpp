@@ -1,0 +1,226 @@
+// `ptnsb run`: check, run, record; every output stays valid however the run ends.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <optional>
+#include <stdexcept>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "commands.hpp"
+#include "progress.hpp"
+#include "render_outputs.hpp"
+#include "ptnsb/checks/assumptions.hpp"
+#include "ptnsb/checks/run_metrics.hpp"
+#include "ptnsb/io/check_report.hpp"
+#include "ptnsb/io/csv_recorder.hpp"
+#include "ptnsb/io/summary.hpp"
+#include "ptnsb/scene/scene.hpp"
+#include "ptnsb/sim/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ptnsb::app {
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+
+// The first SIGINT/SIGTERM asks the run to stop after its step; the handler then steps aside, so
+// a second one terminates at once (for a step that never ends).
+extern "C" void on_signal(int signal_number) {
+  g_signal.store(signal_number);
+  g_stop.store(true);
+  std::signal(signal_number, SIG_DFL);
+}
+
+void print_findings(const std::vector<Finding>& findings) {
+  for (const Finding& f : findings) {
+    std::fprintf(stderr, "ptnsb: %s: %s\n", std::string(to_string(f.severity)).c_str(),
+                 f.message.c_str());
+  }
+}
+
+bool has(const std::vector<Finding>& findings, Severity severity) {
+  for (const Finding& f : findings) {
+    if (f.severity == severity) return true;
+  }
+  return false;
+}
+
+// A summary number for the terminal: 4 significant digits, or why there is none.
+std::string brief(const nlohmann::json& value) {
+  if (!value.is_number()) return "(not reached)";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value.get<double>());
+  return text;
+}
+
+// Rows of trajectory.csv above which --every is chosen automatically (about 100 MB of CSV).
+constexpr double kAutoTrajectoryRows = 1e6;
+
+// The --every to record with; 0 records no trajectory. Says on stderr when it decimates by itself.
+long trajectory_every(const Model& model, long requested, bool none) {
+  if (none) return 0;
+  if (requested > 0) return requested;
+  const double rows = static_cast<double>(model.follower_count() + 1) *
+                      static_cast<double>(model.step_count() + 1);
+  const auto every = static_cast<long>(std::ceil(rows / kAutoTrajectoryRows));
+  if (every > 1) {
+    std::fprintf(stderr,
+                 "ptnsb: %d followers x %ld samples: trajectory.csv records one step in %ld "
+                 "(choose with --every K, or --no-trajectory)\n",
+                 model.follower_count(), model.step_count() + 1, every);
+  }
+  return std::max(1L, every);
+}
+
+}  // namespace
+
+int run(const RunCommand& c) {
+  if (c.scene.scene.empty()) {
+    std::fprintf(stderr,
+                 "ptnsb: no scene given: running the built-in '%s' (Sec. IV of the paper with "
+                 "gamma = 6); `ptnsb scene %s` prints it\n",
+                 std::string(kDefaultScene).c_str(), std::string(kDefaultScene).c_str());
+  }
+  const Model model = load(c.scene);
+  // Signals are caught from here on: one that arrives during the check stops before anything
+  // is written.
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const CheckReport report = check_scene(model);
+  const std::vector<Finding>& findings = report.findings;
+  print_findings(findings);
+  if (has(findings, Severity::error)) {
+    std::fprintf(stderr, "ptnsb: the scene has errors; nothing was run\n");
+    return 2;
+  }
+  if (c.strict && has(findings, Severity::warning)) {
+    std::fprintf(stderr,
+                 "ptnsb: --strict: the scene violates the paper's assumptions; nothing was run\n");
+    return 2;
+  }
+
+  if (g_stop.load()) {
+    std::fprintf(stderr, "ptnsb: interrupted before the run; nothing was written\n");
+    return 128 + g_signal.load();
+  }
+
+  const long every = trajectory_every(model, c.every, c.no_trajectory);
+  RenderPlan plan;
+  try {
+    plan = plan_render(c, model, every > 0);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "ptnsb: %s; nothing was run\n", e.what());
+    return 2;
+  }
+  for (const std::string& note : plan.notes) std::fprintf(stderr, "ptnsb: note: %s\n", note.c_str());
+
+  const fs::path out = c.out.empty() ? fs::path("runs") / model.name : fs::path(c.out);
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+    std::fprintf(stderr, "ptnsb: --out %s exists and is not a directory\n", out.c_str());
+    return 2;
+  }
+  if (fs::is_directory(out, ec) && !fs::is_empty(out, ec) && !c.force) {
+    std::fprintf(stderr,
+                 "ptnsb: output directory %s is not empty; pass --force to overwrite its files, or "
+                 "choose another --out\n",
+                 out.c_str());
+    return 2;
+  }
+  fs::create_directories(out, ec);
+  if (ec) {
+    std::fprintf(stderr, "ptnsb: cannot create output directory %s: %s\n", out.c_str(),
+                 ec.message().c_str());
+    return 2;
+  }
+
+  MetricsMonitor metrics;
+  std::optional<TrajectoryRecorder> trajectory;
+  if (every > 0) trajectory.emplace(out / "trajectory.csv", every);
+  ContactsRecorder contacts(out / "contacts.csv");
+  ProgressMonitor progress;
+  std::vector<Monitor*> monitors{&metrics, &contacts, &progress};
+  if (trajectory) monitors.push_back(&*trajectory);
+  std::unique_ptr<Monitor> frames;
+  try {
+    frames = make_frame_recorder(c, model, out, plan);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ptnsb: cannot start the video/frame recorder: %s\n", e.what());
+    return 1;
+  }
+  if (frames) monitors.push_back(frames.get());
+
+  std::fprintf(stderr, "ptnsb: running '%s': %d followers, dt = %g, %ld steps -> %s\n",
+               model.name.c_str(), model.follower_count(), model.dt, model.step_count(),
+               out.c_str());
+  RunOptions options;
+  options.stop_requested = &g_stop;
+  options.threads = c.threads;
+  RunEnd end = run_simulation(model, monitors, options);
+  for (const std::string& error : {trajectory ? trajectory->error() : std::string(),
+                                   contacts.error(), frame_recorder_error(frames.get())}) {
+    if (!error.empty() && end.status == RunStatus::completed) {
+      end.status = RunStatus::failed;
+      end.reason = error;
+    }
+  }
+  nlohmann::json summary = make_summary(model, metrics.metrics(), end, findings);
+  summary["check"] = check_report_json(model, report);  // the numbers behind the findings
+  try {
+    write_summary(out / "summary.json", summary);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ptnsb: %s\n", e.what());
+    return 1;
+  }
+
+  const RunMetrics& m = metrics.metrics();
+  std::fprintf(stderr, "ptnsb: %s after %ld steps in %.2f s%s%s\n",
+               summary["status"].get<std::string>().c_str(), end.steps, end.wall_seconds,
+               end.reason.empty() ? "" : ": ", end.reason.c_str());
+  std::fprintf(stderr,
+               "  contacts %ld, min distance %.4g (clearance %.4g), formation error at t0+3T %s, "
+               "max after %s, max |u| %.4g\n",
+               m.contacts, m.min_distance, m.min_clearance,
+               brief(summary["formation_error_at_prescribed_time"]).c_str(),
+               brief(summary["max_formation_error_after_prescribed_time"]).c_str(),
+               m.max_input_norm);
+  if (end.clipped_steps > 0) {
+    std::fprintf(stderr,
+                 "ptnsb: warning: in %ld steps a commanded move exceeded Box2D's 2 m per step "
+                 "(largest %.3g m) and was clipped; reduce dt\n",
+                 end.clipped_steps, end.max_step_displacement);
+  }
+  std::string written = trajectory ? "trajectory.csv, contacts.csv, summary.json"
+                                   : "contacts.csv, summary.json";
+  if (plan.video) written += ", video.mp4";
+  if (plan.frames) written += ", frames/";
+  if (plan.figures && !trajectory->error().empty()) {
+    std::fprintf(stderr, "ptnsb: no figures: trajectory.csv could not be written\n");
+  } else if (plan.figures) {
+    // After the summary: the figures read it, and a figure failure loses no other output.
+    const std::string error = make_run_figures(out);
+    if (error.empty()) {
+      written += ", figures/";
+    } else {
+      std::fprintf(stderr, "ptnsb: %s\n", error.c_str());
+      if (end.status == RunStatus::completed) end.status = RunStatus::failed;
+    }
+  }
+  std::fprintf(stderr, "  outputs in %s: %s\n", out.c_str(), written.c_str());
+  switch (end.status) {
+    case RunStatus::completed:
+      return 0;
+    case RunStatus::failed:
+      return 1;
+    case RunStatus::interrupted:
+      return 128 + g_signal.load();
+  }
+  return 1;
+}
+
+}  // namespace ptnsb::app
