@@ -1,5 +1,8 @@
-# Libraries, one per folder; each links only what it needs, so the dependency direction is
-# enforced by the build: model <- controller <- {scene, checks} <- plant <- sim <- io <- app.
+# Libraries, one per folder, each linking only what it needs: model <- controller <- {scene,
+# checks}; controller <- plant (the only one that sees Box2D) <- sim; checks <- io; all <- app.
+# The renderer (render/) links the model only. Headers share include/ptnsb/<folder>/, so the
+# direction is kept by the includes, not enforced by the compiler; model/ holds the types every
+# layer shares (model, state, command, contact event, snapshot, monitor interface).
 
 add_library(ptnsb_model STATIC
   model/expression.cpp model/graph.cpp model/model.cpp model/parameters.cpp)
@@ -38,7 +41,7 @@ add_library(ptnsb_scene STATIC scene/scene.cpp scene/procedural.cpp
 target_link_libraries(ptnsb_scene PUBLIC ptnsb_model PRIVATE ptnsb_controller yaml-cpp ptnsb_warnings)
 
 add_library(ptnsb_checks STATIC checks/assumptions.cpp checks/run_metrics.cpp)
-target_link_libraries(ptnsb_checks PUBLIC ptnsb_controller PRIVATE box2d::box2d ptnsb_warnings)
+target_link_libraries(ptnsb_checks PUBLIC ptnsb_controller PRIVATE ptnsb_warnings)
 
 add_library(ptnsb_plant STATIC
   plant/box2d_plant.cpp plant/contact_listener.cpp plant/formation_plugin.cpp)

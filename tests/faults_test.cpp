@@ -250,6 +250,22 @@ TEST(Faults, UnwritableOutputDirectoryIsAClearError) {
   fs::remove_all(dir);
 }
 
+TEST(Faults, AFigureFailureIsRecordedInTheSummary) {
+  const fs::path dir = scratch("figures");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "figures") << "a file where the figures directory should be\n";
+  Child child(dir, {"run", "paper-corrected", "--duration", "0.2", "--force", "--no-video",
+                    "--figures", "--out", out.string()});
+  ASSERT_EQ(child.wait(std::chrono::seconds(120)), 1) << child.err();
+  const nlohmann::json summary = summary_of(out);
+  EXPECT_EQ(summary["status"], "failed");
+  EXPECT_EQ(summary["reason"].get<std::string>().rfind("figures: ", 0), 0u) << summary["reason"];
+  EXPECT_EQ(summary["figures_error"], summary["reason"]);
+  EXPECT_GT(fs::file_size(out / "trajectory.csv"), 100u);  // the other outputs are kept
+  fs::remove_all(dir);
+}
+
 // A full disk: trajectory.csv is a symlink to /dev/full, where every write fails with ENOSPC.
 TEST(Faults, FullDiskFailsTheRunWithAClearMessage) {
   const fs::path dir = scratch("full");

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ptnsb/plant/contact_listener.hpp"
 #include "ptnsb/plant/formation_plugin.hpp"
 
 namespace ptnsb {
@@ -68,6 +69,71 @@ TEST(Plugin, SetsTheBodyVelocityToTheCommand) {
   const auto commands = plugin.before_step(Vec2(0, 0), std::vector<Vec2>{Vec2(0.5, 0)});
   EXPECT_LT(commands[0].input.x(), 0);  // towards the target at the origin
   EXPECT_NEAR(b->GetLinearVelocity().x, commands[0].input.x() + 0.5, 1e-5);
+}
+
+}  // namespace
+}  // namespace ptnsb
+
+namespace ptnsb {
+namespace {
+
+b2Body* circle_body(b2World& world, float x, float y) {
+  b2BodyDef def;
+  def.type = b2_dynamicBody;
+  def.position.Set(x, y);
+  b2Body* body = world.CreateBody(&def);
+  b2CircleShape circle;
+  circle.m_radius = 0.1f;
+  body->CreateFixture(&circle, 1.0f);
+  return body;
+}
+
+TEST(Plugin, LeavesTheUsersBodyDataAloneAndContactsAreStillAttributed) {
+  b2World world(b2Vec2(0, 0));
+  b2Body* a = circle_body(world, -0.5f, 0);
+  b2Body* b = circle_body(world, 0.5f, 0);
+  b2Body* wall = circle_body(world, 5, 5);  // the user's own body, not a follower
+  int user_a = 0, user_b = 0;
+  a->GetUserData().pointer = reinterpret_cast<uintptr_t>(&user_a);
+  b->GetUserData().pointer = reinterpret_cast<uintptr_t>(&user_b);
+  FormationDef def;
+  def.bodies = {a, b};
+  def.offsets = {{0, 0}, {0.05, 0}};  // overlapping targets: with (6) off they must collide
+  def.edges = {{kLeader, 0}, {kLeader, 1}};
+  def.params.avoidance = false;
+  def.dt = 1e-3;
+  FormationPlugin plugin(def);
+  ContactListener listener(def.bodies);
+  world.SetContactListener(&listener);
+  for (int k = 0; k < 2000; ++k) {
+    plugin.before_step(Vec2(0, 0));
+    world.Step(static_cast<float>(def.dt), 8, 3);
+  }
+  EXPECT_EQ(a->GetUserData().pointer, reinterpret_cast<uintptr_t>(&user_a));
+  EXPECT_EQ(b->GetUserData().pointer, reinterpret_cast<uintptr_t>(&user_b));
+  EXPECT_EQ(wall->GetUserData().pointer, 0u);
+  ASSERT_FALSE(listener.events().empty());
+  for (const ContactEvent& e : listener.events()) {
+    EXPECT_EQ(e.a, 0);
+    EXPECT_EQ(e.b, 1);
+  }
+}
+
+TEST(Controller, ANonFinitePositionLeavesTheOtherCommandsFinite) {
+  b2World world(b2Vec2(0, 0));
+  FormationDef def;
+  def.bodies = {circle_body(world, 0, 0), circle_body(world, 1, 0), circle_body(world, 0, 1)};
+  def.offsets = {{0, 0}, {1, 0}, {0, 1}};
+  def.edges = {{kLeader, 0}, {0, 1}, {1, 2}};
+  FormationPlugin plugin(def);
+  State state = plugin.state();
+  state.position[1] = Vec2(std::nan(""), 0);
+  ControllerWorkspace workspace;
+  std::vector<FollowerCommand> commands(3);
+  compute_commands(plugin.model(), state, workspace, commands);  // ASan: no out-of-bounds read
+  EXPECT_TRUE(commands[0].input.allFinite());
+  EXPECT_TRUE(commands[2].input.allFinite());
+  EXPECT_EQ(commands[1].nearest, -1);
 }
 
 }  // namespace

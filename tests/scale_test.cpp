@@ -80,6 +80,8 @@ TEST(ThreadPool, CoversEveryIndexOnceWithAStaticSplit) {
       }
       for (std::int64_t i = 0; i < n; ++i) EXPECT_EQ(hits[i].load(), 3) << threads << " " << n;
     }
+    // n = 5000 was handed to the workers (3 repeats) whenever there are workers.
+    EXPECT_EQ(pool.dispatches(), threads > 1 ? 3u : 0u) << threads;
   }
 }
 
@@ -101,8 +103,11 @@ struct TrajectoryCopy : Monitor {
 };
 
 TEST(Threads, OneAndTwoThreadsGiveIdenticalTrajectories) {
-  // 1k followers over the first 1.5 s: dense starts, so avoidance and the latch are exercised.
-  const Model model = testing::scene("swarm-1k", {{"time.duration", "1.5"}});
+  // 2048 followers (the pool runs inline below 512 per thread) over the first 1.5 s: dense starts,
+  // so avoidance and the latch are exercised.
+  const Model model = testing::scene(
+      "swarm-1k", {{"time.duration", "1.5"}, {"generate.followers.count", "2048"}});
+  ASSERT_EQ(model.follower_count(), 2048);
   std::vector<double> runs[2];
   for (int threads : {1, 2}) {
     TrajectoryCopy copy;

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <unistd.h>
 
-#include "ptnsb/sim/monitor.hpp"
+#include "ptnsb/model/monitor.hpp"
 
 namespace ptnsb {
 

@@ -208,7 +208,18 @@ int run(const RunCommand& c) {
       written += ", figures/";
     } else {
       std::fprintf(stderr, "ptnsb: %s\n", error.c_str());
-      if (end.status == RunStatus::completed) end.status = RunStatus::failed;
+      // The summary said "completed": say in it what failed, so scripts do not see success.
+      if (end.status == RunStatus::completed) {
+        end.status = RunStatus::failed;
+        summary["status"] = "failed";
+        summary["reason"] = error;
+      }
+      summary["figures_error"] = error;
+      try {
+        write_summary(out / "summary.json", summary);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "ptnsb: %s\n", e.what());
+      }
     }
   }
   std::fprintf(stderr, "  outputs in %s: %s\n", out.c_str(), written.c_str());

@@ -1,6 +1,5 @@
 #include "ptnsb/checks/assumptions.hpp"
 
-#include <box2d/b2_common.h>
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -291,7 +290,7 @@ CheckReport check_scene(const Model& m) {
             " m (Box2D stores positions as float)");
   }
 
-  // Box2D moves a body at most b2_maxTranslation per step. The first step's speed is about the
+  // Box2D moves a body at most kMaxTranslationPerStep (b2_maxTranslation) per step. The first step's speed is about the
   // leader's plus k_w plus the disturbance plus the formation gain times the largest start error.
   double max_start_error = 0;
   for (const Follower& f : m.followers) {
@@ -302,11 +301,11 @@ CheckReport check_scene(const Model& m) {
       bounds.leader_speed + p.k_w * std::sqrt(2.0) + bounds.disturbance + g0 * max_start_error;
   report.first_step_speed = speed;
   report.first_step_move = speed * m.dt;
-  report.max_translation = b2_maxTranslation;
-  if (speed * m.dt > b2_maxTranslation) {
+  report.max_translation = kMaxTranslationPerStep;
+  if (speed * m.dt > kMaxTranslationPerStep) {
     add(Severity::warning, "dt_exceeds_box2d_translation",
         "dt = " + fmt(m.dt) + " times the estimated first-step speed " + fmt(speed) +
-            " m/s exceeds Box2D's limit of " + fmt(b2_maxTranslation) +
+            " m/s exceeds Box2D's limit of " + fmt(kMaxTranslationPerStep) +
             " m per step: Box2D would clip the motion; reduce dt");
   }
   return report;

@@ -34,8 +34,10 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
 
   // (6): collision avoidance against the nearest other follower p*_i.
   AvoidanceVelocity avoidance;
-  if (model.follower_count() > 1) {
-    const NeighbourGrid::Nearest nearest = grid.nearest(i);
+  const NeighbourGrid::Nearest nearest =
+      model.follower_count() > 1 ? grid.nearest(i) : NeighbourGrid::Nearest{};
+  // No neighbour: N = 1, or positions that are not finite (the run's check reports those).
+  if (nearest.index >= 0) {
     cmd.nearest = nearest.index;
     cmd.nearest_distance = nearest.distance;
     const int j = nearest.index;
@@ -46,6 +48,7 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
     const double r_ij = model.followers[i].radius + model.followers[j].radius;
     avoidance = avoidance_velocity(p, nearest.distance, direction, r_ij, gains.avoidance, dt);
     cmd.conflict = avoidance.conflict;
+    // The controller's own overlap bookkeeping, also when (6) is switched off.
     cmd.contact = nearest.distance <= r_ij;
   }
 

@@ -29,7 +29,6 @@ std::vector<b2Body*> create_follower_bodies(b2World& world, const Model& model,
     fixture.friction = static_cast<float>(def.friction);
     fixture.restitution = static_cast<float>(def.restitution);
     body->CreateFixture(&fixture);
-    set_follower_index(body, i);
     bodies.push_back(body);
   }
   return bodies;

@@ -8,19 +8,20 @@
 
 namespace ptnsb {
 
-int follower_index(const b2Body* body) {
-  const auto tag = const_cast<b2Body*>(body)->GetUserData().pointer;
-  return tag == 0 ? -1 : static_cast<int>(tag - 1);
+ContactListener::ContactListener(const std::vector<b2Body*>& followers) {
+  index_.reserve(followers.size());
+  for (std::size_t i = 0; i < followers.size(); ++i) index_[followers[i]] = static_cast<int>(i);
 }
 
-void set_follower_index(b2Body* body, int index) {
-  body->GetUserData().pointer = static_cast<uintptr_t>(index) + 1;
+int ContactListener::index_of(const b2Body* body) const {
+  const auto found = index_.find(body);
+  return found == index_.end() ? -1 : found->second;
 }
 
 void ContactListener::BeginContact(b2Contact* contact) {
   if (!contact->IsTouching()) return;
-  int a = follower_index(contact->GetFixtureA()->GetBody());
-  int b = follower_index(contact->GetFixtureB()->GetBody());
+  int a = index_of(contact->GetFixtureA()->GetBody());
+  int b = index_of(contact->GetFixtureB()->GetBody());
   if (a < 0 || b < 0) return;
   if (a > b) std::swap(a, b);
   b2WorldManifold manifold;

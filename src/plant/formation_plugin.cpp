@@ -9,6 +9,10 @@
 #include "ptnsb/plant/contact_listener.hpp"
 
 namespace ptnsb {
+
+static_assert(kMaxTranslationPerStep == b2_maxTranslation,
+              "kMaxTranslationPerStep must state Box2D's b2_maxTranslation");
+
 namespace {
 
 double circle_radius(const b2Body* body, std::size_t i) {
@@ -79,9 +83,6 @@ FormationPlugin::FormationPlugin(Model model, std::vector<b2Body*> bodies, int t
   if (static_cast<int>(bodies_.size()) != model_.follower_count()) {
     throw std::invalid_argument("FormationPlugin: expected one body per follower");
   }
-  for (std::size_t i = 0; i < bodies_.size(); ++i) {
-    if (follower_index(bodies_[i]) < 0) set_follower_index(bodies_[i], static_cast<int>(i));
-  }
   state_ = State::initial(model_);
   commands_.resize(bodies_.size());
 }
@@ -114,7 +115,7 @@ std::span<const FollowerCommand> FormationPlugin::before_step(
     if (!extra_velocity.empty()) v += extra_velocity[i];
     const double displacement = v.norm() * model_.dt;
     max_step_displacement_ = std::max(max_step_displacement_, displacement);
-    if (displacement > b2_maxTranslation) clipped = true;
+    if (displacement > kMaxTranslationPerStep) clipped = true;
     bodies_[i]->SetLinearVelocity(b2Vec2(static_cast<float>(v.x()), static_cast<float>(v.y())));
   }
   if (clipped) ++clipped_steps_;

@@ -71,7 +71,7 @@ RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
                       const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   Box2DPlant plant(model);
-  ContactListener listener;
+  ContactListener listener(plant.bodies());
   plant.world().SetContactListener(&listener);
   FormationPlugin plugin(model, plant.bodies(), options.threads);
 

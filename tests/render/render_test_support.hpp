@@ -19,7 +19,7 @@
 #include "ptnsb/model/state.hpp"
 #include "ptnsb/render/frame_recorder.hpp"
 #include "ptnsb/render/palette.hpp"
-#include "ptnsb/sim/snapshot.hpp"
+#include "ptnsb/model/snapshot.hpp"
 
 namespace ptnsb::render::testing {
 

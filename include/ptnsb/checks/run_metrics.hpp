@@ -2,7 +2,7 @@
 /// Measures what Theorem 1 promises, step by step, and stops the run at the first non-finite value.
 #include <optional>
 
-#include "ptnsb/sim/monitor.hpp"
+#include "ptnsb/model/monitor.hpp"
 
 namespace ptnsb {
 

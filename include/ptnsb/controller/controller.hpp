@@ -5,20 +5,12 @@
 #include <vector>
 
 #include "ptnsb/controller/neighbours.hpp"
+#include "ptnsb/model/command.hpp"
 #include "ptnsb/controller/thread_pool.hpp"
 #include "ptnsb/model/state.hpp"
 
 namespace ptnsb {
 
-/// What the controller decides for one follower at one step.
-struct FollowerCommand {
-  Vec2 input{0, 0};          ///< u_i of (8)
-  Vec2 next_estimate{0, 0};  ///< phat_i at t + dt, the observer (5)
-  int nearest = -1;          ///< p*_i: nearest other follower (-1 if N = 1)
-  double nearest_distance = kInfinity;  ///< |p_i - p*_i|
-  bool conflict = false;     ///< J_io != 0 (d <= R): sets the latch, psi switches to mu_3
-  bool contact = false;      ///< the controller saw d <= r_i + r_j (Box2D's listener is the check)
-};
 
 /// Scratch memory reused across steps (the neighbour grid) and the threads the per-follower loop
 /// runs on. Holds no state of the run: the commands depend only on the model and the state, and are

@@ -23,6 +23,8 @@ class ThreadPool {
   ThreadPool& operator=(const ThreadPool&) = delete;
 
   int threads() const { return count_; }
+  /// Calls of parallel_for that were handed to the workers (not run inline because n was small).
+  std::uint64_t dispatches() const { return generation_; }
 
   /// Calls fn(begin, end) for each block of [0, n); not reentrant.
   void parallel_for(std::int64_t n, const std::function<void(std::int64_t, std::int64_t)>& fn);

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "ptnsb/sim/monitor.hpp"
+#include "ptnsb/model/monitor.hpp"
 
 namespace ptnsb {
 

@@ -12,6 +12,11 @@ using Mat2 = Eigen::Matrix2d;
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
+/// Box2D 2.4's b2_maxTranslation: the largest move of a body in one step, in metres; Box2D clips
+/// larger moves silently. Stated here so the checks need not depend on Box2D; the plant
+/// static_asserts that it matches.
+inline constexpr double kMaxTranslationPerStep = 2.0;
+
 /// Index of the leader where a follower index is expected (edges, contacts): followers are 0..N-1.
 inline constexpr int kLeader = -1;
 

@@ -19,7 +19,7 @@ struct PlantDef {
 };
 
 /// Creates one dynamic body per follower in `world`: a circle fixture of radius r_i at p_i(t0),
-/// fixed rotation, no damping, tagged with its follower index. Returns them in follower order.
+/// fixed rotation, no damping; user data left untouched. Returns them in follower order.
 std::vector<b2Body*> create_follower_bodies(b2World& world, const Model& model,
                                             const PlantDef& def = {});
 

@@ -1,18 +1,22 @@
 #pragma once
 /// Box2D's own contact reports: the collision check that does not trust the controller.
+#include <box2d/b2_body.h>
 #include <box2d/b2_world_callbacks.h>
 
+#include <unordered_map>
 #include <vector>
 
-#include "ptnsb/checks/contact_event.hpp"
+#include "ptnsb/model/contact_event.hpp"
 
 namespace ptnsb {
 
 /// Records every contact that begins touching between two follower bodies (BeginContact with
-/// IsTouching). Bodies are recognised by the follower index stored in their user data (index + 1 in
-/// b2BodyUserData::pointer); contacts with other bodies of a user's world are ignored.
+/// IsTouching). Followers are recognised by a map from body to index, so the bodies' user data
+/// stays the user's; contacts with other bodies of a user's world are ignored.
 class ContactListener : public b2ContactListener {
  public:
+  /// `followers[i]` is follower i.
+  explicit ContactListener(const std::vector<b2Body*>& followers);
   /// Step and time (end of the step) stamped on contacts that begin during the next World::Step.
   void set_step(long step, double time_after_step) {
     step_ = step;
@@ -23,14 +27,11 @@ class ContactListener : public b2ContactListener {
   const std::vector<ContactEvent>& events() const { return events_; }
 
  private:
+  int index_of(const b2Body* body) const;
   long step_ = 0;
   double time_ = 0;
+  std::unordered_map<const b2Body*, int> index_;
   std::vector<ContactEvent> events_;
 };
-
-/// Follower index stored in a body's user data, or -1 for a body that is not a follower.
-int follower_index(const class b2Body* body);
-/// Marks `body` as follower `index` for the contact listener and the plugin.
-void set_follower_index(class b2Body* body, int index);
 
 }  // namespace ptnsb

@@ -7,7 +7,7 @@
 #include "ptnsb/render/camera.hpp"
 #include "ptnsb/render/frame.hpp"
 #include "ptnsb/render/render_options.hpp"
-#include "ptnsb/sim/monitor.hpp"
+#include "ptnsb/model/monitor.hpp"
 
 namespace ptnsb::render {
 

@@ -3,7 +3,7 @@
 #include <atomic>
 #include <span>
 
-#include "ptnsb/sim/monitor.hpp"
+#include "ptnsb/model/monitor.hpp"
 
 namespace ptnsb {
 

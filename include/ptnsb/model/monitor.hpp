@@ -2,7 +2,7 @@
 /// Per-step monitors, as Drake's: they read each snapshot and may ask the run to stop.
 #include <string>
 
-#include "ptnsb/sim/snapshot.hpp"
+#include "ptnsb/model/snapshot.hpp"
 
 namespace ptnsb {
 
