@@ -58,6 +58,6 @@ endif()
 if(PTNSB_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
-if(PTNSB_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
-  add_subdirectory(bench)
+if(PTNSB_BUILD_BENCH)
+  add_subdirectory(tests/bench)  # benchmark programs (not tests): see README "Scaling", "Rendering"
 endif()

@@ -7,7 +7,7 @@
 # gamma = 1 >= sup |u_L,k| = 0.5 and k_w = 0.2 >= sup |w_i| = 0.1, as the paper asks.
 # alpha = 300 meets Lemma 1's bound lambda_max(P)/lambda_min(Q) for the 1k scene (282); the check
 # computes it only for N <= 2000, and the bound grows with N for a 4-ary tree (831 at N = 2000),
-# so for 10k and 100k alpha is below it: the observer's implicit step is stable for any alpha.
+# so for 10k and 100k alpha is below it: the observer's exact (exponential) step is stable for any alpha.
 name: swarm-100k
 time: {t0: 0, dt: 5.0e-3, duration: 4}
 parameters:

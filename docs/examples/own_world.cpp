@@ -1,6 +1,7 @@
 // Attach the ptnsb controller to circle bodies in a Box2D world you already own.
 #include <box2d/box2d.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "ptnsb/plant/formation_plugin.hpp"

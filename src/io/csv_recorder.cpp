@@ -18,7 +18,7 @@ void append_number(std::string& out, double value) {
 
 TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long every)
     : path_(path), every_(std::max(1L, every)) {
-  file_ = std::fopen(path.c_str(), "wb");
+  file_ = std::fopen(path.c_str(), "wbe");  // e: not inherited by ffmpeg or gnuplot
   if (file_ == nullptr) {
     throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
   }

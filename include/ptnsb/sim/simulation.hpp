@@ -20,9 +20,10 @@ struct RunOptions {
 /// stops the run as failed.
 ///
 /// Per step: u_L(t) and w_i(t) are evaluated (a non-finite value stops the run as failed, naming
-/// the step, the leader input or the follower's disturbance, and the formula); the plug-in reads positions from Box2D and computes
-/// every command from that one snapshot; monitors see it; velocities u_i + w_i are set; the world
-/// steps by dt; the leader moves by dt u_L(t).
+/// the step, the leader input or the follower's disturbance, and the formula); the plug-in reads
+/// positions from Box2D, computes every command from that one snapshot and sets the velocities
+/// u_i + w_i; monitors see the snapshot (and may stop the run before the step); the world steps by
+/// dt; the leader moves by dt u_L(t) (zero-order hold).
 RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
                          const RunOptions& options = {});
 
