@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ptnsb/render/external_program.hpp"
+#include "ptnsb/render/video_encoder.hpp"
 #include "render_test_support.hpp"
 
 namespace ptnsb::render {
@@ -66,6 +67,43 @@ TEST(Video, Mp4HasTheExpectedFramesRateAndDuration) {
   EXPECT_EQ(stream["r_frame_rate"], "30/1");
   EXPECT_EQ(std::stol(stream["nb_read_frames"].get<std::string>()), 61);  // 2 s * 30 + 1
   EXPECT_NEAR(std::stod(info["format"]["duration"].get<std::string>()), 61.0 / 30.0, 0.02);
+}
+
+TEST(Video, ColoursSurviveTheConversionToYuv) {
+  // Four solid quadrants; decoded back to RGB, each must be its colour within x264's loss.
+  ASSERT_FALSE(find_program("ffmpeg").empty()) << "install the Debian package 'ffmpeg'";
+  const std::filesystem::path dir = testing::fresh_directory("video_colours");
+  const int w = 64, h = 48;
+  const std::uint8_t colours[4][3] = {{230, 40, 30}, {20, 200, 60}, {30, 60, 220}, {250, 250, 240}};
+  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(w) * h * 4);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t* c = colours[(y >= h / 2) * 2 + (x >= w / 2)];
+      std::uint8_t* p = &rgba[(static_cast<std::size_t>(y) * w + x) * 4];
+      p[0] = c[0], p[1] = c[1], p[2] = c[2], p[3] = 255;
+    }
+  }
+  {
+    VideoEncoder encoder({dir / "colours.mp4", w, h, 30, "ultrafast", 10});
+    for (int k = 0; k < 5; ++k) encoder.write(rgba.data());
+    encoder.finish();
+  }
+  const std::string command = find_program("ffmpeg").string() + " -v error -i '" +
+                              (dir / "colours.mp4").string() +
+                              "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3);
+  const std::size_t got = std::fread(rgb.data(), 1, rgb.size(), pipe);
+  ASSERT_EQ(pclose(pipe), 0);
+  ASSERT_EQ(got, rgb.size());
+  for (int q = 0; q < 4; ++q) {
+    const int x = (q % 2) * w / 2 + w / 4, y = (q / 2) * h / 2 + h / 4;  // quadrant centres
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(rgb[(static_cast<std::size_t>(y) * w + x) * 3 + c], colours[q][c], 8)
+          << "quadrant " << q << " channel " << c;
+    }
+  }
 }
 
 TEST(Video, OddSizesArePaddedToEven) {

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "ptnsb/render/external_program.hpp"
 
@@ -17,8 +18,9 @@ struct VideoSettings {
   int crf = 23;
 };
 
-/// Runs `ffmpeg -f rawvideo -pix_fmt rgba -s WxH -r fps -i - -c:v libx264 -pix_fmt yuv420p
-/// -movflags +faststart -f mp4 FILE.tmp` (odd sizes are padded to even, as yuv420p needs).
+/// Converts each RGBA frame to yuv420p (BT.601, limited range; odd sizes padded to even with
+/// black) and pipes it to `ffmpeg -f rawvideo -pix_fmt yuv420p -s WxH -r fps -i - -c:v libx264
+/// -movflags +faststart -f mp4 FILE.tmp`.
 /// finish() closes the pipe, checks ffmpeg's exit status and renames FILE.tmp to FILE; on any
 /// failure the .tmp is removed and an earlier FILE is left untouched. ffmpeg's messages go to
 /// FILE.log (removed on success).
@@ -34,6 +36,10 @@ class VideoEncoder {
   long frames_written() const { return frames_; }
 
  private:
+  int even_width() const { return settings_.width + (settings_.width & 1); }
+  int even_height() const { return settings_.height + (settings_.height & 1); }
+  void convert(const std::uint8_t* rgba);
+  std::vector<std::uint8_t> yuv_;
   VideoSettings settings_;
   std::filesystem::path temporary_, log_;
   std::unique_ptr<ChildProcess> ffmpeg_;
