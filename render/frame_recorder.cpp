@@ -87,8 +87,7 @@ void FrameRecorder::take(const Snapshot& snapshot) {
   double max_error = 0;
   const auto& followers = snapshot.model.followers;
   for (std::size_t i = 0; i < followers.size() && i < state.position.size(); ++i)
-    max_error = std::max(max_error,
-                         (state.position[i] - state.leader_position - followers[i].offset).norm());
+    max_error = std::max(max_error, formation_error(snapshot.model, state, static_cast<int>(i)));
   request.state.max_formation_error = max_error;
   request.state.contact_count = static_cast<long>(snapshot.contacts.size());
   for (std::size_t c = contacts_sent_; c < snapshot.contacts.size(); ++c)

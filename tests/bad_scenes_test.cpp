@@ -152,14 +152,7 @@ std::vector<BadScene> bad_scenes() {
   };
 }
 
-std::string error_of(const std::string& yaml) {
-  try {
-    load_scene_text(yaml, "bad.yaml");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+std::string error_of(const std::string& yaml) { return testing::scene_error_of(yaml); }
 
 TEST(BadScenes, TheBaseSceneIsGood) {
   EXPECT_EQ(error_of(kBase), "no error");

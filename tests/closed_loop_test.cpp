@@ -101,13 +101,6 @@ TEST(CollisionCheck, BoxTwoDReportsContactsWhenAvoidanceIsOff) {
   EXPECT_GT(on.min_distance, 0.2);
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(Program, SameSceneTwiceGivesIdenticalTrajectories) {
   const std::string base = ::testing::TempDir() + "/ptnsb_determinism_";
   for (const char* run : {"a", "b"}) {
@@ -115,9 +108,9 @@ TEST(Program, SameSceneTwiceGivesIdenticalTrajectories) {
                                 base + run + " 2>/dev/null";
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
   }
-  const std::string a = read_file(base + "a/trajectory.csv");
+  const std::string a = testing::read_file(base + "a/trajectory.csv");
   EXPECT_GT(a.size(), 10000u);
-  EXPECT_EQ(a, read_file(base + "b/trajectory.csv"));
+  EXPECT_EQ(a, testing::read_file(base + "b/trajectory.csv"));
   EXPECT_EQ(a.substr(0, a.find('\n')),
             "t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict");
 }

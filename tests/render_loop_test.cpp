@@ -15,13 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Runs the scene into `dir`, optionally with PNG frames and video; returns the summary without
 // its measurements of the machine (wall-clock time and peak memory, which rendering does change).
 nlohmann::json run_into(const Model& model, const fs::path& dir, bool render) {
@@ -57,8 +50,8 @@ TEST(Rendering, DoesNotChangeTheSimulation) {
   const nlohmann::json plain = run_into(model, base / "plain", false);
   const nlohmann::json rendered = run_into(model, base / "rendered", true);
   EXPECT_EQ(plain.dump(), rendered.dump());
-  EXPECT_EQ(read_file(base / "plain" / "trajectory.csv"),
-            read_file(base / "rendered" / "trajectory.csv"));
+  EXPECT_EQ(testing::read_file(base / "plain" / "trajectory.csv"),
+            testing::read_file(base / "rendered" / "trajectory.csv"));
   long pngs = 0;
   for (const auto& entry : fs::directory_iterator(base / "rendered" / "frames")) {
     pngs += entry.path().extension() == ".png";

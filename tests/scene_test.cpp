@@ -54,14 +54,7 @@ TEST(Scenes, OverridesAreCheckedLikeTheFile) {
   EXPECT_THROW(parse_override("gamma"), SceneError);
 }
 
-std::string error_of(const std::string& yaml) {
-  try {
-    load_scene_text(yaml, "bad.yaml");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+std::string error_of(const std::string& yaml) { return testing::scene_error_of(yaml); }
 
 const char* const kMinimal = R"(time: {dt: 0.01, duration: 1}
 leader: {input: ["0", "0"]}

@@ -1,5 +1,8 @@
 #pragma once
 // Shared helpers for the tests: scenes as YAML text, runs through the library API.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "ptnsb/checks/run_metrics.hpp"
@@ -21,6 +24,24 @@ inline RunMetrics run_metrics(const Model& model, RunEnd* end = nullptr) {
   const RunEnd e = run_simulation(model, monitors);
   if (end != nullptr) *end = e;
   return metrics.metrics();
+}
+
+/// The whole content of a file ("" if it cannot be read).
+inline std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The SceneError message a scene gives (source "bad.yaml"), or "no error".
+inline std::string scene_error_of(const std::string& yaml) {
+  try {
+    load_scene_text(yaml, "bad.yaml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "no error";
 }
 
 }  // namespace ptnsb::testing

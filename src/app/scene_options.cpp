@@ -2,16 +2,17 @@
 #include <string>
 
 #include "commands.hpp"
+#include "ptnsb/io/csv_recorder.hpp"
 #include "ptnsb/scene/scene.hpp"
 
 namespace ptnsb::app {
 namespace {
 
-// Shortest round-trip decimal: std::to_string would print 1e-7 as "0.000000".
+// Shortest round-trip decimal (the CSV's): std::to_string would print 1e-7 as "0.000000".
 std::string exact(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
+  std::string text;
+  append_number(text, value);
+  return text;
 }
 
 }  // namespace

@@ -96,9 +96,7 @@ SampledBounds sample_bounds(const Model& model, long max_samples) {
   };
   // Followers with their own disturbance, or a scene-wide one that depends on i, are sampled per
   // follower; the budget is shared so a swarm does not take minutes.
-  bool per_follower =
-      model.disturbance.x->depends_on_follower() || model.disturbance.y->depends_on_follower();
-  for (const Follower& f : model.followers) per_follower = per_follower || f.disturbance.x;
+  const bool per_follower = model.disturbance_per_follower();
   const long follower_stride =
       per_follower ? std::max(1L, static_cast<long>(n) * ((steps + 1) / stride) / max_samples) : 1;
   std::string key;
@@ -114,7 +112,7 @@ SampledBounds sample_bounds(const Model& model, long max_samples) {
     for (long i = (k / stride) % follower_stride; i < count; i += follower_stride) {
       const Follower& f = model.followers[i];
       const bool own = static_cast<bool>(f.disturbance.x);
-      const VectorExpression& w = own ? f.disturbance : model.disturbance;
+      const VectorExpression& w = model.disturbance_of(static_cast<int>(i));
       const double number = static_cast<double>(i + 1);
       const double wx = (*w.x)(t, number), wy = (*w.y)(t, number);
       double unused = 0;

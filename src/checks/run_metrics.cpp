@@ -6,10 +6,6 @@
 #include "ptnsb/controller/scale.hpp"
 
 namespace ptnsb {
-double formation_error(const Model& model, const State& state, int i) {
-  return (state.position[i] - state.leader_position - model.followers[i].offset).norm();
-}
-
 std::string MetricsMonitor::on_step(const Snapshot& s) {
   const Model& model = s.model;
   const State& state = s.state;

@@ -15,6 +15,14 @@ double Model::max_radius() const {
   return r;
 }
 
+bool Model::disturbance_per_follower() const {
+  if (disturbance.x->depends_on_follower() || disturbance.y->depends_on_follower()) return true;
+  for (const Follower& f : followers) {
+    if (f.disturbance.x) return true;
+  }
+  return false;
+}
+
 State State::initial(const Model& model) {
   State s;
   s.step = 0;

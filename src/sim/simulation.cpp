@@ -1,5 +1,6 @@
 #include "ptnsb/sim/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -14,20 +15,15 @@ namespace {
 
 // w_i(t) for every follower; formulas that do not use i are evaluated once.
 void evaluate_disturbance(const Model& model, double t, std::vector<Vec2>& out) {
-  const VectorExpression& shared = model.disturbance;
-  const bool shared_per_follower =
-      shared.x->depends_on_follower() || shared.y->depends_on_follower();
-  const Vec2 common = shared_per_follower ? Vec2::Zero() : Vec2((*shared.x)(t), (*shared.y)(t));
+  if (!model.disturbance_per_follower()) {
+    const Vec2 common((*model.disturbance.x)(t), (*model.disturbance.y)(t));
+    std::fill(out.begin(), out.end(), common);
+    return;
+  }
   for (int i = 0; i < model.follower_count(); ++i) {
-    const VectorExpression& own = model.followers[i].disturbance;
+    const VectorExpression& w = model.disturbance_of(i);
     const double number = static_cast<double>(i + 1);
-    if (own.x) {
-      out[i] = Vec2((*own.x)(t, number), (*own.y)(t, number));
-    } else if (shared_per_follower) {
-      out[i] = Vec2((*shared.x)(t, number), (*shared.y)(t, number));
-    } else {
-      out[i] = common;
-    }
+    out[i] = Vec2((*w.x)(t, number), (*w.y)(t, number));
   }
 }
 
@@ -55,8 +51,7 @@ std::string check_inputs(const Model& model, long k, double t, const Vec2& leade
   for (int i = 0; i < model.follower_count(); ++i) {
     for (int c = 0; c < 2; ++c) {
       if (std::isfinite(w[i][c])) continue;
-      const VectorExpression& own = model.followers[i].disturbance;
-      const VectorExpression& e = own.x ? own : model.disturbance;
+      const VectorExpression& e = model.disturbance_of(i);
       return where(std::string("disturbance w_") + (c == 0 ? "x" : "y") + " of follower '" +
                        model.followers[i].name + "'",
                    w[i][c], c == 0 ? *e.x : *e.y);

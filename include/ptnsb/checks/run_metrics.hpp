@@ -40,7 +40,5 @@ class MetricsMonitor : public Monitor {
   std::vector<std::uint8_t> had_conflict_;
 };
 
-/// |p_i - p_L - delta_i|: the formation tracking error of Fig. 3.
-double formation_error(const Model& model, const State& state, int i);
 
 }  // namespace ptnsb

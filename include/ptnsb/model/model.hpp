@@ -42,6 +42,13 @@ struct Model {
   double time_at(long step) const { return params.t0 + static_cast<double>(step) * dt; }
   /// Largest r_i.
   double max_radius() const;
+  /// The formulas of w_i: follower i's own, else the scene-wide ones.
+  const VectorExpression& disturbance_of(int i) const {
+    return followers[i].disturbance.x ? followers[i].disturbance : disturbance;
+  }
+  /// True if w_i differs between followers (own formulas, or scene-wide ones that use i), so it
+  /// must be evaluated per follower.
+  bool disturbance_per_follower() const;
 };
 
 }  // namespace ptnsb

@@ -19,4 +19,9 @@ struct State {
   static State initial(const Model& model);
 };
 
+/// |p_i - p_L - delta_i|: the formation tracking error of Fig. 3.
+inline double formation_error(const Model& model, const State& state, int i) {
+  return (state.position[i] - state.leader_position - model.followers[i].offset).norm();
+}
+
 }  // namespace ptnsb
