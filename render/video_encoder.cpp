@@ -24,13 +24,13 @@ VideoEncoder::VideoEncoder(VideoSettings settings) : settings_(std::move(setting
   const std::vector<std::string> arguments = {
       "-hide_banner", "-nostats", "-loglevel", "error", "-y",
       // input: raw yuv420p frames on stdin (converted here, padded to even sizes), row 0 on top
-      "-f", "rawvideo", "-pix_fmt", "yuv420p", "-color_range", "tv", "-colorspace", "bt470bg",
-      "-s", std::to_string(even_width()) + "x" + std::to_string(even_height()), "-framerate", rate,
-      "-i", "-",
+      "-f", "rawvideo", "-pix_fmt", "yuv420p", "-color_range", "tv", "-colorspace", "bt470bg", "-s",
+      std::to_string(even_width()) + "x" + std::to_string(even_height()), "-framerate", rate, "-i",
+      "-",
       // output: H.264, moov atom first
-      "-c:v", "libx264", "-preset", settings_.preset,
-      "-crf", std::to_string(settings_.crf), "-pix_fmt", "yuv420p", "-r", rate, "-movflags",
-      "+faststart", "-f", "mp4", temporary_.string()};
+      "-c:v", "libx264", "-preset", settings_.preset, "-crf", std::to_string(settings_.crf),
+      "-pix_fmt", "yuv420p", "-r", rate, "-movflags", "+faststart", "-f", "mp4",
+      temporary_.string()};
   ffmpeg_ = std::make_unique<ChildProcess>(ffmpeg, arguments, log_, true);
 }
 

@@ -152,7 +152,9 @@ std::vector<BadScene> bad_scenes() {
   };
 }
 
-std::string error_of(const std::string& yaml) { return testing::scene_error_of(yaml); }
+std::string error_of(const std::string& yaml) {
+  return testing::scene_error_of(yaml);
+}
 
 TEST(BadScenes, TheBaseSceneIsGood) {
   EXPECT_EQ(error_of(kBase), "no error");

@@ -63,7 +63,8 @@ TEST(PaperCorrected, CoarseDtStaysStableAndFinite) {
 TEST(Paper, GammaViolationIsReportedAndTheObserverDoesNotConverge) {
   const Model paper = testing::scene("paper");
   bool flagged = false;
-  for (const Finding& f : check_model(paper)) flagged = flagged || f.code == "gamma_below_leader_input";
+  for (const Finding& f : check_model(paper))
+    flagged = flagged || f.code == "gamma_below_leader_input";
   EXPECT_TRUE(flagged);
   bool corrected_flagged = false;
   for (const Finding& f : check_model(testing::scene("paper-corrected"))) {

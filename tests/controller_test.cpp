@@ -115,7 +115,8 @@ TEST(Avoidance, JacobianMatchesFiniteDifferences) {
       plus[c] += h;
       minus[c] -= h;
       const double fd = (avoidance_function((plus - other).norm(), r, R) -
-                         avoidance_function((minus - other).norm(), r, R)) / (2 * h);
+                         avoidance_function((minus - other).norm(), r, R)) /
+                        (2 * h);
       EXPECT_NEAR(J[c], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "d = " << d;
     }
   }
@@ -161,8 +162,8 @@ TEST(Avoidance, ComposedInputIsFiniteEverywhere) {
     p.sign_mode = mode;
     const double r = 0.2;
     const Vec2 formation(3.0, -1.0);
-    for (double d : {0.0, 1e-9, 0.1, 0.2 - 1e-15, 0.2, std::nextafter(0.2, 1.0), 0.2 + 1e-12, 0.2 + 1e-6, 0.2001,
-                     0.35, 0.5, 0.5 + 1e-12, 2.0}) {
+    for (double d : {0.0, 1e-9, 0.1, 0.2 - 1e-15, 0.2, std::nextafter(0.2, 1.0), 0.2 + 1e-12,
+                     0.2 + 1e-6, 0.2001, 0.35, 0.5, 0.5 + 1e-12, 2.0}) {
       const Vec2 direction = d > 0 ? Vec2(0.6, 0.8) : Vec2(1, 0);
       for (double gain : {1.8, 1e3, 1e9}) {
         const AvoidanceVelocity v = avoidance_velocity(p, d, direction, r, gain, 1e-3);

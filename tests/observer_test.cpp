@@ -36,7 +36,9 @@ struct Case {
   std::vector<Override> overrides;
 };
 
-void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class ObserverBand : public ::testing::TestWithParam<Case> {};
 
@@ -58,10 +60,10 @@ TEST_P(ObserverBand, ErrorAtTShrinksWithDt) {
 
 INSTANTIATE_TEST_SUITE_P(
     Leaders, ObserverBand,
-    ::testing::Values(
-        Case{"static", {{"leader.input", "[\"0\", \"0\"]"}, {"leader.start", "[3, -2]"}}},
-        Case{"moving", {}},
-        Case{"moving_implicit_sign", {{"sign_mode", "implicit"}}}),
+    ::testing::Values(Case{"static",
+                           {{"leader.input", "[\"0\", \"0\"]"}, {"leader.start", "[3, -2]"}}},
+                      Case{"moving", {}},
+                      Case{"moving_implicit_sign", {{"sign_mode", "implicit"}}}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(Observer, StaticLeaderWithImplicitSignIsExactAtT) {

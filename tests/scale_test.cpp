@@ -105,8 +105,8 @@ struct TrajectoryCopy : Monitor {
 TEST(Threads, OneAndTwoThreadsGiveIdenticalTrajectories) {
   // 2048 followers (the pool runs inline below 512 per thread) over the first 1.5 s: dense starts,
   // so avoidance and the latch are exercised.
-  const Model model = testing::scene(
-      "swarm-1k", {{"time.duration", "1.5"}, {"generate.followers.count", "2048"}});
+  const Model model =
+      testing::scene("swarm-1k", {{"time.duration", "1.5"}, {"generate.followers.count", "2048"}});
   ASSERT_EQ(model.follower_count(), 2048);
   std::vector<double> runs[2];
   for (int threads : {1, 2}) {

@@ -54,7 +54,9 @@ TEST(Scenes, OverridesAreCheckedLikeTheFile) {
   EXPECT_THROW(parse_override("gamma"), SceneError);
 }
 
-std::string error_of(const std::string& yaml) { return testing::scene_error_of(yaml); }
+std::string error_of(const std::string& yaml) {
+  return testing::scene_error_of(yaml);
+}
 
 const char* const kMinimal = R"(time: {dt: 0.01, duration: 1}
 leader: {input: ["0", "0"]}
@@ -78,8 +80,9 @@ TEST(SceneErrors, NameFileLineColumnAndKeyPath) {
   EXPECT_NE(error_of(yaml).find("bad.yaml:7:1: colour: unknown key"), std::string::npos);
   yaml = kMinimal;
   yaml.replace(yaml.find("[\"0\", \"0\"]"), 10, "[\"0\", \"sin(q)\"]");
-  EXPECT_NE(error_of(yaml).find("bad.yaml:2:28: leader.input[1]: in formula 'sin(q)': unknown name 'q'"),
-            std::string::npos)
+  EXPECT_NE(
+      error_of(yaml).find("bad.yaml:2:28: leader.input[1]: in formula 'sin(q)': unknown name 'q'"),
+      std::string::npos)
       << error_of(yaml);
   yaml = kMinimal;
   yaml.replace(yaml.find("[1, 1]"), 6, "[0.1, 0]");

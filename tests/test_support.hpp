@@ -11,7 +11,9 @@
 
 namespace ptnsb::testing {
 
-inline std::string scenes_dir() { return PTNSB_SCENES_DIR; }
+inline std::string scenes_dir() {
+  return PTNSB_SCENES_DIR;
+}
 
 inline Model scene(const std::string& name, std::vector<Override> overrides = {}) {
   return load_scene_file(scenes_dir() + "/" + name + ".yaml", overrides);

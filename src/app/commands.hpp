@@ -39,7 +39,7 @@ struct RunCommand {
   bool frames = false;                 ///< DIR/frames/frame_000000.png, ...
   double fps = 30;                     ///< frames per simulated second
   int width = 1280, height = 720;
-  std::string camera = "fit";          ///< fit or follow
+  std::string camera = "fit";  ///< fit or follow
 };
 /// `ptnsb run`: checks the scene, runs it and writes its outputs.
 int run(const RunCommand& command);

@@ -1,8 +1,8 @@
 #pragma once
 /// A one-line progress report on stderr for long runs, only when stderr is a terminal.
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
-#include <unistd.h>
 
 #include "ptnsb/model/monitor.hpp"
 
@@ -19,7 +19,8 @@ class ProgressMonitor : public Monitor {
     last_ = now;
     if (s.state.step == 0) start_ = now;
     const long total = s.model.step_count();
-    const double done = total > 0 ? static_cast<double>(s.state.step) / static_cast<double>(total) : 1;
+    const double done =
+        total > 0 ? static_cast<double>(s.state.step) / static_cast<double>(total) : 1;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const double remaining = done > 0 ? elapsed * (1 - done) / done : 0;
     std::fprintf(stderr, "\r  %5.1f%%  t = %.3f s  step %ld/%ld  %.1f s elapsed, ~%.1f s left   ",

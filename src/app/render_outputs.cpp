@@ -50,8 +50,8 @@ bool decide(Output wanted, bool small_enough, bool tool_found, const std::string
                                   "', which is not on PATH; install the Debian package '" +
                                   package + "'");
     }
-    notes.push_back("no " + what + ": '" + tool + "' is not installed (Debian package '" +
-                    package + "')");
+    notes.push_back("no " + what + ": '" + tool + "' is not installed (Debian package '" + package +
+                    "')");
     return false;
   }
   if (wanted == Output::automatic && !small_enough) {
@@ -149,7 +149,9 @@ std::unique_ptr<Monitor> make_frame_recorder(const RunCommand&, const Model&, co
                                              const RenderPlan&) {
   return nullptr;
 }
-std::string frame_recorder_error(const Monitor*) { return {}; }
+std::string frame_recorder_error(const Monitor*) {
+  return {};
+}
 std::string make_run_figures(const fs::path&) {
   return "figures: this ptnsb was built without the renderer (PTNSB_BUILD_RENDER)";
 }

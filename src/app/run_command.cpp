@@ -3,15 +3,14 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
-#include <optional>
-#include <stdexcept>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include "commands.hpp"
 #include "progress.hpp"
-#include "render_outputs.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/checks/run_metrics.hpp"
 #include "ptnsb/io/check_report.hpp"
@@ -19,6 +18,7 @@
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/scene/scene.hpp"
 #include "ptnsb/sim/simulation.hpp"
+#include "render_outputs.hpp"
 
 namespace fs = std::filesystem;
 
@@ -65,8 +65,8 @@ constexpr double kAutoTrajectoryRows = 1e6;
 long trajectory_every(const Model& model, long requested, bool none) {
   if (none) return 0;
   if (requested > 0) return requested;
-  const double rows = static_cast<double>(model.follower_count() + 1) *
-                      static_cast<double>(model.step_count() + 1);
+  const double rows =
+      static_cast<double>(model.follower_count() + 1) * static_cast<double>(model.step_count() + 1);
   const auto every = static_cast<long>(std::ceil(rows / kAutoTrajectoryRows));
   if (every > 1) {
     std::fprintf(stderr,
@@ -117,7 +117,8 @@ int run(const RunCommand& c) {
     std::fprintf(stderr, "ptnsb: %s; nothing was run\n", e.what());
     return 2;
   }
-  for (const std::string& note : plan.notes) std::fprintf(stderr, "ptnsb: note: %s\n", note.c_str());
+  for (const std::string& note : plan.notes)
+    std::fprintf(stderr, "ptnsb: note: %s\n", note.c_str());
 
   const fs::path out = c.out.empty() ? fs::path("runs") / model.name : fs::path(c.out);
   std::error_code ec;
@@ -195,8 +196,8 @@ int run(const RunCommand& c) {
                  "(largest %.3g m) and was clipped; reduce dt\n",
                  end.clipped_steps, end.max_step_displacement);
   }
-  std::string written = trajectory ? "trajectory.csv, contacts.csv, summary.json"
-                                   : "contacts.csv, summary.json";
+  std::string written =
+      trajectory ? "trajectory.csv, contacts.csv, summary.json" : "contacts.csv, summary.json";
   if (plan.video) written += ", video.mp4";
   if (plan.frames) written += ", frames/";
   if (plan.figures && !trajectory->error().empty()) {

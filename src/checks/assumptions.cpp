@@ -288,8 +288,9 @@ CheckReport check_scene(const Model& m) {
             " m (Box2D stores positions as float)");
   }
 
-  // Box2D moves a body at most kMaxTranslationPerStep (b2_maxTranslation) per step. The first step's speed is about the
-  // leader's plus k_w plus the disturbance plus the formation gain times the largest start error.
+  // Box2D moves a body at most kMaxTranslationPerStep (b2_maxTranslation) per step. The first
+  // step's speed is about the leader's plus k_w plus the disturbance plus the formation gain times
+  // the largest start error.
   double max_start_error = 0;
   for (const Follower& f : m.followers) {
     max_start_error = std::max(max_start_error, (f.initial_estimate + f.offset - f.start).norm());

@@ -61,8 +61,7 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
   if (after_prescribed) {
     if (!m.formation_error_at_prescribed_time) {
       m.formation_error_at_prescribed_time = max_formation;
-      m.converged_fraction_at_prescribed_time =
-          n > 0 ? static_cast<double>(converged) / n : 1.0;
+      m.converged_fraction_at_prescribed_time = n > 0 ? static_cast<double>(converged) / n : 1.0;
     }
     m.max_formation_error_after_prescribed_time =
         std::max(m.max_formation_error_after_prescribed_time, max_formation);

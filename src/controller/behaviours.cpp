@@ -42,11 +42,13 @@ AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& 
   }
   const double x = (p.R - d) / (d - r_ij);
   const double one_minus_ratio = -std::expm1(-x);  // 1 - R/f = (f - R)/f
-  const double newton = (d - r_ij) * (d - r_ij) / (p.R - r_ij);  // (f - R)/|J| = one_minus_ratio * newton
+  const double newton =
+      (d - r_ij) * (d - r_ij) / (p.R - r_ij);  // (f - R)/|J| = one_minus_ratio * newton
   // f~ / |J| < 0 inside the zone; what the sign() sees, scaled by 1/|J| so nothing overflows.
   const double error_over_jacobian = -one_minus_ratio * newton;
   const double predicted = (1.0 - dt * gain) * error_over_jacobian;
-  // f~/|J| has units of distance (the Newton step to the zone's edge): the boundary layer is a width.
+  // f~/|J| has units of distance (the Newton step to the zone's edge): the boundary layer is a
+  // width.
   const double s =
       switching(p.sign_mode, error_over_jacobian, predicted, dt * p.k_w, p.boundary_layer);
   out.velocity = direction * (gain * one_minus_ratio * newton - p.k_w * s);
@@ -58,8 +60,8 @@ Vec2 formation_velocity(const Parameters& p, const Vec2& formation_error, const 
   Vec2 v = gain * formation_error + estimate_rate;
   for (int k = 0; k < 2; ++k) {
     const double predicted = (1.0 - dt * gain) * formation_error[k];
-    v[k] += p.k_w * switching(p.sign_mode, formation_error[k], predicted, dt * p.k_w,
-                              p.boundary_layer);
+    v[k] +=
+        p.k_w * switching(p.sign_mode, formation_error[k], predicted, dt * p.k_w, p.boundary_layer);
   }
   return v;
 }

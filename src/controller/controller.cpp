@@ -10,9 +10,9 @@ namespace {
 // The sampled gains of one step; the same for every follower.
 struct StepGains {
   double observer_unit_decay;  // (5), for in-weight 1
-  double avoidance;          // c_io + k_io mu_2
-  double formation_free;     // psi before the first conflict: c_if + k_if mu_2
-  double formation_latched;  // psi from the first conflict on: c_if + k_if mu_3
+  double avoidance;            // c_io + k_io mu_2
+  double formation_free;       // psi before the first conflict: c_if + k_if mu_2
+  double formation_latched;    // psi from the first conflict on: c_if + k_if mu_3
 };
 
 StepGains gains_at(const Parameters& p, double t, double dt) {
@@ -43,8 +43,8 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
     const int j = nearest.index;
     const Vec2 diff = state.position[i] - state.position[j];
     // Coincident centres have no direction: split them along x, in opposite senses for i and j.
-    const Vec2 direction = nearest.distance > 0 ? Vec2(diff / nearest.distance)
-                                                : Vec2(i < j ? 1.0 : -1.0, 0.0);
+    const Vec2 direction =
+        nearest.distance > 0 ? Vec2(diff / nearest.distance) : Vec2(i < j ? 1.0 : -1.0, 0.0);
     const double r_ij = model.followers[i].radius + model.followers[j].radius;
     avoidance = avoidance_velocity(p, nearest.distance, direction, r_ij, gains.avoidance, dt);
     cmd.conflict = avoidance.conflict;

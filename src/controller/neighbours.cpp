@@ -67,8 +67,8 @@ void NeighbourGrid::scan(std::int64_t begin, std::int64_t end, int i, const Vec2
 
 // Searches squares of cells of half-width k = 1, 2, ... around the home cell. Rows of cells are
 // contiguous in the sorted order, so a square is a few linear scans. After the square of half-width
-// k, every unscanned point lies beyond one of its sides that is not the grid's border: once the best
-// distance is within the distance from p to the nearest such side, it is the exact nearest.
+// k, every unscanned point lies beyond one of its sides that is not the grid's border: once the
+// best distance is within the distance from p to the nearest such side, it is the exact nearest.
 NeighbourGrid::Nearest NeighbourGrid::nearest(int i) const {
   const Vec2& p = (*points_)[i];
   if (!p.allFinite()) return {};  // the run's non-finite check reports it
@@ -96,11 +96,13 @@ NeighbourGrid::Nearest NeighbourGrid::nearest(int i) const {
     }
     // Distance from p to the nearest side of the scanned square beyond which points may remain.
     double margin = kInfinity;
-    if (hx - k > 0) margin = std::min(margin, p.x() - (min_x_ + static_cast<double>(hx - k) * cell_));
+    if (hx - k > 0)
+      margin = std::min(margin, p.x() - (min_x_ + static_cast<double>(hx - k) * cell_));
     if (hx + k < nx_ - 1) {
       margin = std::min(margin, min_x_ + static_cast<double>(hx + k + 1) * cell_ - p.x());
     }
-    if (hy - k > 0) margin = std::min(margin, p.y() - (min_y_ + static_cast<double>(hy - k) * cell_));
+    if (hy - k > 0)
+      margin = std::min(margin, p.y() - (min_y_ + static_cast<double>(hy - k) * cell_));
     if (hy + k < ny_ - 1) {
       margin = std::min(margin, min_y_ + static_cast<double>(hy + k + 1) * cell_ - p.y());
     }

@@ -32,8 +32,7 @@ Vec2 observer_step_with_decay(const Model& model, const std::vector<Vec2>& estim
   if (received.weight <= 0) return estimate;  // receives nothing: Assumption 1 fails, reported
   // zeta_i = w_i (phat_i - m_i): the linear part of (5) is e' = -alpha w_i (c + mu_1) e, whose
   // decay over the step is unit_decay^w_i.
-  const double decay =
-      received.weight == 1.0 ? unit_decay : std::pow(unit_decay, received.weight);
+  const double decay = received.weight == 1.0 ? unit_decay : std::pow(unit_decay, received.weight);
   const Vec2 deviation = estimate - received.mean;  // zeta_i / w_i
   Vec2 next = received.mean + decay * deviation;
   const double dt_gamma = model.dt * p.gamma;

@@ -26,8 +26,8 @@ double mu(const Parameters& p, int l, double t) {
 double PrescribedGain::decay(const Parameters& p, double t, double dt) const {
   const double tau = p.prescribed_time(l);
   const double constant = std::exp(-c * dt);
-  if (has_reached(t, tau, dt)) return constant;       // mu_l = 0 from tau on
-  if (has_reached(t + dt, tau, dt)) return 0.0;       // this step reaches tau: the flow ends at 0
+  if (has_reached(t, tau, dt)) return constant;  // mu_l = 0 from tau on
+  if (has_reached(t + dt, tau, dt)) return 0.0;  // this step reaches tau: the flow ends at 0
   // exp(-int_t^{t+dt} k mu_l) = ((tau - t - dt)/(tau - t))^(k h)
   return constant * std::pow((tau - t - dt) / (tau - t), k * p.h);
 }

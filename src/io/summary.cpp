@@ -8,9 +8,12 @@ namespace {
 
 std::string_view to_string(RunStatus status) {
   switch (status) {
-    case RunStatus::completed: return "completed";
-    case RunStatus::failed: return "failed";
-    case RunStatus::interrupted: return "interrupted";
+    case RunStatus::completed:
+      return "completed";
+    case RunStatus::failed:
+      return "failed";
+    case RunStatus::interrupted:
+      return "interrupted";
   }
   return "failed";
 }
@@ -47,9 +50,8 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
            ? json(metrics.max_formation_error_after_prescribed_time)
            : json(nullptr)},
       {"observer_error_at_T", optional_number(metrics.observer_error_at_T)},
-      {"max_observer_error_after_T", metrics.observer_error_at_T
-                                         ? json(metrics.max_observer_error_after_T)
-                                         : json(nullptr)},
+      {"max_observer_error_after_T",
+       metrics.observer_error_at_T ? json(metrics.max_observer_error_after_T) : json(nullptr)},
       {"formation_error_final", metrics.max_formation_error_final},
       {"max_input_norm", metrics.max_input_norm},
       {"nonfinite_values", metrics.nonfinite_values},

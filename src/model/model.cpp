@@ -7,7 +7,9 @@
 
 namespace ptnsb {
 
-long Model::step_count() const { return std::lround(duration / dt); }
+long Model::step_count() const {
+  return std::lround(duration / dt);
+}
 
 double Model::max_radius() const {
   double r = 0;

@@ -4,9 +4,12 @@ namespace ptnsb {
 
 std::string_view to_string(SignMode mode) {
   switch (mode) {
-    case SignMode::sign: return "sign";
-    case SignMode::implicit: return "implicit";
-    case SignMode::boundary_layer: return "boundary_layer";
+    case SignMode::sign:
+      return "sign";
+    case SignMode::implicit:
+      return "implicit";
+    case SignMode::boundary_layer:
+      return "boundary_layer";
   }
   return "sign";
 }

@@ -26,8 +26,9 @@ void ContactListener::BeginContact(b2Contact* contact) {
   if (a > b) std::swap(a, b);
   b2WorldManifold manifold;
   contact->GetWorldManifold(&manifold);
-  const b2Vec2 point = contact->GetManifold()->pointCount > 0 ? manifold.points[0]
-                                                               : contact->GetFixtureA()->GetBody()->GetPosition();
+  const b2Vec2 point = contact->GetManifold()->pointCount > 0
+                           ? manifold.points[0]
+                           : contact->GetFixtureA()->GetBody()->GetPosition();
   events_.push_back({step_, time_, a, b, Vec2(point.x, point.y)});
 }
 

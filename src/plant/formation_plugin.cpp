@@ -97,8 +97,9 @@ void FormationPlugin::read_positions() {
 std::span<const FollowerCommand> FormationPlugin::before_step(
     const Vec2& leader_position, std::span<const Vec2> extra_velocity) {
   if (!extra_velocity.empty() && extra_velocity.size() != bodies_.size()) {
-    throw std::invalid_argument("FormationPlugin::before_step: expected no extra velocity or one "
-                                "per body");
+    throw std::invalid_argument(
+        "FormationPlugin::before_step: expected no extra velocity or one "
+        "per body");
   }
   if (has_pending_) {
     // Second phase of the previous step: the estimates and latches it computed take effect now.

@@ -178,9 +178,9 @@ class Reader {
 };
 
 constexpr std::string_view kLeaderName = "L";
-constexpr std::string_view kTopLevelKeys[] = {"name",        "description", "time",
-                                              "parameters",  "leader",      "disturbance",
-                                              "followers",   "graph",       "generate"};
+constexpr std::string_view kTopLevelKeys[] = {"name",       "description", "time",
+                                              "parameters", "leader",      "disturbance",
+                                              "followers",  "graph",       "generate"};
 
 void read_time(const Reader& r, const YAML::Node& node, Model& m) {
   const std::string path = "time";
@@ -203,12 +203,18 @@ void read_parameters(const Reader& r, const YAML::Node& node, Parameters& p) {
     double* value;
     bool positive;
   };
-  const Field fields[] = {{"T", &p.T, true},          {"h", &p.h, true},
-                          {"alpha", &p.alpha, false}, {"c", &p.c, false},
-                          {"gamma", &p.gamma, false}, {"c_io", &p.c_io, false},
-                          {"k_io", &p.k_io, false},   {"R", &p.R, true},
-                          {"k_w", &p.k_w, false},     {"c_if", &p.c_if, false},
-                          {"k_if", &p.k_if, false},   {"boundary_layer", &p.boundary_layer, true},
+  const Field fields[] = {{"T", &p.T, true},
+                          {"h", &p.h, true},
+                          {"alpha", &p.alpha, false},
+                          {"c", &p.c, false},
+                          {"gamma", &p.gamma, false},
+                          {"c_io", &p.c_io, false},
+                          {"k_io", &p.k_io, false},
+                          {"R", &p.R, true},
+                          {"k_w", &p.k_w, false},
+                          {"c_if", &p.c_if, false},
+                          {"k_if", &p.k_if, false},
+                          {"boundary_layer", &p.boundary_layer, true},
                           {"convergence_tolerance", &p.convergence_tolerance, false}};
   for (const Field& f : fields) {
     const YAML::Node value = node[f.key];
@@ -535,8 +541,9 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
   }
   // Followers and graph: explicit, or generated (src/scene/procedural_reader.hpp).
   const YAML::Node generate = root["generate"];
-  const procedural::GenerateSpec spec =
-      generate.IsDefined() ? procedural::read_generate(r, generate, root) : procedural::GenerateSpec{};
+  const procedural::GenerateSpec spec = generate.IsDefined()
+                                            ? procedural::read_generate(r, generate, root)
+                                            : procedural::GenerateSpec{};
   const std::vector<YAML::Node> entries =
       spec.followers ? procedural::generate_followers(r, generate, spec, m)
                      : read_followers(r, r.required(root, "", "followers"), m);

@@ -16,8 +16,9 @@
 // controller: compute_commands() alone on the scene's start positions (grid, observer, NSB).
 // Both timed including world and body creation (a few ms at 100k, under 1% of the loop). Medians of
 // R repeats. Memory: in a fresh child process (--memory-child), after a warm-up run of the paper
-// scene, the peak RSS (VmHWM) minus the RSS after the warm-up, divided by N: everything loading the scene and running the full loop on 2 threads
-// allocated (model, Box2D bodies, fixtures, broad-phase, contacts, state, commands, grid, threads).
+// scene, the peak RSS (VmHWM) minus the RSS after the warm-up, divided by N: everything loading the
+// scene and running the full loop on 2 threads allocated (model, Box2D bodies, fixtures,
+// broad-phase, contacts, state, commands, grid, threads).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -137,8 +138,8 @@ int memory_child(const std::string& size, long steps) {
   // the libraries (yaml-cpp, muparser, Box2D, the controller) are in the baseline: what remains
   // is the memory that grows with the swarm.
   {
-    const ptnsb::Model warm_up = ptnsb::load_scene("paper-corrected", std::vector<ptnsb::Override>{
-                                                                         {"time.duration", "0.01"}});
+    const ptnsb::Model warm_up = ptnsb::load_scene(
+        "paper-corrected", std::vector<ptnsb::Override>{{"time.duration", "0.01"}});
     long ignored = 0;
     full_loop(warm_up, 2, &ignored);
   }
@@ -150,8 +151,8 @@ int memory_child(const std::string& size, long steps) {
   return 0;
 }
 
-// Peak memory per follower of the full loop (scene, model, Box2D world, controller, state), measured
-// in a fresh process so that memory freed by earlier measurements cannot hide it.
+// Peak memory per follower of the full loop (scene, model, Box2D world, controller, state),
+// measured in a fresh process so that memory freed by earlier measurements cannot hide it.
 double measure_memory(const char* self, const std::string& size, long steps, int n) {
   const std::string command =
       std::string(self) + " --memory-child " + size + " --steps " + std::to_string(steps);
@@ -218,7 +219,8 @@ int main(int argc, char** argv) {
     }
     const double b = median(bare), rp = median(replay), f1 = median(full1), f2 = median(full2);
     std::printf(
-        "| %d | %.0f | %.0f | %.0f | %.0f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | %.0f | %ld |\n",
+        "| %d | %.0f | %.0f | %.0f | %.0f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | %.0f | %ld "
+        "|\n",
         n, b, rp, f1, f2, f1 / rp, f2 / rp, f1 / b, f2 / b, median(ctrl1), median(ctrl2),
         memory_per_follower, contacts);
     std::fflush(stdout);

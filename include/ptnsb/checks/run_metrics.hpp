@@ -8,24 +8,24 @@ namespace ptnsb {
 
 /// What a run achieved; every field is measured from the snapshots the monitor saw.
 struct RunMetrics {
-  long contacts = 0;                   ///< Box2D touching contacts begun
-  double min_distance = kInfinity;     ///< min over time and followers of |p_i - p*_i|
-  double min_clearance = kInfinity;    ///< min of |p_i - p*_i| - (r_i + r_*)
+  long contacts = 0;                 ///< Box2D touching contacts begun
+  double min_distance = kInfinity;   ///< min over time and followers of |p_i - p*_i|
+  double min_clearance = kInfinity;  ///< min of |p_i - p*_i| - (r_i + r_*)
   /// max_i |p_i - p_L - delta_i| at the first sample at or after t0 + 3T (none if not reached)
   std::optional<double> formation_error_at_prescribed_time;
   double max_formation_error_after_prescribed_time = 0;
   /// max_i |phat_i - p_L| at the first sample at or after t0 + T
   std::optional<double> observer_error_at_T;
   double max_observer_error_after_T = 0;
-  double max_input_norm = 0;           ///< max over time and followers of |u_i|
-  long nonfinite_values = 0;           ///< non-finite numbers seen in positions, estimates, inputs
-  long conflict_followers = 0;         ///< followers that ever had J_io != 0
+  double max_input_norm = 0;    ///< max over time and followers of |u_i|
+  long nonfinite_values = 0;    ///< non-finite numbers seen in positions, estimates, inputs
+  long conflict_followers = 0;  ///< followers that ever had J_io != 0
   /// Share of followers with |p_i - p_L - delta_i| <= convergence_tolerance at the first sample at
   /// or after t0 + 3T (none if not reached)
   std::optional<double> converged_fraction_at_prescribed_time;
-  double convergence_tolerance = 0;    ///< the tolerance used (parameters, default R / 10)
-  long controller_contact_samples = 0; ///< follower-samples where the controller saw d <= r_ij
-  double final_time = 0;               ///< time of the last snapshot
+  double convergence_tolerance = 0;     ///< the tolerance used (parameters, default R / 10)
+  long controller_contact_samples = 0;  ///< follower-samples where the controller saw d <= r_ij
+  double final_time = 0;                ///< time of the last snapshot
   double max_formation_error_final = 0;
 };
 
@@ -39,6 +39,5 @@ class MetricsMonitor : public Monitor {
   RunMetrics metrics_;
   std::vector<std::uint8_t> had_conflict_;
 };
-
 
 }  // namespace ptnsb

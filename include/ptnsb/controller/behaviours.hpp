@@ -16,10 +16,10 @@ Eigen::RowVector2d avoidance_jacobian(const Vec2& p_i, const Vec2& p_other, doub
 
 /// What (6) gives for one follower, computed without overflow (see behaviours.cpp).
 struct AvoidanceVelocity {
-  Vec2 velocity{0, 0};        ///< v_io
+  Vec2 velocity{0, 0};                ///< v_io
   Mat2 projector = Mat2::Identity();  ///< I_2 - J_io^+ J_io
-  bool conflict = false;      ///< J_io != 0: d <= R (the zone, including its edge)
-  bool contact = false;       ///< d <= r_ij: the bodies overlap; (6) is undefined, a safe push is used
+  bool conflict = false;              ///< J_io != 0: d <= R (the zone, including its edge)
+  bool contact = false;  ///< d <= r_ij: the bodies overlap; (6) is undefined, a safe push is used
 };
 
 /// v_io of (6) against the nearest other follower.
@@ -30,8 +30,8 @@ AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& 
 
 /// v_if of (7): psi f~_if + phat_i' + k_w sign(f~_if), with J_if = I_2.
 /// `gain` is the sampled psi_i; `estimate_rate` is phat_i' over the same step.
-Vec2 formation_velocity(const Parameters& p, const Vec2& formation_error,
-                        const Vec2& estimate_rate, double gain, double dt);
+Vec2 formation_velocity(const Parameters& p, const Vec2& formation_error, const Vec2& estimate_rate,
+                        double gain, double dt);
 
 /// (8): u_i = v_io + (I_2 - J_io^+ J_io) v_if.
 inline Vec2 compose(const AvoidanceVelocity& avoidance, const Vec2& formation) {

@@ -5,12 +5,11 @@
 #include <vector>
 
 #include "ptnsb/controller/neighbours.hpp"
-#include "ptnsb/model/command.hpp"
 #include "ptnsb/controller/thread_pool.hpp"
+#include "ptnsb/model/command.hpp"
 #include "ptnsb/model/state.hpp"
 
 namespace ptnsb {
-
 
 /// Scratch memory reused across steps (the neighbour grid) and the threads the per-follower loop
 /// runs on. Holds no state of the run: the commands depend only on the model and the state, and are

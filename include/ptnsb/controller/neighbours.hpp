@@ -16,7 +16,7 @@ class NeighbourGrid {
   void build(const std::vector<Vec2>& points, double cell);
 
   struct Nearest {
-    int index = -1;             ///< -1 when there is no other point
+    int index = -1;  ///< -1 when there is no other point
     double distance = kInfinity;
   };
   /// The nearest other point to points[i] (ties: the lowest index). Searches rings of cells

@@ -23,8 +23,8 @@ ReceivedMean received_mean(const Model& model, const std::vector<Vec2>& estimate
                            const Vec2& leader_position, int i);
 
 /// Decay over [t, t + dt] of the own-estimate error of a follower with in-weight w_i = 1. The
-/// exponent of PrescribedGain::decay is linear in c and k, so in-weight w gives this to the power w:
-/// one pow per step instead of one per follower.
+/// exponent of PrescribedGain::decay is linear in c and k, so in-weight w gives this to the power
+/// w: one pow per step instead of one per follower.
 double observer_unit_decay(const Parameters& p, double t, double dt);
 
 /// phat_i at t + dt from the snapshot estimates at t, given observer_unit_decay(p, t, dt).

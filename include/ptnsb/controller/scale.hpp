@@ -10,9 +10,9 @@
 ///     decay = exp(-c dt) ((tau - t - dt)/(tau - t))^(k h)   while t + dt < tau,
 ///     decay = 0                                            on the step that reaches tau,
 ///     decay = exp(-c dt)                                   afterwards,
-/// and the equivalent gain g = (1 - decay)/dt in place of c + k mu_l. The gain never exceeds 1/dt, so
-/// e+ = (1 - dt g) e = decay e never overshoots: stable for any dt, exact on the nominal error, and
-/// the error is zero (up to the O(dt) terms of disturbance and sign()) from tau on.
+/// and the equivalent gain g = (1 - decay)/dt in place of c + k mu_l. The gain never exceeds 1/dt,
+/// so e+ = (1 - dt g) e = decay e never overshoots: stable for any dt, exact on the nominal error,
+/// and the error is zero (up to the O(dt) terms of disturbance and sign()) from tau on.
 #include "ptnsb/model/parameters.hpp"
 
 namespace ptnsb {

@@ -5,10 +5,10 @@
 namespace ptnsb {
 
 struct ContactEvent {
-  long step = 0;      ///< step during which the contact began
-  double time = 0;    ///< simulated time at the end of that step
-  int a = 0, b = 0;   ///< follower indices, a < b
-  Vec2 point{0, 0};   ///< world contact point
+  long step = 0;     ///< step during which the contact began
+  double time = 0;   ///< simulated time at the end of that step
+  int a = 0, b = 0;  ///< follower indices, a < b
+  Vec2 point{0, 0};  ///< world contact point
 };
 
 }  // namespace ptnsb

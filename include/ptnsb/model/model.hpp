@@ -12,11 +12,11 @@ namespace ptnsb {
 
 /// One follower: a circular rigid body of radius r_i with its formation offset delta_i.
 struct Follower {
-  std::string name;          ///< as written in the scene ("1", "2", ... by default)
-  Vec2 start{0, 0};          ///< p_i(t0)
-  Vec2 offset{0, 0};         ///< delta_i: desired position relative to the leader
+  std::string name;             ///< as written in the scene ("1", "2", ... by default)
+  Vec2 start{0, 0};             ///< p_i(t0)
+  Vec2 offset{0, 0};            ///< delta_i: desired position relative to the leader
   Vec2 initial_estimate{0, 0};  ///< phat_i(t0), not given by the paper: default 0
-  double radius = 0.1;       ///< r_i
+  double radius = 0.1;          ///< r_i
   /// w_i(t) of (1); empty pointers mean the scene-wide disturbance.
   VectorExpression disturbance;
 };
@@ -24,16 +24,16 @@ struct Follower {
 /// Everything that does not change during a run. Controllers, plants and recorders take it by
 /// const reference; the mutable part lives in State.
 struct Model {
-  std::string name;          ///< scene name
-  std::string source;        ///< file the scene came from ("<embedded:...>" for built-ins)
+  std::string name;    ///< scene name
+  std::string source;  ///< file the scene came from ("<embedded:...>" for built-ins)
   Parameters params;
   std::vector<Follower> followers;
   Graph graph;
-  Vec2 leader_start{0, 0};   ///< p_L(t0)
+  Vec2 leader_start{0, 0};        ///< p_L(t0)
   VectorExpression leader_input;  ///< u_L(t) of (2)
   VectorExpression disturbance;   ///< w_i(t) of (1) for followers without their own
-  double dt = 1e-3;          ///< sampling period: controller and Box2D step
-  double duration = 6.0;     ///< simulated time after t0
+  double dt = 1e-3;               ///< sampling period: controller and Box2D step
+  double duration = 6.0;          ///< simulated time after t0
 
   int follower_count() const { return static_cast<int>(followers.size()); }
   /// Number of steps of a full run: round(duration / dt).

@@ -18,21 +18,21 @@ bool parse_sign_mode(std::string_view text, SignMode* mode);
 
 /// Every constant of (3)-(8). Defaults are the paper's Sec. IV values (gamma as printed, 3).
 struct Parameters {
-  double t0 = 0.0;     ///< initial time of (3)
-  double T = 1.0;      ///< prescribed-time unit: observer by t0+T, avoidance t0+2T, formation t0+3T
-  double h = 2.0;      ///< exponent of the scale function (3), h > 1 (not given in the paper)
-  double alpha = 13;   ///< observer gain (5)
-  double c = 1.3;      ///< observer constant gain (5)
-  double gamma = 3;    ///< observer sign gain (5); must bound every component of u_L
-  double c_io = 1.8;   ///< collision-avoidance constant gain (6)
-  double k_io = 2.5;   ///< collision-avoidance prescribed-time gain (6), > 1
-  double R = 0.5;      ///< activation radius of the collision-avoidance behaviour
-  double k_w = 2;      ///< disturbance-rejection gain of (6) and (7), >= sigma_1
-  double c_if = 4.2;   ///< formation constant gain (7)
-  double k_if = 3;     ///< formation prescribed-time gain (7), > 1
+  double t0 = 0.0;    ///< initial time of (3)
+  double T = 1.0;     ///< prescribed-time unit: observer by t0+T, avoidance t0+2T, formation t0+3T
+  double h = 2.0;     ///< exponent of the scale function (3), h > 1 (not given in the paper)
+  double alpha = 13;  ///< observer gain (5)
+  double c = 1.3;     ///< observer constant gain (5)
+  double gamma = 3;   ///< observer sign gain (5); must bound every component of u_L
+  double c_io = 1.8;  ///< collision-avoidance constant gain (6)
+  double k_io = 2.5;  ///< collision-avoidance prescribed-time gain (6), > 1
+  double R = 0.5;     ///< activation radius of the collision-avoidance behaviour
+  double k_w = 2;     ///< disturbance-rejection gain of (6) and (7), >= sigma_1
+  double c_if = 4.2;  ///< formation constant gain (7)
+  double k_if = 3;    ///< formation prescribed-time gain (7), > 1
   SignMode sign_mode = SignMode::sign;
   double boundary_layer = 1e-2;  ///< width used by SignMode::boundary_layer
-  bool avoidance = true;         ///< false switches (6) off: only for showing that contacts are caught
+  bool avoidance = true;  ///< false switches (6) off: only for showing that contacts are caught
   /// A follower counts as converged when its formation error is within this; 0 means R / 10.
   double convergence_tolerance = 0;
   double convergence_tolerance_or_default() const {

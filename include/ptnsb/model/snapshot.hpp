@@ -2,8 +2,8 @@
 /// A read-only view of one step, handed to every monitor and recorder (CSV, summary, renderer).
 #include <span>
 
-#include "ptnsb/model/contact_event.hpp"
 #include "ptnsb/model/command.hpp"
+#include "ptnsb/model/contact_event.hpp"
 #include "ptnsb/model/state.hpp"
 
 namespace ptnsb {

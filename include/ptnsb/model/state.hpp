@@ -8,12 +8,12 @@
 namespace ptnsb {
 
 struct State {
-  long step = 0;                      ///< steps taken since t0
-  double time = 0;                    ///< t0 + step dt
-  std::vector<Vec2> position;         ///< p_i, read back from the plant
-  std::vector<Vec2> estimate;         ///< phat_i, the observer (5)
+  long step = 0;                             ///< steps taken since t0
+  double time = 0;                           ///< t0 + step dt
+  std::vector<Vec2> position;                ///< p_i, read back from the plant
+  std::vector<Vec2> estimate;                ///< phat_i, the observer (5)
   std::vector<std::uint8_t> conflict_latch;  ///< 1 once follower i has had J_io != 0: psi uses mu_3
-  Vec2 leader_position{0, 0};         ///< p_L
+  Vec2 leader_position{0, 0};                ///< p_L
 
   /// The state at t0: starts, initial estimates, no latch set.
   static State initial(const Model& model);

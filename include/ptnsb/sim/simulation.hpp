@@ -25,6 +25,6 @@ struct RunOptions {
 /// u_i + w_i; monitors see the snapshot (and may stop the run before the step); the world steps by
 /// dt; the leader moves by dt u_L(t) (zero-order hold).
 RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
-                         const RunOptions& options = {});
+                      const RunOptions& options = {});
 
 }  // namespace ptnsb
