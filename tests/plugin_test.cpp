@@ -2,6 +2,7 @@
 #include <box2d/box2d.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -48,6 +49,18 @@ TEST(Plugin, RejectsADefinitionWithMissingPieces) {
   def.edges = {{0, 0}};
   EXPECT_THROW(FormationPlugin{def}, std::invalid_argument);
   def.edges = {{kLeader, 0}};
+  def.params.boundary_layer = 0;  // would make sign() 0/0 in boundary_layer mode
+  try {
+    FormationPlugin bad(def);
+    FAIL() << "a zero boundary layer was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("FormationDef.params.boundary_layer"), std::string::npos)
+        << e.what();
+  }
+  def.params.boundary_layer = 0.01;
+  def.params.gamma = std::nan("");
+  EXPECT_THROW(FormationPlugin{def}, std::invalid_argument);
+  def.params.gamma = 6;
   FormationPlugin plugin(def);
   EXPECT_EQ(plugin.model().followers[0].radius, 0.1f);
 }

@@ -4,6 +4,7 @@
 #include <box2d/b2_common.h>
 #include <box2d/b2_fixture.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "ptnsb/plant/contact_listener.hpp"
@@ -35,7 +36,30 @@ Model model_from_def(const FormationDef& def) {
     throw std::invalid_argument("FormationDef.initial_estimates: expected none or one per body");
   }
   if (!(def.dt > 0)) throw std::invalid_argument("FormationDef.dt: expected > 0");
-  if (!(def.params.R > 0)) throw std::invalid_argument("FormationDef.params.R: expected > 0");
+  // The scene loader checks these per key with a line number; a program filling Parameters by
+  // hand gets the same bounds here (a zero boundary layer, say, would make sign() 0/0).
+  const Parameters& q = def.params;
+  for (auto [name, value] :
+       {std::pair{"T", q.T}, {"h", q.h}, {"R", q.R}, {"boundary_layer", q.boundary_layer}}) {
+    if (!(value > 0) || !std::isfinite(value)) {
+      throw std::invalid_argument(std::string("FormationDef.params.") + name +
+                                  ": expected a finite number > 0, got " + std::to_string(value));
+    }
+  }
+  for (auto [name, value] : {std::pair{"alpha", q.alpha},
+                             {"c", q.c},
+                             {"gamma", q.gamma},
+                             {"c_io", q.c_io},
+                             {"k_io", q.k_io},
+                             {"k_w", q.k_w},
+                             {"c_if", q.c_if},
+                             {"k_if", q.k_if},
+                             {"t0", q.t0}}) {
+    if (!std::isfinite(value) || (value < 0 && std::string(name) != "t0")) {
+      throw std::invalid_argument(std::string("FormationDef.params.") + name +
+                                  ": expected a finite number >= 0, got " + std::to_string(value));
+    }
+  }
   Model model;
   model.name = "plugin";
   model.source = "<FormationDef>";
