@@ -30,13 +30,13 @@ Eigen::RowVector2d avoidance_jacobian(const Vec2& p_i, const Vec2& p_other, doub
 AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& direction,
                                      double r_ij, double gain, double dt) {
   AvoidanceVelocity out;
+  out.contact = d <= r_ij;  // also with (6) switched off: the controller's own overlap record
   if (!p.avoidance || d > p.R) return out;
   out.conflict = true;
   out.projector = Mat2::Identity() - direction * direction.transpose();
-  if (d <= r_ij) {
+  if (out.contact) {
     // Overlap: f_io is undefined. Push apart along n by the overlap within one step at most, plus
     // k_w, the limit of the in-zone velocity; finite for any d >= 0.
-    out.contact = true;
     out.velocity = direction * (gain * (r_ij - d) + p.k_w);
     return out;
   }

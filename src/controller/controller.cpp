@@ -48,8 +48,7 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
     const double r_ij = model.followers[i].radius + model.followers[j].radius;
     avoidance = avoidance_velocity(p, nearest.distance, direction, r_ij, gains.avoidance, dt);
     cmd.conflict = avoidance.conflict;
-    // The controller's own overlap bookkeeping, also when (6) is switched off.
-    cmd.contact = nearest.distance <= r_ij;
+    cmd.contact = avoidance.contact;
   }
 
   // (7): formation, with the per-follower gain switch latched at the first conflict.

@@ -14,8 +14,8 @@ namespace ptnsb {
 namespace {
 
 // w_i(t) for every follower; formulas that do not use i are evaluated once.
-void evaluate_disturbance(const Model& model, double t, std::vector<Vec2>& out) {
-  if (!model.disturbance_per_follower()) {
+void evaluate_disturbance(const Model& model, bool per_follower, double t, std::vector<Vec2>& out) {
+  if (!per_follower) {
     const Vec2 common((*model.disturbance.x)(t), (*model.disturbance.y)(t));
     std::fill(out.begin(), out.end(), common);
     return;
@@ -71,6 +71,7 @@ RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
   FormationPlugin plugin(model, plant.bodies(), options.threads);
 
   std::vector<Vec2> disturbance(model.follower_count(), Vec2::Zero());
+  const bool per_follower_disturbance = model.disturbance_per_follower();  // O(N): once per run
   Vec2 leader = model.leader_start;
   const long steps = model.step_count();
   RunEnd end;
@@ -78,7 +79,7 @@ RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
   for (long k = 0;; ++k) {
     const double t = model.time_at(k);
     const Vec2 leader_input((*model.leader_input.x)(t), (*model.leader_input.y)(t));
-    evaluate_disturbance(model, t, disturbance);
+    evaluate_disturbance(model, per_follower_disturbance, t, disturbance);
     if (std::string reason = check_inputs(model, k, t, leader_input, disturbance);
         !reason.empty()) {
       end.status = RunStatus::failed;

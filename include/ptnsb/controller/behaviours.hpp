@@ -19,7 +19,7 @@ struct AvoidanceVelocity {
   Vec2 velocity{0, 0};                ///< v_io
   Mat2 projector = Mat2::Identity();  ///< I_2 - J_io^+ J_io
   bool conflict = false;              ///< J_io != 0: d <= R (the zone, including its edge)
-  bool contact = false;  ///< d <= r_ij: the bodies overlap; (6) is undefined, a safe push is used
+  bool contact = false;  ///< d <= r_ij, also with (6) off: overlap; (6) then uses a safe push
 };
 
 /// v_io of (6) against the nearest other follower.
