@@ -1,5 +1,5 @@
 # ptnsb_render: OSMesa (llvmpipe) off-screen frames, PNG/MP4 sinks and gnuplot figures.
-# Depends on the model and the snapshot only: never on Box2D (the plant) or the run loop.
+# Depends on the model and the snapshot (sim/) only: never on Box2D (the plant).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
@@ -23,4 +23,4 @@ target_include_directories(ptnsb_render PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ptnsb_render
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE PkgConfig::OSMESA PkgConfig::STB ZLIB::ZLIB ptnsb_warnings)
-target_link_libraries(ptnsb_render PUBLIC ptnsb_model)
+target_link_libraries(ptnsb_render PUBLIC ptnsb_sim)

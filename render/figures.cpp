@@ -9,6 +9,7 @@
 #include <string>
 #include <system_error>
 
+#include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/render/external_program.hpp"
 #include "ptnsb/render/palette.hpp"
 #include "ptnsb/render/render_error.hpp"
@@ -51,17 +52,11 @@ std::string number(double value) {
 
 /// Writes `text` to `path` through path.tmp + rename.
 void write_file(const fs::path& path, const std::string& text) {
-  fs::path temporary = path;
-  temporary += ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) throw RenderError("figures: cannot write " + temporary.string());
+  try {
+    write_file_atomically(path, text);
+  } catch (const std::runtime_error& e) {
+    throw RenderError(std::string("figures: ") + e.what());
   }
-  std::error_code ec;
-  fs::rename(temporary, path, ec);
-  if (ec) throw RenderError("figures: cannot rename " + temporary.string() + ": " + ec.message());
 }
 
 std::size_t nearest_step(const TrajectoryTable& table, double time) {
@@ -371,8 +366,7 @@ FigureFiles make_figures(const fs::path& run_dir, const FigureOptions& options) 
   for (const Figure& f : figures) {
     for (const char* extension : {".png", ".svg"}) {
       const fs::path output = dir / (f.name + extension);
-      fs::path temporary = output;
-      temporary += ".tmp";
+      const fs::path temporary = temporary_path(output);
       outputs.push_back(output);
       script << "\n# " << output.filename().string() << "\nreset\n";
       if (std::string(extension) == ".png")
@@ -397,21 +391,19 @@ FigureFiles make_figures(const fs::path& run_dir, const FigureOptions& options) 
   }
   if (status != 0) {
     for (const fs::path& output : outputs) {
-      fs::path temporary = output;
-      temporary += ".tmp";
-      fs::remove(temporary, ec);
+      fs::remove(temporary_path(output), ec);
     }
     throw RenderError("figures: gnuplot failed with exit status " + std::to_string(status) +
                       " on " + result.script.string() + ": " + tail);
   }
   for (const fs::path& output : outputs) {
-    fs::path temporary = output;
-    temporary += ".tmp";
+    const fs::path temporary = temporary_path(output);
     if (!fs::exists(temporary))
       throw RenderError("figures: gnuplot did not write " + temporary.string() +
                         " (log: " + log.string() + ")");
-    fs::rename(temporary, output, ec);
-    if (ec) throw RenderError("figures: cannot rename " + temporary.string() + ": " + ec.message());
+    if (const std::string error = rename_into_place(temporary, output); !error.empty()) {
+      throw RenderError("figures: " + error);
+    }
     (output.extension() == ".png" ? result.png : result.svg).push_back(output);
   }
   if (tail.empty()) fs::remove(log, ec);

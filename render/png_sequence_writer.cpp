@@ -61,6 +61,7 @@ unsigned char* zlib_compress(unsigned char* data, int data_length, int* out_leng
 #include <stb_image_write.h>
 #pragma GCC diagnostic pop
 
+#include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/render/render_error.hpp"
 
 namespace ptnsb::render {
@@ -93,8 +94,7 @@ std::filesystem::path PngSequenceWriter::path_of(long index) const {
 
 void PngSequenceWriter::write(long index, const std::uint8_t* rgba) const {
   const std::filesystem::path final_path = path_of(index);
-  std::filesystem::path temporary = final_path;
-  temporary += ".tmp";
+  const std::filesystem::path temporary = temporary_path(final_path);
   // The frames are opaque: write RGB (a quarter less data to deflate than RGBA).
   std::vector<std::uint8_t> rgb(static_cast<std::size_t>(width_) *
                                 static_cast<std::size_t>(height_) * 3);
@@ -109,11 +109,9 @@ void PngSequenceWriter::write(long index, const std::uint8_t* rgba) const {
     std::filesystem::remove(temporary, ec);
     throw RenderError("render: cannot write " + temporary.string() + " (" + reason + ")");
   }
-  std::error_code ec;
-  std::filesystem::rename(temporary, final_path, ec);
-  if (ec)
-    throw RenderError("render: cannot rename " + temporary.string() + " to " + final_path.string() +
-                      ": " + ec.message());
+  if (const std::string error = rename_into_place(temporary, final_path); !error.empty()) {
+    throw RenderError("render: " + error);
+  }
 }
 
 }  // namespace ptnsb::render

@@ -6,14 +6,14 @@
 #include <string>
 #include <string_view>
 
+#include "ptnsb/base/csv_schema.hpp"
 #include "ptnsb/render/render_error.hpp"
 
 namespace ptnsb::render {
 namespace {
 
-constexpr std::string_view kHeader =
-    "t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict";
-constexpr int kColumns = 11;
+constexpr std::string_view kHeader = csv::kTrajectoryHeader;
+constexpr int kColumns = static_cast<int>(csv::kTrajectoryColumns.size());
 
 [[noreturn]] void fail(const std::filesystem::path& file, long line, const std::string& what) {
   throw RenderError("figures: " + file.string() + " line " + std::to_string(line) + ": " + what);

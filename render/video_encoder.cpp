@@ -3,14 +3,14 @@
 #include <cstdio>
 #include <system_error>
 
+#include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/render/render_error.hpp"
 
 namespace ptnsb::render {
 
 VideoEncoder::VideoEncoder(VideoSettings settings) : settings_(std::move(settings)) {
   const std::filesystem::path ffmpeg = require_program("render", "ffmpeg", "ffmpeg");
-  temporary_ = settings_.file;
-  temporary_ += ".tmp";
+  temporary_ = temporary_path(settings_.file);
   log_ = settings_.file;
   log_ += ".log";
   std::error_code ec;
@@ -135,10 +135,9 @@ void VideoEncoder::finish() {
                       " writing " + settings_.file.string() + ": " + ffmpeg_->log_tail() +
                       " (log: " + log_.string() + ")");
   }
-  std::filesystem::rename(temporary_, settings_.file, ec);
-  if (ec)
-    throw RenderError("render: cannot rename " + temporary_.string() + " to " +
-                      settings_.file.string() + ": " + ec.message());
+  if (const std::string error = rename_into_place(temporary_, settings_.file); !error.empty()) {
+    throw RenderError("render: " + error);
+  }
   std::filesystem::remove(log_, ec);
 }
 

@@ -1,19 +1,29 @@
-# Libraries, one per folder, each linking only what it needs: model <- controller <- {scene,
-# checks}; controller <- plant (the only one that sees Box2D) <- sim; checks <- io; all <- app.
-# The renderer (render/) links the model only. Headers share include/ptnsb/<folder>/, so the
-# direction is kept by the includes, not enforced by the compiler; model/ holds the types every
-# layer shares (model, state, command, contact event, snapshot, monitor interface).
+# Libraries, one per layer (folder), each linking only the layers below it:
+#   base <- geometry <- model <- controller <- sim <- {plant (the only one that sees Box2D), checks}
+#   model <- scene (yaml-cpp); checks <- io; sim <- render (top-level render/); all <- app.
+# The direction is enforced by tests/layering/check_layers.cmake (the ctest `layering`), which
+# fails on an include of a higher layer or of a third-party library outside its layer.
+
+add_library(ptnsb_base STATIC base/atomic_file.cpp base/number_format.cpp)
+target_include_directories(ptnsb_base PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(ptnsb_base PRIVATE ptnsb_warnings)
+
+add_library(ptnsb_geometry STATIC geometry/neighbour_grid.cpp)
+target_link_libraries(ptnsb_geometry PUBLIC ptnsb_base Eigen3::Eigen PRIVATE ptnsb_warnings)
 
 add_library(ptnsb_model STATIC
-  model/expression.cpp model/graph.cpp model/model.cpp model/parameters.cpp)
-target_include_directories(ptnsb_model PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(ptnsb_model PUBLIC Eigen3::Eigen PRIVATE muparser::muparser ptnsb_warnings)
+  model/compile.cpp model/expression.cpp model/graph.cpp model/model.cpp
+  model/parameter_table.cpp)
+target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::muparser
+  ptnsb_warnings)
 
 add_library(ptnsb_controller STATIC
-  controller/behaviours.cpp controller/controller.cpp controller/neighbours.cpp
-  controller/observer.cpp controller/scale.cpp
-  controller/thread_pool.cpp)
+  controller/behaviours.cpp controller/controller.cpp controller/observer.cpp
+  controller/scale.cpp controller/thread_pool.cpp)
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model Threads::Threads PRIVATE ptnsb_warnings)
+
+add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/simulation.cpp sim/stepper.cpp)
+target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE ptnsb_warnings)
 
 # Built-in scenes: scenes/*.yaml compiled into the binary, so `ptnsb run` works with no files.
 set(PTNSB_EMBEDDED_SCENES paper paper-corrected)
@@ -38,24 +48,22 @@ ${embedded_entries}  };
 
 add_library(ptnsb_scene STATIC scene/scene.cpp scene/procedural.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
-target_link_libraries(ptnsb_scene PUBLIC ptnsb_model PRIVATE ptnsb_controller yaml-cpp ptnsb_warnings)
+target_link_libraries(ptnsb_scene PUBLIC ptnsb_model PRIVATE yaml-cpp ptnsb_warnings)
 
 add_library(ptnsb_checks STATIC checks/assumptions.cpp checks/run_metrics.cpp)
-target_link_libraries(ptnsb_checks PUBLIC ptnsb_controller PRIVATE ptnsb_warnings)
+target_link_libraries(ptnsb_checks PUBLIC ptnsb_sim PRIVATE ptnsb_warnings)
 
 add_library(ptnsb_plant STATIC
-  plant/box2d_plant.cpp plant/contact_listener.cpp plant/formation_plugin.cpp)
-target_link_libraries(ptnsb_plant PUBLIC ptnsb_controller box2d::box2d PRIVATE ptnsb_warnings)
+  plant/box2d_plant.cpp plant/box2d_simulation.cpp plant/contact_listener.cpp
+  plant/formation_plugin.cpp)
+target_link_libraries(ptnsb_plant PUBLIC ptnsb_sim box2d::box2d PRIVATE ptnsb_warnings)
 
-add_library(ptnsb_sim STATIC sim/simulation.cpp)
-target_link_libraries(ptnsb_sim PUBLIC ptnsb_plant PRIVATE ptnsb_warnings)
-
-add_library(ptnsb_io STATIC io/atomic_file.cpp io/check_report.cpp io/csv_recorder.cpp
-  io/peak_memory.cpp io/summary.cpp)
+add_library(ptnsb_io STATIC io/check_report.cpp io/csv_recorder.cpp io/peak_memory.cpp
+  io/summary.cpp)
 target_link_libraries(ptnsb_io PUBLIC ptnsb_checks nlohmann_json::nlohmann_json
   PRIVATE ptnsb_warnings)
 
 # Everything but the renderer and the program: what tests and the plug-in example link.
 add_library(ptnsb_core INTERFACE)
-target_link_libraries(ptnsb_core INTERFACE ptnsb_model ptnsb_controller ptnsb_scene ptnsb_checks
-  ptnsb_plant ptnsb_sim ptnsb_io)
+target_link_libraries(ptnsb_core INTERFACE ptnsb_base ptnsb_geometry ptnsb_model ptnsb_controller
+  ptnsb_sim ptnsb_scene ptnsb_checks ptnsb_plant ptnsb_io)

@@ -14,8 +14,8 @@
 #include <thread>
 #include <vector>
 
+#include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/checks/assumptions.hpp"
-#include "ptnsb/io/atomic_file.hpp"
 #include "ptnsb/io/csv_recorder.hpp"
 #include "test_support.hpp"
 

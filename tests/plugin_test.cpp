@@ -121,6 +121,7 @@ TEST(Plugin, LeavesTheUsersBodyDataAloneAndContactsAreStillAttributed) {
   for (int k = 0; k < 2000; ++k) {
     plugin.before_step(Vec2(0, 0));
     world.Step(static_cast<float>(def.dt), 8, 3);
+    plugin.after_step();
   }
   EXPECT_EQ(a->GetUserData().pointer, reinterpret_cast<uintptr_t>(&user_a));
   EXPECT_EQ(b->GetUserData().pointer, reinterpret_cast<uintptr_t>(&user_b));

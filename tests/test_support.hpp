@@ -6,8 +6,8 @@
 #include <string>
 
 #include "ptnsb/checks/run_metrics.hpp"
+#include "ptnsb/plant/box2d_simulation.hpp"
 #include "ptnsb/scene/scene.hpp"
-#include "ptnsb/sim/simulation.hpp"
 
 namespace ptnsb::testing {
 

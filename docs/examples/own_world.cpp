@@ -19,20 +19,21 @@ int main() {
     b->CreateFixture(&circle, 1.0f);
     def.bodies.push_back(b);
   }
-  def.offsets = {{1, 0}, {-1, 0}, {0, 1}};               // delta_i: a triangle around the leader
-  def.edges = {{ptnsb::kLeader, 0}, {0, 1}, {1, 2}};     // leader -> 1 -> 2 -> 3
-  def.params.gamma = 2;                                  // >= every component of u_L below
+  def.offsets = {{1, 0}, {-1, 0}, {0, 1}};            // delta_i: a triangle around the leader
+  def.edges = {{ptnsb::kLeader, 0}, {0, 1}, {1, 2}};  // leader -> 1 -> 2 -> 3
+  def.params.gamma = 2;                               // >= every component of u_L below
   def.dt = 1.0 / 240;
   ptnsb::FormationPlugin plugin(def);
 
   ptnsb::Vec2 leader(0, 0);
   const ptnsb::Vec2 leader_velocity(1.0, 0.5);
-  for (int step = 0; step < 4 * 240; ++step) {             // 4 s; the formation is due at 3 s
-    plugin.before_step(leader);                            // reads bodies, sets their velocities
+  for (int step = 0; step < 4 * 240; ++step) {  // 4 s; the formation is due at 3 s
+    plugin.before_step(leader);                 // sets the bodies' velocities
     world.Step(static_cast<float>(def.dt), 8, 3);
+    plugin.after_step();  // reads the bodies back
     leader += def.dt * leader_velocity;
   }
-  plugin.before_step(leader);
+  plugin.before_step(leader);  // the state at 4 s, with the leader
   double worst = 0;
   for (int i = 0; i < 3; ++i) {
     const ptnsb::State& s = plugin.state();

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "ptnsb/model/monitor.hpp"
+#include "ptnsb/sim/monitor.hpp"
 
 namespace ptnsb {
 

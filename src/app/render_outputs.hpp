@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "ptnsb/model/monitor.hpp"
+#include "ptnsb/sim/monitor.hpp"
 
 namespace ptnsb::app {
 

@@ -16,8 +16,8 @@
 #include "ptnsb/io/check_report.hpp"
 #include "ptnsb/io/csv_recorder.hpp"
 #include "ptnsb/io/summary.hpp"
+#include "ptnsb/plant/box2d_simulation.hpp"
 #include "ptnsb/scene/scene.hpp"
-#include "ptnsb/sim/simulation.hpp"
 #include "render_outputs.hpp"
 
 namespace fs = std::filesystem;

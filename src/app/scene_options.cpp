@@ -2,7 +2,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "ptnsb/io/csv_recorder.hpp"
+#include "ptnsb/base/number_format.hpp"
 #include "ptnsb/scene/scene.hpp"
 
 namespace ptnsb::app {
@@ -10,9 +10,7 @@ namespace {
 
 // Shortest round-trip decimal (the CSV's): std::to_string would print 1e-7 as "0.000000".
 std::string exact(double value) {
-  std::string text;
-  append_number(text, value);
-  return text;
+  return format_number(value);
 }
 
 }  // namespace

@@ -5,22 +5,10 @@
 #include <cmath>
 #include <sstream>
 
-#include "ptnsb/controller/neighbours.hpp"
 #include "ptnsb/controller/scale.hpp"
+#include "ptnsb/geometry/neighbour_grid.hpp"
 
 namespace ptnsb {
-
-std::string_view to_string(Severity severity) {
-  switch (severity) {
-    case Severity::error:
-      return "error";
-    case Severity::warning:
-      return "warning";
-    case Severity::note:
-      return "note";
-  }
-  return "note";
-}
 
 namespace {
 

@@ -46,14 +46,18 @@ std::string_view verdict(const std::vector<Finding>& findings) {
   return warning ? "warnings" : note ? "notes" : "ok";
 }
 
+nlohmann::json findings_json(const std::vector<Finding>& findings) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Finding& f : findings) {
+    out.push_back({{"severity", to_string(f.severity)}, {"code", f.code}, {"message", f.message}});
+  }
+  return out;
+}
+
 nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
   using nlohmann::json;
   const Parameters& p = m.params;
-  json findings = json::array();
-  for (const Finding& f : r.findings) {
-    findings.push_back(
-        {{"severity", to_string(f.severity)}, {"code", f.code}, {"message", f.message}});
-  }
+  const json findings = findings_json(r.findings);
   const Lemma1& l = r.lemma1;
   json lemma1 = {{"computed", l.computed}, {"why_not", l.why_not}, {"alpha", p.alpha}};
   if (l.computed) {

@@ -1,20 +1,14 @@
 #include "ptnsb/io/csv_recorder.hpp"
 
 #include <cerrno>
-#include <charconv>
 #include <cstring>
 #include <stdexcept>
 
-#include "ptnsb/checks/run_metrics.hpp"
-#include "ptnsb/io/atomic_file.hpp"
+#include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/csv_schema.hpp"
+#include "ptnsb/base/number_format.hpp"
 
 namespace ptnsb {
-
-void append_number(std::string& out, double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  out.append(buffer, result.ptr);
-}
 
 TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long every)
     : path_(path), every_(std::max(1L, every)) {
@@ -22,9 +16,8 @@ TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long e
   if (file_ == nullptr) {
     throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
   }
-  static constexpr char kHeader[] =
-      "t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict\n";
-  if (std::fputs(kHeader, file_) < 0) {
+  const std::string header = std::string(csv::kTrajectoryHeader) + "\n";
+  if (std::fputs(header.c_str(), file_) < 0) {
     error_ = "cannot write " + path.string() + ": " + std::strerror(errno);
   }
 }
@@ -91,7 +84,7 @@ void ContactsRecorder::on_end(const Snapshot& final_snapshot, const RunEnd& /*en
 
 void write_contacts_csv(const std::filesystem::path& path, const Model& model,
                         std::span<const ContactEvent> contacts) {
-  std::string out = "step,t,a,b,name_a,name_b,x,y\n";
+  std::string out = std::string(csv::kContactsHeader) + "\n";
   for (const ContactEvent& c : contacts) {
     out += std::to_string(c.step) + ',';
     append_number(out, c.time);

@@ -1,22 +1,11 @@
 #include "ptnsb/io/summary.hpp"
 
-#include "ptnsb/io/atomic_file.hpp"
+#include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/io/check_report.hpp"
 #include "ptnsb/io/peak_memory.hpp"
 
 namespace ptnsb {
 namespace {
-
-std::string_view to_string(RunStatus status) {
-  switch (status) {
-    case RunStatus::completed:
-      return "completed";
-    case RunStatus::failed:
-      return "failed";
-    case RunStatus::interrupted:
-      return "interrupted";
-  }
-  return "failed";
-}
 
 nlohmann::json optional_number(const std::optional<double>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
@@ -28,10 +17,8 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
                             const std::vector<Finding>& findings) {
   using nlohmann::json;
   json violations = json::array();
-  json all = json::array();
   for (const Finding& f : findings) {
     if (f.severity != Severity::note) violations.push_back(f.message);
-    all.push_back({{"severity", to_string(f.severity)}, {"code", f.code}, {"message", f.message}});
   }
   const Parameters& p = model.params;
   json summary = {
@@ -91,7 +78,7 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
         {"avoidance", p.avoidance}}},
       {"wall_seconds", end.wall_seconds},
       {"assumption_violations", violations},
-      {"findings", all},
+      {"findings", findings_json(findings)},
   };
   // Radii of small scenes, for figures drawn later from the run directory alone.
   if (model.follower_count() <= kMaxFollowersWithRadii) {

@@ -1,6 +1,12 @@
 #include "ptnsb/model/graph.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <set>
+#include <utility>
+
+#include "ptnsb/base/number_format.hpp"
+#include "ptnsb/model/model_error.hpp"
 
 namespace ptnsb {
 
@@ -9,6 +15,28 @@ Graph::Graph(int follower_count, const std::vector<Edge>& edges)
       offsets_(follower_count + 1, 0),
       leader_weight_(follower_count, 0.0),
       in_weight_(follower_count, 0.0) {
+  std::set<std::pair<int, int>> seen;
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const Edge& e = edges[k];
+    const std::string path = "graph.edges[" + std::to_string(k) + "]";
+    if (e.sender < kLeader || e.sender >= follower_count) {
+      throw ModelError(path + ".from", "expected the leader or a follower",
+                       std::to_string(e.sender));
+    }
+    if (e.receiver == kLeader) {
+      throw ModelError(path + ".to", "the leader receives nothing: expected a follower");
+    }
+    if (e.receiver < 0 || e.receiver >= follower_count) {
+      throw ModelError(path + ".to", "expected a follower", std::to_string(e.receiver));
+    }
+    if (e.sender == e.receiver) {
+      throw ModelError(path, "self-loop: a follower cannot receive itself");
+    }
+    if (!(e.weight > 0) || !std::isfinite(e.weight)) {
+      throw ModelError(path + ".weight", "expected a number > 0", format_number(e.weight));
+    }
+    if (!seen.insert({e.sender, e.receiver}).second) throw ModelError(path, "edge given twice");
+  }
   for (const Edge& e : edges) {
     if (e.sender != kLeader) ++offsets_[e.receiver + 1];
   }

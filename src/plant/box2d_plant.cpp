@@ -2,9 +2,8 @@
 
 #include <box2d/b2_body.h>
 #include <box2d/b2_circle_shape.h>
+#include <box2d/b2_common.h>
 #include <box2d/b2_fixture.h>
-
-#include "ptnsb/plant/contact_listener.hpp"
 
 namespace ptnsb {
 
@@ -34,16 +33,45 @@ std::vector<b2Body*> create_follower_bodies(b2World& world, const Model& model,
   return bodies;
 }
 
+static_assert(kMaxTranslationPerStep == b2_maxTranslation,
+              "kMaxTranslationPerStep must state Box2D's b2_maxTranslation");
+
 Box2DPlant::Box2DPlant(const Model& model, const PlantDef& def)
-    : def_(def), world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {
+    : def_(def), owned_world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {
+  world_ = owned_world_.get();
   // A body that Box2D puts to sleep has its velocity zeroed after the step; the controller sets
   // velocities every step, so sleeping would only add a one-step lag on slow followers.
   world_->SetAllowSleeping(false);
   bodies_ = create_follower_bodies(*world_, model, def_);
+  listener_ = std::make_unique<ContactListener>(bodies_);
+  world_->SetContactListener(listener_.get());
 }
 
-void Box2DPlant::step(double dt) {
+Box2DPlant::Box2DPlant(b2World& world, std::vector<b2Body*> bodies, const PlantDef& def)
+    : def_(def), world_(&world), bodies_(std::move(bodies)) {}
+
+void Box2DPlant::read_positions(std::span<Vec2> out) const {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const b2Vec2 p = bodies_[i]->GetPosition();
+    out[i] = Vec2(p.x, p.y);
+  }
+}
+
+void Box2DPlant::set_velocities(std::span<const Vec2> velocity) {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    bodies_[i]->SetLinearVelocity(
+        b2Vec2(static_cast<float>(velocity[i].x()), static_cast<float>(velocity[i].y())));
+  }
+}
+
+void Box2DPlant::step(double dt, long step, double time_after) {
+  if (listener_) listener_->set_step(step, time_after);
   world_->Step(static_cast<float>(dt), def_.velocity_iterations, def_.position_iterations);
+}
+
+std::span<const ContactEvent> Box2DPlant::contacts() const {
+  if (!listener_) return {};
+  return listener_->events();
 }
 
 }  // namespace ptnsb

@@ -1,19 +1,14 @@
 #include "ptnsb/plant/formation_plugin.hpp"
 
 #include <box2d/b2_circle_shape.h>
-#include <box2d/b2_common.h>
 #include <box2d/b2_fixture.h>
 
-#include <cmath>
+#include <cstring>
 #include <stdexcept>
 
-#include "ptnsb/plant/contact_listener.hpp"
+#include "ptnsb/model/compile.hpp"
 
 namespace ptnsb {
-
-static_assert(kMaxTranslationPerStep == b2_maxTranslation,
-              "kMaxTranslationPerStep must state Box2D's b2_maxTranslation");
-
 namespace {
 
 double circle_radius(const b2Body* body, std::size_t i) {
@@ -23,6 +18,20 @@ double circle_radius(const b2Body* body, std::size_t i) {
                                 "]: expected a body whose first fixture is a b2CircleShape");
   }
   return fixture->GetShape()->m_radius;
+}
+
+// compile() names elements as a scene does; a plug-in user wrote FormationDef fields.
+std::string field_of(const std::string& path) {
+  for (auto [scene, field] : {std::pair{"parameters.", "params."},
+                              {"followers[", "bodies["},
+                              {"graph.edges[", "edges["},
+                              {"time.dt", "dt"},
+                              {"leader.start", "leader_start"}}) {
+    if (path.starts_with(scene)) {
+      return "FormationDef." + std::string(field) + path.substr(std::strlen(scene));
+    }
+  }
+  return "FormationDef: " + path;
 }
 
 Model model_from_def(const FormationDef& def) {
@@ -35,38 +44,14 @@ Model model_from_def(const FormationDef& def) {
   if (!def.initial_estimates.empty() && def.initial_estimates.size() != n) {
     throw std::invalid_argument("FormationDef.initial_estimates: expected none or one per body");
   }
-  if (!(def.dt > 0)) throw std::invalid_argument("FormationDef.dt: expected > 0");
-  // The scene loader checks these per key with a line number; a program filling Parameters by
-  // hand gets the same bounds here (a zero boundary layer, say, would make sign() 0/0).
-  const Parameters& q = def.params;
-  for (auto [name, value] :
-       {std::pair{"T", q.T}, {"h", q.h}, {"R", q.R}, {"boundary_layer", q.boundary_layer}}) {
-    if (!(value > 0) || !std::isfinite(value)) {
-      throw std::invalid_argument(std::string("FormationDef.params.") + name +
-                                  ": expected a finite number > 0, got " + std::to_string(value));
-    }
-  }
-  for (auto [name, value] : {std::pair{"alpha", q.alpha},
-                             {"c", q.c},
-                             {"gamma", q.gamma},
-                             {"c_io", q.c_io},
-                             {"k_io", q.k_io},
-                             {"k_w", q.k_w},
-                             {"c_if", q.c_if},
-                             {"k_if", q.k_if},
-                             {"t0", q.t0}}) {
-    if (!std::isfinite(value) || (value < 0 && std::string(name) != "t0")) {
-      throw std::invalid_argument(std::string("FormationDef.params.") + name +
-                                  ": expected a finite number >= 0, got " + std::to_string(value));
-    }
-  }
-  Model model;
-  model.name = "plugin";
-  model.source = "<FormationDef>";
-  model.params = def.params;
-  model.dt = def.dt;
-  model.duration = 0;
-  model.leader_start = def.leader_start;
+  ModelDef m;
+  m.name = "plugin";
+  m.source = "<FormationDef>";
+  m.params = def.params;
+  m.dt = def.dt;
+  m.duration = 0;  // the world's owner decides how long to step
+  m.leader_start = def.leader_start;
+  m.edges = def.edges;
   for (std::size_t i = 0; i < n; ++i) {
     if (def.bodies[i] == nullptr) {
       throw std::invalid_argument("FormationDef.bodies[" + std::to_string(i) + "] is null");
@@ -78,74 +63,46 @@ Model model_from_def(const FormationDef& def) {
     f.offset = def.offsets[i];
     f.radius = circle_radius(def.bodies[i], i);
     if (!def.initial_estimates.empty()) f.initial_estimate = def.initial_estimates[i];
-    model.followers.push_back(std::move(f));
+    m.followers.push_back(std::move(f));
   }
-  for (std::size_t k = 0; k < def.edges.size(); ++k) {
-    const Edge& e = def.edges[k];
-    const int count = static_cast<int>(n);
-    if (e.receiver < 0 || e.receiver >= count || e.sender < kLeader || e.sender >= count ||
-        e.sender == e.receiver || !(e.weight > 0)) {
-      throw std::invalid_argument("FormationDef.edges[" + std::to_string(k) +
-                                  "]: expected sender in [-1, N), receiver in [0, N), "
-                                  "sender != receiver, weight > 0");
-    }
+  try {
+    return compile(std::move(m));
+  } catch (const ModelError& error) {
+    throw ModelError(field_of(error.path()), error.expected(), error.got());
   }
-  model.graph = Graph(static_cast<int>(n), def.edges);
-  return model;
 }
 
 }  // namespace
 
 FormationPlugin::FormationPlugin(const FormationDef& def)
-    : FormationPlugin(model_from_def(def), def.bodies, def.threads) {}
-
-FormationPlugin::FormationPlugin(Model model, std::vector<b2Body*> bodies, int threads)
-    : model_(std::move(model)), bodies_(std::move(bodies)) {
-  if (threads < 0) throw std::invalid_argument("FormationPlugin: expected threads >= 0");
-  const int count = ThreadPool::resolve(threads);
-  if (count > 1) workspace_.pool = std::make_shared<ThreadPool>(count);
-  if (static_cast<int>(bodies_.size()) != model_.follower_count()) {
-    throw std::invalid_argument("FormationPlugin: expected one body per follower");
-  }
-  state_ = State::initial(model_);
-  commands_.resize(bodies_.size());
-}
-
-void FormationPlugin::read_positions() {
-  for (std::size_t i = 0; i < bodies_.size(); ++i) {
-    const b2Vec2 p = bodies_[i]->GetPosition();
-    state_.position[i] = Vec2(p.x, p.y);
-  }
+    : model_(model_from_def(def)), plant_(*def.bodies.front()->GetWorld(), def.bodies) {
+  if (def.threads < 0) throw std::invalid_argument("FormationDef.threads: expected >= 0");
+  stepper_ = std::make_unique<Stepper>(model_, plant_, def.threads);
 }
 
 std::span<const FollowerCommand> FormationPlugin::before_step(
     const Vec2& leader_position, std::span<const Vec2> extra_velocity) {
-  if (!extra_velocity.empty() && extra_velocity.size() != bodies_.size()) {
+  if (stepping_) {
+    throw std::logic_error(
+        "FormationPlugin::before_step: the previous before_step() had no after_step(); call "
+        "after_step() right after each World::Step");
+  }
+  if (!extra_velocity.empty() && extra_velocity.size() != plant_.bodies().size()) {
     throw std::invalid_argument(
-        "FormationPlugin::before_step: expected no extra velocity or one "
-        "per body");
+        "FormationPlugin::before_step: expected no extra velocity or one per body");
   }
-  if (has_pending_) {
-    // Second phase of the previous step: the estimates and latches it computed take effect now.
-    commit_commands(commands_, state_);
-    ++state_.step;
-    state_.time = model_.time_at(state_.step);
+  stepper_->set_leader_position(leader_position);
+  stepper_->prepare(Vec2::Zero(), extra_velocity);
+  stepping_ = true;
+  return stepper_->commands();
+}
+
+void FormationPlugin::after_step() {
+  if (!stepping_) {
+    throw std::logic_error("FormationPlugin::after_step: expected before_step() first");
   }
-  read_positions();
-  state_.leader_position = leader_position;
-  compute_commands(model_, state_, workspace_, commands_);
-  bool clipped = false;
-  for (std::size_t i = 0; i < bodies_.size(); ++i) {
-    Vec2 v = commands_[i].input;
-    if (!extra_velocity.empty()) v += extra_velocity[i];
-    const double displacement = v.norm() * model_.dt;
-    max_step_displacement_ = std::max(max_step_displacement_, displacement);
-    if (displacement > kMaxTranslationPerStep) clipped = true;
-    bodies_[i]->SetLinearVelocity(b2Vec2(static_cast<float>(v.x()), static_cast<float>(v.y())));
-  }
-  if (clipped) ++clipped_steps_;
-  has_pending_ = true;
-  return commands_;
+  stepper_->commit();
+  stepping_ = false;
 }
 
 }  // namespace ptnsb

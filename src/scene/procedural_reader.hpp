@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "ptnsb/model/compile.hpp"
 #include "ptnsb/scene/procedural.hpp"
 
 namespace ptnsb::procedural {
@@ -157,7 +158,7 @@ GenerateSpec read_generate(const Reader& r, const YAML::Node& node, const YAML::
 /// Fills m.followers from spec.followers; returns, per follower, the node errors about it point at.
 template <class Reader>
 std::vector<YAML::Node> generate_followers(const Reader& r, const YAML::Node& node,
-                                           const GenerateSpec& spec, Model& m) {
+                                           const GenerateSpec& spec, ModelDef& m) {
   const YAML::Node at = node["followers"]["starts"];
   try {
     m.followers = ptnsb::generate_followers(*spec.followers, spec.seed);
@@ -169,9 +170,10 @@ std::vector<YAML::Node> generate_followers(const Reader& r, const YAML::Node& no
 
 /// Fills m.graph from spec.graph over the followers already in m.
 template <class Reader>
-void generate_graph(const Reader& r, const YAML::Node& node, const GenerateSpec& spec, Model& m) {
+void generate_graph(const Reader& r, const YAML::Node& node, const GenerateSpec& spec,
+                    ModelDef& m) {
   try {
-    m.graph = Graph(m.follower_count(), generate_edges(*spec.graph, m.follower_count(), spec.seed));
+    m.edges = generate_edges(*spec.graph, static_cast<int>(m.followers.size()), spec.seed);
   } catch (const PatternError& error) {
     r.fail(node["graph"], "generate.graph", error.what());
   }

@@ -11,9 +11,11 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "procedural_reader.hpp"
-#include "ptnsb/controller/neighbours.hpp"
+#include "ptnsb/model/compile.hpp"
+#include "ptnsb/model/parameter_table.hpp"
 
 namespace ptnsb {
 
@@ -178,67 +180,45 @@ class Reader {
 };
 
 constexpr std::string_view kLeaderName = "L";
+// Key path -> the node it was read from, for the errors compile() reports by path.
+using NodeIndex = std::unordered_map<std::string, YAML::Node>;
 constexpr std::string_view kTopLevelKeys[] = {"name",       "description", "time",
                                               "parameters", "leader",      "disturbance",
                                               "followers",  "graph",       "generate"};
 
-void read_time(const Reader& r, const YAML::Node& node, Model& m) {
+// Values are read for their type here; compile() checks their bounds (and the loader points at
+// the node compile() names).
+void read_time(const Reader& r, const YAML::Node& node, ModelDef& m) {
   const std::string path = "time";
   r.check_keys(node, path, {"t0", "dt", "duration"});
   m.params.t0 = r.number_or(node, path, "t0", 0.0);
-  m.dt = r.positive(r.required(node, path, "dt"), child(path, "dt"));
-  m.duration = r.positive(r.required(node, path, "duration"), child(path, "duration"));
-  if (m.duration / m.dt > 1e9) {
-    r.fail(node["dt"], child(path, "dt"), "duration / dt exceeds 1e9 steps");
-  }
+  m.dt = r.number(r.required(node, path, "dt"), child(path, "dt"));
+  m.duration = r.number(r.required(node, path, "duration"), child(path, "duration"));
 }
 
 void read_parameters(const Reader& r, const YAML::Node& node, Parameters& p) {
   const std::string path = "parameters";
-  r.check_keys(node, path,
-               {"T", "h", "alpha", "c", "gamma", "c_io", "k_io", "R", "k_w", "c_if", "k_if",
-                "sign_mode", "boundary_layer", "avoidance", "convergence_tolerance"});
-  struct Field {
-    const char* key;
-    double* value;
-    bool positive;
-  };
-  const Field fields[] = {{"T", &p.T, true},
-                          {"h", &p.h, true},
-                          {"alpha", &p.alpha, false},
-                          {"c", &p.c, false},
-                          {"gamma", &p.gamma, false},
-                          {"c_io", &p.c_io, false},
-                          {"k_io", &p.k_io, false},
-                          {"R", &p.R, true},
-                          {"k_w", &p.k_w, false},
-                          {"c_if", &p.c_if, false},
-                          {"k_if", &p.k_if, false},
-                          {"boundary_layer", &p.boundary_layer, true},
-                          {"convergence_tolerance", &p.convergence_tolerance, false}};
-  for (const Field& f : fields) {
-    const YAML::Node value = node[f.key];
+  std::vector<std::string_view> keys;
+  for (const ParameterSpec& spec : parameter_table()) keys.push_back(spec.name);
+  r.check_keys(node, path, keys);
+  for (const ParameterSpec& spec : parameter_table()) {
+    const YAML::Node value = node[std::string(spec.name)];
     if (!value.IsDefined()) continue;
-    *f.value =
-        f.positive ? r.positive(value, child(path, f.key)) : r.number(value, child(path, f.key));
-    // Gains may violate the paper's bounds (the check reports it), but a negative gain makes
-    // the loop unstable by construction.
-    if (!f.positive && *f.value < 0) {
-      r.fail(value, child(path, f.key), "expected a number >= 0, got " + describe(value));
+    const std::string key = child(path, std::string(spec.name));
+    if (const auto* number = std::get_if<double Parameters::*>(&spec.member)) {
+      p.** number = r.number(value, key);
+    } else if (const auto* flag = std::get_if<bool Parameters::*>(&spec.member)) {
+      p.** flag = r.boolean(value, key);
+    } else if (const auto* mode = std::get_if<SignMode Parameters::*>(&spec.member)) {
+      if (!parse_sign_mode(r.text(value, key), &(p.**mode))) {
+        r.fail(value, key,
+               "expected " + name_list<SignMode>(kSignModeNames) + ", got " + describe(value));
+      }
     }
-  }
-  if (const YAML::Node mode = node["sign_mode"]; mode.IsDefined()) {
-    if (!parse_sign_mode(r.text(mode, child(path, "sign_mode")), &p.sign_mode)) {
-      r.fail(mode, child(path, "sign_mode"),
-             "expected sign, implicit or boundary_layer, got " + describe(mode));
-    }
-  }
-  if (const YAML::Node on = node["avoidance"]; on.IsDefined()) {
-    p.avoidance = r.boolean(on, child(path, "avoidance"));
   }
 }
 
-void read_leader(const Reader& r, const YAML::Node& node, Model& m) {
+void read_leader(const Reader& r, const YAML::Node& node, ModelDef& m) {
   const std::string path = "leader";
   r.check_keys(node, path, {"start", "input"});
   if (node["start"].IsDefined()) m.leader_start = r.vec2(node["start"], child(path, "start"));
@@ -246,13 +226,12 @@ void read_leader(const Reader& r, const YAML::Node& node, Model& m) {
 }
 
 // Returns, per follower, the YAML node of its entry (for later error positions).
-std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, Model& m) {
+std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, ModelDef& m) {
   const std::string path = "followers";
   if (!node.IsSequence() || node.size() == 0) {
     r.fail(node, path, "expected a non-empty sequence of followers, got " + describe(node));
   }
   std::vector<YAML::Node> entries;
-  std::map<std::string, std::size_t> by_name;
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node entry = node[i];
     const std::string p = item(path, i);
@@ -264,14 +243,9 @@ std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, 
     if (f.name == kLeaderName) {
       r.fail(entry["name"], child(p, "name"), "the name 'L' is reserved for the leader");
     }
-    if (auto [it, fresh] = by_name.emplace(f.name, i); !fresh) {
-      r.fail(entry["name"].IsDefined() ? entry["name"] : entry, child(p, "name"),
-             "duplicate follower name '" + f.name + "' (also followers[" +
-                 std::to_string(it->second) + "])");
-    }
     f.start = r.vec2(r.required(entry, p, "start"), child(p, "start"));
     f.offset = r.vec2(r.required(entry, p, "offset"), child(p, "offset"));
-    if (entry["radius"].IsDefined()) f.radius = r.positive(entry["radius"], child(p, "radius"));
+    if (entry["radius"].IsDefined()) f.radius = r.number(entry["radius"], child(p, "radius"));
     if (entry["initial_estimate"].IsDefined()) {
       f.initial_estimate = r.vec2(entry["initial_estimate"], child(p, "initial_estimate"));
     }
@@ -284,11 +258,11 @@ std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, 
   return entries;
 }
 
-int follower_by_name(const Reader& r, const Model& m, const YAML::Node& node,
+int follower_by_name(const Reader& r, const ModelDef& m, const YAML::Node& node,
                      const std::string& path) {
   const std::string name = r.text(node, path);
   if (name == kLeaderName) return kLeader;
-  for (int i = 0; i < m.follower_count(); ++i) {
+  for (int i = 0; i < static_cast<int>(m.followers.size()); ++i) {
     if (m.followers[i].name == name) return i;
   }
   r.fail(node, path,
@@ -296,7 +270,9 @@ int follower_by_name(const Reader& r, const Model& m, const YAML::Node& node,
              "1-based position by default; the leader is 'L')");
 }
 
-void read_graph(const Reader& r, const YAML::Node& node, Model& m) {
+// Records, for every explicit edge, the nodes of its sender, receiver and weight, so that the edge
+// errors compile() reports (graph.edges[k].to, ...) point at the file.
+void read_graph(const Reader& r, const YAML::Node& node, ModelDef& m, NodeIndex& nodes) {
   const std::string path = "graph";
   r.check_keys(node, path, {"type", "edges"});
   std::vector<Edge> edges;
@@ -309,11 +285,12 @@ void read_graph(const Reader& r, const YAML::Node& node, Model& m) {
     const std::string t = r.text(type, child(path, "type"));
     if (t != "chain") r.fail(type, child(path, "type"), "expected 'chain', got " + describe(type));
     // L -> 1 -> 2 -> ... -> N, in follower order.
-    for (int i = 0; i < m.follower_count(); ++i) edges.push_back({i - 1, i, 1.0});
+    for (int i = 0; i < static_cast<int>(m.followers.size()); ++i) {
+      edges.push_back({i - 1, i, 1.0});
+    }
   } else {
     const std::string lp = child(path, "edges");
     if (!list.IsSequence()) r.fail(list, lp, "expected a sequence of edges, got " + describe(list));
-    std::set<std::pair<int, int>> seen;
     for (std::size_t k = 0; k < list.size(); ++k) {
       const YAML::Node e = list[k];
       const std::string ep = item(lp, k);
@@ -337,39 +314,45 @@ void read_graph(const Reader& r, const YAML::Node& node, Model& m) {
       }
       edge.sender = follower_by_name(r, m, from, ep + ".from");
       edge.receiver = follower_by_name(r, m, to, ep + ".to");
-      if (edge.receiver == kLeader) {
-        r.fail(to, ep + ".to", "the leader receives nothing: expected a follower");
-      }
-      if (edge.sender == edge.receiver)
-        r.fail(e, ep, "self-loop: a follower cannot receive itself");
-      if (weight.IsDefined()) edge.weight = r.positive(weight, ep + ".weight");
-      if (!seen.insert({edge.sender, edge.receiver}).second) r.fail(e, ep, "edge given twice");
+      if (weight.IsDefined()) edge.weight = r.number(weight, ep + ".weight");
+      nodes[ep] = e;
+      nodes[ep + ".from"] = from;
+      nodes[ep + ".to"] = to;
+      if (weight.IsDefined()) nodes[ep + ".weight"] = weight;
       edges.push_back(edge);
     }
   }
-  m.graph = Graph(m.follower_count(), edges);
+  m.edges = std::move(edges);
 }
 
-// Two followers whose bodies overlap at t0 make (6) undefined from the first step.
-void check_starts(const Reader& r, const Model& m, const std::vector<YAML::Node>& entries) {
-  std::vector<Vec2> starts;
-  starts.reserve(m.followers.size());
-  for (const Follower& f : m.followers) starts.push_back(f.start);
-  if (starts.size() < 2) return;
-  NeighbourGrid grid;
-  const double reach = 2 * m.max_radius();
-  grid.build(starts, std::max(reach, 1e-9));
-  for (int i = 0; i < m.follower_count(); ++i) {
-    grid.for_each_within(i, reach, [&](int j, double d) {
-      const double r_ij = m.followers[i].radius + m.followers[j].radius;
-      if (j < i && d <= r_ij) {
-        std::ostringstream msg;
-        msg << "follower '" << m.followers[i].name << "' starts overlapping follower '"
-            << m.followers[j].name << "': distance " << d << " <= r_i + r_j = " << r_ij;
-        r.fail(entries[i]["start"], item("followers", i) + ".start", msg.str());
+// The YAML node of a key path compile() names: the exact node if the loader recorded it, else a
+// follower's own entry, else the nearest recorded ancestor, else the top of the file.
+YAML::Node locate(const YAML::Node& root, const NodeIndex& nodes,
+                  const std::vector<YAML::Node>& follower_entries, std::string path) {
+  const std::string_view followers = "followers[";
+  for (;;) {
+    if (auto it = nodes.find(path); it != nodes.end()) return it->second;
+    if (path.starts_with(followers)) {
+      const std::size_t close = path.find(']');
+      const std::size_t i = std::stoul(path.substr(followers.size(), close - followers.size()));
+      if (i < follower_entries.size()) {
+        const YAML::Node entry = follower_entries[i];
+        if (close + 2 < path.size() && entry.IsMap()) {
+          std::string key = path.substr(close + 2);
+          key = key.substr(0, key.find_first_of(".["));
+          if (entry[key].IsDefined()) return entry[key];
+        }
+        return entry;
       }
-    });
+    }
+    const std::size_t cut = path.find_last_of(".[");
+    if (cut == std::string::npos || cut == 0) break;
+    path.resize(cut);
   }
+  for (const char* top : {"time", "parameters", "leader", "disturbance", "graph"}) {
+    if (path == top && root[top].IsDefined()) return root[top];
+  }
+  return root;
 }
 
 // Applies `o` to the tree and returns the dotted path it set (bare names completed).
@@ -526,18 +509,26 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
   const Reader r(source, applied);
 
   r.check_keys(root, "", kTopLevelKeys);
-  Model m;
+  ModelDef m;
+  NodeIndex nodes;
   m.source = source;
   m.name = root["name"].IsDefined() ? r.text(root["name"], "name") : source;
   if (root["description"].IsDefined()) r.text(root["description"], "description");
-  read_time(r, r.required(root, "", "time"), m);
-  if (root["parameters"].IsDefined()) read_parameters(r, root["parameters"], m.params);
+  const YAML::Node time = r.required(root, "", "time");
+  read_time(r, time, m);
+  for (const char* key : {"t0", "dt", "duration"}) {
+    if (time[key].IsDefined()) nodes[std::string("time.") + key] = time[key];
+  }
+  if (const YAML::Node parameters = root["parameters"]; parameters.IsDefined()) {
+    read_parameters(r, parameters, m.params);
+    for (const ParameterSpec& spec : parameter_table()) {
+      const std::string key(spec.name);
+      if (parameters[key].IsDefined()) nodes["parameters." + key] = parameters[key];
+    }
+  }
   read_leader(r, r.required(root, "", "leader"), m);
   if (root["disturbance"].IsDefined()) {
     m.disturbance = r.vector_formula(root["disturbance"], "disturbance");
-  } else {
-    m.disturbance = {std::make_shared<const Expression>("0"),
-                     std::make_shared<const Expression>("0")};
   }
   // Followers and graph: explicit, or generated (src/scene/procedural_reader.hpp).
   const YAML::Node generate = root["generate"];
@@ -547,13 +538,20 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
   const std::vector<YAML::Node> entries =
       spec.followers ? procedural::generate_followers(r, generate, spec, m)
                      : read_followers(r, r.required(root, "", "followers"), m);
-  if (spec.graph) {
-    procedural::generate_graph(r, generate, spec, m);
-  } else {
-    read_graph(r, r.required(root, "", "graph"), m);
+  try {
+    check_unique_names(m.followers);  // before the graph refers to followers by name
+    if (spec.graph) {
+      procedural::generate_graph(r, generate, spec, m);
+    } else {
+      read_graph(r, r.required(root, "", "graph"), m, nodes);
+    }
+    return compile(std::move(m));
+  } catch (const ModelError& error) {
+    // compile() names the element; point at it in the file (or at the --set that made it).
+    const YAML::Node node = locate(root, nodes, entries, error.path());
+    r.fail(node, error.path(),
+           error.got().empty() ? error.expected() : error.expected() + ", got " + describe(node));
   }
-  check_starts(r, m, entries);
-  return m;
 }
 
 Model load_scene_file(const std::filesystem::path& path, std::span<const Override> overrides) {

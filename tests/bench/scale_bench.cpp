@@ -32,8 +32,8 @@
 #include "ptnsb/controller/controller.hpp"
 #include "ptnsb/io/peak_memory.hpp"
 #include "ptnsb/plant/box2d_plant.hpp"
+#include "ptnsb/plant/box2d_simulation.hpp"
 #include "ptnsb/scene/scene.hpp"
-#include "ptnsb/sim/simulation.hpp"
 
 namespace {
 
@@ -60,7 +60,7 @@ double bare_box2d(const ptnsb::Model& model, long steps) {
     const double vy = (*model.leader_input.y)(t) + (own ? 0.0 : (*model.disturbance.y)(t));
     const b2Vec2 v(static_cast<float>(vx), static_cast<float>(vy));
     for (b2Body* body : plant.bodies()) body->SetLinearVelocity(v);
-    plant.step(model.dt);
+    plant.step(model.dt, k, model.time_at(k + 1));
   }
   return seconds_since(start);
 }
@@ -90,7 +90,7 @@ double bare_replay(const ptnsb::Model& model, long steps, const std::vector<b2Ve
   for (long k = 0; k < steps; ++k) {
     const b2Vec2* v = velocities.data() + static_cast<std::size_t>(k) * n;
     for (std::size_t i = 0; i < n; ++i) plant.bodies()[i]->SetLinearVelocity(v[i]);
-    plant.step(model.dt);
+    plant.step(model.dt, k, model.time_at(k + 1));
   }
   return seconds_since(start);
 }

@@ -16,10 +16,10 @@
 #pragma GCC diagnostic pop
 
 #include "ptnsb/model/model.hpp"
-#include "ptnsb/model/snapshot.hpp"
 #include "ptnsb/model/state.hpp"
 #include "ptnsb/render/frame_recorder.hpp"
 #include "ptnsb/render/palette.hpp"
+#include "ptnsb/sim/snapshot.hpp"
 
 namespace ptnsb::render::testing {
 

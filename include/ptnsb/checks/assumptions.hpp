@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ptnsb/base/enum_names.hpp"
 #include "ptnsb/model/model.hpp"
 
 namespace ptnsb {
@@ -14,7 +15,11 @@ enum class Severity {
   warning,  ///< outside the paper's assumptions: the theorem does not apply (run, but recorded)
   note,     ///< worth knowing, e.g. followers that start inside each other's zone
 };
-std::string_view to_string(Severity severity);
+inline constexpr EnumName<Severity> kSeverityNames[] = {
+    {Severity::error, "error"}, {Severity::warning, "warning"}, {Severity::note, "note"}};
+inline std::string_view to_string(Severity severity) {
+  return to_name<Severity>(kSeverityNames, severity);
+}
 
 struct Finding {
   Severity severity = Severity::warning;

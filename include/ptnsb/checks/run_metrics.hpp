@@ -2,7 +2,7 @@
 /// Measures what Theorem 1 promises, step by step, and stops the run at the first non-finite value.
 #include <optional>
 
-#include "ptnsb/model/monitor.hpp"
+#include "ptnsb/sim/monitor.hpp"
 
 namespace ptnsb {
 

@@ -4,8 +4,8 @@
 #include <span>
 #include <vector>
 
-#include "ptnsb/controller/neighbours.hpp"
 #include "ptnsb/controller/thread_pool.hpp"
+#include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/model/command.hpp"
 #include "ptnsb/model/state.hpp"
 

@@ -15,6 +15,9 @@ nlohmann::json check_report_json(const Model& model, const CheckReport& report);
 /// The same as lines of text: the quantities, then one line per finding.
 std::string check_report_text(const Model& model, const CheckReport& report);
 
+/// [{"severity", "code", "message"}, ...], in the order found.
+nlohmann::json findings_json(const std::vector<Finding>& findings);
+
 /// "errors", "warnings", "notes" or "ok": the most severe finding.
 std::string_view verdict(const std::vector<Finding>& findings);
 

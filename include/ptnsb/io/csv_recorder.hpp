@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "ptnsb/model/monitor.hpp"
+#include "ptnsb/sim/monitor.hpp"
 
 namespace ptnsb {
 
@@ -52,8 +52,5 @@ class ContactsRecorder : public Monitor {
 /// Writes `contacts.csv` (step,t,a,b,name_a,name_b,x,y), one row per Box2D contact, atomically.
 void write_contacts_csv(const std::filesystem::path& path, const Model& model,
                         std::span<const ContactEvent> contacts);
-
-/// Appends `value` as a shortest round-trip decimal.
-void append_number(std::string& out, double value);
 
 }  // namespace ptnsb

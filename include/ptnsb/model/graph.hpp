@@ -20,8 +20,9 @@ struct Edge {
 class Graph {
  public:
   Graph() = default;
-  /// Builds the graph of `follower_count` followers; edges must be valid (checked by the scene
-  /// loader); parallel edges add their weights.
+  /// Builds the graph of `follower_count` followers. Throws ModelError (path `graph.edges[k]`)
+  /// for an edge whose sender is not a follower or the leader, whose receiver is not a follower,
+  /// that is a self-loop or given twice, or whose weight is not a finite number > 0.
   Graph(int follower_count, const std::vector<Edge>& edges);
 
   int follower_count() const { return static_cast<int>(leader_weight_.size()); }

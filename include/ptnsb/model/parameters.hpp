@@ -3,6 +3,8 @@
 #include <string>
 #include <string_view>
 
+#include "ptnsb/base/enum_names.hpp"
+
 namespace ptnsb {
 
 /// How the discontinuous sign() terms of (5), (6) and (7) are evaluated in discrete time.
@@ -12,9 +14,17 @@ enum class SignMode {
   boundary_layer,  ///< sat(x / boundary_layer): continuous, leaves an O(boundary_layer) band
 };
 
-std::string_view to_string(SignMode mode);
+inline constexpr EnumName<SignMode> kSignModeNames[] = {
+    {SignMode::sign, "sign"},
+    {SignMode::implicit, "implicit"},
+    {SignMode::boundary_layer, "boundary_layer"}};
+inline std::string_view to_string(SignMode mode) {
+  return to_name<SignMode>(kSignModeNames, mode);
+}
 /// Parses "sign", "implicit" or "boundary_layer"; returns false on anything else.
-bool parse_sign_mode(std::string_view text, SignMode* mode);
+inline bool parse_sign_mode(std::string_view text, SignMode* mode) {
+  return parse_name<SignMode>(kSignModeNames, text, mode);
+}
 
 /// Every constant of (3)-(8). Defaults are the paper's Sec. IV values (gamma as printed, 3).
 struct Parameters {

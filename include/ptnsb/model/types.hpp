@@ -1,16 +1,8 @@
 #pragma once
-/// Basic types shared by every part of ptnsb.
-#include <Eigen/Core>
-#include <limits>
+/// Basic types shared by every part of ptnsb above the geometry layer.
+#include "ptnsb/geometry/vec2.hpp"
 
 namespace ptnsb {
-
-/// A point or vector in the plane (n = 2 in the paper).
-using Vec2 = Eigen::Vector2d;
-/// A 2x2 matrix, e.g. the null-space projector I_2 - J^+ J of (8).
-using Mat2 = Eigen::Matrix2d;
-
-inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 /// Box2D 2.4's b2_maxTranslation: the largest move of a body in one step, in metres; Box2D clips
 /// larger moves silently. Stated here so the checks need not depend on Box2D; the plant

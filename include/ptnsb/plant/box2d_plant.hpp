@@ -1,11 +1,14 @@
 #pragma once
-/// Box2D as the plant (1): circular dynamic bodies whose velocity the controller sets each step.
+/// Box2D as the plant (1): circular dynamic bodies whose velocity the closed loop sets each step,
+/// and Box2D's own contact reports as the collision check that does not trust the controller.
 #include <box2d/b2_world.h>
 
 #include <memory>
 #include <vector>
 
 #include "ptnsb/model/model.hpp"
+#include "ptnsb/plant/contact_listener.hpp"
+#include "ptnsb/sim/plant.hpp"
 
 namespace ptnsb {
 
@@ -23,19 +26,35 @@ struct PlantDef {
 std::vector<b2Body*> create_follower_bodies(b2World& world, const Model& model,
                                             const PlantDef& def = {});
 
-/// A zero-gravity world owning the follower bodies of `model`: what the `ptnsb` program uses.
-class Box2DPlant {
+/// The followers as bodies of a b2World. Positions are read from Box2D (it is the integrator,
+/// in float); velocities are set with SetLinearVelocity.
+class Box2DPlant : public Plant {
  public:
+  /// A zero-gravity world of its own with one body per follower of `model` and a contact listener
+  /// on it: what `ptnsb run` uses.
   explicit Box2DPlant(const Model& model, const PlantDef& def = {});
+  /// Bodies of a world that someone else owns (FormationPlugin): no listener is installed (the
+  /// world's own stays), so contacts() is empty; step() steps that world.
+  Box2DPlant(b2World& world, std::vector<b2Body*> bodies, const PlantDef& def = {});
+
   b2World& world() { return *world_; }
   const std::vector<b2Body*>& bodies() const { return bodies_; }
+
+  int follower_count() const override { return static_cast<int>(bodies_.size()); }
+  void read_positions(std::span<Vec2> out) const override;
+  void set_velocities(std::span<const Vec2> velocity) override;
   /// World::Step(dt) with the definition's iteration counts.
-  void step(double dt);
+  void step(double dt, long step, double time_after) override;
+  std::span<const ContactEvent> contacts() const override;
+  /// b2_maxTranslation: Box2D clips a larger move per step silently.
+  double max_translation_per_step() const override { return kMaxTranslationPerStep; }
 
  private:
   PlantDef def_;
-  std::unique_ptr<b2World> world_;
+  std::unique_ptr<b2World> owned_world_;
+  b2World* world_ = nullptr;
   std::vector<b2Body*> bodies_;
+  std::unique_ptr<ContactListener> listener_;
 };
 
 }  // namespace ptnsb

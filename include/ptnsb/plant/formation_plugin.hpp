@@ -2,7 +2,7 @@
 /// The ptnsb controller as a plug-in for any Box2D world.
 ///
 /// A program that owns a b2World with circle bodies hands them to a FormationPlugin together with
-/// offsets, a graph and parameters, and calls before_step() right before each World::Step(dt):
+/// offsets, a graph and parameters, and brackets each of its own World::Step(dt) calls:
 ///
 ///     ptnsb::FormationDef def;
 ///     def.bodies = {a, b, c};               // b2Body* with one b2CircleShape fixture each
@@ -10,19 +10,24 @@
 ///     def.edges = {{ptnsb::kLeader, 0}, {0, 1}, {1, 2}};
 ///     def.dt = 1.0 / 120;
 ///     ptnsb::FormationPlugin plugin(def);
-///     for (...) { plugin.before_step(leader_position); world.Step(def.dt, 8, 3); }
+///     for (...) {
+///       plugin.before_step(leader_position);  // computes every command, sets the velocities
+///       world.Step(def.dt, 8, 3);
+///       plugin.after_step();                  // reads the bodies back, commits the step
+///     }
 ///
-/// before_step() reads every body's position (Box2D is the integrator), commits the previous step's
-/// observer estimates, computes all commands from that one snapshot and sets each body's linear
-/// velocity to u_i (+ an optional extra velocity per body, e.g. a disturbance).
+/// It is a thin facade over the closed-loop Stepper (ptnsb/sim/stepper.hpp) on a Box2DPlant of the
+/// user's bodies: before_step() is Stepper::prepare(), after_step() is Stepper::commit().
 #include <box2d/b2_body.h>
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
-#include "ptnsb/controller/controller.hpp"
 #include "ptnsb/model/model.hpp"
+#include "ptnsb/plant/box2d_plant.hpp"
+#include "ptnsb/sim/stepper.hpp"
 
 namespace ptnsb {
 
@@ -43,38 +48,37 @@ struct FormationDef {
 
 class FormationPlugin {
  public:
-  /// Validates the definition; throws std::invalid_argument naming what is wrong.
+  /// Compiles the definition (compile()); throws std::invalid_argument (a ModelError) naming the
+  /// FormationDef field at fault.
   explicit FormationPlugin(const FormationDef& def);
-  /// From a compiled scene: `bodies` are the followers of `model`, in order; `threads` as in
-  /// FormationDef::threads.
-  FormationPlugin(Model model, std::vector<b2Body*> bodies, int threads = 1);
 
   /// Threads the controller's loop runs on.
-  int threads() const { return workspace_.pool ? workspace_.pool->threads() : 1; }
+  int threads() const { return stepper_->threads(); }
 
-  /// Runs one controller step at the bodies' current positions; see the file comment.
+  /// Call right before World::Step(dt): computes every command from the state after the last
+  /// after_step() (the bodies' positions then) with the leader at `leader_position`, and sets each
+  /// body's linear velocity to u_i (+ `extra_velocity[i]`, e.g. a disturbance: none, or one per
+  /// body). Throws std::logic_error if the previous before_step() had no after_step().
   std::span<const FollowerCommand> before_step(const Vec2& leader_position,
                                                std::span<const Vec2> extra_velocity = {});
+  /// Call right after World::Step(dt): reads the bodies' positions, commits the step's observer
+  /// estimates and latches, and advances the time by dt.
+  void after_step();
 
   const Model& model() const { return model_; }
-  /// State at the last before_step(): positions read then, estimates used then.
-  const State& state() const { return state_; }
-  std::span<const FollowerCommand> commands() const { return commands_; }
+  /// The state the next before_step() computes from (positions, estimates, latches, time).
+  const State& state() const { return stepper_->state(); }
+  std::span<const FollowerCommand> commands() const { return stepper_->commands(); }
   /// Steps whose commanded velocity times dt exceeded Box2D's b2_maxTranslation (Box2D clips
   /// such a move silently), and the largest such displacement.
-  long clipped_steps() const { return clipped_steps_; }
-  double max_step_displacement() const { return max_step_displacement_; }
+  long clipped_steps() const { return stepper_->clipped_steps(); }
+  double max_step_displacement() const { return stepper_->max_step_displacement(); }
 
  private:
-  void read_positions();
   Model model_;
-  std::vector<b2Body*> bodies_;
-  State state_;
-  ControllerWorkspace workspace_;
-  std::vector<FollowerCommand> commands_;
-  bool has_pending_ = false;
-  long clipped_steps_ = 0;
-  double max_step_displacement_ = 0;
+  Box2DPlant plant_;
+  std::unique_ptr<Stepper> stepper_;
+  bool stepping_ = false;
 };
 
 }  // namespace ptnsb

@@ -3,11 +3,11 @@
 #include <memory>
 #include <string>
 
-#include "ptnsb/model/monitor.hpp"
 #include "ptnsb/render/async_frame_writer.hpp"
 #include "ptnsb/render/camera.hpp"
 #include "ptnsb/render/frame.hpp"
 #include "ptnsb/render/render_options.hpp"
+#include "ptnsb/sim/monitor.hpp"
 
 namespace ptnsb::render {
 

@@ -1,9 +1,10 @@
 #pragma once
-/// The closed loop of (1)-(8) on Box2D: leader, disturbance, controller plug-in, world step.
+/// A whole run: the Stepper from t0 to t0 + duration, with monitors.
 #include <atomic>
 #include <span>
 
-#include "ptnsb/model/monitor.hpp"
+#include "ptnsb/sim/monitor.hpp"
+#include "ptnsb/sim/plant.hpp"
 
 namespace ptnsb {
 
@@ -15,16 +16,12 @@ struct RunOptions {
   int threads = 1;
 };
 
-/// Runs `model` for model.step_count() steps. Every monitor sees step_count() + 1 snapshots
-/// (t0 .. t0 + duration; the last one's commands are not applied). A monitor's non-empty reply
-/// stops the run as failed.
-///
-/// Per step: u_L(t) and w_i(t) are evaluated (a non-finite value stops the run as failed, naming
-/// the step, the leader input or the follower's disturbance, and the formula); the plug-in reads
-/// positions from Box2D, computes every command from that one snapshot and sets the velocities
-/// u_i + w_i; monitors see the snapshot (and may stop the run before the step); the world steps by
-/// dt; the leader moves by dt u_L(t) (zero-order hold).
-RunEnd run_simulation(const Model& model, std::span<Monitor* const> monitors,
+/// Runs `model` on `plant` for model.step_count() steps (Stepper::step, in order). Every monitor
+/// sees step_count() + 1 snapshots (t0 .. t0 + duration; the last one's commands are not applied)
+/// unless the run stops earlier, then on_end() with the state where it stopped. A monitor's
+/// non-empty reply stops the run as failed. The Box2D run is run_simulation(model, monitors) in
+/// ptnsb/plant/box2d_simulation.hpp.
+RunEnd run_simulation(const Model& model, Plant& plant, std::span<Monitor* const> monitors,
                       const RunOptions& options = {});
 
 }  // namespace ptnsb

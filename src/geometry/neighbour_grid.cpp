@@ -1,4 +1,4 @@
-#include "ptnsb/controller/neighbours.hpp"
+#include "ptnsb/geometry/neighbour_grid.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,19 +2,28 @@
 /// Per-step monitors, as Drake's: they read each snapshot and may ask the run to stop.
 #include <string>
 
-#include "ptnsb/model/snapshot.hpp"
+#include "ptnsb/base/enum_names.hpp"
+#include "ptnsb/sim/snapshot.hpp"
 
 namespace ptnsb {
 
 /// How a run ended.
 enum class RunStatus { completed, failed, interrupted };
+inline constexpr EnumName<RunStatus> kRunStatusNames[] = {{RunStatus::completed, "completed"},
+                                                          {RunStatus::failed, "failed"},
+                                                          {RunStatus::interrupted, "interrupted"}};
+inline std::string_view to_string(RunStatus status) {
+  return to_name<RunStatus>(kRunStatusNames, status);
+}
 
 struct RunEnd {
   RunStatus status = RunStatus::completed;
   std::string reason;  ///< empty when completed
   long steps = 0;      ///< steps taken
   double wall_seconds = 0;
-  long clipped_steps = 0;            ///< steps where some |u_i + w_i| dt exceeded b2_maxTranslation
+  /// Steps where some |u_i + w_i| dt exceeded the plant's largest faithful move per step
+  /// (Plant::max_translation_per_step(): Box2D's b2_maxTranslation, which it clips silently).
+  long clipped_steps = 0;
   double max_step_displacement = 0;  ///< largest |u_i + w_i| dt
   int threads = 1;                   ///< threads the controller's loop ran on
 };

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "ptnsb/model/types.hpp"
+#include "ptnsb/geometry/vec2.hpp"
 
 namespace ptnsb {
 

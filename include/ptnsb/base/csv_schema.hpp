@@ -1,0 +1,43 @@
+#pragma once
+/// The columns of trajectory.csv, shared by the writer (io/) and the reader the figures use
+/// (render/), so the two cannot drift apart. docs/outputs.md describes each column.
+#include <array>
+#include <string_view>
+
+namespace ptnsb::csv {
+
+/// trajectory.csv, in order; one row per recorded step and agent.
+inline constexpr std::array<std::string_view, 11> kTrajectoryColumns = {"t",
+                                                                        "agent",
+                                                                        "x",
+                                                                        "y",
+                                                                        "u_x",
+                                                                        "u_y",
+                                                                        "phat_x",
+                                                                        "phat_y",
+                                                                        "formation_error",
+                                                                        "nearest_distance",
+                                                                        "conflict"};
+
+/// The header line of trajectory.csv, without the newline.
+inline constexpr std::string_view kTrajectoryHeader =
+    "t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict";
+
+/// contacts.csv's header line, without the newline.
+inline constexpr std::string_view kContactsHeader = "step,t,a,b,name_a,name_b,x,y";
+
+/// True if kTrajectoryHeader is kTrajectoryColumns joined by commas (checked at compile time).
+constexpr bool trajectory_header_matches_columns() {
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < kTrajectoryColumns.size(); ++k) {
+    if (k > 0 && kTrajectoryHeader[at++] != ',') return false;
+    if (kTrajectoryHeader.substr(at, kTrajectoryColumns[k].size()) != kTrajectoryColumns[k]) {
+      return false;
+    }
+    at += kTrajectoryColumns[k].size();
+  }
+  return at == kTrajectoryHeader.size();
+}
+static_assert(trajectory_header_matches_columns());
+
+}  // namespace ptnsb::csv

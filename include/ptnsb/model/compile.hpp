@@ -1,0 +1,40 @@
+#pragma once
+/// The one way to a valid Model, as MuJoCo compiles an mjModel: the scene loader and the Box2D
+/// plug-in both describe a run as a ModelDef and call compile(), so every Model that reaches the
+/// controller, the checks or a plant has passed the same checks.
+#include <string>
+#include <vector>
+
+#include "ptnsb/model/model.hpp"
+#include "ptnsb/model/model_error.hpp"
+
+namespace ptnsb {
+
+/// A run as described, before any check. Fields as in Model; formulas left null mean "0".
+struct ModelDef {
+  std::string name = "model";
+  std::string source = "<ModelDef>";
+  Parameters params;
+  std::vector<Follower> followers;
+  std::vector<Edge> edges;
+  Vec2 leader_start{0, 0};
+  VectorExpression leader_input;  ///< u_L(t); null components mean 0
+  VectorExpression disturbance;   ///< scene-wide w_i(t); null components mean 0
+  double dt = 1e-3;
+  double duration = 0;
+};
+
+/// Checks `def` and builds the Model; throws ModelError naming the first element at fault.
+Model compile(ModelDef def);
+
+/// Throws ModelError (`followers[i].name`) at the first name that an earlier follower has: the
+/// part of validate() a scene loader needs before it resolves names in the graph.
+void check_unique_names(const std::vector<Follower>& followers);
+
+/// The checks compile() makes, for a Model built another way (public entry points call it):
+/// at least one follower; unique names; radii, coordinates, dt, duration and every parameter
+/// within their bounds (parameter_table()); at most 1e9 steps; a graph of N followers; formulas
+/// present; no two followers starting with overlapping bodies. Throws ModelError.
+void validate(const Model& model);
+
+}  // namespace ptnsb

@@ -1,0 +1,30 @@
+#pragma once
+/// What the closed loop needs of a plant (1): read positions, set velocities, step, report
+/// contacts. Box2D (plant/) is one; IntegratorPlant (sim/integrator_plant.hpp) is another, with no
+/// physics engine at all, so the loop can be tested and used without Box2D.
+#include <span>
+
+#include "ptnsb/model/contact_event.hpp"
+#include "ptnsb/model/types.hpp"
+
+namespace ptnsb {
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// Number of followers the plant moves.
+  virtual int follower_count() const = 0;
+  /// Writes every follower's position p_i into `out` (follower_count() elements).
+  virtual void read_positions(std::span<Vec2> out) const = 0;
+  /// Sets every follower's velocity, held over the next step (zero-order hold).
+  virtual void set_velocities(std::span<const Vec2> velocity) = 0;
+  /// Advances by `dt`. Contacts that begin during it are stamped with `step` (the index of the
+  /// step being taken) and `time_after` (its end).
+  virtual void step(double dt, long step, double time_after) = 0;
+  /// Every contact begun so far, oldest first (empty for a plant without collisions).
+  virtual std::span<const ContactEvent> contacts() const = 0;
+  /// The largest move per step the plant integrates faithfully; kInfinity if there is no limit.
+  virtual double max_translation_per_step() const { return kInfinity; }
+};
+
+}  // namespace ptnsb

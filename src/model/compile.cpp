@@ -1,0 +1,135 @@
+#include "ptnsb/model/compile.hpp"
+
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "ptnsb/base/number_format.hpp"
+#include "ptnsb/geometry/neighbour_grid.hpp"
+#include "ptnsb/model/parameter_table.hpp"
+
+namespace ptnsb {
+namespace {
+
+std::string follower_path(int i, const char* key) {
+  return "followers[" + std::to_string(i) + "]." + key;
+}
+
+void check_finite(const Vec2& v, const std::string& path) {
+  for (int c = 0; c < 2; ++c) {
+    if (!std::isfinite(v[c])) {
+      throw ModelError(path + "[" + std::to_string(c) + "]", "expected a finite number",
+                       format_number(v[c]));
+    }
+  }
+}
+
+void check_parameters(const Parameters& p) {
+  if (!std::isfinite(p.t0))
+    throw ModelError("time.t0", "expected a finite number", format_number(p.t0));
+  for (const ParameterSpec& spec : parameter_table()) {
+    const auto* member = std::get_if<double Parameters::*>(&spec.member);
+    if (member == nullptr) continue;
+    const double value = p.**member;
+    if (const std::string_view expected = bound_violation(spec.bound, value); !expected.empty()) {
+      throw ModelError("parameters." + std::string(spec.name), std::string(expected),
+                       format_number(value));
+    }
+  }
+}
+
+// Two followers whose bodies overlap at t0 make (6) undefined from the first step.
+void check_starts(const Model& m) {
+  if (m.follower_count() < 2) return;
+  std::vector<Vec2> starts;
+  starts.reserve(m.followers.size());
+  for (const Follower& f : m.followers) starts.push_back(f.start);
+  NeighbourGrid grid;
+  const double reach = 2 * m.max_radius();
+  grid.build(starts, std::max(reach, 1e-9));
+  for (int i = 0; i < m.follower_count(); ++i) {
+    grid.for_each_within(i, reach, [&](int j, double d) {
+      const double r_ij = m.followers[i].radius + m.followers[j].radius;
+      if (j < i && d <= r_ij) {
+        std::ostringstream msg;
+        msg << "follower '" << m.followers[i].name << "' starts overlapping follower '"
+            << m.followers[j].name << "': distance " << d << " <= r_i + r_j = " << r_ij;
+        throw ModelError(follower_path(i, "start"), msg.str());
+      }
+    });
+  }
+}
+
+}  // namespace
+
+void check_unique_names(const std::vector<Follower>& followers) {
+  std::map<std::string, int> by_name;
+  for (int i = 0; i < static_cast<int>(followers.size()); ++i) {
+    const std::string& name = followers[i].name;
+    if (auto [it, fresh] = by_name.emplace(name, i); !fresh) {
+      throw ModelError(follower_path(i, "name"), "duplicate follower name '" + name +
+                                                     "' (also followers[" +
+                                                     std::to_string(it->second) + "])");
+    }
+  }
+}
+
+void validate(const Model& m) {
+  const int n = m.follower_count();
+  if (n == 0) throw ModelError("followers", "expected at least one follower");
+  check_parameters(m.params);
+  if (!(m.dt > 0) || !std::isfinite(m.dt)) {
+    throw ModelError("time.dt", "expected a number > 0", format_number(m.dt));
+  }
+  if (!(m.duration >= 0) || !std::isfinite(m.duration)) {
+    throw ModelError("time.duration", "expected a number >= 0", format_number(m.duration));
+  }
+  if (m.duration / m.dt > 1e9) throw ModelError("time.dt", "duration / dt exceeds 1e9 steps");
+  check_finite(m.leader_start, "leader.start");
+  for (const VectorExpression* f : {&m.leader_input, &m.disturbance}) {
+    if (!f->x || !f->y) {
+      throw ModelError(f == &m.leader_input ? "leader.input" : "disturbance",
+                       "expected two formulas [x(t), y(t)]; a Model from compile() has them");
+    }
+  }
+  check_unique_names(m.followers);
+  for (int i = 0; i < n; ++i) {
+    const Follower& f = m.followers[i];
+    check_finite(f.start, follower_path(i, "start"));
+    check_finite(f.offset, follower_path(i, "offset"));
+    check_finite(f.initial_estimate, follower_path(i, "initial_estimate"));
+    if (!(f.radius > 0) || !std::isfinite(f.radius)) {
+      throw ModelError(follower_path(i, "radius"), "expected a number > 0",
+                       format_number(f.radius));
+    }
+    if (static_cast<bool>(f.disturbance.x) != static_cast<bool>(f.disturbance.y)) {
+      throw ModelError(follower_path(i, "disturbance"), "expected both formulas or neither");
+    }
+  }
+  if (m.graph.follower_count() != n) {
+    throw ModelError("graph", "expected a graph of the model's " + std::to_string(n) +
+                                  " followers, got one of " +
+                                  std::to_string(m.graph.follower_count()));
+  }
+  check_starts(m);
+}
+
+Model compile(ModelDef def) {
+  Model m;
+  m.name = std::move(def.name);
+  m.source = std::move(def.source);
+  m.params = def.params;
+  m.dt = def.dt;
+  m.duration = def.duration;
+  m.leader_start = def.leader_start;
+  const auto zero = std::make_shared<const Expression>("0");
+  auto or_zero = [&](std::shared_ptr<const Expression> f) { return f ? f : zero; };
+  m.leader_input = {or_zero(def.leader_input.x), or_zero(def.leader_input.y)};
+  m.disturbance = {or_zero(def.disturbance.x), or_zero(def.disturbance.y)};
+  m.followers = std::move(def.followers);
+  m.graph = Graph(m.follower_count(), def.edges);  // checks its own edges
+  validate(m);
+  return m;
+}
+
+}  // namespace ptnsb

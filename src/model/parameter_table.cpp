@@ -1,0 +1,111 @@
+#include "ptnsb/model/parameter_table.hpp"
+
+#include <cmath>
+
+#include "ptnsb/base/number_format.hpp"
+
+namespace ptnsb {
+namespace {
+
+using P = Parameters;
+
+// Defaults are not repeated here: they are Parameters' own initialisers.
+constexpr ParameterSpec kTable[] = {
+    {"T", &P::T, Bound::positive,
+     "prescribed-time unit: observer by t0+T, avoidance by t0+2T, formation by t0+3T"},
+    {"h", &P::h, Bound::positive, "exponent of the scale function (3); the paper asks h > 1"},
+    {"alpha", &P::alpha, Bound::non_negative, "observer gain (5)"},
+    {"c", &P::c, Bound::non_negative, "observer constant gain (5)"},
+    {"gamma", &P::gamma, Bound::non_negative,
+     "observer sign gain (5); must bound every component of u_L"},
+    {"c_io", &P::c_io, Bound::non_negative, "collision-avoidance constant gain (6)"},
+    {"k_io", &P::k_io, Bound::non_negative, "collision-avoidance prescribed-time gain (6), > 1"},
+    {"R", &P::R, Bound::positive, "activation radius of the collision-avoidance behaviour (6)"},
+    {"k_w", &P::k_w, Bound::non_negative,
+     "disturbance-rejection gain of (6) and (7); must bound |w_i|"},
+    {"c_if", &P::c_if, Bound::non_negative, "formation constant gain (7)"},
+    {"k_if", &P::k_if, Bound::non_negative, "formation prescribed-time gain (7), > 1"},
+    {"sign_mode", &P::sign_mode, Bound::any,
+     "how sign() is discretized: sign, implicit or boundary_layer (docs/implementation.md)"},
+    {"boundary_layer", &P::boundary_layer, Bound::positive,
+     "width of sat(x / width) for sign_mode: boundary_layer"},
+    {"avoidance", &P::avoidance, Bound::any,
+     "false switches (6) off: only for showing that contacts are caught"},
+    {"convergence_tolerance", &P::convergence_tolerance, Bound::non_negative,
+     "a follower has converged when its formation error is within this; 0 means R / 10"},
+};
+
+}  // namespace
+
+std::span<const ParameterSpec> parameter_table() {
+  return kTable;
+}
+
+const ParameterSpec* find_parameter(std::string_view name) {
+  for (const ParameterSpec& spec : kTable) {
+    if (spec.name == name) return &spec;
+  }
+  return nullptr;
+}
+
+std::string_view bound_violation(Bound bound, double value) {
+  switch (bound) {
+    case Bound::any:
+      return std::isfinite(value) ? "" : "expected a finite number";
+    case Bound::non_negative:
+      return std::isfinite(value) && value >= 0 ? "" : "expected a number >= 0";
+    case Bound::positive:
+      return std::isfinite(value) && value > 0 ? "" : "expected a number > 0";
+    case Bound::positive_or_unlimited:
+      return value > 0 ? "" : "expected a number > 0 (absent means unlimited)";
+  }
+  return "expected a number";
+}
+
+std::string parameter_text(const ParameterSpec& spec, const Parameters& params) {
+  struct Visitor {
+    const Parameters& params;
+    std::string operator()(double Parameters::*m) const {
+      const double value = params.*m;
+      return std::isinf(value) ? "unlimited" : format_number(value);
+    }
+    std::string operator()(bool Parameters::*m) const { return params.*m ? "true" : "false"; }
+    std::string operator()(SignMode Parameters::*m) const {
+      return std::string(to_string(params.*m));
+    }
+  };
+  return std::visit(Visitor{params}, spec.member);
+}
+
+std::string parameter_table_markdown() {
+  const Parameters defaults;
+  std::string out = "| key | default | accepts | meaning |\n|---|---|---|---|\n";
+  for (const ParameterSpec& spec : kTable) {
+    std::string accepts;
+    if (std::holds_alternative<bool Parameters::*>(spec.member)) {
+      accepts = "true, false";
+    } else if (std::holds_alternative<SignMode Parameters::*>(spec.member)) {
+      accepts = name_list<SignMode>(kSignModeNames);
+    } else {
+      switch (spec.bound) {
+        case Bound::any:
+          accepts = "a finite number";
+          break;
+        case Bound::non_negative:
+          accepts = ">= 0";
+          break;
+        case Bound::positive:
+          accepts = "> 0";
+          break;
+        case Bound::positive_or_unlimited:
+          accepts = "> 0";
+          break;
+      }
+    }
+    out += "| `" + std::string(spec.name) + "` | " + parameter_text(spec, defaults) + " | " +
+           accepts + " | " + std::string(spec.doc) + " |\n";
+  }
+  return out;
+}
+
+}  // namespace ptnsb

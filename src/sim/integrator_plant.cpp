@@ -1,0 +1,31 @@
+#include "ptnsb/sim/integrator_plant.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace ptnsb {
+
+IntegratorPlant::IntegratorPlant(const Model& model) {
+  for (const Follower& f : model.followers) position_.push_back(f.start);
+  velocity_.assign(position_.size(), Vec2::Zero());
+}
+
+void IntegratorPlant::read_positions(std::span<Vec2> out) const {
+  if (out.size() != position_.size()) {
+    throw std::invalid_argument("IntegratorPlant::read_positions: expected one slot per follower");
+  }
+  std::copy(position_.begin(), position_.end(), out.begin());
+}
+
+void IntegratorPlant::set_velocities(std::span<const Vec2> velocity) {
+  if (velocity.size() != velocity_.size()) {
+    throw std::invalid_argument("IntegratorPlant::set_velocities: expected one per follower");
+  }
+  std::copy(velocity.begin(), velocity.end(), velocity_.begin());
+}
+
+void IntegratorPlant::step(double dt, long /*step*/, double /*time_after*/) {
+  for (std::size_t i = 0; i < position_.size(); ++i) position_[i] += dt * velocity_[i];
+}
+
+}  // namespace ptnsb

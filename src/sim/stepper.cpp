@@ -1,0 +1,180 @@
+#include "ptnsb/sim/stepper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "ptnsb/model/compile.hpp"
+
+namespace ptnsb {
+namespace {
+
+// The message for a formula that gave NaN or infinity at step k.
+std::string nonfinite_input(long k, double t, const std::string& what, double value,
+                            const Expression& formula) {
+  std::ostringstream msg;
+  msg << "non-finite " << what << " = "
+      << (std::isnan(value) ? "NaN"
+          : value > 0       ? "inf"
+                            : "-inf")
+      << " at step " << k << " (t = " << t << "): formula '" << formula.text() << "'";
+  return msg.str();
+}
+
+}  // namespace
+
+Stepper::Stepper(const Model& model, Plant& plant, int threads) : model_(model), plant_(plant) {
+  validate(model_);
+  if (threads < 0)
+    throw std::invalid_argument("Stepper: expected threads >= 0, got " + std::to_string(threads));
+  if (plant_.follower_count() != model_.follower_count()) {
+    throw std::invalid_argument("Stepper: expected a plant of the model's " +
+                                std::to_string(model_.follower_count()) + " followers, got " +
+                                std::to_string(plant_.follower_count()));
+  }
+  const int count = ThreadPool::resolve(threads);
+  if (count > 1) workspace_.pool = std::make_shared<ThreadPool>(count);
+  state_ = State::initial(model_);
+  // The plant is the integrator from the first step on: Box2D stores the starts in float.
+  plant_.read_positions(state_.position);
+  const auto n = static_cast<std::size_t>(model_.follower_count());
+  commands_.resize(n);
+  disturbance_.assign(n, Vec2::Zero());
+  velocity_.assign(n, Vec2::Zero());
+  per_follower_disturbance_ = model_.disturbance_per_follower();  // O(N): once per run
+}
+
+// Stage 1: u_L(t) and w_i(t); formulas that do not use i are evaluated once. The formulas are
+// checked by sampling before a run (check_model), but a sampled check can miss an isolated point:
+// each step's values are checked here, before anything uses them, so a formula that gives NaN or
+// infinity stops the run naming itself rather than as a non-finite position one step later.
+std::string Stepper::evaluate_inputs() {
+  const Model& m = model_;
+  const long k = state_.step;
+  const double t = state_.time;
+  leader_input_ = Vec2((*m.leader_input.x)(t), (*m.leader_input.y)(t));
+  for (int c = 0; c < 2; ++c) {
+    if (!std::isfinite(leader_input_[c])) {
+      return nonfinite_input(k, t, std::string("leader input u_L,") + (c == 0 ? "x" : "y"),
+                             leader_input_[c], c == 0 ? *m.leader_input.x : *m.leader_input.y);
+    }
+  }
+  if (!per_follower_disturbance_) {
+    const Vec2 common((*m.disturbance.x)(t), (*m.disturbance.y)(t));
+    std::fill(disturbance_.begin(), disturbance_.end(), common);
+  } else {
+    for (int i = 0; i < m.follower_count(); ++i) {
+      const VectorExpression& w = m.disturbance_of(i);
+      const double number = static_cast<double>(i + 1);
+      disturbance_[i] = Vec2((*w.x)(t, number), (*w.y)(t, number));
+    }
+  }
+  for (int i = 0; i < m.follower_count(); ++i) {
+    for (int c = 0; c < 2; ++c) {
+      if (std::isfinite(disturbance_[i][c])) continue;
+      const VectorExpression& e = m.disturbance_of(i);
+      return nonfinite_input(k, t,
+                             std::string("disturbance w_") + (c == 0 ? "x" : "y") +
+                                 " of follower '" + m.followers[i].name + "'",
+                             disturbance_[i][c], c == 0 ? *e.x : *e.y);
+    }
+  }
+  return {};
+}
+
+std::string Stepper::prepare(const Vec2& leader_input, std::span<const Vec2> disturbance) {
+  if (!disturbance.empty() && disturbance.size() != disturbance_.size()) {
+    throw std::invalid_argument("Stepper::prepare: expected no disturbance or one per follower (" +
+                                std::to_string(disturbance_.size()) + "), got " +
+                                std::to_string(disturbance.size()));
+  }
+  leader_input_ = leader_input;
+  if (disturbance.empty()) {
+    std::fill(disturbance_.begin(), disturbance_.end(), Vec2::Zero());
+  } else {
+    std::copy(disturbance.begin(), disturbance.end(), disturbance_.begin());
+  }
+  compute_stages();
+  return {};
+}
+
+void Stepper::compute_stages() {
+  // Stage 2: the nominal controller, (5)-(8), from the one snapshot state_.
+  compute_commands(model_, state_, workspace_, commands_);
+  set_plant_velocities();
+  prepared_ = true;
+}
+
+// What the plant holds over the step: u_i + w_i. Box2D clips a move above b2_maxTranslation
+// silently, so such steps are counted here.
+void Stepper::set_plant_velocities() {
+  bool clipped = false;
+  const double limit = plant_.max_translation_per_step();
+  for (std::size_t i = 0; i < velocity_.size(); ++i) {
+    velocity_[i] = commands_[i].input + disturbance_[i];
+    const double displacement = velocity_[i].norm() * model_.dt;
+    max_step_displacement_ = std::max(max_step_displacement_, displacement);
+    if (displacement > limit) clipped = true;
+  }
+  if (clipped) ++clipped_steps_;
+  plant_.set_velocities(velocity_);
+}
+
+void Stepper::advance() {
+  if (!prepared_) throw std::logic_error("Stepper::advance: expected prepare() first");
+  // Stages 4-5: the plant holds the velocities for dt and reports the contacts of the step.
+  plant_.step(model_.dt, state_.step, model_.time_at(state_.step + 1));
+  commit();
+}
+
+void Stepper::commit() {
+  if (!prepared_) throw std::logic_error("Stepper::commit: expected prepare() first");
+  // Stage 6: the plant is the integrator; the controller's own state takes the values computed
+  // from the snapshot (the second phase of the two-phase step).
+  plant_.read_positions(state_.position);
+  commit_commands(commands_, state_);
+  state_.leader_position += model_.dt * leader_input_;  // (2), zero-order hold on u_L
+  ++state_.step;
+  state_.time = model_.time_at(state_.step);
+  prepared_ = false;
+}
+
+Snapshot Stepper::snapshot() const {
+  return {model_, state_, commands_, leader_input_, plant_.contacts(), disturbance_};
+}
+
+Stepper::Outcome Stepper::step(std::span<Monitor* const> monitors,
+                               const std::atomic<bool>* stop_requested) {
+  Outcome out;
+  // Stage 1: inputs.
+  if (std::string reason = evaluate_inputs(); !reason.empty()) {
+    // Nothing was computed from this state: the final snapshot carries no commands.
+    std::fill(commands_.begin(), commands_.end(), FollowerCommand{});
+    return {true, RunStatus::failed, std::move(reason)};
+  }
+  // Stage 2: the nominal controller, and the velocities the plant will hold.
+  compute_stages();
+  // Stage 3: monitors, before the plant applies anything.
+  const Snapshot now = snapshot();
+  for (Monitor* m : monitors) {
+    std::string reason = m->on_step(now);
+    if (!reason.empty() && out.status == RunStatus::completed) {
+      out.status = RunStatus::failed;
+      out.reason = std::move(reason);
+    }
+  }
+  if (out.status != RunStatus::completed || state_.step == model_.step_count()) {
+    out.stop = true;
+    return out;
+  }
+  if (stop_requested != nullptr && stop_requested->load()) {
+    return {true, RunStatus::interrupted,
+            "interrupted by a signal after step " + std::to_string(state_.step)};
+  }
+  // Stages 4-6: plant, contacts, commit.
+  advance();
+  return out;
+}
+
+}  // namespace ptnsb
