@@ -19,7 +19,7 @@ target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::mupars
 
 add_library(ptnsb_controller STATIC
   controller/behaviours.cpp controller/controller.cpp controller/observer.cpp
-  controller/scale.cpp controller/thread_pool.cpp)
+  controller/reference.cpp controller/scale.cpp controller/thread_pool.cpp)
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model Threads::Threads PRIVATE ptnsb_warnings)
 
 add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/simulation.cpp sim/stepper.cpp)

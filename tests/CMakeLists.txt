@@ -20,6 +20,17 @@ add_dependencies(ptnsb_tests ptnsb)
 gtest_discover_tests(ptnsb_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 target_compile_definitions(ptnsb_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The closed loop without Box2D: this executable does not link the plant.
+add_executable(ptnsb_sim_tests stepper_test.cpp)
+target_link_libraries(ptnsb_sim_tests PRIVATE ptnsb_sim ptnsb_scene ptnsb_checks GTest::gtest_main
+  ptnsb_warnings)
+target_compile_definitions(ptnsb_sim_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(ptnsb_sim_tests DISCOVERY_TIMEOUT 60)
+
+# The layering rule (tests/layering/check_layers.cmake): a wrong include fails this test.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.cmake)
+
 # The README's plug-in example, built and run: it exits non-zero if the formation did not form.
 add_executable(own_world_example ${PROJECT_SOURCE_DIR}/docs/examples/own_world.cpp)
 target_link_libraries(own_world_example PRIVATE ptnsb_plant ptnsb_warnings)

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ptnsb/checks/assumptions.hpp"
+#include "ptnsb/sim/integrator_plant.hpp"
 #include "test_support.hpp"
 
 namespace ptnsb {
@@ -114,6 +115,36 @@ TEST(Program, SameSceneTwiceGivesIdenticalTrajectories) {
   EXPECT_EQ(a, testing::read_file(base + "b/trajectory.csv"));
   EXPECT_EQ(a.substr(0, a.find('\n')),
             "t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict");
+}
+
+// The refactors of the loop must not change a bit of the default scene's trajectory: the hash was
+// taken before the Stepper replaced the plug-in's deferred commit, and is checked in.
+TEST(Program, PaperCorrectedTrajectoryMatchesTheCheckedInHash) {
+  const std::string out = ::testing::TempDir() + "/ptnsb_hash";
+  const std::string command =
+      std::string(PTNSB_BINARY) + " run --no-video --no-figures --force --out " + out +
+      " 2>/dev/null && cd " + out + " && sha256sum trajectory.csv > sha256.txt";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const std::string expected =
+      testing::read_file(PTNSB_SOURCE_DIR "/tests/data/paper-corrected.trajectory.sha256");
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(testing::read_file(out + "/sha256.txt"), expected);
+}
+
+// Box2D integrates in float; the exact integrator in double. Both must close the same loop.
+TEST(PaperCorrected, Box2DAndTheExactIntegratorAgree) {
+  const Model model = testing::scene("paper-corrected");
+  const RunMetrics box2d = testing::run_metrics(model);
+  IntegratorPlant exact(model);
+  MetricsMonitor metrics;
+  Monitor* monitors[] = {&metrics};
+  run_simulation(model, exact, monitors);
+  const RunMetrics& m = metrics.metrics();
+  ASSERT_TRUE(m.formation_error_at_prescribed_time && box2d.formation_error_at_prescribed_time);
+  EXPECT_NEAR(*m.formation_error_at_prescribed_time, *box2d.formation_error_at_prescribed_time,
+              5e-3);
+  EXPECT_NEAR(m.min_distance, box2d.min_distance, 1e-3);
+  EXPECT_NEAR(m.max_input_norm, box2d.max_input_norm, 0.05 * box2d.max_input_norm);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "ptnsb/controller/behaviours.hpp"
+#include "ptnsb/controller/reference.hpp"
 #include "ptnsb/controller/scale.hpp"
 #include "ptnsb/controller/switching.hpp"
 
@@ -15,17 +16,19 @@ TEST(Scale, EtaAndMuFollowTheirDefinitions) {
   Parameters p;  // t0 = 0, T = 1, h = 2
   for (int l = 1; l <= 3; ++l) {
     const double tau = p.prescribed_time(l);
-    EXPECT_DOUBLE_EQ(eta(p, l, p.t0), 1.0);
-    EXPECT_DOUBLE_EQ(eta(p, l, tau), 1.0);
-    EXPECT_DOUBLE_EQ(eta(p, l, tau + 5), 1.0);
-    EXPECT_DOUBLE_EQ(mu(p, l, tau), 0.0);
-    EXPECT_GT(eta(p, l, tau - 1e-6), 1e10);  // unbounded near the prescribed time
+    EXPECT_DOUBLE_EQ(reference::eta(p, l, p.t0), 1.0);
+    EXPECT_DOUBLE_EQ(reference::eta(p, l, tau), 1.0);
+    EXPECT_DOUBLE_EQ(reference::eta(p, l, tau + 5), 1.0);
+    EXPECT_DOUBLE_EQ(reference::mu(p, l, tau), 0.0);
+    EXPECT_GT(reference::eta(p, l, tau - 1e-6), 1e10);  // unbounded near the prescribed time
     for (double t : {0.0, 0.3 * tau, 0.9 * tau}) {
-      EXPECT_DOUBLE_EQ(mu(p, l, t), p.h / (tau - t));
+      EXPECT_DOUBLE_EQ(reference::mu(p, l, t), p.h / (tau - t));
       // mu = eta'/eta, by central differences
       const double step = 1e-6;
-      const double derivative = (eta(p, l, t + step) - eta(p, l, t - step)) / (2 * step);
-      EXPECT_NEAR(derivative / eta(p, l, t), mu(p, l, t), 1e-5 * mu(p, l, t));
+      const double derivative =
+          (reference::eta(p, l, t + step) - reference::eta(p, l, t - step)) / (2 * step);
+      EXPECT_NEAR(derivative / reference::eta(p, l, t), reference::mu(p, l, t),
+                  1e-5 * reference::mu(p, l, t));
     }
   }
 }
@@ -35,7 +38,7 @@ double reference_decay(const Parameters& p, const PrescribedGain& g, double t, d
   const int n = 20000;
   const double h = dt / n;
   double e = 1;
-  auto f = [&](double s, double x) { return -(g.c + g.k * mu(p, g.l, s)) * x; };
+  auto f = [&](double s, double x) { return -(g.c + g.k * reference::mu(p, g.l, s)) * x; };
   for (int k = 0; k < n; ++k) {
     const double s = t + k * h;
     const double k1 = f(s, e), k2 = f(s + h / 2, e + h / 2 * k1), k3 = f(s + h / 2, e + h / 2 * k2),
@@ -90,7 +93,7 @@ TEST(SampledGain, ExplicitEulerOnMuDivergesWhereTheSampledGainDoesNot) {
   double worst_euler = 0, worst_sampled = 0, sampled = 1;
   for (long k = 0; k < 1000; ++k) {
     const double t = static_cast<double>(k) * dt;
-    worst_euler = std::max(worst_euler, std::abs(1 - dt * (g.c + g.k * mu(p, 1, t))));
+    worst_euler = std::max(worst_euler, std::abs(1 - dt * (g.c + g.k * reference::mu(p, 1, t))));
     const double factor = 1 - dt * g.sampled(p, t, dt);
     worst_sampled = std::max(worst_sampled, std::abs(factor));
     sampled *= factor;
@@ -108,19 +111,20 @@ TEST(Avoidance, JacobianMatchesFiniteDifferences) {
   for (int k = 0; k < 200; ++k) {
     const double d = distance(rng), a = angle(rng);
     const Vec2 p = other + d * Vec2(std::cos(a), std::sin(a));
-    const Eigen::RowVector2d J = avoidance_jacobian(p, other, r, R);
+    const Eigen::RowVector2d J = reference::avoidance_jacobian(p, other, r, R);
     const double h = 1e-7 * (d - r);
     for (int c = 0; c < 2; ++c) {
       Vec2 plus = p, minus = p;
       plus[c] += h;
       minus[c] -= h;
-      const double fd = (avoidance_function((plus - other).norm(), r, R) -
-                         avoidance_function((minus - other).norm(), r, R)) /
+      const double fd = (reference::avoidance_function((plus - other).norm(), r, R) -
+                         reference::avoidance_function((minus - other).norm(), r, R)) /
                         (2 * h);
       EXPECT_NEAR(J[c], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "d = " << d;
     }
   }
-  EXPECT_EQ(avoidance_jacobian(Vec2(1, 0), Vec2(0, 0), r, R).norm(), 0.0);  // outside the zone
+  EXPECT_EQ(reference::avoidance_jacobian(Vec2(1, 0), Vec2(0, 0), r, R).norm(),
+            0.0);  // outside the zone
 }
 
 TEST(Avoidance, ProjectorIsTheNullSpaceOfTheJacobian) {
@@ -129,7 +133,7 @@ TEST(Avoidance, ProjectorIsTheNullSpaceOfTheJacobian) {
   const Vec2 other(0, 0);
   for (double d : {0.21, 0.3, 0.45, 0.5}) {
     const Vec2 pos = d * Vec2(0.6, 0.8);
-    const Eigen::RowVector2d J = avoidance_jacobian(pos, other, r, p.R);
+    const Eigen::RowVector2d J = reference::avoidance_jacobian(pos, other, r, p.R);
     const AvoidanceVelocity v = avoidance_velocity(p, d, pos / d, r, 3.0, 1e-3);
     EXPECT_TRUE(v.conflict);
     EXPECT_LT((J * v.projector).norm(), 1e-12 * J.norm()) << "d = " << d;
@@ -145,8 +149,8 @@ TEST(Avoidance, OverflowFreeFormEqualsThePaperFormula) {
   const Vec2 other(0, 0);
   for (double d : {0.25, 0.3, 0.4, 0.49}) {
     const Vec2 pos = d * Vec2(1, 0);
-    const Eigen::RowVector2d J = avoidance_jacobian(pos, other, r, p.R);
-    const double f_tilde = p.R - avoidance_function(d, r, p.R);
+    const Eigen::RowVector2d J = reference::avoidance_jacobian(pos, other, r, p.R);
+    const double f_tilde = p.R - reference::avoidance_function(d, r, p.R);
     const Eigen::Vector2d J_pinv = J.transpose() / J.squaredNorm();
     const double sign = static_cast<double>((f_tilde > 0) - (f_tilde < 0));
     const Vec2 paper = J_pinv * gain * f_tilde + p.k_w * sign * J.transpose() / J.norm();

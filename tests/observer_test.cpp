@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "ptnsb/controller/observer.hpp"
+#include "ptnsb/controller/reference.hpp"
 #include "test_support.hpp"
 
 namespace ptnsb {
@@ -22,7 +23,7 @@ double observer_error_at_T(const Model& model, double until = 0) {
     }
     const double t = model.time_at(k);
     for (int i = 0; i < model.follower_count(); ++i) {
-      next[i] = observer_step(model, estimates, leader, i, t);
+      next[i] = reference::observer_step(model, estimates, leader, i, t);
     }
     estimates.swap(next);
     leader += model.dt * Vec2((*model.leader_input.x)(t), (*model.leader_input.y)(t));

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/plant/contact_listener.hpp"
 #include "ptnsb/plant/formation_plugin.hpp"
 
@@ -148,6 +149,32 @@ TEST(Controller, ANonFinitePositionLeavesTheOtherCommandsFinite) {
   EXPECT_TRUE(commands[0].input.allFinite());
   EXPECT_TRUE(commands[2].input.allFinite());
   EXPECT_EQ(commands[1].nearest, -1);
+}
+
+}  // namespace
+}  // namespace ptnsb
+
+namespace ptnsb {
+namespace {
+
+TEST(Plugin, ItsModelPassesTheCheckAndItsStepsMustBeBracketed) {
+  b2World world(b2Vec2(0, 0));
+  FormationDef def;
+  def.bodies = {circle_body(world, 0, 0), circle_body(world, 1, 0)};
+  def.offsets = {{0, 0}, {1, 0}};
+  def.edges = {{kLeader, 0}, {0, 1}};
+  FormationPlugin plugin(def);
+  // A plug-in model went through compile(): formulas are set, so the check can sample them.
+  const std::vector<Finding> findings = check_model(plugin.model());
+  for (const Finding& f : findings) EXPECT_NE(f.severity, Severity::error) << f.message;
+  EXPECT_THROW(plugin.after_step(), std::logic_error);
+  plugin.before_step(Vec2(0, 0));
+  EXPECT_THROW(plugin.before_step(Vec2(0, 0)), std::logic_error);
+  world.Step(static_cast<float>(def.dt), 8, 3);
+  plugin.after_step();
+  EXPECT_EQ(plugin.state().step, 1);
+  const b2Vec2 p = def.bodies[0]->GetPosition();
+  EXPECT_EQ(plugin.state().position[0], Vec2(p.x, p.y));  // read back right after the step
 }
 
 }  // namespace

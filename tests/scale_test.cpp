@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 
+#include "ptnsb/controller/reference.hpp"
 #include "ptnsb/controller/thread_pool.hpp"
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/io/summary.hpp"
@@ -24,7 +25,7 @@ void expect_grid_matches_brute_force(const std::vector<Vec2>& points, double R) 
   const int n = static_cast<int>(points.size());
   for (int i = 0; i < n; ++i) {
     const NeighbourGrid::Nearest fast = grid.nearest(i);
-    const NeighbourGrid::Nearest slow = NeighbourGrid::nearest_brute_force(points, i);
+    const NeighbourGrid::Nearest slow = reference::nearest_brute_force(points, i);
     ASSERT_EQ(fast.index, slow.index) << "point " << i;
     ASSERT_EQ(fast.distance, slow.distance) << "point " << i;
     std::set<int> within, expected;

@@ -7,6 +7,7 @@
 
 #include "ptnsb/controller/scale.hpp"
 #include "ptnsb/geometry/neighbour_grid.hpp"
+#include "ptnsb/model/compile.hpp"
 
 namespace ptnsb {
 
@@ -123,6 +124,7 @@ std::vector<Finding> check_model(const Model& m) {
 }
 
 CheckReport check_scene(const Model& m) {
+  validate(m);  // a Model built by hand gets a ModelError, not a dereferenced null formula
   CheckReport report;
   std::vector<Finding>& out = report.findings;
   const Parameters& p = m.params;

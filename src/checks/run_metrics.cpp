@@ -76,6 +76,8 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
 
 void MetricsMonitor::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*/) {
   metrics_.contacts = static_cast<long>(final_snapshot.contacts.size());
+  // Where the run ended, also when the monitors did not see that state (an input failed there).
+  metrics_.final_time = final_snapshot.state.time;
 }
 
 }  // namespace ptnsb

@@ -6,20 +6,6 @@
 
 namespace ptnsb {
 
-double avoidance_function(double d, double r_ij, double R) {
-  if (d <= r_ij || d > R) return R;
-  return R * std::exp((R - d) / (d - r_ij));
-}
-
-Eigen::RowVector2d avoidance_jacobian(const Vec2& p_i, const Vec2& p_other, double r_ij, double R) {
-  const Vec2 diff = p_i - p_other;
-  const double d = diff.norm();
-  if (d <= r_ij || d > R) return Eigen::RowVector2d::Zero();
-  const double f = avoidance_function(d, r_ij, R);
-  // df/dd = -f (R - r_ij)/(d - r_ij)^2, and dd/dp_i = n^T.
-  return (-f * (R - r_ij) / ((d - r_ij) * (d - r_ij))) * (diff / d).transpose();
-}
-
 // Overflow-free form of (6). With x = (R - d)/(d - r_ij) >= 0, f = R e^x, J = -|J| n^T,
 // |J| = f (R - r_ij)/(d - r_ij)^2, J^+ = J^T/|J|^2 = -n/|J| and f~ = R - f:
 //   J^+ gain f~ = n gain (f - R)/|J| = n gain (1 - e^-x) (d - r_ij)^2/(R - r_ij),

@@ -1,5 +1,8 @@
 #include "ptnsb/controller/controller.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include "ptnsb/controller/behaviours.hpp"
 #include "ptnsb/controller/observer.hpp"
 #include "ptnsb/controller/scale.hpp"
@@ -67,6 +70,15 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
 void compute_commands(const Model& model, const State& state, ControllerWorkspace& workspace,
                       std::span<FollowerCommand> out) {
   const int n = model.follower_count();
+  const auto count = static_cast<std::size_t>(n);
+  if (out.size() != count || state.position.size() != count || state.estimate.size() != count ||
+      state.conflict_latch.size() != count) {
+    throw std::invalid_argument("compute_commands: expected the model's " + std::to_string(n) +
+                                " followers in every span, got out " + std::to_string(out.size()) +
+                                ", positions " + std::to_string(state.position.size()) +
+                                ", estimates " + std::to_string(state.estimate.size()) +
+                                ", latches " + std::to_string(state.conflict_latch.size()));
+  }
   if (n > 1) workspace.grid.build(state.position, model.params.R);
   const StepGains gains = gains_at(model.params, state.time, model.dt);
   const NeighbourGrid& grid = workspace.grid;
@@ -83,6 +95,11 @@ void compute_commands(const Model& model, const State& state, ControllerWorkspac
 }
 
 void commit_commands(std::span<const FollowerCommand> commands, State& state) {
+  if (commands.size() != state.estimate.size()) {
+    throw std::invalid_argument("commit_commands: expected one command per follower (" +
+                                std::to_string(state.estimate.size()) + "), got " +
+                                std::to_string(commands.size()));
+  }
   for (std::size_t i = 0; i < commands.size(); ++i) {
     state.estimate[i] = commands[i].next_estimate;
     if (commands[i].conflict) state.conflict_latch[i] = 1;

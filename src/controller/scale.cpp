@@ -11,18 +11,6 @@ bool has_reached(double t, double tau, double dt) {
   return t >= tau - tolerance;
 }
 
-double eta(const Parameters& p, int l, double t) {
-  const double tau = p.prescribed_time(l);
-  if (t >= tau) return 1.0;
-  return std::pow(l * p.T / (tau - t), p.h);
-}
-
-double mu(const Parameters& p, int l, double t) {
-  const double tau = p.prescribed_time(l);
-  if (t >= tau) return 0.0;
-  return p.h / (tau - t);
-}
-
 double PrescribedGain::decay(const Parameters& p, double t, double dt) const {
   const double tau = p.prescribed_time(l);
   const double constant = std::exp(-c * dt);

@@ -113,14 +113,4 @@ NeighbourGrid::Nearest NeighbourGrid::nearest(int i) const {
   return out;
 }
 
-NeighbourGrid::Nearest NeighbourGrid::nearest_brute_force(const std::vector<Vec2>& points, int i) {
-  Nearest best;
-  for (int j = 0; j < static_cast<int>(points.size()); ++j) {
-    if (j == i) continue;
-    const double d = (points[j] - points[i]).norm();
-    if (d < best.distance || (d == best.distance && j < best.index)) best = {j, d};
-  }
-  return best;
-}
-
 }  // namespace ptnsb

@@ -127,6 +127,9 @@ Model compile(ModelDef def) {
   m.leader_input = {or_zero(def.leader_input.x), or_zero(def.leader_input.y)};
   m.disturbance = {or_zero(def.disturbance.x), or_zero(def.disturbance.y)};
   m.followers = std::move(def.followers);
+  for (std::size_t i = 0; i < m.followers.size(); ++i) {
+    if (m.followers[i].name.empty()) m.followers[i].name = std::to_string(i + 1);  // as scenes do
+  }
   m.graph = Graph(m.follower_count(), def.edges);  // checks its own edges
   validate(m);
   return m;

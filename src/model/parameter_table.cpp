@@ -22,7 +22,7 @@ constexpr ParameterSpec kTable[] = {
     {"k_io", &P::k_io, Bound::non_negative, "collision-avoidance prescribed-time gain (6), > 1"},
     {"R", &P::R, Bound::positive, "activation radius of the collision-avoidance behaviour (6)"},
     {"k_w", &P::k_w, Bound::non_negative,
-     "disturbance-rejection gain of (6) and (7); must bound |w_i|"},
+     "disturbance-rejection gain of (6) and (7); must bound the norm of w_i"},
     {"c_if", &P::c_if, Bound::non_negative, "formation constant gain (7)"},
     {"k_if", &P::k_if, Bound::non_negative, "formation prescribed-time gain (7), > 1"},
     {"sign_mode", &P::sign_mode, Bound::any,

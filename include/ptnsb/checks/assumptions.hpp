@@ -78,6 +78,7 @@ struct CheckReport {
   double max_translation = 0;              ///< Box2D's b2_maxTranslation, m per step
   std::vector<Finding> findings;
 };
+/// Throws ModelError if `model` is not valid (validate()).
 CheckReport check_scene(const Model& model);
 
 /// Every check of the parameters against the paper's assumptions (see docs/checks.md): the

@@ -25,7 +25,7 @@ struct RunMetrics {
   std::optional<double> converged_fraction_at_prescribed_time;
   double convergence_tolerance = 0;     ///< the tolerance used (parameters, default R / 10)
   long controller_contact_samples = 0;  ///< follower-samples where the controller saw d <= r_ij
-  double final_time = 0;                ///< time of the last snapshot
+  double final_time = 0;                ///< time of the state the run ended in
   double max_formation_error_final = 0;
 };
 

@@ -5,15 +5,6 @@
 
 namespace ptnsb {
 
-/// The collision-avoidance task function f_io of (6) for centre distance d and r_ij = r_i + r_j:
-/// R exp((R - d)/(d - r_ij)) for r_ij < d <= R, R otherwise (also for d <= r_ij, where the paper
-/// leaves it undefined). Infinite when the exponent overflows.
-double avoidance_function(double d, double r_ij, double R);
-
-/// J_io = df_io/dp_i, a 1x2 row, for follower i at p_i and its nearest neighbour at p_other. Zero
-/// outside r_ij < d <= R.
-Eigen::RowVector2d avoidance_jacobian(const Vec2& p_i, const Vec2& p_other, double r_ij, double R);
-
 /// What (6) gives for one follower, computed without overflow (see behaviours.cpp).
 struct AvoidanceVelocity {
   Vec2 velocity{0, 0};                ///< v_io

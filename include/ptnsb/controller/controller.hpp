@@ -22,7 +22,8 @@ struct ControllerWorkspace {
 
 /// Computes every follower's command from one snapshot (RVO2's two-phase step: nothing is written
 /// to the state here, so the result does not depend on follower order or on how the loop over
-/// followers is split across threads). `out` must have N elements.
+/// followers is split across threads). `out`, and the state's positions, estimates and latches,
+/// must have N elements: std::invalid_argument otherwise.
 void compute_commands(const Model& model, const State& state, ControllerWorkspace& workspace,
                       std::span<FollowerCommand> out);
 

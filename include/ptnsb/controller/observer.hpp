@@ -31,11 +31,4 @@ double observer_unit_decay(const Parameters& p, double t, double dt);
 Vec2 observer_step_with_decay(const Model& model, const std::vector<Vec2>& estimates,
                               const Vec2& leader_position, int i, double unit_decay);
 
-/// phat_i at t + dt from the snapshot estimates at t.
-inline Vec2 observer_step(const Model& model, const std::vector<Vec2>& estimates,
-                          const Vec2& leader_position, int i, double t) {
-  return observer_step_with_decay(model, estimates, leader_position, i,
-                                  observer_unit_decay(model.params, t, model.dt));
-}
-
 }  // namespace ptnsb

@@ -20,12 +20,6 @@ namespace ptnsb {
 /// Whether sample time t (= t0 + k dt) has reached tau, allowing for the round-off of t.
 bool has_reached(double t, double tau, double dt);
 
-/// eta_l(t) of (3): (lT)^h / (t0 + lT - t)^h before t0 + lT, 1 afterwards (infinite at t0 + lT-).
-double eta(const Parameters& p, int l, double t);
-
-/// mu_l(t) = eta_l'(t)/eta_l(t) = h / (t0 + lT - t) before t0 + lT, 0 afterwards.
-double mu(const Parameters& p, int l, double t);
-
 /// A gain c + k mu_l(t) of the paper, as it is applied over one sampling period.
 struct PrescribedGain {
   double c = 0;  ///< constant part

@@ -27,9 +27,6 @@ class NeighbourGrid {
   template <class Fn>
   void for_each_within(int i, double radius, Fn&& fn) const;
 
-  /// Brute-force reference for tests: O(N).
-  static Nearest nearest_brute_force(const std::vector<Vec2>& points, int i);
-
  private:
   std::int64_t cell_key(std::int64_t cx, std::int64_t cy) const { return cy * nx_ + cx; }
   /// Closest point to p (squared distance, index) among sorted slots [begin, end), skipping i.

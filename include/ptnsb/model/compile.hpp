@@ -10,7 +10,8 @@
 
 namespace ptnsb {
 
-/// A run as described, before any check. Fields as in Model; formulas left null mean "0".
+/// A run as described, before any check. Fields as in Model; formulas left null mean "0", and
+/// followers left unnamed are named by their 1-based position, as in a scene.
 struct ModelDef {
   std::string name = "model";
   std::string source = "<ModelDef>";

@@ -1,0 +1,94 @@
+# The layering rule, checked on every include of the project's own sources (run by ctest as
+# `layering`; `cmake -DSOURCE_DIR=... -P check_layers.cmake` by hand). Each layer may include
+# itself and the layers listed for it, and only the third-party headers listed for it; anything
+# else fails with the file, the line and the rule it breaks.
+#
+#   base <- geometry <- model <- controller <- sim <- plant (Box2D)
+#   model <- scene (yaml-cpp);  sim <- checks <- io (nlohmann_json);  sim <- render (OpenGL)
+#   everything <- app
+
+set(allowed_base "base")
+set(allowed_geometry "base;geometry")
+set(allowed_model "base;geometry;model")
+set(allowed_controller "base;geometry;model;controller")
+set(allowed_safety "base;geometry;model;safety")
+set(allowed_sim "base;geometry;model;controller;safety;sim")
+set(allowed_plant "base;geometry;model;controller;safety;sim;plant")
+set(allowed_scene "base;geometry;model;scene")
+set(allowed_checks "base;geometry;model;controller;safety;sim;checks")
+set(allowed_io "base;geometry;model;controller;safety;sim;checks;io")
+set(allowed_render "base;geometry;model;sim;render")
+set(allowed_app "base;geometry;model;controller;safety;sim;plant;scene;checks;io;render;app")
+
+# Third-party headers that belong to one layer: box2d to the plant, yaml-cpp to the scene
+# loader, muparser to the model's formulas, OpenGL/OSMesa/stb to the renderer.
+set(thirdparty_box2d "plant")
+set(thirdparty_yaml-cpp "scene")
+set(thirdparty_muParser.h "model")
+set(thirdparty_GL "render")
+set(thirdparty_stb_image_write.h "render")
+set(thirdparty_stb_easy_font.h "render")
+
+cmake_minimum_required(VERSION 3.25)
+
+if(NOT SOURCE_DIR)
+  message(FATAL_ERROR "check_layers.cmake: pass -DSOURCE_DIR=<repository>")
+endif()
+
+file(GLOB_RECURSE files RELATIVE ${SOURCE_DIR}
+  ${SOURCE_DIR}/include/ptnsb/*.hpp ${SOURCE_DIR}/src/*.cpp ${SOURCE_DIR}/src/*.hpp
+  ${SOURCE_DIR}/render/*.cpp ${SOURCE_DIR}/render/*.hpp)
+
+set(violations 0)
+set(checked 0)
+foreach(file IN LISTS files)
+  if(file MATCHES "^include/ptnsb/([a-z_]+)/")
+    set(layer ${CMAKE_MATCH_1})
+  elseif(file MATCHES "^src/([a-z_]+)/")
+    set(layer ${CMAKE_MATCH_1})
+  elseif(file MATCHES "^render/")
+    set(layer render)
+  else()
+    continue()
+  endif()
+  if(NOT DEFINED allowed_${layer})
+    message(SEND_ERROR "${file}: layer '${layer}' has no rule in check_layers.cmake")
+    math(EXPR violations "${violations} + 1")
+    continue()
+  endif()
+  file(STRINGS ${SOURCE_DIR}/${file} lines)
+  set(number 0)
+  foreach(line IN LISTS lines)
+    math(EXPR number "${number} + 1")
+    if(NOT line MATCHES "^[ \t]*#[ \t]*include[ \t]*[<\"]([^>\"]+)[>\"]")
+      continue()
+    endif()
+    set(header ${CMAKE_MATCH_1})
+    math(EXPR checked "${checked} + 1")
+    if(header MATCHES "^ptnsb/([a-z_]+)/")
+      set(target ${CMAKE_MATCH_1})
+      if(NOT target IN_LIST allowed_${layer})
+        message(SEND_ERROR "${file}:${number}: layer '${layer}' includes ${header}; "
+                           "it may include only: ${allowed_${layer}}")
+        math(EXPR violations "${violations} + 1")
+      endif()
+    elseif(header MATCHES "^([^/]+)")
+      set(top ${CMAKE_MATCH_1})
+      if(DEFINED thirdparty_${top})
+        set(owners ${thirdparty_${top}})
+        list(APPEND owners app)
+        if(NOT layer IN_LIST owners)
+          message(SEND_ERROR "${file}:${number}: layer '${layer}' includes <${header}>, "
+                             "which belongs to layer '${thirdparty_${top}}'")
+          math(EXPR violations "${violations} + 1")
+        endif()
+      endif()
+    endif()
+  endforeach()
+endforeach()
+
+if(violations GREATER 0)
+  message(FATAL_ERROR "layering: ${violations} include(s) break the layering rule")
+endif()
+list(LENGTH files file_count)
+message(STATUS "layering: ${checked} includes in ${file_count} files follow the layering rule")
