@@ -34,7 +34,7 @@ TEST(Check, CorrectedSceneIsClean) {
   const CheckReport report = check_scene(testing::scene("paper-corrected"));
   EXPECT_TRUE(codes(report.findings, Severity::warning).empty());
   EXPECT_TRUE(codes(report.findings, Severity::error).empty());
-  // p1 and p2 start exactly R apart (DESIGN.md section 2): a note, not a violation.
+  // p1 and p2 start exactly R apart (docs/paper-reading.md, section 2): a note, not a violation.
   EXPECT_EQ(codes(report.findings, Severity::note), std::vector<std::string>{"starts_in_zone"});
 }
 

@@ -1,4 +1,4 @@
-// Scaling (issue 4): neighbour queries against brute force, threads that change nothing, procedural
+// Scaling: neighbour queries against brute force, threads that change nothing, procedural
 // scenes, and the 1k swarm closed loop.
 #include <gtest/gtest.h>
 

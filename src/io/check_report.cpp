@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "ptnsb/model/parameter_table.hpp"
+
 namespace ptnsb {
 namespace {
 
@@ -44,6 +46,21 @@ std::string_view verdict(const std::vector<Finding>& findings) {
     note = note || f.severity == Severity::note;
   }
   return warning ? "warnings" : note ? "notes" : "ok";
+}
+
+nlohmann::json parameters_json(const Parameters& params) {
+  nlohmann::json out = {{"t0", params.t0}};
+  for (const ParameterSpec& spec : parameter_table()) {
+    const std::string name(spec.name);
+    if (const auto* number = std::get_if<double Parameters::*>(&spec.member)) {
+      out[name] = std::isfinite(params.**number) ? nlohmann::json(params.**number) : nullptr;
+    } else if (const auto* flag = std::get_if<bool Parameters::*>(&spec.member)) {
+      out[name] = params.**flag;
+    } else {
+      out[name] = parameter_text(spec, params);
+    }
+  }
+  return out;
 }
 
 nlohmann::json findings_json(const std::vector<Finding>& findings) {
@@ -98,13 +115,7 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
         {"sup_abs_y", number(b.leader_input_y)},
         {"sup_norm", number(b.leader_speed)}}},
       {"disturbance", {{"k_w", p.k_w}, {"sup_norm", number(b.disturbance)}}},
-      {"gains",
-       {{"h", p.h},
-        {"k_io", p.k_io},
-        {"k_if", p.k_if},
-        {"c", p.c},
-        {"c_io", p.c_io},
-        {"c_if", p.c_if}}},
+      {"parameters", parameters_json(p)},
       {"radii",
        {{"R", p.R},
         {"max_rij", number(r.max_rij)},

@@ -4,7 +4,7 @@ if(TARGET ptnsb_render)
   target_link_libraries(ptnsb_render_bench PRIVATE ptnsb_render ptnsb_warnings)
 endif()
 
-# Scaling benchmark (issue 4): a plain program that prints a table; not a test.
+# Scaling benchmark: a plain program that prints a table; not a test.
 add_executable(ptnsb_scale_bench scale_bench.cpp)
 target_link_libraries(ptnsb_scale_bench PRIVATE ptnsb_core ptnsb_warnings)
 target_compile_definitions(ptnsb_scale_bench PRIVATE

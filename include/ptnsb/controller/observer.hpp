@@ -1,7 +1,7 @@
 #pragma once
 /// The distributed leader observer (5), sampled.
 ///
-/// (5) as implemented (DESIGN.md section 1 fixes the paper's sign):
+/// (5) as implemented (docs/paper-reading.md fixes the paper's sign):
 ///     phat_i' = -alpha (c + mu_1) zeta_i - gamma sign(zeta_i),
 ///     zeta_i  = sum_j a_ij (phat_i - phat_j) + b_i (phat_i - p_L) = w_i (phat_i - m_i),
 /// where w_i = sum_j a_ij + b_i and m_i is the weighted mean of what follower i receives.

@@ -1,12 +1,12 @@
 #pragma once
 /// The time-varying scale function (3) and its sampled-data form.
 ///
-/// Design note (DESIGN.md section 3). The paper's gains contain mu_l = eta_l'/eta_l = h/(tau - t),
-/// tau = t0 + l T, which is unbounded as t -> tau. Explicit Euler with the gain evaluated at the
-/// sample time multiplies the error by 1 - dt (c + k mu_l), which exceeds 1 in magnitude once
-/// dt k mu_l > 2: the loop explodes in the last few steps before tau. We instead use, over each
-/// step [t, t+dt], the factor by which the continuous error dynamics e' = -(c + k mu_l) e shrink
-/// the error exactly:
+/// Design note (docs/paper-reading.md, section 3). The paper's gains contain mu_l = eta_l'/eta_l =
+/// h/(tau - t), tau = t0 + l T, which is unbounded as t -> tau. Explicit Euler with the gain
+/// evaluated at the sample time multiplies the error by 1 - dt (c + k mu_l), which exceeds 1 in
+/// magnitude once dt k mu_l > 2: the loop explodes in the last few steps before tau. We instead
+/// use, over each step [t, t+dt], the factor by which the continuous error dynamics e' = -(c + k
+/// mu_l) e shrink the error exactly:
 ///     decay = exp(-c dt) ((tau - t - dt)/(tau - t))^(k h)   while t + dt < tau,
 ///     decay = 0                                            on the step that reaches tau,
 ///     decay = exp(-c dt)                                   afterwards,

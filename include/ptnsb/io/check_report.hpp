@@ -15,6 +15,10 @@ nlohmann::json check_report_json(const Model& model, const CheckReport& report);
 /// The same as lines of text: the quantities, then one line per finding.
 std::string check_report_text(const Model& model, const CheckReport& report);
 
+/// Every row of parameter_table() as {name: value} (numbers, booleans, names; an unlimited limit
+/// is null), plus t0: the parameters block of summary.json and of the check report.
+nlohmann::json parameters_json(const Parameters& params);
+
 /// [{"severity", "code", "message"}, ...], in the order found.
 nlohmann::json findings_json(const std::vector<Finding>& findings);
 
