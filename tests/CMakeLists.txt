@@ -18,7 +18,8 @@ target_compile_definitions(ptnsb_tests PRIVATE
   PTNSB_BINARY="$<TARGET_FILE:ptnsb>")
 add_dependencies(ptnsb_tests ptnsb)
 gtest_discover_tests(ptnsb_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-target_compile_definitions(ptnsb_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(ptnsb_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PTNSB_HAVE_RENDER=$<BOOL:$<TARGET_EXISTS:ptnsb_render>>)
 
 # The closed loop without Box2D: this executable does not link the plant.
 add_executable(ptnsb_sim_tests stepper_test.cpp)

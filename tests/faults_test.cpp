@@ -250,6 +250,7 @@ TEST(Faults, UnwritableOutputDirectoryIsAClearError) {
   fs::remove_all(dir);
 }
 
+#if PTNSB_HAVE_RENDER  // figures need the renderer; the tsan preset builds without it
 TEST(Faults, AFigureFailureIsRecordedInTheSummary) {
   const fs::path dir = scratch("figures");
   const fs::path out = dir / "out";
@@ -265,6 +266,7 @@ TEST(Faults, AFigureFailureIsRecordedInTheSummary) {
   EXPECT_GT(fs::file_size(out / "trajectory.csv"), 100u);  // the other outputs are kept
   fs::remove_all(dir);
 }
+#endif
 
 // A full disk: trajectory.csv is a symlink to /dev/full, where every write fails with ENOSPC.
 TEST(Faults, FullDiskFailsTheRunWithAClearMessage) {

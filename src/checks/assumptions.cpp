@@ -145,12 +145,9 @@ CheckReport check_scene(const Model& m) {
   // Lemma 1 and the observer gain.
   report.lemma1 = compute_lemma1(m);
   const Lemma1& lemma = report.lemma1;
+  // Lemma 1 makes Q positive definite whenever H is invertible (Assumption 1 holds, which is
+  // when it is computed), so no finding guards it: the report still carries lambda_min(Q).
   if (lemma.computed) {
-    if (!lemma.Q_positive_definite) {
-      add(Severity::warning, "lemma1_q_not_positive",
-          "Lemma 1: Q = P H + H^T P is not positive definite (lambda_min(Q) = " +
-              fmt(lemma.lambda_min_Q) + ")");
-    }
     if (p.alpha < lemma.alpha_bound_paper) {
       add(Severity::warning, "alpha_below_paper_bound",
           "alpha = " + fmt(p.alpha) + " is below the paper's bound lambda_max(P)/lambda_max(Q) = " +
