@@ -36,6 +36,10 @@ ${embedded_entries}  };
 }  // namespace ptnsb
 " @ONLY)
 
+# The sampled-data safety layer's math (docs/safety.md): model types only.
+add_library(ptnsb_safety STATIC safety/safe_velocity.cpp)
+target_link_libraries(ptnsb_safety PUBLIC ptnsb_model PRIVATE ptnsb_warnings)
+
 add_library(ptnsb_scene STATIC scene/scene.cpp scene/procedural.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
 target_link_libraries(ptnsb_scene PUBLIC ptnsb_model PRIVATE ptnsb_controller yaml-cpp ptnsb_warnings)
@@ -57,5 +61,5 @@ target_link_libraries(ptnsb_io PUBLIC ptnsb_checks nlohmann_json::nlohmann_json
 
 # Everything but the renderer and the program: what tests and the plug-in example link.
 add_library(ptnsb_core INTERFACE)
-target_link_libraries(ptnsb_core INTERFACE ptnsb_model ptnsb_controller ptnsb_scene ptnsb_checks
-  ptnsb_plant ptnsb_sim ptnsb_io)
+target_link_libraries(ptnsb_core INTERFACE ptnsb_model ptnsb_controller ptnsb_safety ptnsb_scene
+  ptnsb_checks ptnsb_plant ptnsb_sim ptnsb_io)

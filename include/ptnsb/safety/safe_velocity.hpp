@@ -1,0 +1,61 @@
+#pragma once
+/// The sampled-data safety layer's math: per-pair velocity constraints that keep two followers
+/// apart over one plant step whatever the bounded disturbance does, and the exact 2-variable
+/// program that moves a nominal command the least to satisfy them (docs/safety.md).
+#include <span>
+
+#include "ptnsb/model/types.hpp"
+
+namespace ptnsb {
+
+/// The half-plane normal.dot(u) >= offset of velocities u; `normal` is a unit vector.
+struct HalfPlane {
+  Vec2 normal;
+  double offset;
+};
+
+/// Follower i's share of the constraint that keeps it and follower j at least
+/// D = r_i + r_j + margin apart (centre distance) after one step of length dt in which the plant
+/// holds the velocity u + w, |w| <= w_max. With d = |p_i - p_j| and n = (p_i - p_j)/d it is
+///   n.u_i >= -kappa (d - D)/(2 dt) + w_max,
+/// with kappa clamped to [0, 1] and replaced by 1 once d <= D (the push-out is never slowed).
+/// Follower j's share, pair_constraint(p_j, p_i, r_j, r_i, ..., j, i, kappa), is the exact mirror
+/// (normal -n, same offset); when both hold, the next distance is >= D. The indices only break
+/// the tie of coincident centres (d = 0): the follower with the lower index takes n = +x, the
+/// other n = -x, so the two shares still push apart. dt > 0, w_max >= 0, index_i != index_j.
+HalfPlane pair_constraint(const Vec2& p_i, const Vec2& p_j, double r_i, double r_j, double margin,
+                          double dt, double w_max, int index_i, int index_j, double kappa = 1.0);
+
+/// What solve_safe_velocity returns.
+struct SafeVelocity {
+  Vec2 velocity;     ///< the command to apply, |velocity| <= max_speed
+  bool changed;      ///< velocity != nominal (bitwise; false whenever the nominal was admissible)
+  bool feasible;     ///< every half-plane holds at velocity (to round-off)
+  double violation;  ///< max_k (offset_k - normal_k.velocity) when infeasible (> 0), else 0
+  int active;        ///< half-planes that bind at velocity (equality, or the max violation when
+                     ///< infeasible, to 1e-9 relative); the speed limit is not counted
+};
+
+/// The velocity closest to `nominal` (min |u - nominal|^2) with normal_k.u >= offset_k for every
+/// constraint and |u| <= max_speed; exact up to round-off (for answers below 1e150 times the
+/// data's size) and independent of the constraints' order.
+/// When no velocity satisfies them all, it returns, within the speed disk, the velocity closest
+/// to `nominal` among those with the least largest violation max_k (offset_k - normal_k.u), with
+/// feasible = false. max_speed = infinity means no speed limit; max_speed <= 0 (or NaN) means
+/// standing still. Normals need not be exactly unit (each is normalised), but a zero normal with
+/// a positive offset cannot be met: it counts in `violation` and does not steer the velocity.
+/// Non-finite data give velocity 0, feasible = false and violation = infinity. Cost: O(k) to
+/// accept an admissible nominal, O(k^2) worst when feasible, O(k^3) worst when not; no heap
+/// allocation for k <= 16 constraints (docs/safety.md, "The solver").
+SafeVelocity solve_safe_velocity(std::span<const HalfPlane> constraints, const Vec2& nominal,
+                                 double max_speed = kInfinity);
+
+/// Set-based null-space projection: argmin |x - v|^2 subject to n_k.x >= 0 for every normal
+/// (the tangent cone of the active constraints); 0 when that cone is {0}. Zero normals are
+/// ignored. The same program as solve_safe_velocity, with zero offsets.
+Vec2 project_to_cone(std::span<const Vec2> normals, const Vec2& v);
+
+/// v rotated clockwise by `angle` radians (a deadlock-breaking side step).
+Vec2 rotate_right(const Vec2& v, double angle);
+
+}  // namespace ptnsb
