@@ -20,6 +20,11 @@ add_dependencies(ptnsb_tests ptnsb)
 gtest_discover_tests(ptnsb_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 target_compile_definitions(ptnsb_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The safety layer's math on its own: fast, no scenes, no Box2D.
+add_executable(ptnsb_safety_tests safety_test.cpp)
+target_link_libraries(ptnsb_safety_tests PRIVATE ptnsb_safety GTest::gtest_main ptnsb_warnings)
+gtest_discover_tests(ptnsb_safety_tests DISCOVERY_TIMEOUT 60)
+
 # The README's plug-in example, built and run: it exits non-zero if the formation did not form.
 add_executable(own_world_example ${PROJECT_SOURCE_DIR}/docs/examples/own_world.cpp)
 target_link_libraries(own_world_example PRIVATE ptnsb_plant ptnsb_warnings)
