@@ -526,6 +526,24 @@ TEST(SafeVelocity, DegenerateInputsStayFinite) {
   s = solve_safe_velocity(overflow, Vec2::Zero(), 5);
   EXPECT_TRUE(finite(s));
   EXPECT_LE(s.velocity.norm(), 5);
+  // An answer beyond the range of doubles (y >= 1e10 x with x >= 1e300): stand still, finite.
+  const HalfPlane beyond[] = {{Vec2(1, 0), 1e300}, {Vec2(-1, 1e-10), 0}};
+  s = solve_safe_velocity(beyond, Vec2::Zero());
+  EXPECT_TRUE(finite(s));
+  // Opposite normals from cos/sin, so not bitwise opposite: a clash whose least-violating set is
+  // a line up to round-off. Within a speed limit the answer is its point closest to the nominal,
+  // not a far end of it. (With no limit the data are, exactly, feasible: the two lines meet
+  // ~1e16 away, and that is the answer.)
+  const HalfPlane almost_opposite[] = {{unit(0.3), 1}, {unit(0.3 + std::numbers::pi), 1}};
+  const Vec2 along = unit(0.3 + std::numbers::pi / 2);
+  s = solve_safe_velocity(almost_opposite, 2 * along, 10);
+  EXPECT_TRUE(finite(s));
+  EXPECT_FALSE(s.feasible);
+  EXPECT_NEAR(s.violation, 1, 1e-12);
+  EXPECT_NEAR((s.velocity - 2 * along).norm(), 0, 1e-9);
+  s = solve_safe_velocity(almost_opposite, 2 * along);
+  EXPECT_TRUE(finite(s) && s.feasible);
+  EXPECT_GT(s.velocity.norm(), 1e15);
   // A zero normal: unmeetable with a positive offset, ignored otherwise.
   const HalfPlane zero_normal[] = {{Vec2::Zero(), 2}, {n, 1}};
   s = solve_safe_velocity(zero_normal, Vec2::Zero());
