@@ -93,19 +93,18 @@ class HalfPlaneBuffer {
   std::vector<HalfPlane> heap_;
 };
 
-/// |v| without overflow or underflow in the squares (unscaled data may be huge).
+/// |v| without overflow or underflow in the squares (unscaled data may be huge or tiny); the
+/// plain square root when the square is a normal number, since hypot is several times slower.
 double length(const Vec2& v) {
-  return std::hypot(v.x(), v.y());
+  const double square = v.squaredNorm();
+  return std::isnormal(square) ? std::sqrt(square) : std::hypot(v.x(), v.y());
 }
 
-/// u, shortened by an ulp or so when round-off put |u| above `limit`, whether |u| is evaluated by
-/// hypot or, as callers will, by Eigen's norm() (where the square does not under- or overflow).
+/// u, shortened by an ulp or so when round-off put |u| above `limit` (|u| as length() computes
+/// it, which is Eigen's norm() wherever the square neither under- nor overflows).
 Vec2 keep_within(Vec2 u, double limit) {
-  const auto over_limit = [&](const Vec2& v) {
-    return length(v) > limit || (std::isnormal(v.squaredNorm()) && v.norm() > limit);
-  };
-  if (over_limit(u)) u *= limit / length(u);
-  for (int tries = 0; tries < 8 && over_limit(u); ++tries) u *= std::nextafter(1.0, 0.0);
+  if (length(u) > limit) u *= limit / length(u);
+  for (int tries = 0; tries < 8 && length(u) > limit; ++tries) u *= std::nextafter(1.0, 0.0);
   return u;
 }
 
@@ -256,9 +255,8 @@ Vec2 least_violating(const HalfPlane* constraints, std::size_t count, double rad
 SafeVelocity solve_safe_velocity(std::span<const HalfPlane> constraints, const Vec2& nominal,
                                  double max_speed) {
   const double speed_limit = max_speed > 0 ? max_speed : 0;  // NaN too: stand still
-  // Everything below reports against the constraints as given.
-  const auto report = [&](Vec2 u, bool met) {
-    if (std::isfinite(speed_limit)) u = keep_within(u, speed_limit);
+  // The result for velocity u, reported against the constraints as given.
+  const auto report = [&](const Vec2& u, bool met) {
     SafeVelocity out{u, u != nominal, true, 0, 0};
     double worst = 0;
     for (const HalfPlane& h : constraints) {
@@ -275,32 +273,40 @@ SafeVelocity solve_safe_velocity(std::span<const HalfPlane> constraints, const V
     }
     return out;
   };
-
-  // Data scale (and finiteness); the common case, an admissible nominal, returns it unchanged.
-  double scale = std::max(std::abs(nominal.x()), std::abs(nominal.y()));
-  bool finite = std::isfinite(scale);
-  bool nominal_admissible = length(nominal) <= speed_limit;
-  for (const HalfPlane& h : constraints) {
-    const double normal_length = length(h.normal);
-    finite = finite && std::isfinite(normal_length) && std::isfinite(h.offset);
-    if (normal_length > 0) scale = std::max(scale, std::abs(h.offset) / normal_length);
-    nominal_admissible = nominal_admissible && !violates(h, nominal);
-  }
-  if (!finite) return {Vec2::Zero(), Vec2::Zero() != nominal, false, kInfinity, 0};
-  if (nominal_admissible) return report(nominal, true);
   const auto stand_still = [&] {
     bool met = true;
     for (const HalfPlane& h : constraints) met = met && !violates(h, Vec2::Zero());
     return report(Vec2::Zero(), met);
   };
-  // scale == 0: nominal and offsets all zero, so 0 is the answer; an infinite scale (an offset
-  // over a tiny normal) cannot be represented: stand still.
-  if (speed_limit == 0 || scale == 0 || !std::isfinite(scale)) return stand_still();
 
-  // Scaled copies (unit normals, zero normals dropped) and scratch for the infeasible case. The
-  // exponent is bounded so that the factor itself stays finite.
+  // The data's scale, and whether the nominal already meets every constraint.
+  double scale = std::max(std::abs(nominal.x()), std::abs(nominal.y()));
+  bool finite = std::isfinite(scale);
+  bool nominal_meets_all = true;
+  for (const HalfPlane& h : constraints) {
+    const double normal_length = length(h.normal);
+    finite = finite && std::isfinite(normal_length) && std::isfinite(h.offset);
+    if (normal_length > 0) scale = std::max(scale, std::abs(h.offset) / normal_length);
+    nominal_meets_all = nominal_meets_all && !violates(h, nominal);
+  }
+  if (!finite) return {Vec2::Zero(), Vec2::Zero() != nominal, false, kInfinity, 0};
+  // An offset over a tiny normal can overflow the scale: no representable answer, stand still.
+  if (!std::isfinite(scale)) return stand_still();
+
+  // Everything is solved on the data scaled by a power of two (exact), the largest of |nominal|
+  // and |b_k|/|n_k| in [1, 2); the exponent is bounded so that the factor itself stays finite.
+  // Lengths are compared on the scaled side too, so the result scales with the data bitwise.
   const int exponent = std::clamp(std::ilogb(scale), -1000, 1000);
   const double factor = std::ldexp(1.0, -exponent);
+  // No limit, or one beyond 1e150 times the data's scale: the disk of kLargestBound.
+  const bool limited = speed_limit * factor < kLargestBound;
+  const double radius = limited ? speed_limit * factor : kLargestBound;
+  const Vec2 target = nominal * factor;
+  // The common case: an admissible nominal is returned as it is.
+  if (nominal_meets_all && length(target) <= speed_limit * factor) return report(nominal, true);
+  if (radius < 1 / kLargestBound) return stand_still();  // max_speed 0 (or negligible)
+
+  // Scaled copies (unit normals, zero normals dropped) and scratch for the infeasible case.
   HalfPlaneBuffer buffer(3 * constraints.size());
   HalfPlane* scaled = buffer.data();
   std::size_t count = 0;
@@ -310,13 +316,6 @@ SafeVelocity solve_safe_velocity(std::span<const HalfPlane> constraints, const V
       scaled[count++] = {h.normal / normal_length, h.offset / normal_length * factor};
     }
   }
-  const Vec2 target = nominal * factor;
-  // No limit, or one beyond 1e150 times the data's scale: the disk of kLargestBound, which no
-  // representable answer of sane data reaches.
-  const bool limited = speed_limit * factor < kLargestBound;
-  const double radius = limited ? speed_limit * factor : kLargestBound;
-  if (radius < 1 / kLargestBound) return stand_still();
-
   Vec2 u;
   const bool met = project(scaled, count, radius, target, u) == count;
   if (!met) {
@@ -330,7 +329,6 @@ SafeVelocity solve_safe_velocity(std::span<const HalfPlane> constraints, const V
       }
     }
   }
-  // Clamped here too, so that the result scales exactly with the data: below, |u| may underflow.
   if (limited) u = keep_within(u, radius);
   const Vec2 velocity(std::ldexp(u.x(), exponent), std::ldexp(u.y(), exponent));
   // Only an answer beyond the range of doubles (near-parallel data) can overflow here.
