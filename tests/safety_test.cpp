@@ -262,44 +262,52 @@ TEST(SafeVelocity, UnboundedLeastViolationFarFromTheOriginIsExact) {
 
 // Followers i (index 0) and j (index 1) apart by d along a random direction, each solving its own
 // program with its share, then both stepped with the worst disturbance, w = w_max towards the
-// other (and, separately, a random one of the same norm): the new distance is >= D.
+// other (and, separately, a random one of the same norm): the new distance is >= D, and indeed
+// >= D + (1 - mean kappa) (d - D). One trial in two gives the followers their own w_max and kappa.
 void check_one_step_guarantee(double dt, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> uniform(0, 1), angle(0, 2 * std::numbers::pi);
   int pushed_out = 0, in_band = 0;
   for (int trial = 0; trial < 20000; ++trial) {
     const double r_i = 0.05 + 0.5 * uniform(rng), r_j = 0.05 + 0.5 * uniform(rng);
-    const double margin = 0.05 * uniform(rng), w_max = 2 * uniform(rng);
-    const double kappa = trial % 3 == 0 ? 1.0 : 0.05 + 0.95 * uniform(rng);
-    const double D = r_i + r_j + margin;
+    const double margin = 0.05 * uniform(rng), w_max_i = 2 * uniform(rng);
+    const double kappa_i = trial % 3 == 0 ? 1.0 : 0.05 + 0.95 * uniform(rng);
+    const bool own_bounds = trial % 2 == 1;
+    const double w_max_j = own_bounds ? 2 * uniform(rng) : w_max_i;
+    const double kappa_j = own_bounds ? 0.05 + 0.95 * uniform(rng) : kappa_i;
+    const double D = r_i + r_j + margin, band = dt * (w_max_i + w_max_j);
     double d = 3 * D * uniform(rng);
-    if (trial % 7 == 0) d = D + 2 * dt * w_max * uniform(rng);  // the band where 0 is not enough
-    if (trial % 11 == 0) d = 0;                                 // coincident centres
+    if (trial % 7 == 0) d = D + band * uniform(rng);  // the band where 0 is not enough
+    if (trial % 11 == 0) d = 0;                       // coincident centres
     if (trial % 13 == 0) d = D;
     const Vec2 n = unit(angle(rng));
     const Vec2 p_i = Vec2(20 * uniform(rng) - 10, 20 * uniform(rng) - 10), p_j = p_i - d * n;
     // Nominal commands up to 5 m/s, half of them straight at each other.
     Vec2 nominal_i = 5 * uniform(rng) * unit(angle(rng)),
          nominal_j = 5 * uniform(rng) * unit(angle(rng));
-    if (trial % 2 == 0) {
+    if (trial % 4 < 2) {
       nominal_i = -5 * uniform(rng) * n;
       nominal_j = 5 * uniform(rng) * n;
     }
-    const HalfPlane share_i = pair_constraint(p_i, p_j, r_i, r_j, margin, dt, w_max, 0, 1, kappa);
-    const HalfPlane share_j = pair_constraint(p_j, p_i, r_j, r_i, margin, dt, w_max, 1, 0, kappa);
+    const HalfPlane share_i =
+        pair_constraint(p_i, p_j, r_i, r_j, margin, dt, w_max_i, 0, 1, kappa_i);
+    const HalfPlane share_j =
+        pair_constraint(p_j, p_i, r_j, r_i, margin, dt, w_max_j, 1, 0, kappa_j);
     const SafeVelocity u_i = solve_safe_velocity({&share_i, 1}, nominal_i);
     const SafeVelocity u_j = solve_safe_velocity({&share_j, 1}, nominal_j);
     ASSERT_TRUE(u_i.feasible && u_j.feasible);
     const Vec2 towards_j = -share_i.normal;  // also right for coincident centres
-    const Vec2 w_random_i = w_max * unit(angle(rng)), w_random_j = w_max * unit(angle(rng));
-    for (const auto& [w_i, w_j] : {std::pair{Vec2(w_max * towards_j), Vec2(-w_max * towards_j)},
+    const double mean_kappa = d > D ? (kappa_i + kappa_j) / 2 : 1;
+    const double bound = D + (1 - mean_kappa) * (d - D);
+    const Vec2 w_random_i = w_max_i * unit(angle(rng)), w_random_j = w_max_j * unit(angle(rng));
+    for (const auto& [w_i, w_j] : {std::pair{Vec2(w_max_i * towards_j), Vec2(-w_max_j * towards_j)},
                                    std::pair{w_random_i, w_random_j}}) {
       const Vec2 next_i = p_i + dt * (u_i.velocity + w_i), next_j = p_j + dt * (u_j.velocity + w_j);
-      ASSERT_GE((next_i - next_j).norm(), D * (1 - 1e-12))
+      ASSERT_GE((next_i - next_j).norm(), bound - 1e-12 * D)
           << "trial " << trial << ": d " << d << ", D " << D << ", dt " << dt;
     }
     pushed_out += d < D;
-    in_band += d >= D && d < D + 2 * dt * w_max;
+    in_band += d >= D && d < D + band;
   }
   EXPECT_GT(pushed_out, 2000);
   EXPECT_GT(in_band, 1000);
@@ -393,6 +401,23 @@ TEST(PairConstraint, ZeroCommandIsFeasibleOutsideTheBand) {
   const HalfPlane close = pair_constraint(Vec2(0, 0), Vec2(0.51, 0), 0.2, 0.2, 0.1, 1e-2, 1, 0, 1);
   EXPECT_GT(close.offset, 0);
   EXPECT_FALSE(solve_safe_velocity({&close, 1}, Vec2::Zero(), 0).feasible);
+}
+
+TEST(PairConstraint, FarNeighboursAreImpliedByTheSpeedLimit) {
+  // Beyond d = D + 2 dt (max_speed + w_max) / kappa every velocity within the limit meets the
+  // share, so the stage may leave such neighbours out.
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> uniform(0, 1), angle(0, 2 * std::numbers::pi);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double dt = trial % 2 ? 1e-2 : 1e-4, w_max = 2 * uniform(rng), speed = 5 * uniform(rng);
+    const double kappa = 0.05 + 0.95 * uniform(rng), D = 0.5;
+    const double reach = D + 2 * dt * (speed + w_max) / kappa;
+    const double d = reach * (1 + 1e-12) + (trial % 3 ? uniform(rng) : 0);
+    const HalfPlane share =
+        pair_constraint(Vec2::Zero(), -d * unit(angle(rng)), 0.2, 0.2, 0.1, dt, w_max, 0, 1, kappa);
+    const Vec2 u = speed * std::sqrt(uniform(rng)) * unit(angle(rng));
+    ASSERT_GE(share.normal.dot(u), share.offset) << "trial " << trial;
+  }
 }
 
 TEST(PairConstraint, FormulaMirrorAndCoincidentCentres) {
