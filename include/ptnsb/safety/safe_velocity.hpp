@@ -8,7 +8,8 @@
 
 namespace ptnsb {
 
-/// The half-plane normal.dot(u) >= offset of velocities u; `normal` is a unit vector.
+/// The half-plane normal.dot(u) >= offset of velocities u; `normal` is a unit vector (the solver
+/// normalises any other).
 struct HalfPlane {
   Vec2 normal;
   double offset;
@@ -46,7 +47,9 @@ struct SafeVelocity {
 /// a positive offset cannot be met: it counts in `violation` and does not steer the velocity.
 /// Non-finite data give velocity 0, feasible = false and violation = infinity. Cost: O(k) to
 /// accept an admissible nominal, O(k^2) worst when feasible, O(k^3) worst when not; no heap
-/// allocation for k <= 16 constraints (docs/safety.md, "The solver").
+/// allocation for k <= 16 constraints (docs/safety.md, "The solver"). The safety layer should
+/// always pass a finite max_speed: without one, near-parallel shares can be met only at absurd
+/// speeds, and no neighbour radius is enough.
 SafeVelocity solve_safe_velocity(std::span<const HalfPlane> constraints, const Vec2& nominal,
                                  double max_speed = kInfinity);
 
