@@ -22,6 +22,10 @@ add_library(ptnsb_controller STATIC
   controller/reference.cpp controller/scale.cpp controller/thread_pool.cpp)
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model Threads::Threads PRIVATE ptnsb_warnings)
 
+# The sampled-data safety layer's math (docs/safety.md); the stepper's safety stage uses it.
+add_library(ptnsb_safety STATIC safety/safe_velocity.cpp)
+target_link_libraries(ptnsb_safety PUBLIC ptnsb_model PRIVATE ptnsb_warnings)
+
 add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/simulation.cpp sim/stepper.cpp)
 target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE ptnsb_warnings)
 
@@ -66,4 +70,4 @@ target_link_libraries(ptnsb_io PUBLIC ptnsb_checks nlohmann_json::nlohmann_json
 # Everything but the renderer and the program: what tests and the plug-in example link.
 add_library(ptnsb_core INTERFACE)
 target_link_libraries(ptnsb_core INTERFACE ptnsb_base ptnsb_geometry ptnsb_model ptnsb_controller
-  ptnsb_sim ptnsb_scene ptnsb_checks ptnsb_plant ptnsb_io)
+  ptnsb_safety ptnsb_sim ptnsb_scene ptnsb_checks ptnsb_plant ptnsb_io)

@@ -32,6 +32,11 @@ gtest_discover_tests(ptnsb_sim_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.cmake)
 
+# The safety layer's math on its own: fast, no scenes, no Box2D.
+add_executable(ptnsb_safety_tests safety_test.cpp)
+target_link_libraries(ptnsb_safety_tests PRIVATE ptnsb_safety GTest::gtest_main ptnsb_warnings)
+gtest_discover_tests(ptnsb_safety_tests DISCOVERY_TIMEOUT 60)
+
 # The README's plug-in example, built and run: it exits non-zero if the formation did not form.
 add_executable(own_world_example ${PROJECT_SOURCE_DIR}/docs/examples/own_world.cpp)
 target_link_libraries(own_world_example PRIVATE ptnsb_plant ptnsb_warnings)
