@@ -87,20 +87,9 @@ std::string parameter_table_markdown() {
     } else if (std::holds_alternative<SignMode Parameters::*>(spec.member)) {
       accepts = name_list<SignMode>(kSignModeNames);
     } else {
-      switch (spec.bound) {
-        case Bound::any:
-          accepts = "a finite number";
-          break;
-        case Bound::non_negative:
-          accepts = ">= 0";
-          break;
-        case Bound::positive:
-          accepts = "> 0";
-          break;
-        case Bound::positive_or_unlimited:
-          accepts = "> 0";
-          break;
-      }
+      accepts = spec.bound == Bound::any            ? "a finite number"
+                : spec.bound == Bound::non_negative ? ">= 0"
+                                                    : "> 0";
     }
     out += "| `" + std::string(spec.name) + "` | " + parameter_text(spec, defaults) + " | " +
            accepts + " | " + std::string(spec.doc) + " |\n";
