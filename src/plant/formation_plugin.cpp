@@ -91,8 +91,13 @@ std::span<const FollowerCommand> FormationPlugin::before_step(
     throw std::invalid_argument(
         "FormationPlugin::before_step: expected no extra velocity or one per body");
   }
+  if (!leader_position.allFinite()) {
+    throw std::invalid_argument("FormationPlugin::before_step: non-finite leader position");
+  }
   stepper_->set_leader_position(leader_position);
-  stepper_->prepare(Vec2::Zero(), extra_velocity);
+  if (const std::string error = stepper_->prepare(Vec2::Zero(), extra_velocity); !error.empty()) {
+    throw std::invalid_argument("FormationPlugin::before_step: " + error);
+  }
   stepping_ = true;
   return stepper_->commands();
 }

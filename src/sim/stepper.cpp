@@ -89,6 +89,12 @@ std::string Stepper::prepare(const Vec2& leader_input, std::span<const Vec2> dis
                                 std::to_string(disturbance_.size()) + "), got " +
                                 std::to_string(disturbance.size()));
   }
+  if (!leader_input.allFinite()) return "non-finite leader input";
+  for (std::size_t i = 0; i < disturbance.size(); ++i) {
+    if (!disturbance[i].allFinite()) {
+      return "non-finite extra velocity of follower '" + model_.followers[i].name + "'";
+    }
+  }
   leader_input_ = leader_input;
   if (disturbance.empty()) {
     std::fill(disturbance_.begin(), disturbance_.end(), Vec2::Zero());

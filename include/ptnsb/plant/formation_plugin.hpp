@@ -51,6 +51,9 @@ class FormationPlugin {
   /// Compiles the definition (compile()); throws std::invalid_argument (a ModelError) naming the
   /// FormationDef field at fault.
   explicit FormationPlugin(const FormationDef& def);
+  // The stepper refers to the model and the plant held here: neither copied nor moved.
+  FormationPlugin(const FormationPlugin&) = delete;
+  FormationPlugin& operator=(const FormationPlugin&) = delete;
 
   /// Threads the controller's loop runs on.
   int threads() const { return stepper_->threads(); }
@@ -58,7 +61,8 @@ class FormationPlugin {
   /// Call right before World::Step(dt): computes every command from the state after the last
   /// after_step() (the bodies' positions then) with the leader at `leader_position`, and sets each
   /// body's linear velocity to u_i (+ `extra_velocity[i]`, e.g. a disturbance: none, or one per
-  /// body). Throws std::logic_error if the previous before_step() had no after_step().
+  /// body). Throws std::logic_error if the previous before_step() had no after_step(), and
+  /// std::invalid_argument for a non-finite leader position or extra velocity.
   std::span<const FollowerCommand> before_step(const Vec2& leader_position,
                                                std::span<const Vec2> extra_velocity = {});
   /// Call right after World::Step(dt): reads the bodies' positions, commits the step's observer

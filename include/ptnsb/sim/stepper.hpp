@@ -38,6 +38,8 @@ class Stepper {
   /// followers, starting at their p_i(t0). `threads` as in RunOptions. Throws ModelError if the
   /// model is not valid (validate()), std::invalid_argument for a mismatched plant or threads < 0.
   Stepper(const Model& model, Plant& plant, int threads = 1);
+  Stepper(const Stepper&) = delete;  // refers to the model and the plant it was given
+  Stepper& operator=(const Stepper&) = delete;
 
   /// What step() decided.
   struct Outcome {
