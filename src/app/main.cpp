@@ -6,11 +6,13 @@
 // closed and valid).
 #include <CLI/CLI.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "commands.hpp"
+#include "ptnsb/controller/thread_pool.hpp"
 #include "ptnsb/scene/scene.hpp"
 
 namespace {
@@ -27,6 +29,22 @@ const CLI::Validator kPositive(
       return "expected a number > 0, got '" + text + "'";
     },
     "POSITIVE");
+
+// --threads: 0 (all hardware threads) up to the hardware threads; more would only contend for the
+// same cores, and a typo like 100000 would start that many threads.
+const CLI::Validator kThreadCount(
+    [](const std::string& text) -> std::string {
+      const int limit = ptnsb::ThreadPool::hardware_threads();
+      long value = -1;
+      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+      if (error == std::errc() && end == text.data() + text.size() && value >= 0 &&
+          value <= limit) {
+        return {};
+      }
+      return "expected 0 (all hardware threads) to " + std::to_string(limit) +
+             " (the hardware threads of this machine), got '" + text + "'";
+    },
+    "0.." + std::to_string(ptnsb::ThreadPool::hardware_threads()));
 
 void add_scene_options(CLI::App* command, ptnsb::app::SceneOptions& o, bool scene_optional) {
   auto* scene = command->add_option(
@@ -65,9 +83,10 @@ int main(int argc, char** argv) {
   run_app->add_flag("--no-trajectory", run_command.no_trajectory, "do not write trajectory.csv");
   run_app
       ->add_option("--threads", run_command.threads,
-                   "threads for the controller's loop over followers (0: all cores); results are "
-                   "identical for any value")
-      ->check(CLI::NonNegativeNumber);
+                   "threads for the controller's loop over followers (0: all cores; at most the "
+                   "hardware threads, and one per 512 followers are used); results are identical "
+                   "for any value")
+      ->check(kThreadCount);
   bool video = false, no_video = false, figures = false, no_figures = false;
   run_app->add_flag("--video", video,
                     "write DIR/video.mp4 (default: on when ffmpeg is installed and the scene has "

@@ -5,9 +5,8 @@
 namespace ptnsb {
 namespace {
 
-// Below this many items per thread the hand-off costs more than it saves (a 4-follower scene
-// would pay it every step); the result is the same either way.
-constexpr std::int64_t kMinimumPerThread = 512;
+// ThreadPool::kMinimumPerThread: below this many items per thread the hand-off costs more than it
+// saves (a 4-follower scene would pay it every step); the result is the same either way.
 
 // Block k of [0, n) split into `parts` near-equal contiguous blocks.
 std::int64_t block_start(std::int64_t n, int parts, int k) {
@@ -30,9 +29,19 @@ ThreadPool::~ThreadPool() {
   for (std::thread& t : workers_) t.join();
 }
 
+int ThreadPool::hardware_threads() {
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
 int ThreadPool::resolve(int requested) {
   if (requested >= 1) return requested;
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return hardware_threads();
+}
+
+int ThreadPool::useful_threads(int requested, std::int64_t items) {
+  const std::int64_t by_items = std::max<std::int64_t>(1, items / kMinimumPerThread);
+  return static_cast<int>(std::min<std::int64_t>(
+      {static_cast<std::int64_t>(resolve(requested)), by_items, hardware_threads()}));
 }
 
 void ThreadPool::parallel_for(std::int64_t n,

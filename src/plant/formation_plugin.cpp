@@ -102,7 +102,7 @@ FormationPlugin::FormationPlugin(const FormationDef& def)
 FormationPlugin::FormationPlugin(Model model, std::vector<b2Body*> bodies, int threads)
     : model_(std::move(model)), bodies_(std::move(bodies)) {
   if (threads < 0) throw std::invalid_argument("FormationPlugin: expected threads >= 0");
-  const int count = ThreadPool::resolve(threads);
+  const int count = ThreadPool::useful_threads(threads, model_.follower_count());
   if (count > 1) workspace_.pool = std::make_shared<ThreadPool>(count);
   if (static_cast<int>(bodies_.size()) != model_.follower_count()) {
     throw std::invalid_argument("FormationPlugin: expected one body per follower");

@@ -32,6 +32,17 @@ class ThreadPool {
   /// Threads to use for `requested`: requested itself if >= 1, else the hardware concurrency.
   static int resolve(int requested);
 
+  /// Threads that can do work on `items` items: resolve(requested), capped at max(1, items / 512)
+  /// (parallel_for runs inline below 512 items per thread) and at hardware_threads(). A pool
+  /// of this many threads starts no worker that would only sleep.
+  static int useful_threads(int requested, std::int64_t items);
+
+  /// std::thread::hardware_concurrency(), or 1 where it is unknown (0).
+  static int hardware_threads();
+
+  /// Items per thread below which parallel_for runs on the calling thread alone.
+  static constexpr std::int64_t kMinimumPerThread = 512;
+
  private:
   void worker(int index);
   int count_ = 1;

@@ -37,7 +37,8 @@ struct FormationDef {
   double dt = 1e-3;                     ///< the step the world will be stepped with
   Vec2 leader_start{0, 0};
   /// Threads for the controller's loop over followers (1: the calling thread only; 0: the hardware
-  /// concurrency). The commands are bit-identical for any value; Box2D stays single-threaded.
+  /// concurrency), capped by ThreadPool::useful_threads (hardware threads, followers / 512). The
+  /// commands are bit-identical for any value; Box2D stays single-threaded.
   int threads = 1;
 };
 
