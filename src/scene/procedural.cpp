@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <string>
 
 namespace ptnsb {
@@ -129,8 +130,12 @@ std::vector<Vec2> random_box(const FollowerPattern& f, Random& random) {
   const double cell = st.min_spacing / std::sqrt(2.0);
   const auto nx = static_cast<std::int64_t>(std::ceil(st.size.x() / cell));
   const auto ny = static_cast<std::int64_t>(std::ceil(st.size.y() / cell));
-  if (static_cast<double>(nx) * static_cast<double>(ny) > 1e9) {
-    throw PatternError("the box is too large for its min_spacing (more than 1e9 cells)");
+  if (static_cast<double>(nx) * static_cast<double>(ny) > kMaxStartCells) {
+    std::ostringstream message;
+    message << "the box is too large for its min_spacing: " << static_cast<double>(nx) << " x "
+            << static_cast<double>(ny) << " cells of min_spacing / sqrt(2), more than "
+            << kMaxStartCells << "; shrink the box or raise min_spacing";
+    throw PatternError(message.str());
   }
   std::vector<int> cells(static_cast<std::size_t>(nx * ny), -1);
   std::vector<Vec2> out;

@@ -95,8 +95,8 @@ FollowerPattern read_follower_pattern(const Reader& r, const YAML::Node& node,
                                       const std::string& path) {
   r.check_keys(node, path, {"count", "radius", "offsets", "starts"});
   FollowerPattern f;
-  f.count =
-      static_cast<int>(integer(r, r.required(node, path, "count"), path + ".count", 1, 10000000));
+  f.count = static_cast<int>(
+      integer(r, r.required(node, path, "count"), path + ".count", 1, kMaxGeneratedFollowers));
   if (node["radius"].IsDefined()) f.radius = r.positive(node["radius"], path + ".radius");
   f.offsets = read_offsets(r, r.required(node, path, "offsets"), path + ".offsets");
   f.starts = read_starts(r, r.required(node, path, "starts"), path + ".starts");

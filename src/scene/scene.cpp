@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -483,6 +484,15 @@ void check_text(std::string_view text, const std::string& source) {
   }
 }
 
+void check_size(std::uintmax_t bytes, const std::string& source) {
+  if (bytes <= kMaxSceneBytes) return;
+  throw SceneError(source, 0, 0, "",
+                   "the scene is " + std::to_string(bytes) + " bytes, more than the " +
+                       std::to_string(kMaxSceneBytes) +
+                       " (16 MiB) the loader reads; generate large swarms with `generate:` "
+                       "(docs/scenes.md, \"Procedural scenes\")");
+}
+
 }  // namespace
 
 Override parse_override(std::string_view text) {
@@ -495,6 +505,7 @@ Override parse_override(std::string_view text) {
 
 Model load_scene_text(std::string_view yaml, const std::string& source,
                       std::span<const Override> overrides) {
+  check_size(yaml.size(), source);
   check_text(yaml, source);
   YAML::Node root;
   try {
@@ -560,6 +571,9 @@ Model load_scene_file(const std::filesystem::path& path, std::span<const Overrid
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw SceneError(path.string(), 0, 0, "", "is a directory; expected a scene file (.yaml)");
+  }
+  if (const std::uintmax_t bytes = std::filesystem::file_size(path, ec); !ec) {
+    check_size(bytes, path.string());  // before reading it
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {

@@ -14,6 +14,19 @@
 
 namespace ptnsb {
 
+/// Followers `generate:` may ask for, and background-grid cells random_box may use (4 bytes each):
+/// 1e7 followers need about 20 GB to run; 1e8 cells (400 MB) hold 1e7 starts at a third of the
+/// densest random packing. A fuzzing build (FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION, the fuzz
+/// preset) lowers both so that every input a fuzzer tries loads in a fraction of a second; see
+/// docs/bounds.md.
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+inline constexpr int kMaxGeneratedFollowers = 500;
+inline constexpr double kMaxStartCells = 1e6;
+#else
+inline constexpr int kMaxGeneratedFollowers = 10000000;
+inline constexpr double kMaxStartCells = 1e8;
+#endif
+
 /// Formation offsets delta_i around the leader.
 struct OffsetPattern {
   enum class Shape {

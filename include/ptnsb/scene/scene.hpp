@@ -39,6 +39,10 @@ struct Override {
 /// Parses "key=value"; throws SceneError (file "--set") if there is no '='.
 Override parse_override(std::string_view text);
 
+/// The largest scene text the loader reads, 16 MiB: yaml-cpp's tree takes about 110 bytes of
+/// memory per byte of text (1.8 GB at this size), and a swarm needs no long file (`generate:`).
+inline constexpr std::size_t kMaxSceneBytes = std::size_t{16} << 20;
+
 /// Compiles a scene from YAML text; `source` names it in errors.
 Model load_scene_text(std::string_view yaml, const std::string& source,
                       std::span<const Override> overrides = {});
