@@ -136,8 +136,8 @@ TEST(Faults, SigtermLeavesWholeOutputsAndExits143) {
   interrupt_with(SIGTERM, 143);
 }
 
-// A scene whose follower '3' has a disturbance that is NaN at step 1 only. With 400001 steps the
-// pre-run check samples every 2nd step (it samples at most 200000 times) and cannot see it: the
+// A scene whose follower '3' has a disturbance that is NaN at step 1 only. With 400001 samples the
+// pre-run check samples every 3rd step (it samples at most 200000 times) and cannot see it: the
 // run must catch it and stop, naming the follower, the step and the formula.
 const char* const kNanAtStepOne = R"(time: {dt: 1.0e-3, duration: 400}
 parameters: {gamma: 1}
@@ -155,7 +155,7 @@ TEST(Faults, NonFiniteFormulaMissedBySamplingStopsTheRunNamingTheFollower) {
   std::ofstream(dir / "nan.yaml") << kNanAtStepOne;
   const Model model = load_scene_file(dir / "nan.yaml");
   const SampledBounds bounds = sample_bounds(model);
-  ASSERT_EQ(bounds.stride, 2);
+  ASSERT_EQ(bounds.stride, 3);
   ASSERT_TRUE(bounds.finite) << "the pre-run check was meant to miss this one";
 
   const fs::path out = dir / "out";

@@ -80,7 +80,9 @@ SampledBounds sample_bounds(const Model& model, long max_samples) {
   SampledBounds b;
   const long steps = model.step_count();
   const int n = model.follower_count();
-  const long stride = std::max(1L, (steps + 1) / std::max(1L, max_samples));
+  // Rounded up: steps + 1 sample times in strides of `stride` give at most max_samples samples.
+  const long budget = std::max(1L, max_samples);
+  const long stride = std::max(1L, (steps + budget) / budget);
   b.stride = stride;
   long k = 0;
   double t = 0;
@@ -130,11 +132,11 @@ SampledBounds sample_bounds(const Model& model, long max_samples) {
   return b;
 }
 
-std::vector<Finding> check_model(const Model& m) {
-  return check_scene(m).findings;
+std::vector<Finding> check_model(const Model& m, long max_samples) {
+  return check_scene(m, max_samples).findings;
 }
 
-CheckReport check_scene(const Model& m) {
+CheckReport check_scene(const Model& m, long max_samples) {
   CheckReport report;
   std::vector<Finding>& out = report.findings;
   const Parameters& p = m.params;
@@ -174,7 +176,7 @@ CheckReport check_scene(const Model& m) {
   }
 
   // Assumption 2 and the sign gains, from the formulas sampled at the run's sample times.
-  report.bounds = sample_bounds(m);
+  report.bounds = sample_bounds(m, max_samples);
   const SampledBounds& bounds = report.bounds;
   if (!bounds.finite) {
     const NonFiniteSample& bad = *bounds.first_nonfinite;

@@ -56,7 +56,10 @@ struct SampledBounds {
   bool finite = true;                              ///< false if a formula gave NaN or infinity
   std::optional<NonFiniteSample> first_nonfinite;  ///< set when !finite
 };
-SampledBounds sample_bounds(const Model& model, long max_samples = 200000);
+/// Sample times the check evaluates the formulas at, at most: 200000 evaluations of each formula
+/// take about 0.1 s, whatever the run's length (docs/bounds.md).
+inline constexpr long kMaxFormulaSamples = 200000;
+SampledBounds sample_bounds(const Model& model, long max_samples = kMaxFormulaSamples);
 
 /// The check of a scene with the numbers behind every verdict, for `ptnsb check` (text and
 /// --json) and summary.json.
@@ -73,10 +76,11 @@ struct CheckReport {
   double max_translation = 0;              ///< Box2D's b2_maxTranslation, m per step
   std::vector<Finding> findings;
 };
-CheckReport check_scene(const Model& model);
+/// `max_samples` bounds the formula samples (sample_bounds).
+CheckReport check_scene(const Model& model, long max_samples = kMaxFormulaSamples);
 
 /// Every check of the parameters against the paper's assumptions (see docs/checks.md): the
 /// findings of check_scene().
-std::vector<Finding> check_model(const Model& model);
+std::vector<Finding> check_model(const Model& model, long max_samples = kMaxFormulaSamples);
 
 }  // namespace ptnsb
