@@ -1,5 +1,7 @@
 #include "render_outputs.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "ptnsb/io/summary.hpp"
@@ -38,6 +40,12 @@ std::vector<Vec2> sample_leader_path(const Model& model) {
     path.push_back(leader);
   }
   return path;
+}
+
+// The renderer's default border, shrunk on frames so small that it would leave no image (it must
+// stay below half the shorter side): every size from 16 pixels on can be drawn.
+double margin_for(const RunCommand& c) {
+  return std::min(render::RenderOptions{}.margin_pixels, std::min(c.width, c.height) / 4.0);
 }
 
 bool decide(Output wanted, bool small_enough, bool tool_found, const std::string& what,
@@ -80,6 +88,14 @@ RenderPlan plan_render(const RunCommand& c, const Model& model, bool have_trajec
   }
   plan.figures = decide(figures, small, !render::find_program("gnuplot").empty(), "figures",
                         "gnuplot", "gnuplot-nox", model.follower_count(), plan.notes);
+  // Counted in double (render::expected_frame_count's formula), so that no count wraps.
+  const double frames = std::floor(model.duration * c.fps + 1e-6) + 1;
+  const bool too_many_frames = !(frames <= static_cast<double>(kMaxFrames));
+  if (plan.video && c.video == Output::automatic && too_many_frames) {
+    plan.video = false;
+    plan.notes.push_back("no video by default for more than " + std::to_string(kMaxFrames) +
+                         " frames; ask for it with --video and a lower --fps");
+  }
   if (plan.video || plan.frames) {
     render::RenderOptions o;
     o.out_dir = ".";  // the real one is made only after every check has passed
@@ -88,6 +104,7 @@ RenderPlan plan_render(const RunCommand& c, const Model& model, bool have_trajec
     o.width = c.width;
     o.height = c.height;
     o.fps = c.fps;
+    o.margin_pixels = margin_for(c);
     if (c.camera != "fit" && c.camera != "follow") {
       throw std::invalid_argument("--camera: expected fit or follow, got '" + c.camera + "'");
     }
@@ -96,6 +113,16 @@ RenderPlan plan_render(const RunCommand& c, const Model& model, bool have_trajec
     } catch (const render::RenderError& e) {
       throw std::invalid_argument(e.what());
     }
+    if (too_many_frames) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "%.7g frames (duration %g s x --fps %g, plus the first), more than the %ld a "
+                    "run may draw (docs/bounds.md)",
+                    frames, model.duration, c.fps, kMaxFrames);
+      throw std::invalid_argument(std::string(text) + ": lower --fps or --duration, or drop " +
+                                  (plan.video ? "the video (--no-video)" : "--frames"));
+    }
+    plan.frame_count = render::expected_frame_count(model.duration, c.fps);
   }
   return plan;
 }
@@ -110,6 +137,7 @@ std::unique_ptr<Monitor> make_frame_recorder(const RunCommand& c, const Model& m
   o.width = c.width;
   o.height = c.height;
   o.fps = c.fps;
+  o.margin_pixels = margin_for(c);
   o.camera = c.camera == "follow" ? render::CameraMode::follow : render::CameraMode::fit;
   o.leader_path = sample_leader_path(model);
   return std::make_unique<render::FrameRecorder>(model, std::move(o));

@@ -13,12 +13,18 @@ namespace ptnsb::app {
 /// The decisions for one run, made before anything is written.
 struct RenderPlan {
   bool video = false, frames = false, figures = false;
+  long frame_count = 0;            ///< frames drawn when video or frames is set: duration x fps + 1
   std::vector<std::string> notes;  ///< why an automatic output is off, for stderr
 };
 
+/// Frames a run may draw: frames/ numbers them frame_000000 to frame_999999, and a million frames
+/// take about two hours to encode at the measured 133 frames/s (9 hours of video at 30 fps).
+inline constexpr long kMaxFrames = 1000000;
+
 /// Resolves Output::automatic (on for scenes of at most kMaxFollowersToDraw followers whose tool
 /// is installed) and checks the options; throws std::invalid_argument naming what is wrong (an
-/// explicitly requested output whose program is missing, a bad size or fps).
+/// explicitly requested output whose program is missing, a bad size or fps, more than kMaxFrames
+/// frames).
 RenderPlan plan_render(const RunCommand& command, const Model& model, bool have_trajectory);
 
 /// The video/frame recorder for the plan (nullptr when neither is wanted). Throws on failure to

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "output_estimate.hpp"
 #include "progress.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/checks/run_metrics.hpp"
@@ -77,6 +78,73 @@ long trajectory_every(const Model& model, long requested, bool none) {
   return std::max(1L, every);
 }
 
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
+  return out;
+}
+
+// Refuses (false, with the estimate and the flags that shrink it on stderr) a run whose outputs
+// exceed the free space of `out`'s file system or whose memory exceeds MemAvailable.
+bool fits(const RunCommand& c, const Model& model, const RenderPlan& plan, long every,
+          const fs::path& out) {
+  RunSize size;
+  size.followers = model.follower_count();
+  size.steps = model.step_count();
+  size.every = every;
+  size.figures = plan.figures;
+  size.frames = plan.frame_count;
+  size.video = plan.video;
+  size.png = plan.frames;
+  size.width = c.width;
+  size.height = c.height;
+  const OutputEstimate e = estimate_outputs(size);
+  // The flags that shrink what was estimated, for both messages.
+  std::vector<std::string> shrink;
+  if (every > 0) {
+    char rows[96];
+    std::snprintf(rows, sizeof rows, "--every K (now %ld: %.0f rows)", every, e.trajectory_rows);
+    shrink.insert(shrink.end(), {rows, "--no-trajectory"});
+  }
+  if (plan.figures) shrink.emplace_back("--no-figures");
+  if (plan.video) shrink.emplace_back("--no-video");
+  if (plan.frames) shrink.emplace_back("no --frames");
+  if (plan.video || plan.frames) shrink.emplace_back("a lower --fps, --width or --height");
+
+  const double free = free_disk_bytes(out);
+  if (free >= 0 && e.disk_bytes() > free) {
+    std::vector<std::string> parts;
+    for (auto [name, bytes] : {std::pair{"trajectory.csv", e.trajectory_bytes},
+                               {"figures/", e.figures_bytes},
+                               {"video.mp4", e.video_bytes},
+                               {"frames/", e.frames_bytes},
+                               {"summary.json and contacts.csv", e.fixed_bytes}}) {
+      if (bytes > 0) parts.push_back(std::string(name) + " " + describe_bytes(bytes));
+    }
+    const std::string advice =
+        shrink.empty() ? "free some space" : "shrink them with " + joined(shrink);
+    std::fprintf(stderr,
+                 "ptnsb: the outputs would take about %s (%.0f bytes: %s), more than the %s (%.0f "
+                 "bytes) free on the file system of %s; %s; nothing was run\n",
+                 describe_bytes(e.disk_bytes()).c_str(), e.disk_bytes(), joined(parts).c_str(),
+                 describe_bytes(free).c_str(), free, out.c_str(), advice.c_str());
+    return false;
+  }
+  const double memory = available_memory_bytes();
+  if (memory >= 0 && e.memory_bytes > memory) {
+    shrink.insert(shrink.begin(), "fewer followers");
+    std::fprintf(stderr,
+                 "ptnsb: the run would need about %s (%.0f bytes) of memory (%d followers at "
+                 "about 2 kB each, plus the outputs' buffers), more than the %s (%.0f bytes) "
+                 "available (MemAvailable in /proc/meminfo); shrink it with %s; nothing was "
+                 "run\n",
+                 describe_bytes(e.memory_bytes).c_str(), e.memory_bytes, model.follower_count(),
+                 describe_bytes(memory).c_str(), memory, joined(shrink).c_str());
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int run(const RunCommand& c) {
@@ -133,6 +201,7 @@ int run(const RunCommand& c) {
                  out.c_str());
     return 2;
   }
+  if (!fits(c, model, plan, every, out)) return 2;
   fs::create_directories(out, ec);
   if (ec) {
     std::fprintf(stderr, "ptnsb: cannot create output directory %s: %s\n", out.c_str(),

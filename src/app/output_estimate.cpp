@@ -1,0 +1,144 @@
+#include "output_estimate.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <system_error>
+
+namespace fs = std::filesystem;
+
+namespace ptnsb::app {
+namespace {
+
+// Every rate below was measured with the release build on this project's own scenes; where an
+// output depends on what is drawn, the busiest measurement is used, so the estimate errs high.
+//
+// trajectory.csv: 159 bytes per row on paper-corrected (30005 rows), 166 on swarm-1k with 200 and
+// with 1000 followers (`ptnsb run ... --every 1`, file size / rows). Shortest round-trip numbers,
+// so a row cannot exceed 11 fields of at most 24 characters.
+constexpr double kTrajectoryBytesPerRow = 170;
+constexpr double kTrajectoryHeaderBytes = 80;
+// figures/: the .dat files gnuplot reads plus the PNG and SVG figures, per trajectory row: 186
+// (paper-corrected, 6 s), 169 (60 s) and 201 (swarm-1k with 200 followers, 2 s).
+constexpr double kFigureBytesPerRow = 210;
+// video.mp4 (H.264, x264 ultrafast, crf 23), bytes per frame per pixel: 0.005 on paper-corrected,
+// 0.058 on 200 followers, 0.094 on 1000 followers (video size / frames / (width x height)).
+constexpr double kVideoBytesPerPixel = 0.1;
+// frames/*.png (zlib level 1), bytes per pixel: 0.057 on paper-corrected, 0.43 on 200 followers,
+// 0.75 on 1000 followers; an incompressible RGB frame would be 3.
+constexpr double kPngBytesPerPixel = 1.0;
+// summary.json (at most a few kB, plus the radii of up to 1000 followers) and contacts.csv's
+// header.
+constexpr double kFixedBytes = 64e3;
+
+// Memory. Per follower: peak_rss_bytes of summary.json from
+//   ptnsb run scenes/swarm-100k.yaml --duration 1 --no-trajectory --no-video --no-figures
+// (248.7 MB) minus that of paper-corrected with the same options (56.2 MB), divided by 100000:
+// 1925 bytes for the model, the controller's state and workspace, and Box2D's bodies, fixtures,
+// broad-phase proxies and contacts.
+constexpr double kRunBytesPerFollower = 2000;
+// The trajectory recorder formats a whole step before one write: the same run with
+// `--every 1000000` instead of --no-trajectory peaked 326 bytes per follower higher (one row per
+// follower in a std::string that grows by doubling).
+constexpr double kTrajectoryBufferBytesPerFollower = 2 * kTrajectoryBytesPerRow;
+// Rendering (OSMesa/llvmpipe context, frame queue, PNG encoders): paper-corrected with --frames at
+// 1280x720 peaked 78.5 MB above headless, at 2560x1440 223 MB: 52 bytes per pixel (about 13 RGBA
+// frames in flight) plus 30 MB. With --video instead of --frames: 10 bytes per pixel in-process.
+constexpr double kRenderFixedBytes = 30e6;
+constexpr double kPngMemoryBytesPerPixel = 52;
+constexpr double kVideoMemoryBytesPerPixel = 10;
+// ffmpeg (a child process, but the same machine's memory): VmHWM 83.6 MB at 1280x720 and 156 MB at
+// 2560x1440, polled from /proc/<pid>/status during a 3 s run: 27 bytes per pixel plus 59 MB.
+constexpr double kFfmpegFixedBytes = 60e6;
+constexpr double kFfmpegBytesPerPixel = 27;
+// Figures, after the run: trajectory.csv read back into a table and each .dat file built in memory
+// before it is written. paper-corrected for 60 s (300005 rows) peaked 59.8 MB higher with --figures
+// than without (/usr/bin/time -f %M): 199 bytes per row. gnuplot's own memory is not counted.
+constexpr double kFigureMemoryBytesPerRow = 200;
+
+// A number from the environment, or NaN when the variable is unset or not a number.
+double from_environment(const char* name) {
+  const char* text = std::getenv(name);
+  if (text == nullptr || *text == '\0') return NAN;
+  char* end = nullptr;
+  const double value = std::strtod(text, &end);
+  return *end == '\0' && value >= 0 ? value : NAN;
+}
+
+}  // namespace
+
+OutputEstimate estimate_outputs(const RunSize& s) {
+  OutputEstimate e;
+  const auto followers = static_cast<double>(s.followers);
+  if (s.every > 0) {
+    // Steps 0, every, 2 every, ... and always the last one.
+    const long recorded = s.steps / s.every + 1 + (s.steps % s.every != 0 ? 1 : 0);
+    e.trajectory_rows = static_cast<double>(recorded) * (followers + 1);
+    e.trajectory_bytes = kTrajectoryHeaderBytes + e.trajectory_rows * kTrajectoryBytesPerRow;
+    if (s.figures) e.figures_bytes = e.trajectory_rows * kFigureBytesPerRow;
+  }
+  const double pixels = static_cast<double>(s.width) * static_cast<double>(s.height);
+  const auto frames = static_cast<double>(s.frames);
+  if (s.video) e.video_bytes = frames * pixels * kVideoBytesPerPixel;
+  if (s.png) e.frames_bytes = frames * pixels * kPngBytesPerPixel;
+  e.fixed_bytes = kFixedBytes;
+
+  e.memory_bytes = followers * kRunBytesPerFollower;
+  if (s.every > 0) e.memory_bytes += (followers + 1) * kTrajectoryBufferBytesPerFollower;
+  if (s.video || s.png) e.memory_bytes += kRenderFixedBytes;
+  if (s.png) e.memory_bytes += pixels * kPngMemoryBytesPerPixel;
+  if (s.video) {
+    e.memory_bytes += pixels * (kVideoMemoryBytesPerPixel + kFfmpegBytesPerPixel);
+    e.memory_bytes += kFfmpegFixedBytes;
+  }
+  // The figures are drawn after the run, but the model is still loaded: counted on top.
+  if (s.figures) e.memory_bytes += e.trajectory_rows * kFigureMemoryBytesPerRow;
+  return e;
+}
+
+double free_disk_bytes(const fs::path& out) {
+  if (const double forced = from_environment("PTNSB_TEST_FREE_DISK_BYTES"); !std::isnan(forced)) {
+    return forced;
+  }
+  std::error_code ec;
+  fs::path at = fs::absolute(out, ec);
+  if (ec) return -1;
+  while (!fs::exists(at, ec)) {
+    if (!at.has_relative_path()) return -1;
+    at = at.parent_path();
+  }
+  const fs::space_info space = fs::space(at, ec);
+  // A pseudo file system (/proc, /sys) reports no capacity at all: no figure to compare with (and
+  // creating --out there fails with its own message).
+  if (ec || space.capacity == 0) return -1;
+  return static_cast<double>(space.available);
+}
+
+double available_memory_bytes() {
+  if (const double forced = from_environment("PTNSB_TEST_AVAILABLE_MEMORY_BYTES");
+      !std::isnan(forced)) {
+    return forced;
+  }
+  std::ifstream meminfo("/proc/meminfo");
+  for (std::string line; std::getline(meminfo, line);) {
+    if (line.rfind("MemAvailable:", 0) == 0) return std::stod(line.substr(13)) * 1024;  // kB
+  }
+  return -1;
+}
+
+std::string describe_bytes(double bytes) {
+  static const char* const kUnits[] = {"bytes", "kB", "MB", "GB", "TB", "PB", "EB"};
+  double scaled = bytes;
+  int unit = 0;
+  while (scaled >= 1000 && unit < 6) {
+    scaled /= 1000;
+    ++unit;
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, unit == 0 ? "%.0f %s" : "%.3g %s", scaled, kUnits[unit]);
+  return text;
+}
+
+}  // namespace ptnsb::app

@@ -1,0 +1,50 @@
+#pragma once
+/// What a run will write to disk and hold in memory, estimated before it starts, so that `ptnsb
+/// run` can refuse a run that cannot fit instead of failing hours into it (docs/bounds.md).
+#include <filesystem>
+#include <string>
+
+namespace ptnsb::app {
+
+/// The inputs that size a run's outputs and memory.
+struct RunSize {
+  long followers = 0;
+  long steps = 0;        ///< model.step_count(): the run has steps + 1 snapshots
+  long every = 0;        ///< trajectory.csv records one step in `every`; 0: no trajectory.csv
+  bool figures = false;  ///< figures/ (drawn from trajectory.csv after the run)
+  long frames = 0;       ///< frames drawn, for video.mp4 and/or frames/
+  bool video = false;    ///< video.mp4
+  bool png = false;      ///< frames/*.png
+  int width = 0, height = 0;
+};
+
+/// Estimated bytes, each part from a rate measured on this program's own outputs (the constants
+/// in output_estimate.cpp say how). contacts.csv is not included: it grows with the contacts, which
+/// no estimate can know (a scene that passes the check has none, or few).
+struct OutputEstimate {
+  double trajectory_rows = 0;  ///< rows of trajectory.csv, header excluded
+  double trajectory_bytes = 0, figures_bytes = 0, video_bytes = 0, frames_bytes = 0;
+  double fixed_bytes = 0;   ///< summary.json and contacts.csv with no contacts
+  double memory_bytes = 0;  ///< the run's own memory (followers, buffers, rendering, ffmpeg)
+  /// Sum of the file sizes.
+  double disk_bytes() const {
+    return trajectory_bytes + figures_bytes + video_bytes + frames_bytes + fixed_bytes;
+  }
+};
+
+OutputEstimate estimate_outputs(const RunSize& size);
+
+/// Bytes an unprivileged writer may still write to the file system that will hold `out`:
+/// std::filesystem::space(...).available of `out` or of its nearest existing parent; -1 if unknown
+/// (also on a pseudo file system such as /proc, which reports no capacity).
+/// For tests only, the environment variable PTNSB_TEST_FREE_DISK_BYTES replaces the figure.
+double free_disk_bytes(const std::filesystem::path& out);
+
+/// MemAvailable of /proc/meminfo in bytes; -1 if unknown. For tests only, the environment variable
+/// PTNSB_TEST_AVAILABLE_MEMORY_BYTES replaces the figure.
+double available_memory_bytes();
+
+/// "1.63 GB", "950 bytes": three significant digits in decimal units.
+std::string describe_bytes(double bytes);
+
+}  // namespace ptnsb::app
