@@ -11,8 +11,14 @@ add_executable(ptnsb_tests
   faults_test.cpp
   closed_loop_test.cpp
   plugin_test.cpp
-  scale_test.cpp)
+  scale_test.cpp
+  bounds_test.cpp
+  ${PROJECT_SOURCE_DIR}/src/app/output_estimate.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
+target_include_directories(ptnsb_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/app)  # output_estimate.hpp
+if(TARGET ptnsb_render)
+  target_compile_definitions(ptnsb_tests PRIVATE PTNSB_HAVE_RENDER=1)
+endif()
 target_compile_definitions(ptnsb_tests PRIVATE
   PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
   PTNSB_BINARY="$<TARGET_FILE:ptnsb>")
