@@ -23,19 +23,25 @@ option(PTNSB_BUILD_FUZZ "Build the libFuzzer targets (clang only; the fuzz prese
 add_library(ptnsb_warnings INTERFACE)
 target_compile_options(ptnsb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${PTNSB_WARNINGS_AS_ERRORS}>:-Werror>)
+# float-cast-overflow is not part of -fsanitize=undefined: a double beyond FLT_MAX handed to Box2D
+# (radius, velocity, dt) would be undefined behaviour nobody sees.
 if(PTNSB_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 if(PTNSB_BUILD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "PTNSB_BUILD_FUZZ needs clang (libFuzzer): use `cmake --preset fuzz`")
   endif()
-  # Our code is instrumented for coverage; yaml-cpp and muparser are the uninstrumented system
-  # libraries, so coverage guidance comes from the loader and the check.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-    -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined)
+  # Our code is instrumented for coverage; yaml-cpp, muparser and Box2D are the uninstrumented
+  # system libraries, so coverage guidance comes from the loader, the check and the controller.
+  # FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION (libFuzzer's convention) lowers the loader's memory
+  # bounds (include/ptnsb/scene/procedural.hpp) so that no input needs gigabytes to load.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow
+    -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_definitions(FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

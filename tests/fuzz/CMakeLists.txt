@@ -1,5 +1,11 @@
-# libFuzzer target for the scene loader and check_model (clang only; the `fuzz` preset).
+# libFuzzer targets (clang only; the `fuzz` preset): the scene loader and check_model, and the whole
+# front end of `ptnsb run` (scene, --set overrides, check, a bounded closed loop on Box2D).
 add_executable(scene_fuzzer scene_fuzzer.cpp)
 target_link_libraries(scene_fuzzer PRIVATE ptnsb_scene ptnsb_checks ptnsb_warnings)
 target_link_options(scene_fuzzer PRIVATE -fsanitize=fuzzer)
 set_target_properties(scene_fuzzer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(run_fuzzer run_fuzzer.cpp)
+target_link_libraries(run_fuzzer PRIVATE ptnsb_scene ptnsb_checks ptnsb_sim ptnsb_io ptnsb_warnings)
+target_link_options(run_fuzzer PRIVATE -fsanitize=fuzzer)
+set_target_properties(run_fuzzer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

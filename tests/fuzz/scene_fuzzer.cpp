@@ -14,9 +14,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
     const ptnsb::Model model = ptnsb::load_scene_text(text, "fuzz.yaml");
-    // The check samples the formulas over the run; keep each input fast enough for fuzzing by
-    // bounding the samples the way check_model does (it caps them itself).
-    (void)ptnsb::check_model(model);
+    // The check samples the formulas over the run, by default up to kMaxFormulaSamples (200000)
+    // times; 2000 keep each input fast (a long run costs no more than a short one) and still
+    // exercise the stride and the per-follower budget.
+    (void)ptnsb::check_model(model, 2000);
   } catch (const ptnsb::SceneError&) {
     // Rejected with a message: the expected outcome for most inputs.
   }
