@@ -97,6 +97,39 @@ TEST(Check, EveryCheckCanFail) {
   }
 }
 
+// The run fuzzer's findings: values the loader accepts but that carry a command beyond float's
+// range (a leader input of 4.4e54 m/s gave NaN positions on step 2). Each bound at it and past it.
+TEST(Check, RadiiSpeedsAndDtStayWithinWhatBox2DCanRepresent) {
+  const std::string one = R"(time: {dt: 0.01, duration: 0.02}
+parameters: {gamma: 1, k_w: 1}
+leader: {input: ["0", "0"]}
+followers:
+  - {start: [0, 0], offset: [1, 0], radius: 0.1}
+graph: {type: chain}
+)";
+  auto errors = [&](std::vector<Override> overrides) {
+    return codes(check_model(load_scene_text(one, "one.yaml", overrides)), Severity::error);
+  };
+  using Codes = std::vector<std::string>;
+  EXPECT_EQ(errors({{"followers", "[{start: [0, 0], offset: [1, 0], radius: 1e6}]"}}), Codes{});
+  EXPECT_EQ(errors({{"followers", "[{start: [0, 0], offset: [1, 0], radius: 1.000001e6}]"}}),
+            Codes{"radius_too_large"});
+  for (const char* key : {"gamma", "k_w"}) {
+    EXPECT_EQ(errors({{key, "1e6"}}), Codes{}) << key;
+    EXPECT_EQ(errors({{key, "1.000001e6"}}), Codes{"speed_too_large"}) << key;
+  }
+  EXPECT_EQ(errors({{"leader.input", "[\"1e6\", \"-1e6\"]"}, {"gamma", "1e6"}}), Codes{});
+  EXPECT_EQ(errors({{"leader.input", "[\"0\", \"-1.000001e6\"]"}, {"gamma", "1e6"}}),
+            Codes{"speed_too_large"});
+  EXPECT_EQ(errors({{"disturbance", "[\"0.6e6\", \"0.8e6\"]"}, {"k_w", "1e6"}}), Codes{});
+  EXPECT_EQ(errors({{"disturbance", "[\"0.6e6\", \"0.8000001e6\"]"}, {"k_w", "1e6"}}),
+            Codes{"speed_too_large"});
+  EXPECT_EQ(errors({{"dt", "1e-9"}, {"duration", "1e-8"}}), Codes{});
+  EXPECT_EQ(errors({{"dt", "0.999e-9"}, {"duration", "1e-8"}}), Codes{"dt_out_of_range"});
+  EXPECT_EQ(errors({{"dt", "1e6"}, {"duration", "1e7"}}), Codes{});
+  EXPECT_EQ(errors({{"dt", "1.000001e6"}, {"duration", "1e7"}}), Codes{"dt_out_of_range"});
+}
+
 TEST(Check, NonFiniteFormulaIsNamedWithItsTimeAndFollower) {
   const std::vector<Finding> findings = check_model(
       testing::scene("paper-corrected", {{"disturbance", "[\"sin(t)\", \"sqrt(2.5-i)\"]"}}));

@@ -270,6 +270,7 @@ CheckReport check_scene(const Model& m, long max_samples) {
   // Box2D stores positions as float: beyond 1e6 m its resolution (1/16 m) is coarser than any
   // body, and beyond FLT_MAX the conversion is undefined behaviour.
   constexpr double kMaxCoordinate = 1e6;
+  constexpr double kMaxSpeed = 1e6, kMinDt = 1e-9, kMaxDt = 1e6;
   auto too_far = [&](const Vec2& v) { return v.cwiseAbs().maxCoeff() > kMaxCoordinate; };
   for (int i = 0; i < m.follower_count(); ++i) {
     const Follower& f = m.followers[i];
@@ -288,6 +289,36 @@ CheckReport check_scene(const Model& m, long max_samples) {
         "leader.start = (" + fmt(m.leader_start.x()) + ", " + fmt(m.leader_start.y()) +
             "): expected |x|, |y| <= " + fmt(kMaxCoordinate) +
             " m (Box2D stores positions as float)");
+  }
+
+  // Box2D keeps radii and velocities as float as well, and the controller's gains reach 1/dt, so
+  // its commands grow like (distance + run length x speed) / dt. Radii within the coordinates'
+  // bound, speeds within that bound per second and dt in [1e-9, 1e6] s keep every command many
+  // orders of magnitude inside float's range; beyond them a command can overflow to infinity,
+  // which Box2D's step turns into NaN positions.
+  for (int i = 0; i < m.follower_count(); ++i) {
+    const Follower& f = m.followers[i];
+    if (f.radius <= kMaxCoordinate) continue;
+    add(Severity::error, "radius_too_large",
+        "followers[" + std::to_string(i) + "].radius = " + fmt(f.radius) + " of follower '" +
+            f.name + "': expected at most " + fmt(kMaxCoordinate) +
+            " m (Box2D stores radii as float)");
+  }
+  for (auto [what, value] :
+       {std::pair{"sampled sup |u_L,x| (leader.input[0])", bounds.leader_input_x},
+        {"sampled sup |u_L,y| (leader.input[1])", bounds.leader_input_y},
+        {"sampled sup |w_i| (disturbance)", bounds.disturbance},
+        {"parameters.gamma", p.gamma},
+        {"parameters.k_w", p.k_w}}) {
+    if (value <= kMaxSpeed) continue;
+    add(Severity::error, "speed_too_large",
+        std::string(what) + " = " + fmt(value) + " m/s: expected at most " + fmt(kMaxSpeed) +
+            " m/s (Box2D keeps velocities as float, and the commands grow with the speeds)");
+  }
+  if (!(m.dt >= kMinDt && m.dt <= kMaxDt)) {
+    add(Severity::error, "dt_out_of_range",
+        "dt = " + fmt(m.dt) + " s: expected " + fmt(kMinDt) + " to " + fmt(kMaxDt) +
+            " s (the gains reach 1/dt, and Box2D steps by dt as a float)");
   }
 
   // Box2D moves a body at most kMaxTranslationPerStep (b2_maxTranslation) per step. The first
