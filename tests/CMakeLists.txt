@@ -41,6 +41,13 @@ if(TARGET ptnsb_render)
   gtest_discover_tests(ptnsb_render_loop_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
 endif()
 
+# Properties of the controller on random models and states (RapidCheck, its GoogleTest glue).
+find_package(rapidcheck REQUIRED)
+add_executable(ptnsb_property_tests property_test.cpp)
+target_link_libraries(ptnsb_property_tests PRIVATE ptnsb_controller rapidcheck_gtest rapidcheck
+  GTest::gtest_main ptnsb_warnings)
+gtest_discover_tests(ptnsb_property_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
 # The 10k swarm: label `long`, excluded from `ctest --preset release`; `ctest --preset long` runs it.
 add_executable(ptnsb_long_tests scale_long_test.cpp)
 target_link_libraries(ptnsb_long_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
