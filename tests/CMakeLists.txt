@@ -11,8 +11,14 @@ add_executable(ptnsb_tests
   faults_test.cpp
   closed_loop_test.cpp
   plugin_test.cpp
-  scale_test.cpp)
+  scale_test.cpp
+  bounds_test.cpp
+  ${PROJECT_SOURCE_DIR}/src/app/output_estimate.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
+target_include_directories(ptnsb_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/app)  # output_estimate.hpp
+if(TARGET ptnsb_render)
+  target_compile_definitions(ptnsb_tests PRIVATE PTNSB_HAVE_RENDER=1)
+endif()
 target_compile_definitions(ptnsb_tests PRIVATE
   PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
   PTNSB_BINARY="$<TARGET_FILE:ptnsb>")
@@ -51,6 +57,13 @@ if(TARGET ptnsb_render)
     PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
   gtest_discover_tests(ptnsb_render_loop_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
 endif()
+
+# Properties of the controller on random models and states (RapidCheck, its GoogleTest glue).
+find_package(rapidcheck REQUIRED)
+add_executable(ptnsb_property_tests property_test.cpp)
+target_link_libraries(ptnsb_property_tests PRIVATE ptnsb_controller rapidcheck_gtest rapidcheck
+  GTest::gtest_main ptnsb_warnings)
+gtest_discover_tests(ptnsb_property_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The 10k swarm: label `long`, excluded from `ctest --preset release`; `ctest --preset long` runs it.
 add_executable(ptnsb_long_tests scale_long_test.cpp)

@@ -69,7 +69,9 @@ SampledBounds sample_bounds(const Model& model, long max_samples) {
   SampledBounds b;
   const long steps = model.step_count();
   const int n = model.follower_count();
-  const long stride = std::max(1L, (steps + 1) / std::max(1L, max_samples));
+  // Rounded up: steps + 1 sample times in strides of `stride` give at most max_samples samples.
+  const long budget = std::max(1L, max_samples);
+  const long stride = std::max(1L, (steps + budget) / budget);
   b.stride = stride;
   long k = 0;
   double t = 0;
@@ -119,11 +121,11 @@ SampledBounds sample_bounds(const Model& model, long max_samples) {
   return b;
 }
 
-std::vector<Finding> check_model(const Model& m) {
-  return check_scene(m).findings;
+std::vector<Finding> check_model(const Model& m, long max_samples) {
+  return check_scene(m, max_samples).findings;
 }
 
-CheckReport check_scene(const Model& m) {
+CheckReport check_scene(const Model& m, long max_samples) {
   validate(m);  // a Model built by hand gets a ModelError, not a dereferenced null formula
   CheckReport report;
   std::vector<Finding>& out = report.findings;
@@ -161,7 +163,7 @@ CheckReport check_scene(const Model& m) {
   }
 
   // Assumption 2 and the sign gains, from the formulas sampled at the run's sample times.
-  report.bounds = sample_bounds(m);
+  report.bounds = sample_bounds(m, max_samples);
   const SampledBounds& bounds = report.bounds;
   if (!bounds.finite) {
     const NonFiniteSample& bad = *bounds.first_nonfinite;
@@ -255,6 +257,7 @@ CheckReport check_scene(const Model& m) {
   // Box2D stores positions as float: beyond 1e6 m its resolution (1/16 m) is coarser than any
   // body, and beyond FLT_MAX the conversion is undefined behaviour.
   constexpr double kMaxCoordinate = 1e6;
+  constexpr double kMaxSpeed = 1e6, kMinDt = 1e-9, kMaxDt = 1e6;
   auto too_far = [&](const Vec2& v) { return v.cwiseAbs().maxCoeff() > kMaxCoordinate; };
   for (int i = 0; i < m.follower_count(); ++i) {
     const Follower& f = m.followers[i];
@@ -273,6 +276,36 @@ CheckReport check_scene(const Model& m) {
         "leader.start = (" + fmt(m.leader_start.x()) + ", " + fmt(m.leader_start.y()) +
             "): expected |x|, |y| <= " + fmt(kMaxCoordinate) +
             " m (Box2D stores positions as float)");
+  }
+
+  // Box2D keeps radii and velocities as float as well, and the controller's gains reach 1/dt, so
+  // its commands grow like (distance + run length x speed) / dt. Radii within the coordinates'
+  // bound, speeds within that bound per second and dt in [1e-9, 1e6] s keep every command many
+  // orders of magnitude inside float's range; beyond them a command can overflow to infinity,
+  // which Box2D's step turns into NaN positions.
+  for (int i = 0; i < m.follower_count(); ++i) {
+    const Follower& f = m.followers[i];
+    if (f.radius <= kMaxCoordinate) continue;
+    add(Severity::error, "radius_too_large",
+        "followers[" + std::to_string(i) + "].radius = " + fmt(f.radius) + " of follower '" +
+            f.name + "': expected at most " + fmt(kMaxCoordinate) +
+            " m (Box2D stores radii as float)");
+  }
+  for (auto [what, value] :
+       {std::pair{"sampled sup |u_L,x| (leader.input[0])", bounds.leader_input_x},
+        {"sampled sup |u_L,y| (leader.input[1])", bounds.leader_input_y},
+        {"sampled sup |w_i| (disturbance)", bounds.disturbance},
+        {"parameters.gamma", p.gamma},
+        {"parameters.k_w", p.k_w}}) {
+    if (value <= kMaxSpeed) continue;
+    add(Severity::error, "speed_too_large",
+        std::string(what) + " = " + fmt(value) + " m/s: expected at most " + fmt(kMaxSpeed) +
+            " m/s (Box2D keeps velocities as float, and the commands grow with the speeds)");
+  }
+  if (!(m.dt >= kMinDt && m.dt <= kMaxDt)) {
+    add(Severity::error, "dt_out_of_range",
+        "dt = " + fmt(m.dt) + " s: expected " + fmt(kMinDt) + " to " + fmt(kMaxDt) +
+            " s (the gains reach 1/dt, and Box2D steps by dt as a float)");
   }
 
   // Box2D moves a body at most kMaxTranslationPerStep (b2_maxTranslation) per step. The first

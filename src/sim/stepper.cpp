@@ -33,7 +33,8 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads) : model_(model),
                                 std::to_string(model_.follower_count()) + " followers, got " +
                                 std::to_string(plant_.follower_count()));
   }
-  const int count = ThreadPool::resolve(threads);
+  // Never more workers than can do work (hardware threads, followers / 512).
+  const int count = ThreadPool::useful_threads(threads, model_.follower_count());
   if (count > 1) workspace_.pool = std::make_shared<ThreadPool>(count);
   state_ = State::initial(model_);
   // The plant is the integrator from the first step on: Box2D stores the starts in float.
