@@ -16,10 +16,10 @@
 #include <string_view>
 #include <vector>
 
+#include "ptnsb/base/number_format.hpp"
 #include "ptnsb/checks/assumptions.hpp"
-#include "ptnsb/io/csv_recorder.hpp"
-#include "ptnsb/scene/scene.hpp"
 #include "ptnsb/plant/box2d_simulation.hpp"
+#include "ptnsb/scene/scene.hpp"
 
 namespace {
 
