@@ -17,14 +17,16 @@ add_library(ptnsb_model STATIC
 target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::muparser
   ptnsb_warnings)
 
+# The sampled-data safety layer (docs/safety.md): its math, and the stage the stepper runs after
+# the nominal controller; the controller's `neighbours: all` uses its cone projection.
+add_library(ptnsb_safety STATIC safety/safe_velocity.cpp safety/safety_layer.cpp)
+target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE ptnsb_warnings)
+
 add_library(ptnsb_controller STATIC
   controller/behaviours.cpp controller/controller.cpp controller/observer.cpp
   controller/reference.cpp controller/scale.cpp controller/thread_pool.cpp)
-target_link_libraries(ptnsb_controller PUBLIC ptnsb_model Threads::Threads PRIVATE ptnsb_warnings)
-
-# The sampled-data safety layer's math (docs/safety.md); the stepper's safety stage uses it.
-add_library(ptnsb_safety STATIC safety/safe_velocity.cpp)
-target_link_libraries(ptnsb_safety PUBLIC ptnsb_model PRIVATE ptnsb_warnings)
+target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::Threads
+  PRIVATE ptnsb_warnings)
 
 add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/simulation.cpp sim/stepper.cpp)
 target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE ptnsb_warnings)

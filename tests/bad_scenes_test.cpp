@@ -72,7 +72,9 @@ std::vector<BadScene> bad_scenes() {
        "leader, disturbance, followers, graph, generate"},
       {"unknown_parameter", edit("gamma: 1", "gama: 1"),
        "bad.yaml:2:14: parameters.gama: unknown key; expected one of: T, h, alpha, c, gamma, c_io, "
-       "k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, convergence_tolerance"},
+       "k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, convergence_tolerance, "
+       "neighbours, safety, safety_margin, safety_gain, max_speed, deadlock_window, "
+       "deadlock_speed, deadlock_turn"},
       {"unknown_follower_key", edit("offset: [-1, 0]", "ofset: [-1, 0]"),
        "bad.yaml:6:30: followers[1].ofset: unknown key; expected one of: name, start, offset, "
        "radius, initial_estimate, disturbance"},
@@ -185,7 +187,8 @@ TEST(BadScenes, OverridesNameTheOverrideNotAPositionInTheFile) {
   EXPECT_EQ(error_of_load("paper", {{"gamm", "6"}}),
             "--set gamm=6: parameters.gamm: unknown key; expected one of: T, h, alpha, c, gamma, "
             "c_io, k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, "
-            "convergence_tolerance");
+            "convergence_tolerance, neighbours, safety, safety_margin, safety_gain, max_speed, "
+            "deadlock_window, deadlock_speed, deadlock_turn");
   EXPECT_EQ(error_of_load("paper", {{"foo.bar", "1"}}),
             "--set foo.bar=1: foo: unknown key; expected one of: name, description, time, "
             "parameters, leader, disturbance, followers, graph, generate");

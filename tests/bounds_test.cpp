@@ -11,6 +11,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "output_estimate.hpp"
@@ -144,6 +145,9 @@ int plugin_threads_started(int n, int threads, int* reported) {
 
 TEST(BoundsThreads, APluginAskedForHugeThreadCountsStartsOnlyUsefulOnes) {
   ASSERT_GT(process_threads(), 0);
+  // A sanitizer's runtime (ThreadSanitizer's) starts a thread of its own at the first thread a
+  // program creates: create and join one first, so that only the pool's workers are counted.
+  std::thread([] {}).join();
   int reported = 0;
   EXPECT_EQ(plugin_threads_started(4, 100000, &reported), 0);
   EXPECT_EQ(reported, 1);

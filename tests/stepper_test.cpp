@@ -179,6 +179,7 @@ TEST(ParameterTable, EveryRowIsReadFromAScene) {
     std::string value = "0.123";
     if (std::holds_alternative<bool Parameters::*>(spec.member)) value = "false";
     if (std::holds_alternative<SignMode Parameters::*>(spec.member)) value = "implicit";
+    if (std::holds_alternative<NeighbourRule Parameters::*>(spec.member)) value = "all";
     const Model model = paper_corrected({{"parameters." + std::string(spec.name), value}});
     EXPECT_EQ(parameter_text(spec, model.params), value) << spec.name;
   }

@@ -1,14 +1,20 @@
 #include "ptnsb/controller/controller.hpp"
 
+#include <array>
 #include <stdexcept>
 #include <string>
 
 #include "ptnsb/controller/behaviours.hpp"
 #include "ptnsb/controller/observer.hpp"
 #include "ptnsb/controller/scale.hpp"
+#include "ptnsb/safety/safe_velocity.hpp"
 
 namespace ptnsb {
 namespace {
+
+// Neighbours within R whose directions bound the formation velocity's cone under
+// `neighbours: all` (in the plane, a handful already leave only the zero velocity).
+constexpr std::size_t kMaxStackedNeighbours = 16;
 
 // The sampled gains of one step; the same for every follower.
 struct StepGains {
@@ -35,7 +41,8 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
                                                gains.observer_unit_decay);
   const Vec2 estimate_rate = (cmd.next_estimate - state.estimate[i]) / dt;
 
-  // (6): collision avoidance against the nearest other follower p*_i.
+  // (6): collision avoidance against the nearest other follower p*_i (the paper's rule), or
+  // against every follower within R (below).
   AvoidanceVelocity avoidance;
   const NeighbourGrid::Nearest nearest =
       model.follower_count() > 1 ? grid.nearest(i) : NeighbourGrid::Nearest{};
@@ -60,7 +67,35 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
   const Vec2 formation_error = state.estimate[i] + model.followers[i].offset - state.position[i];
   const Vec2 formation = formation_velocity(p, formation_error, estimate_rate, psi, dt);
 
+  if (p.neighbours == NeighbourRule::all && p.avoidance && cmd.nearest >= 0) {
+    // Every follower within R is a task. Their (6) velocities are stacked; with two or more
+    // independent directions in the plane the equality null space of (8) is empty, so the
+    // formation velocity is projected set-based instead: onto the cone of velocities that move
+    // towards none of them (a constraint acts only when the formation velocity would enter its
+    // neighbour's zone), which keeps formation motion along every free direction.
+    Vec2 stacked = Vec2::Zero();
+    std::array<Vec2, kMaxStackedNeighbours> normals;
+    std::size_t count = 0;
+    bool contact = false;
+    grid.for_each_within(i, p.R, [&](int j, double d) {
+      const Vec2 diff = state.position[i] - state.position[j];
+      const Vec2 direction = d > 0 ? Vec2(diff / d) : Vec2(i < j ? 1.0 : -1.0, 0.0);
+      const double r_ij = model.followers[i].radius + model.followers[j].radius;
+      const AvoidanceVelocity v = avoidance_velocity(p, d, direction, r_ij, gains.avoidance, dt);
+      if (!v.conflict) return;
+      stacked += v.velocity;
+      contact = contact || v.contact;
+      // More neighbours within R than bodies fit around one: the closest ones bound the cone.
+      if (count < normals.size()) normals[count++] = direction;
+    });
+    cmd.contact = cmd.contact || contact;
+    cmd.avoidance = stacked;
+    cmd.input = stacked + project_to_cone(std::span<const Vec2>(normals.data(), count), formation);
+    return cmd;
+  }
+
   // (8): null-space composition.
+  cmd.avoidance = avoidance.velocity;
   cmd.input = compose(avoidance, formation);
   return cmd;
 }
@@ -103,6 +138,8 @@ void commit_commands(std::span<const FollowerCommand> commands, State& state) {
   for (std::size_t i = 0; i < commands.size(); ++i) {
     state.estimate[i] = commands[i].next_estimate;
     if (commands[i].conflict) state.conflict_latch[i] = 1;
+    state.stalled_time[i] = commands[i].next_stalled_time;
+    state.resolving_until[i] = commands[i].next_resolving_until;
   }
 }
 

@@ -1,6 +1,7 @@
 #include "ptnsb/model/parameter_table.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "ptnsb/base/number_format.hpp"
 
@@ -33,6 +34,22 @@ constexpr ParameterSpec kTable[] = {
      "false switches (6) off: only for showing that contacts are caught"},
     {"convergence_tolerance", &P::convergence_tolerance, Bound::non_negative,
      "a follower has converged when its formation error is within this; 0 means R / 10"},
+    {"neighbours", &P::neighbours, Bound::any,
+     "which followers (6) avoids: nearest (the paper's rule) or all within R (docs/safety.md)"},
+    {"safety", &P::safety, Bound::any,
+     "the sampled-data safety layer: no pair closer than r_i + r_j + safety_margin after a step"},
+    {"safety_margin", &P::safety_margin, Bound::positive,
+     "metres beyond r_i + r_j that the safety layer keeps between centres"},
+    {"safety_gain", &P::safety_gain, Bound::unit_interval,
+     "kappa: the share of a pair's gap to the margin it may close in one step"},
+    {"max_speed", &P::max_speed, Bound::positive_or_unlimited,
+     "largest commanded speed in m/s (the disturbance adds up to k_w)"},
+    {"deadlock_window", &P::deadlock_window, Bound::positive,
+     "seconds a follower may be held still away from its target before it is deadlocked"},
+    {"deadlock_speed", &P::deadlock_speed, Bound::non_negative,
+     "m/s below which a follower held by the safety layer counts as still"},
+    {"deadlock_turn", &P::deadlock_turn, Bound::non_negative,
+     "radians the deadlock rule turns the nominal velocity to the right, for one window"},
 };
 
 }  // namespace
@@ -58,23 +75,26 @@ std::string_view bound_violation(Bound bound, double value) {
       return std::isfinite(value) && value > 0 ? "" : "expected a number > 0";
     case Bound::positive_or_unlimited:
       return value > 0 ? "" : "expected a number > 0 (absent means unlimited)";
+    case Bound::unit_interval:
+      return value > 0 && value <= 1 ? "" : "expected a number in (0, 1]";
   }
   return "expected a number";
 }
 
 std::string parameter_text(const ParameterSpec& spec, const Parameters& params) {
-  struct Visitor {
-    const Parameters& params;
-    std::string operator()(double Parameters::*m) const {
-      const double value = params.*m;
-      return std::isinf(value) ? "unlimited" : format_number(value);
-    }
-    std::string operator()(bool Parameters::*m) const { return params.*m ? "true" : "false"; }
-    std::string operator()(SignMode Parameters::*m) const {
-      return std::string(to_string(params.*m));
-    }
-  };
-  return std::visit(Visitor{params}, spec.member);
+  return std::visit(
+      [&](auto member) -> std::string {
+        using Value = std::remove_cvref_t<decltype(params.*member)>;
+        const Value value = params.*member;
+        if constexpr (std::is_same_v<Value, double>) {
+          return std::isinf(value) ? "unlimited" : format_number(value);
+        } else if constexpr (std::is_same_v<Value, bool>) {
+          return value ? "true" : "false";
+        } else {
+          return std::string(to_name<Value>(enum_names(Value{}), value));
+        }
+      },
+      spec.member);
 }
 
 std::string parameter_table_markdown() {
@@ -86,10 +106,13 @@ std::string parameter_table_markdown() {
       accepts = "true, false";
     } else if (std::holds_alternative<SignMode Parameters::*>(spec.member)) {
       accepts = name_list<SignMode>(kSignModeNames);
+    } else if (std::holds_alternative<NeighbourRule Parameters::*>(spec.member)) {
+      accepts = name_list<NeighbourRule>(kNeighbourRuleNames);
     } else {
-      accepts = spec.bound == Bound::any            ? "a finite number"
-                : spec.bound == Bound::non_negative ? ">= 0"
-                                                    : "> 0";
+      accepts = spec.bound == Bound::any             ? "a finite number"
+                : spec.bound == Bound::non_negative  ? ">= 0"
+                : spec.bound == Bound::unit_interval ? "in (0, 1]"
+                                                     : "> 0";
     }
     out += "| `" + std::string(spec.name) + "` | " + parameter_text(spec, defaults) + " | " +
            accepts + " | " + std::string(spec.doc) + " |\n";

@@ -206,16 +206,20 @@ void read_parameters(const Reader& r, const YAML::Node& node, Parameters& p) {
     const YAML::Node value = node[std::string(spec.name)];
     if (!value.IsDefined()) continue;
     const std::string key = child(path, std::string(spec.name));
-    if (const auto* number = std::get_if<double Parameters::*>(&spec.member)) {
-      p.** number = r.number(value, key);
-    } else if (const auto* flag = std::get_if<bool Parameters::*>(&spec.member)) {
-      p.** flag = r.boolean(value, key);
-    } else if (const auto* mode = std::get_if<SignMode Parameters::*>(&spec.member)) {
-      if (!parse_sign_mode(r.text(value, key), &(p.**mode))) {
-        r.fail(value, key,
-               "expected " + name_list<SignMode>(kSignModeNames) + ", got " + describe(value));
-      }
-    }
+    std::visit(
+        [&](auto member) {
+          using Value = std::remove_reference_t<decltype(p.*member)>;
+          if constexpr (std::is_same_v<Value, double>) {
+            p.*member = r.number(value, key);
+          } else if constexpr (std::is_same_v<Value, bool>) {
+            p.*member = r.boolean(value, key);
+          } else if (!parse_name<Value>(enum_names(Value{}), r.text(value, key), &(p.*member))) {
+            r.fail(
+                value, key,
+                "expected " + name_list<Value>(enum_names(Value{})) + ", got " + describe(value));
+          }
+        },
+        spec.member);
   }
 }
 

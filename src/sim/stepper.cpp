@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "ptnsb/model/compile.hpp"
+#include "ptnsb/safety/safety_layer.hpp"
 
 namespace ptnsb {
 namespace {
@@ -44,6 +45,8 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads) : model_(model),
   disturbance_.assign(n, Vec2::Zero());
   velocity_.assign(n, Vec2::Zero());
   per_follower_disturbance_ = model_.disturbance_per_follower();  // O(N): once per run
+  speed_bound_ = command_speed_bound(model_);
+  safety_reach_ = safety_reach(model_, speed_bound_);
 }
 
 // Stage 1: u_L(t) and w_i(t); formulas that do not use i are evaluated once. The formulas are
@@ -109,6 +112,23 @@ std::string Stepper::prepare(const Vec2& leader_input, std::span<const Vec2> dis
 void Stepper::compute_stages() {
   // Stage 2: the nominal controller, (5)-(8), from the one snapshot state_.
   compute_commands(model_, state_, workspace_, commands_);
+  // Stage 2b: the safety layer and the speed limit (docs/safety.md), per follower from the same
+  // snapshot, so the result does not depend on follower order or thread count either.
+  if (safety_stage_active(model_.params)) {
+    const int n = model_.follower_count();
+    if (model_.params.safety) safety_grid_.build(state_.position, std::max(safety_reach_, 1e-9));
+    auto block = [&](std::int64_t begin, std::int64_t end) {
+      for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
+        apply_safety_stage(model_, state_, safety_grid_, speed_bound_, safety_reach_, i,
+                           commands_[i]);
+      }
+    };
+    if (workspace_.pool) {
+      workspace_.pool->parallel_for(n, block);
+    } else {
+      block(0, n);
+    }
+  }
   set_plant_velocities();
   prepared_ = true;
 }

@@ -10,7 +10,7 @@
 set(allowed_base "base")
 set(allowed_geometry "base;geometry")
 set(allowed_model "base;geometry;model")
-set(allowed_controller "base;geometry;model;controller")
+set(allowed_controller "base;geometry;model;safety;controller")
 set(allowed_safety "base;geometry;model;safety")
 set(allowed_sim "base;geometry;model;controller;safety;sim")
 set(allowed_plant "base;geometry;model;controller;safety;sim;plant")

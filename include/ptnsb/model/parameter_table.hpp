@@ -18,12 +18,15 @@ enum class Bound {
   non_negative,  ///< finite, >= 0 (a gain: the check says when it violates the paper's bounds)
   positive,      ///< finite, > 0
   positive_or_unlimited,  ///< > 0, or infinite (the default) meaning no limit
+  unit_interval,          ///< in (0, 1]
 };
 
 /// One row: the key, the member of Parameters it sets, the values it accepts and a doc line.
 struct ParameterSpec {
   std::string_view name;
-  std::variant<double Parameters::*, bool Parameters::*, SignMode Parameters::*> member;
+  std::variant<double Parameters::*, bool Parameters::*, SignMode Parameters::*,
+               NeighbourRule Parameters::*>
+      member;
   Bound bound = Bound::any;  ///< for numbers only
   std::string_view doc;
 };

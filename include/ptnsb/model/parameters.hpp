@@ -1,5 +1,7 @@
 #pragma once
 /// The parameters of the paper's equations (3)-(8), with the Sec. IV values as defaults.
+#include <limits>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -26,6 +28,23 @@ inline bool parse_sign_mode(std::string_view text, SignMode* mode) {
   return parse_name<SignMode>(kSignModeNames, text, mode);
 }
 
+/// Which followers (6) avoids.
+enum class NeighbourRule {
+  nearest,  ///< the paper's rule: the nearest other follower only, composed by (8)
+  all,      ///< every follower within R: their (6) velocities stacked, the formation velocity
+            ///< projected onto the cone they leave free (set-based null space, docs/safety.md)
+};
+inline constexpr EnumName<NeighbourRule> kNeighbourRuleNames[] = {
+    {NeighbourRule::nearest, "nearest"}, {NeighbourRule::all, "all"}};
+
+/// The names table of each enum a parameter can hold.
+inline std::span<const EnumName<SignMode>> enum_names(SignMode) {
+  return kSignModeNames;
+}
+inline std::span<const EnumName<NeighbourRule>> enum_names(NeighbourRule) {
+  return kNeighbourRuleNames;
+}
+
 /// Every constant of (3)-(8). Defaults are the paper's Sec. IV values (gamma as printed, 3).
 struct Parameters {
   double t0 = 0.0;    ///< initial time of (3)
@@ -45,6 +64,24 @@ struct Parameters {
   bool avoidance = true;  ///< false switches (6) off: only for showing that contacts are caught
   /// A follower counts as converged when its formation error is within this; 0 means R / 10.
   double convergence_tolerance = 0;
+
+  // Beyond the paper: crowds (docs/safety.md).
+  NeighbourRule neighbours = NeighbourRule::nearest;  ///< which followers (6) avoids
+  /// The sampled-data safety layer: no centre distance below r_i + r_j + safety_margin after any
+  /// step, whatever the disturbance within k_w does.
+  bool safety = false;
+  double safety_margin = 0.01;  ///< metres beyond r_i + r_j the safety layer keeps
+  double safety_gain = 1.0;     ///< kappa in (0, 1]: the share of the gap a pair may close per step
+  /// Largest |u_i| (m/s); infinite means unlimited. The disturbance adds up to k_w on top.
+  double max_speed = std::numeric_limits<double>::infinity();
+  /// A follower is deadlocked when, for longer than this (s), the safety layer holds it below
+  /// deadlock_speed while its formation error exceeds the convergence tolerance.
+  double deadlock_window = 0.5;
+  double deadlock_speed = 0.05;  ///< m/s
+  /// The deadlock rule: the nominal velocity is turned this far to the right (rad) for one
+  /// deadlock_window.
+  double deadlock_turn = 1.5707963267948966;
+
   double convergence_tolerance_or_default() const {
     return convergence_tolerance > 0 ? convergence_tolerance : R / 10;
   }

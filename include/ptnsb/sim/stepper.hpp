@@ -7,7 +7,9 @@
 ///   1. inputs     u_L(t_k) and w_i(t_k) from the model's formulas (a non-finite value stops the
 ///                 run, naming the formula);
 ///   2. nominal    the controller (5)-(8): every follower's command from the one snapshot State_k
-///                 (RVO2's two-phase step: nothing is written to the state yet);
+///                 (RVO2's two-phase step: nothing is written to the state yet); then, when on,
+///                 the safety layer and the speed limit (ptnsb/safety/safety_layer.hpp), per
+///                 follower from the same snapshot;
 ///   3. monitors   see (State_k, commands_k) and may stop the run *before* the plant applies a
 ///                 command, as Drake's monitors do: a check that finds a non-finite command stops
 ///                 it before Box2D integrates it;
@@ -89,6 +91,8 @@ class Stepper {
   Plant& plant_;
   State state_;
   ControllerWorkspace workspace_;
+  NeighbourGrid safety_grid_;  // cell = safety_reach_, rebuilt each step when the layer is on
+  double speed_bound_ = kInfinity, safety_reach_ = 0;
   std::vector<FollowerCommand> commands_;
   std::vector<Vec2> disturbance_, velocity_;
   Vec2 leader_input_{0, 0};
