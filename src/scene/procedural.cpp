@@ -6,6 +6,9 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
+
+#include "ptnsb/geometry/neighbour_grid.hpp"
 
 namespace ptnsb {
 namespace {
@@ -24,8 +27,10 @@ class Random {
 };
 
 // Separate streams for starts and graph, so changing one pattern does not reshuffle the other.
-constexpr std::uint64_t kStartStream = 0x5354415254ULL;  // "START"
-constexpr std::uint64_t kGraphStream = 0x4752415048ULL;  // "GRAPH"
+constexpr std::uint64_t kStartStream = 0x5354415254ULL;      // "START"
+constexpr std::uint64_t kGraphStream = 0x4752415048ULL;      // "GRAPH"
+constexpr std::uint64_t kRadiusStream = 0x524144495553ULL;   // "RADIUS"
+constexpr std::uint64_t kPermutationStream = 0x5045524dULL;  // "PERM"
 
 int default_columns(int count) {
   return std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count)))));
@@ -71,61 +76,108 @@ std::vector<Vec2> make_offsets(const OffsetPattern& o, int count) {
       }
       break;
     }
+    case OffsetPattern::Shape::antipodal:
+    case OffsetPattern::Shape::permutation:
+    case OffsetPattern::Shape::crossing:
+      break;  // derived from the starts (derived_offsets)
   }
   return out;
 }
 
-std::vector<Vec2> jittered_grid(const FollowerPattern& f, Random& random) {
-  const StartPattern& st = f.starts;
-  if (st.spacing - 2 * std::sqrt(2.0) * st.jitter <= 2 * f.radius) {
+// The followers' radii, and how an error names "twice the largest of them".
+struct Radii {
+  std::vector<double> values;
+  double max = 0;
+  bool mixed = false;
+
+  explicit Radii(std::vector<double> radii, bool is_range) : values(std::move(radii)) {
+    mixed = is_range;
+    for (double r : values) max = std::max(max, r);
+    if (!is_range) {
+      for (double r : values) mixed = mixed || r != max;
+    }
+  }
+  std::string twice_largest() const {
+    return (mixed ? "2 x the largest radius = " : "2 radius = ") + std::to_string(2 * max);
+  }
+};
+
+// One radius, or a seeded uniform one in [radius, radius_max) each, from a stream of its own so
+// that a radius range does not move the starts of the same seed.
+Radii make_radii(const FollowerPattern& f, std::uint64_t seed) {
+  std::vector<double> radii(f.count, f.radius);
+  const bool range = f.radius_max > f.radius;
+  if (range) {
+    Random random(seed ^ kRadiusStream);
+    for (double& r : radii) r = random.uniform(f.radius, f.radius_max);
+  }
+  return Radii(std::move(radii), range);
+}
+
+// What a start layout may need besides its own pattern: the offsets, when they were generated
+// first (jittered_grid takes the offset grid's columns, jittered_offsets the offsets themselves).
+struct OffsetsSoFar {
+  const OffsetPattern* pattern = nullptr;  // null for explicitly listed followers
+  const std::vector<Vec2>* offsets = nullptr;
+};
+
+std::vector<Vec2> jittered_grid(const StartPattern& st, const Radii& radii, OffsetsSoFar given,
+                                Random& random) {
+  const int count = static_cast<int>(radii.values.size());
+  if (st.spacing - 2 * std::sqrt(2.0) * st.jitter <= 2 * radii.max) {
     throw PatternError("spacing - 2 sqrt(2) jitter = " +
                        std::to_string(st.spacing - 2 * std::sqrt(2.0) * st.jitter) +
-                       " must exceed 2 radius = " + std::to_string(2 * f.radius) +
+                       " must exceed " + radii.twice_largest() +
                        ", or two bodies could start overlapping");
   }
   int columns = st.columns;
   if (columns <= 0) {
-    columns = f.offsets.shape == OffsetPattern::Shape::grid && f.offsets.columns > 0
-                  ? f.offsets.columns
-                  : default_columns(f.count);
+    columns = given.pattern != nullptr && given.pattern->shape == OffsetPattern::Shape::grid &&
+                      given.pattern->columns > 0
+                  ? given.pattern->columns
+                  : default_columns(count);
   }
   std::vector<Vec2> out;
-  out.reserve(f.count);
-  for (int i = 0; i < f.count; ++i) {
+  out.reserve(count);
+  for (int i = 0; i < count; ++i) {
     const double jx = random.uniform(-st.jitter, st.jitter);
     const double jy = random.uniform(-st.jitter, st.jitter);
-    out.push_back(st.center + grid_point(i, f.count, columns, st.spacing) + Vec2(jx, jy));
+    out.push_back(st.center + grid_point(i, count, columns, st.spacing) + Vec2(jx, jy));
   }
   return out;
 }
 
-std::vector<Vec2> jittered_offsets(const FollowerPattern& f, const std::vector<Vec2>& offsets,
+std::vector<Vec2> jittered_offsets(const StartPattern& st, const Radii& radii, OffsetsSoFar given,
                                    Random& random) {
-  const StartPattern& st = f.starts;
-  // Every shape keeps offsets at least `spacing` apart.
-  if (f.offsets.spacing - 2 * std::sqrt(2.0) * st.jitter <= 2 * f.radius) {
+  if (given.offsets == nullptr || given.pattern->derived_from_starts()) {
+    throw PatternError(
+        "jittered_offsets needs offsets of their own (grid, circle or rings), generated first",
+        "starts.shape");
+  }
+  // Every own-layout shape keeps offsets at least `spacing` apart.
+  const double spacing = given.pattern->spacing;
+  if (spacing - 2 * std::sqrt(2.0) * st.jitter <= 2 * radii.max) {
     throw PatternError("offset spacing - 2 sqrt(2) jitter = " +
-                       std::to_string(f.offsets.spacing - 2 * std::sqrt(2.0) * st.jitter) +
-                       " must exceed 2 radius = " + std::to_string(2 * f.radius) +
-                       ", or two bodies could start overlapping");
+                       std::to_string(spacing - 2 * std::sqrt(2.0) * st.jitter) + " must exceed " +
+                       radii.twice_largest() + ", or two bodies could start overlapping");
   }
   std::vector<Vec2> out;
-  out.reserve(f.count);
-  for (int i = 0; i < f.count; ++i) {
+  out.reserve(given.offsets->size());
+  for (const Vec2& offset : *given.offsets) {
     const double jx = random.uniform(-st.jitter, st.jitter);
     const double jy = random.uniform(-st.jitter, st.jitter);
-    out.push_back(st.center + offsets[i] + Vec2(jx, jy));
+    out.push_back(st.center + offset + Vec2(jx, jy));
   }
   return out;
 }
 
 // Dart throwing on a background grid of cell min_spacing / sqrt(2): a cell holds at most one point,
 // and a new point is checked against the 5 x 5 cells around it. O(N) expected.
-std::vector<Vec2> random_box(const FollowerPattern& f, Random& random) {
-  const StartPattern& st = f.starts;
-  if (st.min_spacing <= 2 * f.radius) {
-    throw PatternError("min_spacing = " + std::to_string(st.min_spacing) +
-                       " must exceed 2 radius = " + std::to_string(2 * f.radius));
+std::vector<Vec2> random_box(const StartPattern& st, const Radii& radii, Random& random) {
+  const int count = static_cast<int>(radii.values.size());
+  if (st.min_spacing <= 2 * radii.max) {
+    throw PatternError("min_spacing = " + std::to_string(st.min_spacing) + " must exceed " +
+                       radii.twice_largest());
   }
   const double cell = st.min_spacing / std::sqrt(2.0);
   const auto nx = static_cast<std::int64_t>(std::ceil(st.size.x() / cell));
@@ -139,14 +191,14 @@ std::vector<Vec2> random_box(const FollowerPattern& f, Random& random) {
   }
   std::vector<int> cells(static_cast<std::size_t>(nx * ny), -1);
   std::vector<Vec2> out;
-  out.reserve(f.count);
+  out.reserve(count);
   const Vec2 corner = st.center - 0.5 * st.size;
-  const long max_attempts = 100L * f.count + 1000;
+  const long max_attempts = 100L * count + 1000;
   long attempts = 0;
-  while (static_cast<int>(out.size()) < f.count) {
+  while (static_cast<int>(out.size()) < count) {
     if (++attempts > max_attempts) {
       throw PatternError("placed only " + std::to_string(out.size()) + " of " +
-                         std::to_string(f.count) + " starts in the box at min_spacing " +
+                         std::to_string(count) + " starts in the box at min_spacing " +
                          std::to_string(st.min_spacing) + ": enlarge the box");
     }
     const Vec2 q = corner + Vec2(random.uniform() * st.size.x(), random.uniform() * st.size.y());
@@ -170,34 +222,240 @@ std::vector<Vec2> random_box(const FollowerPattern& f, Random& random) {
   return out;
 }
 
-}  // namespace
+// Evenly on the circle; neighbours are the chord 2 rho sin(pi/N) apart, which must exceed the
+// radii of every neighbouring pair (the exact check afterwards covers the other pairs).
+std::vector<Vec2> circle_starts(const StartPattern& st, const Radii& radii) {
+  const int count = static_cast<int>(radii.values.size());
+  const double rho = st.circle_radius;
+  if (count >= 2) {
+    const double chord = 2 * rho * std::sin(std::numbers::pi / count);
+    double needed = 0;
+    int a = 0;
+    for (int i = 0; i < count; ++i) {
+      const double r_ij = radii.values[i] + radii.values[(i + 1) % count];
+      if (r_ij > needed) {
+        needed = r_ij;
+        a = i;
+      }
+    }
+    if (!(chord > needed)) {
+      std::ostringstream message;
+      message << "radius = " << rho << " is too small for " << count
+              << " followers: neighbours on the circle are 2 radius sin(pi/N) = " << chord
+              << " apart, not more than r_i + r_j = " << needed << " (followers " << a + 1
+              << " and " << (a + 1) % count + 1 << "), so they would start overlapping; "
+              << "radius must exceed " << needed / (2 * std::sin(std::numbers::pi / count));
+      throw PatternError(message.str(), "starts.radius");
+    }
+  }
+  std::vector<Vec2> out;
+  out.reserve(count);
+  for (int i = 0; i < count; ++i) {
+    const double angle = 2 * std::numbers::pi * i / count;
+    out.push_back(st.center + rho * Vec2(std::cos(angle), std::sin(angle)));
+  }
+  return out;
+}
 
-std::vector<Follower> generate_followers(const FollowerPattern& pattern, std::uint64_t seed) {
-  if (pattern.count < 1) throw PatternError("count must be >= 1");
-  if (!(pattern.radius > 0)) throw PatternError("radius must be > 0");
-  if (!(pattern.offsets.spacing > 0)) throw PatternError("offset spacing must be > 0");
-  Random random(seed ^ kStartStream);
-  const std::vector<Vec2> offsets = make_offsets(pattern.offsets, pattern.count);
+// Two squads as grid blocks: A (the first ceil(N/2)) centred `distance` left of the centre, B
+// (the rest) `distance` below it. They are at least `spacing` apart along x or along y, at the
+// start and after crossing (A moved by 2 distance along x, B along y), when
+// distance >= min(wA + wB, hA + hB) + spacing, w and h the blocks' half-width and half-height.
+struct Squads {
+  int size_a = 0;
+  double distance = 0;
   std::vector<Vec2> starts;
-  switch (pattern.starts.shape) {
+};
+
+Squads squads(const StartPattern& st, const Radii& radii) {
+  const int count = static_cast<int>(radii.values.size());
+  const double s = st.spacing;
+  if (!(s > 2 * radii.max)) {
+    throw PatternError("spacing = " + std::to_string(s) + " must exceed " + radii.twice_largest() +
+                           ", or two bodies could start overlapping",
+                       "starts.spacing");
+  }
+  Squads out;
+  out.size_a = (count + 1) / 2;
+  const int sizes[2] = {out.size_a, count - out.size_a};
+  int columns[2];
+  double half_width = 0, half_height = 0;
+  for (int k = 0; k < 2; ++k) {
+    columns[k] = st.columns > 0 ? std::min(st.columns, std::max(1, sizes[k]))
+                                : default_columns(std::max(1, sizes[k]));
+    const int rows = (sizes[k] + columns[k] - 1) / columns[k];
+    if (sizes[k] > 0) {
+      half_width += 0.5 * (columns[k] - 1) * s;
+      half_height += 0.5 * std::max(0, rows - 1) * s;
+    }
+  }
+  const double smallest = std::min(half_width, half_height) + s;
+  out.distance = st.distance > 0 ? st.distance : smallest;
+  if (out.distance < smallest) {
+    std::ostringstream message;
+    message << "distance = " << st.distance << " is too small for squads of " << sizes[0] << " and "
+            << sizes[1] << " followers at spacing " << s
+            << ": they would come closer than spacing at the start or after crossing; "
+            << "distance must be at least " << smallest;
+    throw PatternError(message.str(), "starts.distance");
+  }
+  out.starts.reserve(count);
+  const Vec2 centres[2] = {st.center - Vec2(out.distance, 0), st.center - Vec2(0, out.distance)};
+  for (int k = 0; k < 2; ++k) {
+    for (int i = 0; i < sizes[k]; ++i) {
+      out.starts.push_back(centres[k] + grid_point(i, sizes[k], columns[k], s));
+    }
+  }
+  return out;
+}
+
+// The exact check behind every layout: no two starts closer than r_i + r_j.
+void check_no_overlap(const std::vector<Vec2>& starts, const Radii& radii) {
+  if (starts.size() < 2) return;
+  const double reach = 2 * radii.max;
+  NeighbourGrid grid;
+  grid.build(starts, std::max(reach, 1e-9));
+  for (int i = 0; i < static_cast<int>(starts.size()); ++i) {
+    grid.for_each_within(i, reach, [&](int j, double d) {
+      const double r_ij = radii.values[i] + radii.values[j];
+      if (j < i && d <= r_ij) {
+        std::ostringstream message;
+        message << "followers " << j + 1 << " and " << i + 1
+                << " (1-based) would start overlapping: distance " << d
+                << " <= r_i + r_j = " << r_ij;
+        throw PatternError(message.str());
+      }
+    });
+  }
+}
+
+struct Starts {
+  std::vector<Vec2> points;
+  Squads squads;  // the squads' layout, for crossing offsets
+};
+
+Starts make_starts(const StartPattern& st, const Radii& radii, OffsetsSoFar given, Random& random) {
+  Starts out;
+  switch (st.shape) {
     case StartPattern::Shape::jittered_grid:
-      starts = jittered_grid(pattern, random);
+      out.points = jittered_grid(st, radii, given, random);
       break;
     case StartPattern::Shape::jittered_offsets:
-      starts = jittered_offsets(pattern, offsets, random);
+      out.points = jittered_offsets(st, radii, given, random);
       break;
     case StartPattern::Shape::random_box:
-      starts = random_box(pattern, random);
+      out.points = random_box(st, radii, random);
+      break;
+    case StartPattern::Shape::circle:
+      out.points = circle_starts(st, radii);
+      break;
+    case StartPattern::Shape::squads:
+      out.squads = squads(st, radii);
+      out.points = out.squads.starts;
       break;
   }
+  check_no_overlap(out.points, radii);
+  return out;
+}
+
+// Fisher-Yates with our own generator (std::shuffle's draws are not fixed by the standard).
+std::vector<int> seeded_permutation(int count, std::uint64_t seed) {
+  std::vector<int> order(count);
+  for (int i = 0; i < count; ++i) order[i] = i;
+  Random random(seed ^ kPermutationStream);
+  for (int i = count - 1; i > 0; --i) {
+    const int j = static_cast<int>(random.below(static_cast<std::uint64_t>(i) + 1));
+    std::swap(order[i], order[j]);
+  }
+  return order;
+}
+
+// Offsets whose targets come from the starts: target - leader_start.
+std::vector<Vec2> derived_offsets(const FollowerPattern& f, const Starts& starts, Vec2 leader_start,
+                                  std::uint64_t seed) {
+  const std::vector<Vec2>& p = starts.points;
+  std::vector<Vec2> out(p.size());
+  switch (f.offsets.shape) {
+    case OffsetPattern::Shape::antipodal:
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        out[i] = 2.0 * f.starts.center - p[i] - leader_start;
+      }
+      break;
+    case OffsetPattern::Shape::permutation: {
+      const std::vector<int> order = seeded_permutation(f.count, seed);
+      for (std::size_t i = 0; i < p.size(); ++i) out[i] = p[order[i]] - leader_start;
+      break;
+    }
+    case OffsetPattern::Shape::crossing:
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const bool squad_a = static_cast<int>(i) < starts.squads.size_a;
+        const Vec2 move =
+            squad_a ? Vec2(2 * starts.squads.distance, 0) : Vec2(0, 2 * starts.squads.distance);
+        out[i] = p[i] + move - leader_start;
+      }
+      break;
+    case OffsetPattern::Shape::grid:
+    case OffsetPattern::Shape::circle:
+    case OffsetPattern::Shape::rings:
+      break;  // own layouts (make_offsets)
+  }
+  return out;
+}
+
+// Offsets derived from the starts need the starts they are defined on.
+void check_offsets_fit_starts(const FollowerPattern& f) {
+  using O = OffsetPattern::Shape;
+  using S = StartPattern::Shape;
+  if (f.offsets.shape == O::antipodal && f.starts.shape != S::circle) {
+    throw PatternError(
+        "antipodal offsets need starts.shape: circle (the antipode is taken on "
+        "the start circle)",
+        "offsets.shape");
+  }
+  if (f.offsets.shape == O::crossing && f.starts.shape != S::squads) {
+    throw PatternError("crossing offsets need starts.shape: squads", "offsets.shape");
+  }
+  if (f.offsets.derived_from_starts() && f.starts.shape == S::jittered_offsets) {
+    throw PatternError(
+        "offsets derived from the starts cannot be used with jittered_offsets "
+        "starts, which are derived from the offsets",
+        "offsets.shape");
+  }
+}
+
+}  // namespace
+
+std::vector<Follower> generate_followers(const FollowerPattern& pattern, std::uint64_t seed,
+                                         Vec2 leader_start) {
+  if (pattern.count < 1) throw PatternError("count must be >= 1", "count");
+  if (!(pattern.radius > 0)) throw PatternError("radius must be > 0", "radius");
+  const bool derived = pattern.offsets.derived_from_starts();
+  if (!derived && !(pattern.offsets.spacing > 0)) {
+    throw PatternError("offset spacing must be > 0", "offsets.spacing");
+  }
+  check_offsets_fit_starts(pattern);
+  const Radii radii = make_radii(pattern, seed);
+  Random random(seed ^ kStartStream);
+  std::vector<Vec2> offsets;
+  if (!derived) offsets = make_offsets(pattern.offsets, pattern.count);
+  const Starts starts =
+      make_starts(pattern.starts, radii, {&pattern.offsets, derived ? nullptr : &offsets}, random);
+  if (derived) offsets = derived_offsets(pattern, starts, leader_start, seed);
   std::vector<Follower> out(pattern.count);
   for (int i = 0; i < pattern.count; ++i) {
     out[i].name = std::to_string(i + 1);
-    out[i].start = starts[i];
+    out[i].start = starts.points[i];
     out[i].offset = offsets[i];
-    out[i].radius = pattern.radius;
+    out[i].radius = radii.values[i];
   }
   return out;
+}
+
+std::vector<Vec2> generate_starts(const StartPattern& pattern, const std::vector<double>& radii,
+                                  std::uint64_t seed) {
+  if (radii.empty()) throw PatternError("no followers to place");
+  Random random(seed ^ kStartStream);
+  return make_starts(pattern, Radii(radii, false), {}, random).points;
 }
 
 std::vector<Edge> generate_edges(const GraphPattern& pattern, int follower_count,
@@ -217,6 +475,9 @@ std::vector<Edge> generate_edges(const GraphPattern& pattern, int follower_count
         break;
       case GraphPattern::Type::random_tree:
         sender = static_cast<int>(random.below(static_cast<std::uint64_t>(i) + 1)) - 1;
+        break;
+      case GraphPattern::Type::star:
+        sender = kLeader;
         break;
     }
     edges.push_back({sender, i, 1.0});

@@ -18,6 +18,7 @@ struct GenerateSpec {
   std::uint64_t seed = 1;
   std::optional<FollowerPattern> followers;
   std::optional<GraphPattern> graph;
+  std::optional<StartPattern> starts;  ///< generate.starts: starts for explicitly listed followers
 };
 
 template <class Reader>
@@ -43,10 +44,24 @@ OffsetPattern read_offsets(const Reader& r, const YAML::Node& node, const std::s
     o.shape = OffsetPattern::Shape::circle;
   } else if (shape == "rings") {
     o.shape = OffsetPattern::Shape::rings;
+  } else if (shape == "antipodal") {
+    o.shape = OffsetPattern::Shape::antipodal;
+  } else if (shape == "permutation") {
+    o.shape = OffsetPattern::Shape::permutation;
+  } else if (shape == "crossing") {
+    o.shape = OffsetPattern::Shape::crossing;
   } else {
-    r.fail(node["shape"], path + ".shape", "expected grid, circle or rings, got '" + shape + "'");
+    r.fail(node["shape"], path + ".shape",
+           "expected grid, circle, rings, antipodal, permutation or crossing, got '" + shape + "'");
   }
-  o.spacing = r.positive(r.required(node, path, "spacing"), path + ".spacing");
+  if (o.derived_from_starts()) {
+    if (node["spacing"].IsDefined()) {
+      r.fail(node["spacing"], path + ".spacing",
+             shape + " offsets have no spacing: their targets come from the starts");
+    }
+  } else {
+    o.spacing = r.positive(r.required(node, path, "spacing"), path + ".spacing");
+  }
   if (node["columns"].IsDefined()) {
     if (o.shape != OffsetPattern::Shape::grid) {
       r.fail(node["columns"], path + ".columns", "only a grid has columns");
@@ -83,9 +98,24 @@ StartPattern read_starts(const Reader& r, const YAML::Node& node, const std::str
       r.fail(node["size"], path + ".size", "expected a width and a height > 0");
     }
     s.min_spacing = r.positive(r.required(node, path, "min_spacing"), path + ".min_spacing");
+  } else if (shape == "circle") {
+    r.check_keys(node, path, {"shape", "center", "radius"});
+    s.shape = StartPattern::Shape::circle;
+    s.circle_radius = r.positive(r.required(node, path, "radius"), path + ".radius");
+  } else if (shape == "squads") {
+    r.check_keys(node, path, {"shape", "center", "spacing", "distance", "columns"});
+    s.shape = StartPattern::Shape::squads;
+    s.spacing = r.positive(r.required(node, path, "spacing"), path + ".spacing");
+    if (node["distance"].IsDefined()) {
+      s.distance = r.positive(node["distance"], path + ".distance");
+    }
+    if (node["columns"].IsDefined()) {
+      s.columns = static_cast<int>(integer(r, node["columns"], path + ".columns", 1, 100000000));
+    }
   } else {
     r.fail(node["shape"], path + ".shape",
-           "expected jittered_grid, jittered_offsets or random_box, got '" + shape + "'");
+           "expected jittered_grid, jittered_offsets, random_box, circle or squads, got '" + shape +
+               "'");
   }
   if (node["center"].IsDefined()) s.center = r.vec2(node["center"], path + ".center");
   return s;
@@ -98,7 +128,21 @@ FollowerPattern read_follower_pattern(const Reader& r, const YAML::Node& node,
   FollowerPattern f;
   f.count = static_cast<int>(
       integer(r, r.required(node, path, "count"), path + ".count", 1, kMaxGeneratedFollowers));
-  if (node["radius"].IsDefined()) f.radius = r.positive(node["radius"], path + ".radius");
+  if (const YAML::Node radius = node["radius"]; radius.IsDefined() && radius.IsSequence()) {
+    // [smallest, largest]: a seeded uniform radius per follower.
+    if (radius.size() != 2) {
+      r.fail(radius, path + ".radius",
+             "expected a radius or a range [smallest, largest] of 2 numbers");
+    }
+    f.radius = r.positive(radius[0], path + ".radius[0]");
+    f.radius_max = r.positive(radius[1], path + ".radius[1]");
+    if (f.radius_max < f.radius) {
+      r.fail(radius, path + ".radius",
+             "the range is inverted: expected [smallest, largest] with smallest <= largest");
+    }
+  } else if (radius.IsDefined()) {
+    f.radius = r.positive(radius, path + ".radius");
+  }
   f.offsets = read_offsets(r, r.required(node, path, "offsets"), path + ".offsets");
   f.starts = read_starts(r, r.required(node, path, "starts"), path + ".starts");
   return f;
@@ -116,9 +160,11 @@ GraphPattern read_graph_pattern(const Reader& r, const YAML::Node& node, const s
     g.k = static_cast<int>(integer(r, r.required(node, path, "k"), path + ".k", 1, 1000000));
   } else if (type == "random_tree") {
     g.type = GraphPattern::Type::random_tree;
+  } else if (type == "star") {
+    g.type = GraphPattern::Type::star;
   } else {
     r.fail(node["type"], path + ".type",
-           "expected chain, k_ary_tree or random_tree, got '" + type + "'");
+           "expected chain, k_ary_tree, random_tree or star, got '" + type + "'");
   }
   if (g.type != GraphPattern::Type::k_ary_tree && node["k"].IsDefined()) {
     r.fail(node["k"], path + ".k", "only a k_ary_tree has k");
@@ -131,7 +177,7 @@ GraphPattern read_graph_pattern(const Reader& r, const YAML::Node& node, const s
 template <class Reader>
 GenerateSpec read_generate(const Reader& r, const YAML::Node& node, const YAML::Node& root) {
   const std::string path = "generate";
-  r.check_keys(node, path, {"seed", "followers", "graph"});
+  r.check_keys(node, path, {"seed", "followers", "graph", "starts"});
   GenerateSpec spec;
   if (node["seed"].IsDefined()) {
     spec.seed = static_cast<std::uint64_t>(
@@ -149,23 +195,61 @@ GenerateSpec read_generate(const Reader& r, const YAML::Node& node, const YAML::
     }
     spec.graph = read_graph_pattern(r, node["graph"], path + ".graph");
   }
-  if (!spec.followers && !spec.graph) {
-    r.fail(node, path, "expected 'followers', 'graph' or both");
+  if (node["starts"].IsDefined()) {
+    if (spec.followers) {
+      r.fail(node["starts"], path + ".starts",
+             "only for explicitly listed followers; generated followers take theirs from "
+             "generate.followers.starts");
+    }
+    spec.starts = read_starts(r, node["starts"], path + ".starts");
+    if (spec.starts->shape == StartPattern::Shape::jittered_offsets) {
+      r.fail(node["starts"]["shape"], path + ".starts.shape",
+             "jittered_offsets needs generated offsets; for listed followers use random_box, "
+             "jittered_grid, circle or squads");
+    }
+  }
+  if (!spec.followers && !spec.graph && !spec.starts) {
+    r.fail(node, path, "expected at least one of 'followers', 'graph' and 'starts'");
   }
   return spec;
 }
 
-/// Fills m.followers from spec.followers; returns, per follower, the node errors about it point at.
+/// The node a PatternError's key names below `base` (the nearest defined one on the way).
+inline YAML::Node pattern_node(const YAML::Node& base, const std::string& key) {
+  const std::size_t dot = key.find('.');
+  const YAML::Node next = base[key.substr(0, dot)];
+  if (!next.IsDefined()) return base;
+  return dot == std::string::npos ? next : pattern_node(next, key.substr(dot + 1));
+}
+
+/// Fills m.followers from spec.followers around m.leader_start; returns, per follower, the node
+/// errors about it point at.
 template <class Reader>
 std::vector<YAML::Node> generate_followers(const Reader& r, const YAML::Node& node,
                                            const GenerateSpec& spec, ModelDef& m) {
   const YAML::Node at = node["followers"]["starts"];
   try {
-    m.followers = ptnsb::generate_followers(*spec.followers, spec.seed);
+    m.followers = ptnsb::generate_followers(*spec.followers, spec.seed, m.leader_start);
   } catch (const PatternError& error) {
-    r.fail(at, "generate.followers.starts", error.what());
+    r.fail(pattern_node(node["followers"], error.key()), "generate.followers." + error.key(),
+           error.what());
   }
   return std::vector<YAML::Node>(m.followers.size(), at);
+}
+
+/// Replaces the starts of the explicitly listed followers in m by spec.starts (their radii kept).
+template <class Reader>
+void generate_listed_starts(const Reader& r, const YAML::Node& node, const GenerateSpec& spec,
+                            ModelDef& m) {
+  std::vector<double> radii;
+  radii.reserve(m.followers.size());
+  for (const Follower& f : m.followers) radii.push_back(f.radius);
+  try {
+    const std::vector<Vec2> starts = generate_starts(*spec.starts, radii, spec.seed);
+    for (std::size_t i = 0; i < starts.size(); ++i) m.followers[i].start = starts[i];
+  } catch (const PatternError& error) {
+    r.fail(pattern_node(node, error.key()), "generate." + error.key(), error.what());
+  }
 }
 
 /// Fills m.graph from spec.graph over the followers already in m.

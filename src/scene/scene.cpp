@@ -226,8 +226,10 @@ void read_leader(const Reader& r, const YAML::Node& node, ModelDef& m) {
   m.leader_input = r.vector_formula(r.required(node, path, "input"), child(path, "input"));
 }
 
-// Returns, per follower, the YAML node of its entry (for later error positions).
-std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, ModelDef& m) {
+// Returns, per follower, the YAML node of its entry (for later error positions). With
+// `starts_generated` (generate.starts) the starts come from there, and a listed start is an error.
+std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, ModelDef& m,
+                                       bool starts_generated) {
   const std::string path = "followers";
   if (!node.IsSequence() || node.size() == 0) {
     r.fail(node, path, "expected a non-empty sequence of followers, got " + describe(node));
@@ -244,7 +246,12 @@ std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, 
     if (f.name == kLeaderName) {
       r.fail(entry["name"], child(p, "name"), "the name 'L' is reserved for the leader");
     }
-    f.start = r.vec2(r.required(entry, p, "start"), child(p, "start"));
+    if (!starts_generated) {
+      f.start = r.vec2(r.required(entry, p, "start"), child(p, "start"));
+    } else if (entry["start"].IsDefined()) {
+      r.fail(entry["start"], child(p, "start"),
+             "given twice: here and by generate.starts; remove one of them");
+    }
     f.offset = r.vec2(r.required(entry, p, "offset"), child(p, "offset"));
     if (entry["radius"].IsDefined()) f.radius = r.number(entry["radius"], child(p, "radius"));
     if (entry["initial_estimate"].IsDefined()) {
@@ -547,8 +554,10 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
                                             ? procedural::read_generate(r, generate, root)
                                             : procedural::GenerateSpec{};
   const std::vector<YAML::Node> entries =
-      spec.followers ? procedural::generate_followers(r, generate, spec, m)
-                     : read_followers(r, r.required(root, "", "followers"), m);
+      spec.followers
+          ? procedural::generate_followers(r, generate, spec, m)
+          : read_followers(r, r.required(root, "", "followers"), m, spec.starts.has_value());
+  if (spec.starts) procedural::generate_listed_starts(r, generate, spec, m);
   try {
     check_unique_names(m.followers);  // before the graph refers to followers by name
     if (spec.graph) {

@@ -7,6 +7,8 @@
 /// distributions).
 #include <cstdint>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "ptnsb/model/graph.hpp"
@@ -27,16 +29,31 @@ inline constexpr int kMaxGeneratedFollowers = 10000000;
 inline constexpr double kMaxStartCells = 1e8;
 #endif
 
-/// Formation offsets delta_i around the leader.
+/// Formation offsets delta_i around the leader: a layout of their own (grid, circle, rings), or
+/// targets derived from the starts (antipodal, permutation, crossing), which have no `spacing`.
 struct OffsetPattern {
   enum class Shape {
     grid,    ///< `columns` per row, rows centred on the leader, spacing `spacing`
     circle,  ///< one circle around the leader whose chord between neighbours is `spacing`
     rings,   ///< rings of radius s, 2s, 3s, ... each filled with points at least s apart
+    /// Each follower's target is the antipode of its start on the start circle, 2 center - p_i
+    /// (RVO2's "Circle" benchmark); needs `starts.shape: circle`.
+    antipodal,
+    /// The targets are a seeded shuffle of the starts: follower i's target is follower pi(i)'s
+    /// start. Needs starts that do not depend on the offsets (not jittered_offsets).
+    permutation,
+    /// Each squad's target is its start block moved by 2 `distance` across the centre (squad A
+    /// left to right, squad B bottom to top); needs `starts.shape: squads`.
+    crossing,
   };
   Shape shape = Shape::grid;
-  double spacing = 1.0;  ///< s: the smallest distance between two offsets
+  double spacing = 1.0;  ///< s: the smallest distance between two offsets (grid, circle, rings)
   int columns = 0;       ///< grid only; 0 means ceil(sqrt(count))
+
+  /// True for the shapes whose targets come from the starts (antipodal, permutation, crossing).
+  bool derived_from_starts() const {
+    return shape == Shape::antipodal || shape == Shape::permutation || shape == Shape::crossing;
+  }
 };
 
 /// Starting positions p_i(t0).
@@ -53,22 +70,32 @@ struct StartPattern {
     /// Uniformly random in the box `size` around `center`, rejecting points closer than
     /// `min_spacing` to an earlier one.
     random_box,
+    /// Evenly on the circle of radius `circle_radius` around `center`, follower i at angle
+    /// 2 pi (i - 1) / N.
+    circle,
+    /// Two grid blocks at spacing `spacing` (`columns` per row): squad A, the first ceil(N/2)
+    /// followers, centred `distance` left of `center`, and squad B, the rest, `distance` below it.
+    squads,
   };
   Shape shape = Shape::jittered_grid;
   Vec2 center{0, 0};
-  double spacing = 1.0;      ///< jittered_grid
+  double spacing = 1.0;      ///< jittered_grid, squads
   double jitter = 0.0;       ///< jittered_grid, jittered_offsets
-  int columns = 0;           ///< jittered_grid; 0 means the offset grid's columns
+  int columns = 0;           ///< jittered_grid (0: the offset grid's), squads (0: ceil(sqrt(size)))
   Vec2 size{10, 10};         ///< random_box: width and height
   double min_spacing = 0.3;  ///< random_box
+  double circle_radius = 1;  ///< circle (the YAML key `radius`)
+  double distance = 0;       ///< squads: centre to each squad's centre; 0: the smallest legal one
 };
 
-/// Followers 1..count, named "1".."count", all of radius `radius`, zero initial estimates.
+/// Followers 1..count, named "1".."count", zero initial estimates, of radius `radius`, or, when
+/// radius_max > radius, each of a seeded uniform radius in [radius, radius_max).
 struct FollowerPattern {
   int count = 1;
-  double radius = 0.1;
+  double radius = 0.1;  ///< r_i of every follower, or the lower end of the range
   OffsetPattern offsets;
   StartPattern starts;
+  double radius_max = 0.0;  ///< the upper end of the radius range; <= radius means one radius
 };
 
 /// A directed spanning tree rooted at the leader (Assumption 1 holds by construction).
@@ -77,20 +104,38 @@ struct GraphPattern {
     chain,        ///< L -> 1 -> 2 -> ... -> N
     k_ary_tree,   ///< follower i (1-based) receives from follower floor((i - 1) / k) (0 = leader)
     random_tree,  ///< follower i receives from a uniformly random one of L, 1, ..., i - 1
+    star,         ///< every follower receives from the leader (depth 1)
   };
   Type type = Type::chain;
   int k = 2;  ///< k_ary_tree only
 };
 
 /// A pattern that cannot be realised (e.g. the box cannot hold the followers at that spacing).
+/// `key()` is the offending key below the pattern ("starts.radius", "offsets.shape", "radius"),
+/// or "starts" when the start pattern as a whole is at fault.
 class PatternError : public std::invalid_argument {
  public:
-  using std::invalid_argument::invalid_argument;
+  explicit PatternError(const std::string& message, std::string key = "starts")
+      : std::invalid_argument(message), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
 };
 
-/// The followers of `pattern`. Throws PatternError when the pattern cannot be realised or would let
-/// two bodies start overlapping (spacing - 2 sqrt(2) jitter <= 2 radius, min_spacing <= 2 radius).
-std::vector<Follower> generate_followers(const FollowerPattern& pattern, std::uint64_t seed);
+/// The followers of `pattern` around a leader starting at `leader_start` (the derived offsets,
+/// antipodal, permutation and crossing, are targets minus leader_start). Throws PatternError when
+/// the pattern cannot be realised or would let two bodies start overlapping (spacing - 2 sqrt(2)
+/// jitter <= 2 radius, min_spacing <= 2 radius, a circle too small, squads too close, or any two
+/// generated starts closer than r_i + r_j).
+std::vector<Follower> generate_followers(const FollowerPattern& pattern, std::uint64_t seed,
+                                         Vec2 leader_start = Vec2(0, 0));
+
+/// Starts of `pattern` for followers of the given radii (explicitly listed followers, the scene's
+/// `generate.starts`), from the same random stream as generate_followers. Refuses
+/// jittered_offsets (it needs generated offsets) and any layout in which two bodies could overlap.
+std::vector<Vec2> generate_starts(const StartPattern& pattern, const std::vector<double>& radii,
+                                  std::uint64_t seed);
 
 /// The edges of `pattern` over `follower_count` followers.
 std::vector<Edge> generate_edges(const GraphPattern& pattern, int follower_count,
