@@ -340,6 +340,19 @@ TEST(CrowdErrors, GeneratedStartsOfListedFollowersRefuseAStartGivenTwiceAndBadLa
       "neighbours on the circle are 2 radius sin(pi/N) = 0.18 apart, not more than r_i + "
       "r_j = 0.2 (followers 1 and 2), so they would start overlapping; radius must exceed "
       "0.1");
+  // Every layout is checked exactly with the actual radii: on this circle neighbours are apart,
+  // but the two large followers across it overlap.
+  const std::string four =
+      "followers:\n  - {offset: [1, 0], radius: 0.3}\n"
+      "  - {offset: [-1, 0], radius: 0.01}\n"
+      "  - {offset: [0, 1], radius: 0.3}\n"
+      "  - {offset: [0, -1], radius: 0.01}\n";
+  const std::string on_circle =
+      listed("random_box, size: [2, 2], min_spacing: 0.25", "circle, radius: 0.25");
+  EXPECT_TRUE(contains(scene_error_of(on_circle.substr(0, on_circle.find("followers:")) + four +
+                                      "graph: {type: chain}\n"),
+                       "bad.yaml:5:11: generate.starts: followers 1 and 3 (1-based) would start "
+                       "overlapping: distance 0.5 <= r_i + r_j = 0.6"));
   // Without generate.starts a listed follower still needs its start.
   EXPECT_EQ(scene_error_of(listed("generate:\n  seed: 3\n  starts: {shape: random_box, size: [2, "
                                   "2], min_spacing: 0.25}\n",
