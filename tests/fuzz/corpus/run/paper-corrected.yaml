@@ -1,6 +1,6 @@
 # Sec. IV of the paper with one change: gamma = 6 instead of 3, so that gamma bounds every component
 # of the leader input u_L = (5 sin(pi t/3), 5 cos(pi t/3)) as the observer (5) requires. Everything
-# else is as printed; h = 2 and the chain graph L -> 1 -> 2 -> 3 -> 4 are our choices (DESIGN.md).
+# else is as printed; h = 2 and the chain graph L -> 1 -> 2 -> 3 -> 4 are our choices (docs/paper-reading.md).
 # This is the default scene of `ptnsb run`.
 name: paper-corrected
 time: {t0: 0, dt: 1.0e-3, duration: 6}

@@ -1,6 +1,6 @@
 # Sec. IV of Yang, Xiao, Zeng, "Prescribed-Time Formation Tracking Control With Collision Avoidance
 # Under Limited Information", exactly as printed (gamma = 3). The paper gives neither h nor the graph
-# of Fig. 1: h = 2 and the chain L -> 1 -> 2 -> 3 -> 4 (see DESIGN.md section 2).
+# of Fig. 1: h = 2 and the chain L -> 1 -> 2 -> 3 -> 4 (see docs/paper-reading.md, section 2).
 # gamma = 3 is below sup |u_L,k| = 5, so the observer's assumption fails: `ptnsb check` flags it and
 # the observer error does not vanish. scenes/paper-corrected.yaml has gamma = 6.
 name: paper
