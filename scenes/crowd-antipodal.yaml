@@ -24,6 +24,8 @@ parameters:
   c_if: 4.2
   k_if: 3
   sign_mode: sign
+  safety: true                  # the sampled-data safety layer (docs/safety.md)
+  max_speed: 2                  # m/s; the layer and the deadlock rule need a bound
 leader:
   start: [0, 0]
   input: ["0", "0"]

@@ -34,6 +34,7 @@ struct RunCommand {
   int threads = 1;
   bool force = false;
   bool strict = false;
+  bool fail_on_contact = false;  ///< exit 1 when Box2D reported any contact (outputs still written)
   Output video = Output::automatic;    ///< DIR/video.mp4
   Output figures = Output::automatic;  ///< DIR/figures/fig{2,3,4,5}_*.{png,svg}
   bool frames = false;                 ///< DIR/frames/frame_000000.png, ...

@@ -105,6 +105,9 @@ int main(int argc, char** argv) {
                       "fit (one view of the whole run, default) or follow (centred on the "
                       "formation)");
   run_app->add_flag("--force", run_command.force, "overwrite the files of a non-empty --out");
+  run_app->add_flag("--fail-on-contact", run_command.fail_on_contact,
+                    "exit with status 1 when Box2D reported any contact; every output is still "
+                    "written");
   run_app->add_flag("--strict", run_command.strict,
                     "refuse to run a scene that violates the paper's assumptions");
 

@@ -293,6 +293,10 @@ int run(const RunCommand& c) {
     }
   }
   std::fprintf(stderr, "  outputs in %s: %s\n", out.c_str(), written.c_str());
+  if (c.fail_on_contact && m.contacts > 0 && end.status == RunStatus::completed) {
+    std::fprintf(stderr, "ptnsb: --fail-on-contact: Box2D reported %ld contact(s)\n", m.contacts);
+    return 1;
+  }
   switch (end.status) {
     case RunStatus::completed:
       return 0;

@@ -53,6 +53,16 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
       ++m.conflict_followers;
     }
     if (c.contact) ++m.controller_contact_samples;
+    if (c.safety_changed) ++m.safety_active_samples;
+    if (c.safety_infeasible) ++m.safety_infeasible_samples;
+    if (c.saturated) ++m.saturated_samples;
+    m.max_safety_violation = std::max(m.max_safety_violation, c.safety_violation);
+    if (c.deadlock_event) {
+      ++m.deadlock_events;
+      if (m.deadlocks.size() < kMaxDeadlocksListed) {
+        m.deadlocks.push_back({model.followers[i].name, state.time});
+      }
+    }
     const double error = formation_error(model, state, i);
     max_formation = std::max(max_formation, error);
     if (error <= tolerance) ++converged;
@@ -71,6 +81,15 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
     m.max_observer_error_after_T = std::max(m.max_observer_error_after_T, max_observer);
   }
   m.max_formation_error_final = max_formation;
+  ++m.follower_samples_seen;
+  m.follower_samples += n;
+  // Time to formation: the first sample from which every follower stays within the tolerance.
+  if (max_formation > tolerance) {
+    in_formation_since_.reset();
+  } else if (!in_formation_since_) {
+    in_formation_since_ = state.time;
+  }
+  m.time_to_formation = in_formation_since_;
   return failure;
 }
 

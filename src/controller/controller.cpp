@@ -138,7 +138,8 @@ void commit_commands(std::span<const FollowerCommand> commands, State& state) {
   for (std::size_t i = 0; i < commands.size(); ++i) {
     state.estimate[i] = commands[i].next_estimate;
     if (commands[i].conflict) state.conflict_latch[i] = 1;
-    state.stalled_time[i] = commands[i].next_stalled_time;
+    state.progress_reference[i] = commands[i].next_progress_reference;
+    state.progress_since[i] = commands[i].next_progress_since;
     state.resolving_until[i] = commands[i].next_resolving_until;
   }
 }

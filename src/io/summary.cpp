@@ -21,6 +21,10 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
     if (f.severity != Severity::note) violations.push_back(f.message);
   }
   const Parameters& p = model.params;
+  json deadlocks = json::array();
+  for (const RunMetrics::Deadlock& d : metrics.deadlocks) {
+    deadlocks.push_back({{"follower", d.follower}, {"t", d.time}});
+  }
   json summary = {
       {"status", to_string(end.status)},
       {"reason", end.reason},
@@ -28,6 +32,20 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
       {"source", model.source},
       {"followers", model.follower_count()},
       {"contacts", metrics.contacts},
+      {"collision_free", metrics.contacts == 0 && metrics.controller_contact_samples == 0},
+      {"time_to_formation", optional_number(metrics.time_to_formation)},
+      {"deadlock_events", metrics.deadlock_events},
+      {"deadlocks", deadlocks},
+      {"safety_active_fraction", metrics.follower_samples > 0
+                                     ? static_cast<double>(metrics.safety_active_samples) /
+                                           static_cast<double>(metrics.follower_samples)
+                                     : 0.0},
+      {"safety_infeasible_samples", metrics.safety_infeasible_samples},
+      {"max_safety_violation", metrics.max_safety_violation},
+      {"saturated_fraction", metrics.follower_samples > 0
+                                 ? static_cast<double>(metrics.saturated_samples) /
+                                       static_cast<double>(metrics.follower_samples)
+                                 : 0.0},
       {"min_distance", metrics.min_distance},
       {"min_clearance", metrics.min_clearance},
       {"formation_error_at_prescribed_time",

@@ -37,7 +37,8 @@ State State::initial(const Model& model) {
     s.estimate.push_back(f.initial_estimate);
   }
   s.conflict_latch.assign(n, 0);
-  s.stalled_time.assign(n, 0.0);
+  s.progress_reference.assign(n, kInfinity);
+  s.progress_since.assign(n, model.params.t0);
   s.resolving_until.assign(n, -kInfinity);
   s.leader_position = model.leader_start;
   return s;

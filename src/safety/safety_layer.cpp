@@ -80,20 +80,37 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
                                : std::span<const HalfPlane>(spill);
   const SafeVelocity safe = solve_safe_velocity(constraints, nominal, speed_bound);
   command.input = safe.velocity;
-  command.safety_changed = safe.changed || resolving;
+  // The layer proper changed the command when a neighbour's half-plane binds (or the deadlock
+  // rule turned it); the speed disk alone binding is the speed limit.
+  const bool constrained = safe.changed && safe.active > 0;
+  command.safety_changed = constrained || resolving;
+  command.saturated =
+      safe.changed && !constrained && safe.velocity.norm() >= 0.999999 * speed_bound;
   command.safety_infeasible = !safe.feasible;
   command.safety_violation = safe.violation;
 
-  // Deadlock: held still by the layer, away from the target, for longer than the window.
+  // Deadlock: over a whole window with constraints or avoidance active, a follower away from its
+  // target came closer to it by less than deadlock_speed x window. Net progress over the window,
+  // not the speed of one step, is what counts: sign() chatter can keep a pinned follower jumping
+  // back and forth at full speed.
   const double error = formation_error(model, state, i);
-  const bool held = safe.changed && error > p.convergence_tolerance_or_default() &&
-                    safe.velocity.norm() < p.deadlock_speed;
-  command.next_stalled_time = held && !resolving ? state.stalled_time[i] + model.dt : 0.0;
+  const double t = state.time;
+  command.next_progress_reference = state.progress_reference[i];
+  command.next_progress_since = state.progress_since[i];
   command.next_resolving_until = state.resolving_until[i];
-  if (command.next_stalled_time >= p.deadlock_window) {
-    command.deadlock_event = true;
-    command.next_resolving_until = state.time + p.deadlock_window;
-    command.next_stalled_time = 0;
+  if (resolving) return;  // the window restarts when the turn ends
+  const bool pinned =
+      (constrained || command.conflict) && error > p.convergence_tolerance_or_default();
+  if (!pinned) {
+    command.next_progress_reference = error;
+    command.next_progress_since = t;
+  } else if (t - state.progress_since[i] >= p.deadlock_window) {
+    if (state.progress_reference[i] - error < p.deadlock_speed * p.deadlock_window) {
+      command.deadlock_event = true;
+      command.next_resolving_until = t + p.deadlock_window;
+    }
+    command.next_progress_reference = error;
+    command.next_progress_since = command.deadlock_event ? t + p.deadlock_window : t;
   }
 }
 

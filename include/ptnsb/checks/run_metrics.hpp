@@ -1,6 +1,8 @@
 #pragma once
 /// Measures what Theorem 1 promises, step by step, and stops the run at the first non-finite value.
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "ptnsb/sim/monitor.hpp"
 
@@ -26,8 +28,27 @@ struct RunMetrics {
   double convergence_tolerance = 0;     ///< the tolerance used (parameters, default R / 10)
   long controller_contact_samples = 0;  ///< follower-samples where the controller saw d <= r_ij
   double final_time = 0;                ///< time of the state the run ended in
+  /// The first sample time from which every follower stayed within convergence_tolerance to the
+  /// end (none if the last sample is outside it).
+  std::optional<double> time_to_formation;
+  // The safety layer and the speed limit (docs/safety.md).
+  long follower_samples = 0;           ///< followers x samples seen
+  long follower_samples_seen = 0;      ///< samples seen
+  long safety_active_samples = 0;      ///< follower-samples in which the layer changed u_i
+  long safety_infeasible_samples = 0;  ///< ... in which no u_i met every constraint
+  double max_safety_violation = 0;     ///< largest violation of those (m/s)
+  long saturated_samples = 0;          ///< ... in which the speed limit scaled u_i
+  long deadlock_events = 0;            ///< deadlocks detected (each resolved by the turn rule)
+  struct Deadlock {
+    std::string follower;
+    double time = 0;
+  };
+  std::vector<Deadlock> deadlocks;  ///< the first kMaxDeadlocksListed of them
   double max_formation_error_final = 0;
 };
+
+/// Deadlock events listed one by one in the metrics (all are counted).
+inline constexpr std::size_t kMaxDeadlocksListed = 1000;
 
 class MetricsMonitor : public Monitor {
  public:
@@ -38,6 +59,7 @@ class MetricsMonitor : public Monitor {
  private:
   RunMetrics metrics_;
   std::vector<std::uint8_t> had_conflict_;
+  std::optional<double> in_formation_since_;
 };
 
 }  // namespace ptnsb

@@ -23,7 +23,8 @@ struct FollowerCommand {
   double safety_violation = 0;     ///< its largest violation (m/s), 0 when feasible
   bool saturated = false;          ///< the speed limit scaled the command
   bool deadlock_event = false;     ///< a deadlock was detected at this step
-  double next_stalled_time = 0;    ///< State::stalled_time after this step
+  double next_progress_reference = kInfinity;  ///< State::progress_reference after this step
+  double next_progress_since = 0;              ///< State::progress_since after this step
   double next_resolving_until = -std::numeric_limits<double>::infinity();  ///< likewise
 };
 

@@ -26,7 +26,8 @@ double safety_reach(const Model& model, double speed_bound);
 /// Follower i's final command from its nominal `command` (changed in place): the deadlock rule's
 /// turn while it resolves, the safety constraints (when on) against every neighbour within
 /// `reach` in `grid` (built on state.position), the speed limit; and the deadlock bookkeeping
-/// (FollowerCommand::next_stalled_time, next_resolving_until, deadlock_event).
+/// (FollowerCommand::next_progress_reference, next_progress_since, next_resolving_until,
+/// deadlock_event).
 void apply_safety_stage(const Model& model, const State& state, const NeighbourGrid& grid,
                         double speed_bound, double reach, int i, FollowerCommand& command);
 
