@@ -85,6 +85,8 @@ TEST(Check, EveryCheckCanFail) {
       {{{"dt", "0.15"}}, "dt_exceeds_box2d_translation", Severity::warning},
       {{{"disturbance", "[\"sin(t)\", \"1/(t-2)\"]"}}, "formula_not_finite", Severity::error},
       {{{"leader.start", "[0, 1e300]"}}, "coordinate_too_large", Severity::error},
+      {{{"max_speed", "0.3"}}, "speed_limit_misses_prescribed_time", Severity::warning},
+      {{{"max_speed", "4.9"}}, "leader_faster_than_speed_limit", Severity::warning},
   };
   for (const Violation& v : cases) {
     const std::vector<Finding> findings =

@@ -327,6 +327,41 @@ CheckReport check_scene(const Model& m, long max_samples) {
             " m/s exceeds Box2D's limit of " + fmt(kMaxTranslationPerStep) +
             " m per step: Box2D would clip the motion; reduce dt");
   }
+  // Under a speed limit, prescribed time is feasible only if every target is reachable: follower
+  // i must cover |p_L(t0 + 3T) + delta_i - p_i(t0)| by t0 + 3T, and then keep up with the leader.
+  if (std::isfinite(p.max_speed)) {
+    const double tau = p.prescribed_time(3);
+    const long steps = std::lround((tau - p.t0) / m.dt);
+    const long stride = std::max(1L, steps / 100000);  // a bounded leader path, as sample_bounds
+    Vec2 leader = m.leader_start;
+    for (long k = 0; k < steps; k += stride) {
+      const double t = m.time_at(k);
+      const double span = static_cast<double>(std::min(stride, steps - k)) * m.dt;
+      leader += span * Vec2((*m.leader_input.x)(t), (*m.leader_input.y)(t));
+    }
+    std::vector<int> unreachable_in_time;
+    double worst = 0;
+    for (int i = 0; i < m.follower_count(); ++i) {
+      const double path = (leader + m.followers[i].offset - m.followers[i].start).norm();
+      if (path > p.max_speed * (tau - p.t0)) {
+        unreachable_in_time.push_back(i);
+        worst = std::max(worst, path / (tau - p.t0));
+      }
+    }
+    report.speed_limited_followers = unreachable_in_time;
+    if (!unreachable_in_time.empty()) {
+      add(Severity::warning, "speed_limit_misses_prescribed_time",
+          std::to_string(unreachable_in_time.size()) + " follower(s) (" + names(m, unreachable_in_time) +
+              ") cannot reach their target p_L(t0+3T) + delta_i by t0 + 3T = " + fmt(tau) +
+              " at max_speed = " + fmt(p.max_speed) + " m/s: it needs up to " + fmt(worst) +
+              " m/s on a straight path; prescribed time cannot hold");
+    }
+    if (bounds.leader_speed > p.max_speed) {
+      add(Severity::warning, "leader_faster_than_speed_limit",
+          "sup |u_L| = " + fmt(bounds.leader_speed) + " m/s exceeds max_speed = " +
+              fmt(p.max_speed) + " m/s: the formation cannot keep up with the leader");
+    }
+  }
   return report;
 }
 
