@@ -23,6 +23,8 @@ parameters:
   c_if: 1
   k_if: 3
   sign_mode: sign
+  safety: true                  # the sampled-data safety layer (docs/safety.md)
+  max_speed: 4                  # m/s: a bound for the layer; 4 still forms 95% of 1k by t0 + 3T
 leader:
   start: [0, 0]
   input: ["0.5*cos(0.5*t)", "0.5*sin(0.5*t)"]

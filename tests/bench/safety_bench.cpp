@@ -1,0 +1,104 @@
+// Safety-layer benchmark: the cost of the full closed loop per follower-step on the swarm scenes
+// with the safety layer and speed limit off and on, side by side in one run (medians of repeats).
+// Not a test: `build/release/tests/bench/ptnsb_safety_bench [--steps K] [--repeats R]
+// [--sizes 1k,10k,100k]` prints a Markdown table (README, "Crowds").
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "ptnsb/checks/run_metrics.hpp"
+#include "ptnsb/plant/box2d_simulation.hpp"
+#include "ptnsb/scene/scene.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// The swarm scene with the layer off (the paper's law alone), the speed limit alone, or the safety
+// layer with the same limit: the middle one separates the layer's own cost from the slower motion
+// a limit brings (fewer Box2D contacts and broad-phase updates).
+enum class Mode { off, limit_only, safety };
+
+ptnsb::Model swarm(const std::string& size, long steps, Mode mode) {
+  std::vector<ptnsb::Override> o = {
+      {"time.duration", std::to_string(static_cast<double>(steps) * 5e-3)},
+      {"parameters.safety", mode == Mode::safety ? "true" : "false"}};
+  if (mode != Mode::off) o.push_back({"parameters.max_speed", "2"});
+  ptnsb::Model model =
+      ptnsb::load_scene_file(std::string(PTNSB_SCENES_DIR) + "/swarm-" + size + ".yaml", o);
+  model.duration = static_cast<double>(steps) * model.dt;
+  return model;
+}
+
+// Seconds for the whole run, and what it measured.
+double run(const ptnsb::Model& model, ptnsb::RunMetrics* metrics) {
+  ptnsb::MetricsMonitor monitor;
+  ptnsb::Monitor* monitors[] = {&monitor};
+  const auto start = Clock::now();
+  ptnsb::run_simulation(model, monitors);
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  *metrics = monitor.metrics();
+  return seconds;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long steps = 100;
+  int repeats = 3;
+  std::vector<std::string> sizes = {"1k", "10k", "100k"};
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--steps" && a + 1 < argc) {
+      steps = std::stol(argv[++a]);
+    } else if (arg == "--repeats" && a + 1 < argc) {
+      repeats = std::stoi(argv[++a]);
+    } else if (arg == "--sizes" && a + 1 < argc) {
+      sizes.clear();
+      std::string list = argv[++a];
+      for (std::size_t p = 0; p != std::string::npos;) {
+        const std::size_t q = list.find(',', p);
+        sizes.push_back(list.substr(p, q == std::string::npos ? q : q - p));
+        p = q == std::string::npos ? q : q + 1;
+      }
+    } else {
+      std::fprintf(stderr, "usage: %s [--steps K] [--repeats R] [--sizes 1k,10k,100k]\n", argv[0]);
+      return 2;
+    }
+  }
+  std::printf("steps per run: %ld, repeats: %d, 1 thread, medians; ns per follower-step\n\n", steps,
+              repeats);
+  std::printf(
+      "| N | layer off | max_speed 2 only | safety + max_speed 2 | safety / limit only "
+      "| safety / off | contacts off | contacts limit only | contacts safety |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string& size : sizes) {
+    const ptnsb::Model off = swarm(size, steps, Mode::off);
+    const ptnsb::Model limit = swarm(size, steps, Mode::limit_only);
+    const ptnsb::Model on = swarm(size, steps, Mode::safety);
+    const double follower_steps =
+        static_cast<double>(off.follower_count()) * static_cast<double>(steps);
+    std::vector<double> t_off, t_limit, t_on;
+    ptnsb::RunMetrics m_off, m_limit, m_on;
+    for (int r = 0; r < repeats; ++r) {
+      t_off.push_back(run(off, &m_off) / follower_steps * 1e9);
+      t_limit.push_back(run(limit, &m_limit) / follower_steps * 1e9);
+      t_on.push_back(run(on, &m_on) / follower_steps * 1e9);
+      std::fprintf(stderr, "  %s repeat %d: off %.0f ns, limit %.0f ns, safety %.0f ns\n",
+                   size.c_str(), r, t_off.back(), t_limit.back(), t_on.back());
+    }
+    const double a = median(t_off), b = median(t_limit), c = median(t_on);
+    std::printf("| %d | %.0f | %.0f | %.0f | %.2f | %.2f | %ld | %ld | %ld |\n",
+                off.follower_count(), a, b, c, c / b, c / a, m_off.contacts, m_limit.contacts,
+                m_on.contacts);
+    std::fflush(stdout);
+  }
+  return 0;
+}
