@@ -30,7 +30,8 @@ ptnsb::Model swarm(const std::string& size, long steps, Mode mode) {
   std::vector<ptnsb::Override> o = {
       {"time.duration", std::to_string(static_cast<double>(steps) * 5e-3)},
       {"parameters.safety", mode == Mode::safety ? "true" : "false"}};
-  if (mode != Mode::off) o.push_back({"parameters.max_speed", "2"});
+  // The swarm scenes set a limit and the layer; off means neither (1e300 m/s: no limit binds).
+  o.push_back({"parameters.max_speed", mode == Mode::off ? "1e300" : "2"});
   ptnsb::Model model =
       ptnsb::load_scene_file(std::string(PTNSB_SCENES_DIR) + "/swarm-" + size + ".yaml", o);
   model.duration = static_cast<double>(steps) * model.dt;
