@@ -21,6 +21,12 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
     if (f.severity != Severity::note) violations.push_back(f.message);
   }
   const Parameters& p = model.params;
+  // A count of follower-samples as a share of all of them.
+  auto per_follower_sample = [&](long count) {
+    return metrics.follower_samples > 0
+               ? static_cast<double>(count) / static_cast<double>(metrics.follower_samples)
+               : 0.0;
+  };
   json deadlocks = json::array();
   for (const RunMetrics::Deadlock& d : metrics.deadlocks) {
     deadlocks.push_back({{"follower", d.follower}, {"t", d.time}});
@@ -36,16 +42,10 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
       {"time_to_formation", optional_number(metrics.time_to_formation)},
       {"deadlock_events", metrics.deadlock_events},
       {"deadlocks", deadlocks},
-      {"safety_active_fraction", metrics.follower_samples > 0
-                                     ? static_cast<double>(metrics.safety_active_samples) /
-                                           static_cast<double>(metrics.follower_samples)
-                                     : 0.0},
+      {"safety_active_fraction", per_follower_sample(metrics.safety_active_samples)},
       {"safety_infeasible_samples", metrics.safety_infeasible_samples},
       {"max_safety_violation", metrics.max_safety_violation},
-      {"saturated_fraction", metrics.follower_samples > 0
-                                 ? static_cast<double>(metrics.saturated_samples) /
-                                       static_cast<double>(metrics.follower_samples)
-                                 : 0.0},
+      {"saturated_fraction", per_follower_sample(metrics.saturated_samples)},
       {"min_distance", metrics.min_distance},
       {"min_clearance", metrics.min_clearance},
       {"formation_error_at_prescribed_time",

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.hpp"
 #include "ptnsb/checks/run_metrics.hpp"
 #include "ptnsb/plant/box2d_simulation.hpp"
 #include "ptnsb/scene/scene.hpp"
@@ -52,28 +53,17 @@ double run(const ptnsb::Model& model, ptnsb::RunMetrics* metrics) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  long steps = 100;
-  int repeats = 3;
-  std::vector<std::string> sizes = {"1k", "10k", "100k"};
+  ptnsb::bench::Args args;
+  args.steps = 100;
   for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    if (arg == "--steps" && a + 1 < argc) {
-      steps = std::stol(argv[++a]);
-    } else if (arg == "--repeats" && a + 1 < argc) {
-      repeats = std::stoi(argv[++a]);
-    } else if (arg == "--sizes" && a + 1 < argc) {
-      sizes.clear();
-      std::string list = argv[++a];
-      for (std::size_t p = 0; p != std::string::npos;) {
-        const std::size_t q = list.find(',', p);
-        sizes.push_back(list.substr(p, q == std::string::npos ? q : q - p));
-        p = q == std::string::npos ? q : q + 1;
-      }
-    } else {
+    if (!ptnsb::bench::read_shared_option(argc, argv, &a, args)) {
       std::fprintf(stderr, "usage: %s [--steps K] [--repeats R] [--sizes 1k,10k,100k]\n", argv[0]);
       return 2;
     }
   }
+  const long steps = args.steps;
+  const int repeats = args.repeats;
+  const std::vector<std::string>& sizes = args.sizes;
   std::printf("steps per run: %ld, repeats: %d, 1 thread, medians; ns per follower-step\n\n", steps,
               repeats);
   std::printf(

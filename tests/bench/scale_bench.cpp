@@ -29,6 +29,7 @@
 
 #include <box2d/b2_body.h>
 
+#include "bench_args.hpp"
 #include "ptnsb/controller/controller.hpp"
 #include "ptnsb/io/peak_memory.hpp"
 #include "ptnsb/plant/box2d_plant.hpp"
@@ -166,31 +167,21 @@ double measure_memory(const char* self, const std::string& size, long steps, int
 }  // namespace
 
 int main(int argc, char** argv) {
-  long steps = 200;
-  int repeats = 3;
-  std::vector<std::string> sizes = {"1k", "10k", "100k"};
+  ptnsb::bench::Args args;
+  args.steps = 200;
   std::string memory_child_size;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--memory-child" && a + 1 < argc) {
       memory_child_size = argv[++a];
-    } else if (arg == "--steps" && a + 1 < argc) {
-      steps = std::stol(argv[++a]);
-    } else if (arg == "--repeats" && a + 1 < argc) {
-      repeats = std::stoi(argv[++a]);
-    } else if (arg == "--sizes" && a + 1 < argc) {
-      sizes.clear();
-      std::string list = argv[++a];
-      for (std::size_t p = 0; p != std::string::npos;) {
-        const std::size_t q = list.find(',', p);
-        sizes.push_back(list.substr(p, q == std::string::npos ? q : q - p));
-        p = q == std::string::npos ? q : q + 1;
-      }
-    } else {
+    } else if (!ptnsb::bench::read_shared_option(argc, argv, &a, args)) {
       std::fprintf(stderr, "usage: %s [--steps K] [--repeats R] [--sizes 1k,10k,100k]\n", argv[0]);
       return 2;
     }
   }
+  const long steps = args.steps;
+  const int repeats = args.repeats;
+  const std::vector<std::string>& sizes = args.sizes;
   if (!memory_child_size.empty()) return memory_child(memory_child_size, steps);
   std::printf("steps per run: %ld (from t0), repeats: %d, medians; ns per follower-step\n\n", steps,
               repeats);
