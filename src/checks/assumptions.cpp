@@ -351,7 +351,8 @@ CheckReport check_scene(const Model& m, long max_samples) {
     report.speed_limited_followers = unreachable_in_time;
     if (!unreachable_in_time.empty()) {
       add(Severity::warning, "speed_limit_misses_prescribed_time",
-          std::to_string(unreachable_in_time.size()) + " follower(s) (" + names(m, unreachable_in_time) +
+          std::to_string(unreachable_in_time.size()) + " follower(s) (" +
+              names(m, unreachable_in_time) +
               ") cannot reach their target p_L(t0+3T) + delta_i by t0 + 3T = " + fmt(tau) +
               " at max_speed = " + fmt(p.max_speed) + " m/s: it needs up to " + fmt(worst) +
               " m/s on a straight path; prescribed time cannot hold");

@@ -78,9 +78,9 @@ struct CheckReport {
   std::vector<int> start_in_zone;          ///< followers starting within R of another
   /// Followers that cannot reach their target by t0 + 3T at max_speed (empty when unlimited).
   std::vector<int> speed_limited_followers;
-  double first_step_speed = 0;             ///< estimated largest |u_i + w_i| on the first step
-  double first_step_move = 0;              ///< first_step_speed * dt
-  double max_translation = 0;              ///< Box2D's b2_maxTranslation, m per step
+  double first_step_speed = 0;  ///< estimated largest |u_i + w_i| on the first step
+  double first_step_move = 0;   ///< first_step_speed * dt
+  double max_translation = 0;   ///< Box2D's b2_maxTranslation, m per step
   std::vector<Finding> findings;
 };
 /// `max_samples` bounds the formula samples (sample_bounds). Throws ModelError if `model` is not
