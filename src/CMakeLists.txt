@@ -4,8 +4,19 @@
 # The direction is enforced by tests/layering/check_layers.cmake (the ctest `layering`), which
 # fails on an include of a higher layer or of a third-party library outside its layer.
 
-add_library(ptnsb_base STATIC base/atomic_file.cpp base/number_format.cpp)
+# The git commit is read at every build (cmake/git_commit.cmake), not only at configure time.
+set(git_commit_cpp ${CMAKE_CURRENT_BINARY_DIR}/git_commit.cpp)
+add_custom_target(ptnsb_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${git_commit_cpp}
+    -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${git_commit_cpp}
+  COMMENT "Reading the git commit" VERBATIM)
+
+add_library(ptnsb_base STATIC base/atomic_file.cpp base/number_format.cpp base/version.cpp
+  ${git_commit_cpp})
+add_dependencies(ptnsb_base ptnsb_git_commit)
 target_include_directories(ptnsb_base PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_compile_definitions(ptnsb_base PRIVATE PTNSB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ptnsb_base PRIVATE ptnsb_warnings)
 
 add_library(ptnsb_geometry STATIC geometry/neighbour_grid.cpp)

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "ptnsb/base/version.hpp"
 #include "ptnsb/controller/thread_pool.hpp"
 #include "ptnsb/scene/scene.hpp"
 
@@ -70,6 +71,8 @@ int main(int argc, char** argv) {
       "ptnsb: prescribed-time formation tracking with null-space-based collision "
       "avoidance, on Box2D"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", ptnsb::version_line(),
+                       "print the version and git commit, and exit");
 
   ptnsb::app::RunCommand run_command;
   auto* run_app = app.add_subcommand("run", "run a scene headless and write its outputs");
