@@ -7,11 +7,11 @@
 # the squads 1.2 m apart at the start; it holds up to N = 50 (25 per squad, 5 x 5), and beyond that
 # the loader names the distance needed (--set generate.followers.starts.distance=...).
 # The star graph gives every follower p_L directly. Parameters are the paper's Sec. IV values:
-# u_L = 0 and w_i = 0 meet gamma = 3 and k_w = 2. Crowds need longer than t0 + 3T = 3 s.
+# u_L = 0 and w_i = 0 meet gamma = 3 and k_w = 2. Crowds need longer than t0 + 3T = 3 s: 15 s.
 # N and the seed: --set generate.followers.count=N, --set generate.seed=K (the layout has no
 # randomness, so the seed changes nothing here).
 name: crowd-crossing
-time: {t0: 0, dt: 1.0e-2, duration: 10}
+time: {t0: 0, dt: 1.0e-2, duration: 15}
 parameters:
   T: 1
   h: 2

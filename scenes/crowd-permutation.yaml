@@ -6,11 +6,11 @@
 # smallest offset distance (0.6, the grid's). With 0.4 m of clearance between neighbours the block
 # is as dense as the paper's R allows.
 # The star graph gives every follower p_L directly. Parameters are the paper's Sec. IV values:
-# u_L = 0 and w_i = 0 meet gamma = 3 and k_w = 2. Crowds need longer than t0 + 3T = 3 s.
+# u_L = 0 and w_i = 0 meet gamma = 3 and k_w = 2. Crowds need longer than t0 + 3T = 3 s: 15 s.
 # N and the seed: --set generate.followers.count=N (the grid keeps ceil(sqrt(N)) columns),
 # --set generate.seed=K (another shuffle).
 name: crowd-permutation
-time: {t0: 0, dt: 1.0e-2, duration: 10}
+time: {t0: 0, dt: 1.0e-2, duration: 15}
 parameters:
   T: 1
   h: 2

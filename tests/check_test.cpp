@@ -99,6 +99,20 @@ TEST(Check, EveryCheckCanFail) {
   }
 }
 
+// Under max_speed the command is saturated before Box2D moves the body: dt = 0.15 that would ask
+// for more than 2 m in the first step without a limit is fine at 5 m/s (0.75 m per step).
+TEST(Check, TheSpeedLimitBoundsTheFirstStepsMove) {
+  auto has_translation_warning = [](std::vector<Override> overrides) {
+    const std::vector<Finding> findings =
+        check_model(testing::scene("paper-corrected", std::move(overrides)));
+    return std::any_of(findings.begin(), findings.end(),
+                       [](const Finding& f) { return f.code == "dt_exceeds_box2d_translation"; });
+  };
+  EXPECT_TRUE(has_translation_warning({{"dt", "0.15"}}));
+  EXPECT_FALSE(has_translation_warning({{"dt", "0.15"}, {"max_speed", "5"}}));
+  EXPECT_TRUE(has_translation_warning({{"dt", "0.15"}, {"max_speed", "14"}}));
+}
+
 // The run fuzzer's findings: values the loader accepts but that carry a command beyond float's
 // range (a leader input of 4.4e54 m/s gave NaN positions on step 2). Each bound at it and past it.
 TEST(Check, RadiiSpeedsAndDtStayWithinWhatBox2DCanRepresent) {

@@ -7,53 +7,38 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "test_support.hpp"
+#include "crowd_support.hpp"
 
 namespace ptnsb {
 namespace {
 
-// The shipped antipodal scene, N followers of mixed radii on a circle roomy enough for them.
-Model antipodal(int n, double dt, std::vector<Override> extra = {}) {
-  const double circle = std::max(2.0, n * 0.3 / (2 * M_PI) * 1.6);
-  std::vector<Override> o = {{"generate.followers.count", std::to_string(n)},
-                             {"generate.followers.radius", "[0.05, 0.15]"},
-                             {"generate.followers.starts.radius", std::to_string(circle)},
-                             {"time.dt", std::to_string(dt)},
-                             {"parameters.safety", "true"},
-                             {"parameters.max_speed", "2"}};
-  if (n == 2) {  // the perfectly symmetric case: no disturbance bound, nothing to break it
-    o.push_back({"parameters.k_w", "0"});
-    o.push_back({"parameters.gamma", "1"});
-  }
-  o.insert(o.end(), extra.begin(), extra.end());
-  return testing::scene("crowd-antipodal", o);
-}
+using testing::antipodal;
 
 class AntipodalSwap : public ::testing::TestWithParam<std::tuple<int, double>> {};
 
 TEST_P(AntipodalSwap, IsContactFreeWithinTheSpeedLimitAndEveryFollowerForms) {
   const auto [n, dt] = GetParam();
-  const Model model = antipodal(n, dt);
-  RunEnd end;
-  const RunMetrics m = testing::run_metrics(model, &end);
-  EXPECT_EQ(end.status, RunStatus::completed) << end.reason;
-  EXPECT_EQ(m.contacts, 0);
-  EXPECT_EQ(m.controller_contact_samples, 0);
-  // Steps where a follower pinned from two sides could not meet every share at the assumed
-  // disturbance k_w do occur (they are counted, docs/safety.md); with the real disturbance, here
-  // none, the layer still keeps r_i + r_j + margin, less what Box2D's float positions eat.
-  EXPECT_GE(m.min_clearance, model.params.safety_margin - 1e-5);
-  EXPECT_LE(m.max_input_norm, model.params.max_speed * (1 + 1e-12));
-  // No deadlock left: everyone is in formation at the end, and stays so from time_to_formation.
-  EXPECT_LE(m.max_formation_error_final, model.params.convergence_tolerance_or_default());
-  ASSERT_TRUE(m.time_to_formation.has_value());
-  EXPECT_LT(*m.time_to_formation, model.duration);
-  EXPECT_EQ(m.nonfinite_values, 0);
+  testing::expect_swap_forms_contact_free(antipodal(n, dt));
 }
 
+// N = 64 and 256 at dt = 1e-4 take minutes: they are in the long tests (crowds_long_test.cpp).
 INSTANTIATE_TEST_SUITE_P(Crowds, AntipodalSwap,
-                         ::testing::Combine(::testing::Values(2, 3, 4, 8, 16),
-                                            ::testing::Values(1e-2, 1e-4)));
+                         ::testing::Values(std::tuple{2, 1e-2}, std::tuple{3, 1e-2},
+                                           std::tuple{4, 1e-2}, std::tuple{8, 1e-2},
+                                           std::tuple{16, 1e-2}, std::tuple{32, 1e-2},
+                                           std::tuple{64, 1e-2}, std::tuple{256, 1e-2},
+                                           std::tuple{2, 1e-4}, std::tuple{3, 1e-4},
+                                           std::tuple{4, 1e-4}, std::tuple{8, 1e-4},
+                                           std::tuple{16, 1e-4}, std::tuple{32, 1e-4}));
+
+// The shipped crowd scenes as they are: the crossing squads and the dense permutation include
+// followers that reach their targets early and stand on others' paths.
+TEST(Crowds, EveryShippedCrowdSceneFormsContactFree) {
+  for (const char* name : {"crowd-antipodal", "crowd-crossing", "crowd-permutation"}) {
+    SCOPED_TRACE(name);
+    testing::expect_swap_forms_contact_free(testing::scene(name));
+  }
+}
 
 TEST(Crowds, WithoutTheLayerTheSameSwapCollides) {
   // The paper's law alone, with no speed limit either.

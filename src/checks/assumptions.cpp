@@ -316,8 +316,10 @@ CheckReport check_scene(const Model& m, long max_samples) {
     max_start_error = std::max(max_start_error, (f.initial_estimate + f.offset - f.start).norm());
   }
   const double g0 = PrescribedGain{p.c_if, p.k_if, 2}.sampled(p, p.t0, m.dt);
+  // Under a speed limit the command is saturated before the disturbance is added.
   const double speed =
-      bounds.leader_speed + p.k_w * std::sqrt(2.0) + bounds.disturbance + g0 * max_start_error;
+      std::min(bounds.leader_speed + p.k_w * std::sqrt(2.0) + g0 * max_start_error, p.max_speed) +
+      bounds.disturbance;
   report.first_step_speed = speed;
   report.first_step_move = speed * m.dt;
   report.max_translation = kMaxTranslationPerStep;

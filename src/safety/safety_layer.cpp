@@ -89,23 +89,26 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   command.safety_infeasible = !safe.feasible;
   command.safety_violation = safe.violation;
 
-  // Deadlock: over a whole window with constraints or avoidance active, a follower away from its
-  // target came closer to it by less than deadlock_speed x window. Net progress over the window,
-  // not the speed of one step, is what counts: sign() chatter can keep a pinned follower jumping
-  // back and forth at full speed.
+  // Deadlock: a follower away from its target that, since its reference time (at least one
+  // window ago), came closer to it by less than deadlock_speed per second, and is held by a
+  // constraint or by (6) now. Net progress since the reference, not the speed of one step, is what
+  // counts, and the reference is kept while the follower is away from its target whether or not it
+  // is held at every step: sign() chatter can keep a pinned follower jumping back and forth at
+  // full speed, in and out of R, which a window restarted at every free step would never catch.
   const double error = formation_error(model, state, i);
   const double t = state.time;
   command.next_progress_reference = state.progress_reference[i];
   command.next_progress_since = state.progress_since[i];
   command.next_resolving_until = state.resolving_until[i];
   if (resolving) return;  // the window restarts when the turn ends
-  const bool pinned =
-      (constrained || command.conflict) && error > p.convergence_tolerance_or_default();
-  if (!pinned) {
+  const bool away = error > p.convergence_tolerance_or_default();
+  const bool held = constrained || command.conflict;
+  const double elapsed = t - state.progress_since[i];
+  if (!away || std::isinf(state.progress_reference[i])) {  // formed, or no reference yet
     command.next_progress_reference = error;
     command.next_progress_since = t;
-  } else if (t - state.progress_since[i] >= p.deadlock_window) {
-    if (state.progress_reference[i] - error < p.deadlock_speed * p.deadlock_window) {
+  } else if (held && elapsed >= p.deadlock_window) {
+    if (state.progress_reference[i] - error < p.deadlock_speed * elapsed) {
       command.deadlock_event = true;
       command.next_resolving_until = t + p.deadlock_window;
     }

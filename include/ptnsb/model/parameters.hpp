@@ -81,7 +81,7 @@ struct Parameters {
   double deadlock_speed = 0.05;  ///< m/s
   /// The deadlock rule: the nominal velocity is turned this far to the right (rad) for one
   /// deadlock_window.
-  double deadlock_turn = 1.5707963267948966;
+  double deadlock_turn = 2.0;
 
   double convergence_tolerance_or_default() const {
     return convergence_tolerance > 0 ? convergence_tolerance : R / 10;
