@@ -17,11 +17,11 @@ inline double antipodal_circle_radius(int n) {
   return std::max(2.0, 0.6 / (2 * std::sin(M_PI / n)));
 }
 
-/// Long enough for the crowd to cross at the 2 m/s limit and untangle: 2.5 times the time to
-/// cross the circle's diameter, plus 5 s, and the shipped scene's 10 s at least. Measured at
-/// dt = 1e-2: N = 32, 64, 256 form by 7.5, 14.2 and 49.8 s against 13.0, 20.3 and 66.1 s here.
+/// Long enough for the crowd to cross at the 2 m/s limit and untangle: 3 times the time to
+/// cross the circle's diameter, plus 5 s, and the shipped scene's 10 s at least (README, "Crowds",
+/// has the measured times to formation).
 inline double antipodal_duration(int n) {
-  return std::max(10.0, 2.5 * 2 * antipodal_circle_radius(n) / 2.0 + 5);
+  return std::max(10.0, 3 * 2 * antipodal_circle_radius(n) / 2.0 + 5);
 }
 
 /// The shipped antipodal scene with N followers of mixed radii, the layer and a 2 m/s limit on.

@@ -47,7 +47,7 @@ constexpr ParameterSpec kTable[] = {
     {"deadlock_window", &P::deadlock_window, Bound::positive,
      "seconds a follower may be held still away from its target before it is deadlocked"},
     {"deadlock_speed", &P::deadlock_speed, Bound::non_negative,
-     "m/s of approach to its target below which a constrained follower counts as held"},
+     "m/s of net approach to its target, and of net motion, below which a held follower is stuck"},
     {"deadlock_turn", &P::deadlock_turn, Bound::non_negative,
      "radians the deadlock rule turns the nominal velocity to the right, for one window"},
 };

@@ -89,15 +89,17 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   command.safety_infeasible = !safe.feasible;
   command.safety_violation = safe.violation;
 
-  // Deadlock: a follower away from its target that, since its reference time (at least one
-  // window ago), came closer to it by less than deadlock_speed per second, and is held by a
-  // constraint or by (6) now. Net progress since the reference, not the speed of one step, is what
-  // counts, and the reference is kept while the follower is away from its target whether or not it
-  // is held at every step: sign() chatter can keep a pinned follower jumping back and forth at
-  // full speed, in and out of R, which a window restarted at every free step would never catch.
+  // Deadlock: a follower away from its target, held now (a half-plane binds or (6) is active),
+  // that since its reference time, at least one window ago, neither came closer to its target nor
+  // moved, both by less than deadlock_speed per second. Net change since the reference is what
+  // counts, and the reference is kept while the follower is away, held or not at each step: sign()
+  // chatter can keep a pinned follower jumping back and forth at full speed, in and out of R. The
+  // motion test spares a follower that is busy but losing ground (one chasing a leader faster than
+  // max_speed, or pushed through a swarm), whom a turn would only set back.
   const double error = formation_error(model, state, i);
   const double t = state.time;
   command.next_progress_reference = state.progress_reference[i];
+  command.next_progress_position = state.progress_position[i];
   command.next_progress_since = state.progress_since[i];
   command.next_resolving_until = state.resolving_until[i];
   if (resolving) return;  // the window restarts when the turn ends
@@ -106,13 +108,17 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   const double elapsed = t - state.progress_since[i];
   if (!away || std::isinf(state.progress_reference[i])) {  // formed, or no reference yet
     command.next_progress_reference = error;
+    command.next_progress_position = p_i;
     command.next_progress_since = t;
   } else if (held && elapsed >= p.deadlock_window) {
-    if (state.progress_reference[i] - error < p.deadlock_speed * elapsed) {
+    const double least = p.deadlock_speed * elapsed;
+    if (state.progress_reference[i] - error < least &&
+        (p_i - state.progress_position[i]).norm() < least) {
       command.deadlock_event = true;
       command.next_resolving_until = t + p.deadlock_window;
     }
     command.next_progress_reference = error;
+    command.next_progress_position = p_i;
     command.next_progress_since = command.deadlock_event ? t + p.deadlock_window : t;
   }
 }

@@ -74,11 +74,11 @@ struct Parameters {
   double safety_gain = 1.0;     ///< kappa in (0, 1]: the share of the gap a pair may close per step
   /// Largest |u_i| (m/s); infinite means unlimited. The disturbance adds up to k_w on top.
   double max_speed = std::numeric_limits<double>::infinity();
-  /// A follower is deadlocked when, for longer than this (s), with constraints or avoidance
-  /// active, it approaches its target at less than deadlock_speed while its formation error
-  /// exceeds the convergence tolerance.
+  /// A follower is deadlocked when, held by a constraint or avoidance now, and away from its
+  /// target (error above the convergence tolerance) for at least this long (s), it neither came
+  /// closer to its target nor moved by deadlock_speed per second (docs/safety.md).
   double deadlock_window = 0.5;
-  double deadlock_speed = 0.05;  ///< m/s
+  double deadlock_speed = 0.05;  ///< m/s of net approach and of net motion
   /// The deadlock rule: the nominal velocity is turned this far to the right (rad) for one
   /// deadlock_window.
   double deadlock_turn = 2.0;
