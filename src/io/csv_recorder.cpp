@@ -35,7 +35,18 @@ void TrajectoryRecorder::write(const Snapshot& s) {
     append_number(line_, state.time);
     line_ += ',';
     line_ += std::to_string(agent);
-    for (double v : {p.x(), p.y(), u.x(), u.y(), phat.x(), phat.y(), error, nearest}) {
+    // Followers' positions are Box2D's float32 values: their shortest decimal is the float's.
+    // The leader's are integrated in double, and some of those happen to be exact floats
+    // (1.5118115093137874e-15): they keep the double's decimal.
+    for (double v : {p.x(), p.y()}) {
+      line_ += ',';
+      if (agent == 0) {
+        append_number(line_, v);
+      } else {
+        append_number_or_float(line_, v);
+      }
+    }
+    for (double v : {u.x(), u.y(), phat.x(), phat.y(), error, nearest}) {
       line_ += ',';
       append_number(line_, v);
     }
@@ -88,11 +99,14 @@ void write_contacts_csv(const std::filesystem::path& path, const Model& model,
   for (const ContactEvent& c : contacts) {
     out += std::to_string(c.step) + ',';
     append_number(out, c.time);
-    out += ',' + std::to_string(c.a + 1) + ',' + std::to_string(c.b + 1) + ',' +
-           model.followers[c.a].name + ',' + model.followers[c.b].name + ',';
-    append_number(out, c.point.x());
+    out += ',' + std::to_string(c.a + 1) + ',' + std::to_string(c.b + 1) + ',';
+    csv::append_csv_field(out, model.followers[c.a].name);
     out += ',';
-    append_number(out, c.point.y());
+    csv::append_csv_field(out, model.followers[c.b].name);
+    out += ',';
+    append_number_or_float(out, c.point.x());  // Box2D's float32 contact point
+    out += ',';
+    append_number_or_float(out, c.point.y());
     out += '\n';
   }
   write_file_atomically(path, out);

@@ -64,8 +64,8 @@ void Box2DPlant::set_velocities(std::span<const Vec2> velocity) {
   }
 }
 
-void Box2DPlant::step(double dt, long step, double time_after) {
-  if (listener_) listener_->set_step(step, time_after);
+void Box2DPlant::step(double dt, long step, double time) {
+  if (listener_) listener_->set_step(step, time);
   world_->Step(static_cast<float>(dt), def_.velocity_iterations, def_.position_iterations);
 }
 

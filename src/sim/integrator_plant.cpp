@@ -24,7 +24,7 @@ void IntegratorPlant::set_velocities(std::span<const Vec2> velocity) {
   std::copy(velocity.begin(), velocity.end(), velocity_.begin());
 }
 
-void IntegratorPlant::step(double dt, long /*step*/, double /*time_after*/) {
+void IntegratorPlant::step(double dt, long /*step*/, double /*time*/) {
   for (std::size_t i = 0; i < position_.size(); ++i) position_[i] += dt * velocity_[i];
 }
 

@@ -151,7 +151,7 @@ void Stepper::set_plant_velocities() {
 void Stepper::advance() {
   if (!prepared_) throw std::logic_error("Stepper::advance: expected prepare() first");
   // Stages 4-5: the plant holds the velocities for dt and reports the contacts of the step.
-  plant_.step(model_.dt, state_.step, model_.time_at(state_.step + 1));
+  plant_.step(model_.dt, state_.step, model_.time_at(state_.step));
   commit();
 }
 

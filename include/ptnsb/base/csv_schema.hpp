@@ -2,6 +2,7 @@
 /// The columns of trajectory.csv, shared by the writer (io/) and the reader the figures use
 /// (render/), so the two cannot drift apart. docs/outputs.md describes each column.
 #include <array>
+#include <string>
 #include <string_view>
 
 namespace ptnsb::csv {
@@ -23,8 +24,25 @@ inline constexpr std::array<std::string_view, 11> kTrajectoryColumns = {"t",
 inline constexpr std::string_view kTrajectoryHeader =
     "t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict";
 
-/// contacts.csv's header line, without the newline.
-inline constexpr std::string_view kContactsHeader = "step,t,a,b,name_a,name_b,x,y";
+/// contacts.csv's header line, without the newline. agent_a and agent_b are agent numbers as in
+/// trajectory.csv's `agent` (followers 1..N), and t is the same instant as there: t0 + step dt.
+inline constexpr std::string_view kContactsHeader = "step,t,agent_a,agent_b,name_a,name_b,x,y";
+
+/// Appends `text` as one CSV field per RFC 4180: as it is, unless it holds a comma, a double
+/// quote, CR or LF; then inside double quotes, each double quote doubled (`a,"b` -> `"a,""b"`).
+/// Every CSV writer puts text fields (names) through here, so no name can shift a column.
+inline void append_csv_field(std::string& out, std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) {
+    out += text;
+    return;
+  }
+  out += '"';
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  out += '"';
+}
 
 /// True if kTrajectoryHeader is kTrajectoryColumns joined by commas (checked at compile time).
 constexpr bool trajectory_header_matches_columns() {

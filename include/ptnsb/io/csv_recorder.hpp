@@ -11,7 +11,8 @@ namespace ptnsb {
 /// Streams `trajectory.csv`: t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,
 /// conflict. Agent 0 is the leader (phat = its position, formation error 0, nearest distance to the
 /// nearest follower); agents 1..N are the followers in scene order. Every `every`-th step is
-/// recorded, and always the last one. Numbers are shortest round-trip decimals, so two identical
+/// recorded, and always the last one. Numbers are shortest round-trip decimals (x and y of the
+/// float's when they are float32 values, as Box2D's are), so two identical
 /// runs give byte-identical files. Rows are written whole; an I/O error stops the run.
 class TrajectoryRecorder : public Monitor {
  public:
@@ -49,7 +50,8 @@ class ContactsRecorder : public Monitor {
   std::string error_;
 };
 
-/// Writes `contacts.csv` (step,t,a,b,name_a,name_b,x,y), one row per Box2D contact, atomically.
+/// Writes `contacts.csv` (step,t,agent_a,agent_b,name_a,name_b,x,y), one row per Box2D contact,
+/// atomically; names are quoted per RFC 4180 when they need it.
 void write_contacts_csv(const std::filesystem::path& path, const Model& model,
                         std::span<const ContactEvent> contacts);
 

@@ -6,7 +6,7 @@ namespace ptnsb {
 
 struct ContactEvent {
   long step = 0;     ///< step during which the contact began
-  double time = 0;   ///< simulated time at the end of that step
+  double time = 0;   ///< t0 + step dt: the start of that step, whose positions Box2D found touching
   int a = 0, b = 0;  ///< follower indices, a < b
   Vec2 point{0, 0};  ///< world contact point
 };

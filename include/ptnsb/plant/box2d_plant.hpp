@@ -44,7 +44,7 @@ class Box2DPlant : public Plant {
   void read_positions(std::span<Vec2> out) const override;
   void set_velocities(std::span<const Vec2> velocity) override;
   /// World::Step(dt) with the definition's iteration counts.
-  void step(double dt, long step, double time_after) override;
+  void step(double dt, long step, double time) override;
   std::span<const ContactEvent> contacts() const override;
   /// b2_maxTranslation: Box2D clips a larger move per step silently.
   double max_translation_per_step() const override { return kMaxTranslationPerStep; }

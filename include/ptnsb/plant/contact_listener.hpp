@@ -17,10 +17,11 @@ class ContactListener : public b2ContactListener {
  public:
   /// `followers[i]` is follower i.
   explicit ContactListener(const std::vector<b2Body*>& followers);
-  /// Step and time (end of the step) stamped on contacts that begin during the next World::Step.
-  void set_step(long step, double time_after_step) {
+  /// Step and time (its start, t0 + step dt) stamped on contacts that begin during the next
+  /// World::Step. Box2D finds them at the start of World::Step, in the positions of that instant.
+  void set_step(long step, double time) {
     step_ = step;
-    time_ = time_after_step;
+    time_ = time;
   }
   void BeginContact(b2Contact* contact) override;
 

@@ -16,7 +16,7 @@ class IntegratorPlant : public Plant {
   int follower_count() const override { return static_cast<int>(position_.size()); }
   void read_positions(std::span<Vec2> out) const override;
   void set_velocities(std::span<const Vec2> velocity) override;
-  void step(double dt, long step, double time_after) override;
+  void step(double dt, long step, double time) override;
   std::span<const ContactEvent> contacts() const override { return {}; }
 
  private:

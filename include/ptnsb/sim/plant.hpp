@@ -19,8 +19,9 @@ class Plant {
   /// Sets every follower's velocity, held over the next step (zero-order hold).
   virtual void set_velocities(std::span<const Vec2> velocity) = 0;
   /// Advances by `dt`. Contacts that begin during it are stamped with `step` (the index of the
-  /// step being taken) and `time_after` (its end).
-  virtual void step(double dt, long step, double time_after) = 0;
+  /// step being taken) and `time` (its start, t0 + step dt: the instant of the positions in which
+  /// the contact was found, as trajectory.csv's row of that step shows them).
+  virtual void step(double dt, long step, double time) = 0;
   /// Every contact begun so far, oldest first (empty for a plant without collisions).
   virtual std::span<const ContactEvent> contacts() const = 0;
   /// The largest move per step the plant integrates faithfully; kInfinity if there is no limit.
