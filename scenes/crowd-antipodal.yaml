@@ -10,6 +10,7 @@
 # Crowds need longer than t0 + 3T = 3 s, hence 10 s at dt = 1e-2.
 # N and the seed: --set generate.followers.count=N, --set generate.seed=K.
 name: crowd-antipodal
+description: "RVO2's Circle benchmark: 16 followers on a circle swap to their antipodes through the centre"
 time: {t0: 0, dt: 1.0e-2, duration: 10}
 parameters:
   T: 1

@@ -11,6 +11,7 @@
 # N and the seed: --set generate.followers.count=N, --set generate.seed=K (the layout has no
 # randomness, so the seed changes nothing here).
 name: crowd-crossing
+description: "two squads of 16 followers crossing at right angles"
 time: {t0: 0, dt: 1.0e-2, duration: 10}
 parameters:
   T: 1

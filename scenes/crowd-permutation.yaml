@@ -10,6 +10,7 @@
 # N and the seed: --set generate.followers.count=N (the grid keeps ceil(sqrt(N)) columns),
 # --set generate.seed=K (another shuffle).
 name: crowd-permutation
+description: "100 followers on a 10 x 10 grid reorder themselves into a shuffled grid"
 time: {t0: 0, dt: 1.0e-2, duration: 10}
 parameters:
   T: 1

@@ -3,6 +3,7 @@
 # else is as printed; h = 2 and the chain graph L -> 1 -> 2 -> 3 -> 4 are our choices (docs/paper-reading.md).
 # This is the default scene of `ptnsb run`.
 name: paper-corrected
+description: "Sec. IV of the paper with gamma = 6 (the default scene)"
 time: {t0: 0, dt: 1.0e-3, duration: 6}
 parameters:
   T: 1

@@ -6,6 +6,7 @@
 # within 0.05 of touching. The followers list no `start`: a listed start would be an error.
 # One run per seed: --set generate.seed=K changes the starts (seed 1 is this file's).
 name: paper-random-starts
+description: "paper-corrected with random starts in [-1, 1]^2, for Monte-Carlo runs"
 time: {t0: 0, dt: 1.0e-3, duration: 6}
 parameters:
   T: 1

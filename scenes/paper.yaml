@@ -4,6 +4,7 @@
 # gamma = 3 is below sup |u_L,k| = 5, so the observer's assumption fails: `ptnsb check` flags it and
 # the observer error does not vanish. scenes/paper-corrected.yaml has gamma = 6.
 name: paper
+description: "Sec. IV of the paper exactly as printed (gamma = 3)"
 time: {t0: 0, dt: 1.0e-3, duration: 6}
 parameters:
   T: 1

@@ -9,6 +9,7 @@
 # computes it only for N <= 2000, and the bound grows with N for a 4-ary tree (831 at N = 2000),
 # so for 10k and 100k alpha is below it: the observer's exact (exponential) step is stable for any alpha.
 name: swarm-10k
+description: "10000 followers in a grid formation around a leader driving a slow circle"
 time: {t0: 0, dt: 5.0e-3, duration: 4}
 parameters:
   T: 1

@@ -15,6 +15,7 @@
 #include <unordered_map>
 
 #include "procedural_reader.hpp"
+#include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/model/parameter_table.hpp"
 
@@ -578,7 +579,10 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
   }
 }
 
-Model load_scene_file(const std::filesystem::path& path, std::span<const Override> overrides) {
+namespace {
+
+// The text of a scene file, checked for size before it is read; without a UTF-8 byte-order mark.
+std::string read_scene_file(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw SceneError(path.string(), 0, 0, "", "is a directory; expected a scene file (.yaml)");
@@ -600,23 +604,79 @@ Model load_scene_file(const std::filesystem::path& path, std::span<const Overrid
   std::string content = text.str();
   // A UTF-8 byte-order mark, as some editors write: YAML allows it, and positions stay right.
   if (content.starts_with("\xEF\xBB\xBF")) content.erase(0, 3);
-  return load_scene_text(content, path.string(), overrides);
+  return content;
 }
 
-Model load_scene(const std::string& name_or_path, std::span<const Override> overrides) {
+// Resolves SCENE as load_scene does: an existing file, else a built-in name. Sets the text and
+// the source that names it in errors.
+void resolve_scene(const std::string& name_or_path, std::string& text, std::string& source) {
   std::error_code ec;
-  if (std::filesystem::exists(name_or_path, ec)) return load_scene_file(name_or_path, overrides);
+  if (std::filesystem::exists(name_or_path, ec)) {
+    text = read_scene_file(name_or_path);
+    source = name_or_path;
+    return;
+  }
   std::string name = name_or_path;
   if (name.size() > 5 && name.ends_with(".yaml")) name.resize(name.size() - 5);
   std::string known;
   for (const EmbeddedScene& scene : embedded_scenes()) {
     if (scene.name == name) {
-      return load_scene_text(scene.yaml, "<built-in " + name + ">", overrides);
+      text = std::string(scene.yaml);
+      source = "<built-in " + name + ">";
+      return;
     }
     known += (known.empty() ? "" : ", ") + std::string(scene.name);
   }
   throw SceneError(name_or_path, 0, 0, "",
                    "no such scene file, and not a built-in scene (built-in: " + known + ")");
+}
+
+}  // namespace
+
+Model load_scene_file(const std::filesystem::path& path, std::span<const Override> overrides) {
+  return load_scene_text(read_scene_file(path), path.string(), overrides);
+}
+
+std::string effective_scene_yaml(const std::string& name_or_path,
+                                 std::span<const Override> overrides, std::string_view header) {
+  std::string text, source;
+  resolve_scene(name_or_path, text, source);
+  // Compiling first gives every error the loader's message and position; the tree is then the
+  // one that compiled.
+  const Model model = load_scene_text(text, source, overrides);
+  YAML::Node root = YAML::Load(text);
+  for (const Override& o : overrides) apply_override(root, o);
+  if (!root["name"].IsDefined()) root["name"] = model.name;
+  YAML::Emitter out;
+  out << root;
+  std::string yaml;
+  std::size_t at = 0;
+  while (at < header.size()) {
+    const std::size_t end = std::min(header.find('\n', at), header.size());
+    yaml += "# " + std::string(header.substr(at, end - at)) + "\n";
+    at = end + 1;
+  }
+  return yaml + out.c_str() + "\n";
+}
+
+void write_effective_scene(const std::filesystem::path& path, const std::string& name_or_path,
+                           std::span<const Override> overrides, std::string_view header) {
+  write_file_atomically(path, effective_scene_yaml(name_or_path, overrides, header));
+}
+
+std::string scene_description(std::string_view yaml) {
+  try {
+    const YAML::Node root = YAML::Load(std::string(yaml));
+    if (root.IsMap() && root["description"].IsScalar()) return root["description"].Scalar();
+  } catch (const YAML::Exception&) {
+  }
+  return {};
+}
+
+Model load_scene(const std::string& name_or_path, std::span<const Override> overrides) {
+  std::string text, source;
+  resolve_scene(name_or_path, text, source);
+  return load_scene_text(text, source, overrides);
 }
 
 }  // namespace ptnsb

@@ -62,4 +62,21 @@ inline constexpr std::string_view kDefaultScene = "paper-corrected";
 /// ".yaml"). Throws SceneError listing the built-in names when neither matches.
 Model load_scene(const std::string& name_or_path, std::span<const Override> overrides = {});
 
+/// The scene `name_or_path` names (as load_scene resolves it) with `overrides` applied, as YAML
+/// text that load_scene_text compiles to the same Model: the file's tree after the --set
+/// overrides, re-emitted (comments dropped; `header` is put first, each line as a `# ` comment).
+/// A scene without `name` gets the name it had (its source), so a rerun keeps it. Throws
+/// SceneError as load_scene does.
+std::string effective_scene_yaml(const std::string& name_or_path,
+                                 std::span<const Override> overrides, std::string_view header = {});
+
+/// Writes effective_scene_yaml(...) to `path` atomically (base/atomic_file.hpp): the scene.yaml of
+/// a run folder, from which `ptnsb run DIR/scene.yaml` reproduces the run. Throws SceneError or
+/// std::runtime_error (I/O).
+void write_effective_scene(const std::filesystem::path& path, const std::string& name_or_path,
+                           std::span<const Override> overrides, std::string_view header = {});
+
+/// The `description` of a scene's YAML text, "" when it has none (or the text is not a mapping).
+std::string scene_description(std::string_view yaml);
+
 }  // namespace ptnsb
