@@ -43,13 +43,13 @@ TEST(Check, Lemma1OfTheChainIsReportedInJson) {
   const nlohmann::json j = check_report_json(m, check_scene(m));
   // Chain L -> 1 -> 2 -> 3 -> 4: H^T is upper bidiagonal with 1 on the diagonal, -1 above, so
   // (H^T)^-1 1 = (4, 3, 2, 1).
-  EXPECT_EQ(j["lemma1"]["P_diagonal"], nlohmann::json({4.0, 3.0, 2.0, 1.0}));
-  EXPECT_EQ(j["lemma1"]["Q_eigenvalues"].size(), 4u);
-  EXPECT_GT(j["lemma1"]["lambda_min_Q"].get<double>(), 0);
+  EXPECT_EQ(j["lemma1"]["p_diagonal"], nlohmann::json({4.0, 3.0, 2.0, 1.0}));
+  EXPECT_EQ(j["lemma1"]["q_eigenvalues"].size(), 4u);
+  EXPECT_GT(j["lemma1"]["lambda_min_q"].get<double>(), 0);
   EXPECT_NEAR(j["lemma1"]["alpha_bound_paper"].get<double>(),
-              4 / j["lemma1"]["lambda_max_Q"].get<double>(), 1e-12);
+              4 / j["lemma1"]["lambda_max_q"].get<double>(), 1e-12);
   EXPECT_NEAR(j["lemma1"]["alpha_bound_usual"].get<double>(),
-              4 / j["lemma1"]["lambda_min_Q"].get<double>(), 1e-12);
+              4 / j["lemma1"]["lambda_min_q"].get<double>(), 1e-12);
   EXPECT_EQ(j["leader_input"]["sup_abs_x"], 5.0);
   EXPECT_EQ(j["leader_input"]["gamma"], 6.0);
   EXPECT_EQ(j["disturbance"]["sup_norm"], 1.0);

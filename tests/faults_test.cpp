@@ -215,7 +215,7 @@ TEST(Faults, WarningsAreRunAndRecordedInTheSummary) {
   ASSERT_EQ(summary["assumption_violations"].size(), 1u);
   EXPECT_EQ(summary["check"]["verdict"], "warnings");
   EXPECT_EQ(summary["check"]["leader_input"]["sup_abs_y"], 5.0);  // 5 cos(pi t / 3) at t = 0
-  EXPECT_EQ(summary["check"]["lemma1"]["P_diagonal"].size(), 4u);
+  EXPECT_EQ(summary["check"]["lemma1"]["p_diagonal"].size(), 4u);
   fs::remove_all(dir);
 }
 

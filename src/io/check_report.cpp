@@ -78,12 +78,12 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
   const Lemma1& l = r.lemma1;
   json lemma1 = {{"computed", l.computed}, {"why_not", l.why_not}, {"alpha", p.alpha}};
   if (l.computed) {
-    lemma1["P_diagonal"] = numbers(l.p);
-    lemma1["lambda_max_P"] = number(l.lambda_max_P);
-    lemma1["Q_eigenvalues"] = numbers(l.q_eigenvalues);
-    lemma1["lambda_min_Q"] = number(l.lambda_min_Q);
-    lemma1["lambda_max_Q"] = number(l.lambda_max_Q);
-    lemma1["Q_positive_definite"] = l.Q_positive_definite;
+    lemma1["p_diagonal"] = numbers(l.p);
+    lemma1["lambda_max_p"] = number(l.lambda_max_P);
+    lemma1["q_eigenvalues"] = numbers(l.q_eigenvalues);
+    lemma1["lambda_min_q"] = number(l.lambda_min_Q);
+    lemma1["lambda_max_q"] = number(l.lambda_max_Q);
+    lemma1["q_positive_definite"] = l.Q_positive_definite;
     lemma1["alpha_bound_paper"] = number(l.alpha_bound_paper);
     lemma1["alpha_bound_usual"] = number(l.alpha_bound_usual);
   }
@@ -116,8 +116,8 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
         {"sup_norm", number(b.leader_speed)}}},
       {"disturbance", {{"k_w", p.k_w}, {"sup_norm", number(b.disturbance)}}},
       {"parameters", parameters_json(p)},
-      {"radii",
-       {{"R", p.R},
+      {"avoidance_zone",
+       {{"radius", p.R},
         {"max_rij", number(r.max_rij)},
         {"min_offset_distance", number(r.min_offset_distance)},
         {"min_offset_pair",

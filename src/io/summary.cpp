@@ -1,6 +1,8 @@
 #include "ptnsb/io/summary.hpp"
 
 #include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/scene_label.hpp"
+#include "ptnsb/base/version.hpp"
 #include "ptnsb/io/check_report.hpp"
 #include "ptnsb/io/peak_memory.hpp"
 
@@ -14,7 +16,7 @@ nlohmann::json optional_number(const std::optional<double>& value) {
 }  // namespace
 
 nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const RunEnd& end,
-                            const std::vector<Finding>& findings) {
+                            const std::vector<Finding>& findings, const RunProvenance& provenance) {
   using nlohmann::json;
   json violations = json::array();
   for (const Finding& f : findings) {
@@ -32,9 +34,15 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
     deadlocks.push_back({{"follower", d.follower}, {"t", d.time}});
   }
   json summary = {
+      {"schema_version", kSummarySchemaVersion},
+      {"ptnsb_version", version()},
+      {"git_commit", git_commit()},
+      {"command_line", provenance.command_line},
+      {"overrides", provenance.overrides},
       {"status", to_string(end.status)},
       {"reason", end.reason},
       {"scene", model.name},
+      {"scene_label", scene_label(model.name, provenance.overrides)},
       {"source", model.source},
       {"followers", model.follower_count()},
       {"contacts", metrics.contacts},
@@ -54,8 +62,8 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
        metrics.formation_error_at_prescribed_time
            ? json(metrics.max_formation_error_after_prescribed_time)
            : json(nullptr)},
-      {"observer_error_at_T", optional_number(metrics.observer_error_at_T)},
-      {"max_observer_error_after_T",
+      {"observer_error_at_prescribed_time", optional_number(metrics.observer_error_at_T)},
+      {"max_observer_error_after_prescribed_time",
        metrics.observer_error_at_T ? json(metrics.max_observer_error_after_T) : json(nullptr)},
       {"formation_error_final", metrics.max_formation_error_final},
       {"max_input_norm", metrics.max_input_norm},
@@ -77,7 +85,6 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
        {{"observer", p.prescribed_time(1)},
         {"avoidance", p.prescribed_time(2)},
         {"formation", p.prescribed_time(3)}}},
-      {"sign_mode", to_string(p.sign_mode)},
       {"parameters", parameters_json(p)},
       {"wall_seconds", end.wall_seconds},
       {"assumption_violations", violations},
@@ -90,6 +97,12 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
     summary["radii"] = radii;
   }
   return summary;
+}
+
+nlohmann::json summary_check_json(const Model& model, const CheckReport& report) {
+  nlohmann::json check = check_report_json(model, report);
+  for (const char* key : {"scene", "source", "findings", "parameters"}) check.erase(key);
+  return check;
 }
 
 void write_summary(const std::filesystem::path& path, const nlohmann::json& summary) {

@@ -2,6 +2,7 @@
 /// summary.json: the run's verdict in numbers, with field names scripts rely on (docs/outputs.md).
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "ptnsb/checks/assumptions.hpp"
@@ -12,10 +13,26 @@ namespace ptnsb {
 /// Scenes up to this size list every follower's radius in the summary ("radii").
 inline constexpr int kMaxFollowersWithRadii = 1000;
 
+/// summary.json's `schema_version`. Bumped when a field is renamed or removed, or its meaning or
+/// type changes, so that a script can refuse a summary it does not understand; adding a field
+/// does not bump it (readers ignore fields they do not know).
+inline constexpr int kSummarySchemaVersion = 1;
+
+/// How the run was asked for, for summary.json (empty for a run made through the library alone).
+struct RunProvenance {
+  std::vector<std::string> overrides;  ///< --set/--dt/--duration as given ("gamma=6", "dt=5e-4")
+  std::string command_line;            ///< argv, shell-quoted
+};
+
 /// The summary as JSON. Fields that a run did not reach (e.g. the error at t0 + 3T of a run
-/// stopped earlier) are null.
+/// stopped earlier) are null. Keys are snake_case, each said once (docs/outputs.md).
 nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const RunEnd& end,
-                            const std::vector<Finding>& findings);
+                            const std::vector<Finding>& findings,
+                            const RunProvenance& provenance = {});
+
+/// The check report (check_report_json) as summary.json's `check`: without the keys the summary
+/// already has at its top level (scene, source, findings, parameters), so nothing is said twice.
+nlohmann::json summary_check_json(const Model& model, const CheckReport& report);
 
 /// Writes `summary` to `path` atomically (pretty-printed).
 void write_summary(const std::filesystem::path& path, const nlohmann::json& summary);
