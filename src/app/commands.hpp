@@ -4,10 +4,13 @@
 /// Exit status: 0 success; 1 the run failed (non-finite value, I/O error); 2 bad input (scene,
 /// options, output directory), nothing written; 130/143 interrupted by SIGINT/SIGTERM (outputs
 /// closed and valid).
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "progress.hpp"
 #include "ptnsb/model/model.hpp"
+#include "ptnsb/scene/scene.hpp"
 
 namespace ptnsb::app {
 
@@ -16,7 +19,17 @@ struct SceneOptions {
   std::string scene;
   std::vector<std::string> sets;
   double dt = 0, duration = 0;
+  /// The overrides in the order the command line gave them, as --set arguments ("gamma=6",
+  /// "dt=5e-4" for --dt 5e-4); set by main.cpp. When empty: `sets`, then dt, then duration.
+  std::vector<std::string> in_order;
 };
+
+/// The overrides of `o` as --set arguments, in the order they are applied (SceneOptions::in_order).
+std::vector<std::string> override_texts(const SceneOptions& o);
+/// The same, parsed. Throws SceneError on a --set without '='.
+std::vector<Override> overrides(const SceneOptions& o);
+/// The scene argument load() resolves: `o.scene`, or the built-in default when empty.
+std::string scene_argument(const SceneOptions& o);
 
 /// Loads the scene named by `o` (the built-in default when empty) with its overrides applied.
 /// Throws SceneError.
@@ -40,7 +53,10 @@ struct RunCommand {
   bool frames = false;                 ///< DIR/frames/frame_000000.png, ...
   double fps = 30;                     ///< frames per simulated second
   int width = 1280, height = 720;
-  std::string camera = "fit";  ///< fit or follow
+  std::string camera = "fit";                       ///< fit or follow
+  ProgressMode progress = ProgressMode::automatic;  ///< progress.hpp
+  bool quiet = false;        ///< stderr: errors and warnings only (console.hpp)
+  std::string command_line;  ///< argv, shell-quoted, for summary.json
 };
 /// `ptnsb run`: checks the scene, runs it and writes its outputs.
 int run(const RunCommand& command);
@@ -49,13 +65,21 @@ struct CheckCommand {
   SceneOptions scene;
   bool json = false;
 };
-/// `ptnsb check`: prints the check of a scene against the paper's assumptions.
+/// `ptnsb check`: prints the check of a scene against the paper's assumptions. With --json a scene
+/// that cannot be read prints scene_error_json on stdout and exits 2.
 int check(const CheckCommand& command);
+
+/// {"error": {"message" (what()), "reason", "file", "line", "column", "path"}}; line and column
+/// are null when unknown.
+nlohmann::json scene_error_json(const SceneError& error);
 
 /// `ptnsb figures DIR`: the paper's Figures 2-5 from a run directory's trajectory.csv.
 int figures(const std::string& run_dir);
 
 /// `ptnsb scene NAME`: prints a built-in scene's YAML.
 int print_scene(const std::string& name);
+
+/// `ptnsb scene --list`: one line per built-in scene, its name and its `description`.
+int list_scenes();
 
 }  // namespace ptnsb::app

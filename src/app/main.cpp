@@ -9,8 +9,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "ptnsb/base/version.hpp"
 #include "ptnsb/controller/thread_pool.hpp"
@@ -48,14 +50,21 @@ const CLI::Validator kThreadCount(
     "0.." + std::to_string(ptnsb::ThreadPool::hardware_threads()));
 
 void add_scene_options(CLI::App* command, ptnsb::app::SceneOptions& o, bool scene_optional) {
+  std::string names;
+  for (const ptnsb::EmbeddedScene& s : ptnsb::embedded_scenes()) {
+    names += (names.empty() ? "" : ", ") + std::string(s.name);
+  }
   auto* scene = command->add_option(
       "scene", o.scene,
-      "scene file, or a built-in scene name (paper, paper-corrected)" +
+      "scene file, or a built-in scene name (" + names + "; `ptnsb scene --list`)" +
           std::string(scene_optional ? "; default: the built-in paper-corrected" : ""));
   if (!scene_optional) scene->required();
   command
-      ->add_option("--set", o.sets, "override a scene value, e.g. --set gamma=6 --set time.dt=5e-4")
-      ->type_name("KEY=VALUE");
+      ->add_option("--set", o.sets,
+                   "override a scene value, e.g. --set gamma=6 --set time.dt=5e-4 (one per --set; "
+                   "applied in the order given, with --dt and --duration)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
   command->add_option("--dt", o.dt, "sampling period (same as --set time.dt=...)")
       ->check(kPositive);
   command
@@ -113,11 +122,31 @@ int main(int argc, char** argv) {
                     "written");
   run_app->add_flag("--strict", run_command.strict,
                     "refuse to run a scene that violates the paper's assumptions");
+  run_app
+      ->add_option("--progress", run_command.progress,
+                   "auto (default): on a terminal one line updated in place, otherwise (a pipe, a "
+                   "log, nohup) a plain line about every 10 s; always: the in-place line even "
+                   "when stderr is not a terminal; never")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, ptnsb::ProgressMode>{{"auto", ptnsb::ProgressMode::automatic},
+                                                     {"always", ptnsb::ProgressMode::always},
+                                                     {"never", ptnsb::ProgressMode::never}}));
+  run_app->add_flag("--quiet,-q", run_command.quiet,
+                    "print only warnings and errors on stderr: no banner, notes, result lines or "
+                    "progress (unless --progress always); summary.json has the results");
+
+  run_app->footer(
+      "Outputs (docs/outputs.md): DIR/scene.yaml (the scene after --set/--dt/--duration: `ptnsb "
+      "run DIR/scene.yaml` runs it again), trajectory.csv, contacts.csv, summary.json, and "
+      "video.mp4, frames/, figures/ when asked for or by default.");
 
   ptnsb::app::CheckCommand check_command;
   auto* check_app = app.add_subcommand("check", "check a scene against the paper's assumptions");
   add_scene_options(check_app, check_command.scene, false);
-  check_app->add_flag("--json", check_command.json, "print the findings as JSON");
+  check_app->add_flag("--json", check_command.json,
+                      "print the findings as JSON on stdout; a scene that cannot be read prints "
+                      "{\"error\": {\"message\", \"file\", \"line\", \"column\", \"path\"}} and "
+                      "exits 2");
 
   std::string figures_dir;
   auto* figures_app =
@@ -125,8 +154,12 @@ int main(int argc, char** argv) {
   figures_app->add_option("dir", figures_dir, "the --out directory of a run")->required();
 
   std::string scene_name;
-  auto* scene_app = app.add_subcommand("scene", "print a built-in scene's YAML");
-  scene_app->add_option("name", scene_name, "built-in scene name")->required();
+  bool list_scenes = false;
+  auto* scene_app =
+      app.add_subcommand("scene", "print a built-in scene's YAML, or list them (--list)");
+  auto* name_option = scene_app->add_option("name", scene_name, "built-in scene name");
+  scene_app->add_flag("--list,-l", list_scenes, "list the built-in scenes, one line each")
+      ->excludes(name_option);
 
   try {
     app.parse(argc, argv);
@@ -134,6 +167,10 @@ int main(int argc, char** argv) {
     // --help and --version exit 0; every other command-line error is bad input: exit 2.
     return app.exit(e) == 0 ? 0 : 2;
   }
+  const auto* const* args = argv;
+  run_command.command_line = ptnsb::app::shell_command_line(argc, args);
+  run_command.scene.in_order = ptnsb::app::overrides_in_order(*run_app);
+  check_command.scene.in_order = ptnsb::app::overrides_in_order(*check_app);
   try {
     if (*run_app) {
       using ptnsb::app::Output;
@@ -143,7 +180,14 @@ int main(int argc, char** argv) {
     }
     if (*figures_app) return ptnsb::app::figures(figures_dir);
     if (*check_app) return ptnsb::app::check(check_command);
-    if (*scene_app) return ptnsb::app::print_scene(scene_name);
+    if (*scene_app) {
+      if (list_scenes) return ptnsb::app::list_scenes();
+      if (scene_name.empty()) {
+        std::fprintf(stderr, "ptnsb: scene: expected a built-in scene name, or --list\n");
+        return 2;
+      }
+      return ptnsb::app::print_scene(scene_name);
+    }
   } catch (const ptnsb::SceneError& e) {
     std::fprintf(stderr, "ptnsb: %s\n", e.what());
     return 2;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "ptnsb/io/summary.hpp"
+#include "run_folder.hpp"
 
 #if PTNSB_HAVE_RENDER
 #include <nlohmann/json.hpp>
@@ -140,6 +141,7 @@ std::unique_ptr<Monitor> make_frame_recorder(const RunCommand& c, const Model& m
   o.margin_pixels = margin_for(c);
   o.camera = c.camera == "follow" ? render::CameraMode::follow : render::CameraMode::fit;
   o.leader_path = sample_leader_path(model);
+  o.title = run_label(c.scene, model);  // the overlay names the overrides, as the banner does
   return std::make_unique<render::FrameRecorder>(model, std::move(o));
 }
 

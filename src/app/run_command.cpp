@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "console.hpp"
 #include "output_estimate.hpp"
 #include "progress.hpp"
 #include "ptnsb/checks/assumptions.hpp"
@@ -20,6 +21,7 @@
 #include "ptnsb/plant/box2d_simulation.hpp"
 #include "ptnsb/scene/scene.hpp"
 #include "render_outputs.hpp"
+#include "run_folder.hpp"
 
 namespace fs = std::filesystem;
 
@@ -39,6 +41,7 @@ extern "C" void on_signal(int signal_number) {
 
 void print_findings(const std::vector<Finding>& findings) {
   for (const Finding& f : findings) {
+    if (f.severity == Severity::note && quiet()) continue;
     std::fprintf(stderr, "ptnsb: %s: %s\n", std::string(to_string(f.severity)).c_str(),
                  f.message.c_str());
   }
@@ -70,10 +73,10 @@ long trajectory_every(const Model& model, long requested, bool none) {
       static_cast<double>(model.follower_count() + 1) * static_cast<double>(model.step_count() + 1);
   const auto every = static_cast<long>(std::ceil(rows / kAutoTrajectoryRows));
   if (every > 1) {
-    std::fprintf(stderr,
-                 "ptnsb: %d followers x %ld samples: trajectory.csv records one step in %ld "
-                 "(choose with --every K, or --no-trajectory)\n",
-                 model.follower_count(), model.step_count() + 1, every);
+    info(
+        "ptnsb: %d followers x %ld samples: trajectory.csv records one step in %ld "
+        "(choose with --every K, or --no-trajectory)\n",
+        model.follower_count(), model.step_count() + 1, every);
   }
   return std::max(1L, every);
 }
@@ -148,11 +151,12 @@ bool fits(const RunCommand& c, const Model& model, const RenderPlan& plan, long 
 }  // namespace
 
 int run(const RunCommand& c) {
+  quiet_flag() = c.quiet;
   if (c.scene.scene.empty()) {
-    std::fprintf(stderr,
-                 "ptnsb: no scene given: running the built-in '%s' (Sec. IV of the paper with "
-                 "gamma = 6); `ptnsb scene %s` prints it\n",
-                 std::string(kDefaultScene).c_str(), std::string(kDefaultScene).c_str());
+    info(
+        "ptnsb: no scene given: running the built-in '%s' (Sec. IV of the paper with "
+        "gamma = 6); `ptnsb scene %s` prints it\n",
+        std::string(kDefaultScene).c_str(), std::string(kDefaultScene).c_str());
   }
   const Model model = load(c.scene);
   // Signals are caught from here on: one that arrives during the check stops before anything
@@ -185,8 +189,7 @@ int run(const RunCommand& c) {
     std::fprintf(stderr, "ptnsb: %s; nothing was run\n", e.what());
     return 2;
   }
-  for (const std::string& note : plan.notes)
-    std::fprintf(stderr, "ptnsb: note: %s\n", note.c_str());
+  for (const std::string& note : plan.notes) info("ptnsb: note: %s\n", note.c_str());
 
   const fs::path out = c.out.empty() ? fs::path("runs") / model.name : fs::path(c.out);
   std::error_code ec;
@@ -209,11 +212,17 @@ int run(const RunCommand& c) {
     return 2;
   }
 
+  if (const std::string error = write_scene_yaml(c, out); !error.empty()) {
+    std::fprintf(stderr, "ptnsb: %s\n", error.c_str());
+    return 1;
+  }
+
   MetricsMonitor metrics;
   std::optional<TrajectoryRecorder> trajectory;
   if (every > 0) trajectory.emplace(out / "trajectory.csv", every);
   ContactsRecorder contacts(out / "contacts.csv");
-  ProgressMonitor progress;
+  ProgressMonitor progress(c.quiet && c.progress == ProgressMode::automatic ? ProgressMode::never
+                                                                            : c.progress);
   std::vector<Monitor*> monitors{&metrics, &contacts, &progress};
   if (trajectory) monitors.push_back(&*trajectory);
   std::unique_ptr<Monitor> frames;
@@ -225,9 +234,9 @@ int run(const RunCommand& c) {
   }
   if (frames) monitors.push_back(frames.get());
 
-  std::fprintf(stderr, "ptnsb: running '%s': %d followers, dt = %g, %ld steps -> %s\n",
-               model.name.c_str(), model.follower_count(), model.dt, model.step_count(),
-               out.c_str());
+  info("ptnsb: running '%s': %d followers, dt = %g, %ld steps -> %s\n",
+       run_label(c.scene, model).c_str(), model.follower_count(), model.dt, model.step_count(),
+       out.c_str());
   RunOptions options;
   options.stop_requested = &g_stop;
   options.threads = c.threads;
@@ -239,8 +248,8 @@ int run(const RunCommand& c) {
       end.reason = error;
     }
   }
-  nlohmann::json summary = make_summary(model, metrics.metrics(), end, findings);
-  summary["check"] = check_report_json(model, report);  // the numbers behind the findings
+  nlohmann::json summary = make_summary(model, metrics.metrics(), end, findings, run_provenance(c));
+  summary["check"] = summary_check_json(model, report);  // the numbers behind the findings
   try {
     write_summary(out / "summary.json", summary);
   } catch (const std::exception& e) {
@@ -249,24 +258,22 @@ int run(const RunCommand& c) {
   }
 
   const RunMetrics& m = metrics.metrics();
-  std::fprintf(stderr, "ptnsb: %s after %ld steps in %.2f s%s%s\n",
-               summary["status"].get<std::string>().c_str(), end.steps, end.wall_seconds,
-               end.reason.empty() ? "" : ": ", end.reason.c_str());
-  std::fprintf(stderr,
-               "  contacts %ld, min distance %.4g (clearance %.4g), formation error at t0+3T %s, "
-               "max after %s, max |u| %.4g\n",
-               m.contacts, m.min_distance, m.min_clearance,
-               brief(summary["formation_error_at_prescribed_time"]).c_str(),
-               brief(summary["max_formation_error_after_prescribed_time"]).c_str(),
-               m.max_input_norm);
+  info("ptnsb: %s after %ld steps in %.2f s%s%s\n", summary["status"].get<std::string>().c_str(),
+       end.steps, end.wall_seconds, end.reason.empty() ? "" : ": ", end.reason.c_str());
+  info(
+      "  contacts %ld, min distance %.4g (clearance %.4g), formation error at t0+3T %s, "
+      "max after %s, max |u| %.4g\n",
+      m.contacts, m.min_distance, m.min_clearance,
+      brief(summary["formation_error_at_prescribed_time"]).c_str(),
+      brief(summary["max_formation_error_after_prescribed_time"]).c_str(), m.max_input_norm);
   if (end.clipped_steps > 0) {
     std::fprintf(stderr,
                  "ptnsb: warning: in %ld steps a commanded move exceeded Box2D's 2 m per step "
                  "(largest %.3g m) and was clipped; reduce dt\n",
                  end.clipped_steps, end.max_step_displacement);
   }
-  std::string written =
-      trajectory ? "trajectory.csv, contacts.csv, summary.json" : "contacts.csv, summary.json";
+  std::string written = trajectory ? "scene.yaml, trajectory.csv, contacts.csv, summary.json"
+                                   : "scene.yaml, contacts.csv, summary.json";
   if (plan.video) written += ", video.mp4";
   if (plan.frames) written += ", frames/";
   if (plan.figures && !trajectory->error().empty()) {
@@ -292,7 +299,7 @@ int run(const RunCommand& c) {
       }
     }
   }
-  std::fprintf(stderr, "  outputs in %s: %s\n", out.c_str(), written.c_str());
+  info("  outputs in %s: %s\n", out.c_str(), written.c_str());
   if (c.fail_on_contact && m.contacts > 0 && end.status == RunStatus::completed) {
     std::fprintf(stderr, "ptnsb: --fail-on-contact: Box2D reported %ld contact(s)\n", m.contacts);
     return 1;

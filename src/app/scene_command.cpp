@@ -1,4 +1,6 @@
-// `ptnsb scene NAME`: prints a built-in scene, the starting point for a hand-edited one.
+// `ptnsb scene NAME`: prints a built-in scene, the starting point for a hand-edited one;
+// `ptnsb scene --list` lists them.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -16,6 +18,16 @@ int print_scene(const std::string& name) {
   }
   std::fprintf(stderr, "ptnsb: no built-in scene '%s'\n", name.c_str());
   return 2;
+}
+
+int list_scenes() {
+  std::size_t width = 0;
+  for (const EmbeddedScene& s : embedded_scenes()) width = std::max(width, s.name.size());
+  for (const EmbeddedScene& s : embedded_scenes()) {
+    std::cout << s.name << std::string(width + 2 - s.name.size(), ' ') << scene_description(s.yaml)
+              << "\n";
+  }
+  return 0;
 }
 
 }  // namespace ptnsb::app

@@ -15,13 +15,26 @@ std::string exact(double value) {
 
 }  // namespace
 
+std::vector<std::string> override_texts(const SceneOptions& o) {
+  if (!o.in_order.empty()) return o.in_order;
+  std::vector<std::string> out = o.sets;
+  if (o.dt > 0) out.push_back("time.dt=" + exact(o.dt));
+  if (o.duration > 0) out.push_back("time.duration=" + exact(o.duration));
+  return out;
+}
+
+std::vector<Override> overrides(const SceneOptions& o) {
+  std::vector<Override> out;
+  for (const std::string& s : override_texts(o)) out.push_back(parse_override(s));
+  return out;
+}
+
+std::string scene_argument(const SceneOptions& o) {
+  return o.scene.empty() ? std::string(kDefaultScene) : o.scene;
+}
+
 Model load(const SceneOptions& o) {
-  std::vector<Override> overrides;
-  for (const std::string& s : o.sets) overrides.push_back(parse_override(s));
-  if (o.dt > 0) overrides.push_back({"time.dt", exact(o.dt)});
-  if (o.duration > 0) overrides.push_back({"time.duration", exact(o.duration)});
-  const std::string name = o.scene.empty() ? std::string(kDefaultScene) : o.scene;
-  return load_scene(name, overrides);
+  return load_scene(scene_argument(o), overrides(o));
 }
 
 }  // namespace ptnsb::app

@@ -1,0 +1,539 @@
+// The run folder and its files as a user's script sees them (docs/outputs.md): scene.yaml
+// reproduces the run, summary.json's keys are snake_case, said once and documented, CSV text is
+// quoted per RFC 4180, contacts.csv and trajectory.csv share their vocabulary and their t, and
+// the command line's --progress, --quiet, `scene --list` and `check --json` behave as --help says.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "ptnsb/base/csv_schema.hpp"
+#include "ptnsb/base/number_format.hpp"
+#include "ptnsb/base/scene_label.hpp"
+#include "ptnsb/base/version.hpp"
+#include "ptnsb/model/parameter_table.hpp"
+#include "test_support.hpp"
+
+namespace ptnsb {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A fresh, empty directory for one test.
+fs::path scratch(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("ptnsb_outputs_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+/// Runs the real binary with `args` (no shell), stdout and stderr to files in `dir`; `env` is
+/// added to the environment of the child only.
+Result ptnsb(const fs::path& dir, std::vector<std::string> args,
+             const std::map<std::string, std::string>& env = {}) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (!std::freopen((dir / "stdout.txt").c_str(), "w", stdout) ||
+        !std::freopen((dir / "stderr.txt").c_str(), "w", stderr)) {
+      ::_exit(127);
+    }
+    for (const auto& [key, value] : env) ::setenv(key.c_str(), value.c_str(), 1);
+    static std::string binary = PTNSB_BINARY;
+    std::vector<char*> argv{binary.data()};
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(binary.c_str(), argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, testing::read_file(dir / "stdout.txt"),
+          testing::read_file(dir / "stderr.txt")};
+}
+
+/// One CSV record per RFC 4180 (no embedded newlines in our files): fields split at commas
+/// outside double quotes, quotes removed, doubled quotes made single.
+std::vector<std::string> parse_csv_record(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    const char c = line[k];
+    if (quoted) {
+      if (c == '"' && k + 1 < line.size() && line[k + 1] == '"') {
+        fields.back() += '"';
+        ++k;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+/// The records of a CSV file, header first.
+std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(testing::read_file(path));
+  for (std::string line; std::getline(in, line);) rows.push_back(parse_csv_record(line));
+  return rows;
+}
+
+const std::vector<std::string> kNoMedia = {"--no-video", "--no-figures"};
+
+std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// --- CSV text and numbers ----------------------------------------------------------------------
+
+TEST(CsvField, QuotesOnlyWhatNeedsItAndParsesBack) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"plain", "plain"},
+      {"a,b", "\"a,b\""},
+      {"say \"hi\"", "\"say \"\"hi\"\"\""},
+      {"", ""},
+      {"line\nbreak", "\"line\nbreak\""},
+      {"cr\r", "\"cr\r\""},
+      {" spaced ", " spaced "},
+      {"\"", "\"\"\"\""}};
+  for (const auto& [text, expected] : cases) {
+    std::string out;
+    csv::append_csv_field(out, text);
+    EXPECT_EQ(out, expected) << text;
+  }
+  // Three fields with the awkward ones in the middle: the columns stay where they were.
+  std::string line = "1,";
+  csv::append_csv_field(line, "a,b");
+  line += ',';
+  csv::append_csv_field(line, "x\"y,\"z");
+  line += ",2";
+  EXPECT_EQ(parse_csv_record(line), (std::vector<std::string>{"1", "a,b", "x\"y,\"z", "2"}));
+}
+
+TEST(NumberFormat, FloatsPrintAsTheFloatsShortestDecimal) {
+  auto text = [](double v) {
+    std::string out;
+    append_number_or_float(out, v);
+    return out;
+  };
+  EXPECT_EQ(text(static_cast<double>(0.3F)), "0.3");  // not 0.30000001192092896
+  EXPECT_EQ(text(static_cast<double>(-1.2345678F)), "-1.2345678");
+  EXPECT_EQ(text(0.3), "0.3");                        // a double that is no float
+  EXPECT_EQ(text(0.1 + 0.2), "0.30000000000000004");  // stays exact
+  EXPECT_EQ(text(1e300), "1e+300");                   // beyond float's range
+  EXPECT_EQ(text(0.5), "0.5");
+  EXPECT_EQ(text(std::nan("")), "nan");
+  // The float's decimal reads back to the same float.
+  const float f = 0.29714566F;
+  const std::string s = text(static_cast<double>(f));
+  float back = 0;
+  std::from_chars(s.data(), s.data() + s.size(), back);
+  EXPECT_EQ(back, f);
+}
+
+// --- scene.yaml --------------------------------------------------------------------------------
+
+// Runs `scene` with `overrides`, then the run folder's scene.yaml with none: the same trajectory.
+void expect_scene_yaml_reproduces(const std::string& test, const std::string& scene,
+                                  const std::vector<std::string>& overrides) {
+  const fs::path dir = scratch(test);
+  const Result first =
+      ptnsb(dir, std::vector<std::string>{"run", scene, "--out", (dir / "a").string()} + overrides +
+                     kNoMedia);
+  ASSERT_EQ(first.status, 0) << first.err;
+  ASSERT_TRUE(fs::is_regular_file(dir / "a" / "scene.yaml"));
+  const Result again =
+      ptnsb(dir, std::vector<std::string>{"run", (dir / "a" / "scene.yaml").string(), "--out",
+                                          (dir / "b").string()} +
+                     kNoMedia);
+  ASSERT_EQ(again.status, 0) << again.err;
+  const std::string a = testing::read_file(dir / "a" / "trajectory.csv");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == testing::read_file(dir / "b" / "trajectory.csv"))
+      << "scene.yaml does not reproduce the run of " << scene;
+  // The rerun is the same scene: same name, and scene.yaml written again is the same scene.
+  const auto sa = nlohmann::json::parse(testing::read_file(dir / "a" / "summary.json"));
+  const auto sb = nlohmann::json::parse(testing::read_file(dir / "b" / "summary.json"));
+  EXPECT_EQ(sa["scene"], sb["scene"]);
+  EXPECT_EQ(sa["parameters"], sb["parameters"]);
+  EXPECT_EQ(sa["steps"], sb["steps"]);
+}
+
+TEST(RunFolder, SceneYamlReproducesPaperCorrectedWithSet) {
+  expect_scene_yaml_reproduces("paper", "paper-corrected",
+                               {"--set", "gamma=6.5", "--set", "c=1.4", "--duration", "2"});
+}
+
+TEST(RunFolder, SceneYamlReproducesAProceduralCrowd) {
+  expect_scene_yaml_reproduces(
+      "crowd", testing::scenes_dir() + "/crowd-antipodal.yaml",
+      {"--set", "generate.followers.count=12", "--set", "generate.seed=5", "--duration", "3"});
+}
+
+TEST(RunFolder, SummarySaysWhichCodeAndWhichCommandMadeIt) {
+  const fs::path dir = scratch("provenance");
+  const fs::path out = dir / "with space";
+  const Result r =
+      ptnsb(dir, {"run", "paper-corrected", "--duration", "0.5", "--set", "gamma=6.5", "--dt",
+                  "2e-3", "--out", out.string(), "--no-video", "--no-figures"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto s = nlohmann::json::parse(testing::read_file(out / "summary.json"));
+  EXPECT_EQ(s["schema_version"], 1);
+  EXPECT_EQ(s["ptnsb_version"], std::string(version()));
+  EXPECT_EQ(s["git_commit"], std::string(git_commit()));
+  // In the order given, the values as typed.
+  EXPECT_EQ(s["overrides"], nlohmann::json({"duration=0.5", "gamma=6.5", "dt=2e-3"}));
+  EXPECT_EQ(s["command_line"].get<std::string>(),
+            std::string(PTNSB_BINARY) +
+                " run paper-corrected --duration 0.5 --set gamma=6.5 --dt 2e-3 --out '" +
+                out.string() + "' --no-video --no-figures");
+  // The order given is the order applied: the last dt wins.
+  EXPECT_EQ(s["dt"], 2e-3);
+  // The name stays the scene's; the label names the overrides, in the summary and the banner.
+  EXPECT_EQ(s["scene"], "paper-corrected");
+  EXPECT_EQ(s["scene_label"], "paper-corrected (duration=0.5, gamma=6.5, dt=2e-3)");
+  EXPECT_NE(r.err.find("running 'paper-corrected (duration=0.5, gamma=6.5, dt=2e-3)'"),
+            std::string::npos)
+      << r.err;
+  // scene.yaml: the effective values, and the name unchanged.
+  const std::string yaml = testing::read_file(out / "scene.yaml");
+  EXPECT_NE(yaml.find("name: paper-corrected\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("gamma: 6.5\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("dt: 2e-3"), std::string::npos) << yaml;
+}
+
+TEST(RunFolder, LabelIsTheNameThenTheOverrides) {
+  EXPECT_EQ(scene_label("paper", std::vector<std::string>{}), "paper");
+  EXPECT_EQ(scene_label("paper", std::vector<std::string>{"gamma=6"}), "paper (gamma=6)");
+  EXPECT_EQ(scene_label("paper", std::vector<std::string>{"gamma=6", "dt=5e-4"}),
+            "paper (gamma=6, dt=5e-4)");
+}
+
+// --- contacts.csv and trajectory.csv -----------------------------------------------------------
+
+// Two followers driven into each other, named to break a naive CSV writer.
+constexpr const char* kCollision = R"(name: collision-course
+time: {dt: 1.0e-3, duration: 0.4}
+parameters: {R: 0.5, avoidance: false}
+leader: {start: [0, 0], input: ["0", "0"]}
+followers:
+  - {name: "a,b", start: [-1, 0], offset: [0, 0], radius: 0.1, initial_estimate: [0, 0]}
+  - {name: "say \"hi\"", start: [1, 0], offset: [0.05, 0], radius: 0.12, initial_estimate: [0, 0]}
+graph: {edges: [[L, "a,b"], [L, "say \"hi\""]]}
+)";
+
+TEST(Contacts, NamesAreQuotedAndTIsTheInstantOfTheTouchingPositions) {
+  const fs::path dir = scratch("contacts");
+  std::ofstream(dir / "collision.yaml") << kCollision;
+  const Result r = ptnsb(dir, std::vector<std::string>{"run", (dir / "collision.yaml").string(),
+                                                       "--out", (dir / "run").string()} +
+                                  kNoMedia);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto contacts = read_csv(dir / "run" / "contacts.csv");
+  ASSERT_GE(contacts.size(), 2u);
+  EXPECT_EQ(contacts[0], (std::vector<std::string>{"step", "t", "agent_a", "agent_b", "name_a",
+                                                   "name_b", "x", "y"}));
+  const std::vector<std::string>& c = contacts[1];
+  ASSERT_EQ(c.size(), 8u);
+  EXPECT_EQ(c[2], "1");
+  EXPECT_EQ(c[3], "2");
+  EXPECT_EQ(c[4], "a,b");
+  EXPECT_EQ(c[5], "say \"hi\"");
+
+  // trajectory.csv: the row of agent a at step k is the (k * 3 + 1)-th record (leader first).
+  const auto rows = read_csv(dir / "run" / "trajectory.csv");
+  ASSERT_EQ(rows[0][1], "agent");
+  const long step = std::stol(c[0]);
+  auto row = [&](long k, int agent) {
+    return rows.at(static_cast<std::size_t>(k * 3 + agent + 1));
+  };
+  // The same t, written the same way, as the trajectory's rows of that step.
+  EXPECT_EQ(c[1], row(step, 1)[0]);
+  auto distance = [&](long k) {
+    const auto a = row(k, 1), b = row(k, 2);
+    return std::hypot(std::stod(a[2]) - std::stod(b[2]), std::stod(a[3]) - std::stod(b[3]));
+  };
+  // At that instant the bodies touch (0.1 + 0.12, in float); one step earlier they did not.
+  EXPECT_LE(distance(step), 0.22 + 1e-6);
+  EXPECT_GT(distance(step - 1), 0.22);
+}
+
+TEST(Trajectory, FollowerPositionsAreTheFloatsShortestDecimals) {
+  const fs::path dir = scratch("floats");
+  const Result r = ptnsb(
+      dir, std::vector<std::string>{"run", "--duration", "0.2", "--out", (dir / "run").string()} +
+               kNoMedia);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = read_csv(dir / "run" / "trajectory.csv");
+  ASSERT_GT(rows.size(), 100u);
+  long checked = 0;
+  for (std::size_t k = 6; k < rows.size(); ++k) {  // after step 0 (the scene's own starts)
+    if (rows[k][1] == "0") continue;               // the leader is integrated in double
+    for (int column : {2, 3}) {
+      const std::string& text = rows[k][column];
+      float value = 0;
+      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+      ASSERT_TRUE(error == std::errc() && end == text.data() + text.size()) << text;
+      std::string shortest;
+      append_float(shortest, value);
+      EXPECT_EQ(text, shortest) << "row " << k;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+// --- JSON: snake_case, said once, documented ---------------------------------------------------
+
+// Every key of `j` (recursively) that is not snake_case, with its path. Keys of a `parameters`
+// object are the scene format's parameter names (T, R, ...), checked against the table instead.
+void collect_bad_keys(const nlohmann::json& j, const std::string& path,
+                      std::vector<std::string>& bad) {
+  static const std::regex snake("^[a-z][a-z0-9]*(_[a-z0-9]+)*$");
+  if (j.is_array()) {
+    for (std::size_t k = 0; k < j.size(); ++k) {
+      collect_bad_keys(j[k], path + "[" + std::to_string(k) + "]", bad);
+    }
+    return;
+  }
+  if (!j.is_object()) return;
+  const bool parameters = path.ends_with("parameters");
+  std::set<std::string> names{"t0"};
+  for (const ParameterSpec& spec : parameter_table()) names.insert(std::string(spec.name));
+  for (const auto& [key, value] : j.items()) {
+    const bool ok = parameters ? names.count(key) > 0 : std::regex_match(key, snake);
+    if (!ok) bad.push_back(path + "." + key);
+    collect_bad_keys(value, path + "." + key, bad);
+  }
+}
+
+// Keys repeated inside one object of the JSON text (nlohmann keeps only the last: parse with a
+// callback that sees every key).
+std::vector<std::string> repeated_keys(const std::string& text) {
+  std::vector<std::set<std::string>> open;
+  std::vector<std::string> repeated;
+  const nlohmann::json parsed_text = nlohmann::json::parse(
+      text, [&](int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+        using E = nlohmann::json::parse_event_t;
+        if (event == E::object_start) open.emplace_back();
+        if (event == E::object_end) open.pop_back();
+        if (event == E::key && !open.back().insert(parsed.get<std::string>()).second) {
+          repeated.push_back(parsed.get<std::string>());
+        }
+        return true;
+      });
+  EXPECT_FALSE(parsed_text.is_discarded());
+  return repeated;
+}
+
+// The backticked names in the first column of the table under `## heading` of docs/outputs.md.
+std::set<std::string> documented_keys(const std::string& heading) {
+  const std::string doc = testing::read_file(PTNSB_SOURCE_DIR "/docs/outputs.md");
+  const std::size_t start = doc.find("\n## " + heading + "\n");
+  EXPECT_NE(start, std::string::npos) << heading;
+  if (start == std::string::npos) return {};
+  const std::size_t end = doc.find("\n## ", start + 1);
+  std::istringstream section(doc.substr(start, end - start));
+  std::set<std::string> keys;
+  static const std::regex name("`([a-z0-9_]+)`");
+  for (std::string line; std::getline(section, line);) {
+    if (!line.starts_with("| `")) continue;
+    const std::string first = line.substr(1, line.find('|', 1) - 1);
+    for (std::sregex_iterator it(first.begin(), first.end(), name), stop; it != stop; ++it) {
+      keys.insert((*it)[1]);
+    }
+  }
+  return keys;
+}
+
+std::set<std::string> top_level_keys(const nlohmann::json& j) {
+  std::set<std::string> keys;
+  for (const auto& [key, value] : j.items()) keys.insert(key);
+  return keys;
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& s : items) out += " " + s;
+  return out;
+}
+
+std::vector<std::string> difference(const std::set<std::string>& a,
+                                    const std::set<std::string>& b) {
+  std::vector<std::string> out;
+  for (const std::string& s : a) {
+    if (b.count(s) == 0) out.push_back(s);
+  }
+  return out;
+}
+
+TEST(Schema, SummaryKeysAreSnakeCaseSaidOnceAndDocumented) {
+  const fs::path dir = scratch("schema");
+  const Result r = ptnsb(
+      dir, std::vector<std::string>{"run", "--duration", "0.5", "--out", (dir / "run").string()} +
+               kNoMedia);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = testing::read_file(dir / "run" / "summary.json");
+  const auto summary = nlohmann::json::parse(text);
+  std::vector<std::string> bad;
+  collect_bad_keys(summary, "summary", bad);
+  EXPECT_TRUE(bad.empty()) << "not snake_case:" << joined(bad);
+  EXPECT_TRUE(repeated_keys(text).empty()) << "repeated:" << joined(repeated_keys(text));
+  // Nothing said twice: the embedded check repeats no top-level key of the summary.
+  for (const auto& [key, value] : summary.at("check").items()) {
+    EXPECT_FALSE(summary.contains(key)) << "check." << key << " repeats summary." << key;
+  }
+  // Every written key documented, every documented key written (figures_error only when the
+  // figures failed).
+  const std::set<std::string> documented = documented_keys("`summary.json`");
+  std::set<std::string> written = top_level_keys(summary);
+  written.insert("figures_error");
+  EXPECT_TRUE(difference(written, documented).empty())
+      << "written, not in docs/outputs.md:" << joined(difference(written, documented));
+  EXPECT_TRUE(difference(documented, written).empty())
+      << "in docs/outputs.md, not written:" << joined(difference(documented, written));
+}
+
+TEST(Schema, CheckJsonKeysAreSnakeCaseSaidOnceAndDocumented) {
+  const fs::path dir = scratch("check_schema");
+  const Result r = ptnsb(dir, {"check", "--json", "paper"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  std::vector<std::string> bad;
+  collect_bad_keys(report, "check", bad);
+  EXPECT_TRUE(bad.empty()) << "not snake_case:" << joined(bad);
+  EXPECT_TRUE(repeated_keys(r.out).empty()) << "repeated:" << joined(repeated_keys(r.out));
+  const std::set<std::string> documented = documented_keys("`ptnsb check --json`");
+  const std::set<std::string> written = top_level_keys(report);
+  EXPECT_TRUE(difference(written, documented).empty())
+      << "written, not in docs/outputs.md:" << joined(difference(written, documented));
+  EXPECT_TRUE(difference(documented, written).empty())
+      << "in docs/outputs.md, not written:" << joined(difference(documented, written));
+}
+
+TEST(Schema, TheSchemaTestsCatchABadKey) {
+  std::vector<std::string> bad;
+  collect_bad_keys(nlohmann::json::parse(R"({"a": {"observer_error_at_T": 1},
+      "parameters": {"T": 1, "gamma": 2}, "b": [{"P_diagonal": 0}]})"),
+                   "x", bad);
+  EXPECT_EQ(bad, (std::vector<std::string>{"x.a.observer_error_at_T", "x.b[0].P_diagonal"}));
+  EXPECT_EQ(repeated_keys(R"({"a": 1, "b": {"a": 2, "c": 3, "c": 4}, "a": 5})"),
+            (std::vector<std::string>{"c", "a"}));
+}
+
+// --- the command line --------------------------------------------------------------------------
+
+TEST(Cli, CheckJsonOnABadSceneIsAJsonErrorAndExit2) {
+  const fs::path dir = scratch("check_error");
+  std::ofstream(dir / "bad.yaml") << "name: bad\ntime: {dt: 1.0e-3, duration: 1}\nparameters:\n"
+                                     "  gamma: [1, 2]\n";
+  const Result r = ptnsb(dir, {"check", "--json", (dir / "bad.yaml").string()});
+  EXPECT_EQ(r.status, 2);
+  const auto j = nlohmann::json::parse(r.out);  // stdout is JSON, nothing else
+  ASSERT_TRUE(j.contains("error")) << r.out;
+  const auto& e = j["error"];
+  EXPECT_EQ(e["file"], (dir / "bad.yaml").string());
+  EXPECT_EQ(e["line"], 4);
+  EXPECT_EQ(e["column"], 10);
+  EXPECT_EQ(e["path"], "parameters.gamma");
+  EXPECT_NE(e["message"].get<std::string>().find("expected a number"), std::string::npos);
+  // A --set override has no line: null, not 0.
+  const Result set = ptnsb(dir, {"check", "--json", "paper", "--set", "gamma=abc"});
+  EXPECT_EQ(set.status, 2);
+  const auto s = nlohmann::json::parse(set.out);
+  EXPECT_TRUE(s["error"]["line"].is_null());
+  EXPECT_EQ(s["error"]["file"], "--set gamma=abc");
+}
+
+TEST(Cli, SceneListNamesEveryBuiltInSceneWithItsDescription) {
+  const fs::path dir = scratch("list");
+  const Result r = ptnsb(dir, {"scene", "--list"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  int lines = 0;
+  for (const EmbeddedScene& s : embedded_scenes()) {
+    const std::regex line("(^|\n)" + std::string(s.name) + " +[A-Za-z][^\n]+\n");
+    EXPECT_TRUE(std::regex_search(r.out, line)) << s.name << " in:\n" << r.out;
+    ++lines;
+  }
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), lines);
+  const Result one = ptnsb(dir, {"scene", "paper"});
+  EXPECT_EQ(one.status, 0);
+  EXPECT_NE(one.out.find("name: paper\n"), std::string::npos);
+}
+
+TEST(Cli, ProgressWithoutATerminalIsPlainLines) {
+  const fs::path dir = scratch("progress");
+  const std::vector<std::string> run = {
+      "run",   "--duration",           "3",          "--force",     "--no-trajectory",
+      "--out", (dir / "run").string(), "--no-video", "--no-figures"};
+  // stderr is a file here: auto gives plain lines, at the interval (shortened for the test).
+  const Result lines = ptnsb(dir, run, {{"PTNSB_TEST_PROGRESS_SECONDS", "0.002"}});
+  ASSERT_EQ(lines.status, 0) << lines.err;
+  EXPECT_NE(lines.err.find("ptnsb: progress: "), std::string::npos) << lines.err;
+  EXPECT_EQ(lines.err.find('\r'), std::string::npos);
+  // At the real interval (10 s) a short run prints none.
+  const Result quick = ptnsb(dir, run);
+  EXPECT_EQ(quick.err.find("ptnsb: progress:"), std::string::npos) << quick.err;
+  // never: none; always: the in-place line even into a file.
+  const Result never = ptnsb(dir, run + std::vector<std::string>{"--progress", "never"},
+                             {{"PTNSB_TEST_PROGRESS_SECONDS", "0.002"}});
+  EXPECT_EQ(never.err.find("ptnsb: progress:"), std::string::npos) << never.err;
+  const Result always = ptnsb(dir, run + std::vector<std::string>{"--progress", "always"});
+  EXPECT_NE(always.err.find('\r'), std::string::npos);
+  EXPECT_EQ(ptnsb(dir, run + std::vector<std::string>{"--progress", "sometimes"}).status, 2);
+}
+
+TEST(Cli, QuietLeavesOnlyWarningsAndErrorsOnStderr) {
+  const fs::path dir = scratch("quiet");
+  // paper-corrected has a note (avoidance active from t0) and no warning: nothing at all.
+  const Result clean = ptnsb(dir, std::vector<std::string>{"run", "--quiet", "--duration", "0.5",
+                                                           "--out", (dir / "a").string()} +
+                                      kNoMedia);
+  ASSERT_EQ(clean.status, 0);
+  EXPECT_EQ(clean.err, "");
+  EXPECT_TRUE(fs::is_regular_file(dir / "a" / "summary.json"));
+  // paper (gamma = 3) violates Assumption: its warnings stay, nothing else.
+  const Result warned = ptnsb(dir, std::vector<std::string>{"run", "paper", "-q", "--duration",
+                                                            "0.5", "--out", (dir / "b").string()} +
+                                       kNoMedia);
+  ASSERT_EQ(warned.status, 0);
+  std::istringstream lines(warned.err);
+  int count = 0;
+  for (std::string line; std::getline(lines, line); ++count) {
+    EXPECT_TRUE(line.starts_with("ptnsb: warning: ")) << line;
+  }
+  EXPECT_GT(count, 0);
+  // Errors are still said.
+  const Result refused =
+      ptnsb(dir, {"run", "-q", "--set", "gamma=abc", "--out", (dir / "c").string()});
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("expected a number"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ptnsb
