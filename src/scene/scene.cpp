@@ -641,12 +641,18 @@ std::string effective_scene_yaml(const std::string& name_or_path,
                                  std::span<const Override> overrides, std::string_view header) {
   std::string text, source;
   resolve_scene(name_or_path, text, source);
-  // Compiling first gives every error the loader's message and position; the tree is then the
-  // one that compiled.
-  const Model model = load_scene_text(text, source, overrides);
-  YAML::Node root = YAML::Load(text);
+  // The caller has compiled this scene with these overrides (a run does, before it writes
+  // anything), so the tree parses and the overrides apply; they are not compiled again, which
+  // would generate a large swarm twice. Errors would still be SceneErrors, as the loader's.
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& error) {
+    throw SceneError(source, 0, 0, "", "not valid YAML: " + error.msg);
+  }
+  if (!root.IsMap()) throw SceneError(source, 0, 0, "", "expected a mapping at the top");
   for (const Override& o : overrides) apply_override(root, o);
-  if (!root["name"].IsDefined()) root["name"] = model.name;
+  if (!root["name"].IsDefined()) root["name"] = source;  // the name load_scene_text gives it
   YAML::Emitter out;
   out << root;
   std::string yaml;

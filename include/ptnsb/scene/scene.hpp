@@ -65,8 +65,9 @@ Model load_scene(const std::string& name_or_path, std::span<const Override> over
 /// The scene `name_or_path` names (as load_scene resolves it) with `overrides` applied, as YAML
 /// text that load_scene_text compiles to the same Model: the file's tree after the --set
 /// overrides, re-emitted (comments dropped; `header` is put first, each line as a `# ` comment).
-/// A scene without `name` gets the name it had (its source), so a rerun keeps it. Throws
-/// SceneError as load_scene does.
+/// A scene without `name` gets the name it had (its source), so a rerun keeps it. Meant for a
+/// scene that load_scene compiled with the same overrides (it is not compiled again); throws
+/// SceneError if the scene cannot be found or parsed or an override cannot be applied.
 std::string effective_scene_yaml(const std::string& name_or_path,
                                  std::span<const Override> overrides, std::string_view header = {});
 
