@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/number_format.hpp"
 #include "ptnsb/render/external_program.hpp"
 #include "ptnsb/render/palette.hpp"
 #include "ptnsb/render/render_error.hpp"
@@ -44,10 +45,10 @@ std::string hex(Colour c) {
   return buffer;
 }
 
+// Shortest round-trip decimals, as in every output (base/number_format.hpp): a .dat value reads
+// back to the double the CSV held.
 std::string number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", value);
-  return buffer;
+  return format_number(value);
 }
 
 /// Writes `text` to `path` through path.tmp + rename.
