@@ -234,6 +234,28 @@ TEST(RunFolder, LabelIsTheNameThenTheOverrides) {
             "paper (gamma=6, dt=5e-4)");
 }
 
+#if PTNSB_HAVE_RENDER
+// The video's overlay names the overrides as the banner does. `--set description=...` changes the
+// label and nothing else, so the first frame differs from an unmodified run's only by its title.
+TEST(RunFolder, OverlayTitleIsTheLabel) {
+  const fs::path dir = scratch("overlay");
+  auto frame = [&](const std::string& name, std::vector<std::string> extra) {
+    const Result r =
+        ptnsb(dir, std::vector<std::string>{"run", "--duration", "0.05", "--frames", "--no-video",
+                                            "--no-figures", "--fps", "20", "--width", "320",
+                                            "--height", "180", "--out", (dir / name).string()} +
+                       extra);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return testing::read_file(dir / name / "frames" / "frame_000000.png");
+  };
+  const std::string plain = frame("a", {});
+  ASSERT_GT(plain.size(), 100u);
+  EXPECT_EQ(plain, frame("b", {})) << "frames are not deterministic: this test cannot tell";
+  EXPECT_NE(plain, frame("c", {"--set", "description=changed"}))
+      << "the overlay does not show the override";
+}
+#endif
+
 // --- contacts.csv and trajectory.csv -----------------------------------------------------------
 
 // Two followers driven into each other, named to break a naive CSV writer.
