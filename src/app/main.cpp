@@ -9,7 +9,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <string>
 
 #include "command_line.hpp"
@@ -122,15 +121,14 @@ int main(int argc, char** argv) {
                     "written");
   run_app->add_flag("--strict", run_command.strict,
                     "refuse to run a scene that violates the paper's assumptions");
+  std::string progress = "auto";
   run_app
-      ->add_option("--progress", run_command.progress,
+      ->add_option("--progress", progress,
                    "auto (default): on a terminal one line updated in place, otherwise (a pipe, a "
                    "log, nohup) a plain line about every 10 s; always: the in-place line even "
                    "when stderr is not a terminal; never")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, ptnsb::ProgressMode>{{"auto", ptnsb::ProgressMode::automatic},
-                                                     {"always", ptnsb::ProgressMode::always},
-                                                     {"never", ptnsb::ProgressMode::never}}));
+      ->type_name("auto|always|never")
+      ->check(CLI::IsMember({"auto", "always", "never"}));
   run_app->add_flag("--quiet,-q", run_command.quiet,
                     "print only warnings and errors on stderr: no banner, notes, result lines or "
                     "progress (unless --progress always); summary.json has the results");
@@ -176,6 +174,9 @@ int main(int argc, char** argv) {
       using ptnsb::app::Output;
       run_command.video = video ? Output::on : no_video ? Output::off : Output::automatic;
       run_command.figures = figures ? Output::on : no_figures ? Output::off : Output::automatic;
+      run_command.progress = progress == "always"  ? ptnsb::ProgressMode::always
+                             : progress == "never" ? ptnsb::ProgressMode::never
+                                                   : ptnsb::ProgressMode::automatic;
       return ptnsb::app::run(run_command);
     }
     if (*figures_app) return ptnsb::app::figures(figures_dir);
