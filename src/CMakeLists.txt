@@ -1,6 +1,7 @@
 # Libraries, one per layer (folder), each linking only the layers below it:
 #   base <- geometry <- model <- controller <- sim <- {plant (the only one that sees Box2D), checks}
-#   model <- scene (yaml-cpp); checks <- io; sim <- render (top-level render/); all <- app.
+#   model <- scene (yaml-cpp); checks <- io; {plant, io} <- runner; sim <- render (top-level
+#   render/); all <- app and the Python module (python/).
 # The direction is enforced by tests/layering/check_layers.cmake (the ctest `layering`), which
 # fails on an include of a higher layer or of a third-party library outside its layer.
 
@@ -80,7 +81,12 @@ add_library(ptnsb_io STATIC io/check_report.cpp io/csv_recorder.cpp io/peak_memo
 target_link_libraries(ptnsb_io PUBLIC ptnsb_checks nlohmann_json::nlohmann_json
   PRIVATE ptnsb_warnings)
 
+# A recorded run (the recorders, the Box2D run, summary.json): what `ptnsb run` and the Python
+# module's run() both call, so they write the same run folder.
+add_library(ptnsb_runner STATIC runner/record.cpp)
+target_link_libraries(ptnsb_runner PUBLIC ptnsb_plant ptnsb_io PRIVATE ptnsb_warnings)
+
 # Everything but the renderer and the program: what tests and the plug-in example link.
 add_library(ptnsb_core INTERFACE)
 target_link_libraries(ptnsb_core INTERFACE ptnsb_base ptnsb_geometry ptnsb_model ptnsb_controller
-  ptnsb_safety ptnsb_sim ptnsb_scene ptnsb_checks ptnsb_plant ptnsb_io)
+  ptnsb_safety ptnsb_sim ptnsb_scene ptnsb_checks ptnsb_plant ptnsb_io ptnsb_runner)

@@ -5,7 +5,6 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -13,11 +12,8 @@
 #include "output_estimate.hpp"
 #include "progress.hpp"
 #include "ptnsb/checks/assumptions.hpp"
-#include "ptnsb/checks/run_metrics.hpp"
-#include "ptnsb/io/check_report.hpp"
-#include "ptnsb/io/csv_recorder.hpp"
 #include "ptnsb/io/summary.hpp"
-#include "ptnsb/plant/box2d_simulation.hpp"
+#include "ptnsb/runner/record.hpp"
 #include "ptnsb/scene/scene.hpp"
 #include "render_outputs.hpp"
 
@@ -209,13 +205,15 @@ int run(const RunCommand& c) {
     return 2;
   }
 
-  MetricsMonitor metrics;
-  std::optional<TrajectoryRecorder> trajectory;
-  if (every > 0) trajectory.emplace(out / "trajectory.csv", every);
-  ContactsRecorder contacts(out / "contacts.csv");
+  // The recorders, the run and summary.json are the runner's (ptnsb/runner/record.hpp, shared
+  // with the Python module); the progress line and the video frames are this program's.
+  RecordOptions options;
+  options.out = out;
+  options.every = every;
+  options.threads = c.threads;
+  options.stop_requested = &g_stop;
   ProgressMonitor progress;
-  std::vector<Monitor*> monitors{&metrics, &contacts, &progress};
-  if (trajectory) monitors.push_back(&*trajectory);
+  options.monitors.push_back(&progress);
   std::unique_ptr<Monitor> frames;
   try {
     frames = make_frame_recorder(c, model, out, plan);
@@ -223,32 +221,23 @@ int run(const RunCommand& c) {
     std::fprintf(stderr, "ptnsb: cannot start the video/frame recorder: %s\n", e.what());
     return 1;
   }
-  if (frames) monitors.push_back(frames.get());
+  if (frames) options.monitors.push_back(frames.get());
+  options.monitor_error = [&] { return frame_recorder_error(frames.get()); };
 
   std::fprintf(stderr, "ptnsb: running '%s': %d followers, dt = %g, %ld steps -> %s\n",
                model.name.c_str(), model.follower_count(), model.dt, model.step_count(),
                out.c_str());
-  RunOptions options;
-  options.stop_requested = &g_stop;
-  options.threads = c.threads;
-  RunEnd end = run_simulation(model, monitors, options);
-  for (const std::string& error : {trajectory ? trajectory->error() : std::string(),
-                                   contacts.error(), frame_recorder_error(frames.get())}) {
-    if (!error.empty() && end.status == RunStatus::completed) {
-      end.status = RunStatus::failed;
-      end.reason = error;
-    }
-  }
-  nlohmann::json summary = make_summary(model, metrics.metrics(), end, findings);
-  summary["check"] = check_report_json(model, report);  // the numbers behind the findings
+  RecordedRun recorded;
   try {
-    write_summary(out / "summary.json", summary);
+    recorded = record_run(model, report, options);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ptnsb: %s\n", e.what());
     return 1;
   }
+  RunEnd& end = recorded.end;
+  nlohmann::json& summary = recorded.summary;
 
-  const RunMetrics& m = metrics.metrics();
+  const RunMetrics& m = recorded.metrics;
   std::fprintf(stderr, "ptnsb: %s after %ld steps in %.2f s%s%s\n",
                summary["status"].get<std::string>().c_str(), end.steps, end.wall_seconds,
                end.reason.empty() ? "" : ": ", end.reason.c_str());
@@ -266,10 +255,10 @@ int run(const RunCommand& c) {
                  end.clipped_steps, end.max_step_displacement);
   }
   std::string written =
-      trajectory ? "trajectory.csv, contacts.csv, summary.json" : "contacts.csv, summary.json";
+      every > 0 ? "trajectory.csv, contacts.csv, summary.json" : "contacts.csv, summary.json";
   if (plan.video) written += ", video.mp4";
   if (plan.frames) written += ", frames/";
-  if (plan.figures && !trajectory->error().empty()) {
+  if (plan.figures && !recorded.trajectory_written) {
     std::fprintf(stderr, "ptnsb: no figures: trajectory.csv could not be written\n");
   } else if (plan.figures) {
     // After the summary: the figures read it, and a figure failure loses no other output.

@@ -5,7 +5,8 @@
 #
 #   base <- geometry <- model <- controller <- sim <- plant (Box2D)
 #   model <- scene (yaml-cpp);  sim <- checks <- io (nlohmann_json);  sim <- render (OpenGL)
-#   everything <- app
+#   plant, io <- runner (a recorded run: `ptnsb run` and the Python module)
+#   everything <- app, python (the Python module's bindings, python/src/)
 
 set(allowed_base "base")
 set(allowed_geometry "base;geometry")
@@ -17,8 +18,11 @@ set(allowed_plant "base;geometry;model;controller;safety;sim;plant")
 set(allowed_scene "base;geometry;model;scene")
 set(allowed_checks "base;geometry;model;controller;safety;sim;checks")
 set(allowed_io "base;geometry;model;controller;safety;sim;checks;io")
+set(allowed_runner "base;geometry;model;controller;safety;sim;plant;checks;io;runner")
 set(allowed_render "base;geometry;model;sim;render")
-set(allowed_app "base;geometry;model;controller;safety;sim;plant;scene;checks;io;render;app")
+set(allowed_app
+  "base;geometry;model;controller;safety;sim;plant;scene;checks;io;runner;render;app")
+set(allowed_python "base;geometry;model;controller;safety;sim;plant;scene;checks;io;runner")
 
 # Third-party headers that belong to one layer: box2d to the plant, yaml-cpp to the scene
 # loader, muparser to the model's formulas, OpenGL/OSMesa/stb to the renderer.
@@ -37,7 +41,8 @@ endif()
 
 file(GLOB_RECURSE files RELATIVE ${SOURCE_DIR}
   ${SOURCE_DIR}/include/ptnsb/*.hpp ${SOURCE_DIR}/src/*.cpp ${SOURCE_DIR}/src/*.hpp
-  ${SOURCE_DIR}/render/*.cpp ${SOURCE_DIR}/render/*.hpp)
+  ${SOURCE_DIR}/render/*.cpp ${SOURCE_DIR}/render/*.hpp
+  ${SOURCE_DIR}/python/src/*.cpp ${SOURCE_DIR}/python/src/*.hpp)
 
 set(violations 0)
 set(checked 0)
@@ -48,6 +53,8 @@ foreach(file IN LISTS files)
     set(layer ${CMAKE_MATCH_1})
   elseif(file MATCHES "^render/")
     set(layer render)
+  elseif(file MATCHES "^python/src/")
+    set(layer python)
   else()
     continue()
   endif()

@@ -1,0 +1,51 @@
+#pragma once
+/// A recorded run: the closed loop on Box2D with the recorders of `ptnsb run` (the metrics,
+/// trajectory.csv, contacts.csv) and its summary.json, in one place for the program and the Python
+/// module, so that both write the same run folder byte for byte (docs/outputs.md).
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ptnsb/checks/assumptions.hpp"
+#include "ptnsb/checks/run_metrics.hpp"
+#include "ptnsb/sim/monitor.hpp"
+
+namespace ptnsb {
+
+struct RecordOptions {
+  /// The run folder, which must exist: trajectory.csv, contacts.csv and summary.json are written
+  /// in it. Empty: no file is written (the summary is still made and returned).
+  std::filesystem::path out;
+  /// trajectory.csv records every `every`-th step (and always the last); 0: no trajectory.csv.
+  long every = 1;
+  /// Threads of the controller's loop (RunOptions::threads): results are bit-identical for any.
+  int threads = 1;
+  /// Set to stop after the current step with RunStatus::interrupted (RunOptions).
+  const std::atomic<bool>* stop_requested = nullptr;
+  /// The caller's own monitors (progress, video frames, in-memory arrays), run after the recorders
+  /// on every step.
+  std::vector<Monitor*> monitors;
+  /// Called once after the run, before the summary is made: a non-empty error of the caller's
+  /// monitors fails a run that had completed, as a recorder's error does.
+  std::function<std::string()> monitor_error;
+};
+
+struct RecordedRun {
+  RunEnd end;              ///< status failed if a recorder or monitor_error reported an error
+  RunMetrics metrics;      ///< what MetricsMonitor measured
+  nlohmann::json summary;  ///< as written to summary.json
+  bool trajectory_written = false;  ///< trajectory.csv was recorded without an error
+};
+
+/// Runs `model` on Box2D (run_simulation of ptnsb/plant/box2d_simulation.hpp) with the recorders
+/// of `ptnsb run`, then makes the summary (make_summary, with "check": check_report_json of
+/// `report`) and, when options.out is set, writes it to out/summary.json atomically. `report` is
+/// check_scene(model), already judged by the caller (a scene with errors is not run). Throws
+/// std::runtime_error if a file cannot be created or summary.json cannot be written, ModelError if
+/// `model` is not valid.
+RecordedRun record_run(const Model& model, const CheckReport& report, const RecordOptions& options);
+
+}  // namespace ptnsb

@@ -1,0 +1,48 @@
+#include "ptnsb/runner/record.hpp"
+
+#include <optional>
+
+#include "ptnsb/io/check_report.hpp"
+#include "ptnsb/io/csv_recorder.hpp"
+#include "ptnsb/io/summary.hpp"
+#include "ptnsb/plant/box2d_simulation.hpp"
+
+namespace ptnsb {
+
+RecordedRun record_run(const Model& model, const CheckReport& report,
+                       const RecordOptions& options) {
+  const bool write = !options.out.empty();
+  MetricsMonitor metrics;
+  std::optional<TrajectoryRecorder> trajectory;
+  if (write && options.every > 0) trajectory.emplace(options.out / "trajectory.csv", options.every);
+  std::optional<ContactsRecorder> contacts;
+  if (write) contacts.emplace(options.out / "contacts.csv");
+  std::vector<Monitor*> monitors{&metrics};
+  if (contacts) monitors.push_back(&*contacts);
+  if (trajectory) monitors.push_back(&*trajectory);
+  monitors.insert(monitors.end(), options.monitors.begin(), options.monitors.end());
+
+  RunOptions run_options;
+  run_options.stop_requested = options.stop_requested;
+  run_options.threads = options.threads;
+  RecordedRun recorded;
+  RunEnd& end = recorded.end;
+  end = run_simulation(model, monitors, run_options);
+  for (const std::string& error :
+       {trajectory ? trajectory->error() : std::string(),
+        contacts ? contacts->error() : std::string(),
+        options.monitor_error ? options.monitor_error() : std::string()}) {
+    if (!error.empty() && end.status == RunStatus::completed) {
+      end.status = RunStatus::failed;
+      end.reason = error;
+    }
+  }
+  recorded.trajectory_written = trajectory && trajectory->error().empty();
+  recorded.metrics = metrics.metrics();
+  recorded.summary = make_summary(model, recorded.metrics, end, report.findings);
+  recorded.summary["check"] = check_report_json(model, report);  // the numbers behind the findings
+  if (write) write_summary(options.out / "summary.json", recorded.summary);
+  return recorded;
+}
+
+}  // namespace ptnsb
