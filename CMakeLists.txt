@@ -20,6 +20,15 @@ option(PTNSB_BUILD_TESTS "Build the tests" ON)
 option(PTNSB_BUILD_BENCH "Build the benchmarks" ON)
 option(PTNSB_BUILD_RENDER "Build the OSMesa renderer" ON)
 option(PTNSB_BUILD_FUZZ "Build the libFuzzer targets (clang only; the fuzz preset)" OFF)
+# The Python module `ptnsb` (python/, docs/python.md): needs pybind11 and NumPy, and configuring
+# fails when they are missing. The sanitize, tsan and fuzz presets switch it off: an extension
+# module built with a sanitizer cannot be loaded by a plain python3 (the sanitizer's runtime must
+# be the first library of the process).
+option(PTNSB_BUILD_PYTHON "Build the Python module (pybind11, NumPy)" ON)
+
+# The static libraries are linked into the Python module, a shared object: position-independent
+# code everywhere (the program and the tests use the same objects).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 add_library(ptnsb_warnings INTERFACE)
 target_compile_options(ptnsb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -68,6 +77,9 @@ add_subdirectory(src/app)
 if(PTNSB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(PTNSB_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(PTNSB_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)

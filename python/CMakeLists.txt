@@ -1,0 +1,75 @@
+# The Python module `ptnsb` (docs/python.md): the compiled part ptnsb._core (pybind11) and the
+# pure-Python package around it, assembled in ${CMAKE_CURRENT_BINARY_DIR}/ptnsb so that
+# PYTHONPATH=build/release/python imports it. Configuring fails when Python, NumPy or pybind11 is
+# missing: pass -DPTNSB_BUILD_PYTHON=OFF to build without the module.
+
+# The interpreter: the first python3 of PATH that can import NumPy, else /usr/bin/python3 (the one
+# Debian's python3-numpy and python3-pytest are for). Without this, a python3 earlier in PATH
+# (pyenv's shims, a virtualenv without NumPy) would be chosen and NumPy not found. Give
+# -DPython3_EXECUTABLE=... to choose another.
+if(NOT Python3_EXECUTABLE)
+  set(candidates "")
+  string(REPLACE ":" ";" path_dirs "$ENV{PATH}")
+  foreach(dir IN LISTS path_dirs)
+    if(dir AND EXISTS "${dir}/python3")
+      list(APPEND candidates "${dir}/python3")
+    endif()
+  endforeach()
+  list(APPEND candidates /usr/bin/python3)
+  foreach(candidate IN LISTS candidates)
+    execute_process(COMMAND ${candidate} -c "import numpy" RESULT_VARIABLE numpy_missing
+      OUTPUT_QUIET ERROR_QUIET)
+    if(numpy_missing EQUAL 0)
+      set(Python3_EXECUTABLE ${candidate} CACHE FILEPATH "The Python of the ptnsb module")
+      break()
+    endif()
+  endforeach()
+endif()
+# Development.Module: an extension module does not link libpython.
+find_package(Python3 3.8 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+find_package(pybind11 2.6 CONFIG)
+if(NOT pybind11_FOUND)
+  message(FATAL_ERROR "PTNSB_BUILD_PYTHON is ON but pybind11 was not found: install it "
+    "(Debian: apt-get install pybind11-dev, as .ci/setup does) or configure with "
+    "-DPTNSB_BUILD_PYTHON=OFF")
+endif()
+message(STATUS "ptnsb Python module for ${Python3_EXECUTABLE} (Python ${Python3_VERSION}, NumPy "
+  "${Python3_NumPy_VERSION}, pybind11 ${pybind11_VERSION})")
+
+set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/ptnsb)
+# NO_EXTRAS: no link-time optimisation of the module (the libraries are not built for it).
+pybind11_add_module(ptnsb_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp src/scene.cpp
+  src/run.cpp src/simulation.cpp)
+target_link_libraries(ptnsb_python PRIVATE ptnsb_core Python3::NumPy ptnsb_warnings)
+set_target_properties(ptnsb_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY
+  ${package_dir})
+
+# The pure-Python files beside the module, copied at build time (an edit is picked up by the next
+# build).
+file(GLOB package_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ptnsb/*.py)
+set(package_copies "")
+foreach(source IN LISTS package_sources)
+  get_filename_component(name ${source} NAME)
+  add_custom_command(OUTPUT ${package_dir}/${name}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${source} ${package_dir}/${name}
+    DEPENDS ${source} VERBATIM)
+  list(APPEND package_copies ${package_dir}/${name})
+endforeach()
+add_custom_target(ptnsb_python_package ALL DEPENDS ${package_copies})
+add_dependencies(ptnsb_python ptnsb_python_package)
+
+if(PTNSB_BUILD_TESTS)
+  set(python_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "PTNSB_BINARY=$<TARGET_FILE:ptnsb>"
+    "PTNSB_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+  # The pytest suite (python/tests); -p no:cacheprovider keeps .pytest_cache out of the sources.
+  add_test(NAME python.pytest
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 600)
+  # examples/plot_fig3.py, run so that it keeps working; it writes the PNG here.
+  add_test(NAME example.plot_fig3
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/plot_fig3.py
+      ${CMAKE_CURRENT_BINARY_DIR}/fig3_formation_error.png
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example.plot_fig3 PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
+endif()

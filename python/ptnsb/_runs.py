@@ -1,0 +1,167 @@
+"""Run results: what ptnsb.run returns, and run folders read back (ptnsb.load_run)."""
+
+import csv
+import json
+import os
+
+import numpy as np
+
+# trajectory.csv and contacts.csv (docs/outputs.md): column names and their NumPy types.
+TRAJECTORY_COLUMNS = [
+    ("t", "f8"),
+    ("agent", "i8"),
+    ("x", "f8"),
+    ("y", "f8"),
+    ("u_x", "f8"),
+    ("u_y", "f8"),
+    ("phat_x", "f8"),
+    ("phat_y", "f8"),
+    ("formation_error", "f8"),
+    ("nearest_distance", "f8"),
+    ("conflict", "i8"),
+]
+CONTACTS_COLUMNS = [
+    ("step", "i8"),
+    ("t", "f8"),
+    ("a", "i8"),
+    ("b", "i8"),
+    ("name_a", "O"),
+    ("name_b", "O"),
+    ("x", "f8"),
+    ("y", "f8"),
+]
+
+
+class RunResult:
+    """What ptnsb.run returns. Every array is a copy owned by this object.
+
+    summary: summary.json as a dict (the same fields; docs/outputs.md).
+    out: the run folder written, or None.
+    agent_names: 'leader', then the followers' names (axis 1 of the arrays below).
+    t (samples,), step (samples,): the recorded samples (every every-th step, and the last).
+    positions, inputs, estimates (samples, agents, 2): x,y / u_x,u_y / phat_x,phat_y of
+        trajectory.csv; agent 0 is the leader (input u_L, estimate its own position).
+    formation_error, nearest_distance (samples, agents) float; conflict (samples, agents) bool.
+    contacts: every Box2D contact, a list of dicts with contacts.csv's columns.
+    With every=0 the trajectory arrays are None.
+    """
+
+    def __init__(self, scene, out, data):
+        self.scene = scene
+        self.out = out
+        self.summary = data["summary"]
+        self.contacts = data["contacts"]
+        self.agent_names = scene.agent_names
+        for name in (
+            "t",
+            "step",
+            "positions",
+            "inputs",
+            "estimates",
+            "formation_error",
+            "nearest_distance",
+            "conflict",
+        ):
+            setattr(self, name, data.get(name))
+
+    @property
+    def status(self):
+        return self.summary["status"]
+
+    def __repr__(self):
+        samples = 0 if self.t is None else len(self.t)
+        return "<ptnsb.RunResult '%s': %s, %d samples x %d agents%s>" % (
+            self.scene.name,
+            self.status,
+            samples,
+            len(self.agent_names),
+            "" if self.out is None else ", out=" + repr(self.out),
+        )
+
+
+class RunFolder:
+    """A run folder read back by ptnsb.load_run.
+
+    trajectory, contacts: pandas DataFrames when pandas is used, else NumPy structured arrays
+        with the CSV's columns as fields (trajectory is None when the run wrote none).
+    summary: summary.json as a dict.
+    path: the folder.
+    """
+
+    def __init__(self, path, trajectory, contacts, summary):
+        self.path = path
+        self.trajectory = trajectory
+        self.contacts = contacts
+        self.summary = summary
+
+    def __repr__(self):
+        rows = 0 if self.trajectory is None else len(self.trajectory)
+        return "<ptnsb.RunFolder %r: %s, %d trajectory rows, %d contacts>" % (
+            self.path,
+            self.summary.get("status"),
+            rows,
+            len(self.contacts),
+        )
+
+
+def _read_structured(path, columns):
+    """A CSV with a header as a NumPy structured array; numbers read exactly (float())."""
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        names = [name for name, _ in columns]
+        if header != names:
+            raise ValueError(
+                "%s: expected the columns %s, got %s" % (path, ",".join(names), ",".join(header))
+            )
+        convert = [float if kind == "f8" else int if kind == "i8" else str for _, kind in columns]
+        rows = [tuple(c(v) for c, v in zip(convert, row)) for row in reader]
+    return np.array(rows, dtype=np.dtype(columns))
+
+
+def _read_pandas(pandas, path, columns):
+    dtypes = {name: ("object" if kind == "O" else kind) for name, kind in columns}
+    # round_trip: the exact double of each shortest round-trip decimal, as float() gives.
+    frame = pandas.read_csv(path, dtype=dtypes, float_precision="round_trip")
+    names = [name for name, _ in columns]
+    if list(frame.columns) != names:
+        raise ValueError(
+            "%s: expected the columns %s, got %s"
+            % (path, ",".join(names), ",".join(map(str, frame.columns)))
+        )
+    return frame
+
+
+def load_run(path, use_pandas=None):
+    """Reads a run folder of `ptnsb run --out` or ptnsb.run(out=...).
+
+    Returns a ptnsb.RunFolder with trajectory and contacts as pandas DataFrames when pandas is
+    installed (use_pandas=None) or asked for (True), else as NumPy structured arrays (False, or
+    pandas missing), and summary, summary.json as a dict. Values are read exactly: the doubles
+    the run wrote.
+    """
+    path = os.fspath(path)
+    pandas = None
+    if use_pandas is None or use_pandas:
+        try:
+            import pandas
+        except ImportError:
+            if use_pandas:
+                raise
+            pandas = None
+    with open(os.path.join(path, "summary.json")) as f:
+        summary = json.load(f)
+
+    def read(name, columns):
+        file = os.path.join(path, name)
+        if not os.path.exists(file):
+            return None
+        if pandas is not None:
+            return _read_pandas(pandas, file, columns)
+        return _read_structured(file, columns)
+
+    trajectory = read("trajectory.csv", TRAJECTORY_COLUMNS)
+    contacts = read("contacts.csv", CONTACTS_COLUMNS)
+    if contacts is None:
+        raise FileNotFoundError(os.path.join(path, "contacts.csv"))
+    return RunFolder(path, trajectory, contacts, summary)

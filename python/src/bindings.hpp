@@ -1,0 +1,55 @@
+#pragma once
+// Shared pieces of the ptnsb._core bindings (python/src/): the scene handle, the conversions and
+// the functions that register each part of the module.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ptnsb/model/model.hpp"
+#include "ptnsb/model/state.hpp"
+
+namespace ptnsb::python {
+
+namespace py = pybind11;
+
+/// ptnsb.Scene: an immutable compiled model. Runs and simulations keep the model alive through
+/// the shared pointer, however long the Python object lives.
+struct Scene {
+  std::shared_ptr<const Model> model;
+};
+
+/// nlohmann::json -> Python (dict, list, str, int, float, bool, None), keys in the JSON's order.
+py::object to_python(const nlohmann::json& value);
+
+/// A new float64 array of `shape` holding a copy of `values` (row-major, length the shape's
+/// product).
+py::array_t<double> to_array(const std::vector<double>& values, std::vector<py::ssize_t> shape);
+
+/// The agents of trajectory.csv: "leader", then the followers' names in scene order.
+std::vector<std::string> agent_names(const Model& model);
+
+/// The largest --threads the program accepts (the hardware threads); throws ValueError (as
+/// std::invalid_argument) beyond it or below 0.
+void check_threads(int threads);
+
+void bind_errors(py::module_& m);
+void bind_scene(py::module_& m);
+void bind_run(py::module_& m);
+void bind_simulation(py::module_& m);
+
+}  // namespace ptnsb::python
+
+namespace ptnsb::python {
+
+/// A scene the check refused (errors, or warnings under strict): ptnsb.CheckError, a ValueError
+/// with the findings.
+struct CheckRefused {
+  std::string message;
+  nlohmann::json findings;
+};
+
+}  // namespace ptnsb::python

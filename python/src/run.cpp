@@ -1,0 +1,242 @@
+// ptnsb.run: a whole run through the runner (ptnsb/runner/record.hpp), as `ptnsb run` does it,
+// with the trajectory kept in NumPy arrays.
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <system_error>
+
+#include "bindings.hpp"
+#include "ptnsb/checks/assumptions.hpp"
+#include "ptnsb/io/check_report.hpp"
+#include "ptnsb/io/summary.hpp"
+#include "ptnsb/runner/record.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ptnsb::python {
+namespace {
+
+// Agent-samples above which run() refuses to keep the trajectory in memory (about 65 bytes each:
+// 6.5 GB); every=K or every=0 shrink it.
+constexpr double kMaxArrayRows = 1e8;
+
+// The rows of trajectory.csv, kept in memory: the same samples (every `every`-th step, and the
+// last; none for every = 0), the same values, agent 0 the leader; and the Box2D contacts.
+class ArrayRecorder : public Monitor {
+ public:
+  ArrayRecorder(const Model& model, long every) : every_(every) {
+    if (every_ <= 0) return;
+    const auto samples = static_cast<std::size_t>(model.step_count() / every_ + 2);
+    const auto rows = samples * static_cast<std::size_t>(model.follower_count() + 1);
+    t_.reserve(samples);
+    step_.reserve(samples);
+    positions_.reserve(2 * rows);
+    inputs_.reserve(2 * rows);
+    estimates_.reserve(2 * rows);
+    formation_error_.reserve(rows);
+    nearest_.reserve(rows);
+    conflict_.reserve(rows);
+  }
+
+  std::string on_step(const Snapshot& s) override {
+    if (every_ <= 0) return {};
+    if (s.state.step % every_ == 0 || s.state.step == s.model.step_count()) record(s);
+    return {};
+  }
+  void on_end(const Snapshot& final_snapshot, const RunEnd&) override {
+    if (every_ > 0 && last_ != final_snapshot.state.step) record(final_snapshot);
+    for (const ContactEvent& c : final_snapshot.contacts) contacts_.push_back(c);
+  }
+
+  py::dict arrays(const Model& model) const {
+    py::dict d;
+    d["contacts"] = contacts(model);
+    if (every_ <= 0) return d;
+    const auto samples = static_cast<py::ssize_t>(t_.size());
+    const py::ssize_t agents = model.follower_count() + 1;
+    d["t"] = to_array(t_, {samples});
+    py::array_t<std::int64_t> step({samples});
+    std::copy(step_.begin(), step_.end(), step.mutable_data());
+    d["step"] = step;
+    d["positions"] = to_array(positions_, {samples, agents, 2});
+    d["inputs"] = to_array(inputs_, {samples, agents, 2});
+    d["estimates"] = to_array(estimates_, {samples, agents, 2});
+    d["formation_error"] = to_array(formation_error_, {samples, agents});
+    d["nearest_distance"] = to_array(nearest_, {samples, agents});
+    py::array_t<bool> conflict({samples, agents});
+    std::copy(conflict_.begin(), conflict_.end(), conflict.mutable_data());
+    d["conflict"] = conflict;
+    return d;
+  }
+
+ private:
+  py::list contacts(const Model& model) const {
+    py::list contacts;
+    for (const ContactEvent& c : contacts_) {
+      py::dict row;
+      row["step"] = c.step;
+      row["t"] = c.time;
+      row["a"] = c.a + 1;  // 1-based follower numbers, as contacts.csv
+      row["b"] = c.b + 1;
+      row["name_a"] = model.followers[c.a].name;
+      row["name_b"] = model.followers[c.b].name;
+      row["x"] = c.point.x();
+      row["y"] = c.point.y();
+      contacts.append(row);
+    }
+    return contacts;
+  }
+
+  // As TrajectoryRecorder::write (src/io/csv_recorder.cpp).
+  void record(const Snapshot& s) {
+    const State& state = s.state;
+    t_.push_back(state.time);
+    step_.push_back(state.step);
+    double leader_nearest = kInfinity;
+    for (const Vec2& p : state.position) {
+      leader_nearest = std::min(leader_nearest, (p - state.leader_position).norm());
+    }
+    auto row = [&](const Vec2& p, const Vec2& u, const Vec2& phat, double error, double nearest,
+                   bool conflict) {
+      positions_.insert(positions_.end(), {p.x(), p.y()});
+      inputs_.insert(inputs_.end(), {u.x(), u.y()});
+      estimates_.insert(estimates_.end(), {phat.x(), phat.y()});
+      formation_error_.push_back(error);
+      nearest_.push_back(nearest);
+      conflict_.push_back(conflict);
+    };
+    row(state.leader_position, s.leader_input, state.leader_position, 0.0, leader_nearest, false);
+    for (int i = 0; i < s.model.follower_count(); ++i) {
+      const FollowerCommand& c = s.commands[i];
+      row(state.position[i], c.input, state.estimate[i], formation_error(s.model, state, i),
+          c.nearest_distance, c.conflict);
+    }
+    last_ = state.step;
+  }
+
+  long every_;
+  long last_ = -1;
+  std::vector<double> t_, positions_, inputs_, estimates_, formation_error_, nearest_;
+  std::vector<std::int64_t> step_;
+  std::vector<bool> conflict_;
+  std::vector<ContactEvent> contacts_;
+};
+
+// Lets Ctrl-C stop a run: every few hundred steps it takes the GIL and runs Python's signal
+// handlers; a KeyboardInterrupt (or any exception they raise) is kept and asks the run to stop
+// after its step (status "interrupted", every output written), then run() raises it.
+class PythonSignals : public Monitor {
+ public:
+  explicit PythonSignals(std::atomic<bool>& stop) : stop_(stop) {}
+  std::string on_step(const Snapshot& s) override {
+    if (s.state.step % 256 != 0 || error_) return {};
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      error_.emplace();  // fetches and clears the exception the handler raised
+      stop_.store(true);
+    }
+    return {};
+  }
+  // With the GIL held.
+  void raise_if_interrupted() {
+    if (error_) throw *error_;
+  }
+
+ private:
+  std::atomic<bool>& stop_;
+  std::optional<py::error_already_set> error_;
+};
+
+bool has(const std::vector<Finding>& findings, Severity severity) {
+  for (const Finding& f : findings) {
+    if (f.severity == severity) return true;
+  }
+  return false;
+}
+
+// The checks of `ptnsb run` on --out, in its order and words, raised as Python's OSErrors.
+void prepare_out(const fs::path& out, bool force) {
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+    PyErr_SetString(PyExc_NotADirectoryError,
+                    ("out: " + out.string() + " exists and is not a directory").c_str());
+    throw py::error_already_set();
+  }
+  if (fs::is_directory(out, ec) && !fs::is_empty(out, ec) && !force) {
+    PyErr_SetString(PyExc_FileExistsError,
+                    ("out: output directory " + out.string() +
+                     " is not empty; pass force=True to overwrite its files, or choose another out")
+                        .c_str());
+    throw py::error_already_set();
+  }
+  fs::create_directories(out, ec);
+  if (ec) {
+    PyErr_SetString(
+        PyExc_OSError,
+        ("out: cannot create output directory " + out.string() + ": " + ec.message()).c_str());
+    throw py::error_already_set();
+  }
+}
+
+py::dict run(const Scene& scene, const std::optional<std::string>& out, int threads, long every,
+             bool force, bool strict) {
+  const Model& model = *scene.model;
+  check_threads(threads);
+  if (every < 0) throw std::invalid_argument("every: expected 0 (no trajectory) or K >= 1");
+  const double samples = every > 0 ? static_cast<double>(model.step_count() / every + 2) : 0;
+  if (samples * (model.follower_count() + 1) > kMaxArrayRows) {
+    throw std::invalid_argument(
+        "every: " + std::to_string(model.follower_count() + 1) + " agents x " +
+        std::to_string(model.step_count() + 1) + " samples would keep more than 1e8 rows of the " +
+        "trajectory in memory; record fewer with every=K, or none with every=0");
+  }
+
+  const CheckReport report = check_scene(model);
+  if (has(report.findings, Severity::error)) {
+    throw CheckRefused{"the scene has errors; nothing was run: " + report.findings.front().message,
+                       findings_json(report.findings)};
+  }
+  if (strict && has(report.findings, Severity::warning)) {
+    std::string first;
+    for (const Finding& f : report.findings) {
+      if (f.severity == Severity::warning && first.empty()) first = f.message;
+    }
+    throw CheckRefused{
+        "strict: the scene violates the paper's assumptions; nothing was run: " + first,
+        findings_json(report.findings)};
+  }
+  if (out) prepare_out(*out, force);
+
+  std::atomic<bool> stop{false};
+  ArrayRecorder arrays(model, every);
+  PythonSignals signals(stop);
+  RecordOptions options;
+  if (out) options.out = *out;
+  options.every = every;
+  options.threads = threads;
+  options.stop_requested = &stop;
+  options.monitors.push_back(&arrays);
+  options.monitors.push_back(&signals);
+  RecordedRun recorded;
+  {
+    py::gil_scoped_release release;
+    recorded = record_run(model, report, options);
+  }
+  signals.raise_if_interrupted();
+
+  py::dict result = arrays.arrays(model);
+  result["summary"] = to_python(recorded.summary);
+  return result;
+}
+
+}  // namespace
+
+void bind_run(py::module_& m) {
+  m.def("_run", &run, py::arg("scene"), py::arg("out"), py::arg("threads"), py::arg("every"),
+        py::arg("force"), py::arg("strict"));
+}
+
+}  // namespace ptnsb::python

@@ -1,0 +1,111 @@
+"""Errors reach Python as exceptions with the loader's and the check's words."""
+
+import os
+
+import pytest
+
+import ptnsb
+
+BAD_SCENE = """name: bad
+time: {dt: 1.0e-3, duration: 1}
+parameters:
+  R: -0.5
+followers:
+  - {name: "1", start: [0, 0], offset: [1, 0]}
+graph:
+  edges: [[L, "1"]]
+leader: {start: [0, 0], input: ["0", "0"]}
+"""
+
+
+def test_unknown_scene_names_the_builtins():
+    with pytest.raises(ptnsb.SceneError) as e:
+        ptnsb.load_scene("no-such-scene")
+    assert "not a built-in scene" in str(e.value)
+    assert "paper-corrected" in str(e.value)
+    assert isinstance(e.value, ValueError)
+
+
+def test_file_error_has_file_line_column(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(BAD_SCENE)
+    with pytest.raises(ptnsb.SceneError) as e:
+        ptnsb.load_scene(path)
+    error = e.value
+    assert str(error).startswith("%s:4:6: parameters.R: " % path), str(error)
+    assert (error.file, error.line, error.column, error.path) == (str(path), 4, 6, "parameters.R")
+    assert "expected" in error.message
+
+
+def test_yaml_syntax_error_position(tmp_path):
+    path = tmp_path / "broken.yaml"
+    path.write_text("name: x\nfollowers: [\n")
+    with pytest.raises(ptnsb.SceneError) as e:
+        ptnsb.load_scene(str(path))
+    assert e.value.line >= 2 and str(e.value).startswith(str(path) + ":")
+
+
+def test_text_error_names_its_source():
+    with pytest.raises(ptnsb.SceneError) as e:
+        ptnsb.load_scene_text(BAD_SCENE, source="mine.yaml")
+    assert str(e.value).startswith("mine.yaml:4:6: parameters.R:")
+
+
+def test_bad_override_names_the_key():
+    with pytest.raises(ptnsb.SceneError) as e:
+        ptnsb.load_scene("paper-corrected", overrides={"R": -1})
+    assert e.value.path == "parameters.R"
+    assert "--set R=-1" in str(e.value)
+    with pytest.raises(ptnsb.SceneError):
+        ptnsb.load_scene("paper-corrected", overrides={"no_such_parameter": 1})
+
+
+def test_check_errors_refuse_the_run(tmp_path):
+    # R = 0.15 is not above r_i + r_j = 0.2: an error of the check, as `ptnsb run` refuses it.
+    scene = ptnsb.load_scene("paper-corrected", overrides={"R": 0.15})
+    assert ptnsb.check(scene)["verdict"] == "errors"
+    with pytest.raises(ptnsb.CheckError) as e:
+        ptnsb.run(scene, out=tmp_path / "out")
+    assert isinstance(e.value, ValueError)
+    assert "R_not_above_rij" in [f["code"] for f in e.value.findings]
+    assert not (tmp_path / "out").exists(), "nothing is written"
+    with pytest.raises(ptnsb.CheckError):
+        ptnsb.run(scene)
+
+
+def test_strict_refuses_warnings():
+    paper = ptnsb.load_scene("paper")  # gamma = 3 is below sup |u_L,x| = 5: a warning
+    assert ptnsb.check(paper)["verdict"] == "warnings"
+    with pytest.raises(ptnsb.CheckError) as e:
+        ptnsb.run(paper, strict=True, every=0)
+    assert "strict" in str(e.value)
+    assert ptnsb.run(paper, every=0).summary["assumption_violations"]
+
+
+def test_out_folder_rules(tmp_path, paper_corrected):
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(NotADirectoryError):
+        ptnsb.run(paper_corrected, out=tmp_path / "file", every=0)
+    full = tmp_path / "full"
+    full.mkdir()
+    (full / "other.txt").write_text("x")
+    with pytest.raises(FileExistsError):
+        ptnsb.run(paper_corrected, out=full, every=0)
+    result = ptnsb.run(paper_corrected, out=full, every=0, force=True)
+    assert sorted(os.listdir(full)) == ["contacts.csv", "other.txt", "summary.json"]
+    assert result.t is None and result.positions is None
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError):
+        ptnsb.run("paper-corrected", threads=-1)
+    with pytest.raises(ValueError):
+        ptnsb.run("paper-corrected", threads=100000)
+    with pytest.raises(ValueError):
+        ptnsb.run("paper-corrected", every=-1)
+    with pytest.raises(TypeError):
+        ptnsb.run(42)
+    with pytest.raises(ValueError):
+        ptnsb.Simulation("paper-corrected").step(-1)
+    with pytest.raises(ptnsb.SceneError):
+        ptnsb.Simulation("no-such-scene")
