@@ -6,30 +6,19 @@ import os
 
 import numpy as np
 
-# trajectory.csv and contacts.csv (docs/outputs.md): column names and their NumPy types.
-TRAJECTORY_COLUMNS = [
-    ("t", "f8"),
-    ("agent", "i8"),
-    ("x", "f8"),
-    ("y", "f8"),
-    ("u_x", "f8"),
-    ("u_y", "f8"),
-    ("phat_x", "f8"),
-    ("phat_y", "f8"),
-    ("formation_error", "f8"),
-    ("nearest_distance", "f8"),
-    ("conflict", "i8"),
-]
-CONTACTS_COLUMNS = [
-    ("step", "i8"),
-    ("t", "f8"),
-    ("a", "i8"),
-    ("b", "i8"),
-    ("name_a", "O"),
-    ("name_b", "O"),
-    ("x", "f8"),
-    ("y", "f8"),
-]
+# The NumPy type of each column of trajectory.csv and contacts.csv (docs/outputs.md), by name:
+# the columns are read from each file's header, so a file with more (or renamed) columns still
+# loads; any column not named here is float.
+INTEGER_COLUMNS = {"agent", "conflict", "step", "a", "b", "agent_a", "agent_b"}
+TEXT_COLUMNS = {"name_a", "name_b"}
+
+
+def _column_type(name):
+    if name in INTEGER_COLUMNS:
+        return "i8"
+    if name in TEXT_COLUMNS:
+        return "O"
+    return "f8"
 
 
 class RunResult:
@@ -104,32 +93,26 @@ class RunFolder:
         )
 
 
-def _read_structured(path, columns):
+def _read_structured(path):
     """A CSV with a header as a NumPy structured array; numbers read exactly (float())."""
     with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        names = [name for name, _ in columns]
-        if header != names:
-            raise ValueError(
-                "%s: expected the columns %s, got %s" % (path, ",".join(names), ",".join(header))
-            )
-        convert = [float if kind == "f8" else int if kind == "i8" else str for _, kind in columns]
+        reader = csv.reader(f)  # RFC 4180: quoted names are read back as written
+        header = next(reader, None)
+        if header is None:
+            raise ValueError("%s: empty, expected a header line" % path)
+        columns = [(name, _column_type(name)) for name in header]
+        convert = [{"f8": float, "i8": int, "O": str}[kind] for _, kind in columns]
         rows = [tuple(c(v) for c, v in zip(convert, row)) for row in reader]
     return np.array(rows, dtype=np.dtype(columns))
 
 
-def _read_pandas(pandas, path, columns):
-    dtypes = {name: ("object" if kind == "O" else kind) for name, kind in columns}
+def _read_pandas(pandas, path):
+    with open(path, newline="") as f:
+        header = next(csv.reader(f))
+    dtypes = {name: ("object" if kind == "O" else kind)
+              for name, kind in ((n, _column_type(n)) for n in header)}
     # round_trip: the exact double of each shortest round-trip decimal, as float() gives.
-    frame = pandas.read_csv(path, dtype=dtypes, float_precision="round_trip")
-    names = [name for name, _ in columns]
-    if list(frame.columns) != names:
-        raise ValueError(
-            "%s: expected the columns %s, got %s"
-            % (path, ",".join(names), ",".join(map(str, frame.columns)))
-        )
-    return frame
+    return pandas.read_csv(path, dtype=dtypes, float_precision="round_trip")
 
 
 def load_run(path, use_pandas=None):
@@ -152,16 +135,16 @@ def load_run(path, use_pandas=None):
     with open(os.path.join(path, "summary.json")) as f:
         summary = json.load(f)
 
-    def read(name, columns):
+    def read(name):
         file = os.path.join(path, name)
         if not os.path.exists(file):
             return None
         if pandas is not None:
-            return _read_pandas(pandas, file, columns)
-        return _read_structured(file, columns)
+            return _read_pandas(pandas, file)
+        return _read_structured(file)
 
-    trajectory = read("trajectory.csv", TRAJECTORY_COLUMNS)
-    contacts = read("contacts.csv", CONTACTS_COLUMNS)
+    trajectory = read("trajectory.csv")
+    contacts = read("contacts.csv")
     if contacts is None:
         raise FileNotFoundError(os.path.join(path, "contacts.csv"))
     return RunFolder(path, trajectory, contacts, summary)

@@ -6,9 +6,11 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "ptnsb/model/contact_event.hpp"
 #include "ptnsb/model/model.hpp"
 #include "ptnsb/model/state.hpp"
 
@@ -31,6 +33,10 @@ py::array_t<double> to_array(const std::vector<double>& values, std::vector<py::
 
 /// The agents of trajectory.csv: "leader", then the followers' names in scene order.
 std::vector<std::string> agent_names(const Model& model);
+
+/// Box2D contacts as a list of dicts keyed by contacts.csv's columns (csv::kContactsHeader):
+/// step, t, the two 1-based follower numbers, their names, the point's x and y.
+py::list contact_dicts(const Model& model, std::span<const ContactEvent> contacts);
 
 /// The largest --threads the program accepts (the hardware threads); throws ValueError (as
 /// std::invalid_argument) beyond it or below 0.

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "bindings.hpp"
+#include "ptnsb/base/csv_schema.hpp"
 
 namespace ptnsb::python {
 
@@ -50,6 +51,32 @@ py::array_t<double> to_array(const std::vector<double>& values, std::vector<py::
   }
   std::copy(values.begin(), values.end(), array.mutable_data());
   return array;
+}
+
+py::list contact_dicts(const Model& model, std::span<const ContactEvent> contacts) {
+  // The keys in the header's order, so that a dict is a row of contacts.csv whatever its names.
+  std::vector<py::str> keys;
+  std::string_view header = csv::kContactsHeader;
+  for (std::size_t at = 0; at <= header.size();) {
+    const std::size_t comma = std::min(header.find(',', at), header.size());
+    keys.emplace_back(std::string(header.substr(at, comma - at)));
+    at = comma + 1;
+  }
+  if (keys.size() != 8) throw std::logic_error("ptnsb: contacts.csv has not the 8 columns known");
+  py::list list;
+  for (const ContactEvent& c : contacts) {
+    py::dict row;
+    row[keys[0]] = c.step;
+    row[keys[1]] = c.time;
+    row[keys[2]] = c.a + 1;
+    row[keys[3]] = c.b + 1;
+    row[keys[4]] = model.followers[c.a].name;
+    row[keys[5]] = model.followers[c.b].name;
+    row[keys[6]] = c.point.x();
+    row[keys[7]] = c.point.y();
+    list.append(row);
+  }
+  return list;
 }
 
 std::vector<std::string> agent_names(const Model& model) {

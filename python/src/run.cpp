@@ -73,22 +73,7 @@ class ArrayRecorder : public Monitor {
   }
 
  private:
-  py::list contacts(const Model& model) const {
-    py::list contacts;
-    for (const ContactEvent& c : contacts_) {
-      py::dict row;
-      row["step"] = c.step;
-      row["t"] = c.time;
-      row["a"] = c.a + 1;  // 1-based follower numbers, as contacts.csv
-      row["b"] = c.b + 1;
-      row["name_a"] = model.followers[c.a].name;
-      row["name_b"] = model.followers[c.b].name;
-      row["x"] = c.point.x();
-      row["y"] = c.point.y();
-      contacts.append(row);
-    }
-    return contacts;
-  }
+  py::list contacts(const Model& model) const { return contact_dicts(model, contacts_); }
 
   // As TrajectoryRecorder::write (src/io/csv_recorder.cpp).
   void record(const Snapshot& s) {

@@ -147,24 +147,9 @@ void bind_simulation(py::module_& m) {
           "Box2D touching contacts begun so far")
       .def_property_readonly(
           "contacts",
-          [](const Simulation& s) {
-            py::list contacts;
-            for (const ContactEvent& c : s.plant().contacts()) {
-              py::dict row;
-              row["step"] = c.step;
-              row["t"] = c.time;
-              row["a"] = c.a + 1;  // 1-based follower numbers, as contacts.csv
-              row["b"] = c.b + 1;
-              row["name_a"] = s.model().followers[c.a].name;
-              row["name_b"] = s.model().followers[c.b].name;
-              row["x"] = c.point.x();
-              row["y"] = c.point.y();
-              contacts.append(row);
-            }
-            return contacts;
-          },
-          "every Box2D contact begun so far as a list of dicts with the columns of contacts.csv "
-          "(step, t, a, b, name_a, name_b, x, y)")
+          [](const Simulation& s) { return contact_dicts(s.model(), s.plant().contacts()); },
+          "every Box2D contact begun so far, a list of dicts keyed by the columns of "
+          "contacts.csv (step, t, the 1-based follower numbers, names, x, y)")
       .def_property_readonly(
           "threads", [](const Simulation& s) { return s.stepper().threads(); },
           "threads the controller's loop runs on")

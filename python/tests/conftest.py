@@ -5,9 +5,22 @@ import os
 import pathlib
 import subprocess
 
+import numpy as np
 import pytest
 
 import ptnsb
+
+
+def equals_csv(values, column):
+    """True if every double in `values` is the one trajectory.csv wrote in `column`, exactly.
+    The CSV writes shortest round-trip decimals; a Box2D position, a float32 value, may be written
+    as the float's shortest decimal, which reads back as a nearby double whose float32 is the same
+    value: such a value is compared as float32 (which loses nothing for it)."""
+    values, column = np.asarray(values, dtype=np.float64), np.asarray(column, dtype=np.float64)
+    exact = values == column
+    is_float = values.astype(np.float32).astype(np.float64) == values
+    as_float = is_float & (column.astype(np.float32) == values.astype(np.float32))
+    return values.shape == column.shape and bool(np.all(exact | as_float))
 
 
 @pytest.fixture(scope="session")

@@ -109,3 +109,24 @@ def test_bad_arguments():
         ptnsb.Simulation("paper-corrected").step(-1)
     with pytest.raises(ptnsb.SceneError):
         ptnsb.Simulation("no-such-scene")
+
+
+def test_ctrl_c_stops_the_run_and_keeps_the_outputs(tmp_path):
+    import _thread
+    import json
+    import threading
+
+    # About 3 s of stepping; a SIGINT-like interrupt arrives after 0.3 s.
+    scene = ptnsb.load_scene("paper-corrected", overrides={"duration": 300})
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            ptnsb.run(scene, out=tmp_path / "r", every=100)
+    finally:
+        timer.cancel()
+    summary = json.loads((tmp_path / "r/summary.json").read_text())
+    assert summary["status"] == "interrupted"
+    assert 0 < summary["steps"] < scene.step_count
+    lines = (tmp_path / "r/trajectory.csv").read_text().splitlines()
+    assert len(lines) > 1 and all(line.count(",") == 10 for line in lines)

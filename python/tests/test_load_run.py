@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import ptnsb
+from conftest import equals_csv
 
 
 # Two followers that swap places through each other with the avoidance (6) switched off.
@@ -45,7 +46,7 @@ def test_pandas_frames(python_run):
     assert run.summary == python_run.summary
     # Exactly the doubles the run wrote (round-trip parsing), not a nearby decimal.
     followers = run.trajectory[run.trajectory.agent == 2]
-    assert np.array_equal(followers.x.to_numpy(), python_run.positions[:, 2, 0])
+    assert equals_csv(python_run.positions[:, 2, 0], followers.x.to_numpy())
     assert np.array_equal(followers.u_y.to_numpy(), python_run.inputs[:, 2, 1])
 
 
@@ -60,21 +61,37 @@ def test_numpy_when_pandas_is_missing(python_run, monkeypatch):
     assert len(run.trajectory) == python_run.positions.shape[0] * 5
     assert isinstance(run.contacts, np.ndarray) and len(run.contacts) == 0
     rows = run.trajectory.reshape(-1, 5)
-    assert np.array_equal(rows["x"], python_run.positions[..., 0])
+    assert equals_csv(python_run.positions[..., 0], rows["x"])
     assert run.summary == python_run.summary
     with pytest.raises(ImportError):
         ptnsb.load_run(python_run.out, use_pandas=True)
 
 
+def same_contacts(read, expected):
+    """Rows read back equal the run's contact dicts: same keys, integers and names exactly, the
+    point's x and y as the CSV wrote them (equals_csv)."""
+    assert len(read) == len(expected)
+    for row, want in zip(read, expected):
+        assert list(row) == list(want)
+        for key, value in want.items():
+            if isinstance(value, float):
+                assert equals_csv([value], [row[key]]), (key, value, row[key])
+            else:
+                assert row[key] == value, key
+    return True
+
+
 def test_contacts_both_ways(touching, monkeypatch):
     expected = touching.contacts
     assert len(expected) == touching.summary["contacts"]
-    assert expected[0]["name_a"] == "a" and expected[0]["b"] == 2
+    first = list(expected[0].values())
+    assert first[2:6] == [1, 2, "a", "b"]  # follower numbers and names
     frame = ptnsb.load_run(touching.out).contacts
-    assert frame.to_dict("records") == expected
+    assert same_contacts(frame.to_dict("records"), expected)
     monkeypatch.setitem(sys.modules, "pandas", None)
     array = ptnsb.load_run(touching.out).contacts
-    assert [dict(zip(array.dtype.names, row)) for row in array.tolist()] == expected
+    assert isinstance(array, np.ndarray)
+    assert same_contacts([dict(zip(array.dtype.names, row)) for row in array.tolist()], expected)
 
 
 def test_folder_without_trajectory(tmp_path):

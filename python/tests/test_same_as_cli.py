@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import ptnsb
-from conftest import run_cli
+from conftest import equals_csv, run_cli
 
 # summary.json fields that differ between two runs of the same scene: wall-clock and memory.
 VOLATILE = {"wall_seconds", "peak_rss_bytes"}
@@ -57,8 +57,8 @@ def test_arrays_equal_the_csv(python_run):
     agents = len(python_run.agent_names)
     rows = csv.reshape(-1, agents)
     assert np.array_equal(python_run.t, rows["t"][:, 0])
-    assert np.array_equal(python_run.positions[..., 0], rows["x"])
-    assert np.array_equal(python_run.positions[..., 1], rows["y"])
+    assert equals_csv(python_run.positions[..., 0], rows["x"])
+    assert equals_csv(python_run.positions[..., 1], rows["y"])
     assert np.array_equal(python_run.inputs[..., 0], rows["u_x"])
     assert np.array_equal(python_run.inputs[..., 1], rows["u_y"])
     assert np.array_equal(python_run.estimates[..., 0], rows["phat_x"])
@@ -76,7 +76,7 @@ def test_simulation_stepped_n_times_equals_csv_rows(cli_run, paper_corrected, n)
     assert sim.step_index == n
     at_n = rows[n]
     assert sim.t == at_n["t"][0]
-    assert np.array_equal(sim.positions, np.stack([at_n["x"], at_n["y"]], axis=1))
+    assert equals_csv(sim.positions, np.stack([at_n["x"], at_n["y"]], axis=1))
     assert np.array_equal(sim.estimates, np.stack([at_n["phat_x"], at_n["phat_y"]], axis=1))
     # The commands applied during the last step are those of row n - 1.
     before = rows[n - 1]
@@ -92,7 +92,7 @@ def test_simulation_one_step_at_a_time_to_the_end(cli_run, paper_corrected):
             positions.append(sim.positions)
     assert sim.status == "completed" and sim.reason == ""
     assert sim.step_index == paper_corrected.step_count == len(positions) - 1
-    assert np.array_equal(np.array(positions), np.stack([rows["x"], rows["y"]], axis=2))
+    assert equals_csv(np.array(positions), np.stack([rows["x"], rows["y"]], axis=2))
     assert sim.step() == 0  # done: no more steps
     assert sim.contact_count == 0 and sim.contacts == []
 
