@@ -11,7 +11,6 @@
 #include "bindings.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/io/check_report.hpp"
-#include "ptnsb/io/summary.hpp"
 #include "ptnsb/runner/record.hpp"
 
 namespace fs = std::filesystem;
@@ -135,11 +134,12 @@ class PythonSignals : public Monitor {
   std::optional<py::error_already_set> error_;
 };
 
-bool has(const std::vector<Finding>& findings, Severity severity) {
+// The message of the first finding of `severity`, empty if there is none.
+std::string first(const std::vector<Finding>& findings, Severity severity) {
   for (const Finding& f : findings) {
-    if (f.severity == severity) return true;
+    if (f.severity == severity) return f.message;
   }
-  return false;
+  return {};
 }
 
 // The checks of `ptnsb run` on --out, in its order and words, raised as Python's OSErrors.
@@ -180,17 +180,14 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
   }
 
   const CheckReport report = check_scene(model);
-  if (has(report.findings, Severity::error)) {
-    throw CheckRefused{"the scene has errors; nothing was run: " + report.findings.front().message,
+  if (const std::string error = first(report.findings, Severity::error); !error.empty()) {
+    throw CheckRefused{"the scene has errors; nothing was run: " + error,
                        findings_json(report.findings)};
   }
-  if (strict && has(report.findings, Severity::warning)) {
-    std::string first;
-    for (const Finding& f : report.findings) {
-      if (f.severity == Severity::warning && first.empty()) first = f.message;
-    }
+  if (const std::string warning = first(report.findings, Severity::warning);
+      strict && !warning.empty()) {
     throw CheckRefused{
-        "strict: the scene violates the paper's assumptions; nothing was run: " + first,
+        "strict: the scene violates the paper's assumptions; nothing was run: " + warning,
         findings_json(report.findings)};
   }
   if (out) prepare_out(*out, force);

@@ -68,6 +68,7 @@ def test_check_errors_refuse_the_run(tmp_path):
         ptnsb.run(scene, out=tmp_path / "out")
     assert isinstance(e.value, ValueError)
     assert "R_not_above_rij" in [f["code"] for f in e.value.findings]
+    assert "must exceed every r_i + r_j" in str(e.value), "the error, not a note, is quoted"
     assert not (tmp_path / "out").exists(), "nothing is written"
     with pytest.raises(ptnsb.CheckError):
         ptnsb.run(scene)
