@@ -9,15 +9,28 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# The libraries are static and also linked into a Python extension module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Default the build type only when we are the project being built: a parent that includes ptnsb
+# with add_subdirectory keeps its own CMAKE_BUILD_TYPE, set or not.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+include(GNUInstallDirs)
 
+# Off by default, so a consumer's newer compiler never fails on a new warning; the project's own
+# presets (CMakePresets.json) turn it on.
 option(PTNSB_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(PTNSB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PTNSB_SANITIZE_THREAD "Build with ThreadSanitizer (the tsan preset)" OFF)
-option(PTNSB_BUILD_TESTS "Build the tests" ON)
-option(PTNSB_BUILD_BENCH "Build the benchmarks" ON)
+# Program, tests, benchmarks and install rules default to on only when ptnsb is the top-level
+# project: under add_subdirectory a parent gets the libraries (ptnsb::ptnsb, ptnsb::render) alone,
+# and CLI11, GoogleTest and RapidCheck are not needed.
+option(PTNSB_BUILD_APP "Build the ptnsb program (needs CLI11)" ${PROJECT_IS_TOP_LEVEL})
+option(PTNSB_BUILD_TESTS "Build the tests (needs PTNSB_BUILD_APP)" ${PROJECT_IS_TOP_LEVEL})
+option(PTNSB_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(PTNSB_INSTALL "Generate the install rules (libraries, headers, CMake package, ptnsb.pc)"
+  ${PROJECT_IS_TOP_LEVEL})
 option(PTNSB_BUILD_RENDER "Build the OSMesa renderer" ON)
 option(PTNSB_BUILD_FUZZ "Build the libFuzzer targets (clang only; the fuzz preset)" OFF)
 
@@ -26,10 +39,15 @@ target_compile_options(ptnsb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
   -Wno-sign-conversion $<$<BOOL:${PTNSB_WARNINGS_AS_ERRORS}>:-Werror>)
 # float-cast-overflow is not part of -fsanitize=undefined: a double beyond FLT_MAX handed to Box2D
 # (radius, velocity, dt) would be undefined behaviour nobody sees.
+# PTNSB_SANITIZER_FLAGS: the same flags, for the install test's consumer project (a program
+# built without them cannot link the instrumented static libraries).
+set(PTNSB_SANITIZER_FLAGS "")
 if(PTNSB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
     -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+  set(PTNSB_SANITIZER_FLAGS
+    "-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all")
 endif()
 if(PTNSB_SANITIZE_THREAD)
   if(PTNSB_SANITIZE)
@@ -37,6 +55,7 @@ if(PTNSB_SANITIZE_THREAD)
   endif()
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+  set(PTNSB_SANITIZER_FLAGS "-fsanitize=thread -fno-omit-frame-pointer")
 endif()
 if(PTNSB_BUILD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -57,14 +76,24 @@ find_package(yaml-cpp REQUIRED)
 find_package(muparser REQUIRED)
 find_package(box2d REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+if(PTNSB_BUILD_TESTS AND NOT PTNSB_BUILD_APP)
+  message(FATAL_ERROR "PTNSB_BUILD_TESTS needs PTNSB_BUILD_APP (the tests run the ptnsb program)")
+endif()
+if(PTNSB_BUILD_APP)
+  find_package(CLI11 REQUIRED)
+endif()
 
 add_subdirectory(src)
 if(PTNSB_BUILD_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
-add_subdirectory(src/app)
+if(PTNSB_BUILD_APP)
+  add_subdirectory(src/app)
+endif()
+if(PTNSB_INSTALL)
+  include(cmake/install.cmake)  # libraries, public headers, ptnsbConfig.cmake, ptnsb.pc, bin/ptnsb
+endif()
 if(PTNSB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

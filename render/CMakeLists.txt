@@ -19,8 +19,15 @@ add_library(ptnsb_render STATIC
   trajectory_table.cpp
   figures.cpp
 )
-target_include_directories(ptnsb_render PUBLIC ${PROJECT_SOURCE_DIR}/include)
+# Public headers in include/ptnsb/render/ (installed); internal ones (the frame writer's worker, the
+# text overlay) here, next to their sources, included by file name.
+target_include_directories(ptnsb_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# stb is header-only and used in the sources alone: not a dependency of an installed ptnsb_render.
 target_link_libraries(ptnsb_render
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE PkgConfig::OSMESA PkgConfig::STB ZLIB::ZLIB ptnsb_warnings)
+  PRIVATE PkgConfig::OSMESA $<BUILD_INTERFACE:PkgConfig::STB> ZLIB::ZLIB
+    $<BUILD_INTERFACE:ptnsb_warnings>)
 target_link_libraries(ptnsb_render PUBLIC ptnsb_sim)
+set_target_properties(ptnsb_render PROPERTIES EXPORT_NAME render)
+add_library(ptnsb::render ALIAS ptnsb_render)

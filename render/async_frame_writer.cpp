@@ -1,4 +1,4 @@
-#include "ptnsb/render/async_frame_writer.hpp"
+#include "async_frame_writer.hpp"
 
 #include <atomic>
 #include <exception>
@@ -8,8 +8,8 @@
 #include "ptnsb/render/offscreen_context.hpp"
 #include "ptnsb/render/png_sequence_writer.hpp"
 #include "ptnsb/render/render_error.hpp"
-#include "ptnsb/render/text_overlay.hpp"
 #include "ptnsb/render/video_encoder.hpp"
+#include "text_overlay.hpp"
 
 namespace ptnsb::render {
 

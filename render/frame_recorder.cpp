@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "async_frame_writer.hpp"
 #include "ptnsb/render/render_error.hpp"
 
 namespace ptnsb::render {
@@ -112,6 +113,14 @@ void FrameRecorder::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*/
 
 std::string FrameRecorder::error() const {
   return ended_ ? end_error_ : writer_->error();
+}
+
+long FrameRecorder::frames_written() const {
+  return writer_->frames_written();
+}
+
+std::string FrameRecorder::context_description() const {
+  return writer_->context_description();
 }
 
 }  // namespace ptnsb::render

@@ -1,4 +1,4 @@
-#include "ptnsb/render/text_overlay.hpp"
+#include "text_overlay.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -15,32 +15,36 @@ add_custom_target(ptnsb_git_commit
 add_library(ptnsb_base STATIC base/atomic_file.cpp base/number_format.cpp base/version.cpp
   ${git_commit_cpp})
 add_dependencies(ptnsb_base ptnsb_git_commit)
-target_include_directories(ptnsb_base PUBLIC ${PROJECT_SOURCE_DIR}/include)
+# Public headers: include/ptnsb/ (installed). Internal headers live next to their sources and are
+# included as "<layer>/<file>.hpp" through the private include directory src/ (never installed).
+target_include_directories(ptnsb_base PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(ptnsb_base PUBLIC cxx_std_20)
 target_compile_definitions(ptnsb_base PRIVATE PTNSB_VERSION="${PROJECT_VERSION}")
-target_link_libraries(ptnsb_base PRIVATE ptnsb_warnings)
+target_link_libraries(ptnsb_base PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_geometry STATIC geometry/neighbour_grid.cpp)
-target_link_libraries(ptnsb_geometry PUBLIC ptnsb_base Eigen3::Eigen PRIVATE ptnsb_warnings)
+target_link_libraries(ptnsb_geometry PUBLIC ptnsb_base Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_model STATIC
   model/compile.cpp model/expression.cpp model/graph.cpp model/model.cpp
   model/parameter_table.cpp)
 target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::muparser
-  ptnsb_warnings)
+  $<BUILD_INTERFACE:ptnsb_warnings>)
 
 # The sampled-data safety layer (docs/safety.md): its math, and the stage the stepper runs after
 # the nominal controller; the controller's `neighbours: all` uses its cone projection.
 add_library(ptnsb_safety STATIC safety/safe_velocity.cpp safety/safety_layer.cpp)
-target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE ptnsb_warnings)
+target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_controller STATIC
   controller/behaviours.cpp controller/controller.cpp controller/observer.cpp
   controller/reference.cpp controller/scale.cpp controller/thread_pool.cpp)
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::Threads
-  PRIVATE ptnsb_warnings)
+  PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/simulation.cpp sim/stepper.cpp)
-target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE ptnsb_warnings)
+target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 # Built-in scenes: scenes/*.yaml compiled into the binary, so `ptnsb run` works with no files.
 set(PTNSB_EMBEDDED_SCENES paper paper-corrected)
@@ -65,22 +69,34 @@ ${embedded_entries}  };
 
 add_library(ptnsb_scene STATIC scene/scene.cpp scene/procedural.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
-target_link_libraries(ptnsb_scene PUBLIC ptnsb_model PRIVATE yaml-cpp ptnsb_warnings)
+target_link_libraries(ptnsb_scene PUBLIC ptnsb_model PRIVATE yaml-cpp $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_checks STATIC checks/assumptions.cpp checks/run_metrics.cpp)
-target_link_libraries(ptnsb_checks PUBLIC ptnsb_sim PRIVATE ptnsb_warnings)
+target_link_libraries(ptnsb_checks PUBLIC ptnsb_sim PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_plant STATIC
   plant/box2d_plant.cpp plant/box2d_simulation.cpp plant/contact_listener.cpp
   plant/formation_plugin.cpp)
-target_link_libraries(ptnsb_plant PUBLIC ptnsb_sim box2d::box2d PRIVATE ptnsb_warnings)
+target_link_libraries(ptnsb_plant PUBLIC ptnsb_sim box2d::box2d PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_io STATIC io/check_report.cpp io/csv_recorder.cpp io/peak_memory.cpp
   io/summary.cpp)
 target_link_libraries(ptnsb_io PUBLIC ptnsb_checks nlohmann_json::nlohmann_json
-  PRIVATE ptnsb_warnings)
+  PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 # Everything but the renderer and the program: what tests and the plug-in example link.
 add_library(ptnsb_core INTERFACE)
 target_link_libraries(ptnsb_core INTERFACE ptnsb_base ptnsb_geometry ptnsb_model ptnsb_controller
   ptnsb_safety ptnsb_sim ptnsb_scene ptnsb_checks ptnsb_plant ptnsb_io)
+
+# The same names in-tree (add_subdirectory) as installed (find_package): ptnsb::ptnsb is
+# ptnsb_core, ptnsb::<layer> each library.
+set(PTNSB_LIBRARIES ptnsb_base ptnsb_geometry ptnsb_model ptnsb_safety ptnsb_controller ptnsb_sim
+  ptnsb_scene ptnsb_checks ptnsb_plant ptnsb_io PARENT_SCOPE)
+foreach(layer base geometry model safety controller sim scene checks plant io)
+  target_include_directories(ptnsb_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set_target_properties(ptnsb_${layer} PROPERTIES EXPORT_NAME ${layer})
+  add_library(ptnsb::${layer} ALIAS ptnsb_${layer})
+endforeach()
+set_target_properties(ptnsb_core PROPERTIES EXPORT_NAME ptnsb)
+add_library(ptnsb::ptnsb ALIAS ptnsb_core)

@@ -17,7 +17,8 @@ add_executable(ptnsb_tests
   crowds_test.cpp
   ${PROJECT_SOURCE_DIR}/src/app/output_estimate.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
-target_include_directories(ptnsb_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/app)  # output_estimate.hpp
+# Internal headers: src/app/output_estimate.hpp, src/controller/thread_pool.hpp.
+target_include_directories(ptnsb_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/app ${PROJECT_SOURCE_DIR}/src)
 if(TARGET ptnsb_render)
   target_compile_definitions(ptnsb_tests PRIVATE PTNSB_HAVE_RENDER=1)
 endif()
@@ -39,6 +40,28 @@ gtest_discover_tests(ptnsb_sim_tests DISCOVERY_TIMEOUT 60)
 # The layering rule (tests/layering/check_layers.cmake): a wrong include fails this test.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.cmake)
+
+# `ptnsb --version`: exit 0 and the project's version.
+add_test(NAME app.version COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:ptnsb>
+  -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/app/version_check.cmake)
+
+# The installed package, used as a stranger would (tests/package/install_and_consume.cmake):
+# install into a temporary prefix, find_package + own_world, every installed header alone, and
+# pkg-config. The sanitizer builds pass their flags to the consumer, which links their
+# instrumented static libraries. Then add_subdirectory with the program, tests and benchmarks
+# defaulted off. Both work in build/*/package-test-*, removed before and after.
+if(PTNSB_INSTALL)
+  add_test(NAME package.install_and_consume COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-test-install -DCXX=${CMAKE_CXX_COMPILER}
+    -DVERSION=${PROJECT_VERSION} "-DFLAGS=${PTNSB_SANITIZER_FLAGS}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/install_and_consume.cmake)
+  set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 600 LABELS package)
+endif()
+add_test(NAME package.add_subdirectory COMMAND ${CMAKE_COMMAND}
+  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-test-subdirectory
+  -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/add_subdirectory.cmake)
+set_tests_properties(package.add_subdirectory PROPERTIES TIMEOUT 600 LABELS package)
 
 # The safety layer's math on its own: fast, no scenes, no Box2D.
 add_executable(ptnsb_safety_tests safety_test.cpp)
@@ -65,6 +88,7 @@ find_package(rapidcheck REQUIRED)
 add_executable(ptnsb_property_tests property_test.cpp)
 target_link_libraries(ptnsb_property_tests PRIVATE ptnsb_controller rapidcheck_gtest rapidcheck
   GTest::gtest_main ptnsb_warnings)
+target_include_directories(ptnsb_property_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # thread_pool
 gtest_discover_tests(ptnsb_property_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The 10k swarm: label `long`, excluded from `ctest --preset release`; `ctest --preset long` runs it.

@@ -14,9 +14,9 @@
 #include <thread>
 #include <vector>
 
+#include "controller/thread_pool.hpp"
 #include "output_estimate.hpp"
 #include "ptnsb/checks/assumptions.hpp"
-#include "ptnsb/controller/thread_pool.hpp"
 #include "ptnsb/plant/formation_plugin.hpp"
 #include "ptnsb/scene/procedural.hpp"
 #include "test_support.hpp"

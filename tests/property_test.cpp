@@ -17,9 +17,9 @@
 #include <set>
 #include <vector>
 
+#include "controller/thread_pool.hpp"
 #include "ptnsb/controller/behaviours.hpp"
 #include "ptnsb/controller/controller.hpp"
-#include "ptnsb/controller/thread_pool.hpp"
 
 namespace ptnsb {
 namespace {

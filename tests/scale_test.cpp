@@ -8,8 +8,8 @@
 #include <random>
 #include <set>
 
+#include "controller/thread_pool.hpp"
 #include "ptnsb/controller/reference.hpp"
-#include "ptnsb/controller/thread_pool.hpp"
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/scene/procedural.hpp"

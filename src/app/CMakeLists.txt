@@ -1,6 +1,7 @@
 add_executable(ptnsb main.cpp run_command.cpp check_command.cpp scene_command.cpp
   scene_options.cpp figures_command.cpp render_outputs.cpp output_estimate.cpp)
 target_link_libraries(ptnsb PRIVATE ptnsb_core CLI11::CLI11 ptnsb_warnings)
+target_include_directories(ptnsb PRIVATE ${PROJECT_SOURCE_DIR}/src)  # controller/thread_pool.hpp
 if(TARGET ptnsb_render)
   target_link_libraries(ptnsb PRIVATE ptnsb_render)
   target_compile_definitions(ptnsb PRIVATE PTNSB_HAVE_RENDER=1)

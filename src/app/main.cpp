@@ -12,8 +12,8 @@
 #include <string>
 
 #include "commands.hpp"
+#include "controller/thread_pool.hpp"
 #include "ptnsb/base/version.hpp"
-#include "ptnsb/controller/thread_pool.hpp"
 #include "ptnsb/scene/scene.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-#include "ptnsb/controller/thread_pool.hpp"
+#include "controller/thread_pool.hpp"
 
 #include <algorithm>
 

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "controller/thread_pool.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/safety/safety_layer.hpp"
 
@@ -24,6 +25,10 @@ std::string nonfinite_input(long k, double t, const std::string& what, double va
 }
 
 }  // namespace
+
+int Stepper::threads() const {
+  return workspace_.pool ? workspace_.pool->threads() : 1;
+}
 
 Stepper::Stepper(const Model& model, Plant& plant, int threads) : model_(model), plant_(plant) {
   validate(model_);

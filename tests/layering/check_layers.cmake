@@ -6,6 +6,12 @@
 #   base <- geometry <- model <- controller <- sim <- plant (Box2D)
 #   model <- scene (yaml-cpp);  sim <- checks <- io (nlohmann_json);  sim <- render (OpenGL)
 #   everything <- app
+#
+# Public headers are include/ptnsb/<layer>/*.hpp, included as "ptnsb/<layer>/x.hpp", and are the
+# only headers installed. Internal headers live next to their sources (src/<layer>/, render/) and
+# are included as "<layer>/x.hpp" (through the private include directory src/) or by file name from
+# their own folder; the same layer rule applies to them. A public header may include only public
+# headers: one that includes an internal header would not compile once installed.
 
 set(allowed_base "base")
 set(allowed_geometry "base;geometry")
@@ -65,7 +71,27 @@ foreach(file IN LISTS files)
     endif()
     set(header ${CMAKE_MATCH_1})
     math(EXPR checked "${checked} + 1")
-    if(header MATCHES "^ptnsb/([a-z_]+)/")
+    if(file MATCHES "^include/" AND line MATCHES "\"" AND
+       NOT (header MATCHES "^ptnsb/" AND EXISTS ${SOURCE_DIR}/include/${header}))
+      message(SEND_ERROR "${file}:${number}: the public header includes \"${header}\", which is "
+                         "not a public header (include/ptnsb/): it would not be installed")
+      math(EXPR violations "${violations} + 1")
+    endif()
+    set(internal "")
+    if(header MATCHES "^([a-z_]+)/[^/]+$")
+      set(prefix ${CMAKE_MATCH_1})
+      if(DEFINED allowed_${prefix} AND
+         (EXISTS ${SOURCE_DIR}/src/${header} OR EXISTS ${SOURCE_DIR}/${header}))
+        set(internal ${prefix})  # an internal header of layer `internal`
+      endif()
+    endif()
+    if(internal)
+      if(NOT internal IN_LIST allowed_${layer})
+        message(SEND_ERROR "${file}:${number}: layer '${layer}' includes the internal header "
+                           "${header}; it may include only: ${allowed_${layer}}")
+        math(EXPR violations "${violations} + 1")
+      endif()
+    elseif(header MATCHES "^ptnsb/([a-z_]+)/")
       set(target ${CMAKE_MATCH_1})
       if(NOT target IN_LIST allowed_${layer})
         message(SEND_ERROR "${file}:${number}: layer '${layer}' includes ${header}; "

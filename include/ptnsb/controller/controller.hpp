@@ -4,12 +4,15 @@
 #include <span>
 #include <vector>
 
-#include "ptnsb/controller/thread_pool.hpp"
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/model/command.hpp"
 #include "ptnsb/model/state.hpp"
 
 namespace ptnsb {
+
+/// The controller's threads (internal: src/controller/thread_pool.hpp). Stepper (and so
+/// FormationPlugin) makes one from its thread count; a workspace without one runs on the caller.
+class ThreadPool;
 
 /// Scratch memory reused across steps (the neighbour grid) and the threads the per-follower loop
 /// runs on. Holds no state of the run: the commands depend only on the model and the state, and are

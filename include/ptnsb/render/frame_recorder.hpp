@@ -3,13 +3,15 @@
 #include <memory>
 #include <string>
 
-#include "ptnsb/render/async_frame_writer.hpp"
 #include "ptnsb/render/camera.hpp"
 #include "ptnsb/render/frame.hpp"
 #include "ptnsb/render/render_options.hpp"
 #include "ptnsb/sim/monitor.hpp"
 
 namespace ptnsb::render {
+
+/// The worker thread that draws and writes the frames (internal: render/async_frame_writer.hpp).
+class AsyncFrameWriter;
 
 /// Number of frames of a run of `duration` simulated seconds at `fps`: frames are taken at
 /// t0 + k / fps for k = 0, 1, ..., floor(duration * fps), i.e. the frame at t0 and the frame at
@@ -48,9 +50,9 @@ class FrameRecorder : public Monitor {
   /// The first error of the worker ("" if none); final after on_end.
   std::string error() const;
   long frames_taken() const { return next_frame_; }
-  long frames_written() const { return writer_->frames_written(); }
+  long frames_written() const;
   const Camera& fixed_camera() const { return camera_; }
-  std::string context_description() const { return writer_->context_description(); }
+  std::string context_description() const;
 
   /// The static frame data of `model` (edges from options.edges when set, else the graph's).
   static FrameScene scene_from(const Model& model, const RenderOptions& options);

@@ -77,7 +77,7 @@ class Stepper {
   Plant& plant() { return plant_; }
 
   /// Threads the controller's loop runs on.
-  int threads() const { return workspace_.pool ? workspace_.pool->threads() : 1; }
+  int threads() const;
   /// Steps in which some |u_i + w_i| dt exceeded the plant's max_translation_per_step().
   long clipped_steps() const { return clipped_steps_; }
   double max_step_displacement() const { return max_step_displacement_; }

@@ -1,0 +1,49 @@
+# Install rules (included from the top-level CMakeLists.txt when PTNSB_INSTALL is on):
+#   lib/            the static libraries (ptnsb_base ... ptnsb_io, ptnsb_render)
+#   include/ptnsb/  the public headers only (internal ones live in src/ and render/)
+#   lib/cmake/ptnsb ptnsbConfig.cmake, ptnsbConfigVersion.cmake, ptnsbTargets*.cmake
+#   lib/pkgconfig   ptnsb.pc
+#   bin/            the ptnsb program (PTNSB_BUILD_APP)
+# Every DESTINATION is relative, so `cmake --install BUILD --prefix DIR` writes under DIR only.
+include(CMakePackageConfigHelpers)
+
+set(ptnsb_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/ptnsb)
+
+install(TARGETS ${PTNSB_LIBRARIES} ptnsb_core EXPORT ptnsbTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(PTNSB_HAVE_RENDER OFF)
+set(ptnsb_header_excludes "")
+if(TARGET ptnsb_render)
+  set(PTNSB_HAVE_RENDER ON)
+  install(TARGETS ptnsb_render EXPORT ptnsbTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+else()
+  set(ptnsb_header_excludes PATTERN render EXCLUDE)
+endif()
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/ptnsb DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.hpp" ${ptnsb_header_excludes})
+
+install(EXPORT ptnsbTargets NAMESPACE ptnsb:: DESTINATION ${ptnsb_cmake_dir})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/ptnsbConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/ptnsbConfig.cmake INSTALL_DESTINATION ${ptnsb_cmake_dir})
+# 0.x: a minor release may change the API (SemVer's rule before 1.0), so a request for 0.1 accepts
+# 0.1.z only. SameMajorVersion would let find_package(ptnsb 0.1) take an incompatible 0.2.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ptnsbConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ptnsbConfig.cmake ${PROJECT_BINARY_DIR}/ptnsbConfigVersion.cmake
+  DESTINATION ${ptnsb_cmake_dir})
+
+# ptnsb.pc, relocatable: prefix is found from the .pc file's own directory.
+string(REGEX REPLACE "[^/]+" ".." ptnsb_pc_up "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+configure_file(${PROJECT_SOURCE_DIR}/cmake/ptnsb.pc.in ${PROJECT_BINARY_DIR}/ptnsb.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/ptnsb.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(TARGET ptnsb)
+  install(TARGETS ptnsb RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/CITATION.cff
+  DESTINATION ${CMAKE_INSTALL_DOCDIR})

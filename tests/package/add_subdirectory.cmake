@@ -1,0 +1,38 @@
+# The ctest `package.add_subdirectory`: tests/package/subdirectory includes ptnsb's sources with
+# add_subdirectory, with CLI11, GoogleTest and RapidCheck disabled (configure fails if ptnsb asks
+# for them: PTNSB_BUILD_APP, tests and benchmarks must default to off there) and an empty
+# CMAKE_BUILD_TYPE (which ptnsb must not change), then builds docs/examples/own_world.cpp against
+# ptnsb::ptnsb and runs it. WORK is removed before and after.
+#   cmake -DSOURCE_DIR=... -DWORK=... -DCXX=... -P add_subdirectory.cmake
+cmake_minimum_required(VERSION 3.25)
+foreach(var SOURCE_DIR WORK CXX)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "add_subdirectory.cmake: pass -D${var}=...")
+  endif()
+endforeach()
+if(NOT WORK MATCHES "package-test")
+  message(FATAL_ERROR "WORK (${WORK}) must be a package-test directory: it is deleted")
+endif()
+file(REMOVE_RECURSE ${WORK})
+
+function(step name)
+  message(STATUS "${name}")
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  set(step_output "${out}" PARENT_SCOPE)
+  if(NOT rc EQUAL 0)
+    file(REMOVE_RECURSE ${WORK})
+    message(FATAL_ERROR "${name} failed (${rc}):\n${ARGN}\n${out}\n${err}")
+  endif()
+endfunction()
+
+# An empty build type compiles without optimisation: the quickest build of the libraries.
+step("configure (add_subdirectory, PTNSB_BUILD_APP defaulted off)" ${CMAKE_COMMAND}
+  -S ${SOURCE_DIR}/tests/package/subdirectory -B ${WORK}
+  -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_COMPILER=${CXX}
+  -DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON
+  -DCMAKE_DISABLE_FIND_PACKAGE_rapidcheck=ON
+  -DPTNSB_SOURCE_DIR=${SOURCE_DIR} -DPTNSB_EXAMPLE=${SOURCE_DIR}/docs/examples/own_world.cpp)
+step("build own_world (add_subdirectory)" ${CMAKE_COMMAND} --build ${WORK} --target own_world -j2)
+step("run own_world (add_subdirectory)" ${WORK}/own_world)
+message(STATUS "  ${step_output}")
+file(REMOVE_RECURSE ${WORK})
