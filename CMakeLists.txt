@@ -102,5 +102,5 @@ if(PTNSB_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 if(PTNSB_BUILD_BENCH)
-  add_subdirectory(tests/bench)  # benchmark programs (not tests): see README "Scaling", "Rendering"
+  add_subdirectory(tests/bench)  # benchmark programs (not tests): docs/benchmarks.md
 endif()

@@ -11,7 +11,7 @@ target_include_directories(ptnsb_scale_bench PRIVATE ${PROJECT_SOURCE_DIR}/src) 
 target_compile_definitions(ptnsb_scale_bench PRIVATE
   PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 
-# Safety-layer benchmark: the loop with the layer off and on, side by side (README "Crowds").
+# Safety-layer benchmark: the loop with the layer off and on, side by side (docs/benchmarks.md).
 add_executable(ptnsb_safety_bench safety_bench.cpp)
 target_link_libraries(ptnsb_safety_bench PRIVATE ptnsb_core ptnsb_warnings)
 target_compile_definitions(ptnsb_safety_bench PRIVATE

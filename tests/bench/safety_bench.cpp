@@ -1,7 +1,7 @@
 // Safety-layer benchmark: the cost of the full closed loop per follower-step on the swarm scenes
 // with the safety layer and speed limit off and on, side by side in one run (medians of repeats).
 // Not a test: `build/release/tests/bench/ptnsb_safety_bench [--steps K] [--repeats R]
-// [--sizes 1k,10k,100k]` prints a Markdown table (README, "Crowds").
+// [--sizes 1k,10k,100k]` prints a Markdown table (docs/benchmarks.md).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

@@ -6,7 +6,7 @@
 // or fail check_model, and, when the check finds no error, run on the real Box2D plant for at most
 // 64 followers and 200 steps without a sanitizer report and without a non-finite command u_i (a
 // NaN or infinity there is a bug: the check and the run's own input check exist to stop it first).
-// Build and run: see "Fuzzing" in README.md.
+// Build and run: see docs/fuzzing.md.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

@@ -2,7 +2,7 @@
 //
 // Any input must either compile into a Model that check_model() accepts without crashing, or be
 // rejected with a SceneError; anything else (a crash, a sanitizer report, another exception
-// escaping) is a bug. Build and run: see "Fuzzing" in README.md.
+// escaping) is a bug. Build and run: see docs/fuzzing.md.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
