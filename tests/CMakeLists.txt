@@ -56,12 +56,14 @@ if(PTNSB_INSTALL)
     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-test-install -DCXX=${CMAKE_CXX_COMPILER}
     -DVERSION=${PROJECT_VERSION} "-DFLAGS=${PTNSB_SANITIZER_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/install_and_consume.cmake)
-  set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 600 LABELS package)
+  set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 600 LABELS package COST 1000)
 endif()
 add_test(NAME package.add_subdirectory COMMAND ${CMAKE_COMMAND}
   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-test-subdirectory
   -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/add_subdirectory.cmake)
-set_tests_properties(package.add_subdirectory PROPERTIES TIMEOUT 600 LABELS package)
+# It compiles the libraries own_world needs once more (unoptimised: about 65 s of CPU): COST starts
+# it first, beside the rest of the suite.
+set_tests_properties(package.add_subdirectory PROPERTIES TIMEOUT 600 LABELS package COST 2000)
 
 # The safety layer's math on its own: fast, no scenes, no Box2D.
 add_executable(ptnsb_safety_tests safety_test.cpp)
