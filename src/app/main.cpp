@@ -13,8 +13,8 @@
 
 #include "command_line.hpp"
 #include "commands.hpp"
+#include "controller/thread_pool.hpp"
 #include "ptnsb/base/version.hpp"
-#include "ptnsb/controller/thread_pool.hpp"
 #include "ptnsb/scene/scene.hpp"
 
 namespace {
