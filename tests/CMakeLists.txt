@@ -59,12 +59,16 @@ if(PTNSB_INSTALL)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/install_and_consume.cmake)
   set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 600 LABELS package COST 1000)
 endif()
-add_test(NAME package.add_subdirectory COMMAND ${CMAKE_COMMAND}
-  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-test-subdirectory
-  -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/add_subdirectory.cmake)
-# It compiles the libraries own_world needs once more (unoptimised: about 65 s of CPU): COST starts
-# it first, beside the rest of the suite.
-set_tests_properties(package.add_subdirectory PROPERTIES TIMEOUT 600 LABELS package COST 2000)
+# add_subdirectory builds its own copy of the sources with its own flags, the same in every preset:
+# the release suite runs it, the sanitizer suites would only repeat it (3-4 minutes each).
+if(NOT PTNSB_SANITIZE AND NOT PTNSB_SANITIZE_THREAD)
+  add_test(NAME package.add_subdirectory COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-test-subdirectory
+    -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/add_subdirectory.cmake)
+  # It compiles the libraries own_world needs once more (unoptimised: about 65 s of CPU): COST
+  # starts it first, beside the rest of the suite.
+  set_tests_properties(package.add_subdirectory PROPERTIES TIMEOUT 600 LABELS package COST 2000)
+endif()
 
 # The safety layer's math on its own: fast, no scenes, no Box2D.
 add_executable(ptnsb_safety_tests safety_test.cpp)
