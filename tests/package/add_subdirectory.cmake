@@ -15,15 +15,7 @@ if(NOT WORK MATCHES "package-test")
 endif()
 file(REMOVE_RECURSE ${WORK})
 
-function(step name)
-  message(STATUS "${name}")
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  set(step_output "${out}" PARENT_SCOPE)
-  if(NOT rc EQUAL 0)
-    file(REMOVE_RECURSE ${WORK})
-    message(FATAL_ERROR "${name} failed (${rc}):\n${ARGN}\n${out}\n${err}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/step.cmake)
 
 # An empty build type compiles without optimisation: the quickest build of the libraries.
 step("configure (add_subdirectory, PTNSB_BUILD_APP defaulted off)" ${CMAKE_COMMAND}
