@@ -63,7 +63,7 @@ ${embedded_entries}  };
 }  // namespace ptnsb
 " @ONLY)
 
-add_library(ptnsb_scene STATIC scene/scene.cpp scene/procedural.cpp
+add_library(ptnsb_scene STATIC scene/scene.cpp scene/procedural.cpp scene/sweep.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
 target_link_libraries(ptnsb_scene PUBLIC ptnsb_model PRIVATE yaml-cpp ptnsb_warnings)
 

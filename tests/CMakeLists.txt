@@ -15,6 +15,7 @@ add_executable(ptnsb_tests
   bounds_test.cpp
   crowd_scenes_test.cpp
   crowds_test.cpp
+  sweep_test.cpp
   ${PROJECT_SOURCE_DIR}/src/app/output_estimate.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 target_include_directories(ptnsb_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/app)  # output_estimate.hpp
