@@ -74,3 +74,11 @@ add_executable(ptnsb_long_tests scale_long_test.cpp crowds_long_test.cpp)
 target_link_libraries(ptnsb_long_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 target_compile_definitions(ptnsb_long_tests PRIVATE PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 gtest_discover_tests(ptnsb_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)
+
+# Sweeps (docs/sweeps.md) end to end through the ptnsb program: the serial engine with a failing
+# run, SIGINT and resume; GNU parallel killed and resumed.
+add_test(NAME sweep.serial
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/serial_sweep.sh $<TARGET_FILE:ptnsb>)
+add_test(NAME sweep.parallel
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/parallel_sweep.sh $<TARGET_FILE:ptnsb>)
+set_tests_properties(sweep.serial sweep.parallel PROPERTIES LABELS sweep TIMEOUT 300)

@@ -1,5 +1,6 @@
 add_executable(ptnsb main.cpp run_command.cpp check_command.cpp scene_command.cpp
-  scene_options.cpp figures_command.cpp render_outputs.cpp output_estimate.cpp)
+  scene_options.cpp figures_command.cpp render_outputs.cpp output_estimate.cpp
+  sweep_command.cpp sweep_runner.cpp collect_command.cpp)
 target_link_libraries(ptnsb PRIVATE ptnsb_core CLI11::CLI11 ptnsb_warnings)
 if(TARGET ptnsb_render)
   target_link_libraries(ptnsb PRIVATE ptnsb_render)

@@ -58,4 +58,37 @@ int figures(const std::string& run_dir);
 /// `ptnsb scene NAME`: prints a built-in scene's YAML.
 int print_scene(const std::string& name);
 
+/// `ptnsb sweep SWEEP --out DIR`: a sweep file's runs into DIR/runs/<index>/ (docs/sweeps.md).
+struct SweepCommand {
+  std::string file, out;
+  std::string engine = "serial";  ///< serial, parallel (GNU parallel) or slurm (a job array)
+  bool dry_run = false;           ///< print the run count and the first runs' command lines
+  bool retry_failed = false;      ///< run the failed runs again (done runs are always skipped)
+  int jobs = 0;                   ///< parallel: simultaneous runs (0: the online CPUs)
+  long chunk = 0;  ///< runs per GNU parallel job or Slurm array task (0: 1, or runs/1000 for Slurm)
+  std::string partition, time, mem;      ///< slurm: #SBATCH --partition, --time, --mem
+  int max_running = 0;                   ///< slurm: the array's %K (0: no limit)
+  bool emit_only = false;                ///< slurm: write the script, do not submit it
+  bool wait = false;                     ///< slurm: sbatch --wait, then report
+  std::vector<std::string> sbatch_args;  ///< slurm: more sbatch options
+};
+int run_sweep(const SweepCommand& command);
+
+/// `ptnsb sweep-task DIR INDEX...` (or `--chunk C --task T`): what the engines start; runs the
+/// given runs of a prepared sweep directory that are not done yet.
+struct SweepTaskCommand {
+  std::string dir;
+  std::vector<long> indices;
+  long task = -1, chunk = 1;
+};
+int run_sweep_task(const SweepTaskCommand& command);
+
+/// `ptnsb collect DIR`: DIR/results.csv and results.json from every run's summary, the missing
+/// and failed runs by index, and `--plot METRIC:AXIS[,AXIS2]` figures in DIR/plots/.
+struct CollectCommand {
+  std::string dir;
+  std::vector<std::string> plots;
+};
+int collect(const CollectCommand& command);
+
 }  // namespace ptnsb::app

@@ -128,6 +128,66 @@ int main(int argc, char** argv) {
   auto* scene_app = app.add_subcommand("scene", "print a built-in scene's YAML");
   scene_app->add_option("name", scene_name, "built-in scene name")->required();
 
+  ptnsb::app::SweepCommand sweep_command;
+  auto* sweep_app = app.add_subcommand(
+      "sweep", "run a sweep file's runs (cartesian product of --set axes, repeats over a seed)");
+  sweep_app->add_option("sweep", sweep_command.file, "sweep file (YAML; docs/sweeps.md)")
+      ->required();
+  sweep_app->add_option("--out,-o", sweep_command.out,
+                        "sweep directory: runs go to DIR/runs/<index>/; re-running the same "
+                        "command resumes (done runs are skipped)");
+  sweep_app->add_flag("--dry-run", sweep_command.dry_run,
+                      "print the number of runs and the first runs' command lines, and exit");
+  sweep_app
+      ->add_option("--engine", sweep_command.engine,
+                   "serial (default), parallel (GNU parallel) or slurm (a job array via sbatch)")
+      ->check(CLI::IsMember({"serial", "parallel", "slurm"}));
+  sweep_app
+      ->add_option("--jobs,-j", sweep_command.jobs,
+                   "parallel: simultaneous runs (default: the online CPUs)")
+      ->check(CLI::Range(1, 4096));
+  sweep_app
+      ->add_option("--chunk", sweep_command.chunk,
+                   "runs per parallel job or Slurm array task (default 1; Slurm: enough for at "
+                   "most 1000 tasks)")
+      ->check(CLI::Range(1L, 1000000L));
+  sweep_app->add_flag("--retry-failed", sweep_command.retry_failed,
+                      "run the runs that failed again (completed runs are always skipped)");
+  sweep_app->add_option("--partition", sweep_command.partition, "slurm: #SBATCH --partition");
+  sweep_app->add_option("--time", sweep_command.time, "slurm: #SBATCH --time per array task");
+  sweep_app->add_option("--mem", sweep_command.mem, "slurm: #SBATCH --mem per array task");
+  sweep_app
+      ->add_option("--max-running", sweep_command.max_running,
+                   "slurm: at most K array tasks at once (--array=...%K)")
+      ->check(CLI::Range(1, 1000000));
+  sweep_app->add_flag("--emit-only", sweep_command.emit_only,
+                      "slurm: write DIR/slurm/sweep.sbatch and print the sbatch line, do not "
+                      "submit");
+  sweep_app->add_flag("--wait", sweep_command.wait,
+                      "slurm: wait for the array to finish (sbatch --wait), then report");
+  sweep_app->add_option("--sbatch-arg", sweep_command.sbatch_args,
+                        "slurm: another sbatch option (repeatable), e.g. --sbatch-arg=--qos=low");
+
+  ptnsb::app::SweepTaskCommand task_command;
+  auto* task_app = app.add_subcommand(
+      "sweep-task", "run some runs of a prepared sweep directory (what the sweep engines start)");
+  task_app->add_option("dir", task_command.dir, "the sweep directory")->required();
+  task_app->add_option("indices", task_command.indices, "run indices");
+  task_app->add_option("--task", task_command.task, "array task number: runs T*C .. T*C+C-1")
+      ->check(CLI::NonNegativeNumber);
+  task_app->add_option("--chunk", task_command.chunk, "runs per array task (C)")
+      ->check(CLI::Range(1L, 1000000L));
+
+  ptnsb::app::CollectCommand collect_command;
+  auto* collect_app = app.add_subcommand(
+      "collect", "merge a sweep's summaries into DIR/results.csv and results.json");
+  collect_app->add_option("dir", collect_command.dir, "the sweep directory")->required();
+  collect_app
+      ->add_option("--plot", collect_command.plots,
+                   "draw METRIC against an axis (METRIC:AXIS), or one curve per value of a second "
+                   "(METRIC:AXIS,AXIS2), into DIR/plots/ (repeatable)")
+      ->type_name("METRIC:AXIS[,AXIS2]");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -144,6 +204,9 @@ int main(int argc, char** argv) {
     if (*figures_app) return ptnsb::app::figures(figures_dir);
     if (*check_app) return ptnsb::app::check(check_command);
     if (*scene_app) return ptnsb::app::print_scene(scene_name);
+    if (*sweep_app) return ptnsb::app::run_sweep(sweep_command);
+    if (*task_app) return ptnsb::app::run_sweep_task(task_command);
+    if (*collect_app) return ptnsb::app::collect(collect_command);
   } catch (const ptnsb::SceneError& e) {
     std::fprintf(stderr, "ptnsb: %s\n", e.what());
     return 2;

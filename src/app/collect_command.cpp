@@ -1,0 +1,370 @@
+// `ptnsb collect DIR`: every run's summary of a sweep in one table (results.csv, results.json),
+// the missing and failed runs by index, and gnuplot figures of a metric against one or two axes.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "ptnsb/base/atomic_file.hpp"
+#include "sweep_runner.hpp"
+
+namespace ptnsb::app {
+namespace {
+
+using namespace sweep;
+using nlohmann::json;
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string cell(const json& value) {
+  if (value.is_null()) return "";
+  if (value.is_string()) return value.get<std::string>();
+  return value.dump();
+}
+
+// A column value as JSON: the number it spells, else the text.
+json typed(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double value = std::stod(text, &used);
+    if (used == text.size()) return value;
+  } catch (const std::exception&) {
+  }
+  return text;
+}
+
+struct Row {
+  long index = 0;
+  std::string status;  ///< completed, failed, missing
+  int exit_code = 0;
+  std::string reason;
+  json metrics = json::object();  ///< the summary's top-level numbers and booleans
+};
+
+std::string list_indices(const std::vector<long>& ids) {
+  std::string out;
+  for (std::size_t k = 0; k < ids.size();) {
+    std::size_t j = k;
+    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
+    if (!out.empty()) out += ',';
+    out += std::to_string(ids[k]);
+    if (j > k) {
+      out += '-';
+      out += std::to_string(ids[j]);
+    }
+    k = j + 1;
+  }
+  return out;
+}
+
+struct Plot {
+  std::string metric;
+  std::vector<std::string> axes;  ///< one or two columns
+};
+
+Plot parse_plot(const std::string& text, const Manifest& m) {
+  const std::size_t colon = text.find(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) {
+    throw std::invalid_argument("--plot expects METRIC:AXIS or METRIC:AXIS,AXIS2, got '" + text +
+                                "'");
+  }
+  Plot p;
+  p.metric = text.substr(0, colon);
+  std::stringstream rest(text.substr(colon + 1));
+  std::string axis;
+  while (std::getline(rest, axis, ',')) {
+    if (std::find(m.columns.begin(), m.columns.end(), axis) == m.columns.end()) {
+      std::string known;
+      for (const std::string& c : m.columns) known += (known.empty() ? "" : ", ") + c;
+      throw std::invalid_argument("--plot " + text + ": '" + axis +
+                                  "' is not an axis of the sweep (axes: " + known + ")");
+    }
+    p.axes.push_back(axis);
+  }
+  if (p.axes.empty() || p.axes.size() > 2) {
+    throw std::invalid_argument("--plot " + text + ": give one or two axes");
+  }
+  return p;
+}
+
+std::string gnuplot_text(const std::string& s) {
+  std::string out;
+  for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  return out;
+}
+
+// Writes DIR/plots/<metric>_vs_<axis>[_by_<axis2>].{dat,gp} and draws .png and .svg with gnuplot.
+// Every completed run with a numeric metric is a point; with repeats, a line joins the means.
+std::string draw(const fs::path& dir, const Manifest& m,
+                 const std::vector<std::vector<std::string>>& values, const std::vector<Row>& rows,
+                 const Plot& p) {
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(m.columns.begin(), m.columns.end(), name) -
+                                    m.columns.begin());
+  };
+  const std::size_t x = column(p.axes[0]);
+  const bool grouped = p.axes.size() == 2;
+  const std::size_t g = grouped ? column(p.axes[1]) : 0;
+  // Groups in order of first appearance; within each, x values with all their points.
+  std::vector<std::string> groups;
+  std::map<std::string, std::map<double, std::vector<double>>> points;
+  bool numeric_x = true;
+  std::vector<std::string> x_order;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (!typed(values[i][x]).is_number()) numeric_x = false;
+    if (std::find(x_order.begin(), x_order.end(), values[i][x]) == x_order.end()) {
+      x_order.push_back(values[i][x]);
+    }
+  }
+  long plotted = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].status != "completed") continue;
+    const auto it = rows[i].metrics.find(p.metric);
+    if (it == rows[i].metrics.end() || !it->is_number()) continue;
+    const std::string group = grouped ? values[i][g] : "";
+    if (std::find(groups.begin(), groups.end(), group) == groups.end()) groups.push_back(group);
+    const double xv =
+        numeric_x ? std::stod(values[i][x])
+                  : static_cast<double>(std::find(x_order.begin(), x_order.end(), values[i][x]) -
+                                        x_order.begin());
+    points[group][xv].push_back(it->get<double>());
+    ++plotted;
+  }
+  if (plotted == 0) {
+    return "--plot " + p.metric + ": no completed run has a numeric '" + p.metric + "'";
+  }
+  const fs::path plots = dir / "plots";
+  fs::create_directories(plots);
+  std::string base = p.metric + "_vs_" + p.axes[0] + (grouped ? "_by_" + p.axes[1] : "");
+  std::replace(base.begin(), base.end(), '.', '-');
+  std::string dat = "# " + p.axes[0] + " " + p.metric + " (every run), then the mean per " +
+                    p.axes[0] + (grouped ? "; one block per " + p.axes[1] : "") + "\n";
+  for (const std::string& group : groups) {
+    dat += "# " + (grouped ? p.axes[1] + " = " + group : std::string("all")) + "\n";
+    for (const auto& [xv, ys] : points[group]) {
+      for (double y : ys) dat += json(xv).dump() + " " + json(y).dump() + "\n";
+    }
+    dat += "\n\n";
+    for (const auto& [xv, ys] : points[group]) {
+      double sum = 0;
+      for (double y : ys) sum += y;
+      dat += json(xv).dump() + " " + json(sum / static_cast<double>(ys.size())).dump() + "\n";
+    }
+    dat += "\n\n";
+  }
+  write_file_atomically(plots / (base + ".dat"), dat);
+  std::string gp;
+  const bool log_x = m.log[x];
+  gp += "# " + p.metric + " against " + p.axes[0] + ", from " + (dir / "results.csv").string() +
+        "; redraw with `gnuplot " + base + ".gp`\n";
+  gp += "set xlabel \"" + gnuplot_text(p.axes[0]) + "\"\nset ylabel \"" + gnuplot_text(p.metric) +
+        "\"\nset grid\nset key outside right\n";
+  if (log_x) gp += "set logscale x\n";
+  if (!numeric_x) {
+    gp += "set xtics (";
+    for (std::size_t k = 0; k < x_order.size(); ++k) {
+      gp += (k ? ", " : "") + std::string("\"") + gnuplot_text(x_order[k]) + "\" " +
+            std::to_string(k);
+    }
+    gp += ")\nset xrange [-0.5:" + std::to_string(x_order.size()) + "-0.5]\n";
+  }
+  gp += "set title \"" + gnuplot_text(m.name) + ": " + gnuplot_text(p.metric) + "\"\n";
+  std::string plot = "plot ";
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    const std::string title =
+        grouped ? gnuplot_text(p.axes[1]) + " = " + gnuplot_text(groups[k]) : "runs";
+    plot += (k ? ", " : "") + std::string("'") + base + ".dat' index " + std::to_string(2 * k) +
+            " using 1:2 with points pt 7 ps 0.5 lc " + std::to_string(k + 1) + " title \"" + title +
+            "\", '" + base + ".dat' index " + std::to_string(2 * k + 1) +
+            " using 1:2 with lines lw 2 lc " + std::to_string(k + 1) + " notitle";
+  }
+  gp += "set terminal pngcairo noenhanced size 900,600\nset output \"" + base + ".png\"\n" + plot +
+        "\n";
+  gp += "set terminal svg noenhanced size 900,600\nset output \"" + base + ".svg\"\n" + plot + "\n";
+  write_file_atomically(plots / (base + ".gp"), gp);
+  const std::string cwd = fs::current_path().string();
+  fs::current_path(plots);
+  const int status = spawn_and_wait({"gnuplot", base + ".gp"}, base + ".log");
+  fs::current_path(cwd);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    return "gnuplot failed on " + (plots / (base + ".gp")).string() + " (see " +
+           (plots / (base + ".log")).string() + ")";
+  }
+  std::error_code ec;
+  fs::remove(plots / (base + ".log"), ec);
+  std::fprintf(stderr, "ptnsb: collect: %s.png and .svg (%ld points)\n", (plots / base).c_str(),
+               plotted);
+  return {};
+}
+
+}  // namespace
+
+int collect(const CollectCommand& c) {
+  const fs::path dir = c.dir;
+  Manifest m;
+  std::vector<std::vector<std::string>> values;
+  std::vector<Plot> plots;
+  try {
+    m = read_manifest(dir);
+    values = read_runs(dir, m);
+    for (const std::string& p : c.plots) plots.push_back(parse_plot(p, m));
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "ptnsb: collect: %s\n", e.what());
+    return 2;
+  }
+  std::vector<Row> rows(static_cast<std::size_t>(m.runs));
+  std::vector<std::string> metrics;  // every summary's scalar fields, in order of first appearance
+  std::set<std::string> seen;
+  std::vector<long> missing, failed;
+  for (long i = 0; i < m.runs; ++i) {
+    Row& row = rows[static_cast<std::size_t>(i)];
+    row.index = i;
+    const std::string marker_text = read_text(marker_path(dir, i));
+    if (marker_text.empty()) {
+      row.status = "missing";
+      missing.push_back(i);
+      continue;
+    }
+    try {
+      const json marker = json::parse(marker_text);
+      row.status = marker.value("status", "failed");
+      row.exit_code = marker.value("exit_code", 0);
+      row.reason = marker.value("reason", "");
+    } catch (const json::exception& e) {
+      row.status = "failed";
+      row.reason = std::string("unreadable sweep-run.json: ") + e.what();
+    }
+    const std::string summary_text = read_text(run_dir(dir, i) / "summary.json");
+    if (!summary_text.empty()) {
+      try {
+        const json summary = json::parse(summary_text);
+        for (const auto& [key, value] : summary.items()) {
+          if (!(value.is_number() || value.is_boolean() || value.is_null())) continue;
+          row.metrics[key] = value;
+          if (seen.insert(key).second) metrics.push_back(key);
+        }
+        if (row.reason.empty() && summary.contains("reason") && summary["reason"].is_string()) {
+          row.reason = summary["reason"].get<std::string>();
+        }
+      } catch (const json::exception& e) {
+        if (row.status == "completed") row.status = "failed";
+        row.reason = std::string("unreadable summary.json: ") + e.what();
+      }
+    }
+    if (row.status != "completed") failed.push_back(i);
+  }
+
+  // The paper's metrics first (README, "Results"), then every other field in name order.
+  static const std::vector<std::string> kFirst = {"contacts",
+                                                  "collision_free",
+                                                  "min_distance",
+                                                  "min_clearance",
+                                                  "observer_error_at_T",
+                                                  "max_observer_error_after_T",
+                                                  "formation_error_at_prescribed_time",
+                                                  "max_formation_error_after_prescribed_time",
+                                                  "max_input_norm",
+                                                  "time_to_formation",
+                                                  "converged_fraction_at_prescribed_time",
+                                                  "nonfinite_values"};
+  std::stable_sort(metrics.begin(), metrics.end(), [&](const std::string& a, const std::string& b) {
+    const auto rank = [&](const std::string& k) {
+      return std::find(kFirst.begin(), kFirst.end(), k) - kFirst.begin();
+    };
+    return rank(a) < rank(b);
+  });
+  std::string csv = "index";
+  for (const std::string& col : m.columns) {
+    csv += ',';
+    csv += csv_field(col);
+  }
+  csv += ",status,exit_code";
+  for (const std::string& k : metrics) {
+    csv += ',';
+    csv += csv_field(k);
+  }
+  csv += ",reason\n";
+  json runs = json::array();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& row = rows[i];
+    csv += std::to_string(row.index);
+    json run_values = json::object();
+    for (std::size_t k = 0; k < m.columns.size(); ++k) {
+      csv += ',';
+      csv += csv_field(values[i][k]);
+      run_values[m.columns[k]] = typed(values[i][k]);
+    }
+    csv += ',';
+    csv += row.status;
+    csv += ',';
+    if (row.status != "missing") csv += std::to_string(row.exit_code);
+    for (const std::string& k : metrics) {
+      const auto it = row.metrics.find(k);
+      csv += ',';
+      if (it != row.metrics.end()) csv += csv_field(cell(*it));
+    }
+    csv += ',';
+    csv += csv_field(row.reason);
+    csv += '\n';
+    json entry = {{"index", row.index}, {"values", run_values}, {"status", row.status}};
+    if (row.status != "missing") {
+      entry["exit_code"] = row.exit_code;
+      entry["reason"] = row.reason;
+      entry["metrics"] = row.metrics;
+    }
+    runs.push_back(std::move(entry));
+  }
+  const long completed = m.runs - static_cast<long>(missing.size() + failed.size());
+  const json results = {{"sweep", m.name},    {"scene", m.scene},     {"columns", m.columns},
+                        {"metrics", metrics}, {"runs_total", m.runs}, {"completed", completed},
+                        {"failed", failed},   {"missing", missing},   {"runs", runs}};
+  write_file_atomically(dir / "results.csv", csv);
+  write_file_atomically(dir / "results.json", results.dump(1) + "\n");
+  std::fprintf(stderr,
+               "ptnsb: collect: %ld runs: %ld completed, %zu failed, %zu missing -> %s, %s\n",
+               m.runs, completed, failed.size(), missing.size(), (dir / "results.csv").c_str(),
+               (dir / "results.json").c_str());
+  constexpr std::size_t kShownReasons = 20;
+  for (std::size_t k = 0; k < failed.size() && k < kShownReasons; ++k) {
+    const Row& row = rows[static_cast<std::size_t>(failed[k])];
+    std::fprintf(stderr, "  failed %ld (exit %d): %s\n", row.index, row.exit_code,
+                 row.reason.c_str());
+  }
+  if (failed.size() > kShownReasons) {
+    std::fprintf(stderr, "  ... failed: %s\n", list_indices(failed).c_str());
+  }
+  if (!missing.empty()) {
+    std::fprintf(stderr, "  missing (not run, or not finished): %s\n",
+                 list_indices(missing).c_str());
+  }
+  int status = missing.empty() ? 0 : 1;
+  for (const Plot& p : plots) {
+    const std::string error = draw(dir, m, values, rows, p);
+    if (!error.empty()) {
+      std::fprintf(stderr, "ptnsb: collect: %s\n", error.c_str());
+      status = 1;
+    }
+  }
+  return status;
+}
+
+}  // namespace ptnsb::app

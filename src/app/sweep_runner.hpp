@@ -1,0 +1,78 @@
+#pragma once
+// The directory of a sweep (docs/sweeps.md) and how one of its runs is executed, shared by
+// `ptnsb sweep` (the serial engine), `ptnsb sweep-task` (what GNU parallel and Slurm start) and
+// `ptnsb collect`.
+//
+//   DIR/sweep.json      what the sweep is: scene, columns, fixed --set, options of every run
+//   DIR/runs.tsv        one line per run: index, then its value of every column
+//   DIR/runs/<index>/   a finished run: ptnsb run's outputs, run.log, and sweep-run.json last
+//   DIR/runs/.partial/  runs in progress (each moved to runs/<index>/ by one rename when done)
+//   DIR/runs.log        one line per finished or interrupted attempt: index, status, host, pid
+//
+// A run is done exactly when DIR/runs/<index>/sweep-run.json exists: the run writes into its own
+// directory under .partial/, and only a run that ended by itself (completed, or failed with its
+// reason) is renamed into place, in one rename(2). A killed or interrupted run is never renamed,
+// so it is run again on resume; two attempts of one run cannot both be counted (the second rename
+// fails and its directory is discarded).
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace ptnsb::app::sweep {
+
+namespace fs = std::filesystem;
+
+struct Manifest {
+  std::string name, source, scene, ptnsb;
+  std::vector<std::string> columns;
+  std::vector<bool> log;             ///< per column: logarithmic spacing (for plots)
+  std::vector<std::string> fixed;    ///< "key=value" of `set:`
+  std::vector<std::string> options;  ///< ptnsb run's flags: --no-video, --no-figures, ...
+  long runs = 0;
+
+  nlohmann::json to_json() const;
+  static Manifest from_json(const nlohmann::json& j);
+};
+
+Manifest read_manifest(const fs::path& dir);
+/// Every run's column values, from DIR/runs.tsv.
+std::vector<std::vector<std::string>> read_runs(const fs::path& dir, const Manifest& m);
+/// One run's column values (scans DIR/runs.tsv).
+std::vector<std::string> read_run(const fs::path& dir, const Manifest& m, long index);
+
+fs::path run_dir(const fs::path& dir, long index);
+fs::path marker_path(const fs::path& dir, long index);  ///< runs/<index>/sweep-run.json
+bool is_done(const fs::path& dir, long index);
+
+/// ptnsb run's arguments (without the program) for one run writing into `out`.
+std::vector<std::string> run_arguments(const Manifest& m, const std::vector<std::string>& values,
+                                       const fs::path& out);
+/// A command line for people: arguments quoted for a POSIX shell where needed.
+std::string shell_line(const std::vector<std::string>& argv);
+
+enum class Outcome { completed, failed, interrupted, duplicate };
+struct Result {
+  Outcome outcome = Outcome::failed;
+  int exit_code = 0;
+  std::string reason;
+  double seconds = 0;
+};
+
+/// Set by the signal handler: the signal that asked the sweep to stop (0: none).
+extern std::atomic<int> g_stop_signal;
+/// Installs the SIGINT/SIGTERM/SIGHUP handler: it records the signal and forwards it, once, to the
+/// child being waited for (which runs in its own process group).
+void install_signal_forwarding();
+/// Starts `argv` in its own process group with its stdout/stderr sent to `log` (empty: inherited),
+/// waits for it while forwarding stop signals to it, and returns waitpid's status.
+int spawn_and_wait(const std::vector<std::string>& argv, const fs::path& log);
+
+/// Runs one run unless it is done; the sweep's stop signal is forwarded to it.
+Result execute(const fs::path& dir, const Manifest& m, long index);
+
+std::string to_string(Outcome o);
+
+}  // namespace ptnsb::app::sweep

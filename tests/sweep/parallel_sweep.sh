@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# `ptnsb sweep --engine parallel` (GNU parallel, --joblog/--resume): SIGTERM in the middle of the
+# sweep stops parallel and the runs in progress, which are not counted; running the command again
+# runs the rest, and every run is done exactly once (DIR/runs.log has one line per finished run).
+# Usage: parallel_sweep.sh PTNSB
+set -euo pipefail
+ptnsb="$1"
+command -v parallel >/dev/null || { echo "FAIL: GNU parallel is not installed (bash .ci/setup)" >&2; exit 1; }
+work="$(mktemp -d)"
+sweep_pid=""
+cleanup() {
+  if [ -n "$sweep_pid" ]; then kill "$sweep_pid" 2>/dev/null || true; fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+cat >"$work/s.yaml" <<'EOF'
+name: par
+scene: ../scenes/paper-random-starts.yaml
+set: {time.dt: 1.0e-4, time.duration: 5}
+repeat: 16
+seed: generate.seed
+EOF
+mkdir -p "$work/scenes"
+cp "$(dirname "$0")/../../scenes/paper-random-starts.yaml" "$work/scenes/"
+mkdir -p "$work/sweeps" && mv "$work/s.yaml" "$work/sweeps/s.yaml"
+
+"$ptnsb" sweep "$work/sweeps/s.yaml" --out "$work/out" --engine parallel --jobs 2 \
+  >"$work/first.txt" 2>&1 &
+sweep_pid=$!
+for _ in $(seq 1 1200); do
+  [ -s "$work/out/runs.log" ] && [ "$(wc -l <"$work/out/runs.log")" -ge 3 ] && break
+  sleep 0.05
+done
+[ "$(wc -l <"$work/out/runs.log" 2>/dev/null || echo 0)" -ge 3 ] || fail "runs did not finish: $(cat "$work/first.txt")"
+sleep 0.3  # into the next runs
+kill -TERM "$sweep_pid"
+status=0
+wait "$sweep_pid" || status=$?
+sweep_pid=""
+[ "$status" -eq 143 ] || fail "interrupted sweep exit $status (expected 143): $(cat "$work/first.txt")"
+grep -q " interrupted " "$work/out/runs.log" || fail "no run was interrupted: $(cat "$work/out/runs.log")"
+if pgrep -f -- "sweep-task $work/out" >/dev/null; then fail "a sweep task survived"; fi
+if pgrep -f -- "--out $work/out/runs" >/dev/null; then fail "a run survived"; fi
+done_before="$(ls "$work/out/runs" | wc -l)"
+[ "$done_before" -lt 16 ] || fail "the kill came too late"
+[ -s "$work/out/parallel.joblog" ] || fail "no joblog"
+
+"$ptnsb" sweep "$work/sweeps/s.yaml" --out "$work/out" --engine parallel --jobs 2 \
+  >"$work/resume.txt" 2>&1 || fail "resume: $(cat "$work/resume.txt")"
+grep -q -- "--joblog $work/out/parallel.joblog --resume" "$work/resume.txt" || fail "parallel's --resume not used"
+for i in $(seq 0 15); do
+  n="$(grep -c "^$i completed " "$work/out/runs.log" || true)"
+  [ "$n" -eq 1 ] || fail "run $i completed $n times: $(cat "$work/out/runs.log")"
+done
+# One joblog line per job, each done once, the header aside.
+[ "$(tail -n +2 "$work/out/parallel.joblog" | wc -l)" -eq 16 ] || fail "joblog: $(cat "$work/out/parallel.joblog")"
+"$ptnsb" collect "$work/out" 2>"$work/collect.txt" || fail "collect: $(cat "$work/collect.txt")"
+grep -q "16 runs: 16 completed, 0 failed, 0 missing" "$work/collect.txt" || fail "$(cat "$work/collect.txt")"
+echo "parallel sweep: ok (killed after $done_before runs, resumed)"
