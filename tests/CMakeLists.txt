@@ -76,9 +76,14 @@ target_compile_definitions(ptnsb_long_tests PRIVATE PTNSB_SCENES_DIR="${PROJECT_
 gtest_discover_tests(ptnsb_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)
 
 # Sweeps (docs/sweeps.md) end to end through the ptnsb program: the serial engine with a failing
-# run, SIGINT and resume; GNU parallel killed and resumed.
+# run, SIGINT and resume; GNU parallel killed and resumed; a real Slurm cluster on localhost
+# (munged, slurmctld, slurmd started and stopped by the script; it fails, never skips, when they
+# cannot start).
 add_test(NAME sweep.serial
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/serial_sweep.sh $<TARGET_FILE:ptnsb>)
 add_test(NAME sweep.parallel
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/parallel_sweep.sh $<TARGET_FILE:ptnsb>)
 set_tests_properties(sweep.serial sweep.parallel PROPERTIES LABELS sweep TIMEOUT 300)
+add_test(NAME slurm.sweep
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep.sh $<TARGET_FILE:ptnsb>)
+set_tests_properties(slurm.sweep PROPERTIES LABELS slurm TIMEOUT 600)
