@@ -239,7 +239,7 @@ int collect(const CollectCommand& c) {
     Row& row = rows[static_cast<std::size_t>(i)];
     row.index = i;
     const std::string marker_text = read_text(marker_path(dir, i));
-    if (marker_text.empty()) {
+    if (!is_done(dir, i)) {
       row.status = "missing";
       missing.push_back(i);
       continue;

@@ -216,7 +216,7 @@ void retry_failed(const fs::path& dir, long runs) {
       const nlohmann::json marker = nlohmann::json::parse(read_text(marker_path(dir, i)));
       if (marker.value("status", "") != "failed") continue;
     } catch (const std::exception&) {
-      continue;
+      // unreadable (e.g. after a power loss): retried like a failed run
     }
     // Out of runs/ in one rename (the run is no longer done), then removed.
     const fs::path away = dir / "runs" / ".partial" / ("retry-" + std::to_string(i));
@@ -441,9 +441,14 @@ int run_sweep(const SweepCommand& c) {
                  m.name.c_str(), m.runs, m.runs - static_cast<long>(pending.size()), pending.size(),
                  c.engine.c_str(), dir.c_str());
     install_signal_forwarding();
-    const long chunk =
-        c.chunk > 0 ? c.chunk
-                    : (c.engine == "slurm" ? (m.runs + kMaxArrayTasks - 1) / kMaxArrayTasks : 1);
+    // Default chunks: Slurm's array at most kMaxArrayTasks long; for GNU parallel about 10 jobs
+    // per job slot, at most 20 runs each, since every job starts one more process (sweep-task,
+    // ~20 ms of CPU) beside its runs.
+    const long slots = c.jobs > 0 ? c.jobs : std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
+    const long chunk = c.chunk > 0              ? c.chunk
+                       : c.engine == "slurm"    ? (m.runs + kMaxArrayTasks - 1) / kMaxArrayTasks
+                       : c.engine == "parallel" ? std::clamp(m.runs / (10 * slots), 1L, 20L)
+                                                : 1;
     if (c.engine == "serial") return run_serial(dir, m, pending);
     if (c.engine == "parallel") return run_parallel(dir, m, c, chunk);
     return run_slurm(dir, m, c, chunk);

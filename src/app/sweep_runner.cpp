@@ -55,13 +55,6 @@ std::string last_line(const fs::path& path) {
   return last;
 }
 
-void fsync_path(const fs::path& path, bool directory) {
-  const int fd = open(path.c_str(), (directory ? O_DIRECTORY : 0) | O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return;
-  fsync(fd);
-  close(fd);
-}
-
 void append_log(const fs::path& dir, long index, const std::string& status) {
   const std::string line = std::to_string(index) + " " + status + " " + hostname() + " " +
                            std::to_string(getpid()) + "\n";
@@ -330,10 +323,10 @@ Result execute(const fs::path& dir, const Manifest& m, long index) {
                                  {"values", values_json},
                                  {"seconds", result.seconds},
                                  {"host", hostname()}};
-  // Durable before it counts: the summary and the marker reach the disk, then one rename.
-  if (have_summary) fsync_path(partial / "summary.json", false);
+  // No fsync: it costs about 15 ms a file here (a sixth of a paper run). A crashed process or
+  // node cannot leave a renamed run incomplete; only a power loss of the machine holding DIR
+  // could, and collect reports such a run as failed (unreadable), which --retry-failed reruns.
   write_file_atomically(partial / "sweep-run.json", marker.dump(2) + "\n");
-  fsync_path(partial / "sweep-run.json", false);
   const fs::path target = run_dir(dir, index);
   if (rename(partial.c_str(), target.c_str()) != 0) {
     const int error = errno;
@@ -345,7 +338,6 @@ Result execute(const fs::path& dir, const Manifest& m, long index) {
     throw std::runtime_error("cannot rename " + partial.string() + " to " + target.string() + ": " +
                              std::strerror(error));
   }
-  fsync_path(dir / "runs", true);
   append_log(dir, index, to_string(result.outcome));
   return result;
 }

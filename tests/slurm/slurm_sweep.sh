@@ -37,6 +37,7 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
+trap 'echo "FAIL: interrupted" >&2; dump_logs; exit 143' INT TERM  # the EXIT trap still runs
 fail() {
   echo "FAIL: $*" >&2
   dump_logs
@@ -60,8 +61,9 @@ for _ in $(seq 1 50); do [ -S "$work/munge/munge.socket" ] && break; sleep 0.1; 
 munge -S "$work/munge/munge.socket" -n | unmunge -S "$work/munge/munge.socket" >/dev/null ||
   fail "munge does not encode and decode"
 
-# Free ports, away from Slurm's defaults so a real cluster's daemons are never touched.
-port="$((20000 + ($$ % 20000)))"
+# Ports away from Slurm's defaults, so a real cluster's daemons are never touched
+# (PTNSB_SLURM_PORT chooses them: it and the next one).
+port="${PTNSB_SLURM_PORT:-$((20000 + ($$ % 20000)))}"
 host="$(hostname -s)"
 user="$(id -un)"
 mkdir -p "$work/state" "$work/spool"
@@ -98,14 +100,17 @@ NodeName=$host NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
 PartitionName=ptnsb Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF="$work/slurm.conf"
+alive() { [ -s "$work/$1.pid" ] && kill -0 "$(cat "$work/$1.pid")" 2>/dev/null; }
 slurmctld -f "$SLURM_CONF" || fail "slurmctld did not start"
 slurmd -f "$SLURM_CONF" -N "$host" || fail "slurmd did not start"
 ready=""
-for _ in $(seq 1 100); do
-  if sinfo -h -o %T 2>/dev/null | grep -q idle; then ready=1; break; fi
-  sleep 0.2
+for _ in $(seq 1 60); do
+  sleep 0.5
+  alive slurmctld || fail "slurmctld exited"
+  alive slurmd || fail "slurmd exited"
+  if timeout 5 sinfo -h -o %T 2>/dev/null | grep -q idle; then ready=1; break; fi
 done
-[ -n "$ready" ] || fail "the node did not become idle: $(sinfo 2>&1)"
+[ -n "$ready" ] || fail "the node did not become idle within 30 s: $(timeout 5 sinfo 2>&1)"
 
 mkdir -p "$work/sweeps" "$work/scenes"
 cp "$root/scenes/paper-random-starts.yaml" "$work/scenes/"
