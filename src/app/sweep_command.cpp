@@ -320,6 +320,7 @@ int run_parallel(const fs::path& dir, const Manifest& m, const SweepCommand& c, 
                                 m.ptnsb,     "sweep-task",
                                 dir.string()};
   std::fprintf(stderr, "ptnsb: %s\n", shell_line(argv).c_str());
+  g_forward_as.store(SIGTERM);  // parallel would let its jobs run to their end on SIGINT
   const int status = spawn_and_wait(argv, {});
   // parallel, stopped by a signal, exits before its jobs do: wait until every task of this
   // directory has let go of its shared lock, so that no run outlives the sweep.

@@ -19,6 +19,7 @@
 namespace ptnsb::app::sweep {
 
 std::atomic<int> g_stop_signal{0};
+std::atomic<int> g_forward_as{0};
 
 namespace {
 
@@ -27,7 +28,9 @@ std::atomic<pid_t> g_child{0};
 extern "C" void on_stop_signal(int signal_number) {
   if (g_stop_signal.exchange(signal_number) == 0) {
     const pid_t child = g_child.load();
-    if (child > 0) kill(-child, signal_number);  // its process group: the child and its own
+    const int forward = g_forward_as.load();
+    // its process group: the child and its own
+    if (child > 0) kill(-child, forward != 0 ? forward : signal_number);
   }
 }
 
@@ -245,7 +248,9 @@ int spawn_and_wait(const std::vector<std::string>& argv, const fs::path& log) {
   setpgid(pid, pid);  // also from here, so that no signal can arrive before the group exists
   g_child.store(pid);
   // A stop that arrived before the child was known is forwarded now.
-  if (const int s = g_stop_signal.load(); s != 0) kill(-pid, s);
+  if (const int s = g_stop_signal.load(); s != 0) {
+    kill(-pid, g_forward_as.load() != 0 ? g_forward_as.load() : s);
+  }
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }

@@ -63,6 +63,9 @@ struct Result {
 
 /// Set by the signal handler: the signal that asked the sweep to stop (0: none).
 extern std::atomic<int> g_stop_signal;
+/// The signal forwarded to the child instead of the one received (0: the same). GNU parallel lets
+/// its jobs finish on SIGINT but stops them on SIGTERM, so the parallel engine forwards SIGTERM.
+extern std::atomic<int> g_forward_as;
 /// Installs the SIGINT/SIGTERM/SIGHUP handler: it records the signal and forwards it, once, to the
 /// child being waited for (which runs in its own process group).
 void install_signal_forwarding();

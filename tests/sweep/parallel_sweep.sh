@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# `ptnsb sweep --engine parallel` (GNU parallel, --joblog/--resume): SIGTERM in the middle of the
-# sweep stops parallel and the runs in progress, which are not counted; running the command again
-# runs the rest, and every run is done exactly once (DIR/runs.log has one line per finished run).
+# `ptnsb sweep --engine parallel` (GNU parallel, --joblog/--resume): SIGINT (Ctrl-C), then SIGTERM,
+# in the middle of the sweep stop parallel and the runs in progress, which are not counted;
+# running the command again runs the rest, and every run is done exactly once (DIR/runs.log
+# has one line per finished run).
 # Usage: parallel_sweep.sh PTNSB
 set -euo pipefail
 ptnsb="$1"
@@ -29,25 +30,40 @@ mkdir -p "$work/scenes"
 cp "$(dirname "$0")/../../scenes/paper-random-starts.yaml" "$work/scenes/"
 mkdir -p "$work/sweeps" && mv "$work/s.yaml" "$work/sweeps/s.yaml"
 
-"$ptnsb" sweep "$work/sweeps/s.yaml" --out "$work/out" --engine parallel --jobs 2 \
-  >"$work/first.txt" 2>&1 &
-sweep_pid=$!
-for _ in $(seq 1 1200); do
-  [ -s "$work/out/runs.log" ] && [ "$(wc -l <"$work/out/runs.log")" -ge 3 ] && break
-  sleep 0.05
-done
-[ "$(wc -l <"$work/out/runs.log" 2>/dev/null || echo 0)" -ge 3 ] || fail "runs did not finish: $(cat "$work/first.txt")"
-sleep 0.3  # into the next runs
-kill -TERM "$sweep_pid"
-status=0
-wait "$sweep_pid" || status=$?
-sweep_pid=""
-[ "$status" -eq 143 ] || fail "interrupted sweep exit $status (expected 143): $(cat "$work/first.txt")"
+# Start the sweep, let `after` more runs finish, then send it `signal`: it must exit 128 + signal
+# and leave no task, run or partial directory behind.
+lines() {  # lines of runs.log matching $1 (0 before it exists)
+  local n
+  n="$(grep -c -- "$1" "$work/out/runs.log" 2>/dev/null || true)"
+  echo "${n:-0}"
+}
+stop_midway() {  # signal expected_exit after
+  local signal="$1" expected="$2" after="$3" done
+  done="$(lines completed)"
+  "$ptnsb" sweep "$work/sweeps/s.yaml" --out "$work/out" --engine parallel --jobs 2 \
+    >"$work/stop-$signal.txt" 2>&1 &
+  sweep_pid=$!
+  for _ in $(seq 1 1200); do
+    [ "$(lines completed)" -ge $((done + after)) ] && break
+    sleep 0.05
+  done
+  sleep 0.3  # into the next runs
+  kill "-$signal" "$sweep_pid"
+  status=0
+  wait "$sweep_pid" || status=$?
+  sweep_pid=""
+  [ "$status" -eq "$expected" ] || fail "SIG$signal: sweep exit $status (expected $expected): $(cat "$work/stop-$signal.txt")"
+  [ "$(lines completed)" -lt 16 ] || fail "SIG$signal came too late"
+  if pgrep -f -- "sweep-task $work/out" >/dev/null; then fail "SIG$signal: a sweep task survived"; fi
+  if pgrep -f -- "--out $work/out/runs" >/dev/null; then fail "SIG$signal: a run survived"; fi
+  [ -z "$(ls -A "$work/out/runs/.partial")" ] || fail "SIG$signal: partial runs left"
+}
+stop_midway INT 130 3   # Ctrl-C
+stop_midway TERM 143 3
+# A run caught in the middle says so (one caught while its process was starting dies silently).
 grep -q " interrupted " "$work/out/runs.log" || fail "no run was interrupted: $(cat "$work/out/runs.log")"
-if pgrep -f -- "sweep-task $work/out" >/dev/null; then fail "a sweep task survived"; fi
-if pgrep -f -- "--out $work/out/runs" >/dev/null; then fail "a run survived"; fi
 done_before="$(ls "$work/out/runs" | wc -l)"
-[ "$done_before" -lt 16 ] || fail "the kill came too late"
+[ "$done_before" -lt 16 ] || fail "the stops came too late"
 [ -s "$work/out/parallel.joblog" ] || fail "no joblog"
 
 "$ptnsb" sweep "$work/sweeps/s.yaml" --out "$work/out" --engine parallel --jobs 2 \
@@ -61,4 +77,4 @@ done
 [ "$(tail -n +2 "$work/out/parallel.joblog" | wc -l)" -eq 16 ] || fail "joblog: $(cat "$work/out/parallel.joblog")"
 "$ptnsb" collect "$work/out" 2>"$work/collect.txt" || fail "collect: $(cat "$work/collect.txt")"
 grep -q "16 runs: 16 completed, 0 failed, 0 missing" "$work/collect.txt" || fail "$(cat "$work/collect.txt")"
-echo "parallel sweep: ok (killed after $done_before runs, resumed)"
+echo "parallel sweep: ok (stopped by SIGINT and SIGTERM, $done_before runs done before the resume)"
