@@ -64,6 +64,13 @@ head -1 "$work/out/results.csv" | grep -q '^index,safety,disturbance,status,exit
 grep -q '^2,false,"\[""0"", ""0""\]",failed,1,.*fail-on-contact: Box2D reported [0-9]* contact(s)$' "$work/out/results.csv" ||
   fail "results.csv row 2: $(sed -n 4p "$work/out/results.csv")"
 
+# --retry-failed runs exactly the failed runs again.
+"$ptnsb" sweep "$work/small.yaml" --out "$work/out" --retry-failed >"$work/retry.txt" 2>&1 || fail "retry: $(cat "$work/retry.txt")"
+grep -q "2 failed run(s) will run again" "$work/retry.txt" || fail "retry: $(cat "$work/retry.txt")"
+grep -q "2 done, 2 to run" "$work/retry.txt" || fail "retry: $(cat "$work/retry.txt")"
+[ "$(grep -c " failed " "$work/out/runs.log")" -eq 4 ] || fail "runs.log after retry: $(cat "$work/out/runs.log")"
+[ "$(grep -c " completed " "$work/out/runs.log")" -eq 2 ] || fail "runs.log after retry: $(cat "$work/out/runs.log")"
+
 # SIGINT in the middle of a longer sweep: the run in progress stops, is not counted, and the sweep
 # exits 130; running the command again finishes the rest, each run exactly once.
 cat >"$work/long.yaml" <<'EOF'
