@@ -16,6 +16,7 @@ add_executable(ptnsb_tests
   crowd_scenes_test.cpp
   crowds_test.cpp
   outputs_test.cpp
+  sweep_test.cpp
   ${PROJECT_SOURCE_DIR}/src/app/output_estimate.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 # Internal headers: src/app/output_estimate.hpp, src/controller/thread_pool.hpp.
@@ -104,3 +105,16 @@ add_executable(ptnsb_long_tests scale_long_test.cpp crowds_long_test.cpp)
 target_link_libraries(ptnsb_long_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 target_compile_definitions(ptnsb_long_tests PRIVATE PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 gtest_discover_tests(ptnsb_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)
+
+# Sweeps (docs/sweeps.md) end to end through the ptnsb program: the serial engine with a failing
+# run, SIGINT and resume; GNU parallel killed and resumed; a real Slurm cluster on localhost
+# (munged, slurmctld, slurmd started and stopped by the script; it fails, never skips, when they
+# cannot start).
+add_test(NAME sweep.serial
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/serial_sweep.sh $<TARGET_FILE:ptnsb>)
+add_test(NAME sweep.parallel
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/parallel_sweep.sh $<TARGET_FILE:ptnsb>)
+set_tests_properties(sweep.serial sweep.parallel PROPERTIES LABELS sweep TIMEOUT 300)
+add_test(NAME slurm.sweep
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep.sh $<TARGET_FILE:ptnsb>)
+set_tests_properties(slurm.sweep PROPERTIES LABELS slurm TIMEOUT 600)
