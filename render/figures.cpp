@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -73,6 +74,7 @@ struct DataFiles {
   std::vector<std::string> distance_titles;
   std::vector<double> polygon_times;
   bool pairwise = true;
+  fs::path obstacle_areas, obstacle_segments;  ///< empty paths when there are no obstacles
 };
 
 DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
@@ -85,7 +87,9 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
                   dir / "distances.dat",
                   {},
                   {},
-                  true};
+                  true,
+                  {},
+                  {}};
   const int n = table.follower_count();
   const std::size_t steps = table.times.size();
 
@@ -101,6 +105,45 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
     trajectories << "\n\n";
   }
   write_file(files.trajectories, trajectories.str());
+
+  // Obstacles: circles and polygons as closed outlines (filled), segments as lines; one block
+  // (a blank line apart) each.
+  if (!options.obstacles.empty()) {
+    std::ostringstream areas, segments;
+    areas << "# x y; one closed outline per circle or polygon obstacle\n";
+    segments << "# x y; one segment obstacle per block\n";
+    bool any_area = false, any_segment = false;
+    for (const Obstacle& o : options.obstacles) {
+      if (o.shape == ObstacleShape::segment) {
+        any_segment = true;
+        for (const Vec2& q : o.points) segments << number(q.x()) << ' ' << number(q.y()) << '\n';
+        segments << "\n";
+        continue;
+      }
+      any_area = true;
+      std::vector<Vec2> outline = o.points;
+      if (o.shape == ObstacleShape::circle) {
+        outline.clear();
+        for (int k = 0; k < 48; ++k) {
+          const double a = 2 * std::numbers::pi * k / 48;
+          outline.push_back(o.center + o.radius * Vec2(std::cos(a), std::sin(a)));
+        }
+      }
+      for (std::size_t k = 0; k <= outline.size(); ++k) {
+        const Vec2& q = outline[k % outline.size()];
+        areas << number(q.x()) << ' ' << number(q.y()) << '\n';
+      }
+      areas << "\n";
+    }
+    if (any_area) {
+      files.obstacle_areas = dir / "obstacle_areas.dat";
+      write_file(files.obstacle_areas, areas.str());
+    }
+    if (any_segment) {
+      files.obstacle_segments = dir / "obstacle_segments.dat";
+      write_file(files.obstacle_segments, segments.str());
+    }
+  }
 
   std::ostringstream starts;
   starts << "# agent x y at t = " << number(table.times.front()) << "\n";
@@ -223,6 +266,15 @@ std::string fig2(const DataFiles& d, int n) {
        "set xlabel 'x (m)'; set ylabel 'y (m)'\nset size ratio -1\nset key outside right top\n"
        "set grid lc rgb '#dddddd'\n";
   s << "plot ";
+  const std::string obstacle = hex(kObstacleColour);
+  if (!d.obstacle_areas.empty()) {
+    s << quoted(d.obstacle_areas) << " with filledcurves closed fc rgb '" << obstacle
+      << "' fs solid 0.85 noborder title 'obstacles', \\\n  ";
+  }
+  if (!d.obstacle_segments.empty()) {
+    s << quoted(d.obstacle_segments) << " with lines lw 4 lc rgb '" << obstacle << "' title "
+      << quoted(d.obstacle_areas.empty() ? "obstacles" : "") << ", \\\n  ";
+  }
   for (std::size_t m = 0; m < d.polygon_times.size(); ++m) {
     std::string title;
     if (m == 0) {

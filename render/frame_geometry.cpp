@@ -123,6 +123,32 @@ void build_world_layer(const FrameScene& scene, const FrameState& state,
   // Pixel sizes of the decorations grow gently with the image, so 4K frames stay readable.
   const double unit = std::max(1.0, camera.height / 720.0);
 
+  // Obstacles first, under everything: filled discs and convex polygons, segments as bars of
+  // Box2D's skin width (at least 2 pixels).
+  for (const Obstacle& o : scene.obstacles) {
+    switch (o.shape) {
+      case ObstacleShape::circle:
+        mesh.disc(camera.to_pixel(o.center), o.radius * s, kObstacleColour);
+        break;
+      case ObstacleShape::segment:
+        mesh.line(camera.to_pixel(o.points[0]), camera.to_pixel(o.points[1]),
+                  std::max(2 * unit, 2 * kPolygonSkin * s), kObstacleColour);
+        break;
+      case ObstacleShape::polygon: {
+        const Vec2 first = camera.to_pixel(o.points[0]);
+        for (std::size_t k = 1; k + 1 < o.points.size(); ++k) {
+          mesh.triangle(first, camera.to_pixel(o.points[k]), camera.to_pixel(o.points[k + 1]),
+                        kObstacleColour);
+        }
+        for (std::size_t k = 0; k < o.points.size(); ++k) {  // anti-aliased outline
+          mesh.line(camera.to_pixel(o.points[k]),
+                    camera.to_pixel(o.points[(k + 1) % o.points.size()]), 1.0, kObstacleColour);
+        }
+        break;
+      }
+    }
+  }
+
   if (show_rings) {
     for (int i = 0; i < n; ++i) {
       const Vec2 c = camera.to_pixel(state.positions[static_cast<std::size_t>(i)]);

@@ -34,6 +34,7 @@ FrameScene FrameRecorder::scene_from(const Model& model, const RenderOptions& op
   scene.t0 = model.params.t0;
   scene.T = model.params.T;
   scene.duration = model.duration;
+  scene.obstacles = model.obstacles;
   return scene;
 }
 
@@ -42,6 +43,11 @@ Camera FrameRecorder::fit_camera(const Model& model, const RenderOptions& option
   double reach = model.params.R;  // rings of radius R are drawn around followers
   for (const Follower& f : model.followers) reach = std::max(reach, f.radius);
   bounds.add(model.leader_start);
+  for (const Obstacle& o : model.obstacles) {
+    const Box box = bounding_box(o);
+    bounds.add(box.min);
+    bounds.add(box.max);
+  }
   for (const Follower& f : model.followers) {
     bounds.add(f.start, reach);
     bounds.add(model.leader_start + f.offset, reach);

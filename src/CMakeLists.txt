@@ -19,7 +19,7 @@ target_include_directories(ptnsb_base PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(ptnsb_base PRIVATE PTNSB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ptnsb_base PRIVATE ptnsb_warnings)
 
-add_library(ptnsb_geometry STATIC geometry/neighbour_grid.cpp)
+add_library(ptnsb_geometry STATIC geometry/neighbour_grid.cpp geometry/obstacle.cpp)
 target_link_libraries(ptnsb_geometry PUBLIC ptnsb_base Eigen3::Eigen PRIVATE ptnsb_warnings)
 
 add_library(ptnsb_model STATIC

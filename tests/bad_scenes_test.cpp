@@ -69,7 +69,7 @@ std::vector<BadScene> bad_scenes() {
        "bad.yaml:1:1: expected a mapping at the top of the scene, got a sequence"},
       {"unknown_top_key", std::string(kBase) + "colour: red\n",
        "bad.yaml:10:1: colour: unknown key; expected one of: name, description, time, parameters, "
-       "leader, disturbance, followers, graph, generate"},
+       "leader, disturbance, followers, graph, generate, obstacles"},
       {"unknown_parameter", edit("gamma: 1", "gama: 1"),
        "bad.yaml:2:14: parameters.gama: unknown key; expected one of: T, h, alpha, c, gamma, c_io, "
        "k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, convergence_tolerance, "
@@ -191,7 +191,7 @@ TEST(BadScenes, OverridesNameTheOverrideNotAPositionInTheFile) {
             "deadlock_window, deadlock_speed, deadlock_turn");
   EXPECT_EQ(error_of_load("paper", {{"foo.bar", "1"}}),
             "--set foo.bar=1: foo: unknown key; expected one of: name, description, time, "
-            "parameters, leader, disturbance, followers, graph, generate");
+            "parameters, leader, disturbance, followers, graph, generate, obstacles");
   EXPECT_EQ(error_of_load("paper", {{"name.x", "1"}}),
             "--set name.x=1: name: cannot set a key inside 'paper'; expected a mapping");
   EXPECT_EQ(error_of_load("paper", {{"leader.input", "[\"sin(q)\", \"0\"]"}}),

@@ -158,6 +158,21 @@ std::string make_run_figures(const fs::path& out) {
     options.T = p.at("T").get<double>();
     options.R = p.at("R").get<double>();
     if (summary.contains("radii")) options.radii = summary.at("radii").get<std::vector<double>>();
+    if (summary.contains("obstacle_geometry")) {
+      for (const nlohmann::json& o : summary.at("obstacle_geometry")) {
+        const std::string type = o.at("type").get<std::string>();
+        if (type == "circle") {
+          const auto c = o.at("center").get<std::vector<double>>();
+          options.obstacles.push_back(Obstacle::circle(Vec2(c.at(0), c.at(1)), o.at("radius")));
+        } else {
+          std::vector<Vec2> points;
+          for (const nlohmann::json& q : o.at("points")) points.emplace_back(q.at(0), q.at(1));
+          options.obstacles.push_back(type == "segment"
+                                          ? Obstacle::segment(points.at(0), points.at(1))
+                                          : Obstacle::polygon(points));
+        }
+      }
+    }
     render::make_figures(out, options);
     return {};
   } catch (const std::exception& e) {

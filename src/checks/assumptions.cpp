@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "ptnsb/controller/scale.hpp"
@@ -124,6 +126,122 @@ SampledBounds sample_bounds(const Model& model, long max_samples) {
 std::vector<Finding> check_model(const Model& m, long max_samples) {
   return check_scene(m, max_samples).findings;
 }
+
+namespace {
+
+// Formation width across the unit direction `e` of the leader's motion: the extent of the bodies
+// p_L + delta_i (radius r_i) along e's normal.
+double formation_width(const Model& m, const Vec2& e) {
+  const Vec2 across(-e.y(), e.x());
+  double lo = kInfinity, hi = -kInfinity;
+  for (const Follower& f : m.followers) {
+    const double s = f.offset.dot(across);
+    lo = std::min(lo, s - f.radius);
+    hi = std::max(hi, s + f.radius);
+  }
+  return hi - lo;
+}
+
+// Targets inside obstacles and doorways narrower than the formation, along the leader's path
+// sampled over the whole run (docs/obstacles.md).
+template <class Add>
+void check_obstacles(const Model& m, CheckReport& report, Add&& add) {
+  if (!m.has_obstacles()) return;
+  const long steps = m.step_count();
+  const long stride = std::max(1L, (steps + kMaxPathSamples - 1) / kMaxPathSamples);
+  const int n = m.follower_count();
+  std::vector<int> blocked_index(n, -1);
+  std::map<std::pair<int, int>, double> gaps;  // obstacle pairs seen near the leader
+  std::set<std::pair<int, int>> reported;
+  double reach = 0;  // the widest the formation can be: any doorway narrower is within it
+  for (const Follower& f : m.followers) reach = std::max(reach, 2 * (f.offset.norm() + f.radius));
+  Vec2 leader = m.leader_start;
+  for (long k = 0; k <= steps; k += stride) {
+    const double t = m.time_at(k);
+    const double span = static_cast<double>(std::min(stride, std::max(1L, steps - k))) * m.dt;
+    const Vec2 u((*m.leader_input.x)(t), (*m.leader_input.y)(t));
+    for (int i = 0; i < n; ++i) {
+      const Follower& f = m.followers[i];
+      const Vec2 target = leader + f.offset;
+      int hit = -1;
+      m.obstacle_index.for_each_near(target, f.radius + kPolygonSkin, [&](int o) {
+        if (hit < 0 || o < hit) {
+          const Obstacle& ob = m.obstacles[o];
+          if (surface_point(ob, target).distance <= obstacle_contact_distance(ob, f.radius)) {
+            hit = o;
+          }
+        }
+      });
+      if (hit < 0) continue;
+      if (blocked_index[i] < 0) {
+        blocked_index[i] = static_cast<int>(report.blocked_targets.size());
+        report.blocked_targets.push_back({i, hit, t, 0});
+      }
+      report.blocked_targets[blocked_index[i]].duration += span;
+    }
+    // Doorways: two obstacles whose distances from the leader add up to about their gap.
+    const double speed = u.norm();
+    if (speed > 0 && std::isfinite(speed)) {
+      std::vector<std::pair<int, double>> near;
+      m.obstacle_index.for_each_near(leader, reach, [&](int o) {
+        const double d = surface_point(m.obstacles[o], leader).distance;
+        if (d <= reach) near.push_back({o, d});
+      });
+      const double width = formation_width(m, u / speed);
+      const double step_length = speed * span;
+      for (std::size_t x = 0; x < near.size(); ++x) {
+        for (std::size_t y = x + 1; y < near.size(); ++y) {
+          const auto key = std::minmax(near[x].first, near[y].first);
+          auto found = gaps.find(key);
+          if (found == gaps.end()) {
+            found = gaps.emplace(key, obstacle_gap(m.obstacles[key.first], m.obstacles[key.second]))
+                        .first;
+          }
+          const double gap = found->second;
+          if (!(gap > 0) || gap >= width || reported.count(key)) continue;
+          if (near[x].second + near[y].second <= gap + step_length) {
+            reported.insert(key);
+            report.narrow_doorways.push_back({key.first, key.second, gap, width, t, leader});
+          }
+        }
+      }
+    }
+    leader += span * u;
+  }
+  // One finding each for the first few; the report's lists hold them all.
+  constexpr std::size_t kListed = 5;
+  for (std::size_t k = 0; k < std::min(kListed, report.blocked_targets.size()); ++k) {
+    const BlockedTarget& b = report.blocked_targets[k];
+    add(Severity::warning, "target_inside_obstacle",
+        "the target p_L + delta_i of follower '" + m.followers[b.follower].name +
+            "' lies inside or touching obstacles[" + std::to_string(b.obstacle) +
+            "] from t = " + fmt(b.first_time) + " for " + fmt(b.duration) +
+            " s (sampled): the formation cannot hold there");
+  }
+  if (report.blocked_targets.size() > kListed) {
+    add(Severity::warning, "target_inside_obstacle",
+        "and " + std::to_string(report.blocked_targets.size() - kListed) +
+            " more follower(s) whose target lies inside or touching an obstacle at some time "
+            "(ptnsb check --json lists them all)");
+  }
+  for (std::size_t k = 0; k < std::min(kListed, report.narrow_doorways.size()); ++k) {
+    const NarrowDoorway& d = report.narrow_doorways[k];
+    add(Severity::note, "doorway_narrower_than_formation",
+        "the leader passes between obstacles[" + std::to_string(d.a) + "] and obstacles[" +
+            std::to_string(d.b) + "] at t = " + fmt(d.time) + " (" + fmt(d.where.x()) + ", " +
+            fmt(d.where.y()) + "): their gap " + fmt(d.gap) +
+            " m is narrower than the formation's width " + fmt(d.width) +
+            " m across the direction of motion");
+  }
+  if (report.narrow_doorways.size() > kListed) {
+    add(Severity::note, "doorway_narrower_than_formation",
+        "and " + std::to_string(report.narrow_doorways.size() - kListed) +
+            " more doorway(s) narrower than the formation on the leader's path (ptnsb check "
+            "--json lists them all)");
+  }
+}
+
+}  // namespace
 
 CheckReport check_scene(const Model& m, long max_samples) {
   validate(m);  // a Model built by hand gets a ModelError, not a dereferenced null formula
@@ -365,6 +483,7 @@ CheckReport check_scene(const Model& m, long max_samples) {
               fmt(p.max_speed) + " m/s: the formation cannot keep up with the leader");
     }
   }
+  check_obstacles(m, report, add);
   return report;
 }
 

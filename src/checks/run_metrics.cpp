@@ -6,14 +6,23 @@
 #include "ptnsb/controller/scale.hpp"
 
 namespace ptnsb {
+// Contacts are only ever appended: count the new ones.
+void MetricsMonitor::count_contacts(std::span<const ContactEvent> contacts) {
+  for (; contacts_seen_ < contacts.size(); ++contacts_seen_) {
+    if (contacts[contacts_seen_].with_obstacle()) ++metrics_.obstacle_contacts;
+  }
+  metrics_.contacts = static_cast<long>(contacts.size()) - metrics_.obstacle_contacts;
+}
+
 std::string MetricsMonitor::on_step(const Snapshot& s) {
   const Model& model = s.model;
   const State& state = s.state;
   const int n = model.follower_count();
   if (had_conflict_.empty()) had_conflict_.assign(n, 0);
+  if (had_deadlock_.empty()) had_deadlock_.assign(n, 0);
   RunMetrics& m = metrics_;
   m.final_time = state.time;
-  m.contacts = static_cast<long>(s.contacts.size());
+  count_contacts(s.contacts);
 
   const double prescribed = model.params.prescribed_time(3);
   const double observer_time = model.params.prescribed_time(1);
@@ -53,12 +62,18 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
       ++m.conflict_followers;
     }
     if (c.contact) ++m.controller_contact_samples;
+    if (c.nearest_obstacle >= 0) {
+      m.min_obstacle_clearance =
+          std::min(m.min_obstacle_clearance, c.obstacle_distance - model.followers[i].radius);
+      if (c.obstacle_contact) ++m.controller_obstacle_contact_samples;
+    }
     if (c.safety_changed) ++m.safety_active_samples;
     if (c.safety_infeasible) ++m.safety_infeasible_samples;
     if (c.saturated) ++m.saturated_samples;
     m.max_safety_violation = std::max(m.max_safety_violation, c.safety_violation);
     if (c.deadlock_event) {
       ++m.deadlock_events;
+      had_deadlock_[i] = 1;
       if (m.deadlocks.size() < kMaxDeadlocksListed) {
         m.deadlocks.push_back({model.followers[i].name, state.time});
       }
@@ -94,7 +109,16 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
 }
 
 void MetricsMonitor::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*/) {
-  metrics_.contacts = static_cast<long>(final_snapshot.contacts.size());
+  count_contacts(final_snapshot.contacts);
+  const Model& model = final_snapshot.model;
+  const double tolerance = model.params.convergence_tolerance_or_default();
+  metrics_.unresolved_deadlock_followers = 0;
+  for (std::size_t i = 0; i < had_deadlock_.size(); ++i) {
+    if (had_deadlock_[i] &&
+        !(formation_error(model, final_snapshot.state, static_cast<int>(i)) <= tolerance)) {
+      ++metrics_.unresolved_deadlock_followers;
+    }
+  }
   // Where the run ended, also when the monitors did not see that state (an input failed there).
   metrics_.final_time = final_snapshot.state.time;
 }

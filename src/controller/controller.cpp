@@ -61,13 +61,57 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
     cmd.contact = avoidance.contact;
   }
 
+  // (6) against obstacles (docs/obstacles.md): d is the distance from p_i to the surface and r_i
+  // (plus Box2D's skin on segments and polygons) takes the place of r_ij. Under `nearest` the
+  // nearer of the nearest follower and the nearest obstacle is avoided, nearer by the gap d - r;
+  // under `all`, every obstacle within R is one more stacked task (below).
+  const bool all = p.neighbours == NeighbourRule::all && p.avoidance;
+  if (model.has_obstacles()) {
+    const Vec2& p_i = state.position[i];
+    const double r_i = model.followers[i].radius;
+    double best_gap = kInfinity;
+    SurfacePoint best_surface;
+    double best_contact = r_i;
+    model.obstacle_index.for_each_near(p_i, p.R, [&](int k) {
+      const Obstacle& o = model.obstacles[k];
+      const SurfacePoint sp = surface_point(o, p_i);
+      if (!(sp.distance <= p.R)) return;
+      const double contact = obstacle_contact_distance(o, r_i);
+      const double gap = sp.distance - contact;
+      if (gap < best_gap || (gap == best_gap && k < cmd.nearest_obstacle)) {
+        best_gap = gap;
+        best_surface = sp;
+        best_contact = contact;
+        cmd.nearest_obstacle = k;
+      }
+    });
+    if (cmd.nearest_obstacle >= 0) {
+      cmd.obstacle_distance = best_surface.distance;
+      cmd.obstacle_contact = best_surface.distance <= best_contact;
+      const double neighbour_gap =
+          nearest.index >= 0
+              ? nearest.distance - model.followers[i].radius - model.followers[nearest.index].radius
+              : kInfinity;
+      if (!all && best_gap < neighbour_gap) {
+        avoidance = avoidance_velocity(p, best_surface.distance, best_surface.normal, best_contact,
+                                       gains.avoidance, dt);
+        avoidance.contact = false;  // cmd.contact is the followers' own overlap record
+        cmd.conflict = avoidance.conflict;
+        cmd.avoiding_obstacle = true;
+      } else if (all) {
+        cmd.conflict = true;  // an obstacle within R is a task: (7)'s gain switches as for (6)
+      }
+    }
+  }
+
   // (7): formation, with the per-follower gain switch latched at the first conflict.
   const bool latched = state.conflict_latch[i] != 0 || cmd.conflict;
   const double psi = latched ? gains.formation_latched : gains.formation_free;
   const Vec2 formation_error = state.estimate[i] + model.followers[i].offset - state.position[i];
   const Vec2 formation = formation_velocity(p, formation_error, estimate_rate, psi, dt);
+  cmd.formation = formation;
 
-  if (p.neighbours == NeighbourRule::all && p.avoidance && cmd.nearest >= 0) {
+  if (all && (cmd.nearest >= 0 || cmd.nearest_obstacle >= 0)) {
     // Every follower within R is a task. Their (6) velocities are stacked; with two or more
     // independent directions in the plane the equality null space of (8) is empty, so the
     // formation velocity is projected set-based instead: onto the cone of velocities that move
@@ -77,17 +121,34 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
     std::array<Vec2, kMaxStackedNeighbours> normals;
     std::size_t count = 0;
     bool contact = false;
-    grid.for_each_within(i, p.R, [&](int j, double d) {
-      const Vec2 diff = state.position[i] - state.position[j];
-      const Vec2 direction = d > 0 ? Vec2(diff / d) : Vec2(i < j ? 1.0 : -1.0, 0.0);
-      const double r_ij = model.followers[i].radius + model.followers[j].radius;
-      const AvoidanceVelocity v = avoidance_velocity(p, d, direction, r_ij, gains.avoidance, dt);
-      if (!v.conflict) return;
-      stacked += v.velocity;
-      contact = contact || v.contact;
-      // More neighbours within R than bodies fit around one: the closest ones bound the cone.
-      if (count < normals.size()) normals[count++] = direction;
-    });
+    if (cmd.nearest >= 0) {
+      grid.for_each_within(i, p.R, [&](int j, double d) {
+        const Vec2 diff = state.position[i] - state.position[j];
+        const Vec2 direction = d > 0 ? Vec2(diff / d) : Vec2(i < j ? 1.0 : -1.0, 0.0);
+        const double r_ij = model.followers[i].radius + model.followers[j].radius;
+        const AvoidanceVelocity v = avoidance_velocity(p, d, direction, r_ij, gains.avoidance, dt);
+        if (!v.conflict) return;
+        stacked += v.velocity;
+        contact = contact || v.contact;
+        // More neighbours within R than bodies fit around one: the closest ones bound the cone.
+        if (count < normals.size()) normals[count++] = direction;
+      });
+    }
+    if (cmd.nearest_obstacle >= 0) {
+      // Every obstacle within R, in the index's (fixed) order.
+      const Vec2& p_i = state.position[i];
+      model.obstacle_index.for_each_near(p_i, p.R, [&](int k) {
+        const Obstacle& o = model.obstacles[k];
+        const SurfacePoint sp = surface_point(o, p_i);
+        if (!(sp.distance <= p.R)) return;
+        const double contact_distance = obstacle_contact_distance(o, model.followers[i].radius);
+        const AvoidanceVelocity v =
+            avoidance_velocity(p, sp.distance, sp.normal, contact_distance, gains.avoidance, dt);
+        if (!v.conflict) return;
+        stacked += v.velocity;
+        if (count < normals.size()) normals[count++] = sp.normal;
+      });
+    }
     cmd.contact = cmd.contact || contact;
     cmd.avoidance = stacked;
     cmd.input = stacked + project_to_cone(std::span<const Vec2>(normals.data(), count), formation);

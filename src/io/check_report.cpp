@@ -97,8 +97,27 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
                        {"step", s.step},
                        {"t", s.time}};
   }
+  json blocked = json::array();
+  for (const BlockedTarget& t : r.blocked_targets) {
+    blocked.push_back({{"follower", m.followers[t.follower].name},
+                       {"obstacle", t.obstacle},
+                       {"first_time", t.first_time},
+                       {"duration", t.duration}});
+  }
+  json doorways = json::array();
+  for (const NarrowDoorway& d : r.narrow_doorways) {
+    doorways.push_back({{"obstacles", json::array({d.a, d.b})},
+                        {"gap", d.gap},
+                        {"formation_width", d.width},
+                        {"time", d.time},
+                        {"leader", json::array({d.where.x(), d.where.y()})}});
+  }
   return {
       {"scene", m.name},
+      {"obstacles",
+       {{"count", m.obstacles.size()},
+        {"blocked_targets", blocked},
+        {"narrow_doorways", doorways}}},
       {"source", m.source},
       {"verdict", verdict(r.findings)},
       {"findings", findings},
@@ -170,6 +189,11 @@ std::string check_report_text(const Model& m, const CheckReport& r) {
   o << "  first step: ~" << fmt(r.first_step_speed) << " m/s * dt = " << fmt(r.first_step_move)
     << " m vs Box2D's " << fmt(r.max_translation)
     << " m per step: " << mark(r.first_step_move <= r.max_translation) << "\n";
+  if (m.has_obstacles()) {
+    o << "  obstacles: " << m.obstacles.size()
+      << "; targets inside one: " << r.blocked_targets.size()
+      << " follower(s); doorways narrower than the formation: " << r.narrow_doorways.size() << "\n";
+  }
   o << "  sampled " << b.samples << " times (every " << b.stride << " step"
     << (b.stride > 1 ? "s" : "") << ")\n";
   for (const Finding& f : r.findings) {

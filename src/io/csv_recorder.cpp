@@ -88,8 +88,12 @@ void write_contacts_csv(const std::filesystem::path& path, const Model& model,
   for (const ContactEvent& c : contacts) {
     out += std::to_string(c.step) + ',';
     append_number(out, c.time);
-    out += ',' + std::to_string(c.a + 1) + ',' + std::to_string(c.b + 1) + ',' +
-           model.followers[c.a].name + ',' + model.followers[c.b].name + ',';
+    // A follower-obstacle contact names the obstacle as `obstacle:k` (Model::obstacles[k]) in
+    // both of the second body's columns.
+    const std::string other = c.with_obstacle() ? "obstacle:" + std::to_string(c.obstacle) : "";
+    out += ',' + std::to_string(c.a + 1) + ',' +
+           (c.with_obstacle() ? other : std::to_string(c.b + 1)) + ',' + model.followers[c.a].name +
+           ',' + (c.with_obstacle() ? other : model.followers[c.b].name) + ',';
     append_number(out, c.point.x());
     out += ',';
     append_number(out, c.point.y());

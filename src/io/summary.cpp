@@ -38,10 +38,15 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
       {"source", model.source},
       {"followers", model.follower_count()},
       {"contacts", metrics.contacts},
-      {"collision_free", metrics.contacts == 0 && metrics.controller_contact_samples == 0},
+      {"obstacle_contacts", metrics.obstacle_contacts},
+      {"collision_free", metrics.contacts == 0 && metrics.controller_contact_samples == 0 &&
+                             metrics.obstacle_contacts == 0 &&
+                             metrics.controller_obstacle_contact_samples == 0},
       {"time_to_formation", optional_number(metrics.time_to_formation)},
       {"deadlock_events", metrics.deadlock_events},
       {"deadlocks", deadlocks},
+      {"unresolved_deadlock_followers", metrics.unresolved_deadlock_followers},
+      {"deadlocks_resolved", metrics.unresolved_deadlock_followers == 0},
       {"safety_active_fraction", per_follower_sample(metrics.safety_active_samples)},
       {"safety_infeasible_samples", metrics.safety_infeasible_samples},
       {"max_safety_violation", metrics.max_safety_violation},
@@ -67,6 +72,9 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
       {"peak_rss_bytes", peak_rss_bytes()},
       {"threads", end.threads},
       {"controller_contact_samples", metrics.controller_contact_samples},
+      {"controller_obstacle_contact_samples", metrics.controller_obstacle_contact_samples},
+      {"obstacles", model.obstacles.size()},
+      {"min_obstacle_clearance", metrics.min_obstacle_clearance},
       {"clipped_steps", end.clipped_steps},
       {"max_step_displacement", end.max_step_displacement},
       {"steps", end.steps},
@@ -83,6 +91,23 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
       {"assumption_violations", violations},
       {"findings", findings_json(findings)},
   };
+  // Obstacles of scenes with few, for Fig. 2 drawn later from the run directory alone.
+  if (!model.obstacles.empty() && model.obstacles.size() <= kMaxObstaclesListed) {
+    json list = json::array();
+    for (const Obstacle& o : model.obstacles) {
+      json entry = {{"type", to_string(o.shape)}};
+      if (o.shape == ObstacleShape::circle) {
+        entry["center"] = {o.center.x(), o.center.y()};
+        entry["radius"] = o.radius;
+      } else {
+        json points = json::array();
+        for (const Vec2& q : o.points) points.push_back({q.x(), q.y()});
+        entry["points"] = points;
+      }
+      list.push_back(entry);
+    }
+    summary["obstacle_geometry"] = list;
+  }
   // Radii of small scenes, for figures drawn later from the run directory alone.
   if (model.follower_count() <= kMaxFollowersWithRadii) {
     json radii = json::array();

@@ -1,5 +1,6 @@
 #include "ptnsb/model/compile.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -60,7 +61,86 @@ void check_starts(const Model& m) {
   }
 }
 
+std::string obstacle_path(std::size_t k) {
+  return "obstacles[" + std::to_string(k) + "]";
+}
+
+void check_obstacle(const Obstacle& o, std::size_t k) {
+  const std::string path = obstacle_path(k);
+  switch (o.shape) {
+    case ObstacleShape::circle:
+      check_finite(o.center, path + ".center");
+      if (!(o.radius > 0) || !std::isfinite(o.radius)) {
+        throw ModelError(path + ".radius", "expected a number > 0", format_number(o.radius));
+      }
+      return;
+    case ObstacleShape::segment:
+      if (o.points.size() != 2) {
+        throw ModelError(path, "expected a segment of 2 points (from, to), got " +
+                                   std::to_string(o.points.size()));
+      }
+      check_finite(o.points[0], path + ".from");
+      check_finite(o.points[1], path + ".to");
+      if (!((o.points[1] - o.points[0]).norm() > 0)) {
+        throw ModelError(path + ".to", "degenerate segment: 'from' and 'to' are the same point");
+      }
+      return;
+    case ObstacleShape::polygon: {
+      for (std::size_t j = 0; j < o.points.size(); ++j) {
+        check_finite(o.points[j], path + ".points[" + std::to_string(j) + "]");
+      }
+      bool reversed = false;
+      if (std::string problem = polygon_problem(o.points, &reversed); !problem.empty()) {
+        throw ModelError(path + ".points", problem);
+      }
+      if (reversed) {
+        throw ModelError(path + ".points",
+                         "expected counter-clockwise points (compile() turns clockwise ones)");
+      }
+      return;
+    }
+  }
+}
+
+// A follower that starts inside or touching an obstacle is pushed out by a contact impulse before
+// any controller step, and (6) is undefined there.
+void check_obstacle_starts(const Model& m) {
+  for (int i = 0; i < m.follower_count(); ++i) {
+    const Follower& f = m.followers[i];
+    std::size_t worst = 0;
+    double worst_distance = kInfinity;
+    double worst_limit = 0;
+    m.obstacle_index.for_each_near(f.start, f.radius + kPolygonSkin, [&](int k) {
+      const double d = surface_point(m.obstacles[k], f.start).distance;
+      const double limit = obstacle_contact_distance(m.obstacles[k], f.radius);
+      if (d <= limit &&
+          (d - limit < worst_distance - worst_limit ||
+           (d - limit == worst_distance - worst_limit && static_cast<std::size_t>(k) < worst))) {
+        worst_distance = d;
+        worst_limit = limit;
+        worst = static_cast<std::size_t>(k);
+      }
+    });
+    if (worst_distance <= worst_limit) {
+      const Obstacle& o = m.obstacles[worst];
+      std::ostringstream msg;
+      const char* how = worst_distance < 0             ? "inside"
+                        : worst_distance < worst_limit ? "overlapping"
+                                                       : "touching";
+      msg << "follower '" << f.name << "' starts " << how << " obstacles[" << worst << "] ("
+          << to_string(o.shape) << "): distance from its centre to the surface " << worst_distance
+          << " <= r_i" << (o.shape == ObstacleShape::circle ? "" : " + Box2D's skin 0.01") << " = "
+          << worst_limit;
+      throw ModelError(follower_path(i, "start"), msg.str());
+    }
+  }
+}
+
 }  // namespace
+
+double obstacle_cell_size(const Model& m) {
+  return std::max(m.params.R, 2 * m.max_radius() + m.params.safety_margin);
+}
 
 void check_unique_names(const std::vector<Follower>& followers) {
   std::map<std::string, int> by_name;
@@ -112,6 +192,13 @@ void validate(const Model& m) {
                                   std::to_string(m.graph.follower_count()));
   }
   check_starts(m);
+  for (std::size_t k = 0; k < m.obstacles.size(); ++k) check_obstacle(m.obstacles[k], k);
+  if (m.obstacle_index.size() != m.obstacles.size()) {
+    throw ModelError("obstacles", "expected the obstacle index built for them (" +
+                                      std::to_string(m.obstacles.size()) +
+                                      "); a Model from compile() has it");
+  }
+  check_obstacle_starts(m);
 }
 
 Model compile(ModelDef def) {
@@ -131,6 +218,27 @@ Model compile(ModelDef def) {
     if (m.followers[i].name.empty()) m.followers[i].name = std::to_string(i + 1);  // as scenes do
   }
   m.graph = Graph(m.follower_count(), def.edges);  // checks its own edges
+  m.obstacles = std::move(def.obstacles);
+  // Either orientation is accepted and normalised to counter-clockwise; anything else is left for
+  // validate() to name. The index is built only from obstacles that pass.
+  for (std::size_t k = 0; k < m.obstacles.size(); ++k) {
+    Obstacle& o = m.obstacles[k];
+    if (o.shape == ObstacleShape::polygon) {
+      bool finite = true;
+      for (const Vec2& q : o.points) finite = finite && q.allFinite();
+      bool reversed = false;
+      if (finite && polygon_problem(o.points, &reversed).empty() && reversed) {
+        std::reverse(o.points.begin(), o.points.end());
+      }
+    }
+    check_obstacle(o, k);
+  }
+  if (!m.obstacles.empty()) {
+    // Any cell is correct; R or a body's reach makes a query visit a handful. (A bad R or radius
+    // is validate()'s to report.)
+    const double cell = obstacle_cell_size(m);
+    m.obstacle_index = ObstacleIndex(m.obstacles, cell > 0 && std::isfinite(cell) ? cell : 1.0);
+  }
   validate(m);
   return m;
 }

@@ -3,7 +3,9 @@
 #include <box2d/b2_body.h>
 #include <box2d/b2_circle_shape.h>
 #include <box2d/b2_common.h>
+#include <box2d/b2_edge_shape.h>
 #include <box2d/b2_fixture.h>
+#include <box2d/b2_polygon_shape.h>
 
 namespace ptnsb {
 
@@ -33,6 +35,63 @@ std::vector<b2Body*> create_follower_bodies(b2World& world, const Model& model,
   return bodies;
 }
 
+std::vector<b2Body*> create_obstacle_bodies(b2World& world, const Model& model,
+                                            const PlantDef& def) {
+  std::vector<b2Body*> bodies;
+  bodies.reserve(model.obstacles.size());
+  auto vec = [](const Vec2& v) {
+    return b2Vec2(static_cast<float>(v.x()), static_cast<float>(v.y()));
+  };
+  for (const Obstacle& o : model.obstacles) {
+    b2BodyDef body_def;
+    body_def.type = b2_staticBody;
+    b2Body* body = world.CreateBody(&body_def);
+    b2FixtureDef fixture;
+    fixture.friction = static_cast<float>(def.friction);
+    fixture.restitution = static_cast<float>(def.restitution);
+    switch (o.shape) {
+      case ObstacleShape::circle: {
+        b2CircleShape circle;
+        circle.m_p = vec(o.center);
+        circle.m_radius = static_cast<float>(o.radius);
+        fixture.shape = &circle;
+        body->CreateFixture(&fixture);
+        break;
+      }
+      case ObstacleShape::segment: {
+        b2EdgeShape edge;
+        edge.SetTwoSided(vec(o.points[0]), vec(o.points[1]));
+        fixture.shape = &edge;
+        body->CreateFixture(&fixture);
+        break;
+      }
+      case ObstacleShape::polygon: {
+        // Box2D's polygons have at most b2_maxPolygonVertices: a longer convex outline is cut
+        // into a fan of convex pieces sharing vertex 0, one fixture each.
+        const std::size_t n = o.points.size();
+        const std::size_t piece = b2_maxPolygonVertices;
+        for (std::size_t first = 1; first + 1 < n; first += piece - 2) {
+          b2Vec2 v[b2_maxPolygonVertices];
+          int count = 0;
+          v[count++] = vec(o.points[0]);
+          for (std::size_t k = first; k < n && count < static_cast<int>(piece); ++k) {
+            v[count++] = vec(o.points[k]);
+          }
+          b2PolygonShape polygon;
+          polygon.Set(v, count);
+          fixture.shape = &polygon;
+          body->CreateFixture(&fixture);
+        }
+        break;
+      }
+    }
+    bodies.push_back(body);
+  }
+  return bodies;
+}
+
+static_assert(static_cast<float>(kPolygonSkin) == b2_polygonRadius,
+              "kPolygonSkin must state Box2D's b2_polygonRadius (a float)");
 static_assert(kMaxTranslationPerStep == b2_maxTranslation,
               "kMaxTranslationPerStep must state Box2D's b2_maxTranslation");
 
@@ -43,7 +102,8 @@ Box2DPlant::Box2DPlant(const Model& model, const PlantDef& def)
   // velocities every step, so sleeping would only add a one-step lag on slow followers.
   world_->SetAllowSleeping(false);
   bodies_ = create_follower_bodies(*world_, model, def_);
-  listener_ = std::make_unique<ContactListener>(bodies_);
+  obstacle_bodies_ = create_obstacle_bodies(*world_, model, def_);
+  listener_ = std::make_unique<ContactListener>(bodies_, obstacle_bodies_);
   world_->SetContactListener(listener_.get());
 }
 

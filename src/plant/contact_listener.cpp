@@ -8,9 +8,14 @@
 
 namespace ptnsb {
 
-ContactListener::ContactListener(const std::vector<b2Body*>& followers) {
+ContactListener::ContactListener(const std::vector<b2Body*>& followers,
+                                 const std::vector<b2Body*>& obstacles) {
   index_.reserve(followers.size());
   for (std::size_t i = 0; i < followers.size(); ++i) index_[followers[i]] = static_cast<int>(i);
+  obstacle_index_.reserve(obstacles.size());
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    obstacle_index_[obstacles[k]] = static_cast<int>(k);
+  }
 }
 
 int ContactListener::index_of(const b2Body* body) const {
@@ -20,16 +25,29 @@ int ContactListener::index_of(const b2Body* body) const {
 
 void ContactListener::BeginContact(b2Contact* contact) {
   if (!contact->IsTouching()) return;
-  int a = index_of(contact->GetFixtureA()->GetBody());
-  int b = index_of(contact->GetFixtureB()->GetBody());
-  if (a < 0 || b < 0) return;
-  if (a > b) std::swap(a, b);
+  const b2Body* body_a = contact->GetFixtureA()->GetBody();
+  const b2Body* body_b = contact->GetFixtureB()->GetBody();
+  int a = index_of(body_a);
+  int b = index_of(body_b);
+  int obstacle = -1;
+  if (a < 0 || b < 0) {
+    // A follower and an obstacle (a polygon of many pieces touches once per piece: each counts).
+    const int follower = a >= 0 ? a : b;
+    const auto found = obstacle_index_.find(a >= 0 ? body_b : body_a);
+    if (follower < 0 || found == obstacle_index_.end()) return;
+    a = follower;
+    b = -1;
+    obstacle = found->second;
+  } else if (a > b) {
+    std::swap(a, b);
+  }
   b2WorldManifold manifold;
   contact->GetWorldManifold(&manifold);
   const b2Vec2 point = contact->GetManifold()->pointCount > 0
                            ? manifold.points[0]
                            : contact->GetFixtureA()->GetBody()->GetPosition();
-  events_.push_back({step_, time_, a, b, Vec2(point.x, point.y)});
+  ContactEvent event{step_, time_, a, b, obstacle, Vec2(point.x, point.y)};
+  events_.push_back(event);
 }
 
 }  // namespace ptnsb

@@ -23,6 +23,13 @@ HalfPlane pair_constraint(const Vec2& p_i, const Vec2& p_j, double r_i, double r
   return {normal, -barrier * (d - min_distance) / (2 * dt) + w_max};
 }
 
+HalfPlane obstacle_constraint(double distance, const Vec2& normal, double contact_distance,
+                              double margin, double dt, double w_max, double kappa) {
+  const double min_distance = contact_distance + margin;
+  const double barrier = distance > min_distance ? (kappa > 0 ? std::min(kappa, 1.0) : 0.0) : 1.0;
+  return {normal, -barrier * (distance - min_distance) / dt + w_max};
+}
+
 Vec2 rotate_right(const Vec2& v, double angle) {
   const double c = std::cos(angle), s = std::sin(angle);
   return {c * v.x() + s * v.y(), -s * v.x() + c * v.y()};

@@ -1,5 +1,6 @@
 #include "ptnsb/safety/safety_layer.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -11,6 +12,52 @@ namespace {
 
 // Neighbours within reach that get a constraint on the stack; more spill into a per-thread buffer.
 constexpr std::size_t kStackConstraints = 32;
+constexpr double kQuarterTurn = 1.5707963267948966;  // pi / 2
+// Boundary following lasts at most this many deadlock windows from the event: a follower among
+// many obstacles (a pillar field) could otherwise find its path blocked by some obstacle for ever.
+constexpr double kMaxFollowWindows = 8;
+
+}  // namespace
+
+namespace {
+
+// True if the straight path from follower i towards its target (as it estimates it), over the
+// next min(|error|, 4 R), comes within contact distance plus the margin of an obstacle: the
+// boundary-following rule goes on while it does.
+bool target_blocked(const Model& model, const State& state, int i) {
+  const Parameters& p = model.params;
+  const Vec2& p_i = state.position[i];
+  const Vec2 to_target = state.estimate[i] + model.followers[i].offset - p_i;
+  const double distance = to_target.norm();
+  if (!(distance > 0)) return false;
+  const double reach = std::min(distance, 4 * p.R);
+  const Obstacle path = Obstacle::segment(p_i, p_i + to_target * (reach / distance));
+  const double r_i = model.followers[i].radius;
+  const double slack = r_i + kPolygonSkin + p.safety_margin;
+  bool blocked = false;
+  model.obstacle_index.for_each_near(
+      p_i + to_target * (0.5 * reach / distance), 0.5 * reach + slack, [&](int k) {
+        const Obstacle& o = model.obstacles[k];
+        blocked =
+            blocked || obstacle_gap(path, o) < obstacle_contact_distance(o, r_i) + p.safety_margin;
+      });
+  return blocked;
+}
+
+// True if follower i's target (as it estimates it) lies within `reach` of an obstacle's surface
+// beyond the follower's contact distance: with reach 0, inside or touching (nowhere to go); with
+// reach R, in (6)'s zone, where (6) itself holds the follower off its target (a held follower,
+// not a deadlocked one).
+bool target_near_obstacle(const Model& model, const State& state, int i, double reach) {
+  const Vec2 target = state.estimate[i] + model.followers[i].offset;
+  const double r_i = model.followers[i].radius;
+  bool near = false;
+  model.obstacle_index.for_each_near(target, r_i + kPolygonSkin + reach, [&](int k) {
+    const Obstacle& o = model.obstacles[k];
+    near = near || surface_point(o, target).distance <= obstacle_contact_distance(o, r_i) + reach;
+  });
+  return near;
+}
 
 }  // namespace
 
@@ -55,18 +102,49 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   // follower turns the same way, so a symmetric encounter (an antipodal swap) becomes a
   // roundabout instead of a standstill, also with no disturbance to break the symmetry.
   const bool resolving = state.time < state.resolving_until[i];
-  const Vec2 nominal = resolving ? rotate_right(command.input, p.deadlock_turn) : command.input;
+  const Vec2& p_i = state.position[i];
+  const double r_i = model.followers[i].radius;
+  // Held at an obstacle (the nearest within 2 R), the rule follows the
+  // obstacle's boundary in a fixed sense instead: along the surface (the normal turned a quarter
+  // to the right), held about midway between contact and R, at the formation behaviour's speed
+  // (docs/obstacles.md).
+  // "At" an obstacle means within 2 R: (6) holds a follower near the edge of its zone, R.
+  const Obstacle* obstacle = nullptr;
+  SurfacePoint wall;
+  if (resolving && model.has_obstacles()) {
+    double best = kInfinity;
+    int nearest = -1;
+    model.obstacle_index.for_each_near(p_i, 2 * p.R, [&](int k) {
+      const SurfacePoint sp = surface_point(model.obstacles[k], p_i);
+      const double gap = sp.distance - obstacle_contact_distance(model.obstacles[k], r_i);
+      if (sp.distance <= 2 * p.R && (gap < best || (gap == best && k < nearest))) {
+        best = gap;
+        nearest = k;
+        wall = sp;
+      }
+    });
+    if (nearest >= 0) obstacle = &model.obstacles[nearest];
+  }
+  const bool at_obstacle = obstacle != nullptr;
+  const Vec2 requested = command.input;
+  Vec2 nominal = requested;
+  if (resolving && at_obstacle) {
+    const double contact = obstacle_contact_distance(*obstacle, r_i) + p.safety_margin;
+    const double hold = 0.5 * (contact + p.R);
+    const double drift =
+        std::clamp((wall.distance - hold) / std::max(p.R - contact, 1e-6), -1.0, 1.0);
+    const Vec2 along = rotate_right(wall.normal, kQuarterTurn) - drift * wall.normal;
+    nominal = std::min(speed_bound, command.formation.norm()) * along.normalized();
+  } else if (resolving) {
+    nominal = rotate_right(requested, p.deadlock_turn);
+  }
 
   // One half-plane per neighbour that could reach follower i in one step.
   std::array<HalfPlane, kStackConstraints> on_stack;
   thread_local std::vector<HalfPlane> spill;
   spill.clear();
   std::size_t count = 0;
-  const Vec2& p_i = state.position[i];
-  const double r_i = model.followers[i].radius;
-  grid.for_each_within(i, reach, [&](int j, double) {
-    const HalfPlane h = pair_constraint(p_i, state.position[j], r_i, model.followers[j].radius,
-                                        p.safety_margin, model.dt, p.k_w, i, j, p.safety_gain);
+  auto add = [&](const HalfPlane& h) {
     if (count < on_stack.size()) {
       on_stack[count] = h;
     } else {
@@ -74,7 +152,25 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
       spill.push_back(h);
     }
     ++count;
+  };
+  grid.for_each_within(i, reach, [&](int j, double) {
+    const HalfPlane h = pair_constraint(p_i, state.position[j], r_i, model.followers[j].radius,
+                                        p.safety_margin, model.dt, p.k_w, i, j, p.safety_gain);
+    add(h);
   });
+  // One half-plane per obstacle that could be reached in one step: d < D + dt (S + k_w) / kappa
+  // (beyond it every |u| <= S meets the constraint). The follower takes the whole allowance.
+  if (model.has_obstacles()) {
+    const double reach_o =
+        r_i + kPolygonSkin + p.safety_margin + model.dt * (speed_bound + p.k_w) / p.safety_gain;
+    model.obstacle_index.for_each_near(p_i, reach_o, [&](int k) {
+      const Obstacle& o = model.obstacles[k];
+      const SurfacePoint sp = surface_point(o, p_i);
+      if (!(sp.distance <= reach_o)) return;
+      add(obstacle_constraint(sp.distance, sp.normal, obstacle_contact_distance(o, r_i),
+                              p.safety_margin, model.dt, p.k_w, p.safety_gain));
+    });
+  }
   const std::span<const HalfPlane> constraints =
       count <= on_stack.size() ? std::span<const HalfPlane>(on_stack.data(), count)
                                : std::span<const HalfPlane>(spill);
@@ -100,9 +196,26 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   command.next_progress_reference = state.progress_reference[i];
   command.next_progress_since = state.progress_since[i];
   command.next_resolving_until = state.resolving_until[i];
-  if (resolving) return;  // the window restarts when the turn ends
+  if (resolving) {
+    // At an obstacle the boundary is followed until the target direction is free: the window is
+    // extended while the direction to the target (as the follower estimates it) points into the
+    // obstacle.
+    if (at_obstacle && target_near_obstacle(model, state, i, 0)) {
+      command.next_resolving_until = t;  // nothing to go round to: stop following now
+    } else if (at_obstacle &&
+               t < state.progress_since[i] + (kMaxFollowWindows - 1) * p.deadlock_window &&
+               target_blocked(model, state, i)) {
+      // (progress_since is the event's time plus one window while resolving.)
+      // Still resolving at the next step, t + dt (the test there is time < resolving_until).
+      command.next_resolving_until = std::max(state.resolving_until[i], t + 2 * model.dt);
+    }
+    return;  // the window restarts when the turn ends
+  }
   const bool away = error > p.convergence_tolerance_or_default();
-  const bool held = constrained || command.conflict;
+  // A target inside an obstacle, or within R of one, cannot be reached: (6) holds that follower
+  // off it, and it is held, not deadlocked (the check reports such targets, docs/obstacles.md).
+  const bool held = (constrained || command.conflict) &&
+                    !(model.has_obstacles() && target_near_obstacle(model, state, i, p.R));
   const double elapsed = t - state.progress_since[i];
   if (!away || std::isinf(state.progress_reference[i])) {  // formed, or no reference yet
     command.next_progress_reference = error;

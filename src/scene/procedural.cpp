@@ -6,6 +6,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 #include "ptnsb/geometry/neighbour_grid.hpp"
@@ -31,6 +32,7 @@ constexpr std::uint64_t kStartStream = 0x5354415254ULL;      // "START"
 constexpr std::uint64_t kGraphStream = 0x4752415048ULL;      // "GRAPH"
 constexpr std::uint64_t kRadiusStream = 0x524144495553ULL;   // "RADIUS"
 constexpr std::uint64_t kPermutationStream = 0x5045524dULL;  // "PERM"
+constexpr std::uint64_t kObstacleStream = 0x4f4253ULL;       // "OBS"
 
 int default_columns(int count) {
   return std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count)))));
@@ -483,6 +485,75 @@ std::vector<Edge> generate_edges(const GraphPattern& pattern, int follower_count
     edges.push_back({sender, i, 1.0});
   }
   return edges;
+}
+
+std::vector<Obstacle> generate_obstacles(const ObstaclePattern& pattern,
+                                         const std::vector<Follower>& followers,
+                                         std::uint64_t seed) {
+  Random random(seed ^ kObstacleStream);
+  std::vector<Obstacle> out;
+  out.reserve(static_cast<std::size_t>(pattern.count));
+  // Follower starts and placed pillars, each hashed by cell for the rejection test.
+  using Cells = std::unordered_map<std::int64_t, std::vector<int>>;
+  auto cell_of = [](const Vec2& p, double side) {
+    return std::pair<std::int64_t, std::int64_t>(
+        static_cast<std::int64_t>(std::floor(p.x() / side)),
+        static_cast<std::int64_t>(std::floor(p.y() / side)));
+  };
+  auto key = [](std::int64_t cx, std::int64_t cy) { return cx * 0x100000000LL + cy; };
+  double r_max = 0;
+  for (const Follower& f : followers) r_max = std::max(r_max, f.radius);
+  const double start_cell = std::max(pattern.radius + pattern.clearance + r_max, 1e-9);
+  Cells start_cells;
+  for (int i = 0; i < static_cast<int>(followers.size()); ++i) {
+    const auto [cx, cy] = cell_of(followers[i].start, start_cell);
+    start_cells[key(cx, cy)].push_back(i);
+  }
+  std::vector<Vec2> centres;
+  const double pillar_reach = 2 * pattern.radius + pattern.min_gap;
+  const double cell = std::max(pillar_reach, 1e-9);
+  Cells cells;
+  // True if fn(j) holds for no j listed in the 3 x 3 cells around p.
+  auto none_near = [&](const Cells& grid, const Vec2& p, double side, auto&& fn) {
+    const auto [cx, cy] = cell_of(p, side);
+    for (std::int64_t dy = -1; dy <= 1; ++dy) {
+      for (std::int64_t dx = -1; dx <= 1; ++dx) {
+        const auto it = grid.find(key(cx + dx, cy + dy));
+        if (it == grid.end()) continue;
+        for (int j : it->second) {
+          if (fn(j)) return false;
+        }
+      }
+    }
+    return true;
+  };
+  constexpr int kTries = 10000;
+  for (int k = 0; k < pattern.count; ++k) {
+    bool placed = false;
+    for (int attempt = 0; attempt < kTries && !placed; ++attempt) {
+      const Vec2 c = pattern.center + Vec2(random.uniform(-0.5, 0.5) * pattern.size.x(),
+                                           random.uniform(-0.5, 0.5) * pattern.size.y());
+      const bool free = none_near(cells, c, cell,
+                                  [&](int j) { return (centres[j] - c).norm() < pillar_reach; }) &&
+                        none_near(start_cells, c, start_cell, [&](int j) {
+                          return (followers[j].start - c).norm() <
+                                 pattern.radius + pattern.clearance + followers[j].radius;
+                        });
+      if (!free) continue;
+      const auto [cx, cy] = cell_of(c, cell);
+      cells[key(cx, cy)].push_back(static_cast<int>(centres.size()));
+      centres.push_back(c);
+      out.push_back(Obstacle::circle(c, pattern.radius));
+      placed = true;
+    }
+    if (!placed) {
+      throw PatternError("no room for pillar " + std::to_string(k + 1) + " of " +
+                             std::to_string(pattern.count) + " after " + std::to_string(kTries) +
+                             " tries: enlarge the box or lower count, min_gap or clearance",
+                         "count");
+    }
+  }
+  return out;
 }
 
 }  // namespace ptnsb

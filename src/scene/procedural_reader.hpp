@@ -19,6 +19,8 @@ struct GenerateSpec {
   std::optional<FollowerPattern> followers;
   std::optional<GraphPattern> graph;
   std::optional<StartPattern> starts;  ///< generate.starts: starts for explicitly listed followers
+  std::optional<ObstaclePattern> obstacles;  ///< generate.obstacles
+  std::uint64_t obstacle_seed = 1;           ///< generate.obstacles.seed, else generate.seed
 };
 
 template <class Reader>
@@ -172,16 +174,51 @@ GraphPattern read_graph_pattern(const Reader& r, const YAML::Node& node, const s
   return g;
 }
 
+template <class Reader>
+ObstaclePattern read_obstacle_pattern(const Reader& r, const YAML::Node& node,
+                                      const std::string& path, std::uint64_t* seed) {
+  if (!node.IsMap()) r.fail(node, path, "expected a mapping with 'shape'");
+  const std::string shape = r.text(r.required(node, path, "shape"), path + ".shape");
+  if (shape != "pillars") {
+    r.fail(node["shape"], path + ".shape", "expected pillars, got '" + shape + "'");
+  }
+  r.check_keys(node, path,
+               {"shape", "count", "radius", "box", "center", "min_gap", "clearance", "seed"});
+  ObstaclePattern o;
+  o.count = static_cast<int>(
+      integer(r, r.required(node, path, "count"), path + ".count", 1, kMaxGeneratedFollowers));
+  o.radius = r.positive(r.required(node, path, "radius"), path + ".radius");
+  o.size = r.vec2(r.required(node, path, "box"), path + ".box");
+  if (!(o.size.x() > 0 && o.size.y() > 0)) {
+    r.fail(node["box"], path + ".box", "expected a width and a height > 0");
+  }
+  if (node["center"].IsDefined()) o.center = r.vec2(node["center"], path + ".center");
+  o.min_gap = r.number_or(node, path, "min_gap", o.min_gap);
+  if (o.min_gap < 0) r.fail(node["min_gap"], path + ".min_gap", "expected a number >= 0");
+  o.clearance = r.number_or(node, path, "clearance", o.clearance);
+  if (o.clearance < 0) r.fail(node["clearance"], path + ".clearance", "expected a number >= 0");
+  if (node["seed"].IsDefined()) {
+    *seed =
+        static_cast<std::uint64_t>(integer(r, node["seed"], path + ".seed", 0, 9007199254740992L));
+  }
+  return o;
+}
+
 /// Reads `generate:`; `root` is the scene, checked so that followers and the graph are each given
 /// exactly once (explicitly or generated).
 template <class Reader>
 GenerateSpec read_generate(const Reader& r, const YAML::Node& node, const YAML::Node& root) {
   const std::string path = "generate";
-  r.check_keys(node, path, {"seed", "followers", "graph", "starts"});
+  r.check_keys(node, path, {"seed", "followers", "graph", "starts", "obstacles"});
   GenerateSpec spec;
   if (node["seed"].IsDefined()) {
     spec.seed = static_cast<std::uint64_t>(
         integer(r, node["seed"], path + ".seed", 0, 9007199254740992L));  // 2^53: exact in YAML
+  }
+  spec.obstacle_seed = spec.seed;
+  if (node["obstacles"].IsDefined()) {
+    spec.obstacles =
+        read_obstacle_pattern(r, node["obstacles"], path + ".obstacles", &spec.obstacle_seed);
   }
   if (node["followers"].IsDefined()) {
     if (root["followers"].IsDefined()) {
@@ -208,8 +245,8 @@ GenerateSpec read_generate(const Reader& r, const YAML::Node& node, const YAML::
              "jittered_grid, circle or squads");
     }
   }
-  if (!spec.followers && !spec.graph && !spec.starts) {
-    r.fail(node, path, "expected at least one of 'followers', 'graph' and 'starts'");
+  if (!spec.followers && !spec.graph && !spec.starts && !spec.obstacles) {
+    r.fail(node, path, "expected at least one of 'followers', 'graph', 'starts' and 'obstacles'");
   }
   return spec;
 }
@@ -249,6 +286,20 @@ void generate_listed_starts(const Reader& r, const YAML::Node& node, const Gener
     for (std::size_t i = 0; i < starts.size(); ++i) m.followers[i].start = starts[i];
   } catch (const PatternError& error) {
     r.fail(pattern_node(node, error.key()), "generate." + error.key(), error.what());
+  }
+}
+
+/// Appends spec.obstacles' pillars to m.obstacles, clear of the followers' starts.
+template <class Reader>
+void generate_obstacles(const Reader& r, const YAML::Node& node, const GenerateSpec& spec,
+                        ModelDef& m) {
+  try {
+    const std::vector<Obstacle> pillars =
+        ptnsb::generate_obstacles(*spec.obstacles, m.followers, spec.obstacle_seed);
+    m.obstacles.insert(m.obstacles.end(), pillars.begin(), pillars.end());
+  } catch (const PatternError& error) {
+    r.fail(pattern_node(node["obstacles"], error.key()), "generate.obstacles." + error.key(),
+           error.what());
   }
 }
 

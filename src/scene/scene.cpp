@@ -183,9 +183,9 @@ class Reader {
 constexpr std::string_view kLeaderName = "L";
 // Key path -> the node it was read from, for the errors compile() reports by path.
 using NodeIndex = std::unordered_map<std::string, YAML::Node>;
-constexpr std::string_view kTopLevelKeys[] = {"name",       "description", "time",
-                                              "parameters", "leader",      "disturbance",
-                                              "followers",  "graph",       "generate"};
+constexpr std::string_view kTopLevelKeys[] = {"name",     "description", "time",      "parameters",
+                                              "leader",   "disturbance", "followers", "graph",
+                                              "generate", "obstacles"};
 
 // Values are read for their type here; compile() checks their bounds (and the loader points at
 // the node compile() names).
@@ -282,6 +282,58 @@ int follower_by_name(const Reader& r, const ModelDef& m, const YAML::Node& node,
              "1-based position by default; the leader is 'L')");
 }
 
+// `obstacles:`, a sequence of {type: circle, center, radius}, {type: segment, from, to} and
+// {type: polygon, points}. Types are checked here; compile() checks the geometry (convexity,
+// degeneracy, starts inside) and names the element, and `nodes` lets the loader point at it.
+void read_obstacles(const Reader& r, const YAML::Node& node, ModelDef& m, NodeIndex& nodes) {
+  const std::string path = "obstacles";
+  if (!node.IsSequence()) {
+    r.fail(node, path, "expected a sequence of obstacles, got " + describe(node));
+  }
+  for (std::size_t k = 0; k < node.size(); ++k) {
+    const YAML::Node entry = node[k];
+    const std::string p = item(path, k);
+    r.expect_map(entry, p);
+    nodes[p] = entry;
+    const YAML::Node type_node = r.required(entry, p, "type");
+    const std::string type = r.text(type_node, child(p, "type"));
+    if (type == "circle") {
+      r.check_keys(entry, p, {"type", "center", "radius"});
+      const YAML::Node center = r.required(entry, p, "center");
+      const YAML::Node radius = r.required(entry, p, "radius");
+      m.obstacles.push_back(Obstacle::circle(r.vec2(center, child(p, "center")),
+                                             r.number(radius, child(p, "radius"))));
+      nodes[child(p, "center")] = center;
+      nodes[child(p, "radius")] = radius;
+    } else if (type == "segment") {
+      r.check_keys(entry, p, {"type", "from", "to"});
+      const YAML::Node from = r.required(entry, p, "from");
+      const YAML::Node to = r.required(entry, p, "to");
+      m.obstacles.push_back(
+          Obstacle::segment(r.vec2(from, child(p, "from")), r.vec2(to, child(p, "to"))));
+      nodes[child(p, "from")] = from;
+      nodes[child(p, "to")] = to;
+    } else if (type == "polygon") {
+      r.check_keys(entry, p, {"type", "points"});
+      const YAML::Node points = r.required(entry, p, "points");
+      const std::string pp = child(p, "points");
+      if (!points.IsSequence()) {
+        r.fail(points, pp, "expected a sequence of points [[x, y], ...], got " + describe(points));
+      }
+      std::vector<Vec2> vertices;
+      for (std::size_t j = 0; j < points.size(); ++j) {
+        vertices.push_back(r.vec2(points[j], item(pp, j)));
+        nodes[item(pp, j)] = points[j];
+      }
+      nodes[pp] = points;
+      m.obstacles.push_back(Obstacle::polygon(std::move(vertices)));
+    } else {
+      r.fail(type_node, child(p, "type"),
+             "expected circle, segment or polygon, got " + describe(type_node));
+    }
+  }
+}
+
 // Records, for every explicit edge, the nodes of its sender, receiver and weight, so that the edge
 // errors compile() reports (graph.edges[k].to, ...) point at the file.
 void read_graph(const Reader& r, const YAML::Node& node, ModelDef& m, NodeIndex& nodes) {
@@ -361,7 +413,7 @@ YAML::Node locate(const YAML::Node& root, const NodeIndex& nodes,
     if (cut == std::string::npos || cut == 0) break;
     path.resize(cut);
   }
-  for (const char* top : {"time", "parameters", "leader", "disturbance", "graph"}) {
+  for (const char* top : {"time", "parameters", "leader", "disturbance", "graph", "obstacles"}) {
     if (path == top && root[top].IsDefined()) return root[top];
   }
   return root;
@@ -552,6 +604,7 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
   if (root["disturbance"].IsDefined()) {
     m.disturbance = r.vector_formula(root["disturbance"], "disturbance");
   }
+  if (root["obstacles"].IsDefined()) read_obstacles(r, root["obstacles"], m, nodes);
   // Followers and graph: explicit, or generated (src/scene/procedural_reader.hpp).
   const YAML::Node generate = root["generate"];
   const procedural::GenerateSpec spec = generate.IsDefined()
@@ -562,6 +615,7 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
           ? procedural::generate_followers(r, generate, spec, m)
           : read_followers(r, r.required(root, "", "followers"), m, spec.starts.has_value());
   if (spec.starts) procedural::generate_listed_starts(r, generate, spec, m);
+  if (spec.obstacles) procedural::generate_obstacles(r, generate, spec, m);
   try {
     check_unique_names(m.followers);  // before the graph refers to followers by name
     if (spec.graph) {

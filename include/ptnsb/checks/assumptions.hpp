@@ -66,6 +66,29 @@ struct SampledBounds {
 inline constexpr long kMaxFormulaSamples = 200000;
 SampledBounds sample_bounds(const Model& model, long max_samples = kMaxFormulaSamples);
 
+/// A follower whose target p_L(t) + delta_i lies inside an obstacle, or so close that its body
+/// would touch it (surface distance <= r_i + Box2D's skin), at sampled times along the leader's
+/// path (docs/obstacles.md).
+struct BlockedTarget {
+  int follower = 0;
+  int obstacle = 0;       ///< the obstacle at the first blocked sample
+  double first_time = 0;  ///< first blocked sample
+  double duration = 0;    ///< total sampled time blocked (samples x their spacing)
+};
+
+/// Two obstacles the leader passes between whose gap is narrower than the formation is wide
+/// across the leader's direction of motion there (docs/obstacles.md, "Doorways").
+struct NarrowDoorway {
+  int a = 0, b = 0;  ///< obstacles, a < b
+  double gap = 0;    ///< smallest surface-to-surface distance between them
+  double width = 0;  ///< formation width across the leader's direction when it passes
+  double time = 0;   ///< first sample at which the leader is in the doorway
+  Vec2 where{0, 0};  ///< the leader's position then
+};
+
+/// The leader's path sampled over the whole run (at most this many samples).
+inline constexpr long kMaxPathSamples = 20000;
+
 /// The check of a scene with the numbers behind every verdict, for `ptnsb check` (text and
 /// --json) and summary.json.
 struct CheckReport {
@@ -78,9 +101,11 @@ struct CheckReport {
   std::vector<int> start_in_zone;          ///< followers starting within R of another
   /// Followers that cannot reach their target by t0 + 3T at max_speed (empty when unlimited).
   std::vector<int> speed_limited_followers;
-  double first_step_speed = 0;  ///< estimated largest |u_i + w_i| on the first step
-  double first_step_move = 0;   ///< first_step_speed * dt
-  double max_translation = 0;   ///< Box2D's b2_maxTranslation, m per step
+  double first_step_speed = 0;                 ///< estimated largest |u_i + w_i| on the first step
+  double first_step_move = 0;                  ///< first_step_speed * dt
+  double max_translation = 0;                  ///< Box2D's b2_maxTranslation, m per step
+  std::vector<BlockedTarget> blocked_targets;  ///< targets inside obstacles (followers in order)
+  std::vector<NarrowDoorway> narrow_doorways;  ///< in the order the leader reaches them
   std::vector<Finding> findings;
 };
 /// `max_samples` bounds the formula samples (sample_bounds). Throws ModelError if `model` is not

@@ -10,9 +10,13 @@ namespace ptnsb {
 
 /// What a run achieved; every field is measured from the snapshots the monitor saw.
 struct RunMetrics {
-  long contacts = 0;                 ///< Box2D touching contacts begun
-  double min_distance = kInfinity;   ///< min over time and followers of |p_i - p*_i|
-  double min_clearance = kInfinity;  ///< min of |p_i - p*_i| - (r_i + r_*)
+  long contacts = 0;           ///< Box2D touching contacts begun between two followers
+  long obstacle_contacts = 0;  ///< ... between a follower and an obstacle
+  /// Follower-samples where the controller saw a follower's body reach an obstacle's surface.
+  long controller_obstacle_contact_samples = 0;
+  double min_obstacle_clearance = kInfinity;  ///< min of surface distance - r_i (obstacles only)
+  double min_distance = kInfinity;            ///< min over time and followers of |p_i - p*_i|
+  double min_clearance = kInfinity;           ///< min of |p_i - p*_i| - (r_i + r_*)
   /// max_i |p_i - p_L - delta_i| at the first sample at or after t0 + 3T (none if not reached)
   std::optional<double> formation_error_at_prescribed_time;
   double max_formation_error_after_prescribed_time = 0;
@@ -44,6 +48,9 @@ struct RunMetrics {
     double time = 0;
   };
   std::vector<Deadlock> deadlocks;  ///< the first kMaxDeadlocksListed of them
+  /// Followers that had a deadlock event and end the run outside the convergence tolerance: the
+  /// rule did not resolve their deadlock (docs/obstacles.md). Counted at the end of the run.
+  long unresolved_deadlock_followers = 0;
   double max_formation_error_final = 0;
 };
 
@@ -57,8 +64,11 @@ class MetricsMonitor : public Monitor {
   const RunMetrics& metrics() const { return metrics_; }
 
  private:
+  void count_contacts(std::span<const ContactEvent> contacts);
   RunMetrics metrics_;
+  std::size_t contacts_seen_ = 0;
   std::vector<std::uint8_t> had_conflict_;
+  std::vector<std::uint8_t> had_deadlock_;
   std::optional<double> in_formation_since_;
 };
 

@@ -11,6 +11,9 @@ namespace ptnsb {
 
 /// Scenes up to this size list every follower's radius in the summary ("radii").
 inline constexpr int kMaxFollowersWithRadii = 1000;
+/// Scenes with up to this many obstacles list them in the summary ("obstacle_geometry": type,
+/// center and radius, or points), so that Fig. 2 can draw them from the run directory alone.
+inline constexpr std::size_t kMaxObstaclesListed = 2000;
 
 /// The summary as JSON. Fields that a run did not reach (e.g. the error at t0 + 3T of a run
 /// stopped earlier) are null.

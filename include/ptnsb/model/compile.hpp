@@ -23,6 +23,8 @@ struct ModelDef {
   VectorExpression disturbance;   ///< scene-wide w_i(t); null components mean 0
   double dt = 1e-3;
   double duration = 0;
+  /// Static obstacles; compile() checks them and turns clockwise polygons counter-clockwise.
+  std::vector<Obstacle> obstacles;
 };
 
 /// Checks `def` and builds the Model; throws ModelError naming the first element at fault.
@@ -35,7 +37,12 @@ void check_unique_names(const std::vector<Follower>& followers);
 /// The checks compile() makes, for a Model built another way (public entry points call it):
 /// at least one follower; unique names; radii, coordinates, dt, duration and every parameter
 /// within their bounds (parameter_table()); at most 1e9 steps; a graph of N followers; formulas
-/// present; no two followers starting with overlapping bodies. Throws ModelError.
+/// present; no two followers starting with overlapping bodies; obstacles finite, non-degenerate,
+/// convex polygons counter-clockwise, the obstacle index built for them, and no follower starting
+/// inside or touching an obstacle (`obstacles[k]`, `followers[i].start`). Throws ModelError.
 void validate(const Model& model);
+
+/// The side of the obstacle index's cells compile() uses: the larger of R and a follower's reach.
+double obstacle_cell_size(const Model& model);
 
 }  // namespace ptnsb

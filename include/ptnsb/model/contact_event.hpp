@@ -5,10 +5,12 @@
 namespace ptnsb {
 
 struct ContactEvent {
-  long step = 0;     ///< step during which the contact began
-  double time = 0;   ///< simulated time at the end of that step
-  int a = 0, b = 0;  ///< follower indices, a < b
-  Vec2 point{0, 0};  ///< world contact point
+  bool with_obstacle() const { return obstacle >= 0; }
+  long step = 0;      ///< step during which the contact began
+  double time = 0;    ///< simulated time at the end of that step
+  int a = 0, b = 0;   ///< follower indices, a < b; for an obstacle contact b = -1
+  int obstacle = -1;  ///< >= 0: follower a touched Model::obstacles[obstacle]
+  Vec2 point{0, 0};   ///< world contact point
 };
 
 }  // namespace ptnsb

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "ptnsb/geometry/obstacle.hpp"
 #include "ptnsb/model/expression.hpp"
 #include "ptnsb/model/graph.hpp"
 #include "ptnsb/model/parameters.hpp"
@@ -21,6 +22,12 @@ struct Follower {
   VectorExpression disturbance;
 };
 
+/// The surface distance at which a follower of radius r touches `obstacle` in the plant: r, plus
+/// Box2D's skin for segments and polygons (kPolygonSkin).
+inline double obstacle_contact_distance(const Obstacle& obstacle, double r) {
+  return r + (obstacle.shape == ObstacleShape::circle ? 0.0 : kPolygonSkin);
+}
+
 /// Everything that does not change during a run. Controllers, plants and recorders take it by
 /// const reference; the mutable part lives in State.
 struct Model {
@@ -34,6 +41,10 @@ struct Model {
   VectorExpression disturbance;   ///< w_i(t) of (1) for followers without their own
   double dt = 1e-3;               ///< sampling period: controller and Box2D step
   double duration = 6.0;          ///< simulated time after t0
+  /// Static convex obstacles (docs/obstacles.md); polygons counter-clockwise.
+  std::vector<Obstacle> obstacles;
+  /// The grid over `obstacles`, built once by compile() (validate() checks it matches).
+  ObstacleIndex obstacle_index;
 
   int follower_count() const { return static_cast<int>(followers.size()); }
   /// Number of steps of a full run: round(duration / dt).
@@ -49,6 +60,7 @@ struct Model {
   /// True if w_i differs between followers (own formulas, or scene-wide ones that use i), so it
   /// must be evaluated per follower.
   bool disturbance_per_follower() const;
+  bool has_obstacles() const { return !obstacles.empty(); }
 };
 
 }  // namespace ptnsb

@@ -9,6 +9,12 @@ namespace ptnsb {
 /// static_asserts that it matches.
 inline constexpr double kMaxTranslationPerStep = 2.0;
 
+/// Box2D 2.4's b2_polygonRadius: the skin around polygon and edge shapes, in metres. A circle
+/// touches a polygon or a segment obstacle when its surface comes within this of the obstacle's,
+/// so the controller and the safety layer keep it as part of the distance (the plant
+/// static_asserts that it matches).
+inline constexpr double kPolygonSkin = 0.01;
+
 /// Index of the leader where a follower index is expected (edges, contacts): followers are 0..N-1.
 inline constexpr int kLeader = -1;
 

@@ -10,13 +10,17 @@
 
 namespace ptnsb {
 
-/// Records every contact that begins touching between two follower bodies (BeginContact with
+/// Records every contact that begins touching between two follower bodies, or a follower and an
+/// obstacle body, (BeginContact with
 /// IsTouching). Followers are recognised by a map from body to index, so the bodies' user data
 /// stays the user's; contacts with other bodies of a user's world are ignored.
 class ContactListener : public b2ContactListener {
  public:
   /// `followers[i]` is follower i.
-  explicit ContactListener(const std::vector<b2Body*>& followers);
+  /// `obstacles[k]` is the static body of Model::obstacles[k]: contacts of a follower with it are
+  /// recorded with ContactEvent::obstacle = k.
+  explicit ContactListener(const std::vector<b2Body*>& followers,
+                           const std::vector<b2Body*>& obstacles = {});
   /// Step and time (end of the step) stamped on contacts that begin during the next World::Step.
   void set_step(long step, double time_after_step) {
     step_ = step;
@@ -31,6 +35,7 @@ class ContactListener : public b2ContactListener {
   long step_ = 0;
   double time_ = 0;
   std::unordered_map<const b2Body*, int> index_;
+  std::unordered_map<const b2Body*, int> obstacle_index_;
   std::vector<ContactEvent> events_;
 };
 

@@ -1,4 +1,5 @@
 #pragma once
+#include "ptnsb/geometry/obstacle.hpp"
 /// The paper's Figures 2-5 from a run directory, drawn by gnuplot.
 #include <filesystem>
 #include <vector>
@@ -14,6 +15,9 @@ struct FigureOptions {
   int width = 1100, height = 800;  ///< PNG size in pixels (SVGs get the same size)
   /// Followers up to this count get all pairwise distances in Fig. 5; above, nearest distances.
   int max_followers_for_pairs = 12;
+  /// Static obstacles, drawn in Fig. 2 in the frames' obstacle colour (summary.json's
+  /// `obstacle_geometry`).
+  std::vector<Obstacle> obstacles;
 };
 
 /// Files written by make_figures.

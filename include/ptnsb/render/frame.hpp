@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "ptnsb/geometry/obstacle.hpp"
 #include "ptnsb/model/graph.hpp"
 #include "ptnsb/model/types.hpp"
 
@@ -11,13 +12,14 @@ namespace ptnsb::render {
 /// What does not change during a run: copied once from the Model when recording starts.
 struct FrameScene {
   std::string title;
-  std::vector<std::string> names;  ///< follower names, scene order
-  std::vector<double> radii;       ///< r_i
-  std::vector<Vec2> offsets;       ///< delta_i
-  std::vector<Edge> edges;         ///< directed edges, sender kLeader = the leader
-  double activation_radius = 0.5;  ///< R
-  double t0 = 0, T = 1;            ///< prescribed-time marks are t0 + T, t0 + 2T, t0 + 3T
-  double duration = 0;             ///< simulated time after t0 (timeline length)
+  std::vector<std::string> names;   ///< follower names, scene order
+  std::vector<double> radii;        ///< r_i
+  std::vector<Vec2> offsets;        ///< delta_i
+  std::vector<Edge> edges;          ///< directed edges, sender kLeader = the leader
+  double activation_radius = 0.5;   ///< R
+  double t0 = 0, T = 1;             ///< prescribed-time marks are t0 + T, t0 + 2T, t0 + 3T
+  double duration = 0;              ///< simulated time after t0 (timeline length)
+  std::vector<Obstacle> obstacles;  ///< static obstacles, drawn first in kObstacleColour
   int follower_count() const { return static_cast<int>(radii.size()); }
 };
 

@@ -36,5 +36,7 @@ inline constexpr Colour kLeaderColour{20, 20, 20, 255};
 inline constexpr Colour kEdgeColour{90, 90, 110, 110};
 inline constexpr Colour kContactColour{230, 0, 0, 255};
 inline constexpr Colour kTextColour{25, 25, 25, 255};
+/// Static obstacles: a dark slate, distinct from every follower colour and from the leader.
+inline constexpr Colour kObstacleColour{72, 84, 104, 255};
 
 }  // namespace ptnsb::render

@@ -27,6 +27,15 @@ struct HalfPlane {
 HalfPlane pair_constraint(const Vec2& p_i, const Vec2& p_j, double r_i, double r_j, double margin,
                           double dt, double w_max, int index_i, int index_j, double kappa = 1.0);
 
+/// Follower i's constraint against a static convex obstacle whose surface is at signed distance
+/// `distance` from p_i with unit outward normal `normal` at the closest point (surface_point()):
+///   n.u_i >= -kappa (d - D)/dt + w_max,   D = contact_distance + margin,
+/// kappa clamped to [0, 1] and 1 once d <= D. The follower takes the whole allowance (the obstacle
+/// does not move). When it holds and the plant holds u + w with |w| <= w_max for dt, the next
+/// distance to the obstacle is >= D (docs/obstacles.md).
+HalfPlane obstacle_constraint(double distance, const Vec2& normal, double contact_distance,
+                              double margin, double dt, double w_max, double kappa = 1.0);
+
 /// What solve_safe_velocity returns.
 struct SafeVelocity {
   Vec2 velocity;     ///< the command to apply, |velocity| <= max_speed

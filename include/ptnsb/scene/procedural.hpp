@@ -113,6 +113,23 @@ struct GraphPattern {
 /// A pattern that cannot be realised (e.g. the box cannot hold the followers at that spacing).
 /// `key()` is the offending key below the pattern ("starts.radius", "offsets.shape", "radius"),
 /// or "starts" when the start pattern as a whole is at fault.
+/// `generate.obstacles`: static obstacles placed at random (docs/obstacles.md).
+struct ObstaclePattern {
+  enum class Shape {
+    /// `count` circles of radius `radius`, uniformly random in the box `size` around `center`,
+    /// each at least `min_gap` (surface to surface) from the others and `clearance` from every
+    /// follower's start body; a pillar that does not fit after many tries is an error.
+    pillars,
+  };
+  Shape shape = Shape::pillars;
+  int count = 1;
+  double radius = 0.2;
+  Vec2 center{0, 0};
+  Vec2 size{10, 10};
+  double min_gap = 0.5;
+  double clearance = 0.2;
+};
+
 class PatternError : public std::invalid_argument {
  public:
   explicit PatternError(const std::string& message, std::string key = "starts")
@@ -138,6 +155,11 @@ std::vector<Vec2> generate_starts(const StartPattern& pattern, const std::vector
                                   std::uint64_t seed);
 
 /// The edges of `pattern` over `follower_count` followers.
+/// The pillars of `pattern`, clear of `followers`' start bodies, seeded like the starts.
+std::vector<Obstacle> generate_obstacles(const ObstaclePattern& pattern,
+                                         const std::vector<Follower>& followers,
+                                         std::uint64_t seed);
+
 std::vector<Edge> generate_edges(const GraphPattern& pattern, int follower_count,
                                  std::uint64_t seed);
 

@@ -1,0 +1,116 @@
+#pragma once
+/// Static convex obstacles (circles, segments, convex polygons), their signed distance, and the
+/// uniform grid that finds the obstacles near a point without scanning them all
+/// (docs/obstacles.md).
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "ptnsb/geometry/vec2.hpp"
+
+namespace ptnsb {
+
+enum class ObstacleShape { circle, segment, polygon };
+
+std::string_view to_string(ObstacleShape shape);
+
+/// One static obstacle. A circle uses `center` and `radius`; a segment `points` = {from, to}; a
+/// polygon `points`, its vertices, convex and counter-clockwise (compile() normalises a clockwise
+/// list).
+struct Obstacle {
+  ObstacleShape shape = ObstacleShape::circle;
+  Vec2 center{0, 0};
+  double radius = 0;
+  std::vector<Vec2> points;
+
+  static Obstacle circle(const Vec2& center, double radius);
+  static Obstacle segment(const Vec2& from, const Vec2& to);
+  static Obstacle polygon(std::vector<Vec2> points);
+};
+
+/// The closest point of an obstacle to a point p, and the signed distance to its surface.
+struct SurfacePoint {
+  /// Distance from p to the obstacle's surface: > 0 outside, < 0 inside (a circle or polygon),
+  /// 0 on it.
+  double distance = kInfinity;
+  /// Unit normal pointing from the obstacle towards p (outward through the nearest face when p
+  /// is inside). The obstacle lies entirely in the half-plane normal.(x - p) <= -distance: the
+  /// supporting line of a convex set at its closest point.
+  Vec2 normal{1, 0};
+};
+
+/// The signed distance from p to `obstacle` and the normal at the closest point. For a point on a
+/// segment the normal is the segment's left normal (the segment's own tie-break).
+SurfacePoint surface_point(const Obstacle& obstacle, const Vec2& p);
+
+/// The axis-aligned bounding box of an obstacle.
+struct Box {
+  Vec2 min{0, 0}, max{0, 0};
+};
+Box bounding_box(const Obstacle& obstacle);
+
+/// The smallest distance between two obstacles' surfaces (0 if they touch or overlap).
+double obstacle_gap(const Obstacle& a, const Obstacle& b);
+
+/// What is wrong with a polygon's vertex list, or "" if it is convex with a non-zero area.
+/// `reversed` is set when the vertices are clockwise (the caller reverses them).
+std::string polygon_problem(std::span<const Vec2> points, bool* reversed);
+
+/// A uniform grid over the obstacles' bounding boxes, built once (obstacles do not move). Each
+/// obstacle is listed in every cell its box overlaps; a query visits only the cells its box
+/// overlaps and reports each obstacle once.
+class ObstacleIndex {
+ public:
+  ObstacleIndex() = default;
+  /// Builds the grid; `cell` > 0 is the side of a cell (the larger of R and the obstacles' median
+  /// size is a good choice). At most ~1M cells: the cell grows to keep within that.
+  ObstacleIndex(std::span<const Obstacle> obstacles, double cell);
+
+  std::size_t size() const { return boxes_.size(); }
+  bool empty() const { return boxes_.empty(); }
+
+  /// Calls fn(k) once for each obstacle k whose bounding box comes within `radius` of p (a
+  /// superset of the obstacles within `radius`: the caller measures the distance).
+  template <class Fn>
+  void for_each_near(const Vec2& p, double radius, Fn&& fn) const;
+
+ private:
+  std::int64_t clamp_x(double x) const;
+  std::int64_t clamp_y(double y) const;
+  double cell_ = 1, min_x_ = 0, min_y_ = 0;
+  std::int64_t nx_ = 0, ny_ = 0;
+  std::vector<std::int64_t> cell_start_;  // nx * ny + 1
+  std::vector<int> entries_;              // obstacle indices by cell
+  std::vector<Box> boxes_;
+};
+
+template <class Fn>
+void ObstacleIndex::for_each_near(const Vec2& p, double radius, Fn&& fn) const {
+  if (boxes_.empty()) return;
+  const double qx0 = p.x() - radius, qy0 = p.y() - radius;
+  const double qx1 = p.x() + radius, qy1 = p.y() + radius;
+  if (!(qx1 >= min_x_ && qy1 >= min_y_ && qx0 <= min_x_ + cell_ * static_cast<double>(nx_) &&
+        qy0 <= min_y_ + cell_ * static_cast<double>(ny_))) {
+    return;  // outside the grid (or not finite)
+  }
+  const std::int64_t x0 = clamp_x(qx0), x1 = clamp_x(qx1);
+  const std::int64_t y0 = clamp_y(qy0), y1 = clamp_y(qy1);
+  for (std::int64_t cy = y0; cy <= y1; ++cy) {
+    for (std::int64_t cx = x0; cx <= x1; ++cx) {
+      const std::int64_t cell = cy * nx_ + cx;
+      for (std::int64_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
+        const int k = entries_[s];
+        const Box& b = boxes_[k];
+        if (b.max.x() < qx0 || b.min.x() > qx1 || b.max.y() < qy0 || b.min.y() > qy1) continue;
+        // Report k only from the cell holding the low corner of box ∩ query: once per query.
+        if (clamp_x(std::max(b.min.x(), qx0)) != cx || clamp_y(std::max(b.min.y(), qy0)) != cy) {
+          continue;
+        }
+        fn(k);
+      }
+    }
+  }
+}
+
+}  // namespace ptnsb

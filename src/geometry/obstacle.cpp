@@ -1,0 +1,252 @@
+#include "ptnsb/geometry/obstacle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace ptnsb {
+namespace {
+
+double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+// Closest point of segment [a, b] to p.
+Vec2 closest_on_segment(const Vec2& a, const Vec2& b, const Vec2& p) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return a + s * ab;
+}
+
+// Distance from p to the "core" of an obstacle (a circle's centre point, or the segment/polygon
+// itself) and the core's inflation radius: surface distance = core distance - inflation.
+double core_distance(const Obstacle& o, const Vec2& p) {
+  return o.shape == ObstacleShape::circle ? (p - o.center).norm() : surface_point(o, p).distance;
+}
+
+std::span<const Vec2> core_points(const Obstacle& o) {
+  return o.shape == ObstacleShape::circle ? std::span<const Vec2>(&o.center, 1)
+                                          : std::span<const Vec2>(o.points);
+}
+
+}  // namespace
+
+std::string_view to_string(ObstacleShape shape) {
+  switch (shape) {
+    case ObstacleShape::circle:
+      return "circle";
+    case ObstacleShape::segment:
+      return "segment";
+    case ObstacleShape::polygon:
+      return "polygon";
+  }
+  return "?";
+}
+
+Obstacle Obstacle::circle(const Vec2& center, double radius) {
+  Obstacle o;
+  o.shape = ObstacleShape::circle;
+  o.center = center;
+  o.radius = radius;
+  return o;
+}
+
+Obstacle Obstacle::segment(const Vec2& from, const Vec2& to) {
+  Obstacle o;
+  o.shape = ObstacleShape::segment;
+  o.points = {from, to};
+  return o;
+}
+
+Obstacle Obstacle::polygon(std::vector<Vec2> points) {
+  Obstacle o;
+  o.shape = ObstacleShape::polygon;
+  o.points = std::move(points);
+  return o;
+}
+
+SurfacePoint surface_point(const Obstacle& o, const Vec2& p) {
+  SurfacePoint out;
+  switch (o.shape) {
+    case ObstacleShape::circle: {
+      const Vec2 d = p - o.center;
+      const double r = std::hypot(d.x(), d.y());
+      out.distance = r - o.radius;
+      if (r > 0) out.normal = d / r;
+      return out;
+    }
+    case ObstacleShape::segment: {
+      const Vec2& a = o.points[0];
+      const Vec2& b = o.points[1];
+      const Vec2 d = p - closest_on_segment(a, b, p);
+      const double r = std::hypot(d.x(), d.y());
+      out.distance = r;
+      if (r > 0) {
+        out.normal = d / r;
+      } else {
+        const Vec2 t = (b - a).normalized();
+        out.normal = Vec2(-t.y(), t.x());
+      }
+      return out;
+    }
+    case ObstacleShape::polygon: {
+      // Counter-clockwise: edge k's outward normal is its direction turned -90 degrees.
+      const std::size_t n = o.points.size();
+      double deepest = -kInfinity;
+      Vec2 deepest_normal{1, 0};
+      double best = kInfinity;
+      Vec2 best_offset{0, 0};
+      for (std::size_t k = 0; k < n; ++k) {
+        const Vec2& a = o.points[k];
+        const Vec2& b = o.points[(k + 1) % n];
+        const Vec2 t = (b - a).normalized();
+        const Vec2 outward(t.y(), -t.x());
+        const double s = outward.dot(p - a);
+        if (s > deepest) {
+          deepest = s;
+          deepest_normal = outward;
+        }
+        const Vec2 d = p - closest_on_segment(a, b, p);
+        const double d2 = d.squaredNorm();
+        if (d2 < best) {
+          best = d2;
+          best_offset = d;
+        }
+      }
+      if (deepest <= 0) {  // inside (or on the boundary): the nearest face pushes out
+        out.distance = deepest;
+        out.normal = deepest_normal;
+        return out;
+      }
+      out.distance = std::sqrt(best);
+      out.normal = out.distance > 0 ? Vec2(best_offset / out.distance) : deepest_normal;
+      return out;
+    }
+  }
+  return out;
+}
+
+Box bounding_box(const Obstacle& o) {
+  if (o.shape == ObstacleShape::circle) {
+    return {o.center - Vec2(o.radius, o.radius), o.center + Vec2(o.radius, o.radius)};
+  }
+  Box b{o.points.front(), o.points.front()};
+  for (const Vec2& q : o.points) {
+    b.min = b.min.cwiseMin(q);
+    b.max = b.max.cwiseMax(q);
+  }
+  return b;
+}
+
+double obstacle_gap(const Obstacle& a, const Obstacle& b) {
+  // Two convex sets apart are closest at a vertex of one of them (a circle: its centre, inflated).
+  const double inflation = (a.shape == ObstacleShape::circle ? a.radius : 0.0) +
+                           (b.shape == ObstacleShape::circle ? b.radius : 0.0);
+  double core = kInfinity;
+  for (const Vec2& q : core_points(a)) core = std::min(core, core_distance(b, q));
+  for (const Vec2& q : core_points(b)) core = std::min(core, core_distance(a, q));
+  // Crossing segments/edges touch without a vertex inside the other.
+  if (a.shape != ObstacleShape::circle && b.shape != ObstacleShape::circle) {
+    const auto edges = [](const Obstacle& o) {
+      return o.shape == ObstacleShape::segment ? std::size_t{1} : o.points.size();
+    };
+    for (std::size_t i = 0; i < edges(a); ++i) {
+      const Vec2& p0 = a.points[i];
+      const Vec2& p1 = a.points[(i + 1) % a.points.size()];
+      for (std::size_t j = 0; j < edges(b); ++j) {
+        const Vec2& q0 = b.points[j];
+        const Vec2& q1 = b.points[(j + 1) % b.points.size()];
+        const double d1 = cross(p1 - p0, q0 - p0), d2 = cross(p1 - p0, q1 - p0);
+        const double d3 = cross(q1 - q0, p0 - q0), d4 = cross(q1 - q0, p1 - q0);
+        if (((d1 < 0) != (d2 < 0)) && ((d3 < 0) != (d4 < 0))) return 0;
+      }
+    }
+  }
+  return std::max(0.0, core - inflation);
+}
+
+std::string polygon_problem(std::span<const Vec2> points, bool* reversed) {
+  *reversed = false;
+  const std::size_t n = points.size();
+  if (n < 3) return "expected at least 3 points, got " + std::to_string(n);
+  double area2 = 0;
+  for (std::size_t k = 0; k < n; ++k) area2 += cross(points[k], points[(k + 1) % n]);
+  // The outline's size, for relative tolerances.
+  double extent = 0;
+  for (const Vec2& q : points) extent = std::max(extent, (q - points[0]).norm());
+  if (!(std::abs(area2) > 1e-12 * std::max(extent * extent, 1e-300))) {
+    return "degenerate polygon: its points are collinear or repeated (area 0)";
+  }
+  const double sense = area2 > 0 ? 1.0 : -1.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2& a = points[k];
+    const Vec2& b = points[(k + 1) % n];
+    const Vec2& c = points[(k + 2) % n];
+    if ((b - a).norm() <= 1e-12 * extent) {
+      return "degenerate polygon: points " + std::to_string(k) + " and " +
+             std::to_string((k + 1) % n) + " coincide";
+    }
+    if (sense * cross(b - a, c - b) < -1e-12 * extent * extent) {
+      return "not convex: the turn at point " + std::to_string((k + 1) % n) +
+             " goes the other way (split it into convex pieces)";
+    }
+  }
+  // Convex turns everywhere but winding more than once (a star): the angles sum beyond 2 pi.
+  double turning = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 u = points[(k + 1) % n] - points[k];
+    const Vec2 v = points[(k + 2) % n] - points[(k + 1) % n];
+    turning += std::atan2(cross(u, v), u.dot(v));
+  }
+  if (std::abs(turning) > 2 * 3.14159265358979323846 + 1e-6) {
+    return "not convex: the outline winds around more than once (it crosses itself)";
+  }
+  *reversed = area2 < 0;
+  return "";
+}
+
+ObstacleIndex::ObstacleIndex(std::span<const Obstacle> obstacles, double cell) {
+  boxes_.reserve(obstacles.size());
+  for (const Obstacle& o : obstacles) boxes_.push_back(bounding_box(o));
+  if (boxes_.empty()) return;
+  Vec2 lo = boxes_[0].min, hi = boxes_[0].max;
+  for (const Box& b : boxes_) {
+    lo = lo.cwiseMin(b.min);
+    hi = hi.cwiseMax(b.max);
+  }
+  const Vec2 extent = hi - lo;
+  cell_ = std::max({cell, 1e-9, extent.maxCoeff() / 1024});
+  min_x_ = lo.x();
+  min_y_ = lo.y();
+  nx_ = static_cast<std::int64_t>(extent.x() / cell_) + 1;
+  ny_ = static_cast<std::int64_t>(extent.y() / cell_) + 1;
+  // Counting sort of (cell, obstacle) entries.
+  std::vector<std::int64_t> count(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
+  auto each_cell = [&](const Box& b, auto&& fn) {
+    for (std::int64_t cy = clamp_y(b.min.y()); cy <= clamp_y(b.max.y()); ++cy) {
+      for (std::int64_t cx = clamp_x(b.min.x()); cx <= clamp_x(b.max.x()); ++cx) {
+        fn(cy * nx_ + cx);
+      }
+    }
+  };
+  for (const Box& b : boxes_) each_cell(b, [&](std::int64_t c) { ++count[c + 1]; });
+  for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
+  cell_start_ = count;
+  entries_.resize(static_cast<std::size_t>(count.back()));
+  for (int k = 0; k < static_cast<int>(boxes_.size()); ++k) {
+    each_cell(boxes_[k], [&](std::int64_t c) { entries_[count[c]++] = k; });
+  }
+}
+
+std::int64_t ObstacleIndex::clamp_x(double x) const {
+  const double c = std::floor((x - min_x_) / cell_);
+  return static_cast<std::int64_t>(std::clamp(c, 0.0, static_cast<double>(nx_ - 1)));
+}
+
+std::int64_t ObstacleIndex::clamp_y(double y) const {
+  const double c = std::floor((y - min_y_) / cell_);
+  return static_cast<std::int64_t>(std::clamp(c, 0.0, static_cast<double>(ny_ - 1)));
+}
+
+}  // namespace ptnsb
