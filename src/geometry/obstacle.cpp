@@ -239,14 +239,4 @@ ObstacleIndex::ObstacleIndex(std::span<const Obstacle> obstacles, double cell) {
   }
 }
 
-std::int64_t ObstacleIndex::clamp_x(double x) const {
-  const double c = std::floor((x - min_x_) / cell_);
-  return static_cast<std::int64_t>(std::clamp(c, 0.0, static_cast<double>(nx_ - 1)));
-}
-
-std::int64_t ObstacleIndex::clamp_y(double y) const {
-  const double c = std::floor((y - min_y_) / cell_);
-  return static_cast<std::int64_t>(std::clamp(c, 0.0, static_cast<double>(ny_ - 1)));
-}
-
 }  // namespace ptnsb

@@ -35,34 +35,37 @@ std::vector<b2Body*> create_follower_bodies(b2World& world, const Model& model,
   return bodies;
 }
 
-std::vector<b2Body*> create_obstacle_bodies(b2World& world, const Model& model,
-                                            const PlantDef& def) {
-  std::vector<b2Body*> bodies;
-  bodies.reserve(model.obstacles.size());
+std::vector<std::pair<b2Fixture*, int>> create_obstacle_fixtures(b2World& world, const Model& model,
+                                                                 const PlantDef& def) {
+  std::vector<std::pair<b2Fixture*, int>> fixtures;
+  if (model.obstacles.empty()) return fixtures;
+  // One static body for them all: Box2D walks every body at every step, so 10k static bodies
+  // would cost as much as the followers; fixtures of one body cost nothing until touched.
+  b2BodyDef body_def;
+  body_def.type = b2_staticBody;
+  b2Body* body = world.CreateBody(&body_def);
   auto vec = [](const Vec2& v) {
     return b2Vec2(static_cast<float>(v.x()), static_cast<float>(v.y()));
   };
-  for (const Obstacle& o : model.obstacles) {
-    b2BodyDef body_def;
-    body_def.type = b2_staticBody;
-    b2Body* body = world.CreateBody(&body_def);
-    b2FixtureDef fixture;
-    fixture.friction = static_cast<float>(def.friction);
-    fixture.restitution = static_cast<float>(def.restitution);
+  b2FixtureDef fixture;
+  fixture.friction = static_cast<float>(def.friction);
+  fixture.restitution = static_cast<float>(def.restitution);
+  for (int k = 0; k < static_cast<int>(model.obstacles.size()); ++k) {
+    const Obstacle& o = model.obstacles[k];
     switch (o.shape) {
       case ObstacleShape::circle: {
         b2CircleShape circle;
         circle.m_p = vec(o.center);
         circle.m_radius = static_cast<float>(o.radius);
         fixture.shape = &circle;
-        body->CreateFixture(&fixture);
+        fixtures.emplace_back(body->CreateFixture(&fixture), k);
         break;
       }
       case ObstacleShape::segment: {
         b2EdgeShape edge;
         edge.SetTwoSided(vec(o.points[0]), vec(o.points[1]));
         fixture.shape = &edge;
-        body->CreateFixture(&fixture);
+        fixtures.emplace_back(body->CreateFixture(&fixture), k);
         break;
       }
       case ObstacleShape::polygon: {
@@ -74,20 +77,19 @@ std::vector<b2Body*> create_obstacle_bodies(b2World& world, const Model& model,
           b2Vec2 v[b2_maxPolygonVertices];
           int count = 0;
           v[count++] = vec(o.points[0]);
-          for (std::size_t k = first; k < n && count < static_cast<int>(piece); ++k) {
-            v[count++] = vec(o.points[k]);
+          for (std::size_t q = first; q < n && count < static_cast<int>(piece); ++q) {
+            v[count++] = vec(o.points[q]);
           }
           b2PolygonShape polygon;
           polygon.Set(v, count);
           fixture.shape = &polygon;
-          body->CreateFixture(&fixture);
+          fixtures.emplace_back(body->CreateFixture(&fixture), k);
         }
         break;
       }
     }
-    bodies.push_back(body);
   }
-  return bodies;
+  return fixtures;
 }
 
 static_assert(static_cast<float>(kPolygonSkin) == b2_polygonRadius,
@@ -102,8 +104,8 @@ Box2DPlant::Box2DPlant(const Model& model, const PlantDef& def)
   // velocities every step, so sleeping would only add a one-step lag on slow followers.
   world_->SetAllowSleeping(false);
   bodies_ = create_follower_bodies(*world_, model, def_);
-  obstacle_bodies_ = create_obstacle_bodies(*world_, model, def_);
-  listener_ = std::make_unique<ContactListener>(bodies_, obstacle_bodies_);
+  listener_ =
+      std::make_unique<ContactListener>(bodies_, create_obstacle_fixtures(*world_, model, def_));
   world_->SetContactListener(listener_.get());
 }
 

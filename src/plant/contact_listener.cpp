@@ -9,13 +9,11 @@
 namespace ptnsb {
 
 ContactListener::ContactListener(const std::vector<b2Body*>& followers,
-                                 const std::vector<b2Body*>& obstacles) {
+                                 const std::vector<std::pair<b2Fixture*, int>>& obstacles) {
   index_.reserve(followers.size());
   for (std::size_t i = 0; i < followers.size(); ++i) index_[followers[i]] = static_cast<int>(i);
   obstacle_index_.reserve(obstacles.size());
-  for (std::size_t k = 0; k < obstacles.size(); ++k) {
-    obstacle_index_[obstacles[k]] = static_cast<int>(k);
-  }
+  for (const auto& [fixture, k] : obstacles) obstacle_index_[fixture] = k;
 }
 
 int ContactListener::index_of(const b2Body* body) const {
@@ -33,7 +31,8 @@ void ContactListener::BeginContact(b2Contact* contact) {
   if (a < 0 || b < 0) {
     // A follower and an obstacle (a polygon of many pieces touches once per piece: each counts).
     const int follower = a >= 0 ? a : b;
-    const auto found = obstacle_index_.find(a >= 0 ? body_b : body_a);
+    const auto found =
+        obstacle_index_.find(a >= 0 ? contact->GetFixtureB() : contact->GetFixtureA());
     if (follower < 0 || found == obstacle_index_.end()) return;
     a = follower;
     b = -1;

@@ -15,3 +15,9 @@ add_executable(ptnsb_safety_bench safety_bench.cpp)
 target_link_libraries(ptnsb_safety_bench PRIVATE ptnsb_core ptnsb_warnings)
 target_compile_definitions(ptnsb_safety_bench PRIVATE
   PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# Obstacle benchmark: the loop with 0, 100 and 10k obstacles, side by side (docs/obstacles.md).
+add_executable(ptnsb_obstacle_bench obstacle_bench.cpp)
+target_link_libraries(ptnsb_obstacle_bench PRIVATE ptnsb_core ptnsb_warnings)
+target_compile_definitions(ptnsb_obstacle_bench PRIVATE
+  PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

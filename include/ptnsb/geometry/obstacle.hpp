@@ -2,6 +2,8 @@
 /// Static convex obstacles (circles, segments, convex polygons), their signed distance, and the
 /// uniform grid that finds the obstacles near a point without scanning them all
 /// (docs/obstacles.md).
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -76,8 +78,15 @@ class ObstacleIndex {
   void for_each_near(const Vec2& p, double radius, Fn&& fn) const;
 
  private:
-  std::int64_t clamp_x(double x) const;
-  std::int64_t clamp_y(double y) const;
+  // The cell column (row) of x (y), clamped to the grid; inline: queries call it per candidate.
+  std::int64_t clamp_x(double x) const {
+    const double c = std::floor((x - min_x_) / cell_);
+    return static_cast<std::int64_t>(std::clamp(c, 0.0, static_cast<double>(nx_ - 1)));
+  }
+  std::int64_t clamp_y(double y) const {
+    const double c = std::floor((y - min_y_) / cell_);
+    return static_cast<std::int64_t>(std::clamp(c, 0.0, static_cast<double>(ny_ - 1)));
+  }
   double cell_ = 1, min_x_ = 0, min_y_ = 0;
   std::int64_t nx_ = 0, ny_ = 0;
   std::vector<std::int64_t> cell_start_;  // nx * ny + 1

@@ -4,6 +4,7 @@
 #include <box2d/b2_world.h>
 
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "ptnsb/model/model.hpp"
@@ -26,17 +27,18 @@ struct PlantDef {
 std::vector<b2Body*> create_follower_bodies(b2World& world, const Model& model,
                                             const PlantDef& def = {});
 
-/// Creates one static body per obstacle of `model` in `world` (a circle, a two-sided edge, or a
-/// polygon cut into pieces of at most b2_maxPolygonVertices), in obstacle order.
-std::vector<b2Body*> create_obstacle_bodies(b2World& world, const Model& model,
-                                            const PlantDef& def = {});
+/// Creates one static body holding every obstacle of `model` in `world` as fixtures (a circle, a
+/// two-sided edge, or a polygon cut into pieces of at most b2_maxPolygonVertices); returns each
+/// fixture with the index of its obstacle.
+std::vector<std::pair<b2Fixture*, int>> create_obstacle_fixtures(b2World& world, const Model& model,
+                                                                 const PlantDef& def = {});
 
 /// The followers as bodies of a b2World. Positions are read from Box2D (it is the integrator,
 /// in float); velocities are set with SetLinearVelocity.
 class Box2DPlant : public Plant {
  public:
-  /// A zero-gravity world of its own with one body per follower of `model`, one static body per
-  /// obstacle, and a contact listener on it: what `ptnsb run` uses.
+  /// A zero-gravity world of its own with one body per follower of `model`, one static body with
+  /// the obstacles, and a contact listener on it: what `ptnsb run` uses.
   explicit Box2DPlant(const Model& model, const PlantDef& def = {});
   /// Bodies of a world that someone else owns (FormationPlugin): no listener is installed (the
   /// world's own stays), so contacts() is empty; step() steps that world.
@@ -59,7 +61,6 @@ class Box2DPlant : public Plant {
   std::unique_ptr<b2World> owned_world_;
   b2World* world_ = nullptr;
   std::vector<b2Body*> bodies_;
-  std::vector<b2Body*> obstacle_bodies_;
   std::unique_ptr<ContactListener> listener_;
 };
 

@@ -1,9 +1,11 @@
 #pragma once
 /// Box2D's own contact reports: the collision check that does not trust the controller.
 #include <box2d/b2_body.h>
+#include <box2d/b2_fixture.h>
 #include <box2d/b2_world_callbacks.h>
 
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "ptnsb/model/contact_event.hpp"
@@ -17,10 +19,10 @@ namespace ptnsb {
 class ContactListener : public b2ContactListener {
  public:
   /// `followers[i]` is follower i.
-  /// `obstacles[k]` is the static body of Model::obstacles[k]: contacts of a follower with it are
-  /// recorded with ContactEvent::obstacle = k.
+  /// `obstacles` pairs each obstacle fixture with the index k of its Model::obstacles[k]: contacts
+  /// of a follower with it are recorded with ContactEvent::obstacle = k.
   explicit ContactListener(const std::vector<b2Body*>& followers,
-                           const std::vector<b2Body*>& obstacles = {});
+                           const std::vector<std::pair<b2Fixture*, int>>& obstacles = {});
   /// Step and time (end of the step) stamped on contacts that begin during the next World::Step.
   void set_step(long step, double time_after_step) {
     step_ = step;
@@ -35,7 +37,7 @@ class ContactListener : public b2ContactListener {
   long step_ = 0;
   double time_ = 0;
   std::unordered_map<const b2Body*, int> index_;
-  std::unordered_map<const b2Body*, int> obstacle_index_;
+  std::unordered_map<const b2Fixture*, int> obstacle_index_;
   std::vector<ContactEvent> events_;
 };
 

@@ -1,0 +1,115 @@
+// Obstacle benchmark: the cost of the full closed loop per follower-step on the swarm scenes (the
+// safety layer and a 2 m/s limit on) with 0, 100 and 10,000 static obstacles, side by side in one
+// run (medians of repeats). The obstacles are pillars of radius 0.05 placed at random, clear of
+// the starts, over twice the swarm's extent, so that followers meet them; "10k far" puts the
+// same number beside the swarm, out of reach (the cost of having them only). Not a test:
+// `build/release/tests/bench/ptnsb_obstacle_bench [--steps K] [--repeats R] [--sizes 1k,10k]`
+// prints a Markdown table (docs/obstacles.md).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "bench_args.hpp"
+#include "ptnsb/checks/run_metrics.hpp"
+#include "ptnsb/model/compile.hpp"
+#include "ptnsb/plant/box2d_simulation.hpp"
+#include "ptnsb/scene/procedural.hpp"
+#include "ptnsb/scene/scene.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// `far`: the same pillars moved beside the swarm, out of every follower's reach for the run, so
+// that only the cost of having them (index queries, Box2D's broad phase) is measured, not that of
+// going round them.
+ptnsb::Model swarm(const std::string& size, long steps, int obstacles, bool far = false) {
+  const std::vector<ptnsb::Override> o = {{"parameters.safety", "true"},
+                                          {"parameters.max_speed", "2"}};
+  ptnsb::Model model =
+      ptnsb::load_scene_file(std::string(PTNSB_SCENES_DIR) + "/swarm-" + size + ".yaml", o);
+  model.duration = static_cast<double>(steps) * model.dt;
+  if (obstacles > 0) {
+    ptnsb::Vec2 lo = model.followers[0].start, hi = lo;
+    for (const ptnsb::Follower& f : model.followers) {
+      lo = lo.cwiseMin(f.start);
+      hi = hi.cwiseMax(f.start);
+    }
+    ptnsb::ObstaclePattern pillars;
+    pillars.count = obstacles;
+    pillars.radius = 0.05;
+    pillars.min_gap = 0.05;
+    pillars.clearance = 0.05;
+    pillars.center =
+        0.5 * (lo + hi) + (far ? ptnsb::Vec2(3 * (hi.x() - lo.x()) + 10, 0) : ptnsb::Vec2(0, 0));
+    pillars.size = 2 * (hi - lo);
+    model.obstacles = ptnsb::generate_obstacles(pillars, model.followers, 1);
+    model.obstacle_index = ptnsb::ObstacleIndex(model.obstacles, ptnsb::obstacle_cell_size(model));
+    ptnsb::validate(model);
+  }
+  return model;
+}
+
+double run(const ptnsb::Model& model, ptnsb::RunMetrics* metrics) {
+  ptnsb::MetricsMonitor monitor;
+  ptnsb::Monitor* monitors[] = {&monitor};
+  const auto start = Clock::now();
+  ptnsb::run_simulation(model, monitors);
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  *metrics = monitor.metrics();
+  return seconds;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ptnsb::bench::Args args;
+  args.steps = 100;
+  args.sizes = {"1k", "10k"};
+  for (int a = 1; a < argc; ++a) {
+    if (!ptnsb::bench::read_shared_option(argc, argv, &a, args)) {
+      std::fprintf(stderr, "usage: %s [--steps K] [--repeats R] [--sizes 1k,10k]\n", argv[0]);
+      return 2;
+    }
+  }
+  const int counts[] = {0, 100, 10000, 10000};  // the last one far from the swarm
+  std::printf("steps per run: %ld, repeats: %d, 1 thread, medians; ns per follower-step\n\n",
+              args.steps, args.repeats);
+  std::printf(
+      "| N | 0 obstacles | 100 | 10k | 10k far | 100 / 0 | 10k / 0 | 10k far / 0 "
+      "| contacts (0 / 100 / 10k) | obstacle contacts (100 / 10k) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string& size : args.sizes) {
+    std::vector<ptnsb::Model> models;
+    for (std::size_t k = 0; k < std::size(counts); ++k) {
+      models.push_back(swarm(size, args.steps, counts[k], k == 3));
+    }
+    const double follower_steps =
+        static_cast<double>(models[0].follower_count()) * static_cast<double>(args.steps);
+    std::vector<std::vector<double>> times(models.size());
+    std::vector<ptnsb::RunMetrics> metrics(models.size());
+    for (int r = 0; r < args.repeats; ++r) {
+      for (std::size_t k = 0; k < models.size(); ++k) {
+        times[k].push_back(run(models[k], &metrics[k]) / follower_steps * 1e9);
+      }
+      std::fprintf(stderr, "  %s repeat %d: %.0f / %.0f / %.0f / %.0f ns\n", size.c_str(), r,
+                   times[0].back(), times[1].back(), times[2].back(), times[3].back());
+    }
+    const double a = median(times[0]), b = median(times[1]), c = median(times[2]);
+    const double d = median(times[3]);
+    std::printf(
+        "| %d | %.0f | %.0f | %.0f | %.0f | %.2f | %.2f | %.2f | %ld / %ld / %ld | %ld / %ld |\n",
+        models[0].follower_count(), a, b, c, d, b / a, c / a, d / a, metrics[0].contacts,
+        metrics[1].contacts, metrics[2].contacts, metrics[1].obstacle_contacts,
+        metrics[2].obstacle_contacts);
+    std::fflush(stdout);
+  }
+  return 0;
+}
