@@ -22,9 +22,10 @@ constexpr double kMaxFollowWindows = 8;
 namespace {
 
 // True if the straight path from follower i towards its target (as it estimates it), over the
-// next min(|error|, 4 R), comes within contact distance plus the margin of an obstacle: the
-// boundary-following rule goes on while it does.
-bool target_blocked(const Model& model, const State& state, int i) {
+// next min(|error|, 4 R), comes within contact distance plus the margin of the obstacle it
+// follows, or of one joined to it (a gap narrower than the follower): the boundary-following rule
+// goes on while it does.
+bool target_blocked(const Model& model, const State& state, int i, const Obstacle& followed) {
   const Parameters& p = model.params;
   const Vec2& p_i = state.position[i];
   const Vec2 to_target = state.estimate[i] + model.followers[i].offset - p_i;
@@ -38,8 +39,14 @@ bool target_blocked(const Model& model, const State& state, int i) {
   model.obstacle_index.for_each_near(
       p_i + to_target * (0.5 * reach / distance), 0.5 * reach + slack, [&](int k) {
         const Obstacle& o = model.obstacles[k];
-        blocked =
-            blocked || obstacle_gap(path, o) < obstacle_contact_distance(o, r_i) + p.safety_margin;
+        if (blocked ||
+            obstacle_gap(path, o) >= obstacle_contact_distance(o, r_i) + p.safety_margin) {
+          return;
+        }
+        // Only the followed obstacle, or one joined to it by a gap the follower cannot pass:
+        // the boundary being followed. Another obstacle further on (a pillar field) is for a
+        // later encounter.
+        blocked = &o == &followed || obstacle_gap(o, followed) < 2 * slack;
       });
   return blocked;
 }
@@ -204,7 +211,7 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
       command.next_resolving_until = t;  // nothing to go round to: stop following now
     } else if (at_obstacle &&
                t < state.progress_since[i] + (kMaxFollowWindows - 1) * p.deadlock_window &&
-               target_blocked(model, state, i)) {
+               target_blocked(model, state, i, *obstacle)) {
       // (progress_since is the event's time plus one window while resolving.)
       // Still resolving at the next step, t + dt (the test there is time < resolving_until).
       command.next_resolving_until = std::max(state.resolving_until[i], t + 2 * model.dt);
