@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/geometry/obstacle.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/safety/safe_velocity.hpp"
@@ -222,6 +223,32 @@ TEST(ObstacleScenes, CompileNamesTheElementByKeyPath) {
   } catch (const ModelError& e) {
     EXPECT_EQ(e.path(), "obstacles");
   }
+}
+
+// The check: the doorway's targets 3 and 4 pass through the wall, and its 0.8 m doorway is
+// narrower than the 2.2 m formation; moving the wall out of the way removes both findings.
+TEST(ObstacleCheck, ReportsTargetsInsideObstaclesAndNarrowDoorways) {
+  const CheckReport report = check_scene(scene("doorway"));
+  ASSERT_EQ(report.blocked_targets.size(), 2u);
+  EXPECT_EQ(report.blocked_targets[0].follower, 2);  // follower '3', offset (0, -1)
+  EXPECT_EQ(report.blocked_targets[0].obstacle, 1);
+  EXPECT_EQ(report.blocked_targets[1].follower, 3);  // follower '4', offset (0, 1)
+  EXPECT_EQ(report.blocked_targets[1].obstacle, 0);
+  // The target body (radius 0.1, skin 0.01) overlaps the 0.2 m wall over 0.42 m of the leader's
+  // path at 0.8 m/s: 0.525 s, sampled every step.
+  EXPECT_NEAR(report.blocked_targets[0].duration, 0.525, 2e-3);
+  EXPECT_NEAR(report.blocked_targets[0].first_time, (3 - 0.11 + 2) / 0.8, 2e-3);
+  ASSERT_EQ(report.narrow_doorways.size(), 1u);
+  EXPECT_DOUBLE_EQ(report.narrow_doorways[0].gap, 0.8);
+  EXPECT_DOUBLE_EQ(report.narrow_doorways[0].width, 2.2);
+  int warnings = 0;
+  for (const Finding& f : report.findings) warnings += f.code == "target_inside_obstacle";
+  EXPECT_EQ(warnings, 2);
+
+  const CheckReport moved = check_scene(
+      scene("doorway", {{"obstacles", "[{type: circle, center: [3, 6], radius: 0.5}]"}}));
+  EXPECT_TRUE(moved.blocked_targets.empty());
+  EXPECT_TRUE(moved.narrow_doorways.empty());
 }
 
 // ---------------------------------------------------------------------------------------------
