@@ -103,6 +103,40 @@ TEST_P(FramePixels, MatchTheCameraMapping) {
   EXPECT_EQ(channels, 3) << "frames are written as opaque RGB";
 }
 
+// Obstacles are drawn in their own colour, filled (a polygon and a circle), under everything.
+TEST(FramePixelsObstacles, ObstaclesAreFilledInTheirColour) {
+  KnownFrame f = known_frame();
+  f.model.obstacles = {
+      Obstacle::polygon({Vec2(1.2, -1.8), Vec2(1.8, -1.8), Vec2(1.8, -1.2), Vec2(1.2, -1.2)}),
+      Obstacle::circle(Vec2(-1.8, 1.8), 0.3)};
+  RenderOptions options;
+  options.out_dir = testing::fresh_directory("out");
+  options.png = true;
+  options.width = 640;
+  options.height = 480;
+  options.edges = std::vector<Edge>{};
+  options.extra_points = {Vec2(-2.5, -2.5), Vec2(2.5, 2.5)};
+  DocumentedMapping camera;
+  {
+    FrameRecorder recorder(f.model, options);
+    camera.camera = recorder.fixed_camera();
+    std::vector<FollowerCommand> commands(4);
+    const Snapshot snapshot{f.model, f.state, commands, Vec2(0, 0), f.contacts};
+    recorder.on_end(snapshot, RunEnd{});
+    ASSERT_EQ(recorder.error(), "");
+  }
+  const testing::Image image = testing::load_png(options.out_dir / "frames/frame_000000.png");
+  for (const Vec2& p : {Vec2(1.5, -1.5), Vec2(1.3, -1.7), Vec2(-1.8, 1.8), Vec2(-1.6, 1.8)}) {
+    EXPECT_EQ(image.at(camera.to_pixel(p)), kObstacleColour)
+        << "at (" << p.transpose() << ") got " << describe(image.at(camera.to_pixel(p)));
+  }
+  EXPECT_EQ(image.at(camera.to_pixel(Vec2(2.0, -1.5))), kBackground);
+  EXPECT_EQ(image.at(camera.to_pixel(Vec2(-1.8, 2.2))), kBackground);
+  // Distinct from every follower colour and from the leader.
+  for (const Colour& c : kFollowerPalette) EXPECT_NE(c, kObstacleColour);
+  EXPECT_NE(kLeaderColour, kObstacleColour);
+}
+
 INSTANTIATE_TEST_SUITE_P(WithAndWithoutMsaa, FramePixels, ::testing::Values(0, 4));
 
 }  // namespace
