@@ -431,10 +431,18 @@ TEST(Schema, SummaryKeysAreSnakeCaseSaidOnceAndDocumented) {
     EXPECT_FALSE(summary.contains(key)) << "check." << key << " repeats summary." << key;
   }
   // Every written key documented, every documented key written (figures_error only when the
-  // figures failed).
+  // figures failed; obstacle_geometry only in a scene with obstacles, so the doorway's keys count).
   const std::set<std::string> documented = documented_keys("`summary.json`");
   std::set<std::string> written = top_level_keys(summary);
   written.insert("figures_error");
+  const Result doorway = ptnsb(
+      dir, std::vector<std::string>{"run", testing::scenes_dir() + "/doorway.yaml", "--duration",
+                                    "0.1", "--out", (dir / "doorway").string()} +
+               kNoMedia);
+  ASSERT_EQ(doorway.status, 0) << doorway.err;
+  const auto with_obstacles =
+      nlohmann::json::parse(testing::read_file(dir / "doorway" / "summary.json"));
+  for (const std::string& key : top_level_keys(with_obstacles)) written.insert(key);
   EXPECT_TRUE(difference(written, documented).empty())
       << "written, not in docs/outputs.md:" << joined(difference(written, documented));
   EXPECT_TRUE(difference(documented, written).empty())

@@ -100,9 +100,15 @@ def _read_structured(path):
         header = next(reader, None)
         if header is None:
             raise ValueError("%s: empty, expected a header line" % path)
-        columns = [(name, _column_type(name)) for name in header]
-        convert = [{"f8": float, "i8": int, "O": str}[kind] for _, kind in columns]
-        rows = [tuple(c(v) for c, v in zip(convert, row)) for row in reader]
+        text = list(reader)
+    columns = [(name, _column_type(name)) for name in header]
+    # agent_b names an obstacle ("obstacle:k") in a follower-obstacle contact: such a column is
+    # kept as text.
+    for k, (name, kind) in enumerate(columns):
+        if kind == "i8" and any(not row[k].lstrip("-").isdigit() for row in text):
+            columns[k] = (name, "O")
+    convert = [{"f8": float, "i8": int, "O": str}[kind] for _, kind in columns]
+    rows = [tuple(c(v) for c, v in zip(convert, row)) for row in text]
     return np.array(rows, dtype=np.dtype(columns))
 
 
@@ -111,6 +117,10 @@ def _read_pandas(pandas, path):
         header = next(csv.reader(f))
     dtypes = {name: ("object" if kind == "O" else kind)
               for name, kind in ((n, _column_type(n)) for n in header)}
+    if "agent_b" in dtypes:  # "obstacle:k" in a follower-obstacle contact: read as text then
+        with open(path, newline="") as f:
+            if any(not row["agent_b"].isdigit() for row in csv.DictReader(f)):
+                dtypes["agent_b"] = "object"
     # round_trip: the exact double of each shortest round-trip decimal, as float() gives.
     return pandas.read_csv(path, dtype=dtypes, float_precision="round_trip")
 

@@ -69,9 +69,15 @@ py::list contact_dicts(const Model& model, std::span<const ContactEvent> contact
     row[keys[0]] = c.step;
     row[keys[1]] = c.time;
     row[keys[2]] = c.a + 1;
-    row[keys[3]] = c.b + 1;
+    // A contact with an obstacle names it as contacts.csv does, "obstacle:k", in both columns.
+    const std::string obstacle = "obstacle:" + std::to_string(c.obstacle);
+    if (c.with_obstacle()) {
+      row[keys[3]] = obstacle;
+    } else {
+      row[keys[3]] = c.b + 1;
+    }
     row[keys[4]] = model.followers[c.a].name;
-    row[keys[5]] = model.followers[c.b].name;
+    row[keys[5]] = c.with_obstacle() ? obstacle : model.followers[c.b].name;
     row[keys[6]] = c.point.x();
     row[keys[7]] = c.point.y();
     list.append(row);

@@ -12,6 +12,9 @@ namespace ptnsb {
 
 /// Scenes up to this size list every follower's radius in the summary ("radii").
 inline constexpr int kMaxFollowersWithRadii = 1000;
+/// Scenes with up to this many obstacles list them in the summary ("obstacle_geometry": type,
+/// center and radius, or points), so that Fig. 2 can draw them from the run directory alone.
+inline constexpr std::size_t kMaxObstaclesListed = 2000;
 
 /// summary.json's `schema_version`. Bumped when a field is renamed or removed, or its meaning or
 /// type changes, so that a script can refuse a summary it does not understand; adding a field
