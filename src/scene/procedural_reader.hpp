@@ -25,14 +25,7 @@ struct GenerateSpec {
 
 template <class Reader>
 long integer(const Reader& r, const YAML::Node& node, const std::string& path, long lo, long hi) {
-  const double value = r.number(node, path);
-  if (value != std::floor(value) || value < static_cast<double>(lo) ||
-      value > static_cast<double>(hi)) {
-    r.fail(node, path,
-           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-               "], got '" + node.Scalar() + "'");
-  }
-  return static_cast<long>(value);
+  return r.integer(node, path, lo, hi);
 }
 
 template <class Reader>

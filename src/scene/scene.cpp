@@ -18,6 +18,7 @@
 #include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/model/parameter_table.hpp"
+#include "yaml_reader.hpp"
 
 namespace ptnsb {
 
@@ -36,150 +37,10 @@ SceneError::SceneError(std::string file, int line, int column, std::string path,
 
 namespace {
 
-std::string describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing (null)";
-    case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      return "a sequence";
-    case YAML::NodeType::Map:
-      return "a mapping";
-    default:
-      return "nothing";
-  }
-}
-
-std::string child(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-std::string item(const std::string& path, std::size_t index) {
-  return path + "[" + std::to_string(index) + "]";
-}
-
-/// Reads typed values out of a YAML tree, failing with file, line, column and key path.
-class Reader {
- public:
-  /// `overrides` are the --set overrides already applied to the tree, as (dotted path, "k=v"):
-  /// an error at or below an overridden key, or at a key an override created, names the override
-  /// instead of a position in the file.
-  explicit Reader(std::string file, std::vector<std::pair<std::string, std::string>> overrides = {})
-      : file_(std::move(file)), overrides_(std::move(overrides)) {}
-
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
-                         const std::string& message, int extra_columns = 0) const {
-    const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
-    for (const auto& [key, text] : overrides_) {
-      const bool below = path == key || path.starts_with(key + ".") || path.starts_with(key + "[");
-      const bool created = mark.line < 0 && key.starts_with(path + ".");
-      if (below || created) throw SceneError("--set " + text, 0, 0, path, message);
-    }
-    if (mark.line < 0) throw SceneError(file_, 0, 0, path, message);
-    throw SceneError(file_, mark.line + 1, mark.column + 1 + extra_columns, path, message);
-  }
-
-  void expect_map(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsMap()) fail(node, path, "expected a mapping, got " + describe(node));
-  }
-
-  /// Fails on keys outside `allowed` and on repeated keys.
-  void check_keys(const YAML::Node& map, const std::string& path,
-                  std::initializer_list<std::string_view> allowed) const {
-    check_keys(map, path, std::span<const std::string_view>(allowed.begin(), allowed.size()));
-  }
-  void check_keys(const YAML::Node& map, const std::string& path,
-                  std::span<const std::string_view> allowed) const {
-    expect_map(map, path);
-    std::set<std::string> seen;
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      if (!it->first.IsScalar()) fail(it->first, path, "expected a plain key");
-      const std::string key = it->first.Scalar();
-      bool known = false;
-      for (std::string_view a : allowed) known = known || key == a;
-      if (!known) {
-        std::string list;
-        for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(it->first, child(path, key), "unknown key; expected one of: " + list);
-      }
-      if (!seen.insert(key).second) fail(it->first, child(path, key), "key given twice");
-    }
-  }
-
-  YAML::Node required(const YAML::Node& map, const std::string& path,
-                      const std::string& key) const {
-    const YAML::Node value = map[key];
-    if (!value.IsDefined()) fail(map, child(path, key), "missing required key '" + key + "'");
-    return value;
-  }
-
-  double number(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar()) fail(node, path, "expected a number, got " + describe(node));
-    double value = 0;
-    if (!YAML::convert<double>::decode(node, value)) {
-      fail(node, path, "expected a number, got " + describe(node));
-    }
-    if (!std::isfinite(value)) fail(node, path, "expected a finite number, got " + describe(node));
-    return value;
-  }
-
-  double number_or(const YAML::Node& map, const std::string& path, const std::string& key,
-                   double fallback) const {
-    const YAML::Node value = map[key];
-    return value.IsDefined() ? number(value, child(path, key)) : fallback;
-  }
-
-  double positive(const YAML::Node& node, const std::string& path) const {
-    const double value = number(node, path);
-    if (!(value > 0)) fail(node, path, "expected a number > 0, got " + describe(node));
-    return value;
-  }
-
-  bool boolean(const YAML::Node& node, const std::string& path) const {
-    bool value = false;
-    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value)) {
-      fail(node, path, "expected true or false, got " + describe(node));
-    }
-    return value;
-  }
-
-  std::string text(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar()) fail(node, path, "expected a string, got " + describe(node));
-    return node.Scalar();
-  }
-
-  Vec2 vec2(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsSequence() || node.size() != 2) {
-      fail(node, path, "expected a sequence of 2 numbers [x, y], got " + describe(node));
-    }
-    return Vec2(number(node[0], item(path, 0)), number(node[1], item(path, 1)));
-  }
-
-  std::shared_ptr<const Expression> formula(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar()) fail(node, path, "expected a formula of t, got " + describe(node));
-    try {
-      return std::make_shared<const Expression>(node.Scalar());
-    } catch (const ExpressionError& error) {
-      // A quoted scalar's text starts one column after its mark.
-      const int quote = node.Tag() == "!" ? 1 : 0;
-      fail(node, path, "in formula '" + node.Scalar() + "': " + error.message,
-           quote + std::clamp(error.position, 0, static_cast<int>(node.Scalar().size())));
-    }
-  }
-
-  VectorExpression vector_formula(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsSequence() || node.size() != 2) {
-      fail(node, path, "expected a sequence of 2 formulas [x(t), y(t)], got " + describe(node));
-    }
-    return {formula(node[0], item(path, 0)), formula(node[1], item(path, 1))};
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-  std::vector<std::pair<std::string, std::string>> overrides_;
-};
+using scene_reading::child;
+using scene_reading::describe;
+using scene_reading::item;
+using scene_reading::Reader;
 
 constexpr std::string_view kLeaderName = "L";
 // Key path -> the node it was read from, for the errors compile() reports by path.

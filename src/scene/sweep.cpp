@@ -11,125 +11,19 @@
 #include <sstream>
 
 #include "ptnsb/base/number_format.hpp"
+#include "yaml_reader.hpp"
 
 namespace ptnsb {
 namespace {
 
-std::string describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing (null)";
-    case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      return "a sequence";
-    case YAML::NodeType::Map:
-      return "a mapping";
-    default:
-      return "nothing";
-  }
-}
-
-std::string child(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
+using scene_reading::child;
+using scene_reading::describe;
+using scene_reading::Reader;
 
 SweepLocation location(const YAML::Node& node) {
   if (!node.IsDefined() || node.Mark().line < 0) return {};
   return {node.Mark().line + 1, node.Mark().column + 1};
 }
-
-// The scene loader's way of reading (src/scene/scene.cpp): typed reads that fail with the file,
-// line, column and key path of the node.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
-                         const std::string& message) const {
-    const SweepLocation at = location(node);
-    throw SceneError(file_, at.line, at.column, path, message);
-  }
-
-  void check_keys(const YAML::Node& map, const std::string& path,
-                  std::initializer_list<std::string_view> allowed) const {
-    if (!map.IsMap()) fail(map, path, "expected a mapping, got " + describe(map));
-    std::set<std::string> seen;
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const std::string key = plain_key(it->first, path);
-      bool known = false;
-      for (std::string_view a : allowed) known = known || key == a;
-      if (!known) {
-        std::string list;
-        for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(it->first, child(path, key), "unknown key; expected one of: " + list);
-      }
-      if (!seen.insert(key).second) fail(it->first, child(path, key), "key given twice");
-    }
-  }
-
-  std::string plain_key(const YAML::Node& key, const std::string& path) const {
-    if (!key.IsScalar() || key.Scalar().empty()) fail(key, path, "expected a plain key");
-    return key.Scalar();
-  }
-
-  double number(const YAML::Node& node, const std::string& path) const {
-    double value = 0;
-    if (!node.IsScalar() || !YAML::convert<double>::decode(node, value)) {
-      fail(node, path, "expected a number, got " + describe(node));
-    }
-    if (!std::isfinite(value)) fail(node, path, "expected a finite number, got " + describe(node));
-    return value;
-  }
-
-  long integer(const YAML::Node& node, const std::string& path, long lo, long hi) const {
-    const double value = number(node, path);
-    if (value != std::floor(value) || value < static_cast<double>(lo) ||
-        value > static_cast<double>(hi)) {
-      fail(node, path,
-           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-               describe(node));
-    }
-    return static_cast<long>(value);
-  }
-
-  bool boolean(const YAML::Node& node, const std::string& path) const {
-    bool value = false;
-    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value)) {
-      fail(node, path, "expected true or false, got " + describe(node));
-    }
-    return value;
-  }
-
-  std::string text(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar() || node.Scalar().empty()) {
-      fail(node, path, "expected a string, got " + describe(node));
-    }
-    return node.Scalar();
-  }
-
-  /// A value as `--set key=value` takes it: a scalar as written, or a flat sequence of scalars as
-  /// "[a, b]" (e.g. a radius range or a formula pair).
-  std::string set_value(const YAML::Node& node, const std::string& path) const {
-    if (node.IsScalar()) return node.Scalar();
-    if (node.IsSequence()) {
-      std::string out = "[";
-      for (std::size_t k = 0; k < node.size(); ++k) {
-        if (!node[k].IsScalar()) {
-          fail(node[k], path + "[" + std::to_string(k) + "]",
-               "expected a scalar inside a value's sequence, got " + describe(node[k]));
-        }
-        const bool quote = node[k].Tag() == "!";  // a quoted scalar stays quoted
-        out += (k ? ", " : "") + (quote ? "\"" + node[k].Scalar() + "\"" : node[k].Scalar());
-      }
-      return out + "]";
-    }
-    fail(node, path, "expected a value (a scalar or a sequence of scalars), got " + describe(node));
-  }
-
- private:
-  std::string file_;
-};
 
 // A computed axis value as a short decimal: 12 significant digits absorb the rounding of
 // from + k * step (0.30000000000000004 -> 0.3), then the shortest round-trip form.
@@ -281,13 +175,13 @@ SweepSpec parse_sweep_text(std::string_view yaml, const std::string& source,
                 "keep", "options"});
   SweepSpec s;
   s.source = source;
-  s.name = root["name"].IsDefined() ? r.text(root["name"], "name")
+  s.name = root["name"].IsDefined() ? r.nonempty_text(root["name"], "name")
                                     : std::filesystem::path(source).stem().string();
-  if (root["description"].IsDefined()) r.text(root["description"], "description");
+  if (root["description"].IsDefined()) r.nonempty_text(root["description"], "description");
 
   const YAML::Node scene = root["scene"];
   if (!scene.IsDefined()) r.fail(root, "scene", "missing required key 'scene'");
-  const std::string scene_text = r.text(scene, "scene");
+  const std::string scene_text = r.nonempty_text(scene, "scene");
   s.scene_location = location(scene);
   std::error_code ec;
   const std::filesystem::path scene_path = base_dir / scene_text;
@@ -343,7 +237,7 @@ SweepSpec parse_sweep_text(std::string_view yaml, const std::string& source,
     s.repeat = r.integer(repeat, "repeat", 1, kMaxSweepRuns);
   }
   if (const YAML::Node seed = root["seed"]; seed.IsDefined()) {
-    s.seed_key = r.text(seed, "seed");
+    s.seed_key = r.nonempty_text(seed, "seed");
     s.seed_location = location(seed);
     if (keys.count(s.seed_key) != 0) {
       r.fail(seed, "seed", "'" + s.seed_key + "' is also an axis or in set");
@@ -387,7 +281,7 @@ SweepSpec parse_sweep_text(std::string_view yaml, const std::string& source,
     }
     for (std::size_t k = 0; k < options.size(); ++k) {
       const std::string path = "options[" + std::to_string(k) + "]";
-      const std::string flag = r.text(options[k], path);
+      const std::string flag = r.nonempty_text(options[k], path);
       const bool known = flag == "--fail-on-contact" || flag == "--strict" ||
                          flag.starts_with("--every=") || flag.starts_with("--threads=");
       if (!known) {

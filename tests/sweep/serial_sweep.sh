@@ -87,7 +87,13 @@ for _ in $(seq 1 300); do
   sleep 0.05
 done
 [ -s "$work/long/runs.log" ] || fail "no run finished: $(cat "$work/long.txt")"
-sleep 0.1
+# Interrupt while a run is in progress (a directory in runs/.partial), not between two runs, which
+# a loaded machine can stretch.
+for _ in $(seq 1 300); do
+  [ -n "$(ls -A "$work/long/runs/.partial" 2>/dev/null)" ] && break
+  sleep 0.02
+done
+sleep 0.05
 kill -INT "$sweep_pid"
 status=0
 wait "$sweep_pid" || status=$?
