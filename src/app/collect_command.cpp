@@ -60,22 +60,6 @@ struct Row {
   json metrics = json::object();  ///< the summary's top-level numbers and booleans
 };
 
-std::string list_indices(const std::vector<long>& ids) {
-  std::string out;
-  for (std::size_t k = 0; k < ids.size();) {
-    std::size_t j = k;
-    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
-    if (!out.empty()) out += ',';
-    out += std::to_string(ids[k]);
-    if (j > k) {
-      out += '-';
-      out += std::to_string(ids[j]);
-    }
-    k = j + 1;
-  }
-  return out;
-}
-
 struct Plot {
   std::string metric;
   std::vector<std::string> axes;  ///< one or two columns
@@ -350,11 +334,11 @@ int collect(const CollectCommand& c) {
                  row.reason.c_str());
   }
   if (failed.size() > kShownReasons) {
-    std::fprintf(stderr, "  ... failed: %s\n", list_indices(failed).c_str());
+    std::fprintf(stderr, "  ... failed: %s\n", index_ranges(failed).c_str());
   }
   if (!missing.empty()) {
     std::fprintf(stderr, "  missing (not run, or not finished): %s\n",
-                 list_indices(missing).c_str());
+                 index_ranges(missing).c_str());
   }
   int status = missing.empty() ? 0 : 1;
   for (const Plot& p : plots) {

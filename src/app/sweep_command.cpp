@@ -41,23 +41,6 @@ std::string self_path() {
   return self.string();
 }
 
-// "0-3,7,9-12" for sorted ids.
-std::string ranges(const std::vector<long>& ids) {
-  std::string out;
-  for (std::size_t k = 0; k < ids.size();) {
-    std::size_t j = k;
-    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
-    if (!out.empty()) out += ',';
-    out += std::to_string(ids[k]);
-    if (j > k) {
-      out += '-';
-      out += std::to_string(ids[j]);
-    }
-    k = j + 1;
-  }
-  return out;
-}
-
 Manifest make_manifest(const SweepSpec& s) {
   Manifest m;
   m.name = s.name;
@@ -354,7 +337,7 @@ int run_slurm(const fs::path& dir, const Manifest& m, const SweepCommand& c, lon
     }
   }
   if (open.empty()) return finish(dir, m);
-  std::string array = ranges(open);
+  std::string array = index_ranges(open);
   if (c.max_running > 0) {
     array += '%';
     array += std::to_string(c.max_running);

@@ -347,4 +347,20 @@ Result execute(const fs::path& dir, const Manifest& m, long index) {
   return result;
 }
 
+std::string index_ranges(const std::vector<long>& ids) {
+  std::string out;
+  for (std::size_t k = 0; k < ids.size();) {
+    std::size_t j = k;
+    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
+    if (!out.empty()) out += ',';
+    out += std::to_string(ids[k]);
+    if (j > k) {
+      out += '-';
+      out += std::to_string(ids[j]);
+    }
+    k = j + 1;
+  }
+  return out;
+}
+
 }  // namespace ptnsb::app::sweep

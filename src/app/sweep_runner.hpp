@@ -53,6 +53,9 @@ std::vector<std::string> run_arguments(const Manifest& m, const std::vector<std:
 /// A command line for people: arguments quoted for a POSIX shell where needed.
 std::string shell_line(const std::vector<std::string>& argv);
 
+/// Sorted run indices as ranges, "0-3,7,9-12": Slurm's --array and the reports of missing runs.
+std::string index_ranges(const std::vector<long>& ids);
+
 enum class Outcome { completed, failed, interrupted, duplicate };
 struct Result {
   Outcome outcome = Outcome::failed;

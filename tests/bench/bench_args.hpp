@@ -1,7 +1,12 @@
 #pragma once
-// Command-line options the benchmark programs share: --steps K, --repeats R, --sizes a,b,c.
+// What the benchmark programs share: the options --steps K, --repeats R, --sizes a,b,c, and a
+// timed run.
+#include <chrono>
 #include <string>
 #include <vector>
+
+#include "ptnsb/checks/run_metrics.hpp"
+#include "ptnsb/plant/box2d_simulation.hpp"
 
 namespace ptnsb::bench {
 
@@ -32,6 +37,19 @@ inline bool read_shared_option(int argc, char** argv, int* a, Args& args) {
     return false;
   }
   return true;
+}
+
+/// Runs `model` on Box2D with a metrics monitor: the wall-clock seconds of the whole run, and what
+/// the monitor measured in *metrics.
+inline double timed_run(const Model& model, RunMetrics* metrics) {
+  MetricsMonitor monitor;
+  Monitor* monitors[] = {&monitor};
+  const auto start = std::chrono::steady_clock::now();
+  run_simulation(model, monitors);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  *metrics = monitor.metrics();
+  return seconds;
 }
 
 }  // namespace ptnsb::bench

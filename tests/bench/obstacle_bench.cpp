@@ -20,8 +20,6 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
@@ -57,16 +55,6 @@ ptnsb::Model swarm(const std::string& size, long steps, int obstacles, bool far 
   return model;
 }
 
-double run(const ptnsb::Model& model, ptnsb::RunMetrics* metrics) {
-  ptnsb::MetricsMonitor monitor;
-  ptnsb::Monitor* monitors[] = {&monitor};
-  const auto start = Clock::now();
-  ptnsb::run_simulation(model, monitors);
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  *metrics = monitor.metrics();
-  return seconds;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -97,7 +85,7 @@ int main(int argc, char** argv) {
     std::vector<ptnsb::RunMetrics> metrics(models.size());
     for (int r = 0; r < args.repeats; ++r) {
       for (std::size_t k = 0; k < models.size(); ++k) {
-        times[k].push_back(run(models[k], &metrics[k]) / follower_steps * 1e9);
+        times[k].push_back(ptnsb::bench::timed_run(models[k], &metrics[k]) / follower_steps * 1e9);
       }
       std::fprintf(stderr, "  %s repeat %d: %.0f / %.0f / %.0f / %.0f ns\n", size.c_str(), r,
                    times[0].back(), times[1].back(), times[2].back(), times[3].back());

@@ -15,8 +15,6 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
@@ -37,17 +35,6 @@ ptnsb::Model swarm(const std::string& size, long steps, Mode mode) {
       ptnsb::load_scene_file(std::string(PTNSB_SCENES_DIR) + "/swarm-" + size + ".yaml", o);
   model.duration = static_cast<double>(steps) * model.dt;
   return model;
-}
-
-// Seconds for the whole run, and what it measured.
-double run(const ptnsb::Model& model, ptnsb::RunMetrics* metrics) {
-  ptnsb::MetricsMonitor monitor;
-  ptnsb::Monitor* monitors[] = {&monitor};
-  const auto start = Clock::now();
-  ptnsb::run_simulation(model, monitors);
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  *metrics = monitor.metrics();
-  return seconds;
 }
 
 }  // namespace
@@ -79,9 +66,9 @@ int main(int argc, char** argv) {
     std::vector<double> t_off, t_limit, t_on;
     ptnsb::RunMetrics m_off, m_limit, m_on;
     for (int r = 0; r < repeats; ++r) {
-      t_off.push_back(run(off, &m_off) / follower_steps * 1e9);
-      t_limit.push_back(run(limit, &m_limit) / follower_steps * 1e9);
-      t_on.push_back(run(on, &m_on) / follower_steps * 1e9);
+      t_off.push_back(ptnsb::bench::timed_run(off, &m_off) / follower_steps * 1e9);
+      t_limit.push_back(ptnsb::bench::timed_run(limit, &m_limit) / follower_steps * 1e9);
+      t_on.push_back(ptnsb::bench::timed_run(on, &m_on) / follower_steps * 1e9);
       std::fprintf(stderr, "  %s repeat %d: off %.0f ns, limit %.0f ns, safety %.0f ns\n",
                    size.c_str(), r, t_off.back(), t_limit.back(), t_on.back());
     }
