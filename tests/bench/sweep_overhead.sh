@@ -6,6 +6,8 @@
 #   bare      for seed: ptnsb run SCENE --set generate.seed=seed --out ... (no sweep)
 #   serial    ptnsb sweep --engine serial
 #   parallel  ptnsb sweep --engine parallel --jobs 1
+#   chunked   ptnsb sweep --engine parallel --jobs 1 --chunk CHUNK (default 20: GNU parallel
+#             starts one job per CHUNK runs, so its own start-up is shared by them)
 #
 # The modes alternate in ROUNDS rounds of N/ROUNDS runs each (the same seeds in every mode), so
 # that the load of a shared machine falls on all of them alike. Prints, per mode, the wall time
@@ -51,8 +53,9 @@ for r in $(seq 1 "$rounds"); do
   { time bare "$r" "$first"; } 2>>"$out/bare.times"
   { time "$ptnsb" sweep "$out/sweep-$r.yaml" --out "$out/serial/$r" --engine serial >/dev/null 2>"$out/serial-$r.log"; } 2>>"$out/serial.times"
   { time "$ptnsb" sweep "$out/sweep-$r.yaml" --out "$out/parallel/$r" --engine parallel --jobs 1 >/dev/null 2>"$out/parallel-$r.log"; } 2>>"$out/parallel.times"
+  { time "$ptnsb" sweep "$out/sweep-$r.yaml" --out "$out/chunked/$r" --engine parallel --jobs 1 --chunk "${CHUNK:-20}" >/dev/null 2>"$out/chunked-$r.log"; } 2>>"$out/chunked.times"
 done
-for mode in bare serial parallel; do
+for mode in bare serial parallel chunked; do
   awk -v m="$mode" '{ w += $1; c += $2 + $3 } END { print m, w, c }' "$out/$mode.times"
 done | awk -v n="$((per * rounds))" -v rounds="$rounds" '
   { mode[NR] = $1; wall[NR] = $2; cpu[NR] = $3 }
