@@ -20,6 +20,12 @@ add_executable(ptnsb_tests
   obstacles_test.cpp
   ${PROJECT_SOURCE_DIR}/src/app/output_estimate.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
+# GCC 12 warns maybe-uninitialized inside libstdc++'s std::regex (std::function in its NFA) when
+# optimising with the sanitizers: a false positive in the library's code, not ours, which
+# -Werror would turn into a failed build. Only the file that uses <regex> drops that warning.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(outputs_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 # Internal headers: src/app/output_estimate.hpp, src/controller/thread_pool.hpp.
 target_include_directories(ptnsb_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/app ${PROJECT_SOURCE_DIR}/src)
 if(TARGET ptnsb_render)
