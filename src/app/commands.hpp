@@ -14,6 +14,10 @@
 
 namespace ptnsb::app {
 
+/// The whole `ptnsb` command line: what main() does. The sweep engines also call it in a forked
+/// child, so that a run of the same program skips exec and the dynamic loader (sweep_runner.cpp).
+int command_line_main(int argc, char** argv);
+
 /// The scene argument and the options that change it, shared by `run` and `check`.
 struct SceneOptions {
   std::string scene;

@@ -74,7 +74,7 @@ void add_scene_options(CLI::App* command, ptnsb::app::SceneOptions& o, bool scen
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int ptnsb::app::command_line_main(int argc, char** argv) {
   CLI::App app{
       "ptnsb: prescribed-time formation tracking with null-space-based collision "
       "avoidance, on Box2D"};
@@ -260,4 +260,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return ptnsb::app::command_line_main(argc, argv);
 }

@@ -243,10 +243,11 @@ int finish(const fs::path& dir, const Manifest& m) {
 }
 
 int run_serial(const fs::path& dir, const Manifest& m, const std::vector<long>& pending) {
+  const std::vector<std::vector<std::string>> values = read_runs(dir, m);  // once, not per run
   long count = 0;
   for (long index : pending) {
     if (g_stop_signal.load() != 0) break;
-    const Result r = execute(dir, m, index);
+    const Result r = execute(dir, m, index, values[static_cast<std::size_t>(index)]);
     if (r.outcome != Outcome::interrupted) ++count;
     report_line(count, static_cast<long>(pending.size()), index, r);
   }
@@ -461,10 +462,11 @@ int run_sweep_task(const SweepTaskCommand& c) {
   // Held (shared) while this task runs: a local sweep waits for it after parallel has stopped.
   const int lock = open((dir / ".tasks.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock >= 0) flock(lock, LOCK_SH);
+  const std::vector<std::vector<std::string>> values = read_runs(dir, m);
   long count = 0;
   for (long index : indices) {
     if (g_stop_signal.load() != 0) return 128 + g_stop_signal.load();
-    const Result r = execute(dir, m, index);
+    const Result r = execute(dir, m, index, values[static_cast<std::size_t>(index)]);
     if (r.outcome == Outcome::duplicate) continue;  // done before, or by another attempt
     report_line(++count, static_cast<long>(indices.size()), index, r);
     if (r.outcome == Outcome::interrupted) {

@@ -9,11 +9,13 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "commands.hpp"
 #include "ptnsb/base/atomic_file.hpp"
 
 namespace ptnsb::app::sweep {
@@ -162,19 +164,6 @@ std::vector<std::vector<std::string>> read_runs(const fs::path& dir, const Manif
   return out;
 }
 
-std::vector<std::string> read_run(const fs::path& dir, const Manifest& m, long index) {
-  std::ifstream in(dir / "runs.tsv");
-  if (!in) throw std::runtime_error("cannot read " + (dir / "runs.tsv").string());
-  std::string line;
-  for (long k = -1; k <= index; ++k) {
-    if (!std::getline(in, line)) {
-      throw std::runtime_error((dir / "runs.tsv").string() + " has no run " +
-                               std::to_string(index));
-    }
-  }
-  return parse_run_line(line, m, index, dir);
-}
-
 fs::path run_dir(const fs::path& dir, long index) {
   return dir / "runs" / std::to_string(index);
 }
@@ -222,11 +211,12 @@ void install_signal_forwarding() {
   for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &action, nullptr);
 }
 
-int spawn_and_wait(const std::vector<std::string>& argv, const fs::path& log) {
+int spawn_and_wait(const std::vector<std::string>& argv, const fs::path& log, Launch launch) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   const pid_t parent = getpid();
+  std::fflush(nullptr);  // nothing buffered here is written twice by a child that returns
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("cannot fork: ") + std::strerror(errno));
   if (pid == 0) {
@@ -240,6 +230,11 @@ int spawn_and_wait(const std::vector<std::string>& argv, const fs::path& log) {
       dup2(fd, STDOUT_FILENO);
       dup2(fd, STDERR_FILENO);
       close(fd);
+    }
+    if (launch == Launch::in_process) {
+      // This program's own command line, as if exec'd: the process ends through exit(), so
+      // ptnsb run's outputs are closed as they would be at the end of main().
+      std::exit(command_line_main(static_cast<int>(argv.size()), args.data()));
     }
     execvp(args[0], args.data());
     std::fprintf(stderr, "ptnsb: cannot run %s: %s\n", args[0], std::strerror(errno));
@@ -258,7 +253,18 @@ int spawn_and_wait(const std::vector<std::string>& argv, const fs::path& log) {
   return status;
 }
 
-Result execute(const fs::path& dir, const Manifest& m, long index) {
+Launch run_launch(const Manifest& m) {
+  if (const char* force = std::getenv("PTNSB_SWEEP_EXEC");
+      force != nullptr && *force != '\0' && std::string(force) != "0") {
+    return Launch::exec;
+  }
+  std::error_code ec;
+  const bool same = fs::equivalent(m.ptnsb, "/proc/self/exe", ec);
+  return same && !ec ? Launch::in_process : Launch::exec;
+}
+
+Result execute(const fs::path& dir, const Manifest& m, long index,
+               const std::vector<std::string>& values) {
   Result result;
   if (is_done(dir, index)) {
     result.outcome = Outcome::duplicate;
@@ -274,11 +280,10 @@ Result execute(const fs::path& dir, const Manifest& m, long index) {
   if (ec) {
     throw std::runtime_error("cannot create " + partial.string() + ": " + ec.message());
   }
-  const std::vector<std::string> values = read_run(dir, m, index);
   std::vector<std::string> argv = run_arguments(m, values, partial);
   argv.insert(argv.begin(), m.ptnsb);
   argv.push_back("--force");  // run.log is already in the directory
-  const int status = spawn_and_wait(argv, partial / "run.log");
+  const int status = spawn_and_wait(argv, partial / "run.log", run_launch(m));
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   nlohmann::json summary;

@@ -40,8 +40,6 @@ struct Manifest {
 Manifest read_manifest(const fs::path& dir);
 /// Every run's column values, from DIR/runs.tsv.
 std::vector<std::vector<std::string>> read_runs(const fs::path& dir, const Manifest& m);
-/// One run's column values (scans DIR/runs.tsv).
-std::vector<std::string> read_run(const fs::path& dir, const Manifest& m, long index);
 
 fs::path run_dir(const fs::path& dir, long index);
 fs::path marker_path(const fs::path& dir, long index);  ///< runs/<index>/sweep-run.json
@@ -72,12 +70,24 @@ extern std::atomic<int> g_forward_as;
 /// Installs the SIGINT/SIGTERM/SIGHUP handler: it records the signal and forwards it, once, to the
 /// child being waited for (which runs in its own process group).
 void install_signal_forwarding();
+/// How a child process runs its command line: `exec` runs argv[0]; `in_process` (only for a
+/// command line of this very program) calls command_line_main() in the forked child instead. That
+/// child is the same as an exec'd one (own process group, default signal handlers, the log as
+/// stdout/stderr, ends with exit()), but it skips exec and the dynamic loader: for ptnsb, linked
+/// with OSMesa and through it LLVM, they take about 20 ms, as long as a paper run's own steps.
+enum class Launch { exec, in_process };
 /// Starts `argv` in its own process group with its stdout/stderr sent to `log` (empty: inherited),
 /// waits for it while forwarding stop signals to it, and returns waitpid's status.
-int spawn_and_wait(const std::vector<std::string>& argv, const fs::path& log);
+int spawn_and_wait(const std::vector<std::string>& argv, const fs::path& log,
+                   Launch launch = Launch::exec);
+/// How the runs of `m` are started: in_process when m.ptnsb is this program, unless the
+/// environment sets PTNSB_SWEEP_EXEC (to anything but 0), which exec's every run.
+Launch run_launch(const Manifest& m);
 
-/// Runs one run unless it is done; the sweep's stop signal is forwarded to it.
-Result execute(const fs::path& dir, const Manifest& m, long index);
+/// Runs one run, whose column values are `values` (its row of read_runs()), unless it is done; the
+/// sweep's stop signal is forwarded to it.
+Result execute(const fs::path& dir, const Manifest& m, long index,
+               const std::vector<std::string>& values);
 
 std::string to_string(Outcome o);
 

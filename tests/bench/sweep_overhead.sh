@@ -5,9 +5,10 @@
 #
 #   bare      for seed: ptnsb run SCENE --set generate.seed=seed --out ... (no sweep)
 #   serial    ptnsb sweep --engine serial
-#   parallel  ptnsb sweep --engine parallel --jobs 1
-#   chunked   ptnsb sweep --engine parallel --jobs 1 --chunk CHUNK (default 20: GNU parallel
-#             starts one job per CHUNK runs, so its own start-up is shared by them)
+#   parallel  ptnsb sweep --engine parallel --jobs 1 (its default --chunk: 20 runs per GNU
+#             parallel job here; set CHUNK=K for --chunk K)
+#   exec      the same with PTNSB_SWEEP_EXEC=1: every run exec's ptnsb, as a bare loop does,
+#             instead of running in a forked child of the task (docs/sweeps.md, "Overhead")
 #
 # The modes alternate in ROUNDS rounds of N/ROUNDS runs each (the same seeds in every mode), so
 # that the load of a shared machine falls on all of them alike. Prints, per mode, the wall time
@@ -28,6 +29,8 @@ scene="$root/scenes/paper-random-starts.yaml"
 per=$((n / rounds))
 set_args=()
 if [ -n "$extra" ]; then set_args=(--set "$extra"); fi
+chunk_args=()
+if [ -n "${CHUNK:-}" ]; then chunk_args=(--chunk "$CHUNK"); fi
 TIMEFORMAT='%R %U %S'
 
 bare() {  # round first_seed
@@ -52,10 +55,10 @@ for r in $(seq 1 "$rounds"); do
   sweep_file "$r" "$first"
   { time bare "$r" "$first"; } 2>>"$out/bare.times"
   { time "$ptnsb" sweep "$out/sweep-$r.yaml" --out "$out/serial/$r" --engine serial >/dev/null 2>"$out/serial-$r.log"; } 2>>"$out/serial.times"
-  { time "$ptnsb" sweep "$out/sweep-$r.yaml" --out "$out/parallel/$r" --engine parallel --jobs 1 >/dev/null 2>"$out/parallel-$r.log"; } 2>>"$out/parallel.times"
-  { time "$ptnsb" sweep "$out/sweep-$r.yaml" --out "$out/chunked/$r" --engine parallel --jobs 1 --chunk "${CHUNK:-20}" >/dev/null 2>"$out/chunked-$r.log"; } 2>>"$out/chunked.times"
+  { time "$ptnsb" sweep "$out/sweep-$r.yaml" --out "$out/parallel/$r" --engine parallel --jobs 1 "${chunk_args[@]}" >/dev/null 2>"$out/parallel-$r.log"; } 2>>"$out/parallel.times"
+  { time PTNSB_SWEEP_EXEC=1 "$ptnsb" sweep "$out/sweep-$r.yaml" --out "$out/exec/$r" --engine parallel --jobs 1 "${chunk_args[@]}" >/dev/null 2>"$out/exec-$r.log"; } 2>>"$out/exec.times"
 done
-for mode in bare serial parallel chunked; do
+for mode in bare serial parallel exec; do
   awk -v m="$mode" '{ w += $1; c += $2 + $3 } END { print m, w, c }' "$out/$mode.times"
 done | awk -v n="$((per * rounds))" -v rounds="$rounds" '
   { mode[NR] = $1; wall[NR] = $2; cpu[NR] = $3 }

@@ -55,7 +55,8 @@ stop_midway() {  # signal expected_exit after
   [ "$status" -eq "$expected" ] || fail "SIG$signal: sweep exit $status (expected $expected): $(cat "$work/stop-$signal.txt")"
   [ "$(lines completed)" -lt 16 ] || fail "SIG$signal came too late"
   if pgrep -f -- "sweep-task $work/out" >/dev/null; then fail "SIG$signal: a sweep task survived"; fi
-  if pgrep -f -- "--out $work/out/runs" >/dev/null; then fail "SIG$signal: a run survived"; fi
+  # exec'd runs have --out $work/out/runs/... on their command line, forked ones the task's
+  if pgrep -f -- "$work/out" >/dev/null; then fail "SIG$signal: a run survived"; fi
   [ -z "$(ls -A "$work/out/runs/.partial")" ] || fail "SIG$signal: partial runs left"
 }
 stop_midway INT 130 3   # Ctrl-C

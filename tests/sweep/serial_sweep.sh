@@ -64,6 +64,23 @@ head -1 "$work/out/results.csv" | grep -q '^index,safety,disturbance,status,exit
 grep -q '^2,false,"\[""0"", ""0""\]",failed,1,.*fail-on-contact: Box2D reported [0-9]* contact(s)$' "$work/out/results.csv" ||
   fail "results.csv row 2: $(sed -n 4p "$work/out/results.csv")"
 
+# The runs of a sweep are forked children of this same program (no exec); with PTNSB_SWEEP_EXEC=1
+# each run exec's ptnsb, like a bare loop of `ptnsb run`. Both give the same results: every column
+# but the process's own measurements (wall_seconds, peak_rss_bytes: a forked child does not count
+# the library pages it shares with its parent) is identical.
+PTNSB_SWEEP_EXEC=1 "$ptnsb" sweep "$work/small.yaml" --out "$work/exec" >"$work/exec.txt" 2>&1 ||
+  fail "sweep with PTNSB_SWEEP_EXEC=1: $(cat "$work/exec.txt")"
+"$ptnsb" collect "$work/exec" 2>"$work/collect-exec.txt" || fail "collect: $(cat "$work/collect-exec.txt")"
+results_without_measurements() {
+  python3 -c 'import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+for row in rows:
+    print({k: v for k, v in row.items() if k not in ("wall_seconds", "peak_rss_bytes")})' "$1"
+}
+diff <(results_without_measurements "$work/out/results.csv") \
+  <(results_without_measurements "$work/exec/results.csv") >"$work/exec.diff" ||
+  fail "forked and exec'd runs differ: $(cat "$work/exec.diff")"
+
 # --retry-failed runs exactly the failed runs again.
 "$ptnsb" sweep "$work/small.yaml" --out "$work/out" --retry-failed >"$work/retry.txt" 2>&1 || fail "retry: $(cat "$work/retry.txt")"
 grep -q "2 failed run(s) will run again" "$work/retry.txt" || fail "retry: $(cat "$work/retry.txt")"
@@ -101,7 +118,9 @@ sweep_pid=""
 [ "$status" -eq 130 ] || fail "interrupted sweep exit $status (expected 130): $(cat "$work/long.txt")"
 grep -q " interrupted " "$work/long/runs.log" || fail "no run was interrupted: $(cat "$work/long/runs.log")"
 [ -z "$(ls -A "$work/long/runs/.partial")" ] || fail "partial runs left: $(ls "$work/long/runs/.partial")"
-if pgrep -f -- "--out $work/long/runs" >/dev/null; then fail "a run survived the interrupt"; fi
+# Every process of the sweep has its directory on its command line: exec'd runs their --out, forked
+# ones the sweep's own.
+if pgrep -f -- "$work/long" >/dev/null; then fail "a run survived the interrupt"; fi
 done_before="$(ls "$work/long/runs" | wc -l)"
 [ "$done_before" -lt 6 ] || fail "the interrupt came too late: $done_before runs done"
 "$ptnsb" sweep "$work/long.yaml" --out "$work/long" >"$work/resume.txt" 2>&1 || fail "resume: $(cat "$work/resume.txt")"
