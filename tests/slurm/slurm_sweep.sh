@@ -3,7 +3,8 @@
 # generated minimal slurm.conf (one node with 2 CPUs, proctrack/linuxproc, task/none, no cgroups,
 # every state directory, socket, key and log in a temporary directory), then a 24-run sweep
 # submitted as a job array with sbatch (12 tasks of 2 runs, at most 2 at once), waited for,
-# collected and checked. The daemons this script started are stopped by their pids on exit.
+# collected and checked (with --time and --mem reaching Slurm's job); then a second sweep whose
+# running task is killed and whose array is cancelled, and its resubmission. The daemons this script started are stopped by their pids on exit.
 # Where a daemon cannot start, the test fails and prints the daemons' logs; it never skips.
 # Usage: slurm_sweep.sh PTNSB
 set -uo pipefail
@@ -96,7 +97,7 @@ SlurmdLogFile=$work/slurmd.log
 SlurmctldDebug=info
 SlurmdDebug=info
 MinJobAge=3600
-NodeName=$host NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=2 RealMemory=1000 State=UNKNOWN
 PartitionName=ptnsb Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF="$work/slurm.conf"
@@ -125,10 +126,16 @@ seed: generate.seed
 EOF
 start="$(date +%s.%N)"
 "$ptnsb" sweep "$work/sweeps/s.yaml" --out "$work/out" --engine slurm --chunk 2 --max-running 2 \
-  --partition ptnsb --time 10 --wait >"$work/sweep.txt" 2>&1 ||
+  --partition ptnsb --time 10 --mem 200M --wait >"$work/sweep.txt" 2>&1 ||
   fail "slurm sweep: $(cat "$work/sweep.txt")"
 end="$(date +%s.%N)"
 grep -q "^#SBATCH --array=0-11%2$" "$work/out/slurm/sweep.sbatch" || fail "array line: $(cat "$work/out/slurm/sweep.sbatch")"
+grep -q "^#SBATCH --mem=200M$" "$work/out/slurm/sweep.sbatch" || fail "no --mem line: $(cat "$work/out/slurm/sweep.sbatch")"
+# Slurm took the limits: the array's record (kept MinJobAge) has them.
+job="$(head -1 "$work/out/slurm/sbatch.out" | cut -d';' -f1)"
+scontrol show job "${job}_0" >"$work/job.txt" 2>&1 || fail "scontrol show job ${job}_0: $(cat "$work/job.txt")"
+grep -q "MinMemoryNode=200M" "$work/job.txt" || fail "Slurm's job has no 200M memory limit: $(cat "$work/job.txt")"
+grep -q "TimeLimit=00:10:00" "$work/job.txt" || fail "Slurm's job has no 10 min limit: $(cat "$work/job.txt")"
 grep -q "all 24 runs done" "$work/sweep.txt" || fail "sweep: $(cat "$work/sweep.txt")"
 ls "$work/out/slurm/"*_11.out >/dev/null 2>&1 || fail "no output of array task 11"
 "$ptnsb" collect "$work/out" 2>"$work/collect.txt" || fail "collect: $(cat "$work/collect.txt")"
@@ -142,4 +149,57 @@ done
 "$ptnsb" sweep "$work/sweeps/s.yaml" --out "$work/out" --engine slurm --wait >"$work/again.txt" 2>&1 ||
   fail "re-submission: $(cat "$work/again.txt")"
 grep -q "24 done, 0 to run" "$work/again.txt" || fail "re-submission: $(cat "$work/again.txt")"
-awk -v a="$start" -v b="$end" 'BEGIN { printf "slurm sweep: ok, 24 runs through sbatch in %.1f s\n", b - a }'
+
+# A lost node and a cancelled array: a second sweep of 12 longer runs (4 tasks of 3, two at a
+# time) is submitted without waiting. After its first run, one task in progress is killed with
+# SIGKILL, as a node that is lost takes its processes (nothing can clean up), and the array is
+# cancelled with scancel (Slurm sends SIGTERM to the other task in progress). No run that did not finish may count as done, and
+# resubmitting the same command runs exactly the rest, each run once.
+cat >"$work/sweeps/lost.yaml" <<'EOF'
+name: lost
+scene: ../scenes/paper-random-starts.yaml
+set: {time.dt: 5.0e-5}
+repeat: 12
+seed: generate.seed
+EOF
+"$ptnsb" sweep "$work/sweeps/lost.yaml" --out "$work/lost" --engine slurm --chunk 3 --max-running 2 \
+  --partition ptnsb >"$work/lost.txt" 2>&1 || fail "slurm sweep without --wait: $(cat "$work/lost.txt")"
+job="$(head -1 "$work/lost/slurm/sbatch.out" | cut -d';' -f1)"
+[ -n "$job" ] || fail "no job id: $(cat "$work/lost.txt")"
+for _ in $(seq 1 600); do
+  grep -q " completed " "$work/lost/runs.log" 2>/dev/null && break
+  sleep 0.1
+done
+grep -q " completed " "$work/lost/runs.log" || fail "no run of the second sweep completed in 60 s"
+task_pid="$(pgrep -f -- "sweep-task $work/lost" | head -1)"
+kill -KILL "$task_pid"
+scancel "$job" || fail "scancel $job"
+for _ in $(seq 1 300); do
+  [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && ! pgrep -f -- "$work/lost" >/dev/null && break
+  sleep 0.1
+done
+[ -z "$(squeue -h -j "$job" 2>/dev/null)" ] || fail "array $job still queued after scancel: $(squeue -j "$job")"
+if pgrep -f -- "$work/lost" >/dev/null; then fail "a run of the cancelled array survived"; fi
+done_lost="$(find "$work/lost/runs" -mindepth 1 -maxdepth 1 -name '[0-9]*' | wc -l)"
+{ [ "$done_lost" -ge 1 ] && [ "$done_lost" -lt 12 ]; } || fail "$done_lost of 12 runs done after the loss"
+for d in "$work/lost/runs"/[0-9]*; do
+  { [ -f "$d/sweep-run.json" ] && [ -f "$d/summary.json" ]; } || fail "$d counted but incomplete"
+done
+"$ptnsb" sweep "$work/sweeps/lost.yaml" --out "$work/lost" --engine slurm --chunk 3 --partition ptnsb \
+  --wait >"$work/lost-again.txt" 2>&1 || fail "resubmission after the loss: $(cat "$work/lost-again.txt")"
+grep -q "$done_lost done, $((12 - done_lost)) to run" "$work/lost-again.txt" ||
+  fail "resubmission: $(cat "$work/lost-again.txt")"
+grep -q "all 12 runs done" "$work/lost-again.txt" || fail "resubmission: $(cat "$work/lost-again.txt")"
+for i in $(seq 0 11); do
+  n="$(grep -c "^$i completed " "$work/lost/runs.log" || true)"
+  [ "$n" -eq 1 ] || fail "run $i of the second sweep completed $n times: $(cat "$work/lost/runs.log")"
+done
+"$ptnsb" collect "$work/lost" 2>"$work/collect-lost.txt" || fail "collect: $(cat "$work/collect-lost.txt")"
+grep -q "12 runs: 12 completed, 0 failed, 0 missing" "$work/collect-lost.txt" || fail "$(cat "$work/collect-lost.txt")"
+# and every run went to its end (a run stopped by the signals and counted would end early)
+python3 -c 'import csv, sys
+ends = [float(r["final_time"]) for r in csv.DictReader(open(sys.argv[1]))]
+sys.exit(0 if len(ends) == 12 and all(abs(t - 6) < 1e-9 for t in ends) else "final times: %s" % ends)' \
+  "$work/lost/results.csv" || fail "a run of the second sweep did not go to t = 6 s"
+awk -v a="$start" -v b="$end" -v lost="$done_lost" 'BEGIN {
+  printf "slurm sweep: ok, 24 runs through sbatch in %.1f s; after a killed task and scancel, %d of 12 runs were done and the resubmission ran the rest, each once\n", b - a, lost }'
