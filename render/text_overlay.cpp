@@ -58,6 +58,25 @@ double draw_text(Mesh& mesh, std::string_view text, double x, double y, double s
   return text_width(text, scale);
 }
 
+std::vector<TimelineLabel> timeline_labels(const std::vector<double>& tick_x, double scale) {
+  const double gap = 0.5 * text_width("0", scale);
+  for (const auto& names : {std::vector<std::string>{"t0+T", "t0+2T", "t0+3T"},
+                            std::vector<std::string>{"T", "2T", "3T"}}) {
+    std::vector<TimelineLabel> labels;
+    double right = -1e300;  // right edge of the previous label
+    for (std::size_t k = 0; k < tick_x.size(); ++k) {
+      const double w = text_width(names[k], scale);
+      const double x = tick_x[k] - 0.5 * w;
+      if (x < right + gap) break;
+      labels.push_back({names[k], x});
+      right = x + w;
+    }
+    if (labels.size() == tick_x.size()) return labels;
+  }
+  const char* all[3] = {"t0+T", "t0+T, 2T", "t0+T, 2T, 3T"};
+  return {{all[tick_x.size() - 1], tick_x.front() - 0.5 * text_width("t0+T", scale)}};
+}
+
 void build_overlay(const FrameScene& scene, const FrameState& state, int width, int height,
                    Mesh& mesh) {
   const double scale = std::max(1.0, std::round(height / 360.0));
@@ -137,17 +156,23 @@ void build_overlay(const FrameScene& scene, const FrameState& state, int width, 
     draw_text(mesh, format("%.2f s", scene.t0), pad + pad, y - 0.4 * line, scale, kTextColour);
     draw_text(mesh, format("%.2f s", scene.t0 + scene.duration), x1 + 2 * pad, y - 0.4 * line,
               scale, kTextColour);
-    const char* names[3] = {"t0+T", "t0+2T", "t0+3T"};
+    const Colour passed_colour{30, 120, 50, 255};
+    std::vector<double> tick_x;
     for (int l = 1; l <= 3; ++l) {
       const double t = scene.t0 + l * scene.T;
-      if (t > scene.t0 + scene.duration + 1e-12) continue;
+      if (t > scene.t0 + scene.duration + 1e-12) break;
       const double x = x_of(t);
-      const bool passed = state.time >= t;
-      const Colour c = passed ? Colour{30, 120, 50, 255} : frame_line;
+      tick_x.push_back(x);
+      const Colour c = state.time >= t ? passed_colour : frame_line;
       mesh.quad(Vec2(x - 0.75 * scale, y - 2.5 * bar), Vec2(x + 0.75 * scale, y - 2.5 * bar),
                 Vec2(x + 0.75 * scale, y + 2.5 * bar), Vec2(x - 0.75 * scale, y + 2.5 * bar), c);
-      const double w = text_width(names[l - 1], scale);
-      draw_text(mesh, names[l - 1], x - 0.5 * w, y - 1.45 * line, scale, passed ? c : kTextColour);
+    }
+    const std::vector<TimelineLabel> labels = timeline_labels(tick_x, scale);
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      // A label is green once its tick is passed; the one combined label once t0+T is.
+      const bool passed = state.time >= scene.t0 + static_cast<double>(k + 1) * scene.T;
+      draw_text(mesh, labels[k].text, labels[k].x, y - 1.45 * line, scale,
+                passed ? passed_colour : kTextColour);
     }
     // Cursor: a dark triangle pointing at the bar and a line through it.
     mesh.quad(Vec2(xc - scale, y - 2 * bar), Vec2(xc + scale, y - 2 * bar),

@@ -1,6 +1,8 @@
 #pragma once
 /// The text and timeline overlay, drawn with stb_easy_font quads.
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "ptnsb/render/frame.hpp"
 #include "ptnsb/render/frame_geometry.hpp"
@@ -13,6 +15,17 @@ double draw_text(Mesh& mesh, std::string_view text, double x, double y, double s
                  Colour colour);
 /// Width in pixels of the widest line of `text` at `scale`.
 double text_width(std::string_view text, double scale);
+
+/// A label of a timeline tick: its text and the x of its left edge, in pixels.
+struct TimelineLabel {
+  std::string text;
+  double x = 0;
+};
+/// Labels for the ticks at t0+T, t0+2T, t0+3T, whose x are `tick_x` (in order; the ticks inside
+/// the run only), that never overlap: the full names ("t0+2T") centred on their ticks when they
+/// fit, else short ones ("2T"), else one label ("t0+T, 2T, 3T") that starts at the first tick.
+/// In a long run the ticks crowd together at the left of the bar.
+std::vector<TimelineLabel> timeline_labels(const std::vector<double>& tick_x, double scale);
 
 /// Appends the overlay: top-left panel (title, sim time, max formation error, contacts),
 /// follower legend, and the timeline bar at the bottom with ticks at t0+T, t0+2T, t0+3T and a
