@@ -104,7 +104,7 @@ TEST(CollisionCheck, BoxTwoDReportsContactsWhenAvoidanceIsOff) {
 }
 
 TEST(Program, SameSceneTwiceGivesIdenticalTrajectories) {
-  const std::string base = ::testing::TempDir() + "/ptnsb_determinism_";
+  const std::string base = testing::fresh_directory("determinism").string() + "/";
   for (const char* run : {"a", "b"}) {
     const std::string command = std::string(PTNSB_BINARY) + " run --duration 1.5 --force --out " +
                                 base + run + " 2>/dev/null";
@@ -120,7 +120,7 @@ TEST(Program, SameSceneTwiceGivesIdenticalTrajectories) {
 // The refactors of the loop must not change a bit of the default scene's trajectory: the hash was
 // taken before the Stepper replaced the plug-in's deferred commit, and is checked in.
 TEST(Program, PaperCorrectedTrajectoryMatchesTheCheckedInHash) {
-  const std::string out = ::testing::TempDir() + "/ptnsb_hash";
+  const std::string out = testing::fresh_directory("hash").string();
   const std::string command =
       std::string(PTNSB_BINARY) + " run --no-video --no-figures --force --out " + out +
       " 2>/dev/null && cd " + out + " && sha256sum trajectory.csv > sha256.txt";

@@ -99,7 +99,8 @@ TEST(Crowds, ThePaperScenesAreBitIdenticalWithTheLayerOnWhereItNeverBinds) {
   for (const char* scene : {"paper", "paper-corrected"}) {
     std::string trajectories[2];
     for (int on = 0; on < 2; ++on) {
-      const std::string out = ::testing::TempDir() + "/ptnsb_layer_" + scene + std::to_string(on);
+      const std::string out =
+          testing::fresh_directory(std::string("layer_") + scene + std::to_string(on)).string();
       const std::string command = std::string(PTNSB_BINARY) + " run " + scene +
                                   " --no-video --no-figures --force --out " + out +
                                   (on ? " --set safety=true" : "") + " 2>/dev/null";
@@ -112,7 +113,7 @@ TEST(Crowds, ThePaperScenesAreBitIdenticalWithTheLayerOnWhereItNeverBinds) {
 }
 
 TEST(Crowds, FailOnContactExitsOneAndStillWritesEveryOutput) {
-  const std::string out = ::testing::TempDir() + "/ptnsb_fail_on_contact";
+  const std::string out = testing::fresh_directory("fail_on_contact").string();
   const std::string base =
       std::string(PTNSB_BINARY) + " run " + testing::scenes_dir() +
       "/crowd-antipodal.yaml --no-video --no-figures --force --fail-on-contact "

@@ -32,13 +32,8 @@ std::string read(const fs::path& path) {
   return text.str();
 }
 
-/// A fresh, empty directory for one test.
 fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("ptnsb_faults_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return testing::fresh_directory("faults_" + name);
 }
 
 /// The real binary as a child process, stdout and stderr to files in `dir`.

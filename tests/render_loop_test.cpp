@@ -46,7 +46,7 @@ nlohmann::json run_into(const Model& model, const fs::path& dir, bool render) {
 
 TEST(Rendering, DoesNotChangeTheSimulation) {
   const Model model = testing::scene("paper-corrected", {{"time.duration", "2"}});
-  const fs::path base = fs::path(::testing::TempDir()) / "ptnsb_render_passive";
+  const fs::path base = testing::fresh_directory("render_passive");
   const nlohmann::json plain = run_into(model, base / "plain", false);
   const nlohmann::json rendered = run_into(model, base / "rendered", true);
   EXPECT_EQ(plain.dump(), rendered.dump());

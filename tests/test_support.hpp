@@ -1,5 +1,7 @@
 #pragma once
 // Shared helpers for the tests: scenes as YAML text, runs through the library API.
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -26,6 +28,16 @@ inline RunMetrics run_metrics(const Model& model, RunEnd* end = nullptr) {
   const RunEnd e = run_simulation(model, monitors);
   if (end != nullptr) *end = e;
   return metrics.metrics();
+}
+
+/// A fresh, empty directory for one test: TMPDIR/ptnsb_<name>_<pid>, so that suites of several
+/// checkouts running at once never share one.
+inline std::filesystem::path fresh_directory(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("ptnsb_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 /// The whole content of a file ("" if it cannot be read).
