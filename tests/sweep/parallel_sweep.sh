@@ -4,20 +4,8 @@
 # running the command again runs the rest, and every run is done exactly once (DIR/runs.log
 # has one line per finished run).
 # Usage: parallel_sweep.sh PTNSB
-set -euo pipefail
-ptnsb="$1"
-command -v parallel >/dev/null || { echo "FAIL: GNU parallel is not installed (bash .ci/setup)" >&2; exit 1; }
-work="$(mktemp -d)"
-sweep_pid=""
-cleanup() {
-  if [ -n "$sweep_pid" ]; then kill "$sweep_pid" 2>/dev/null || true; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
+source "$(dirname "$0")/sweep_test_support.sh"
+command -v parallel >/dev/null || fail "GNU parallel is not installed (bash .ci/setup)"
 
 cat >"$work/s.yaml" <<'EOF'
 name: par

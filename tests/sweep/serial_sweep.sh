@@ -4,19 +4,7 @@
 # a sweep (children stopped, nothing half-written counted, exit 130) and the resume after it
 # (every run done exactly once), and `ptnsb collect`.
 # Usage: serial_sweep.sh PTNSB
-set -euo pipefail
-ptnsb="$1"
-work="$(mktemp -d)"
-sweep_pid=""
-cleanup() {
-  if [ -n "$sweep_pid" ]; then kill "$sweep_pid" 2>/dev/null || true; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
+source "$(dirname "$0")/sweep_test_support.sh"
 
 # Without the safety layer the antipodal swap collides: with --fail-on-contact those runs exit 1,
 # and are recorded failed with ptnsb run's reason.
