@@ -134,6 +134,84 @@ TEST(Plugin, LeavesTheUsersBodyDataAloneAndContactsAreStillAttributed) {
   }
 }
 
+// A pillar between a follower and its target, given to the plug-in: created in the user's world
+// as a static body, avoided by (6) and the safety layer, and its contacts attributed through
+// obstacle_fixtures(). With avoidance and the layer off the follower runs into it.
+struct PillarRun {
+  int obstacle_contacts = 0;
+  double min_clearance = 1e300;  // follower surface to pillar surface
+  double final_error = 0;
+  int world_bodies = 0;
+};
+PillarRun pillar_run(bool avoid, bool create_bodies = true) {
+  b2World world(b2Vec2(0, 0));
+  b2Body* a = circle_body(world, -2, 0.05f);
+  FormationDef def;
+  def.bodies = {a};
+  def.offsets = {{0, 0}};
+  def.edges = {{kLeader, 0}};
+  def.obstacles = {Obstacle::circle({0, 0}, 0.3)};
+  def.create_obstacle_bodies = create_bodies;
+  def.params.avoidance = avoid;
+  def.params.safety = avoid;
+  def.params.max_speed = 2;
+  def.dt = 1e-3;
+  def.leader_start = {2, 0};
+  FormationPlugin plugin(def);
+  ContactListener listener(def.bodies, plugin.obstacle_fixtures());
+  world.SetContactListener(&listener);
+  PillarRun r;
+  for (int k = 0; k < 8000; ++k) {
+    plugin.before_step(Vec2(2, 0));
+    world.Step(static_cast<float>(def.dt), 8, 3);
+    plugin.after_step();
+    const b2Vec2 p = a->GetPosition();
+    r.min_clearance = std::min(r.min_clearance, std::hypot(p.x, p.y) - 0.3 - 0.1);
+  }
+  for (const ContactEvent& e : listener.events()) r.obstacle_contacts += e.with_obstacle();
+  const b2Vec2 p = a->GetPosition();
+  r.final_error = std::hypot(p.x - 2, p.y);
+  r.world_bodies = world.GetBodyCount();
+  return r;
+}
+
+TEST(Plugin, AvoidsItsObstaclesAndCreatesThemInTheWorld) {
+  const PillarRun avoided = pillar_run(true);
+  EXPECT_EQ(avoided.obstacle_contacts, 0);
+  EXPECT_GT(avoided.min_clearance, 0);
+  EXPECT_LT(avoided.final_error, 0.05);  // round the pillar to the target
+  EXPECT_EQ(avoided.world_bodies, 2);    // the follower and the obstacles' static body
+  const PillarRun hit = pillar_run(false);
+  EXPECT_GT(hit.obstacle_contacts, 0);
+  EXPECT_LT(hit.min_clearance, 1e-2);
+  EXPECT_EQ(pillar_run(true, false).world_bodies, 1);  // the world's owner has its own
+}
+
+TEST(Plugin, ChecksItsObstaclesLikeAScene) {
+  b2World world(b2Vec2(0, 0));
+  auto error_of = [&](std::vector<Obstacle> obstacles) -> std::string {
+    FormationDef def;
+    def.bodies = {circle_body(world, 0, 0)};
+    def.offsets = {{0, 0}};
+    def.edges = {{kLeader, 0}};
+    def.obstacles = std::move(obstacles);
+    try {
+      FormationPlugin plugin(def);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  // A body inside an obstacle: both named.
+  const std::string inside =
+      error_of({Obstacle::circle({3, 0}, 0.5), Obstacle::circle({0.2, 0}, 0.5)});
+  EXPECT_NE(inside.find("FormationDef.bodies[0].start"), std::string::npos) << inside;
+  EXPECT_NE(inside.find("starts inside obstacles[1]"), std::string::npos) << inside;
+  // A degenerate obstacle: the field named.
+  const std::string degenerate = error_of({Obstacle::circle({3, 0}, 0)});
+  EXPECT_EQ(degenerate.rfind("FormationDef.obstacles[0]", 0), 0u) << degenerate;
+}
+
 TEST(Controller, ANonFinitePositionLeavesTheOtherCommandsFinite) {
   b2World world(b2Vec2(0, 0));
   FormationDef def;

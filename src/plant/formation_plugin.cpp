@@ -26,7 +26,8 @@ std::string field_of(const std::string& path) {
                               {"followers[", "bodies["},
                               {"graph.edges[", "edges["},
                               {"time.dt", "dt"},
-                              {"leader.start", "leader_start"}}) {
+                              {"leader.start", "leader_start"},
+                              {"obstacles[", "obstacles["}}) {
     if (path.starts_with(scene)) {
       return "FormationDef." + std::string(field) + path.substr(std::strlen(scene));
     }
@@ -52,6 +53,7 @@ Model model_from_def(const FormationDef& def) {
   m.duration = 0;  // the world's owner decides how long to step
   m.leader_start = def.leader_start;
   m.edges = def.edges;
+  m.obstacles = def.obstacles;
   for (std::size_t i = 0; i < n; ++i) {
     if (def.bodies[i] == nullptr) {
       throw std::invalid_argument("FormationDef.bodies[" + std::to_string(i) + "] is null");
@@ -77,6 +79,9 @@ Model model_from_def(const FormationDef& def) {
 FormationPlugin::FormationPlugin(const FormationDef& def)
     : model_(model_from_def(def)), plant_(*def.bodies.front()->GetWorld(), def.bodies) {
   if (def.threads < 0) throw std::invalid_argument("FormationDef.threads: expected >= 0");
+  if (def.create_obstacle_bodies) {
+    obstacle_fixtures_ = create_obstacle_fixtures(plant_.world(), model_);
+  }
   stepper_ = std::make_unique<Stepper>(model_, plant_, def.threads);
 }
 

@@ -23,6 +23,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ptnsb/model/model.hpp"
@@ -41,6 +42,13 @@ struct FormationDef {
   Parameters params;                    ///< gains of (3)-(8)
   double dt = 1e-3;                     ///< the step the world will be stepped with
   Vec2 leader_start{0, 0};
+  /// Static convex obstacles (circles, segments, convex polygons: docs/obstacles.md), avoided by
+  /// (6) and, with params.safety, the safety layer, as in a scene; checked like a scene's
+  /// (`FormationDef.obstacles[k]`), a body starting inside one included.
+  std::vector<Obstacle> obstacles;
+  /// Also create them in the world, as one static body with a fixture per obstacle
+  /// (obstacle_fixtures()). Off when the world already has its own bodies for them.
+  bool create_obstacle_bodies = true;
   /// Threads for the controller's loop over followers (1: the calling thread only; 0: the hardware
   /// concurrency), capped by ThreadPool::useful_threads (hardware threads, followers / 512). The
   /// commands are bit-identical for any value; Box2D stays single-threaded.
@@ -71,6 +79,12 @@ class FormationPlugin {
   void after_step();
 
   const Model& model() const { return model_; }
+  /// The fixtures created for `obstacles` (create_obstacle_bodies), each with the index k of
+  /// FormationDef::obstacles[k]: hand them to a ContactListener to count follower-obstacle
+  /// contacts in the world's own listener. Empty when none were created.
+  const std::vector<std::pair<b2Fixture*, int>>& obstacle_fixtures() const {
+    return obstacle_fixtures_;
+  }
   /// The state the next before_step() computes from (positions, estimates, latches, time).
   const State& state() const { return stepper_->state(); }
   std::span<const FollowerCommand> commands() const { return stepper_->commands(); }
@@ -82,6 +96,7 @@ class FormationPlugin {
  private:
   Model model_;
   Box2DPlant plant_;
+  std::vector<std::pair<b2Fixture*, int>> obstacle_fixtures_;
   std::unique_ptr<Stepper> stepper_;
   bool stepping_ = false;
 };
