@@ -4,20 +4,8 @@
 # running the command again runs the rest, and every run is done exactly once (DIR/runs.log
 # has one line per finished run).
 # Usage: parallel_sweep.sh PTNSB
-set -euo pipefail
-ptnsb="$1"
-command -v parallel >/dev/null || { echo "FAIL: GNU parallel is not installed (bash .ci/setup)" >&2; exit 1; }
-work="$(mktemp -d)"
-sweep_pid=""
-cleanup() {
-  if [ -n "$sweep_pid" ]; then kill "$sweep_pid" 2>/dev/null || true; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
+source "$(dirname "$0")/sweep_test_support.sh"
+command -v parallel >/dev/null || fail "GNU parallel is not installed (bash .ci/setup)"
 
 cat >"$work/s.yaml" <<'EOF'
 name: par
@@ -55,7 +43,8 @@ stop_midway() {  # signal expected_exit after
   [ "$status" -eq "$expected" ] || fail "SIG$signal: sweep exit $status (expected $expected): $(cat "$work/stop-$signal.txt")"
   [ "$(lines completed)" -lt 16 ] || fail "SIG$signal came too late"
   if pgrep -f -- "sweep-task $work/out" >/dev/null; then fail "SIG$signal: a sweep task survived"; fi
-  if pgrep -f -- "--out $work/out/runs" >/dev/null; then fail "SIG$signal: a run survived"; fi
+  # exec'd runs have --out $work/out/runs/... on their command line, forked ones the task's
+  if pgrep -f -- "$work/out" >/dev/null; then fail "SIG$signal: a run survived"; fi
   [ -z "$(ls -A "$work/out/runs/.partial")" ] || fail "SIG$signal: partial runs left"
 }
 stop_midway INT 130 3   # Ctrl-C
