@@ -202,6 +202,7 @@ void commit_commands(std::span<const FollowerCommand> commands, State& state) {
     if (commands[i].conflict) state.conflict_latch[i] = 1;
     state.progress_reference[i] = commands[i].next_progress_reference;
     state.progress_position[i] = commands[i].next_progress_position;
+    state.progress_estimate[i] = commands[i].next_progress_estimate;
     state.progress_since[i] = commands[i].next_progress_since;
     state.resolving_until[i] = commands[i].next_resolving_until;
   }

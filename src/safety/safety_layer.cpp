@@ -203,6 +203,7 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   const double t = state.time;
   command.next_progress_reference = state.progress_reference[i];
   command.next_progress_position = state.progress_position[i];
+  command.next_progress_estimate = state.progress_estimate[i];
   command.next_progress_since = state.progress_since[i];
   command.next_resolving_until = state.resolving_until[i];
   if (resolving) {
@@ -226,19 +227,32 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   const bool held = (constrained || command.conflict) &&
                     !(model.has_obstacles() && target_near_obstacle(model, state, i, p.R));
   const double elapsed = t - state.progress_since[i];
+  const Vec2& estimate = state.estimate[i];
   if (!away || std::isinf(state.progress_reference[i])) {  // formed, or no reference yet
     command.next_progress_reference = error;
     command.next_progress_position = p_i;
+    command.next_progress_estimate = estimate;
     command.next_progress_since = t;
   } else if (held && elapsed >= p.deadlock_window) {
     const double least = p.deadlock_speed * elapsed;
-    if (state.progress_reference[i] - error < least &&
-        (p_i - state.progress_position[i]).norm() < least) {
+    // The motion test: in the plane, and from the prescribed time t0 + 3T on also in the leader's
+    // frame (as the follower estimates it), whichever moved less. A follower held in a moving swarm
+    // (two that stand in each other's way, a lane blocked by one that lags) keeps pace with the
+    // leader but not with its slot: in the plane it is busy, and it would be spared for ever.
+    // Before t0 + 3T the prescribed-time transient keeps such followers busy on purpose (swarm-1k).
+    double moved = (p_i - state.progress_position[i]).norm();
+    if (t >= p.prescribed_time(3) - 1e-9 * model.dt) {  // sample times carry round-off
+      moved = std::min(
+          moved,
+          ((p_i - estimate) - (state.progress_position[i] - state.progress_estimate[i])).norm());
+    }
+    if (state.progress_reference[i] - error < least && moved < least) {
       command.deadlock_event = true;
       command.next_resolving_until = t + p.deadlock_window;
     }
     command.next_progress_reference = error;
     command.next_progress_position = p_i;
+    command.next_progress_estimate = estimate;
     command.next_progress_since = command.deadlock_event ? t + p.deadlock_window : t;
   }
 }

@@ -32,6 +32,7 @@ struct FollowerCommand {
   bool deadlock_event = false;     ///< a deadlock was detected at this step
   double next_progress_reference = kInfinity;  ///< State::progress_reference after this step
   Vec2 next_progress_position{0, 0};           ///< State::progress_position after this step
+  Vec2 next_progress_estimate{0, 0};           ///< State::progress_estimate after this step
   double next_progress_since = 0;              ///< State::progress_since after this step
   double next_resolving_until = -std::numeric_limits<double>::infinity();  ///< likewise
 };
