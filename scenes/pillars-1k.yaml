@@ -4,13 +4,20 @@
 # 16 m x 20 m box ahead of it, at least 0.6 m apart (surface to surface). Every target crosses
 # the field, so followers are held at pillars and go round them; the formation re-forms beyond.
 # The safety layer and a 3 m/s limit are on; gamma = 1.5 bounds u_L, k_w = 0.2 bounds w_i.
+# R = 0.25: (6)'s zone beyond a pillar's surface leaves every gap of at least 0.6 m open, and a
+# follower fits between two neighbours in formation (0.6 apart) without entering their zones.
+# With the paper's R = 0.5 the swarm does not re-form (docs/obstacles.md: a known limit). The
+# convergence tolerance stays 0.05 m, the paper's R / 10. The targets have left the field by
+# t = 25 s; the swarm re-forms at about 79 s (measured), so the run lasts 90 s.
 name: pillars-1k
-time: {t0: 0, dt: 5.0e-3, duration: 30}
+time: {t0: 0, dt: 5.0e-3, duration: 90}
 parameters:
   alpha: 300
   gamma: 1.5
   k_w: 0.2
   c_if: 1
+  R: 0.25
+  convergence_tolerance: 0.05
   safety: true
   max_speed: 3
 leader:
