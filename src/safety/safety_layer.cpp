@@ -223,14 +223,18 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   const bool away = error > p.convergence_tolerance_or_default();
   // A target inside an obstacle, or within R of one, cannot be reached: (6) holds that follower
   // off it, and it is held, not deadlocked (the check reports such targets, docs/obstacles.md).
-  const bool held = (constrained || command.conflict) &&
-                    !(model.has_obstacles() && target_near_obstacle(model, state, i, p.R));
+  // Asked only once a window has passed: the obstacle query is most of the cost of a held
+  // follower's step among obstacles, and the answer matters only then.
+  const auto held = [&] {
+    return (constrained || command.conflict) &&
+           !(model.has_obstacles() && target_near_obstacle(model, state, i, p.R));
+  };
   const double elapsed = t - state.progress_since[i];
   if (!away || std::isinf(state.progress_reference[i])) {  // formed, or no reference yet
     command.next_progress_reference = error;
     command.next_progress_position = p_i;
     command.next_progress_since = t;
-  } else if (held && elapsed >= p.deadlock_window) {
+  } else if (elapsed >= p.deadlock_window && held()) {
     const double least = p.deadlock_speed * elapsed;
     if (state.progress_reference[i] - error < least &&
         (p_i - state.progress_position[i]).norm() < least) {
