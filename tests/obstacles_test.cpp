@@ -101,6 +101,19 @@ TEST(ObstacleGeometry, TheIndexFindsWhatAScanFinds) {
     std::sort(found.begin(), found.end());
     EXPECT_EQ(found, scanned);
     EXPECT_EQ(std::set<int>(found.begin(), found.end()).size(), found.size());
+    // The surface points it reports (from its own copies of the circles) are surface_point()'s,
+    // bitwise, in the same order as for_each_near's.
+    std::vector<int> order, surface_order;
+    index.for_each_near(p, radius, [&](int k) { order.push_back(k); });
+    index.for_each_surface_near(obstacles, p, radius,
+                                [&](int k, ObstacleShape shape, const SurfacePoint& sp) {
+                                  surface_order.push_back(k);
+                                  const SurfacePoint expected = surface_point(obstacles[k], p);
+                                  EXPECT_EQ(shape, obstacles[k].shape);
+                                  EXPECT_EQ(sp.distance, expected.distance);
+                                  EXPECT_EQ(sp.normal, expected.normal);
+                                });
+    EXPECT_EQ(surface_order, order);
   }
 }
 

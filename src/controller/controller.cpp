@@ -73,19 +73,18 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
     double best_gap = kInfinity;
     SurfacePoint best_surface;
     double best_contact = r_i;
-    model.obstacle_index.for_each_near(p_i, p.R, [&](int k) {
-      const Obstacle& o = model.obstacles[k];
-      const SurfacePoint sp = surface_point(o, p_i);
-      if (!(sp.distance <= p.R)) return;
-      const double contact = obstacle_contact_distance(o, r_i);
-      const double gap = sp.distance - contact;
-      if (gap < best_gap || (gap == best_gap && k < cmd.nearest_obstacle)) {
-        best_gap = gap;
-        best_surface = sp;
-        best_contact = contact;
-        cmd.nearest_obstacle = k;
-      }
-    });
+    model.obstacle_index.for_each_surface_near(
+        model.obstacles, p_i, p.R, [&](int k, ObstacleShape shape, const SurfacePoint& sp) {
+          if (!(sp.distance <= p.R)) return;
+          const double contact = obstacle_contact_distance(shape, r_i);
+          const double gap = sp.distance - contact;
+          if (gap < best_gap || (gap == best_gap && k < cmd.nearest_obstacle)) {
+            best_gap = gap;
+            best_surface = sp;
+            best_contact = contact;
+            cmd.nearest_obstacle = k;
+          }
+        });
     if (cmd.nearest_obstacle >= 0) {
       cmd.obstacle_distance = best_surface.distance;
       cmd.obstacle_contact = best_surface.distance <= best_contact;
@@ -138,17 +137,17 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
     if (cmd.nearest_obstacle >= 0) {
       // Every obstacle within R, in the index's (fixed) order.
       const Vec2& p_i = state.position[i];
-      model.obstacle_index.for_each_near(p_i, p.R, [&](int k) {
-        const Obstacle& o = model.obstacles[k];
-        const SurfacePoint sp = surface_point(o, p_i);
-        if (!(sp.distance <= p.R)) return;
-        const double contact_distance = obstacle_contact_distance(o, model.followers[i].radius);
-        const AvoidanceVelocity v =
-            avoidance_velocity(p, sp.distance, sp.normal, contact_distance, gains.avoidance, dt);
-        if (!v.conflict) return;
-        stacked += v.velocity;
-        if (count < normals.size()) normals[count++] = sp.normal;
-      });
+      model.obstacle_index.for_each_surface_near(
+          model.obstacles, p_i, p.R, [&](int, ObstacleShape shape, const SurfacePoint& sp) {
+            if (!(sp.distance <= p.R)) return;
+            const double contact_distance =
+                obstacle_contact_distance(shape, model.followers[i].radius);
+            const AvoidanceVelocity v = avoidance_velocity(p, sp.distance, sp.normal,
+                                                           contact_distance, gains.avoidance, dt);
+            if (!v.conflict) return;
+            stacked += v.velocity;
+            if (count < normals.size()) normals[count++] = sp.normal;
+          });
     }
     cmd.contact = cmd.contact || contact;
     cmd.avoidance = stacked;

@@ -69,13 +69,8 @@ Obstacle Obstacle::polygon(std::vector<Vec2> points) {
 SurfacePoint surface_point(const Obstacle& o, const Vec2& p) {
   SurfacePoint out;
   switch (o.shape) {
-    case ObstacleShape::circle: {
-      const Vec2 d = p - o.center;
-      const double r = std::hypot(d.x(), d.y());
-      out.distance = r - o.radius;
-      if (r > 0) out.normal = d / r;
-      return out;
-    }
+    case ObstacleShape::circle:
+      return circle_surface_point(o.center, o.radius, p);
     case ObstacleShape::segment: {
       const Vec2& a = o.points[0];
       const Vec2& b = o.points[1];
@@ -207,11 +202,13 @@ std::string polygon_problem(std::span<const Vec2> points, bool* reversed) {
 }
 
 ObstacleIndex::ObstacleIndex(std::span<const Obstacle> obstacles, double cell) {
-  boxes_.reserve(obstacles.size());
-  for (const Obstacle& o : obstacles) boxes_.push_back(bounding_box(o));
-  if (boxes_.empty()) return;
-  Vec2 lo = boxes_[0].min, hi = boxes_[0].max;
-  for (const Box& b : boxes_) {
+  size_ = obstacles.size();
+  if (size_ == 0) return;
+  std::vector<Box> boxes;
+  boxes.reserve(size_);
+  for (const Obstacle& o : obstacles) boxes.push_back(bounding_box(o));
+  Vec2 lo = boxes[0].min, hi = boxes[0].max;
+  for (const Box& b : boxes) {
     lo = lo.cwiseMin(b.min);
     hi = hi.cwiseMax(b.max);
   }
@@ -230,12 +227,21 @@ ObstacleIndex::ObstacleIndex(std::span<const Obstacle> obstacles, double cell) {
       }
     }
   };
-  for (const Box& b : boxes_) each_cell(b, [&](std::int64_t c) { ++count[c + 1]; });
+  for (const Box& b : boxes) each_cell(b, [&](std::int64_t c) { ++count[c + 1]; });
   for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
   cell_start_ = count;
   entries_.resize(static_cast<std::size_t>(count.back()));
-  for (int k = 0; k < static_cast<int>(boxes_.size()); ++k) {
-    each_cell(boxes_[k], [&](std::int64_t c) { entries_[count[c]++] = k; });
+  for (int k = 0; k < static_cast<int>(boxes.size()); ++k) {
+    const Box& b = boxes[k];
+    const Obstacle& o = obstacles[k];
+    const Entry e{b,
+                  o.center,
+                  o.radius,
+                  k,
+                  static_cast<std::int32_t>(clamp_x(b.min.x())),
+                  static_cast<std::int32_t>(clamp_y(b.min.y())),
+                  o.shape};
+    each_cell(b, [&](std::int64_t c) { entries_[count[c]++] = e; });
   }
 }
 

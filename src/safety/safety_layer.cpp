@@ -59,10 +59,11 @@ bool target_near_obstacle(const Model& model, const State& state, int i, double 
   const Vec2 target = state.estimate[i] + model.followers[i].offset;
   const double r_i = model.followers[i].radius;
   bool near = false;
-  model.obstacle_index.for_each_near(target, r_i + kPolygonSkin + reach, [&](int k) {
-    const Obstacle& o = model.obstacles[k];
-    near = near || surface_point(o, target).distance <= obstacle_contact_distance(o, r_i) + reach;
-  });
+  model.obstacle_index.for_each_surface_near(
+      model.obstacles, target, r_i + kPolygonSkin + reach,
+      [&](int, ObstacleShape shape, const SurfacePoint& sp) {
+        near = near || sp.distance <= obstacle_contact_distance(shape, r_i) + reach;
+      });
   return near;
 }
 
@@ -121,15 +122,15 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   if (resolving && model.has_obstacles()) {
     double best = kInfinity;
     int nearest = -1;
-    model.obstacle_index.for_each_near(p_i, 2 * p.R, [&](int k) {
-      const SurfacePoint sp = surface_point(model.obstacles[k], p_i);
-      const double gap = sp.distance - obstacle_contact_distance(model.obstacles[k], r_i);
-      if (sp.distance <= 2 * p.R && (gap < best || (gap == best && k < nearest))) {
-        best = gap;
-        nearest = k;
-        wall = sp;
-      }
-    });
+    model.obstacle_index.for_each_surface_near(
+        model.obstacles, p_i, 2 * p.R, [&](int k, ObstacleShape shape, const SurfacePoint& sp) {
+          const double gap = sp.distance - obstacle_contact_distance(shape, r_i);
+          if (sp.distance <= 2 * p.R && (gap < best || (gap == best && k < nearest))) {
+            best = gap;
+            nearest = k;
+            wall = sp;
+          }
+        });
     if (nearest >= 0) obstacle = &model.obstacles[nearest];
   }
   const bool at_obstacle = obstacle != nullptr;
@@ -170,13 +171,12 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   if (model.has_obstacles()) {
     const double reach_o =
         r_i + kPolygonSkin + p.safety_margin + model.dt * (speed_bound + p.k_w) / p.safety_gain;
-    model.obstacle_index.for_each_near(p_i, reach_o, [&](int k) {
-      const Obstacle& o = model.obstacles[k];
-      const SurfacePoint sp = surface_point(o, p_i);
-      if (!(sp.distance <= reach_o)) return;
-      add(obstacle_constraint(sp.distance, sp.normal, obstacle_contact_distance(o, r_i),
-                              p.safety_margin, model.dt, p.k_w, p.safety_gain));
-    });
+    model.obstacle_index.for_each_surface_near(
+        model.obstacles, p_i, reach_o, [&](int, ObstacleShape shape, const SurfacePoint& sp) {
+          if (!(sp.distance <= reach_o)) return;
+          add(obstacle_constraint(sp.distance, sp.normal, obstacle_contact_distance(shape, r_i),
+                                  p.safety_margin, model.dt, p.k_w, p.safety_gain));
+        });
   }
   const std::span<const HalfPlane> constraints =
       count <= on_stack.size() ? std::span<const HalfPlane>(on_stack.data(), count)

@@ -46,6 +46,17 @@ struct SurfacePoint {
 /// segment the normal is the segment's left normal (the segment's own tie-break).
 SurfacePoint surface_point(const Obstacle& obstacle, const Vec2& p);
 
+/// surface_point() of the circle of `center` and `radius`: the one computation both it and the
+/// index's copies of the circles use, so that the two agree bitwise.
+inline SurfacePoint circle_surface_point(const Vec2& center, double radius, const Vec2& p) {
+  SurfacePoint out;
+  const Vec2 d = p - center;
+  const double r = std::hypot(d.x(), d.y());
+  out.distance = r - radius;
+  if (r > 0) out.normal = d / r;
+  return out;
+}
+
 /// The axis-aligned bounding box of an obstacle.
 struct Box {
   Vec2 min{0, 0}, max{0, 0};
@@ -69,15 +80,38 @@ class ObstacleIndex {
   /// size is a good choice). At most ~1M cells: the cell grows to keep within that.
   ObstacleIndex(std::span<const Obstacle> obstacles, double cell);
 
-  std::size_t size() const { return boxes_.size(); }
-  bool empty() const { return boxes_.empty(); }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
 
   /// Calls fn(k) once for each obstacle k whose bounding box comes within `radius` of p (a
   /// superset of the obstacles within `radius`: the caller measures the distance).
   template <class Fn>
   void for_each_near(const Vec2& p, double radius, Fn&& fn) const;
 
+  /// As for_each_near, calling fn(k, shape, surface_point(obstacles[k], p)), where `obstacles` are
+  /// the ones the index was built from. A circle's surface point comes from the index's own copy
+  /// of it (bitwise the same), so a query among pillars reads only the index's cells, not the
+  /// obstacles scattered through `obstacles` in whatever order they were given.
+  template <class Fn>
+  void for_each_surface_near(std::span<const Obstacle> obstacles, const Vec2& p, double radius,
+                             Fn&& fn) const;
+
  private:
+  // One listing of an obstacle in a cell, with a copy of its box (and a circle's centre and
+  // radius): a query reads the cell's entries one after the other instead of fetching each
+  // obstacle from wherever its index puts it (a cache miss per candidate among thousands).
+  struct Entry {
+    Box box;
+    Vec2 center;  // a circle's; unused otherwise
+    double radius;
+    int obstacle;
+    // The cell holding the box's low corner, clamped to the grid (clamp_x(box.min.x()), ...).
+    std::int32_t first_x, first_y;
+    ObstacleShape shape;
+  };
+  // Calls fn(entry) for each entry of for_each_near.
+  template <class Fn>
+  void for_each_entry_near(const Vec2& p, double radius, Fn&& fn) const;
   // The cell column (row) of x (y), clamped to the grid; inline: queries call it per candidate.
   std::int64_t clamp_x(double x) const {
     const double c = std::floor((x - min_x_) / cell_);
@@ -89,14 +123,29 @@ class ObstacleIndex {
   }
   double cell_ = 1, min_x_ = 0, min_y_ = 0;
   std::int64_t nx_ = 0, ny_ = 0;
+  std::size_t size_ = 0;
   std::vector<std::int64_t> cell_start_;  // nx * ny + 1
-  std::vector<int> entries_;              // obstacle indices by cell
-  std::vector<Box> boxes_;
+  std::vector<Entry> entries_;            // by cell, in obstacle order within a cell
 };
 
 template <class Fn>
 void ObstacleIndex::for_each_near(const Vec2& p, double radius, Fn&& fn) const {
-  if (boxes_.empty()) return;
+  for_each_entry_near(p, radius, [&](const Entry& e) { fn(e.obstacle); });
+}
+
+template <class Fn>
+void ObstacleIndex::for_each_surface_near(std::span<const Obstacle> obstacles, const Vec2& p,
+                                          double radius, Fn&& fn) const {
+  for_each_entry_near(p, radius, [&](const Entry& e) {
+    fn(e.obstacle, e.shape,
+       e.shape == ObstacleShape::circle ? circle_surface_point(e.center, e.radius, p)
+                                        : surface_point(obstacles[e.obstacle], p));
+  });
+}
+
+template <class Fn>
+void ObstacleIndex::for_each_entry_near(const Vec2& p, double radius, Fn&& fn) const {
+  if (size_ == 0) return;
   const double qx0 = p.x() - radius, qy0 = p.y() - radius;
   const double qx1 = p.x() + radius, qy1 = p.y() + radius;
   if (!(qx1 >= min_x_ && qy1 >= min_y_ && qx0 <= min_x_ + cell_ * static_cast<double>(nx_) &&
@@ -109,14 +158,17 @@ void ObstacleIndex::for_each_near(const Vec2& p, double radius, Fn&& fn) const {
     for (std::int64_t cx = x0; cx <= x1; ++cx) {
       const std::int64_t cell = cy * nx_ + cx;
       for (std::int64_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
-        const int k = entries_[s];
-        const Box& b = boxes_[k];
+        const Entry& e = entries_[s];
+        const Box& b = e.box;
         if (b.max.x() < qx0 || b.min.x() > qx1 || b.max.y() < qy0 || b.min.y() > qy1) continue;
         // Report k only from the cell holding the low corner of box ∩ query: once per query.
-        if (clamp_x(std::max(b.min.x(), qx0)) != cx || clamp_y(std::max(b.min.y(), qy0)) != cy) {
+        // That cell is (clamp_x(max(b.min.x(), qx0)), clamp_y(...)), and since clamp_x and
+        // clamp_y do not decrease, it is (max(first_x, x0), max(first_y, y0)), without dividing.
+        if (std::max<std::int64_t>(e.first_x, x0) != cx ||
+            std::max<std::int64_t>(e.first_y, y0) != cy) {
           continue;
         }
-        fn(k);
+        fn(e);
       }
     }
   }

@@ -24,8 +24,11 @@ struct Follower {
 
 /// The surface distance at which a follower of radius r touches `obstacle` in the plant: r, plus
 /// Box2D's skin for segments and polygons (kPolygonSkin).
+inline double obstacle_contact_distance(ObstacleShape shape, double r) {
+  return r + (shape == ObstacleShape::circle ? 0.0 : kPolygonSkin);
+}
 inline double obstacle_contact_distance(const Obstacle& obstacle, double r) {
-  return r + (obstacle.shape == ObstacleShape::circle ? 0.0 : kPolygonSkin);
+  return obstacle_contact_distance(obstacle.shape, r);
 }
 
 /// Everything that does not change during a run. Controllers, plants and recorders take it by
