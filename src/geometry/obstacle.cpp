@@ -240,8 +240,12 @@ ObstacleIndex::ObstacleIndex(std::span<const Obstacle> obstacles, double cell) {
                   k,
                   static_cast<std::int32_t>(clamp_x(b.min.x())),
                   static_cast<std::int32_t>(clamp_y(b.min.y())),
+                  0,
                   o.shape};
-    each_cell(b, [&](std::int64_t c) { entries_[count[c]++] = e; });
+    each_cell(b, [&](std::int64_t c) {
+      entries_[count[c]] = e;
+      entries_[count[c]++].cell_x = static_cast<std::int32_t>(c % nx_);
+    });
   }
 }
 

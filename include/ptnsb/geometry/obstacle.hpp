@@ -107,6 +107,7 @@ class ObstacleIndex {
     int obstacle;
     // The cell holding the box's low corner, clamped to the grid (clamp_x(box.min.x()), ...).
     std::int32_t first_x, first_y;
+    std::int32_t cell_x;  // the column of the cell this entry lists the obstacle in
     ObstacleShape shape;
   };
   // Calls fn(entry) for each entry of for_each_near.
@@ -155,21 +156,21 @@ void ObstacleIndex::for_each_entry_near(const Vec2& p, double radius, Fn&& fn) c
   const std::int64_t x0 = clamp_x(qx0), x1 = clamp_x(qx1);
   const std::int64_t y0 = clamp_y(qy0), y1 = clamp_y(qy1);
   for (std::int64_t cy = y0; cy <= y1; ++cy) {
-    for (std::int64_t cx = x0; cx <= x1; ++cx) {
-      const std::int64_t cell = cy * nx_ + cx;
-      for (std::int64_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
-        const Entry& e = entries_[s];
-        const Box& b = e.box;
-        if (b.max.x() < qx0 || b.min.x() > qx1 || b.max.y() < qy0 || b.min.y() > qy1) continue;
-        // Report k only from the cell holding the low corner of box ∩ query: once per query.
-        // That cell is (clamp_x(max(b.min.x(), qx0)), clamp_y(...)), and since clamp_x and
-        // clamp_y do not decrease, it is (max(first_x, x0), max(first_y, y0)), without dividing.
-        if (std::max<std::int64_t>(e.first_x, x0) != cx ||
-            std::max<std::int64_t>(e.first_y, y0) != cy) {
-          continue;
-        }
-        fn(e);
+    // Cells x0..x1 of a row are consecutive, so are their entries: one run per row, in the
+    // order cell by cell (no loop over the cells, most of them empty among sparse pillars).
+    const std::int64_t row = cy * nx_;
+    for (std::int64_t s = cell_start_[row + x0]; s < cell_start_[row + x1 + 1]; ++s) {
+      const Entry& e = entries_[s];
+      const Box& b = e.box;
+      if (b.max.x() < qx0 || b.min.x() > qx1 || b.max.y() < qy0 || b.min.y() > qy1) continue;
+      // Report k only from the cell holding the low corner of box ∩ query: once per query.
+      // That cell is (clamp_x(max(b.min.x(), qx0)), clamp_y(...)), and since clamp_x and
+      // clamp_y do not decrease, it is (max(first_x, x0), max(first_y, y0)), without dividing.
+      if (std::max<std::int64_t>(e.first_x, x0) != e.cell_x ||
+          std::max<std::int64_t>(e.first_y, y0) != cy) {
+        continue;
       }
+      fn(e);
     }
   }
 }
