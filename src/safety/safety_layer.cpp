@@ -168,9 +168,13 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   });
   // One half-plane per obstacle that could be reached in one step: d < D + dt (S + k_w) / kappa
   // (beyond it every |u| <= S meets the constraint). The follower takes the whole allowance.
-  if (model.has_obstacles()) {
-    const double reach_o =
-        r_i + kPolygonSkin + p.safety_margin + model.dt * (speed_bound + p.k_w) / p.safety_gain;
+  const double reach_o =
+      r_i + kPolygonSkin + p.safety_margin + model.dt * (speed_bound + p.k_w) / p.safety_gain;
+  // The nominal command's (6) looked for obstacles within R of the same snapshot position with the
+  // same surface_point(): if it found none (nearest_obstacle < 0), none is within reach_o <= R
+  // either, and the query would add nothing.
+  const bool none_near = command.nearest_obstacle < 0 && reach_o <= p.R;
+  if (model.has_obstacles() && !none_near) {
     model.obstacle_index.for_each_surface_near(
         model.obstacles, p_i, reach_o, [&](int, ObstacleShape shape, const SurfacePoint& sp) {
           if (!(sp.distance <= reach_o)) return;

@@ -27,7 +27,8 @@ double safety_reach(const Model& model, double speed_bound);
 /// turn while it resolves, the safety constraints (when on) against every neighbour within
 /// `reach` in `grid` (built on state.position), the speed limit; and the deadlock bookkeeping
 /// (FollowerCommand::next_progress_reference, next_progress_since, next_resolving_until,
-/// deadlock_event).
+/// deadlock_event). `command` is compute_commands()'s for `state`: its nearest_obstacle < 0 (no
+/// obstacle within R) spares the obstacle query.
 void apply_safety_stage(const Model& model, const State& state, const NeighbourGrid& grid,
                         double speed_bound, double reach, int i, FollowerCommand& command);
 
