@@ -59,10 +59,11 @@ bool target_near_obstacle(const Model& model, const State& state, int i, double 
   const Vec2 target = state.estimate[i] + model.followers[i].offset;
   const double r_i = model.followers[i].radius;
   bool near = false;
-  model.obstacle_index.for_each_near(target, r_i + kPolygonSkin + reach, [&](int k) {
-    const Obstacle& o = model.obstacles[k];
-    near = near || surface_point(o, target).distance <= obstacle_contact_distance(o, r_i) + reach;
-  });
+  model.obstacle_index.for_each_surface_near(
+      model.obstacles, target, r_i + kPolygonSkin + reach,
+      [&](int, ObstacleShape shape, const SurfacePoint& sp) {
+        near = near || sp.distance <= obstacle_contact_distance(shape, r_i) + reach;
+      });
   return near;
 }
 
@@ -121,15 +122,15 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   if (resolving && model.has_obstacles()) {
     double best = kInfinity;
     int nearest = -1;
-    model.obstacle_index.for_each_near(p_i, 2 * p.R, [&](int k) {
-      const SurfacePoint sp = surface_point(model.obstacles[k], p_i);
-      const double gap = sp.distance - obstacle_contact_distance(model.obstacles[k], r_i);
-      if (sp.distance <= 2 * p.R && (gap < best || (gap == best && k < nearest))) {
-        best = gap;
-        nearest = k;
-        wall = sp;
-      }
-    });
+    model.obstacle_index.for_each_surface_near(
+        model.obstacles, p_i, 2 * p.R, [&](int k, ObstacleShape shape, const SurfacePoint& sp) {
+          const double gap = sp.distance - obstacle_contact_distance(shape, r_i);
+          if (sp.distance <= 2 * p.R && (gap < best || (gap == best && k < nearest))) {
+            best = gap;
+            nearest = k;
+            wall = sp;
+          }
+        });
     if (nearest >= 0) obstacle = &model.obstacles[nearest];
   }
   const bool at_obstacle = obstacle != nullptr;
@@ -167,16 +168,19 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   });
   // One half-plane per obstacle that could be reached in one step: d < D + dt (S + k_w) / kappa
   // (beyond it every |u| <= S meets the constraint). The follower takes the whole allowance.
-  if (model.has_obstacles()) {
-    const double reach_o =
-        r_i + kPolygonSkin + p.safety_margin + model.dt * (speed_bound + p.k_w) / p.safety_gain;
-    model.obstacle_index.for_each_near(p_i, reach_o, [&](int k) {
-      const Obstacle& o = model.obstacles[k];
-      const SurfacePoint sp = surface_point(o, p_i);
-      if (!(sp.distance <= reach_o)) return;
-      add(obstacle_constraint(sp.distance, sp.normal, obstacle_contact_distance(o, r_i),
-                              p.safety_margin, model.dt, p.k_w, p.safety_gain));
-    });
+  const double reach_o =
+      r_i + kPolygonSkin + p.safety_margin + model.dt * (speed_bound + p.k_w) / p.safety_gain;
+  // The nominal command's (6) looked for obstacles within R of the same snapshot position with the
+  // same surface_point(): if it found none (nearest_obstacle < 0), none is within reach_o <= R
+  // either, and the query would add nothing.
+  const bool none_near = command.nearest_obstacle < 0 && reach_o <= p.R;
+  if (model.has_obstacles() && !none_near) {
+    model.obstacle_index.for_each_surface_near(
+        model.obstacles, p_i, reach_o, [&](int, ObstacleShape shape, const SurfacePoint& sp) {
+          if (!(sp.distance <= reach_o)) return;
+          add(obstacle_constraint(sp.distance, sp.normal, obstacle_contact_distance(shape, r_i),
+                                  p.safety_margin, model.dt, p.k_w, p.safety_gain));
+        });
   }
   const std::span<const HalfPlane> constraints =
       count <= on_stack.size() ? std::span<const HalfPlane>(on_stack.data(), count)
@@ -224,8 +228,12 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
   const bool away = error > p.convergence_tolerance_or_default();
   // A target inside an obstacle, or within R of one, cannot be reached: (6) holds that follower
   // off it, and it is held, not deadlocked (the check reports such targets, docs/obstacles.md).
-  const bool held = (constrained || command.conflict) &&
-                    !(model.has_obstacles() && target_near_obstacle(model, state, i, p.R));
+  // Asked only once a window has passed: the obstacle query is most of the cost of a held
+  // follower's step among obstacles, and the answer matters only then.
+  const auto held = [&] {
+    return (constrained || command.conflict) &&
+           !(model.has_obstacles() && target_near_obstacle(model, state, i, p.R));
+  };
   const double elapsed = t - state.progress_since[i];
   const Vec2& estimate = state.estimate[i];
   if (!away || std::isinf(state.progress_reference[i])) {  // formed, or no reference yet
@@ -233,7 +241,7 @@ void apply_safety_stage(const Model& model, const State& state, const NeighbourG
     command.next_progress_position = p_i;
     command.next_progress_estimate = estimate;
     command.next_progress_since = t;
-  } else if (held && elapsed >= p.deadlock_window) {
+  } else if (elapsed >= p.deadlock_window && held()) {
     const double least = p.deadlock_speed * elapsed;
     // The motion test: in the plane, and from the prescribed time t0 + 3T on also in the leader's
     // frame (as the follower estimates it), whichever moved less. A follower held in a moving swarm
