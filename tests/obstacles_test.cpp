@@ -264,6 +264,19 @@ TEST(ObstacleCheck, ReportsTargetsInsideObstaclesAndNarrowDoorways) {
   EXPECT_TRUE(moved.narrow_doorways.empty());
 }
 
+// A doorway is the gap the leader passes through, not every pair of obstacles on either side of
+// its path: with a third pillar beyond one side (a field of pillars) only the near pair counts.
+TEST(ObstacleCheck, ADoorwayIsTheNearestPairTheLeaderPassesBetween) {
+  const std::string pillars =
+      "[{type: circle, center: [3, 0.6], radius: 0.1}, {type: circle, center: [3, -0.6], radius: "
+      "0.1}, {type: circle, center: [3, 1.4], radius: 0.1}]";
+  const CheckReport report = check_scene(scene("doorway", {{"obstacles", pillars}}));
+  ASSERT_EQ(report.narrow_doorways.size(), 1u);  // not also (1, 2), 1.8 m apart
+  EXPECT_EQ(report.narrow_doorways[0].a, 0);
+  EXPECT_EQ(report.narrow_doorways[0].b, 1);
+  EXPECT_NEAR(report.narrow_doorways[0].gap, 1.0, 1e-12);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Closed loop
 

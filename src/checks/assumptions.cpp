@@ -142,6 +142,28 @@ double formation_width(const Model& m, const Vec2& e) {
   return hi - lo;
 }
 
+// Whether `obstacle` reaches into the open segment (from, to): a solid one with its inside, a
+// segment obstacle by crossing it. One that only touches an end (a funnel's wall meeting a
+// block's corner) does not. Its signed distance is convex along a line (it is convex), so a
+// ternary search finds its least value.
+bool crosses(const Obstacle& obstacle, const Vec2& from, const Vec2& to) {
+  constexpr double kEnd = 1e-3;  // of the segment's length, kept off each end
+  double lo = kEnd, hi = 1 - kEnd;
+  auto distance = [&](double s) {
+    return surface_point(obstacle, from + s * (to - from)).distance;
+  };
+  for (int k = 0; k < 60; ++k) {
+    const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
+    if (distance(a) < distance(b)) {
+      hi = b;
+    } else {
+      lo = a;
+    }
+  }
+  const double least = std::min({distance(kEnd), distance(1 - kEnd), distance(0.5 * (lo + hi))});
+  return obstacle.shape == ObstacleShape::segment ? least <= 1e-9 : least < -1e-9;
+}
+
 // Targets inside obstacles and doorways narrower than the formation, along the leader's path
 // sampled over the whole run (docs/obstacles.md).
 template <class Add>
@@ -179,31 +201,65 @@ void check_obstacles(const Model& m, CheckReport& report, Add&& add) {
       }
       report.blocked_targets[blocked_index[i]].duration += span;
     }
-    // Doorways: two obstacles whose distances from the leader add up to about their gap.
+    // Doorways: two obstacles whose distances from the leader add up to about their gap, with no
+    // third one across the line between them; of those, the pair nearest the leader (least sum)
+    // is the doorway it passes at this sample. In a field of pillars most pairs on either side
+    // of the path have others between them, or nearer ones inside them.
     const double speed = u.norm();
     if (speed > 0 && std::isfinite(speed)) {
-      std::vector<std::pair<int, double>> near;
+      std::vector<std::pair<int, SurfacePoint>> near;
       m.obstacle_index.for_each_near(leader, reach, [&](int o) {
-        const double d = surface_point(m.obstacles[o], leader).distance;
-        if (d <= reach) near.push_back({o, d});
+        const SurfacePoint sp = surface_point(m.obstacles[o], leader);
+        if (sp.distance <= reach) near.push_back({o, sp});
       });
       const double width = formation_width(m, u / speed);
       const double step_length = speed * span;
+      struct Pair {
+        double sum, gap;
+        std::pair<int, int> key;
+        std::size_t x, y;
+      };
+      std::vector<Pair> passing;
       for (std::size_t x = 0; x < near.size(); ++x) {
         for (std::size_t y = x + 1; y < near.size(); ++y) {
-          const auto key = std::minmax(near[x].first, near[y].first);
+          const std::pair<int, int> key = std::minmax(near[x].first, near[y].first);
           auto found = gaps.find(key);
           if (found == gaps.end()) {
             found = gaps.emplace(key, obstacle_gap(m.obstacles[key.first], m.obstacles[key.second]))
                         .first;
           }
           const double gap = found->second;
-          if (!(gap > 0) || gap >= width || reported.count(key)) continue;
-          if (near[x].second + near[y].second <= gap + step_length) {
-            reported.insert(key);
-            report.narrow_doorways.push_back({key.first, key.second, gap, width, t, leader});
-          }
+          const double sum = near[x].second.distance + near[y].second.distance;
+          if (gap > 0 && sum <= gap + step_length) passing.push_back({sum, gap, key, x, y});
         }
+      }
+      std::sort(passing.begin(), passing.end(), [](const Pair& l, const Pair& r) {
+        return l.sum < r.sum || (l.sum == r.sum && l.key < r.key);
+      });
+      std::pair<int, int> door{-1, -1};
+      double door_gap = 0;
+      for (const Pair& c : passing) {
+        const SurfacePoint& sx = near[c.x].second;
+        const SurfacePoint& sy = near[c.y].second;
+        // The line across the doorway, from the closest point of one to that of the other. It
+        // lies within max(d_x, d_y) of the leader, so only nearer obstacles can cross it.
+        const Vec2 from = leader - sx.distance * sx.normal;
+        const Vec2 to = leader - sy.distance * sy.normal;
+        const double within = std::max(sx.distance, sy.distance);
+        bool crossed = false;
+        for (std::size_t z = 0; z < near.size() && !crossed; ++z) {
+          crossed = z != c.x && z != c.y && near[z].second.distance < within &&
+                    crosses(m.obstacles[near[z].first], from, to);
+        }
+        if (!crossed) {
+          door = c.key;
+          door_gap = c.gap;
+          break;
+        }
+      }
+      if (door.first >= 0 && door_gap < width && !reported.count(door)) {
+        reported.insert(door);
+        report.narrow_doorways.push_back({door.first, door.second, door_gap, width, t, leader});
       }
     }
     leader += span * u;
