@@ -166,6 +166,21 @@ bool crosses(const Obstacle& obstacle, const Vec2& from, const Vec2& to) {
 
 // Targets inside obstacles and doorways narrower than the formation, along the leader's path
 // sampled over the whole run (docs/obstacles.md).
+// One finding per item for the first few of `items`, then one "and N more WHAT" finding.
+template <class Item, class Describe, class Add>
+void add_listed(const std::vector<Item>& items, Severity severity, const std::string& code,
+                Describe&& describe, const std::string& what, Add&& add) {
+  constexpr std::size_t kListed = 5;
+  for (std::size_t k = 0; k < std::min(kListed, items.size()); ++k) {
+    add(severity, code, describe(items[k]));
+  }
+  if (items.size() > kListed) {
+    add(severity, code,
+        "and " + std::to_string(items.size() - kListed) + " more " + what +
+            " (ptnsb check --json lists them all)");
+  }
+}
+
 template <class Add>
 void check_obstacles(const Model& m, CheckReport& report, Add&& add) {
   if (!m.has_obstacles()) return;
@@ -265,36 +280,25 @@ void check_obstacles(const Model& m, CheckReport& report, Add&& add) {
     leader += span * u;
   }
   // One finding each for the first few; the report's lists hold them all.
-  constexpr std::size_t kListed = 5;
-  for (std::size_t k = 0; k < std::min(kListed, report.blocked_targets.size()); ++k) {
-    const BlockedTarget& b = report.blocked_targets[k];
-    add(Severity::warning, "target_inside_obstacle",
-        "the target p_L + delta_i of follower '" + m.followers[b.follower].name +
-            "' lies inside or touching obstacles[" + std::to_string(b.obstacle) +
-            "] from t = " + fmt(b.first_time) + " for " + fmt(b.duration) +
-            " s (sampled): the formation cannot hold there");
-  }
-  if (report.blocked_targets.size() > kListed) {
-    add(Severity::warning, "target_inside_obstacle",
-        "and " + std::to_string(report.blocked_targets.size() - kListed) +
-            " more follower(s) whose target lies inside or touching an obstacle at some time "
-            "(ptnsb check --json lists them all)");
-  }
-  for (std::size_t k = 0; k < std::min(kListed, report.narrow_doorways.size()); ++k) {
-    const NarrowDoorway& d = report.narrow_doorways[k];
-    add(Severity::note, "doorway_narrower_than_formation",
-        "the leader passes between obstacles[" + std::to_string(d.a) + "] and obstacles[" +
-            std::to_string(d.b) + "] at t = " + fmt(d.time) + " (" + fmt(d.where.x()) + ", " +
-            fmt(d.where.y()) + "): their gap " + fmt(d.gap) +
-            " m is narrower than the formation's width " + fmt(d.width) +
-            " m across the direction of motion");
-  }
-  if (report.narrow_doorways.size() > kListed) {
-    add(Severity::note, "doorway_narrower_than_formation",
-        "and " + std::to_string(report.narrow_doorways.size() - kListed) +
-            " more doorway(s) narrower than the formation on the leader's path (ptnsb check "
-            "--json lists them all)");
-  }
+  add_listed(
+      report.blocked_targets, Severity::warning, "target_inside_obstacle",
+      [&](const BlockedTarget& b) {
+        return "the target p_L + delta_i of follower '" + m.followers[b.follower].name +
+               "' lies inside or touching obstacles[" + std::to_string(b.obstacle) +
+               "] from t = " + fmt(b.first_time) + " for " + fmt(b.duration) +
+               " s (sampled): the formation cannot hold there";
+      },
+      "follower(s) whose target lies inside or touching an obstacle at some time", add);
+  add_listed(
+      report.narrow_doorways, Severity::note, "doorway_narrower_than_formation",
+      [&](const NarrowDoorway& d) {
+        return "the leader passes between obstacles[" + std::to_string(d.a) + "] and obstacles[" +
+               std::to_string(d.b) + "] at t = " + fmt(d.time) + " (" + fmt(d.where.x()) + ", " +
+               fmt(d.where.y()) + "): their gap " + fmt(d.gap) +
+               " m is narrower than the formation's width " + fmt(d.width) +
+               " m across the direction of motion";
+      },
+      "doorway(s) narrower than the formation on the leader's path", add);
 }
 
 }  // namespace
