@@ -17,10 +17,6 @@ constexpr double kQuarterTurn = 1.5707963267948966;  // pi / 2
 // many obstacles (a pillar field) could otherwise find its path blocked by some obstacle for ever.
 constexpr double kMaxFollowWindows = 8;
 
-}  // namespace
-
-namespace {
-
 // True if the straight path from follower i towards its target (as it estimates it), over the
 // next min(|error|, 4 R), comes within contact distance plus the margin of the obstacle it
 // follows, or of one joined to it (a gap narrower than the follower): the boundary-following rule
