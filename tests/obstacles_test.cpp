@@ -212,30 +212,24 @@ TEST(ObstacleScenes, CompileNamesTheElementByKeyPath) {
   def.followers.push_back(Follower{"a", Vec2(0, 0), Vec2(1, 0), Vec2(0, 0), 0.1, {}});
   def.edges = {{kLeader, 0, 1.0}};
   def.duration = 1;
+  // The key path of the ModelError that `f` throws, or "no error".
+  auto error_path = [](auto&& f) -> std::string {
+    try {
+      f();
+    } catch (const ModelError& e) {
+      return e.path();
+    }
+    return "no error";
+  };
   def.obstacles = {Obstacle::circle(Vec2(5, 5), 1),
                    Obstacle::polygon({Vec2(0, 0), Vec2(1, 1), Vec2(2, 2)})};
-  try {
-    compile(def);
-    ADD_FAILURE();
-  } catch (const ModelError& e) {
-    EXPECT_EQ(e.path(), "obstacles[1].points");
-  }
+  EXPECT_EQ(error_path([&] { compile(def); }), "obstacles[1].points");
   def.obstacles = {Obstacle::circle(Vec2(0.05, 0), 0.01)};
-  try {
-    compile(def);
-    ADD_FAILURE();
-  } catch (const ModelError& e) {
-    EXPECT_EQ(e.path(), "followers[0].start");
-  }
+  EXPECT_EQ(error_path([&] { compile(def); }), "followers[0].start");
   def.obstacles = {Obstacle::circle(Vec2(5, 5), 1)};
   Model m = compile(def);
   m.obstacles.push_back(Obstacle::circle(Vec2(8, 8), 1));  // not in the index
-  try {
-    validate(m);
-    ADD_FAILURE();
-  } catch (const ModelError& e) {
-    EXPECT_EQ(e.path(), "obstacles");
-  }
+  EXPECT_EQ(error_path([&] { validate(m); }), "obstacles");
 }
 
 // The check: the doorway's targets 3 and 4 pass through the wall, and its 0.8 m doorway is

@@ -45,29 +45,41 @@ struct DocumentedMapping {
   }
 };
 
-class FramePixels : public ::testing::TestWithParam<int> {};
-
-TEST_P(FramePixels, MatchTheCameraMapping) {
-  KnownFrame f = known_frame();
+/// One 640 x 480 PNG frame into a fresh directory, no edge lines crossing the probed pixels, the
+/// view fixed by two corner points.
+RenderOptions known_frame_options() {
   RenderOptions options;
   options.out_dir = testing::fresh_directory("out");
   options.png = true;
   options.width = 640;
   options.height = 480;
-  options.msaa_samples = GetParam();
-  options.edges = std::vector<Edge>{};  // no edge lines crossing the probed pixels
+  options.edges = std::vector<Edge>{};
   options.extra_points = {Vec2(-2.5, -2.5), Vec2(2.5, 2.5)};
-  DocumentedMapping camera;
+  return options;
+}
+
+/// Draws `f` as its one frame (at t0) and returns it, with the camera that drew it.
+testing::Image draw(const KnownFrame& f, const RenderOptions& options, DocumentedMapping& camera) {
   {
     FrameRecorder recorder(f.model, options);
     camera.camera = recorder.fixed_camera();
     std::vector<FollowerCommand> commands(4);
     const Snapshot snapshot{f.model, f.state, commands, Vec2(0, 0), f.contacts};
     recorder.on_end(snapshot, RunEnd{});
-    ASSERT_EQ(recorder.error(), "");
+    EXPECT_EQ(recorder.error(), "");
     EXPECT_EQ(recorder.frames_taken(), 1);
   }
-  const testing::Image image = testing::load_png(options.out_dir / "frames/frame_000000.png");
+  return testing::load_png(options.out_dir / "frames/frame_000000.png");
+}
+
+class FramePixels : public ::testing::TestWithParam<int> {};
+
+TEST_P(FramePixels, MatchTheCameraMapping) {
+  KnownFrame f = known_frame();
+  RenderOptions options = known_frame_options();
+  options.msaa_samples = GetParam();
+  DocumentedMapping camera;
+  const testing::Image image = draw(f, options, camera);
   ASSERT_EQ(image.width, 640);
   ASSERT_EQ(image.height, 480);
 
@@ -109,23 +121,8 @@ TEST(FramePixelsObstacles, ObstaclesAreFilledInTheirColour) {
   f.model.obstacles = {
       Obstacle::polygon({Vec2(1.2, -1.8), Vec2(1.8, -1.8), Vec2(1.8, -1.2), Vec2(1.2, -1.2)}),
       Obstacle::circle(Vec2(-1.8, 1.8), 0.3)};
-  RenderOptions options;
-  options.out_dir = testing::fresh_directory("out");
-  options.png = true;
-  options.width = 640;
-  options.height = 480;
-  options.edges = std::vector<Edge>{};
-  options.extra_points = {Vec2(-2.5, -2.5), Vec2(2.5, 2.5)};
   DocumentedMapping camera;
-  {
-    FrameRecorder recorder(f.model, options);
-    camera.camera = recorder.fixed_camera();
-    std::vector<FollowerCommand> commands(4);
-    const Snapshot snapshot{f.model, f.state, commands, Vec2(0, 0), f.contacts};
-    recorder.on_end(snapshot, RunEnd{});
-    ASSERT_EQ(recorder.error(), "");
-  }
-  const testing::Image image = testing::load_png(options.out_dir / "frames/frame_000000.png");
+  const testing::Image image = draw(f, known_frame_options(), camera);
   for (const Vec2& p : {Vec2(1.5, -1.5), Vec2(1.3, -1.7), Vec2(-1.8, 1.8), Vec2(-1.6, 1.8)}) {
     EXPECT_EQ(image.at(camera.to_pixel(p)), kObstacleColour)
         << "at (" << p.transpose() << ") got " << describe(image.at(camera.to_pixel(p)));
