@@ -496,30 +496,15 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
 
 namespace {
 
-// The text of a scene file, checked for size before it is read; without a UTF-8 byte-order mark.
+// The text of a scene file, checked for size before it is read.
 std::string read_scene_file(const std::filesystem::path& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw SceneError(path.string(), 0, 0, "", "is a directory; expected a scene file (.yaml)");
+  if (!std::filesystem::is_directory(path, ec)) {
+    if (const std::uintmax_t bytes = std::filesystem::file_size(path, ec); !ec) {
+      check_size(bytes, path.string());  // before reading it
+    }
   }
-  if (const std::uintmax_t bytes = std::filesystem::file_size(path, ec); !ec) {
-    check_size(bytes, path.string());  // before reading it
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw SceneError(path.string(), 0, 0, "",
-                     std::string("cannot open the scene file: ") + std::strerror(errno));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    throw SceneError(path.string(), 0, 0, "",
-                     std::string("cannot read the scene file: ") + std::strerror(errno));
-  }
-  std::string content = text.str();
-  // A UTF-8 byte-order mark, as some editors write: YAML allows it, and positions stay right.
-  if (content.starts_with("\xEF\xBB\xBF")) content.erase(0, 3);
-  return content;
+  return scene_reading::read_yaml_file(path, "scene file");
 }
 
 // Resolves SCENE as load_scene does: an existing file, else a built-in name. Sets the text and

@@ -296,19 +296,8 @@ SweepSpec parse_sweep_text(std::string_view yaml, const std::string& source,
 }
 
 SweepSpec load_sweep_file(const std::filesystem::path& path) {
+  const std::string content = scene_reading::read_yaml_file(path, "sweep file");
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw SceneError(path.string(), 0, 0, "", "is a directory; expected a sweep file (.yaml)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw SceneError(path.string(), 0, 0, "",
-                     std::string("cannot open the sweep file: ") + std::strerror(errno));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  std::string content = text.str();
-  if (content.starts_with("\xEF\xBB\xBF")) content.erase(0, 3);
   const std::filesystem::path dir = std::filesystem::absolute(path, ec).parent_path();
   return parse_sweep_text(content, path.string(), dir);
 }

@@ -5,11 +5,16 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <memory>
 #include <set>
 #include <span>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -20,6 +25,30 @@
 #include "ptnsb/scene/scene.hpp"
 
 namespace ptnsb::scene_reading {
+
+/// The text of a YAML file (`what`: "scene file", "sweep file"), without a UTF-8 byte-order mark
+/// (YAML allows one, as some editors write it, and positions stay right). Throws SceneError for
+/// a directory, a file that cannot be opened or one that cannot be read.
+inline std::string read_yaml_file(const std::filesystem::path& path, const std::string& what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw SceneError(path.string(), 0, 0, "", "is a directory; expected a " + what + " (.yaml)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw SceneError(path.string(), 0, 0, "",
+                     "cannot open the " + what + ": " + std::string(std::strerror(errno)));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    throw SceneError(path.string(), 0, 0, "",
+                     "cannot read the " + what + ": " + std::string(std::strerror(errno)));
+  }
+  std::string content = text.str();
+  if (content.starts_with("\xEF\xBB\xBF")) content.erase(0, 3);
+  return content;
+}
 
 inline std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
