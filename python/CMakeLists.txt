@@ -41,6 +41,8 @@ set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/ptnsb)
 pybind11_add_module(ptnsb_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp src/scene.cpp
   src/run.cpp src/simulation.cpp)
 target_link_libraries(ptnsb_python PRIVATE ptnsb_core Python3::NumPy ptnsb_warnings)
+# Internal headers of the layers it shares with the program (workflow/run_folder.hpp).
+target_include_directories(ptnsb_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 set_target_properties(ptnsb_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY
   ${package_dir})
 

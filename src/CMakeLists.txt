@@ -1,7 +1,8 @@
 # Libraries, one per layer (folder), each linking only the layers below it:
-#   base <- geometry <- model <- controller <- sim <- {plant (the only one that sees Box2D), checks}
-#   model <- scene (yaml-cpp); checks <- io; {plant, io} <- runner; sim <- render (top-level
-#   render/); all <- app and the Python module (python/).
+#   base <- geometry <- model <- safety <- controller <- sim <- {plant (the only one that sees
+#   Box2D), checks}; model <- scene (yaml-cpp); checks <- io; {plant, io} <- runner;
+#   {runner, scene} <- workflow; sim <- render (top-level render/); all <- app and the Python
+#   module (python/).
 # The direction is enforced by tests/layering/check_layers.cmake (the ctest `layering`), which
 # fails on an include of a higher layer or of a third-party library outside its layer.
 
@@ -13,8 +14,8 @@ add_custom_target(ptnsb_git_commit
   BYPRODUCTS ${git_commit_cpp}
   COMMENT "Reading the git commit" VERBATIM)
 
-add_library(ptnsb_base STATIC base/atomic_file.cpp base/number_format.cpp base/version.cpp
-  ${git_commit_cpp})
+add_library(ptnsb_base STATIC base/atomic_file.cpp base/host.cpp base/number_format.cpp
+  base/shell_quote.cpp base/version.cpp ${git_commit_cpp})
 add_dependencies(ptnsb_base ptnsb_git_commit)
 # Public headers: include/ptnsb/ (installed). Internal headers live next to their sources and are
 # included as "<layer>/<file>.hpp" through the private include directory src/ (never installed).
@@ -92,16 +93,26 @@ add_library(ptnsb_runner STATIC runner/record.cpp)
 target_link_libraries(ptnsb_runner PUBLIC ptnsb_plant ptnsb_io
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
+# Run folders and sweeps: the pipeline before a run (the check gate, the output directory's rules
+# and lock, the disk and memory estimate, scene.yaml), the sweep directory and its engines (child
+# processes, GNU parallel, Slurm) and `collect`. What the program and the Python module share
+# above a recorded run.
+add_library(ptnsb_workflow STATIC workflow/collect.cpp workflow/directory_lock.cpp
+  workflow/output_estimate.cpp workflow/process.cpp workflow/run_folder.cpp
+  workflow/sweep_directory.cpp workflow/sweep_engines.cpp workflow/text_file.cpp)
+target_link_libraries(ptnsb_workflow PUBLIC ptnsb_runner ptnsb_scene
+  PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
+
 # Everything but the renderer and the program: what tests and the plug-in example link.
 add_library(ptnsb_core INTERFACE)
 target_link_libraries(ptnsb_core INTERFACE ptnsb_base ptnsb_geometry ptnsb_model ptnsb_controller
-  ptnsb_safety ptnsb_sim ptnsb_scene ptnsb_checks ptnsb_plant ptnsb_io ptnsb_runner)
+  ptnsb_safety ptnsb_sim ptnsb_scene ptnsb_checks ptnsb_plant ptnsb_io ptnsb_runner ptnsb_workflow)
 
 # The same names in-tree (add_subdirectory) as installed (find_package): ptnsb::ptnsb is
 # ptnsb_core, ptnsb::<layer> each library.
 set(PTNSB_LIBRARIES ptnsb_base ptnsb_geometry ptnsb_model ptnsb_safety ptnsb_controller ptnsb_sim
-  ptnsb_scene ptnsb_checks ptnsb_plant ptnsb_io ptnsb_runner PARENT_SCOPE)
-foreach(layer base geometry model safety controller sim scene checks plant io runner)
+  ptnsb_scene ptnsb_checks ptnsb_plant ptnsb_io ptnsb_runner ptnsb_workflow PARENT_SCOPE)
+foreach(layer base geometry model safety controller sim scene checks plant io runner workflow)
   target_include_directories(ptnsb_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(ptnsb_${layer} PROPERTIES EXPORT_NAME ${layer})
   add_library(ptnsb::${layer} ALIAS ptnsb_${layer})

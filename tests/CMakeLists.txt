@@ -17,8 +17,7 @@ add_executable(ptnsb_tests
   crowds_test.cpp
   outputs_test.cpp
   sweep_test.cpp
-  obstacles_test.cpp
-  ${PROJECT_SOURCE_DIR}/src/app/output_estimate.cpp)
+  obstacles_test.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 # GCC 12 warns maybe-uninitialized inside libstdc++'s std::regex (std::function in its NFA) when
 # optimising with the sanitizers: a false positive in the library's code, not ours, which
@@ -26,8 +25,8 @@ target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_war
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(outputs_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
-# Internal headers: src/app/output_estimate.hpp, src/controller/thread_pool.hpp.
-target_include_directories(ptnsb_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/app ${PROJECT_SOURCE_DIR}/src)
+# Internal headers: src/workflow/output_estimate.hpp, src/controller/thread_pool.hpp.
+target_include_directories(ptnsb_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 if(TARGET ptnsb_render)
   target_compile_definitions(ptnsb_tests PRIVATE PTNSB_HAVE_RENDER=1)
 endif()
@@ -53,6 +52,11 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DI
 # `ptnsb --version`: exit 0 and the project's version.
 add_test(NAME app.version COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:ptnsb>
   -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/app/version_check.cmake)
+
+# The run folder against hostile scene names and a second run into the same --out.
+add_test(NAME app.run_folder
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/run_folder.sh $<TARGET_FILE:ptnsb>)
+set_tests_properties(app.run_folder PROPERTIES TIMEOUT 300)
 
 # The installed package, used as a stranger would (tests/package/install_and_consume.cmake):
 # install into a temporary prefix, find_package + own_world, every installed header alone, and
@@ -121,7 +125,10 @@ add_test(NAME sweep.serial
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/serial_sweep.sh $<TARGET_FILE:ptnsb>)
 add_test(NAME sweep.parallel
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/parallel_sweep.sh $<TARGET_FILE:ptnsb>)
-set_tests_properties(sweep.serial sweep.parallel PROPERTIES LABELS sweep TIMEOUT 300)
+add_test(NAME sweep.collect_untrusted
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/collect_untrusted.sh $<TARGET_FILE:ptnsb>)
+set_tests_properties(sweep.serial sweep.parallel sweep.collect_untrusted PROPERTIES LABELS sweep
+  TIMEOUT 300)
 add_test(NAME slurm.sweep
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep.sh $<TARGET_FILE:ptnsb>)
 set_tests_properties(slurm.sweep PROPERTIES LABELS slurm TIMEOUT 600)

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "controller/thread_pool.hpp"
-#include "output_estimate.hpp"
+#include "workflow/output_estimate.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/plant/formation_plugin.hpp"
 #include "ptnsb/scene/procedural.hpp"
@@ -470,31 +470,31 @@ TEST(BoundsMemory, ARunThatJustFitsRunsAndOneByteLessIsRefused) {
 }
 
 TEST(BoundsEstimate, CountsTheRecordedStepsAndEveryOutput) {
-  app::RunSize size;
+  workflow::RunSize size;
   size.followers = 4;
   size.steps = 10;
   size.every = 3;  // steps 0, 3, 6, 9 and the last, 10
-  app::OutputEstimate e = app::estimate_outputs(size);
+  workflow::OutputEstimate e = workflow::estimate_outputs(size);
   EXPECT_EQ(e.trajectory_rows, 5 * 5);
   EXPECT_EQ(e.figures_bytes, 0);
   EXPECT_EQ(e.video_bytes + e.frames_bytes, 0);
   size.every = 0;
-  EXPECT_EQ(app::estimate_outputs(size).trajectory_bytes, 0);
+  EXPECT_EQ(workflow::estimate_outputs(size).trajectory_bytes, 0);
   size.every = 1;
   size.figures = true;
   size.frames = 181;
   size.video = size.png = true;
   size.width = 1280;
   size.height = 720;
-  e = app::estimate_outputs(size);
+  e = workflow::estimate_outputs(size);
   EXPECT_EQ(e.trajectory_rows, 11 * 5);
   EXPECT_GT(e.figures_bytes, 0);
   // paper-corrected's measured video and frames (821 kB and 9.4 MB) lie below the estimates.
   EXPECT_GT(e.video_bytes, 821419);
   EXPECT_GT(e.frames_bytes, 9442463);
   EXPECT_GT(e.memory_bytes, 100e6);  // the renderer and ffmpeg
-  EXPECT_EQ(app::describe_bytes(999), "999 bytes");
-  EXPECT_EQ(app::describe_bytes(1.63e9), "1.63 GB");
+  EXPECT_EQ(workflow::describe_bytes(999), "999 bytes");
+  EXPECT_EQ(workflow::describe_bytes(1.63e9), "1.63 GB");
 }
 
 }  // namespace

@@ -9,11 +9,11 @@
 #include <system_error>
 
 #include "bindings.hpp"
-#include "ptnsb/base/version.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/io/check_report.hpp"
 #include "ptnsb/runner/record.hpp"
 #include "ptnsb/scene/scene.hpp"
+#include "workflow/run_folder.hpp"
 
 namespace fs = std::filesystem;
 
@@ -136,36 +136,29 @@ class PythonSignals : public Monitor {
   std::optional<py::error_already_set> error_;
 };
 
-// The message of the first finding of `severity`, empty if there is none.
-std::string first(const std::vector<Finding>& findings, Severity severity) {
-  for (const Finding& f : findings) {
-    if (f.severity == severity) return f.message;
+// A refusal of the pipeline (workflow/run_folder.hpp) as the Python exception a user expects.
+[[noreturn]] void raise(const workflow::RunRefused& e) {
+  switch (e.refusal) {
+    case workflow::Refusal::scene_errors:
+    case workflow::Refusal::strict:
+      throw CheckRefused{e.what(), findings_json(e.findings)};
+    case workflow::Refusal::out_not_directory:
+      PyErr_SetString(PyExc_NotADirectoryError, e.what());
+      break;
+    case workflow::Refusal::out_not_empty:
+    case workflow::Refusal::busy:
+      PyErr_SetString(PyExc_FileExistsError, e.what());
+      break;
+    case workflow::Refusal::no_memory:
+      PyErr_SetString(PyExc_MemoryError, e.what());
+      break;
+    case workflow::Refusal::no_space:
+    case workflow::Refusal::cannot_create:
+    case workflow::Refusal::cannot_write_scene:
+      PyErr_SetString(PyExc_OSError, e.what());
+      break;
   }
-  return {};
-}
-
-// The checks of `ptnsb run` on --out, in its order and words, raised as Python's OSErrors.
-void prepare_out(const fs::path& out, bool force) {
-  std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
-    PyErr_SetString(PyExc_NotADirectoryError,
-                    ("out: " + out.string() + " exists and is not a directory").c_str());
-    throw py::error_already_set();
-  }
-  if (fs::is_directory(out, ec) && !fs::is_empty(out, ec) && !force) {
-    PyErr_SetString(PyExc_FileExistsError,
-                    ("out: output directory " + out.string() +
-                     " is not empty; pass force=True to overwrite its files, or choose another out")
-                        .c_str());
-    throw py::error_already_set();
-  }
-  fs::create_directories(out, ec);
-  if (ec) {
-    PyErr_SetString(
-        PyExc_OSError,
-        ("out: cannot create output directory " + out.string() + ": " + ec.message()).c_str());
-    throw py::error_already_set();
-  }
+  throw py::error_already_set();
 }
 
 py::dict run(const Scene& scene, const std::optional<std::string>& out, int threads, long every,
@@ -181,30 +174,30 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
         "trajectory in memory; record fewer with every=K, or none with every=0");
   }
 
-  const CheckReport report = check_scene(model);
-  if (const std::string error = first(report.findings, Severity::error); !error.empty()) {
-    throw CheckRefused{"the scene has errors; nothing was run: " + error,
-                       findings_json(report.findings)};
-  }
-  if (const std::string warning = first(report.findings, Severity::warning);
-      strict && !warning.empty()) {
-    throw CheckRefused{
-        "strict: the scene violates the paper's assumptions; nothing was run: " + warning,
-        findings_json(report.findings)};
-  }
-  if (out) prepare_out(*out, force);
-  // The run folder explains itself as the program's does: scene.yaml (when the scene came from a
-  // file or a built-in name, which effective_scene_yaml re-reads) and the overrides.
+  // The pipeline of `ptnsb run` (workflow/run_folder.hpp), in its order, in Python's words.
+  const workflow::OptionWords words = workflow::python_words();
+  CheckReport report;
+  std::optional<workflow::DirectoryLock> folder_lock;  // held until the run's files are closed
   RunProvenance provenance;
-  for (const Override& o : scene.overrides) provenance.overrides.push_back(o.key + "=" + o.value);
+  for (const Override& o : scene.overrides)
+    provenance.overrides.push_back(workflow::override_text(o));
   provenance.command_line = "python: ptnsb.run";
-  if (out && !scene.source.empty()) {
-    std::string header = "The effective scene of a run of " + version_line() +
-                         " from Python: " + scene.source +
-                         (provenance.overrides.empty() ? " as it is" : " with overrides");
-    for (const std::string& o : provenance.overrides) header += " " + o;
-    header += ".\n`ptnsb run scene.yaml` runs it again; its comments are not kept.";
-    write_effective_scene(fs::path(*out) / "scene.yaml", scene.source, scene.overrides, header);
+  try {
+    report = workflow::check_gate(model, strict, words);
+    if (out) {
+      workflow::RunFolderDef folder;
+      folder.out = *out;
+      folder.force = force;
+      folder.outputs.every = every;
+      // scene.yaml when the scene came from a file or a built-in name (which it re-reads).
+      folder.scene_source = scene.source;
+      folder.overrides = scene.overrides;
+      folder.origin = "Python: ptnsb.run";
+      folder.words = words;
+      folder_lock.emplace(workflow::prepare_run_folder(model, folder));
+    }
+  } catch (const workflow::RunRefused& e) {
+    raise(e);
   }
 
   std::atomic<bool> stop{false};

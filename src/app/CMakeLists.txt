@@ -1,6 +1,5 @@
 add_executable(ptnsb main.cpp run_command.cpp check_command.cpp scene_command.cpp
-  scene_options.cpp figures_command.cpp render_outputs.cpp output_estimate.cpp run_folder.cpp
-  command_line.cpp sweep_command.cpp sweep_runner.cpp collect_command.cpp)
+  scene_options.cpp figures_command.cpp render_outputs.cpp run_folder.cpp command_line.cpp)
 target_link_libraries(ptnsb PRIVATE ptnsb_core CLI11::CLI11 ptnsb_warnings)
 target_include_directories(ptnsb PRIVATE ${PROJECT_SOURCE_DIR}/src)  # controller/thread_pool.hpp
 if(TARGET ptnsb_render)

@@ -4,29 +4,12 @@
 
 #include <map>
 
+#include "ptnsb/base/shell_quote.hpp"
+
 namespace ptnsb::app {
 
-std::string shell_quote(std::string_view text) {
-  const std::string_view safe =
-      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789@%+=:,./-_";
-  if (!text.empty() && text.find_first_not_of(safe) == std::string_view::npos) {
-    return std::string(text);
-  }
-  std::string out = "'";
-  for (const char c : text) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
 std::string shell_command_line(int argc, const char* const* argv) {
-  std::string out;
-  for (int k = 0; k < argc; ++k) out += (k ? " " : "") + shell_quote(argv[k]);
-  return out;
+  return shell_line(std::vector<std::string>(argv, argv + argc));
 }
 
 std::vector<std::string> overrides_in_order(const CLI::App& command) {

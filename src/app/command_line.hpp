@@ -11,10 +11,6 @@ class App;
 
 namespace ptnsb::app {
 
-/// `text` as one POSIX shell word: as it is when it holds only characters no shell treats
-/// specially (letters, digits, and @%+=:,./-_), else inside single quotes (a ' as '\'').
-std::string shell_quote(std::string_view text);
-
 /// argv[0..argc) shell-quoted and joined by spaces: pasted into a shell, it runs the same command.
 std::string shell_command_line(int argc, const char* const* argv);
 

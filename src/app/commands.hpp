@@ -10,6 +10,7 @@
 
 #include "progress.hpp"
 #include "ptnsb/model/model.hpp"
+#include "ptnsb/render/render_options.hpp"
 #include "ptnsb/scene/scene.hpp"
 
 namespace ptnsb::app {
@@ -57,7 +58,7 @@ struct RunCommand {
   bool frames = false;                 ///< DIR/frames/frame_000000.png, ...
   double fps = 30;                     ///< frames per simulated second
   int width = 1280, height = 720;
-  std::string camera = "fit";                       ///< fit or follow
+  render::CameraMode camera = render::CameraMode::fit;
   ProgressMode progress = ProgressMode::automatic;  ///< progress.hpp
   bool quiet = false;        ///< stderr: errors and warnings only (console.hpp)
   std::string command_line;  ///< argv, shell-quoted, for summary.json
@@ -85,38 +86,5 @@ int print_scene(const std::string& name);
 
 /// `ptnsb scene --list`: one line per built-in scene, its name and its `description`.
 int list_scenes();
-
-/// `ptnsb sweep SWEEP --out DIR`: a sweep file's runs into DIR/runs/<index>/ (docs/sweeps.md).
-struct SweepCommand {
-  std::string file, out;
-  std::string engine = "serial";  ///< serial, parallel (GNU parallel) or slurm (a job array)
-  bool dry_run = false;           ///< print the run count and the first runs' command lines
-  bool retry_failed = false;      ///< run the failed runs again (done runs are always skipped)
-  int jobs = 0;                   ///< parallel: simultaneous runs (0: the online CPUs)
-  long chunk = 0;  ///< runs per GNU parallel job or Slurm array task (0: 1, or runs/1000 for Slurm)
-  std::string partition, time, mem;      ///< slurm: #SBATCH --partition, --time, --mem
-  int max_running = 0;                   ///< slurm: the array's %K (0: no limit)
-  bool emit_only = false;                ///< slurm: write the script, do not submit it
-  bool wait = false;                     ///< slurm: sbatch --wait, then report
-  std::vector<std::string> sbatch_args;  ///< slurm: more sbatch options
-};
-int run_sweep(const SweepCommand& command);
-
-/// `ptnsb sweep-task DIR INDEX...` (or `--chunk C --task T`): what the engines start; runs the
-/// given runs of a prepared sweep directory that are not done yet.
-struct SweepTaskCommand {
-  std::string dir;
-  std::vector<long> indices;
-  long task = -1, chunk = 1;
-};
-int run_sweep_task(const SweepTaskCommand& command);
-
-/// `ptnsb collect DIR`: DIR/results.csv and results.json from every run's summary, the missing
-/// and failed runs by index, and `--plot METRIC:AXIS[,AXIS2]` figures in DIR/plots/.
-struct CollectCommand {
-  std::string dir;
-  std::vector<std::string> plots;
-};
-int collect(const CollectCommand& command);
 
 }  // namespace ptnsb::app

@@ -14,8 +14,12 @@
 #include "command_line.hpp"
 #include "commands.hpp"
 #include "controller/thread_pool.hpp"
+#include "enum_option.hpp"
 #include "ptnsb/base/version.hpp"
 #include "ptnsb/scene/scene.hpp"
+#include "workflow/collect.hpp"
+#include "workflow/process.hpp"
+#include "workflow/sweep_engines.hpp"
 
 namespace {
 
@@ -112,23 +116,21 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
       ->check(kPositive);
   run_app->add_option("--width", run_command.width, "frame width in pixels (default 1280)");
   run_app->add_option("--height", run_command.height, "frame height in pixels (default 720)");
-  run_app->add_option("--camera", run_command.camera,
-                      "fit (one view of the whole run, default) or follow (centred on the "
-                      "formation)");
+  ptnsb::app::add_enum_option(run_app, "--camera", run_command.camera,
+                              ptnsb::render::enum_names(ptnsb::render::CameraMode{}),
+                              "fit (one view of the whole run, default) or follow (centred on the "
+                              "formation)");
   run_app->add_flag("--force", run_command.force, "overwrite the files of a non-empty --out");
   run_app->add_flag("--fail-on-contact", run_command.fail_on_contact,
                     "exit with status 1 when Box2D reported any contact; every output is still "
                     "written");
   run_app->add_flag("--strict", run_command.strict,
                     "refuse to run a scene that violates the paper's assumptions");
-  std::string progress = "auto";
-  run_app
-      ->add_option("--progress", progress,
-                   "auto (default): on a terminal one line updated in place, otherwise (a pipe, a "
-                   "log, nohup) a plain line about every 10 s; always: the in-place line even "
-                   "when stderr is not a terminal; never")
-      ->type_name("auto|always|never")
-      ->check(CLI::IsMember({"auto", "always", "never"}));
+  ptnsb::app::add_enum_option(
+      run_app, "--progress", run_command.progress, ptnsb::enum_names(ptnsb::ProgressMode{}),
+      "auto (default): on a terminal one line updated in place, otherwise (a pipe, a log, nohup) "
+      "a plain line about every 10 s; always: the in-place line even when stderr is not a "
+      "terminal; never");
   run_app->add_flag("--quiet,-q", run_command.quiet,
                     "print only warnings and errors on stderr: no banner, notes, result lines or "
                     "progress (unless --progress always); summary.json has the results");
@@ -159,7 +161,7 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
   scene_app->add_flag("--list,-l", list_scenes, "list the built-in scenes, one line each")
       ->excludes(name_option);
 
-  ptnsb::app::SweepCommand sweep_command;
+  ptnsb::workflow::SweepDef sweep_command;
   auto* sweep_app = app.add_subcommand(
       "sweep", "run a sweep file's runs (cartesian product of --set axes, repeats over a seed)");
   sweep_app->add_option("sweep", sweep_command.file, "sweep file (YAML; docs/sweeps.md)")
@@ -169,10 +171,10 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
                         "command resumes (done runs are skipped)");
   sweep_app->add_flag("--dry-run", sweep_command.dry_run,
                       "print the number of runs and the first runs' command lines, and exit");
-  sweep_app
-      ->add_option("--engine", sweep_command.engine,
-                   "serial (default), parallel (GNU parallel) or slurm (a job array via sbatch)")
-      ->check(CLI::IsMember({"serial", "parallel", "slurm"}));
+  ptnsb::app::add_enum_option(
+      sweep_app, "--engine", sweep_command.engine,
+      ptnsb::workflow::enum_names(ptnsb::workflow::SweepEngine{}),
+      "serial (default), parallel (GNU parallel) or slurm (a job array via sbatch)");
   sweep_app
       ->add_option("--jobs,-j", sweep_command.jobs,
                    "parallel: simultaneous runs (default: the online CPUs)")
@@ -199,7 +201,7 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
   sweep_app->add_option("--sbatch-arg", sweep_command.sbatch_args,
                         "slurm: another sbatch option (repeatable), e.g. --sbatch-arg=--qos=low");
 
-  ptnsb::app::SweepTaskCommand task_command;
+  ptnsb::workflow::SweepTaskDef task_command;
   auto* task_app = app.add_subcommand(
       "sweep-task", "run some runs of a prepared sweep directory (what the sweep engines start)");
   task_app->add_option("dir", task_command.dir, "the sweep directory")->required();
@@ -209,7 +211,7 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
   task_app->add_option("--chunk", task_command.chunk, "runs per array task (C)")
       ->check(CLI::Range(1L, 1000000L));
 
-  ptnsb::app::CollectCommand collect_command;
+  ptnsb::workflow::CollectDef collect_command;
   auto* collect_app = app.add_subcommand(
       "collect", "merge a sweep's summaries into DIR/results.csv and results.json");
   collect_app->add_option("dir", collect_command.dir, "the sweep directory")->required();
@@ -234,9 +236,6 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
       using ptnsb::app::Output;
       run_command.video = video ? Output::on : no_video ? Output::off : Output::automatic;
       run_command.figures = figures ? Output::on : no_figures ? Output::off : Output::automatic;
-      run_command.progress = progress == "always"  ? ptnsb::ProgressMode::always
-                             : progress == "never" ? ptnsb::ProgressMode::never
-                                                   : ptnsb::ProgressMode::automatic;
       return ptnsb::app::run(run_command);
     }
     if (*figures_app) return ptnsb::app::figures(figures_dir);
@@ -249,9 +248,9 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
       }
       return ptnsb::app::print_scene(scene_name);
     }
-    if (*sweep_app) return ptnsb::app::run_sweep(sweep_command);
-    if (*task_app) return ptnsb::app::run_sweep_task(task_command);
-    if (*collect_app) return ptnsb::app::collect(collect_command);
+    if (*sweep_app) return ptnsb::workflow::run_sweep(sweep_command);
+    if (*task_app) return ptnsb::workflow::run_sweep_task(task_command);
+    if (*collect_app) return ptnsb::workflow::collect(collect_command);
   } catch (const ptnsb::SceneError& e) {
     std::fprintf(stderr, "ptnsb: %s\n", e.what());
     return 2;
@@ -263,5 +262,7 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
 }
 
 int main(int argc, char** argv) {
+  // A sweep's runs are this same command line in a forked child (workflow/process.hpp).
+  ptnsb::workflow::set_program_main(ptnsb::app::command_line_main);
   return ptnsb::app::command_line_main(argc, argv);
 }

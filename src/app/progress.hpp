@@ -11,11 +11,18 @@
 #include <cstdlib>
 #include <string>
 
+#include "ptnsb/base/enum_names.hpp"
 #include "ptnsb/sim/monitor.hpp"
 
 namespace ptnsb {
 
 enum class ProgressMode { automatic, always, never };
+inline constexpr EnumName<ProgressMode> kProgressModeNames[] = {{ProgressMode::automatic, "auto"},
+                                                                {ProgressMode::always, "always"},
+                                                                {ProgressMode::never, "never"}};
+inline std::span<const EnumName<ProgressMode>> enum_names(ProgressMode) {
+  return kProgressModeNames;
+}
 
 class ProgressMonitor : public Monitor {
  public:

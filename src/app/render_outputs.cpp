@@ -106,9 +106,6 @@ RenderPlan plan_render(const RunCommand& c, const Model& model, bool have_trajec
     o.height = c.height;
     o.fps = c.fps;
     o.margin_pixels = margin_for(c);
-    if (c.camera != "fit" && c.camera != "follow") {
-      throw std::invalid_argument("--camera: expected fit or follow, got '" + c.camera + "'");
-    }
     try {
       render::validate(o);
     } catch (const render::RenderError& e) {
@@ -139,7 +136,7 @@ std::unique_ptr<Monitor> make_frame_recorder(const RunCommand& c, const Model& m
   o.height = c.height;
   o.fps = c.fps;
   o.margin_pixels = margin_for(c);
-  o.camera = c.camera == "follow" ? render::CameraMode::follow : render::CameraMode::fit;
+  o.camera = c.camera;
   o.leader_path = sample_leader_path(model);
   o.title = run_label(c.scene, model);  // the overlay names the overrides, as the banner does
   return std::make_unique<render::FrameRecorder>(model, std::move(o));

@@ -5,12 +5,12 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
 #include "commands.hpp"
 #include "console.hpp"
-#include "output_estimate.hpp"
 #include "progress.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/io/summary.hpp"
@@ -18,6 +18,7 @@
 #include "ptnsb/scene/scene.hpp"
 #include "render_outputs.hpp"
 #include "run_folder.hpp"
+#include "workflow/run_folder.hpp"
 
 namespace fs = std::filesystem;
 
@@ -41,13 +42,6 @@ void print_findings(const std::vector<Finding>& findings) {
     std::fprintf(stderr, "ptnsb: %s: %s\n", std::string(to_string(f.severity)).c_str(),
                  f.message.c_str());
   }
-}
-
-bool has(const std::vector<Finding>& findings, Severity severity) {
-  for (const Finding& f : findings) {
-    if (f.severity == severity) return true;
-  }
-  return false;
 }
 
 // A summary number for the terminal: 4 significant digits, or why there is none.
@@ -77,71 +71,21 @@ long trajectory_every(const Model& model, long requested, bool none) {
   return std::max(1L, every);
 }
 
-std::string joined(const std::vector<std::string>& items) {
-  std::string out;
-  for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
-  return out;
-}
-
-// Refuses (false, with the estimate and the flags that shrink it on stderr) a run whose outputs
-// exceed the free space of `out`'s file system or whose memory exceeds MemAvailable.
-bool fits(const RunCommand& c, const Model& model, const RenderPlan& plan, long every,
-          const fs::path& out) {
-  RunSize size;
-  size.followers = model.follower_count();
-  size.steps = model.step_count();
-  size.every = every;
-  size.figures = plan.figures;
-  size.frames = plan.frame_count;
-  size.video = plan.video;
-  size.png = plan.frames;
-  size.width = c.width;
-  size.height = c.height;
-  const OutputEstimate e = estimate_outputs(size);
-  // The flags that shrink what was estimated, for both messages.
-  std::vector<std::string> shrink;
-  if (every > 0) {
-    char rows[96];
-    std::snprintf(rows, sizeof rows, "--every K (now %ld: %.0f rows)", every, e.trajectory_rows);
-    shrink.insert(shrink.end(), {rows, "--no-trajectory"});
-  }
-  if (plan.figures) shrink.emplace_back("--no-figures");
-  if (plan.video) shrink.emplace_back("--no-video");
-  if (plan.frames) shrink.emplace_back("no --frames");
-  if (plan.video || plan.frames) shrink.emplace_back("a lower --fps, --width or --height");
-
-  const double free = free_disk_bytes(out);
-  if (free >= 0 && e.disk_bytes() > free) {
-    std::vector<std::string> parts;
-    for (auto [name, bytes] : {std::pair{"trajectory.csv", e.trajectory_bytes},
-                               {"figures/", e.figures_bytes},
-                               {"video.mp4", e.video_bytes},
-                               {"frames/", e.frames_bytes},
-                               {"summary.json and contacts.csv", e.fixed_bytes}}) {
-      if (bytes > 0) parts.push_back(std::string(name) + " " + describe_bytes(bytes));
-    }
-    const std::string advice =
-        shrink.empty() ? "free some space" : "shrink them with " + joined(shrink);
-    std::fprintf(stderr,
-                 "ptnsb: the outputs would take about %s (%.0f bytes: %s), more than the %s (%.0f "
-                 "bytes) free on the file system of %s; %s; nothing was run\n",
-                 describe_bytes(e.disk_bytes()).c_str(), e.disk_bytes(), joined(parts).c_str(),
-                 describe_bytes(free).c_str(), free, out.c_str(), advice.c_str());
-    return false;
-  }
-  const double memory = available_memory_bytes();
-  if (memory >= 0 && e.memory_bytes > memory) {
-    shrink.insert(shrink.begin(), "fewer followers");
-    std::fprintf(stderr,
-                 "ptnsb: the run would need about %s (%.0f bytes) of memory (%d followers at "
-                 "about 2 kB each, plus the outputs' buffers), more than the %s (%.0f bytes) "
-                 "available (MemAvailable in /proc/meminfo); shrink it with %s; nothing was "
-                 "run\n",
-                 describe_bytes(e.memory_bytes).c_str(), e.memory_bytes, model.follower_count(),
-                 describe_bytes(memory).c_str(), memory, joined(shrink).c_str());
-    return false;
-  }
-  return true;
+// What the estimate needs of the planned outputs, and the flags that shrink them.
+workflow::OutputPlan output_plan(const RunCommand& c, const RenderPlan& plan, long every) {
+  workflow::OutputPlan o;
+  o.every = every;
+  o.figures = plan.figures;
+  o.frames = plan.frame_count;
+  o.video = plan.video;
+  o.png = plan.frames;
+  o.width = c.width;
+  o.height = c.height;
+  if (plan.figures) o.shrink.emplace_back("--no-figures");
+  if (plan.video) o.shrink.emplace_back("--no-video");
+  if (plan.frames) o.shrink.emplace_back("no --frames");
+  if (plan.video || plan.frames) o.shrink.emplace_back("a lower --fps, --width or --height");
+  return o;
 }
 
 }  // namespace
@@ -159,58 +103,43 @@ int run(const RunCommand& c) {
   // is written.
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  const CheckReport report = check_scene(model);
-  const std::vector<Finding>& findings = report.findings;
-  print_findings(findings);
-  if (has(findings, Severity::error)) {
-    std::fprintf(stderr, "ptnsb: the scene has errors; nothing was run\n");
-    return 2;
-  }
-  if (c.strict && has(findings, Severity::warning)) {
-    std::fprintf(stderr,
-                 "ptnsb: --strict: the scene violates the paper's assumptions; nothing was run\n");
-    return 2;
-  }
-
-  if (g_stop.load()) {
-    std::fprintf(stderr, "ptnsb: interrupted before the run; nothing was written\n");
-    return 128 + g_signal.load();
-  }
-
-  const long every = trajectory_every(model, c.every, c.no_trajectory);
+  // The pipeline every run goes through (workflow/run_folder.hpp): the check gate, then, with the
+  // outputs planned, the folder's rules, the estimate, the folder and scene.yaml.
+  CheckReport report;
   RenderPlan plan;
+  long every = 0;
+  const fs::path out = c.out.empty() ? workflow::default_run_folder(model.name) : fs::path(c.out);
+  std::optional<workflow::DirectoryLock> folder_lock;  // held until the run's files are closed
   try {
-    plan = plan_render(c, model, every > 0);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "ptnsb: %s; nothing was run\n", e.what());
-    return 2;
-  }
-  for (const std::string& note : plan.notes) info("ptnsb: note: %s\n", note.c_str());
-
-  const fs::path out = c.out.empty() ? fs::path("runs") / model.name : fs::path(c.out);
-  std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
-    std::fprintf(stderr, "ptnsb: --out %s exists and is not a directory\n", out.c_str());
-    return 2;
-  }
-  if (fs::is_directory(out, ec) && !fs::is_empty(out, ec) && !c.force) {
-    std::fprintf(stderr,
-                 "ptnsb: output directory %s is not empty; pass --force to overwrite its files, or "
-                 "choose another --out\n",
-                 out.c_str());
-    return 2;
-  }
-  if (!fits(c, model, plan, every, out)) return 2;
-  fs::create_directories(out, ec);
-  if (ec) {
-    std::fprintf(stderr, "ptnsb: cannot create output directory %s: %s\n", out.c_str(),
-                 ec.message().c_str());
-    return 2;
-  }
-
-  if (const std::string error = write_scene_yaml(c, out); !error.empty()) {
-    std::fprintf(stderr, "ptnsb: %s\n", error.c_str());
-    return 1;
+    report = workflow::check_gate(model, c.strict, {},
+                                  [](const CheckReport& r) { print_findings(r.findings); });
+    if (g_stop.load()) {
+      std::fprintf(stderr, "ptnsb: interrupted before the run; nothing was written\n");
+      return 128 + g_signal.load();
+    }
+    every = trajectory_every(model, c.every, c.no_trajectory);
+    try {
+      plan = plan_render(c, model, every > 0);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "ptnsb: %s; nothing was run\n", e.what());
+      return 2;
+    }
+    for (const std::string& note : plan.notes) info("ptnsb: note: %s\n", note.c_str());
+    workflow::RunFolderDef folder;
+    folder.out = out;
+    folder.force = c.force;
+    folder.outputs = output_plan(c, plan, every);
+    folder.scene_source = scene_argument(c.scene);
+    folder.overrides = overrides(c.scene);
+    folder.origin = "ptnsb run";
+    folder_lock.emplace(workflow::prepare_run_folder(model, folder));
+  } catch (const workflow::RunRefused& e) {
+    if (e.refusal == workflow::Refusal::scene_errors) {
+      std::fprintf(stderr, "ptnsb: the scene has errors; nothing was run\n");
+    } else {
+      std::fprintf(stderr, "ptnsb: %s\n", e.what());
+    }
+    return e.refusal == workflow::Refusal::cannot_write_scene ? 1 : 2;
   }
 
   // The recorders, the run and summary.json are the runner's (ptnsb/runner/record.hpp, shared

@@ -1,6 +1,6 @@
 #pragma once
-/// What makes a run folder self-describing: scene.yaml (the effective scene) and the provenance in
-/// summary.json (the overrides, the command line), and the label the run is shown under.
+/// How `ptnsb run` names a run: the provenance in summary.json (the overrides, the command line)
+/// and the label the run is shown under. The folder itself is workflow/run_folder.hpp's.
 #include <filesystem>
 #include <string>
 
@@ -8,10 +8,6 @@
 #include "ptnsb/io/summary.hpp"
 
 namespace ptnsb::app {
-
-/// Writes `out`/scene.yaml: the scene after the run's overrides, from which `ptnsb run
-/// out/scene.yaml` reproduces the run. Returns "" or the error.
-std::string write_scene_yaml(const RunCommand& command, const std::filesystem::path& out);
 
 /// The scene as the banner and the video's overlay name it: scene_label(name, overrides).
 std::string run_label(const SceneOptions& scene, const Model& model);

@@ -3,10 +3,11 @@
 # itself and the layers listed for it, and only the third-party headers listed for it; anything
 # else fails with the file, the line and the rule it breaks.
 #
-#   base <- geometry <- model <- controller <- sim <- plant (Box2D)
+#   base <- geometry <- model <- safety <- controller <- sim <- plant (Box2D)
 #   model <- scene (yaml-cpp);  sim <- checks <- io (nlohmann_json);  sim <- render (OpenGL)
 #   plant, io <- runner (a recorded run: `ptnsb run` and the Python module)
-#   everything <- app, python (the Python module's bindings, python/src/)
+#   runner, scene <- workflow (run folders and sweeps: what the program and Python share)
+#   everything <- app; everything but render and app <- python (the module's bindings)
 #
 # Public headers are include/ptnsb/<layer>/*.hpp, included as "ptnsb/<layer>/x.hpp", and are the
 # only headers installed. Internal headers live next to their sources (src/<layer>/, render/) and
@@ -26,9 +27,12 @@ set(allowed_checks "base;geometry;model;controller;safety;sim;checks")
 set(allowed_io "base;geometry;model;controller;safety;sim;checks;io")
 set(allowed_runner "base;geometry;model;controller;safety;sim;plant;checks;io;runner")
 set(allowed_render "base;geometry;model;sim;render")
+set(allowed_workflow
+  "base;geometry;model;controller;safety;sim;plant;scene;checks;io;runner;workflow")
 set(allowed_app
-  "base;geometry;model;controller;safety;sim;plant;scene;checks;io;runner;render;app")
-set(allowed_python "base;geometry;model;controller;safety;sim;plant;scene;checks;io;runner")
+  "base;geometry;model;controller;safety;sim;plant;scene;checks;io;runner;workflow;render;app")
+set(allowed_python
+  "base;geometry;model;controller;safety;sim;plant;scene;checks;io;runner;workflow")
 
 # Third-party headers that belong to one layer: box2d to the plant, yaml-cpp to the scene
 # loader, muparser to the model's formulas, OpenGL/OSMesa/stb to the renderer.

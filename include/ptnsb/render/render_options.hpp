@@ -2,9 +2,11 @@
 /// Everything that configures a recording: outputs, image size, frame rate, camera, decorations.
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "ptnsb/base/enum_names.hpp"
 #include "ptnsb/model/graph.hpp"
 #include "ptnsb/model/types.hpp"
 
@@ -15,6 +17,11 @@ enum class CameraMode {
   fit,     ///< one fixed view for the whole run, fitted before the run (see RenderOptions)
   follow,  ///< centred on the formation (leader + mean offset) each frame, fixed zoom
 };
+inline constexpr EnumName<CameraMode> kCameraModeNames[] = {{CameraMode::fit, "fit"},
+                                                            {CameraMode::follow, "follow"}};
+inline std::span<const EnumName<CameraMode>> enum_names(CameraMode) {
+  return kCameraModeNames;
+}
 
 /// Options of a FrameRecorder, Box2D-style: every field has a usable default. Frames are taken on
 /// simulated time: frame k shows the first snapshot whose time is >= t0 + k / fps.

@@ -10,29 +10,25 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "commands.hpp"
 #include "ptnsb/base/atomic_file.hpp"
-#include "sweep_runner.hpp"
+#include "ptnsb/base/csv_schema.hpp"
+#include "ptnsb/io/summary.hpp"
+#include "ptnsb/sim/monitor.hpp"
+#include "workflow/collect.hpp"
+#include "workflow/process.hpp"
+#include "workflow/sweep_directory.hpp"
+#include "workflow/text_file.hpp"
 
-namespace ptnsb::app {
+namespace ptnsb::workflow {
 namespace {
 
 using namespace sweep;
 using nlohmann::json;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
+  std::string out;
+  csv::append_csv_field(out, text);
+  return out;
 }
 
 std::string cell(const json& value) {
@@ -50,6 +46,38 @@ json typed(const std::string& text) {
   } catch (const std::exception&) {
   }
   return text;
+}
+
+// "" if `summary` is a run summary of the schema this program writes (docs/outputs.md), else
+// what is wrong with it.
+std::string summary_schema_problem(const json& summary) {
+  if (!summary.is_object()) {
+    return std::string("summary.json is not a run summary: a JSON ") + summary.type_name() +
+           ", expected an object";
+  }
+  const auto version = summary.find("schema_version");
+  if (version == summary.end() || !version->is_number_integer() ||
+      version->get<long>() != kSummarySchemaVersion) {
+    return "summary.json is not a run summary of schema_version " +
+           std::to_string(kSummarySchemaVersion) +
+           (version == summary.end() ? std::string(" (it has none)")
+                                     : " (it has " + version->dump() + ")");
+  }
+  const auto status = summary.find("status");
+  RunStatus parsed{};
+  if (status == summary.end() || !status->is_string() ||
+      !parse_name(std::span<const EnumName<RunStatus>>(kRunStatusNames), status->get<std::string>(),
+                  &parsed)) {
+    return "summary.json has no valid status (expected " +
+           name_list(std::span<const EnumName<RunStatus>>(kRunStatusNames)) + ")";
+  }
+  for (const char* count : {"contacts", "steps"}) {
+    const auto field = summary.find(count);
+    if (field == summary.end() || !field->is_number_unsigned()) {
+      return std::string("summary.json has no valid ") + count + " (expected a count >= 0)";
+    }
+  }
+  return {};
 }
 
 struct Row {
@@ -185,10 +213,9 @@ std::string draw(const fs::path& dir, const Manifest& m,
         "\n";
   gp += "set terminal svg noenhanced size 900,600\nset output \"" + base + ".svg\"\n" + plot + "\n";
   write_file_atomically(plots / (base + ".gp"), gp);
-  const std::string cwd = fs::current_path().string();
-  fs::current_path(plots);
-  const int status = spawn_and_wait({"gnuplot", base + ".gp"}, base + ".log");
-  fs::current_path(cwd);
+  // In the plots folder, so that the script names its files without the sweep's path.
+  const int status =
+      spawn_and_wait({{"gnuplot", base + ".gp"}, plots / (base + ".log"), plots, Launch::exec});
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     return "gnuplot failed on " + (plots / (base + ".gp")).string() + " (see " +
            (plots / (base + ".log")).string() + ")";
@@ -202,7 +229,7 @@ std::string draw(const fs::path& dir, const Manifest& m,
 
 }  // namespace
 
-int collect(const CollectCommand& c) {
+int collect(const CollectDef& c) {
   const fs::path dir = c.dir;
   Manifest m;
   std::vector<std::vector<std::string>> values;
@@ -222,37 +249,49 @@ int collect(const CollectCommand& c) {
   for (long i = 0; i < m.runs; ++i) {
     Row& row = rows[static_cast<std::size_t>(i)];
     row.index = i;
-    const std::string marker_text = read_text(marker_path(dir, i));
     if (!is_done(dir, i)) {
       row.status = "missing";
       missing.push_back(i);
       continue;
     }
     try {
-      const json marker = json::parse(marker_text);
+      const json marker = json::parse(read_text(marker_path(dir, i)));
       row.status = marker.value("status", "failed");
       row.exit_code = marker.value("exit_code", 0);
       row.reason = marker.value("reason", "");
-    } catch (const json::exception& e) {
+    } catch (const std::exception& e) {
       row.status = "failed";
       row.reason = std::string("unreadable sweep-run.json: ") + e.what();
     }
-    const std::string summary_text = read_text(run_dir(dir, i) / "summary.json");
-    if (!summary_text.empty()) {
-      try {
-        const json summary = json::parse(summary_text);
-        for (const auto& [key, value] : summary.items()) {
-          if (!(value.is_number() || value.is_boolean() || value.is_null())) continue;
-          row.metrics[key] = value;
-          if (seen.insert(key).second) metrics.push_back(key);
-        }
-        if (row.reason.empty() && summary.contains("reason") && summary["reason"].is_string()) {
-          row.reason = summary["reason"].get<std::string>();
-        }
-      } catch (const json::exception& e) {
-        if (row.status == "completed") row.status = "failed";
-        row.reason = std::string("unreadable summary.json: ") + e.what();
+    // The summary of a run from someone else's folder is read bounded and judged against the
+    // schema: a completed run without a valid summary is counted failed, with the reason.
+    std::string problem;
+    json summary;
+    try {
+      const std::string text = read_text_or_empty(run_dir(dir, i) / "summary.json");
+      if (text.empty()) {
+        problem = "no summary.json";
+      } else {
+        summary = json::parse(text);
+        problem = summary_schema_problem(summary);
       }
+    } catch (const std::exception& e) {
+      problem = std::string("unreadable summary.json: ") + e.what();
+    }
+    if (problem.empty()) {
+      for (const auto& [key, value] : summary.items()) {
+        if (!(value.is_number() || value.is_boolean() || value.is_null())) continue;
+        row.metrics[key] = value;
+        if (seen.insert(key).second) metrics.push_back(key);
+      }
+      if (row.reason.empty() && summary.contains("reason") && summary["reason"].is_string()) {
+        row.reason = summary["reason"].get<std::string>();
+      }
+    } else if (row.status == "completed") {
+      row.status = "failed";
+      row.reason = problem;
+    } else if (row.reason.empty()) {
+      row.reason = problem;
     }
     if (row.status != "completed") failed.push_back(i);
   }
@@ -351,4 +390,4 @@ int collect(const CollectCommand& c) {
   return status;
 }
 
-}  // namespace ptnsb::app
+}  // namespace ptnsb::workflow

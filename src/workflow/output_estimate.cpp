@@ -1,4 +1,4 @@
-#include "output_estimate.hpp"
+#include "workflow/output_estimate.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -9,7 +9,7 @@
 
 namespace fs = std::filesystem;
 
-namespace ptnsb::app {
+namespace ptnsb::workflow {
 namespace {
 
 // Every rate below was measured with the release build on this project's own scenes; where an
@@ -141,4 +141,4 @@ std::string describe_bytes(double bytes) {
   return text;
 }
 
-}  // namespace ptnsb::app
+}  // namespace ptnsb::workflow

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-namespace ptnsb::app {
+namespace ptnsb::workflow {
 
 /// The inputs that size a run's outputs and memory.
 struct RunSize {
@@ -47,4 +47,4 @@ double available_memory_bytes();
 /// "1.63 GB", "950 bytes": three significant digits in decimal units.
 std::string describe_bytes(double bytes);
 
-}  // namespace ptnsb::app
+}  // namespace ptnsb::workflow

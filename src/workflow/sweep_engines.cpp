@@ -1,25 +1,29 @@
-// `ptnsb sweep`: a sweep file's runs, serially, through GNU parallel or as a Slurm job array; and
-// `ptnsb sweep-task`, one engine's unit of work (docs/sweeps.md).
+#include "workflow/sweep_engines.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cmath>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <sstream>
+#include <optional>
 #include <stdexcept>
 
-#include "commands.hpp"
 #include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/host.hpp"
+#include "ptnsb/base/shell_quote.hpp"
 #include "ptnsb/scene/sweep.hpp"
-#include "sweep_runner.hpp"
+#include "workflow/directory_lock.hpp"
+#include "workflow/process.hpp"
+#include "workflow/sweep_directory.hpp"
+#include "workflow/text_file.hpp"
 
-namespace ptnsb::app {
+namespace ptnsb::workflow {
 namespace {
 
 using namespace sweep;
@@ -27,49 +31,97 @@ using namespace sweep;
 // The largest Slurm job array index allowed by default (MaxArraySize = 1001).
 constexpr long kMaxArrayTasks = 1000;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+struct Result {
+  Outcome outcome = Outcome::failed;
+  int exit_code = 0;
+  std::string reason;
+  double seconds = 0;
+};
 
-std::string self_path() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot find the ptnsb program (/proc/self/exe)");
-  return self.string();
-}
-
-Manifest make_manifest(const SweepSpec& s) {
-  Manifest m;
-  m.name = s.name;
-  std::error_code ec;
-  m.source = fs::absolute(s.source, ec).lexically_normal().string();
-  m.scene = s.scene;
-  m.ptnsb = self_path();
-  m.columns = s.columns();
-  for (const SweepAxis& a : s.axes) m.log.push_back(a.log);
-  if (!s.seed_key.empty()) m.log.push_back(false);
-  for (const Override& o : s.fixed) m.fixed.push_back(o.key + "=" + o.value);
-  m.options = {s.keep_video ? "--video" : "--no-video",
-               s.keep_figures ? "--figures" : "--no-figures"};
-  if (!s.keep_trajectory) m.options.emplace_back("--no-trajectory");
-  m.options.insert(m.options.end(), s.run_options.begin(), s.run_options.end());
-  m.runs = s.run_count();
-  return m;
-}
-
-std::string runs_table(const SweepSpec& s) {
-  std::string out = "index";
-  for (const std::string& c : s.columns()) out += "\t" + c;
-  out += "\n";
-  for (long i = 0; i < s.run_count(); ++i) {
-    out += std::to_string(i);
-    for (const std::string& v : s.run_values(i)) out += "\t" + v;
-    out += "\n";
+// The last non-empty line of a run's log: the reason ptnsb run gave when it wrote no summary.
+std::string last_line(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
   }
-  return out;
+  return last;
+}
+
+// How the runs of `m` are started: in_process when m.ptnsb is this program, unless the
+// environment sets PTNSB_SWEEP_EXEC (to anything but 0), which exec's every run. For ptnsb the
+// exec and the dynamic loader take a few ms per run.
+Launch run_launch(const Manifest& m) {
+  if (const char* force = std::getenv("PTNSB_SWEEP_EXEC");
+      force != nullptr && *force != '\0' && std::string(force) != "0") {
+    return Launch::exec;
+  }
+  std::error_code ec;
+  const bool same = fs::equivalent(m.ptnsb, "/proc/self/exe", ec);
+  return same && !ec ? Launch::in_process : Launch::exec;
+}
+
+// What waitpid's `status` and the run's summary say of how it ended.
+Result judge(int status, const fs::path& partial) {
+  Result result;
+  std::string said;
+  try {
+    const nlohmann::json summary = nlohmann::json::parse(read_text(partial / "summary.json"));
+    if (summary.is_object()) said = summary.value("reason", std::string());
+  } catch (const std::exception&) {
+  }
+  if (WIFSIGNALED(status)) {
+    const int s = WTERMSIG(status);
+    const bool crash = s == SIGSEGV || s == SIGABRT || s == SIGFPE || s == SIGBUS || s == SIGILL;
+    result.exit_code = 128 + s;
+    result.outcome = crash ? Outcome::failed : Outcome::interrupted;
+    result.reason = std::string(crash ? "crashed" : "killed") + " by signal " + std::to_string(s) +
+                    " (" + strsignal(s) + ")";
+    return result;
+  }
+  result.exit_code = WEXITSTATUS(status);
+  switch (result.exit_code) {
+    case 0:
+      result.outcome = Outcome::completed;
+      break;
+    case 129:
+    case 130:
+    case 143:
+      result.outcome = Outcome::interrupted;
+      result.reason = "interrupted (exit " + std::to_string(result.exit_code) + ")";
+      break;
+    default:
+      result.outcome = Outcome::failed;
+      result.reason = !said.empty() ? said : last_line(partial / "run.log");
+      if (result.reason.empty()) result.reason = "exit " + std::to_string(result.exit_code);
+  }
+  return result;
+}
+
+// Runs one run, whose column values are `values` (its row of read_runs()), unless it is done; the
+// sweep's stop signal is forwarded to it.
+Result execute(const fs::path& dir, const Manifest& m, long index,
+               const std::vector<std::string>& values) {
+  if (is_done(dir, index)) return {Outcome::duplicate, 0, {}, 0};
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path partial = make_partial_dir(dir, index);
+  std::vector<std::string> argv = run_arguments(m, values, partial);
+  argv.insert(argv.begin(), m.ptnsb);
+  argv.push_back("--force");  // run.log is already in the directory
+  const int status = spawn_and_wait({argv, partial / "run.log", {}, run_launch(m)});
+  Result result = judge(status, partial);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  nlohmann::json values_json = nlohmann::json::object();
+  for (std::size_t k = 0; k < m.columns.size(); ++k) values_json[m.columns[k]] = values[k];
+  const nlohmann::json marker = {{"index", index},
+                                 {"status", to_string(result.outcome)},
+                                 {"exit_code", result.exit_code},
+                                 {"reason", result.reason},
+                                 {"values", values_json},
+                                 {"seconds", result.seconds},
+                                 {"host", hostname()}};
+  result.outcome = finish_attempt(dir, index, partial, result.outcome, marker);
+  return result;
 }
 
 // Values travel in runs.tsv (tab-separated lines) and on command lines.
@@ -111,105 +163,10 @@ void print_plan(const SweepSpec& s, const Manifest& m, const std::string& out) {
   std::printf("first %ld of %ld runs:\n", shown, s.run_count());
   const std::string dir = out.empty() ? "DIR" : out;
   for (long i = 0; i < shown; ++i) {
-    std::vector<std::string> argv =
-        run_arguments(m, s.run_values(i), fs::path(dir) / "runs" / std::to_string(i));
+    std::vector<std::string> argv = run_arguments(m, s.run_values(i), run_dir(dir, i));
     argv.insert(argv.begin(), "ptnsb");
     std::printf("  %s\n", shell_line(argv).c_str());
   }
-}
-
-// Holds DIR/.lock (flock) while a local engine runs, so that two sweeps never share a directory.
-class DirectoryLock {
- public:
-  explicit DirectoryLock(const fs::path& dir) {
-    fd_ = open((dir / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0 || flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      throw std::invalid_argument("another `ptnsb sweep` is running in " + dir.string() +
-                                  " (it holds " + (dir / ".lock").string() + ")");
-    }
-  }
-  ~DirectoryLock() {
-    if (fd_ >= 0) close(fd_);
-  }
-  DirectoryLock(const DirectoryLock&) = delete;
-  DirectoryLock& operator=(const DirectoryLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
-
-std::string hostname() {
-  char name[256] = {};
-  if (gethostname(name, sizeof name - 1) != 0) return "unknown";
-  return name;
-}
-
-// Removes the partial directories of this host's attempts whose process is gone (a crash, a
-// SIGKILL, a lost terminal); other hosts' (Slurm nodes) are left alone.
-void clean_partials(const fs::path& dir) {
-  std::error_code ec;
-  const std::string host = hostname();
-  for (const auto& entry : fs::directory_iterator(dir / "runs" / ".partial", ec)) {
-    const std::string name = entry.path().filename().string();
-    const std::size_t first = name.find('.'), last = name.rfind('.');
-    if (first == std::string::npos || last == first) continue;
-    if (name.substr(first + 1, last - first - 1) != host) continue;
-    const long pid = std::strtol(name.c_str() + last + 1, nullptr, 10);
-    if (pid > 0 && (kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)) continue;
-    fs::remove_all(entry.path(), ec);
-  }
-}
-
-// Writes the sweep's files into DIR, or checks that DIR already holds this very sweep.
-void prepare_directory(const fs::path& dir, const SweepSpec& s, Manifest& m) {
-  const std::string table = runs_table(s);
-  if (fs::exists(dir / "sweep.json")) {
-    const Manifest old = read_manifest(dir);
-    const bool same = old.scene == m.scene && old.columns == m.columns && old.fixed == m.fixed &&
-                      old.options == m.options && old.runs == m.runs &&
-                      read_text(dir / "runs.tsv") == table;
-    if (!same) {
-      throw std::invalid_argument(dir.string() + " holds another sweep (its sweep.json or " +
-                                  "runs.tsv differs from " + s.source + "); choose another --out");
-    }
-    if (old.ptnsb != m.ptnsb || old.source != m.source) {
-      write_file_atomically(dir / "sweep.json", m.to_json().dump(2) + "\n");
-    }
-    return;
-  }
-  fs::create_directories(dir / "runs" / ".partial");
-  write_file_atomically(dir / "runs.tsv", table);
-  write_file_atomically(dir / "sweep.yaml", read_text(s.source));
-  write_file_atomically(dir / "sweep.json", m.to_json().dump(2) + "\n");  // last: DIR is a sweep
-}
-
-std::vector<long> pending_runs(const fs::path& dir, long runs) {
-  std::vector<long> out;
-  for (long i = 0; i < runs; ++i) {
-    if (!is_done(dir, i)) out.push_back(i);
-  }
-  return out;
-}
-
-void retry_failed(const fs::path& dir, long runs) {
-  long retried = 0;
-  for (long i = 0; i < runs; ++i) {
-    if (!is_done(dir, i)) continue;
-    try {
-      const nlohmann::json marker = nlohmann::json::parse(read_text(marker_path(dir, i)));
-      if (marker.value("status", "") != "failed") continue;
-    } catch (const std::exception&) {
-      // unreadable (e.g. after a power loss): retried like a failed run
-    }
-    // Out of runs/ in one rename (the run is no longer done), then removed.
-    const fs::path away = dir / "runs" / ".partial" / ("retry-" + std::to_string(i));
-    std::error_code ec;
-    fs::remove_all(away, ec);
-    fs::rename(run_dir(dir, i), away);
-    fs::remove_all(away, ec);
-    ++retried;
-  }
-  std::fprintf(stderr, "ptnsb: --retry-failed: %ld failed run(s) will run again\n", retried);
 }
 
 void report_line(long done, long total, long index, const Result& r) {
@@ -279,11 +236,11 @@ void filter_joblog(const fs::path& dir, long chunk, long runs) {
   write_file_atomically(joblog, kept);
 }
 
-int run_parallel(const fs::path& dir, const Manifest& m, const SweepCommand& c, long chunk) {
+int run_parallel(const fs::path& dir, const Manifest& m, const SweepDef& c, long chunk) {
   // The job list never changes (parallel's --resume counts jobs by their line number), so the
   // chunk is fixed per directory: a different --chunk starts a new joblog.
   const std::string chunk_text = std::to_string(chunk) + "\n";
-  if (!fs::exists(dir / "jobs.txt") || read_text(dir / "parallel.chunk") != chunk_text) {
+  if (!fs::exists(dir / "jobs.txt") || read_text_or_empty(dir / "parallel.chunk") != chunk_text) {
     std::string jobs;
     for (long i = 0; i < m.runs; ++i) jobs += std::to_string(i) + "\n";
     write_file_atomically(dir / "jobs.txt", jobs);
@@ -305,12 +262,16 @@ int run_parallel(const fs::path& dir, const Manifest& m, const SweepCommand& c, 
                                 dir.string()};
   std::fprintf(stderr, "ptnsb: %s\n", shell_line(argv).c_str());
   g_forward_as.store(SIGTERM);  // parallel would let its jobs run to their end on SIGINT
-  const int status = spawn_and_wait(argv, {});
+  const int status = spawn_and_wait({argv, {}, {}, Launch::exec});
   // parallel, stopped by a signal, exits before its jobs do: wait until every task of this
-  // directory has let go of its shared lock, so that no run outlives the sweep.
+  // directory has let go of its shared lock, so that no run outlives the sweep. The tasks have
+  // the stop signal already; their runs die with them (PR_SET_PDEATHSIG).
   const int fd = open((dir / ".tasks.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  for (int k = 0; fd >= 0 && k < 600 && flock(fd, LOCK_EX | LOCK_NB) != 0; ++k) usleep(50000);
-  if (fd >= 0) close(fd);
+  if (fd >= 0) {
+    while (flock(fd, LOCK_EX) != 0 && errno == EINTR) {
+    }
+    close(fd);
+  }
   if (WIFEXITED(status) && WEXITSTATUS(status) == 127) {
     std::fprintf(stderr,
                  "ptnsb: GNU parallel is not installed (Debian: apt-get install "
@@ -320,7 +281,7 @@ int run_parallel(const fs::path& dir, const Manifest& m, const SweepCommand& c, 
   return finish(dir, m);
 }
 
-int run_slurm(const fs::path& dir, const Manifest& m, const SweepCommand& c, long chunk) {
+int run_slurm(const fs::path& dir, const Manifest& m, const SweepDef& c, long chunk) {
   const long tasks = (m.runs + chunk - 1) / chunk;
   if (tasks > kMaxArrayTasks) {
     throw std::invalid_argument("--chunk " + std::to_string(chunk) + " gives " +
@@ -376,8 +337,8 @@ int run_slurm(const fs::path& dir, const Manifest& m, const SweepCommand& c, lon
   std::fprintf(stderr, "ptnsb: submitting %s (array %s)%s\n", path.c_str(), array.c_str(),
                c.wait ? " and waiting for it" : "");
   const fs::path out = dir / "slurm" / "sbatch.out";
-  const int status = spawn_and_wait(argv, out);
-  const std::string said = read_text(out);
+  const int status = spawn_and_wait({argv, out, {}, Launch::exec});
+  const std::string said = read_text_or_empty(out);
   std::printf("%s", said.c_str());
   if (!WIFEXITED(status) || WEXITSTATUS(status) == 127) {
     std::fprintf(stderr, "ptnsb: sbatch did not run (Debian: apt-get install slurm-client)\n");
@@ -394,11 +355,11 @@ int run_slurm(const fs::path& dir, const Manifest& m, const SweepCommand& c, lon
 
 }  // namespace
 
-int run_sweep(const SweepCommand& c) {
+int run_sweep(const SweepDef& c) {
   const SweepSpec spec = load_sweep_file(c.file);
   check_values(spec);
   validate_sweep(spec);
-  Manifest m = make_manifest(spec);
+  const Manifest m = make_manifest(spec, self_path());
   if (c.dry_run) {
     print_plan(spec, m, c.out);
     return 0;
@@ -407,43 +368,47 @@ int run_sweep(const SweepCommand& c) {
     std::fprintf(stderr, "ptnsb: sweep: --out DIR is required (or --dry-run)\n");
     return 2;
   }
-  if (c.engine != "serial" && c.engine != "parallel" && c.engine != "slurm") {
-    std::fprintf(stderr, "ptnsb: sweep: --engine is serial, parallel or slurm, not '%s'\n",
-                 c.engine.c_str());
-    return 2;
-  }
   const fs::path dir = c.out;
+  const bool local = c.engine != SweepEngine::slurm;
   try {
     fs::create_directories(dir);
-    std::unique_ptr<DirectoryLock> lock;
-    if (c.engine != "slurm") lock = std::make_unique<DirectoryLock>(dir);
+    std::optional<DirectoryLock> lock;  // held while a local engine runs
+    if (local) lock.emplace(dir / ".lock", "another `ptnsb sweep`");
     prepare_directory(dir, spec, m);
-    fs::create_directories(dir / "runs" / ".partial");
-    if (c.engine != "slurm") clean_partials(dir);
-    if (c.retry_failed) retry_failed(dir, m.runs);
+    if (local) clean_partials(dir);
+    if (c.retry_failed) {
+      std::fprintf(stderr, "ptnsb: --retry-failed: %ld failed run(s) will run again\n",
+                   forget_failed_runs(dir, m.runs));
+    }
     const std::vector<long> pending = pending_runs(dir, m.runs);
+    const std::string engine(to_name(enum_names(c.engine), c.engine));
     std::fprintf(stderr, "ptnsb: sweep '%s': %ld runs, %ld done, %zu to run (engine %s) -> %s\n",
                  m.name.c_str(), m.runs, m.runs - static_cast<long>(pending.size()), pending.size(),
-                 c.engine.c_str(), dir.c_str());
+                 engine.c_str(), dir.c_str());
     install_signal_forwarding();
     // Default chunks: Slurm's array at most kMaxArrayTasks long; for GNU parallel about 10 jobs
     // per job slot, at most 20 runs each, since every job starts one more process (sweep-task,
     // ~20 ms of CPU) beside its runs.
     const long slots = c.jobs > 0 ? c.jobs : std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
-    const long chunk = c.chunk > 0              ? c.chunk
-                       : c.engine == "slurm"    ? (m.runs + kMaxArrayTasks - 1) / kMaxArrayTasks
-                       : c.engine == "parallel" ? std::clamp(m.runs / (10 * slots), 1L, 20L)
-                                                : 1;
-    if (c.engine == "serial") return run_serial(dir, m, pending);
-    if (c.engine == "parallel") return run_parallel(dir, m, c, chunk);
-    return run_slurm(dir, m, c, chunk);
+    long chunk = c.chunk;
+    switch (c.engine) {
+      case SweepEngine::serial:
+        return run_serial(dir, m, pending);
+      case SweepEngine::parallel:
+        if (chunk <= 0) chunk = std::clamp(m.runs / (10 * slots), 1L, 20L);
+        return run_parallel(dir, m, c, chunk);
+      case SweepEngine::slurm:
+        if (chunk <= 0) chunk = (m.runs + kMaxArrayTasks - 1) / kMaxArrayTasks;
+        return run_slurm(dir, m, c, chunk);
+    }
+    return 2;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "ptnsb: %s\n", e.what());
     return 2;
   }
 }
 
-int run_sweep_task(const SweepTaskCommand& c) {
+int run_sweep_task(const SweepTaskDef& c) {
   const fs::path dir = c.dir;
   const Manifest m = read_manifest(dir);
   std::vector<long> indices = c.indices;
@@ -476,4 +441,4 @@ int run_sweep_task(const SweepTaskCommand& c) {
   return 0;
 }
 
-}  // namespace ptnsb::app
+}  // namespace ptnsb::workflow

@@ -1,0 +1,47 @@
+#pragma once
+// Running a sweep (docs/sweeps.md): the serial engine (each run a forked child), GNU parallel and
+// a Slurm job array, and `sweep-task`, the unit of work the last two start. The directory they
+// fill is sweep_directory.hpp's.
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ptnsb/base/enum_names.hpp"
+
+namespace ptnsb::workflow {
+
+enum class SweepEngine { serial, parallel, slurm };
+inline constexpr EnumName<SweepEngine> kSweepEngineNames[] = {{SweepEngine::serial, "serial"},
+                                                              {SweepEngine::parallel, "parallel"},
+                                                              {SweepEngine::slurm, "slurm"}};
+inline std::span<const EnumName<SweepEngine>> enum_names(SweepEngine) {
+  return kSweepEngineNames;
+}
+
+/// `ptnsb sweep SWEEP --out DIR`: a sweep file's runs into DIR/runs/<index>/.
+struct SweepDef {
+  std::string file, out;
+  SweepEngine engine = SweepEngine::serial;
+  bool dry_run = false;       ///< print the run count and the first runs' command lines
+  bool retry_failed = false;  ///< run the failed runs again (done runs are always skipped)
+  int jobs = 0;               ///< parallel: simultaneous runs (0: the online CPUs)
+  long chunk = 0;  ///< runs per GNU parallel job or Slurm array task (0: 1, or runs/1000 for Slurm)
+  std::string partition, time, mem;      ///< slurm: #SBATCH --partition, --time, --mem
+  int max_running = 0;                   ///< slurm: the array's %K (0: no limit)
+  bool emit_only = false;                ///< slurm: write the script, do not submit it
+  bool wait = false;                     ///< slurm: sbatch --wait, then report
+  std::vector<std::string> sbatch_args;  ///< slurm: more sbatch options
+};
+/// Exit status as `ptnsb run`'s: 0 all done, 1 runs left, 2 bad input, 128+s interrupted.
+int run_sweep(const SweepDef& def);
+
+/// `ptnsb sweep-task DIR INDEX...` (or `--chunk C --task T`): runs the given runs of a prepared
+/// sweep directory that are not done yet.
+struct SweepTaskDef {
+  std::string dir;
+  std::vector<long> indices;
+  long task = -1, chunk = 1;
+};
+int run_sweep_task(const SweepTaskDef& def);
+
+}  // namespace ptnsb::workflow

@@ -1,0 +1,20 @@
+#pragma once
+// Reading the small text files of run folders and sweep directories (manifests, markers,
+// summaries, logs). One policy for all of them: a regular file, at most kMaxTextFileBytes.
+#include <cstddef>
+#include <filesystem>
+#include <string>
+
+namespace ptnsb::workflow {
+
+/// The largest file these readers take: a summary.json of a 100k-follower run is ~10 MB.
+inline constexpr std::size_t kMaxTextFileBytes = 64u << 20;
+
+/// The whole file; throws std::runtime_error naming the path and the reason (missing, not a
+/// regular file, larger than kMaxTextFileBytes, unreadable).
+std::string read_text(const std::filesystem::path& path);
+
+/// The same, but "" for a file that does not exist; every other problem still throws.
+std::string read_text_or_empty(const std::filesystem::path& path);
+
+}  // namespace ptnsb::workflow

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# `ptnsb collect` over run folders that are not what they claim (docs/security.md): a summary.json
+# that is an array, a number, a string, empty, missing, of another schema, or a link to
+# /dev/zero. Each such run is counted failed with the reason; none is read without a bound.
+# Usage: collect_untrusted.sh PTNSB
+source "$(dirname "$0")/sweep_test_support.sh"
+
+cat >"$work/tiny.yaml" <<'EOF2'
+name: tiny
+scene: paper-corrected
+set: {time.duration: 0.05}
+axes:
+  gamma: {from: 5, to: 12, step: 1}
+EOF2
+"$ptnsb" sweep "$work/tiny.yaml" --out "$work/s" >"$work/sweep.txt" 2>&1 || fail "sweep: $(cat "$work/sweep.txt")"
+runs="$work/s/runs"
+echo '[1,2,3]' >"$runs/0/summary.json"
+echo '42' >"$runs/1/summary.json"
+echo '"a string"' >"$runs/2/summary.json"
+: >"$runs/3/summary.json"
+rm "$runs/4/summary.json"
+echo '{"schema_version": 999, "status": "completed", "contacts": 0, "steps": 1}' >"$runs/5/summary.json"
+rm "$runs/6/summary.json" && ln -s /dev/zero "$runs/6/summary.json"
+# run 7 keeps its real summary
+
+status=0
+"$ptnsb" collect "$work/s" 2>"$work/collect.txt" || status=$?
+[ "$status" -eq 0 ] || fail "collect exit $status: $(cat "$work/collect.txt")"
+grep -q "8 runs: 1 completed, 7 failed, 0 missing" "$work/collect.txt" || fail "$(cat "$work/collect.txt")"
+row() { python3 -c 'import csv, sys
+rows = {r["index"]: r for r in csv.DictReader(open(sys.argv[1]))}
+r = rows[sys.argv[2]]
+print(r["status"] + "|" + r["reason"])' "$work/s/results.csv" "$1"; }
+expect() {
+  local got
+  got="$(row "$1")"
+  case "$got" in "failed|"*"$2"*) ;; *) fail "run $1: '$got', expected failed with '$2'" ;; esac
+}
+expect 0 "a JSON array, expected an object"
+expect 1 "a JSON number, expected an object"
+expect 2 "a JSON string, expected an object"
+expect 3 "no summary.json"
+expect 4 "no summary.json"
+expect 5 "not a run summary of schema_version"
+expect 6 "not a regular file"
+[ "$(row 7)" = "completed|" ] || fail "run 7: $(row 7)"
+# Only the scalar fields of valid summaries make columns: no column is named 0, 1, 2 or "".
+head -1 "$work/s/results.csv" | python3 -c 'import csv, sys
+header = next(csv.reader(sys.stdin))
+bad = [c for c in header if c in ("", "0", "1", "2")]
+sys.exit(1 if bad else 0)' || fail "results.csv header: $(head -1 "$work/s/results.csv")"
+echo "collect_untrusted: 8 passed, 0 failed"
