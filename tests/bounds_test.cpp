@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "controller/thread_pool.hpp"
-#include "workflow/output_estimate.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/plant/formation_plugin.hpp"
 #include "ptnsb/scene/procedural.hpp"
 #include "test_support.hpp"
+#include "workflow/output_estimate.hpp"
 
 namespace ptnsb {
 namespace {
