@@ -6,6 +6,7 @@
 // closed and valid).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -76,6 +77,80 @@ void add_scene_options(CLI::App* command, ptnsb::app::SceneOptions& o, bool scen
       ->check(kPositive);
 }
 
+// The flags of `run` that set one Output (RunCommand) between them.
+struct OutputFlags {
+  bool video = false, no_video = false, figures = false, no_figures = false;
+};
+
+// Every option of `ptnsb run`: the subcommand's, and the parser a sweep's `options:` are checked
+// with at load (check_run_options).
+void add_run_options(CLI::App* run_app, ptnsb::app::RunCommand& c, OutputFlags& flags) {
+  add_scene_options(run_app, c.scene, true);
+  run_app->add_option("--out,-o", c.out, "output directory (default: runs/<scene name>)");
+  run_app
+      ->add_option("--every", c.every,
+                   "record every K-th step in trajectory.csv (default: every step, or fewer so "
+                   "that large swarms write about 1e6 rows)")
+      ->check(kPositive);
+  run_app->add_flag("--no-trajectory", c.no_trajectory, "do not write trajectory.csv");
+  run_app
+      ->add_option("--threads", c.threads,
+                   "threads for the controller's loop over followers (0: all cores; at most the "
+                   "hardware threads, and one per 512 followers are used); results are identical "
+                   "for any value")
+      ->check(kThreadCount);
+  run_app->add_flag("--video", flags.video,
+                    "write DIR/video.mp4 (default: on when ffmpeg is installed and the scene has "
+                    "at most 200 followers)");
+  run_app->add_flag("--no-video", flags.no_video, "do not write the video")->excludes("--video");
+  run_app->add_flag("--figures", flags.figures,
+                    "write the paper's Figures 2-5 to DIR/figures (default: on when gnuplot is "
+                    "installed and the scene has at most 200 followers)");
+  run_app->add_flag("--no-figures", flags.no_figures, "do not write the figures")
+      ->excludes("--figures");
+  run_app->add_flag("--frames", c.frames, "write PNG frames to DIR/frames/");
+  run_app->add_option("--fps", c.fps, "frames per simulated second (default 30)")->check(kPositive);
+  run_app->add_option("--width", c.width, "frame width in pixels (default 1280)");
+  run_app->add_option("--height", c.height, "frame height in pixels (default 720)");
+  ptnsb::app::add_enum_option(run_app, "--camera", c.camera,
+                              ptnsb::render::enum_names(ptnsb::render::CameraMode{}),
+                              "fit (one view of the whole run, default) or follow (centred on the "
+                              "formation)");
+  run_app->add_flag("--force", c.force, "overwrite the files of a non-empty --out");
+  run_app->add_flag("--fail-on-contact", c.fail_on_contact,
+                    "exit with status 1 when Box2D reported any contact; every output is still "
+                    "written");
+  run_app->add_flag("--strict", c.strict,
+                    "refuse to run a scene that violates the paper's assumptions");
+  ptnsb::app::add_enum_option(
+      run_app, "--progress", c.progress, ptnsb::enum_names(ptnsb::ProgressMode{}),
+      "auto (default): on a terminal one line updated in place, otherwise (a pipe, a log, nohup) "
+      "a plain line about every 10 s; always: the in-place line even when stderr is not a "
+      "terminal; never");
+  run_app->add_flag("--quiet,-q", c.quiet,
+                    "print only warnings and errors on stderr: no banner, notes, result lines or "
+                    "progress (unless --progress always); summary.json has the results");
+}
+
+// "" if `options` are options `ptnsb run` takes, else CLI11's reason, e.g. "--threads: expected
+// 0 (all hardware threads) to 2 ..., got '1000'".
+std::string check_run_options(const std::vector<std::string>& options) {
+  CLI::App app;
+  ptnsb::app::RunCommand command;
+  OutputFlags flags;
+  auto* run_app = app.add_subcommand("run");
+  add_run_options(run_app, command, flags);
+  std::vector<std::string> args = options;
+  args.insert(args.begin(), "run");
+  std::reverse(args.begin(), args.end());  // CLI11 takes a reversed vector of arguments
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    return e.what();
+  }
+  return {};
+}
+
 }  // namespace
 
 int ptnsb::app::command_line_main(int argc, char** argv) {
@@ -87,54 +162,9 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
                        "print the version and git commit, and exit");
 
   ptnsb::app::RunCommand run_command;
+  OutputFlags output_flags;
   auto* run_app = app.add_subcommand("run", "run a scene headless and write its outputs");
-  add_scene_options(run_app, run_command.scene, true);
-  run_app->add_option("--out,-o", run_command.out, "output directory (default: runs/<scene name>)");
-  run_app
-      ->add_option("--every", run_command.every,
-                   "record every K-th step in trajectory.csv (default: every step, or fewer so "
-                   "that large swarms write about 1e6 rows)")
-      ->check(kPositive);
-  run_app->add_flag("--no-trajectory", run_command.no_trajectory, "do not write trajectory.csv");
-  run_app
-      ->add_option("--threads", run_command.threads,
-                   "threads for the controller's loop over followers (0: all cores; at most the "
-                   "hardware threads, and one per 512 followers are used); results are identical "
-                   "for any value")
-      ->check(kThreadCount);
-  bool video = false, no_video = false, figures = false, no_figures = false;
-  run_app->add_flag("--video", video,
-                    "write DIR/video.mp4 (default: on when ffmpeg is installed and the scene has "
-                    "at most 200 followers)");
-  run_app->add_flag("--no-video", no_video, "do not write the video")->excludes("--video");
-  run_app->add_flag("--figures", figures,
-                    "write the paper's Figures 2-5 to DIR/figures (default: on when gnuplot is "
-                    "installed and the scene has at most 200 followers)");
-  run_app->add_flag("--no-figures", no_figures, "do not write the figures")->excludes("--figures");
-  run_app->add_flag("--frames", run_command.frames, "write PNG frames to DIR/frames/");
-  run_app->add_option("--fps", run_command.fps, "frames per simulated second (default 30)")
-      ->check(kPositive);
-  run_app->add_option("--width", run_command.width, "frame width in pixels (default 1280)");
-  run_app->add_option("--height", run_command.height, "frame height in pixels (default 720)");
-  ptnsb::app::add_enum_option(run_app, "--camera", run_command.camera,
-                              ptnsb::render::enum_names(ptnsb::render::CameraMode{}),
-                              "fit (one view of the whole run, default) or follow (centred on the "
-                              "formation)");
-  run_app->add_flag("--force", run_command.force, "overwrite the files of a non-empty --out");
-  run_app->add_flag("--fail-on-contact", run_command.fail_on_contact,
-                    "exit with status 1 when Box2D reported any contact; every output is still "
-                    "written");
-  run_app->add_flag("--strict", run_command.strict,
-                    "refuse to run a scene that violates the paper's assumptions");
-  ptnsb::app::add_enum_option(
-      run_app, "--progress", run_command.progress, ptnsb::enum_names(ptnsb::ProgressMode{}),
-      "auto (default): on a terminal one line updated in place, otherwise (a pipe, a log, nohup) "
-      "a plain line about every 10 s; always: the in-place line even when stderr is not a "
-      "terminal; never");
-  run_app->add_flag("--quiet,-q", run_command.quiet,
-                    "print only warnings and errors on stderr: no banner, notes, result lines or "
-                    "progress (unless --progress always); summary.json has the results");
-
+  add_run_options(run_app, run_command, output_flags);
   run_app->footer(
       "Outputs (docs/outputs.md): DIR/scene.yaml (the scene after --set/--dt/--duration: `ptnsb "
       "run DIR/scene.yaml` runs it again), trajectory.csv, contacts.csv, summary.json, and "
@@ -177,8 +207,13 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
       "serial (default), parallel (GNU parallel) or slurm (a job array via sbatch)");
   sweep_app
       ->add_option("--jobs,-j", sweep_command.jobs,
-                   "parallel: simultaneous runs (default: the online CPUs)")
+                   "parallel: simultaneous runs (default: the online CPUs; at most the hardware "
+                   "threads unless --jobs-over-cores)")
       ->check(CLI::Range(1, 4096));
+  bool jobs_over_cores = false;
+  sweep_app->add_flag("--jobs-over-cores", jobs_over_cores,
+                      "parallel: allow --jobs above the hardware threads (runs then contend for "
+                      "the same cores)");
   sweep_app
       ->add_option("--chunk", sweep_command.chunk,
                    "runs per parallel job or Slurm array task (default 1; Slurm: enough for at "
@@ -234,8 +269,9 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
   try {
     if (*run_app) {
       using ptnsb::app::Output;
-      run_command.video = video ? Output::on : no_video ? Output::off : Output::automatic;
-      run_command.figures = figures ? Output::on : no_figures ? Output::off : Output::automatic;
+      const OutputFlags& f = output_flags;
+      run_command.video = f.video ? Output::on : f.no_video ? Output::off : Output::automatic;
+      run_command.figures = f.figures ? Output::on : f.no_figures ? Output::off : Output::automatic;
       return ptnsb::app::run(run_command);
     }
     if (*figures_app) return ptnsb::app::figures(figures_dir);
@@ -248,7 +284,18 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
       }
       return ptnsb::app::print_scene(scene_name);
     }
-    if (*sweep_app) return ptnsb::workflow::run_sweep(sweep_command);
+    if (*sweep_app) {
+      const int cores = ptnsb::ThreadPool::hardware_threads();
+      if (sweep_command.jobs > cores && !jobs_over_cores) {
+        std::fprintf(stderr,
+                     "ptnsb: sweep: --jobs: expected 1 to %d (the hardware threads of this "
+                     "machine; --jobs-over-cores allows more), got '%d'\n",
+                     cores, sweep_command.jobs);
+        return 2;
+      }
+      sweep_command.check_run_options = check_run_options;
+      return ptnsb::workflow::run_sweep(sweep_command);
+    }
     if (*task_app) return ptnsb::workflow::run_sweep_task(task_command);
     if (*collect_app) return ptnsb::workflow::collect(collect_command);
   } catch (const ptnsb::SceneError& e) {

@@ -359,6 +359,11 @@ int run_sweep(const SweepDef& c) {
   const SweepSpec spec = load_sweep_file(c.file);
   check_values(spec);
   validate_sweep(spec);
+  if (c.check_run_options) {
+    if (const std::string why = c.check_run_options(spec.run_options); !why.empty()) {
+      throw SceneError(spec.source, 0, 0, "options", why + " (options are `ptnsb run`'s)");
+    }
+  }
   const Manifest m = make_manifest(spec, self_path());
   if (c.dry_run) {
     print_plan(spec, m, c.out);

@@ -2,6 +2,7 @@
 // Running a sweep (docs/sweeps.md): the serial engine (each run a forked child), GNU parallel and
 // a Slurm job array, and `sweep-task`, the unit of work the last two start. The directory they
 // fill is sweep_directory.hpp's.
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -31,6 +32,9 @@ struct SweepDef {
   bool emit_only = false;                ///< slurm: write the script, do not submit it
   bool wait = false;                     ///< slurm: sbatch --wait, then report
   std::vector<std::string> sbatch_args;  ///< slurm: more sbatch options
+  /// "" if the sweep file's `options:` are options of `ptnsb run`, else why not: the program's
+  /// own parser, so that a bad option fails the load, not every run (unset: not checked).
+  std::function<std::string(const std::vector<std::string>&)> check_run_options;
 };
 /// Exit status as `ptnsb run`'s: 0 all done, 1 runs left, 2 bad input, 128+s interrupted.
 int run_sweep(const SweepDef& def);

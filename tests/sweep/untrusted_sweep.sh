@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# `ptnsb collect` over run folders that are not what they claim (docs/security.md): a summary.json
-# that is an array, a number, a string, empty, missing, of another schema, or a link to
-# /dev/zero. Each such run is counted failed with the reason; none is read without a bound.
-# Usage: collect_untrusted.sh PTNSB
+# Sweep files and sweep directories from someone else (docs/security.md): `options:` that
+# `ptnsb run` would refuse fail the load, not every run; --jobs is bounded by the cores; and
+# `ptnsb collect` over run folders that are not what they claim (a summary.json that is an array,
+# a number, a string, empty, missing, of another schema, or a link to /dev/zero) counts each such
+# run failed with the reason, reading none without a bound.
+# Usage: untrusted_sweep.sh PTNSB
 source "$(dirname "$0")/sweep_test_support.sh"
 
 cat >"$work/tiny.yaml" <<'EOF2'
@@ -12,6 +14,21 @@ set: {time.duration: 0.05}
 axes:
   gamma: {from: 5, to: 12, step: 1}
 EOF2
+cp "$work/tiny.yaml" "$work/bad-options.yaml"
+echo 'options: ["--threads=1000"]' >>"$work/bad-options.yaml"
+status=0
+"$ptnsb" sweep "$work/bad-options.yaml" --out "$work/b" 2>"$work/bad.txt" || status=$?
+[ "$status" -eq 2 ] || fail "a sweep with options: [--threads=1000] exit $status: $(cat "$work/bad.txt")"
+grep -q "options: --threads: expected 0 (all hardware threads) to " "$work/bad.txt" ||
+  fail "the load's error: $(cat "$work/bad.txt")"
+[ ! -e "$work/b" ] || fail "a refused sweep wrote its directory"
+status=0
+"$ptnsb" sweep "$work/tiny.yaml" --out "$work/j" --engine parallel --jobs 4096 2>"$work/jobs.txt" ||
+  status=$?
+[ "$status" -eq 2 ] || fail "--jobs 4096 exit $status: $(cat "$work/jobs.txt")"
+grep -q -- "--jobs: expected 1 to [0-9]* (the hardware threads of this machine; --jobs-over-cores" \
+  "$work/jobs.txt" || fail "--jobs 4096: $(cat "$work/jobs.txt")"
+
 "$ptnsb" sweep "$work/tiny.yaml" --out "$work/s" >"$work/sweep.txt" 2>&1 || fail "sweep: $(cat "$work/sweep.txt")"
 runs="$work/s/runs"
 echo '[1,2,3]' >"$runs/0/summary.json"
@@ -49,4 +66,4 @@ head -1 "$work/s/results.csv" | python3 -c 'import csv, sys
 header = next(csv.reader(sys.stdin))
 bad = [c for c in header if c in ("", "0", "1", "2")]
 sys.exit(1 if bad else 0)' || fail "results.csv header: $(head -1 "$work/s/results.csv")"
-echo "collect_untrusted: 8 passed, 0 failed"
+echo "untrusted_sweep: 10 passed, 0 failed"
