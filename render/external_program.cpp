@@ -70,7 +70,14 @@ ChildProcess::ChildProcess(const std::filesystem::path& program,
   for (auto& a : argv_storage) argv.push_back(a.data());
   argv.push_back(nullptr);
 
-  const int rc = posix_spawn(&pid_, program.c_str(), &actions, nullptr, argv.data(), environ);
+  // Its own process group: the SIGINT a terminal sends to the run's group must not reach the
+  // encoder, which the run closes itself on the way out (a killed ffmpeg loses the video).
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
+  const int rc = posix_spawn(&pid_, program.c_str(), &actions, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   if (pipe_stdin) close(pipe_fds[0]);
   if (rc != 0) {

@@ -56,7 +56,9 @@ add_test(NAME app.version COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:ptnsb
 # The run folder against hostile scene names and a second run into the same --out.
 add_test(NAME app.run_folder
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/run_folder.sh $<TARGET_FILE:ptnsb>)
-set_tests_properties(app.run_folder PROPERTIES TIMEOUT 300)
+add_test(NAME app.signals
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/signals.sh $<TARGET_FILE:ptnsb>)
+set_tests_properties(app.run_folder app.signals PROPERTIES TIMEOUT 300)
 
 # The installed package, used as a stranger would (tests/package/install_and_consume.cmake):
 # install into a temporary prefix, find_package + own_world, every installed header alone, and

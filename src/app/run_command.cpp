@@ -28,12 +28,16 @@ namespace {
 std::atomic<bool> g_stop{false};
 std::atomic<int> g_signal{0};
 
-// The first SIGINT/SIGTERM asks the run to stop after its step; the handler then steps aside, so
-// a second one terminates at once (for a step that never ends).
+std::atomic<int> g_signal_count{0};
+
+// A SIGINT/SIGTERM asks the run to stop after its step and close every output. A second one
+// (a user pressing Ctrl-C twice, a terminal signalling the group) asks the same: the outputs are
+// still written; only then does the handler step aside, so that a third terminates at once (for
+// a step that never ends).
 extern "C" void on_signal(int signal_number) {
   g_signal.store(signal_number);
   g_stop.store(true);
-  std::signal(signal_number, SIG_DFL);
+  if (g_signal_count.fetch_add(1) + 1 >= 2) std::signal(signal_number, SIG_DFL);
 }
 
 void print_findings(const std::vector<Finding>& findings) {
