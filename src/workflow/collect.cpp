@@ -12,6 +12,7 @@
 
 #include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/base/csv_schema.hpp"
+#include "ptnsb/base/utf8.hpp"
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/sim/monitor.hpp"
 #include "workflow/collect.hpp"
@@ -25,9 +26,11 @@ namespace {
 using namespace sweep;
 using nlohmann::json;
 
+// One CSV field (RFC 4180), its text made well-formed UTF-8 first: reasons and values may come
+// from files someone else wrote.
 std::string csv_field(const std::string& text) {
   std::string out;
-  csv::append_csv_field(out, text);
+  csv::append_csv_field(out, well_formed_utf8(text));
   return out;
 }
 
@@ -60,8 +63,10 @@ std::string summary_schema_problem(const json& summary) {
       version->get<long>() != kSummarySchemaVersion) {
     return "summary.json is not a run summary of schema_version " +
            std::to_string(kSummarySchemaVersion) +
-           (version == summary.end() ? std::string(" (it has none)")
-                                     : " (it has " + version->dump() + ")");
+           (version == summary.end()
+                ? std::string(" (it has none)")
+                : " (it has " + version->dump(-1, ' ', false, json::error_handler_t::replace) +
+                      ")");
   }
   const auto status = summary.find("status");
   RunStatus parsed{};
@@ -259,6 +264,10 @@ int collect(const CollectDef& c) {
       row.status = marker.value("status", "failed");
       row.exit_code = marker.value("exit_code", 0);
       row.reason = marker.value("reason", "");
+      if (row.status != "completed" && row.status != "failed") {
+        row.reason = "sweep-run.json's status is '" + row.status + "', not completed or failed";
+        row.status = "failed";
+      }
     } catch (const std::exception& e) {
       row.status = "failed";
       row.reason = std::string("unreadable sweep-run.json: ") + e.what();
@@ -361,7 +370,8 @@ int collect(const CollectDef& c) {
                         {"metrics", metrics}, {"runs_total", m.runs}, {"completed", completed},
                         {"failed", failed},   {"missing", missing},   {"runs", runs}};
   write_file_atomically(dir / "results.csv", csv);
-  write_file_atomically(dir / "results.json", results.dump(1) + "\n");
+  write_file_atomically(dir / "results.json",
+                        results.dump(1, ' ', false, json::error_handler_t::replace) + "\n");
   std::fprintf(stderr,
                "ptnsb: collect: %ld runs: %ld completed, %zu failed, %zu missing -> %s, %s\n",
                m.runs, completed, failed.size(), missing.size(), (dir / "results.csv").c_str(),

@@ -121,6 +121,12 @@ std::string runs_table(const SweepSpec& s) {
   return out;
 }
 
+// JSON text of the directory's files. Text from outside (a run's last log line, a sweep's name)
+// may be ill-formed UTF-8: such bytes become U+FFFD instead of failing the write.
+std::string to_text(const nlohmann::json& j) {
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 // The name of this process's attempt at run `index`: <index>.<host>.<pid>.
 std::string partial_name(long index) {
   return std::to_string(index) + "." + hostname() + "." + std::to_string(getpid());
@@ -176,13 +182,13 @@ void prepare_directory(const fs::path& dir, const SweepSpec& s, const Manifest& 
                                   "runs.tsv differs from " + s.source + "); choose another --out");
     }
     if (old.ptnsb != m.ptnsb || old.source != m.source) {
-      write_file_atomically(dir / "sweep.json", m.to_json().dump(2) + "\n");
+      write_file_atomically(dir / "sweep.json", to_text(m.to_json()));
     }
   } else {
     fs::create_directories(dir / "runs" / ".partial");
     write_file_atomically(dir / "runs.tsv", table);
     write_file_atomically(dir / "sweep.yaml", read_text(s.source));
-    write_file_atomically(dir / "sweep.json", m.to_json().dump(2) + "\n");  // last: DIR is a sweep
+    write_file_atomically(dir / "sweep.json", to_text(m.to_json()));  // last: DIR is a sweep
   }
   fs::create_directories(dir / "runs" / ".partial");
 }
@@ -238,7 +244,7 @@ Outcome finish_attempt(const fs::path& dir, long index, const fs::path& partial,
   // No fsync: it costs about 15 ms a file here (a sixth of a paper run). A crashed process or
   // node cannot leave a renamed run incomplete; only a power loss of the machine holding DIR
   // could, and collect reports such a run as failed (unreadable), which --retry-failed reruns.
-  write_file_atomically(partial / "sweep-run.json", marker.dump(2) + "\n");
+  write_file_atomically(partial / "sweep-run.json", to_text(marker));
   const fs::path target = run_dir(dir, index);
   if (rename(partial.c_str(), target.c_str()) != 0) {
     const int error = errno;

@@ -38,7 +38,9 @@ echo '"a string"' >"$runs/2/summary.json"
 rm "$runs/4/summary.json"
 echo '{"schema_version": 999, "status": "completed", "contacts": 0, "steps": 1}' >"$runs/5/summary.json"
 rm "$runs/6/summary.json" && ln -s /dev/zero "$runs/6/summary.json"
-# run 7 keeps its real summary
+# run 7 keeps its real summary; run 3's marker holds bytes that are not UTF-8
+printf '{"index": 3, "status": "completed", "exit_code": 0, "reason": "\xf3\xf3"}\n' \
+  >"$runs/3/sweep-run.json"
 
 status=0
 "$ptnsb" collect "$work/s" 2>"$work/collect.txt" || status=$?
@@ -56,11 +58,13 @@ expect() {
 expect 0 "a JSON array, expected an object"
 expect 1 "a JSON number, expected an object"
 expect 2 "a JSON string, expected an object"
-expect 3 "no summary.json"
+expect 3 "ill-formed UTF-8 byte"  # the marker fails first; its empty summary says the same as 4
 expect 4 "no summary.json"
 expect 5 "not a run summary of schema_version"
 expect 6 "not a regular file"
 [ "$(row 7)" = "completed|" ] || fail "run 7: $(row 7)"
+python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$work/s/results.json" ||
+  fail "results.json is not JSON"
 # Only the scalar fields of valid summaries make columns: no column is named 0, 1, 2 or "".
 head -1 "$work/s/results.csv" | python3 -c 'import csv, sys
 header = next(csv.reader(sys.stdin))
