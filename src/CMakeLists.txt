@@ -24,7 +24,8 @@ target_compile_features(ptnsb_base PUBLIC cxx_std_20)
 target_compile_definitions(ptnsb_base PRIVATE PTNSB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ptnsb_base PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
-add_library(ptnsb_geometry STATIC geometry/neighbour_grid.cpp geometry/obstacle.cpp)
+add_library(ptnsb_geometry STATIC
+  geometry/disc_overlap.cpp geometry/neighbour_grid.cpp geometry/obstacle.cpp)
 target_link_libraries(ptnsb_geometry PUBLIC ptnsb_base Eigen3::Eigen
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "ptnsb/base/number_format.hpp"
-#include "ptnsb/geometry/neighbour_grid.hpp"
+#include "ptnsb/geometry/disc_overlap.hpp"
 #include "ptnsb/model/parameter_table.hpp"
 
 namespace ptnsb {
@@ -43,21 +43,19 @@ void check_parameters(const Parameters& p) {
 void check_starts(const Model& m) {
   if (m.follower_count() < 2) return;
   std::vector<Vec2> starts;
+  std::vector<double> radii;
   starts.reserve(m.followers.size());
-  for (const Follower& f : m.followers) starts.push_back(f.start);
-  NeighbourGrid grid;
-  const double reach = 2 * m.max_radius();
-  grid.build(starts, std::max(reach, 1e-9));
-  for (int i = 0; i < m.follower_count(); ++i) {
-    grid.for_each_within(i, reach, [&](int j, double d) {
-      const double r_ij = m.followers[i].radius + m.followers[j].radius;
-      if (j < i && d <= r_ij) {
-        std::ostringstream msg;
-        msg << "follower '" << m.followers[i].name << "' starts overlapping follower '"
-            << m.followers[j].name << "': distance " << d << " <= r_i + r_j = " << r_ij;
-        throw ModelError(follower_path(i, "start"), msg.str());
-      }
-    });
+  radii.reserve(m.followers.size());
+  for (const Follower& f : m.followers) {
+    starts.push_back(f.start);
+    radii.push_back(f.radius);
+  }
+  if (const auto overlap = first_disc_overlap(starts, radii, m.max_radius())) {
+    std::ostringstream msg;
+    msg << "follower '" << m.followers[overlap->i].name << "' starts overlapping follower '"
+        << m.followers[overlap->j].name << "': distance " << overlap->distance
+        << " <= r_i + r_j = " << overlap->limit;
+    throw ModelError(follower_path(overlap->i, "start"), msg.str());
   }
 }
 

@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <utility>
 
-#include "ptnsb/geometry/neighbour_grid.hpp"
+#include "ptnsb/geometry/disc_overlap.hpp"
 
 namespace ptnsb {
 namespace {
@@ -313,21 +313,12 @@ Squads squads(const StartPattern& st, const Radii& radii) {
 
 // The exact check behind every layout: no two starts closer than r_i + r_j.
 void check_no_overlap(const std::vector<Vec2>& starts, const Radii& radii) {
-  if (starts.size() < 2) return;
-  const double reach = 2 * radii.max;
-  NeighbourGrid grid;
-  grid.build(starts, std::max(reach, 1e-9));
-  for (int i = 0; i < static_cast<int>(starts.size()); ++i) {
-    grid.for_each_within(i, reach, [&](int j, double d) {
-      const double r_ij = radii.values[i] + radii.values[j];
-      if (j < i && d <= r_ij) {
-        std::ostringstream message;
-        message << "followers " << j + 1 << " and " << i + 1
-                << " (1-based) would start overlapping: distance " << d
-                << " <= r_i + r_j = " << r_ij;
-        throw PatternError(message.str());
-      }
-    });
+  if (const auto overlap = first_disc_overlap(starts, radii.values, radii.max)) {
+    std::ostringstream message;
+    message << "followers " << overlap->j + 1 << " and " << overlap->i + 1
+            << " (1-based) would start overlapping: distance " << overlap->distance
+            << " <= r_i + r_j = " << overlap->limit;
+    throw PatternError(message.str());
   }
 }
 
