@@ -303,16 +303,18 @@ void check_obstacles(const Model& m, CheckReport& report, Add&& add) {
 
 }  // namespace
 
-CheckReport check_scene(const Model& m, long max_samples) {
-  validate(m);  // a Model built by hand gets a ModelError, not a dereferenced null formula
-  CheckReport report;
-  std::vector<Finding>& out = report.findings;
-  const Parameters& p = m.params;
-  auto add = [&](Severity s, std::string code, std::string message) {
-    out.push_back({s, std::move(code), std::move(message)});
-  };
+namespace {
 
-  // Assumption 1: a directed spanning tree rooted at the leader.
+// A callable add(severity, code, message) that appends one finding to `report`.
+auto finding_adder(CheckReport& report) {
+  return [&report](Severity s, std::string code, std::string message) {
+    report.findings.push_back({s, std::move(code), std::move(message)});
+  };
+}
+
+// Assumption 1: a directed spanning tree rooted at the leader.
+void check_assumption1(const Model& m, CheckReport& report) {
+  const auto add = finding_adder(report);
   report.unreachable = m.graph.unreachable_from_leader();
   const std::vector<int>& unreachable = report.unreachable;
   if (!unreachable.empty()) {
@@ -321,12 +323,16 @@ CheckReport check_scene(const Model& m, long max_samples) {
             std::string(unreachable.size() > 1 ? "s " : " ") + names(m, unreachable) +
             " by a directed path; their estimates never converge");
   }
+}
 
-  // Lemma 1 and the observer gain.
+// Lemma 1 and the observer gain. Lemma 1 makes Q positive definite whenever H is invertible
+// (Assumption 1 holds, which is when it is computed), so no finding guards it: the report still
+// carries lambda_min(Q).
+void check_lemma1(const Model& m, CheckReport& report) {
+  const auto add = finding_adder(report);
+  const Parameters& p = m.params;
   report.lemma1 = compute_lemma1(m);
   const Lemma1& lemma = report.lemma1;
-  // Lemma 1 makes Q positive definite whenever H is invertible (Assumption 1 holds, which is
-  // when it is computed), so no finding guards it: the report still carries lambda_min(Q).
   if (lemma.computed) {
     if (p.alpha < lemma.alpha_bound_paper) {
       add(Severity::warning, "alpha_below_paper_bound",
@@ -339,8 +345,12 @@ CheckReport check_scene(const Model& m, long max_samples) {
               fmt(lemma.alpha_bound_usual) + " (the usual form of the bound in Lemma 1)");
     }
   }
+}
 
-  // Assumption 2 and the sign gains, from the formulas sampled at the run's sample times.
+// Assumption 2 and the sign gains, from the formulas sampled at the run's sample times.
+void check_sampled_inputs(const Model& m, long max_samples, CheckReport& report) {
+  const auto add = finding_adder(report);
+  const Parameters& p = m.params;
   report.bounds = sample_bounds(m, max_samples);
   const SampledBounds& bounds = report.bounds;
   if (!bounds.finite) {
@@ -362,8 +372,12 @@ CheckReport check_scene(const Model& m, long max_samples) {
         "k_w = " + fmt(p.k_w) + " is below sup_t |w_i(t)| = " + fmt(bounds.disturbance) +
             " (sampled): (6) and (7) need k_w >= sigma_1");
   }
+}
 
-  // Gains of (3)-(8).
+// Gains of (3)-(8).
+void check_gains(const Model& m, CheckReport& report) {
+  const auto add = finding_adder(report);
+  const Parameters& p = m.params;
   if (!(p.h > 1)) add(Severity::warning, "h_not_above_1", "h = " + fmt(p.h) + ": (3) needs h > 1");
   if (!(p.k_io > 1)) {
     add(Severity::warning, "k_io_not_above_1", "k_io = " + fmt(p.k_io) + ": (6) needs k_io > 1");
@@ -378,8 +392,12 @@ CheckReport check_scene(const Model& m, long max_samples) {
     }
   }
   if (!(p.alpha > 0)) add(Severity::warning, "alpha_not_positive", "alpha must be > 0");
+}
 
-  // R against the bodies and against the formation.
+// R against the bodies: every r_i + r_j must be below it.
+void check_radius_against_bodies(const Model& m, CheckReport& report) {
+  const auto add = finding_adder(report);
+  const Parameters& p = m.params;
   double max_rij = 0;
   {
     std::vector<double> radii;
@@ -392,50 +410,67 @@ CheckReport check_scene(const Model& m, long max_samples) {
     add(Severity::error, "R_not_above_rij",
         "R = " + fmt(p.R) + " must exceed every r_i + r_j (largest " + fmt(max_rij) + ")");
   }
-  if (m.follower_count() >= 2) {
-    std::vector<Vec2> offsets;
-    for (const Follower& f : m.followers) offsets.push_back(f.offset);
-    NeighbourGrid grid;
-    grid.build(offsets, p.R);
-    double min_offset = kInfinity;
-    int a = 0, b = 0;
-    for (int i = 0; i < m.follower_count(); ++i) {
-      const auto nearest = grid.nearest(i);
-      if (nearest.distance < min_offset) {
-        min_offset = nearest.distance;
-        a = i;
-        b = nearest.index;
-      }
-    }
-    report.min_offset_distance = min_offset;
-    report.offset_pair[0] = a;
-    report.offset_pair[1] = b;
-    if (!(p.R < min_offset)) {
-      add(Severity::warning, "R_not_below_offsets",
-          "R = " + fmt(p.R) + " is not below min |delta_i - delta_j| = " + fmt(min_offset) +
-              " (followers '" + m.followers[a].name + "' and '" + m.followers[b].name +
-              "'): the formation itself keeps them in each other's avoidance zone");
-    }
-    // Followers that start inside each other's zone: (6) is active from the first step.
-    std::vector<Vec2> starts;
-    for (const Follower& f : m.followers) starts.push_back(f.start);
-    grid.build(starts, p.R);
-    std::vector<int> in_zone;
-    for (int i = 0; i < m.follower_count(); ++i) {
-      if (grid.nearest(i).distance <= p.R) in_zone.push_back(i);
-    }
-    report.start_in_zone = in_zone;
-    if (!in_zone.empty()) {
-      add(Severity::note, "starts_in_zone",
-          std::to_string(in_zone.size()) + " follower(s) start within R of another (" +
-              names(m, in_zone) + "): collision avoidance is active from t0");
+}
+
+// R against the formation: the closest two offsets must be farther apart than R.
+void check_radius_against_offsets(const Model& m, CheckReport& report) {
+  const auto add = finding_adder(report);
+  const Parameters& p = m.params;
+  if (m.follower_count() < 2) return;
+  std::vector<Vec2> offsets;
+  for (const Follower& f : m.followers) offsets.push_back(f.offset);
+  NeighbourGrid grid;
+  grid.build(offsets, p.R);
+  double min_offset = kInfinity;
+  int a = 0, b = 0;
+  for (int i = 0; i < m.follower_count(); ++i) {
+    const auto nearest = grid.nearest(i);
+    if (nearest.distance < min_offset) {
+      min_offset = nearest.distance;
+      a = i;
+      b = nearest.index;
     }
   }
+  report.min_offset_distance = min_offset;
+  report.offset_pair[0] = a;
+  report.offset_pair[1] = b;
+  if (!(p.R < min_offset)) {
+    add(Severity::warning, "R_not_below_offsets",
+        "R = " + fmt(p.R) + " is not below min |delta_i - delta_j| = " + fmt(min_offset) +
+            " (followers '" + m.followers[a].name + "' and '" + m.followers[b].name +
+            "'): the formation itself keeps them in each other's avoidance zone");
+  }
+}
 
-  // Box2D stores positions as float: beyond 1e6 m its resolution (1/16 m) is coarser than any
-  // body, and beyond FLT_MAX the conversion is undefined behaviour.
-  constexpr double kMaxCoordinate = 1e6;
-  constexpr double kMaxSpeed = 1e6, kMinDt = 1e-9, kMaxDt = 1e6;
+// Followers that start inside each other's zone: (6) is active from the first step.
+void check_starts_in_zone(const Model& m, CheckReport& report) {
+  const auto add = finding_adder(report);
+  const Parameters& p = m.params;
+  if (m.follower_count() < 2) return;
+  NeighbourGrid grid;
+  std::vector<Vec2> starts;
+  for (const Follower& f : m.followers) starts.push_back(f.start);
+  grid.build(starts, p.R);
+  std::vector<int> in_zone;
+  for (int i = 0; i < m.follower_count(); ++i) {
+    if (grid.nearest(i).distance <= p.R) in_zone.push_back(i);
+  }
+  report.start_in_zone = in_zone;
+  if (!in_zone.empty()) {
+    add(Severity::note, "starts_in_zone",
+        std::to_string(in_zone.size()) + " follower(s) start within R of another (" +
+            names(m, in_zone) + "): collision avoidance is active from t0");
+  }
+}
+
+// The ranges Box2D's floats can hold (below).
+constexpr double kMaxCoordinate = 1e6;
+constexpr double kMaxSpeed = 1e6, kMinDt = 1e-9, kMaxDt = 1e6;
+
+// Box2D stores positions as float: beyond 1e6 m its resolution (1/16 m) is coarser than any
+// body, and beyond FLT_MAX the conversion is undefined behaviour.
+void check_coordinates(const Model& m, CheckReport& report) {
+  const auto add = finding_adder(report);
   auto too_far = [&](const Vec2& v) { return v.cwiseAbs().maxCoeff() > kMaxCoordinate; };
   for (int i = 0; i < m.follower_count(); ++i) {
     const Follower& f = m.followers[i];
@@ -455,12 +490,17 @@ CheckReport check_scene(const Model& m, long max_samples) {
             "): expected |x|, |y| <= " + fmt(kMaxCoordinate) +
             " m (Box2D stores positions as float)");
   }
+}
 
-  // Box2D keeps radii and velocities as float as well, and the controller's gains reach 1/dt, so
-  // its commands grow like (distance + run length x speed) / dt. Radii within the coordinates'
-  // bound, speeds within that bound per second and dt in [1e-9, 1e6] s keep every command many
-  // orders of magnitude inside float's range; beyond them a command can overflow to infinity,
-  // which Box2D's step turns into NaN positions.
+// Box2D keeps radii and velocities as float as well, and the controller's gains reach 1/dt, so
+// its commands grow like (distance + run length x speed) / dt. Radii within the coordinates'
+// bound, speeds within that bound per second and dt in [1e-9, 1e6] s keep every command many
+// orders of magnitude inside float's range; beyond them a command can overflow to infinity,
+// which Box2D's step turns into NaN positions.
+void check_command_range(const Model& m, CheckReport& report) {
+  const auto add = finding_adder(report);
+  const Parameters& p = m.params;
+  const SampledBounds& bounds = report.bounds;
   for (int i = 0; i < m.follower_count(); ++i) {
     const Follower& f = m.followers[i];
     if (f.radius <= kMaxCoordinate) continue;
@@ -485,10 +525,15 @@ CheckReport check_scene(const Model& m, long max_samples) {
         "dt = " + fmt(m.dt) + " s: expected " + fmt(kMinDt) + " to " + fmt(kMaxDt) +
             " s (the gains reach 1/dt, and Box2D steps by dt as a float)");
   }
+}
 
-  // Box2D moves a body at most kMaxTranslationPerStep (b2_maxTranslation) per step. The first
-  // step's speed is about the leader's plus k_w plus the disturbance plus the formation gain times
-  // the largest start error.
+// Box2D moves a body at most kMaxTranslationPerStep (b2_maxTranslation) per step. The first
+// step's speed is about the leader's plus k_w plus the disturbance plus the formation gain times
+// the largest start error.
+void check_first_step_translation(const Model& m, CheckReport& report) {
+  const auto add = finding_adder(report);
+  const Parameters& p = m.params;
+  const SampledBounds& bounds = report.bounds;
   double max_start_error = 0;
   for (const Follower& f : m.followers) {
     max_start_error = std::max(max_start_error, (f.initial_estimate + f.offset - f.start).norm());
@@ -507,43 +552,67 @@ CheckReport check_scene(const Model& m, long max_samples) {
             " m/s exceeds Box2D's limit of " + fmt(kMaxTranslationPerStep) +
             " m per step: Box2D would clip the motion; reduce dt");
   }
-  // Under a speed limit, prescribed time is feasible only if every target is reachable: follower
-  // i must cover |p_L(t0 + 3T) + delta_i - p_i(t0)| by t0 + 3T, and then keep up with the leader.
-  if (std::isfinite(p.max_speed)) {
-    const double tau = p.prescribed_time(3);
-    const long steps = std::lround((tau - p.t0) / m.dt);
-    const long stride = std::max(1L, steps / 100000);  // a bounded leader path, as sample_bounds
-    Vec2 leader = m.leader_start;
-    for (long k = 0; k < steps; k += stride) {
-      const double t = m.time_at(k);
-      const double span = static_cast<double>(std::min(stride, steps - k)) * m.dt;
-      leader += span * Vec2((*m.leader_input.x)(t), (*m.leader_input.y)(t));
-    }
-    std::vector<int> unreachable_in_time;
-    double worst = 0;
-    for (int i = 0; i < m.follower_count(); ++i) {
-      const double path = (leader + m.followers[i].offset - m.followers[i].start).norm();
-      if (path > p.max_speed * (tau - p.t0)) {
-        unreachable_in_time.push_back(i);
-        worst = std::max(worst, path / (tau - p.t0));
-      }
-    }
-    report.speed_limited_followers = unreachable_in_time;
-    if (!unreachable_in_time.empty()) {
-      add(Severity::warning, "speed_limit_misses_prescribed_time",
-          std::to_string(unreachable_in_time.size()) + " follower(s) (" +
-              names(m, unreachable_in_time) +
-              ") cannot reach their target p_L(t0+3T) + delta_i by t0 + 3T = " + fmt(tau) +
-              " at max_speed = " + fmt(p.max_speed) + " m/s: it needs up to " + fmt(worst) +
-              " m/s on a straight path; prescribed time cannot hold");
-    }
-    if (bounds.leader_speed > p.max_speed) {
-      add(Severity::warning, "leader_faster_than_speed_limit",
-          "sup |u_L| = " + fmt(bounds.leader_speed) + " m/s exceeds max_speed = " +
-              fmt(p.max_speed) + " m/s: the formation cannot keep up with the leader");
+}
+
+// Under a speed limit, prescribed time is feasible only if every target is reachable: follower
+// i must cover |p_L(t0 + 3T) + delta_i - p_i(t0)| by t0 + 3T, and then keep up with the leader.
+void check_speed_limit(const Model& m, CheckReport& report) {
+  const auto add = finding_adder(report);
+  const Parameters& p = m.params;
+  const SampledBounds& bounds = report.bounds;
+  if (!std::isfinite(p.max_speed)) return;
+  const double tau = p.prescribed_time(3);
+  const long steps = std::lround((tau - p.t0) / m.dt);
+  const long stride = std::max(1L, steps / 100000);  // a bounded leader path, as sample_bounds
+  Vec2 leader = m.leader_start;
+  for (long k = 0; k < steps; k += stride) {
+    const double t = m.time_at(k);
+    const double span = static_cast<double>(std::min(stride, steps - k)) * m.dt;
+    leader += span * Vec2((*m.leader_input.x)(t), (*m.leader_input.y)(t));
+  }
+  std::vector<int> unreachable_in_time;
+  double worst = 0;
+  for (int i = 0; i < m.follower_count(); ++i) {
+    const double path = (leader + m.followers[i].offset - m.followers[i].start).norm();
+    if (path > p.max_speed * (tau - p.t0)) {
+      unreachable_in_time.push_back(i);
+      worst = std::max(worst, path / (tau - p.t0));
     }
   }
-  check_obstacles(m, report, add);
+  report.speed_limited_followers = unreachable_in_time;
+  if (!unreachable_in_time.empty()) {
+    add(Severity::warning, "speed_limit_misses_prescribed_time",
+        std::to_string(unreachable_in_time.size()) + " follower(s) (" +
+            names(m, unreachable_in_time) +
+            ") cannot reach their target p_L(t0+3T) + delta_i by t0 + 3T = " + fmt(tau) +
+            " at max_speed = " + fmt(p.max_speed) + " m/s: it needs up to " + fmt(worst) +
+            " m/s on a straight path; prescribed time cannot hold");
+  }
+  if (bounds.leader_speed > p.max_speed) {
+    add(Severity::warning, "leader_faster_than_speed_limit",
+        "sup |u_L| = " + fmt(bounds.leader_speed) + " m/s exceeds max_speed = " + fmt(p.max_speed) +
+            " m/s: the formation cannot keep up with the leader");
+  }
+}
+
+}  // namespace
+
+CheckReport check_scene(const Model& m, long max_samples) {
+  validate(m);  // a Model built by hand gets a ModelError, not a dereferenced null formula
+  CheckReport report;
+  // In this order: the findings are listed as they are added.
+  check_assumption1(m, report);
+  check_lemma1(m, report);
+  check_sampled_inputs(m, max_samples, report);
+  check_gains(m, report);
+  check_radius_against_bodies(m, report);
+  check_radius_against_offsets(m, report);
+  check_starts_in_zone(m, report);
+  check_coordinates(m, report);
+  check_command_range(m, report);
+  check_first_step_translation(m, report);
+  check_speed_limit(m, report);
+  check_obstacles(m, report, finding_adder(report));
   return report;
 }
 
