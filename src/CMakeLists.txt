@@ -1,5 +1,6 @@
 # Libraries, one per layer (folder), each linking only the layers below it:
-#   base <- geometry <- model <- controller <- sim <- {plant (the only one that sees Box2D), checks}
+#   base <- geometry <- model <- safety <- controller <- sim <- {plant (the only one that sees
+#   Box2D), checks}
 #   model <- scene (yaml-cpp); checks <- io; {plant, io} <- runner; sim <- render (top-level
 #   render/); all <- app and the Python module (python/).
 # The direction is enforced by tests/layering/check_layers.cmake (the ctest `layering`), which
@@ -35,9 +36,11 @@ add_library(ptnsb_model STATIC
 target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::muparser
   $<BUILD_INTERFACE:ptnsb_warnings>)
 
-# The sampled-data safety layer (docs/safety.md): its math, and the stage the stepper runs after
-# the nominal controller; the controller's `neighbours: all` uses its cone projection.
-add_library(ptnsb_safety STATIC safety/safe_velocity.cpp safety/safety_layer.cpp)
+# The sampled-data safety layer (docs/safety.md): its math, the safety stage the stepper runs after
+# the nominal controller (with its own per-follower state), and the nearest-obstacle query; the
+# controller's (6) uses that query and its `neighbours: all` the cone projection.
+add_library(ptnsb_safety STATIC
+  safety/nearest_obstacle.cpp safety/safe_velocity.cpp safety/safety_stage.cpp)
 target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_controller STATIC

@@ -6,8 +6,13 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "crowd_support.hpp"
+#include "ptnsb/controller/controller.hpp"
+#include "ptnsb/safety/safety_stage.hpp"
+#include "ptnsb/sim/integrator_plant.hpp"
+#include "ptnsb/sim/stepper.hpp"
 
 namespace ptnsb {
 namespace {
@@ -133,6 +138,57 @@ TEST(Crowds, FailOnContactExitsOneAndStillWritesEveryOutput) {
   EXPECT_EQ(WEXITSTATUS(safe), 0);
   EXPECT_EQ(nlohmann::json::parse(testing::read_file(out + "/summary.json"))["collision_free"],
             true);
+}
+
+// The safety stage's two phases: every follower's command and next stage state come from the
+// snapshot and the committed stage state only, so applying the followers in reverse order gives
+// bitwise what the stepper gave, and nothing changes before commit(). Checked at every step of a
+// swap where the deadlock rule fires, and of the doorway, where it follows the wall.
+bool same_stage_state(const SafetyFollowerState& a, const SafetyFollowerState& b) {
+  return a.progress_reference == b.progress_reference &&
+         a.progress_position == b.progress_position && a.progress_estimate == b.progress_estimate &&
+         a.progress_since == b.progress_since && a.resolving_until == b.resolving_until;
+}
+
+void expect_stage_independent_of_follower_order(const Model& model, long* events) {
+  IntegratorPlant plant(model);
+  Stepper stepper(model, plant);
+  SafetyStage reversed(model);
+  ControllerWorkspace workspace;
+  const auto n = static_cast<std::size_t>(model.follower_count());
+  std::vector<FollowerCommand> commands(n);
+  for (long k = 0; k < model.step_count(); ++k) {
+    const State snapshot = stepper.state();
+    const std::vector<SafetyFollowerState> committed(stepper.safety_stage().followers().begin(),
+                                                     stepper.safety_stage().followers().end());
+    ASSERT_FALSE(stepper.step({}).stop);
+    compute_commands(model, snapshot, workspace, commands);
+    reversed.prepare(snapshot);
+    for (std::size_t i = n; i-- > 0;) reversed.apply(snapshot, static_cast<int>(i), commands[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const FollowerCommand& a = stepper.commands()[i];
+      ASSERT_EQ(a.input, commands[i].input) << "step " << k << ", follower " << i;
+      ASSERT_EQ(a.deadlock_event, commands[i].deadlock_event) << "step " << k << ", " << i;
+      ASSERT_EQ(a.safety_changed, commands[i].safety_changed) << "step " << k << ", " << i;
+      // Not committed yet: the stage state is still the one step k started from.
+      ASSERT_TRUE(same_stage_state(reversed.followers()[i], committed[i])) << "step " << k;
+      *events += a.deadlock_event ? 1 : 0;
+    }
+    reversed.commit();
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_TRUE(same_stage_state(reversed.followers()[i], stepper.safety_stage().followers()[i]))
+          << "step " << k << ", follower " << i;
+    }
+  }
+}
+
+TEST(SafetyStage, FollowersInAnyOrderGiveTheSameCommandsAndStageState) {
+  long events = 0;
+  expect_stage_independent_of_follower_order(face_to_face(0.5), &events);
+  EXPECT_GT(events, 0);  // the deadlock rule's state machine ran
+  long doorway_events = 0;
+  expect_stage_independent_of_follower_order(testing::scene("doorway"), &doorway_events);
+  EXPECT_GT(doorway_events, 0);
 }
 
 }  // namespace

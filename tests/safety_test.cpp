@@ -289,10 +289,26 @@ void check_one_step_guarantee(double dt, std::uint64_t seed) {
       nominal_i = -5 * uniform(rng) * n;
       nominal_j = 5 * uniform(rng) * n;
     }
-    const HalfPlane share_i =
-        pair_constraint(p_i, p_j, r_i, r_j, margin, dt, w_max_i, 0, 1, kappa_i);
-    const HalfPlane share_j =
-        pair_constraint(p_j, p_i, r_j, r_i, margin, dt, w_max_j, 1, 0, kappa_j);
+    const HalfPlane share_i = pair_constraint({.position = p_i,
+                                               .other_position = p_j,
+                                               .radius = r_i,
+                                               .other_radius = r_j,
+                                               .margin = margin,
+                                               .dt = dt,
+                                               .disturbance = w_max_i,
+                                               .index = 0,
+                                               .other_index = 1,
+                                               .kappa = kappa_i});
+    const HalfPlane share_j = pair_constraint({.position = p_j,
+                                               .other_position = p_i,
+                                               .radius = r_j,
+                                               .other_radius = r_i,
+                                               .margin = margin,
+                                               .dt = dt,
+                                               .disturbance = w_max_j,
+                                               .index = 1,
+                                               .other_index = 0,
+                                               .kappa = kappa_j});
     const SafeVelocity u_i = solve_safe_velocity({&share_i, 1}, nominal_i);
     const SafeVelocity u_j = solve_safe_velocity({&share_j, 1}, nominal_j);
     ASSERT_TRUE(u_i.feasible && u_j.feasible);
@@ -342,8 +358,16 @@ TEST(PairConstraint, OneStepKeepsASwarmApart) {
       std::vector<HalfPlane> shares;
       for (std::size_t j = 0; j < p.size(); ++j) {
         if (j == i) continue;
-        shares.push_back(pair_constraint(p[i], p[j], radius, radius, margin, dt, w_max,
-                                         static_cast<int>(i), static_cast<int>(j), 0.5));
+        shares.push_back(pair_constraint({.position = p[i],
+                                          .other_position = p[j],
+                                          .radius = radius,
+                                          .other_radius = radius,
+                                          .margin = margin,
+                                          .dt = dt,
+                                          .disturbance = w_max,
+                                          .index = static_cast<int>(i),
+                                          .other_index = static_cast<int>(j),
+                                          .kappa = 0.5}));
       }
       const SafeVelocity s = solve_safe_velocity(shares, 3 * (Vec2(1.2, 1.2) - p[i]), 4);
       all_feasible = all_feasible && s.feasible;
@@ -378,8 +402,16 @@ TEST(PairConstraint, ZeroCommandIsFeasibleOutsideTheBand) {
         const double r_i = 0.3, r_j = 0.1 + 0.4 * uniform(rng), margin = 0.01;
         const double band = 2 * dt * w_max / kappa;
         const double d = r_i + r_j + margin + (j == 1 ? band : band + uniform(rng));
-        shares.push_back(pair_constraint(p_i, p_i - d * unit(angle(rng)), r_i, r_j, margin, dt,
-                                         w_max, 0, j, kappa));
+        shares.push_back(pair_constraint({.position = p_i,
+                                          .other_position = p_i - d * unit(angle(rng)),
+                                          .radius = r_i,
+                                          .other_radius = r_j,
+                                          .margin = margin,
+                                          .dt = dt,
+                                          .disturbance = w_max,
+                                          .index = 0,
+                                          .other_index = j,
+                                          .kappa = kappa}));
         // (d - D) carries d's round-off, ~1e-16 m, which the offset divides by 2 dt.
         ASSERT_LE(shares.back().offset, 1e-10);
       }
@@ -393,12 +425,28 @@ TEST(PairConstraint, ZeroCommandIsFeasibleOutsideTheBand) {
     }
   }
   // Strictly outside the band the zero command is returned as is.
-  const HalfPlane share = pair_constraint(Vec2(0, 0), Vec2(1, 0), 0.2, 0.2, 0.1, 1e-2, 1, 0, 1);
+  const HalfPlane share = pair_constraint({.position = Vec2(0, 0),
+                                           .other_position = Vec2(1, 0),
+                                           .radius = 0.2,
+                                           .other_radius = 0.2,
+                                           .margin = 0.1,
+                                           .dt = 1e-2,
+                                           .disturbance = 1,
+                                           .index = 0,
+                                           .other_index = 1});
   const SafeVelocity s = solve_safe_velocity({&share, 1}, Vec2::Zero(), 0);
   EXPECT_TRUE(s.feasible);
   EXPECT_FALSE(s.changed);
   // Inside the band it is not: the pair must separate actively.
-  const HalfPlane close = pair_constraint(Vec2(0, 0), Vec2(0.51, 0), 0.2, 0.2, 0.1, 1e-2, 1, 0, 1);
+  const HalfPlane close = pair_constraint({.position = Vec2(0, 0),
+                                           .other_position = Vec2(0.51, 0),
+                                           .radius = 0.2,
+                                           .other_radius = 0.2,
+                                           .margin = 0.1,
+                                           .dt = 1e-2,
+                                           .disturbance = 1,
+                                           .index = 0,
+                                           .other_index = 1});
   EXPECT_GT(close.offset, 0);
   EXPECT_FALSE(solve_safe_velocity({&close, 1}, Vec2::Zero(), 0).feasible);
 }
@@ -413,8 +461,16 @@ TEST(PairConstraint, FarNeighboursAreImpliedByTheSpeedLimit) {
     const double kappa = 0.05 + 0.95 * uniform(rng), D = 0.5;
     const double reach = D + 2 * dt * (speed + w_max) / kappa;
     const double d = reach * (1 + 1e-12) + (trial % 3 ? uniform(rng) : 0);
-    const HalfPlane share =
-        pair_constraint(Vec2::Zero(), -d * unit(angle(rng)), 0.2, 0.2, 0.1, dt, w_max, 0, 1, kappa);
+    const HalfPlane share = pair_constraint({.position = Vec2::Zero(),
+                                             .other_position = -d * unit(angle(rng)),
+                                             .radius = 0.2,
+                                             .other_radius = 0.2,
+                                             .margin = 0.1,
+                                             .dt = dt,
+                                             .disturbance = w_max,
+                                             .index = 0,
+                                             .other_index = 1,
+                                             .kappa = kappa});
     const Vec2 u = speed * std::sqrt(uniform(rng)) * unit(angle(rng));
     ASSERT_GE(share.normal.dot(u), share.offset) << "trial " << trial;
   }
@@ -422,20 +478,77 @@ TEST(PairConstraint, FarNeighboursAreImpliedByTheSpeedLimit) {
 
 TEST(PairConstraint, FormulaMirrorAndCoincidentCentres) {
   const Vec2 p_i(1, 2), p_j(4, 6);  // d = 5
-  const HalfPlane i = pair_constraint(p_i, p_j, 1, 1.5, 0.5, 0.1, 0.25, 3, 7, 0.5);
-  const HalfPlane j = pair_constraint(p_j, p_i, 1.5, 1, 0.5, 0.1, 0.25, 7, 3, 0.5);
+  const PairConstraintDef pair{.position = p_i,
+                               .other_position = p_j,
+                               .radius = 1,
+                               .other_radius = 1.5,
+                               .margin = 0.5,
+                               .dt = 0.1,
+                               .disturbance = 0.25,
+                               .index = 3,
+                               .other_index = 7,
+                               .kappa = 0.5};
+  const HalfPlane i = pair_constraint(pair);
+  const HalfPlane j = pair_constraint(pair.mirrored());
+  // mirrored() is the same pair written from j's side.
+  const HalfPlane j_by_hand = pair_constraint({.position = p_j,
+                                               .other_position = p_i,
+                                               .radius = 1.5,
+                                               .other_radius = 1,
+                                               .margin = 0.5,
+                                               .dt = 0.1,
+                                               .disturbance = 0.25,
+                                               .index = 7,
+                                               .other_index = 3,
+                                               .kappa = 0.5});
+  EXPECT_EQ(j.normal, j_by_hand.normal);
+  EXPECT_EQ(j.offset, j_by_hand.offset);
   EXPECT_NEAR((i.normal - Vec2(-0.6, -0.8)).norm(), 0, 1e-15);
   EXPECT_NEAR(i.offset, -0.5 * (5 - 3) / 0.2 + 0.25, 1e-12);
   EXPECT_EQ(j.normal, Vec2(-i.normal));  // bitwise mirror
   EXPECT_EQ(j.offset, i.offset);
   // Overlapping: kappa is ignored, the push-out is full.
-  const HalfPlane overlap = pair_constraint(p_i, p_j, 3, 2, 0, 0.1, 0.25, 3, 7, 0.5);
+  const HalfPlane overlap = pair_constraint({.position = p_i,
+                                             .other_position = p_j,
+                                             .radius = 3,
+                                             .other_radius = 2,
+                                             .margin = 0,
+                                             .dt = 0.1,
+                                             .disturbance = 0.25,
+                                             .index = 3,
+                                             .other_index = 7,
+                                             .kappa = 0.5});
   EXPECT_NEAR(overlap.offset, -(5 - 5) / 0.2 + 0.25, 1e-12);
-  const HalfPlane deep = pair_constraint(p_i, p_j, 3, 3, 0, 0.1, 0.25, 3, 7, 0.1);
+  const HalfPlane deep = pair_constraint({.position = p_i,
+                                          .other_position = p_j,
+                                          .radius = 3,
+                                          .other_radius = 3,
+                                          .margin = 0,
+                                          .dt = 0.1,
+                                          .disturbance = 0.25,
+                                          .index = 3,
+                                          .other_index = 7,
+                                          .kappa = 0.1});
   EXPECT_NEAR(deep.offset, (6 - 5) / 0.2 + 0.25, 1e-12);
   // Coincident: opposite axes by index, full push-out.
-  const HalfPlane low = pair_constraint(p_i, p_i, 1, 1, 0, 0.1, 0, 2, 5);
-  const HalfPlane high = pair_constraint(p_i, p_i, 1, 1, 0, 0.1, 0, 5, 2);
+  const HalfPlane low = pair_constraint({.position = p_i,
+                                         .other_position = p_i,
+                                         .radius = 1,
+                                         .other_radius = 1,
+                                         .margin = 0,
+                                         .dt = 0.1,
+                                         .disturbance = 0,
+                                         .index = 2,
+                                         .other_index = 5});
+  const HalfPlane high = pair_constraint({.position = p_i,
+                                          .other_position = p_i,
+                                          .radius = 1,
+                                          .other_radius = 1,
+                                          .margin = 0,
+                                          .dt = 0.1,
+                                          .disturbance = 0,
+                                          .index = 5,
+                                          .other_index = 2});
   EXPECT_EQ(low.normal, Vec2(1, 0));
   EXPECT_EQ(high.normal, Vec2(-1, 0));
   EXPECT_NEAR(low.offset, 2 / 0.2, 1e-12);

@@ -8,6 +8,7 @@
 #include "ptnsb/controller/behaviours.hpp"
 #include "ptnsb/controller/observer.hpp"
 #include "ptnsb/controller/scale.hpp"
+#include "ptnsb/safety/nearest_obstacle.hpp"
 #include "ptnsb/safety/safe_velocity.hpp"
 
 namespace ptnsb {
@@ -68,33 +69,19 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
   // under `all`, every obstacle within R is one more stacked task (below).
   const bool all = p.neighbours == NeighbourRule::all && p.avoidance;
   if (model.has_obstacles()) {
-    const Vec2& p_i = state.position[i];
-    const double r_i = model.followers[i].radius;
-    double best_gap = kInfinity;
-    SurfacePoint best_surface;
-    double best_contact = r_i;
-    model.obstacle_index.for_each_surface_near(
-        model.obstacles, p_i, p.R, [&](int k, ObstacleShape shape, const SurfacePoint& sp) {
-          if (!(sp.distance <= p.R)) return;
-          const double contact = obstacle_contact_distance(shape, r_i);
-          const double gap = sp.distance - contact;
-          if (gap < best_gap || (gap == best_gap && k < cmd.nearest_obstacle)) {
-            best_gap = gap;
-            best_surface = sp;
-            best_contact = contact;
-            cmd.nearest_obstacle = k;
-          }
-        });
-    if (cmd.nearest_obstacle >= 0) {
-      cmd.obstacle_distance = best_surface.distance;
-      cmd.obstacle_contact = best_surface.distance <= best_contact;
+    const NearestObstacle obstacle =
+        nearest_obstacle_by_gap(model, state.position[i], model.followers[i].radius, p.R);
+    cmd.nearest_obstacle = obstacle.index;
+    if (obstacle.index >= 0) {
+      cmd.obstacle_distance = obstacle.surface.distance;
+      cmd.obstacle_contact = obstacle.surface.distance <= obstacle.contact_distance;
       const double neighbour_gap =
           nearest.index >= 0
               ? nearest.distance - model.followers[i].radius - model.followers[nearest.index].radius
               : kInfinity;
-      if (!all && best_gap < neighbour_gap) {
-        avoidance = avoidance_velocity(p, best_surface.distance, best_surface.normal, best_contact,
-                                       gains.avoidance, dt);
+      if (!all && obstacle.gap < neighbour_gap) {
+        avoidance = avoidance_velocity(p, obstacle.surface.distance, obstacle.surface.normal,
+                                       obstacle.contact_distance, gains.avoidance, dt);
         avoidance.contact = false;  // cmd.contact is the followers' own overlap record
         cmd.conflict = avoidance.conflict;
         cmd.avoiding_obstacle = true;
@@ -199,11 +186,6 @@ void commit_commands(std::span<const FollowerCommand> commands, State& state) {
   for (std::size_t i = 0; i < commands.size(); ++i) {
     state.estimate[i] = commands[i].next_estimate;
     if (commands[i].conflict) state.conflict_latch[i] = 1;
-    state.progress_reference[i] = commands[i].next_progress_reference;
-    state.progress_position[i] = commands[i].next_progress_position;
-    state.progress_estimate[i] = commands[i].next_progress_estimate;
-    state.progress_since[i] = commands[i].next_progress_since;
-    state.resolving_until[i] = commands[i].next_resolving_until;
   }
 }
 

@@ -37,11 +37,6 @@ State State::initial(const Model& model) {
     s.estimate.push_back(f.initial_estimate);
   }
   s.conflict_latch.assign(n, 0);
-  s.progress_reference.assign(n, kInfinity);
-  s.progress_position = s.position;
-  s.progress_estimate = s.estimate;
-  s.progress_since.assign(n, model.params.t0);
-  s.resolving_until.assign(n, -kInfinity);
   s.leader_position = model.leader_start;
   return s;
 }

@@ -9,18 +9,18 @@
 
 namespace ptnsb {
 
-HalfPlane pair_constraint(const Vec2& p_i, const Vec2& p_j, double r_i, double r_j, double margin,
-                          double dt, double w_max, int index_i, int index_j, double kappa) {
-  const Vec2 apart = p_i - p_j;
+HalfPlane pair_constraint(const PairConstraintDef& def) {
+  const Vec2 apart = def.position - def.other_position;
   // hypot, not norm(): no underflow to d = 0 for tiny but distinct separations. Both followers
   // compute bitwise the same d (p_j - p_i is exactly -(p_i - p_j)), so their shares mirror.
   const double d = std::hypot(apart.x(), apart.y());
-  const double min_distance = r_i + r_j + margin;
+  const double min_distance = def.radius + def.other_radius + def.margin;
   Vec2 normal = apart / d;
-  if (!(d > 0)) normal = index_i <= index_j ? Vec2(1, 0) : Vec2(-1, 0);
+  if (!(d > 0)) normal = def.index <= def.other_index ? Vec2(1, 0) : Vec2(-1, 0);
   // kappa > 1 would void the guarantee and kappa < 0 would pull the pair together: clamp.
+  const double kappa = def.kappa;
   const double barrier = d > min_distance ? (kappa > 0 ? std::min(kappa, 1.0) : 0.0) : 1.0;
-  return {normal, -barrier * (d - min_distance) / (2 * dt) + w_max};
+  return {normal, -barrier * (d - min_distance) / (2 * def.dt) + def.disturbance};
 }
 
 HalfPlane obstacle_constraint(double distance, const Vec2& normal, double contact_distance,

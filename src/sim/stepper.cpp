@@ -7,7 +7,6 @@
 
 #include "controller/thread_pool.hpp"
 #include "ptnsb/model/compile.hpp"
-#include "ptnsb/safety/safety_layer.hpp"
 
 namespace ptnsb {
 namespace {
@@ -30,7 +29,8 @@ int Stepper::threads() const {
   return workspace_.pool ? workspace_.pool->threads() : 1;
 }
 
-Stepper::Stepper(const Model& model, Plant& plant, int threads) : model_(model), plant_(plant) {
+Stepper::Stepper(const Model& model, Plant& plant, int threads)
+    : model_(model), plant_(plant), safety_(model) {
   validate(model_);
   if (threads < 0)
     throw std::invalid_argument("Stepper: expected threads >= 0, got " + std::to_string(threads));
@@ -50,8 +50,6 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads) : model_(model),
   disturbance_.assign(n, Vec2::Zero());
   velocity_.assign(n, Vec2::Zero());
   per_follower_disturbance_ = model_.disturbance_per_follower();  // O(N): once per run
-  speed_bound_ = command_speed_bound(model_);
-  safety_reach_ = safety_reach(model_, speed_bound_);
 }
 
 // Stage 1: u_L(t) and w_i(t); formulas that do not use i are evaluated once. The formulas are
@@ -117,15 +115,15 @@ std::string Stepper::prepare(const Vec2& leader_input, std::span<const Vec2> dis
 void Stepper::compute_stages() {
   // Stage 2: the nominal controller, (5)-(8), from the one snapshot state_.
   compute_commands(model_, state_, workspace_, commands_);
-  // Stage 2b: the safety layer and the speed limit (docs/safety.md), per follower from the same
-  // snapshot, so the result does not depend on follower order or thread count either.
-  if (safety_stage_active(model_.params)) {
+  // Stage 2b: the safety stage (docs/safety.md), per follower from the same snapshot and the
+  // stage's committed state, so the result does not depend on follower order or thread count
+  // either.
+  if (safety_.active()) {
     const int n = model_.follower_count();
-    if (model_.params.safety) safety_grid_.build(state_.position, std::max(safety_reach_, 1e-9));
+    safety_.prepare(state_);
     auto block = [&](std::int64_t begin, std::int64_t end) {
       for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
-        apply_safety_stage(model_, state_, safety_grid_, speed_bound_, safety_reach_, i,
-                           commands_[i]);
+        safety_.apply(state_, i, commands_[i]);
       }
     };
     if (workspace_.pool) {
@@ -162,10 +160,11 @@ void Stepper::advance() {
 
 void Stepper::commit() {
   if (!prepared_) throw std::logic_error("Stepper::commit: expected prepare() first");
-  // Stage 6: the plant is the integrator; the controller's own state takes the values computed
-  // from the snapshot (the second phase of the two-phase step).
+  // Stage 6: the plant is the integrator; the controller's own state and the safety stage's take
+  // the values computed from the snapshot (the second phase of the two-phase step).
   plant_.read_positions(state_.position);
   commit_commands(commands_, state_);
+  safety_.commit();
   state_.leader_position += model_.dt * leader_input_;  // (2), zero-order hold on u_L
   ++state_.step;
   state_.time = model_.time_at(state_.step);

@@ -31,7 +31,8 @@ void compute_commands(const Model& model, const State& state, ControllerWorkspac
                       std::span<FollowerCommand> out);
 
 /// The second phase for the controller's own part of the state: estimates and latches.
-/// Positions and time are advanced by the plant.
+/// Positions and time are advanced by the plant; the safety stage commits its own state
+/// (SafetyStage::commit()).
 void commit_commands(std::span<const FollowerCommand> commands, State& state);
 
 }  // namespace ptnsb

@@ -1,8 +1,6 @@
 #pragma once
 /// The controller's output for one follower, as every monitor (recorders, checks, renderer) sees
 /// it.
-#include <limits>
-
 #include "ptnsb/model/types.hpp"
 
 namespace ptnsb {
@@ -30,11 +28,6 @@ struct FollowerCommand {
   double safety_violation = 0;     ///< its largest violation (m/s), 0 when feasible
   bool saturated = false;          ///< the speed limit scaled the command
   bool deadlock_event = false;     ///< a deadlock was detected at this step
-  double next_progress_reference = kInfinity;  ///< State::progress_reference after this step
-  Vec2 next_progress_position{0, 0};           ///< State::progress_position after this step
-  Vec2 next_progress_estimate{0, 0};           ///< State::progress_estimate after this step
-  double next_progress_since = 0;              ///< State::progress_since after this step
-  double next_resolving_until = -std::numeric_limits<double>::infinity();  ///< likewise
 };
 
 }  // namespace ptnsb

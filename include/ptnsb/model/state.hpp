@@ -1,5 +1,6 @@
 #pragma once
-/// The mutable state of a run, as MuJoCo's mjData: everything a step changes.
+/// The mutable state of a run, as MuJoCo's mjData: what the plant and the controller change at
+/// each step (the safety stage keeps its own, SafetyStage in ptnsb/safety/safety_stage.hpp).
 #include <cstdint>
 #include <vector>
 
@@ -14,14 +15,6 @@ struct State {
   std::vector<Vec2> estimate;                ///< phat_i, the observer (5)
   std::vector<std::uint8_t> conflict_latch;  ///< 1 once follower i has had J_io != 0: psi uses mu_3
   Vec2 leader_position{0, 0};                ///< p_L
-  /// The deadlock rule's progress check of follower i: its formation error, its position and its
-  /// estimate of the leader at the reference time, and that time.
-  std::vector<double> progress_reference;
-  std::vector<Vec2> progress_position;
-  std::vector<Vec2> progress_estimate;
-  std::vector<double> progress_since;
-  /// Until this time the deadlock rule turns follower i's nominal velocity (-inf: not resolving).
-  std::vector<double> resolving_until;
 
   /// The state at t0: starts, initial estimates, no latch set.
   static State initial(const Model& model);

@@ -3,6 +3,7 @@
 /// apart over one plant step whatever the bounded disturbance does, and the exact 2-variable
 /// program that moves a nominal command the least to satisfy them (docs/safety.md).
 #include <span>
+#include <utility>
 
 #include "ptnsb/model/types.hpp"
 
@@ -15,17 +16,41 @@ struct HalfPlane {
   double offset;
 };
 
+/// The pair of followers whose constraint pair_constraint() gives: follower i, the one the
+/// constraint is for, and its neighbour j (the fields in pair_constraint()'s order).
+struct PairConstraintDef {
+  Vec2 position{0, 0};        ///< p_i
+  Vec2 other_position{0, 0};  ///< p_j
+  double radius = 0;          ///< r_i
+  double other_radius = 0;    ///< r_j
+  double margin = 0;          ///< added to r_i + r_j: D = r_i + r_j + margin
+  double dt = 0;              ///< the step the velocity is held for; must be > 0
+  double disturbance = 0;     ///< w_max >= 0: |w| <= w_max on top of the command
+  /// The followers' indices: they only break the tie of coincident centres; index != other_index.
+  int index = 0;
+  int other_index = 1;
+  double kappa = 1.0;  ///< the barrier's gain, clamped to [0, 1]
+
+  /// Follower j's side of the same pair (i and j swapped, margin, dt, w_max and kappa kept).
+  PairConstraintDef mirrored() const {
+    PairConstraintDef out = *this;
+    std::swap(out.position, out.other_position);
+    std::swap(out.radius, out.other_radius);
+    std::swap(out.index, out.other_index);
+    return out;
+  }
+};
+
 /// Follower i's share of the constraint that keeps it and follower j at least
 /// D = r_i + r_j + margin apart (centre distance) after one step of length dt in which the plant
 /// holds the velocity u + w, |w| <= w_max. With d = |p_i - p_j| and n = (p_i - p_j)/d it is
 ///   n.u_i >= -kappa (d - D)/(2 dt) + w_max,
 /// with kappa clamped to [0, 1] and replaced by 1 once d <= D (the push-out is never slowed).
-/// Follower j's share, pair_constraint(p_j, p_i, r_j, r_i, ..., j, i, kappa), is the exact mirror
-/// (normal -n, same offset); when both hold, the next distance is >= D. The indices only break
-/// the tie of coincident centres (d = 0): the follower with the lower index takes n = +x, the
-/// other n = -x, so the two shares still push apart. dt > 0, w_max >= 0, index_i != index_j.
-HalfPlane pair_constraint(const Vec2& p_i, const Vec2& p_j, double r_i, double r_j, double margin,
-                          double dt, double w_max, int index_i, int index_j, double kappa = 1.0);
+/// Follower j's share, pair_constraint(def.mirrored()), is the exact mirror (normal -n, same
+/// offset); when both hold, the next distance is >= D. The indices only break the tie of
+/// coincident centres (d = 0): the follower with the lower index takes n = +x, the other n = -x,
+/// so the two shares still push apart.
+HalfPlane pair_constraint(const PairConstraintDef& def);
 
 /// Follower i's constraint against a static convex obstacle whose surface is at signed distance
 /// `distance` from p_i with unit outward normal `normal` at the closest point (surface_point()):

@@ -8,16 +8,18 @@
 ///                 run, naming the formula);
 ///   2. nominal    the controller (5)-(8): every follower's command from the one snapshot State_k
 ///                 (RVO2's two-phase step: nothing is written to the state yet); then, when on,
-///                 the safety layer and the speed limit (ptnsb/safety/safety_layer.hpp), per
-///                 follower from the same snapshot;
+///                 the safety stage (the deadlock rule, the safety layer and the speed limit,
+///                 ptnsb/safety/safety_stage.hpp), per follower from the same snapshot and its
+///                 own committed state;
 ///   3. monitors   see (State_k, commands_k) and may stop the run *before* the plant applies a
 ///                 command, as Drake's monitors do: a check that finds a non-finite command stops
 ///                 it before Box2D integrates it;
 ///   4. plant      velocities u_i + w_i are set and held for dt; the plant steps;
 ///   5. contacts   the plant's contact reports for the step are collected;
 ///   6. commit     positions are read back (the plant is the integrator), estimates and latches
-///                 take the values computed in 2, the leader moves by dt u_L (zero-order hold), and
-///                 the time becomes t_{k+1}.
+///                 take the values computed in 2, so does the safety stage's state
+///                 (SafetyStage::commit()), the leader moves by dt u_L (zero-order hold), and the
+///                 time becomes t_{k+1}.
 ///
 /// After step k returns, state() is State_{k+1}: there is no deferred half-step. A program that
 /// steps its own Box2D world (FormationPlugin) calls the phases itself: prepare() (1-2 with its own
@@ -29,6 +31,7 @@
 #include <vector>
 
 #include "ptnsb/controller/controller.hpp"
+#include "ptnsb/safety/safety_stage.hpp"
 #include "ptnsb/sim/monitor.hpp"
 #include "ptnsb/sim/plant.hpp"
 
@@ -75,6 +78,8 @@ class Stepper {
   std::span<const Vec2> disturbance() const { return disturbance_; }
   const Vec2& leader_input() const { return leader_input_; }
   Plant& plant() { return plant_; }
+  /// The safety stage: its bounds and every follower's committed stage state.
+  const SafetyStage& safety_stage() const { return safety_; }
 
   /// Threads the controller's loop runs on.
   int threads() const;
@@ -91,8 +96,7 @@ class Stepper {
   Plant& plant_;
   State state_;
   ControllerWorkspace workspace_;
-  NeighbourGrid safety_grid_;  // cell = safety_reach_, rebuilt each step when the layer is on
-  double speed_bound_ = kInfinity, safety_reach_ = 0;
+  SafetyStage safety_;
   std::vector<FollowerCommand> commands_;
   std::vector<Vec2> disturbance_, velocity_;
   Vec2 leader_input_{0, 0};

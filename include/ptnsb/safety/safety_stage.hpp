@@ -1,0 +1,99 @@
+#pragma once
+/// The stage the closed-loop stepper runs after the nominal controller when `parameters.safety` is
+/// on or `parameters.max_speed` is finite: per follower, the deadlock rule, the sampled-data safety
+/// constraints against every neighbour and obstacle that could reach it in one step, and the speed
+/// limit (docs/safety.md). Decentralized: follower i reads only the snapshot's positions, its own
+/// nominal command and its own stage state, so followers can be processed in any order, on any
+/// number of threads.
+#include <span>
+#include <vector>
+
+#include "ptnsb/geometry/neighbour_grid.hpp"
+#include "ptnsb/model/command.hpp"
+#include "ptnsb/model/state.hpp"
+
+namespace ptnsb {
+
+/// True when the stage changes anything: safety on, or a finite max_speed.
+bool safety_stage_active(const Parameters& p);
+
+/// The speed S every command stays within: max_speed if finite; with the safety layer on and no
+/// limit, the most Box2D moves a body in one step less the disturbance, 2 m / dt - k_w (a larger
+/// command is clipped by Box2D, which would void the guarantee).
+double command_speed_bound(const Model& model);
+
+/// Two followers farther apart than this cannot come within r_i + r_j + margin in one step, even
+/// both at speed S against each other with the disturbance at k_w: 2 r_max + margin +
+/// 2 dt (S + k_w) / kappa. The stage takes a constraint from every neighbour within it.
+double safety_reach(const Model& model, double speed_bound);
+
+/// The speed limit without the safety layer, keeping avoidance's priority over formation (as NSB
+/// saturation does): if |avoidance| >= S, the avoidance part alone scaled to S; otherwise the
+/// formation part (total - avoidance) scaled by the largest factor in [0, 1] that keeps the
+/// total within S.
+Vec2 saturate_with_priority(const Vec2& avoidance, const Vec2& total, double max_speed);
+
+/// What the stage carries for one follower from one step to the next: the deadlock rule's
+/// progress check and the window of its turn (docs/safety.md, "Deadlocks"). A new stage variable
+/// is a field here; SafetyStage computes it in apply() and commits it in commit().
+struct SafetyFollowerState {
+  /// The progress check's reference: the formation error, the position and the estimate of the
+  /// leader at the reference time, and that time (inf, t0: no reference yet).
+  double progress_reference = kInfinity;
+  Vec2 progress_position{0, 0};
+  Vec2 progress_estimate{0, 0};
+  double progress_since = 0;
+  /// Until this time the deadlock rule turns the follower's nominal velocity (-inf: not resolving).
+  double resolving_until = -kInfinity;
+};
+
+/// The safety stage of one run: its bounds (the speed bound S and the reach), its neighbour grid
+/// and every follower's stage state, with the same two phases as the controller (RVO2's step):
+///
+///   prepare(state)           once per step: the neighbour grid on the snapshot's positions;
+///   apply(state, i, command) per follower, in any order and on any thread: follower i's final
+///                            command from its nominal one, and its next stage state (buffered);
+///   commit()                 once all are applied: every next stage state becomes the state.
+///
+/// apply() reads the snapshot and the committed stage state and writes only `command` and
+/// follower i's buffered next state, so the result does not depend on follower order or on
+/// how the loop is split across threads.
+class SafetyStage {
+ public:
+  /// The stage for `model` (which must outlive it), every follower's stage state at t0: no
+  /// progress reference yet (its position and estimate those of t0), not resolving.
+  explicit SafetyStage(const Model& model);
+  SafetyStage(const SafetyStage&) = delete;  // its grid refers to the positions it was built on
+  SafetyStage& operator=(const SafetyStage&) = delete;
+
+  /// safety_stage_active(model.params): false means apply() would change nothing.
+  bool active() const { return active_; }
+  /// command_speed_bound() and safety_reach() of the model.
+  double speed_bound() const { return speed_bound_; }
+  double reach() const { return reach_; }
+
+  /// Builds the neighbour grid on state.position (which must outlive the step's apply() calls).
+  void prepare(const State& state);
+  /// Follower i's final command from its nominal `command` (changed in place), for the snapshot
+  /// `state` that prepare() saw: while the deadlock rule resolves, its turn (or boundary
+  /// following at an obstacle); with the safety layer on, the constraints against every
+  /// neighbour within reach() and every obstacle within one step's reach, and the program that
+  /// meets them; the speed limit; the flags (FollowerCommand::safety_changed, ...,
+  /// deadlock_event); and follower i's next stage state. `command` is compute_commands()'s for
+  /// `state`: its nearest_obstacle < 0 (no obstacle within R) spares the obstacle query.
+  void apply(const State& state, int i, FollowerCommand& command);
+  /// The second phase: every follower's next stage state (from apply()) becomes its state.
+  void commit();
+
+  /// Every follower's committed stage state.
+  std::span<const SafetyFollowerState> followers() const { return current_; }
+
+ private:
+  const Model& model_;
+  bool active_ = false;
+  double speed_bound_ = kInfinity, reach_ = 0;
+  NeighbourGrid grid_;  // cell = reach_, rebuilt by prepare() when the safety layer is on
+  std::vector<SafetyFollowerState> current_, next_;
+};
+
+}  // namespace ptnsb

@@ -1,0 +1,368 @@
+#include "ptnsb/safety/safety_stage.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "ptnsb/safety/nearest_obstacle.hpp"
+#include "ptnsb/safety/safe_velocity.hpp"
+
+namespace ptnsb {
+namespace {
+
+// Neighbours within reach that get a constraint on the stack; more spill into a per-thread buffer.
+constexpr std::size_t kStackConstraints = 32;
+constexpr double kQuarterTurn = 1.5707963267948966;  // pi / 2
+// Boundary following lasts at most this many deadlock windows from the event: a follower among
+// many obstacles (a pillar field) could otherwise find its path blocked by some obstacle for ever.
+constexpr double kMaxFollowWindows = 8;
+
+// True if the straight path from follower i towards its target (as it estimates it), over the
+// next min(|error|, 4 R), comes within contact distance plus the margin of the obstacle it
+// follows, or of one joined to it (a gap narrower than the follower): the boundary-following rule
+// goes on while it does.
+bool target_blocked(const Model& model, const State& state, int i, const Obstacle& followed) {
+  const Parameters& p = model.params;
+  const Vec2& p_i = state.position[i];
+  const Vec2 to_target = state.estimate[i] + model.followers[i].offset - p_i;
+  const double distance = to_target.norm();
+  if (!(distance > 0)) return false;
+  const double reach = std::min(distance, 4 * p.R);
+  const Obstacle path = Obstacle::segment(p_i, p_i + to_target * (reach / distance));
+  const double r_i = model.followers[i].radius;
+  const double slack = r_i + kPolygonSkin + p.safety_margin;
+  bool blocked = false;
+  model.obstacle_index.for_each_near(
+      p_i + to_target * (0.5 * reach / distance), 0.5 * reach + slack, [&](int k) {
+        const Obstacle& o = model.obstacles[k];
+        if (blocked ||
+            obstacle_gap(path, o) >= obstacle_contact_distance(o, r_i) + p.safety_margin) {
+          return;
+        }
+        // Only the followed obstacle, or one joined to it by a gap the follower cannot pass:
+        // the boundary being followed. Another obstacle further on (a pillar field) is for a
+        // later encounter.
+        blocked = &o == &followed || obstacle_gap(o, followed) < 2 * slack;
+      });
+  return blocked;
+}
+
+// True if follower i's target (as it estimates it) lies within `reach` of an obstacle's surface
+// beyond the follower's contact distance: with reach 0, inside or touching (nowhere to go); with
+// reach R, in (6)'s zone, where (6) itself holds the follower off its target (a held follower,
+// not a deadlocked one).
+bool target_near_obstacle(const Model& model, const State& state, int i, double reach) {
+  const Vec2 target = state.estimate[i] + model.followers[i].offset;
+  const double r_i = model.followers[i].radius;
+  bool near = false;
+  model.obstacle_index.for_each_surface_near(
+      model.obstacles, target, r_i + kPolygonSkin + reach,
+      [&](int, ObstacleShape shape, const SurfacePoint& sp) {
+        near = near || sp.distance <= obstacle_contact_distance(shape, r_i) + reach;
+      });
+  return near;
+}
+
+// What every step of follower i's stage reads: the snapshot, the follower's body, its committed
+// stage state and the stage's speed bound.
+struct FollowerView {
+  const Model& model;
+  const State& state;
+  int i;
+  const Vec2& position;  // p_i
+  double radius;         // r_i
+  const SafetyFollowerState& now;
+  double speed_bound;
+};
+
+// The speed limit alone (the safety layer off).
+void limit_speed(double speed_bound, FollowerCommand& command) {
+  const Vec2 limited = saturate_with_priority(command.avoidance, command.input, speed_bound);
+  command.saturated = limited != command.input;
+  command.input = limited;
+}
+
+// The obstacle whose boundary the deadlock rule follows, and p_i's surface point on it.
+struct FollowedWall {
+  const Obstacle* obstacle = nullptr;  // none: the rule turns the nominal velocity instead
+  SurfacePoint surface;
+};
+
+// Held at an obstacle, the rule follows its boundary instead of turning. "At" an obstacle means
+// within 2 R: (6) holds a follower near the edge of its zone, R. The nearest by gap is followed.
+FollowedWall followed_wall(const FollowerView& f) {
+  FollowedWall wall;
+  if (!f.model.has_obstacles()) return wall;
+  const NearestObstacle nearest =
+      nearest_obstacle_by_gap(f.model, f.position, f.radius, 2 * f.model.params.R);
+  if (nearest.index >= 0) {
+    wall.obstacle = &f.model.obstacles[nearest.index];
+    wall.surface = nearest.surface;
+  }
+  return wall;
+}
+
+// Boundary following: along the surface (the normal turned a quarter to the right), held about
+// midway between contact and R, at the formation behaviour's speed (docs/obstacles.md).
+Vec2 boundary_following(const FollowerView& f, const FollowedWall& wall,
+                        const FollowerCommand& command) {
+  const Parameters& p = f.model.params;
+  const double contact = obstacle_contact_distance(*wall.obstacle, f.radius) + p.safety_margin;
+  const double hold = 0.5 * (contact + p.R);
+  const double drift =
+      std::clamp((wall.surface.distance - hold) / std::max(p.R - contact, 1e-6), -1.0, 1.0);
+  const Vec2 along = rotate_right(wall.surface.normal, kQuarterTurn) - drift * wall.surface.normal;
+  return std::min(f.speed_bound, command.formation.norm()) * along.normalized();
+}
+
+// The nominal velocity the constraints are solved around. The deadlock rule: while resolving, the
+// nominal velocity is turned to the right. Every follower turns the same way, so a symmetric
+// encounter (an antipodal swap) becomes a roundabout instead of a standstill, also with no
+// disturbance to break the symmetry. At an obstacle, its boundary is followed instead.
+Vec2 deadlock_turn(const FollowerView& f, bool resolving, const FollowedWall& wall,
+                   const FollowerCommand& command) {
+  if (!resolving) return command.input;
+  if (wall.obstacle != nullptr) return boundary_following(f, wall, command);
+  return rotate_right(command.input, f.model.params.deadlock_turn);
+}
+
+// Follower i's half-planes: on the stack up to kStackConstraints, beyond in a per-thread buffer
+// (one follower at a time per thread).
+class ConstraintList {
+ public:
+  ConstraintList() : spill_(spill_buffer()) { spill_.clear(); }
+  void add(const HalfPlane& h) {
+    if (count_ < on_stack_.size()) {
+      on_stack_[count_] = h;
+    } else {
+      if (count_ == on_stack_.size()) spill_.assign(on_stack_.begin(), on_stack_.end());
+      spill_.push_back(h);
+    }
+    ++count_;
+  }
+  std::span<const HalfPlane> view() const {
+    return count_ <= on_stack_.size() ? std::span<const HalfPlane>(on_stack_.data(), count_)
+                                      : std::span<const HalfPlane>(spill_);
+  }
+
+ private:
+  static std::vector<HalfPlane>& spill_buffer() {
+    thread_local std::vector<HalfPlane> spill;
+    return spill;
+  }
+  std::array<HalfPlane, kStackConstraints> on_stack_;
+  std::vector<HalfPlane>& spill_;
+  std::size_t count_ = 0;
+};
+
+// One half-plane per neighbour within `reach` in `grid`: those that could reach follower i in one
+// step.
+void add_neighbour_constraints(const FollowerView& f, const NeighbourGrid& grid, double reach,
+                               ConstraintList& constraints) {
+  const Parameters& p = f.model.params;
+  grid.for_each_within(f.i, reach, [&](int j, double) {
+    constraints.add(pair_constraint({.position = f.position,
+                                     .other_position = f.state.position[j],
+                                     .radius = f.radius,
+                                     .other_radius = f.model.followers[j].radius,
+                                     .margin = p.safety_margin,
+                                     .dt = f.model.dt,
+                                     .disturbance = p.k_w,
+                                     .index = f.i,
+                                     .other_index = j,
+                                     .kappa = p.safety_gain}));
+  });
+}
+
+// One half-plane per obstacle that could be reached in one step: d < D + dt (S + k_w) / kappa
+// (beyond it every |u| <= S meets the constraint). The follower takes the whole allowance.
+void add_obstacle_constraints(const FollowerView& f, const FollowerCommand& command,
+                              ConstraintList& constraints) {
+  const Model& model = f.model;
+  const Parameters& p = model.params;
+  if (!model.has_obstacles()) return;
+  const double reach_o = f.radius + kPolygonSkin + p.safety_margin +
+                         model.dt * (f.speed_bound + p.k_w) / p.safety_gain;
+  // The nominal command's (6) looked for obstacles within R of the same snapshot position with the
+  // same surface_point(): if it found none (nearest_obstacle < 0), none is within reach_o <= R
+  // either, and the query would add nothing.
+  if (command.nearest_obstacle < 0 && reach_o <= p.R) return;
+  model.obstacle_index.for_each_surface_near(
+      model.obstacles, f.position, reach_o, [&](int, ObstacleShape shape, const SurfacePoint& sp) {
+        if (!(sp.distance <= reach_o)) return;
+        constraints.add(obstacle_constraint(sp.distance, sp.normal,
+                                            obstacle_contact_distance(shape, f.radius),
+                                            p.safety_margin, model.dt, p.k_w, p.safety_gain));
+      });
+}
+
+// The command and the flags of what the layer did. Returns whether a constraint bound: the layer
+// proper changed the command when a neighbour's or an obstacle's half-plane binds (or the deadlock
+// rule turned it); the speed disk alone binding is the speed limit.
+bool record_solution(const SafeVelocity& safe, bool resolving, double speed_bound,
+                     FollowerCommand& command) {
+  command.input = safe.velocity;
+  const bool constrained = safe.changed && safe.active > 0;
+  command.safety_changed = constrained || resolving;
+  command.saturated =
+      safe.changed && !constrained && safe.velocity.norm() >= 0.999999 * speed_bound;
+  command.safety_infeasible = !safe.feasible;
+  command.safety_violation = safe.violation;
+  return constrained;
+}
+
+// The deadlock rule's bookkeeping while it resolves: the window restarts when the turn ends. At an
+// obstacle the boundary is followed until the target direction is free: the window is extended
+// while the direction to the target (as the follower estimates it) points into the obstacle.
+SafetyFollowerState resolving_bookkeeping(const FollowerView& f, const FollowedWall& wall) {
+  const Model& model = f.model;
+  const double t = f.state.time;
+  SafetyFollowerState next = f.now;
+  if (wall.obstacle == nullptr) return next;
+  if (target_near_obstacle(model, f.state, f.i, 0)) {
+    next.resolving_until = t;  // nothing to go round to: stop following now
+  } else if (t < f.now.progress_since + (kMaxFollowWindows - 1) * model.params.deadlock_window &&
+             target_blocked(model, f.state, f.i, *wall.obstacle)) {
+    // (progress_since is the event's time plus one window while resolving.)
+    // Still resolving at the next step, t + dt (the test there is time < resolving_until).
+    next.resolving_until = std::max(f.now.resolving_until, t + 2 * model.dt);
+  }
+  return next;
+}
+
+// The deadlock rule's progress check, when not resolving; sets command.deadlock_event.
+//
+// Deadlock: a follower away from its target, held now (a half-plane binds or (6) is active), that
+// since its reference time, at least one window ago, neither came closer to its target nor moved,
+// both by less than deadlock_speed per second. Net change since the reference is what counts, and
+// the reference is kept while the follower is away, held or not at each step: sign() chatter can
+// keep a pinned follower jumping back and forth at full speed, in and out of R. The motion test
+// spares a follower that is busy but losing ground (one chasing a leader faster than max_speed, or
+// pushed through a swarm), whom a turn would only set back.
+SafetyFollowerState progress_bookkeeping(const FollowerView& f, bool constrained,
+                                         FollowerCommand& command) {
+  const Model& model = f.model;
+  const Parameters& p = model.params;
+  const State& state = f.state;
+  const SafetyFollowerState& now = f.now;
+  const double error = formation_error(model, state, f.i);
+  const double t = state.time;
+  SafetyFollowerState next = now;
+  const bool away = error > p.convergence_tolerance_or_default();
+  // A target inside an obstacle, or within R of one, cannot be reached: (6) holds that follower
+  // off it, and it is held, not deadlocked (the check reports such targets, docs/obstacles.md).
+  // Asked only once a window has passed: the obstacle query is most of the cost of a held
+  // follower's step among obstacles, and the answer matters only then.
+  const auto held = [&] {
+    return (constrained || command.conflict) &&
+           !(model.has_obstacles() && target_near_obstacle(model, state, f.i, p.R));
+  };
+  const double elapsed = t - now.progress_since;
+  const Vec2& estimate = state.estimate[f.i];
+  if (!away || std::isinf(now.progress_reference)) {  // formed, or no reference yet
+    next.progress_reference = error;
+    next.progress_position = f.position;
+    next.progress_estimate = estimate;
+    next.progress_since = t;
+  } else if (elapsed >= p.deadlock_window && held()) {
+    const double least = p.deadlock_speed * elapsed;
+    // The motion test: in the plane, and from the prescribed time t0 + 3T on also in the leader's
+    // frame (as the follower estimates it), whichever moved less. A follower held in a moving swarm
+    // (two that stand in each other's way, a lane blocked by one that lags) keeps pace with the
+    // leader but not with its slot: in the plane it is busy, and it would be spared for ever.
+    // Before t0 + 3T the prescribed-time transient keeps such followers busy on purpose (swarm-1k).
+    double moved = (f.position - now.progress_position).norm();
+    if (t >= p.prescribed_time(3) - 1e-9 * model.dt) {  // sample times carry round-off
+      moved = std::min(
+          moved,
+          ((f.position - estimate) - (now.progress_position - now.progress_estimate)).norm());
+    }
+    if (now.progress_reference - error < least && moved < least) {
+      command.deadlock_event = true;
+      next.resolving_until = t + p.deadlock_window;
+    }
+    next.progress_reference = error;
+    next.progress_position = f.position;
+    next.progress_estimate = estimate;
+    next.progress_since = command.deadlock_event ? t + p.deadlock_window : t;
+  }
+  return next;
+}
+
+}  // namespace
+
+bool safety_stage_active(const Parameters& p) {
+  return p.safety || std::isfinite(p.max_speed);
+}
+
+double command_speed_bound(const Model& model) {
+  const Parameters& p = model.params;
+  if (std::isfinite(p.max_speed)) return p.max_speed;
+  if (!p.safety) return kInfinity;
+  return std::max(0.0, kMaxTranslationPerStep / model.dt - p.k_w);
+}
+
+double safety_reach(const Model& model, double speed_bound) {
+  const Parameters& p = model.params;
+  return 2 * model.max_radius() + p.safety_margin +
+         2 * model.dt * (speed_bound + p.k_w) / p.safety_gain;
+}
+
+Vec2 saturate_with_priority(const Vec2& avoidance, const Vec2& total, double max_speed) {
+  if (!(total.norm() > max_speed)) return total;
+  const double a = avoidance.norm();
+  if (a >= max_speed) return avoidance * (max_speed / a);
+  // |avoidance + s f| = S for the largest s in [0, 1]: the positive root of a quadratic in s.
+  const Vec2 f = total - avoidance;
+  const double ff = f.squaredNorm(), af = avoidance.dot(f);
+  const double s = (-af + std::sqrt(af * af + ff * (max_speed * max_speed - a * a))) / ff;
+  return avoidance + std::clamp(s, 0.0, 1.0) * f;
+}
+
+SafetyStage::SafetyStage(const Model& model)
+    : model_(model),
+      active_(safety_stage_active(model.params)),
+      speed_bound_(command_speed_bound(model)),
+      reach_(safety_reach(model, speed_bound_)) {
+  current_.reserve(model.followers.size());
+  for (const Follower& f : model.followers) {
+    current_.push_back({.progress_reference = kInfinity,
+                        .progress_position = f.start,
+                        .progress_estimate = f.initial_estimate,
+                        .progress_since = model.params.t0,
+                        .resolving_until = -kInfinity});
+  }
+  next_ = current_;
+}
+
+void SafetyStage::prepare(const State& state) {
+  if (model_.params.safety) grid_.build(state.position, std::max(reach_, 1e-9));
+}
+
+void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
+  if (!active_) return;
+  if (!model_.params.safety) {
+    limit_speed(speed_bound_, command);
+    return;
+  }
+  const SafetyFollowerState& now = current_[i];
+  const FollowerView f{model_, state,       i, state.position[i], model_.followers[i].radius,
+                       now,    speed_bound_};
+  const bool resolving = state.time < now.resolving_until;
+  const FollowedWall wall = resolving ? followed_wall(f) : FollowedWall{};
+  const Vec2 nominal = deadlock_turn(f, resolving, wall, command);
+  ConstraintList constraints;
+  add_neighbour_constraints(f, grid_, reach_, constraints);
+  add_obstacle_constraints(f, command, constraints);
+  const SafeVelocity safe = solve_safe_velocity(constraints.view(), nominal, speed_bound_);
+  const bool constrained = record_solution(safe, resolving, speed_bound_, command);
+  next_[i] =
+      resolving ? resolving_bookkeeping(f, wall) : progress_bookkeeping(f, constrained, command);
+}
+
+void SafetyStage::commit() {
+  current_ = next_;
+}
+
+}  // namespace ptnsb
