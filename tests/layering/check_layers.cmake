@@ -3,7 +3,7 @@
 # itself and the layers listed for it, and only the third-party headers listed for it; anything
 # else fails with the file, the line and the rule it breaks.
 #
-#   base <- geometry <- model <- controller <- sim <- plant (Box2D)
+#   base <- geometry <- model <- safety <- controller <- sim <- plant (Box2D)
 #   model <- scene (yaml-cpp);  sim <- checks <- io (nlohmann_json);  sim <- render (OpenGL)
 #   plant, io <- runner (a recorded run: `ptnsb run` and the Python module)
 #   everything <- app, python (the Python module's bindings, python/src/)
