@@ -347,8 +347,13 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
     return;
   }
   const SafetyFollowerState& now = current_[i];
-  const FollowerView f{model_, state,       i, state.position[i], model_.followers[i].radius,
-                       now,    speed_bound_};
+  const FollowerView f{.model = model_,
+                       .state = state,
+                       .i = i,
+                       .position = state.position[i],
+                       .radius = model_.followers[i].radius,
+                       .now = now,
+                       .speed_bound = speed_bound_};
   const bool resolving = state.time < now.resolving_until;
   const FollowedWall wall = resolving ? followed_wall(f) : FollowedWall{};
   const Vec2 nominal = deadlock_turn(f, resolving, wall, command);
