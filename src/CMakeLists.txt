@@ -25,7 +25,8 @@ target_compile_features(ptnsb_base PUBLIC cxx_std_20)
 target_compile_definitions(ptnsb_base PRIVATE PTNSB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ptnsb_base PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
-add_library(ptnsb_geometry STATIC geometry/neighbour_grid.cpp geometry/obstacle.cpp)
+add_library(ptnsb_geometry STATIC
+  geometry/disc_overlap.cpp geometry/neighbour_grid.cpp geometry/obstacle.cpp)
 target_link_libraries(ptnsb_geometry PUBLIC ptnsb_base Eigen3::Eigen
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
@@ -35,9 +36,11 @@ add_library(ptnsb_model STATIC
 target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::muparser
   $<BUILD_INTERFACE:ptnsb_warnings>)
 
-# The sampled-data safety layer (docs/safety.md): its math, and the stage the stepper runs after
-# the nominal controller; the controller's `neighbours: all` uses its cone projection.
-add_library(ptnsb_safety STATIC safety/safe_velocity.cpp safety/safety_layer.cpp)
+# The sampled-data safety layer (docs/safety.md): its math, the safety stage the stepper runs after
+# the nominal controller (with its own per-follower state), and the nearest-obstacle query; the
+# controller's (6) uses that query and its `neighbours: all` the cone projection.
+add_library(ptnsb_safety STATIC
+  safety/nearest_obstacle.cpp safety/safe_velocity.cpp safety/safety_stage.cpp)
 target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_controller STATIC
