@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # `ptnsb sweep --engine serial` end to end: --dry-run, a sweep with a failing run (recorded failed
-# with its reason, the sweep goes on), a re-run that skips every done run, SIGINT in the middle of
-# a sweep (children stopped, nothing half-written counted, exit 130) and the resume after it
-# (every run done exactly once), and `ptnsb collect`.
+# with its reason, the sweep goes on), a re-run that skips every done run, `ptnsb collect`, SIGINT
+# between two runs (no run started or marked after it, exit 130) and the resume after it (every run
+# done exactly once), and SIGINT and SIGTERM in a run (stopped, nothing half-written counted, exit
+# 130 and 143). Every wait is on an event (tests/shell/event_wait.sh), none on a clock.
 # Usage: serial_sweep.sh PTNSB
 source "$(dirname "$0")/sweep_test_support.sh"
 
@@ -76,46 +77,92 @@ grep -q "2 done, 2 to run" "$work/retry.txt" || fail "retry: $(cat "$work/retry.
 [ "$(grep -c " failed " "$work/out/runs.log")" -eq 4 ] || fail "runs.log after retry: $(cat "$work/out/runs.log")"
 [ "$(grep -c " completed " "$work/out/runs.log")" -eq 2 ] || fail "runs.log after retry: $(cat "$work/out/runs.log")"
 
-# SIGINT in the middle of a longer sweep: the run in progress stops, is not counted, and the sweep
-# exits 130; running the command again finishes the rest, each run exactly once.
-cat >"$work/long.yaml" <<'EOF'
-name: long
+# SIGINT between two runs: the sweep starts no further run and marks none interrupted (none was
+# stopped; runs.log has a line per attempt that ended), says how many are left and exits 130; the
+# resume runs the rest, each run once. The sweep is held between its runs 0 and 1, not by timing:
+# its stdout is a FIFO whose buffer this script has filled, so it blocks writing run 0's report
+# line, after run 0 is done and before run 1 starts, until the script drains the FIFO.
+cat >"$work/six.yaml" <<'EOF'
+name: six
 scene: paper-corrected
-set: {time.dt: 2.5e-4}
+set: {time.duration: 1}
 axes:
   gamma: {from: 5, to: 10, step: 1}
 EOF
-"$ptnsb" sweep "$work/long.yaml" --out "$work/long" >"$work/long.txt" 2>&1 &
+mkdir -p "$work/between/out"
+mkfifo "$work/between/stdout"
+exec {held}<>"$work/between/stdout" # read and write: the FIFO's buffer lives while this is open
+fill_fifo "$work/between/stdout"
+"$ptnsb" sweep "$work/six.yaml" --out "$work/between/out" >"$work/between/stdout" \
+  2>"$work/between/err.txt" {held}>&- &
 sweep_pid=$!
-for _ in $(seq 1 300); do
-  [ -s "$work/long/runs.log" ] && break
-  sleep 0.05
-done
-[ -s "$work/long/runs.log" ] || fail "no run finished: $(cat "$work/long.txt")"
-# Interrupt while a run is in progress (a directory in runs/.partial), not between two runs, which
-# a loaded machine can stretch.
-for _ in $(seq 1 300); do
-  [ -n "$(ls -A "$work/long/runs/.partial" 2>/dev/null)" ] && break
-  sleep 0.02
-done
-sleep 0.05
+wait_until "$work/between" grep -qs '^0 completed ' "$work/between/out/runs.log" ||
+  fail "run 0 did not complete: $(cat "$work/between/err.txt")"
 kill -INT "$sweep_pid"
+# Drain the FIFO: a reader opened before the last other one closes (a FIFO without readers would
+# end the sweep with SIGPIPE); it reads to the end, when the sweep has exited.
+exec {drain}<"$work/between/stdout"
+cat <&"$drain" >/dev/null {held}>&- &
+drain_pid=$!
+exec {held}>&- {drain}<&-
 status=0
 wait "$sweep_pid" || status=$?
 sweep_pid=""
-[ "$status" -eq 130 ] || fail "interrupted sweep exit $status (expected 130): $(cat "$work/long.txt")"
-grep -q " interrupted " "$work/long/runs.log" || fail "no run was interrupted: $(cat "$work/long/runs.log")"
-[ -z "$(ls -A "$work/long/runs/.partial")" ] || fail "partial runs left: $(ls "$work/long/runs/.partial")"
-# Every process of the sweep has its directory on its command line: exec'd runs their --out, forked
-# ones the sweep's own.
-if pgrep -f -- "$work/long" >/dev/null; then fail "a run survived the interrupt"; fi
-done_before="$(ls "$work/long/runs" | wc -l)"
-[ "$done_before" -lt 6 ] || fail "the interrupt came too late: $done_before runs done"
-"$ptnsb" sweep "$work/long.yaml" --out "$work/long" >"$work/resume.txt" 2>&1 || fail "resume: $(cat "$work/resume.txt")"
+wait "$drain_pid"
+[ "$status" -eq 130 ] ||
+  fail "SIGINT between runs: exit $status (expected 130): $(cat "$work/between/err.txt")"
+[ "$(cut -d' ' -f1-2 "$work/between/out/runs.log")" = "0 completed" ] ||
+  fail "a run was started or marked after the stop: $(cat "$work/between/out/runs.log")"
+[ ! -e "$work/between/out/runs/1" ] || fail "run 1 was run after the stop"
+[ -z "$(ls -A "$work/between/out/runs/.partial")" ] || fail "partial runs left"
+grep -q "sweep interrupted by signal 2; 5 run(s) not done" "$work/between/err.txt" ||
+  fail "the stop does not say what is left: $(cat "$work/between/err.txt")"
+"$ptnsb" sweep "$work/six.yaml" --out "$work/between/out" >"$work/resume.txt" 2>&1 ||
+  fail "resume: $(cat "$work/resume.txt")"
+grep -q "1 done, 5 to run" "$work/resume.txt" || fail "resume: $(cat "$work/resume.txt")"
 for i in 0 1 2 3 4 5; do
-  n="$(grep -c "^$i completed " "$work/long/runs.log" || true)"
-  [ "$n" -eq 1 ] || fail "run $i completed $n times: $(cat "$work/long/runs.log")"
+  n="$(grep -c "^$i completed " "$work/between/out/runs.log" || true)"
+  [ "$n" -eq 1 ] || fail "run $i completed $n times: $(cat "$work/between/out/runs.log")"
 done
-"$ptnsb" collect "$work/long" 2>"$work/collect.txt" || fail "collect after resume"
+"$ptnsb" collect "$work/between/out" 2>"$work/collect.txt" || fail "collect after resume"
 grep -q "6 runs: 6 completed, 0 failed, 0 missing" "$work/collect.txt" || fail "$(cat "$work/collect.txt")"
-echo "serial sweep: ok (interrupted after $done_before runs, resumed)"
+
+# SIGINT, then SIGTERM, in a run that cannot end by itself (1e8 steps: minutes to hours): the run
+# stops and is not counted, the sweep exits 130 (143), and run 2 is never started. The signal is
+# sent once the run's trajectory.csv is being written, so the run is stepping. Resumed, the sweep
+# skips run 0 and runs run 1 again.
+cat >"$work/stop.yaml" <<'EOF'
+name: stop
+scene: paper-corrected
+axes:
+  time.duration: [1, 1.0e5, 1]
+keep: {trajectory: true}
+options: [--every=1000]
+EOF
+mkdir -p "$work/stop/out"
+stop_in_run_1() { # signal expected_exit
+  local signal="$1" expected="$2"
+  "$ptnsb" sweep "$work/stop.yaml" --out "$work/stop/out" >"$work/stop/$signal.txt" 2>&1 &
+  sweep_pid=$!
+  wait_until "$work/stop" runs_in_progress "$work/stop/out" 1 ||
+    fail "run 1 did not start: $(cat "$work/stop/$signal.txt")"
+  kill "-$signal" "$sweep_pid"
+  status=0
+  wait "$sweep_pid" || status=$?
+  sweep_pid=""
+  [ "$status" -eq "$expected" ] ||
+    fail "SIG$signal in run 1: exit $status (expected $expected): $(cat "$work/stop/$signal.txt")"
+  [ -z "$(ls -A "$work/stop/out/runs/.partial")" ] || fail "SIG$signal: partial runs left"
+  # Every process of the sweep has its directory on its command line: exec'd runs their --out,
+  # forked ones the sweep's own.
+  if pgrep -f -- "$work/stop" >/dev/null; then fail "SIG$signal: a run survived the stop"; fi
+  [ "$(ls "$work/stop/out/runs")" = "0" ] || fail "SIG$signal: runs done: $(ls "$work/stop/out/runs")"
+}
+stop_in_run_1 INT 130
+[ "$(cut -d' ' -f1-2 "$work/stop/out/runs.log")" = "$(printf '0 completed\n1 interrupted')" ] ||
+  fail "SIGINT in run 1: $(cat "$work/stop/out/runs.log")"
+stop_in_run_1 TERM 143
+grep -q "1 done, 2 to run" "$work/stop/TERM.txt" || fail "resume: $(cat "$work/stop/TERM.txt")"
+[ "$(cut -d' ' -f1-2 "$work/stop/out/runs.log")" = "$(printf '0 completed\n1 interrupted\n1 interrupted')" ] ||
+  fail "SIGTERM in run 1 of the resumed sweep: $(cat "$work/stop/out/runs.log")"
+echo "serial sweep: ok (stopped between two runs and resumed; stopped twice in a run)"
