@@ -5,7 +5,6 @@
 #include <box2d/box2d.h>
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -69,12 +68,10 @@ const std::string kDiskRefusal = "ptnsb: the outputs would take about ";
 // --threads, and the pool.
 
 TEST(BoundsThreads, AboveTheHardwareThreadsIsRefusedAtOnceNamingTheLimit) {
-  const auto start = std::chrono::steady_clock::now();
-  const Outcome o = run_ptnsb("--threads 100000");
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Refused by the parser, before any scene is loaded: a scene that does not exist goes unread.
+  const Outcome o = run_ptnsb("no-such-scene.yaml --threads 100000");
   EXPECT_EQ(o.status, 2) << o.err;
-  EXPECT_LT(seconds, 10.0);  // refused by the parser, before any scene is loaded
+  EXPECT_FALSE(contains(o.err, "no-such-scene")) << o.err;
   const int limit = ThreadPool::hardware_threads();
   EXPECT_TRUE(contains(o.err, "--threads: expected 0 (all hardware threads) to " +
                                   std::to_string(limit) +

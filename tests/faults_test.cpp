@@ -2,16 +2,18 @@
 // unwritable directories. Every output a run leaves must be whole and parseable.
 #include <gtest/gtest.h>
 
+#include <poll.h>
+#include <sys/inotify.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <chrono>
+#include <cerrno>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "ptnsb/base/atomic_file.hpp"
@@ -23,7 +25,6 @@ namespace ptnsb {
 namespace {
 
 namespace fs = std::filesystem;
-using std::chrono::steady_clock;
 
 std::string read(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -62,18 +63,14 @@ class Child {
     }
   }
   pid_t pid() const { return pid_; }
-  /// Exit status, or -1 if it did not exit within `timeout`; -2 - signal if killed by a signal.
-  int wait(std::chrono::seconds timeout) {
-    const auto deadline = steady_clock::now() + timeout;
-    while (steady_clock::now() < deadline) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        waited_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -2 - WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  /// Exit status, or -2 - signal if killed by a signal. Blocks until the child exits: nothing
+  /// here waits on a clock, ctest's TIMEOUT bounds a child that never does.
+  int wait() {
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
     }
-    return -1;
+    waited_ = true;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -2 - WTERMSIG(status);
   }
   std::string err() const { return read(dir_ / "stderr.txt"); }
 
@@ -97,6 +94,39 @@ void expect_whole_csv(const fs::path& path, std::size_t fields, std::size_t min_
   EXPECT_GE(rows, min_rows) << path;
 }
 
+/// Blocks until `file`, in the directory `out` that `child` creates in `dir`, holds more than
+/// `bytes`: woken by inotify on every change in `dir` and `out`, never by a clock. False if the
+/// child exits first (a pidfd wakes it then).
+bool wait_until_larger(const fs::path& dir, const fs::path& out, const fs::path& file,
+                       std::uintmax_t bytes, const Child& child) {
+  const int events = ::inotify_init1(IN_CLOEXEC);
+  // pidfd_open through syscall(): glibc 2.36's <sys/pidfd.h> lacks extern "C" for C++.
+  const int exited = static_cast<int>(::syscall(SYS_pidfd_open, child.pid(), 0));
+  if (events < 0 || exited < 0) return false;
+  const std::uint32_t changes = IN_CREATE | IN_MODIFY | IN_CLOSE_WRITE | IN_MOVED_TO;
+  ::inotify_add_watch(events, dir.c_str(), changes);
+  bool watching_out = false, larger = false;
+  while (true) {
+    // Each watch is added before the check it serves, so no change between the two is missed.
+    if (!watching_out && fs::is_directory(out)) {
+      watching_out = ::inotify_add_watch(events, out.c_str(), changes) >= 0;
+    }
+    std::error_code ec;
+    if (fs::file_size(file, ec) > bytes && !ec) {
+      larger = true;
+      break;
+    }
+    pollfd fds[2] = {{events, POLLIN, 0}, {exited, POLLIN, 0}};
+    if (::poll(fds, 2, -1) < 0 && errno != EINTR) break;
+    if (fds[1].revents != 0) break;  // the child has exited
+    char buffer[4096];
+    if (fds[0].revents != 0 && ::read(events, buffer, sizeof buffer) < 0 && errno != EINTR) break;
+  }
+  ::close(exited);
+  ::close(events);
+  return larger;
+}
+
 nlohmann::json summary_of(const fs::path& out) {
   return nlohmann::json::parse(read(out / "summary.json"));  // throws if half-written
 }
@@ -104,16 +134,14 @@ nlohmann::json summary_of(const fs::path& out) {
 void interrupt_with(int signal_number, int expected_status) {
   const fs::path dir = scratch("signal" + std::to_string(signal_number));
   const fs::path out = dir / "out";
-  Child child(dir, {"run", "paper-corrected", "--duration", "1000", "--out", out.string()});
-  // Wait (on a loaded machine, possibly long) until the run has written some whole steps.
-  const auto deadline = steady_clock::now() + std::chrono::seconds(120);
-  while (steady_clock::now() < deadline) {
-    std::error_code ec;
-    if (fs::file_size(out / "trajectory.csv", ec) > 64 * 1024 && !ec) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  // 1e8 steps (minutes at the least), of which every 1000th is written: the run cannot end before
+  // the signal, which is sent once it has written some whole steps.
+  Child child(dir, {"run", "paper-corrected", "--duration", "1e5", "--every", "1000", "--out",
+                    out.string()});
+  ASSERT_TRUE(wait_until_larger(dir, out, out / "trajectory.csv", 64 * 1024, child))
+      << "the run ended before writing 64 kB: " << child.err();
   ASSERT_EQ(::kill(child.pid(), signal_number), 0);
-  ASSERT_EQ(child.wait(std::chrono::seconds(120)), expected_status) << child.err();
+  ASSERT_EQ(child.wait(), expected_status) << child.err();
   expect_whole_csv(out / "trajectory.csv", 11, 10);
   expect_whole_csv(out / "contacts.csv", 8, 1);
   const nlohmann::json summary = summary_of(out);
@@ -155,7 +183,7 @@ TEST(Faults, NonFiniteFormulaMissedBySamplingStopsTheRunNamingTheFollower) {
 
   const fs::path out = dir / "out";
   Child child(dir, {"run", (dir / "nan.yaml").string(), "--out", out.string()});
-  ASSERT_EQ(child.wait(std::chrono::seconds(120)), 1) << child.err();
+  ASSERT_EQ(child.wait(), 1) << child.err();
   const std::string reason =
       "non-finite disturbance w_y of follower '3' = NaN at step 1 (t = 0.001): formula "
       "'(t > 0.0005 && t < 0.0015) ? sqrt(-1) : 0'";
@@ -183,7 +211,7 @@ TEST(Faults, ScenesWithErrorsAreRefusedBeforeTheOutputDirectory) {
   const fs::path out = dir / "out";
   Child child(dir, {"run", "paper-corrected", "--set", "disturbance=[\"0\", \"1/(t-1)\"]", "--out",
                     out.string()});
-  ASSERT_EQ(child.wait(std::chrono::seconds(60)), 2) << child.err();
+  ASSERT_EQ(child.wait(), 2) << child.err();
   EXPECT_NE(child.err().find("error: disturbance[1] '1/(t-1)' gives inf at t = 1 (step 1000)"),
             std::string::npos)
       << child.err();
@@ -194,7 +222,7 @@ TEST(Faults, ScenesWithErrorsAreRefusedBeforeTheOutputDirectory) {
 TEST(Faults, StrictRefusesAssumptionViolations) {
   const fs::path dir = scratch("strict");
   Child child(dir, {"run", "paper", "--strict", "--out", (dir / "out").string()});
-  ASSERT_EQ(child.wait(std::chrono::seconds(60)), 2) << child.err();
+  ASSERT_EQ(child.wait(), 2) << child.err();
   EXPECT_NE(child.err().find("--strict"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
@@ -203,7 +231,7 @@ TEST(Faults, StrictRefusesAssumptionViolations) {
 TEST(Faults, WarningsAreRunAndRecordedInTheSummary) {
   const fs::path dir = scratch("warnings");
   Child child(dir, {"run", "paper", "--duration", "0.01", "--out", (dir / "out").string()});
-  ASSERT_EQ(child.wait(std::chrono::seconds(60)), 0) << child.err();
+  ASSERT_EQ(child.wait(), 0) << child.err();
   EXPECT_NE(child.err().find("ptnsb: warning: gamma = 3 is below"), std::string::npos);
   const nlohmann::json summary = summary_of(dir / "out");
   EXPECT_EQ(summary["status"], "completed");
@@ -220,12 +248,12 @@ TEST(Faults, ExistingOutputIsKeptWithoutForce) {
   std::ofstream(dir / "out" / "summary.json") << "precious\n";
   Child child(dir,
               {"run", "paper-corrected", "--duration", "0.01", "--out", (dir / "out").string()});
-  ASSERT_EQ(child.wait(std::chrono::seconds(60)), 2) << child.err();
+  ASSERT_EQ(child.wait(), 2) << child.err();
   EXPECT_NE(child.err().find("pass --force"), std::string::npos);
   EXPECT_EQ(read(dir / "out" / "summary.json"), "precious\n");
   Child forced(dir, {"run", "paper-corrected", "--duration", "0.01", "--force", "--out",
                      (dir / "out").string()});
-  ASSERT_EQ(forced.wait(std::chrono::seconds(60)), 0) << forced.err();
+  ASSERT_EQ(forced.wait(), 0) << forced.err();
   EXPECT_EQ(summary_of(dir / "out")["status"], "completed");
   fs::remove_all(dir);
 }
@@ -234,13 +262,13 @@ TEST(Faults, UnwritableOutputDirectoryIsAClearError) {
   const fs::path dir = scratch("unwritable");
   // /proc refuses new directories even to root (the tests run as root in CI).
   Child child(dir, {"run", "paper-corrected", "--duration", "0.01", "--out", "/proc/ptnsb/out"});
-  ASSERT_EQ(child.wait(std::chrono::seconds(60)), 2) << child.err();
+  ASSERT_EQ(child.wait(), 2) << child.err();
   EXPECT_NE(child.err().find("ptnsb: cannot create output directory /proc/ptnsb/out: "),
             std::string::npos)
       << child.err();
   std::ofstream(dir / "a-file") << "x";
   Child file(dir, {"run", "paper-corrected", "--out", (dir / "a-file").string()});
-  ASSERT_EQ(file.wait(std::chrono::seconds(60)), 2);
+  ASSERT_EQ(file.wait(), 2);
   EXPECT_NE(file.err().find("exists and is not a directory"), std::string::npos) << file.err();
   fs::remove_all(dir);
 }
@@ -253,7 +281,7 @@ TEST(Faults, AFigureFailureIsRecordedInTheSummary) {
   std::ofstream(out / "figures") << "a file where the figures directory should be\n";
   Child child(dir, {"run", "paper-corrected", "--duration", "0.2", "--force", "--no-video",
                     "--figures", "--out", out.string()});
-  ASSERT_EQ(child.wait(std::chrono::seconds(120)), 1) << child.err();
+  ASSERT_EQ(child.wait(), 1) << child.err();
   const nlohmann::json summary = summary_of(out);
   EXPECT_EQ(summary["status"], "failed");
   EXPECT_EQ(summary["reason"].get<std::string>().rfind("figures: ", 0), 0u) << summary["reason"];
@@ -270,7 +298,7 @@ TEST(Faults, FullDiskFailsTheRunWithAClearMessage) {
   fs::create_directories(out);
   fs::create_symlink("/dev/full", out / "trajectory.csv");
   Child child(dir, {"run", "paper-corrected", "--force", "--out", out.string()});
-  ASSERT_EQ(child.wait(std::chrono::seconds(120)), 1) << child.err();
+  ASSERT_EQ(child.wait(), 1) << child.err();
   const std::string reason =
       "cannot write " + (out / "trajectory.csv").string() + ": No space left on device";
   EXPECT_NE(child.err().find(reason), std::string::npos) << child.err();
