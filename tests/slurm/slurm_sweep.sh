@@ -4,34 +4,35 @@
 # every state directory, socket, key and log in a temporary directory), then a 24-run sweep
 # submitted as a job array with sbatch (12 tasks of 2 runs, at most 2 at once), waited for,
 # collected and checked (with --time and --mem reaching Slurm's job); then a second sweep whose
-# running task is killed and whose array is cancelled, and its resubmission. The daemons this script started are stopped by their pids on exit.
-# Where a daemon cannot start, the test fails and prints the daemons' logs; it never skips.
+# running task is killed and whose array is cancelled, and its resubmission. The daemons run in
+# the foreground, children of this script, which stops them by their pids on exit.
+# Where a daemon cannot start, the test fails and prints the daemons' logs; it never skips. Every
+# wait is on an event (tests/shell/event_wait.sh: a file appearing, a process exiting, `sbatch
+# --wait`), none on a clock; ctest's TIMEOUT bounds them.
 # Usage: slurm_sweep.sh PTNSB
 set -uo pipefail
 ptnsb="$1"
 root="$(dirname "$0")/../.."
+source "$root/tests/shell/event_wait.sh"
 work="$(mktemp -d /tmp/ptnsb-slurm.XXXXXX)"
 chmod 755 "$work"
-pids=()
+daemons=() # pids of munged, slurmctld and slurmd, in the order started
 dump_logs() {
-  for log in "$work"/munge/munged.log "$work"/slurmctld.log "$work"/slurmd.log "$work"/out/slurm/*.out; do
+  for log in "$work"/munge/munged.log "$work"/slurmctld.log "$work"/slurmd.log "$work"/*.stdout \
+    "$work"/munge/*.stdout "$work"/out/slurm/*.out; do
     [ -f "$log" ] || continue
     echo "----- $log" >&2
     tail -n 40 "$log" >&2
   done
 }
 stop_daemons() {
-  # Only the daemons started here, by the pids they wrote (they fork into the background).
-  for pidfile in "$work/slurmd.pid" "$work/slurmctld.pid" "$work/munge/munged.pid"; do
-    [ -s "$pidfile" ] || continue
-    pid="$(cat "$pidfile")"
-    kill "$pid" 2>/dev/null || continue
-    for _ in $(seq 1 50); do
-      kill -0 "$pid" 2>/dev/null || break
-      sleep 0.1
-    done
-    kill -9 "$pid" 2>/dev/null || true
+  # Only the daemons started here, last first, each waited for (its pid, a child of this shell).
+  local k
+  for ((k = ${#daemons[@]} - 1; k >= 0; k--)); do
+    kill "${daemons[k]}" 2>/dev/null || true
+    wait "${daemons[k]}" 2>/dev/null || true
   done
+  daemons=()
 }
 cleanup() {
   stop_daemons
@@ -53,12 +54,15 @@ done
 mkdir -p "$work/munge" && chmod 700 "$work/munge"
 dd if=/dev/urandom of="$work/munge/munge.key" bs=1024 count=1 status=none
 chmod 600 "$work/munge/munge.key"
-munged --key-file="$work/munge/munge.key" --socket="$work/munge/munge.socket" \
-  --pid-file="$work/munge/munged.pid" --log-file="$work/munge/munged.log" \
-  --seed-file="$work/munge/munged.seed" --force ||
-  fail "munged did not start"
 chmod 755 "$work/munge"  # the socket's directory must be searchable by slurmstepd's users
-for _ in $(seq 1 50); do [ -S "$work/munge/munge.socket" ] && break; sleep 0.1; done
+munged --foreground --key-file="$work/munge/munge.key" --socket="$work/munge/munge.socket" \
+  --pid-file="$work/munge/munged.pid" --log-file="$work/munge/munged.log" \
+  --seed-file="$work/munge/munged.seed" --force >"$work/munge/munged.stdout" 2>&1 &
+daemons+=($!)
+# munged's socket appears, or munged exits (closing its log and output, which is a change too).
+munge_up() { [ -S "$work/munge/munge.socket" ] || ! kill -0 "${daemons[0]}" 2>/dev/null; }
+wait_until "$work/munge" munge_up || fail "cannot watch $work/munge"
+[ -S "$work/munge/munge.socket" ] || fail "munged exited"
 munge -S "$work/munge/munge.socket" -n | unmunge -S "$work/munge/munge.socket" >/dev/null ||
   fail "munge does not encode and decode"
 
@@ -101,17 +105,25 @@ NodeName=$host NodeAddr=127.0.0.1 CPUs=2 RealMemory=1000 State=UNKNOWN
 PartitionName=ptnsb Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF="$work/slurm.conf"
-alive() { [ -s "$work/$1.pid" ] && kill -0 "$(cat "$work/$1.pid")" 2>/dev/null; }
-slurmctld -f "$SLURM_CONF" || fail "slurmctld did not start"
-slurmd -f "$SLURM_CONF" -N "$host" || fail "slurmd did not start"
+slurmctld -D -f "$SLURM_CONF" >"$work/slurmctld.stdout" 2>&1 &
+daemons+=($!)
+slurmd -D -f "$SLURM_CONF" -N "$host" >"$work/slurmd.stdout" 2>&1 &
+daemons+=($!)
+# Slurm is up when a job runs: a one-line job submitted with --wait, which ends once it has run
+# on the node, unless a daemon exits first. sbatch itself waits for slurmctld to listen (it retries
+# the connection for a while); one that gave up on it is submitted again.
 ready=""
-for _ in $(seq 1 60); do
-  sleep 0.5
-  alive slurmctld || fail "slurmctld exited"
-  alive slurmd || fail "slurmd exited"
-  if timeout 5 sinfo -h -o %T 2>/dev/null | grep -q idle; then ready=1; break; fi
+until [ -n "$ready" ]; do
+  sbatch --wait --partition ptnsb --output /dev/null --wrap true >"$work/ready.txt" 2>&1 &
+  ready_pid=$!
+  first="$(wait_for_exit "$ready_pid" "${daemons[1]}" "${daemons[2]}")"
+  [ "$first" = "$ready_pid" ] || fail "a daemon exited (pid $first) before a job could run"
+  if wait "$ready_pid"; then
+    ready=1
+  elif ! grep -q "Unable to contact slurm controller" "$work/ready.txt"; then
+    fail "the first job did not run: $(cat "$work/ready.txt")"
+  fi
 done
-[ -n "$ready" ] || fail "the node did not become idle within 30 s: $(timeout 5 sinfo 2>&1)"
 
 mkdir -p "$work/sweeps" "$work/scenes"
 cp "$root/scenes/paper-random-starts.yaml" "$work/scenes/"
@@ -166,20 +178,28 @@ EOF
   --partition ptnsb >"$work/lost.txt" 2>&1 || fail "slurm sweep without --wait: $(cat "$work/lost.txt")"
 job="$(head -1 "$work/lost/slurm/sbatch.out" | cut -d';' -f1)"
 [ -n "$job" ] || fail "no job id: $(cat "$work/lost.txt")"
-for _ in $(seq 1 600); do
-  grep -q " completed " "$work/lost/runs.log" 2>/dev/null && break
-  sleep 0.1
+# A task in the middle of a run, after some run has completed: its pid is in the name of the run's
+# partial directory (<index>.<host>.<pid>). If it ends before it is killed, the next one is taken.
+task_in_a_run() {
+  grep -qs " completed " "$work/lost/runs.log" || return 1
+  task_pid="$(find "$work/lost/runs/.partial" -mindepth 1 -maxdepth 1 -name '[0-9]*' -printf '%f\n' \
+    2>/dev/null | head -1 | cut -d. -f3)"
+  [ -n "$task_pid" ]
+}
+killed=""
+until [ -n "$killed" ]; do
+  wait_until "$work/lost" task_in_a_run || fail "cannot watch $work/lost"
+  if kill -KILL "$task_pid" 2>/dev/null; then killed="$task_pid"; fi
 done
-grep -q " completed " "$work/lost/runs.log" || fail "no run of the second sweep completed in 60 s"
-task_pid="$(pgrep -f -- "sweep-task $work/lost" | head -1)"
-kill -KILL "$task_pid"
 scancel "$job" || fail "scancel $job"
-for _ in $(seq 1 300); do
-  [ -z "$(squeue -h -j "$job" 2>/dev/null)" ] && ! pgrep -f -- "$work/lost" >/dev/null && break
-  sleep 0.1
-done
-[ -z "$(squeue -h -j "$job" 2>/dev/null)" ] || fail "array $job still queued after scancel: $(squeue -j "$job")"
-if pgrep -f -- "$work/lost" >/dev/null; then fail "a run of the cancelled array survived"; fi
+# The array has ended, in Slurm's own account, once a job that depends on its end has run.
+sbatch --wait --partition ptnsb --output /dev/null --dependency="afterany:$job" --wrap true \
+  >"$work/after.txt" 2>&1 || fail "a job after the cancelled array: $(cat "$work/after.txt")"
+[ -z "$(squeue -h -j "$job" -t PENDING,RUNNING 2>/dev/null)" ] ||
+  fail "array $job still pending or running after scancel: $(squeue -j "$job")"
+# Its processes are ended by slurmstepd (or, for the killed task's run, by PR_SET_PDEATHSIG).
+for pid in $(pgrep -f -- "$work/lost"); do wait_for_exit "$pid" >/dev/null; done
+if pgrep -f -- "$work/lost" >/dev/null; then fail "a run of the cancelled array started after scancel"; fi
 done_lost="$(find "$work/lost/runs" -mindepth 1 -maxdepth 1 -name '[0-9]*' | wc -l)"
 { [ "$done_lost" -ge 1 ] && [ "$done_lost" -lt 12 ]; } || fail "$done_lost of 12 runs done after the loss"
 for d in "$work/lost/runs"/[0-9]*; do
