@@ -1,5 +1,7 @@
 # Install rules (included from the top-level CMakeLists.txt when PTNSB_INSTALL is on):
-#   lib/            the static libraries (ptnsb_base ... ptnsb_io, ptnsb_runner, ptnsb_render)
+#   lib/            the static libraries (ptnsb_base ... ptnsb_io, ptnsb_runner, ptnsb_figures,
+#                   ptnsb_render)
+#   lib/ptnsb/      ptnsb_render.so, the render module the program loads to draw frames
 #   include/ptnsb/  the public headers only (internal ones live in src/ and render/)
 #   lib/cmake/ptnsb ptnsbConfig.cmake, ptnsbConfigVersion.cmake, ptnsbTargets*.cmake
 #   lib/pkgconfig   ptnsb.pc
@@ -17,7 +19,7 @@ set(PTNSB_HAVE_RENDER OFF)
 set(ptnsb_header_excludes "")
 if(TARGET ptnsb_render)
   set(PTNSB_HAVE_RENDER ON)
-  install(TARGETS ptnsb_render EXPORT ptnsbTargets
+  install(TARGETS ptnsb_figures ptnsb_render EXPORT ptnsbTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -44,6 +46,10 @@ install(FILES ${PROJECT_BINARY_DIR}/ptnsb.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}
 
 if(TARGET ptnsb)
   install(TARGETS ptnsb RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+# Where the program looks for it (render/render_loader.cpp): <bindir>/../<libdir>/ptnsb.
+if(TARGET ptnsb_render_module)
+  install(TARGETS ptnsb_render_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ptnsb)
 endif()
 install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/CITATION.cff
   DESTINATION ${CMAKE_INSTALL_DOCDIR})

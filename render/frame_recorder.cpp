@@ -7,20 +7,6 @@
 #include "ptnsb/render/render_error.hpp"
 
 namespace ptnsb::render {
-namespace {
-
-/// Frames whose time t0 + k / fps is <= `time`, with a tolerance of 1e-6 frame periods so that
-/// a step time like 0.1 + 1e-17 still takes the frame at 0.1.
-long frames_due(double time, double t0, double fps) {
-  const double k = std::floor((time - t0) * fps + 1e-6);
-  return k < 0 ? 0 : static_cast<long>(k) + 1;
-}
-
-}  // namespace
-
-long expected_frame_count(double duration, double fps) {
-  return frames_due(duration, 0, fps);
-}
 
 FrameScene FrameRecorder::scene_from(const Model& model, const RenderOptions& options) {
   FrameScene scene;

@@ -14,8 +14,9 @@
 
 #include "ptnsb/render/external_program.hpp"
 #include "ptnsb/render/figures.hpp"
-#include "ptnsb/render/frame_recorder.hpp"
+#include "ptnsb/render/frame_schedule.hpp"
 #include "ptnsb/render/render_error.hpp"
+#include "render/render_loader.hpp"
 #endif
 
 namespace fs = std::filesystem;
@@ -124,6 +125,13 @@ RenderPlan plan_render(const RunCommand& c, const Model& model, bool have_trajec
                                   (plan.video ? "the video (--no-video)" : "--frames"));
     }
     plan.frame_count = render::expected_frame_count(model.duration, c.fps);
+    // Frames are drawn by the render module (OSMesa), loaded here, the first time one is asked
+    // for: a missing or broken module is refused before anything is written, as a missing ffmpeg.
+    try {
+      render::load_render_module();
+    } catch (const render::RenderError& e) {
+      throw std::invalid_argument(e.what());
+    }
   }
   return plan;
 }
@@ -142,11 +150,11 @@ std::unique_ptr<Monitor> make_frame_recorder(const RunCommand& c, const Model& m
   o.camera = c.camera == "follow" ? render::CameraMode::follow : render::CameraMode::fit;
   o.leader_path = sample_leader_path(model);
   o.title = run_label(c.scene, model);  // the overlay names the overrides, as the banner does
-  return std::make_unique<render::FrameRecorder>(model, std::move(o));
+  return std::make_unique<render::ModuleFrameRecorder>(model, o);
 }
 
 std::string frame_recorder_error(const Monitor* recorder) {
-  const auto* frames = dynamic_cast<const render::FrameRecorder*>(recorder);
+  const auto* frames = dynamic_cast<const render::ModuleFrameRecorder*>(recorder);
   return frames != nullptr ? frames->error() : std::string();
 }
 

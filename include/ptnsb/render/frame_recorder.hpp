@@ -5,6 +5,7 @@
 
 #include "ptnsb/render/camera.hpp"
 #include "ptnsb/render/frame.hpp"
+#include "ptnsb/render/frame_schedule.hpp"
 #include "ptnsb/render/render_options.hpp"
 #include "ptnsb/sim/monitor.hpp"
 
@@ -12,12 +13,6 @@ namespace ptnsb::render {
 
 /// The worker thread that draws and writes the frames (internal: render/async_frame_writer.hpp).
 class AsyncFrameWriter;
-
-/// Number of frames of a run of `duration` simulated seconds at `fps`: frames are taken at
-/// t0 + k / fps for k = 0, 1, ..., floor(duration * fps), i.e. the frame at t0 and the frame at
-/// t0 + duration are both included: floor(duration * fps) + 1 frames (181 for 6 s at 30 fps; the
-/// video then lasts 181 / 30 s, one frame period longer than the run).
-long expected_frame_count(double duration, double fps);
 
 /// Records frames of a run. Purely passive: it copies positions, leader, errors and new contact
 /// points out of each due snapshot and never writes to the model or state, so a run gives the
