@@ -54,6 +54,31 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DI
 add_test(NAME app.version COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:ptnsb>
   -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/app/version_check.cmake)
 
+# The render module is loaded only to draw (tests/app/render_module_test.sh): nothing else loads
+# it or OSMesa, and a missing, broken or foreign module is refused, only when frames are asked for.
+if(TARGET ptnsb_render_module)
+  set(fake_modules "")
+  foreach(fake abi build no_entry)
+    list(LENGTH fake_modules number)
+    math(EXPR number "${number} + 1")
+    add_library(ptnsb_fake_render_module_${fake} MODULE app/fake_render_module.cpp)
+    target_compile_definitions(ptnsb_fake_render_module_${fake} PRIVATE FAKE_MODULE=${number})
+    set_target_properties(ptnsb_fake_render_module_${fake} PROPERTIES CXX_VISIBILITY_PRESET hidden)
+    list(APPEND fake_modules $<TARGET_FILE:ptnsb_fake_render_module_${fake}>)
+  endforeach()
+  set(python_extension "")
+  if(PTNSB_BUILD_PYTHON)  # python/ comes after tests/: its target is not defined yet
+    set(python_extension $<TARGET_FILE:ptnsb_python>)
+  endif()
+  add_test(NAME app.renderer_not_loaded COMMAND bash
+    ${CMAKE_CURRENT_SOURCE_DIR}/app/render_module_test.sh not-loaded $<TARGET_FILE:ptnsb>
+    $<TARGET_FILE:ptnsb_render_module> ${python_extension})
+  add_test(NAME app.render_module_errors COMMAND bash
+    ${CMAKE_CURRENT_SOURCE_DIR}/app/render_module_test.sh errors $<TARGET_FILE:ptnsb>
+    $<TARGET_FILE:ptnsb_render_module> ${PTNSB_RENDER_MODULE_FROM_BINDIR} ${fake_modules})
+  set_tests_properties(app.renderer_not_loaded app.render_module_errors PROPERTIES TIMEOUT 120)
+endif()
+
 # The installed package, used as a stranger would (tests/package/install_and_consume.cmake):
 # install into a temporary prefix, find_package + own_world, every installed header alone, and
 # pkg-config. The sanitizer builds pass their flags to the consumer, which links their

@@ -2,7 +2,9 @@
 # it as a stranger would.
 #   1. `cmake --install BUILD_DIR --prefix WORK/prefix` (never the real system: the prefix is
 #      given, DESTDIR is cleared, and every install DESTINATION is relative);
-#   2. the installed `bin/ptnsb --version` prints the project version and exits 0;
+#   2. the installed `bin/ptnsb --version` prints the project version and exits 0, and, when the
+#      render module was built, the installed program draws a frame with the installed module
+#      (lib*/ptnsb/ptnsb_render.so, found relative to bin/);
 #   3. tests/package/consumer: find_package(ptnsb) + ptnsb::ptnsb builds docs/examples/own_world.cpp
 #      unchanged and runs it (non-zero if the formation did not form), compiles every installed
 #      header on its own, and links ptnsb::render;
@@ -35,6 +37,17 @@ step("installed ptnsb --version" ${prefix}/bin/ptnsb --version)
 if(NOT step_output MATCHES "^ptnsb ${VERSION}[ \n]")
   file(REMOVE_RECURSE ${WORK})
   message(FATAL_ERROR "installed ptnsb --version printed '${step_output}', not ptnsb ${VERSION}")
+endif()
+
+file(GLOB_RECURSE installed_modules ${prefix}/*/ptnsb_render.so)
+if(installed_modules)
+  step("installed ptnsb draws a frame with the installed render module (${installed_modules})"
+    ${prefix}/bin/ptnsb run paper-corrected --frames --no-video --no-figures --no-trajectory
+    --duration 0.01 -q --out ${WORK}/frames)
+  if(NOT EXISTS ${WORK}/frames/frames/frame_000000.png)
+    file(REMOVE_RECURSE ${WORK})
+    message(FATAL_ERROR "the installed ptnsb --frames wrote no frames/frame_000000.png")
+  endif()
 endif()
 
 step("configure the find_package consumer" ${CMAKE_COMMAND}
