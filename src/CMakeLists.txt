@@ -13,7 +13,8 @@ add_custom_target(ptnsb_git_commit
   BYPRODUCTS ${git_commit_cpp}
   COMMENT "Reading the git commit" VERBATIM)
 
-add_library(ptnsb_base STATIC base/atomic_file.cpp base/number_format.cpp base/version.cpp
+add_library(ptnsb_base STATIC base/atomic_file.cpp base/gnuplot_quote.cpp base/number_format.cpp
+  base/text_file.cpp base/version.cpp
   ${git_commit_cpp})
 add_dependencies(ptnsb_base ptnsb_git_commit)
 # Public headers: include/ptnsb/ (installed). Internal headers live next to their sources and are
