@@ -48,7 +48,8 @@ std::filesystem::path require_program(const std::string& who, const std::string&
 
 ChildProcess::ChildProcess(const std::filesystem::path& program,
                            const std::vector<std::string>& arguments,
-                           const std::filesystem::path& log_file, bool pipe_stdin)
+                           const std::filesystem::path& log_file, bool pipe_stdin,
+                           const std::filesystem::path& working_directory)
     : log_file_(log_file) {
   int pipe_fds[2] = {-1, -1};
   if (pipe_stdin && pipe2(pipe_fds, O_CLOEXEC) != 0)
@@ -62,6 +63,13 @@ ChildProcess::ChildProcess(const std::filesystem::path& program,
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_file.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  // After the log is opened: a relative log path is the caller's, not the child's. The program
+  // is then started by its absolute path (a relative one would be looked up from the new folder).
+  std::filesystem::path executable = program;
+  if (!working_directory.empty()) {
+    posix_spawn_file_actions_addchdir_np(&actions, working_directory.c_str());
+    executable = std::filesystem::absolute(program);
+  }
 
   std::vector<std::string> argv_storage;
   argv_storage.push_back(program.string());
@@ -70,7 +78,7 @@ ChildProcess::ChildProcess(const std::filesystem::path& program,
   for (auto& a : argv_storage) argv.push_back(a.data());
   argv.push_back(nullptr);
 
-  const int rc = posix_spawn(&pid_, program.c_str(), &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid_, executable.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (pipe_stdin) close(pipe_fds[0]);
   if (rc != 0) {

@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/gnuplot_quote.hpp"
 #include "ptnsb/base/number_format.hpp"
 #include "ptnsb/render/external_program.hpp"
 #include "ptnsb/render/palette.hpp"
@@ -22,22 +23,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A gnuplot single-quoted string (only ' needs escaping, as '').
+// Every string in the script is a gnuplot single-quoted literal (base/gnuplot_quote.hpp). No text
+// of the user's reaches the script at all: gnuplot runs in the figures folder and the script
+// names its files by fixed relative names, the titles are made of numbers.
+std::string quoted(const char* text) {
+  return gnuplot_quote(text);
+}
 std::string quoted(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) {
-    if (c == '\'')
-      out += "''";
-    else
-      out += c;
-  }
-  return out + "'";
+  return gnuplot_quote(text);
 }
 std::string quoted(const fs::path& path) {
-  return quoted(path.string());
-}
-std::string quoted(const char* text) {
-  return quoted(std::string(text));
+  return gnuplot_quote(path.string());
 }
 
 std::string hex(Colour c) {
@@ -69,7 +65,7 @@ std::size_t nearest_step(const TrajectoryTable& table, double time) {
   return k;
 }
 
-/// The data files gnuplot reads; returns their paths.
+/// The data files gnuplot reads, by their names in the figures folder (where gnuplot runs).
 struct DataFiles {
   fs::path trajectories, starts, polygons, errors, inputs, distances;
   std::vector<std::string> distance_titles;
@@ -80,12 +76,12 @@ struct DataFiles {
 
 DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
                      const FigureOptions& options) {
-  DataFiles files{dir / "trajectories.dat",
-                  dir / "starts.dat",
-                  dir / "polygons.dat",
-                  dir / "formation_error.dat",
-                  dir / "inputs.dat",
-                  dir / "distances.dat",
+  DataFiles files{"trajectories.dat",
+                  "starts.dat",
+                  "polygons.dat",
+                  "formation_error.dat",
+                  "inputs.dat",
+                  "distances.dat",
                   {},
                   {},
                   true,
@@ -105,7 +101,7 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
     }
     trajectories << "\n\n";
   }
-  write_file(files.trajectories, trajectories.str());
+  write_file(dir / files.trajectories, trajectories.str());
 
   // Obstacles: circles and polygons as closed outlines (filled), segments as lines; one block
   // (a blank line apart) each.
@@ -137,12 +133,12 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
       areas << "\n";
     }
     if (any_area) {
-      files.obstacle_areas = dir / "obstacle_areas.dat";
-      write_file(files.obstacle_areas, areas.str());
+      files.obstacle_areas = "obstacle_areas.dat";
+      write_file(dir / files.obstacle_areas, areas.str());
     }
     if (any_segment) {
-      files.obstacle_segments = dir / "obstacle_segments.dat";
-      write_file(files.obstacle_segments, segments.str());
+      files.obstacle_segments = "obstacle_segments.dat";
+      write_file(dir / files.obstacle_segments, segments.str());
     }
   }
 
@@ -151,7 +147,7 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
   for (int a = 0; a <= n; ++a)
     starts << a << ' ' << number(table.at(0, a).position.x()) << ' '
            << number(table.at(0, a).position.y()) << '\n';
-  write_file(files.starts, starts.str());
+  write_file(dir / files.starts, starts.str());
 
   // Formation polygons: followers ordered by angle around their centroid, closed.
   std::vector<double> marks = {table.times.front()};
@@ -180,7 +176,7 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
     }
     polygons << "\n\n";
   }
-  write_file(files.polygons, polygons.str());
+  write_file(dir / files.polygons, polygons.str());
 
   // Fig. 3 and 4: one row per step.
   std::ostringstream errors, inputs;
@@ -201,8 +197,8 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
     errors << '\n';
     inputs << '\n';
   }
-  write_file(files.errors, errors.str());
-  write_file(files.inputs, inputs.str());
+  write_file(dir / files.errors, errors.str());
+  write_file(dir / files.inputs, inputs.str());
 
   // Fig. 5: pairwise distances computed here (or the CSV's nearest distance for large N).
   files.pairwise = n <= options.max_followers_for_pairs;
@@ -233,7 +229,7 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
     }
     distances << '\n';
   }
-  write_file(files.distances, distances.str());
+  write_file(dir / files.distances, distances.str());
   return files;
 }
 
@@ -398,6 +394,12 @@ FigureFiles make_figures(const fs::path& run_dir, const FigureOptions& options) 
 
   const fs::path dir = run_dir / "figures";
   std::error_code ec;
+  // A run folder may come from someone else: a figures/ that is a link would have the figures
+  // written wherever it points.
+  if (fs::is_symlink(dir, ec)) {
+    throw RenderError("figures: " + dir.string() +
+                      " is a symbolic link; expected the run's own folder (remove the link)");
+  }
   fs::create_directories(dir, ec);
   if (ec) throw RenderError("figures: cannot create " + dir.string() + ": " + ec.message());
   const DataFiles data = write_data(table, dir, options);
@@ -412,15 +414,16 @@ FigureFiles make_figures(const fs::path& run_dir, const FigureOptions& options) 
                                        {"fig5_distances", fig5(data, n, options, t_end)}};
   FigureFiles result;
   std::ostringstream script;
-  script << "# Generated by ptnsb (render/figures.cpp) from "
-         << (run_dir / "trajectory.csv").string() << "\nset encoding utf8\n";
+  script << "# Generated by ptnsb (render/figures.cpp) from ../trajectory.csv; redraw in this "
+            "folder with `gnuplot figures.gp`\nset encoding utf8\n";
   const std::string size = std::to_string(options.width) + "," + std::to_string(options.height);
   std::vector<fs::path> outputs;
   for (const Figure& f : figures) {
     for (const char* extension : {".png", ".svg"}) {
       const fs::path output = dir / (f.name + extension);
-      const fs::path temporary = temporary_path(output);
       outputs.push_back(output);
+      // gnuplot's `set output` follows a link: one planted as a temporary is removed first.
+      fs::remove(temporary_path(output), ec);
       script << "\n# " << output.filename().string() << "\nreset\n";
       if (std::string(extension) == ".png")
         script << "set terminal pngcairo size " << size
@@ -428,7 +431,8 @@ FigureFiles make_figures(const fs::path& run_dir, const FigureOptions& options) 
       else
         script << "set terminal svg size " << size
                << " enhanced font 'sans,12' background rgb 'white'\n";
-      script << "set output " << quoted(temporary) << "\n" << f.body << "unset output\n";
+      script << "set output " << quoted(temporary_path(f.name + extension)) << "\n"
+             << f.body << "unset output\n";
     }
   }
   result.script = dir / "figures.gp";
@@ -438,7 +442,7 @@ FigureFiles make_figures(const fs::path& run_dir, const FigureOptions& options) 
   int status = 0;
   std::string tail;
   {
-    ChildProcess process(gnuplot, {result.script.string()}, log, false);
+    ChildProcess process(gnuplot, {result.script.filename().string()}, log, false, dir);
     status = process.wait();
     tail = process.log_tail();
   }
@@ -460,8 +464,8 @@ FigureFiles make_figures(const fs::path& run_dir, const FigureOptions& options) 
     (output.extension() == ".png" ? result.png : result.svg).push_back(output);
   }
   if (tail.empty()) fs::remove(log, ec);
-  result.data = {data.trajectories, data.starts, data.polygons,
-                 data.errors,       data.inputs, data.distances};
+  result.data = {dir / data.trajectories, dir / data.starts, dir / data.polygons,
+                 dir / data.errors,       dir / data.inputs, dir / data.distances};
   return result;
 }
 

@@ -125,3 +125,16 @@ set_tests_properties(sweep.serial sweep.parallel PROPERTIES LABELS sweep TIMEOUT
 add_test(NAME slurm.sweep
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep.sh $<TARGET_FILE:ptnsb>)
 set_tests_properties(slurm.sweep PROPERTIES LABELS slurm TIMEOUT 600)
+
+# Files from someone else (tests/hostile/): the hostile-name corpus through every writer of user
+# text.
+add_executable(ptnsb_untrusted_tests hostile/hostile_names_test.cpp)
+target_link_libraries(ptnsb_untrusted_tests PRIVATE ptnsb_core nlohmann_json::nlohmann_json
+  GTest::gtest_main ptnsb_warnings)
+if(TARGET ptnsb_render)
+  target_link_libraries(ptnsb_untrusted_tests PRIVATE ptnsb_render)
+endif()
+target_compile_definitions(ptnsb_untrusted_tests PRIVATE PTNSB_BINARY="$<TARGET_FILE:ptnsb>"
+  PTNSB_HAVE_RENDER=$<BOOL:$<TARGET_EXISTS:ptnsb_render>>)
+add_dependencies(ptnsb_untrusted_tests ptnsb)
+gtest_discover_tests(ptnsb_untrusted_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

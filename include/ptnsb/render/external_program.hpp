@@ -15,11 +15,14 @@ std::filesystem::path require_program(const std::string& who, const std::string&
                                       const std::string& debian_package);
 
 /// A child process started with posix_spawn. Its stdin is a pipe when `pipe_stdin`; its stdout
-/// and stderr go to `log_file` (truncated) so that errors can be quoted.
+/// and stderr go to `log_file` (truncated) so that errors can be quoted. It runs in
+/// `working_directory` when one is given (gnuplot does, so that its script names its files by
+/// fixed relative names and no path enters the script).
 class ChildProcess {
  public:
   ChildProcess(const std::filesystem::path& program, const std::vector<std::string>& arguments,
-               const std::filesystem::path& log_file, bool pipe_stdin);
+               const std::filesystem::path& log_file, bool pipe_stdin,
+               const std::filesystem::path& working_directory = {});
   ~ChildProcess();  ///< closes stdin and waits if wait() was not called
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
