@@ -35,6 +35,12 @@ double parse_number(std::string_view field, const std::filesystem::path& file, l
 }  // namespace
 
 TrajectoryTable read_trajectory_csv(const std::filesystem::path& file) {
+  // A run folder may come from someone else: a trajectory.csv that is a link to /dev/zero or a
+  // FIFO would be read without end (or block), so only a regular file is opened.
+  std::error_code ec;
+  if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec))
+    throw RenderError("figures: " + file.string() +
+                      " is not a regular file (expected the trajectory.csv of a run)");
   std::ifstream in(file);
   if (!in)
     throw RenderError("figures: cannot open " + file.string() +

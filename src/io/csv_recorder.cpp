@@ -1,6 +1,7 @@
 #include "ptnsb/io/csv_recorder.hpp"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -12,7 +13,11 @@ namespace ptnsb {
 
 TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long every)
     : path_(path), every_(std::max(1L, every)) {
-  file_ = std::fopen(path.c_str(), "wbe");  // e: not inherited by ffmpeg or gnuplot
+  // A link planted in a run folder from someone else is replaced, never followed: the old file
+  // (or link) is removed and the file created afresh (x: O_EXCL; e: not inherited by ffmpeg or
+  // gnuplot).
+  std::remove(path.c_str());
+  file_ = std::fopen(path.c_str(), "wbxe");
   if (file_ == nullptr) {
     throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
   }

@@ -18,7 +18,8 @@ std::string rename_into_place(const std::filesystem::path& temporary,
                               const std::filesystem::path& path);
 
 /// Writes `content` to `path` atomically; throws std::runtime_error naming the path and the
-/// system's reason (e.g. "No space left on device") on failure.
+/// system's reason (e.g. "No space left on device") on failure. Neither `path` nor its temporary
+/// is followed if it is a symbolic link: the link is replaced, the file it points to untouched.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
 }  // namespace ptnsb
