@@ -2,8 +2,12 @@
 // and the parameter table against the docs. This executable does not link the Box2D plant.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
+#include <latch>
 #include <sstream>
+#include <thread>
+#include <vector>
 
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/checks/run_metrics.hpp"
@@ -55,6 +59,49 @@ TEST(Stepper, AfterAStepTheStateIsTheNextOneWithNothingDeferred) {
     EXPECT_EQ(after.estimate[i], c.next_estimate) << i;
   }
   EXPECT_EQ(after.leader_position, before.leader_position + model.dt * stepper.leader_input());
+}
+
+// What a run of `model` on an IntegratorPlant computed, step by step: every input and position.
+std::vector<double> run_trace(const Model& model) {
+  IntegratorPlant plant(model);
+  Stepper stepper(model, plant);
+  std::vector<double> trace;
+  for (;;) {
+    const Stepper::Outcome out = stepper.step({});
+    trace.push_back(stepper.leader_input().x());
+    trace.push_back(stepper.leader_input().y());
+    for (const Vec2& w : stepper.disturbance()) trace.insert(trace.end(), {w.x(), w.y()});
+    for (const Vec2& p : stepper.state().position) trace.insert(trace.end(), {p.x(), p.y()});
+    if (out.stop) break;
+  }
+  return trace;
+}
+
+// A Model is shared by runs in several threads (Python's ptnsb.run releases the GIL): each run
+// evaluates the formulas through its own state, so four runs at once equal the serial run bit
+// for bit. With one parser per formula shared by every run, a run read another's t and i.
+TEST(Stepper, RunsOfOneModelInFourThreadsEqualTheSerialRunBitForBit) {
+  const std::vector<Override> inputs = {
+      {"disturbance", R"x(["0.2*sin(50*t + i)", "0.2*cos(30*t*i)"])x"}, {"duration", "2"}};
+  const Model model = paper_corrected(inputs);
+  ASSERT_TRUE(model.disturbance_per_follower());
+  const std::vector<double> serial = run_trace(model);
+  std::vector<std::vector<double>> traces(4);
+  std::latch start(4);
+  {
+    std::vector<std::jthread> threads;
+    for (auto& trace : traces) {
+      threads.emplace_back([&] {
+        start.arrive_and_wait();
+        trace = run_trace(model);
+      });
+    }
+  }
+  for (std::size_t k = 0; k < traces.size(); ++k) {
+    ASSERT_EQ(traces[k].size(), serial.size()) << "thread " << k;
+    EXPECT_EQ(std::memcmp(traces[k].data(), serial.data(), serial.size() * sizeof(double)), 0)
+        << "thread " << k << " differs from the serial run";
+  }
 }
 
 TEST(Stepper, ARunStoppedByAnInputEndsWhereThePlantIs) {

@@ -3,6 +3,7 @@
 #include <muParser.h>
 
 #include <cmath>
+#include <mutex>
 #include <numbers>
 
 namespace ptnsb {
@@ -10,18 +11,34 @@ namespace ptnsb {
 struct Expression::Impl {
   mu::Parser parser;
   // muparser binds variables by address: they live here, beside the parser, and never move.
-  mutable double t = 0;
-  mutable double i = 0;
+  double t = 0;
+  double i = 0;
+  std::mutex lock;  // Expression::operator() only: Evaluators are one run's own
+
+  // Parses `text` with t, i, pi and e defined; muparser's exceptions pass through.
+  explicit Impl(const std::string& text) {
+    parser.DefineConst("pi", std::numbers::pi);
+    parser.DefineConst("e", std::numbers::e);
+    parser.DefineVar("t", &t);
+    parser.DefineVar("i", &i);
+    parser.SetExpr(text);
+    parser.Eval();  // parses now: syntax errors and unknown names surface at load time
+  }
+
+  double evaluate(double time, double follower) {
+    t = time;
+    i = follower;
+    try {
+      return parser.Eval();
+    } catch (const mu::Parser::exception_type&) {
+      return std::nan("");  // reported by the non-finite check with the step and follower
+    }
+  }
 };
 
-Expression::Expression(std::string text) : text_(std::move(text)), impl_(std::make_unique<Impl>()) {
+Expression::Expression(std::string text) : text_(std::move(text)) {
   try {
-    impl_->parser.DefineConst("pi", std::numbers::pi);
-    impl_->parser.DefineConst("e", std::numbers::e);
-    impl_->parser.DefineVar("t", &impl_->t);
-    impl_->parser.DefineVar("i", &impl_->i);
-    impl_->parser.SetExpr(text_);
-    impl_->parser.Eval();  // parses now: syntax errors and unknown names surface at load time
+    impl_ = std::make_unique<Impl>(text_);
     const auto& used = impl_->parser.GetUsedVar();
     depends_on_follower_ = used.count("i") != 0;
   } catch (const mu::Parser::exception_type& error) {
@@ -39,13 +56,24 @@ Expression::Expression(Expression&&) noexcept = default;
 Expression& Expression::operator=(Expression&&) noexcept = default;
 
 double Expression::operator()(double t, double i) const {
-  impl_->t = t;
-  impl_->i = i;
+  const std::lock_guard<std::mutex> hold(impl_->lock);
+  return impl_->evaluate(t, i);
+}
+
+// The text parsed when the Expression was made, so this does not fail but for memory.
+Expression::Evaluator::Evaluator(const Expression& formula) : formula_(&formula) {
   try {
-    return impl_->parser.Eval();
-  } catch (const mu::Parser::exception_type&) {
-    return std::nan("");  // reported by the non-finite check with the step and follower
+    impl_ = std::make_unique<Impl>(formula.text());
+  } catch (const mu::Parser::exception_type& error) {
+    throw ExpressionError{error.GetMsg(), static_cast<int>(error.GetPos())};
   }
+}
+Expression::Evaluator::~Evaluator() = default;
+Expression::Evaluator::Evaluator(Evaluator&&) noexcept = default;
+Expression::Evaluator& Expression::Evaluator::operator=(Evaluator&&) noexcept = default;
+
+double Expression::Evaluator::operator()(double t, double i) {
+  return impl_->evaluate(t, i);
 }
 
 }  // namespace ptnsb

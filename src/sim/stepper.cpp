@@ -50,8 +50,25 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads) : model_(model),
   disturbance_.assign(n, Vec2::Zero());
   velocity_.assign(n, Vec2::Zero());
   per_follower_disturbance_ = model_.disturbance_per_follower();  // O(N): once per run
+  leader_formulas_ = {evaluator_of(*model_.leader_input.x), evaluator_of(*model_.leader_input.y)};
+  disturbance_formulas_ = {evaluator_of(*model_.disturbance.x),
+                           evaluator_of(*model_.disturbance.y)};
+  if (per_follower_disturbance_) {
+    follower_formulas_.reserve(n);
+    for (int i = 0; i < model_.follower_count(); ++i) {
+      const VectorExpression& w = model_.disturbance_of(i);
+      follower_formulas_.push_back({evaluator_of(*w.x), evaluator_of(*w.y)});
+    }
+  }
+  formula_index_.clear();  // only needed while the evaluators are made
   speed_bound_ = command_speed_bound(model_);
   safety_reach_ = safety_reach(model_, speed_bound_);
+}
+
+std::size_t Stepper::evaluator_of(const Expression& formula) {
+  const auto [it, added] = formula_index_.try_emplace(&formula, formulas_.size());
+  if (added) formulas_.emplace_back(formula);
+  return it->second;
 }
 
 // Stage 1: u_L(t) and w_i(t); formulas that do not use i are evaluated once. The formulas are
@@ -62,7 +79,7 @@ std::string Stepper::evaluate_inputs() {
   const Model& m = model_;
   const long k = state_.step;
   const double t = state_.time;
-  leader_input_ = Vec2((*m.leader_input.x)(t), (*m.leader_input.y)(t));
+  leader_input_ = Vec2(formulas_[leader_formulas_.x](t), formulas_[leader_formulas_.y](t));
   for (int c = 0; c < 2; ++c) {
     if (!std::isfinite(leader_input_[c])) {
       return nonfinite_input(k, t, std::string("leader input u_L,") + (c == 0 ? "x" : "y"),
@@ -70,13 +87,13 @@ std::string Stepper::evaluate_inputs() {
     }
   }
   if (!per_follower_disturbance_) {
-    const Vec2 common((*m.disturbance.x)(t), (*m.disturbance.y)(t));
+    const Vec2 common(formulas_[disturbance_formulas_.x](t), formulas_[disturbance_formulas_.y](t));
     std::fill(disturbance_.begin(), disturbance_.end(), common);
   } else {
     for (int i = 0; i < m.follower_count(); ++i) {
-      const VectorExpression& w = m.disturbance_of(i);
+      const FormulaPair& w = follower_formulas_[static_cast<std::size_t>(i)];
       const double number = static_cast<double>(i + 1);
-      disturbance_[i] = Vec2((*w.x)(t, number), (*w.y)(t, number));
+      disturbance_[i] = Vec2(formulas_[w.x](t, number), formulas_[w.y](t, number));
     }
   }
   for (int i = 0; i < m.follower_count(); ++i) {

@@ -23,9 +23,11 @@
 /// steps its own Box2D world (FormationPlugin) calls the phases itself: prepare() (1-2 with its own
 /// inputs), its World::Step, then commit() (6).
 #include <atomic>
+#include <cstddef>
 #include <memory>
 #include <span>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "ptnsb/controller/controller.hpp"
@@ -84,6 +86,8 @@ class Stepper {
 
  private:
   std::string evaluate_inputs();
+  // The index in formulas_ of this run's Evaluator of `formula` (one per distinct formula).
+  std::size_t evaluator_of(const Expression& formula);
   void compute_stages();
   void set_plant_velocities();
 
@@ -96,6 +100,15 @@ class Stepper {
   std::vector<FollowerCommand> commands_;
   std::vector<Vec2> disturbance_, velocity_;
   Vec2 leader_input_{0, 0};
+  // This run's own evaluation state of the model's formulas (Expression::Evaluator): runs of one
+  // Model in several threads (Python's ptnsb.run releases the GIL) share nothing mutable.
+  struct FormulaPair {
+    std::size_t x = 0, y = 0;  // indices in formulas_
+  };
+  std::vector<Expression::Evaluator> formulas_;
+  FormulaPair leader_formulas_, disturbance_formulas_;
+  std::vector<FormulaPair> follower_formulas_;  // per follower, when per_follower_disturbance_
+  std::unordered_map<const Expression*, std::size_t> formula_index_;  // while they are made
   bool per_follower_disturbance_ = false;
   bool prepared_ = false;
   long clipped_steps_ = 0;
