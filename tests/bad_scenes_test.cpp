@@ -1,5 +1,8 @@
 // The table of bad scenes: each hand-editing mistake gives one message with file, line, column and
 // key path (what was wrong, what was expected), `ptnsb run` exits 2 and creates no output.
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -9,6 +12,7 @@
 #include <string>
 
 #include "ptnsb/scene/scene.hpp"
+#include "ptnsb/scene/sweep.hpp"
 #include "test_support.hpp"
 
 namespace ptnsb {
@@ -199,12 +203,62 @@ TEST(BadScenes, OverridesNameTheOverrideNotAPositionInTheFile) {
             "unknown name 'q' (a formula may use t, i, pi, e and muparser's functions)");
 }
 
+// A mapping given to --set (or Python's overrides) merges into the scene's mapping key by key:
+// replacing the whole of `parameters` turned the safety layer off and the speed limit to none,
+// without a word.
+TEST(BadScenes, AMappingOverrideMergesIntoTheScenesMappingKeyByKey) {
+  const std::string yaml =
+      edit("parameters: {", "parameters: {safety: true, max_speed: 2.5, alpha: 13, ");
+  const Override gamma{"parameters", "{gamma: 7}"};
+  const Model merged = load_scene_text(yaml, "s.yaml", std::span(&gamma, 1));
+  EXPECT_EQ(merged.params.gamma, 7);
+  EXPECT_TRUE(merged.params.safety);
+  EXPECT_EQ(merged.params.max_speed, 2.5);
+  EXPECT_EQ(merged.params.alpha, 13);
+  // The same for the built-in scene, and recursively; a mapping where the scene has none, and
+  // a scalar or a sequence, replace as before.
+  const Model paper =
+      load_scene("paper-corrected", std::vector<Override>{{"parameters", "{gamma: 7}"}});
+  const Model plain = load_scene("paper-corrected");
+  EXPECT_EQ(paper.params.gamma, 7);
+  EXPECT_EQ(paper.params.alpha, plain.params.alpha);
+  EXPECT_EQ(paper.params.R, plain.params.R);
+  EXPECT_EQ(paper.params.k_w, plain.params.k_w);
+  const Model deep =
+      load_scene("paper-corrected", std::vector<Override>{{"time", "{duration: 2}"}});
+  EXPECT_EQ(deep.dt, plain.dt);
+  EXPECT_EQ(deep.step_count(), std::lround(2 / plain.dt));
+  // A key of the merged mapping that is wrong is named as the override's.
+  EXPECT_EQ(error_of_load("paper-corrected", {{"parameters", "{gamma: 7, gama: 1}"}}).substr(0, 69),
+            "--set parameters={gamma: 7, gama: 1}: parameters.gama: unknown key; e");
+}
+
 TEST(BadScenes, MissingFilesAndDirectoriesAreNamed) {
   EXPECT_EQ(error_of_load("no/such.yaml"),
             "no/such.yaml: no such scene file, and not a built-in scene (built-in: paper, "
             "paper-corrected)");
   const std::string dir = fs::temp_directory_path().string();
   EXPECT_EQ(error_of_load(dir), dir + ": is a directory; expected a scene file (.yaml)");
+}
+
+// A scene path is read only if it is a regular file, and its size is checked first: /dev/zero
+// was read for 1 GiB before it was refused, and a FIFO blocked the loader until someone wrote.
+TEST(BadScenes, AScenePathThatIsNotARegularFileIsRefusedUnread) {
+  EXPECT_EQ(error_of_load("/dev/zero"),
+            "/dev/zero: is a character device, not a regular file; expected a scene file (.yaml)");
+  const fs::path fifo = fs::temp_directory_path() / ("ptnsb_fifo_" + std::to_string(::getpid()));
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(error_of_load(fifo.string()),
+            fifo.string() + ": is a FIFO, not a regular file; expected a scene file (.yaml)");
+  try {
+    load_sweep_file(fifo);
+    ADD_FAILURE() << "a FIFO was read as a sweep file";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              fifo.string() + ": is a FIFO, not a regular file; expected a sweep file (.yaml)");
+  }
+  fs::remove(fifo);
 }
 
 TEST(BadScenes, AByteOrderMarkIsAccepted) {

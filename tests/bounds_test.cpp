@@ -2,6 +2,8 @@
 // and one past it. Nothing here runs a big scene: a test at a bound that would be slow to run is
 // stopped just after the bound was passed (by the loader's next check, or by the disk estimate with
 // PTNSB_TEST_FREE_DISK_BYTES=0), so that only the bound itself is measured.
+#include <sys/stat.h>
+
 #include <box2d/box2d.h>
 #include <gtest/gtest.h>
 
@@ -16,6 +18,7 @@
 
 #include "controller/thread_pool.hpp"
 #include "output_estimate.hpp"
+#include "ptnsb/base/text_file.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/plant/formation_plugin.hpp"
 #include "ptnsb/scene/procedural.hpp"
@@ -191,6 +194,53 @@ TEST(BoundsScene, SixteenMebibytesOfTextLoadAndOneByteMoreIsRefused) {
     EXPECT_TRUE(contains(e.what(), "the scene is 42949672960 bytes, more than")) << e.what();
   }
   fs::remove(path);
+}
+
+// read_text_file (base/text_file.hpp): what the scene layer, and any reader of files from someone
+// else, reads through. Regular files only, the size checked before a byte is read.
+TEST(BoundsFiles, ReadTextFileReadsUpToTheLimitAndRefusesWhatIsNotARegularFile) {
+  const fs::path dir = testing::fresh_directory("text_file");
+  const fs::path file = dir / "f.txt";
+  std::ofstream(file, std::ios::binary) << std::string(100, 'x');
+  EXPECT_EQ(read_text_file(file, 100, "scene file"), std::string(100, 'x'));
+  EXPECT_EQ(read_text_file(file, 1000, "scene file").size(), 100u);
+  auto error = [](const fs::path& path, std::uintmax_t limit) {
+    try {
+      read_text_file(path, limit, "scene file");
+    } catch (const TextFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error(file, 99),
+            file.string() + ": the scene file is 100 bytes, more than the limit of 99 bytes");
+  EXPECT_EQ(error(dir, 99), dir.string() + ": is a directory; expected a scene file");
+  EXPECT_EQ(error("/dev/zero", 99),
+            "/dev/zero: is a character device, not a regular file; expected a scene file");
+  EXPECT_EQ(error(dir / "missing", 99),
+            (dir / "missing").string() + ": cannot open the scene file: No such file or directory");
+  const fs::path fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(error(fifo, 99),
+            fifo.string() + ": is a FIFO, not a regular file; expected a scene file");
+  // A link is followed: to a regular file it reads, to a device it is refused.
+  fs::create_symlink(file, dir / "link");
+  EXPECT_EQ(read_text_file(dir / "link", 100, "scene file").size(), 100u);
+  fs::create_symlink("/dev/zero", dir / "zero");
+  EXPECT_EQ(error(dir / "zero", 99), (dir / "zero").string() +
+                                         ": is a character device, not a regular file; expected "
+                                         "a scene file");
+  // Measured before it is read: a 40 GiB sparse file is refused at once.
+  fs::resize_file(file, 40ull << 30);
+  try {
+    read_text_file(file, kMaxSceneBytes, "scene file");
+    ADD_FAILURE() << "a 40 GiB file was read";
+  } catch (const TextFileError& e) {
+    EXPECT_EQ(e.kind(), TextFileError::Kind::too_large);
+    EXPECT_EQ(e.size(), 40ull << 30);
+    EXPECT_EQ(e.limit(), kMaxSceneBytes);
+  }
+  fs::remove_all(dir);
 }
 
 std::string with(const std::string& from, const std::string& to) {

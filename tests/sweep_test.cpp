@@ -94,5 +94,27 @@ TEST(Sweep, ErrorsNameFileLineColumnAndKey) {
   EXPECT_EQ(key.substr(0, 26), "s.yaml:3:10: axes.gama (ga") << key;
 }
 
+// `gamma` and `parameters.gamma` (or `dt` and `time.dt`) set one value: given twice, the sweep
+// made runs that differ only in their labels. An error names both keys and their lines.
+TEST(Sweep, AliasKeysAreOneKey) {
+  EXPECT_EQ(error_of("scene: paper-corrected\naxes:\n  gamma: [3, 6]\n  parameters.gamma: [9, "
+                     "12]\n"),
+            "s.yaml:4:3: axes.parameters.gamma: the same key as axes.gamma (line 3) (both set "
+            "parameters.gamma); give it once");
+  EXPECT_EQ(error_of("scene: paper-corrected\nset: {time.dt: 1.0e-3}\naxes:\n  dt: [1.0e-3, "
+                     "5.0e-4]\n"),
+            "s.yaml:4:3: axes.dt: the same key as set.time.dt (line 2) (both set time.dt); give "
+            "it once");
+  EXPECT_EQ(error_of("scene: paper-corrected\naxes:\n  gamma: [3, 6]\n  gamma: [9]\n"),
+            "s.yaml:4:3: axes.gamma: the same key as axes.gamma (line 3); give it once");
+  EXPECT_EQ(error_of("scene: paper-corrected\naxes: {parameters.gamma: [3, 6]}\nrepeat: 2\n"
+                     "seed: gamma\n"),
+            "s.yaml:4:7: seed: 'gamma' is also axes.parameters.gamma (line 2) (both set "
+            "parameters.gamma)");
+  // Distinct keys are fine.
+  EXPECT_EQ(parse("scene: paper-corrected\naxes: {gamma: [3, 6], time.dt: [1.0e-3]}\n").run_count(),
+            2);
+}
+
 }  // namespace
 }  // namespace ptnsb

@@ -281,8 +281,8 @@ YAML::Node locate(const YAML::Node& root, const NodeIndex& nodes,
   return root;
 }
 
-// Applies `o` to the tree and returns the dotted path it set (bare names completed).
-std::string apply_override(YAML::Node& root, const Override& o) {
+// The components of an override's key, bare names completed (gamma -> parameters.gamma).
+std::vector<std::string> override_parts(const Override& o) {
   std::vector<std::string> parts;
   std::stringstream ss(o.key);
   for (std::string part; std::getline(ss, part, '.');) {
@@ -292,8 +292,11 @@ std::string apply_override(YAML::Node& root, const Override& o) {
     }
     parts.push_back(part);
   }
-  if (parts.empty()) {
-    throw SceneError("--set " + o.key + "=" + o.value, 0, 0, o.key, "expected key=value");
+  if (parts.empty() || o.key.ends_with('.')) {
+    throw SceneError("--set " + o.key + "=" + o.value, 0, 0, o.key,
+                     parts.empty() ? "expected key=value"
+                                   : "empty key component; expected a dotted path such as "
+                                     "parameters.gamma");
   }
   if (parts.size() == 1) {
     static const std::set<std::string> time_keys = {"t0", "dt", "duration"};
@@ -303,13 +306,49 @@ std::string apply_override(YAML::Node& root, const Override& o) {
       parts.insert(parts.begin(), time_keys.count(parts[0]) ? "time" : "parameters");
     }
   }
+  return parts;
+}
+
+// Sets parent[key] = value. A mapping given where the scene has a mapping merges into it key by
+// key, recursively: `--set 'parameters={gamma: 7}'` changes gamma and keeps safety, max_speed
+// and the rest (replacing the whole mapping dropped them without a word). Any other value
+// (a scalar, a sequence, a mapping where the scene has none) replaces what was there. Appends
+// the dotted path of every key it set to `set`.
+void merge_override(YAML::Node parent, const std::string& key, const YAML::Node& value,
+                    const std::string& path, const Override& o, std::vector<std::string>& set) {
+  YAML::Node existing = parent[key];
+  if (value.IsMap() && existing.IsDefined() && existing.IsMap()) {
+    std::set<std::string> seen;
+    for (auto it = value.begin(); it != value.end(); ++it) {
+      if (!it->first.IsScalar()) {
+        throw SceneError(
+            "--set " + o.key + "=" + o.value, 0, 0, path,
+            "expected a mapping with plain keys, got a key that is " + describe(it->first));
+      }
+      const std::string& k = it->first.Scalar();
+      if (!seen.insert(k).second) {
+        throw SceneError("--set " + o.key + "=" + o.value, 0, 0, child(path, k), "key given twice");
+      }
+      merge_override(existing, k, it->second, child(path, k), o, set);
+    }
+    if (value.size() == 0) set.push_back(path);
+    return;
+  }
+  parent[key] = value;
+  set.push_back(path);
+}
+
+// Applies `o` to the tree and returns the dotted paths it set (bare names completed; every key of
+// a merged mapping).
+std::vector<std::string> apply_override(YAML::Node& root, const Override& o) {
+  const std::vector<std::string> parts = override_parts(o);
   YAML::Node value;
   try {
     value = YAML::Load(o.value);
   } catch (const YAML::Exception&) {
     value = YAML::Node(o.value);
   }
-  // Walk (creating maps) down to the parent, then assign.
+  // Walk (creating maps) down to the parent, then assign or merge.
   std::vector<YAML::Node> chain{root};
   std::string path;
   for (std::size_t k = 0; k < parts.size(); ++k) {
@@ -321,8 +360,9 @@ std::string apply_override(YAML::Node& root, const Override& o) {
     }
     if (k + 1 < parts.size()) chain.push_back(chain.back()[parts[k]]);
   }
-  chain.back()[parts.back()] = value;
-  return path;
+  std::vector<std::string> set;
+  merge_override(chain.back(), parts.back(), value, path, o, set);
+  return set;
 }
 
 // yaml-cpp's messages for the commonest hand-editing slips, made to say what to do.
@@ -394,14 +434,16 @@ void check_text(std::string_view text, const std::string& source) {
 
 void check_size(std::uintmax_t bytes, const std::string& source) {
   if (bytes <= kMaxSceneBytes) return;
-  throw SceneError(source, 0, 0, "",
-                   "the scene is " + std::to_string(bytes) + " bytes, more than the " +
-                       std::to_string(kMaxSceneBytes) +
-                       " (16 MiB) the loader reads; generate large swarms with `generate:` "
-                       "(docs/scenes.md, \"Procedural scenes\")");
+  throw SceneError(source, 0, 0, "", scene_reading::too_large_message(bytes, "scene file"));
 }
 
 }  // namespace
+
+std::string canonical_override_key(const Override& o) {
+  std::string key;
+  for (const std::string& part : override_parts(o)) key += (key.empty() ? "" : ".") + part;
+  return key;
+}
 
 Override parse_override(std::string_view text) {
   const auto eq = text.find('=');
@@ -440,7 +482,9 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
   }
   std::vector<std::pair<std::string, std::string>> applied;
   for (const Override& o : overrides) {
-    applied.emplace_back(apply_override(root, o), o.key + "=" + o.value);
+    for (std::string& path : apply_override(root, o)) {
+      applied.emplace_back(std::move(path), o.key + "=" + o.value);
+    }
   }
   const Reader r(source, applied);
 
@@ -496,14 +540,8 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
 
 namespace {
 
-// The text of a scene file, checked for size before it is read.
+// The text of a scene file, checked for type and size before it is read.
 std::string read_scene_file(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_directory(path, ec)) {
-    if (const std::uintmax_t bytes = std::filesystem::file_size(path, ec); !ec) {
-      check_size(bytes, path.string());  // before reading it
-    }
-  }
   return scene_reading::read_yaml_file(path, "scene file");
 }
 

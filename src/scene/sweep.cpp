@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -34,6 +35,55 @@ std::string clean(double value) {
 }
 
 constexpr long kMaxAxisValues = kMaxSweepRuns;
+
+// The keys a sweep sets, by the scene value they set: `gamma` and `parameters.gamma`, `dt` and
+// `time.dt` are one key (canonical_override_key), whether both are axes or one is in set:.
+class KeysSet {
+ public:
+  struct Given {
+    std::string key, section;
+    int line = 0;
+  };
+  explicit KeysSet(const Reader& r) : r_(r) {}
+
+  /// The key given before that sets the same value as `key`, or nullptr.
+  const Given* find(const std::string& key) const {
+    const auto it = given_.find(canonical(key));
+    return it == given_.end() ? nullptr : &it->second;
+  }
+  /// " (both set parameters.gamma)" when the two spellings differ, else "".
+  std::string same_value(const std::string& key, const Given& other) const {
+    return key == other.key ? "" : " (both set " + canonical(key) + ")";
+  }
+  /// Records `key` of `section` (set, axes); fails, naming both keys and their lines, if a key
+  /// given before sets the same value.
+  void add(const std::string& key, const YAML::Node& node, const std::string& section) {
+    const std::string path = child(section, key);
+    std::string name;
+    try {
+      name = canonical_override_key({key, ""});
+    } catch (const SceneError& e) {
+      r_.fail(node, path, e.message());
+    }
+    if (const Given* other = find(key)) {
+      r_.fail(node, path,
+              "the same key as " + other->section + "." + other->key + " (line " +
+                  std::to_string(other->line) + ")" + same_value(key, *other) + "; give it once");
+    }
+    given_.emplace(name, Given{key, section, location(node).line});
+  }
+
+ private:
+  static std::string canonical(const std::string& key) {
+    try {
+      return canonical_override_key({key, ""});
+    } catch (const SceneError&) {
+      return key;
+    }
+  }
+  const Reader& r_;
+  std::map<std::string, Given> given_;
+};
 
 SweepAxis read_axis(const Reader& r, const std::string& key, const YAML::Node& node,
                     const std::string& path) {
@@ -154,7 +204,7 @@ std::vector<Override> SweepSpec::run_overrides(long index) const {
 SweepSpec parse_sweep_text(std::string_view yaml, const std::string& source,
                            const std::filesystem::path& base_dir) {
   if (yaml.size() > kMaxSceneBytes) {
-    throw SceneError(source, 0, 0, "", "the sweep file is larger than 16 MiB");
+    throw SceneError(source, 0, 0, "", scene_reading::too_large_message(yaml.size(), "sweep file"));
   }
   YAML::Node root;
   try {
@@ -201,12 +251,15 @@ SweepSpec parse_sweep_text(std::string_view yaml, const std::string& source,
     }
   }
 
-  std::set<std::string> keys;
+  // Every key of set:, axes: and seed: by the value it sets (canonical_override_key): `gamma`
+  // and `parameters.gamma` are one key, and given twice would make runs that differ only in
+  // their labels.
+  KeysSet keys(r);
   if (const YAML::Node set = root["set"]; set.IsDefined()) {
     if (!set.IsMap()) r.fail(set, "set", "expected a mapping of key: value, got " + describe(set));
     for (auto it = set.begin(); it != set.end(); ++it) {
       const std::string key = r.plain_key(it->first, "set");
-      if (!keys.insert(key).second) r.fail(it->first, child("set", key), "key given twice");
+      keys.add(key, it->first, "set");
       s.fixed.push_back({key, r.set_value(it->second, child("set", key))});
       s.fixed_locations.push_back(location(it->second));
     }
@@ -221,9 +274,7 @@ SweepSpec parse_sweep_text(std::string_view yaml, const std::string& source,
     long runs = 1;
     for (auto it = axes.begin(); it != axes.end(); ++it) {
       const std::string key = r.plain_key(it->first, "axes");
-      if (!keys.insert(key).second) {
-        r.fail(it->first, child("axes", key), "key given twice (in axes or set)");
-      }
+      keys.add(key, it->first, "axes");
       s.axes.push_back(read_axis(r, key, it->second, child("axes", key)));
       runs *= static_cast<long>(s.axes.back().values.size());
       if (runs > kMaxSweepRuns) {
@@ -239,8 +290,10 @@ SweepSpec parse_sweep_text(std::string_view yaml, const std::string& source,
   if (const YAML::Node seed = root["seed"]; seed.IsDefined()) {
     s.seed_key = r.nonempty_text(seed, "seed");
     s.seed_location = location(seed);
-    if (keys.count(s.seed_key) != 0) {
-      r.fail(seed, "seed", "'" + s.seed_key + "' is also an axis or in set");
+    if (const KeysSet::Given* other = keys.find(s.seed_key)) {
+      r.fail(seed, "seed",
+             "'" + s.seed_key + "' is also " + other->section + "." + other->key + " (line " +
+                 std::to_string(other->line) + ")" + keys.same_value(s.seed_key, *other));
     }
   } else if (s.repeat > 1) {
     r.fail(root["repeat"], "repeat",

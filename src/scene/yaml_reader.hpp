@@ -5,11 +5,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <memory>
 #include <set>
@@ -20,32 +19,39 @@
 #include <utility>
 #include <vector>
 
+#include "ptnsb/base/text_file.hpp"
 #include "ptnsb/geometry/vec2.hpp"
 #include "ptnsb/model/expression.hpp"
 #include "ptnsb/scene/scene.hpp"
 
 namespace ptnsb::scene_reading {
 
-/// The text of a YAML file (`what`: "scene file", "sweep file"), without a UTF-8 byte-order mark
-/// (YAML allows one, as some editors write it, and positions stay right). Throws SceneError for
-/// a directory, a file that cannot be opened or one that cannot be read.
+/// The message for a YAML file of `bytes` bytes, over kMaxSceneBytes.
+inline std::string too_large_message(std::uintmax_t bytes, const std::string& what) {
+  return std::string(what == "scene file" ? "the scene" : "the " + what) + " is " +
+         std::to_string(bytes) + " bytes, more than the " + std::to_string(kMaxSceneBytes) +
+         " (16 MiB) the loader reads" +
+         (what == "scene file" ? "; generate large swarms with `generate:` (docs/scenes.md, "
+                                 "\"Procedural scenes\")"
+                               : "");
+}
+
+/// The text of a YAML file (`what`: "scene file", "sweep file"), at most kMaxSceneBytes, without
+/// a UTF-8 byte-order mark (YAML allows one, as some editors write it, and positions stay
+/// right). Read by read_text_file (base/text_file.hpp): a regular file only, its size checked
+/// before it is read, so `/dev/zero`, a FIFO or a 40 GiB file is refused unread. Throws
+/// SceneError for those, a directory, and a file that cannot be opened or read.
 inline std::string read_yaml_file(const std::filesystem::path& path, const std::string& what) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw SceneError(path.string(), 0, 0, "", "is a directory; expected a " + what + " (.yaml)");
+  std::string content;
+  try {
+    content = read_text_file(path, kMaxSceneBytes, what);
+  } catch (const TextFileError& e) {
+    if (e.kind() == TextFileError::Kind::too_large) {
+      throw SceneError(path.string(), 0, 0, "", too_large_message(e.size(), what));
+    }
+    const bool not_regular = e.kind() == TextFileError::Kind::not_regular;
+    throw SceneError(path.string(), 0, 0, "", e.reason() + (not_regular ? " (.yaml)" : ""));
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw SceneError(path.string(), 0, 0, "",
-                     "cannot open the " + what + ": " + std::string(std::strerror(errno)));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    throw SceneError(path.string(), 0, 0, "",
-                     "cannot read the " + what + ": " + std::string(std::strerror(errno)));
-  }
-  std::string content = text.str();
   if (content.starts_with("\xEF\xBB\xBF")) content.erase(0, 3);
   return content;
 }

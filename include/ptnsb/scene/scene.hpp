@@ -31,13 +31,20 @@ class SceneError : public std::runtime_error {
 
 /// A `--set key=value` override, applied to the YAML tree before it is compiled, so it is checked
 /// exactly like the file. `key` is a dotted path (`parameters.gamma`, `time.dt`), a top-level key
-/// (`disturbance`, `graph`), or a bare name of `parameters` or `time` (`gamma`, `dt`).
+/// (`disturbance`, `graph`), or a bare name of `parameters` or `time` (`gamma`, `dt`). A mapping
+/// value given where the scene has a mapping merges into it key by key (`parameters={gamma: 7}`
+/// sets gamma and keeps every other parameter); any other value replaces what was there.
 struct Override {
   std::string key;
   std::string value;
 };
 /// Parses "key=value"; throws SceneError (file "--set") if there is no '='.
 Override parse_override(std::string_view text);
+/// The dotted path an override's key names, bare names completed as the loader completes them:
+/// `gamma` is `parameters.gamma`, `dt` is `time.dt`, `parameters.gamma` stays. Two overrides set
+/// the same value exactly when their canonical keys are equal. Throws SceneError for an empty
+/// key component.
+std::string canonical_override_key(const Override& o);
 
 /// The largest scene text the loader reads, 16 MiB: yaml-cpp's tree takes about 110 bytes of
 /// memory per byte of text (1.8 GB at this size), and a swarm needs no long file (`generate:`).
