@@ -20,6 +20,7 @@
 #include "output_estimate.hpp"
 #include "ptnsb/base/text_file.hpp"
 #include "ptnsb/checks/assumptions.hpp"
+#include "ptnsb/model/compile.hpp"
 #include "ptnsb/plant/formation_plugin.hpp"
 #include "ptnsb/scene/procedural.hpp"
 #include "test_support.hpp"
@@ -241,6 +242,38 @@ TEST(BoundsFiles, ReadTextFileReadsUpToTheLimitAndRefusesWhatIsNotARegularFile) 
     EXPECT_EQ(e.limit(), kMaxSceneBytes);
   }
   fs::remove_all(dir);
+}
+
+// Obstacles, explicit and generated together: 1e5 compile, one more is refused (1e6 took 571 MB
+// and 173 s to run two steps).
+TEST(BoundsScene, AHundredThousandObstaclesCompileAndOneMoreIsRefused) {
+  ModelDef def;
+  def.duration = 0.01;
+  def.followers.push_back(Follower{});
+  def.followers[0].start = Vec2(-10, 0);
+  def.edges = {{kLeader, 0, 1.0}};
+  def.leader_start = Vec2(-12, 0);
+  for (std::size_t k = 0; k < kMaxObstacles; ++k) {
+    def.obstacles.push_back(
+        Obstacle::circle(Vec2(static_cast<double>(k % 1000), static_cast<double>(k / 1000)), 0.1));
+  }
+  EXPECT_EQ(compile(def).obstacles.size(), kMaxObstacles);
+  def.obstacles.push_back(Obstacle::circle(Vec2(-5, -5), 0.1));
+  try {
+    compile(def);
+    ADD_FAILURE() << "100001 obstacles compiled";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(e.path(), "obstacles");
+    EXPECT_EQ(std::string(e.what()),
+              "obstacles: expected at most 100000 obstacles (explicit and generated together; "
+              "1e5 take about 130 MB and 3 s to set up, docs/bounds.md), got 100001");
+  }
+  // generate.obstacles.count is refused at the bound + 1 before a pillar is placed.
+  const std::string generated = std::string(kSmall) +
+                                "generate:\n  obstacles: {shape: pillars, count: 100001, radius: "
+                                "0.1, box: [10, 10], center: [50, 50]}\n";
+  EXPECT_TRUE(contains(scene_error_of(generated), "generate.obstacles.count"))
+      << scene_error_of(generated);
 }
 
 std::string with(const std::string& from, const std::string& to) {

@@ -218,6 +218,13 @@ Model compile(ModelDef def) {
     if (m.followers[i].name.empty()) m.followers[i].name = std::to_string(i + 1);  // as scenes do
   }
   m.graph = Graph(m.follower_count(), def.edges);  // checks its own edges
+  if (def.obstacles.size() > kMaxObstacles) {
+    throw ModelError("obstacles",
+                     "expected at most " + std::to_string(kMaxObstacles) +
+                         " obstacles (explicit and generated together; 1e5 take about 130 MB and "
+                         "3 s to set up, docs/bounds.md)",
+                     std::to_string(def.obstacles.size()));
+  }
   m.obstacles = std::move(def.obstacles);
   // Either orientation is accepted and normalised to counter-clockwise; anything else is left for
   // validate() to name. The index is built only from obstacles that pass.

@@ -178,8 +178,8 @@ ObstaclePattern read_obstacle_pattern(const Reader& r, const YAML::Node& node,
   r.check_keys(node, path,
                {"shape", "count", "radius", "box", "center", "min_gap", "clearance", "seed"});
   ObstaclePattern o;
-  o.count = static_cast<int>(
-      integer(r, r.required(node, path, "count"), path + ".count", 1, kMaxGeneratedFollowers));
+  o.count = static_cast<int>(integer(r, r.required(node, path, "count"), path + ".count", 1,
+                                     static_cast<long>(kMaxObstacles)));
   o.radius = r.positive(r.required(node, path, "radius"), path + ".radius");
   o.size = r.vec2(r.required(node, path, "box"), path + ".box");
   if (!(o.size.x() > 0 && o.size.y() > 0)) {

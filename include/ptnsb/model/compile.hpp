@@ -2,6 +2,7 @@
 /// The one way to a valid Model, as MuJoCo compiles an mjModel: the scene loader and the Box2D
 /// plug-in both describe a run as a ModelDef and call compile(), so every Model that reaches the
 /// controller, the checks or a plant has passed the same checks.
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,16 @@ struct ModelDef {
   /// Static obstacles; compile() checks them and turns clockwise polygons counter-clockwise.
   std::vector<Obstacle> obstacles;
 };
+
+/// The most static obstacles a model may have, explicit and generated together. Measured with
+/// `ptnsb run` of 2 followers among generated pillars for 2 steps (docs/bounds.md): 1e4 obstacles
+/// take 0.36 s and 67 MB, 1e5 take 3.1 s and 133 MB, 1e6 took 173 s and 571 MB (the check alone
+/// 15 s): about 520 to 730 bytes per obstacle, and the time grows faster than the count.
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+inline constexpr std::size_t kMaxObstacles = 500;  // no fuzz input needs seconds to load
+#else
+inline constexpr std::size_t kMaxObstacles = 100000;
+#endif
 
 /// Checks `def` and builds the Model; throws ModelError naming the first element at fault.
 Model compile(ModelDef def);
