@@ -82,7 +82,7 @@ std::vector<double> run_trace(const Model& model) {
 // for bit. With one parser per formula shared by every run, a run read another's t and i.
 TEST(Stepper, RunsOfOneModelInFourThreadsEqualTheSerialRunBitForBit) {
   const std::vector<Override> inputs = {
-      {"disturbance", R"x(["0.2*sin(50*t + i)", "0.2*cos(30*t*i)"])x"}, {"duration", "2"}};
+      {"disturbance", R"x(["0.2*sin(50*t + i)", "0.2*cos(30*t*i)"])x"}, {"duration", "12"}};
   const Model model = paper_corrected(inputs);
   ASSERT_TRUE(model.disturbance_per_follower());
   const std::vector<double> serial = run_trace(model);

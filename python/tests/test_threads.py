@@ -15,7 +15,7 @@ def test_four_threads_running_one_scene_equal_the_serial_run():
     # t or i would change its inputs.
     scene = ptnsb.load_scene(
         "paper-corrected",
-        overrides={"disturbance": ["0.2*sin(50*t + i)", "0.2*cos(30*t*i)"], "duration": 3},
+        overrides={"disturbance": ["0.2*sin(50*t + i)", "0.2*cos(30*t*i)"], "duration": 12},
     )
     serial = ptnsb.run(scene)
     results = [None] * 4
