@@ -14,9 +14,9 @@ add_custom_target(ptnsb_git_commit
   BYPRODUCTS ${git_commit_cpp}
   COMMENT "Reading the git commit" VERBATIM)
 
-add_library(ptnsb_base STATIC base/atomic_file.cpp base/gnuplot_quote.cpp base/host.cpp
-  base/number_format.cpp base/shell_quote.cpp base/text_file.cpp base/utf8.cpp base/version.cpp
-  ${git_commit_cpp})
+add_library(ptnsb_base STATIC base/atomic_file.cpp base/file_name.cpp base/gnuplot_quote.cpp
+  base/host.cpp base/number_format.cpp base/shell_quote.cpp base/text_file.cpp base/thread_pool.cpp
+  base/utf8.cpp base/version.cpp ${git_commit_cpp})
 add_dependencies(ptnsb_base ptnsb_git_commit)
 # Public headers: include/ptnsb/ (installed). Internal headers live next to their sources and are
 # included as "<layer>/<file>.hpp" through the private include directory src/ (never installed).
@@ -24,7 +24,7 @@ target_include_directories(ptnsb_base PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ptnsb_base PUBLIC cxx_std_20)
 target_compile_definitions(ptnsb_base PRIVATE PTNSB_VERSION="${PROJECT_VERSION}")
-target_link_libraries(ptnsb_base PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
+target_link_libraries(ptnsb_base PUBLIC Threads::Threads PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_geometry STATIC
   geometry/disc_overlap.cpp geometry/neighbour_grid.cpp geometry/obstacle.cpp)
@@ -46,7 +46,7 @@ target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE $<B
 
 add_library(ptnsb_controller STATIC
   controller/behaviours.cpp controller/controller.cpp controller/observer.cpp
-  controller/reference.cpp controller/scale.cpp controller/thread_pool.cpp)
+  controller/reference.cpp controller/scale.cpp)
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::Threads
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
@@ -102,10 +102,18 @@ target_link_libraries(ptnsb_runner PUBLIC ptnsb_plant ptnsb_io
 # processes, GNU parallel, Slurm) and `collect`. What the program and the Python module share
 # above a recorded run.
 add_library(ptnsb_workflow STATIC workflow/collect.cpp workflow/directory_lock.cpp
-  workflow/output_estimate.cpp workflow/process.cpp workflow/run_folder.cpp
+  workflow/output_estimate.cpp workflow/process.cpp workflow/render_plan.cpp workflow/run_folder.cpp
   workflow/sweep_directory.cpp workflow/sweep_engines.cpp workflow/text_file.cpp)
 target_link_libraries(ptnsb_workflow PUBLIC ptnsb_runner ptnsb_scene
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
+# The render plan (workflow/render_plan.cpp) uses the renderer's in-process parts only: the
+# figures, the options' check, and the loader of the render module (render/CMakeLists.txt, which
+# comes after this folder; the targets are resolved when the build is generated). Never OSMesa.
+if(PTNSB_BUILD_RENDER AND PTNSB_BUILD_APP)
+  target_link_libraries(ptnsb_workflow PRIVATE $<BUILD_INTERFACE:ptnsb_figures>
+    $<BUILD_INTERFACE:ptnsb_render_loader>)
+  target_compile_definitions(ptnsb_workflow PRIVATE PTNSB_HAVE_RENDER=1)
+endif()
 
 # Everything but the renderer and the program: what tests and the plug-in example link.
 add_library(ptnsb_core INTERFACE)

@@ -25,7 +25,7 @@ target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_war
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(outputs_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
-# Internal headers: src/workflow/output_estimate.hpp, src/controller/thread_pool.hpp.
+# Internal headers: src/workflow/output_estimate.hpp, src/base/thread_pool.hpp.
 target_include_directories(ptnsb_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 if(TARGET ptnsb_render)
   target_compile_definitions(ptnsb_tests PRIVATE PTNSB_HAVE_RENDER=1)

@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "controller/thread_pool.hpp"
+#include "base/thread_pool.hpp"
 #include "ptnsb/base/text_file.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/model/compile.hpp"
@@ -575,6 +575,16 @@ TEST(BoundsEstimate, CountsTheRecordedStepsAndEveryOutput) {
   EXPECT_GT(e.memory_bytes, 100e6);  // the renderer and ffmpeg
   EXPECT_EQ(workflow::describe_bytes(999), "999 bytes");
   EXPECT_EQ(workflow::describe_bytes(1.63e9), "1.63 GB");
+}
+
+TEST(BoundsEstimate, CountsTheObstaclesAtLeastAtTheirMeasuredCost) {
+  workflow::RunSize size;
+  size.followers = 2;
+  size.steps = 2;
+  const double without = workflow::estimate_outputs(size).memory_bytes;
+  size.obstacles = 100000;
+  // Measured 520 to 730 bytes per obstacle (docs/bounds.md): the estimate must not be below.
+  EXPECT_GE(workflow::estimate_outputs(size).memory_bytes - without, 100000 * 730.0);
 }
 
 }  // namespace

@@ -17,7 +17,7 @@
 #include <set>
 #include <vector>
 
-#include "controller/thread_pool.hpp"
+#include "base/thread_pool.hpp"
 #include "ptnsb/controller/behaviours.hpp"
 #include "ptnsb/controller/controller.hpp"
 

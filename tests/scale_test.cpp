@@ -8,7 +8,7 @@
 #include <random>
 #include <set>
 
-#include "controller/thread_pool.hpp"
+#include "base/thread_pool.hpp"
 #include "ptnsb/controller/reference.hpp"
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/io/summary.hpp"

@@ -10,8 +10,8 @@
 
 #include "progress.hpp"
 #include "ptnsb/model/model.hpp"
-#include "ptnsb/render/render_options.hpp"
 #include "ptnsb/scene/scene.hpp"
+#include "workflow/render_plan.hpp"
 
 namespace ptnsb::app {
 
@@ -40,10 +40,6 @@ std::string scene_argument(const SceneOptions& o);
 /// Throws SceneError.
 Model load(const SceneOptions& o);
 
-/// Whether an output is made: by default (`automatic`) when the scene is small enough for it to be
-/// useful and its tool (ffmpeg, gnuplot) is installed; `on` insists (and fails without the tool).
-enum class Output { automatic, on, off };
-
 struct RunCommand {
   SceneOptions scene;
   std::string out;
@@ -53,12 +49,7 @@ struct RunCommand {
   bool force = false;
   bool strict = false;
   bool fail_on_contact = false;  ///< exit 1 when Box2D reported any contact (outputs still written)
-  Output video = Output::automatic;    ///< DIR/video.mp4
-  Output figures = Output::automatic;  ///< DIR/figures/fig{2,3,4,5}_*.{png,svg}
-  bool frames = false;                 ///< DIR/frames/frame_000000.png, ...
-  double fps = 30;                     ///< frames per simulated second
-  int width = 1280, height = 720;
-  render::CameraMode camera = render::CameraMode::fit;
+  workflow::RenderRequest render;  ///< the video, frames and figures (workflow/render_plan.hpp)
   ProgressMode progress = ProgressMode::automatic;  ///< progress.hpp
   bool quiet = false;        ///< stderr: errors and warnings only (console.hpp)
   std::string command_line;  ///< argv, shell-quoted, for summary.json

@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
-#include "render_outputs.hpp"
+#include "workflow/render_plan.hpp"
 
 namespace ptnsb::app {
 
@@ -16,7 +16,7 @@ int figures(const std::string& run_dir) {
       return 2;
     }
   }
-  const std::string error = make_run_figures(dir);
+  const std::string error = workflow::make_run_figures(dir);
   if (!error.empty()) {
     std::fprintf(stderr, "ptnsb: %s\n", error.c_str());
     return 1;

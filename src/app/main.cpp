@@ -12,9 +12,9 @@
 #include <cstdio>
 #include <string>
 
+#include "base/thread_pool.hpp"
 #include "command_line.hpp"
 #include "commands.hpp"
-#include "controller/thread_pool.hpp"
 #include "enum_option.hpp"
 #include "ptnsb/base/version.hpp"
 #include "ptnsb/scene/scene.hpp"
@@ -108,11 +108,12 @@ void add_run_options(CLI::App* run_app, ptnsb::app::RunCommand& c, OutputFlags& 
                     "installed and the scene has at most 200 followers)");
   run_app->add_flag("--no-figures", flags.no_figures, "do not write the figures")
       ->excludes("--figures");
-  run_app->add_flag("--frames", c.frames, "write PNG frames to DIR/frames/");
-  run_app->add_option("--fps", c.fps, "frames per simulated second (default 30)")->check(kPositive);
-  run_app->add_option("--width", c.width, "frame width in pixels (default 1280)");
-  run_app->add_option("--height", c.height, "frame height in pixels (default 720)");
-  ptnsb::app::add_enum_option(run_app, "--camera", c.camera,
+  run_app->add_flag("--frames", c.render.frames, "write PNG frames to DIR/frames/");
+  run_app->add_option("--fps", c.render.fps, "frames per simulated second (default 30)")
+      ->check(kPositive);
+  run_app->add_option("--width", c.render.width, "frame width in pixels (default 1280)");
+  run_app->add_option("--height", c.render.height, "frame height in pixels (default 720)");
+  ptnsb::app::add_enum_option(run_app, "--camera", c.render.camera,
                               ptnsb::render::enum_names(ptnsb::render::CameraMode{}),
                               "fit (one view of the whole run, default) or follow (centred on the "
                               "formation)");
@@ -268,10 +269,11 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
   check_command.scene.in_order = ptnsb::app::overrides_in_order(*check_app);
   try {
     if (*run_app) {
-      using ptnsb::app::Output;
+      using ptnsb::workflow::Output;
       const OutputFlags& f = output_flags;
-      run_command.video = f.video ? Output::on : f.no_video ? Output::off : Output::automatic;
-      run_command.figures = f.figures ? Output::on : f.no_figures ? Output::off : Output::automatic;
+      ptnsb::workflow::RenderRequest& r = run_command.render;
+      r.video = f.video ? Output::on : f.no_video ? Output::off : Output::automatic;
+      r.figures = f.figures ? Output::on : f.no_figures ? Output::off : Output::automatic;
       return ptnsb::app::run(run_command);
     }
     if (*figures_app) return ptnsb::app::figures(figures_dir);

@@ -16,7 +16,6 @@
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/runner/record.hpp"
 #include "ptnsb/scene/scene.hpp"
-#include "render_outputs.hpp"
 #include "run_folder.hpp"
 #include "workflow/run_folder.hpp"
 
@@ -76,15 +75,16 @@ long trajectory_every(const Model& model, long requested, bool none) {
 }
 
 // What the estimate needs of the planned outputs, and the flags that shrink them.
-workflow::OutputPlan output_plan(const RunCommand& c, const RenderPlan& plan, long every) {
+workflow::OutputPlan output_plan(const RunCommand& c, const workflow::RenderPlan& plan,
+                                 long every) {
   workflow::OutputPlan o;
   o.every = every;
   o.figures = plan.figures;
   o.frames = plan.frame_count;
   o.video = plan.video;
   o.png = plan.frames;
-  o.width = c.width;
-  o.height = c.height;
+  o.width = c.render.width;
+  o.height = c.render.height;
   if (plan.figures) o.shrink.emplace_back("--no-figures");
   if (plan.video) o.shrink.emplace_back("--no-video");
   if (plan.frames) o.shrink.emplace_back("no --frames");
@@ -110,7 +110,7 @@ int run(const RunCommand& c) {
   // The pipeline every run goes through (workflow/run_folder.hpp): the check gate, then, with the
   // outputs planned, the folder's rules, the estimate, the folder and scene.yaml.
   CheckReport report;
-  RenderPlan plan;
+  workflow::RenderPlan plan;
   long every = 0;
   const fs::path out = c.out.empty() ? workflow::default_run_folder(model.name) : fs::path(c.out);
   std::optional<workflow::DirectoryLock> folder_lock;  // held until the run's files are closed
@@ -123,7 +123,7 @@ int run(const RunCommand& c) {
     }
     every = trajectory_every(model, c.every, c.no_trajectory);
     try {
-      plan = plan_render(c, model, every > 0);
+      plan = workflow::plan_render(c.render, model, every > 0);
     } catch (const std::invalid_argument& e) {
       std::fprintf(stderr, "ptnsb: %s; nothing was run\n", e.what());
       return 2;
@@ -159,13 +159,15 @@ int run(const RunCommand& c) {
   options.monitors.push_back(&progress);
   std::unique_ptr<Monitor> frames;
   try {
-    frames = make_frame_recorder(c, model, out, plan);
+    workflow::RenderRequest request = c.render;
+    request.title = run_label(c.scene, model);  // the overlay names the overrides, as the banner
+    frames = workflow::make_frame_recorder(request, model, out, plan);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ptnsb: cannot start the video/frame recorder: %s\n", e.what());
     return 1;
   }
   if (frames) options.monitors.push_back(frames.get());
-  options.monitor_error = [&] { return frame_recorder_error(frames.get()); };
+  options.monitor_error = [&] { return workflow::frame_recorder_error(frames.get()); };
 
   info("ptnsb: running '%s': %d followers, dt = %g, %ld steps -> %s\n",
        run_label(c.scene, model).c_str(), model.follower_count(), model.dt, model.step_count(),
@@ -203,7 +205,7 @@ int run(const RunCommand& c) {
     std::fprintf(stderr, "ptnsb: no figures: trajectory.csv could not be written\n");
   } else if (plan.figures) {
     // After the summary: the figures read it, and a figure failure loses no other output.
-    const std::string error = make_run_figures(out);
+    const std::string error = workflow::make_run_figures(out);
     if (error.empty()) {
       written += ", figures/";
     } else {

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "controller/thread_pool.hpp"
+#include "base/thread_pool.hpp"
 #include "ptnsb/controller/behaviours.hpp"
 #include "ptnsb/controller/observer.hpp"
 #include "ptnsb/controller/scale.hpp"

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "controller/thread_pool.hpp"
+#include "base/thread_pool.hpp"
 #include "ptnsb/model/compile.hpp"
 
 namespace ptnsb {

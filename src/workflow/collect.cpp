@@ -12,6 +12,8 @@
 
 #include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/base/csv_schema.hpp"
+#include "ptnsb/base/file_name.hpp"
+#include "ptnsb/base/gnuplot_quote.hpp"
 #include "ptnsb/base/utf8.hpp"
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/sim/monitor.hpp"
@@ -123,10 +125,13 @@ Plot parse_plot(const std::string& text, const Manifest& m) {
   return p;
 }
 
-std::string gnuplot_text(const std::string& s) {
-  std::string out;
-  for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-  return out;
+// A file name made of a metric's and axes' names, which a sweep file or sweep.json from someone
+// else chose: safe_file_name(), with '.' as '-' (time.dt -> time-dt).
+std::string plot_file_name(std::string text) {
+  for (char& c : text) {
+    if (c == '.') c = '-';
+  }
+  return safe_file_name(text, "_");
 }
 
 // Writes DIR/plots/<metric>_vs_<axis>[_by_<axis2>].{dat,gp} and draws .png and .svg with gnuplot.
@@ -171,8 +176,8 @@ std::string draw(const fs::path& dir, const Manifest& m,
   }
   const fs::path plots = dir / "plots";
   fs::create_directories(plots);
-  std::string base = p.metric + "_vs_" + p.axes[0] + (grouped ? "_by_" + p.axes[1] : "");
-  std::replace(base.begin(), base.end(), '.', '-');
+  std::string base = plot_file_name(p.metric) + "_vs_" + plot_file_name(p.axes[0]) +
+                     (grouped ? "_by_" + plot_file_name(p.axes[1]) : "");
   std::string dat = "# " + p.axes[0] + " " + p.metric + " (every run), then the mean per " +
                     p.axes[0] + (grouped ? "; one block per " + p.axes[1] : "") + "\n";
   for (const std::string& group : groups) {
@@ -189,34 +194,37 @@ std::string draw(const fs::path& dir, const Manifest& m,
     dat += "\n\n";
   }
   write_file_atomically(plots / (base + ".dat"), dat);
+  // No user text in the script but through gnuplot_quote(): a single-quoted literal, in which
+  // gnuplot expands no backticks and no macros, on one line (docs/security.md).
+  const auto q = [](const std::string& text) { return gnuplot_quote(text); };
   std::string gp;
   const bool log_x = m.log[x];
-  gp += "# " + p.metric + " against " + p.axes[0] + ", from " + (dir / "results.csv").string() +
-        "; redraw with `gnuplot " + base + ".gp`\n";
-  gp += "set xlabel \"" + gnuplot_text(p.axes[0]) + "\"\nset ylabel \"" + gnuplot_text(p.metric) +
-        "\"\nset grid\nset key outside right\n";
+  gp += "# " + base + ": the metric against the sweep's axis, from ../results.csv; redraw with " +
+        "`gnuplot " + base + ".gp`\n";
+  gp += "set xlabel " + q(p.axes[0]) + "\nset ylabel " + q(p.metric) +
+        "\nset grid\nset key outside right\n";
   if (log_x) gp += "set logscale x\n";
   if (!numeric_x) {
     gp += "set xtics (";
     for (std::size_t k = 0; k < x_order.size(); ++k) {
-      gp += (k ? ", " : "") + std::string("\"") + gnuplot_text(x_order[k]) + "\" " +
-            std::to_string(k);
+      gp += (k ? ", " : "") + q(x_order[k]) + " " + std::to_string(k);
     }
     gp += ")\nset xrange [-0.5:" + std::to_string(x_order.size()) + "-0.5]\n";
   }
-  gp += "set title \"" + gnuplot_text(m.name) + ": " + gnuplot_text(p.metric) + "\"\n";
+  gp += "set title " + q(m.name + ": " + p.metric) + "\n";
+  const std::string data = q(base + ".dat");
   std::string plot = "plot ";
   for (std::size_t k = 0; k < groups.size(); ++k) {
-    const std::string title =
-        grouped ? gnuplot_text(p.axes[1]) + " = " + gnuplot_text(groups[k]) : "runs";
-    plot += (k ? ", " : "") + std::string("'") + base + ".dat' index " + std::to_string(2 * k) +
-            " using 1:2 with points pt 7 ps 0.5 lc " + std::to_string(k + 1) + " title \"" + title +
-            "\", '" + base + ".dat' index " + std::to_string(2 * k + 1) +
-            " using 1:2 with lines lw 2 lc " + std::to_string(k + 1) + " notitle";
+    const std::string title = grouped ? q(p.axes[1] + " = " + groups[k]) : q("runs");
+    plot += (k ? ", " : "") + data + " index " + std::to_string(2 * k) +
+            " using 1:2 with points pt 7 ps 0.5 lc " + std::to_string(k + 1) + " title " + title +
+            ", " + data + " index " + std::to_string(2 * k + 1) + " using 1:2 with lines lw 2 lc " +
+            std::to_string(k + 1) + " notitle";
   }
-  gp += "set terminal pngcairo noenhanced size 900,600\nset output \"" + base + ".png\"\n" + plot +
+  gp += "set terminal pngcairo noenhanced size 900,600\nset output " + q(base + ".png") + "\n" +
+        plot + "\n";
+  gp += "set terminal svg noenhanced size 900,600\nset output " + q(base + ".svg") + "\n" + plot +
         "\n";
-  gp += "set terminal svg noenhanced size 900,600\nset output \"" + base + ".svg\"\n" + plot + "\n";
   write_file_atomically(plots / (base + ".gp"), gp);
   // In the plots folder, so that the script names its files without the sweep's path.
   const int status =

@@ -39,6 +39,10 @@ constexpr double kFixedBytes = 64e3;
 // 1925 bytes for the model, the controller's state and workspace, and Box2D's bodies, fixtures,
 // broad-phase proxies and contacts.
 constexpr double kRunBytesPerFollower = 2000;
+// An obstacle's Box2D fixture, its entry in the obstacle index and its place in the model: 520
+// to 730 bytes each, measured with `ptnsb run` of 2 followers among 1e4, 1e5 and 1e6 generated
+// pillars for 2 steps (peak RSS less a run without obstacles; docs/bounds.md). Rounded up.
+constexpr double kRunBytesPerObstacle = 800;
 // The trajectory recorder formats a whole step before one write: the same run with
 // `--every 1000000` instead of --no-trajectory peaked 326 bytes per follower higher (one row per
 // follower in a std::string that grows by doubling).
@@ -85,7 +89,8 @@ OutputEstimate estimate_outputs(const RunSize& s) {
   if (s.png) e.frames_bytes = frames * pixels * kPngBytesPerPixel;
   e.fixed_bytes = kFixedBytes;
 
-  e.memory_bytes = followers * kRunBytesPerFollower;
+  e.memory_bytes =
+      followers * kRunBytesPerFollower + static_cast<double>(s.obstacles) * kRunBytesPerObstacle;
   if (s.every > 0) e.memory_bytes += (followers + 1) * kTrajectoryBufferBytesPerFollower;
   if (s.video || s.png) e.memory_bytes += kRenderFixedBytes;
   if (s.png) e.memory_bytes += pixels * kPngMemoryBytesPerPixel;

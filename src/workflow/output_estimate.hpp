@@ -9,6 +9,7 @@ namespace ptnsb::workflow {
 /// The inputs that size a run's outputs and memory.
 struct RunSize {
   long followers = 0;
+  long obstacles = 0;    ///< static obstacles, explicit and generated
   long steps = 0;        ///< model.step_count(): the run has steps + 1 snapshots
   long every = 0;        ///< trajectory.csv records one step in `every`; 0: no trajectory.csv
   bool figures = false;  ///< figures/ (drawn from trajectory.csv after the run)

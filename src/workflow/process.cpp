@@ -58,6 +58,9 @@ int spawn_and_wait(const SpawnDef& def) {
     prctl(PR_SET_PDEATHSIG, SIGTERM);  // and a killed parent leaves no child behind
     if (getppid() != parent) _exit(143);
     for (int s : {SIGINT, SIGTERM, SIGHUP}) signal(s, SIG_DFL);
+    // A stop forwarded between fork() and here reached the parent's handler, inherited: it
+    // recorded the signal in this copy and forwarded it nowhere. Honour it now, or it is lost.
+    if (const int s = g_stop_signal.load(); s != 0) _exit(128 + s);
     if (!def.log.empty()) {
       const int fd = open(def.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
       if (fd < 0) _exit(126);

@@ -4,6 +4,7 @@
 #include <optional>
 #include <system_error>
 
+#include "ptnsb/base/file_name.hpp"
 #include "ptnsb/base/version.hpp"
 #include "workflow/output_estimate.hpp"
 
@@ -31,6 +32,7 @@ void check_fits(const Model& model, const OutputPlan& plan, const fs::path& out,
                 const OptionWords& words) {
   RunSize size;
   size.followers = model.follower_count();
+  size.obstacles = static_cast<long>(model.obstacles.size());
   size.steps = model.step_count();
   size.every = plan.every;
   size.figures = plan.figures;
@@ -169,17 +171,7 @@ DirectoryLock prepare_run_folder(const Model& model, const RunFolderDef& def) {
 }
 
 fs::path default_run_folder(std::string_view scene_name) {
-  constexpr std::size_t kMaxLength = 100;
-  std::string name;
-  for (const char c : scene_name.substr(0, kMaxLength)) {
-    const bool safe = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                      c == '-' || c == '_' || c == '.';
-    name += safe ? c : '_';
-  }
-  // No leading or trailing dot: ".", "..", ".hidden" and "name." are none of them a plain name.
-  while (!name.empty() && name.front() == '.') name.front() = '_';
-  while (!name.empty() && name.back() == '.') name.back() = '_';
-  return fs::path("runs") / (name.empty() ? std::string("scene") : name);
+  return fs::path("runs") / safe_file_name(scene_name, "scene");
 }
 
 }  // namespace ptnsb::workflow

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/file_name.hpp"
 #include "ptnsb/base/host.hpp"
 #include "ptnsb/base/shell_quote.hpp"
 #include "ptnsb/scene/sweep.hpp"
@@ -306,15 +307,18 @@ int run_slurm(const fs::path& dir, const Manifest& m, const SweepDef& c, long ch
   }
   fs::create_directories(dir / "slurm");
   const fs::path abs = fs::absolute(dir);
+  // The sweep's name is someone else's text: in the script only as a safe name, which can
+  // neither end a line nor mean anything to bash or sbatch.
+  const std::string name = safe_file_name(m.name, "sweep");
   std::string script = "#!/bin/bash\n";
-  script += "#SBATCH --job-name=ptnsb-" + m.name + "\n";
+  script += "#SBATCH --job-name=ptnsb-" + name + "\n";
   script += "#SBATCH --array=" + array + "\n";
   script += "#SBATCH --output=" + (abs / "slurm" / "%A_%a.out").string() + "\n";
   script += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
   if (!c.partition.empty()) script += "#SBATCH --partition=" + c.partition + "\n";
   if (!c.time.empty()) script += "#SBATCH --time=" + c.time + "\n";
   if (!c.mem.empty()) script += "#SBATCH --mem=" + c.mem + "\n";
-  script += "# ptnsb sweep '" + m.name + "': " + std::to_string(m.runs) + " runs, " +
+  script += "# ptnsb sweep " + name + ": " + std::to_string(m.runs) + " runs, " +
             std::to_string(chunk) + " per array task; task T runs those of T*" +
             std::to_string(chunk) + " .. T*" + std::to_string(chunk) + "+" +
             std::to_string(chunk - 1) + " not done yet (a resubmission skips the done ones)\n";

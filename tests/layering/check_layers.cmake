@@ -6,7 +6,8 @@
 #   base <- geometry <- model <- safety <- controller <- sim <- plant (Box2D)
 #   model <- scene (yaml-cpp);  sim <- checks <- io (nlohmann_json);  sim <- render (OpenGL)
 #   plant, io <- runner (a recorded run: `ptnsb run` and the Python module)
-#   runner, scene <- workflow (run folders and sweeps: what the program and Python share)
+#   runner, scene, render <- workflow (run folders and sweeps: what the program and Python
+#   share; of render only the parts without OpenGL: figures, options, the module's loader)
 #   everything <- app; everything but render and app <- python (the module's bindings)
 #
 # Public headers are include/ptnsb/<layer>/*.hpp, included as "ptnsb/<layer>/x.hpp", and are the
@@ -28,11 +29,11 @@ set(allowed_io "base;geometry;model;controller;safety;sim;checks;io")
 set(allowed_runner "base;geometry;model;controller;safety;sim;plant;checks;io;runner")
 set(allowed_render "base;geometry;model;sim;render")
 set(allowed_workflow
-  "base;geometry;model;controller;safety;sim;plant;scene;checks;io;runner;workflow")
+  "base;geometry;model;controller;safety;sim;plant;scene;checks;io;runner;render;workflow")
 set(allowed_app
   "base;geometry;model;controller;safety;sim;plant;scene;checks;io;runner;workflow;render;app")
 set(allowed_python
-  "base;geometry;model;controller;safety;sim;plant;scene;checks;io;runner;workflow")
+  "base;geometry;model;controller;safety;sim;plant;scene;checks;io;runner;workflow;render")
 
 # Third-party headers that belong to one layer: box2d to the plant, yaml-cpp to the scene
 # loader, muparser to the model's formulas, OpenGL/OSMesa/stb to the renderer.

@@ -70,4 +70,27 @@ head -1 "$work/s/results.csv" | python3 -c 'import csv, sys
 header = next(csv.reader(sys.stdin))
 bad = [c for c in header if c in ("", "0", "1", "2")]
 sys.exit(1 if bad else 0)' || fail "results.csv header: $(head -1 "$work/s/results.csv")"
-echo "untrusted_sweep: 10 passed, 0 failed"
+# A sweep whose name is made to run commands in the scripts ptnsb writes for it: gnuplot's (collect
+# --plot: backticks in a double-quoted string, a newline starting a command) and bash's (the
+# sbatch script, run here by bash itself as Slurm would). Nothing runs; the plot is drawn.
+cat >"$work/hostile.yaml" <<'EOF2'
+name: "s`touch PWNED1`$(touch PWNED2)'\nsystem \"touch PWNED3\"\ntouch PWNED4\n#"
+scene: paper-corrected
+set: {time.duration: 0.05}
+axes:
+  gamma: [5, 6]
+EOF2
+( cd "$work" && "$ptnsb" sweep hostile.yaml --out "$work/h" >"$work/h.txt" 2>&1 ) ||
+  fail "hostile sweep: $(cat "$work/h.txt")"
+( cd "$work" && "$ptnsb" collect "$work/h" --plot max_input_norm:gamma 2>"$work/hc.txt" ) ||
+  fail "collect --plot: $(cat "$work/hc.txt")"
+[ -s "$work/h/plots/max_input_norm_vs_gamma.png" ] || fail "no plot: $(cat "$work/hc.txt")"
+# A fresh directory: the script is written only while runs are left to do.
+( cd "$work" && "$ptnsb" sweep hostile.yaml --out "$work/hs" --engine slurm --emit-only \
+  >"$work/hs.txt" 2>&1 ) || fail "--emit-only: $(cat "$work/hs.txt")"
+( cd "$work/hs/slurm" && SLURM_ARRAY_TASK_ID=0 bash sweep.sbatch >/dev/null 2>&1 ) ||
+  fail "the sbatch script does not run: $(cat "$work/hs/slurm/sweep.sbatch")"
+[ -f "$work/hs/runs/0/sweep-run.json" ] || fail "the sbatch script ran no run"
+pwned="$(find "$work" -name 'PWNED*')"
+[ -z "$pwned" ] || fail "a sweep's name ran a command: $pwned"
+echo "untrusted_sweep: 13 passed, 0 failed"

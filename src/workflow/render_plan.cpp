@@ -1,11 +1,8 @@
-#include "render_outputs.hpp"
+#include "workflow/render_plan.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
-
-#include "ptnsb/io/summary.hpp"
-#include "run_folder.hpp"
 
 #if PTNSB_HAVE_RENDER
 #include <nlohmann/json.hpp>
@@ -21,7 +18,7 @@
 
 namespace fs = std::filesystem;
 
-namespace ptnsb::app {
+namespace ptnsb::workflow {
 
 #if PTNSB_HAVE_RENDER
 namespace {
@@ -44,10 +41,24 @@ std::vector<Vec2> sample_leader_path(const Model& model) {
   return path;
 }
 
-// The renderer's default border, shrunk on frames so small that it would leave no image (it must
-// stay below half the shorter side): every size from 16 pixels on can be drawn.
-double margin_for(const RunCommand& c) {
-  return std::min(render::RenderOptions{}.margin_pixels, std::min(c.width, c.height) / 4.0);
+// The recorder's options for `plan`: the one place they are made from the request, so that the
+// options checked while planning are the ones the recorder gets. The renderer's default border
+// is shrunk on frames so small that it would leave no image (it must stay below half the shorter
+// side): every size from 16 pixels on can be drawn.
+render::RenderOptions frame_options(const RenderRequest& c, const std::filesystem::path& out,
+                                    bool video, bool png) {
+  render::RenderOptions o;
+  o.out_dir = out;
+  o.video = video;
+  o.png = png;
+  o.width = c.width;
+  o.height = c.height;
+  o.fps = c.fps;
+  o.margin_pixels =
+      std::min(render::RenderOptions{}.margin_pixels, std::min(c.width, c.height) / 4.0);
+  o.camera = c.camera;
+  o.title = c.title;
+  return o;
 }
 
 bool decide(Output wanted, bool small_enough, bool tool_found, const std::string& what,
@@ -75,7 +86,7 @@ bool decide(Output wanted, bool small_enough, bool tool_found, const std::string
 
 }  // namespace
 
-RenderPlan plan_render(const RunCommand& c, const Model& model, bool have_trajectory) {
+RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_trajectory) {
   RenderPlan plan;
   const bool small = model.follower_count() <= kMaxFollowersToDraw;
   plan.video = decide(c.video, small, !render::find_program("ffmpeg").empty(), "video", "ffmpeg",
@@ -99,16 +110,9 @@ RenderPlan plan_render(const RunCommand& c, const Model& model, bool have_trajec
                          " frames; ask for it with --video and a lower --fps");
   }
   if (plan.video || plan.frames) {
-    render::RenderOptions o;
-    o.out_dir = ".";  // the real one is made only after every check has passed
-    o.video = plan.video;
-    o.png = plan.frames;
-    o.width = c.width;
-    o.height = c.height;
-    o.fps = c.fps;
-    o.margin_pixels = margin_for(c);
+    // out "": the real one is made only after every check has passed
     try {
-      render::validate(o);
+      render::validate(frame_options(c, ".", plan.video, plan.frames));
     } catch (const render::RenderError& e) {
       throw std::invalid_argument(e.what());
     }
@@ -133,20 +137,11 @@ RenderPlan plan_render(const RunCommand& c, const Model& model, bool have_trajec
   return plan;
 }
 
-std::unique_ptr<Monitor> make_frame_recorder(const RunCommand& c, const Model& model,
+std::unique_ptr<Monitor> make_frame_recorder(const RenderRequest& c, const Model& model,
                                              const fs::path& out, const RenderPlan& plan) {
   if (!plan.video && !plan.frames) return nullptr;
-  render::RenderOptions o;
-  o.out_dir = out;
-  o.video = plan.video;
-  o.png = plan.frames;
-  o.width = c.width;
-  o.height = c.height;
-  o.fps = c.fps;
-  o.margin_pixels = margin_for(c);
-  o.camera = c.camera;
+  render::RenderOptions o = frame_options(c, out, plan.video, plan.frames);
   o.leader_path = sample_leader_path(model);
-  o.title = run_label(c.scene, model);  // the overlay names the overrides, as the banner does
   return std::make_unique<render::ModuleFrameRecorder>(model, o);
 }
 
@@ -189,13 +184,13 @@ std::string make_run_figures(const fs::path& out) {
 
 #else  // built without the renderer (-DPTNSB_BUILD_RENDER=OFF)
 
-RenderPlan plan_render(const RunCommand& c, const Model&, bool) {
+RenderPlan plan_render(const RenderRequest& c, const Model&, bool) {
   if (c.video == Output::on || c.figures == Output::on || c.frames) {
     throw std::invalid_argument("this ptnsb was built without the renderer (PTNSB_BUILD_RENDER)");
   }
   return {};
 }
-std::unique_ptr<Monitor> make_frame_recorder(const RunCommand&, const Model&, const fs::path&,
+std::unique_ptr<Monitor> make_frame_recorder(const RenderRequest&, const Model&, const fs::path&,
                                              const RenderPlan&) {
   return nullptr;
 }
@@ -208,4 +203,4 @@ std::string make_run_figures(const fs::path&) {
 
 #endif
 
-}  // namespace ptnsb::app
+}  // namespace ptnsb::workflow
