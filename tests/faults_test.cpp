@@ -1,5 +1,8 @@
 // Faults during a run, through the real program: signals, non-finite values, full disks and
 // unwritable directories. Every output a run leaves must be whole and parseable.
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -263,12 +266,18 @@ TEST(Faults, AFigureFailureIsRecordedInTheSummary) {
 }
 #endif
 
-// A full disk: trajectory.csv is a symlink to /dev/full, where every write fails with ENOSPC.
+// A full disk: trajectory.csv is a device node of /dev/full's (character device 1, 7), where every
+// write fails with ENOSPC. (Not a symbolic link to /dev/full: ptnsb replaces a link planted in a
+// run folder instead of writing through it, tests/hostile/planted_links_test.cpp.)
+bool make_dev_full(const fs::path& path) {
+  return ::mknod(path.c_str(), S_IFCHR | 0666, makedev(1, 7)) == 0;
+}
+
 TEST(Faults, FullDiskFailsTheRunWithAClearMessage) {
   const fs::path dir = scratch("full");
   const fs::path out = dir / "out";
   fs::create_directories(out);
-  fs::create_symlink("/dev/full", out / "trajectory.csv");
+  if (!make_dev_full(out / "trajectory.csv")) GTEST_SKIP() << "mknod needs CAP_MKNOD";
   Child child(dir, {"run", "paper-corrected", "--force", "--out", out.string()});
   ASSERT_EQ(child.wait(std::chrono::seconds(120)), 1) << child.err();
   const std::string reason =
@@ -284,7 +293,7 @@ TEST(Faults, AtomicWriteOnAFullDiskKeepsThePreviousFile) {
   const fs::path dir = scratch("atomic");
   const fs::path path = dir / "summary.json";
   write_file_atomically(path, "old\n");
-  fs::create_symlink("/dev/full", dir / "summary.json.tmp");
+  if (!make_dev_full(dir / "summary.json.tmp")) GTEST_SKIP() << "mknod needs CAP_MKNOD";
   try {
     write_file_atomically(path, std::string(1 << 16, 'x'));
     ADD_FAILURE() << "writing to /dev/full succeeded";

@@ -31,11 +31,11 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     std::remove(temporary.c_str());
     throw std::runtime_error("cannot " + std::string(what) + " " + path.string() + ": " + reason);
   };
-  // A run folder may come from someone else: a temporary left there, or planted as a link to a
-  // file of the user's, is removed (the link, not what it points to) and the temporary created
-  // afresh (x: O_EXCL, which never follows a link; e: not inherited by child programs).
-  std::remove(temporary.c_str());
-  std::FILE* file = std::fopen(temporary.c_str(), "wbxe");
+  // A run folder may come from someone else: a temporary planted there as a symbolic link to a
+  // file of the user's is removed (the link, not what it points to) before it is created.
+  std::error_code ec;
+  if (std::filesystem::is_symlink(temporary, ec)) std::filesystem::remove(temporary, ec);
+  std::FILE* file = std::fopen(temporary.c_str(), "wbe");  // e: not inherited by child programs
   if (file == nullptr) fail("create");
   const bool written = std::fwrite(content.data(), 1, content.size(), file) == content.size();
   const bool flushed = std::fflush(file) == 0;

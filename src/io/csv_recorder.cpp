@@ -13,11 +13,10 @@ namespace ptnsb {
 
 TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long every)
     : path_(path), every_(std::max(1L, every)) {
-  // A link planted in a run folder from someone else is replaced, never followed: the old file
-  // (or link) is removed and the file created afresh (x: O_EXCL; e: not inherited by ffmpeg or
-  // gnuplot).
-  std::remove(path.c_str());
-  file_ = std::fopen(path.c_str(), "wbxe");
+  // A symbolic link planted in a run folder from someone else is replaced, never followed.
+  std::error_code ec;
+  if (std::filesystem::is_symlink(path, ec)) std::filesystem::remove(path, ec);
+  file_ = std::fopen(path.c_str(), "wbe");  // e: not inherited by ffmpeg or gnuplot
   if (file_ == nullptr) {
     throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
   }
