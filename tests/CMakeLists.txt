@@ -170,6 +170,7 @@ if(TARGET ptnsb_render)
   target_link_libraries(ptnsb_untrusted_tests PRIVATE ptnsb_render)
 endif()
 target_compile_definitions(ptnsb_untrusted_tests PRIVATE PTNSB_BINARY="$<TARGET_FILE:ptnsb>"
+  PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
   PTNSB_HAVE_RENDER=$<BOOL:$<TARGET_EXISTS:ptnsb_render>>)
 add_dependencies(ptnsb_untrusted_tests ptnsb)
 gtest_discover_tests(ptnsb_untrusted_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "../test_support.hpp"
 #include "hostile_names.hpp"
 #include "ptnsb/base/gnuplot_quote.hpp"
 #include "ptnsb/io/csv_recorder.hpp"
@@ -35,21 +36,6 @@ namespace {
 namespace fs = std::filesystem;
 
 /// A fresh, empty directory for the current test.
-fs::path fresh_directory(const std::string& name) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() / ("ptnsb_hostile_" + std::to_string(::getpid())) /
-                       (std::string(info->name()) + "." + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 /// Every kCanary file under `dir` (a command ran where it was).
 std::vector<fs::path> canaries(const fs::path& dir) {

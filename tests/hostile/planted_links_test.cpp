@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "../test_support.hpp"
 #include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/io/csv_recorder.hpp"
 #if PTNSB_HAVE_RENDER
@@ -20,20 +21,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_directory(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("ptnsb_links_" + std::to_string(::getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::fresh_directory;
+using testing::read_file;
 
 TEST(PlantedLinks, WholeFileOutputsReplaceALinkAndItsTemporaryNeverFollowThem) {
   const fs::path dir = fresh_directory("atomic");
