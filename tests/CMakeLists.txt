@@ -56,9 +56,13 @@ add_test(NAME app.version COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:ptnsb
 # The run folder against hostile scene names and a second run into the same --out.
 add_test(NAME app.run_folder
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/run_folder.sh $<TARGET_FILE:ptnsb>)
-add_test(NAME app.signals
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/signals.sh $<TARGET_FILE:ptnsb>)
-set_tests_properties(app.run_folder app.signals PROPERTIES TIMEOUT 300)
+set_tests_properties(app.run_folder PROPERTIES TIMEOUT 300)
+# A video run interrupted twice by group: needs the renderer (and ffmpeg, from .ci/setup).
+if(TARGET ptnsb_render)
+  add_test(NAME app.signals
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/signals.sh $<TARGET_FILE:ptnsb>)
+  set_tests_properties(app.signals PROPERTIES TIMEOUT 300)
+endif()
 
 # The render module is loaded only to draw (tests/app/render_module_test.sh): nothing else loads
 # it or OSMesa, and a missing, broken or foreign module is refused, only when frames are asked for.
