@@ -38,7 +38,9 @@ if [ "$mode" = not-loaded ]; then
   for object in "$ptnsb" $python_extension; do
     if ldd "$object" | grep -i -E 'osmesa|llvm'; then fail "$object links OSMesa or LLVM"; fi
   done
-  ldd "$module" | grep -q -i osmesa || fail "control: ldd shows no OSMesa in $module"
+  # grep reads all of ldd's output: with -q it could exit first, and pipefail would then see
+  # ldd die of SIGPIPE.
+  ldd "$module" | grep -i osmesa >/dev/null || fail "control: ldd shows no OSMesa in $module"
 
   scenes="$(cd "$(dirname "$0")/../../scenes" && pwd)"
   cat >"$work/sweep.yaml" <<YAML

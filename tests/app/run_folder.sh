@@ -47,7 +47,7 @@ listing="$(ls -A runs | tr '\n' ' ')"
 for d in runs/*; do
   [ -f "$d/summary.json" ] || fail "$d has no summary.json: $listing"
 done
-if ls -A runs | grep -q '^\.'; then fail "a hidden folder in runs/: $listing"; fi
+if ls -A runs | grep '^\.' >/dev/null; then fail "a hidden folder in runs/: $listing"; fi
 [ -d runs/__ ] || fail "name '..' did not become runs/__: $listing"
 [ -d runs/_._.._escaped ] || fail "name '../../escaped' did not become runs/_._.._escaped: $listing"
 
