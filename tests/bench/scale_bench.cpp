@@ -29,8 +29,8 @@
 
 #include <box2d/b2_body.h>
 
-#include "bench_args.hpp"
 #include "base/thread_pool.hpp"
+#include "bench_args.hpp"
 #include "ptnsb/controller/controller.hpp"
 #include "ptnsb/io/peak_memory.hpp"
 #include "ptnsb/plant/box2d_plant.hpp"
