@@ -10,6 +10,7 @@
 name: corridor
 time: {t0: 0, dt: 1.0e-3, duration: 20}
 parameters:
+  sign_mode: implicit           # no chattering (docs/implementation.md, "sign() modes")
   gamma: 1
   safety: true
   max_speed: 2

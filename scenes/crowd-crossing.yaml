@@ -25,7 +25,7 @@ parameters:
   k_w: 2
   c_if: 4.2
   k_if: 3
-  sign_mode: sign
+  sign_mode: implicit           # no chattering (docs/implementation.md, "sign() modes")
   safety: true                  # the sampled-data safety layer (docs/safety.md)
   max_speed: 2                  # m/s; the layer and the deadlock rule need a bound
 leader:

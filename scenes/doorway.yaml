@@ -7,6 +7,7 @@
 name: doorway
 time: {t0: 0, dt: 1.0e-3, duration: 16}
 parameters:
+  sign_mode: implicit           # no chattering (docs/implementation.md, "sign() modes")
   gamma: 1
   safety: true
   max_speed: 2

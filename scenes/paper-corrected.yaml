@@ -1,6 +1,8 @@
 # Sec. IV of the paper with one change: gamma = 6 instead of 3, so that gamma bounds every component
-# of the leader input u_L = (5 sin(pi t/3), 5 cos(pi t/3)) as the observer (5) requires. Everything
-# else is as printed; h = 2 and the chain graph L -> 1 -> 2 -> 3 -> 4 are our choices (docs/paper-reading.md).
+# of the leader input u_L = (5 sin(pi t/3), 5 cos(pi t/3)) as the observer (5) requires. Every gain
+# is as printed; h = 2 and the chain graph L -> 1 -> 2 -> 3 -> 4 are our choices (docs/paper-reading.md),
+# and so is the implicit discretization of sign(), which keeps the inputs free of the chattering an
+# explicit sign() makes at every step (`--set sign_mode=sign` gives it back; docs/implementation.md).
 # This is the default scene of `ptnsb run`.
 name: paper-corrected
 description: "Sec. IV of the paper with gamma = 6 (the default scene)"
@@ -17,7 +19,7 @@ parameters:
   k_w: 2
   c_if: 4.2
   k_if: 3
-  sign_mode: sign
+  sign_mode: implicit           # no chattering (docs/implementation.md, "sign() modes")
 leader:
   start: [0, 0]
   input: ["5*sin(pi*t/3)", "5*cos(pi*t/3)"]   # the paper prints cos(t pi t/3)

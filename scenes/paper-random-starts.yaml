@@ -20,7 +20,7 @@ parameters:
   k_w: 2
   c_if: 4.2
   k_if: 3
-  sign_mode: sign
+  sign_mode: implicit           # no chattering (docs/implementation.md, "sign() modes")
 leader:
   start: [0, 0]
   input: ["5*sin(pi*t/3)", "5*cos(pi*t/3)"]

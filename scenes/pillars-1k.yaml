@@ -12,6 +12,7 @@
 name: pillars-1k
 time: {t0: 0, dt: 5.0e-3, duration: 90}
 parameters:
+  sign_mode: implicit           # no chattering (docs/implementation.md, "sign() modes")
   alpha: 300
   gamma: 1.5
   k_w: 0.2

@@ -23,7 +23,7 @@ parameters:
   k_w: 0.2
   c_if: 1
   k_if: 3
-  sign_mode: sign
+  sign_mode: implicit           # no chattering (docs/implementation.md, "sign() modes")
   safety: true                  # the sampled-data safety layer (docs/safety.md)
   max_speed: 4                  # m/s: a bound for the layer; 4 still forms 95% of 1k by t0 + 3T
 leader:

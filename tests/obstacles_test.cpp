@@ -323,6 +323,46 @@ TEST(ObstacleRuns, TheShippedSmallScenesAreContactFreeAndReForm) {
   }
 }
 
+/// Every follower's command u_i at every step, for measuring how much it jumps between steps.
+class CommandLog : public Monitor {
+ public:
+  std::string on_step(const Snapshot& s) override {
+    times.push_back(s.state.time);
+    for (const FollowerCommand& c : s.commands) inputs.push_back(c.input);
+    followers = s.commands.size();
+    return {};
+  }
+  /// Mean over followers and steps from `from` on of |u_i(k+1) - u_i(k)| (m/s).
+  double mean_step_change_from(double from) const {
+    double total = 0;
+    long count = 0;
+    for (std::size_t k = 1; k < times.size(); ++k) {
+      if (times[k - 1] < from) continue;
+      for (std::size_t i = 0; i < followers; ++i)
+        total += (inputs[k * followers + i] - inputs[(k - 1) * followers + i]).norm();
+      count += static_cast<long>(followers);
+    }
+    return count > 0 ? total / static_cast<double>(count) : 0.0;
+  }
+  std::vector<double> times;
+  std::vector<Vec2> inputs;
+  std::size_t followers = 0;
+};
+
+// Fig. 4 of the doorway must be readable: once formed, the commands settle instead of flipping
+// between +-1.7 m/s on every step as the explicit sign() made them (2.93 m/s mean step-to-step
+// change with `sign_mode: sign`; the shipped `implicit` gives about 3e-4).
+TEST(ObstacleRuns, TheDoorwaysCommandsDoNotChatterOnceFormed) {
+  const Model model = scene("doorway");
+  MetricsMonitor metrics;
+  CommandLog log;
+  Monitor* monitors[] = {&metrics, &log};
+  const RunEnd end = run_simulation(model, monitors);
+  ASSERT_EQ(end.status, RunStatus::completed) << end.reason;
+  ASSERT_TRUE(metrics.metrics().time_to_formation.has_value());
+  EXPECT_LE(log.mean_step_change_from(*metrics.metrics().time_to_formation), 0.2);
+}
+
 // Without (6) and the safety layer the doorway's wall is hit: the contacts above are not
 // vacuous.
 TEST(ObstacleRuns, WithoutAvoidanceAndSafetyTheDoorwayIsHit) {

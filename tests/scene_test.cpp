@@ -1,6 +1,7 @@
 // Scene files: the shipped scenes, overrides, and errors that point at the line.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -9,11 +10,13 @@
 namespace ptnsb {
 namespace {
 
-TEST(Scenes, PaperScenesDifferOnlyInGamma) {
+TEST(Scenes, PaperScenesDifferOnlyInGammaAndTheSignDiscretization) {
   const Model paper = testing::scene("paper");
   const Model corrected = testing::scene("paper-corrected");
   EXPECT_EQ(paper.params.gamma, 3);
   EXPECT_EQ(corrected.params.gamma, 6);
+  EXPECT_EQ(paper.params.sign_mode, SignMode::sign);
+  EXPECT_EQ(corrected.params.sign_mode, SignMode::implicit);
   for (const Model* m : {&paper, &corrected}) {
     const Parameters& p = m->params;
     EXPECT_EQ(m->follower_count(), 4);
@@ -32,6 +35,20 @@ TEST(Scenes, PaperScenesDifferOnlyInGamma) {
     EXPECT_NEAR((*m->leader_input.y)(1.5), 5 * std::cos(M_PI * 1.5 / 3), 1e-12);
     EXPECT_NEAR((*m->disturbance.x)(0.7), std::sin(0.7), 1e-12);
   }
+}
+
+// Only `paper`, the paper's values as printed, keeps the explicit sign(), whose inputs flip at
+// every step (docs/implementation.md, "sign() modes"); every other shipped scene is legible.
+TEST(Scenes, OnlyThePaperAsPrintedUsesTheChatteringSign) {
+  int scenes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::scenes_dir())) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++scenes;
+    const std::string name = entry.path().stem().string();
+    const Model model = load_scene_file(entry.path().string());
+    EXPECT_EQ(model.params.sign_mode == SignMode::sign, name == "paper") << name;
+  }
+  EXPECT_GE(scenes, 12);
 }
 
 TEST(Scenes, BuiltInScenesAreTheFilesInScenes) {

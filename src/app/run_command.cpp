@@ -47,11 +47,11 @@ void print_findings(const std::vector<Finding>& findings) {
   }
 }
 
-// A summary number for the terminal: 4 significant digits, or why there is none.
-std::string brief(const nlohmann::json& value) {
+// A summary number for the terminal: 4 significant digits and the unit, or why there is none.
+std::string brief(const nlohmann::json& value, const char* unit) {
   if (!value.is_number()) return "(not reached)";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g", value.get<double>());
+  char text[48];
+  std::snprintf(text, sizeof text, "%.4g %s", value.get<double>(), unit);
   return text;
 }
 
@@ -185,12 +185,14 @@ int run(const RunCommand& c) {
   const RunMetrics& m = recorded.metrics;
   info("ptnsb: %s after %ld steps in %.2f s%s%s\n", summary["status"].get<std::string>().c_str(),
        end.steps, end.wall_seconds, end.reason.empty() ? "" : ": ", end.reason.c_str());
+  // The verdict first, then the paper's metrics (Theorem 1's errors, distances, inputs).
   info(
-      "  contacts %ld, min distance %.4g (clearance %.4g), formation error at t0+3T %s, "
-      "max after %s, max |u| %.4g\n",
-      m.contacts, m.min_distance, m.min_clearance,
-      brief(summary["formation_error_at_prescribed_time"]).c_str(),
-      brief(summary["max_formation_error_after_prescribed_time"]).c_str(), m.max_input_norm);
+      "  %s; min distance %.4g m (clearance %.4g m), formation error at t0+3T %s, max after %s, "
+      "final %.4g m, max |u| %.4g m/s\n",
+      formation_verdict(m).c_str(), m.min_distance, m.min_clearance,
+      brief(summary["formation_error_at_prescribed_time"], "m").c_str(),
+      brief(summary["max_formation_error_after_prescribed_time"], "m").c_str(),
+      m.max_formation_error_final, m.max_input_norm);
   if (end.clipped_steps > 0) {
     std::fprintf(stderr,
                  "ptnsb: warning: in %ld steps a commanded move exceeded Box2D's 2 m per step "

@@ -1,6 +1,8 @@
 #include "ptnsb/checks/run_metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "ptnsb/controller/scale.hpp"
@@ -113,14 +115,36 @@ void MetricsMonitor::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*
   const Model& model = final_snapshot.model;
   const double tolerance = model.params.convergence_tolerance_or_default();
   metrics_.unresolved_deadlock_followers = 0;
-  for (std::size_t i = 0; i < had_deadlock_.size(); ++i) {
-    if (had_deadlock_[i] &&
-        !(formation_error(model, final_snapshot.state, static_cast<int>(i)) <= tolerance)) {
+  metrics_.followers_away_final = 0;
+  const std::size_t n = std::min(static_cast<std::size_t>(model.follower_count()),
+                                 final_snapshot.state.position.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool away =
+        !(formation_error(model, final_snapshot.state, static_cast<int>(i)) <= tolerance);
+    if (away) ++metrics_.followers_away_final;
+    if (away && i < had_deadlock_.size() && had_deadlock_[i]) {
       ++metrics_.unresolved_deadlock_followers;
     }
   }
   // Where the run ended, also when the monitors did not see that state (an input failed there).
   metrics_.final_time = final_snapshot.state.time;
+}
+
+std::string formation_verdict(const RunMetrics& m) {
+  char text[200];
+  if (m.time_to_formation) {
+    std::snprintf(text, sizeof text, "formed at t = %.4g s", *m.time_to_formation);
+    const long contacts = m.contacts + m.obstacle_contacts;
+    if (contacts == 0) return text;
+    return std::string(text) + ", but " + std::to_string(contacts) +
+           (contacts == 1 ? " contact" : " contacts");
+  }
+  auto plural = [](long k, const char* one, const char* many) {
+    return std::to_string(k) + " " + (k == 1 ? one : many);
+  };
+  return "not formed: " + plural(m.followers_away_final, "follower away", "followers away") + ", " +
+         plural(m.unresolved_deadlock_followers, "unresolved deadlock", "unresolved deadlocks") +
+         ", " + plural(m.contacts + m.obstacle_contacts, "contact", "contacts");
 }
 
 }  // namespace ptnsb

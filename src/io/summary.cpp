@@ -73,6 +73,7 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
       {"max_observer_error_after_prescribed_time",
        metrics.observer_error_at_T ? json(metrics.max_observer_error_after_T) : json(nullptr)},
       {"formation_error_final", metrics.max_formation_error_final},
+      {"followers_away_final", metrics.followers_away_final},
       {"max_input_norm", metrics.max_input_norm},
       {"nonfinite_values", metrics.nonfinite_values},
       {"conflict_followers", metrics.conflict_followers},

@@ -52,7 +52,15 @@ struct RunMetrics {
   /// rule did not resolve their deadlock (docs/obstacles.md). Counted at the end of the run.
   long unresolved_deadlock_followers = 0;
   double max_formation_error_final = 0;
+  /// Followers outside the convergence tolerance at the end of the run (0 when formed).
+  long followers_away_final = 0;
 };
+
+/// The run's verdict in words, for the result line: "formed at t = 4.23 s" when every follower
+/// was within the convergence tolerance from that sample to the end (", but C contacts" when
+/// Box2D reported any), else "not formed: K
+/// followers away, D unresolved deadlocks, C contacts" (C counts follower and obstacle contacts).
+std::string formation_verdict(const RunMetrics& metrics);
 
 /// Deadlock events listed one by one in the metrics (all are counted).
 inline constexpr std::size_t kMaxDeadlocksListed = 1000;
