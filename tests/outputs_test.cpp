@@ -8,6 +8,7 @@
 #include <unistd.h>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -203,7 +204,7 @@ TEST(RunFolder, SummarySaysWhichCodeAndWhichCommandMadeIt) {
                   "2e-3", "--out", out.string(), "--no-video", "--no-figures"});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto s = nlohmann::json::parse(testing::read_file(out / "summary.json"));
-  EXPECT_EQ(s["schema_version"], 1);
+  EXPECT_EQ(s["schema_version"], 2);
   EXPECT_EQ(s["ptnsb_version"], std::string(version()));
   EXPECT_EQ(s["git_commit"], std::string(git_commit()));
   // In the order given, the values as typed.
@@ -426,9 +427,12 @@ TEST(Schema, SummaryKeysAreSnakeCaseSaidOnceAndDocumented) {
   collect_bad_keys(summary, "summary", bad);
   EXPECT_TRUE(bad.empty()) << "not snake_case:" << joined(bad);
   EXPECT_TRUE(repeated_keys(text).empty()) << "repeated:" << joined(repeated_keys(text));
-  // Nothing said twice: the embedded check repeats no top-level key of the summary.
-  for (const auto& [key, value] : summary.at("check").items()) {
-    EXPECT_FALSE(summary.contains(key)) << "check." << key << " repeats summary." << key;
+  // Nothing said twice: the embedded check and the parameters repeat no top-level key of the
+  // summary (convergence_tolerance was both until schema 2).
+  for (const char* part : {"check", "parameters"}) {
+    for (const auto& [key, value] : summary.at(part).items()) {
+      EXPECT_FALSE(summary.contains(key)) << part << "." << key << " repeats summary." << key;
+    }
   }
   // Every written key documented, every documented key written (figures_error only when the
   // figures failed; obstacle_geometry only in a scene with obstacles, so the doorway's keys count).
@@ -447,6 +451,102 @@ TEST(Schema, SummaryKeysAreSnakeCaseSaidOnceAndDocumented) {
       << "written, not in docs/outputs.md:" << joined(difference(written, documented));
   EXPECT_TRUE(difference(documented, written).empty())
       << "in docs/outputs.md, not written:" << joined(difference(documented, written));
+}
+
+// The unit of each field named in the table under "## Units of `summary.json`" of
+// docs/outputs.md, by its path ("check.box2d.dt", "radii[]"); a field without a unit maps to "".
+std::map<std::string, std::string> documented_units() {
+  const std::string doc = testing::read_file(PTNSB_SOURCE_DIR "/docs/outputs.md");
+  const std::size_t start = doc.find("\n## Units of `summary.json`\n");
+  EXPECT_NE(start, std::string::npos) << "docs/outputs.md has no units section";
+  if (start == std::string::npos) return {};
+  const std::size_t end = doc.find("\n## ", start + 1);
+  std::istringstream section(doc.substr(start, end - start));
+  std::map<std::string, std::string> units;
+  static const std::regex name("`([a-z0-9_.\\[\\]]+)`");
+  for (std::string line; std::getline(section, line);) {
+    if (!line.starts_with("| `")) continue;
+    const std::size_t bar = line.find('|', 1);
+    const std::string first = line.substr(1, bar - 1);
+    std::string unit = line.substr(bar + 1, line.find('|', bar + 1) - bar - 1);
+    unit.erase(0, unit.find_first_not_of(' '));
+    unit.erase(unit.find_last_not_of(' ') + 1);
+    for (std::sregex_iterator it(first.begin(), first.end(), name), stop; it != stop; ++it) {
+      units[(*it)[1]] = unit;
+    }
+  }
+  return units;
+}
+
+// Every numeric leaf of `j` by its path, arrays as "[]": "check.lemma1.p_diagonal[]".
+void numeric_paths(const nlohmann::json& j, const std::string& path, std::set<std::string>& out) {
+  if (j.is_object()) {
+    for (const auto& [key, value] : j.items())
+      numeric_paths(value, path.empty() ? key : path + "." + key, out);
+  } else if (j.is_array()) {
+    for (const auto& value : j) numeric_paths(value, path + "[]", out);
+  } else if (j.is_number()) {
+    out.insert(path);
+  }
+}
+
+// Every number a run's summary.json holds has a unit in docs/outputs.md (or, for parameters, in
+// the parameter table that docs/scenes.md prints): the default scene's run, and the doorway's,
+// whose obstacles, deadlocks and check of narrow doorways add nested numbers.
+TEST(Schema, EveryNumericSummaryFieldHasAUnit) {
+  const fs::path dir = scratch("units");
+  std::set<std::string> paths;
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"run", "--duration", "0.5", "--out", (dir / "default").string()},
+        std::vector<std::string>{"run", testing::scenes_dir() + "/doorway.yaml", "--out",
+                                 (dir / "doorway").string()}}) {
+    const Result r = ptnsb(dir, args + kNoMedia);
+    ASSERT_EQ(r.status, 0) << r.err;
+    numeric_paths(nlohmann::json::parse(testing::read_file(args.back() + "/summary.json")), "",
+                  paths);
+  }
+  ASSERT_TRUE(paths.count("deadlocks[].t") && paths.count("check.obstacles.narrow_doorways[].gap"))
+      << "the doorway's run no longer has the nested numbers this test is for";
+  const std::map<std::string, std::string> units = documented_units();
+  std::vector<std::string> missing;
+  for (const std::string& path : paths) {
+    if (path.starts_with("parameters.") && path != "parameters.t0") {
+      const ParameterSpec* spec = find_parameter(path.substr(std::string("parameters.").size()));
+      if (spec == nullptr || spec->unit.empty()) missing.push_back(path + " (parameter table)");
+      continue;
+    }
+    const auto it = units.find(path);
+    if (it == units.end() || it->second.empty()) missing.push_back(path);
+  }
+  EXPECT_TRUE(missing.empty()) << "numeric fields of summary.json without a unit:"
+                               << joined(missing);
+}
+
+// The result line says the verdict first, then the paper's metrics: a crowd that formed after
+// t0 + 3T reads as formed (it once led with "formation error at t0+3T 1.733"), the paper's
+// values as printed as not formed, with the count of followers away.
+TEST(ResultLine, SaysTheVerdictFirst) {
+  const fs::path dir = scratch("verdict");
+  const Result formed =
+      ptnsb(dir, std::vector<std::string>{"run", testing::scenes_dir() + "/crowd-antipodal.yaml",
+                                          "--out", (dir / "crowd").string()} +
+                     kNoMedia);
+  ASSERT_EQ(formed.status, 0) << formed.err;
+  const auto crowd = nlohmann::json::parse(testing::read_file(dir / "crowd" / "summary.json"));
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "\n  formed at t = %.4g s; min distance",
+                crowd.at("time_to_formation").get<double>());
+  EXPECT_NE(formed.err.find(expected), std::string::npos) << formed.err;
+  EXPECT_EQ(crowd.at("followers_away_final"), 0);
+
+  const Result paper = ptnsb(
+      dir, std::vector<std::string>{"run", "paper", "--out", (dir / "paper").string()} + kNoMedia);
+  ASSERT_EQ(paper.status, 0) << paper.err;
+  EXPECT_NE(
+      paper.err.find(
+          "\n  not formed: 4 followers away, 0 unresolved deadlocks, 0 contacts; min distance"),
+      std::string::npos)
+      << paper.err;
 }
 
 TEST(Schema, CheckJsonKeysAreSnakeCaseSaidOnceAndDocumented) {

@@ -79,7 +79,6 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
       {"conflict_followers", metrics.conflict_followers},
       {"converged_fraction_at_prescribed_time",
        optional_number(metrics.converged_fraction_at_prescribed_time)},
-      {"convergence_tolerance", p.convergence_tolerance_or_default()},
       {"peak_rss_bytes", peak_rss_bytes()},
       {"threads", end.threads},
       {"controller_contact_samples", metrics.controller_contact_samples},

@@ -204,6 +204,9 @@ Model compile(ModelDef def) {
   m.name = std::move(def.name);
   m.source = std::move(def.source);
   m.params = def.params;
+  // One tolerance, the one used: absent (or 0, as older scene files wrote it) means R / 10, and
+  // the Model, summary.json's parameters and the check report all carry that value.
+  if (m.params.convergence_tolerance == 0) m.params.convergence_tolerance = m.params.R / 10;
   m.dt = def.dt;
   m.duration = def.duration;
   m.leader_start = def.leader_start;

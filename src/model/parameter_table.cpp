@@ -13,43 +13,47 @@ using P = Parameters;
 // Defaults are not repeated here: they are Parameters' own initialisers.
 constexpr ParameterSpec kTable[] = {
     {"T", &P::T, Bound::positive,
-     "prescribed-time unit: observer by t0+T, avoidance by t0+2T, formation by t0+3T"},
-    {"h", &P::h, Bound::positive, "exponent of the scale function (3); the paper asks h > 1"},
-    {"alpha", &P::alpha, Bound::non_negative, "observer gain (5)"},
-    {"c", &P::c, Bound::non_negative, "observer constant gain (5)"},
+     "prescribed-time unit: observer by t0+T, avoidance by t0+2T, formation by t0+3T", "s"},
+    {"h", &P::h, Bound::positive, "exponent of the scale function (3); the paper asks h > 1", "1"},
+    {"alpha", &P::alpha, Bound::non_negative, "observer gain (5)", "1"},
+    {"c", &P::c, Bound::non_negative, "observer constant gain (5)", "1/s"},
     {"gamma", &P::gamma, Bound::non_negative,
-     "observer sign gain (5); must bound every component of u_L"},
-    {"c_io", &P::c_io, Bound::non_negative, "collision-avoidance constant gain (6)"},
-    {"k_io", &P::k_io, Bound::non_negative, "collision-avoidance prescribed-time gain (6), > 1"},
-    {"R", &P::R, Bound::positive, "activation radius of the collision-avoidance behaviour (6)"},
+     "observer sign gain (5); must bound every component of u_L", "m/s"},
+    {"c_io", &P::c_io, Bound::non_negative, "collision-avoidance constant gain (6)", "1/s"},
+    {"k_io", &P::k_io, Bound::non_negative, "collision-avoidance prescribed-time gain (6), > 1",
+     "1"},
+    {"R", &P::R, Bound::positive, "activation radius of the collision-avoidance behaviour (6)",
+     "m"},
     {"k_w", &P::k_w, Bound::non_negative,
-     "disturbance-rejection gain of (6) and (7); must bound the norm of w_i"},
-    {"c_if", &P::c_if, Bound::non_negative, "formation constant gain (7)"},
-    {"k_if", &P::k_if, Bound::non_negative, "formation prescribed-time gain (7), > 1"},
+     "disturbance-rejection gain of (6) and (7); must bound the norm of w_i", "m/s"},
+    {"c_if", &P::c_if, Bound::non_negative, "formation constant gain (7)", "1/s"},
+    {"k_if", &P::k_if, Bound::non_negative, "formation prescribed-time gain (7), > 1", "1"},
     {"sign_mode", &P::sign_mode, Bound::any,
      "how sign() is discretized: sign, implicit or boundary_layer (docs/implementation.md)"},
     {"boundary_layer", &P::boundary_layer, Bound::positive,
-     "width of sat(x / width) for sign_mode: boundary_layer"},
+     "width of sat(x / width) for sign_mode: boundary_layer", "m"},
     {"avoidance", &P::avoidance, Bound::any,
      "false switches (6) off: only for showing that contacts are caught"},
     {"convergence_tolerance", &P::convergence_tolerance, Bound::non_negative,
-     "a follower has converged when its formation error is within this; 0 means R / 10"},
+     "a follower has converged when its formation error is within this; absent or 0: R / 10", "m",
+     "R / 10"},
     {"neighbours", &P::neighbours, Bound::any,
      "which followers (6) avoids: nearest (the paper's rule) or all within R (docs/safety.md)"},
     {"safety", &P::safety, Bound::any,
      "the sampled-data safety layer: no pair closer than r_i + r_j + safety_margin after a step"},
     {"safety_margin", &P::safety_margin, Bound::positive,
-     "metres beyond r_i + r_j that the safety layer keeps between centres"},
+     "metres beyond r_i + r_j that the safety layer keeps between centres", "m"},
     {"safety_gain", &P::safety_gain, Bound::unit_interval,
-     "kappa: the share of a pair's gap to the margin it may close in one step"},
+     "kappa: the share of a pair's gap to the margin it may close in one step", "1"},
     {"max_speed", &P::max_speed, Bound::positive_or_unlimited,
-     "largest commanded speed in m/s (the disturbance adds up to k_w)"},
+     "largest commanded speed in m/s (the disturbance adds up to k_w)", "m/s"},
     {"deadlock_window", &P::deadlock_window, Bound::positive,
-     "seconds a follower may be held still away from its target before it is deadlocked"},
+     "seconds a follower may be held still away from its target before it is deadlocked", "s"},
     {"deadlock_speed", &P::deadlock_speed, Bound::non_negative,
-     "m/s of net approach to its target, and of net motion, below which a held follower is stuck"},
+     "m/s of net approach to its target, and of net motion, below which a held follower is stuck",
+     "m/s"},
     {"deadlock_turn", &P::deadlock_turn, Bound::non_negative,
-     "radians the deadlock rule turns the nominal velocity to the right, for one window"},
+     "radians the deadlock rule turns the nominal velocity to the right, for one window", "rad"},
 };
 
 }  // namespace
@@ -99,7 +103,7 @@ std::string parameter_text(const ParameterSpec& spec, const Parameters& params) 
 
 std::string parameter_table_markdown() {
   const Parameters defaults;
-  std::string out = "| key | default | accepts | meaning |\n|---|---|---|---|\n";
+  std::string out = "| key | default | unit | accepts | meaning |\n|---|---|---|---|---|\n";
   for (const ParameterSpec& spec : kTable) {
     std::string accepts;
     if (std::holds_alternative<bool Parameters::*>(spec.member)) {
@@ -114,8 +118,11 @@ std::string parameter_table_markdown() {
                 : spec.bound == Bound::unit_interval ? "in (0, 1]"
                                                      : "> 0";
     }
-    out += "| `" + std::string(spec.name) + "` | " + parameter_text(spec, defaults) + " | " +
-           accepts + " | " + std::string(spec.doc) + " |\n";
+    const std::string shown_default =
+        spec.default_text.empty() ? parameter_text(spec, defaults) : std::string(spec.default_text);
+    out += "| `" + std::string(spec.name) + "` | " + shown_default + " | " +
+           (spec.unit.empty() ? std::string("-") : std::string(spec.unit)) + " | " + accepts +
+           " | " + std::string(spec.doc) + " |\n";
   }
   return out;
 }

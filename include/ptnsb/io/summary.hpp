@@ -19,7 +19,7 @@ inline constexpr std::size_t kMaxObstaclesListed = 2000;
 /// summary.json's `schema_version`. Bumped when a field is renamed or removed, or its meaning or
 /// type changes, so that a script can refuse a summary it does not understand; adding a field
 /// does not bump it (readers ignore fields they do not know).
-inline constexpr int kSummarySchemaVersion = 1;
+inline constexpr int kSummarySchemaVersion = 2;
 
 /// How the run was asked for, for summary.json (empty for a run made through the library alone).
 struct RunProvenance {

@@ -21,7 +21,8 @@ enum class Bound {
   unit_interval,          ///< in (0, 1]
 };
 
-/// One row: the key, the member of Parameters it sets, the values it accepts and a doc line.
+/// One row: the key, the member of Parameters it sets, the values it accepts, a doc line and,
+/// for numbers, the SI unit ("1" for a pure number).
 struct ParameterSpec {
   std::string_view name;
   std::variant<double Parameters::*, bool Parameters::*, SignMode Parameters::*,
@@ -29,6 +30,10 @@ struct ParameterSpec {
       member;
   Bound bound = Bound::any;  ///< for numbers only
   std::string_view doc;
+  std::string_view unit = "";  ///< numbers only: "m", "s", "m/s", "1/s", "rad" or "1"
+  /// The default as docs/scenes.md shows it, when it is not the member's initialiser itself
+  /// ("R / 10"); empty: the initialiser.
+  std::string_view default_text = "";
 };
 
 /// Every row, in the order docs and outputs list them.
@@ -44,7 +49,7 @@ std::string_view bound_violation(Bound bound, double value);
 std::string parameter_text(const ParameterSpec& spec, const Parameters& params);
 
 /// The Markdown table docs/scenes.md carries between its parameter-table markers: key, default,
-/// accepted values and meaning, one row per parameter.
+/// unit, accepted values and meaning, one row per parameter.
 std::string parameter_table_markdown();
 
 }  // namespace ptnsb

@@ -62,7 +62,8 @@ struct Parameters {
   SignMode sign_mode = SignMode::sign;
   double boundary_layer = 1e-2;  ///< width used by SignMode::boundary_layer
   bool avoidance = true;  ///< false switches (6) off: only for showing that contacts are caught
-  /// A follower counts as converged when its formation error is within this; 0 means R / 10.
+  /// A follower counts as converged when its formation error is within this (m); 0 means R / 10,
+  /// which compile() writes in, so that a compiled Model holds the tolerance it uses.
   double convergence_tolerance = 0;
 
   // Beyond the paper: crowds (docs/safety.md).
