@@ -21,6 +21,8 @@ struct PngJob {
   std::shared_ptr<const std::vector<std::uint8_t>> pixels;
 };
 
+}  // namespace
+
 Camera camera_for(const FrameScene& scene, const FrameState& state, const RenderOptions& options,
                   const Camera& fixed) {
   if (options.camera == CameraMode::fit) return fixed;
@@ -38,8 +40,6 @@ Camera camera_for(const FrameScene& scene, const FrameState& state, const Render
   }
   return Camera::centred(state.leader + mean, span, options.width, options.height);
 }
-
-}  // namespace
 
 struct AsyncFrameWriter::Shared {
   FrameScene scene;
@@ -111,7 +111,8 @@ struct AsyncFrameWriter::Shared {
       started.set_exception(std::current_exception());
       return;
     }
-    std::deque<TrailSample> trail;
+    Trails trails;
+    trails.followers.resize(static_cast<std::size_t>(scene.follower_count()));
     std::vector<Vec2> contact_points;
     Mesh mesh;
     // With multisampling the edges are already smooth; without, a fringe of ~1 pixel (more on
@@ -134,28 +135,41 @@ struct AsyncFrameWriter::Shared {
         const FrameState& state = request.state;
         contact_points.insert(contact_points.end(), request.new_contact_points.begin(),
                               request.new_contact_points.end());
+        if (options.trail_seconds > 0) {
+          for (const TrailPoint& p : request.new_trail_points) {
+            if (p.agent == kLeader) {
+              trails.leader.push_back({p.time, p.position});
+            } else if (p.agent >= 0 && p.agent < scene.follower_count()) {
+              trails.followers[static_cast<std::size_t>(p.agent)].push_back({p.time, p.position});
+            }
+          }
+          // Keep one point older than the window so the faded tail reaches alpha 0.
+          auto prune = [&](std::deque<Trails::Point>& line) {
+            while (line.size() > 1 && line[1].time < state.time - options.trail_seconds)
+              line.pop_front();
+          };
+          for (auto& line : trails.followers) prune(line);
+          prune(trails.leader);
+        }
         const Camera camera = camera_for(scene, state, options, fixed_camera);
         mesh.clear();
-        build_world_layer(scene, state, trail, options.trail_seconds, contact_points, camera,
+        if (options.show_axes) build_axes(camera, mesh);
+        build_world_layer(scene, state, trails, options.trail_seconds, contact_points, camera,
                           options.show_activation_rings, options.show_edges, mesh);
-        build_overlay(scene, state, options.width, options.height, mesh);
+        build_overlay(scene, state, camera, options.show_scale_bar, mesh);
         context->draw(mesh, kBackground);
         std::shared_ptr<std::vector<std::uint8_t>> copy;
         if (png)
           copy = std::make_shared<std::vector<std::uint8_t>>(context->pixels(),
                                                              context->pixels() + image_bytes);
-        for (int r = 0; r < request.repeat; ++r) {
-          if (video) {
+        if (video) {
+          for (int r = 0; r < request.video_repeat; ++r) {
             video->write(context->pixels());
             if (!png) ++frames_written;
           }
-          if (png) push_png({request.first_index + r, copy});
         }
-        if (options.trail_seconds > 0) {
-          trail.push_back({state.time, state.positions, state.leader});
-          // Keep one sample older than the window so the faded tail reaches alpha 0.
-          while (trail.size() > 1 && trail[1].time < state.time - options.trail_seconds)
-            trail.pop_front();
+        if (png) {
+          for (int r = 0; r < request.repeat; ++r) push_png({request.first_index + r, copy});
         }
       } catch (const std::exception& e) {
         fail(e.what());
@@ -191,7 +205,7 @@ AsyncFrameWriter::AsyncFrameWriter(FrameScene scene, RenderOptions options, Came
   if (s.options.video)
     s.video = std::make_unique<VideoEncoder>(
         VideoSettings{s.options.out_dir / s.options.video_file, s.options.width, s.options.height,
-                      s.options.fps, s.options.video_preset, s.options.video_crf});
+                      s.options.video_fps, s.options.video_preset, s.options.video_crf});
   if (s.png) {
     s.png_capacity = static_cast<std::size_t>(2 * s.options.png_threads);
     for (int k = 0; k < s.options.png_threads; ++k)

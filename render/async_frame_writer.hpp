@@ -33,6 +33,11 @@ namespace ptnsb::render {
 /// never affected) and finish() reports it. finish() drains both queues, joins every thread and
 /// finalizes the MP4. The destructor without finish() discards pending frames and removes a
 /// partial video.
+/// The camera of a frame: `fixed` in CameraMode::fit; in follow mode one centred on the formation
+/// (the leader plus the mean offset) whose zoom depends on the scene only.
+Camera camera_for(const FrameScene& scene, const FrameState& state, const RenderOptions& options,
+                  const Camera& fixed);
+
 class AsyncFrameWriter {
  public:
   /// `fixed_camera` is used in CameraMode::fit. Throws RenderError if the context, the frame

@@ -72,7 +72,20 @@ struct DataFiles {
   std::vector<double> polygon_times;
   bool pairwise = true;
   fs::path obstacle_areas, obstacle_segments;  ///< empty paths when there are no obstacles
+  /// More than FigureOptions::max_followers_drawn_one_by_one: Figs. 3-5 draw the median and the
+  /// extremes over followers from this file instead of one line per follower.
+  fs::path over_followers;
 };
+
+/// The median of `values` (reordered).
+double median(std::vector<double>& values) {
+  const std::size_t m = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(m), values.end());
+  const double upper = values[m];
+  if (values.size() % 2 == 1) return upper;
+  return 0.5 * (upper +
+                *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(m)));
+}
 
 DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
                      const FigureOptions& options) {
@@ -85,6 +98,7 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
                   {},
                   {},
                   true,
+                  {},
                   {},
                   {}};
   const int n = table.follower_count();
@@ -200,6 +214,39 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
   write_file(dir / files.errors, errors.str());
   write_file(dir / files.inputs, inputs.str());
 
+  // Figs. 3-5 of many followers: the median and the extremes over followers, one row per step.
+  if (n > options.max_followers_drawn_one_by_one) {
+    files.over_followers = "over_followers.dat";
+    std::ostringstream over;
+    over << "# over the " << n << " followers at each t: t median_error max_error median_u_x "
+         << "min_u_x max_u_x median_u_y min_u_y max_u_y median_nearest min_nearest\n";
+    std::vector<double> values(static_cast<std::size_t>(n));
+    for (std::size_t k = 0; k < steps; ++k) {
+      over << number(table.times[k]);
+      for (int column = 0; column < 4; ++column) {
+        for (int a = 1; a <= n; ++a) {
+          const TrajectoryRow& row = table.at(k, a);
+          values[static_cast<std::size_t>(a - 1)] = column == 0   ? row.formation_error
+                                                    : column == 1 ? row.input.x()
+                                                    : column == 2 ? row.input.y()
+                                                                  : row.nearest_distance;
+        }
+        const auto [low, high] = std::minmax_element(values.begin(), values.end());
+        const double lowest = *low, highest = *high;
+        over << ' ' << number(median(values));
+        if (column == 0) {
+          over << ' ' << number(highest);
+        } else if (column == 3) {
+          over << ' ' << number(lowest);
+        } else {
+          over << ' ' << number(lowest) << ' ' << number(highest);
+        }
+      }
+      over << '\n';
+    }
+    write_file(dir / files.over_followers, over.str());
+  }
+
   // Fig. 5: pairwise distances computed here (or the CSV's nearest distance for large N).
   files.pairwise = n <= options.max_followers_for_pairs;
   std::ostringstream distances;
@@ -233,7 +280,11 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
   return files;
 }
 
-/// Vertical dashed lines at t0 + lT (the last one, t0+3T, red and labelled).
+/// Vertical dashed lines at t0 + lT (the last one, t0+3T, red), each labelled. The labels stand
+/// at three heights (graph 0.93, 0.85, 0.77), so that they never overlap however close the
+/// marks are (a 16 s run with T = 1 s puts them 1/16 of the width apart).
+constexpr const char* kMarkLabelHeights[3] = {"0.93", "0.85", "0.77"};
+
 std::string time_marks(const FigureOptions& o, double t_end) {
   std::ostringstream s;
   s << "unset arrow; unset label\n";
@@ -247,14 +298,15 @@ std::string time_marks(const FigureOptions& o, double t_end) {
       << quoted(l == 1   ? "t_0+T"
                 : l == 2 ? "t_0+2T"
                          : "t_0+3T")
-      << " at " << number(t) << ", graph 0.93 left offset character 0.4, 0 front tc rgb "
-      << (l == 3 ? "'#cc0000'" : "'#666666'") << "\n";
+      << " at " << number(t) << ", graph " << kMarkLabelHeights[l - 1]
+      << " left offset character 0.4, 0 front tc rgb " << (l == 3 ? "'#cc0000'" : "'#666666'")
+      << "\n";
   }
   return s.str();
 }
 
-std::string follower_colour_hex(int follower_1_based) {
-  return hex(follower_colour(follower_1_based - 1));
+std::string follower_colour_hex(int follower_1_based, int follower_count) {
+  return hex(follower_colour(follower_1_based - 1, follower_count));
 }
 
 std::string fig2(const DataFiles& d, int n) {
@@ -284,9 +336,15 @@ std::string fig2(const DataFiles& d, int n) {
     s << quoted(d.polygons) << " index " << m << " with linespoints dt 2 lw 1 pt 6 ps 0.8 "
       << "lc rgb '#888888' title " << quoted(title) << ", \\\n  ";
   }
+  // Many followers: one key entry for all (their colours follow the index).
+  const bool one_by_one = d.over_followers.empty();
   for (int a = 1; a <= n; ++a)
-    s << quoted(d.trajectories) << " index " << a << " with lines lw 2 lc rgb '"
-      << follower_colour_hex(a) << "' title 'follower " << a << "', \\\n  ";
+    s << quoted(d.trajectories) << " index " << a << " with lines lw " << (one_by_one ? "2" : "1")
+      << " lc rgb '" << follower_colour_hex(a, n) << "' title "
+      << (one_by_one ? quoted("follower " + std::to_string(a))
+          : a == 1   ? quoted("followers 1-" + std::to_string(n) + " (colour by index)")
+                     : quoted(""))
+      << ", \\\n  ";
   s << quoted(d.trajectories) << " index 0 with lines lw 2.5 lc rgb 'black' title 'leader', \\\n  "
     << quoted(d.starts) << " using 2:3 every ::1 with points pt 7 ps 1.3 lc rgb '#333333' "
     << "title 'follower starts', \\\n  " << quoted(d.starts)
@@ -308,6 +366,20 @@ std::string fig3(const DataFiles& d, int n, const FigureOptions& o, double t_end
     else
       s << "set logscale y\nset format y '10^{%L}'\nset ylabel 'error (m), log scale'\n";
     s << "plot ";
+    if (!d.over_followers.empty()) {  // columns 2, 3: median and max over followers
+      for (const int column : {2, 3}) {
+        s << quoted(d.over_followers) << " using 1:";
+        if (panel == 0)
+          s << column;
+        else
+          s << "($" << column << " > 1e-9 ? $" << column << " : 1e-9)";
+        s << " with lines lw "
+          << (column == 2 ? "2 lc rgb '#1f77b4' title 'median over the "
+                          : "1.5 lc rgb '#d62728' title 'max over the ")
+          << n << " followers'" << (column == 2 ? ", \\\n  " : "\n");
+      }
+      continue;
+    }
     for (int a = 1; a <= n; ++a) {
       const int column = a + 1;
       s << quoted(d.errors) << " using 1:";
@@ -315,7 +387,7 @@ std::string fig3(const DataFiles& d, int n, const FigureOptions& o, double t_end
         s << column;
       else
         s << "($" << column << " > 1e-9 ? $" << column << " : 1e-9)";
-      s << " with lines lw 1.5 lc rgb '" << follower_colour_hex(a) << "' title 'follower " << a
+      s << " with lines lw 1.5 lc rgb '" << follower_colour_hex(a, n) << "' title 'follower " << a
         << "'" << (a < n ? ", \\\n  " : "\n");
     }
   }
@@ -330,9 +402,19 @@ std::string fig4(const DataFiles& d, int n, const FigureOptions& o, double t_end
   for (int axis = 0; axis < 2; ++axis) {
     s << time_marks(o, t_end);
     s << "set ylabel " << quoted(axis == 0 ? "u_x (m/s)" : "u_y (m/s)") << "\nplot ";
-    for (int a = 1; a <= n; ++a)
+    if (!d.over_followers.empty()) {
+      // Columns 4-6 (u_x) or 7-9 (u_y): median, min, max over followers; the inputs are signed,
+      // so the band between the min and the max shows both extremes.
+      const int first = axis == 0 ? 4 : 7;
+      s << quoted(d.over_followers) << " using 1:" << first + 1 << ":" << first + 2
+        << " with filledcurves fc rgb '#9ecae1' fs transparent solid 0.5 noborder title "
+        << quoted("min to max over the " + std::to_string(n) + " followers") << ", \\\n  "
+        << quoted(d.over_followers) << " using 1:" << first
+        << " with lines lw 2 lc rgb '#1f77b4' title 'median', \\\n  ";
+    }
+    for (int a = 1; a <= n && d.over_followers.empty(); ++a)
       s << quoted(d.inputs) << " using 1:" << (2 + 2 * a + axis) << " with lines lw 1.5 lc rgb '"
-        << follower_colour_hex(a) << "' title 'follower " << a << "', \\\n  ";
+        << follower_colour_hex(a, n) << "' title 'follower " << a << "', \\\n  ";
     s << quoted(d.inputs) << " using 1:" << (2 + axis)
       << " with lines dt 2 lw 2 lc rgb 'black' title 'leader u_0'\n";
   }
@@ -343,13 +425,20 @@ std::string fig4(const DataFiles& d, int n, const FigureOptions& o, double t_end
 std::string fig5(const DataFiles& d, int n, const FigureOptions& o, double t_end) {
   std::ostringstream s;
   s << "set title "
-    << quoted(d.pairwise ? "Fig. 5: distances between followers"
-                         : "Fig. 5: distance to the nearest follower")
+    << quoted(d.pairwise && d.over_followers.empty() ? "Fig. 5: distances between followers"
+                                                     : "Fig. 5: distance to the nearest follower")
     << "\nset key outside right top\nset grid lc rgb '#dddddd'\nset xlabel 't (s)'\n"
        "set ylabel 'distance (m)'\nset yrange [0:*]\n";
   s << time_marks(o, t_end);
   s << "plot ";
-  for (std::size_t c = 0; c < d.distance_titles.size(); ++c)
+  if (!d.over_followers.empty()) {  // columns 10, 11: median and min of the nearest distance
+    s << quoted(d.over_followers)
+      << " using 1:10 with lines lw 2 lc rgb '#1f77b4' title 'median distance to the nearest', "
+         "\\\n  "
+      << quoted(d.over_followers) << " using 1:11 with lines lw 1.5 lc rgb '#d62728' title "
+      << quoted("min over the " + std::to_string(n) + " followers") << ", \\\n  ";
+  }
+  for (std::size_t c = 0; c < d.distance_titles.size() && d.over_followers.empty(); ++c)
     s << quoted(d.distances) << " using 1:" << (c + 2) << " with lines lw 1.5 lc "
       << ((c < kFollowerPalette.size()) ? "rgb '" + hex(kFollowerPalette[c]) + "'"
                                         : std::to_string(c + 1))

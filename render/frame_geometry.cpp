@@ -114,14 +114,58 @@ void Mesh::line(Vec2 a, Vec2 b, double width, Colour ca, Colour cb) {
   }
 }
 
-void build_world_layer(const FrameScene& scene, const FrameState& state,
-                       const std::deque<TrailSample>& trail, double trail_seconds,
-                       const std::vector<Vec2>& contact_points, const Camera& camera,
-                       bool show_rings, bool show_edges, Mesh& mesh) {
+void Mesh::polyline(const std::vector<Vec2>& points, const std::vector<Colour>& colours,
+                    double width) {
+  const std::size_t n = points.size();
+  if (n < 2 || colours.size() != n) return;
+  // Unit normal of each segment (a zero-length one takes its predecessor's), then at each point
+  // the mean of the two around it.
+  std::vector<Vec2> segment(n - 1, Vec2(0, 1));
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const Vec2 d = points[k + 1] - points[k];
+    const double length = d.norm();
+    segment[k] = length > 1e-9 ? Vec2(-d.y() / length, d.x() / length)
+                               : (k > 0 ? segment[k - 1] : Vec2(0, 1));
+  }
+  std::vector<Vec2> normal(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 a = segment[k == 0 ? 0 : k - 1], b = segment[k + 1 < n ? k : n - 2];
+    const Vec2 mean = a + b;
+    // A miter of at most twice the width, so that a sharp turn does not spike.
+    const double length = mean.norm();
+    normal[k] =
+        length > 1e-9 ? Vec2(mean / length / std::max(0.5, std::sqrt(0.5 * (1 + a.dot(b))))) : a;
+  }
+  const double core = std::max(0.0, width - feather);
+  const double outer = 0.5 * width + 0.5 * feather;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const Vec2 a = points[k], b = points[k + 1];
+    const Vec2 na = normal[k] * (0.5 * core), nb = normal[k + 1] * (0.5 * core);
+    const Colour ca = colours[k], cb = colours[k + 1];
+    quad(a - na, b - nb, b + nb, a + na, ca, cb);
+    if (feather > 0) {
+      const Vec2 ma = normal[k] * outer, mb = normal[k + 1] * outer;
+      const Colour ca0 = ca.with_alpha(0), cb0 = cb.with_alpha(0);
+      for (const double side : {1.0, -1.0}) {
+        vertices.push_back(vertex(a + side * na, ca));
+        vertices.push_back(vertex(b + side * nb, cb));
+        vertices.push_back(vertex(b + side * mb, cb0));
+        vertices.push_back(vertex(a + side * na, ca));
+        vertices.push_back(vertex(b + side * mb, cb0));
+        vertices.push_back(vertex(a + side * ma, ca0));
+      }
+    }
+  }
+}
+
+void build_world_layer(const FrameScene& scene, const FrameState& state, const Trails& trails,
+                       double trail_seconds, const std::vector<Vec2>& contact_points,
+                       const Camera& camera, bool show_rings, bool show_edges, Mesh& mesh) {
   const int n = scene.follower_count();
   const double s = camera.scale;
   // Pixel sizes of the decorations grow gently with the image, so 4K frames stay readable.
   const double unit = std::max(1.0, camera.height / 720.0);
+  auto colour_of = [n](int i) { return follower_colour(i, n); };
 
   // Obstacles first, under everything: filled discs and convex polygons, segments as bars of
   // Box2D's skin width (at least 2 pixels).
@@ -153,32 +197,34 @@ void build_world_layer(const FrameScene& scene, const FrameState& state,
     for (int i = 0; i < n; ++i) {
       const Vec2 c = camera.to_pixel(state.positions[static_cast<std::size_t>(i)]);
       const double r = scene.activation_radius * s;
-      mesh.ring(c, r - 0.75 * unit, r + 0.75 * unit, follower_colour(i).with_alpha(90));
+      mesh.ring(c, r - 0.75 * unit, r + 0.75 * unit, colour_of(i).with_alpha(90));
     }
   }
 
-  // Trails: segments between consecutive samples, alpha rising from 0 (oldest) to 0.8 (now).
-  if (trail_seconds > 0 && !trail.empty()) {
+  // Trails: one polyline per agent through its points (kept at the simulation's resolution,
+  // half a pixel apart) to where it is now, alpha rising from 0 (oldest) to 0.8 (now).
+  if (trail_seconds > 0) {
     auto alpha_of = [&](double t) {
       return std::clamp(1.0 - (state.time - t) / trail_seconds, 0.0, 1.0) * 0.8;
     };
-    for (std::size_t k = 0; k + 1 <= trail.size(); ++k) {
-      const TrailSample& from = trail[k];
-      const bool last = k + 1 == trail.size();
-      const double t1 = last ? state.time : trail[k + 1].time;
-      const double a0 = alpha_of(from.time), a1 = alpha_of(t1);
-      for (int i = 0; i < n; ++i) {
-        const auto fi = static_cast<std::size_t>(i);
-        const Vec2 p1 = last ? state.positions[fi] : trail[k + 1].positions[fi];
-        const Colour c = follower_colour(i);
-        mesh.line(camera.to_pixel(from.positions[fi]), camera.to_pixel(p1), 2 * unit,
-                  c.with_alpha(scaled_alpha(c, a0)), c.with_alpha(scaled_alpha(c, a1)));
+    std::vector<Vec2> points;
+    std::vector<Colour> colours;
+    auto polyline = [&](const std::deque<Trails::Point>& line, const Vec2& now, Colour c) {
+      points.clear();
+      colours.clear();
+      for (const Trails::Point& p : line) {
+        points.push_back(camera.to_pixel(p.position));
+        colours.push_back(c.with_alpha(scaled_alpha(c, alpha_of(p.time))));
       }
-      const Vec2 l1 = last ? state.leader : trail[k + 1].leader;
-      mesh.line(camera.to_pixel(from.leader), camera.to_pixel(l1), 2 * unit,
-                kLeaderColour.with_alpha(scaled_alpha(kLeaderColour, a0)),
-                kLeaderColour.with_alpha(scaled_alpha(kLeaderColour, a1)));
+      points.push_back(camera.to_pixel(now));
+      colours.push_back(c.with_alpha(scaled_alpha(c, alpha_of(state.time))));
+      mesh.polyline(points, colours, 2 * unit);
+    };
+    for (int i = 0; i < n && static_cast<std::size_t>(i) < trails.followers.size(); ++i) {
+      const auto fi = static_cast<std::size_t>(i);
+      polyline(trails.followers[fi], state.positions[fi], colour_of(i));
     }
+    polyline(trails.leader, state.leader, kLeaderColour);
   }
 
   // Directed edges sender -> receiver: a thin line from the sender's rim to the receiver's rim
@@ -209,7 +255,7 @@ void build_world_layer(const FrameScene& scene, const FrameState& state,
   for (int i = 0; i < n; ++i) {
     const Vec2 c = camera.to_pixel(state.leader + scene.offsets[static_cast<std::size_t>(i)]);
     const double h = 6 * unit;
-    const Colour colour = follower_colour(i).with_alpha(200);
+    const Colour colour = colour_of(i).with_alpha(200);
     mesh.line(c - Vec2(h, h), c + Vec2(h, h), 1.5 * unit, colour);
     mesh.line(c - Vec2(h, -h), c + Vec2(h, -h), 1.5 * unit, colour);
   }
@@ -220,7 +266,7 @@ void build_world_layer(const FrameScene& scene, const FrameState& state,
     const auto fi = static_cast<std::size_t>(i);
     const Vec2 c = camera.to_pixel(state.positions[fi]);
     const double r = scene.radii[fi] * s;
-    const Colour colour = follower_colour(i);
+    const Colour colour = colour_of(i);
     mesh.disc(c, r, colour);
     if (r > 6 * unit) {
       const Colour rim{static_cast<std::uint8_t>(colour.r * 0.6),

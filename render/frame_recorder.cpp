@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "async_frame_writer.hpp"
 #include "ptnsb/render/render_error.hpp"
@@ -59,18 +60,48 @@ FrameRecorder::FrameRecorder(const Model& model, RenderOptions options)
                         std::to_string(e.receiver) + " names a follower outside 0.." +
                         std::to_string(model.follower_count() - 1) + " (sender -1 = leader)");
   camera_ = fit_camera(model, options_);
-  writer_ = std::make_unique<AsyncFrameWriter>(scene_from(model, options_), options_, camera_);
+  FrameScene scene = scene_from(model, options_);
+  // Half a pixel at the scale the frames are drawn (the follow camera's zoom is fixed too).
+  const double scale = options_.camera == CameraMode::fit
+                           ? camera_.scale
+                           : camera_for(scene, FrameState{}, options_, camera_).scale;
+  trail_step_ = 0.5 / scale;
+  last_trail_point_.assign(model.followers.size() + 1,
+                           Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
+  writer_ = std::make_unique<AsyncFrameWriter>(std::move(scene), options_, camera_);
 }
 
 FrameRecorder::~FrameRecorder() = default;
 
+void FrameRecorder::add_trail_point(int agent, double time, const Vec2& position) {
+  Vec2& last = last_trail_point_[agent == kLeader ? last_trail_point_.size() - 1
+                                                  : static_cast<std::size_t>(agent)];
+  // The first point, and each one half a pixel or more from the last kept (NaN compares false).
+  if (!((position - last).squaredNorm() < trail_step_ * trail_step_)) {
+    pending_trail_.push_back({agent, time, position});
+    last = position;
+  }
+}
+
 void FrameRecorder::take(const Snapshot& snapshot) {
   const State& state = snapshot.state;
-  const long due = frames_due(state.time, t0_, options_.fps);
-  if (due <= next_frame_) return;
+  if (options_.trail_seconds > 0) {
+    const std::size_t n = std::min(state.position.size(), last_trail_point_.size() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      add_trail_point(static_cast<int>(i), state.time, state.position[i]);
+    add_trail_point(kLeader, state.time, state.leader_position);
+  }
+  // PNGs on fps; a recorder with no output at all still takes its frames on fps.
+  const bool on_fps = options_.png || !options_.video;
+  const long png_due = on_fps ? frames_due(state.time, t0_, options_.fps) : 0;
+  const long video_due = options_.video ? frames_due(state.time, t0_, options_.video_fps) : 0;
+  if (png_due <= next_frame_ && video_due <= next_video_frame_) return;
   FrameRequest request;
   request.first_index = next_frame_;
-  request.repeat = static_cast<int>(due - next_frame_);
+  request.repeat = static_cast<int>(std::max(0L, png_due - next_frame_));
+  request.video_repeat = static_cast<int>(std::max(0L, video_due - next_video_frame_));
+  request.new_trail_points = std::move(pending_trail_);
+  pending_trail_.clear();
   request.state.time = state.time;
   request.state.positions = state.position;
   // The renderer indexes positions by follower; a state of another size is the caller's bug,
@@ -86,7 +117,8 @@ void FrameRecorder::take(const Snapshot& snapshot) {
   for (std::size_t c = contacts_sent_; c < snapshot.contacts.size(); ++c)
     request.new_contact_points.push_back(snapshot.contacts[c].point);
   contacts_sent_ = snapshot.contacts.size();
-  next_frame_ = due;
+  next_frame_ = std::max(next_frame_, png_due);
+  next_video_frame_ = std::max(next_video_frame_, video_due);
   writer_->submit(std::move(request));
 }
 

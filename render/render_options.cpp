@@ -26,6 +26,9 @@ void validate(const RenderOptions& options) {
   check_range("height", options.height, 16, 8192);
   if (!(options.fps > 0 && options.fps <= 1000))
     throw RenderError("render: fps must be in (0, 1000], got " + std::to_string(options.fps));
+  if (!(options.video_fps > 0 && options.video_fps <= 1000))
+    throw RenderError("render: video_fps must be in (0, 1000], got " +
+                      std::to_string(options.video_fps));
   if (!(options.trail_seconds >= 0 && std::isfinite(options.trail_seconds)))
     throw RenderError("render: trail_seconds must be a finite number >= 0, got " +
                       std::to_string(options.trail_seconds));

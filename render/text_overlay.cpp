@@ -77,9 +77,87 @@ std::vector<TimelineLabel> timeline_labels(const std::vector<double>& tick_x, do
   return {{all[tick_x.size() - 1], tick_x.front() - 0.5 * text_width("t0+T", scale)}};
 }
 
-void build_overlay(const FrameScene& scene, const FrameState& state, int width, int height,
-                   Mesh& mesh) {
-  const double scale = std::max(1.0, std::round(height / 360.0));
+namespace {
+
+double font_scale(int height) {
+  return std::max(1.0, std::round(height / 360.0));
+}
+
+/// Top of the timeline panel (and the bottom of the space above it), in pixels.
+double timeline_top(int height) {
+  const double line = 12 * font_scale(height);
+  return height - 2.2 * line - 1.6 * line;
+}
+
+/// 1, 2 or 5 x 10^k: the largest not above `limit`.
+double nice_length(double limit) {
+  const double decade = std::pow(10.0, std::floor(std::log10(limit)));
+  for (const double m : {5.0, 2.0, 1.0})
+    if (m * decade <= limit * (1 + 1e-9)) return m * decade;
+  return decade;
+}
+
+std::string length_label(double metres) {
+  char text[32];
+  if (metres >= 1000) {
+    std::snprintf(text, sizeof text, "%g km", metres / 1000);
+  } else if (metres >= 1) {
+    std::snprintf(text, sizeof text, "%g m", metres);
+  } else if (metres >= 0.01) {
+    std::snprintf(text, sizeof text, "%g cm", std::round(metres * 1e4) / 100);
+  } else {
+    std::snprintf(text, sizeof text, "%g mm", std::round(metres * 1e6) / 1000);
+  }
+  return text;
+}
+
+}  // namespace
+
+ScaleBar scale_bar(const Camera& camera) {
+  const double scale = font_scale(camera.height);
+  const double pad = 8 * scale;
+  ScaleBar bar;
+  bar.metres = axis_step(camera);
+  bar.x0 = std::round(3 * pad);
+  bar.x1 = bar.x0 + bar.metres * camera.scale;
+  bar.thickness = std::round(2 * scale);
+  bar.y = std::round(timeline_top(camera.height) - 1.5 * pad) - 0.5 * bar.thickness;
+  bar.label = length_label(bar.metres);
+  return bar;
+}
+
+double axis_step(const Camera& camera) {
+  return nice_length(camera.width / 6.0 / camera.scale);
+}
+
+void build_axes(const Camera& camera, Mesh& mesh) {
+  const double scale = font_scale(camera.height);
+  const double step = axis_step(camera);
+  const Vec2 low = camera.to_world(Vec2(0, camera.height));
+  const Vec2 high = camera.to_world(Vec2(camera.width, 0));
+  const double label_y = timeline_top(camera.height) - 14 * scale;
+  const Colour label_colour{120, 120, 120, 255};
+  char text[32];
+  for (double x = std::ceil(low.x() / step) * step; x <= high.x(); x += step) {
+    const double px = camera.to_pixel(Vec2(x, 0)).x();
+    mesh.quad(Vec2(px - 0.5, 0), Vec2(px + 0.5, 0), Vec2(px + 0.5, camera.height),
+              Vec2(px - 0.5, camera.height), kAxisColour);
+    std::snprintf(text, sizeof text, "%g", std::abs(x) < 1e-9 * step ? 0.0 : x);
+    draw_text(mesh, text, px + 2 * scale, label_y, scale, label_colour);
+  }
+  for (double y = std::ceil(low.y() / step) * step; y <= high.y(); y += step) {
+    const double py = camera.to_pixel(Vec2(0, y)).y();
+    mesh.quad(Vec2(0, py - 0.5), Vec2(camera.width, py - 0.5), Vec2(camera.width, py + 0.5),
+              Vec2(0, py + 0.5), kAxisColour);
+    std::snprintf(text, sizeof text, "%g", std::abs(y) < 1e-9 * step ? 0.0 : y);
+    draw_text(mesh, text, 2 * scale, py - 10 * scale, scale, label_colour);
+  }
+}
+
+void build_overlay(const FrameScene& scene, const FrameState& state, const Camera& camera,
+                   bool show_scale_bar, Mesh& mesh) {
+  const int width = camera.width, height = camera.height;
+  const double scale = font_scale(height);
   const double line = 12 * scale;  // stb_easy_font's line height is 12 font pixels
   const double pad = 8 * scale;
   const Colour panel{255, 255, 255, 215};
@@ -102,38 +180,104 @@ void build_overlay(const FrameScene& scene, const FrameState& state, int width, 
     draw_text(mesh, lines[k], 2 * pad, 1.6 * pad + static_cast<double>(k) * line, scale, c);
   }
 
-  // Top-right legend: one swatch per follower (first 12), then the leader and the targets.
+  // Top-right legend. Up to 20 followers: one swatch each (two columns above 10), every colour
+  // its own. Beyond: the colour map by index, one bar from the first follower to the last. Then
+  // the leader and the targets.
   {
-    const int shown = std::min(scene.follower_count(), 12);
-    std::vector<std::string> labels;
-    for (int i = 0; i < shown; ++i)
-      labels.push_back("follower " + scene.names[static_cast<std::size_t>(i)]);
-    if (scene.follower_count() > shown)
-      labels.push_back(format("+%.0f more", scene.follower_count() - shown));
-    labels.push_back("leader");
-    labels.push_back("target p_L + delta_i");
-    double w = 0;
-    for (const auto& l : labels) w = std::max(w, text_width(l, scale));
+    const int n = scene.follower_count();
     const double swatch = 8 * scale;
-    const double box_w = w + swatch + 4 * pad;
+    struct Entry {
+      std::string label;
+      int follower = -1;  // its swatch; -1: none (the leader, the target, the colour bar)
+    };
+    std::vector<Entry> followers;  // the follower rows, column by column
+    const bool palette = uses_palette(n);
+    if (palette) {
+      for (int i = 0; i < n; ++i)
+        followers.push_back({"follower " + scene.names[static_cast<std::size_t>(i)], i});
+    }
+    const int columns = palette && n > 10 ? 2 : 1;
+    const int rows = palette ? (n + columns - 1) / columns : 0;
+    std::string bar_title, bar_first, bar_last;
+    if (!palette) {
+      bar_title = "followers by index (" + std::to_string(n) + "):";
+      bar_first = scene.names.front();
+      bar_last = scene.names.back();
+    }
+    const std::vector<std::string> tail = {"leader", "target p_L + delta_i"};
+    double column_w = 0;
+    for (const Entry& e : followers) column_w = std::max(column_w, text_width(e.label, scale));
+    column_w += swatch + 2 * pad;
+    double w = columns * column_w;
+    for (const auto& l : tail) w = std::max(w, text_width(l, scale) + swatch + 2 * pad);
+    const double bar_w = 120 * scale;
+    if (!palette) {
+      w = std::max(w, text_width(bar_title, scale));
+      w = std::max(w, bar_w + 2 * pad + text_width(bar_first, scale) + text_width(bar_last, scale));
+    }
+    const int bar_rows = palette ? 0 : 2;
+    const double box_w = w + 2 * pad;
     const Vec2 q0(width - pad - box_w, pad);
-    const Vec2 q1(width - pad, pad + static_cast<double>(labels.size()) * line + pad);
+    const double box_h = static_cast<double>(rows + bar_rows + 2) * line + pad;
+    const Vec2 q1(width - pad, pad + box_h);
     mesh.quad(q0, Vec2(q1.x(), q0.y()), q1, Vec2(q0.x(), q1.y()), panel);
-    for (std::size_t k = 0; k < labels.size(); ++k) {
-      const double y = q0.y() + 0.6 * pad + static_cast<double>(k) * line;
+    auto row_y = [&](int row) { return q0.y() + 0.6 * pad + static_cast<double>(row) * line; };
+    for (std::size_t k = 0; k < followers.size(); ++k) {
+      const int column = static_cast<int>(k) / std::max(rows, 1);
+      const int row = static_cast<int>(k) % std::max(rows, 1);
+      const double x = q0.x() + pad + column * column_w;
+      const double y = row_y(row);
+      mesh.disc(Vec2(x + 0.5 * swatch, y + 0.45 * line), 0.5 * swatch,
+                follower_colour(followers[k].follower, n));
+      draw_text(mesh, followers[k].label, x + pad + swatch, y + 0.3 * scale, scale, kTextColour);
+    }
+    if (!palette) {
+      const double x = q0.x() + pad;
+      draw_text(mesh, bar_title, x, row_y(0) + 0.3 * scale, scale, kTextColour);
+      const double y = row_y(1);
+      const double first_w = text_width(bar_first, scale);
+      draw_text(mesh, bar_first, x, y + 0.3 * scale, scale, kTextColour);
+      const double b0 = x + first_w + pad;
+      const int pieces = 64;
+      for (int k = 0; k < pieces; ++k) {
+        const double a = b0 + bar_w * k / pieces, b = b0 + bar_w * (k + 1) / pieces;
+        mesh.quad(Vec2(a, y + 0.1 * line), Vec2(b, y + 0.1 * line), Vec2(b, y + 0.8 * line),
+                  Vec2(a, y + 0.8 * line), colour_map((k + 0.5) / pieces));
+      }
+      draw_text(mesh, bar_last, b0 + bar_w + pad, y + 0.3 * scale, scale, kTextColour);
+    }
+    for (std::size_t k = 0; k < tail.size(); ++k) {
+      const double y = row_y(rows + bar_rows + static_cast<int>(k));
       const Vec2 c(q0.x() + pad + 0.5 * swatch, y + 0.45 * line);
-      if (k < static_cast<std::size_t>(shown)) {
-        mesh.disc(c, 0.5 * swatch, follower_colour(static_cast<int>(k)));
-      } else if (labels[k] == "leader") {
+      if (k == 0) {
         const double h = 0.6 * swatch;
         mesh.quad(c + Vec2(0, -h), c + Vec2(h, 0), c + Vec2(0, h), c + Vec2(-h, 0), kLeaderColour);
-      } else if (k + 1 == labels.size()) {
+      } else {
         const double h = 0.45 * swatch;
         mesh.line(c - Vec2(h, h), c + Vec2(h, h), scale, kTextColour);
         mesh.line(c - Vec2(h, -h), c + Vec2(h, -h), scale, kTextColour);
       }
-      draw_text(mesh, labels[k], q0.x() + 2 * pad + swatch, y + 0.3 * scale, scale, kTextColour);
+      draw_text(mesh, tail[k], q0.x() + 2 * pad + swatch, y + 0.3 * scale, scale, kTextColour);
     }
+  }
+
+  // Scale bar, bottom left above the timeline: a bar of bar.metres at the camera's scale, with
+  // end ticks and its length written above it, on a light panel.
+  if (show_scale_bar) {
+    const ScaleBar bar = scale_bar(camera);
+    const double label_w = text_width(bar.label, scale);
+    const double top = bar.y - 0.5 * bar.thickness - line - 0.5 * pad;
+    const double right = std::max(bar.x1, bar.x0 + label_w) + pad;
+    mesh.quad(Vec2(bar.x0 - pad, top - 0.5 * pad), Vec2(right, top - 0.5 * pad),
+              Vec2(right, bar.y + 0.5 * bar.thickness + 0.5 * pad),
+              Vec2(bar.x0 - pad, bar.y + 0.5 * bar.thickness + 0.5 * pad), panel);
+    const double h = 0.5 * bar.thickness;
+    mesh.quad(Vec2(bar.x0, bar.y - h), Vec2(bar.x1, bar.y - h), Vec2(bar.x1, bar.y + h),
+              Vec2(bar.x0, bar.y + h), kScaleBarColour);
+    for (const double x : {bar.x0, bar.x1 - scale})  // end ticks, inside the bar's length
+      mesh.quad(Vec2(x, bar.y - 3 * h), Vec2(x + scale, bar.y - 3 * h), Vec2(x + scale, bar.y - h),
+                Vec2(x, bar.y - h), kScaleBarColour);
+    draw_text(mesh, bar.label, bar.x0, top, scale, kTextColour);
   }
 
   // Bottom timeline: [t0, t0 + duration], ticks at t0 + lT, cursor at the current time.

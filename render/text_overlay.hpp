@@ -27,10 +27,29 @@ struct TimelineLabel {
 /// In a long run the ticks crowd together at the left of the bar.
 std::vector<TimelineLabel> timeline_labels(const std::vector<double>& tick_x, double scale);
 
-/// Appends the overlay: top-left panel (title, sim time, max formation error, contacts),
-/// follower legend, and the timeline bar at the bottom with ticks at t0+T, t0+2T, t0+3T and a
-/// cursor at the current time. Font scale grows with the image height (2 at 720 rows).
-void build_overlay(const FrameScene& scene, const FrameState& state, int width, int height,
-                   Mesh& mesh);
+/// The scale bar of a frame: `metres` long (1, 2 or 5 x 10^k, the longest that fits in a sixth
+/// of the image width), from pixel x0 to x1 = x0 + metres * camera.scale on row y (its centre
+/// line), `thickness` pixels high.
+struct ScaleBar {
+  double metres = 1;
+  double x0 = 0, x1 = 0, y = 0, thickness = 0;
+  std::string label;  ///< "1 m", "50 cm", "2 km"...
+};
+ScaleBar scale_bar(const Camera& camera);
+
+/// The grid step of the axes: the scale bar's length.
+double axis_step(const Camera& camera);
+
+/// Appends the optional axes, under the world layer: light grid lines every axis_step metres,
+/// the x coordinate of each labelled along the top of the timeline panel, the y along the left.
+void build_axes(const Camera& camera, Mesh& mesh);
+
+/// Appends the overlay: top-left panel (title, sim time, max formation error, contacts), the
+/// legend (one swatch per follower up to 20, in two columns above 10; beyond, the colour map by
+/// index as one bar from the first follower to the last), the scale bar, and the timeline bar
+/// at the bottom with ticks at t0+T, t0+2T, t0+3T and a cursor at the current time. Font scale
+/// grows with the image height (2 at 720 rows).
+void build_overlay(const FrameScene& scene, const FrameState& state, const Camera& camera,
+                   bool show_scale_bar, Mesh& mesh);
 
 }  // namespace ptnsb::render

@@ -456,13 +456,14 @@ TEST(BoundsRun, AMillionFramesAreDrawnAndMoreAreRefused) {
                        "than the 1000000 a run may draw (docs/bounds.md): lower --fps or "
                        "--duration, or drop --frames; nothing was run"))
       << past.err;
-  // Not asked for: the automatic video is left out instead.
+  // Not asked for: the automatic video (30 frames per simulated second, whatever --fps) is left
+  // out instead.
   const Outcome automatic =
-      run_ptnsb("paper-corrected --no-figures --fps 1000 --duration 1000", kNoDisk);
+      run_ptnsb("paper-corrected --no-figures --fps 1000 --duration 40000", kNoDisk);
   if (contains(automatic.err, "'ffmpeg' is not installed")) GTEST_SKIP() << "no ffmpeg";
   EXPECT_TRUE(contains(automatic.err,
-                       "ptnsb: note: no video by default for more than 1000000 frames; ask for it "
-                       "with --video and a lower --fps"))
+                       "ptnsb: note: no video by default for more than 1000000 frames (30 per "
+                       "simulated second); ask for it with --video"))
       << automatic.err;
   EXPECT_TRUE(contains(automatic.err, kDiskRefusal)) << automatic.err;
 }

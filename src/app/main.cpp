@@ -109,8 +109,14 @@ void add_run_options(CLI::App* run_app, ptnsb::app::RunCommand& c, OutputFlags& 
   run_app->add_flag("--no-figures", flags.no_figures, "do not write the figures")
       ->excludes("--figures");
   run_app->add_flag("--frames", c.render.frames, "write PNG frames to DIR/frames/");
-  run_app->add_option("--fps", c.render.fps, "frames per simulated second (default 30)")
+  run_app
+      ->add_option("--fps", c.render.fps,
+                   "PNG frames (--frames) per simulated second (default 30); the video keeps 30 "
+                   "frames per simulated second, played in real time")
       ->check(kPositive);
+  run_app->add_flag("--axes", c.render.axes,
+                    "draw a grid in metres with its coordinates on the frames and the video (a "
+                    "scale bar is always drawn)");
   run_app->add_option("--width", c.render.width, "frame width in pixels (default 1280)");
   run_app->add_option("--height", c.render.height, "frame height in pixels (default 720)");
   ptnsb::app::add_enum_option(run_app, "--camera", c.render.camera,

@@ -1,5 +1,6 @@
 #include "workflow/render_plan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -54,6 +55,8 @@ render::RenderOptions frame_options(const RenderRequest& c, const std::filesyste
   o.width = c.width;
   o.height = c.height;
   o.fps = c.fps;
+  o.video_fps = c.video_fps;
+  o.show_axes = c.axes;
   o.margin_pixels =
       std::min(render::RenderOptions{}.margin_pixels, std::min(c.width, c.height) / 4.0);
   o.camera = c.camera;
@@ -101,13 +104,16 @@ RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_tra
   }
   plan.figures = decide(figures, small, !render::find_program("gnuplot").empty(), "figures",
                         "gnuplot", "gnuplot-nox", model.follower_count(), plan.notes);
-  // Counted in double (render::expected_frame_count's formula), so that no count wraps.
-  const double frames = std::floor(model.duration * c.fps + 1e-6) + 1;
-  const bool too_many_frames = !(frames <= static_cast<double>(kMaxFrames));
-  if (plan.video && c.video == Output::automatic && too_many_frames) {
+  // Counted in double (render::expected_frame_count's formula), so that no count wraps. PNGs are
+  // taken at --fps, the video at its own rate.
+  const double png_frames = std::floor(model.duration * c.fps + 1e-6) + 1;
+  const double video_frames = std::floor(model.duration * c.video_fps + 1e-6) + 1;
+  const double limit = static_cast<double>(kMaxFrames);
+  if (plan.video && c.video == Output::automatic && !(video_frames <= limit)) {
     plan.video = false;
     plan.notes.push_back("no video by default for more than " + std::to_string(kMaxFrames) +
-                         " frames; ask for it with --video and a lower --fps");
+                         " frames (" + std::to_string(static_cast<int>(c.video_fps)) +
+                         " per simulated second); ask for it with --video");
   }
   if (plan.video || plan.frames) {
     // out "": the real one is made only after every check has passed
@@ -116,16 +122,24 @@ RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_tra
     } catch (const render::RenderError& e) {
       throw std::invalid_argument(e.what());
     }
-    if (too_many_frames) {
-      char text[200];
+    const bool png_too_many = plan.frames && !(png_frames <= limit);
+    if (png_too_many || (plan.video && !(video_frames <= limit))) {
+      char text[240];
       std::snprintf(text, sizeof text,
-                    "%.7g frames (duration %g s x --fps %g, plus the first), more than the %ld a "
-                    "run may draw (docs/bounds.md)",
-                    frames, model.duration, c.fps, kMaxFrames);
-      throw std::invalid_argument(std::string(text) + ": lower --fps or --duration, or drop " +
-                                  (plan.video ? "the video (--no-video)" : "--frames"));
+                    "%.7g %s (duration %g s x %s %g, plus the first), more than the %ld a run "
+                    "may draw (docs/bounds.md)",
+                    png_too_many ? png_frames : video_frames,
+                    png_too_many ? "frames" : "video frames", model.duration,
+                    png_too_many ? "--fps" : "the video's rate", png_too_many ? c.fps : c.video_fps,
+                    kMaxFrames);
+      throw std::invalid_argument(std::string(text) + ": " +
+                                  (png_too_many ? "lower --fps or --duration, or drop --frames"
+                                                : "lower --duration, or drop the video "
+                                                  "(--no-video)"));
     }
-    plan.frame_count = render::expected_frame_count(model.duration, c.fps);
+    plan.frame_count =
+        std::max(plan.frames ? render::expected_frame_count(model.duration, c.fps) : 0L,
+                 plan.video ? render::expected_frame_count(model.duration, c.video_fps) : 0L);
     // Frames are drawn by the render module (OSMesa), loaded here, the first time one is asked
     // for: a missing or broken module is refused before anything is written, as a missing ffmpeg.
     try {

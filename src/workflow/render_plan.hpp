@@ -23,7 +23,9 @@ struct RenderRequest {
   Output video = Output::automatic;    ///< DIR/video.mp4
   Output figures = Output::automatic;  ///< DIR/figures/fig{2,3,4,5}_*.{png,svg}
   bool frames = false;                 ///< DIR/frames/frame_000000.png, ...
-  double fps = 30;                     ///< frames per simulated second
+  double fps = 30;                     ///< PNG frames (--frames) per simulated second
+  double video_fps = 30;  ///< the video's frames per simulated second (its rate: real time)
+  bool axes = false;      ///< a grid in metres with coordinates on the frames (--axes)
   int width = 1280, height = 720;
   render::CameraMode camera = render::CameraMode::fit;
   std::string title;  ///< the frames' overlay: the scene and its overrides
@@ -32,7 +34,9 @@ struct RenderRequest {
 /// The decisions for one run, made before anything is written.
 struct RenderPlan {
   bool video = false, frames = false, figures = false;
-  long frame_count = 0;            ///< frames drawn when video or frames is set: duration x fps + 1
+  /// Frames drawn when video or frames is set: duration x fps + 1 PNGs, duration x video_fps + 1
+  /// video frames; the larger of the two.
+  long frame_count = 0;
   std::vector<std::string> notes;  ///< why an automatic output is off, for stderr
 };
 

@@ -10,6 +10,7 @@ add_executable(ptnsb_render_tests
   figures_test.cpp
   options_test.cpp
   overlay_test.cpp
+  readable_frames_test.cpp
 )
 target_link_libraries(ptnsb_render_tests PRIVATE ptnsb_render GTest::gtest GTest::gtest_main
   PkgConfig::STB_TESTS nlohmann_json::nlohmann_json ptnsb_warnings)

@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "ptnsb/render/external_program.hpp"
@@ -122,6 +124,83 @@ TEST(Figures, MalformedCsvIsReportedWithTheLine) {
               std::string::npos)
         << e.what();
   }
+}
+
+/// run_dir/trajectory.csv of `n` followers 0.1 s apart over `duration`: follower i (1-based)
+/// has error i * exp(-t), input (i, -i) * exp(-t) and nearest distance 1 + i.
+void write_crowd_csv(const std::filesystem::path& run_dir, int n, double duration) {
+  std::ofstream out(run_dir / "trajectory.csv");
+  out << "t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict\n";
+  for (int k = 0; k * 0.1 <= duration + 1e-9; ++k) {
+    const double t = 0.1 * k, decay = std::exp(-t);
+    out << t << ",0,0,0,0,0,0,0,0,1,0\n";
+    for (int i = 1; i <= n; ++i)
+      out << t << ',' << i << ',' << i << ",0," << i * decay << ',' << -i * decay << ",0,0,"
+          << i * decay << ',' << 1 + i << ",0\n";
+  }
+}
+
+/// The gnuplot commands of one figure in figures.gp (its PNG part).
+std::string figure_script(const std::filesystem::path& run_dir, const std::string& name) {
+  std::ifstream in(run_dir / "figures/figures.gp");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string all = text.str();
+  const std::size_t from = all.find("# " + name + ".png");
+  const std::size_t to = all.find("\n# ", from + 1);
+  return from == std::string::npos ? "" : all.substr(from, to - from);
+}
+
+// More than 10 followers: Figs. 3-5 draw the median and the extremes over followers (from
+// over_followers.dat, whose numbers are checked here) instead of one line each.
+TEST(Figures, ManyFollowersAreDrawnAsTheirMedianAndExtremes) {
+  ASSERT_FALSE(find_program("gnuplot").empty()) << "install the Debian package 'gnuplot-nox'";
+  const auto run_dir = testing::fresh_directory("run");
+  write_crowd_csv(run_dir, 11, 1.0);
+  make_figures(run_dir, {});
+  for (const char* figure : {"fig3_formation_error", "fig4_inputs", "fig5_distances"}) {
+    const std::string script = figure_script(run_dir, figure);
+    ASSERT_FALSE(script.empty()) << figure;
+    EXPECT_EQ(script.find("title 'follower "), std::string::npos) << figure << ":\n" << script;
+    EXPECT_NE(script.find("'over_followers.dat'"), std::string::npos) << figure;
+    EXPECT_NE(script.find("median"), std::string::npos) << figure;
+  }
+  std::ifstream in(run_dir / "figures/over_followers.dat");
+  std::string header, row;
+  std::getline(in, header);
+  ASSERT_TRUE(std::getline(in, row));  // t = 0: errors 1..11, u_x 1..11, u_y -11..-1
+  std::istringstream fields(row);
+  std::vector<double> v(11);
+  for (double& x : v) fields >> x;
+  const std::vector<double> expected = {0, 6, 11, 6, 1, 11, -6, -11, -1, 7, 2};
+  for (std::size_t k = 0; k < v.size(); ++k) EXPECT_DOUBLE_EQ(v[k], expected[k]) << header;
+  // Ten followers still get a line each.
+  const auto ten = testing::fresh_directory("ten");
+  write_crowd_csv(ten, 10, 1.0);
+  make_figures(ten, {});
+  EXPECT_NE(figure_script(ten, "fig3_formation_error").find("title 'follower 10'"),
+            std::string::npos);
+}
+
+// The labels t0+T, t0+2T, t0+3T stand at three heights: however close the marks (T = 1 s in a
+// 16 s run, the doorway's), no two can overlap.
+TEST(Figures, TimeMarkLabelsNeverShareARow) {
+  ASSERT_FALSE(find_program("gnuplot").empty()) << "install the Debian package 'gnuplot-nox'";
+  const auto run_dir = testing::fresh_directory("run");
+  write_crowd_csv(run_dir, 4, 16.0);
+  make_figures(run_dir, {});
+  const std::string script = figure_script(run_dir, "fig4_inputs");
+  std::set<std::string> heights;
+  int labels = 0;
+  for (std::size_t at = script.find("set label "); at != std::string::npos;
+       at = script.find("set label ", at + 1)) {
+    const std::size_t graph = script.find(", graph ", at);
+    const std::string rest = script.substr(graph + 8, 4);
+    heights.insert(rest);
+    ++labels;
+  }
+  EXPECT_EQ(labels, 6) << script;  // three marks in each of the two panels
+  EXPECT_EQ(heights.size(), 3u) << script;
 }
 
 TEST(Figures, MissingGnuplotIsReportedWithItsDebianPackage) {

@@ -45,6 +45,7 @@ void record_video(const std::filesystem::path& dir, int width, int height, doubl
   options.width = width;
   options.height = height;
   options.fps = fps;
+  options.video_fps = fps;  // the video's own rate (fps is the PNGs')
   FrameRecorder recorder(model, options);
   testing::drive(recorder, model, 0.01, std::lround(duration / 0.01));
   ASSERT_EQ(recorder.error(), "");

@@ -15,6 +15,9 @@ struct FigureOptions {
   int width = 1100, height = 800;  ///< PNG size in pixels (SVGs get the same size)
   /// Followers up to this count get all pairwise distances in Fig. 5; above, nearest distances.
   int max_followers_for_pairs = 12;
+  /// Followers up to this count get one line each in Figs. 3-5; above, the median and the
+  /// extremes over followers (max error, min and max input, min nearest distance).
+  int max_followers_drawn_one_by_one = 10;
   /// Static obstacles, drawn in Fig. 2 in the frames' obstacle colour (summary.json's
   /// `obstacle_geometry`).
   std::vector<Obstacle> obstacles;
@@ -33,6 +36,8 @@ struct FigureFiles {
 ///   fig4_inputs         u_x and u_y over t, two panels, leader input dashed;
 ///   fig5_distances      |p_i - p_j| for all pairs (N <= 12; else nearest distance), lines at
 ///                       r_i + r_j and R;
+/// above max_followers_drawn_one_by_one followers, Figs. 3-5 draw the median and the extremes
+/// over followers (over_followers.dat) instead of one line each;
 /// each as .png and .svg, plus the .dat files and figures.gp gnuplot reads. Outputs are written
 /// as .tmp and renamed only after gnuplot succeeded. Throws RenderError if gnuplot is missing or
 /// fails, or the CSV is malformed.

@@ -32,12 +32,22 @@ struct FrameState {
   long contact_count = 0;          ///< contacts begun so far
 };
 
+/// One point of an agent's trail: the recorder keeps one whenever the agent has moved half a
+/// pixel since its last, on every simulation step (not only at frame times).
+struct TrailPoint {
+  int agent = 0;  ///< follower index, or kLeader (-1) for the leader
+  double time = 0;
+  Vec2 position{0, 0};
+};
+
 /// A frame request travelling from the simulation thread to the worker.
 struct FrameRequest {
-  long first_index = 0;  ///< output frame number
-  int repeat = 1;        ///< same image for frames first_index .. first_index + repeat - 1
+  long first_index = 0;  ///< PNG frame number
+  int repeat = 0;        ///< PNG frames first_index .. first_index + repeat - 1 show this image
+  int video_repeat = 0;  ///< video frames that show this image (the video has its own rate)
   FrameState state;
-  std::vector<Vec2> new_contact_points;  ///< contacts begun since the previous request
+  std::vector<Vec2> new_contact_points;      ///< contacts begun since the previous request
+  std::vector<TrailPoint> new_trail_points;  ///< trail points since the previous request
 };
 
 }  // namespace ptnsb::render

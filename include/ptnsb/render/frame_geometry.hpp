@@ -34,21 +34,28 @@ struct Mesh {
   /// A segment of `width` pixels with colours `ca` at a and `cb` at b.
   void line(Vec2 a, Vec2 b, double width, Colour ca, Colour cb);
   void line(Vec2 a, Vec2 b, double width, Colour colour) { line(a, b, width, colour, colour); }
+  /// A polyline of `width` pixels through `points`, point k in `colours[k]`: consecutive pieces
+  /// share their ends (the normal at a point is the mean of its two segments'), so a line of many
+  /// short segments, a trail, has no gaps at its joints.
+  void polyline(const std::vector<Vec2>& points, const std::vector<Colour>& colours, double width);
 };
 
-/// Past positions kept for the trails.
-struct TrailSample {
-  double time = 0;
-  std::vector<Vec2> positions;
-  Vec2 leader{0, 0};
+/// Past positions kept for the trails: one polyline per agent, oldest first, with a point
+/// wherever the agent had moved half a pixel (FrameRecorder feeds them every step).
+struct Trails {
+  struct Point {
+    double time = 0;
+    Vec2 position{0, 0};
+  };
+  std::vector<std::deque<Point>> followers;  ///< by follower index
+  std::deque<Point> leader;
 };
 
 /// Appends the world layer of a frame to `mesh`, in drawing order: activation rings, trails,
 /// edges, formation targets, follower discs (true radius r_i), the leader marker and a red dot at
-/// every contact point so far. `trail` holds samples oldest first.
-void build_world_layer(const FrameScene& scene, const FrameState& state,
-                       const std::deque<TrailSample>& trail, double trail_seconds,
-                       const std::vector<Vec2>& contact_points, const Camera& camera,
-                       bool show_rings, bool show_edges, Mesh& mesh);
+/// every contact point so far. Each trail runs from its oldest point to the agent's position now.
+void build_world_layer(const FrameScene& scene, const FrameState& state, const Trails& trails,
+                       double trail_seconds, const std::vector<Vec2>& contact_points,
+                       const Camera& camera, bool show_rings, bool show_edges, Mesh& mesh);
 
 }  // namespace ptnsb::render

@@ -27,9 +27,10 @@ class AsyncFrameWriter;
 ///     ... add &recorder to the run's monitors, run ...
 ///     if (!recorder.error().empty()) report(recorder.error());
 ///
-/// Frame k (see expected_frame_count) is taken at the first snapshot (on_step, or on_end's final
-/// snapshot) whose time is >= t0 + k / fps; if one step passes several frame times (dt > 1/fps),
-/// that snapshot fills each of them, so the video keeps simulated time.
+/// PNG frame k (see expected_frame_count) is taken at the first snapshot (on_step, or on_end's
+/// final snapshot) whose time is >= t0 + k / fps, video frame k at t0 + k / video_fps; if one step
+/// passes several frame times (dt > 1/fps), that snapshot fills each of them, so the video keeps
+/// simulated time. Every step between frames adds to the trails (decimated to half a pixel).
 class FrameRecorder : public Monitor {
  public:
   /// Validates options (RenderError) and starts the worker (OSMesa context, ffmpeg).
@@ -44,7 +45,11 @@ class FrameRecorder : public Monitor {
 
   /// The first error of the worker ("" if none); final after on_end.
   std::string error() const;
-  long frames_taken() const { return next_frame_; }
+  /// PNG frames taken (frames on `fps`), or video frames when recording only the video.
+  long frames_taken() const {
+    return options_.png || !options_.video ? next_frame_ : next_video_frame_;
+  }
+  long video_frames_taken() const { return next_video_frame_; }
   long frames_written() const;
   const Camera& fixed_camera() const { return camera_; }
   std::string context_description() const;
@@ -56,12 +61,17 @@ class FrameRecorder : public Monitor {
 
  private:
   void take(const Snapshot& snapshot);
+  void add_trail_point(int agent, double time, const Vec2& position);
 
   RenderOptions options_;
   double t0_ = 0;
   Camera camera_;
   std::unique_ptr<AsyncFrameWriter> writer_;
   long next_frame_ = 0;
+  long next_video_frame_ = 0;
+  double trail_step_ = 0;               ///< metres: half a pixel of the camera that draws
+  std::vector<Vec2> last_trail_point_;  ///< per agent (leader last), NaN before the first
+  std::vector<TrailPoint> pending_trail_;
   std::size_t contacts_sent_ = 0;
   bool ended_ = false;
   std::string end_error_;

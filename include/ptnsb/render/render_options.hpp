@@ -24,14 +24,18 @@ inline std::span<const EnumName<CameraMode>> enum_names(CameraMode) {
 }
 
 /// Options of a FrameRecorder, Box2D-style: every field has a usable default. Frames are taken on
-/// simulated time: frame k shows the first snapshot whose time is >= t0 + k / fps.
+/// simulated time: PNG frame k shows the first snapshot whose time is >= t0 + k / fps, video frame
+/// k the first whose time is >= t0 + k / video_fps.
 struct RenderOptions {
   std::filesystem::path out_dir;  ///< PNGs go to out_dir/frames/, the video to out_dir/video_file
   bool png = false;               ///< write out_dir/frames/frame_000000.png, ...
   bool video = false;             ///< pipe frames into ffmpeg to write an H.264 MP4
   int width = 1280;               ///< pixels, 16..8192
   int height = 720;               ///< pixels, 16..8192
-  double fps = 30;                ///< frames per simulated second, (0, 1000]
+  double fps = 30;                ///< PNG frames per simulated second, (0, 1000]
+  /// The video's frames per simulated second, also the file's frame rate, so that video time is
+  /// simulated time whatever `fps` the PNG frames use; (0, 1000].
+  double video_fps = 30;
   CameraMode camera = CameraMode::fit;
 
   /// Fit mode: points the leader is expected to visit (e.g. its path sampled from u_L before the
@@ -44,9 +48,13 @@ struct RenderOptions {
   /// Follow mode: metres shown along the shorter image side; 0 = three times the formation size.
   double follow_span = 0;
 
-  double trail_seconds = 2;           ///< length of the fading trails, >= 0 (0: no trails)
+  /// Length of the fading trails, >= 0 (0: no trails). Trails are fed on every simulation step
+  /// and decimated to half a pixel, so they keep the simulation's resolution at any fps.
+  double trail_seconds = 2;
   bool show_activation_rings = true;  ///< faint ring of radius R around each follower
   bool show_edges = true;             ///< directed communication edges sender -> receiver
+  bool show_scale_bar = true;         ///< a bar of 1, 2 or 5 x 10^k metres, bottom left
+  bool show_axes = false;             ///< a light grid in metres with its coordinates labelled
   /// Edges to draw; when unset, the model's graph edges (model.graph.edges()) are drawn.
   std::optional<std::vector<Edge>> edges;
   std::string title;  ///< first overlay line; empty: the model's name
