@@ -16,7 +16,7 @@ def test_scene_properties(paper_corrected):
     assert (s.follower_count, s.agent_count, s.step_count) == (4, 5, 6000)
     assert s.follower_names == ("1", "2", "3", "4")
     assert s.agent_names == ("leader", "1", "2", "3", "4")
-    assert s.parameters["gamma"] == 6 and s.parameters["sign_mode"] == "sign"
+    assert s.parameters["gamma"] == 6 and s.parameters["sign_mode"] == "implicit"
     assert s.radii.shape == (4,) and s.starts.shape == (4, 2) and s.offsets.shape == (4, 2)
     assert list(s.starts[0]) == [0.5, 0.3]
     assert "paper-corrected" in repr(s)
@@ -37,10 +37,10 @@ def test_scene_is_immutable(paper_corrected):
 def test_overrides_of_every_kind():
     s = ptnsb.load_scene(
         "paper-corrected",
-        overrides={"gamma": 6.5, "time.dt": 5e-4, "sign_mode": "implicit", "safety": True,
+        overrides={"gamma": 6.5, "time.dt": 5e-4, "sign_mode": "sign", "safety": True,
                    "duration": 2, "max_speed": 3, "leader.start": [1, 2]},
     )
-    assert s.parameters["gamma"] == 6.5 and s.parameters["sign_mode"] == "implicit"
+    assert s.parameters["gamma"] == 6.5 and s.parameters["sign_mode"] == "sign"
     assert s.parameters["safety"] is True and s.parameters["max_speed"] == 3
     assert (s.dt, s.duration, s.step_count) == (5e-4, 2.0, 4000)
     assert list(s.leader_start) == [1.0, 2.0]
