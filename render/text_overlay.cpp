@@ -142,6 +142,8 @@ void build_axes(const Camera& camera, Mesh& mesh) {
     const double px = camera.to_pixel(Vec2(x, 0)).x();
     mesh.quad(Vec2(px - 0.5, 0), Vec2(px + 0.5, 0), Vec2(px + 0.5, camera.height),
               Vec2(px - 0.5, camera.height), kAxisColour);
+    // Labels clear of the scale bar's corner.
+    if (px < scale_bar(camera).x1 + 16 * scale) continue;
     std::snprintf(text, sizeof text, "%g", std::abs(x) < 1e-9 * step ? 0.0 : x);
     draw_text(mesh, text, px + 2 * scale, label_y, scale, label_colour);
   }
@@ -149,6 +151,7 @@ void build_axes(const Camera& camera, Mesh& mesh) {
     const double py = camera.to_pixel(Vec2(0, y)).y();
     mesh.quad(Vec2(0, py - 0.5), Vec2(camera.width, py - 0.5), Vec2(camera.width, py + 0.5),
               Vec2(0, py + 0.5), kAxisColour);
+    if (py > label_y - 24 * scale) continue;  // above the scale bar and the timeline
     std::snprintf(text, sizeof text, "%g", std::abs(y) < 1e-9 * step ? 0.0 : y);
     draw_text(mesh, text, 2 * scale, py - 10 * scale, scale, label_colour);
   }
