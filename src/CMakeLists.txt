@@ -101,9 +101,20 @@ target_link_libraries(ptnsb_runner PUBLIC ptnsb_plant ptnsb_io
 # and lock, the disk and memory estimate, scene.yaml), the sweep directory and its engines (child
 # processes, GNU parallel, Slurm) and `collect`. What the program and the Python module share
 # above a recorded run.
+# The viewer's page (render/viewer/: the template and its code), embedded at build time.
+set(viewer_sources ${PROJECT_SOURCE_DIR}/render/viewer/viewer.html.in
+  ${PROJECT_SOURCE_DIR}/render/viewer/viewer.js)
+set(embedded_viewer_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_viewer.cpp)
+add_custom_command(OUTPUT ${embedded_viewer_cpp}
+  COMMAND ${CMAKE_COMMAND} -DHTML=${PROJECT_SOURCE_DIR}/render/viewer/viewer.html.in
+    -DJS=${PROJECT_SOURCE_DIR}/render/viewer/viewer.js -DOUTPUT=${embedded_viewer_cpp}
+    -P ${PROJECT_SOURCE_DIR}/render/viewer/embed_viewer.cmake
+  DEPENDS ${viewer_sources} ${PROJECT_SOURCE_DIR}/render/viewer/embed_viewer.cmake
+  COMMENT "Embedding the viewer's page" VERBATIM)
 add_library(ptnsb_workflow STATIC workflow/collect.cpp workflow/directory_lock.cpp
   workflow/output_estimate.cpp workflow/process.cpp workflow/render_plan.cpp workflow/run_folder.cpp
-  workflow/sweep_directory.cpp workflow/sweep_engines.cpp workflow/text_file.cpp)
+  workflow/sweep_directory.cpp workflow/sweep_engines.cpp workflow/text_file.cpp
+  workflow/render_folder.cpp workflow/viewer.cpp ${embedded_viewer_cpp})
 target_link_libraries(ptnsb_workflow PUBLIC ptnsb_runner ptnsb_scene
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 # The render plan (workflow/render_plan.cpp) uses the renderer's in-process parts only: the

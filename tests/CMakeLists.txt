@@ -133,6 +133,21 @@ if(TARGET ptnsb_render)
   gtest_discover_tests(ptnsb_render_loop_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
 endif()
 
+# viewer.html in a real browser (tests/viewer/viewer_test.py; Debian's chromium, chromium-driver
+# and python3-selenium from .ci/setup; it fails, never skips, without them): the drawn positions
+# against trajectory.csv, the toggles, no console error. The release suite runs it; the sanitizer
+# suites would only repeat it (the page does not depend on how ptnsb was built). The frame rate of
+# 10 000 followers depends on the machine's load: label long, with its fps printed.
+if(NOT PTNSB_SANITIZE AND NOT PTNSB_SANITIZE_THREAD)
+  set(viewer_test ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.py)
+  add_test(NAME viewer.browser COMMAND /usr/bin/python3 ${viewer_test} correctness
+    $<TARGET_FILE:ptnsb> ${CMAKE_CURRENT_BINARY_DIR}/viewer-test)
+  add_test(NAME viewer.frame_rate COMMAND /usr/bin/python3 ${viewer_test} frame-rate
+    $<TARGET_FILE:ptnsb> ${CMAKE_CURRENT_BINARY_DIR}/viewer-frame-rate)
+  set_tests_properties(viewer.browser PROPERTIES TIMEOUT 300 LABELS browser)
+  set_tests_properties(viewer.frame_rate PROPERTIES TIMEOUT 600 LABELS "browser;long")
+endif()
+
 # Properties of the controller on random models and states (RapidCheck, its GoogleTest glue).
 find_package(rapidcheck REQUIRED)
 add_executable(ptnsb_property_tests property_test.cpp)

@@ -69,6 +69,15 @@ int check(const CheckCommand& command);
 /// are null when unknown.
 nlohmann::json scene_error_json(const SceneError& error);
 
+struct RenderCommand {
+  std::string dir;
+  bool video = false, frames = false, figures = false, viewer = false;  ///< none: the viewer
+  workflow::RenderRequest render;  ///< --fps, --width, --height, --camera
+  bool quiet = false;
+};
+/// `ptnsb render DIR`: redraws a run folder's outputs from its files (workflow/render_folder.hpp).
+int render(const RenderCommand& command);
+
 /// `ptnsb figures DIR`: the paper's Figures 2-5 from a run directory's trajectory.csv.
 int figures(const std::string& run_dir);
 

@@ -80,7 +80,19 @@ void add_scene_options(CLI::App* command, ptnsb::app::SceneOptions& o, bool scen
 // The flags of `run` that set one Output (RunCommand) between them.
 struct OutputFlags {
   bool video = false, no_video = false, figures = false, no_figures = false;
+  bool viewer = false, no_viewer = false;
 };
+
+// --fps, --width, --height and --camera, shared by `run` and `render`.
+void add_frame_options(CLI::App* app, ptnsb::workflow::RenderRequest& r) {
+  app->add_option("--fps", r.fps, "frames per simulated second (default 30)")->check(kPositive);
+  app->add_option("--width", r.width, "frame width in pixels (default 1280)");
+  app->add_option("--height", r.height, "frame height in pixels (default 720)");
+  ptnsb::app::add_enum_option(app, "--camera", r.camera,
+                              ptnsb::render::enum_names(ptnsb::render::CameraMode{}),
+                              "fit (one view of the whole run, default) or follow (centred on the "
+                              "formation)");
+}
 
 // Every option of `ptnsb run`: the subcommand's, and the parser a sweep's `options:` are checked
 // with at load (check_run_options).
@@ -109,14 +121,12 @@ void add_run_options(CLI::App* run_app, ptnsb::app::RunCommand& c, OutputFlags& 
   run_app->add_flag("--no-figures", flags.no_figures, "do not write the figures")
       ->excludes("--figures");
   run_app->add_flag("--frames", c.render.frames, "write PNG frames to DIR/frames/");
-  run_app->add_option("--fps", c.render.fps, "frames per simulated second (default 30)")
-      ->check(kPositive);
-  run_app->add_option("--width", c.render.width, "frame width in pixels (default 1280)");
-  run_app->add_option("--height", c.render.height, "frame height in pixels (default 720)");
-  ptnsb::app::add_enum_option(run_app, "--camera", c.render.camera,
-                              ptnsb::render::enum_names(ptnsb::render::CameraMode{}),
-                              "fit (one view of the whole run, default) or follow (centred on the "
-                              "formation)");
+  run_app->add_flag("--viewer", flags.viewer,
+                    "write DIR/viewer.html, the run replayed in a browser (default: on whenever "
+                    "trajectory.csv is written)");
+  run_app->add_flag("--no-viewer", flags.no_viewer, "do not write viewer.html")
+      ->excludes("--viewer");
+  add_frame_options(run_app, c.render);
   run_app->add_flag("--force", c.force, "overwrite the files of a non-empty --out");
   run_app->add_flag("--fail-on-contact", c.fail_on_contact,
                     "exit with status 1 when Box2D reported any contact; every output is still "
@@ -170,6 +180,23 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
       "Outputs (docs/outputs.md): DIR/scene.yaml (the scene after --set/--dt/--duration: `ptnsb "
       "run DIR/scene.yaml` runs it again), trajectory.csv, contacts.csv, summary.json, and "
       "video.mp4, frames/, figures/ when asked for or by default.");
+
+  ptnsb::app::RenderCommand render_command;
+  auto* render_app = app.add_subcommand(
+      "render", "draw the video, frames, figures or viewer of an existing run folder");
+  render_app->add_option("dir", render_command.dir, "the --out directory of a run")->required();
+  render_app->add_flag("--video", render_command.video, "write DIR/video.mp4 (needs ffmpeg)");
+  render_app->add_flag("--frames", render_command.frames, "write PNG frames to DIR/frames/");
+  render_app->add_flag("--figures", render_command.figures,
+                       "write the paper's Figures 2-5 to DIR/figures (needs gnuplot)");
+  render_app->add_flag("--viewer", render_command.viewer,
+                       "write DIR/viewer.html (the default when no output is named)");
+  add_frame_options(render_app, render_command.render);
+  render_app->add_flag("--quiet,-q", render_command.quiet, "print only errors");
+  render_app->footer(
+      "Reads scene.yaml, trajectory.csv, contacts.csv and summary.json; --video and --frames "
+      "need scene.yaml and trajectory.csv, --figures and --viewer trajectory.csv. Each output is "
+      "written beside its target and renamed over it.");
 
   ptnsb::app::CheckCommand check_command;
   auto* check_app = app.add_subcommand("check", "check a scene against the paper's assumptions");
@@ -274,9 +301,11 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
       ptnsb::workflow::RenderRequest& r = run_command.render;
       r.video = f.video ? Output::on : f.no_video ? Output::off : Output::automatic;
       r.figures = f.figures ? Output::on : f.no_figures ? Output::off : Output::automatic;
+      r.viewer = f.viewer ? Output::on : f.no_viewer ? Output::off : Output::automatic;
       return ptnsb::app::run(run_command);
     }
     if (*figures_app) return ptnsb::app::figures(figures_dir);
+    if (*render_app) return ptnsb::app::render(render_command);
     if (*check_app) return ptnsb::app::check(check_command);
     if (*scene_app) {
       if (list_scenes) return ptnsb::app::list_scenes();

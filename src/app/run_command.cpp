@@ -18,6 +18,7 @@
 #include "ptnsb/scene/scene.hpp"
 #include "run_folder.hpp"
 #include "workflow/run_folder.hpp"
+#include "workflow/viewer.hpp"
 
 namespace fs = std::filesystem;
 
@@ -85,7 +86,9 @@ workflow::OutputPlan output_plan(const RunCommand& c, const workflow::RenderPlan
   o.png = plan.frames;
   o.width = c.render.width;
   o.height = c.render.height;
+  o.viewer = plan.viewer;
   if (plan.figures) o.shrink.emplace_back("--no-figures");
+  if (plan.viewer) o.shrink.emplace_back("--no-viewer");
   if (plan.video) o.shrink.emplace_back("--no-video");
   if (plan.frames) o.shrink.emplace_back("no --frames");
   if (plan.video || plan.frames) o.shrink.emplace_back("a lower --fps, --width or --height");
@@ -221,6 +224,31 @@ int run(const RunCommand& c) {
         write_summary(out / "summary.json", summary);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "ptnsb: %s\n", e.what());
+      }
+    }
+  }
+  if (plan.viewer && recorded.trajectory_written) {
+    // Last: the page shows the final summary. A failure loses no other output, and is said in
+    // the summary as a figure failure is.
+    try {
+      const workflow::ViewerResult viewer = workflow::write_viewer(out, run_label(c.scene, model));
+      written += ", viewer.html";
+      if (viewer.frames < viewer.recorded_samples) {
+        info("ptnsb: note: viewer.html keeps %ld of the %ld recorded samples (at most %.0f MB)\n",
+             viewer.frames, viewer.recorded_samples, workflow::kMaxViewerBytes / 1e6);
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "ptnsb: %s\n", e.what());
+      if (end.status == RunStatus::completed) {
+        end.status = RunStatus::failed;
+        summary["status"] = "failed";
+        summary["reason"] = e.what();
+      }
+      summary["viewer_error"] = e.what();
+      try {
+        write_summary(out / "summary.json", summary);
+      } catch (const std::exception& write_error) {
+        std::fprintf(stderr, "ptnsb: %s\n", write_error.what());
       }
     }
   }

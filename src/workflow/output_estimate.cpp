@@ -1,11 +1,14 @@
 #include "workflow/output_estimate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 #include <system_error>
+
+#include "workflow/viewer.hpp"
 
 namespace fs = std::filesystem;
 
@@ -61,6 +64,9 @@ constexpr double kFfmpegBytesPerPixel = 27;
 // before it is written. paper-corrected for 60 s (300005 rows) peaked 59.8 MB higher with --figures
 // than without (/usr/bin/time -f %M): 199 bytes per row. gnuplot's own memory is not counted.
 constexpr double kFigureMemoryBytesPerRow = 200;
+// viewer.html, after the run: its frames in memory, then the page as JSON, escaped and assembled
+// (three copies of the page at most), bounded by the page's limit.
+constexpr double kViewerMemoryCopies = 4;
 
 // A number from the environment, or NaN when the variable is unset or not a number.
 double from_environment(const char* name) {
@@ -97,6 +103,12 @@ OutputEstimate estimate_outputs(const RunSize& s) {
   if (s.video) {
     e.memory_bytes += pixels * (kVideoMemoryBytesPerPixel + kFfmpegBytesPerPixel);
     e.memory_bytes += kFfmpegFixedBytes;
+  }
+  // viewer.html: every recorded sample's frame, up to the page's limit (it decimates in time).
+  if (s.viewer && s.every > 0) {
+    const double samples = e.trajectory_rows / (followers + 1);
+    e.viewer_bytes = std::min(kMaxViewerBytes, kViewerFixedBytes + samples * (followers * kViewerBytesPerFollowerFrame + 32));
+    e.memory_bytes += kViewerMemoryCopies * e.viewer_bytes;
   }
   // The figures are drawn after the run, but the model is still loaded: counted on top.
   if (s.figures) e.memory_bytes += e.trajectory_rows * kFigureMemoryBytesPerRow;

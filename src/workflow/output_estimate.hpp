@@ -17,6 +17,7 @@ struct RunSize {
   bool video = false;    ///< video.mp4
   bool png = false;      ///< frames/*.png
   int width = 0, height = 0;
+  bool viewer = false;  ///< viewer.html (at most kMaxViewerBytes, workflow/viewer.hpp)
 };
 
 /// Estimated bytes, each part from a rate measured on this program's own outputs (the constants
@@ -25,11 +26,13 @@ struct RunSize {
 struct OutputEstimate {
   double trajectory_rows = 0;  ///< rows of trajectory.csv, header excluded
   double trajectory_bytes = 0, figures_bytes = 0, video_bytes = 0, frames_bytes = 0;
+  double viewer_bytes = 0;
   double fixed_bytes = 0;   ///< summary.json and contacts.csv with no contacts
   double memory_bytes = 0;  ///< the run's own memory (followers, buffers, rendering, ffmpeg)
   /// Sum of the file sizes.
   double disk_bytes() const {
-    return trajectory_bytes + figures_bytes + video_bytes + frames_bytes + fixed_bytes;
+    return trajectory_bytes + figures_bytes + video_bytes + frames_bytes + viewer_bytes +
+           fixed_bytes;
   }
 };
 

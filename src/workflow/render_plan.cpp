@@ -19,6 +19,21 @@
 namespace fs = std::filesystem;
 
 namespace ptnsb::workflow {
+namespace {
+
+// viewer.html is plain text drawn by the browser: it needs only trajectory.csv.
+bool plan_viewer(Output wanted, bool have_trajectory) {
+  if (wanted == Output::off) return false;
+  if (!have_trajectory) {
+    if (wanted == Output::on) {
+      throw std::invalid_argument("--viewer needs trajectory.csv: drop --no-trajectory");
+    }
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 #if PTNSB_HAVE_RENDER
 namespace {
@@ -88,6 +103,7 @@ bool decide(Output wanted, bool small_enough, bool tool_found, const std::string
 
 RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_trajectory) {
   RenderPlan plan;
+  plan.viewer = plan_viewer(c.viewer, have_trajectory);
   const bool small = model.follower_count() <= kMaxFollowersToDraw;
   plan.video = decide(c.video, small, !render::find_program("ffmpeg").empty(), "video", "ffmpeg",
                       "ffmpeg", model.follower_count(), plan.notes);
@@ -138,10 +154,11 @@ RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_tra
 }
 
 std::unique_ptr<Monitor> make_frame_recorder(const RenderRequest& c, const Model& model,
-                                             const fs::path& out, const RenderPlan& plan) {
+                                             const fs::path& out, const RenderPlan& plan,
+                                             std::vector<Vec2> leader_path) {
   if (!plan.video && !plan.frames) return nullptr;
   render::RenderOptions o = frame_options(c, out, plan.video, plan.frames);
-  o.leader_path = sample_leader_path(model);
+  o.leader_path = leader_path.empty() ? sample_leader_path(model) : std::move(leader_path);
   return std::make_unique<render::ModuleFrameRecorder>(model, o);
 }
 
@@ -184,14 +201,16 @@ std::string make_run_figures(const fs::path& out) {
 
 #else  // built without the renderer (-DPTNSB_BUILD_RENDER=OFF)
 
-RenderPlan plan_render(const RenderRequest& c, const Model&, bool) {
+RenderPlan plan_render(const RenderRequest& c, const Model&, bool have_trajectory) {
   if (c.video == Output::on || c.figures == Output::on || c.frames) {
     throw std::invalid_argument("this ptnsb was built without the renderer (PTNSB_BUILD_RENDER)");
   }
-  return {};
+  RenderPlan plan;
+  plan.viewer = plan_viewer(c.viewer, have_trajectory);
+  return plan;
 }
 std::unique_ptr<Monitor> make_frame_recorder(const RenderRequest&, const Model&, const fs::path&,
-                                             const RenderPlan&) {
+                                             const RenderPlan&, std::vector<Vec2>) {
   return nullptr;
 }
 std::string frame_recorder_error(const Monitor*) {

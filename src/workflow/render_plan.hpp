@@ -23,6 +23,7 @@ struct RenderRequest {
   Output video = Output::automatic;    ///< DIR/video.mp4
   Output figures = Output::automatic;  ///< DIR/figures/fig{2,3,4,5}_*.{png,svg}
   bool frames = false;                 ///< DIR/frames/frame_000000.png, ...
+  Output viewer = Output::automatic;   ///< DIR/viewer.html (workflow/viewer.hpp): on by default
   double fps = 30;                     ///< frames per simulated second
   int width = 1280, height = 720;
   render::CameraMode camera = render::CameraMode::fit;
@@ -32,6 +33,7 @@ struct RenderRequest {
 /// The decisions for one run, made before anything is written.
 struct RenderPlan {
   bool video = false, frames = false, figures = false;
+  bool viewer = false;             ///< needs trajectory.csv; no tool, no renderer
   long frame_count = 0;            ///< frames drawn when video or frames is set: duration x fps + 1
   std::vector<std::string> notes;  ///< why an automatic output is off, for stderr
 };
@@ -50,11 +52,14 @@ inline constexpr int kMaxFollowersToDraw = 200;
 /// missing, a bad size or fps, more than kMaxFrames frames, no usable render module).
 RenderPlan plan_render(const RenderRequest& request, const Model& model, bool have_trajectory);
 
-/// The video/frame recorder for the plan (nullptr when neither is wanted). Throws on failure to
-/// start (no OpenGL context, ffmpeg cannot start).
+/// The video/frame recorder for the plan (nullptr when neither is wanted). The fitted camera
+/// contains `leader_path` (the leader's recorded positions, when redrawing a run folder), or the
+/// leader's path integrated from the model when it is empty. Throws on failure to start (no
+/// OpenGL context, ffmpeg cannot start).
 std::unique_ptr<Monitor> make_frame_recorder(const RenderRequest& request, const Model& model,
                                              const std::filesystem::path& out,
-                                             const RenderPlan& plan);
+                                             const RenderPlan& plan,
+                                             std::vector<Vec2> leader_path = {});
 /// The recorder's first error ("" if none or no recorder).
 std::string frame_recorder_error(const Monitor* recorder);
 

@@ -41,6 +41,7 @@ void check_fits(const Model& model, const OutputPlan& plan, const fs::path& out,
   size.png = plan.png;
   size.width = plan.width;
   size.height = plan.height;
+  size.viewer = plan.viewer;
   const OutputEstimate e = estimate_outputs(size);
   // The options that shrink what was estimated, for both messages.
   std::vector<std::string> shrink;
@@ -59,6 +60,7 @@ void check_fits(const Model& model, const OutputPlan& plan, const fs::path& out,
                                {"figures/", e.figures_bytes},
                                {"video.mp4", e.video_bytes},
                                {"frames/", e.frames_bytes},
+                               {"viewer.html", e.viewer_bytes},
                                {"summary.json and contacts.csv", e.fixed_bytes}}) {
       if (bytes > 0) parts.push_back(std::string(name) + " " + describe_bytes(bytes));
     }

@@ -72,6 +72,7 @@ struct OutputPlan {
   bool video = false;    ///< video.mp4
   bool png = false;      ///< frames/*.png
   int width = 0, height = 0;
+  bool viewer = false;  ///< viewer.html
   /// Flags that shrink the outputs beyond the trajectory's, for the refusal's advice
   /// ("--no-figures", ...), in order.
   std::vector<std::string> shrink;

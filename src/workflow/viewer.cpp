@@ -1,0 +1,520 @@
+#include "workflow/viewer.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/csv_schema.hpp"
+#include "ptnsb/base/text_file.hpp"
+#include "ptnsb/model/model.hpp"
+#include "ptnsb/scene/scene.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace ptnsb::workflow {
+
+// Generated at build time from render/viewer/ (render/viewer/embed_viewer.cmake).
+std::string_view embedded_viewer_template();
+
+namespace {
+
+constexpr std::string_view kDataMarker = "@PTNSB_VIEWER_DATA@";
+// Contacts drawn at most (contacts.csv has every one; a run with more is already a failure).
+constexpr std::size_t kMaxViewerContacts = 10000;
+// summary.json is a few kB, plus radii and obstacles for small scenes.
+constexpr std::uintmax_t kMaxSummaryBytes = std::uintmax_t{64} << 20;
+
+[[noreturn]] void fail(const fs::path& file, long line, const std::string& what) {
+  throw std::runtime_error("viewer: " + file.string() + (line > 0 ? " line " + std::to_string(line) : "") +
+                           ": " + what);
+}
+
+static_assert(std::endian::native == std::endian::little,
+              "the viewer's typed arrays are little-endian, as every browser's");
+
+std::string base64(const void* data, std::size_t size) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((size + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < size; i += 3) {
+    const unsigned v = (p[i] << 16) | (p[i + 1] << 8) | p[i + 2];
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  if (i < size) {
+    const unsigned v = (p[i] << 16) | (i + 1 < size ? p[i + 1] << 8 : 0);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < size ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+template <typename T>
+std::string base64(const std::vector<T>& values) {
+  return base64(values.data(), values.size() * sizeof(T));
+}
+
+// Splits one CSV line into fields per RFC 4180 (quoted fields, doubled quotes); false when a
+// quote is not closed.
+bool split_csv(std::string_view line, std::vector<std::string>& fields) {
+  fields.clear();
+  std::string field;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        field += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.push_back(std::move(field));
+      field.clear();
+    } else {
+      field += c;
+    }
+  }
+  fields.push_back(std::move(field));
+  return !quoted;
+}
+
+double number(std::string_view field, const fs::path& file, long line, std::string_view column) {
+  double value = 0;
+  const char* begin = field.data();
+  const char* end = begin + field.size();
+  const auto result = std::from_chars(begin, end, value);
+  if (field.empty() || result.ec != std::errc() || result.ptr != end || !std::isfinite(value)) {
+    fail(file, line,
+         std::string(column) + " is '" + std::string(field) + "', expected a finite number");
+  }
+  return value;
+}
+
+// The static facts of the run: from scene.yaml when there is one, else from summary.json.
+struct RunFacts {
+  int followers = 0;
+  std::vector<std::string> names;
+  std::vector<double> radii;
+  std::optional<std::vector<Vec2>> offsets;
+  std::optional<std::vector<std::vector<int>>> neighbours;
+  std::vector<Obstacle> obstacles;
+};
+
+Obstacle obstacle_from_json(const json& o) {
+  const std::string type = o.at("type").get<std::string>();
+  if (type == "circle") {
+    const auto c = o.at("center").get<std::vector<double>>();
+    return Obstacle::circle(Vec2(c.at(0), c.at(1)), o.at("radius").get<double>());
+  }
+  std::vector<Vec2> points;
+  for (const json& q : o.at("points")) points.emplace_back(q.at(0).get<double>(), q.at(1).get<double>());
+  if (type == "segment") return Obstacle::segment(points.at(0), points.at(1));
+  if (type == "polygon") return Obstacle::polygon(points);
+  throw std::runtime_error("obstacle type '" + type + "', expected circle, segment or polygon");
+}
+
+RunFacts run_facts(const fs::path& dir, const json& summary) {
+  RunFacts facts;
+  const fs::path scene_file = dir / "scene.yaml";
+  std::error_code ec;
+  if (fs::exists(scene_file, ec)) {
+    const Model model = [&] {
+      try {
+        return load_scene_file(scene_file);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(std::string("viewer: ") + e.what() +
+                                 " (expected the scene.yaml the run wrote)");
+      }
+    }();
+    facts.followers = model.follower_count();
+    std::vector<Vec2> offsets;
+    std::vector<std::vector<int>> neighbours(model.followers.size());
+    for (const Follower& f : model.followers) {
+      facts.names.push_back(f.name.empty() ? std::to_string(facts.names.size() + 1) : f.name);
+      facts.radii.push_back(f.radius);
+      offsets.push_back(f.offset);
+    }
+    for (const Edge& e : model.graph.edges()) {
+      if (e.receiver >= 0 && e.receiver < model.follower_count()) {
+        neighbours[static_cast<std::size_t>(e.receiver)].push_back(e.sender);
+      }
+    }
+    facts.offsets = std::move(offsets);
+    facts.neighbours = std::move(neighbours);
+    facts.obstacles = model.obstacles;
+    return facts;
+  }
+  // A folder without scene.yaml (Python's ptnsb.run of a scene made from text): what
+  // summary.json says.
+  const fs::path summary_file = dir / "summary.json";
+  try {
+    facts.followers = summary.at("followers").get<int>();
+    if (summary.contains("radii")) facts.radii = summary.at("radii").get<std::vector<double>>();
+    if (summary.contains("obstacle_geometry")) {
+      for (const json& o : summary.at("obstacle_geometry")) facts.obstacles.push_back(obstacle_from_json(o));
+    }
+  } catch (const std::exception& e) {
+    fail(summary_file, 0, std::string(e.what()) + " (expected the summary.json of a run)");
+  }
+  if (facts.followers < 0) fail(summary_file, 0, "followers is negative");
+  if (facts.radii.size() != static_cast<std::size_t>(facts.followers)) {
+    facts.radii.assign(static_cast<std::size_t>(facts.followers), 0.1);
+  }
+  for (int i = 0; i < facts.followers; ++i) facts.names.push_back(std::to_string(i + 1));
+  return facts;
+}
+
+// The frames kept from trajectory.csv: every `stride`-th recorded sample, and the last.
+struct Frames {
+  long recorded = 0;
+  std::vector<double> times, leader;
+  std::vector<float> positions, errors, speeds;
+  std::vector<std::uint8_t> flags;
+};
+
+long count_lines(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail(file, 0, "cannot open it (expected the trajectory.csv of a run)");
+  std::vector<char> buffer(1 << 20);
+  long lines = 0;
+  char last = '\n';
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    const std::streamsize got = in.gcount();
+    if (got <= 0) break;
+    lines += std::count(buffer.data(), buffer.data() + got, '\n');
+    last = buffer[static_cast<std::size_t>(got - 1)];
+  }
+  if (last != '\n') ++lines;
+  return lines;
+}
+
+Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    fail(file, 0, fs::exists(file, ec) ? "is not a regular file (expected the trajectory.csv of a run)"
+                                       : "is missing: the viewer replays trajectory.csv (a run "
+                                         "with --no-trajectory or every=0 has none)");
+  }
+  const long agents = followers + 1;
+  const long rows = count_lines(file) - 1;
+  if (rows < agents || rows % agents != 0) {
+    fail(file, 0, std::to_string(rows) + " rows, expected a multiple of " +
+                      std::to_string(agents) + " (the leader and " + std::to_string(followers) +
+                      " followers per step)");
+  }
+  Frames frames;
+  frames.recorded = rows / agents;
+  const double per_frame = followers * kViewerBytesPerFollowerFrame + 32;
+  const long keep = std::max(2L, static_cast<long>(budget_bytes / per_frame));
+  const long stride = std::max(1L, (frames.recorded - 1 + keep - 2) / std::max(1L, keep - 1));
+
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != csv::kTrajectoryHeader) {
+    fail(file, 1, "the header is '" + line + "', expected '" + std::string(csv::kTrajectoryHeader) + "'");
+  }
+  std::vector<std::string_view> f(csv::kTrajectoryColumns.size());
+  for (long sample = 0; sample < frames.recorded; ++sample) {
+    const bool kept = sample % stride == 0 || sample == frames.recorded - 1;
+    for (long agent = 0; agent < agents; ++agent) {
+      if (!std::getline(in, line)) fail(file, sample * agents + agent + 2, "the file ends early");
+      if (!kept) continue;
+      const long line_number = sample * agents + agent + 2;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      std::size_t at = 0;
+      std::size_t column = 0;
+      for (; column < f.size(); ++column) {
+        const std::size_t comma = line.find(',', at);
+        f[column] = std::string_view(line).substr(at, comma == std::string::npos ? std::string::npos
+                                                                                 : comma - at);
+        if (comma == std::string::npos) break;
+        at = comma + 1;
+      }
+      if (column != f.size() - 1) {
+        fail(file, line_number, "expected " + std::to_string(f.size()) + " columns (" +
+                                    std::string(csv::kTrajectoryHeader) + ")");
+      }
+      const double t = number(f[0], file, line_number, "t");
+      const double a = number(f[1], file, line_number, "agent");
+      if (a != static_cast<double>(agent)) {
+        fail(file, line_number, "agent is " + std::string(f[1]) + ", expected " +
+                                    std::to_string(agent) + " (agents in order, every step)");
+      }
+      const double x = number(f[2], file, line_number, "x");
+      const double y = number(f[3], file, line_number, "y");
+      if (agent == 0) {
+        if (!frames.times.empty() && !(t > frames.times.back())) {
+          fail(file, line_number, "t is " + std::string(f[0]) + ", expected a time after the last step's");
+        }
+        frames.times.push_back(t);
+        frames.leader.push_back(x);
+        frames.leader.push_back(y);
+        continue;
+      }
+      const double ux = number(f[4], file, line_number, "u_x");
+      const double uy = number(f[5], file, line_number, "u_y");
+      frames.positions.push_back(static_cast<float>(x));
+      frames.positions.push_back(static_cast<float>(y));
+      frames.speeds.push_back(static_cast<float>(std::hypot(ux, uy)));
+      frames.errors.push_back(static_cast<float>(number(f[8], file, line_number, "formation_error")));
+      frames.flags.push_back(f[10] == "1" ? 1 : 0);
+    }
+  }
+  return frames;
+}
+
+json contacts_json(const fs::path& file) {
+  json list = json::array();
+  for (const ContactRow& c : read_contacts_csv(file, kMaxViewerContacts)) {
+    list.push_back({{"t", c.t}, {"a", c.name_a}, {"b", c.name_b}, {"x", c.x}, {"y", c.y}});
+  }
+  std::stable_sort(list.begin(), list.end(), [](const json& p, const json& q) {
+    return p.at("t").get<double>() < q.at("t").get<double>();
+  });
+  return list;
+}
+
+json obstacle_json(const Obstacle& o) {
+  json entry = {{"type", std::string(to_string(o.shape))}};
+  if (o.shape == ObstacleShape::circle) {
+    entry["center"] = {o.center.x(), o.center.y()};
+    entry["radius"] = o.radius;
+  } else {
+    json points = json::array();
+    for (const Vec2& q : o.points) points.push_back({q.x(), q.y()});
+    entry["points"] = points;
+  }
+  return entry;
+}
+
+}  // namespace
+
+std::vector<ContactRow> read_contacts_csv(const fs::path& file, std::size_t limit) {
+  std::vector<ContactRow> rows;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return rows;  // a folder may have none
+  if (!fs::is_regular_file(file, ec)) fail(file, 0, "is not a regular file (expected the contacts.csv of a run)");
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != csv::kContactsHeader) {
+    fail(file, 1,
+         "the header is '" + line + "', expected '" + std::string(csv::kContactsHeader) + "'");
+  }
+  std::vector<std::string> fields;
+  long line_number = 1;
+  while (rows.size() < limit && std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (!split_csv(line, fields) || fields.size() != 8) {
+      fail(file, line_number, "expected 8 fields (" + std::string(csv::kContactsHeader) + ")");
+    }
+    ContactRow c;
+    c.step = static_cast<long>(number(fields[0], file, line_number, "step"));
+    c.t = number(fields[1], file, line_number, "t");
+    c.agent_a = fields[2];
+    c.agent_b = fields[3];
+    c.name_a = fields[4];
+    c.name_b = fields[5];
+    c.x = number(fields[6], file, line_number, "x");
+    c.y = number(fields[7], file, line_number, "y");
+    rows.push_back(std::move(c));
+  }
+  return rows;
+}
+
+std::string_view viewer_template() {
+  return embedded_viewer_template();
+}
+
+std::string escape_json_for_script(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '<') {
+      out += "\\u003c";
+    } else if (c == '>') {
+      out += "\\u003e";
+    } else if (c == '&') {
+      out += "\\u0026";
+    } else if (c == '\xe2' && i + 2 < text.size() && text[i + 1] == '\x80' &&
+               (text[i + 2] == '\xa8' || text[i + 2] == '\xa9')) {
+      out += text[i + 2] == '\xa8' ? "\\u2028" : "\\u2029";
+      i += 2;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
+  const fs::path summary_file = dir / "summary.json";
+  json summary;
+  try {
+    summary = json::parse(read_text_file(summary_file, kMaxSummaryBytes, "summary.json"));
+  } catch (const TextFileError& e) {
+    throw std::runtime_error(std::string("viewer: ") + e.what() +
+                             (e.kind() == TextFileError::Kind::not_found
+                                  ? " (expected the summary.json of a run)"
+                                  : ""));
+  } catch (const json::exception& e) {
+    fail(summary_file, 0, std::string("not JSON: ") + e.what());
+  }
+  if (!summary.is_object()) fail(summary_file, 0, "expected a JSON object (the summary of a run)");
+  const RunFacts facts = run_facts(dir, summary);
+  double R = 0, t0 = 0, T = 1;
+  try {
+    const json& p = summary.at("parameters");
+    R = p.at("R").get<double>();
+    t0 = p.at("t0").get<double>();
+    T = p.at("T").get<double>();
+  } catch (const std::exception& e) {
+    fail(summary_file, 0, std::string(e.what()) + ": expected parameters.R, t0 and T");
+  }
+
+  json data;
+  data["format"] = 1;
+  std::string title(label);
+  if (title.empty()) title = summary.value("scene_label", summary.value("scene", std::string("run")));
+  data["title"] = title;
+  data["followers"] = facts.followers;
+  data["names"] = facts.names;
+  data["radii"] = facts.radii;
+  data["R"] = R;
+  data["t0"] = t0;
+  data["T"] = T;
+  if (facts.offsets) {
+    json offsets = json::array();
+    for (const Vec2& d : *facts.offsets) offsets.push_back({d.x(), d.y()});
+    data["offsets"] = offsets;
+  } else {
+    data["offsets"] = nullptr;
+  }
+  data["neighbours"] = facts.neighbours ? json(*facts.neighbours) : json(nullptr);
+  json obstacles = json::array();
+  for (const Obstacle& o : facts.obstacles) obstacles.push_back(obstacle_json(o));
+  data["obstacles"] = obstacles;
+  data["contacts"] = contacts_json(dir / "contacts.csv");
+  // summary.json's deadlocks name the follower; the page draws by index.
+  std::map<std::string, int> index;
+  for (int i = 0; i < facts.followers; ++i) index.emplace(facts.names[static_cast<std::size_t>(i)], i);
+  json deadlocks = json::array();
+  if (summary.contains("deadlocks") && summary["deadlocks"].is_array()) {
+    for (const json& d : summary["deadlocks"]) {
+      if (!d.is_object() || !d.contains("follower") || !d.contains("t") || !d["t"].is_number()) continue;
+      const json& who = d["follower"];
+      const auto found = who.is_string() ? index.find(who.get<std::string>()) : index.end();
+      if (found == index.end()) continue;
+      deadlocks.push_back({{"follower", found->second}, {"t", d["t"].get<double>()}});
+    }
+  }
+  std::stable_sort(deadlocks.begin(), deadlocks.end(), [](const json& p, const json& q) {
+    return p.at("t").get<double>() < q.at("t").get<double>();
+  });
+  data["deadlocks"] = deadlocks;
+  json brief = json::object();
+  for (const char* key : {"status", "contacts", "min_distance", "min_clearance", "time_to_formation",
+                          "formation_error_final", "formation_error_at_prescribed_time",
+                          "deadlock_events", "safety_active_fraction", "saturated_fraction",
+                          "collision_free"}) {
+    if (summary.contains(key)) brief[key] = summary[key];
+  }
+  data["summary"] = brief;
+
+  // The static part's size, then as many frames as fit under the limit.
+  const std::string static_part = data.dump(-1, ' ', false, json::error_handler_t::replace);
+  const double budget = kMaxViewerBytes - kViewerFixedBytes -
+                        static_cast<double>(static_part.size()) -
+                        static_cast<double>(viewer_template().size());
+  const double per_frame = facts.followers * kViewerBytesPerFollowerFrame + 32;
+  if (budget < 2 * per_frame) {
+    throw std::runtime_error("viewer: " + std::to_string(facts.followers) +
+                             " followers do not fit in a viewer of at most " +
+                             std::to_string(static_cast<long>(kMaxViewerBytes / 1e6)) +
+                             " MB (two frames and the names need more)");
+  }
+  const Frames frames = read_frames(dir / "trajectory.csv", facts.followers, budget);
+  const long kept = static_cast<long>(frames.times.size());
+  data["recorded_samples"] = frames.recorded;
+  data["decimated"] = kept < frames.recorded;
+  data["limit_bytes"] = kMaxViewerBytes;
+  // The view's bounds: every kept position (with its radius), the leader, targets, obstacles.
+  double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
+  auto add = [&](double x, double y, double r) {
+    lo_x = std::min(lo_x, x - r);
+    lo_y = std::min(lo_y, y - r);
+    hi_x = std::max(hi_x, x + r);
+    hi_y = std::max(hi_y, y + r);
+  };
+  const auto n = static_cast<std::size_t>(facts.followers);
+  for (std::size_t k = 0; k < static_cast<std::size_t>(kept); ++k) {
+    add(frames.leader[2 * k], frames.leader[2 * k + 1], 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      add(frames.positions[2 * (k * n + i)], frames.positions[2 * (k * n + i) + 1], facts.radii[i]);
+    }
+  }
+  for (const Obstacle& o : facts.obstacles) {
+    const Box box = bounding_box(o);
+    add(box.min.x(), box.min.y(), 0);
+    add(box.max.x(), box.max.y(), 0);
+  }
+  data["bounds"] = {lo_x, lo_y, hi_x, hi_y};
+  data["frames"] = {{"count", kept},
+                    {"times", base64(frames.times)},
+                    {"leader", base64(frames.leader)},
+                    {"positions", base64(frames.positions)},
+                    {"errors", base64(frames.errors)},
+                    {"speeds", base64(frames.speeds)},
+                    {"flags", base64(frames.flags)}};
+
+  const std::string payload =
+      escape_json_for_script(data.dump(-1, ' ', false, json::error_handler_t::replace));
+  const std::string_view page = viewer_template();
+  const std::size_t marker = page.find(kDataMarker);
+  if (marker == std::string_view::npos) throw std::logic_error("viewer: the template has no data marker");
+  std::string html;
+  html.reserve(page.size() + payload.size());
+  html.append(page.substr(0, marker));
+  html.append(payload);
+  html.append(page.substr(marker + kDataMarker.size()));
+  ViewerResult result;
+  result.file = dir / "viewer.html";
+  result.recorded_samples = frames.recorded;
+  result.frames = kept;
+  result.bytes = static_cast<double>(html.size());
+  write_file_atomically(result.file, html);
+  return result;
+}
+
+}  // namespace ptnsb::workflow
