@@ -14,6 +14,7 @@
 #include "ptnsb/runner/record.hpp"
 #include "ptnsb/scene/scene.hpp"
 #include "workflow/run_folder.hpp"
+#include "workflow/viewer.hpp"
 
 namespace fs = std::filesystem;
 
@@ -215,6 +216,15 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
   {
     py::gil_scoped_release release;
     recorded = record_run(model, report, options);
+  }
+  // viewer.html, as `ptnsb run` writes it (workflow/viewer.hpp): a failure is said, not raised,
+  // since the run and its other files are complete.
+  if (out && recorded.trajectory_written) {
+    try {
+      workflow::write_viewer(*out);
+    } catch (const std::exception& e) {
+      if (PyErr_WarnEx(PyExc_RuntimeWarning, e.what(), 1) < 0) throw py::error_already_set();
+    }
   }
   signals.raise_if_interrupted();
 

@@ -29,8 +29,9 @@ void need(const fs::path& dir, const char* name, const std::string& output, cons
   std::error_code ec;
   const fs::path file = dir / name;
   if (fs::is_regular_file(file, ec)) return;
-  bad_input(dir.string() + " has no " + name + (fs::exists(file, ec) ? " (not a regular file)" : "") +
-            ", which " + output + " needs; expected " + expected);
+  bad_input(dir.string() + " has no " + name +
+            (fs::exists(file, ec) ? " (not a regular file)" : "") + ", which " + output +
+            " needs; expected " + expected);
 }
 
 #if PTNSB_HAVE_RENDER
@@ -52,7 +53,8 @@ void draw_frames(const fs::path& dir, const Model& model, const RenderRequest& r
     contacts.push_back(e);
   }
   std::vector<Vec2> leader_path;
-  for (std::size_t k = 0; k < table.times.size(); ++k) leader_path.push_back(table.at(k, 0).position);
+  for (std::size_t k = 0; k < table.times.size(); ++k)
+    leader_path.push_back(table.at(k, 0).position);
   const auto recorder = make_frame_recorder(request, model, dir, plan, std::move(leader_path));
   State state = State::initial(model);
   std::size_t seen = 0;
@@ -61,7 +63,8 @@ void draw_frames(const fs::path& dir, const Model& model, const RenderRequest& r
     state.time = table.times[k];
     state.step = static_cast<long>(k);
     state.leader_position = table.at(k, 0).position;
-    for (std::size_t i = 0; i < n; ++i) state.position[i] = table.at(k, static_cast<int>(i) + 1).position;
+    for (std::size_t i = 0; i < n; ++i)
+      state.position[i] = table.at(k, static_cast<int>(i) + 1).position;
     while (seen < contacts.size() && contacts[seen].time <= state.time + 1e-12) ++seen;
     const Snapshot snapshot{model, state, {}, Vec2(0, 0), std::span(contacts.data(), seen)};
     if (k + 1 < table.times.size()) {
@@ -149,8 +152,8 @@ std::vector<std::string> render_run_folder(const RenderFolderDef& def) {
     const double free = free_disk_bytes(dir);
     if (free >= 0 && drawn > free) {
       bad_input("the " + std::string(plan.video ? "video" : "frames") + " would take about " +
-                describe_bytes(drawn) + ", more than the " +
-                describe_bytes(free) + " free on the file system of " + dir.string() +
+                describe_bytes(drawn) + ", more than the " + describe_bytes(free) +
+                " free on the file system of " + dir.string() +
                 "; lower --fps, --width or --height");
     }
     try {
@@ -175,8 +178,9 @@ std::vector<std::string> render_run_folder(const RenderFolderDef& def) {
   if (def.viewer) {
     const double free = free_disk_bytes(dir);
     if (free >= 0 && kMaxViewerBytes > free) {
-      bad_input("viewer.html may take up to " + describe_bytes(kMaxViewerBytes) + ", more than the " +
-                describe_bytes(free) + " free on the file system of " + dir.string());
+      bad_input("viewer.html may take up to " + describe_bytes(kMaxViewerBytes) +
+                ", more than the " + describe_bytes(free) + " free on the file system of " +
+                dir.string());
     }
     try {
       write_viewer(dir);

@@ -37,8 +37,8 @@ constexpr std::size_t kMaxViewerContacts = 10000;
 constexpr std::uintmax_t kMaxSummaryBytes = std::uintmax_t{64} << 20;
 
 [[noreturn]] void fail(const fs::path& file, long line, const std::string& what) {
-  throw std::runtime_error("viewer: " + file.string() + (line > 0 ? " line " + std::to_string(line) : "") +
-                           ": " + what);
+  throw std::runtime_error("viewer: " + file.string() +
+                           (line > 0 ? " line " + std::to_string(line) : "") + ": " + what);
 }
 
 static_assert(std::endian::native == std::endian::little,
@@ -131,7 +131,8 @@ Obstacle obstacle_from_json(const json& o) {
     return Obstacle::circle(Vec2(c.at(0), c.at(1)), o.at("radius").get<double>());
   }
   std::vector<Vec2> points;
-  for (const json& q : o.at("points")) points.emplace_back(q.at(0).get<double>(), q.at(1).get<double>());
+  for (const json& q : o.at("points"))
+    points.emplace_back(q.at(0).get<double>(), q.at(1).get<double>());
   if (type == "segment") return Obstacle::segment(points.at(0), points.at(1));
   if (type == "polygon") return Obstacle::polygon(points);
   throw std::runtime_error("obstacle type '" + type + "', expected circle, segment or polygon");
@@ -175,7 +176,8 @@ RunFacts run_facts(const fs::path& dir, const json& summary) {
     facts.followers = summary.at("followers").get<int>();
     if (summary.contains("radii")) facts.radii = summary.at("radii").get<std::vector<double>>();
     if (summary.contains("obstacle_geometry")) {
-      for (const json& o : summary.at("obstacle_geometry")) facts.obstacles.push_back(obstacle_from_json(o));
+      for (const json& o : summary.at("obstacle_geometry"))
+        facts.obstacles.push_back(obstacle_from_json(o));
     }
   } catch (const std::exception& e) {
     fail(summary_file, 0, std::string(e.what()) + " (expected the summary.json of a run)");
@@ -216,16 +218,17 @@ long count_lines(const fs::path& file) {
 Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) {
-    fail(file, 0, fs::exists(file, ec) ? "is not a regular file (expected the trajectory.csv of a run)"
-                                       : "is missing: the viewer replays trajectory.csv (a run "
-                                         "with --no-trajectory or every=0 has none)");
+    fail(file, 0,
+         fs::exists(file, ec) ? "is not a regular file (expected the trajectory.csv of a run)"
+                              : "is missing: the viewer replays trajectory.csv (a run "
+                                "with --no-trajectory or every=0 has none)");
   }
   const long agents = followers + 1;
   const long rows = count_lines(file) - 1;
   if (rows < agents || rows % agents != 0) {
-    fail(file, 0, std::to_string(rows) + " rows, expected a multiple of " +
-                      std::to_string(agents) + " (the leader and " + std::to_string(followers) +
-                      " followers per step)");
+    fail(file, 0,
+         std::to_string(rows) + " rows, expected a multiple of " + std::to_string(agents) +
+             " (the leader and " + std::to_string(followers) + " followers per step)");
   }
   Frames frames;
   frames.recorded = rows / agents;
@@ -238,7 +241,8 @@ Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
   std::getline(in, line);
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line != csv::kTrajectoryHeader) {
-    fail(file, 1, "the header is '" + line + "', expected '" + std::string(csv::kTrajectoryHeader) + "'");
+    fail(file, 1,
+         "the header is '" + line + "', expected '" + std::string(csv::kTrajectoryHeader) + "'");
   }
   std::vector<std::string_view> f(csv::kTrajectoryColumns.size());
   for (long sample = 0; sample < frames.recorded; ++sample) {
@@ -252,26 +256,29 @@ Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
       std::size_t column = 0;
       for (; column < f.size(); ++column) {
         const std::size_t comma = line.find(',', at);
-        f[column] = std::string_view(line).substr(at, comma == std::string::npos ? std::string::npos
-                                                                                 : comma - at);
+        f[column] = std::string_view(line).substr(
+            at, comma == std::string::npos ? std::string::npos : comma - at);
         if (comma == std::string::npos) break;
         at = comma + 1;
       }
       if (column != f.size() - 1) {
-        fail(file, line_number, "expected " + std::to_string(f.size()) + " columns (" +
-                                    std::string(csv::kTrajectoryHeader) + ")");
+        fail(file, line_number,
+             "expected " + std::to_string(f.size()) + " columns (" +
+                 std::string(csv::kTrajectoryHeader) + ")");
       }
       const double t = number(f[0], file, line_number, "t");
       const double a = number(f[1], file, line_number, "agent");
       if (a != static_cast<double>(agent)) {
-        fail(file, line_number, "agent is " + std::string(f[1]) + ", expected " +
-                                    std::to_string(agent) + " (agents in order, every step)");
+        fail(file, line_number,
+             "agent is " + std::string(f[1]) + ", expected " + std::to_string(agent) +
+                 " (agents in order, every step)");
       }
       const double x = number(f[2], file, line_number, "x");
       const double y = number(f[3], file, line_number, "y");
       if (agent == 0) {
         if (!frames.times.empty() && !(t > frames.times.back())) {
-          fail(file, line_number, "t is " + std::string(f[0]) + ", expected a time after the last step's");
+          fail(file, line_number,
+               "t is " + std::string(f[0]) + ", expected a time after the last step's");
         }
         frames.times.push_back(t);
         frames.leader.push_back(x);
@@ -283,7 +290,8 @@ Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
       frames.positions.push_back(static_cast<float>(x));
       frames.positions.push_back(static_cast<float>(y));
       frames.speeds.push_back(static_cast<float>(std::hypot(ux, uy)));
-      frames.errors.push_back(static_cast<float>(number(f[8], file, line_number, "formation_error")));
+      frames.errors.push_back(
+          static_cast<float>(number(f[8], file, line_number, "formation_error")));
       frames.flags.push_back(f[10] == "1" ? 1 : 0);
     }
   }
@@ -320,7 +328,8 @@ std::vector<ContactRow> read_contacts_csv(const fs::path& file, std::size_t limi
   std::vector<ContactRow> rows;
   std::error_code ec;
   if (!fs::exists(file, ec)) return rows;  // a folder may have none
-  if (!fs::is_regular_file(file, ec)) fail(file, 0, "is not a regular file (expected the contacts.csv of a run)");
+  if (!fs::is_regular_file(file, ec))
+    fail(file, 0, "is not a regular file (expected the contacts.csv of a run)");
   std::ifstream in(file);
   std::string line;
   std::getline(in, line);
@@ -406,7 +415,8 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
   json data;
   data["format"] = 1;
   std::string title(label);
-  if (title.empty()) title = summary.value("scene_label", summary.value("scene", std::string("run")));
+  if (title.empty())
+    title = summary.value("scene_label", summary.value("scene", std::string("run")));
   data["title"] = title;
   data["followers"] = facts.followers;
   data["names"] = facts.names;
@@ -428,11 +438,13 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
   data["contacts"] = contacts_json(dir / "contacts.csv");
   // summary.json's deadlocks name the follower; the page draws by index.
   std::map<std::string, int> index;
-  for (int i = 0; i < facts.followers; ++i) index.emplace(facts.names[static_cast<std::size_t>(i)], i);
+  for (int i = 0; i < facts.followers; ++i)
+    index.emplace(facts.names[static_cast<std::size_t>(i)], i);
   json deadlocks = json::array();
   if (summary.contains("deadlocks") && summary["deadlocks"].is_array()) {
     for (const json& d : summary["deadlocks"]) {
-      if (!d.is_object() || !d.contains("follower") || !d.contains("t") || !d["t"].is_number()) continue;
+      if (!d.is_object() || !d.contains("follower") || !d.contains("t") || !d["t"].is_number())
+        continue;
       const json& who = d["follower"];
       const auto found = who.is_string() ? index.find(who.get<std::string>()) : index.end();
       if (found == index.end()) continue;
@@ -444,10 +456,10 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
   });
   data["deadlocks"] = deadlocks;
   json brief = json::object();
-  for (const char* key : {"status", "contacts", "min_distance", "min_clearance", "time_to_formation",
-                          "formation_error_final", "formation_error_at_prescribed_time",
-                          "deadlock_events", "safety_active_fraction", "saturated_fraction",
-                          "collision_free"}) {
+  for (const char* key :
+       {"status", "contacts", "min_distance", "min_clearance", "time_to_formation",
+        "formation_error_final", "formation_error_at_prescribed_time", "deadlock_events",
+        "safety_active_fraction", "saturated_fraction", "collision_free"}) {
     if (summary.contains(key)) brief[key] = summary[key];
   }
   data["summary"] = brief;
@@ -502,7 +514,8 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
       escape_json_for_script(data.dump(-1, ' ', false, json::error_handler_t::replace));
   const std::string_view page = viewer_template();
   const std::size_t marker = page.find(kDataMarker);
-  if (marker == std::string_view::npos) throw std::logic_error("viewer: the template has no data marker");
+  if (marker == std::string_view::npos)
+    throw std::logic_error("viewer: the template has no data marker");
   std::string html;
   html.reserve(page.size() + payload.size());
   html.append(page.substr(0, marker));

@@ -49,6 +49,12 @@ inline const std::vector<HostileName>& hostile_names() {
        "\xC3\xA9 "
        "\xE2\x9C\x93"},
       {"10 kB", std::string(10240 - 21, 'n') + "`touch ptnsb_canary`"},
+      // viewer.html: a name that would close the page's <script> and run its own
+      {"script end", "</script><script>document.title='ptnsb_canary'</script><!--"},
+      {"line separators",
+       "a\xE2\x80\xA8"
+       "b\xE2\x80\xA9"
+       "c"},
   };
   return names;
 }

@@ -21,6 +21,7 @@
 #include "../test_support.hpp"
 #include "hostile_names.hpp"
 #include "ptnsb/base/gnuplot_quote.hpp"
+#include "ptnsb/base/utf8.hpp"
 #include "ptnsb/io/csv_recorder.hpp"
 #include "ptnsb/scene/scene.hpp"
 #if PTNSB_HAVE_RENDER
@@ -284,6 +285,25 @@ TEST(HostileNames, ARunNamedByEachNameRunsNothingAndItsOutputsParse) {
     // trajectory.csv and contacts.csv: RFC 4180.
     for (const char* file : {"trajectory.csv", "contacts.csv"}) {
       EXPECT_TRUE(parse_csv(read_file(run / file)).has_value()) << name.label << ": " << file;
+    }
+    // viewer.html: the data element holds no '<' (no name can close it or open a comment) and
+    // parses back to the names (tests/viewer/viewer_test.py loads such a page in a browser).
+    const std::string page = read_file(run / "viewer.html");
+    const std::string open = "<script type=\"application/json\" id=\"ptnsb-data\">";
+    const std::size_t begin = page.find(open);
+    const std::size_t end = page.find("</script>", begin);
+    ASSERT_NE(begin, std::string::npos) << name.label << ": viewer.html has no data element";
+    ASSERT_NE(end, std::string::npos) << name.label << ": viewer.html's data element is not closed";
+    const std::string data = page.substr(begin + open.size(), end - begin - open.size());
+    EXPECT_EQ(data.find('<'), std::string::npos) << name.label << ": '<' in viewer.html's data";
+    EXPECT_EQ(data.find("\xE2\x80\xA8"), std::string::npos) << name.label << ": raw U+2028";
+    try {
+      const nlohmann::json viewer = nlohmann::json::parse(data);
+      EXPECT_EQ(viewer.at("title").get<std::string>(), well_formed_utf8(name.text)) << name.label;
+      EXPECT_EQ(viewer.at("names").at(0).get<std::string>(), well_formed_utf8(name.text + "1"))
+          << name.label;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << name.label << ": viewer.html's data: " << e.what();
     }
   }
 }

@@ -305,6 +305,16 @@ def correctness(ptnsb, work, screenshots):
     shutil.copytree(paper, events)
     os.remove(os.path.join(events, "viewer.html"))
     obstacle = ((4.0, 2.0), 0.6)
+    # and whose follower 4 has a name that would close the page's <script> if it were not escaped
+    hostile = "</script><script>window.ptnsbPwned = 1</script><!--"
+    with open(os.path.join(events, "scene.yaml")) as f:
+        scene = f.read()
+    check("- {name: 4," in scene and "[3, 4]]" in scene, "scene.yaml does not name follower 4 "
+          "as expected")
+    scene = scene.replace("- {name: 4,", '- {name: "' + hostile + '",', 1)
+    scene = scene.replace("[3, 4]]", '[3, "' + hostile + '"]]', 1)
+    with open(os.path.join(events, "scene.yaml"), "w") as f:
+        f.write(scene)
     with open(os.path.join(events, "scene.yaml"), "a") as f:
         f.write(f"obstacles:\n  - {{type: circle, center: [{obstacle[0][0]}, {obstacle[0][1]}], "
                 f"radius: {obstacle[1]}}}\n")
@@ -364,6 +374,9 @@ def correctness(ptnsb, work, screenshots):
         check(not errors, f"console errors: {errors}")
 
         page = Page(driver, os.path.join(events, "viewer.html"))
+        check(page.js("return window.ptnsbPwned === undefined;"), "a follower's name ran code")
+        check(hostile in page.js("return window.ptnsbViewer.describe(3);"),
+              "follower 4's name is not shown as it is")
         page.scrub(6)
         obstacle_px = page.project(*obstacle[0])
         obstacle_r = obstacle[1] * page.js("return window.ptnsbViewer.scale();")
