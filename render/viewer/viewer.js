@@ -600,6 +600,8 @@
     /// rAF intervals while playing, and draw() durations, in ms (the last 600 of each)
     frameStats: () => ({ intervals: stats.intervals.slice(), drawMs: stats.drawMs.slice() }),
     playing: () => playing,
+    /// follower i's position in the frame shown, in metres
+    position: i => [pos[(frame * N + i) * 2], pos[(frame * N + i) * 2 + 1]],
     selected: () => selected,
     describe: i => describe(i),
   });

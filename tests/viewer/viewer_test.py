@@ -83,10 +83,10 @@ def conflicts_at(path, t_text):
     return out
 
 
-def browser(work):
+def browser(work, size="1280,1500"):
     options = Options()
     options.binary_location = shutil.which("chromium")
-    for argument in ("--headless=new", "--no-sandbox", "--window-size=1280,1500",
+    for argument in ("--headless=new", "--no-sandbox", f"--window-size={size}",
                      "--disable-dev-shm-usage", f"--user-data-dir={work}/chromium-profile"):
         options.add_argument(argument)
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
