@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "workflow/viewer.hpp"
+
 #if PTNSB_HAVE_RENDER
 #include <nlohmann/json.hpp>
 
@@ -21,13 +23,22 @@ namespace fs = std::filesystem;
 namespace ptnsb::workflow {
 namespace {
 
-// viewer.html is plain text drawn by the browser: it needs only trajectory.csv.
-bool plan_viewer(Output wanted, bool have_trajectory) {
+// viewer.html is plain text drawn by the browser: it needs only trajectory.csv, and room for two
+// frames and the names in its size limit.
+bool plan_viewer(Output wanted, bool have_trajectory, int followers,
+                 std::vector<std::string>& notes) {
   if (wanted == Output::off) return false;
   if (!have_trajectory) {
     if (wanted == Output::on) {
       throw std::invalid_argument("--viewer needs trajectory.csv: drop --no-trajectory");
     }
+    return false;
+  }
+  if (followers > kMaxViewerFollowers) {
+    const std::string why = "viewer.html holds at most " + std::to_string(kMaxViewerFollowers) +
+                            " followers (" + std::to_string(followers) + " here)";
+    if (wanted == Output::on) throw std::invalid_argument("--viewer: " + why);
+    notes.push_back("no viewer: " + why);
     return false;
   }
   return true;
@@ -103,7 +114,7 @@ bool decide(Output wanted, bool small_enough, bool tool_found, const std::string
 
 RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_trajectory) {
   RenderPlan plan;
-  plan.viewer = plan_viewer(c.viewer, have_trajectory);
+  plan.viewer = plan_viewer(c.viewer, have_trajectory, model.follower_count(), plan.notes);
   const bool small = model.follower_count() <= kMaxFollowersToDraw;
   plan.video = decide(c.video, small, !render::find_program("ffmpeg").empty(), "video", "ffmpeg",
                       "ffmpeg", model.follower_count(), plan.notes);
@@ -201,12 +212,12 @@ std::string make_run_figures(const fs::path& out) {
 
 #else  // built without the renderer (-DPTNSB_BUILD_RENDER=OFF)
 
-RenderPlan plan_render(const RenderRequest& c, const Model&, bool have_trajectory) {
+RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_trajectory) {
   if (c.video == Output::on || c.figures == Output::on || c.frames) {
     throw std::invalid_argument("this ptnsb was built without the renderer (PTNSB_BUILD_RENDER)");
   }
   RenderPlan plan;
-  plan.viewer = plan_viewer(c.viewer, have_trajectory);
+  plan.viewer = plan_viewer(c.viewer, have_trajectory, model.follower_count(), plan.notes);
   return plan;
 }
 std::unique_ptr<Monitor> make_frame_recorder(const RenderRequest&, const Model&, const fs::path&,

@@ -18,6 +18,10 @@ namespace ptnsb::workflow {
 /// sample of the paper's scene (6001 x 4 followers: 0.5 MB).
 inline constexpr double kMaxViewerBytes = 16e6;
 
+/// Followers a viewer may hold: their names, offsets and two frames fit in the limit (about 85
+/// bytes each at 100 000 followers, measured on swarm-100k's scene).
+inline constexpr int kMaxViewerFollowers = 100000;
+
 /// Bytes of one follower in one frame (x, y, formation error and speed as float32, a flag byte),
 /// in base64, and of the page without frames: what the disk estimate and the decimation use.
 inline constexpr double kViewerBytesPerFollowerFrame = 17.0 * 4 / 3;
