@@ -398,7 +398,8 @@ TEST(BoundsCheck, LemmaOneIsComputedUpToTwoThousandFollowersAndSkippedAbove) {
 TEST(BoundsRun, EveryOneIsAcceptedAndZeroIsRefused) {
   const Outcome at = run_ptnsb(kQuick + " --every 1", kNoDisk);
   EXPECT_EQ(at.status, 2);
-  EXPECT_TRUE(contains(at.err, "(73430 bytes: trajectory.csv 9.43 kB, ")) << at.err;
+  EXPECT_TRUE(contains(at.err, "(139020 bytes: trajectory.csv 9.43 kB, viewer.html 65.6 kB, "))
+      << at.err;
   EXPECT_TRUE(contains(at.err, "shrink them with --every K (now 1: 55 rows)")) << at.err;
   const Outcome past = run_ptnsb(kQuick + " --every 0", kNoDisk);
   EXPECT_EQ(past.status, 2);
@@ -511,7 +512,7 @@ TEST(BoundsDisk, OutputsThatJustFitRunAndOneByteLessIsRefused) {
   EXPECT_EQ(past.status, 2);
   EXPECT_TRUE(contains(past.err,
                        "free on the file system of out; shrink them with --every K (now "
-                       "1: 55 rows), --no-trajectory; nothing was run"))
+                       "1: 55 rows), --no-trajectory, --no-viewer; nothing was run"))
       << past.err;
   EXPECT_FALSE(fs::exists(past.out));
 }
@@ -525,7 +526,7 @@ TEST(BoundsDisk, APetabyteTrajectoryIsRefusedOnARealDisk) {
   EXPECT_TRUE(contains(o.err, kDiskRefusal + "1.7 PB (")) << o.err;
   EXPECT_TRUE(contains(o.err,
                        "shrink them with --every K (now 1: 10001000010001 rows), "
-                       "--no-trajectory; nothing was run"))
+                       "--no-trajectory, --no-viewer; nothing was run"))
       << o.err;
   EXPECT_FALSE(fs::exists(o.out));
 }
@@ -541,10 +542,11 @@ TEST(BoundsMemory, ARunThatJustFitsRunsAndOneByteLessIsRefused) {
   const Outcome past = run_ptnsb(kQuick, "PTNSB_TEST_AVAILABLE_MEMORY_BYTES=" +
                                              std::to_string(static_cast<long>(estimate) - 1));
   EXPECT_EQ(past.status, 2);
-  EXPECT_TRUE(contains(past.err,
-                       "available (MemAvailable in /proc/meminfo); shrink it with fewer "
-                       "followers, --every K (now 1: 55 rows), --no-trajectory; nothing "
-                       "was run"))
+  EXPECT_TRUE(
+      contains(past.err,
+               "available (MemAvailable in /proc/meminfo); shrink it with fewer "
+               "followers, --every K (now 1: 55 rows), --no-trajectory, --no-viewer; nothing "
+               "was run"))
       << past.err;
   EXPECT_FALSE(fs::exists(past.out));
 }

@@ -107,9 +107,11 @@ OutputEstimate estimate_outputs(const RunSize& s) {
   // viewer.html: every recorded sample's frame, up to the page's limit (it decimates in time).
   if (s.viewer && s.every > 0) {
     const double samples = e.trajectory_rows / (followers + 1);
-    e.viewer_bytes =
-        std::min(kMaxViewerBytes,
-                 kViewerFixedBytes + samples * (followers * kViewerBytesPerFollowerFrame + 32));
+    // the page and its static part (names, radii, offsets, neighbours: 39 bytes per follower on
+    // swarm-100k, 60 counted), then every sample, up to the limit
+    e.viewer_bytes = std::ceil(
+        std::min(kMaxViewerBytes, kViewerFixedBytes + followers * 60 +
+                                      samples * (followers * kViewerBytesPerFollowerFrame + 32)));
     e.memory_bytes += kViewerMemoryCopies * e.viewer_bytes;
   }
   // The figures are drawn after the run, but the model is still loaded: counted on top.

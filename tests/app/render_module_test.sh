@@ -3,7 +3,8 @@
 #
 # render_module_test.sh not-loaded PTNSB MODULE [PYTHON_EXTENSION]
 #   Neither the program nor the Python extension links OSMesa or LLVM (ldd), and `--version`,
-#   `check`, `scene`, a headless run, a sweep and `collect` never load them nor the module
+#   `check`, `scene`, a headless run (with its viewer.html), a sweep, `collect` and `render
+#   --viewer` never load them nor the module
 #   (LD_DEBUG=libs lists every object the dynamic loader opens, also by dlopen). The control: a
 #   run with --frames does load the module and OSMesa, seen the same way, and ldd of the module
 #   shows OSMesa, so both greps can see what they look for.
@@ -52,7 +53,9 @@ axes:
 YAML
   commands=("--version" "check paper-corrected" "scene paper-corrected" "scene --list"
     "${headless[*]} --out $work/headless" "sweep $work/sweep.yaml --out $work/sweep"
-    "collect $work/sweep")
+    "collect $work/sweep"
+    "run paper-corrected --no-video --no-figures -q --duration 0.2 --out $work/viewer"
+    "render $work/viewer --viewer")
   for command in "${commands[@]}"; do
     # shellcheck disable=SC2086  # the command's words
     LD_DEBUG=libs "$ptnsb" $command >"$work/out.txt" 2>"$work/libs.txt" ||
