@@ -21,7 +21,8 @@ namespace ptnsb::workflow {
 namespace {
 
 [[noreturn]] void bad_input(const std::string& message) {
-  throw RenderFolderError(true, "render: " + message);
+  // the renderer's own messages (RenderError) start with "render: " already
+  throw RenderFolderError(true, message.rfind("render: ", 0) == 0 ? message : "render: " + message);
 }
 
 // The file `name` of the run folder, which `output` needs; refused when it is not a regular file.
