@@ -8,6 +8,7 @@
 # at the blocks and follow them round; the formation re-forms after the corridor. Safety layer on,
 # 2 m/s limit.
 name: corridor
+description: "the paper's four followers behind a leader through a corridor 1.6 m wide between two blocks"
 time: {t0: 0, dt: 1.0e-3, duration: 20}
 parameters:
   gamma: 1

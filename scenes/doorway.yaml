@@ -5,6 +5,7 @@
 # formation re-forms after (docs/obstacles.md). The sampled-data safety layer and a 2 m/s limit are
 # on; gamma = 1 bounds u_L.
 name: doorway
+description: "the paper's four followers behind a leader through a 0.8 m doorway in a wall"
 time: {t0: 0, dt: 1.0e-3, duration: 16}
 parameters:
   gamma: 1

@@ -10,6 +10,7 @@
 # convergence tolerance stays 0.05 m, the paper's R / 10. The targets have left the field by
 # t = 25 s; the swarm re-forms at about 79 s (measured), so the run lasts 90 s.
 name: pillars-1k
+description: "1000 followers behind a leader through a field of 200 pillars"
 time: {t0: 0, dt: 5.0e-3, duration: 90}
 parameters:
   alpha: 300

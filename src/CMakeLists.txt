@@ -15,8 +15,8 @@ add_custom_target(ptnsb_git_commit
   COMMENT "Reading the git commit" VERBATIM)
 
 add_library(ptnsb_base STATIC base/atomic_file.cpp base/file_name.cpp base/gnuplot_quote.cpp
-  base/host.cpp base/number_format.cpp base/shell_quote.cpp base/text_file.cpp base/thread_pool.cpp
-  base/utf8.cpp base/version.cpp ${git_commit_cpp})
+  base/host.cpp base/number_format.cpp base/shell_quote.cpp base/suggest.cpp base/text_file.cpp
+  base/thread_pool.cpp base/utf8.cpp base/version.cpp ${git_commit_cpp})
 add_dependencies(ptnsb_base ptnsb_git_commit)
 # Public headers: include/ptnsb/ (installed). Internal headers live next to their sources and are
 # included as "<layer>/<file>.hpp" through the private include directory src/ (never installed).
@@ -53,8 +53,17 @@ target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::
 add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/simulation.cpp sim/stepper.cpp)
 target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
-# Built-in scenes: scenes/*.yaml compiled into the binary, so `ptnsb run` works with no files.
-set(PTNSB_EMBEDDED_SCENES paper paper-corrected)
+# The shipped scenes: every scenes/*.yaml compiled into the scene library, so that a name
+# (`ptnsb run doorway`, ptnsb.load_scene("doorway")) works the same from the build tree, an
+# install, a pip-installed module and a library user's program, with no file to find at run time.
+# A new file in scenes/ is picked up at the next build (CONFIGURE_DEPENDS).
+file(GLOB scene_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.yaml)
+set(PTNSB_EMBEDDED_SCENES "")
+foreach(scene_file IN LISTS scene_files)
+  get_filename_component(scene ${scene_file} NAME_WLE)
+  list(APPEND PTNSB_EMBEDDED_SCENES ${scene})
+endforeach()
+list(SORT PTNSB_EMBEDDED_SCENES)  # by name: paper before paper-corrected
 set(embedded_entries "")
 foreach(scene IN LISTS PTNSB_EMBEDDED_SCENES)
   set(scene_file ${PROJECT_SOURCE_DIR}/scenes/${scene}.yaml)

@@ -75,13 +75,14 @@ std::vector<BadScene> bad_scenes() {
        "bad.yaml:10:1: colour: unknown key; expected one of: name, description, time, parameters, "
        "leader, disturbance, followers, graph, generate, obstacles"},
       {"unknown_parameter", edit("gamma: 1", "gama: 1"),
-       "bad.yaml:2:14: parameters.gama: unknown key; expected one of: T, h, alpha, c, gamma, c_io, "
-       "k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, convergence_tolerance, "
+       "bad.yaml:2:14: parameters.gama: unknown key; did you mean 'gamma'? expected one of: T, h, "
+       "alpha, c, gamma, c_io, k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, "
+       "convergence_tolerance, "
        "neighbours, safety, safety_margin, safety_gain, max_speed, deadlock_window, "
        "deadlock_speed, deadlock_turn"},
       {"unknown_follower_key", edit("offset: [-1, 0]", "ofset: [-1, 0]"),
-       "bad.yaml:6:30: followers[1].ofset: unknown key; expected one of: name, start, offset, "
-       "radius, initial_estimate, disturbance"},
+       "bad.yaml:6:30: followers[1].ofset: unknown key; did you mean 'offset'? expected one of: "
+       "name, start, offset, radius, initial_estimate, disturbance"},
       {"key_given_twice", edit("gamma: 1", "gamma: 1, gamma: 2"),
        "bad.yaml:2:24: parameters.gamma: key given twice"},
       {"dt_not_a_number", edit("dt: 0.01", "dt: fast"),
@@ -189,7 +190,8 @@ TEST(BadScenes, OverridesNameTheOverrideNotAPositionInTheFile) {
   EXPECT_EQ(error_of_load("paper", {{"time.dt", "-1"}}),
             "--set time.dt=-1: time.dt: expected a number > 0, got '-1'");
   EXPECT_EQ(error_of_load("paper", {{"gamm", "6"}}),
-            "--set gamm=6: parameters.gamm: unknown key; expected one of: T, h, alpha, c, gamma, "
+            "--set gamm=6: parameters.gamm: unknown key; did you mean 'gamma'? expected one of: "
+            "T, h, alpha, c, gamma, "
             "c_io, k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, "
             "convergence_tolerance, neighbours, safety, safety_margin, safety_gain, max_speed, "
             "deadlock_window, deadlock_speed, deadlock_turn");
@@ -229,14 +231,17 @@ TEST(BadScenes, AMappingOverrideMergesIntoTheScenesMappingKeyByKey) {
   EXPECT_EQ(deep.dt, plain.dt);
   EXPECT_EQ(deep.step_count(), std::lround(2 / plain.dt));
   // A key of the merged mapping that is wrong is named as the override's.
-  EXPECT_EQ(error_of_load("paper-corrected", {{"parameters", "{gamma: 7, gama: 1}"}}).substr(0, 69),
-            "--set parameters={gamma: 7, gama: 1}: parameters.gama: unknown key; e");
+  EXPECT_EQ(error_of_load("paper-corrected", {{"parameters", "{gamma: 7, gama: 1}"}}).substr(0, 90),
+            "--set parameters={gamma: 7, gama: 1}: parameters.gama: unknown key; did you mean "
+            "'gamma'? ");
 }
 
 TEST(BadScenes, MissingFilesAndDirectoriesAreNamed) {
   EXPECT_EQ(error_of_load("no/such.yaml"),
-            "no/such.yaml: no such scene file, and not a built-in scene (built-in: paper, "
-            "paper-corrected)");
+            "no/such.yaml: no such scene file, and not a shipped scene (shipped: corridor, "
+            "crowd-antipodal, crowd-crossing, crowd-permutation, doorway, paper, paper-corrected, "
+            "paper-random-starts, pillars-1k, swarm-100k, swarm-10k, swarm-1k; `ptnsb scene "
+            "--list` describes them)");
   const std::string dir = fs::temp_directory_path().string();
   EXPECT_EQ(error_of_load(dir), dir + ": is a directory; expected a scene file (.yaml)");
 }

@@ -506,7 +506,7 @@ TEST(Cli, SceneListNamesEveryBuiltInSceneWithItsDescription) {
   ASSERT_EQ(r.status, 0) << r.err;
   int lines = 0;
   for (const EmbeddedScene& s : embedded_scenes()) {
-    const std::regex line("(^|\n)" + std::string(s.name) + " +[A-Za-z][^\n]+\n");
+    const std::regex line("(^|\n)" + std::string(s.name) + " +[A-Za-z0-9][^\n]+\n");
     EXPECT_TRUE(std::regex_search(r.out, line)) << s.name << " in:\n" << r.out;
     ++lines;
   }

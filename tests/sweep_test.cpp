@@ -73,8 +73,8 @@ TEST(Sweep, SequenceValuesBecomeFlowText) {
 
 TEST(Sweep, ErrorsNameFileLineColumnAndKey) {
   EXPECT_EQ(error_of("scene: paper-corrected\naxes:\n  gamma: {valus: [1]}\n"),
-            "s.yaml:3:11: axes.gamma.valus: unknown key; expected one of: values, from, to, step, "
-            "count, log");
+            "s.yaml:3:11: axes.gamma.valus: unknown key; did you mean 'values'? expected one of: "
+            "values, from, to, step, count, log");
   EXPECT_EQ(error_of("scene: paper-corrected\naxes:\n  gamma: {from: 1, to: 2, step: -1}\n"),
             "s.yaml:3:33: axes.gamma.step: the step must be non-zero and go from 1 towards 2, got "
             "'-1'");

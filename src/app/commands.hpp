@@ -72,10 +72,10 @@ nlohmann::json scene_error_json(const SceneError& error);
 /// `ptnsb figures DIR`: the paper's Figures 2-5 from a run directory's trajectory.csv.
 int figures(const std::string& run_dir);
 
-/// `ptnsb scene NAME`: prints a built-in scene's YAML.
+/// `ptnsb scene NAME`: prints a shipped scene's YAML (scenes/*.yaml, compiled in).
 int print_scene(const std::string& name);
 
-/// `ptnsb scene --list`: one line per built-in scene, its name and its `description`.
+/// `ptnsb scene --list`: one line per shipped scene, its name and its `description`.
 int list_scenes();
 
 }  // namespace ptnsb::app

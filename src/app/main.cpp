@@ -60,7 +60,7 @@ void add_scene_options(CLI::App* command, ptnsb::app::SceneOptions& o, bool scen
   }
   auto* scene = command->add_option(
       "scene", o.scene,
-      "scene file, or a built-in scene name (" + names + "; `ptnsb scene --list`)" +
+      "scene file, or a shipped scene name (" + names + "; `ptnsb scene --list`)" +
           std::string(scene_optional ? "; default: the built-in paper-corrected" : ""));
   if (!scene_optional) scene->required();
   command
@@ -187,9 +187,9 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
   std::string scene_name;
   bool list_scenes = false;
   auto* scene_app =
-      app.add_subcommand("scene", "print a built-in scene's YAML, or list them (--list)");
-  auto* name_option = scene_app->add_option("name", scene_name, "built-in scene name");
-  scene_app->add_flag("--list,-l", list_scenes, "list the built-in scenes, one line each")
+      app.add_subcommand("scene", "print a shipped scene's YAML, or list them (--list)");
+  auto* name_option = scene_app->add_option("name", scene_name, "shipped scene name");
+  scene_app->add_flag("--list,-l", list_scenes, "list the shipped scenes, one line each")
       ->excludes(name_option);
 
   ptnsb::workflow::SweepDef sweep_command;
@@ -281,7 +281,7 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
     if (*scene_app) {
       if (list_scenes) return ptnsb::app::list_scenes();
       if (scene_name.empty()) {
-        std::fprintf(stderr, "ptnsb: scene: expected a built-in scene name, or --list\n");
+        std::fprintf(stderr, "ptnsb: scene: expected a shipped scene name, or --list\n");
         return 2;
       }
       return ptnsb::app::print_scene(scene_name);

@@ -1,4 +1,4 @@
-// `ptnsb scene NAME`: prints a built-in scene, the starting point for a hand-edited one;
+// `ptnsb scene NAME`: prints a shipped scene, the starting point for a hand-edited one;
 // `ptnsb scene --list` lists them.
 #include <algorithm>
 #include <cstdio>
@@ -10,13 +10,12 @@
 namespace ptnsb::app {
 
 int print_scene(const std::string& name) {
-  for (const EmbeddedScene& s : embedded_scenes()) {
-    if (s.name == name) {
-      std::cout << s.yaml;
-      return 0;
-    }
+  if (const EmbeddedScene* scene = find_embedded_scene(name)) {
+    std::cout << scene->yaml;
+    return 0;
   }
-  std::fprintf(stderr, "ptnsb: no built-in scene '%s'\n", name.c_str());
+  std::fprintf(stderr, "ptnsb: scene: '%s' is %s\n", name.c_str(),
+               unknown_scene_message(name).c_str());
   return 2;
 }
 

@@ -5,17 +5,20 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <unordered_map>
 
 #include "procedural_reader.hpp"
 #include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/suggest.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/model/parameter_table.hpp"
 #include "yaml_reader.hpp"
@@ -23,7 +26,7 @@
 namespace ptnsb {
 
 SceneError::SceneError(std::string file, int line, int column, std::string path,
-                       std::string message)
+                       std::string message, Kind kind)
     : std::runtime_error([&] {
         std::string where = file;
         if (line > 0) where += ":" + std::to_string(line) + ":" + std::to_string(column);
@@ -33,7 +36,8 @@ SceneError::SceneError(std::string file, int line, int column, std::string path,
       path_(std::move(path)),
       message_(std::move(message)),
       line_(line),
-      column_(column) {}
+      column_(column),
+      kind_(kind) {}
 
 namespace {
 
@@ -281,40 +285,97 @@ YAML::Node locate(const YAML::Node& root, const NodeIndex& nodes,
   return root;
 }
 
+// One component of an override's key: a mapping key and the indices after it, each a position
+// in a sequence or every position ([*], nullopt): `followers[2]` is {"followers", {2}}.
+struct KeyStep {
+  std::string key;
+  std::vector<std::optional<std::size_t>> indices;
+};
+
+std::string override_source(const Override& o) {
+  return "--set " + o.key + "=" + o.value;
+}
+
+std::string index_text(const std::optional<std::size_t>& index) {
+  return index ? "[" + std::to_string(*index) + "]" : "[*]";
+}
+
+// Reads "name[2][*]" into a KeyStep.
+KeyStep parse_step(const std::string& part, const Override& o) {
+  KeyStep step;
+  const std::size_t open = part.find('[');
+  step.key = part.substr(0, open);
+  const auto bad = [&](const std::string& why) -> SceneError {
+    return SceneError(override_source(o), 0, 0, o.key, why, SceneError::Kind::key);
+  };
+  if (step.key.empty()) {
+    throw bad(
+        "empty key component; expected a dotted path such as parameters.gamma or "
+        "followers[0].radius");
+  }
+  for (std::size_t at = open; at != std::string::npos && at < part.size();) {
+    const std::size_t close = part.find(']', at);
+    if (part[at] != '[' || close == std::string::npos) {
+      throw bad("expected an index [N] or [*] after '" + step.key + "', got '" + part.substr(at) +
+                "'");
+    }
+    const std::string inside = part.substr(at + 1, close - at - 1);
+    if (inside == "*") {
+      step.indices.emplace_back(std::nullopt);
+    } else {
+      std::size_t value = 0;
+      const auto [end, error] =
+          std::from_chars(inside.data(), inside.data() + inside.size(), value);
+      if (inside.empty() || error != std::errc() || end != inside.data() + inside.size()) {
+        throw bad("expected an index [N] (0, 1, ...) or [*] (every item) after '" + step.key +
+                  "', got '[" + inside + "]'");
+      }
+      step.indices.emplace_back(value);
+    }
+    at = close + 1;
+  }
+  return step;
+}
+
 // The components of an override's key, bare names completed (gamma -> parameters.gamma).
-std::vector<std::string> override_parts(const Override& o) {
+std::vector<KeyStep> override_steps(const Override& o) {
   std::vector<std::string> parts;
   std::stringstream ss(o.key);
   for (std::string part; std::getline(ss, part, '.');) {
     if (part.empty()) {
-      throw SceneError("--set " + o.key + "=" + o.value, 0, 0, o.key,
+      throw SceneError(override_source(o), 0, 0, o.key,
                        "empty key component; expected a dotted path such as parameters.gamma");
     }
     parts.push_back(part);
   }
   if (parts.empty() || o.key.ends_with('.')) {
-    throw SceneError("--set " + o.key + "=" + o.value, 0, 0, o.key,
+    throw SceneError(override_source(o), 0, 0, o.key,
                      parts.empty() ? "expected key=value"
                                    : "empty key component; expected a dotted path such as "
                                      "parameters.gamma");
   }
-  if (parts.size() == 1) {
+  std::vector<KeyStep> steps;
+  for (const std::string& part : parts) steps.push_back(parse_step(part, o));
+  if (steps.size() == 1 && steps[0].indices.empty()) {
     static const std::set<std::string> time_keys = {"t0", "dt", "duration"};
     const bool top_level = std::find(std::begin(kTopLevelKeys), std::end(kTopLevelKeys),
-                                     parts[0]) != std::end(kTopLevelKeys);
+                                     steps[0].key) != std::end(kTopLevelKeys);
     if (!top_level) {
-      parts.insert(parts.begin(), time_keys.count(parts[0]) ? "time" : "parameters");
+      steps.insert(steps.begin(),
+                   KeyStep{time_keys.count(steps[0].key) ? "time" : "parameters", {}});
     }
   }
-  return parts;
+  return steps;
 }
 
 // Sets parent[key] = value. A mapping given where the scene has a mapping merges into it key by
 // key, recursively: `--set 'parameters={gamma: 7}'` changes gamma and keeps safety, max_speed
 // and the rest (replacing the whole mapping dropped them without a word). Any other value
-// (a scalar, a sequence, a mapping where the scene has none) replaces what was there. Appends
-// the dotted path of every key it set to `set`.
-void merge_override(YAML::Node parent, const std::string& key, const YAML::Node& value,
+// (a scalar, a sequence, a mapping where the scene has none) replaces what was there, with a copy
+// of its own (a followers[*] override sets every follower to its own copy). Appends the path of
+// every key it set to `set`. `Key` is a mapping key (std::string) or a sequence position.
+template <class Key>
+void merge_override(YAML::Node parent, const Key& key, const YAML::Node& value,
                     const std::string& path, const Override& o, std::vector<std::string>& set) {
   YAML::Node existing = parent[key];
   if (value.IsMap() && existing.IsDefined() && existing.IsMap()) {
@@ -322,46 +383,123 @@ void merge_override(YAML::Node parent, const std::string& key, const YAML::Node&
     for (auto it = value.begin(); it != value.end(); ++it) {
       if (!it->first.IsScalar()) {
         throw SceneError(
-            "--set " + o.key + "=" + o.value, 0, 0, path,
+            override_source(o), 0, 0, path,
             "expected a mapping with plain keys, got a key that is " + describe(it->first));
       }
       const std::string& k = it->first.Scalar();
       if (!seen.insert(k).second) {
-        throw SceneError("--set " + o.key + "=" + o.value, 0, 0, child(path, k), "key given twice");
+        throw SceneError(override_source(o), 0, 0, child(path, k), "key given twice");
       }
       merge_override(existing, k, it->second, child(path, k), o, set);
     }
     if (value.size() == 0) set.push_back(path);
     return;
   }
-  parent[key] = value;
+  parent[key] = YAML::Clone(value);
   set.push_back(path);
 }
 
-// Applies `o` to the tree and returns the dotted paths it set (bare names completed; every key of
-// a merged mapping).
+// The keys of a mapping node, for a did-you-mean.
+std::vector<std::string> map_keys(const YAML::Node& node) {
+  std::vector<std::string> keys;
+  if (!node.IsMap()) return keys;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    if (it->first.IsScalar()) keys.push_back(it->first.Scalar());
+  }
+  return keys;
+}
+
+// Applies steps[k..] of `o` below `node` (whose path is `path`): walks (creating mappings) down
+// the keys, into the items the indices name, and assigns or merges the value at the end.
+void apply_steps(YAML::Node node, const std::vector<KeyStep>& steps, std::size_t k,
+                 const std::string& path, const YAML::Node& value, const Override& o,
+                 std::vector<std::string>& set) {
+  const KeyStep& step = steps[k];
+  const std::string here = child(path, step.key);
+  const bool last = k + 1 == steps.size();
+  if (node.IsDefined() && !node.IsMap() && !node.IsNull()) {
+    const std::string hint =
+        node.IsSequence() ? "; index it as " + path + "[N] (from 0) or " + path + "[*] (every item)"
+                          : "; expected a mapping";
+    throw SceneError(override_source(o), 0, 0, path,
+                     "cannot set a key inside " + describe(node) + hint);
+  }
+  if (step.indices.empty()) {
+    if (last) {
+      merge_override(node, step.key, value, here, o, set);
+    } else {
+      apply_steps(node[step.key], steps, k + 1, here, value, o, set);
+    }
+    return;
+  }
+  // Indices name items the scene has: the sequence must be there.
+  YAML::Node items = node[step.key];
+  if (!items.IsDefined() || !items.IsSequence()) {
+    std::string why = "is " + describe(items) + ", not a sequence to index";
+    if (!items.IsDefined()) {
+      const std::vector<std::string> keys = map_keys(node);
+      const std::vector<std::string_view> names(keys.begin(), keys.end());
+      const std::string near = closest_name(step.key, names);
+      why = "is not in the scene, so it has no items to index";
+      if (!near.empty()) why += "; did you mean '" + near + "'?";
+      if (step.key == "followers" && node["generate"].IsDefined()) {
+        why += " (the followers are generated: set generate.followers instead)";
+      }
+    }
+    throw SceneError(override_source(o), 0, 0, here, why, SceneError::Kind::key);
+  }
+  // Every item the indices select, one index level after another.
+  std::vector<std::pair<YAML::Node, std::string>> parents;  // (sequence, its path) per item
+  std::vector<std::size_t> positions;
+  std::vector<std::pair<YAML::Node, std::string>> current = {{items, here}};
+  for (std::size_t d = 0; d < step.indices.size(); ++d) {
+    std::vector<std::pair<YAML::Node, std::string>> next;
+    parents.clear();
+    positions.clear();
+    for (auto& [sequence, sequence_path] : current) {
+      if (!sequence.IsSequence()) {
+        throw SceneError(override_source(o), 0, 0, sequence_path,
+                         "is " + describe(sequence) + ", not a sequence to index",
+                         SceneError::Kind::key);
+      }
+      const std::size_t size = sequence.size();
+      const std::optional<std::size_t>& index = step.indices[d];
+      if (index && *index >= size) {
+        throw SceneError(override_source(o), 0, 0, sequence_path + index_text(index),
+                         "index beyond the sequence: " + sequence_path + " has " +
+                             std::to_string(size) + " item(s), " + sequence_path + "[0] to " +
+                             sequence_path + "[" + std::to_string(size - 1) + "]",
+                         SceneError::Kind::key);
+      }
+      for (std::size_t i = index ? *index : 0; i < (index ? *index + 1 : size); ++i) {
+        next.emplace_back(sequence[i], item(sequence_path, i));
+        parents.emplace_back(sequence, sequence_path);
+        positions.push_back(i);
+      }
+    }
+    current = std::move(next);
+  }
+  for (std::size_t n = 0; n < current.size(); ++n) {
+    if (last) {
+      merge_override(parents[n].first, positions[n], value, current[n].second, o, set);
+    } else {
+      apply_steps(current[n].first, steps, k + 1, current[n].second, value, o, set);
+    }
+  }
+}
+
+// Applies `o` to the tree and returns the paths it set (bare names completed; every key of a
+// merged mapping; every item of a [*]).
 std::vector<std::string> apply_override(YAML::Node& root, const Override& o) {
-  const std::vector<std::string> parts = override_parts(o);
+  const std::vector<KeyStep> steps = override_steps(o);
   YAML::Node value;
   try {
     value = YAML::Load(o.value);
   } catch (const YAML::Exception&) {
     value = YAML::Node(o.value);
   }
-  // Walk (creating maps) down to the parent, then assign or merge.
-  std::vector<YAML::Node> chain{root};
-  std::string path;
-  for (std::size_t k = 0; k < parts.size(); ++k) {
-    path += (k ? "." : "") + parts[k];
-    if (chain.back().IsDefined() && !chain.back().IsMap() && !chain.back().IsNull()) {
-      throw SceneError(
-          "--set " + o.key + "=" + o.value, 0, 0, path.substr(0, path.rfind('.')),
-          "cannot set a key inside " + describe(chain.back()) + "; expected a mapping");
-    }
-    if (k + 1 < parts.size()) chain.push_back(chain.back()[parts[k]]);
-  }
   std::vector<std::string> set;
-  merge_override(chain.back(), parts.back(), value, path, o, set);
+  apply_steps(root, steps, 0, "", value, o, set);
   return set;
 }
 
@@ -441,7 +579,10 @@ void check_size(std::uintmax_t bytes, const std::string& source) {
 
 std::string canonical_override_key(const Override& o) {
   std::string key;
-  for (const std::string& part : override_parts(o)) key += (key.empty() ? "" : ".") + part;
+  for (const KeyStep& step : override_steps(o)) {
+    key += (key.empty() ? "" : ".") + step.key;
+    for (const auto& index : step.indices) key += index_text(index);
+  }
   return key;
 }
 
@@ -554,22 +695,38 @@ void resolve_scene(const std::string& name_or_path, std::string& text, std::stri
     source = name_or_path;
     return;
   }
-  std::string name = name_or_path;
-  if (name.size() > 5 && name.ends_with(".yaml")) name.resize(name.size() - 5);
-  std::string known;
-  for (const EmbeddedScene& scene : embedded_scenes()) {
-    if (scene.name == name) {
-      text = std::string(scene.yaml);
-      source = "<built-in " + name + ">";
-      return;
-    }
-    known += (known.empty() ? "" : ", ") + std::string(scene.name);
+  if (const EmbeddedScene* scene = find_embedded_scene(name_or_path)) {
+    text = std::string(scene->yaml);
+    source = "<built-in " + std::string(scene->name) + ">";
+    return;
   }
   throw SceneError(name_or_path, 0, 0, "",
-                   "no such scene file, and not a built-in scene (built-in: " + known + ")");
+                   "no such scene file, and " + unknown_scene_message(name_or_path),
+                   SceneError::Kind::key);
 }
 
 }  // namespace
+
+const EmbeddedScene* find_embedded_scene(std::string_view name) {
+  if (name.size() > 5 && name.ends_with(".yaml")) name.remove_suffix(5);
+  for (const EmbeddedScene& scene : embedded_scenes()) {
+    if (scene.name == name) return &scene;
+  }
+  return nullptr;
+}
+
+std::string unknown_scene_message(std::string_view name) {
+  if (name.size() > 5 && name.ends_with(".yaml")) name.remove_suffix(5);
+  std::vector<std::string_view> names;
+  std::string known;
+  for (const EmbeddedScene& scene : embedded_scenes()) {
+    names.push_back(scene.name);
+    known += (known.empty() ? "" : ", ") + std::string(scene.name);
+  }
+  const std::string near = closest_name(name, names);
+  return "not a shipped scene" + (near.empty() ? " " : "; did you mean '" + near + "'? ") +
+         "(shipped: " + known + "; `ptnsb scene --list` describes them)";
+}
 
 Model load_scene_file(const std::filesystem::path& path, std::span<const Override> overrides) {
   return load_scene_text(read_scene_file(path), path.string(), overrides);

@@ -238,16 +238,12 @@ SweepSpec parse_sweep_text(std::string_view yaml, const std::string& source,
   if (std::filesystem::is_regular_file(scene_path, ec)) {
     s.scene = std::filesystem::absolute(scene_path, ec).lexically_normal().string();
   } else {
-    std::string name = scene_text, known;
-    if (name.size() > 5 && name.ends_with(".yaml")) name.resize(name.size() - 5);
-    for (const EmbeddedScene& e : embedded_scenes()) {
-      if (e.name == name) s.scene = name;
-      known += (known.empty() ? "" : ", ") + std::string(e.name);
-    }
-    if (s.scene.empty()) {
+    if (const EmbeddedScene* shipped = find_embedded_scene(scene_text)) {
+      s.scene = std::string(shipped->name);
+    } else {
       r.fail(scene, "scene",
-             "no such scene file (relative to the sweep file: " + scene_path.string() +
-                 "), and not a built-in scene (built-in: " + known + ")");
+             "no such scene file (relative to the sweep file: " + scene_path.string() + "), and " +
+                 unknown_scene_message(scene_text));
     }
   }
 

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "ptnsb/base/suggest.hpp"
 #include "ptnsb/base/text_file.hpp"
 #include "ptnsb/geometry/vec2.hpp"
 #include "ptnsb/model/expression.hpp"
@@ -89,14 +90,12 @@ class Reader {
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
                          const std::string& message, int extra_columns = 0) const {
-    const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
-    for (const auto& [key, text] : overrides_) {
-      const bool below = path == key || path.starts_with(key + ".") || path.starts_with(key + "[");
-      const bool created = mark.line < 0 && key.starts_with(path + ".");
-      if (below || created) throw SceneError("--set " + text, 0, 0, path, message);
-    }
-    if (mark.line < 0) throw SceneError(file_, 0, 0, path, message);
-    throw SceneError(file_, mark.line + 1, mark.column + 1 + extra_columns, path, message);
+    raise(node, path, message, extra_columns, SceneError::Kind::value);
+  }
+  /// fail() for a key that is unknown or missing (SceneError::Kind::key).
+  [[noreturn]] void fail_key(const YAML::Node& node, const std::string& path,
+                             const std::string& message) const {
+    raise(node, path, message, 0, SceneError::Kind::key);
   }
 
   void expect_map(const YAML::Node& node, const std::string& path) const {
@@ -119,7 +118,8 @@ class Reader {
       if (!known) {
         std::string list;
         for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(it->first, child(path, key), "unknown key; expected one of: " + list);
+        fail_key(it->first, child(path, key),
+                 "unknown key; " + did_you_mean(key, allowed) + "expected one of: " + list);
       }
       if (!seen.insert(key).second) fail(it->first, child(path, key), "key given twice");
     }
@@ -128,7 +128,7 @@ class Reader {
   YAML::Node required(const YAML::Node& map, const std::string& path,
                       const std::string& key) const {
     const YAML::Node value = map[key];
-    if (!value.IsDefined()) fail(map, child(path, key), "missing required key '" + key + "'");
+    if (!value.IsDefined()) fail_key(map, child(path, key), "missing required key '" + key + "'");
     return value;
   }
 
@@ -239,6 +239,19 @@ class Reader {
   const std::string& file() const { return file_; }
 
  private:
+  [[noreturn]] void raise(const YAML::Node& node, const std::string& path,
+                          const std::string& message, int extra_columns,
+                          SceneError::Kind kind) const {
+    const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
+    for (const auto& [key, text] : overrides_) {
+      const bool below = path == key || path.starts_with(key + ".") || path.starts_with(key + "[");
+      const bool created = mark.line < 0 && key.starts_with(path + ".");
+      if (below || created) throw SceneError("--set " + text, 0, 0, path, message, kind);
+    }
+    if (mark.line < 0) throw SceneError(file_, 0, 0, path, message, kind);
+    throw SceneError(file_, mark.line + 1, mark.column + 1 + extra_columns, path, message, kind);
+  }
+
   std::string file_;
   std::vector<std::pair<std::string, std::string>> overrides_;
 };

@@ -17,23 +17,32 @@ namespace ptnsb {
 /// A scene that cannot be compiled. what() is "file:line:column: path: message".
 class SceneError : public std::runtime_error {
  public:
-  SceneError(std::string file, int line, int column, std::string path, std::string message);
+  /// What was wrong: a value, or a key (unknown or misspelt, required and missing, or an index
+  /// beyond a sequence). Python raises the second as ptnsb.SceneKeyError, a KeyError.
+  enum class Kind { value, key };
+  SceneError(std::string file, int line, int column, std::string path, std::string message,
+             Kind kind = Kind::value);
   const std::string& file() const { return file_; }
   int line() const { return line_; }      ///< 1-based; 0 if unknown (e.g. a --set override)
   int column() const { return column_; }  ///< 1-based; 0 if unknown
   const std::string& path() const { return path_; }
   const std::string& message() const { return message_; }
+  Kind kind() const { return kind_; }
 
  private:
   std::string file_, path_, message_;
   int line_, column_;
+  Kind kind_;
 };
 
 /// A `--set key=value` override, applied to the YAML tree before it is compiled, so it is checked
 /// exactly like the file. `key` is a dotted path (`parameters.gamma`, `time.dt`), a top-level key
-/// (`disturbance`, `graph`), or a bare name of `parameters` or `time` (`gamma`, `dt`). A mapping
-/// value given where the scene has a mapping merges into it key by key (`parameters={gamma: 7}`
-/// sets gamma and keeps every other parameter); any other value replaces what was there.
+/// (`disturbance`, `graph`), or a bare name of `parameters` or `time` (`gamma`, `dt`). A sequence
+/// in the scene is indexed from 0, `followers[2].radius`, or all at once, `followers[*].radius`
+/// (also `followers[0].offset[1]`, `obstacles[*].radius`, `graph.edges[0].weight`); an index names
+/// an item the scene has. A mapping value given where the scene has a mapping merges into it key
+/// by key (`parameters={gamma: 7}` sets gamma and keeps every other parameter); any other value
+/// replaces what was there.
 struct Override {
   std::string key;
   std::string value;
@@ -41,9 +50,9 @@ struct Override {
 /// Parses "key=value"; throws SceneError (file "--set") if there is no '='.
 Override parse_override(std::string_view text);
 /// The dotted path an override's key names, bare names completed as the loader completes them:
-/// `gamma` is `parameters.gamma`, `dt` is `time.dt`, `parameters.gamma` stays. Two overrides set
-/// the same value exactly when their canonical keys are equal. Throws SceneError for an empty
-/// key component.
+/// `gamma` is `parameters.gamma`, `dt` is `time.dt`, `parameters.gamma` and `followers[2].radius`
+/// stay. Two overrides set the same value exactly when their canonical keys are equal. Throws
+/// SceneError for an empty key component or a malformed index.
 std::string canonical_override_key(const Override& o);
 
 /// The largest scene text the loader reads, 16 MiB: yaml-cpp's tree takes about 110 bytes of
@@ -56,17 +65,25 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
 /// Reads and compiles a scene file.
 Model load_scene_file(const std::filesystem::path& path, std::span<const Override> overrides = {});
 
-/// Scenes built into the binary (from scenes/): name -> YAML text.
+/// The shipped scenes, every scenes/*.yaml of the source tree compiled into the library (so a
+/// name works the same in the build tree, an install and the Python module): name -> YAML text,
+/// sorted by name. `cmake --install` also copies the files to share/ptnsb/scenes.
 struct EmbeddedScene {
   std::string_view name;
   std::string_view yaml;
 };
 std::span<const EmbeddedScene> embedded_scenes();
+/// The shipped scene called `name`, with or without ".yaml"; nullptr if there is none.
+const EmbeddedScene* find_embedded_scene(std::string_view name);
+/// Why `name` is no shipped scene: "not a shipped scene; did you mean 'doorway'? (shipped:
+/// corridor, ...; `ptnsb scene --list` describes them)".
+std::string unknown_scene_message(std::string_view name);
 /// The scene `ptnsb run` uses when none is given.
 inline constexpr std::string_view kDefaultScene = "paper-corrected";
 
-/// Resolves a user's SCENE argument: an existing file, else a built-in name (with or without
-/// ".yaml"). Throws SceneError listing the built-in names when neither matches.
+/// Resolves a user's SCENE argument, in this order: a file, if `name_or_path` exists; else a
+/// shipped scene of that name (with or without ".yaml"); else SceneError (Kind::key) with
+/// unknown_scene_message.
 Model load_scene(const std::string& name_or_path, std::span<const Override> overrides = {});
 
 /// The scene `name_or_path` names (as load_scene resolves it) with `overrides` applied, as YAML

@@ -1,0 +1,103 @@
+// The shipped scenes by name: every scenes/*.yaml is compiled in, `ptnsb scene --list` lists each
+// with its description, and `ptnsb scene|check|run NAME` work from a directory with no scenes/.
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include "ptnsb/base/shell_quote.hpp"
+#include "ptnsb/scene/scene.hpp"
+#include "test_support.hpp"
+
+namespace ptnsb {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::set<std::string> files_in_scenes() {
+  std::set<std::string> names;
+  for (const fs::directory_entry& e : fs::directory_iterator(testing::scenes_dir())) {
+    if (e.path().extension() == ".yaml") names.insert(e.path().stem().string());
+  }
+  return names;
+}
+
+TEST(ShippedScenes, EveryFileInScenesIsShippedByItsName) {
+  std::set<std::string> shipped;
+  for (const EmbeddedScene& s : embedded_scenes()) {
+    shipped.insert(std::string(s.name));
+    EXPECT_EQ(testing::read_file(testing::scenes_dir() + "/" + std::string(s.name) + ".yaml"),
+              s.yaml)
+        << s.name;
+    EXPECT_FALSE(scene_description(s.yaml).empty()) << s.name << " has no description";
+    EXPECT_EQ(find_embedded_scene(std::string(s.name) + ".yaml"), &s);
+  }
+  EXPECT_EQ(shipped, files_in_scenes());
+  EXPECT_GE(shipped.size(), 12u);
+  EXPECT_EQ(find_embedded_scene("no-such-scene"), nullptr);
+  EXPECT_EQ(load_scene("doorway").name, "doorway");
+  EXPECT_EQ(load_scene("doorway").source, "<built-in doorway>");
+}
+
+struct Output {
+  int status;
+  std::string out, err;
+};
+
+// `ptnsb ARGS` (shell words) run in `dir`.
+Output ptnsb_in(const fs::path& dir, const std::string& args) {
+  const std::string command = "cd " + shell_quote(dir.string()) + " && " +
+                              shell_quote(PTNSB_BINARY) + " " + args + " >stdout.txt 2>stderr.txt";
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, testing::read_file(dir / "stdout.txt"),
+          testing::read_file(dir / "stderr.txt")};
+}
+
+TEST(ShippedScenes, TheProgramFindsThemByNameFromAnyDirectory) {
+  const fs::path dir = testing::fresh_directory("shipped_scenes");
+  const Output list = ptnsb_in(dir, "scene --list");
+  ASSERT_EQ(list.status, 0) << list.err;
+  EXPECT_EQ(static_cast<std::size_t>(std::count(list.out.begin(), list.out.end(), '\n')),
+            embedded_scenes().size())
+      << list.out;
+  EXPECT_NE(list.out.find("\ndoorway "), std::string::npos) << list.out;
+
+  const Output print = ptnsb_in(dir, "scene doorway");
+  EXPECT_EQ(print.status, 0) << print.err;
+  EXPECT_EQ(print.out, find_embedded_scene("doorway")->yaml);
+
+  const Output check = ptnsb_in(dir, "check doorway --json");
+  EXPECT_EQ(check.status, 0) << check.err;
+  EXPECT_NE(check.out.find("\"scene\""), std::string::npos) << check.out;
+
+  const Output run =
+      ptnsb_in(dir, "run doorway --duration 0.02 --no-video --no-figures -q --out r");
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_TRUE(fs::is_regular_file(dir / "r" / "summary.json"));
+
+  const Output typo = ptnsb_in(dir, "scene dorway");
+  EXPECT_EQ(typo.status, 2);
+  EXPECT_NE(typo.err.find("'dorway' is not a shipped scene; did you mean 'doorway'?"),
+            std::string::npos)
+      << typo.err;
+  const Output check_typo = ptnsb_in(dir, "check dorway");
+  EXPECT_EQ(check_typo.status, 2);
+  EXPECT_NE(check_typo.err.find("did you mean 'doorway'?"), std::string::npos) << check_typo.err;
+
+  // Indexed --set on the command line.
+  const Output indexed = ptnsb_in(dir, "check doorway --json --set 'followers[*].radius=0.12'");
+  EXPECT_EQ(indexed.status, 0) << indexed.err;
+  const Output beyond = ptnsb_in(dir, "check doorway --set 'followers[9].radius=0.12'");
+  EXPECT_EQ(beyond.status, 2);
+  EXPECT_NE(beyond.err.find("followers[9]: index beyond the sequence"), std::string::npos)
+      << beyond.err;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ptnsb
