@@ -22,10 +22,12 @@ from ._core import (
     CheckError,
     Scene,
     SceneError,
+    SceneKeyError,
     Simulation as _Simulation,
     __version__,
     builtin_scenes,
     git_commit,
+    shipped_scenes,
 )
 from . import _core
 from ._runs import RunFolder, RunResult, load_run
@@ -36,6 +38,7 @@ __all__ = [
     "RunResult",
     "Scene",
     "SceneError",
+    "SceneKeyError",
     "Simulation",
     "builtin_scenes",
     "check",
@@ -43,6 +46,7 @@ __all__ = [
     "load_scene",
     "load_scene_text",
     "run",
+    "shipped_scenes",
     "__version__",
 ]
 
@@ -70,28 +74,129 @@ def _override_text(value):
     return str(value)
 
 
+_OVERRIDES_EXPECTED = (
+    "a dict {key: value}, a list of (key, value) pairs, or a list of 'key=value' strings "
+    "(e.g. {'gamma': 6}, [('gamma', 6)] or ['gamma=6'])"
+)
+
+
 def _override_items(overrides):
+    """overrides as (key, YAML text) pairs: from a dict, (key, value) pairs, or 'key=value'
+    strings (the value as YAML text, exactly as `--set key=value` takes it)."""
     if overrides is None:
         return []
-    items = overrides.items() if hasattr(overrides, "items") else overrides
-    return [(str(key), _override_text(value)) for key, value in items]
+    if isinstance(overrides, str):
+        overrides = [overrides]
+    if hasattr(overrides, "items"):
+        entries = list(overrides.items())
+    else:
+        try:
+            entries = list(overrides)
+        except TypeError:
+            raise TypeError(
+                "overrides: expected %s, got %s" % (_OVERRIDES_EXPECTED, type(overrides).__name__)
+            ) from None
+    items = []
+    for entry in entries:
+        if isinstance(entry, str):
+            key, equals, value = entry.partition("=")
+            if not equals or not key:
+                raise ValueError(
+                    "overrides: expected 'key=value' (e.g. 'gamma=6'), got %r; overrides are %s"
+                    % (entry, _OVERRIDES_EXPECTED)
+                )
+        elif isinstance(entry, (tuple, list)) and len(entry) == 2:
+            key, value = entry
+        else:
+            raise TypeError("overrides: expected %s; got the entry %r" % (_OVERRIDES_EXPECTED, entry))
+        items.append((str(key), _override_text(value)))
+    return items
 
 
 def load_scene(path_or_name=DEFAULT_SCENE, overrides=None):
-    """Loads and compiles a scene: a YAML file, else a built-in name ('paper', 'paper-corrected').
+    """Loads and compiles a scene: a YAML file if `path_or_name` exists, else a shipped scene by
+    name (ptnsb.shipped_scenes(): 'doorway', 'crowd-antipodal', ...; with or without '.yaml').
 
-    overrides: {key: value} applied before compiling, exactly as `ptnsb run --set key=value`:
-    a dotted path ("parameters.gamma", "time.dt") or a bare parameter or time name ("gamma",
-    "dt"); values are numbers, booleans, strings, or lists/dicts (written as YAML).
+    overrides: applied before compiling, exactly as `ptnsb run --set key=value`: a dict
+    {key: value}, (key, value) pairs or 'key=value' strings. A key is a dotted path
+    ("parameters.gamma", "time.dt", "followers[2].radius", "followers[*].radius") or a bare
+    parameter or time name ("gamma", "dt"); values are numbers, booleans, strings, or
+    lists/dicts (written as YAML).
     Returns an immutable ptnsb.Scene. Raises ptnsb.SceneError (a ValueError) with the loader's
-    message, "file:line:column: path: message".
+    message, "file:line:column: path: message" (an override's is "overrides['KEY']: path:
+    message"); for an unknown or missing key, or an index beyond a sequence, ptnsb.SceneKeyError
+    (also a KeyError), whose message suggests the key you may have meant.
     """
     return _core._load_scene(_os.fspath(path_or_name), _override_items(overrides))
 
 
 def load_scene_text(yaml, source="<string>", overrides=None):
-    """Compiles a scene from YAML text; `source` names it in error messages."""
+    """Compiles a scene from YAML text; `source` names it in errors."""
     return _core._load_scene_text(yaml, source, _override_items(overrides))
+
+
+def _plain(value):
+    """A dict's value as json.dumps writes it for YAML: NumPy arrays and scalars as lists and
+    numbers, and NaN and the infinities as YAML's spellings (which the loader refuses by name)."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if hasattr(value, "tolist") and not isinstance(value, (bool, int, float, str)):
+        return _plain(value.tolist())
+    if isinstance(value, float) and not _math.isfinite(value):
+        return ".nan" if _math.isnan(value) else (".inf" if value > 0 else "-.inf")
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    raise TypeError(
+        "Scene.from_dict: expected numbers, strings, booleans, None, lists and dicts, got %s"
+        % type(value).__name__
+    )
+
+
+def _scene_from_dict(scene, overrides=None):
+    """A scene from a dict with the keys of a scene file (docs/scenes.md), compiled exactly as
+    the file would be: {"time": {"dt": 1e-3, "duration": 5}, "leader": {...}, "followers": [...],
+    "graph": {...}, ...}. Errors name the key path ("<dict>: followers[1].radius: expected a
+    number > 0, got '-1'") as ptnsb.SceneError, or ptnsb.SceneKeyError for an unknown or missing
+    key. overrides: as ptnsb.load_scene's."""
+    if not hasattr(scene, "keys"):
+        raise TypeError(
+            "Scene.from_dict: expected a dict with the keys of a scene file, got "
+            + type(scene).__name__
+        )
+    text = _json.dumps(_plain(dict(scene)))  # JSON is YAML's flow style
+    return _core._scene_from_dict_text(text, _override_items(overrides))
+
+
+def _scene_with_overrides(self, overrides):
+    """A new ptnsb.Scene: this one loaded again with `overrides` after the ones it was loaded
+    with (as ptnsb.load_scene's: {key: value}, pairs or 'key=value' strings). The scene itself
+    never changes."""
+    return _core._with_overrides(self, _override_items(overrides))
+
+
+class Parameters(dict):
+    """A scene's parameters (every parameter of (3)-(8), as summary.json's "parameters"),
+    read-only: a Scene is immutable. scene.with_overrides({"gamma": 10}) returns a scene with
+    other values; dict(scene.parameters) is a copy of your own."""
+
+    def _read_only(self, *args, **kwargs):
+        raise TypeError(
+            "Scene.parameters is read-only (a Scene is immutable): "
+            "scene.with_overrides({'gamma': 10}) returns a new scene with other values"
+        )
+
+    __setitem__ = __delitem__ = __ior__ = _read_only
+    clear = pop = popitem = setdefault = update = _read_only
+
+
+_scene_parameters = Scene.parameters
+Scene.parameters = property(
+    lambda self: Parameters(_scene_parameters.fget(self)), doc=Parameters.__doc__
+)
+Scene.from_dict = staticmethod(_scene_from_dict)
+Scene.with_overrides = _scene_with_overrides
 
 
 def _scene(scene):
@@ -100,7 +205,7 @@ def _scene(scene):
     if isinstance(scene, (str, bytes, _os.PathLike)):
         return load_scene(scene)
     raise TypeError(
-        "expected a ptnsb.Scene (ptnsb.load_scene), a scene file or a built-in scene name, got "
+        "expected a ptnsb.Scene (ptnsb.load_scene), a scene file or a shipped scene name, got "
         + type(scene).__name__
     )
 
@@ -114,7 +219,7 @@ def check(scene):
 def run(scene, out=None, threads=1, every=1, force=False, strict=False):
     """Runs a scene from t0 to t0 + duration on Box2D, as `ptnsb run` does.
 
-    scene: a ptnsb.Scene, or a file or built-in name to load.
+    scene: a ptnsb.Scene, or a file or shipped scene name to load.
     out: a run folder to write trajectory.csv, contacts.csv and summary.json into, byte for byte
         as `ptnsb run --out OUT --no-video --no-figures` (with every=1) does; None writes nothing.
         A non-empty folder is refused (FileExistsError) unless force=True.

@@ -27,6 +27,9 @@ struct Scene {
   /// scene.yaml and summary.json; `source` is empty for a scene loaded from text.
   std::string source;
   std::vector<Override> overrides;
+  /// The YAML text of a scene loaded from text (Scene.from_dict, load_scene_text), before the
+  /// overrides, for Scene.with_overrides; empty when `source` names it.
+  std::string text;
 };
 
 /// nlohmann::json -> Python (dict, list, str, int, float, bool, None), keys in the JSON's order.

@@ -17,9 +17,48 @@ std::vector<Override> to_overrides(const std::vector<std::pair<std::string, std:
   return overrides;
 }
 
-Scene make_scene(Model model, std::string source = {}, std::vector<Override> overrides = {}) {
+Scene make_scene(Model model, std::string source = {}, std::vector<Override> overrides = {},
+                 std::string text = {}) {
   return Scene{std::make_shared<const Model>(std::move(model)), std::move(source),
-               std::move(overrides)};
+               std::move(overrides), std::move(text)};
+}
+
+// The source of a Scene.from_dict scene in errors and Scene.source.
+constexpr const char* kDictSource = "<dict>";
+
+// A loader error in Python's words: an override is named as the overrides entry it came from
+// (`overrides['gama']`), not as `--set gama=6`, and a Scene.from_dict error has no line and column
+// (they would be positions in a text the user never wrote).
+SceneError in_python_words(const SceneError& e, const std::vector<Override>& overrides) {
+  for (const Override& o : overrides) {
+    if (e.file() == "--set " + o.key + "=" + o.value) {
+      return SceneError("overrides['" + o.key + "']", 0, 0, e.path(), e.message(), e.kind());
+    }
+  }
+  if (e.file() == kDictSource) return SceneError(e.file(), 0, 0, e.path(), e.message(), e.kind());
+  return e;
+}
+
+// `load` (which loads a scene with `overrides`), its errors in Python's words.
+template <class Load>
+Scene load_in_python_words(const std::vector<Override>& overrides, Load load) {
+  try {
+    return load();
+  } catch (const SceneError& e) {
+    throw in_python_words(e, overrides);
+  }
+}
+
+// The scene `scene` was loaded as, with `more` overrides after its own.
+Scene with_overrides(const Scene& scene, const std::vector<Override>& more) {
+  std::vector<Override> all = scene.overrides;
+  all.insert(all.end(), more.begin(), more.end());
+  return load_in_python_words(more, [&] {
+    if (!scene.source.empty()) {
+      return make_scene(load_scene(scene.source, all), scene.source, all);
+    }
+    return make_scene(load_scene_text(scene.text, scene.model->source, all), {}, all, scene.text);
+  });
 }
 
 // One (x, y) per follower as an (N, 2) array.
@@ -41,9 +80,24 @@ void bind_errors(py::module_& m) {
   static py::exception<SceneError> scene_error(m, "SceneError", PyExc_ValueError);
   scene_error.doc() =
       "A scene that cannot be loaded or compiled (a ValueError). str() is the loader's message, "
-      "'file:line:column: path: message'; the attributes file, line, column (1-based, 0 when "
-      "unknown, e.g. for an override), path (the key path, e.g. 'parameters.R') and message hold "
-      "its parts.";
+      "'file:line:column: path: message'; the attributes file (the file, \"overrides['KEY']\" "
+      "for an override, '<dict>' for Scene.from_dict), line, column (1-based, 0 when unknown), "
+      "path (the key path, e.g. 'parameters.R') and message hold its parts.";
+  // A key that is unknown, missing, or an index beyond a sequence: both a SceneError and a
+  // KeyError, whose str() is the message (KeyError's own would quote it).
+  static const py::object scene_key_error = [&] {
+    const py::tuple bases = py::make_tuple(scene_error, py::handle(PyExc_KeyError));
+    py::object type = py::reinterpret_steal<py::object>(
+        PyErr_NewException("ptnsb._core.SceneKeyError", bases.ptr(), nullptr));
+    if (!type) throw py::error_already_set();
+    type.attr("__str__") = py::module_::import("builtins").attr("Exception").attr("__str__");
+    type.attr("__doc__") =
+        "A scene key that is unknown (a typo: the message says 'did you mean ...?'), required "
+        "and missing, or an index beyond a sequence (followers[9] of 4 followers): a "
+        "ptnsb.SceneError that is also a KeyError.";
+    return type;
+  }();
+  m.attr("SceneKeyError") = scene_key_error;
   static py::exception<CheckRefused> check_error(m, "CheckError", PyExc_ValueError);
   check_error.doc() =
       "A scene that ptnsb.run refused after its check (errors, or warnings with strict=True), as "
@@ -53,14 +107,16 @@ void bind_errors(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const SceneError& e) {
-      const py::handle type = scene_error;  // a call makes an instance (operator() would raise)
+      // A call makes an instance (py::exception's operator() would raise).
+      const py::handle type =
+          e.kind() == SceneError::Kind::key ? py::handle(scene_key_error) : py::handle(scene_error);
       py::object error = type(e.what());
       error.attr("file") = e.file();
       error.attr("line") = e.line();
       error.attr("column") = e.column();
       error.attr("path") = e.path();
       error.attr("message") = e.message();
-      PyErr_SetObject(scene_error.ptr(), error.ptr());
+      PyErr_SetObject(type.ptr(), error.ptr());
     } catch (const CheckRefused& e) {
       const py::handle type = check_error;
       py::object error = type(e.message);
@@ -149,25 +205,47 @@ void bind_scene(py::module_& m) {
       [](const std::string& name_or_path,
          const std::vector<std::pair<std::string, std::string>>& overrides) {
         std::vector<Override> given = to_overrides(overrides);
-        Model model = load_scene(name_or_path, given);  // before `given` is moved below
-        return make_scene(std::move(model), name_or_path, std::move(given));
+        return load_in_python_words(given, [&] {
+          return make_scene(load_scene(name_or_path, given), name_or_path, given);
+        });
       },
       py::arg("name_or_path"), py::arg("overrides"));
   m.def(
       "_load_scene_text",
       [](const std::string& yaml, const std::string& source,
          const std::vector<std::pair<std::string, std::string>>& overrides) {
-        return make_scene(load_scene_text(yaml, source, to_overrides(overrides)));
+        std::vector<Override> given = to_overrides(overrides);
+        return load_in_python_words(given, [&] {
+          return make_scene(load_scene_text(yaml, source, given), {}, given, yaml);
+        });
       },
       py::arg("yaml"), py::arg("source"), py::arg("overrides"));
   m.def(
-      "builtin_scenes",
+      "_scene_from_dict_text",
+      [](const std::string& json,
+         const std::vector<std::pair<std::string, std::string>>& overrides) {
+        std::vector<Override> given = to_overrides(overrides);
+        return load_in_python_words(given, [&] {
+          return make_scene(load_scene_text(json, kDictSource, given), {}, given, json);
+        });
+      },
+      py::arg("json"), py::arg("overrides"));
+  m.def(
+      "_with_overrides",
+      [](const Scene& scene, const std::vector<std::pair<std::string, std::string>>& overrides) {
+        return with_overrides(scene, to_overrides(overrides));
+      },
+      py::arg("scene"), py::arg("overrides"));
+  m.def(
+      "shipped_scenes",
       [] {
         std::vector<std::string> names;
         for (const EmbeddedScene& s : embedded_scenes()) names.emplace_back(s.name);
         return names;
       },
-      "The names of the scenes built into ptnsb ('paper', 'paper-corrected').");
+      "The names of the shipped scenes (scenes/*.yaml, compiled into ptnsb), sorted: what "
+      "ptnsb.load_scene takes by name and `ptnsb scene --list` describes.");
+  m.attr("builtin_scenes") = m.attr("shipped_scenes");
   m.def(
       "check",
       [](const Scene& scene) {

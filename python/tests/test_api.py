@@ -29,8 +29,8 @@ def test_scene_is_immutable(paper_corrected):
     starts = paper_corrected.starts
     starts[0] = [99, 99]  # a copy: the scene does not change
     assert list(paper_corrected.starts[0]) == [0.5, 0.3]
-    params = paper_corrected.parameters
-    params["gamma"] = 0
+    with pytest.raises(TypeError):  # read-only: it raised nothing and changed nothing
+        paper_corrected.parameters["gamma"] = 0
     assert paper_corrected.parameters["gamma"] == 6
 
 

@@ -21,7 +21,7 @@ leader: {start: [0, 0], input: ["0", "0"]}
 def test_unknown_scene_names_the_builtins():
     with pytest.raises(ptnsb.SceneError) as e:
         ptnsb.load_scene("no-such-scene")
-    assert "not a built-in scene" in str(e.value)
+    assert "not a shipped scene" in str(e.value)
     assert "paper-corrected" in str(e.value)
     assert isinstance(e.value, ValueError)
 
@@ -55,7 +55,7 @@ def test_bad_override_names_the_key():
     with pytest.raises(ptnsb.SceneError) as e:
         ptnsb.load_scene("paper-corrected", overrides={"R": -1})
     assert e.value.path == "parameters.R"
-    assert "--set R=-1" in str(e.value)
+    assert str(e.value).startswith("overrides['R']: parameters.R: "), str(e.value)
     with pytest.raises(ptnsb.SceneError):
         ptnsb.load_scene("paper-corrected", overrides={"no_such_parameter": 1})
 
