@@ -6,6 +6,9 @@
 #   lib/cmake/ptnsb ptnsbConfig.cmake, ptnsbConfigVersion.cmake, ptnsbTargets*.cmake
 #   lib/pkgconfig   ptnsb.pc
 #   bin/            the ptnsb program (PTNSB_BUILD_APP)
+#   share/ptnsb/scenes  the shipped scenes (scenes/*.yaml; also compiled into the libraries)
+#   lib/python3/dist-packages/ptnsb  the Python module (PTNSB_BUILD_PYTHON; python/CMakeLists.txt,
+#                   PTNSB_PYTHON_INSTALL_DIR)
 # Every DESTINATION is relative, so `cmake --install BUILD --prefix DIR` writes under DIR only.
 include(CMakePackageConfigHelpers)
 
@@ -51,5 +54,7 @@ endif()
 if(TARGET ptnsb_render_module)
   install(TARGETS ptnsb_render_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ptnsb)
 endif()
+file(GLOB ptnsb_shipped_scenes ${PROJECT_SOURCE_DIR}/scenes/*.yaml)
+install(FILES ${ptnsb_shipped_scenes} DESTINATION ${CMAKE_INSTALL_DATADIR}/ptnsb/scenes)
 install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/CITATION.cff
   DESTINATION ${CMAKE_INSTALL_DOCDIR})

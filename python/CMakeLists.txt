@@ -60,6 +60,25 @@ endforeach()
 add_custom_target(ptnsb_python_package ALL DEPENDS ${package_copies})
 add_dependencies(ptnsb_python ptnsb_python_package)
 
+# `cmake --install`: the package (ptnsb/_core and the .py files) to
+# <prefix>/${PTNSB_PYTHON_INSTALL_DIR}/ptnsb. The default is the interpreter's own site directory
+# relative to its prefix (Debian's python3: lib/python3/dist-packages, on sys.path for prefix /usr);
+# under another prefix, put <prefix>/${PTNSB_PYTHON_INSTALL_DIR} on PYTHONPATH.
+if(PTNSB_INSTALL)
+  if(NOT PTNSB_PYTHON_INSTALL_DIR)
+    execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sys; print(sys.base_prefix)"
+      OUTPUT_VARIABLE python_prefix OUTPUT_STRIP_TRAILING_WHITESPACE)
+    file(RELATIVE_PATH python_site "${python_prefix}" "${Python3_SITEARCH}")
+    if(python_site MATCHES "^\\.\\." OR IS_ABSOLUTE "${python_site}")
+      set(python_site lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages)
+    endif()
+    set(PTNSB_PYTHON_INSTALL_DIR ${python_site} CACHE STRING
+      "Where cmake --install puts the Python package ptnsb, relative to the prefix")
+  endif()
+  install(TARGETS ptnsb_python LIBRARY DESTINATION ${PTNSB_PYTHON_INSTALL_DIR}/ptnsb)
+  install(FILES ${package_sources} DESTINATION ${PTNSB_PYTHON_INSTALL_DIR}/ptnsb)
+endif()
+
 if(PTNSB_BUILD_TESTS)
   set(python_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "PTNSB_BINARY=$<TARGET_FILE:ptnsb>"
     "PTNSB_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
@@ -74,4 +93,22 @@ if(PTNSB_BUILD_TESTS)
       ${CMAKE_CURRENT_BINARY_DIR}/fig3_formation_error.png
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example.plot_fig3 PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
+
+  # `pip install .` from a fresh clone into a venv, then import and a scene by name from another
+  # directory (tests/package/pip_install.cmake). It compiles the module's libraries once more
+  # (Release, -j2; measured in docs/python.md): COST starts it first. `ctest -L pip` runs it alone.
+  add_test(NAME package.pip_install COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-test-pip -DPYTHON=${Python3_EXECUTABLE}
+    -P ${PROJECT_SOURCE_DIR}/tests/package/pip_install.cmake)
+  set_tests_properties(package.pip_install PROPERTIES TIMEOUT 1800 LABELS "package;pip" COST 3000)
+  if(PTNSB_INSTALL)
+    # `cmake --install` of this build: the module imports from <prefix>/PTNSB_PYTHON_INSTALL_DIR
+    # and the installed program and module run a shipped scene by name from another directory.
+    add_test(NAME package.installed_python COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-test-installed
+      -DPYTHON=${Python3_EXECUTABLE} -DSITE=${PTNSB_PYTHON_INSTALL_DIR}
+      -DSCENES_DIR=${PROJECT_SOURCE_DIR}/scenes
+      -P ${PROJECT_SOURCE_DIR}/tests/package/installed_python.cmake)
+    set_tests_properties(package.installed_python PROPERTIES TIMEOUT 300 LABELS package)
+  endif()
 endif()
