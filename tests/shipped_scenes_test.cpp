@@ -79,6 +79,12 @@ TEST(ShippedScenes, TheProgramFindsThemByNameFromAnyDirectory) {
       ptnsb_in(dir, "run doorway --duration 0.02 --no-video --no-figures -q --out r");
   EXPECT_EQ(run.status, 0) << run.err;
   EXPECT_TRUE(fs::is_regular_file(dir / "r" / "summary.json"));
+  // A run folder of the scene's name is not taken for the scene (its scene.yaml re-reads it).
+  const Output same_name =
+      ptnsb_in(dir, "run doorway --duration 0.02 --no-video --no-figures -q --out doorway");
+  EXPECT_EQ(same_name.status, 0) << same_name.err;
+  EXPECT_TRUE(fs::is_regular_file(dir / "doorway" / "scene.yaml"));
+  EXPECT_EQ(ptnsb_in(dir, "check doorway").status, 0);
 
   const Output typo = ptnsb_in(dir, "scene dorway");
   EXPECT_EQ(typo.status, 2);

@@ -688,9 +688,13 @@ std::string read_scene_file(const std::filesystem::path& path) {
 
 // Resolves SCENE as load_scene does: an existing file, else a built-in name. Sets the text and
 // the source that names it in errors.
+// A directory of a shipped scene's name is not taken for the scene: `ptnsb run doorway --out
+// doorway` creates one before its scene.yaml re-reads the scene.
 void resolve_scene(const std::string& name_or_path, std::string& text, std::string& source) {
   std::error_code ec;
-  if (std::filesystem::exists(name_or_path, ec)) {
+  const bool shipped_directory = std::filesystem::is_directory(name_or_path, ec) &&
+                                 find_embedded_scene(name_or_path) != nullptr;
+  if (std::filesystem::exists(name_or_path, ec) && !shipped_directory) {
     text = read_scene_file(name_or_path);
     source = name_or_path;
     return;

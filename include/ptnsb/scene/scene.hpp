@@ -81,8 +81,9 @@ std::string unknown_scene_message(std::string_view name);
 /// The scene `ptnsb run` uses when none is given.
 inline constexpr std::string_view kDefaultScene = "paper-corrected";
 
-/// Resolves a user's SCENE argument, in this order: a file, if `name_or_path` exists; else a
-/// shipped scene of that name (with or without ".yaml"); else SceneError (Kind::key) with
+/// Resolves a user's SCENE argument, in this order: a file, if `name_or_path` exists (and is
+/// not a directory with a shipped scene's name, such as a run folder `doorway`); else a shipped
+/// scene of that name (with or without ".yaml"); else SceneError (Kind::key) with
 /// unknown_scene_message.
 Model load_scene(const std::string& name_or_path, std::span<const Override> overrides = {});
 
