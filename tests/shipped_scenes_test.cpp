@@ -69,6 +69,7 @@ TEST(ShippedScenes, TheProgramFindsThemByNameFromAnyDirectory) {
 
   const Output print = ptnsb_in(dir, "scene doorway");
   EXPECT_EQ(print.status, 0) << print.err;
+  ASSERT_NE(find_embedded_scene("doorway"), nullptr);
   EXPECT_EQ(print.out, find_embedded_scene("doorway")->yaml);
 
   const Output check = ptnsb_in(dir, "check doorway --json");
