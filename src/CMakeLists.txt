@@ -46,7 +46,7 @@ target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE $<B
 
 add_library(ptnsb_controller STATIC
   controller/behaviours.cpp controller/controller.cpp controller/observer.cpp
-  controller/reference.cpp controller/scale.cpp)
+  controller/nominal_controller.cpp controller/reference.cpp controller/scale.cpp)
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::Threads
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 

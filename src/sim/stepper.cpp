@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "base/thread_pool.hpp"
 #include "ptnsb/model/compile.hpp"
@@ -29,8 +30,10 @@ int Stepper::threads() const {
   return workspace_.pool ? workspace_.pool->threads() : 1;
 }
 
-Stepper::Stepper(const Model& model, Plant& plant, int threads)
+Stepper::Stepper(const Model& model, Plant& plant, int threads,
+                 std::shared_ptr<NominalController> controller)
     : model_(model), plant_(plant), safety_(model) {
+  set_controller(std::move(controller));
   validate(model_);
   if (threads < 0)
     throw std::invalid_argument("Stepper: expected threads >= 0, got " + std::to_string(threads));
@@ -63,6 +66,19 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads)
   formula_index_.clear();  // only needed while the evaluators are made
 }
 
+void Stepper::set_controller(std::shared_ptr<NominalController> controller) {
+  controller_ = controller ? std::move(controller) : std::make_shared<PaperController>();
+}
+
+void Stepper::set_leader_input(std::optional<Vec2> input) {
+  if (input && !input->allFinite()) {
+    throw std::invalid_argument("Stepper::set_leader_input: expected a finite u_L, got (" +
+                                std::to_string(input->x()) + ", " + std::to_string(input->y()) +
+                                ")");
+  }
+  leader_input_override_ = input;
+}
+
 std::size_t Stepper::evaluator_of(const Expression& formula) {
   const auto [it, added] = formula_index_.try_emplace(&formula, formulas_.size());
   if (added) formulas_.emplace_back(formula);
@@ -77,7 +93,11 @@ std::string Stepper::evaluate_inputs() {
   const Model& m = model_;
   const long k = state_.step;
   const double t = state_.time;
-  leader_input_ = Vec2(formulas_[leader_formulas_.x](t), formulas_[leader_formulas_.y](t));
+  if (leader_input_override_) {
+    leader_input_ = *leader_input_override_;  // finite: set_leader_input() checked it
+  } else {
+    leader_input_ = Vec2(formulas_[leader_formulas_.x](t), formulas_[leader_formulas_.y](t));
+  }
   for (int c = 0; c < 2; ++c) {
     if (!std::isfinite(leader_input_[c])) {
       return nonfinite_input(k, t, std::string("leader input u_L,") + (c == 0 ? "x" : "y"),
@@ -130,12 +150,12 @@ std::string Stepper::prepare(const Vec2& leader_input, std::span<const Vec2> dis
 }
 
 void Stepper::compute_stages() {
-  // Stage 2: the nominal controller, (5)-(8), from the one snapshot state_.
-  compute_commands(model_, state_, workspace_, commands_);
+  // Stage 2: the nominal controller (the paper's (5)-(8) by default), from the one snapshot state_.
+  controller_->compute(model_, state_, workspace_, commands_);
   // Stage 2b: the safety stage (docs/safety.md), per follower from the same snapshot and the
   // stage's committed state, so the result does not depend on follower order or thread count
-  // either.
-  if (safety_.active()) {
+  // either. A law that gives final velocities (ORCA, a central CBF) keeps its own constraints.
+  if (safety_.active() && controller_->output() == NominalController::Output::nominal) {
     const int n = model_.follower_count();
     safety_.prepare(state_);
     auto block = [&](std::int64_t begin, std::int64_t end) {

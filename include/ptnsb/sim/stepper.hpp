@@ -6,9 +6,11 @@
 ///
 ///   1. inputs     u_L(t_k) and w_i(t_k) from the model's formulas (a non-finite value stops the
 ///                 run, naming the formula);
-///   2. nominal    the controller (5)-(8): every follower's command from the one snapshot State_k
-///                 (RVO2's two-phase step: nothing is written to the state yet); then, when on,
-///                 the safety stage (the deadlock rule, the safety layer and the speed limit,
+///   2. nominal    the nominal controller (ptnsb/controller/nominal_controller.hpp; the paper's
+///                 (5)-(8) unless another is given): every follower's command from the one
+///                 snapshot State_k (RVO2's two-phase step: nothing is written to the state yet);
+///                 then, for a law whose output is nominal and when on, the safety stage (the
+///                 deadlock rule, the safety layer and the speed limit,
 ///                 ptnsb/safety/safety_stage.hpp), per follower from the same snapshot and its
 ///                 own committed state;
 ///   3. monitors   see (State_k, commands_k) and may stop the run *before* the plant applies a
@@ -27,12 +29,14 @@
 #include <atomic>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "ptnsb/controller/controller.hpp"
+#include "ptnsb/controller/nominal_controller.hpp"
 #include "ptnsb/safety/safety_stage.hpp"
 #include "ptnsb/sim/monitor.hpp"
 #include "ptnsb/sim/plant.hpp"
@@ -42,9 +46,11 @@ namespace ptnsb {
 class Stepper {
  public:
   /// `model` and `plant` must outlive the stepper; `plant` must move model.follower_count()
-  /// followers, starting at their p_i(t0). `threads` as in RunOptions. Throws ModelError if the
+  /// followers, starting at their p_i(t0). `threads` as in RunOptions. `controller` is the
+  /// nominal law of stage 2; null means the paper's (PaperController). Throws ModelError if the
   /// model is not valid (validate()), std::invalid_argument for a mismatched plant or threads < 0.
-  Stepper(const Model& model, Plant& plant, int threads = 1);
+  Stepper(const Model& model, Plant& plant, int threads = 1,
+          std::shared_ptr<NominalController> controller = nullptr);
   Stepper(const Stepper&) = delete;  // refers to the model and the plant it was given
   Stepper& operator=(const Stepper&) = delete;
 
@@ -71,6 +77,14 @@ class Stepper {
   void commit();
   /// Places the leader (a program that moves it itself, as the plug-in's user does).
   void set_leader_position(const Vec2& position) { state_.leader_position = position; }
+  /// The nominal law from the next step on; null means the paper's. The state carries over (the
+  /// estimates, the latches, the safety stage's state).
+  void set_controller(std::shared_ptr<NominalController> controller);
+  const NominalController& controller() const { return *controller_; }
+  /// u_L from the next step on, in step()'s stage 1, instead of the model's formula (a caller
+  /// steering the leader); std::nullopt returns to the formula. Throws std::invalid_argument for
+  /// a non-finite input.
+  void set_leader_input(std::optional<Vec2> input);
 
   /// The snapshot of the current step: State_k with the commands prepare() computed from it.
   Snapshot snapshot() const;
@@ -78,6 +92,9 @@ class Stepper {
   const State& state() const { return state_; }
   std::span<const FollowerCommand> commands() const { return commands_; }
   std::span<const Vec2> disturbance() const { return disturbance_; }
+  /// The velocities set on the plant by the last prepare() (u_i + w_i, held over the step); zero
+  /// before the first.
+  std::span<const Vec2> velocities() const { return velocity_; }
   const Vec2& leader_input() const { return leader_input_; }
   Plant& plant() { return plant_; }
   /// The safety stage: its bounds and every follower's committed stage state.
@@ -100,6 +117,8 @@ class Stepper {
   Plant& plant_;
   State state_;
   ControllerWorkspace workspace_;
+  std::shared_ptr<NominalController> controller_;
+  std::optional<Vec2> leader_input_override_;
   SafetyStage safety_;
   std::vector<FollowerCommand> commands_;
   std::vector<Vec2> disturbance_, velocity_;

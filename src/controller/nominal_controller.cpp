@@ -1,0 +1,108 @@
+#include "ptnsb/controller/nominal_controller.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "base/thread_pool.hpp"
+#include "ptnsb/controller/observer.hpp"
+#include "ptnsb/safety/nearest_obstacle.hpp"
+
+namespace ptnsb {
+namespace {
+
+// Runs block(begin, end) over [0, n) on the workspace's threads, or on the caller without any.
+template <class Block>
+void for_followers(ControllerWorkspace& workspace, int n, Block&& block) {
+  if (workspace.pool) {
+    workspace.pool->parallel_for(n, block);
+  } else {
+    block(0, n);
+  }
+}
+
+}  // namespace
+
+void PaperController::compute(const Model& model, const State& state,
+                              ControllerWorkspace& workspace, std::span<FollowerCommand> out) {
+  compute_commands(model, state, workspace, out);
+}
+
+void describe_followers(const Model& model, const State& state, ControllerWorkspace& workspace,
+                        std::span<FollowerCommand> out) {
+  const int n = model.follower_count();
+  const auto count = static_cast<std::size_t>(n);
+  if (out.size() != count || state.position.size() != count || state.estimate.size() != count) {
+    throw std::invalid_argument("describe_followers: expected the model's " + std::to_string(n) +
+                                " followers in every span, got out " + std::to_string(out.size()) +
+                                ", positions " + std::to_string(state.position.size()) +
+                                ", estimates " + std::to_string(state.estimate.size()));
+  }
+  const Parameters& p = model.params;
+  if (n > 1) workspace.grid.build(state.position, p.R);
+  const double decay = observer_unit_decay(p, state.time, model.dt);
+  const NeighbourGrid& grid = workspace.grid;
+  for_followers(workspace, n, [&](std::int64_t begin, std::int64_t end) {
+    for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
+      FollowerCommand cmd;
+      cmd.next_estimate =
+          observer_step_with_decay(model, state.estimate, state.leader_position, i, decay);
+      if (n > 1) {
+        const NeighbourGrid::Nearest nearest = grid.nearest(i);
+        if (nearest.index >= 0) {
+          cmd.nearest = nearest.index;
+          cmd.nearest_distance = nearest.distance;
+          cmd.contact =
+              nearest.distance <= model.followers[i].radius + model.followers[nearest.index].radius;
+        }
+      }
+      if (model.has_obstacles()) {
+        // The same query as (6)'s, so the safety stage may skip its own when none is within R.
+        const NearestObstacle obstacle =
+            nearest_obstacle_by_gap(model, state.position[i], model.followers[i].radius, p.R);
+        cmd.nearest_obstacle = obstacle.index;
+        if (obstacle.index >= 0) {
+          cmd.obstacle_distance = obstacle.surface.distance;
+          cmd.obstacle_contact = obstacle.surface.distance <= obstacle.contact_distance;
+        }
+      }
+      out[i] = cmd;
+    }
+  });
+}
+
+ExternalCommands::ExternalCommands(int follower_count)
+    : velocities_(static_cast<std::size_t>(follower_count < 0 ? 0 : follower_count), Vec2::Zero()) {
+}
+
+void ExternalCommands::set(std::span<const Vec2> velocities) {
+  if (velocities.size() != velocities_.size()) {
+    throw std::invalid_argument("ExternalCommands::set: expected one velocity per follower (" +
+                                std::to_string(velocities_.size()) + "), got " +
+                                std::to_string(velocities.size()));
+  }
+  for (std::size_t i = 0; i < velocities.size(); ++i) {
+    if (!velocities[i].allFinite()) {
+      throw std::invalid_argument("ExternalCommands::set: expected finite velocities, got (" +
+                                  std::to_string(velocities[i].x()) + ", " +
+                                  std::to_string(velocities[i].y()) + ") for follower " +
+                                  std::to_string(i));
+    }
+  }
+  velocities_.assign(velocities.begin(), velocities.end());
+}
+
+void ExternalCommands::compute(const Model& model, const State& state,
+                               ControllerWorkspace& workspace, std::span<FollowerCommand> out) {
+  if (velocities_.size() != out.size()) {
+    throw std::invalid_argument("ExternalCommands: made for " + std::to_string(velocities_.size()) +
+                                " followers, stepping a model of " + std::to_string(out.size()));
+  }
+  describe_followers(model, state, workspace, out);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i].input = velocities_[i];
+    out[i].formation = velocities_[i];
+  }
+}
+
+}  // namespace ptnsb
