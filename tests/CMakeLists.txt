@@ -39,7 +39,7 @@ target_compile_definitions(ptnsb_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURC
   PTNSB_HAVE_RENDER=$<BOOL:$<TARGET_EXISTS:ptnsb_render>>)
 
 # The closed loop without Box2D: this executable does not link the plant.
-add_executable(ptnsb_sim_tests stepper_test.cpp)
+add_executable(ptnsb_sim_tests stepper_test.cpp control_api_test.cpp)
 target_link_libraries(ptnsb_sim_tests PRIVATE ptnsb_sim ptnsb_scene ptnsb_checks GTest::gtest_main
   ptnsb_warnings)
 target_compile_definitions(ptnsb_sim_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

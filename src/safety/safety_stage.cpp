@@ -7,12 +7,13 @@
 
 #include "ptnsb/safety/nearest_obstacle.hpp"
 #include "ptnsb/safety/safe_velocity.hpp"
+#include "safety/safety_filter.hpp"
 
 namespace ptnsb {
 namespace {
 
-// Neighbours within reach that get a constraint on the stack; more spill into a per-thread buffer.
-constexpr std::size_t kStackConstraints = 32;
+using safety_filter::ConstraintList;
+
 constexpr double kQuarterTurn = 1.5707963267948966;  // pi / 2
 // Boundary following lasts at most this many deadlock windows from the event: a follower among
 // many obstacles (a pillar field) could otherwise find its path blocked by some obstacle for ever.
@@ -125,54 +126,6 @@ Vec2 deadlock_turn(const FollowerView& f, bool resolving, const FollowedWall& wa
   if (!resolving) return command.input;
   if (wall.obstacle != nullptr) return boundary_following(f, wall, command);
   return rotate_right(command.input, f.model.params.deadlock_turn);
-}
-
-// Follower i's half-planes: on the stack up to kStackConstraints, beyond in a per-thread buffer
-// (one follower at a time per thread).
-class ConstraintList {
- public:
-  ConstraintList() : spill_(spill_buffer()) { spill_.clear(); }
-  void add(const HalfPlane& h) {
-    if (count_ < on_stack_.size()) {
-      on_stack_[count_] = h;
-    } else {
-      if (count_ == on_stack_.size()) spill_.assign(on_stack_.begin(), on_stack_.end());
-      spill_.push_back(h);
-    }
-    ++count_;
-  }
-  std::span<const HalfPlane> view() const {
-    return count_ <= on_stack_.size() ? std::span<const HalfPlane>(on_stack_.data(), count_)
-                                      : std::span<const HalfPlane>(spill_);
-  }
-
- private:
-  static std::vector<HalfPlane>& spill_buffer() {
-    thread_local std::vector<HalfPlane> spill;
-    return spill;
-  }
-  std::array<HalfPlane, kStackConstraints> on_stack_;
-  std::vector<HalfPlane>& spill_;
-  std::size_t count_ = 0;
-};
-
-// One half-plane per neighbour within `reach` in `grid`: those that could reach follower i in one
-// step.
-void add_neighbour_constraints(const FollowerView& f, const NeighbourGrid& grid, double reach,
-                               ConstraintList& constraints) {
-  const Parameters& p = f.model.params;
-  grid.for_each_within(f.i, reach, [&](int j, double) {
-    constraints.add(pair_constraint({.position = f.position,
-                                     .other_position = f.state.position[j],
-                                     .radius = f.radius,
-                                     .other_radius = f.model.followers[j].radius,
-                                     .margin = p.safety_margin,
-                                     .dt = f.model.dt,
-                                     .disturbance = p.k_w,
-                                     .index = f.i,
-                                     .other_index = j,
-                                     .kappa = p.safety_gain}));
-  });
 }
 
 // One half-plane per obstacle that could be reached in one step: d < D + dt (S + k_w) / kappa
@@ -296,17 +249,23 @@ bool safety_stage_active(const Parameters& p) {
   return p.safety || std::isfinite(p.max_speed);
 }
 
+SafetyFilterDef safety_filter_def(const Model& model) {
+  const Parameters& p = model.params;
+  return {.dt = model.dt,
+          .margin = p.safety_margin,
+          .max_speed = p.max_speed,
+          .k_w = p.k_w,
+          .kappa = p.safety_gain};
+}
+
 double command_speed_bound(const Model& model) {
   const Parameters& p = model.params;
-  if (std::isfinite(p.max_speed)) return p.max_speed;
-  if (!p.safety) return kInfinity;
-  return std::max(0.0, kMaxTranslationPerStep / model.dt - p.k_w);
+  if (!p.safety && !std::isfinite(p.max_speed)) return kInfinity;
+  return filter_speed_bound(safety_filter_def(model));
 }
 
 double safety_reach(const Model& model, double speed_bound) {
-  const Parameters& p = model.params;
-  return 2 * model.max_radius() + p.safety_margin +
-         2 * model.dt * (speed_bound + p.k_w) / p.safety_gain;
+  return filter_reach(safety_filter_def(model), model.max_radius(), speed_bound);
 }
 
 Vec2 saturate_with_priority(const Vec2& avoidance, const Vec2& total, double max_speed) {
@@ -324,7 +283,10 @@ SafetyStage::SafetyStage(const Model& model)
     : model_(model),
       active_(safety_stage_active(model.params)),
       speed_bound_(command_speed_bound(model)),
-      reach_(safety_reach(model, speed_bound_)) {
+      reach_(safety_reach(model, speed_bound_)),
+      filter_(safety_filter_def(model)) {
+  radii_.reserve(model.followers.size());
+  for (const Follower& f : model.followers) radii_.push_back(f.radius);
   current_.reserve(model.followers.size());
   for (const Follower& f : model.followers) {
     current_.push_back({.progress_reference = kInfinity,
@@ -337,7 +299,7 @@ SafetyStage::SafetyStage(const Model& model)
 }
 
 void SafetyStage::prepare(const State& state) {
-  if (model_.params.safety) grid_.build(state.position, std::max(reach_, 1e-9));
+  if (model_.params.safety) safety_filter::build_grid(grid_, state.position, reach_);
 }
 
 void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
@@ -358,7 +320,10 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
   const FollowedWall wall = resolving ? followed_wall(f) : FollowedWall{};
   const Vec2 nominal = deadlock_turn(f, resolving, wall, command);
   ConstraintList constraints;
-  add_neighbour_constraints(f, grid_, reach_, constraints);
+  // The neighbours' half-planes: the core safe_commands() runs too
+  // (ptnsb/safety/safe_commands.hpp).
+  safety_filter::add_neighbour_constraints(grid_, state.position, radii_, i, reach_, filter_,
+                                           constraints);
   add_obstacle_constraints(f, command, constraints);
   const SafeVelocity safe = solve_safe_velocity(constraints.view(), nominal, speed_bound_);
   const bool constrained = record_solution(safe, resolving, speed_bound_, command);

@@ -11,8 +11,12 @@
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/model/command.hpp"
 #include "ptnsb/model/state.hpp"
+#include "ptnsb/safety/safe_commands.hpp"
 
 namespace ptnsb {
+
+/// The filter settings of `model`: dt, safety_margin, max_speed, k_w and safety_gain.
+SafetyFilterDef safety_filter_def(const Model& model);
 
 /// True when the stage changes anything: safety on, or a finite max_speed.
 bool safety_stage_active(const Parameters& p);
@@ -92,7 +96,9 @@ class SafetyStage {
   const Model& model_;
   bool active_ = false;
   double speed_bound_ = kInfinity, reach_ = 0;
-  NeighbourGrid grid_;  // cell = reach_, rebuilt by prepare() when the safety layer is on
+  SafetyFilterDef filter_;
+  std::vector<double> radii_;  // r_i, for the filter's core
+  NeighbourGrid grid_;         // cell = reach_, rebuilt by prepare() when the safety layer is on
   std::vector<SafetyFollowerState> current_, next_;
 };
 

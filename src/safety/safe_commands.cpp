@@ -1,0 +1,115 @@
+#include "ptnsb/safety/safe_commands.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "safety/safety_filter.hpp"
+
+namespace ptnsb {
+
+namespace safety_filter {
+
+void build_grid(NeighbourGrid& grid, const std::vector<Vec2>& positions, double reach) {
+  grid.build(positions, std::max(reach, 1e-9));
+}
+
+void add_neighbour_constraints(const NeighbourGrid& grid, const std::vector<Vec2>& positions,
+                               std::span<const double> radii, int i, double reach,
+                               const SafetyFilterDef& def, ConstraintList& constraints) {
+  grid.for_each_within(i, reach, [&](int j, double) {
+    constraints.add(pair_constraint({.position = positions[i],
+                                     .other_position = positions[j],
+                                     .radius = radii[i],
+                                     .other_radius = radii[j],
+                                     .margin = def.margin,
+                                     .dt = def.dt,
+                                     .disturbance = def.k_w,
+                                     .index = i,
+                                     .other_index = j,
+                                     .kappa = def.kappa}));
+  });
+}
+
+}  // namespace safety_filter
+
+double filter_speed_bound(const SafetyFilterDef& def) {
+  if (std::isfinite(def.max_speed)) return def.max_speed;
+  return std::max(0.0, kMaxTranslationPerStep / def.dt - def.k_w);
+}
+
+double filter_reach(const SafetyFilterDef& def, double max_radius, double speed_bound) {
+  return 2 * max_radius + def.margin + 2 * def.dt * (speed_bound + def.k_w) / def.kappa;
+}
+
+std::vector<SafeVelocity> safe_commands(std::span<const Vec2> positions,
+                                        std::span<const double> radii,
+                                        std::span<const Vec2> nominal, const SafetyFilterDef& def) {
+  const std::size_t n = positions.size();
+  if (radii.size() != n || nominal.size() != n) {
+    throw std::invalid_argument(
+        "safe_commands: expected one radius and one nominal command per position (" +
+        std::to_string(n) + "), got " + std::to_string(radii.size()) + " radii and " +
+        std::to_string(nominal.size()) + " nominal commands");
+  }
+  const auto positive_finite = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!positive_finite(def.dt)) {
+    throw std::invalid_argument("safe_commands: expected dt > 0 (s), got " +
+                                std::to_string(def.dt));
+  }
+  if (!(std::isfinite(def.margin) && def.margin >= 0)) {
+    throw std::invalid_argument("safe_commands: expected margin >= 0 (m), got " +
+                                std::to_string(def.margin));
+  }
+  if (!(std::isfinite(def.k_w) && def.k_w >= 0)) {
+    throw std::invalid_argument("safe_commands: expected k_w >= 0 (m/s), got " +
+                                std::to_string(def.k_w));
+  }
+  if (!(def.kappa > 0 && def.kappa <= 1)) {
+    throw std::invalid_argument("safe_commands: expected kappa in (0, 1], got " +
+                                std::to_string(def.kappa));
+  }
+  if (!(def.max_speed >= 0)) {
+    throw std::invalid_argument(
+        "safe_commands: expected max_speed >= 0 (m/s; inf: no limit), got " +
+        std::to_string(def.max_speed));
+  }
+  double max_radius = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string which = " of follower " + std::to_string(i);
+    if (!positions[i].allFinite()) {
+      throw std::invalid_argument(
+          "safe_commands: expected finite positions, got a non-finite "
+          "one" +
+          which);
+    }
+    if (!nominal[i].allFinite()) {
+      throw std::invalid_argument(
+          "safe_commands: expected finite nominal commands, got a "
+          "non-finite one" +
+          which);
+    }
+    if (!(std::isfinite(radii[i]) && radii[i] >= 0)) {
+      throw std::invalid_argument("safe_commands: expected radii >= 0 (m), got " +
+                                  std::to_string(radii[i]) + which);
+    }
+    max_radius = std::max(max_radius, radii[i]);
+  }
+  const double speed_bound = filter_speed_bound(def);
+  const double reach = filter_reach(def, max_radius, speed_bound);
+  const std::vector<Vec2> points(positions.begin(), positions.end());
+  NeighbourGrid grid;
+  if (n > 0) safety_filter::build_grid(grid, points, reach);
+  std::vector<SafeVelocity> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    safety_filter::ConstraintList constraints;
+    safety_filter::add_neighbour_constraints(grid, points, radii, static_cast<int>(i), reach, def,
+                                             constraints);
+    out.push_back(solve_safe_velocity(constraints.view(), nominal[i], speed_bound));
+  }
+  return out;
+}
+
+}  // namespace ptnsb

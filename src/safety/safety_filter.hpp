@@ -1,0 +1,55 @@
+#pragma once
+/// The core the safety stage (SafetyStage::apply) and the free function safe_commands() both run:
+/// follower i's half-planes against its neighbours, collected in a list that lives on the stack
+/// for the usual few. Internal: the public face is ptnsb/safety/safe_commands.hpp.
+#include <array>
+#include <span>
+#include <vector>
+
+#include "ptnsb/geometry/neighbour_grid.hpp"
+#include "ptnsb/safety/safe_commands.hpp"
+#include "ptnsb/safety/safe_velocity.hpp"
+
+namespace ptnsb::safety_filter {
+
+/// Follower i's half-planes: on the stack up to kStackConstraints, beyond in a per-thread buffer
+/// (one follower at a time per thread).
+class ConstraintList {
+ public:
+  static constexpr std::size_t kStackConstraints = 32;
+  ConstraintList() : spill_(spill_buffer()) { spill_.clear(); }
+  void add(const HalfPlane& h) {
+    if (count_ < on_stack_.size()) {
+      on_stack_[count_] = h;
+    } else {
+      if (count_ == on_stack_.size()) spill_.assign(on_stack_.begin(), on_stack_.end());
+      spill_.push_back(h);
+    }
+    ++count_;
+  }
+  std::span<const HalfPlane> view() const {
+    return count_ <= on_stack_.size() ? std::span<const HalfPlane>(on_stack_.data(), count_)
+                                      : std::span<const HalfPlane>(spill_);
+  }
+
+ private:
+  static std::vector<HalfPlane>& spill_buffer() {
+    thread_local std::vector<HalfPlane> spill;
+    return spill;
+  }
+  std::array<HalfPlane, kStackConstraints> on_stack_;
+  std::vector<HalfPlane>& spill_;
+  std::size_t count_ = 0;
+};
+
+/// Builds `grid` on `positions` with the cell the neighbour query uses (the reach).
+void build_grid(NeighbourGrid& grid, const std::vector<Vec2>& positions, double reach);
+
+/// One half-plane per neighbour of follower i within `reach` in `grid` (built by build_grid() on
+/// `positions`): pair_constraint() with r_i = radii[i], r_j = radii[j] and def's margin, dt, k_w
+/// and kappa.
+void add_neighbour_constraints(const NeighbourGrid& grid, const std::vector<Vec2>& positions,
+                               std::span<const double> radii, int i, double reach,
+                               const SafetyFilterDef& def, ConstraintList& constraints);
+
+}  // namespace ptnsb::safety_filter
