@@ -8,6 +8,8 @@ The Python face of the C++ library (docs/python.md):
     result = ptnsb.run(scene, out="runs/a")  # the run folder `ptnsb run --out` writes
     result.summary["contacts"], result.positions.shape   # (samples, agents, 2)
     sim = ptnsb.Simulation(scene)            # one step at a time, from your own loop
+    sim = ptnsb.Simulation(scene, controller=f)   # your f(view) -> (N, 2) nominal commands
+    ptnsb.safe_commands(positions, radii, nominal, dt)   # the safety layer as a function
     run = ptnsb.load_run("runs/a")           # trajectory, contacts, summary
 
 Every array handed out is a copy (NumPy float64, C order): it never changes behind your back
@@ -20,18 +22,21 @@ import os as _os
 
 from ._core import (
     CheckError,
+    ControllerView,
     Scene,
     SceneError,
     Simulation as _Simulation,
     __version__,
     builtin_scenes,
     git_commit,
+    safe_commands,
 )
 from . import _core
 from ._runs import RunFolder, RunResult, load_run
 
 __all__ = [
     "CheckError",
+    "ControllerView",
     "RunFolder",
     "RunResult",
     "Scene",
@@ -43,6 +48,7 @@ __all__ = [
     "load_scene",
     "load_scene_text",
     "run",
+    "safe_commands",
     "__version__",
 ]
 
@@ -137,10 +143,17 @@ def run(scene, out=None, threads=1, every=1, force=False, strict=False):
 class Simulation(_Simulation):
     __doc__ = _Simulation.__doc__
 
-    def __init__(self, scene, threads=1):
+    def __init__(self, scene, threads=1, controller=None):
         scene = _scene(scene)
-        super().__init__(scene, threads)
+        super().__init__(scene, threads, controller)
         self._scene = scene
+
+    def reset(self, seed=None):
+        super().reset(seed)
+        if seed is not None:
+            self._scene = self._scene_now
+
+    reset.__doc__ = _Simulation.reset.__doc__
 
     @property
     def scene(self):

@@ -51,6 +51,7 @@ void bind_errors(py::module_& m);
 void bind_scene(py::module_& m);
 void bind_run(py::module_& m);
 void bind_simulation(py::module_& m);
+void bind_safety(py::module_& m);
 
 }  // namespace ptnsb::python
 

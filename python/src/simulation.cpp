@@ -1,64 +1,292 @@
 // ptnsb.Simulation: the closed loop one step at a time for a user's own loop, on the same Box2D
 // plant and Stepper as run() (src/sim/simulation.cpp), so that after n steps its state is the one
-// trajectory.csv records at step n.
+// trajectory.csv records at step n. Commands from outside (step(commands=U), a controller f) are
+// the nominal law of the Stepper (ExternalCommands), so they run through the same safety stage,
+// speed limit, deadlock rule, Box2D and contact check as the paper's law.
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <memory>
+#include <optional>
+#include <sstream>
 
 #include "bindings.hpp"
 #include "ptnsb/checks/run_metrics.hpp"
+#include "ptnsb/controller/nominal_controller.hpp"
+#include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/plant/box2d_plant.hpp"
+#include "ptnsb/scene/scene.hpp"
 #include "ptnsb/sim/stepper.hpp"
 
 namespace ptnsb::python {
 namespace {
 
+// A NumPy array that refuses writes: what a controller's view hands out.
+template <class T>
+py::array_t<T> read_only(py::array_t<T> array) {
+  array.attr("setflags")(py::arg("write") = false);
+  return array;
+}
+
+py::array_t<double> rows_of(const std::vector<Vec2>& values) {
+  std::vector<double> flat;
+  flat.reserve(2 * values.size());
+  for (const Vec2& v : values) flat.insert(flat.end(), {v.x(), v.y()});
+  return to_array(flat, {static_cast<py::ssize_t>(values.size()), 2});
+}
+
+// What f(view) sees at step k: copies of State_k, followers in scene order (row i is follower
+// i + 1 of the agent-indexed arrays), so it stays valid after the step.
+class ControllerView {
+ public:
+  ControllerView(const Stepper& stepper, std::shared_ptr<const Model> model)
+      : model_holder_(std::move(model)), model_(*model_holder_) {
+    const State& s = stepper.state();
+    t_ = s.time;
+    step_ = s.step;
+    leader_position_ = s.leader_position;
+    positions_ = s.position;
+    estimates_ = s.estimate;
+    velocities_.assign(stepper.velocities().begin(), stepper.velocities().end());
+    targets_.reserve(positions_.size());
+    for (const Follower& f : model_.followers) targets_.push_back(s.leader_position + f.offset);
+  }
+
+  double t() const { return t_; }
+  long step() const { return step_; }
+  const Model& model() const { return model_; }
+  py::array_t<double> positions() const { return read_only(rows_of(positions_)); }
+  py::array_t<double> velocities() const { return read_only(rows_of(velocities_)); }
+  py::array_t<double> estimates() const { return read_only(rows_of(estimates_)); }
+  py::array_t<double> targets() const { return read_only(rows_of(targets_)); }
+  py::array_t<double> leader_position() const {
+    return read_only(to_array({leader_position_.x(), leader_position_.y()}, {2}));
+  }
+
+  // The followers within `radius` of follower i (centre distance), i excluded, ascending.
+  py::array_t<long> neighbours(int i, double radius) {
+    const int n = model_.follower_count();
+    if (i < 0 || i >= n) {
+      throw py::index_error("neighbours: expected a follower index in [0, " + std::to_string(n) +
+                            "), got " + std::to_string(i));
+    }
+    if (!(radius >= 0) || !std::isfinite(radius)) {
+      throw std::invalid_argument("neighbours: expected a finite radius >= 0 (m), got " +
+                                  std::to_string(radius));
+    }
+    std::vector<long> found;
+    if (n > 1) {
+      if (!grid_built_) {  // one grid per view, its cell the first radius asked for
+        grid_.build(positions_, std::max(radius, 1e-9));
+        grid_built_ = true;
+      }
+      grid_.for_each_within(i, radius, [&](int j, double) { found.push_back(j); });
+    }
+    std::sort(found.begin(), found.end());
+    py::array_t<long> out(static_cast<py::ssize_t>(found.size()));
+    std::copy(found.begin(), found.end(), out.mutable_data());
+    return read_only(out);
+  }
+
+ private:
+  std::shared_ptr<const Model> model_holder_;  // a view kept after reset(seed=...) stays valid
+  const Model& model_;
+  double t_ = 0;
+  long step_ = 0;
+  Vec2 leader_position_{0, 0};
+  std::vector<Vec2> positions_, estimates_, velocities_, targets_;
+  NeighbourGrid grid_;
+  bool grid_built_ = false;
+};
+
+// An (N, 2) array of real numbers as N finite velocities; `what` names the value in errors.
+std::vector<Vec2> to_commands(py::handle value, const Model& model, const std::string& what) {
+  const int n = model.follower_count();
+  const std::string expected = "an array of shape (" + std::to_string(n) +
+                               ", 2), one nominal velocity (u_x, u_y) in m/s per follower";
+  if (value.is_none()) throw py::type_error(what + ": expected " + expected + ", got None");
+  py::array array = py::module_::import("numpy").attr("asarray")(value);
+  const char kind = array.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u') {
+    throw py::type_error(what + ": expected " + expected + " of floats, got dtype " +
+                         py::str(array.dtype()).cast<std::string>());
+  }
+  if (array.ndim() != 2 || array.shape(0) != n || array.shape(1) != 2) {
+    std::ostringstream shape;
+    shape << "(";
+    for (py::ssize_t d = 0; d < array.ndim(); ++d) shape << (d ? ", " : "") << array.shape(d);
+    shape << (array.ndim() == 1 ? ",)" : ")");
+    throw std::invalid_argument(what + ": expected " + expected + ", got shape " + shape.str());
+  }
+  const auto doubles =
+      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array);
+  const double* data = doubles.data();
+  std::vector<Vec2> out(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    out[i] = Vec2(data[2 * i], data[2 * i + 1]);
+    if (!out[i].allFinite()) {
+      throw std::invalid_argument(what + ": expected finite velocities, got (" +
+                                  py::repr(py::float_(out[i].x())).cast<std::string>() + ", " +
+                                  py::repr(py::float_(out[i].y())).cast<std::string>() +
+                                  ") in row " + std::to_string(i) + " (follower '" +
+                                  model.followers[i].name + "')");
+    }
+  }
+  return out;
+}
+
 class Simulation {
  public:
-  Simulation(const Scene& scene, int threads) : model_(scene.model) {
+  Simulation(const Scene& scene, int threads, py::object controller)
+      : scene_(scene), threads_(threads), controller_(std::move(controller)) {
     check_threads(threads);
-    validate(*model_);  // before any body is made of it, as run_simulation does
-    plant_ = std::make_unique<Box2DPlant>(*model_);
-    stepper_ = std::make_unique<Stepper>(*model_, *plant_, threads);
+    if (!controller_.is_none() && !PyCallable_Check(controller_.ptr())) {
+      throw py::type_error(
+          "Simulation: expected controller to be a function f(view) -> (N, 2) "
+          "array, or None for the scene's own law, got " +
+          py::str(py::type::of(controller_)).cast<std::string>());
+    }
+    start();
   }
 
   // Up to n steps (fewer when the run ends); returns how many were taken.
-  long step(long n) {
+  long step(long n, py::object commands) {
     if (n < 0) throw std::invalid_argument("step: expected n >= 0, got " + std::to_string(n));
-    Monitor* monitors[] = {&metrics_};
+    if (done_ && n > 0) {
+      throw std::runtime_error("step: the run has ended (" + status() + " at step " +
+                               std::to_string(stepper_->state().step) +
+                               "): reset() starts it again");
+    }
+    // Commands given for these steps replace the nominal law until step() returns.
+    struct Restore {
+      Stepper& stepper;
+      std::shared_ptr<NominalController> law;
+      ~Restore() { stepper.set_controller(law); }
+    };
+    std::optional<Restore> restore;
+    if (!commands.is_none()) {
+      if (!controller_.is_none()) {
+        throw std::invalid_argument(
+            "step: this Simulation has a controller, which gives the commands of every step; "
+            "give commands= to a Simulation made without one");
+      }
+      external_->set(to_commands(commands, model(), "step: commands"));
+      restore.emplace(Restore{*stepper_, nullptr});
+      stepper_->set_controller(external_);
+    }
     long taken = 0;
     while (taken < n && !done_) {
-      const long before = stepper_->state().step;
-      const Stepper::Outcome outcome = stepper_->step(monitors);
-      if (outcome.stop) {
-        done_ = true;
-        status_ = outcome.status;
-        reason_ = outcome.reason;
-      }
-      if (stepper_->state().step == before) break;  // the last step moves nothing
+      if (!advance()) break;  // a monitor stopped the run: the state did not move
       ++taken;
+      // The last step: the monitors see the final sample at once, so done is true now.
+      if (!done_ && stepper_->state().step == model().step_count()) advance();
       // Ctrl-C in a long step(n).
       if (taken % 256 == 0 && PyErr_CheckSignals() != 0) throw py::error_already_set();
     }
     return taken;
   }
 
-  const Model& model() const { return *model_; }
+  void set_leader_input(py::object input) {
+    if (input.is_none()) {
+      stepper_->set_leader_input(std::nullopt);
+      return;
+    }
+    const auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
+        py::module_::import("numpy").attr("asarray")(input, "float64"));
+    if (!values || values.ndim() != 1 || values.shape(0) != 2 || !std::isfinite(values.at(0)) ||
+        !std::isfinite(values.at(1))) {
+      throw std::invalid_argument(
+          "set_leader_input: expected (u_x, u_y), two finite numbers in m/s, or None for the "
+          "scene's formula, got " +
+          py::repr(input).cast<std::string>());
+    }
+    stepper_->set_leader_input(Vec2(values.at(0), values.at(1)));
+  }
+
+  // A fresh run of the scene (a procedural one generated again from `seed` when given).
+  void reset(std::optional<std::int64_t> seed) {
+    if (seed) {
+      if (*seed < 0) {
+        throw std::invalid_argument("reset: expected seed >= 0, got " + std::to_string(*seed));
+      }
+      if (scene_.source.empty()) {
+        throw std::invalid_argument(
+            "reset: seed= generates the scene again from its file or built-in name, and this "
+            "scene was compiled from text; load it with ptnsb.load_scene to reset it with a seed");
+      }
+      std::vector<Override> overrides = scene_.overrides;
+      overrides.push_back({"generate.seed", std::to_string(*seed)});
+      Model model = [&] {
+        try {
+          return load_scene(scene_.source, overrides);
+        } catch (const SceneError& e) {
+          if (e.path() != "generate") throw;
+          // The loader made a `generate:` of the seed alone: the scene has none of its own.
+          throw std::invalid_argument(
+              "reset: seed= applies to procedural scenes (with a "
+              "`generate:` section), and '" +
+              scene_.model->name + "' has none");
+        }
+      }();
+      scene_ = Scene{std::make_shared<const Model>(std::move(model)), scene_.source,
+                     std::move(overrides)};
+    }
+    start();
+  }
+
+  const Scene& scene() const { return scene_; }
+  const Model& model() const { return *scene_.model; }
   const State& state() const { return stepper_->state(); }
   const Stepper& stepper() const { return *stepper_; }
   const Plant& plant() const { return *plant_; }
   bool done() const { return done_; }
+  bool has_controller() const { return !controller_.is_none(); }
   std::string status() const {
     return done_ ? std::string(to_string(status_)) : std::string("running");
   }
   const std::string& reason() const { return reason_; }
 
  private:
-  std::shared_ptr<const Model> model_;
+  // The scene at t0: a new plant, stepper and metrics.
+  void start() {
+    validate(model());  // before any body is made of it, as run_simulation does
+    stepper_.reset();
+    plant_ = std::make_unique<Box2DPlant>(model());
+    external_ = std::make_shared<ExternalCommands>(model().follower_count());
+    stepper_ = std::make_unique<Stepper>(model(), *plant_, threads_,
+                                         controller_.is_none() ? nullptr : external_);
+    metrics_ = std::make_unique<MetricsMonitor>();
+    done_ = false;
+    status_ = RunStatus::completed;
+    reason_.clear();
+  }
+
+  // One Stepper::step, the controller f called first; returns whether the state moved.
+  bool advance() {
+    if (!controller_.is_none()) {
+      py::object view = py::cast(ControllerView(*stepper_, scene_.model));
+      py::object commands = controller_(view);  // an exception propagates with its traceback
+      external_->set(to_commands(commands, model(), "controller: f(view) returned"));
+    }
+    Monitor* monitors[] = {metrics_.get()};
+    const long before = stepper_->state().step;
+    const Stepper::Outcome outcome = stepper_->step(monitors);
+    if (outcome.stop) {
+      done_ = true;
+      status_ = outcome.status;
+      reason_ = outcome.reason;
+    }
+    return stepper_->state().step != before;
+  }
+
+  Scene scene_;
+  int threads_ = 1;
+  py::object controller_;
   std::unique_ptr<Box2DPlant> plant_;
+  std::shared_ptr<ExternalCommands> external_;
   std::unique_ptr<Stepper> stepper_;
-  MetricsMonitor metrics_;  // stops at the first non-finite value, as a run does
+  std::unique_ptr<MetricsMonitor> metrics_;  // stops at the first non-finite value, as a run does
   bool done_ = false;
   RunStatus status_ = RunStatus::completed;
   std::string reason_;
@@ -81,6 +309,53 @@ py::array_t<double> per_agent(const Simulation& sim, const Vec2& leader, Followe
 }  // namespace
 
 void bind_simulation(py::module_& m) {
+  py::class_<ControllerView>(
+      m, "ControllerView",
+      "What a controller f(view) sees at one step, before it is taken: copies of the state "
+      "(read-only NumPy arrays, float64). Rows are followers in scene order, as the (N, 2) "
+      "array f returns (row i is agent i + 1 of Simulation.positions).")
+      .def_property_readonly("t", &ControllerView::t, "the time of this step (s)")
+      .def_property_readonly("step", &ControllerView::step, "the step index k")
+      .def_property_readonly(
+          "dt", [](const ControllerView& v) { return v.model().dt; },
+          "the step the command is held for (s)")
+      .def_property_readonly("positions", &ControllerView::positions,
+                             "p_i, shape (N, 2), as Box2D holds them (m)")
+      .def_property_readonly("velocities", &ControllerView::velocities,
+                             "shape (N, 2): the velocities the plant held over the previous step, "
+                             "u_i + w_i (m/s); zeros at the first step")
+      .def_property_readonly("estimates", &ControllerView::estimates,
+                             "phat_i, shape (N, 2): each follower's observer (5) estimate of the "
+                             "leader's position (it keeps running under any controller)")
+      .def_property_readonly("targets", &ControllerView::targets,
+                             "p_L + delta_i, shape (N, 2): where the formation wants each "
+                             "follower now (the true leader position; estimates + offsets is "
+                             "the limited-information one)")
+      .def_property_readonly(
+          "offsets",
+          [](const ControllerView& v) {
+            std::vector<Vec2> offsets;
+            for (const Follower& f : v.model().followers) offsets.push_back(f.offset);
+            return read_only(rows_of(offsets));
+          },
+          "delta_i, shape (N, 2)")
+      .def_property_readonly(
+          "radii",
+          [](const ControllerView& v) {
+            std::vector<double> radii;
+            for (const Follower& f : v.model().followers) radii.push_back(f.radius);
+            return read_only(to_array(radii, {v.model().follower_count()}));
+          },
+          "r_i, shape (N,)")
+      .def_property_readonly("leader_position", &ControllerView::leader_position, "p_L, shape (2,)")
+      .def("neighbours", &ControllerView::neighbours, py::arg("i"), py::arg("radius"),
+           "The indices of the followers whose centres are within `radius` of follower i's, i "
+           "excluded, ascending (an int array; a neighbour grid, so cheap for any N).")
+      .def("__repr__", [](const ControllerView& v) {
+        return "<ptnsb.ControllerView step " + std::to_string(v.step()) +
+               ", t = " + py::repr(py::float_(v.t())).cast<std::string>() + ">";
+      });
+
   py::class_<Simulation>(
       m, "Simulation",
       "The closed loop of a scene on Box2D, one step at a time, for your own loop:\n\n"
@@ -92,17 +367,37 @@ void bind_simulation(py::module_& m) {
       "positions are those of the rows of trajectory.csv at step n, bit for bit. Arrays are "
       "indexed by agent as trajectory.csv: row 0 is the leader, rows 1..N the followers in scene "
       "order. Every array property returns a new copy of the current values: it does not change "
-      "when the simulation steps on, and writing to it does not change the simulation.")
-      .def(py::init([](const Scene& scene, int threads) {
-             return std::make_unique<Simulation>(scene, threads);
+      "when the simulation steps on, and writing to it does not change the simulation.\n\n"
+      "Your own controller (docs/python.md): Simulation(scene, controller=f) calls f(view) -> "
+      "(N, 2) array before every step, and step(commands=U) takes U as the nominal commands of "
+      "its steps. Either replaces the paper's law only: the safety stage (with `safety: true`), "
+      "the speed limit (`max_speed`), the deadlock rule, Box2D and its contact check run on them "
+      "exactly as on the paper's commands.")
+      .def(py::init([](const Scene& scene, int threads, py::object controller) {
+             return std::make_unique<Simulation>(scene, threads, std::move(controller));
            }),
-           py::arg("scene"), py::arg("threads") = 1,
+           py::arg("scene"), py::arg("threads") = 1, py::arg("controller") = py::none(),
            "scene: a ptnsb.Scene; threads: the controller's loop over followers (0: all "
-           "hardware threads); results are identical for any value.")
-      .def("step", &Simulation::step, py::arg("n") = 1,
+           "hardware threads); results are identical for any value. controller: None (the "
+           "scene's law, the paper's), or f(view) -> (N, 2) array of nominal velocities (m/s), "
+           "called once before every step with a ptnsb.ControllerView, and once more for the "
+           "final sample (its commands are recorded, not applied); an exception raised in f "
+           "propagates out of step() with its traceback, the state left at that step.")
+      .def("step", &Simulation::step, py::arg("n") = 1, py::arg("commands") = py::none(),
            "Takes up to n steps (fewer if the run ends: a monitor stopped it, or the last step "
-           "was reached) and returns how many moved the state. After the last step "
-           "(scene.step_count) done is True and further calls take none.")
+           "was reached) and returns how many moved the state. done is True as soon as the last "
+           "step (scene.step_count) is taken; step() after that raises RuntimeError (reset() "
+           "starts again). commands: an (N, 2) array (one row (u_x, u_y) per follower, in scene "
+           "order, m/s) used as the nominal commands of these n steps instead of the paper's "
+           "law, then filtered as the law's would be; not with a controller.")
+      .def("set_leader_input", &Simulation::set_leader_input, py::arg("u"),
+           "u_L from the next step on: (u_x, u_y) in m/s instead of the scene's leader.input "
+           "formula, held until set again; None returns to the formula. (The observer (5) "
+           "assumes gamma >= |u_L| component-wise.)")
+      .def("reset", &Simulation::reset, py::arg("seed") = py::none(),
+           "Starts the run again at t0 (a new Box2D world, no contacts, the leader's formula). "
+           "seed: for a procedural scene (a `generate:` section), generates it again with "
+           "generate.seed = seed (scene then is the new one); None keeps the current scene.")
       .def_property_readonly(
           "t", [](const Simulation& s) { return s.state().time; },
           "the current time t0 + step * dt")
@@ -116,6 +411,9 @@ void bind_simulation(py::module_& m) {
           "status", &Simulation::status,
           "'running', then 'completed' or 'failed' (reason says why), as summary.json's status")
       .def_property_readonly("reason", &Simulation::reason, "why the run failed ('' otherwise)")
+      .def_property_readonly(
+          "_scene_now", [](const Simulation& s) { return s.scene(); },
+          "the ptnsb.Scene being simulated (a new one after reset(seed=...))")
       .def_property_readonly(
           "positions",
           [](const Simulation& s) {
@@ -138,9 +436,18 @@ void bind_simulation(py::module_& m) {
             return per_agent(s, s.stepper().leader_input(),
                              [&](int i) { return s.stepper().commands()[i].input; });
           },
-          "copy, shape (agents, 2): the last commands computed, u_L and u_i; after step() they "
-          "are the ones applied during that step (trajectory.csv's u at step step_index - 1), "
-          "zeros before the first step; once done, those of the final sample")
+          "copy, shape (agents, 2): the last commands computed, u_L and u_i (after the safety "
+          "stage); after step() they are the ones applied during that step (trajectory.csv's u "
+          "at step step_index - 1), zeros before the first step; once done, those of the final "
+          "sample")
+      .def_property_readonly(
+          "velocities",
+          [](const Simulation& s) {
+            return per_agent(s, s.stepper().leader_input(),
+                             [&](int i) { return s.stepper().velocities()[i]; });
+          },
+          "copy, shape (agents, 2): the velocities the plant held over the last step, u_L and "
+          "u_i + w_i")
       .def_property_readonly(
           "contact_count",
           [](const Simulation& s) { return static_cast<long>(s.plant().contacts().size()); },

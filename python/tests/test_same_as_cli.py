@@ -114,7 +114,8 @@ def test_simulation_one_step_at_a_time_to_the_end(cli_run, paper_corrected):
     assert sim.status == "completed" and sim.reason == ""
     assert sim.step_index == paper_corrected.step_count == len(positions) - 1
     assert equals_csv(np.array(positions), np.stack([rows["x"], rows["y"]], axis=2))
-    assert sim.step() == 0  # done: no more steps
+    with pytest.raises(RuntimeError, match="the run has ended"):
+        sim.step()  # done: no more steps
     assert sim.contact_count == 0 and sim.contacts == []
 
 
