@@ -17,10 +17,10 @@
 namespace ptnsb {
 namespace {
 
-Model antipodal(bool safety) {
-  return load_scene(
-      std::string(PTNSB_SOURCE_DIR) + "/scenes/crowd-antipodal.yaml",
-      std::vector<Override>{{"safety", safety ? "true" : "false"}, {"duration", "2"}});
+Model antipodal(bool safety, std::vector<Override> more = {}) {
+  std::vector<Override> overrides{{"safety", safety ? "true" : "false"}, {"duration", "2"}};
+  overrides.insert(overrides.end(), more.begin(), more.end());
+  return load_scene(std::string(PTNSB_SOURCE_DIR) + "/scenes/crowd-antipodal.yaml", overrides);
 }
 
 // Every follower straight at its target at 2 m/s (slower within one step of it).
@@ -63,8 +63,8 @@ TEST(ControlApi, ExternalCommandsGoThroughTheSafetyStageAsSafeCommandsFilterThem
   EXPECT_GT(changed, 10) << "the filter must have bound on some steps";
 }
 
-TEST(ControlApi, WithoutTheSafetyLayerExternalCommandsAreAppliedAsGiven) {
-  const Model model = antipodal(false);
+TEST(ControlApi, WithoutTheSafetyLayerExternalCommandsAreAppliedAsGivenPlusTheDisturbance) {
+  const Model model = antipodal(false, {{"disturbance", "[\"0.2*sin(t)\", \"0.2*cos(t)\"]"}});
   IntegratorPlant plant(model);
   auto external = std::make_shared<ExternalCommands>(model.follower_count());
   Stepper stepper(model, plant, 1, external);
@@ -76,6 +76,9 @@ TEST(ControlApi, WithoutTheSafetyLayerExternalCommandsAreAppliedAsGiven) {
     for (int i = 0; i < model.follower_count(); ++i) {
       ASSERT_EQ(stepper.commands()[i].input, u[i]) << k << ", " << i;
       ASSERT_EQ(stepper.velocities()[i], u[i] + stepper.disturbance()[i]) << k << ", " << i;
+      ASSERT_NE(stepper.disturbance()[i], Vec2::Zero());
+      // The snapshot of the next step carries them: what a law such as ORCA reads.
+      ASSERT_EQ(stepper.state().velocity[i], stepper.velocities()[i]) << k << ", " << i;
     }
   }
 }

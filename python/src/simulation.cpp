@@ -48,7 +48,7 @@ class ControllerView {
     leader_position_ = s.leader_position;
     positions_ = s.position;
     estimates_ = s.estimate;
-    velocities_.assign(stepper.velocities().begin(), stepper.velocities().end());
+    velocities_ = s.velocity;
     targets_.reserve(positions_.size());
     for (const Follower& f : model_.followers) targets_.push_back(s.leader_position + f.offset);
   }

@@ -37,6 +37,7 @@ State State::initial(const Model& model) {
     s.estimate.push_back(f.initial_estimate);
   }
   s.conflict_latch.assign(n, 0);
+  s.velocity.assign(n, Vec2::Zero());
   s.leader_position = model.leader_start;
   return s;
 }

@@ -200,6 +200,7 @@ void Stepper::commit() {
   // Stage 6: the plant is the integrator; the controller's own state and the safety stage's take
   // the values computed from the snapshot (the second phase of the two-phase step).
   plant_.read_positions(state_.position);
+  state_.velocity = velocity_;  // what the plant held over the step (sizes equal: no allocation)
   commit_commands(commands_, state_);
   safety_.commit();
   state_.leader_position += model_.dt * leader_input_;  // (2), zero-order hold on u_L

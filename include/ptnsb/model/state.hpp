@@ -14,7 +14,10 @@ struct State {
   std::vector<Vec2> position;                ///< p_i, read back from the plant
   std::vector<Vec2> estimate;                ///< phat_i, the observer (5)
   std::vector<std::uint8_t> conflict_latch;  ///< 1 once follower i has had J_io != 0: psi uses mu_3
-  Vec2 leader_position{0, 0};                ///< p_L
+  /// u_i + w_i, the velocity the plant held over the previous step (zero at t0): the current
+  /// velocity a law such as ORCA reads (NominalController)
+  std::vector<Vec2> velocity;
+  Vec2 leader_position{0, 0};  ///< p_L
 
   /// The state at t0: starts, initial estimates, no latch set.
   static State initial(const Model& model);

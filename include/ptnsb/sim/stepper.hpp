@@ -18,7 +18,8 @@
 ///                 it before Box2D integrates it;
 ///   4. plant      velocities u_i + w_i are set and held for dt; the plant steps;
 ///   5. contacts   the plant's contact reports for the step are collected;
-///   6. commit     positions are read back (the plant is the integrator), estimates and latches
+///   6. commit     positions are read back (the plant is the integrator), the velocities held
+///                 become State::velocity, estimates and latches
 ///                 take the values computed in 2, so does the safety stage's state
 ///                 (SafetyStage::commit()), the leader moves by dt u_L (zero-order hold), and the
 ///                 time becomes t_{k+1}.
