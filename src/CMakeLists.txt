@@ -41,12 +41,13 @@ target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::mupars
 # the nominal controller (with its own per-follower state), and the nearest-obstacle query; the
 # controller's (6) uses that query and its `neighbours: all` the cone projection.
 add_library(ptnsb_safety STATIC
-  safety/nearest_obstacle.cpp safety/safe_velocity.cpp safety/safety_stage.cpp)
+  safety/nearest_obstacle.cpp safety/safe_commands.cpp safety/safe_velocity.cpp
+  safety/safety_stage.cpp)
 target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_controller STATIC
   controller/behaviours.cpp controller/controller.cpp controller/observer.cpp
-  controller/reference.cpp controller/scale.cpp)
+  controller/nominal_controller.cpp controller/reference.cpp controller/scale.cpp)
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::Threads
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 

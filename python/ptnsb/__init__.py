@@ -8,6 +8,8 @@ The Python face of the C++ library (docs/python.md):
     result = ptnsb.run(scene, out="runs/a")  # the run folder `ptnsb run --out` writes
     result.summary["contacts"], result.positions.shape   # (samples, agents, 2)
     sim = ptnsb.Simulation(scene)            # one step at a time, from your own loop
+    sim = ptnsb.Simulation(scene, controller=f)   # your f(view) -> (N, 2) nominal commands
+    ptnsb.safe_commands(positions, radii, nominal, dt)   # the safety layer as a function
     run = ptnsb.load_run("runs/a")           # trajectory, contacts, summary
 
 Every array handed out is a copy (NumPy float64, C order): it never changes behind your back
@@ -20,6 +22,7 @@ import os as _os
 
 from ._core import (
     CheckError,
+    ControllerView,
     Scene,
     SceneError,
     SceneKeyError,
@@ -27,6 +30,7 @@ from ._core import (
     __version__,
     builtin_scenes,
     git_commit,
+    safe_commands,
     shipped_scenes,
 )
 from . import _core
@@ -34,6 +38,7 @@ from ._runs import RunFolder, RunResult, load_run
 
 __all__ = [
     "CheckError",
+    "ControllerView",
     "RunFolder",
     "RunResult",
     "Scene",
@@ -46,6 +51,7 @@ __all__ = [
     "load_scene",
     "load_scene_text",
     "run",
+    "safe_commands",
     "shipped_scenes",
     "__version__",
 ]
@@ -242,10 +248,17 @@ def run(scene, out=None, threads=1, every=1, force=False, strict=False):
 class Simulation(_Simulation):
     __doc__ = _Simulation.__doc__
 
-    def __init__(self, scene, threads=1):
+    def __init__(self, scene, threads=1, controller=None):
         scene = _scene(scene)
-        super().__init__(scene, threads)
+        super().__init__(scene, threads, controller)
         self._scene = scene
+
+    def reset(self, seed=None):
+        super().reset(seed)
+        if seed is not None:
+            self._scene = self._scene_now
+
+    reset.__doc__ = _Simulation.reset.__doc__
 
     @property
     def scene(self):
