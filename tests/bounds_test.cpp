@@ -384,7 +384,9 @@ TEST(BoundsCheck, LemmaOneIsComputedUpToTwoThousandFollowersAndSkippedAbove) {
   const Lemma1 skipped = compute_lemma1(past);
   EXPECT_FALSE(skipped.computed);
   EXPECT_EQ(skipped.why_not, "N = 2001 > 2000: the dense eigenvalue computation is skipped");
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // One thread of dense Eigen: the sanitizers add nothing the release suite does not check, for
+  // minutes of CI (162 s of CPU under TSan).
   GTEST_SKIP() << "the dense computation at N = 2000 takes about 7 s in release, minutes here";
 #else
   const Model at = load_scene_text(generated("count: 10", "count: 2000"), "a");
