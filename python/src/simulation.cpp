@@ -210,15 +210,15 @@ class Simulation {
       if (*seed < 0) {
         throw std::invalid_argument("reset: expected seed >= 0, got " + std::to_string(*seed));
       }
-      if (scene_.source.empty()) {
-        throw std::invalid_argument(
-            "reset: seed= generates the scene again from its file or built-in name, and this "
-            "scene was compiled from text; load it with ptnsb.load_scene to reset it with a seed");
-      }
       std::vector<Override> overrides = scene_.overrides;
       overrides.push_back({"generate.seed", std::to_string(*seed)});
       Model model = [&] {
         try {
+          // A scene from a file or a shipped name is read again; one from text (load_scene_text,
+          // Scene.from_dict) is compiled again from the text it keeps.
+          if (scene_.source.empty()) {
+            return load_scene_text(scene_.text, scene_.model->source, overrides);
+          }
           return load_scene(scene_.source, overrides);
         } catch (const SceneError& e) {
           if (e.path() != "generate") throw;
@@ -230,7 +230,7 @@ class Simulation {
         }
       }();
       scene_ = Scene{std::make_shared<const Model>(std::move(model)), scene_.source,
-                     std::move(overrides)};
+                     std::move(overrides), scene_.text};
     }
     start();
   }
