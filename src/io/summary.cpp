@@ -108,16 +108,7 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
   if (!model.obstacles.empty() && model.obstacles.size() <= kMaxObstaclesListed) {
     json list = json::array();
     for (const Obstacle& o : model.obstacles) {
-      json entry = {{"type", to_string(o.shape)}};
-      if (o.shape == ObstacleShape::circle) {
-        entry["center"] = {o.center.x(), o.center.y()};
-        entry["radius"] = o.radius;
-      } else {
-        json points = json::array();
-        for (const Vec2& q : o.points) points.push_back({q.x(), q.y()});
-        entry["points"] = points;
-      }
-      list.push_back(entry);
+      list.push_back(obstacle_json(o));
     }
     summary["obstacle_geometry"] = list;
   }
@@ -128,6 +119,19 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
     summary["radii"] = radii;
   }
   return summary;
+}
+
+nlohmann::json obstacle_json(const Obstacle& o) {
+  nlohmann::json entry = {{"type", std::string(to_string(o.shape))}};
+  if (o.shape == ObstacleShape::circle) {
+    entry["center"] = {o.center.x(), o.center.y()};
+    entry["radius"] = o.radius;
+  } else {
+    nlohmann::json points = nlohmann::json::array();
+    for (const Vec2& q : o.points) points.push_back({q.x(), q.y()});
+    entry["points"] = points;
+  }
+  return entry;
 }
 
 nlohmann::json summary_check_json(const Model& model, const CheckReport& report) {

@@ -17,6 +17,7 @@
 #include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/base/csv_schema.hpp"
 #include "ptnsb/base/text_file.hpp"
+#include "ptnsb/io/summary.hpp"
 #include "ptnsb/model/model.hpp"
 #include "ptnsb/scene/scene.hpp"
 
@@ -307,19 +308,6 @@ json contacts_json(const fs::path& file) {
     return p.at("t").get<double>() < q.at("t").get<double>();
   });
   return list;
-}
-
-json obstacle_json(const Obstacle& o) {
-  json entry = {{"type", std::string(to_string(o.shape))}};
-  if (o.shape == ObstacleShape::circle) {
-    entry["center"] = {o.center.x(), o.center.y()};
-    entry["radius"] = o.radius;
-  } else {
-    json points = json::array();
-    for (const Vec2& q : o.points) points.push_back({q.x(), q.y()});
-    entry["points"] = points;
-  }
-  return entry;
 }
 
 }  // namespace

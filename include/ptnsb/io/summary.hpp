@@ -7,6 +7,7 @@
 
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/checks/run_metrics.hpp"
+#include "ptnsb/geometry/obstacle.hpp"
 
 namespace ptnsb {
 
@@ -36,6 +37,10 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
 /// The check report (check_report_json) as summary.json's `check`: without the keys the summary
 /// already has at its top level (scene, source, findings, parameters), so nothing is said twice.
 nlohmann::json summary_check_json(const Model& model, const CheckReport& report);
+
+/// One obstacle as summary.json and viewer.html write it: {"type", "center", "radius"} for a
+/// circle, {"type", "points"} otherwise (metres).
+nlohmann::json obstacle_json(const Obstacle& obstacle);
 
 /// Writes `summary` to `path` atomically (pretty-printed).
 void write_summary(const std::filesystem::path& path, const nlohmann::json& summary);
