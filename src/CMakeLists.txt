@@ -46,7 +46,8 @@ target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE $<B
 
 add_library(ptnsb_controller STATIC
   controller/behaviours.cpp controller/controller.cpp controller/observer.cpp
-  controller/reference.cpp controller/scale.cpp)
+  controller/reference.cpp controller/scale.cpp
+  controller/baseline.cpp controller/orca.cpp controller/cbf_qp.cpp controller/sparse_qp.cpp)
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::Threads
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 

@@ -50,6 +50,13 @@ constexpr ParameterSpec kTable[] = {
      "m/s of net approach to its target, and of net motion, below which a held follower is stuck"},
     {"deadlock_turn", &P::deadlock_turn, Bound::non_negative,
      "radians the deadlock rule turns the nominal velocity to the right, for one window"},
+    {"controller", &P::controller, Bound::any,
+     "the law: paper, or the baselines orca or cbf in place of it and the safety layer "
+     "(docs/baselines.md)"},
+    {"orca_time_horizon", &P::orca_time_horizon, Bound::positive,
+     "ORCA's time horizon tau in s: no collision within tau, for neighbours and obstacles"},
+    {"cbf_gamma", &P::cbf_gamma, Bound::positive,
+     "the CBF-QP's gain: -grad h . u <= cbf_gamma h^3, h = d_ij^2 - D_ij^2"},
 };
 
 }  // namespace
@@ -108,6 +115,8 @@ std::string parameter_table_markdown() {
       accepts = name_list<SignMode>(kSignModeNames);
     } else if (std::holds_alternative<NeighbourRule Parameters::*>(spec.member)) {
       accepts = name_list<NeighbourRule>(kNeighbourRuleNames);
+    } else if (std::holds_alternative<ControllerKind Parameters::*>(spec.member)) {
+      accepts = name_list<ControllerKind>(kControllerKindNames);
     } else {
       accepts = spec.bound == Bound::any             ? "a finite number"
                 : spec.bound == Bound::non_negative  ? ">= 0"

@@ -293,7 +293,7 @@ SafetyFollowerState progress_bookkeeping(const FollowerView& f, bool constrained
 }  // namespace
 
 bool safety_stage_active(const Parameters& p) {
-  return p.safety || std::isfinite(p.max_speed);
+  return p.safety || std::isfinite(p.max_speed) || p.controller != ControllerKind::paper;
 }
 
 double command_speed_bound(const Model& model) {
@@ -337,12 +337,15 @@ SafetyStage::SafetyStage(const Model& model)
 }
 
 void SafetyStage::prepare(const State& state) {
-  if (model_.params.safety) grid_.build(state.position, std::max(reach_, 1e-9));
+  if (model_.params.safety && model_.params.controller == ControllerKind::paper) {
+    grid_.build(state.position, std::max(reach_, 1e-9));
+  }
 }
 
 void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
   if (!active_) return;
-  if (!model_.params.safety) {
+  const bool baseline = model_.params.controller != ControllerKind::paper;
+  if (!model_.params.safety && !baseline) {
     limit_speed(speed_bound_, command);
     return;
   }
@@ -354,6 +357,13 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
                        .radius = model_.followers[i].radius,
                        .now = now,
                        .speed_bound = speed_bound_};
+  if (baseline) {
+    // A baseline is its own avoidance and keeps its own speed disk: the stage only detects
+    // deadlocks, by the same progress check, held when the baseline moved its preferred velocity
+    // or a follower or obstacle is within R; nothing turns (docs/baselines.md).
+    next_[i] = progress_bookkeeping(f, command.safety_changed, command);
+    return;
+  }
   const bool resolving = state.time < now.resolving_until;
   const FollowedWall wall = resolving ? followed_wall(f) : FollowedWall{};
   const Vec2 nominal = deadlock_turn(f, resolving, wall, command);

@@ -49,6 +49,7 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads)
   commands_.resize(n);
   disturbance_.assign(n, Vec2::Zero());
   velocity_.assign(n, Vec2::Zero());
+  baseline_.velocity.assign(n, Vec2::Zero());
   per_follower_disturbance_ = model_.disturbance_per_follower();  // O(N): once per run
   leader_formulas_ = {evaluator_of(*model_.leader_input.x), evaluator_of(*model_.leader_input.y)};
   disturbance_formulas_ = {evaluator_of(*model_.disturbance.x),
@@ -130,8 +131,13 @@ std::string Stepper::prepare(const Vec2& leader_input, std::span<const Vec2> dis
 }
 
 void Stepper::compute_stages() {
-  // Stage 2: the nominal controller, (5)-(8), from the one snapshot state_.
-  compute_commands(model_, state_, workspace_, commands_);
+  // Stage 2: the nominal controller, (5)-(8), from the one snapshot state_; or a baseline in its
+  // place and the safety layer's (docs/baselines.md).
+  if (model_.params.controller == ControllerKind::paper) {
+    compute_commands(model_, state_, workspace_, commands_);
+  } else {
+    baseline_commands(model_, state_, leader_input_, baseline_, workspace_, commands_);
+  }
   // Stage 2b: the safety stage (docs/safety.md), per follower from the same snapshot and the
   // stage's committed state, so the result does not depend on follower order or thread count
   // either.
@@ -182,6 +188,7 @@ void Stepper::commit() {
   plant_.read_positions(state_.position);
   commit_commands(commands_, state_);
   safety_.commit();
+  if (model_.params.controller != ControllerKind::paper) baseline_.velocity = velocity_;
   state_.leader_position += model_.dt * leader_input_;  // (2), zero-order hold on u_L
   ++state_.step;
   state_.time = model_.time_at(state_.step);

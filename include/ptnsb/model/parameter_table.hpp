@@ -25,7 +25,7 @@ enum class Bound {
 struct ParameterSpec {
   std::string_view name;
   std::variant<double Parameters::*, bool Parameters::*, SignMode Parameters::*,
-               NeighbourRule Parameters::*>
+               NeighbourRule Parameters::*, ControllerKind Parameters::*>
       member;
   Bound bound = Bound::any;  ///< for numbers only
   std::string_view doc;

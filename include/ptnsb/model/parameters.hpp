@@ -37,12 +37,24 @@ enum class NeighbourRule {
 inline constexpr EnumName<NeighbourRule> kNeighbourRuleNames[] = {
     {NeighbourRule::nearest, "nearest"}, {NeighbourRule::all, "all"}};
 
+/// The nominal law the stepper runs (docs/baselines.md).
+enum class ControllerKind {
+  paper,  ///< the paper's (5)-(8), then the safety stage when it is on
+  orca,   ///< ORCA (van den Berg et al. 2011): each follower's own LP, decentralized
+  cbf,    ///< the CBF-QP of Wang, Ames and Egerstedt (2017): one central QP over all pairs
+};
+inline constexpr EnumName<ControllerKind> kControllerKindNames[] = {
+    {ControllerKind::paper, "paper"}, {ControllerKind::orca, "orca"}, {ControllerKind::cbf, "cbf"}};
+
 /// The names table of each enum a parameter can hold.
 inline std::span<const EnumName<SignMode>> enum_names(SignMode) {
   return kSignModeNames;
 }
 inline std::span<const EnumName<NeighbourRule>> enum_names(NeighbourRule) {
   return kNeighbourRuleNames;
+}
+inline std::span<const EnumName<ControllerKind>> enum_names(ControllerKind) {
+  return kControllerKindNames;
 }
 
 /// Every constant of (3)-(8). Defaults are the paper's Sec. IV values (gamma as printed, 3).
@@ -82,6 +94,14 @@ struct Parameters {
   /// The deadlock rule: the nominal velocity is turned this far to the right (rad) for one
   /// deadlock_window.
   double deadlock_turn = 2.0;
+
+  // Baselines on the same plant (docs/baselines.md).
+  /// Which law makes the commands: the paper's, or a baseline that replaces both the paper's law
+  /// and the safety layer (the deadlock check still runs, detecting only).
+  ControllerKind controller = ControllerKind::paper;
+  double orca_time_horizon =
+      2.0;                 ///< tau of ORCA's velocity obstacles (s), for neighbours and obstacles
+  double cbf_gamma = 100;  ///< gamma of the CBF condition -grad h . u <= gamma h^3 (Robotarium's)
 
   double convergence_tolerance_or_default() const {
     return convergence_tolerance > 0 ? convergence_tolerance : R / 10;

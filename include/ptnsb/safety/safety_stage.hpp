@@ -14,7 +14,8 @@
 
 namespace ptnsb {
 
-/// True when the stage changes anything: safety on, or a finite max_speed.
+/// True when the stage has anything to do: safety on, a finite max_speed, or a baseline controller
+/// (orca, cbf), whose deadlocks it detects without acting on them (docs/baselines.md).
 bool safety_stage_active(const Parameters& p);
 
 /// The speed S every command stays within: max_speed if finite; with the safety layer on and no

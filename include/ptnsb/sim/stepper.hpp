@@ -32,6 +32,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "ptnsb/controller/baseline.hpp"
 #include "ptnsb/controller/controller.hpp"
 #include "ptnsb/safety/safety_stage.hpp"
 #include "ptnsb/sim/monitor.hpp"
@@ -100,6 +101,7 @@ class Stepper {
   Plant& plant_;
   State state_;
   ControllerWorkspace workspace_;
+  BaselineState baseline_;  // parameters.controller orca or cbf: the velocities of the last step
   SafetyStage safety_;
   std::vector<FollowerCommand> commands_;
   std::vector<Vec2> disturbance_, velocity_;

@@ -1,0 +1,87 @@
+#include "ptnsb/controller/baseline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "ptnsb/controller/cbf_qp.hpp"
+#include "ptnsb/controller/observer.hpp"
+#include "ptnsb/controller/orca.hpp"
+#include "ptnsb/controller/scale.hpp"
+#include "ptnsb/safety/nearest_obstacle.hpp"
+
+namespace ptnsb {
+
+double baseline_speed_bound(const Model& model) {
+  const Parameters& p = model.params;
+  if (std::isfinite(p.max_speed)) return p.max_speed;
+  return std::max(0.0, kMaxTranslationPerStep / model.dt - p.k_w);
+}
+
+double baseline_formation_gain(const Model& model, const State& state) {
+  return PrescribedGain{model.params.c_if, model.params.k_if, 3}.sampled(model.params, state.time,
+                                                                         model.dt);
+}
+
+Vec2 preferred_velocity(const Model& model, const State& state, const Vec2& leader_input, int i,
+                        double gain, double speed_bound) {
+  const Vec2 target = state.leader_position + model.followers[i].offset;
+  const Vec2 v = leader_input + gain * (target - state.position[i]);
+  const double speed = v.norm();
+  return speed > speed_bound ? Vec2(v * (speed_bound / speed)) : v;
+}
+
+void observe_for_baseline(const Model& model, const State& state, const NeighbourGrid& grid,
+                          double observer_unit_decay, int i, FollowerCommand& command) {
+  const Parameters& p = model.params;
+  const double r_i = model.followers[i].radius;
+  command.next_estimate = observer_step_with_decay(model, state.estimate, state.leader_position, i,
+                                                   observer_unit_decay);
+  if (model.follower_count() > 1) {
+    const NeighbourGrid::Nearest nearest = grid.nearest(i);
+    if (nearest.index >= 0) {
+      command.nearest = nearest.index;
+      command.nearest_distance = nearest.distance;
+      command.contact = nearest.distance <= r_i + model.followers[nearest.index].radius;
+      command.conflict = nearest.distance <= p.R;
+    }
+  }
+  if (model.has_obstacles()) {
+    const NearestObstacle obstacle = nearest_obstacle_by_gap(model, state.position[i], r_i, p.R);
+    command.nearest_obstacle = obstacle.index;
+    if (obstacle.index >= 0) {
+      command.obstacle_distance = obstacle.surface.distance;
+      command.obstacle_contact = obstacle.surface.distance <= obstacle.contact_distance;
+      command.conflict = true;
+    }
+  }
+}
+
+void baseline_commands(const Model& model, const State& state, const Vec2& leader_input,
+                       BaselineState& baseline, ControllerWorkspace& workspace,
+                       std::span<FollowerCommand> out) {
+  const auto n = static_cast<std::size_t>(model.follower_count());
+  if (out.size() != n || state.position.size() != n || state.estimate.size() != n ||
+      baseline.velocity.size() != n) {
+    throw std::invalid_argument("baseline_commands: expected the model's " + std::to_string(n) +
+                                " followers in every span, got out " + std::to_string(out.size()) +
+                                ", positions " + std::to_string(state.position.size()) +
+                                ", estimates " + std::to_string(state.estimate.size()) +
+                                ", velocities " + std::to_string(baseline.velocity.size()));
+  }
+  switch (model.params.controller) {
+    case ControllerKind::orca:
+      orca_commands(model, state, leader_input, baseline.velocity, workspace, out);
+      return;
+    case ControllerKind::cbf:
+      cbf_commands(model, state, leader_input, workspace, out, &baseline);
+      return;
+    case ControllerKind::paper:
+      break;
+  }
+  throw std::invalid_argument(
+      "baseline_commands: expected controller orca or cbf, got paper (compute_commands runs it)");
+}
+
+}  // namespace ptnsb
