@@ -17,7 +17,9 @@ add_executable(ptnsb_tests
   crowds_test.cpp
   outputs_test.cpp
   sweep_test.cpp
-  obstacles_test.cpp)
+  obstacles_test.cpp
+  baselines_test.cpp
+  baseline_scenes_test.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 # GCC 12 warns maybe-uninitialized inside libstdc++'s std::regex (std::function in its NFA) when
 # optimising with the sanitizers: a false positive in the library's code, not ours, which
