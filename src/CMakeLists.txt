@@ -15,8 +15,8 @@ add_custom_target(ptnsb_git_commit
   COMMENT "Reading the git commit" VERBATIM)
 
 add_library(ptnsb_base STATIC base/atomic_file.cpp base/file_name.cpp base/gnuplot_quote.cpp
-  base/host.cpp base/number_format.cpp base/shell_quote.cpp base/text_file.cpp base/thread_pool.cpp
-  base/utf8.cpp base/version.cpp ${git_commit_cpp})
+  base/host.cpp base/number_format.cpp base/shell_quote.cpp base/suggest.cpp base/text_file.cpp
+  base/thread_pool.cpp base/utf8.cpp base/version.cpp ${git_commit_cpp})
 add_dependencies(ptnsb_base ptnsb_git_commit)
 # Public headers: include/ptnsb/ (installed). Internal headers live next to their sources and are
 # included as "<layer>/<file>.hpp" through the private include directory src/ (never installed).
@@ -41,12 +41,13 @@ target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::mupars
 # the nominal controller (with its own per-follower state), and the nearest-obstacle query; the
 # controller's (6) uses that query and its `neighbours: all` the cone projection.
 add_library(ptnsb_safety STATIC
-  safety/nearest_obstacle.cpp safety/safe_velocity.cpp safety/safety_stage.cpp)
+  safety/nearest_obstacle.cpp safety/safe_commands.cpp safety/safe_velocity.cpp
+  safety/safety_stage.cpp)
 target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_controller STATIC
   controller/behaviours.cpp controller/controller.cpp controller/observer.cpp
-  controller/reference.cpp controller/scale.cpp
+  controller/nominal_controller.cpp controller/reference.cpp controller/scale.cpp
   controller/baseline.cpp controller/orca.cpp controller/cbf_qp.cpp controller/sparse_qp.cpp)
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::Threads
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
@@ -54,8 +55,17 @@ target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::
 add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/simulation.cpp sim/stepper.cpp)
 target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
-# Built-in scenes: scenes/*.yaml compiled into the binary, so `ptnsb run` works with no files.
-set(PTNSB_EMBEDDED_SCENES paper paper-corrected)
+# The shipped scenes: every scenes/*.yaml compiled into the scene library, so that a name
+# (`ptnsb run doorway`, ptnsb.load_scene("doorway")) works the same from the build tree, an
+# install, a pip-installed module and a library user's program, with no file to find at run time.
+# A new file in scenes/ is picked up at the next build (CONFIGURE_DEPENDS).
+file(GLOB scene_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.yaml)
+set(PTNSB_EMBEDDED_SCENES "")
+foreach(scene_file IN LISTS scene_files)
+  get_filename_component(scene ${scene_file} NAME_WLE)
+  list(APPEND PTNSB_EMBEDDED_SCENES ${scene})
+endforeach()
+list(SORT PTNSB_EMBEDDED_SCENES)  # by name: paper before paper-corrected
 set(embedded_entries "")
 foreach(scene IN LISTS PTNSB_EMBEDDED_SCENES)
   set(scene_file ${PROJECT_SOURCE_DIR}/scenes/${scene}.yaml)
@@ -102,9 +112,20 @@ target_link_libraries(ptnsb_runner PUBLIC ptnsb_plant ptnsb_io
 # and lock, the disk and memory estimate, scene.yaml), the sweep directory and its engines (child
 # processes, GNU parallel, Slurm) and `collect`. What the program and the Python module share
 # above a recorded run.
+# The viewer's page (render/viewer/: the template and its code), embedded at build time.
+set(viewer_sources ${PROJECT_SOURCE_DIR}/render/viewer/viewer.html.in
+  ${PROJECT_SOURCE_DIR}/render/viewer/viewer.js)
+set(embedded_viewer_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_viewer.cpp)
+add_custom_command(OUTPUT ${embedded_viewer_cpp}
+  COMMAND ${CMAKE_COMMAND} -DHTML=${PROJECT_SOURCE_DIR}/render/viewer/viewer.html.in
+    -DJS=${PROJECT_SOURCE_DIR}/render/viewer/viewer.js -DOUTPUT=${embedded_viewer_cpp}
+    -P ${PROJECT_SOURCE_DIR}/render/viewer/embed_viewer.cmake
+  DEPENDS ${viewer_sources} ${PROJECT_SOURCE_DIR}/render/viewer/embed_viewer.cmake
+  COMMENT "Embedding the viewer's page" VERBATIM)
 add_library(ptnsb_workflow STATIC workflow/collect.cpp workflow/directory_lock.cpp
   workflow/output_estimate.cpp workflow/process.cpp workflow/render_plan.cpp workflow/run_folder.cpp
-  workflow/sweep_directory.cpp workflow/sweep_engines.cpp workflow/text_file.cpp)
+  workflow/sweep_directory.cpp workflow/sweep_engines.cpp workflow/text_file.cpp
+  workflow/render_folder.cpp workflow/viewer.cpp ${embedded_viewer_cpp})
 target_link_libraries(ptnsb_workflow PUBLIC ptnsb_runner ptnsb_scene
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 # The render plan (workflow/render_plan.cpp) uses the renderer's in-process parts only: the

@@ -19,7 +19,10 @@ add_executable(ptnsb_tests
   sweep_test.cpp
   obstacles_test.cpp
   baselines_test.cpp
-  baseline_scenes_test.cpp)
+  baseline_scenes_test.cpp
+  suggest_test.cpp
+  indexed_overrides_test.cpp
+  shipped_scenes_test.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 # GCC 12 warns maybe-uninitialized inside libstdc++'s std::regex (std::function in its NFA) when
 # optimising with the sanitizers: a false positive in the library's code, not ours, which
@@ -41,7 +44,7 @@ target_compile_definitions(ptnsb_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURC
   PTNSB_HAVE_RENDER=$<BOOL:$<TARGET_EXISTS:ptnsb_render>>)
 
 # The closed loop without Box2D: this executable does not link the plant.
-add_executable(ptnsb_sim_tests stepper_test.cpp)
+add_executable(ptnsb_sim_tests stepper_test.cpp control_api_test.cpp)
 target_link_libraries(ptnsb_sim_tests PRIVATE ptnsb_sim ptnsb_scene ptnsb_checks GTest::gtest_main
   ptnsb_warnings)
 target_compile_definitions(ptnsb_sim_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -133,6 +136,21 @@ if(TARGET ptnsb_render)
   target_compile_definitions(ptnsb_render_loop_tests PRIVATE
     PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
   gtest_discover_tests(ptnsb_render_loop_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
+endif()
+
+# viewer.html in a real browser (tests/viewer/viewer_test.py; Debian's chromium, chromium-driver
+# and python3-selenium from .ci/setup; it fails, never skips, without them): the drawn positions
+# against trajectory.csv, the toggles, no console error. The release suite runs it; the sanitizer
+# suites would only repeat it (the page does not depend on how ptnsb was built). The frame rate of
+# 10 000 followers depends on the machine's load: label long, with its fps printed.
+if(NOT PTNSB_SANITIZE AND NOT PTNSB_SANITIZE_THREAD)
+  set(viewer_test ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.py)
+  add_test(NAME viewer.browser COMMAND /usr/bin/python3 ${viewer_test} correctness
+    $<TARGET_FILE:ptnsb> ${CMAKE_CURRENT_BINARY_DIR}/viewer-test)
+  add_test(NAME viewer.frame_rate COMMAND /usr/bin/python3 ${viewer_test} frame-rate
+    $<TARGET_FILE:ptnsb> ${CMAKE_CURRENT_BINARY_DIR}/viewer-frame-rate)
+  set_tests_properties(viewer.browser PROPERTIES TIMEOUT 300 LABELS browser)
+  set_tests_properties(viewer.frame_rate PROPERTIES TIMEOUT 600 LABELS "browser;long")
 endif()
 
 # Properties of the controller on random models and states (RapidCheck, its GoogleTest glue).

@@ -6,10 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "ptnsb/controller/baseline.hpp"
+#include "ptnsb/controller/nominal_controller.hpp"
 #include "test_support.hpp"
 
 namespace ptnsb {
@@ -17,17 +18,19 @@ namespace {
 
 using testing::scene;
 
-// Recomputes the first snapshot's commands with baseline_commands() and compares them bitwise
-// with the stepper's; counts Box2D's contacts from the snapshots on its own.
+// Recomputes the first snapshot's commands with a fresh law of make_controller() (the baseline's
+// NominalController) and compares them bitwise with the stepper's; counts Box2D's contacts from
+// the snapshots on its own.
 class BaselineCheck : public Monitor {
  public:
   std::string on_step(const Snapshot& s) override {
     if (s.state.step == 0) {
       std::vector<FollowerCommand> again(s.commands.size());
-      BaselineState fresh;
-      fresh.velocity.assign(s.commands.size(), Vec2::Zero());
+      const std::shared_ptr<NominalController> law = make_controller(s.model);
+      EXPECT_EQ(law->output(), NominalController::Output::final_velocity);
+      EXPECT_EQ(s.state.leader_input, s.leader_input);  // the snapshot carries u_L
       ControllerWorkspace workspace;
-      baseline_commands(s.model, s.state, s.leader_input, fresh, workspace, again);
+      law->compute(s.model, s.state, workspace, again);
       for (std::size_t i = 0; i < again.size(); ++i) {
         if (again[i].input != s.commands[i].input) ++first_step_mismatches;
       }

@@ -27,6 +27,9 @@ struct Scene {
   /// scene.yaml and summary.json; `source` is empty for a scene loaded from text.
   std::string source;
   std::vector<Override> overrides;
+  /// The YAML text of a scene loaded from text (Scene.from_dict, load_scene_text), before the
+  /// overrides, for Scene.with_overrides; empty when `source` names it.
+  std::string text;
 };
 
 /// nlohmann::json -> Python (dict, list, str, int, float, bool, None), keys in the JSON's order.
@@ -51,6 +54,7 @@ void bind_errors(py::module_& m);
 void bind_scene(py::module_& m);
 void bind_run(py::module_& m);
 void bind_simulation(py::module_& m);
+void bind_safety(py::module_& m);
 
 }  // namespace ptnsb::python
 

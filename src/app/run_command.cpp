@@ -18,6 +18,7 @@
 #include "ptnsb/scene/scene.hpp"
 #include "run_folder.hpp"
 #include "workflow/run_folder.hpp"
+#include "workflow/viewer.hpp"
 
 namespace fs = std::filesystem;
 
@@ -47,11 +48,11 @@ void print_findings(const std::vector<Finding>& findings) {
   }
 }
 
-// A summary number for the terminal: 4 significant digits, or why there is none.
-std::string brief(const nlohmann::json& value) {
+// A summary number for the terminal: 4 significant digits and the unit, or why there is none.
+std::string brief(const nlohmann::json& value, const char* unit) {
   if (!value.is_number()) return "(not reached)";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g", value.get<double>());
+  char text[48];
+  std::snprintf(text, sizeof text, "%.4g %s", value.get<double>(), unit);
   return text;
 }
 
@@ -85,7 +86,9 @@ workflow::OutputPlan output_plan(const RunCommand& c, const workflow::RenderPlan
   o.png = plan.frames;
   o.width = c.render.width;
   o.height = c.render.height;
+  o.viewer = plan.viewer;
   if (plan.figures) o.shrink.emplace_back("--no-figures");
+  if (plan.viewer) o.shrink.emplace_back("--no-viewer");
   if (plan.video) o.shrink.emplace_back("--no-video");
   if (plan.frames) o.shrink.emplace_back("no --frames");
   if (plan.video || plan.frames) o.shrink.emplace_back("a lower --fps, --width or --height");
@@ -185,12 +188,14 @@ int run(const RunCommand& c) {
   const RunMetrics& m = recorded.metrics;
   info("ptnsb: %s after %ld steps in %.2f s%s%s\n", summary["status"].get<std::string>().c_str(),
        end.steps, end.wall_seconds, end.reason.empty() ? "" : ": ", end.reason.c_str());
+  // The verdict first, then the paper's metrics (Theorem 1's errors, distances, inputs).
   info(
-      "  contacts %ld, min distance %.4g (clearance %.4g), formation error at t0+3T %s, "
-      "max after %s, max |u| %.4g\n",
-      m.contacts, m.min_distance, m.min_clearance,
-      brief(summary["formation_error_at_prescribed_time"]).c_str(),
-      brief(summary["max_formation_error_after_prescribed_time"]).c_str(), m.max_input_norm);
+      "  %s; min distance %.4g m (clearance %.4g m), formation error at t0+3T %s, max after %s, "
+      "final %.4g m, max |u| %.4g m/s\n",
+      formation_verdict(m).c_str(), m.min_distance, m.min_clearance,
+      brief(summary["formation_error_at_prescribed_time"], "m").c_str(),
+      brief(summary["max_formation_error_after_prescribed_time"], "m").c_str(),
+      m.max_formation_error_final, m.max_input_norm);
   if (end.clipped_steps > 0) {
     std::fprintf(stderr,
                  "ptnsb: warning: in %ld steps a commanded move exceeded Box2D's 2 m per step "
@@ -221,6 +226,31 @@ int run(const RunCommand& c) {
         write_summary(out / "summary.json", summary);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "ptnsb: %s\n", e.what());
+      }
+    }
+  }
+  if (plan.viewer && recorded.trajectory_written) {
+    // Last: the page shows the final summary. A failure loses no other output, and is said in
+    // the summary as a figure failure is.
+    try {
+      const workflow::ViewerResult viewer = workflow::write_viewer(out, run_label(c.scene, model));
+      written += ", viewer.html";
+      if (viewer.frames < viewer.recorded_samples) {
+        info("ptnsb: note: viewer.html keeps %ld of the %ld recorded samples (at most %.0f MB)\n",
+             viewer.frames, viewer.recorded_samples, workflow::kMaxViewerBytes / 1e6);
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "ptnsb: %s\n", e.what());
+      if (end.status == RunStatus::completed) {
+        end.status = RunStatus::failed;
+        summary["status"] = "failed";
+        summary["reason"] = e.what();
+      }
+      summary["viewer_error"] = e.what();
+      try {
+        write_summary(out / "summary.json", summary);
+      } catch (const std::exception& write_error) {
+        std::fprintf(stderr, "ptnsb: %s\n", write_error.what());
       }
     }
   }

@@ -2,12 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
-#include "ptnsb/controller/cbf_qp.hpp"
 #include "ptnsb/controller/observer.hpp"
-#include "ptnsb/controller/orca.hpp"
 #include "ptnsb/controller/scale.hpp"
 #include "ptnsb/safety/nearest_obstacle.hpp"
 
@@ -56,32 +52,6 @@ void observe_for_baseline(const Model& model, const State& state, const Neighbou
       command.conflict = true;
     }
   }
-}
-
-void baseline_commands(const Model& model, const State& state, const Vec2& leader_input,
-                       BaselineState& baseline, ControllerWorkspace& workspace,
-                       std::span<FollowerCommand> out) {
-  const auto n = static_cast<std::size_t>(model.follower_count());
-  if (out.size() != n || state.position.size() != n || state.estimate.size() != n ||
-      baseline.velocity.size() != n) {
-    throw std::invalid_argument("baseline_commands: expected the model's " + std::to_string(n) +
-                                " followers in every span, got out " + std::to_string(out.size()) +
-                                ", positions " + std::to_string(state.position.size()) +
-                                ", estimates " + std::to_string(state.estimate.size()) +
-                                ", velocities " + std::to_string(baseline.velocity.size()));
-  }
-  switch (model.params.controller) {
-    case ControllerKind::orca:
-      orca_commands(model, state, leader_input, baseline.velocity, workspace, out);
-      return;
-    case ControllerKind::cbf:
-      cbf_commands(model, state, leader_input, workspace, out, &baseline);
-      return;
-    case ControllerKind::paper:
-      break;
-  }
-  throw std::invalid_argument(
-      "baseline_commands: expected controller orca or cbf, got paper (compute_commands runs it)");
 }
 
 }  // namespace ptnsb

@@ -135,7 +135,7 @@ CbfProgram cbf_program(const Model& model, const State& state, const NeighbourGr
 
 void cbf_commands(const Model& model, const State& state, const Vec2& leader_input,
                   ControllerWorkspace& workspace, std::span<FollowerCommand> out,
-                  BaselineState* warm) {
+                  CbfWarmStart* warm) {
   const Parameters& p = model.params;
   const int n = model.follower_count();
   const double speed = baseline_speed_bound(model);
@@ -216,6 +216,11 @@ void cbf_commands(const Model& model, const State& state, const Vec2& leader_inp
     cmd.safety_infeasible = !result.converged;
     cmd.safety_violation = result.converged ? 0.0 : violation;
   }
+}
+
+void CbfQpController::compute(const Model& model, const State& state,
+                              ControllerWorkspace& workspace, std::span<FollowerCommand> out) {
+  cbf_commands(model, state, state.leader_input, workspace, out, &warm_);
 }
 
 }  // namespace ptnsb

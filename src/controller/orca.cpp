@@ -262,4 +262,9 @@ void orca_commands(const Model& model, const State& state, const Vec2& leader_in
   }
 }
 
+void OrcaController::compute(const Model& model, const State& state, ControllerWorkspace& workspace,
+                             std::span<FollowerCommand> out) {
+  orca_commands(model, state, state.leader_input, state.velocity, workspace, out);
+}
+
 }  // namespace ptnsb

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "base/thread_pool.hpp"
 #include "ptnsb/model/compile.hpp"
@@ -29,8 +30,10 @@ int Stepper::threads() const {
   return workspace_.pool ? workspace_.pool->threads() : 1;
 }
 
-Stepper::Stepper(const Model& model, Plant& plant, int threads)
+Stepper::Stepper(const Model& model, Plant& plant, int threads,
+                 std::shared_ptr<NominalController> controller)
     : model_(model), plant_(plant), safety_(model) {
+  set_controller(std::move(controller));
   validate(model_);
   if (threads < 0)
     throw std::invalid_argument("Stepper: expected threads >= 0, got " + std::to_string(threads));
@@ -49,7 +52,6 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads)
   commands_.resize(n);
   disturbance_.assign(n, Vec2::Zero());
   velocity_.assign(n, Vec2::Zero());
-  baseline_.velocity.assign(n, Vec2::Zero());
   per_follower_disturbance_ = model_.disturbance_per_follower();  // O(N): once per run
   leader_formulas_ = {evaluator_of(*model_.leader_input.x), evaluator_of(*model_.leader_input.y)};
   disturbance_formulas_ = {evaluator_of(*model_.disturbance.x),
@@ -62,6 +64,20 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads)
     }
   }
   formula_index_.clear();  // only needed while the evaluators are made
+}
+
+void Stepper::set_controller(std::shared_ptr<NominalController> controller) {
+  // The one place the law is chosen by parameters.controller (paper, orca or cbf).
+  controller_ = controller ? std::move(controller) : make_controller(model_);
+}
+
+void Stepper::set_leader_input(std::optional<Vec2> input) {
+  if (input && !input->allFinite()) {
+    throw std::invalid_argument("Stepper::set_leader_input: expected a finite u_L, got (" +
+                                std::to_string(input->x()) + ", " + std::to_string(input->y()) +
+                                ")");
+  }
+  leader_input_override_ = input;
 }
 
 std::size_t Stepper::evaluator_of(const Expression& formula) {
@@ -78,7 +94,11 @@ std::string Stepper::evaluate_inputs() {
   const Model& m = model_;
   const long k = state_.step;
   const double t = state_.time;
-  leader_input_ = Vec2(formulas_[leader_formulas_.x](t), formulas_[leader_formulas_.y](t));
+  if (leader_input_override_) {
+    leader_input_ = *leader_input_override_;  // finite: set_leader_input() checked it
+  } else {
+    leader_input_ = Vec2(formulas_[leader_formulas_.x](t), formulas_[leader_formulas_.y](t));
+  }
   for (int c = 0; c < 2; ++c) {
     if (!std::isfinite(leader_input_[c])) {
       return nonfinite_input(k, t, std::string("leader input u_L,") + (c == 0 ? "x" : "y"),
@@ -131,22 +151,25 @@ std::string Stepper::prepare(const Vec2& leader_input, std::span<const Vec2> dis
 }
 
 void Stepper::compute_stages() {
-  // Stage 2: the nominal controller, (5)-(8), from the one snapshot state_; or a baseline in its
-  // place and the safety layer's (docs/baselines.md).
-  if (model_.params.controller == ControllerKind::paper) {
-    compute_commands(model_, state_, workspace_, commands_);
-  } else {
-    baseline_commands(model_, state_, leader_input_, baseline_, workspace_, commands_);
-  }
+  // Stage 2: the nominal controller (by default the law parameters.controller names, the paper's
+  // (5)-(8) unless set), from the one snapshot state_, which carries this step's u_L.
+  state_.leader_input = leader_input_;
+  controller_->compute(model_, state_, workspace_, commands_);
   // Stage 2b: the safety stage (docs/safety.md), per follower from the same snapshot and the
   // stage's committed state, so the result does not depend on follower order or thread count
-  // either.
-  if (safety_.active()) {
+  // either. A law that gives final velocities (ORCA, the CBF-QP) keeps its own constraints: of
+  // the stage only its deadlock detection runs, which changes no command (docs/baselines.md).
+  const bool final_velocity = controller_->output() == NominalController::Output::final_velocity;
+  if (safety_.active() || final_velocity) {
     const int n = model_.follower_count();
-    safety_.prepare(state_);
+    if (!final_velocity) safety_.prepare(state_);
     auto block = [&](std::int64_t begin, std::int64_t end) {
       for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
-        safety_.apply(state_, i, commands_[i]);
+        if (final_velocity) {
+          safety_.detect_deadlock(state_, i, commands_[i]);
+        } else {
+          safety_.apply(state_, i, commands_[i]);
+        }
       }
     };
     if (workspace_.pool) {
@@ -186,9 +209,9 @@ void Stepper::commit() {
   // Stage 6: the plant is the integrator; the controller's own state and the safety stage's take
   // the values computed from the snapshot (the second phase of the two-phase step).
   plant_.read_positions(state_.position);
+  state_.velocity = velocity_;  // what the plant held over the step (sizes equal: no allocation)
   commit_commands(commands_, state_);
   safety_.commit();
-  if (model_.params.controller != ControllerKind::paper) baseline_.velocity = velocity_;
   state_.leader_position += model_.dt * leader_input_;  // (2), zero-order hold on u_L
   ++state_.step;
   state_.time = model_.time_at(state_.step);

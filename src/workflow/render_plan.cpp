@@ -1,8 +1,11 @@
 #include "workflow/render_plan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+
+#include "workflow/viewer.hpp"
 
 #if PTNSB_HAVE_RENDER
 #include <nlohmann/json.hpp>
@@ -19,6 +22,30 @@
 namespace fs = std::filesystem;
 
 namespace ptnsb::workflow {
+namespace {
+
+// viewer.html is plain text drawn by the browser: it needs only trajectory.csv, and room for two
+// frames and the names in its size limit.
+bool plan_viewer(Output wanted, bool have_trajectory, int followers,
+                 std::vector<std::string>& notes) {
+  if (wanted == Output::off) return false;
+  if (!have_trajectory) {
+    if (wanted == Output::on) {
+      throw std::invalid_argument("--viewer needs trajectory.csv: drop --no-trajectory");
+    }
+    return false;
+  }
+  if (followers > kMaxViewerFollowers) {
+    const std::string why = "viewer.html holds at most " + std::to_string(kMaxViewerFollowers) +
+                            " followers (" + std::to_string(followers) + " here)";
+    if (wanted == Output::on) throw std::invalid_argument("--viewer: " + why);
+    notes.push_back("no viewer: " + why);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 #if PTNSB_HAVE_RENDER
 namespace {
@@ -54,6 +81,8 @@ render::RenderOptions frame_options(const RenderRequest& c, const std::filesyste
   o.width = c.width;
   o.height = c.height;
   o.fps = c.fps;
+  o.video_fps = c.video_fps;
+  o.show_axes = c.axes;
   o.margin_pixels =
       std::min(render::RenderOptions{}.margin_pixels, std::min(c.width, c.height) / 4.0);
   o.camera = c.camera;
@@ -88,6 +117,7 @@ bool decide(Output wanted, bool small_enough, bool tool_found, const std::string
 
 RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_trajectory) {
   RenderPlan plan;
+  plan.viewer = plan_viewer(c.viewer, have_trajectory, model.follower_count(), plan.notes);
   const bool small = model.follower_count() <= kMaxFollowersToDraw;
   plan.video = decide(c.video, small, !render::find_program("ffmpeg").empty(), "video", "ffmpeg",
                       "ffmpeg", model.follower_count(), plan.notes);
@@ -101,13 +131,16 @@ RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_tra
   }
   plan.figures = decide(figures, small, !render::find_program("gnuplot").empty(), "figures",
                         "gnuplot", "gnuplot-nox", model.follower_count(), plan.notes);
-  // Counted in double (render::expected_frame_count's formula), so that no count wraps.
-  const double frames = std::floor(model.duration * c.fps + 1e-6) + 1;
-  const bool too_many_frames = !(frames <= static_cast<double>(kMaxFrames));
-  if (plan.video && c.video == Output::automatic && too_many_frames) {
+  // Counted in double (render::expected_frame_count's formula), so that no count wraps. PNGs are
+  // taken at --fps, the video at its own rate.
+  const double png_frames = std::floor(model.duration * c.fps + 1e-6) + 1;
+  const double video_frames = std::floor(model.duration * c.video_fps + 1e-6) + 1;
+  const double limit = static_cast<double>(kMaxFrames);
+  if (plan.video && c.video == Output::automatic && !(video_frames <= limit)) {
     plan.video = false;
     plan.notes.push_back("no video by default for more than " + std::to_string(kMaxFrames) +
-                         " frames; ask for it with --video and a lower --fps");
+                         " frames (" + std::to_string(static_cast<int>(c.video_fps)) +
+                         " per simulated second); ask for it with --video");
   }
   if (plan.video || plan.frames) {
     // out "": the real one is made only after every check has passed
@@ -116,16 +149,24 @@ RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_tra
     } catch (const render::RenderError& e) {
       throw std::invalid_argument(e.what());
     }
-    if (too_many_frames) {
-      char text[200];
+    const bool png_too_many = plan.frames && !(png_frames <= limit);
+    if (png_too_many || (plan.video && !(video_frames <= limit))) {
+      char text[240];
       std::snprintf(text, sizeof text,
-                    "%.7g frames (duration %g s x --fps %g, plus the first), more than the %ld a "
-                    "run may draw (docs/bounds.md)",
-                    frames, model.duration, c.fps, kMaxFrames);
-      throw std::invalid_argument(std::string(text) + ": lower --fps or --duration, or drop " +
-                                  (plan.video ? "the video (--no-video)" : "--frames"));
+                    "%.7g %s (duration %g s x %s %g, plus the first), more than the %ld a run "
+                    "may draw (docs/bounds.md)",
+                    png_too_many ? png_frames : video_frames,
+                    png_too_many ? "frames" : "video frames", model.duration,
+                    png_too_many ? "--fps" : "the video's rate", png_too_many ? c.fps : c.video_fps,
+                    kMaxFrames);
+      throw std::invalid_argument(std::string(text) + ": " +
+                                  (png_too_many ? "lower --fps or --duration, or drop --frames"
+                                                : "lower --duration, or drop the video "
+                                                  "(--no-video)"));
     }
-    plan.frame_count = render::expected_frame_count(model.duration, c.fps);
+    plan.frame_count =
+        std::max(plan.frames ? render::expected_frame_count(model.duration, c.fps) : 0L,
+                 plan.video ? render::expected_frame_count(model.duration, c.video_fps) : 0L);
     // Frames are drawn by the render module (OSMesa), loaded here, the first time one is asked
     // for: a missing or broken module is refused before anything is written, as a missing ffmpeg.
     try {
@@ -138,10 +179,11 @@ RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_tra
 }
 
 std::unique_ptr<Monitor> make_frame_recorder(const RenderRequest& c, const Model& model,
-                                             const fs::path& out, const RenderPlan& plan) {
+                                             const fs::path& out, const RenderPlan& plan,
+                                             std::vector<Vec2> leader_path) {
   if (!plan.video && !plan.frames) return nullptr;
   render::RenderOptions o = frame_options(c, out, plan.video, plan.frames);
-  o.leader_path = sample_leader_path(model);
+  o.leader_path = leader_path.empty() ? sample_leader_path(model) : std::move(leader_path);
   return std::make_unique<render::ModuleFrameRecorder>(model, o);
 }
 
@@ -184,14 +226,16 @@ std::string make_run_figures(const fs::path& out) {
 
 #else  // built without the renderer (-DPTNSB_BUILD_RENDER=OFF)
 
-RenderPlan plan_render(const RenderRequest& c, const Model&, bool) {
+RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_trajectory) {
   if (c.video == Output::on || c.figures == Output::on || c.frames) {
     throw std::invalid_argument("this ptnsb was built without the renderer (PTNSB_BUILD_RENDER)");
   }
-  return {};
+  RenderPlan plan;
+  plan.viewer = plan_viewer(c.viewer, have_trajectory, model.follower_count(), plan.notes);
+  return plan;
 }
 std::unique_ptr<Monitor> make_frame_recorder(const RenderRequest&, const Model&, const fs::path&,
-                                             const RenderPlan&) {
+                                             const RenderPlan&, std::vector<Vec2>) {
   return nullptr;
 }
 std::string frame_recorder_error(const Monitor*) {

@@ -3,10 +3,6 @@
 /// preferred (nominal) velocity they steer towards, and the observations every verdict reads
 /// (nearest follower, nearest obstacle, the zone flags), computed as for the paper's law so that
 /// the run's metrics mean the same thing for every controller.
-#include <cstdint>
-#include <span>
-#include <utility>
-#include <vector>
 
 #include "ptnsb/controller/controller.hpp"
 
@@ -32,24 +28,5 @@ double baseline_formation_gain(const Model& model, const State& state);
 /// must be built on state.position.
 void observe_for_baseline(const Model& model, const State& state, const NeighbourGrid& grid,
                           double observer_unit_decay, int i, FollowerCommand& command);
-
-/// What a baseline carries between steps: every follower's velocity over the last step
-/// (u_i + w_i as the plant held it; zero at t0), ORCA's optimisation velocity; and the CBF-QP's
-/// last solution, its solver's warm start (the next answer is the same QP's, to the solver's
-/// tolerance, only found in fewer iterations).
-struct BaselineState {
-  std::vector<Vec2> velocity;
-  std::vector<Vec2> cbf_input;                              ///< u_i of the last QP, per follower
-  std::vector<std::pair<std::uint64_t, double>> cbf_duals;  ///< by row key (cbf_qp.cpp), sorted
-  double cbf_rho = 0;                                       ///< the solver's last penalty (0: none)
-};
-
-/// Every follower's command from one snapshot by the baseline `model.params.controller` names
-/// (orca or cbf): orca_commands() or cbf_commands(). `leader_input` is u_L at the state's time.
-/// The CBF-QP updates `baseline`'s warm start; the velocities are the caller's to update after
-/// the step. std::invalid_argument for controller: paper or spans of the wrong size.
-void baseline_commands(const Model& model, const State& state, const Vec2& leader_input,
-                       BaselineState& baseline, ControllerWorkspace& workspace,
-                       std::span<FollowerCommand> out);
 
 }  // namespace ptnsb

@@ -17,9 +17,11 @@
 /// pair or obstacle within range and the speed disks |u_i| <= S, solved by solve_qp().
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "ptnsb/controller/baseline.hpp"
+#include "ptnsb/controller/nominal_controller.hpp"
 #include "ptnsb/controller/sparse_qp.hpp"
 
 namespace ptnsb {
@@ -48,6 +50,14 @@ struct CbfProgram {
 CbfProgram cbf_program(const Model& model, const State& state, const NeighbourGrid& grid,
                        std::span<const Vec2> nominal, double speed_bound);
 
+/// What the CBF-QP carries between steps: its last solution, the solver's warm start (the next
+/// answer is the same QP's, to the solver's tolerance, only found in fewer iterations).
+struct CbfWarmStart {
+  std::vector<Vec2> cbf_input;                              ///< u_i of the last QP, per follower
+  std::vector<std::pair<std::uint64_t, double>> cbf_duals;  ///< by row key (cbf_qp.cpp), sorted
+  double cbf_rho = 0;                                       ///< the solver's last penalty (0: none)
+};
+
 /// Every follower's CBF-QP command from one snapshot: the nominal u_nom,i = preferred_velocity(),
 /// then the QP. FollowerCommand: input the QP's u_i, formation the nominal, avoidance their
 /// difference, safety_changed when they differ (by more than 1e-9 S), safety_infeasible when the
@@ -56,6 +66,21 @@ CbfProgram cbf_program(const Model& model, const State& state, const NeighbourGr
 /// its last solution (rows matched by pair or obstacle) and leaves this one there.
 void cbf_commands(const Model& model, const State& state, const Vec2& leader_input,
                   ControllerWorkspace& workspace, std::span<FollowerCommand> out,
-                  BaselineState* warm = nullptr);
+                  CbfWarmStart* warm = nullptr);
+
+/// The CBF-QP as a law of the Stepper (make_controller() for `controller: cbf`): cbf_commands()
+/// with u_L = state.leader_input, warm-started from its own last step. Its commands are final
+/// velocities (the QP's conditions in the speed disks).
+class CbfQpController final : public NominalController {
+ public:
+  Output output() const override { return Output::final_velocity; }
+  void compute(const Model& model, const State& state, ControllerWorkspace& workspace,
+               std::span<FollowerCommand> out) override;
+  /// The last step's solution and duals (empty before the first step).
+  const CbfWarmStart& warm_start() const { return warm_; }
+
+ private:
+  CbfWarmStart warm_;
+};
 
 }  // namespace ptnsb

@@ -7,6 +7,7 @@
 #include <span>
 
 #include "ptnsb/controller/baseline.hpp"
+#include "ptnsb/controller/nominal_controller.hpp"
 #include "ptnsb/safety/safe_velocity.hpp"
 
 namespace ptnsb {
@@ -60,5 +61,16 @@ OrcaSolution orca_linear_program(std::span<const HalfPlane> half_planes, std::si
 void orca_commands(const Model& model, const State& state, const Vec2& leader_input,
                    std::span<const Vec2> velocity, ControllerWorkspace& workspace,
                    std::span<FollowerCommand> out);
+
+/// ORCA as a law of the Stepper (make_controller() for `controller: orca`): orca_commands() with
+/// u_L = state.leader_input and the optimisation velocities state.velocity, the velocities the
+/// plant held over the last step. Its commands are final velocities (its half-planes in the speed
+/// disk); it keeps no state of its own.
+class OrcaController final : public NominalController {
+ public:
+  Output output() const override { return Output::final_velocity; }
+  void compute(const Model& model, const State& state, ControllerWorkspace& workspace,
+               std::span<FollowerCommand> out) override;
+};
 
 }  // namespace ptnsb

@@ -11,11 +11,14 @@
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/model/command.hpp"
 #include "ptnsb/model/state.hpp"
+#include "ptnsb/safety/safe_commands.hpp"
 
 namespace ptnsb {
 
-/// True when the stage has anything to do: safety on, a finite max_speed, or a baseline controller
-/// (orca, cbf), whose deadlocks it detects without acting on them (docs/baselines.md).
+/// The filter settings of `model`: dt, safety_margin, max_speed, k_w and safety_gain.
+SafetyFilterDef safety_filter_def(const Model& model);
+
+/// True when the stage changes anything: safety on, or a finite max_speed.
 bool safety_stage_active(const Parameters& p);
 
 /// The speed S every command stays within: max_speed if finite; with the safety layer on and no
@@ -83,6 +86,13 @@ class SafetyStage {
   /// deadlock_event); and follower i's next stage state. `command` is compute_commands()'s for
   /// `state`: its nearest_obstacle < 0 (no obstacle within R) spares the obstacle query.
   void apply(const State& state, int i, FollowerCommand& command);
+  /// The deadlock rule's progress check alone, for a law whose commands are final velocities
+  /// (NominalController::Output::final_velocity: the baselines, docs/baselines.md), whatever
+  /// active() says: sets command.deadlock_event and follower i's next stage state, changes
+  /// nothing else. Held is the law's command.safety_changed or command.conflict; nothing turns
+  /// (a deadlocked follower stays one and is counted again a window later). prepare() is not
+  /// needed.
+  void detect_deadlock(const State& state, int i, FollowerCommand& command);
   /// The second phase: every follower's next stage state (from apply()) becomes its state.
   void commit();
 
@@ -93,7 +103,9 @@ class SafetyStage {
   const Model& model_;
   bool active_ = false;
   double speed_bound_ = kInfinity, reach_ = 0;
-  NeighbourGrid grid_;  // cell = reach_, rebuilt by prepare() when the safety layer is on
+  SafetyFilterDef filter_;
+  std::vector<double> radii_;  // r_i, for the filter's core
+  NeighbourGrid grid_;         // cell = reach_, rebuilt by prepare() when the safety layer is on
   std::vector<SafetyFollowerState> current_, next_;
 };
 
