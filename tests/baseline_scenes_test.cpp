@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ptnsb/controller/nominal_controller.hpp"
+#include "ptnsb/controller/orca.hpp"
 #include "test_support.hpp"
 
 namespace ptnsb {
@@ -86,6 +87,38 @@ TEST_P(BaselineScenes, OrcaRunsWithContactsCounted) {
 
 TEST_P(BaselineScenes, CbfRunsWithContactsCounted) {
   run_baseline(GetParam(), "cbf");
+}
+
+// ORCA keeps no state of its own: every step's commands are OrcaController's of that step's
+// snapshot, bit for bit, also at the steps where the safety stage's deadlock detection fires.
+class EveryStepIsOrca : public Monitor {
+ public:
+  std::string on_step(const Snapshot& s) override {
+    std::vector<FollowerCommand> again(s.commands.size());
+    ControllerWorkspace workspace;
+    OrcaController().compute(s.model, s.state, workspace, again);
+    for (std::size_t i = 0; i < again.size(); ++i) {
+      if (again[i].input != s.commands[i].input) ++mismatches;
+      if (s.commands[i].deadlock_event) ++deadlock_events;
+    }
+    return {};
+  }
+  long mismatches = 0;
+  long deadlock_events = 0;
+};
+
+TEST(BaselineDeadlocks, AreDetectedForALawOfFinalVelocitiesWithoutChangingItsCommands) {
+  // crowd-permutation under ORCA leaves a follower deadlocked within 2 s (docs/baselines.md).
+  const Model model =
+      scene("crowd-permutation", {{"parameters.controller", "orca"}, {"time.duration", "2"}});
+  MetricsMonitor metrics;
+  EveryStepIsOrca check;
+  Monitor* monitors[] = {&metrics, &check};
+  const RunEnd end = run_simulation(model, monitors);
+  ASSERT_EQ(end.status, RunStatus::completed) << end.reason;
+  EXPECT_GT(check.deadlock_events, 0) << "the progress check did not run for the baseline";
+  EXPECT_EQ(metrics.metrics().deadlock_events, check.deadlock_events);
+  EXPECT_EQ(check.mismatches, 0) << "something after the law changed its commands";
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, BaselineScenes, ::testing::ValuesIn(kCases),
