@@ -172,7 +172,7 @@ class Simulation {
             "give commands= to a Simulation made without one");
       }
       external_->set(to_commands(commands, model(), "step: commands"));
-      restore.emplace(Restore{*stepper_, nullptr});
+      restore.emplace(Restore{*stepper_, stepper_->controller()});  // the scene's law, as it was
       stepper_->set_controller(external_);
     }
     long taken = 0;

@@ -5,7 +5,9 @@
 #include <string>
 
 #include "base/thread_pool.hpp"
+#include "ptnsb/controller/cbf_qp.hpp"
 #include "ptnsb/controller/observer.hpp"
+#include "ptnsb/controller/orca.hpp"
 #include "ptnsb/safety/nearest_obstacle.hpp"
 
 namespace ptnsb {
@@ -26,6 +28,18 @@ void for_followers(ControllerWorkspace& workspace, int n, Block&& block) {
 void PaperController::compute(const Model& model, const State& state,
                               ControllerWorkspace& workspace, std::span<FollowerCommand> out) {
   compute_commands(model, state, workspace, out);
+}
+
+std::shared_ptr<NominalController> make_controller(const Model& model) {
+  switch (model.params.controller) {
+    case ControllerKind::orca:
+      return std::make_shared<OrcaController>();
+    case ControllerKind::cbf:
+      return std::make_shared<CbfQpController>();
+    case ControllerKind::paper:
+      break;
+  }
+  return std::make_shared<PaperController>();
 }
 
 void describe_followers(const Model& model, const State& state, ControllerWorkspace& workspace,

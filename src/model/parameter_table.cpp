@@ -54,6 +54,13 @@ constexpr ParameterSpec kTable[] = {
      "m/s"},
     {"deadlock_turn", &P::deadlock_turn, Bound::non_negative,
      "radians the deadlock rule turns the nominal velocity to the right, for one window", "rad"},
+    {"controller", &P::controller, Bound::any,
+     "the law: paper, or the baselines orca or cbf in place of it and the safety layer "
+     "(docs/baselines.md)"},
+    {"orca_time_horizon", &P::orca_time_horizon, Bound::positive,
+     "ORCA's time horizon tau: no collision within tau, for neighbours and obstacles", "s"},
+    {"cbf_gamma", &P::cbf_gamma, Bound::positive,
+     "the CBF-QP's gain: -grad h . u <= cbf_gamma h^3, h = d_ij^2 - D_ij^2", "1/(m^4 s)"},
 };
 
 }  // namespace
@@ -112,6 +119,8 @@ std::string parameter_table_markdown() {
       accepts = name_list<SignMode>(kSignModeNames);
     } else if (std::holds_alternative<NeighbourRule Parameters::*>(spec.member)) {
       accepts = name_list<NeighbourRule>(kNeighbourRuleNames);
+    } else if (std::holds_alternative<ControllerKind Parameters::*>(spec.member)) {
+      accepts = name_list<ControllerKind>(kControllerKindNames);
     } else {
       accepts = spec.bound == Bound::any             ? "a finite number"
                 : spec.bound == Bound::non_negative  ? ">= 0"

@@ -331,6 +331,17 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
       resolving ? resolving_bookkeeping(f, wall) : progress_bookkeeping(f, constrained, command);
 }
 
+void SafetyStage::detect_deadlock(const State& state, int i, FollowerCommand& command) {
+  const FollowerView f{.model = model_,
+                       .state = state,
+                       .i = i,
+                       .position = state.position[i],
+                       .radius = model_.followers[i].radius,
+                       .now = current_[i],
+                       .speed_bound = speed_bound_};
+  next_[i] = progress_bookkeeping(f, command.safety_changed, command);
+}
+
 void SafetyStage::commit() {
   current_ = next_;
 }

@@ -67,7 +67,8 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads,
 }
 
 void Stepper::set_controller(std::shared_ptr<NominalController> controller) {
-  controller_ = controller ? std::move(controller) : std::make_shared<PaperController>();
+  // The one place the law is chosen by parameters.controller (paper, orca or cbf).
+  controller_ = controller ? std::move(controller) : make_controller(model_);
 }
 
 void Stepper::set_leader_input(std::optional<Vec2> input) {
@@ -150,17 +151,25 @@ std::string Stepper::prepare(const Vec2& leader_input, std::span<const Vec2> dis
 }
 
 void Stepper::compute_stages() {
-  // Stage 2: the nominal controller (the paper's (5)-(8) by default), from the one snapshot state_.
+  // Stage 2: the nominal controller (by default the law parameters.controller names, the paper's
+  // (5)-(8) unless set), from the one snapshot state_, which carries this step's u_L.
+  state_.leader_input = leader_input_;
   controller_->compute(model_, state_, workspace_, commands_);
   // Stage 2b: the safety stage (docs/safety.md), per follower from the same snapshot and the
   // stage's committed state, so the result does not depend on follower order or thread count
-  // either. A law that gives final velocities (ORCA, a central CBF) keeps its own constraints.
-  if (safety_.active() && controller_->output() == NominalController::Output::nominal) {
+  // either. A law that gives final velocities (ORCA, the CBF-QP) keeps its own constraints: of
+  // the stage only its deadlock detection runs, which changes no command (docs/baselines.md).
+  const bool final_velocity = controller_->output() == NominalController::Output::final_velocity;
+  if (safety_.active() || final_velocity) {
     const int n = model_.follower_count();
-    safety_.prepare(state_);
+    if (!final_velocity) safety_.prepare(state_);
     auto block = [&](std::int64_t begin, std::int64_t end) {
       for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
-        safety_.apply(state_, i, commands_[i]);
+        if (final_velocity) {
+          safety_.detect_deadlock(state_, i, commands_[i]);
+        } else {
+          safety_.apply(state_, i, commands_[i]);
+        }
       }
     };
     if (workspace_.pool) {

@@ -3,13 +3,16 @@
 /// the immutable model and the snapshot State_k alone (MuJoCo's mjcb_control, a Drake
 /// LeafSystem's output port). The stepper calls it in stage 2 (ptnsb/sim/stepper.hpp); what it
 /// returns then goes through exactly the same stages as any other law's: the safety stage (the
-/// deadlock rule, the safety layer, the speed limit) when output() is Output::nominal, then the
-/// disturbance, the plant and its contact check.
+/// deadlock rule, the safety layer, the speed limit) when output() is Output::nominal, or its
+/// deadlock detection alone when it is Output::final_velocity; then the disturbance, the plant and
+/// its contact check.
 ///
 /// Laws shipped here: PaperController, the paper's (5)-(8) (compute_commands), and
 /// ExternalCommands, the nominal velocities a caller gives (Python's sim.step(commands=U) and
-/// Simulation(scene, controller=f)). describe_followers() fills what every law reports besides
-/// u_i, so a new law only decides the velocities.
+/// Simulation(scene, controller=f)); the baselines OrcaController (ptnsb/controller/orca.hpp)
+/// and CbfQpController (cbf_qp.hpp), docs/baselines.md. make_controller() is the one that
+/// `parameters.controller` names, every Stepper's default. describe_followers() fills what every
+/// law reports besides u_i, so a new law only decides the velocities.
 #include <memory>
 #include <span>
 #include <vector>
@@ -28,8 +31,12 @@ class NominalController {
     /// (safety_stage_active(model.params): `safety: true` or a finite `max_speed`).
     nominal,
     /// The final velocity: the law keeps its own constraints (ORCA's half-planes in the speed
-    /// disk, a central CBF-QP over all pairs), and the safety stage does not touch it, whatever
-    /// `safety` and `max_speed` say. Box2D and its contact check still judge it.
+    /// disk, a central CBF-QP over all pairs), and the safety stage does not change it, whatever
+    /// `safety` and `max_speed` say. Of the stage only the deadlock detection runs
+    /// (SafetyStage::detect_deadlock(), docs/baselines.md), always: it sets deadlock_event and
+    /// nothing else, with "held" meaning the law's safety_changed (it moved its own preferred
+    /// velocity) or conflict (a follower or obstacle within R). Box2D and its contact check
+    /// still judge it.
     final_velocity,
   };
   virtual Output output() const { return Output::nominal; }
@@ -52,6 +59,11 @@ class PaperController final : public NominalController {
   void compute(const Model& model, const State& state, ControllerWorkspace& workspace,
                std::span<FollowerCommand> out) override;
 };
+
+/// The law `model.params.controller` names: PaperController (paper), OrcaController (orca) or
+/// CbfQpController (cbf), fresh (a CBF-QP without a warm start). What a Stepper runs when it is
+/// given no law; `model` is only read here.
+std::shared_ptr<NominalController> make_controller(const Model& model);
 
 /// What every follower's command reports besides its velocity, for a law other than the paper's:
 /// next_estimate from the observer (5) (the estimates keep running under any law, so a law may

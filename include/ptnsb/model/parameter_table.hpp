@@ -26,11 +26,12 @@ enum class Bound {
 struct ParameterSpec {
   std::string_view name;
   std::variant<double Parameters::*, bool Parameters::*, SignMode Parameters::*,
-               NeighbourRule Parameters::*>
+               NeighbourRule Parameters::*, ControllerKind Parameters::*>
       member;
   Bound bound = Bound::any;  ///< for numbers only
   std::string_view doc;
-  std::string_view unit = "";  ///< numbers only: "m", "s", "m/s", "1/s", "rad" or "1"
+  std::string_view unit =
+      "";  ///< numbers only: "m", "s", "m/s", "1/s", "rad", "1" or (cbf_gamma) "1/(m^4 s)"
   /// The default as docs/scenes.md shows it, when it is not the member's initialiser itself
   /// ("R / 10"); empty: the initialiser.
   std::string_view default_text = "";

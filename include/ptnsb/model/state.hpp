@@ -18,6 +18,10 @@ struct State {
   /// velocity a law such as ORCA reads (NominalController)
   std::vector<Vec2> velocity;
   Vec2 leader_position{0, 0};  ///< p_L
+  /// u_L(t_k), the leader's input over the step from this state: the Stepper sets it in stage 1
+  /// (zero in State::initial). The paper's law does not read it (it estimates p_L with (5)); the
+  /// baselines steer by it (docs/baselines.md)
+  Vec2 leader_input{0, 0};
 
   /// The state at t0: starts, initial estimates, no latch set.
   static State initial(const Model& model);

@@ -86,6 +86,13 @@ class SafetyStage {
   /// deadlock_event); and follower i's next stage state. `command` is compute_commands()'s for
   /// `state`: its nearest_obstacle < 0 (no obstacle within R) spares the obstacle query.
   void apply(const State& state, int i, FollowerCommand& command);
+  /// The deadlock rule's progress check alone, for a law whose commands are final velocities
+  /// (NominalController::Output::final_velocity: the baselines, docs/baselines.md), whatever
+  /// active() says: sets command.deadlock_event and follower i's next stage state, changes
+  /// nothing else. Held is the law's command.safety_changed or command.conflict; nothing turns
+  /// (a deadlocked follower stays one and is counted again a window later). prepare() is not
+  /// needed.
+  void detect_deadlock(const State& state, int i, FollowerCommand& command);
   /// The second phase: every follower's next stage state (from apply()) becomes its state.
   void commit();
 

@@ -6,13 +6,14 @@
 ///
 ///   1. inputs     u_L(t_k) and w_i(t_k) from the model's formulas (a non-finite value stops the
 ///                 run, naming the formula);
-///   2. nominal    the nominal controller (ptnsb/controller/nominal_controller.hpp; the paper's
-///                 (5)-(8) unless another is given): every follower's command from the one
-///                 snapshot State_k (RVO2's two-phase step: nothing is written to the state yet);
-///                 then, for a law whose output is nominal and when on, the safety stage (the
-///                 deadlock rule, the safety layer and the speed limit,
-///                 ptnsb/safety/safety_stage.hpp), per follower from the same snapshot and its
-///                 own committed state;
+///   2. nominal    the nominal controller (ptnsb/controller/nominal_controller.hpp; the law
+///                 parameters.controller names, make_controller(), unless another is given):
+///                 every follower's command from the one snapshot State_k, which carries u_L(t_k)
+///                 (RVO2's two-phase step: nothing is written to the state yet); then, for a law
+///                 whose output is nominal and when on, the safety stage (the deadlock rule, the
+///                 safety layer and the speed limit, ptnsb/safety/safety_stage.hpp), per follower
+///                 from the same snapshot and its own committed state; for a law of final
+///                 velocities (the baselines), the stage's deadlock detection alone;
 ///   3. monitors   see (State_k, commands_k) and may stop the run *before* the plant applies a
 ///                 command, as Drake's monitors do: a check that finds a non-finite command stops
 ///                 it before Box2D integrates it;
@@ -48,7 +49,8 @@ class Stepper {
  public:
   /// `model` and `plant` must outlive the stepper; `plant` must move model.follower_count()
   /// followers, starting at their p_i(t0). `threads` as in RunOptions. `controller` is the
-  /// nominal law of stage 2; null means the paper's (PaperController). Throws ModelError if the
+  /// nominal law of stage 2; null means the one model.params.controller names (make_controller():
+  /// the paper's unless the scene asks for a baseline). Throws ModelError if the
   /// model is not valid (validate()), std::invalid_argument for a mismatched plant or threads < 0.
   Stepper(const Model& model, Plant& plant, int threads = 1,
           std::shared_ptr<NominalController> controller = nullptr);
@@ -78,10 +80,13 @@ class Stepper {
   void commit();
   /// Places the leader (a program that moves it itself, as the plug-in's user does).
   void set_leader_position(const Vec2& position) { state_.leader_position = position; }
-  /// The nominal law from the next step on; null means the paper's. The state carries over (the
-  /// estimates, the latches, the safety stage's state).
+  /// The nominal law from the next step on; null means make_controller(model) (a fresh one: a
+  /// CBF-QP starts without its warm start). The state carries over (the estimates, the latches,
+  /// the velocities, the safety stage's state).
   void set_controller(std::shared_ptr<NominalController> controller);
-  const NominalController& controller() const { return *controller_; }
+  /// The law of stage 2 (never null), shared: a caller that swaps it for a while can put it back
+  /// with its state (a CBF-QP's warm start).
+  const std::shared_ptr<NominalController>& controller() const { return controller_; }
   /// u_L from the next step on, in step()'s stage 1, instead of the model's formula (a caller
   /// steering the leader); std::nullopt returns to the formula. Throws std::invalid_argument for
   /// a non-finite input.
