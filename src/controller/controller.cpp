@@ -69,12 +69,8 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
   // under `all`, every obstacle within R is one more stacked task (below).
   const bool all = p.neighbours == NeighbourRule::all && p.avoidance;
   if (model.has_obstacles()) {
-    const NearestObstacle obstacle =
-        nearest_obstacle_by_gap(model, state.position[i], model.followers[i].radius, p.R);
-    cmd.nearest_obstacle = obstacle.index;
+    const NearestObstacle obstacle = observe_nearest_obstacle(model, state, i, cmd);
     if (obstacle.index >= 0) {
-      cmd.obstacle_distance = obstacle.surface.distance;
-      cmd.obstacle_contact = obstacle.surface.distance <= obstacle.contact_distance;
       const double neighbour_gap =
           nearest.index >= 0
               ? nearest.distance - model.followers[i].radius - model.followers[nearest.index].radius
@@ -149,6 +145,18 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
 }
 
 }  // namespace
+
+NearestObstacle observe_nearest_obstacle(const Model& model, const State& state, int i,
+                                         FollowerCommand& cmd) {
+  const NearestObstacle obstacle =
+      nearest_obstacle_by_gap(model, state.position[i], model.followers[i].radius, model.params.R);
+  cmd.nearest_obstacle = obstacle.index;
+  if (obstacle.index >= 0) {
+    cmd.obstacle_distance = obstacle.surface.distance;
+    cmd.obstacle_contact = obstacle.surface.distance <= obstacle.contact_distance;
+  }
+  return obstacle;
+}
 
 void compute_commands(const Model& model, const State& state, ControllerWorkspace& workspace,
                       std::span<FollowerCommand> out) {

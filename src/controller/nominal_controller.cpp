@@ -72,13 +72,7 @@ void describe_followers(const Model& model, const State& state, ControllerWorksp
       }
       if (model.has_obstacles()) {
         // The same query as (6)'s, so the safety stage may skip its own when none is within R.
-        const NearestObstacle obstacle =
-            nearest_obstacle_by_gap(model, state.position[i], model.followers[i].radius, p.R);
-        cmd.nearest_obstacle = obstacle.index;
-        if (obstacle.index >= 0) {
-          cmd.obstacle_distance = obstacle.surface.distance;
-          cmd.obstacle_contact = obstacle.surface.distance <= obstacle.contact_distance;
-        }
+        observe_nearest_obstacle(model, state, i, cmd);
       }
       out[i] = cmd;
     }

@@ -7,6 +7,7 @@
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/model/command.hpp"
 #include "ptnsb/model/state.hpp"
+#include "ptnsb/safety/nearest_obstacle.hpp"
 
 namespace ptnsb {
 
@@ -22,6 +23,12 @@ struct ControllerWorkspace {
   /// Threads for the loop over followers; null runs it on the calling thread.
   std::shared_ptr<ThreadPool> pool;
 };
+
+/// The nearest obstacle of follower i by gap within R (nearest_obstacle_by_gap), recorded in cmd:
+/// nearest_obstacle, and when one is within R obstacle_distance and obstacle_contact. The one
+/// query (6) and every other law's report use.
+NearestObstacle observe_nearest_obstacle(const Model& model, const State& state, int i,
+                                         FollowerCommand& cmd);
 
 /// Computes every follower's command from one snapshot (RVO2's two-phase step: nothing is written
 /// to the state here, so the result does not depend on follower order or on how the loop over
