@@ -18,18 +18,9 @@ void build_grid(NeighbourGrid& grid, const std::vector<Vec2>& positions, double 
 void add_neighbour_constraints(const NeighbourGrid& grid, const std::vector<Vec2>& positions,
                                std::span<const double> radii, int i, double reach,
                                const SafetyFilterDef& def, ConstraintList& constraints) {
-  grid.for_each_within(i, reach, [&](int j, double) {
-    constraints.add(pair_constraint({.position = positions[i],
-                                     .other_position = positions[j],
-                                     .radius = radii[i],
-                                     .other_radius = radii[j],
-                                     .margin = def.margin,
-                                     .dt = def.dt,
-                                     .disturbance = def.k_w,
-                                     .index = i,
-                                     .other_index = j,
-                                     .kappa = def.kappa}));
-  });
+  add_shared_neighbour_constraints(
+      grid, positions, radii, i, reach, def, [](int) { return 0.5; }, [](int, double) {},
+      constraints);
 }
 
 }  // namespace safety_filter

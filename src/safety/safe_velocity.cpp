@@ -20,7 +20,13 @@ HalfPlane pair_constraint(const PairConstraintDef& def) {
   // kappa > 1 would void the guarantee and kappa < 0 would pull the pair together: clamp.
   const double kappa = def.kappa;
   const double barrier = d > min_distance ? (kappa > 0 ? std::min(kappa, 1.0) : 0.0) : 1.0;
-  return {normal, -barrier * (d - min_distance) / (2 * def.dt) + def.disturbance};
+  // The even split as it always was (bit for bit); any other share s_i, with s_j = 1 - s_i on the
+  // other side, keeps the sum of the two allowances, which is all the proof uses.
+  if (def.share == 0.5) {
+    return {normal, -barrier * (d - min_distance) / (2 * def.dt) + def.disturbance};
+  }
+  const double share = std::clamp(def.share, 0.0, 1.0);
+  return {normal, -share * barrier * (d - min_distance) / def.dt + def.disturbance};
 }
 
 HalfPlane obstacle_constraint(double distance, const Vec2& normal, double contact_distance,

@@ -52,4 +52,28 @@ void add_neighbour_constraints(const NeighbourGrid& grid, const std::vector<Vec2
                                std::span<const double> radii, int i, double reach,
                                const SafetyFilterDef& def, ConstraintList& constraints);
 
+/// The same with follower i's share of each pair's allowance from `share_of(j)` (the liveness
+/// rule's priorities; 0.5 for every j gives add_neighbour_constraints() bit for bit), calling
+/// `visit(j, d)` for every neighbour within reach on the way.
+template <class ShareOf, class Visit>
+void add_shared_neighbour_constraints(const NeighbourGrid& grid, const std::vector<Vec2>& positions,
+                                      std::span<const double> radii, int i, double reach,
+                                      const SafetyFilterDef& def, ShareOf&& share_of, Visit&& visit,
+                                      ConstraintList& constraints) {
+  grid.for_each_within(i, reach, [&](int j, double d) {
+    visit(j, d);
+    constraints.add(pair_constraint({.position = positions[i],
+                                     .other_position = positions[j],
+                                     .radius = radii[i],
+                                     .other_radius = radii[j],
+                                     .margin = def.margin,
+                                     .dt = def.dt,
+                                     .disturbance = def.k_w,
+                                     .index = i,
+                                     .other_index = j,
+                                     .kappa = def.kappa,
+                                     .share = share_of(j)}));
+  });
+}
+
 }  // namespace ptnsb::safety_filter

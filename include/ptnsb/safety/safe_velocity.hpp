@@ -30,13 +30,19 @@ struct PairConstraintDef {
   int index = 0;
   int other_index = 1;
   double kappa = 1.0;  ///< the barrier's gain, clamped to [0, 1]
+  /// s_i in [0, 1]: follower i's share of the pair's allowance kappa (d - D)/dt; follower j takes
+  /// 1 - s_i. 0.5 is the reciprocal split; the liveness rule gives the higher-priority follower
+  /// the larger share (docs/liveness.md).
+  double share = 0.5;
 
-  /// Follower j's side of the same pair (i and j swapped, margin, dt, w_max and kappa kept).
+  /// Follower j's side of the same pair (i and j swapped, the share complemented; margin, dt,
+  /// w_max and kappa kept).
   PairConstraintDef mirrored() const {
     PairConstraintDef out = *this;
     std::swap(out.position, out.other_position);
     std::swap(out.radius, out.other_radius);
     std::swap(out.index, out.other_index);
+    out.share = 1.0 - share;
     return out;
   }
 };
@@ -44,7 +50,7 @@ struct PairConstraintDef {
 /// Follower i's share of the constraint that keeps it and follower j at least
 /// D = r_i + r_j + margin apart (centre distance) after one step of length dt in which the plant
 /// holds the velocity u + w, |w| <= w_max. With d = |p_i - p_j| and n = (p_i - p_j)/d it is
-///   n.u_i >= -kappa (d - D)/(2 dt) + w_max,
+///   n.u_i >= -s_i kappa (d - D)/dt + w_max    (s_i = def.share; 1/2: -kappa (d - D)/(2 dt)),
 /// with kappa clamped to [0, 1] and replaced by 1 once d <= D (the push-out is never slowed).
 /// Follower j's share, pair_constraint(def.mirrored()), is the exact mirror (normal -n, same
 /// offset); when both hold, the next distance is >= D. The indices only break the tie of
