@@ -79,7 +79,8 @@ std::vector<BadScene> bad_scenes() {
        "alpha, c, gamma, c_io, k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, "
        "convergence_tolerance, "
        "neighbours, safety, safety_margin, safety_gain, max_speed, deadlock_window, "
-       "deadlock_speed, deadlock_turn, controller, orca_time_horizon, cbf_gamma"},
+       "deadlock_speed, deadlock_turn, liveness, yield_time, controller, orca_time_horizon, "
+       "cbf_gamma"},
       {"unknown_follower_key", edit("offset: [-1, 0]", "ofset: [-1, 0]"),
        "bad.yaml:6:30: followers[1].ofset: unknown key; did you mean 'offset'? expected one of: "
        "name, start, offset, radius, initial_estimate, disturbance"},
@@ -189,13 +190,13 @@ TEST(BadScenes, OverridesNameTheOverrideNotAPositionInTheFile) {
             "--set gamma=nan: parameters.gamma: expected a number, got 'nan'");
   EXPECT_EQ(error_of_load("paper", {{"time.dt", "-1"}}),
             "--set time.dt=-1: time.dt: expected a number > 0, got '-1'");
-  EXPECT_EQ(
-      error_of_load("paper", {{"gamm", "6"}}),
-      "--set gamm=6: parameters.gamm: unknown key; did you mean 'gamma'? expected one of: "
-      "T, h, alpha, c, gamma, "
-      "c_io, k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, "
-      "convergence_tolerance, neighbours, safety, safety_margin, safety_gain, max_speed, "
-      "deadlock_window, deadlock_speed, deadlock_turn, controller, orca_time_horizon, cbf_gamma");
+  EXPECT_EQ(error_of_load("paper", {{"gamm", "6"}}),
+            "--set gamm=6: parameters.gamm: unknown key; did you mean 'gamma'? expected one of: "
+            "T, h, alpha, c, gamma, "
+            "c_io, k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, "
+            "convergence_tolerance, neighbours, safety, safety_margin, safety_gain, max_speed, "
+            "deadlock_window, deadlock_speed, deadlock_turn, liveness, yield_time, controller, "
+            "orca_time_horizon, cbf_gamma");
   EXPECT_EQ(error_of_load("paper", {{"foo.bar", "1"}}),
             "--set foo.bar=1: foo: unknown key; expected one of: name, description, time, "
             "parameters, leader, disturbance, followers, graph, generate, obstacles");

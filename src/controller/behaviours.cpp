@@ -15,9 +15,14 @@ namespace ptnsb {
 // never formed. As d -> r_ij the velocity tends to k_w n, a push straight out.
 AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& direction,
                                      double r_ij, double gain, double dt) {
+  return avoidance_velocity(p, d, direction, r_ij, gain, dt, p.R);
+}
+
+AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& direction,
+                                     double r_ij, double gain, double dt, double zone) {
   AvoidanceVelocity out;
   out.contact = d <= r_ij;  // also with (6) switched off: the controller's own overlap record
-  if (!p.avoidance || d > p.R) return out;
+  if (!p.avoidance || d > zone) return out;
   out.conflict = true;
   out.projector = Mat2::Identity() - direction * direction.transpose();
   if (out.contact) {
@@ -26,10 +31,10 @@ AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& 
     out.velocity = direction * (gain * (r_ij - d) + p.k_w);
     return out;
   }
-  const double x = (p.R - d) / (d - r_ij);
+  const double x = (zone - d) / (d - r_ij);
   const double one_minus_ratio = -std::expm1(-x);  // 1 - R/f = (f - R)/f
   const double newton =
-      (d - r_ij) * (d - r_ij) / (p.R - r_ij);  // (f - R)/|J| = one_minus_ratio * newton
+      (d - r_ij) * (d - r_ij) / (zone - r_ij);  // (f - R)/|J| = one_minus_ratio * newton
   // f~ / |J| < 0 inside the zone; what the sign() sees, scaled by 1/|J| so nothing overflows.
   const double error_over_jacobian = -one_minus_ratio * newton;
   const double predicted = (1.0 - dt * gain) * error_over_jacobian;

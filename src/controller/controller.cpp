@@ -37,6 +37,8 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
   const Parameters& p = model.params;
   const double dt = model.dt;
   FollowerCommand cmd;
+  // The liveness rule's yield of follower i's zone (docs/liveness.md): 0 is the paper's R.
+  const double yield = state.zone_yield.empty() ? 0.0 : state.zone_yield[i];
 
   // (5): the observer, from the snapshot estimates.
   cmd.next_estimate = observer_step_with_decay(model, state.estimate, state.leader_position, i,
@@ -58,7 +60,8 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
     const Vec2 direction =
         nearest.distance > 0 ? Vec2(diff / nearest.distance) : Vec2(i < j ? 1.0 : -1.0, 0.0);
     const double r_ij = model.followers[i].radius + model.followers[j].radius;
-    avoidance = avoidance_velocity(p, nearest.distance, direction, r_ij, gains.avoidance, dt);
+    avoidance = avoidance_velocity(p, nearest.distance, direction, r_ij, gains.avoidance, dt,
+                                   zone_radius(p, yield, r_ij));
     cmd.conflict = avoidance.conflict;
     cmd.contact = avoidance.contact;
   }
@@ -77,7 +80,8 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
               : kInfinity;
       if (!all && obstacle.gap < neighbour_gap) {
         avoidance = avoidance_velocity(p, obstacle.surface.distance, obstacle.surface.normal,
-                                       obstacle.contact_distance, gains.avoidance, dt);
+                                       obstacle.contact_distance, gains.avoidance, dt,
+                                       zone_radius(p, yield, obstacle.contact_distance));
         avoidance.contact = false;  // cmd.contact is the followers' own overlap record
         cmd.conflict = avoidance.conflict;
         cmd.avoiding_obstacle = true;
@@ -109,7 +113,8 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
         const Vec2 diff = state.position[i] - state.position[j];
         const Vec2 direction = d > 0 ? Vec2(diff / d) : Vec2(i < j ? 1.0 : -1.0, 0.0);
         const double r_ij = model.followers[i].radius + model.followers[j].radius;
-        const AvoidanceVelocity v = avoidance_velocity(p, d, direction, r_ij, gains.avoidance, dt);
+        const AvoidanceVelocity v = avoidance_velocity(p, d, direction, r_ij, gains.avoidance, dt,
+                                                       zone_radius(p, yield, r_ij));
         if (!v.conflict) return;
         stacked += v.velocity;
         contact = contact || v.contact;
@@ -125,8 +130,9 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
             if (!(sp.distance <= p.R)) return;
             const double contact_distance =
                 obstacle_contact_distance(shape, model.followers[i].radius);
-            const AvoidanceVelocity v = avoidance_velocity(p, sp.distance, sp.normal,
-                                                           contact_distance, gains.avoidance, dt);
+            const AvoidanceVelocity v =
+                avoidance_velocity(p, sp.distance, sp.normal, contact_distance, gains.avoidance, dt,
+                                   zone_radius(p, yield, contact_distance));
             if (!v.conflict) return;
             stacked += v.velocity;
             if (count < normals.size()) normals[count++] = sp.normal;

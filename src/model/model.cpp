@@ -38,6 +38,7 @@ State State::initial(const Model& model) {
   }
   s.conflict_latch.assign(n, 0);
   s.velocity.assign(n, Vec2::Zero());
+  s.zone_yield.assign(n, 0.0);
   s.leader_position = model.leader_start;
   return s;
 }

@@ -54,6 +54,11 @@ constexpr ParameterSpec kTable[] = {
      "m/s"},
     {"deadlock_turn", &P::deadlock_turn, Bound::non_negative,
      "radians the deadlock rule turns the nominal velocity to the right, for one window", "rad"},
+    {"liveness", &P::liveness, Bound::any,
+     "while held, (6)'s zone yields and pairs share by priority, blockers moving aside "
+     "(docs/liveness.md); false: symmetric shares and the full R"},
+    {"yield_time", &P::yield_time, Bound::positive,
+     "seconds for (6)'s zone to yield from R to r_i + r_j + safety_margin while held", "s"},
     {"controller", &P::controller, Bound::any,
      "the law: paper, or the baselines orca or cbf in place of it and the safety layer "
      "(docs/baselines.md)"},

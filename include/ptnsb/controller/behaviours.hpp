@@ -18,6 +18,19 @@ struct AvoidanceVelocity {
 /// when d = 0.
 AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& direction,
                                      double r_ij, double gain, double dt);
+/// The same with the zone `zone` (r_ij < zone <= R) in place of R: the liveness rule's yielded
+/// zone (zone_radius()).
+AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& direction,
+                                     double r_ij, double gain, double dt, double zone);
+
+/// The zone of (6) that follower i applies to a neighbour or obstacle at contact distance
+/// `contact` (r_ij, or the obstacle's) once its zone has yielded by y in [0, 1]: R at y = 0,
+/// shrinking linearly to contact + safety_margin at y = 1 (never below it, never above R).
+inline double zone_radius(const Parameters& p, double yield, double contact) {
+  if (!(yield > 0)) return p.R;
+  const double floor = contact + p.safety_margin;
+  return floor >= p.R ? p.R : p.R - yield * (p.R - floor);
+}
 
 /// v_if of (7): psi f~_if + phat_i' + k_w sign(f~_if), with J_if = I_2.
 /// `gain` is the sampled psi_i; `estimate_rate` is phat_i' over the same step.

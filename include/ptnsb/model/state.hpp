@@ -17,6 +17,11 @@ struct State {
   /// u_i + w_i, the velocity the plant held over the previous step (zero at t0): the current
   /// velocity a law such as ORCA reads (NominalController)
   std::vector<Vec2> velocity;
+  /// y_i in [0, 1]: how far follower i's zone of (6) has yielded from R towards
+  /// r_i + r_j + safety_margin (the liveness rule, docs/liveness.md). The safety stage owns it and
+  /// writes it here at each commit, so that the law reads it from the snapshot; 0 (or an empty
+  /// vector) is the paper's R.
+  std::vector<double> zone_yield;
   Vec2 leader_position{0, 0};  ///< p_L
   /// u_L(t_k), the leader's input over the step from this state: the Stepper sets it in stage 1
   /// (zero in State::initial). The paper's law does not read it (it estimates p_L with (5)); the
