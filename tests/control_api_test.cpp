@@ -39,7 +39,9 @@ std::vector<Vec2> positions_of(const State& state) {
 }
 
 TEST(ControlApi, ExternalCommandsGoThroughTheSafetyStageAsSafeCommandsFilterThem) {
-  const Model model = antipodal(true);
+  // safe_commands() is the stage without the liveness rule, whose priorities are stage state
+  // (docs/liveness.md): the stage with liveness: false gives its commands bit for bit.
+  const Model model = antipodal(true, {{"liveness", "false"}});
   IntegratorPlant plant(model);
   auto external = std::make_shared<ExternalCommands>(model.follower_count());
   Stepper stepper(model, plant, 1, external);

@@ -55,13 +55,23 @@ TEST(Crowds, WithoutTheLayerTheSameSwapCollides) {
 TEST(Crowds, TheDisturbanceAtExactlyItsBoundCannotPushThemTogether) {
   // |w_i| = k_w = 2 exactly, in a direction that turns with time and differs per follower. The
   // commands need authority beyond the disturbance: a speed limit of 3 k_w.
-  const Model model = antipodal(
-      16, 1e-2,
-      {{"disturbance", "['2*cos(5*t+i)', '2*sin(5*t+i)']"}, {"parameters.max_speed", "6"}});
-  const RunMetrics m = testing::run_metrics(model);
-  EXPECT_EQ(m.contacts, 0);
-  EXPECT_GE(m.min_clearance, model.params.safety_margin - 1e-5);
-  EXPECT_EQ(m.safety_infeasible_samples, 0);
+  // With the even split every share is met. With the liveness rule's 0.25 share, a follower
+  // squeezed between two higher-ranked neighbours inside their bands cannot retreat from both at
+  // the assumed worst disturbance on some steps (counted; docs/liveness.md): the margin still
+  // holds against the real one.
+  for (const char* liveness : {"false", "true"}) {
+    SCOPED_TRACE(liveness);
+    std::vector<Override> o = {{"disturbance", "['2*cos(5*t+i)', '2*sin(5*t+i)']"},
+                               {"parameters.max_speed", "6"},
+                               {"parameters.liveness", liveness}};
+    const Model model = antipodal(16, 1e-2, o);
+    const RunMetrics m = testing::run_metrics(model);
+    EXPECT_EQ(m.contacts, 0);
+    EXPECT_GE(m.min_clearance, model.params.safety_margin - 1e-5);
+    if (std::string(liveness) == "false") {
+      EXPECT_EQ(m.safety_infeasible_samples, 0);
+    }
+  }
 }
 
 TEST(Crowds, TheSpeedLimitHoldsWithoutTheLayerToo) {
@@ -74,10 +84,13 @@ TEST(Crowds, TheSpeedLimitHoldsWithoutTheLayerToo) {
 
 // Two followers exactly face to face on the x axis, swapping, with no disturbance: nothing but the
 // deadlock rule can break the symmetry.
-Model face_to_face(double deadlock_window) {
+// The deadlock rule's own tests run it without the liveness rule, which resolves this case too
+// (Liveness.TheSymmetricSwapFormsWithTheLivenessRuleAlone).
+Model face_to_face(double deadlock_window, bool liveness = false) {
   const std::string yaml = R"(time: {dt: 0.01, duration: 10}
 parameters: {gamma: 1, k_w: 0, safety: true, max_speed: 2, deadlock_window: )" +
-                           std::to_string(deadlock_window) + R"(}
+                           std::to_string(deadlock_window) +
+                           ", liveness: " + (liveness ? "true" : "false") + R"(}
 leader: {input: ["0", "0"]}
 followers:
   - {start: [1, 0], offset: [-1, 0]}
@@ -97,6 +110,15 @@ TEST(Crowds, TheSymmetricSwapDeadlocksWithoutTheRuleAndFormsWithIt) {
   EXPECT_EQ(with.contacts, 0);
   EXPECT_GT(with.deadlock_events, 0);
   EXPECT_LE(with.max_formation_error_final, 0.05);
+}
+
+// The liveness rule alone (the deadlock rule's window longer than the run): the two are held face
+// to face, the higher-ranked one keeps its way and the other gives way to it (docs/liveness.md).
+TEST(Liveness, TheSymmetricSwapFormsWithTheLivenessRuleAlone) {
+  const RunMetrics m = testing::run_metrics(face_to_face(1e6, true));
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_EQ(m.deadlock_events, 0);
+  EXPECT_LE(m.max_formation_error_final, 0.05);
 }
 
 // The layers on where they never bind change nothing: the paper scenes keep every bit.
@@ -147,10 +169,15 @@ TEST(Crowds, FailOnContactExitsOneAndStillWritesEveryOutput) {
 bool same_stage_state(const SafetyFollowerState& a, const SafetyFollowerState& b) {
   return a.progress_reference == b.progress_reference &&
          a.progress_position == b.progress_position && a.progress_estimate == b.progress_estimate &&
-         a.progress_since == b.progress_since && a.resolving_until == b.resolving_until;
+         a.progress_since == b.progress_since && a.resolving_until == b.resolving_until &&
+         a.follow_sense == b.follow_sense && a.zone_yield == b.zone_yield &&
+         a.held_time == b.held_time && a.away_steps == b.away_steps && a.intent == b.intent &&
+         a.priority.away_steps == b.priority.away_steps && a.priority.origin == b.priority.origin &&
+         a.priority.depth == b.priority.depth && a.priority.self == b.priority.self;
 }
 
-void expect_stage_independent_of_follower_order(const Model& model, long* events) {
+void expect_stage_independent_of_follower_order(const Model& model, long* events,
+                                                long* handovers = nullptr) {
   IntegratorPlant plant(model);
   Stepper stepper(model, plant);
   SafetyStage reversed(model);
@@ -178,6 +205,7 @@ void expect_stage_independent_of_follower_order(const Model& model, long* events
     for (std::size_t i = 0; i < n; ++i) {
       ASSERT_TRUE(same_stage_state(reversed.followers()[i], stepper.safety_stage().followers()[i]))
           << "step " << k << ", follower " << i;
+      if (handovers != nullptr && reversed.followers()[i].priority.depth > 0) ++*handovers;
     }
   }
 }
@@ -189,6 +217,13 @@ TEST(SafetyStage, FollowersInAnyOrderGiveTheSameCommandsAndStageState) {
   long doorway_events = 0;
   expect_stage_independent_of_follower_order(testing::scene("doorway"), &doorway_events);
   EXPECT_GT(doorway_events, 0);
+  // The liveness rule's priorities and hand-overs (docs/liveness.md): the two squads crossing at
+  // 1 m/s, where followers give way to held ones and inherit their priority.
+  long crossing_events = 0, handovers = 0;
+  expect_stage_independent_of_follower_order(
+      testing::scene("crowd-crossing", {{"parameters.max_speed", "1"}, {"time.duration", "8"}}),
+      &crossing_events, &handovers);
+  EXPECT_GT(handovers, 0);
 }
 
 }  // namespace

@@ -50,7 +50,8 @@ def test_without_safety_the_commands_are_applied_as_given(antipodal):
 
 
 def test_safe_commands_is_the_stages_output_bit_for_bit(antipodal):
-    scene = antipodal(safety=True)
+    # The stage without the liveness rule, whose priorities are stage state (docs/liveness.md).
+    scene = antipodal(safety=True, liveness=False)
     p = scene.parameters
     filtered = []
 

@@ -113,8 +113,21 @@ Vec2 boundary_following(const FollowerView& f, const FollowedWall& wall,
   const double hold = 0.5 * (contact + p.R);
   const double drift =
       std::clamp((wall.surface.distance - hold) / std::max(p.R - contact, 1e-6), -1.0, 1.0);
-  const Vec2 along = rotate_right(wall.surface.normal, kQuarterTurn) - drift * wall.surface.normal;
+  const Vec2 along = rotate_right(wall.surface.normal, f.now.follow_sense * kQuarterTurn) -
+                     drift * wall.surface.normal;
   return std::min(f.speed_bound, command.formation.norm()) * along.normalized();
+}
+
+// The sense in which a deadlocked follower will follow the boundary it is held at, fixed for the
+// episode: to the right (+1), as every follower did before the liveness rule; with it, towards the
+// side the leader is on as the follower estimates it (-1: to the left), since the leader has gone
+// that way round or through (a doorway below, the end of a wall above).
+double boundary_sense(const FollowerView& f) {
+  if (!f.model.params.liveness) return 1.0;
+  const FollowedWall wall = followed_wall(f);
+  if (wall.obstacle == nullptr) return 1.0;
+  const Vec2 right = rotate_right(wall.surface.normal, kQuarterTurn);
+  return right.dot(f.state.estimate[f.i] - f.position) >= 0 ? 1.0 : -1.0;
 }
 
 // The nominal velocity the constraints are solved around. The deadlock rule: while resolving, the
@@ -234,6 +247,7 @@ SafetyFollowerState progress_bookkeeping(const FollowerView& f, bool constrained
     if (now.progress_reference - error < least && moved < least) {
       command.deadlock_event = true;
       next.resolving_until = t + p.deadlock_window;
+      next.follow_sense = boundary_sense(f);
     }
     next.progress_reference = error;
     next.progress_position = f.position;
@@ -241,6 +255,55 @@ SafetyFollowerState progress_bookkeeping(const FollowerView& f, bool constrained
     next.progress_since = command.deadlock_event ? t + p.deadlock_window : t;
   }
   return next;
+}
+
+// The liveness rule (docs/liveness.md)
+// ====================================
+// Three parts, each read from the committed stage state of the neighbours (what they broadcast),
+// so that both sides of every pair decide alike and the step stays two-phase:
+//
+// 1. (6)'s zone yields. While a follower is held (away from its target, a constraint, (6) or a
+//    hand-over holding it, and making less than half the progress its formation velocity asks
+//    for), its yield y grows by dt / yield_time per step, and shrinks back as fast once it is
+//    free. The law applies the zone R - y (R - r_ij - margin) (zone_radius()): R is comfort, the
+//    sampled-data constraints are the guarantee, and every gap wider than the bodies plus the
+//    margin becomes passable.
+// 2. Shares by priority. Where either follower of a pair has been held, the higher-priority one
+//    takes 1 - kLowerShare of the pair's allowance and the other kLowerShare: the shares still
+//    sum to one, which is all the one-step proof uses. The highest-priority follower around
+//    moves nearly as if the others stood still.
+// 3. Hand-over. A follower in front of a held, higher-priority neighbour, inside the corridor the
+//    neighbour's intent sweeps, moves out of the way (ahead and aside, on the side it already is)
+//    at the speed bound, and inherits the neighbour's priority for the step: a follower that
+//    blocks it in turn gives way to it (priority inheritance, as in PIBT).
+
+// True if q (radius r_q) stands in the corridor follower p (radius r_p) sweeps along its unit
+// intent: ahead of it, within `reach`, and nearer its line than the bodies plus `width`.
+bool in_corridor(const Vec2& p, double r_p, const Vec2& intent, const Vec2& q, double r_q,
+                 double reach, double width) {
+  if (!(intent.squaredNorm() > 0)) return false;
+  const Vec2 rel = q - p;
+  const double along = intent.dot(rel);
+  const double lateral = intent.x() * rel.y() - intent.y() * rel.x();
+  return along > 0 && along <= reach && std::abs(lateral) < r_p + r_q + width;
+}
+
+// The unit vector from follower i towards its target as it estimates it (zero at the target).
+Vec2 goal_direction(const Model& model, const State& state, int i) {
+  const Vec2 to_target = state.estimate[i] + model.followers[i].offset - state.position[i];
+  const double distance = to_target.norm();
+  return distance > 0 ? Vec2(to_target / distance) : Vec2(0, 0);
+}
+
+// Out of the way of a follower at `from` heading along unit `intent`: half ahead along the intent
+// and half aside, on the side `position` is already on (to the intent's right when exactly on the
+// line, the same sense for everyone). Ahead as well as aside, so that where walls leave no side
+// to step to (a corridor), the program's projection still moves the blocker on, ahead of the one
+// it blocks (PIBT's push).
+Vec2 aside_direction(const Vec2& from, const Vec2& intent, const Vec2& position) {
+  const Vec2 left(-intent.y(), intent.x());
+  const Vec2 side = left.dot(position - from) > 0 ? left : Vec2(-left);
+  return (side + intent).normalized();
 }
 
 }  // namespace
@@ -265,7 +328,11 @@ double command_speed_bound(const Model& model) {
 }
 
 double safety_reach(const Model& model, double speed_bound) {
-  return filter_reach(safety_filter_def(model), model.max_radius(), speed_bound);
+  const SafetyFilterDef def = safety_filter_def(model);
+  if (!model.params.liveness) return filter_reach(def, model.max_radius(), speed_bound);
+  // The lower share: its band is 1 / (2 kLowerShare) times the even split's.
+  return 2 * model.max_radius() + def.margin +
+         def.dt * (speed_bound + def.k_w) / (kLowerShare * def.kappa);
 }
 
 Vec2 saturate_with_priority(const Vec2& avoidance, const Vec2& total, double max_speed) {
@@ -289,13 +356,19 @@ SafetyStage::SafetyStage(const Model& model)
   for (const Follower& f : model.followers) radii_.push_back(f.radius);
   current_.reserve(model.followers.size());
   for (const Follower& f : model.followers) {
-    current_.push_back({.progress_reference = kInfinity,
-                        .progress_position = f.start,
-                        .progress_estimate = f.initial_estimate,
-                        .progress_since = model.params.t0,
-                        .resolving_until = -kInfinity});
+    const int i = static_cast<int>(current_.size());
+    SafetyFollowerState& s = current_.emplace_back();
+    s.progress_position = f.start;
+    s.progress_estimate = f.initial_estimate;
+    s.progress_since = model.params.t0;
+    s.priority.origin = s.priority.self = i;
   }
   next_ = current_;
+}
+
+void SafetyStage::publish(State& state) const {
+  state.zone_yield.resize(current_.size());
+  for (std::size_t i = 0; i < current_.size(); ++i) state.zone_yield[i] = current_[i].zone_yield;
 }
 
 void SafetyStage::prepare(const State& state) {
@@ -308,6 +381,7 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
     limit_speed(speed_bound_, command);
     return;
   }
+  const Parameters& p = model_.params;
   const SafetyFollowerState& now = current_[i];
   const FollowerView f{.model = model_,
                        .state = state,
@@ -318,17 +392,86 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
                        .speed_bound = speed_bound_};
   const bool resolving = state.time < now.resolving_until;
   const FollowedWall wall = resolving ? followed_wall(f) : FollowedWall{};
-  const Vec2 nominal = deadlock_turn(f, resolving, wall, command);
   ConstraintList constraints;
   // The neighbours' half-planes: the core safe_commands() runs too
-  // (ptnsb/safety/safe_commands.hpp).
-  safety_filter::add_neighbour_constraints(grid_, state.position, radii_, i, reach_, filter_,
-                                           constraints);
+  // (ptnsb/safety/safe_commands.hpp). With the liveness rule, each pair's share comes from the
+  // committed priorities, and the same pass finds the held neighbour whose way i stands in.
+  int yield_to = -1;
+  if (p.liveness) {
+    const double width = filter_reach(filter_, 0, speed_bound_) - filter_.margin;
+    const auto share_of = [&](int j) {
+      if (!(std::max(now.held_time, current_[j].held_time) > 0)) return 0.5;
+      return now.priority.outranks(current_[j].priority) ? 1.0 - kLowerShare : kLowerShare;
+    };
+    const auto visit = [&](int j, double) {
+      const SafetyFollowerState& other = current_[j];
+      // Never to a priority that is i's own, handed on: a copy a step old can outrank its origin
+      // (its distance to go has shrunk since), and the two would give way to each other.
+      if (other.priority.origin == i) return;
+      if (!(other.held_time > 0) || !other.priority.outranks(now.priority)) return;
+      if (yield_to >= 0 && !other.priority.outranks(current_[yield_to].priority)) return;
+      if (in_corridor(state.position[j], radii_[j], other.intent, f.position, f.radius, reach_,
+                      filter_.margin + width)) {
+        yield_to = j;
+      }
+    };
+    safety_filter::add_shared_neighbour_constraints(grid_, state.position, radii_, i, reach_,
+                                                    filter_, share_of, visit, constraints);
+  } else {
+    safety_filter::add_neighbour_constraints(grid_, state.position, radii_, i, reach_, filter_,
+                                             constraints);
+  }
   add_obstacle_constraints(f, command, constraints);
+  const bool yielding = yield_to >= 0;
+  Vec2 aside{0, 0};
+  Vec2 nominal = deadlock_turn(f, resolving, wall, command);
+  if (yielding) {
+    const SafetyFollowerState& other = current_[yield_to];
+    aside = aside_direction(state.position[yield_to], other.intent, f.position);
+    // At the speed bound with a finite limit; without one, at the formation's speed, at least
+    // R per yield_time (a follower at its target has almost none).
+    const double speed =
+        std::isfinite(p.max_speed)
+            ? speed_bound_
+            : std::min(speed_bound_, std::max(command.formation.norm(), p.R / p.yield_time));
+    nominal = speed * aside;
+  }
   const SafeVelocity safe = solve_safe_velocity(constraints.view(), nominal, speed_bound_);
-  const bool constrained = record_solution(safe, resolving, speed_bound_, command);
+  const bool constrained = record_solution(safe, resolving || yielding, speed_bound_, command);
   next_[i] =
       resolving ? resolving_bookkeeping(f, wall) : progress_bookkeeping(f, constrained, command);
+  if (p.liveness) {
+    SafetyFollowerState& next = next_[i];
+    const double error = formation_error(model_, state, i);
+    const bool away = error > p.convergence_tolerance_or_default();
+    const Vec2 goal = goal_direction(model_, state, i);
+    const double wanted = std::min(speed_bound_, command.formation.norm());
+    // Held by (6) alone counts only from the prescribed time t0 + 3T on: before it, (6) steering a
+    // follower off its straight path is the paper's transient, which Theorem 1 lets converge by
+    // t0 + 3T (the paper scenes stay bit-identical with the layer on).
+    const bool by_zone = command.conflict && state.time >= p.prescribed_time(3) - 1e-9 * model_.dt;
+    const bool held =
+        away && (constrained || yielding || by_zone) && safe.velocity.dot(goal) < 0.5 * wanted;
+    // Free: nothing within R that the zone could apply to, no constraint binding, not giving way.
+    // Only then does the zone grow back; in between (within R but making progress) it stays, so
+    // that a pair chattering at the edge of each other's zone still yields.
+    const bool free = !(command.nearest_distance <= p.R) && command.nearest_obstacle < 0 &&
+                      !constrained && !yielding;
+    const double step = model_.dt / p.yield_time;
+    next.zone_yield = std::clamp(now.zone_yield + (held ? step : free ? -step : 0.0), 0.0, 1.0);
+    next.intent = yielding ? aside : goal;
+    // Both restart only at the target.
+    next.held_time = away ? now.held_time + (held ? model_.dt : 0.0) : 0.0;
+    next.away_steps = away ? now.away_steps + 1 : 0;
+    const LivenessPriority own{.away_steps = next.away_steps, .origin = i, .depth = 0, .self = i};
+    next.priority = own;
+    if (yielding) {
+      LivenessPriority inherited = current_[yield_to].priority;
+      ++inherited.depth;
+      inherited.self = i;
+      if (inherited.outranks(own)) next.priority = inherited;
+    }
+  }
 }
 
 void SafetyStage::detect_deadlock(const State& state, int i, FollowerCommand& command) {

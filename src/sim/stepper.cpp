@@ -212,6 +212,7 @@ void Stepper::commit() {
   state_.velocity = velocity_;  // what the plant held over the step (sizes equal: no allocation)
   commit_commands(commands_, state_);
   safety_.commit();
+  if (safety_.active()) safety_.publish(state_);        // the liveness rule's zones, for the law
   state_.leader_position += model_.dt * leader_input_;  // (2), zero-order hold on u_L
   ++state_.step;
   state_.time = model_.time_at(state_.step);

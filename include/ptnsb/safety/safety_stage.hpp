@@ -28,7 +28,9 @@ double command_speed_bound(const Model& model);
 
 /// Two followers farther apart than this cannot come within r_i + r_j + margin in one step, even
 /// both at speed S against each other with the disturbance at k_w: 2 r_max + margin +
-/// 2 dt (S + k_w) / kappa. The stage takes a constraint from every neighbour within it.
+/// 2 dt (S + k_w) / kappa, or, with the liveness rule's shares, 2 r_max + margin +
+/// dt (S + k_w) / (kLowerShare kappa). The stage takes a constraint from every neighbour within
+/// it.
 double safety_reach(const Model& model, double speed_bound);
 
 /// The speed limit without the safety layer, keeping avoidance's priority over formation (as NSB
@@ -37,9 +39,40 @@ double safety_reach(const Model& model, double speed_bound);
 /// total within S.
 Vec2 saturate_with_priority(const Vec2& avoidance, const Vec2& total, double max_speed);
 
+/// A follower's priority under the liveness rule (docs/liveness.md), as its neighbours read it
+/// from the committed stage state: the steps it has been away from its target since it was last
+/// within the convergence tolerance, then the index of the follower it was inherited from and how
+/// many hand-overs ago, then its own index. Every follower away gains one step per step, so the
+/// order among them does not change until one arrives (as PIBT's priorities): a key that grew only
+/// while held, or one that compared distances to go, let two followers overtake each other in turn
+/// and give way to each other for ever (measured: the swap of 16 at dt = 1e-4). Every follower
+/// compares the same committed keys, so the order is the same on both sides of every pair.
+struct LivenessPriority {
+  long away_steps = 0;  ///< steps since it was last within the convergence tolerance
+  int origin = 0;       ///< the follower whose priority this is (itself unless inherited)
+  int depth = 0;        ///< hand-overs from the origin (0: its own)
+  int self = 0;         ///< the follower holding it
+
+  /// A strict total order: longer away first, then the lower origin, then the fewer hand-overs,
+  /// then the lower index.
+  bool outranks(const LivenessPriority& other) const {
+    if (away_steps != other.away_steps) return away_steps > other.away_steps;
+    if (origin != other.origin) return origin < other.origin;
+    if (depth != other.depth) return depth < other.depth;
+    return self < other.self;
+  }
+};
+
+/// The liveness rule's share of a pair's allowance for the lower-priority follower (the higher
+/// one takes 1 - kLowerShare): small enough that the higher one moves nearly as if the other
+/// stood still, not zero, so that with the disturbance bound k_w > 0 the lower one is not made to
+/// retreat at every step (docs/liveness.md).
+inline constexpr double kLowerShare = 0.25;
+
 /// What the stage carries for one follower from one step to the next: the deadlock rule's
-/// progress check and the window of its turn (docs/safety.md, "Deadlocks"). A new stage variable
-/// is a field here; SafetyStage computes it in apply() and commits it in commit().
+/// progress check and the window of its turn (docs/safety.md, "Deadlocks"), and the liveness
+/// rule's yield, time held, priority and intent (docs/liveness.md). A new stage variable is a
+/// field here; SafetyStage computes it in apply() and commits it in commit().
 struct SafetyFollowerState {
   /// The progress check's reference: the formation error, the position and the estimate of the
   /// leader at the reference time, and that time (inf, t0: no reference yet).
@@ -49,6 +82,23 @@ struct SafetyFollowerState {
   double progress_since = 0;
   /// Until this time the deadlock rule turns the follower's nominal velocity (-inf: not resolving).
   double resolving_until = -kInfinity;
+  /// The sense the rule follows an obstacle's boundary in: +1 to the right, -1 to the left (with
+  /// the liveness rule, towards the leader's side; chosen at the deadlock event).
+  double follow_sense = 1;
+  /// The liveness rule: y in [0, 1], how far (6)'s zone has yielded (State::zone_yield).
+  double zone_yield = 0;
+  /// Seconds it has been held since it was last within the convergence tolerance (its own, or
+  /// giving way): a held follower's neighbours take the pair's shares by priority, and those in
+  /// its way give way to it.
+  double held_time = 0;
+  /// Steps since it was last within the convergence tolerance: its own priority's first key.
+  long away_steps = 0;
+  /// Its priority as its neighbours read it (its own, or one inherited from a held follower whose
+  /// way it stands in).
+  LivenessPriority priority;
+  /// The unit direction it is heading in (towards its target, or aside), or zero: a neighbour in
+  /// front of a held follower, within the corridor this direction sweeps, moves aside.
+  Vec2 intent{0, 0};
 };
 
 /// The safety stage of one run: its bounds (the speed bound S and the reach), its neighbour grid
@@ -98,6 +148,9 @@ class SafetyStage {
 
   /// Every follower's committed stage state.
   std::span<const SafetyFollowerState> followers() const { return current_; }
+  /// Writes what the law reads of the committed stage state into the snapshot: the liveness
+  /// rule's zone yields (State::zone_yield).
+  void publish(State& state) const;
 
  private:
   const Model& model_;
