@@ -22,7 +22,8 @@ add_executable(ptnsb_tests
   baseline_scenes_test.cpp
   suggest_test.cpp
   indexed_overrides_test.cpp
-  shipped_scenes_test.cpp)
+  shipped_scenes_test.cpp
+  liveness_test.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 # GCC 12 warns maybe-uninitialized inside libstdc++'s std::regex (std::function in its NFA) when
 # optimising with the sanitizers: a false positive in the library's code, not ours, which
@@ -164,7 +165,7 @@ gtest_discover_tests(ptnsb_property_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOU
 # The 10k swarm and the largest antipodal swaps at dt = 1e-4: label `long`, excluded from
 # `ctest --preset release`; `ctest --preset long` runs them.
 add_executable(ptnsb_long_tests scale_long_test.cpp crowds_long_test.cpp obstacles_long_test.cpp
-  baselines_long_test.cpp)
+  baselines_long_test.cpp liveness_long_test.cpp)
 target_link_libraries(ptnsb_long_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 target_compile_definitions(ptnsb_long_tests PRIVATE PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 gtest_discover_tests(ptnsb_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)
