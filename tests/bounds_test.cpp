@@ -400,7 +400,9 @@ TEST(BoundsCheck, LemmaOneIsComputedUpToTwoThousandFollowersAndSkippedAbove) {
 TEST(BoundsRun, EveryOneIsAcceptedAndZeroIsRefused) {
   const Outcome at = run_ptnsb(kQuick + " --every 1", kNoDisk);
   EXPECT_EQ(at.status, 2);
-  EXPECT_TRUE(contains(at.err, "(139020 bytes: trajectory.csv 9.43 kB, viewer.html 65.6 kB, "))
+  EXPECT_TRUE(contains(at.err,
+                       "(139924 bytes: trajectory.csv 9.43 kB, viewer.html 65.6 kB, "
+                       "followers.csv 904 bytes, "))
       << at.err;
   EXPECT_TRUE(contains(at.err, "shrink them with --every K (now 1: 55 rows)")) << at.err;
   const Outcome past = run_ptnsb(kQuick + " --every 0", kNoDisk);

@@ -1,11 +1,13 @@
 // The paper's closed loop on Box2D: what Theorem 1 promises, measured as dt changes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "ptnsb/checks/assumptions.hpp"
+#include "ptnsb/checks/run_metrics.hpp"
 #include "ptnsb/sim/integrator_plant.hpp"
 #include "test_support.hpp"
 
@@ -15,6 +17,64 @@ namespace {
 RunMetrics corrected_at(double dt, const std::string& sign_mode = "sign") {
   return testing::run_metrics(testing::scene(
       "paper-corrected", {{"time.dt", std::to_string(dt)}, {"sign_mode", sign_mode}}));
+}
+
+// One follower from the origin to the offset (3, 4) or (0, 3) of a leader that stands still or
+// moves along +x at `leader_speed`, under max_speed = 1, with no disturbance.
+Model one_follower(const std::string& offset, double leader_speed, double duration) {
+  return load_scene_text(
+      "name: straight\n"
+      "time: {dt: 1.0e-2, duration: " +
+          std::to_string(duration) +
+          "}\n"
+          "parameters: {sign_mode: implicit, max_speed: 1, gamma: 3}\n"
+          "leader: {start: [0, 0], input: [\"" +
+          std::to_string(leader_speed) +
+          "\", \"0\"]}\n"
+          "disturbance: [\"0\", \"0\"]\n"
+          "followers:\n"
+          "  - {name: a, start: [0, 0], offset: " +
+          offset +
+          ", radius: 0.1}\n"
+          "graph: {edges: [[L, a]]}\n",
+      "straight.yaml");
+}
+
+// formation_lower_bound is the straight-line time at max_speed to within the tolerance (R / 10 =
+// 0.05) of the target: (5 - 0.05) / 1 for a still leader, and for one moving at 0.5 m/s the root
+// of |(0.5 t, 3)| - 0.05 = t, exact because the leader moves straight between samples. The run
+// cannot beat it (efficiency >= 1), and time_to_formation is the follower's time_to_target.
+TEST(Verdicts, TheStraightLineBoundIsExactAndTheRunDoesNotBeatIt) {
+  const RunMetrics still = testing::run_metrics(one_follower("[3, 4]", 0, 10));
+  ASSERT_TRUE(still.formation_lower_bound.has_value());
+  EXPECT_NEAR(*still.formation_lower_bound, 4.95, 1e-12);
+  ASSERT_TRUE(still.time_to_formation.has_value());
+  ASSERT_EQ(still.follower_outcomes.size(), 1u);
+  EXPECT_EQ(still.follower_outcomes[0].time_to_target, still.time_to_formation);
+  ASSERT_TRUE(still.efficiency().has_value());
+  EXPECT_GE(*still.efficiency(), 1.0);
+  EXPECT_DOUBLE_EQ(*still.efficiency(), *still.time_to_formation / 4.95);
+
+  const RunMetrics moving = testing::run_metrics(one_follower("[0, 3]", 0.5, 10));
+  const double tol = 0.05;  // 0.75 t^2 + 2 tol t + tol^2 - 9 = 0
+  const double expected = (-2 * tol + std::sqrt(4 * tol * tol - 3 * (tol * tol - 9))) / 1.5;
+  ASSERT_TRUE(moving.formation_lower_bound.has_value());
+  EXPECT_NEAR(*moving.formation_lower_bound, expected, 1e-9);
+  ASSERT_TRUE(moving.efficiency().has_value());
+  EXPECT_GE(*moving.efficiency(), 1.0);
+}
+
+// No bound when the target runs away faster than max_speed (then no efficiency either), when the
+// run ends before the target is within reach, or without a speed limit.
+TEST(Verdicts, TheBoundIsNullWhenItIsUnknownOrMeaningless) {
+  const RunMetrics away = testing::run_metrics(one_follower("[0, 3]", 2, 3));
+  EXPECT_FALSE(away.formation_lower_bound.has_value());
+  EXPECT_FALSE(away.efficiency().has_value());
+  EXPECT_FALSE(away.follower_outcomes.at(0).time_to_target.has_value());
+  EXPECT_FALSE(testing::run_metrics(one_follower("[3, 4]", 0, 2)).formation_lower_bound);
+  Model unlimited = one_follower("[3, 4]", 0, 1);
+  unlimited.params.max_speed = kInfinity;
+  EXPECT_FALSE(testing::run_metrics(unlimited).formation_lower_bound.has_value());
 }
 
 TEST(PaperCorrected, NoContactsAndTheFormationBandHalvesWithDt) {

@@ -533,9 +533,10 @@ TEST(ResultLine, SaysTheVerdictFirst) {
                      kNoMedia);
   ASSERT_EQ(formed.status, 0) << formed.err;
   const auto crowd = nlohmann::json::parse(testing::read_file(dir / "crowd" / "summary.json"));
-  char expected[64];
-  std::snprintf(expected, sizeof expected, "\n  formed at t = %.4g s; min distance",
-                crowd.at("time_to_formation").get<double>());
+  char expected[128];
+  std::snprintf(expected, sizeof expected,
+                "\n  formed at t = %.4g s, efficiency %.3gx the straight-line bound; min distance",
+                crowd.at("time_to_formation").get<double>(), crowd.at("efficiency").get<double>());
   EXPECT_NE(formed.err.find(expected), std::string::npos) << formed.err;
   EXPECT_EQ(crowd.at("followers_away_final"), 0);
 
@@ -547,6 +548,54 @@ TEST(ResultLine, SaysTheVerdictFirst) {
           "\n  not formed: 4 followers away, 0 unresolved deadlocks, 0 contacts; min distance"),
       std::string::npos)
       << paper.err;
+}
+
+// followers.csv: one row per follower with the scene's numbers and what the run measured, the
+// same times to target as summary.json's (bit for bit: shortest round-trip decimals), the
+// largest of which is time_to_formation; the deadlock events add up to the summary's. The
+// doorway forms (its followers are held at the wall first), under max_speed = 2: its efficiency
+// is the time to formation over the straight-line bound.
+TEST(Verdicts, FollowersCsvAgreesWithTheSummary) {
+  const fs::path dir = scratch("followers_csv");
+  const Result r = ptnsb(dir, std::vector<std::string>{"run", "doorway", "--no-trajectory", "--out",
+                                                       (dir / "run").string()} +
+                                  kNoMedia);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto summary = nlohmann::json::parse(testing::read_file(dir / "run" / "summary.json"));
+  const auto rows = read_csv(dir / "run" / "followers.csv");
+  ASSERT_EQ(rows.size(), 5u);
+  const std::vector<std::string> header = {
+      "agent",          "name",           "radius",
+      "start_x",        "start_y",        "offset_x",
+      "offset_y",       "time_to_target", "final_formation_error",
+      "deadlock_events"};
+  EXPECT_EQ(rows[0], header);
+  EXPECT_EQ(
+      testing::read_file(dir / "run" / "followers.csv").substr(0, csv::kFollowersHeader.size()),
+      csv::kFollowersHeader);
+  EXPECT_EQ(rows[1], (std::vector<std::string>{"1", "1", "0.1", "-1.5", "0.3", "1", "0", rows[1][7],
+                                               rows[1][8], rows[1][9]}));
+  double latest = 0;
+  long deadlocks = 0;
+  const double tolerance = summary.at("parameters").at("convergence_tolerance").get<double>();
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    ASSERT_EQ(rows[k].size(), header.size());
+    EXPECT_EQ(rows[k][0], std::to_string(k));
+    ASSERT_FALSE(rows[k][7].empty()) << "the doorway forms: every follower has a time";
+    const double time = std::stod(rows[k][7]);
+    EXPECT_EQ(time, summary.at("time_to_target").at(k - 1).get<double>());
+    latest = std::max(latest, time);
+    EXPECT_LE(std::stod(rows[k][8]), tolerance);
+    deadlocks += std::stol(rows[k][9]);
+  }
+  EXPECT_EQ(latest, summary.at("time_to_formation").get<double>());
+  EXPECT_EQ(deadlocks, summary.at("deadlock_events").get<long>());
+  EXPECT_GT(deadlocks, 0) << "the doorway no longer deadlocks: the column is not exercised";
+  const double bound = summary.at("formation_lower_bound").get<double>();
+  EXPECT_GT(bound, 0);
+  EXPECT_DOUBLE_EQ(summary.at("efficiency").get<double>(), latest / bound);
+  EXPECT_GE(summary.at("efficiency").get<double>(), 1.0);
+  EXPECT_NE(r.err.find(", efficiency "), std::string::npos) << r.err;
 }
 
 TEST(Schema, CheckJsonKeysAreSnakeCaseSaidOnceAndDocumented) {

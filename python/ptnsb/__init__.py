@@ -226,8 +226,9 @@ def run(scene, out=None, threads=1, every=1, force=False, strict=False):
     """Runs a scene from t0 to t0 + duration on Box2D, as `ptnsb run` does.
 
     scene: a ptnsb.Scene, or a file or shipped scene name to load.
-    out: a run folder to write trajectory.csv, contacts.csv and summary.json into, byte for byte
-        as `ptnsb run --out OUT --no-video --no-figures` (with every=1) does; None writes nothing.
+    out: a run folder to write trajectory.csv, contacts.csv, followers.csv and summary.json into,
+        byte for byte as `ptnsb run --out OUT --no-video --no-figures` (with every=1) does; None
+        writes nothing.
         A non-empty folder is refused (FileExistsError) unless force=True.
     threads: the controller's loop over followers (0: all hardware threads); results are
         identical for any value.

@@ -6,11 +6,12 @@ import os
 
 import numpy as np
 
-# The NumPy type of each column of trajectory.csv and contacts.csv (docs/outputs.md), by name:
-# the columns are read from each file's header, so a file with more (or renamed) columns still
-# loads; any column not named here is float.
-INTEGER_COLUMNS = {"agent", "conflict", "step", "a", "b", "agent_a", "agent_b"}
-TEXT_COLUMNS = {"name_a", "name_b"}
+# The NumPy type of each column of trajectory.csv, contacts.csv and followers.csv
+# (docs/outputs.md), by name: the columns are read from each file's header, so a file with more
+# (or renamed) columns still loads; any column not named here is float (an empty cell, such as
+# followers.csv's time_to_target of a follower that ended away, is NaN).
+INTEGER_COLUMNS = {"agent", "conflict", "step", "a", "b", "agent_a", "agent_b", "deadlock_events"}
+TEXT_COLUMNS = {"name_a", "name_b", "name"}
 
 
 def _column_type(name):
@@ -71,17 +72,19 @@ class RunResult:
 class RunFolder:
     """A run folder read back by ptnsb.load_run.
 
-    trajectory, contacts: pandas DataFrames when pandas is used, else NumPy structured arrays
-        with the CSV's columns as fields (trajectory is None when the run wrote none).
+    trajectory, contacts, followers: pandas DataFrames when pandas is used, else NumPy structured
+        arrays with the CSV's columns as fields (trajectory is None when the run wrote none,
+        followers when the folder has no followers.csv, as folders of older versions).
     summary: summary.json as a dict.
     path: the folder.
     """
 
-    def __init__(self, path, trajectory, contacts, summary):
+    def __init__(self, path, trajectory, contacts, summary, followers=None):
         self.path = path
         self.trajectory = trajectory
         self.contacts = contacts
         self.summary = summary
+        self.followers = followers
 
     def __repr__(self):
         rows = 0 if self.trajectory is None else len(self.trajectory)
@@ -107,7 +110,10 @@ def _read_structured(path):
     for k, (name, kind) in enumerate(columns):
         if kind == "i8" and any(not row[k].lstrip("-").isdigit() for row in text):
             columns[k] = (name, "O")
-    convert = [{"f8": float, "i8": int, "O": str}[kind] for _, kind in columns]
+    def number(text):
+        return float(text) if text != "" else float("nan")
+
+    convert = [{"f8": number, "i8": int, "O": str}[kind] for _, kind in columns]
     rows = [tuple(c(v) for c, v in zip(convert, row)) for row in text]
     return np.array(rows, dtype=np.dtype(columns))
 
@@ -128,8 +134,8 @@ def _read_pandas(pandas, path):
 def load_run(path, use_pandas=None):
     """Reads a run folder of `ptnsb run --out` or ptnsb.run(out=...).
 
-    Returns a ptnsb.RunFolder with trajectory and contacts as pandas DataFrames when pandas is
-    installed (use_pandas=None) or asked for (True), else as NumPy structured arrays (False, or
+    Returns a ptnsb.RunFolder with trajectory, contacts and followers (followers.csv: one row
+    per follower, with its time_to_target) as pandas DataFrames when pandas is installed (use_pandas=None) or asked for (True), else as NumPy structured arrays (False, or
     pandas missing), and summary, summary.json as a dict. Values are read exactly: the doubles
     the run wrote.
     """
@@ -157,4 +163,4 @@ def load_run(path, use_pandas=None):
     contacts = read("contacts.csv")
     if contacts is None:
         raise FileNotFoundError(os.path.join(path, "contacts.csv"))
-    return RunFolder(path, trajectory, contacts, summary)
+    return RunFolder(path, trajectory, contacts, summary, read("followers.csv"))

@@ -93,7 +93,7 @@ def test_out_folder_rules(tmp_path, paper_corrected):
     with pytest.raises(FileExistsError):
         ptnsb.run(paper_corrected, out=full, every=0)
     result = ptnsb.run(paper_corrected, out=full, every=0, force=True)
-    assert sorted(os.listdir(full)) == ["contacts.csv", "other.txt", "scene.yaml", "summary.json"]
+    assert sorted(os.listdir(full)) == ["contacts.csv", "followers.csv", "other.txt", "scene.yaml", "summary.json"]
     assert result.t is None and result.positions is None
 
 

@@ -105,3 +105,20 @@ def test_folder_without_trajectory(tmp_path):
 def test_missing_folder(tmp_path):
     with pytest.raises(FileNotFoundError):
         ptnsb.load_run(tmp_path / "nothing")
+
+
+def test_followers_table(python_run, monkeypatch):
+    """followers.csv: one row per follower, its time_to_target the summary's, NaN when away."""
+    monkeypatch.setitem(sys.modules, "pandas", None)
+    run = ptnsb.load_run(python_run.out)
+    table = run.followers
+    assert table.dtype.names == (
+        "agent", "name", "radius", "start_x", "start_y", "offset_x", "offset_y",
+        "time_to_target", "final_formation_error", "deadlock_events",
+    )
+    assert list(table["agent"]) == list(range(1, len(python_run.agent_names)))
+    assert list(table["name"]) == list(python_run.agent_names)[1:]
+    expected = [np.nan if t is None else t for t in run.summary["time_to_target"]]
+    assert np.array_equal(table["time_to_target"], np.array(expected), equal_nan=True)
+    if run.summary["time_to_formation"] is not None:
+        assert run.summary["time_to_formation"] == np.max(table["time_to_target"])

@@ -183,8 +183,9 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
   auto* run_app = app.add_subcommand("run", "run a scene headless and write its outputs");
   add_run_options(run_app, run_command, output_flags);
   run_app->footer(
-      "Outputs (docs/outputs.md): DIR/scene.yaml (the scene after --set/--dt/--duration: `ptnsb "
-      "run DIR/scene.yaml` runs it again), trajectory.csv, contacts.csv, summary.json, viewer.html "
+      "Outputs (docs/outputs.md): DIR/scene.yaml (the scene after --set/--dt/--duration: "
+      "`ptnsb run DIR/scene.yaml` runs it again), trajectory.csv, contacts.csv, followers.csv, "
+      "summary.json, viewer.html "
       "(the run in a browser), and video.mp4, frames/, figures/ when asked for or by default; "
       "`ptnsb render DIR` draws them later.");
 

@@ -202,8 +202,9 @@ int run(const RunCommand& c) {
                  "(largest %.3g m) and was clipped; reduce dt\n",
                  end.clipped_steps, end.max_step_displacement);
   }
-  std::string written = every > 0 ? "scene.yaml, trajectory.csv, contacts.csv, summary.json"
-                                  : "scene.yaml, contacts.csv, summary.json";
+  std::string written =
+      every > 0 ? "scene.yaml, trajectory.csv, contacts.csv, followers.csv, summary.json"
+                : "scene.yaml, contacts.csv, followers.csv, summary.json";
   if (plan.video) written += ", video.mp4";
   if (plan.frames) written += ", frames/";
   if (plan.figures && !recorded.trajectory_written) {

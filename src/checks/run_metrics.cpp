@@ -3,11 +3,99 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 
 #include "ptnsb/controller/scale.hpp"
 
 namespace ptnsb {
+namespace {
+
+// The smallest s in (0, span] at which a target that starts at offset `a` from the follower's
+// start and moves at the leader's velocity `u` is within reach: |a + s u| <= reach + speed s,
+// `reach` being speed (t - t0) + tolerance at the interval's start. Squared (both sides are >= 0
+// for s >= 0): q(s) = (|u|^2 - speed^2) s^2 + 2 (a.u - reach speed) s + |a|^2 - reach^2 <= 0,
+// with q(0) > 0 (not within reach at the start), so the answer is q's least positive root. A
+// root the previous interval missed by a rounding of its end gives q(0) <= 0 here: 0.
+std::optional<double> first_within_reach(const Vec2& a, const Vec2& u, double speed, double reach,
+                                         double span) {
+  const double qa = u.squaredNorm() - speed * speed;
+  const double qb = 2 * (a.dot(u) - reach * speed);
+  const double qc = a.squaredNorm() - reach * reach;
+  if (qc <= 0) return 0.0;
+  double root = kInfinity;
+  if (qa == 0) {
+    if (qb < 0) root = -qc / qb;
+  } else {
+    const double discriminant = qb * qb - 4 * qa * qc;
+    if (discriminant >= 0) {
+      // The stable pair of roots: q1 / qa and qc / q1.
+      const double q1 = -0.5 * (qb + std::copysign(std::sqrt(discriminant), qb));
+      for (const double r : {q1 != 0 ? q1 / qa : kInfinity, q1 != 0 ? qc / q1 : kInfinity}) {
+        if (r > 0 && r < root) root = r;
+      }
+    }
+  }
+  if (!(root <= span)) return std::nullopt;
+  return root;
+}
+
+}  // namespace
+
+std::optional<double> RunMetrics::efficiency() const {
+  if (!time_to_formation || !formation_lower_bound || !(*formation_lower_bound > 0)) {
+    return std::nullopt;
+  }
+  return (*time_to_formation - time_origin) / *formation_lower_bound;
+}
+
+// The straight-line bound (RunMetrics::formation_lower_bound), over the interval from the
+// previous sample to this one: O(followers still out of reach) per step, no allocation after the
+// first.
+void MetricsMonitor::update_lower_bound(const Snapshot& s) {
+  const Model& model = s.model;
+  const State& state = s.state;
+  const double speed = model.params.max_speed;
+  if (!std::isfinite(speed)) return;
+  const double tolerance = model.params.convergence_tolerance_or_default();
+  const double t0 = model.params.t0;
+  auto target_from_start = [&](const Vec2& leader, int i) {
+    return leader + model.followers[i].offset - model.followers[i].start;
+  };
+  if (!lower_bound_started_) {
+    lower_bound_started_ = true;
+    out_of_reach_.clear();
+    for (int i = 0; i < model.follower_count(); ++i) {
+      if (!(target_from_start(state.leader_position, i).norm() <= tolerance)) {
+        out_of_reach_.push_back(i);
+      }
+    }
+  } else {
+    const double span = state.time - previous_time_;
+    const double reach = speed * (previous_time_ - t0) + tolerance;
+    std::size_t kept = 0;
+    for (const int i : out_of_reach_) {
+      const std::optional<double> s_reached =
+          first_within_reach(target_from_start(previous_leader_position_, i),
+                             previous_leader_input_, speed, reach, span);
+      if (s_reached) {
+        lower_bound_ = std::max(lower_bound_, previous_time_ + *s_reached - t0);
+      } else {
+        out_of_reach_[kept++] = i;
+      }
+    }
+    out_of_reach_.resize(kept);
+  }
+  previous_time_ = state.time;
+  previous_leader_position_ = state.leader_position;
+  previous_leader_input_ = s.leader_input;
+  if (out_of_reach_.empty()) {
+    metrics_.formation_lower_bound = lower_bound_;
+  } else {
+    metrics_.formation_lower_bound.reset();
+  }
+}
+
 // Contacts are only ever appended: count the new ones.
 void MetricsMonitor::count_contacts(std::span<const ContactEvent> contacts) {
   for (; contacts_seen_ < contacts.size(); ++contacts_seen_) {
@@ -20,9 +108,11 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
   const Model& model = s.model;
   const State& state = s.state;
   const int n = model.follower_count();
-  if (had_conflict_.empty()) had_conflict_.assign(n, 0);
-  if (had_deadlock_.empty()) had_deadlock_.assign(n, 0);
   RunMetrics& m = metrics_;
+  if (had_conflict_.empty()) had_conflict_.assign(n, 0);
+  if (m.follower_outcomes.empty()) m.follower_outcomes.assign(n, {});
+  m.time_origin = model.params.t0;
+  update_lower_bound(s);
   m.final_time = state.time;
   count_contacts(s.contacts);
 
@@ -75,14 +165,21 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
     m.max_safety_violation = std::max(m.max_safety_violation, c.safety_violation);
     if (c.deadlock_event) {
       ++m.deadlock_events;
-      had_deadlock_[i] = 1;
+      ++m.follower_outcomes[i].deadlock_events;
       if (m.deadlocks.size() < kMaxDeadlocksListed) {
         m.deadlocks.push_back({model.followers[i].name, state.time});
       }
     }
     const double error = formation_error(model, state, i);
     max_formation = std::max(max_formation, error);
-    if (error <= tolerance) ++converged;
+    RunMetrics::FollowerOutcome& outcome = m.follower_outcomes[i];
+    outcome.final_formation_error = error;
+    if (error <= tolerance) {
+      ++converged;
+      if (!outcome.time_to_target) outcome.time_to_target = state.time;
+    } else {
+      outcome.time_to_target.reset();
+    }
     max_observer = std::max(max_observer, (state.estimate[i] - state.leader_position).norm());
   }
   if (after_prescribed) {
@@ -118,12 +215,17 @@ void MetricsMonitor::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*
   metrics_.followers_away_final = 0;
   const std::size_t n = std::min(static_cast<std::size_t>(model.follower_count()),
                                  final_snapshot.state.position.size());
+  if (metrics_.follower_outcomes.size() < n) metrics_.follower_outcomes.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const bool away =
-        !(formation_error(model, final_snapshot.state, static_cast<int>(i)) <= tolerance);
-    if (away) ++metrics_.followers_away_final;
-    if (away && i < had_deadlock_.size() && had_deadlock_[i]) {
-      ++metrics_.unresolved_deadlock_followers;
+    const double error = formation_error(model, final_snapshot.state, static_cast<int>(i));
+    const bool away = !(error <= tolerance);
+    RunMetrics::FollowerOutcome& outcome = metrics_.follower_outcomes[i];
+    // The state the run ended in, also when the monitors did not see it (an input failed there).
+    outcome.final_formation_error = error;
+    if (away) {
+      ++metrics_.followers_away_final;
+      outcome.time_to_target.reset();
+      if (outcome.deadlock_events > 0) ++metrics_.unresolved_deadlock_followers;
     }
   }
   // Where the run ended, also when the monitors did not see that state (an input failed there).
@@ -134,6 +236,11 @@ std::string formation_verdict(const RunMetrics& m) {
   char text[200];
   if (m.time_to_formation) {
     std::snprintf(text, sizeof text, "formed at t = %.4g s", *m.time_to_formation);
+    if (const std::optional<double> efficiency = m.efficiency()) {
+      const std::size_t used = std::strlen(text);
+      std::snprintf(text + used, sizeof text - used, ", efficiency %.3gx the straight-line bound",
+                    *efficiency);
+    }
     const long contacts = m.contacts + m.obstacle_contacts;
     if (contacts == 0) return text;
     return std::string(text) + ", but " + std::to_string(contacts) +

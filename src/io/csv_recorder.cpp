@@ -120,4 +120,30 @@ void write_contacts_csv(const std::filesystem::path& path, const Model& model,
   write_file_atomically(path, out);
 }
 
+void write_followers_csv(const std::filesystem::path& path, const Model& model,
+                         const RunMetrics& metrics) {
+  std::string out = std::string(csv::kFollowersHeader) + "\n";
+  out.reserve(out.size() + static_cast<std::size_t>(model.follower_count()) * 128);
+  for (int i = 0; i < model.follower_count(); ++i) {
+    const Follower& f = model.followers[i];
+    const RunMetrics::FollowerOutcome outcome =
+        static_cast<std::size_t>(i) < metrics.follower_outcomes.size()
+            ? metrics.follower_outcomes[i]
+            : RunMetrics::FollowerOutcome{};
+    out += std::to_string(i + 1);
+    out += ',';
+    csv::append_csv_field(out, f.name);
+    for (double v : {f.radius, f.start.x(), f.start.y(), f.offset.x(), f.offset.y()}) {
+      out += ',';
+      append_number(out, v);
+    }
+    out += ',';
+    if (outcome.time_to_target) append_number(out, *outcome.time_to_target);
+    out += ',';
+    append_number(out, outcome.final_formation_error);
+    out += ',' + std::to_string(outcome.deadlock_events) + '\n';
+  }
+  write_file_atomically(path, out);
+}
+
 }  // namespace ptnsb

@@ -53,6 +53,8 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
                              metrics.obstacle_contacts == 0 &&
                              metrics.controller_obstacle_contact_samples == 0},
       {"time_to_formation", optional_number(metrics.time_to_formation)},
+      {"formation_lower_bound", optional_number(metrics.formation_lower_bound)},
+      {"efficiency", optional_number(metrics.efficiency())},
       {"deadlock_events", metrics.deadlock_events},
       {"deadlocks", deadlocks},
       {"unresolved_deadlock_followers", metrics.unresolved_deadlock_followers},
@@ -117,6 +119,12 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
     json radii = json::array();
     for (const Follower& f : model.followers) radii.push_back(f.radius);
     summary["radii"] = radii;
+    // Beside the radii, in the same order; followers.csv has them for every scene.
+    json times = json::array();
+    for (const RunMetrics::FollowerOutcome& o : metrics.follower_outcomes) {
+      times.push_back(optional_number(o.time_to_target));
+    }
+    summary["time_to_target"] = times;
   }
   return summary;
 }

@@ -39,6 +39,16 @@ RecordedRun record_run(const Model& model, const CheckReport& report,
   }
   recorded.trajectory_written = trajectory && trajectory->error().empty();
   recorded.metrics = metrics.metrics();
+  if (write) {
+    try {
+      write_followers_csv(options.out / "followers.csv", model, recorded.metrics);
+    } catch (const std::exception& e) {
+      if (end.status == RunStatus::completed) {
+        end.status = RunStatus::failed;
+        end.reason = e.what();
+      }
+    }
+  }
   recorded.summary =
       make_summary(model, recorded.metrics, end, report.findings, options.provenance);
   recorded.summary["check"] = summary_check_json(model, report);  // the numbers behind the findings

@@ -324,6 +324,8 @@ int collect(const CollectDef& c) {
                                                   "max_formation_error_after_prescribed_time",
                                                   "max_input_norm",
                                                   "time_to_formation",
+                                                  "formation_lower_bound",
+                                                  "efficiency",
                                                   "converged_fraction_at_prescribed_time",
                                                   "nonfinite_values"};
   std::stable_sort(metrics.begin(), metrics.end(), [&](const std::string& a, const std::string& b) {

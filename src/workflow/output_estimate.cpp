@@ -32,9 +32,15 @@ constexpr double kVideoBytesPerPixel = 0.1;
 // frames/*.png (zlib level 1), bytes per pixel: 0.057 on paper-corrected, 0.43 on 200 followers,
 // 0.75 on 1000 followers; an incompressible RGB frame would be 3.
 constexpr double kPngBytesPerPixel = 1.0;
-// summary.json (at most a few kB, plus the radii of up to 1000 followers) and contacts.csv's
-// header.
+// summary.json (at most a few kB, plus the radii and times to target of up to 1000 followers) and
+// contacts.csv's header.
 constexpr double kFixedBytes = 64e3;
+// followers.csv: 92 bytes per row on swarm-10k, 89 on pillars-1k, 98 on crowd-antipodal (`ptnsb
+// run SCENE --duration 0.02 --no-trajectory`, (file size - header) / rows). Seven shortest
+// round-trip numbers of at most 25 characters, the agent number, a count and a name of 16 bytes
+// stay within 200.
+constexpr double kFollowersBytesPerFollower = 200;
+constexpr double kFollowersHeaderBytes = 104;
 
 // Memory. Per follower: peak_rss_bytes of summary.json from
 //   ptnsb run scenes/swarm-100k.yaml --duration 1 --no-trajectory --no-video --no-figures
@@ -46,6 +52,10 @@ constexpr double kRunBytesPerFollower = 2000;
 // to 730 bytes each, measured with `ptnsb run` of 2 followers among 1e4, 1e5 and 1e6 generated
 // pillars for 2 steps (peak RSS less a run without obstacles; docs/bounds.md). Rounded up.
 constexpr double kRunBytesPerObstacle = 800;
+// followers.csv is made in one string before it is written (reserved, so no doubling), beside
+// each follower's outcome in the metrics and its copy in the recorded run (2 x 24 bytes) and the
+// straight-line bound's list (4 bytes).
+constexpr double kFollowersMemoryBytesPerFollower = kFollowersBytesPerFollower + 52;
 // The trajectory recorder formats a whole step before one write: the same run with
 // `--every 1000000` instead of --no-trajectory peaked 326 bytes per follower higher (one row per
 // follower in a std::string that grows by doubling).
@@ -94,9 +104,10 @@ OutputEstimate estimate_outputs(const RunSize& s) {
   if (s.video) e.video_bytes = frames * pixels * kVideoBytesPerPixel;
   if (s.png) e.frames_bytes = frames * pixels * kPngBytesPerPixel;
   e.fixed_bytes = kFixedBytes;
+  e.followers_bytes = kFollowersHeaderBytes + followers * kFollowersBytesPerFollower;
 
-  e.memory_bytes =
-      followers * kRunBytesPerFollower + static_cast<double>(s.obstacles) * kRunBytesPerObstacle;
+  e.memory_bytes = followers * (kRunBytesPerFollower + kFollowersMemoryBytesPerFollower) +
+                   static_cast<double>(s.obstacles) * kRunBytesPerObstacle;
   if (s.every > 0) e.memory_bytes += (followers + 1) * kTrajectoryBufferBytesPerFollower;
   if (s.video || s.png) e.memory_bytes += kRenderFixedBytes;
   if (s.png) e.memory_bytes += pixels * kPngMemoryBytesPerPixel;

@@ -27,12 +27,13 @@ struct OutputEstimate {
   double trajectory_rows = 0;  ///< rows of trajectory.csv, header excluded
   double trajectory_bytes = 0, figures_bytes = 0, video_bytes = 0, frames_bytes = 0;
   double viewer_bytes = 0;
-  double fixed_bytes = 0;   ///< summary.json and contacts.csv with no contacts
-  double memory_bytes = 0;  ///< the run's own memory (followers, buffers, rendering, ffmpeg)
+  double followers_bytes = 0;  ///< followers.csv, one row per follower
+  double fixed_bytes = 0;      ///< summary.json and contacts.csv with no contacts
+  double memory_bytes = 0;     ///< the run's own memory (followers, buffers, rendering, ffmpeg)
   /// Sum of the file sizes.
   double disk_bytes() const {
     return trajectory_bytes + figures_bytes + video_bytes + frames_bytes + viewer_bytes +
-           fixed_bytes;
+           followers_bytes + fixed_bytes;
   }
 };
 

@@ -149,7 +149,7 @@ std::vector<std::string> render_run_folder(const RenderFolderDef& def) {
     size.width = request.width;
     size.height = request.height;
     const OutputEstimate estimate = estimate_outputs(size);
-    const double drawn = estimate.disk_bytes() - estimate.fixed_bytes;
+    const double drawn = estimate.disk_bytes() - estimate.fixed_bytes - estimate.followers_bytes;
     const double free = free_disk_bytes(dir);
     if (free >= 0 && drawn > free) {
       bad_input("the " + std::string(plan.video ? "video" : "frames") + " would take about " +

@@ -28,6 +28,12 @@ inline constexpr std::string_view kTrajectoryHeader =
 /// trajectory.csv's `agent` (followers 1..N), and t is the same instant as there: t0 + step dt.
 inline constexpr std::string_view kContactsHeader = "step,t,agent_a,agent_b,name_a,name_b,x,y";
 
+/// followers.csv's header line, without the newline: one row per follower, agent numbers as in
+/// trajectory.csv. time_to_target is empty when the follower ended outside the tolerance.
+inline constexpr std::string_view kFollowersHeader =
+    "agent,name,radius,start_x,start_y,offset_x,offset_y,time_to_target,final_formation_error,"
+    "deadlock_events";
+
 /// Appends `text` as one CSV field per RFC 4180: as it is, unless it holds a comma, a double
 /// quote, CR or LF; then inside double quotes, each double quote doubled (`a,"b` -> `"a,""b"`).
 /// Every CSV writer puts text fields (names) through here, so no name can shift a column.

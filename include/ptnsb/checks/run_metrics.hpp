@@ -54,12 +54,37 @@ struct RunMetrics {
   double max_formation_error_final = 0;
   /// Followers outside the convergence tolerance at the end of the run (0 when formed).
   long followers_away_final = 0;
+
+  /// What each follower achieved, in scene order (followers.csv, docs/outputs.md).
+  struct FollowerOutcome {
+    /// The first sample time from which |p_i - p_L - delta_i| stayed within the convergence
+    /// tolerance to the end (none if the last sample is outside it). time_to_formation is the
+    /// largest of these when every follower has one.
+    std::optional<double> time_to_target;
+    double final_formation_error = 0;  ///< |p_i - p_L - delta_i| at the last sample
+    long deadlock_events = 0;          ///< deadlock events of this follower
+  };
+  std::vector<FollowerOutcome> follower_outcomes;
+
+  /// The straight-line bound on the time to formation, in s after t0: the largest over followers
+  /// of the earliest t - t0 at which |p_L(t) + delta_i - p_i(t0)| - convergence_tolerance <=
+  /// max_speed (t - t0), that is, at which a follower that had gone straight at max_speed from its
+  /// start could be within the tolerance of its moving target. The leader moves in straight
+  /// lines between samples (u_L is held over each step), so the time is exact for its path.
+  /// None when max_speed is unlimited (the bound would be 0 and say nothing) or some follower
+  /// could not be within reach by the end of the run.
+  std::optional<double> formation_lower_bound;
+  double time_origin = 0;  ///< t0, from which formation_lower_bound counts
+  /// (time_to_formation - t0) / formation_lower_bound: 1 is as fast as straight lines at the speed
+  /// limit allow. None when either is none or the bound is 0.
+  std::optional<double> efficiency() const;
 };
 
 /// The run's verdict in words, for the result line: "formed at t = 4.23 s" when every follower
-/// was within the convergence tolerance from that sample to the end (", but C contacts" when
-/// Box2D reported any), else "not formed: K
-/// followers away, D unresolved deadlocks, C contacts" (C counts follower and obstacle contacts).
+/// was within the convergence tolerance from that sample to the end (", efficiency 1.23x the
+/// straight-line bound" when it is known, ", but C contacts" when Box2D reported any), else "not
+/// formed: K followers away, D unresolved deadlocks, C contacts" (C counts follower and obstacle
+/// contacts).
 std::string formation_verdict(const RunMetrics& metrics);
 
 /// Deadlock events listed one by one in the metrics (all are counted).
@@ -73,11 +98,18 @@ class MetricsMonitor : public Monitor {
 
  private:
   void count_contacts(std::span<const ContactEvent> contacts);
+  void update_lower_bound(const Snapshot& snapshot);
   RunMetrics metrics_;
   std::size_t contacts_seen_ = 0;
   std::vector<std::uint8_t> had_conflict_;
-  std::vector<std::uint8_t> had_deadlock_;
   std::optional<double> in_formation_since_;
+  // The straight-line bound: the followers not yet within reach, and the previous sample, whose
+  // step to this one the leader made in a straight line.
+  std::vector<int> out_of_reach_;
+  bool lower_bound_started_ = false;
+  double lower_bound_ = 0;
+  double previous_time_ = 0;
+  Vec2 previous_leader_position_{0, 0}, previous_leader_input_{0, 0};
 };
 
 }  // namespace ptnsb

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <string>
 
+#include "ptnsb/checks/run_metrics.hpp"
 #include "ptnsb/sim/monitor.hpp"
 
 namespace ptnsb {
@@ -54,5 +55,15 @@ class ContactsRecorder : public Monitor {
 /// atomically; names are quoted per RFC 4180 when they need it.
 void write_contacts_csv(const std::filesystem::path& path, const Model& model,
                         std::span<const ContactEvent> contacts);
+
+}  // namespace ptnsb
+
+namespace ptnsb {
+
+/// Writes `followers.csv` (csv::kFollowersHeader), one row per follower in scene order, from the
+/// scene and what the run measured (RunMetrics::follower_outcomes), atomically; throws
+/// std::runtime_error naming the file if it cannot be written.
+void write_followers_csv(const std::filesystem::path& path, const Model& model,
+                         const RunMetrics& metrics);
 
 }  // namespace ptnsb

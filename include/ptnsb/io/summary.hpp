@@ -11,7 +11,8 @@
 
 namespace ptnsb {
 
-/// Scenes up to this size list every follower's radius in the summary ("radii").
+/// Scenes up to this size list every follower's radius and time to target in the summary
+/// ("radii", "time_to_target"); followers.csv lists them for any size.
 inline constexpr int kMaxFollowersWithRadii = 1000;
 /// Scenes with up to this many obstacles list them in the summary ("obstacle_geometry": type,
 /// center and radius, or points), so that Fig. 2 can draw them from the run directory alone.

@@ -1,7 +1,7 @@
 #pragma once
 /// A recorded run: the closed loop on Box2D with the recorders of `ptnsb run` (the metrics,
-/// trajectory.csv, contacts.csv) and its summary.json, in one place for the program and the Python
-/// module, so that both write the same run folder byte for byte (docs/outputs.md).
+/// trajectory.csv, contacts.csv, followers.csv) and its summary.json, in one place for the program
+/// and the Python module, so that both write the same run folder byte for byte (docs/outputs.md).
 #include <atomic>
 #include <filesystem>
 #include <functional>
@@ -17,8 +17,8 @@
 namespace ptnsb {
 
 struct RecordOptions {
-  /// The run folder, which must exist: trajectory.csv, contacts.csv and summary.json are written
-  /// in it. Empty: no file is written (the summary is still made and returned).
+  /// The run folder, which must exist: trajectory.csv, contacts.csv, followers.csv and summary.json
+  /// are written in it. Empty: no file is written (the summary is still made and returned).
   std::filesystem::path out;
   /// trajectory.csv records every `every`-th step (and always the last); 0: no trajectory.csv.
   long every = 1;
