@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -97,6 +98,36 @@ TEST(Check, EveryCheckCanFail) {
     EXPECT_EQ(found->severity, v.severity) << v.code;
     EXPECT_FALSE(found->message.empty());
   }
+}
+
+// Targets closer than R: the offsets (+-1, 0), (0, +-1) are sqrt(2) apart four times and 2 apart
+// twice, so R = 1.5 puts four pairs in each other's zone. The finding names the closest pair,
+// counts them all, and says what the run will do: the liveness rule with the safety layer on,
+// nothing with it off.
+TEST(Check, TargetsCloserThanRAreCountedAndTheRunSaysWhatItDoes) {
+  const CheckReport off = check_scene(testing::scene("paper-corrected", {{"R", "1.5"}}));
+  EXPECT_EQ(off.offset_pairs_within_zone, 4);
+  EXPECT_NEAR(off.min_offset_distance, std::sqrt(2.0), 1e-12);
+  const auto message = [](const CheckReport& r) {
+    for (const Finding& f : r.findings) {
+      if (f.code == "R_not_below_offsets") return f.message;
+    }
+    return std::string("no R_not_below_offsets finding");
+  };
+  EXPECT_NE(message(off).find("4 pair(s) of targets within R in all"), std::string::npos)
+      << message(off);
+  EXPECT_NE(message(off).find("with the safety layer off nothing lets the zone yield"),
+            std::string::npos)
+      << message(off);
+  const CheckReport on =
+      check_scene(testing::scene("paper-corrected", {{"R", "1.5"}, {"safety", "true"}}));
+  EXPECT_NE(message(on).find("the liveness rule lets the zone yield"), std::string::npos)
+      << message(on);
+  EXPECT_EQ(check_scene(testing::scene("paper-corrected", {{"R", "2.5"}})).offset_pairs_within_zone,
+            6);
+  EXPECT_EQ(check_scene(testing::scene("paper-corrected")).offset_pairs_within_zone, 0);
+  const Model m = testing::scene("paper-corrected", {{"R", "1.5"}});
+  EXPECT_EQ(check_report_json(m, off)["avoidance_zone"]["offset_pairs_within_radius"], 4);
 }
 
 // Under max_speed the command is saturated before Box2D moves the body: dt = 0.15 that would ask

@@ -3,6 +3,7 @@
 // the deadlock rule at a trap, and the shipped obstacle scenes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <set>
@@ -11,6 +12,7 @@
 
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/geometry/obstacle.hpp"
+#include "ptnsb/io/check_report.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/safety/safe_velocity.hpp"
 #include "test_support.hpp"
@@ -269,6 +271,84 @@ TEST(ObstacleCheck, ADoorwayIsTheNearestPairTheLeaderPassesBetween) {
   EXPECT_EQ(report.narrow_doorways[0].a, 0);
   EXPECT_EQ(report.narrow_doorways[0].b, 1);
   EXPECT_NEAR(report.narrow_doorways[0].gap, 1.0, 1e-12);
+}
+
+// The doorway's 0.8 m gap fits a body (0.23 m with the skins and the margin) but not two zones
+// of R = 0.5: R closes it (docs/safety.md, liveness). The check says what the run will do: a
+// note with the safety layer on (the zone yields), a warning with it off (nothing does); with
+// R = 0.3 the zones leave it open.
+TEST(ObstacleCheck, AGapWiderThanTheBodiesButNarrowerThan2RIsClosedByR) {
+  const CheckReport report = check_scene(scene("doorway"));
+  ASSERT_EQ(report.gaps_closed_by_zone.size(), 1u);
+  const ObstacleGap& g = report.gaps_closed_by_zone[0];
+  EXPECT_EQ(g.a, 0);
+  EXPECT_EQ(g.b, 1);
+  EXPECT_DOUBLE_EQ(g.gap, 0.8);
+  EXPECT_NEAR(g.body_width, 2 * (0.1 + kPolygonSkin) + 0.01, 1e-12);
+  EXPECT_NEAR(g.where.y(), 0, 1e-9);
+  EXPECT_TRUE(g.where.x() >= 3 && g.where.x() <= 3.2) << g.where.x();
+  EXPECT_TRUE(g.on_leader_path);
+  EXPECT_EQ(g.first_follower, -1);  // the targets at t0 + 3T are still short of the wall
+  EXPECT_TRUE(report.impassable_gaps.empty());
+  auto finding = [](const CheckReport& r) -> const Finding* {
+    for (const Finding& f : r.findings) {
+      if (f.code == "gap_closed_by_R") return &f;
+    }
+    return nullptr;
+  };
+  ASSERT_NE(finding(report), nullptr);
+  EXPECT_EQ(finding(report)->severity, Severity::note);
+  EXPECT_NE(finding(report)->message.find("R closes it: followers pass it only when (6)'s zone "
+                                          "yields (docs/safety.md, liveness); with the safety "
+                                          "layer on, the liveness rule lets the zone yield"),
+            std::string::npos)
+      << finding(report)->message;
+
+  Model unfiltered = scene("doorway", {{"safety", "false"}});
+  unfiltered.params.max_speed = kInfinity;  // a scene file says so by leaving it out
+  const CheckReport off = check_scene(unfiltered);
+  ASSERT_NE(finding(off), nullptr);
+  EXPECT_EQ(finding(off)->severity, Severity::warning);
+  EXPECT_NE(finding(off)->message.find("with the safety layer off nothing lets the zone yield"),
+            std::string::npos)
+      << finding(off)->message;
+
+  EXPECT_TRUE(check_scene(scene("doorway", {{"R", "0.3"}})).gaps_closed_by_zone.empty());
+}
+
+// A gap narrower than a body plus the margin is impassable; a pillar pair on a follower's
+// straight path (follower '1' from (-1.5, 0.3) to its target (1.4, 0) at t0 + 3T) is named by
+// that follower; a pair far from every path is not reported.
+TEST(ObstacleCheck, GapsOnTheWayAreImpassableOrClosedAndOthersAreLeftOut) {
+  const CheckReport narrow = check_scene(scene(
+      "doorway", {{"obstacles",
+                   "[{type: polygon, points: [[3, 0.1], [3.2, 0.1], [3.2, 2.5], [3, 2.5]]}, "
+                   "{type: polygon, points: [[3, -2.5], [3.2, -2.5], [3.2, -0.1], [3, -0.1]]}]"}}));
+  ASSERT_EQ(narrow.impassable_gaps.size(), 1u);
+  EXPECT_NEAR(narrow.impassable_gaps[0].gap, 0.2, 1e-12);
+  EXPECT_TRUE(narrow.gaps_closed_by_zone.empty());
+  EXPECT_TRUE(std::any_of(narrow.findings.begin(), narrow.findings.end(), [](const Finding& f) {
+    return f.code == "gap_impassable" && f.severity == Severity::note &&
+           f.message.find("impassable") != std::string::npos;
+  }));
+
+  const CheckReport pillars = check_scene(scene(
+      "doorway", {{"obstacles",
+                   "[{type: circle, center: [0, 0.6], radius: 0.1}, {type: circle, center: [0, "
+                   "-0.3], radius: 0.1}, {type: circle, center: [0, 20], radius: 0.1}, {type: "
+                   "circle, center: [0, 20.7], radius: 0.1}]"}}));
+  ASSERT_EQ(pillars.gaps_closed_by_zone.size(), 1u);  // not (2, 3), far from every path
+  const ObstacleGap& g = pillars.gaps_closed_by_zone[0];
+  EXPECT_EQ(g.a, 0);
+  EXPECT_EQ(g.b, 1);
+  EXPECT_NEAR(g.gap, 0.7, 1e-12);
+  EXPECT_NEAR(g.where.y(), 0.15, 1e-9);
+  EXPECT_EQ(g.first_follower, 0);
+  EXPECT_EQ(g.followers_passing, 1);
+  EXPECT_TRUE(g.on_leader_path);
+  const nlohmann::json j = check_report_json(scene("doorway"), pillars);
+  EXPECT_EQ(j["obstacles"]["closed_gaps"][0]["first_follower"], "1");
+  EXPECT_EQ(j["obstacles"]["closed_gaps"][0]["obstacles"], nlohmann::json({0, 1}));
 }
 
 // ---------------------------------------------------------------------------------------------

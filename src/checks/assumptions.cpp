@@ -6,10 +6,13 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
+#include <unordered_map>
 
 #include "ptnsb/controller/scale.hpp"
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/model/compile.hpp"
+#include "ptnsb/safety/safety_stage.hpp"
 
 namespace ptnsb {
 
@@ -301,6 +304,194 @@ void check_obstacles(const Model& m, CheckReport& report, Add&& add) {
       "doorway(s) narrower than the formation on the leader's path", add);
 }
 
+// What the run will do about a gap or a pair of targets that R closes (docs/safety.md,
+// liveness): the safety layer's liveness rule lets the zone yield while a follower is held; with
+// the layer off nothing does.
+std::string what_the_run_does(const Model& m) {
+  return safety_stage_active(m.params)
+             ? "with the safety layer on, the liveness rule lets the zone yield toward r_ij + "
+               "safety_margin while a follower is held there"
+             : "with the safety layer off nothing lets the zone yield: a follower held there "
+               "stays, and the formation does not form";
+}
+
+// The middle of the gap between two disjoint convex obstacles: alternating projections onto
+// the two converge to a closest pair of points.
+Vec2 gap_middle(const Obstacle& a, const Obstacle& b) {
+  const Box box_a = bounding_box(a), box_b = bounding_box(b);
+  Vec2 on_b = 0.5 * (box_b.min + box_b.max);
+  Vec2 on_a = 0.5 * (box_a.min + box_a.max);
+  for (int k = 0; k < 64; ++k) {
+    const SurfacePoint sa = surface_point(a, on_b);
+    on_a = on_b - sa.distance * sa.normal;
+    const SurfacePoint sb = surface_point(b, on_a);
+    on_b = on_a - sb.distance * sb.normal;
+  }
+  return 0.5 * (on_a + on_b);
+}
+
+double distance_to_segment(const Vec2& p, const Vec2& from, const Vec2& to) {
+  const Vec2 d = to - from;
+  const double length2 = d.squaredNorm();
+  const double s = length2 > 0 ? std::clamp((p - from).dot(d) / length2, 0.0, 1.0) : 0.0;
+  return (p - (from + s * d)).norm();
+}
+
+// Gaps between two obstacles narrower than 2R on the way of the followers: the middle of the gap
+// within R of a follower's straight path from its start to its target at t0 + 3T, or of the
+// leader's path. Probes walk every path at a spacing of at least R (more when the paths are long,
+// to stay within kMaxGapProbes), each querying the obstacle index: O(probes x obstacles near a
+// probe), with each pair's gap computed once.
+template <class Add>
+void check_gaps(const Model& m, CheckReport& report, Add&& add) {
+  if (!m.has_obstacles() || m.follower_count() == 0) return;
+  const Parameters& p = m.params;
+  const double zone_width = 2 * p.R;
+  double r_max = 0;
+  for (const Follower& f : m.followers) r_max = std::max(r_max, f.radius);
+  // The leader's path, as check_obstacles samples it, and its position at t0 + 3T (or the end).
+  const long steps = m.step_count();
+  const long stride = std::max(1L, (steps + kMaxPathSamples - 1) / kMaxPathSamples);
+  const double target_time = std::min(p.prescribed_time(3), m.time_at(steps));
+  std::vector<Vec2> leader_path{m.leader_start};
+  Vec2 leader_at_target_time = m.leader_start;
+  for (long k = 0; k < steps; k += stride) {
+    const double t = m.time_at(k);
+    const double span = static_cast<double>(std::min(stride, steps - k)) * m.dt;
+    const Vec2 u((*m.leader_input.x)(t), (*m.leader_input.y)(t));
+    if (!u.allFinite()) break;  // formula_not_finite says so
+    leader_path.push_back(leader_path.back() + span * u);
+    if (t + span <= target_time + 0.5 * m.dt) leader_at_target_time = leader_path.back();
+  }
+  // Paths 0..N-1: the followers' straight paths; path N: the leader's, piece by piece.
+  const int n = m.follower_count();
+  auto follower_path = [&](int i) {
+    const Follower& f = m.followers[i];
+    return std::pair<Vec2, Vec2>{f.start, leader_at_target_time + f.offset};
+  };
+  double total_length = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto [from, to] = follower_path(i);
+    total_length += (to - from).norm();
+  }
+  for (std::size_t k = 1; k < leader_path.size(); ++k) {
+    total_length += (leader_path[k] - leader_path[k - 1]).norm();
+  }
+  const double pieces = static_cast<double>(n + leader_path.size());
+  const double spacing =
+      std::max(p.R, total_length / std::max(1.0, static_cast<double>(kMaxGapProbes) - pieces));
+  const double query = zone_width + 0.5 * spacing;
+
+  struct Candidate {
+    int record = -1;  // index in `gaps`, -1: not a gap narrower than 2R
+  };
+  std::unordered_map<std::uint64_t, Candidate> seen;  // obstacle pairs met near a probe
+  struct Record {
+    ObstacleGap gap;
+    int last_path = -1;
+  };
+  std::vector<Record> gaps;
+  std::vector<int> local;
+  auto walk = [&](const Vec2& from, const Vec2& to, int path) {
+    const double length = (to - from).norm();
+    const long probes = static_cast<long>(std::ceil(length / spacing));
+    for (long k = 0; k <= probes; ++k) {
+      const Vec2 at =
+          probes > 0 ? from + (static_cast<double>(k) / static_cast<double>(probes)) * (to - from)
+                     : from;
+      local.clear();
+      m.obstacle_index.for_each_surface_near(m.obstacles, at, query,
+                                             [&](int o, ObstacleShape, const SurfacePoint& sp) {
+                                               if (sp.distance <= query) local.push_back(o);
+                                             });
+      std::sort(local.begin(), local.end());
+      for (std::size_t x = 0; x < local.size(); ++x) {
+        for (std::size_t y = x + 1; y < local.size(); ++y) {
+          const std::uint64_t key =
+              static_cast<std::uint64_t>(local[x]) << 32 | static_cast<std::uint32_t>(local[y]);
+          auto [found, inserted] = seen.try_emplace(key);
+          if (inserted) {
+            const Obstacle& a = m.obstacles[local[x]];
+            const Obstacle& b = m.obstacles[local[y]];
+            const double gap = obstacle_gap(a, b);
+            if (gap > 0 && gap < zone_width) {
+              found->second.record = static_cast<int>(gaps.size());
+              ObstacleGap g;
+              g.a = local[x];
+              g.b = local[y];
+              g.gap = gap;
+              g.body_width = obstacle_contact_distance(a, r_max) +
+                             obstacle_contact_distance(b, r_max) + p.safety_margin;
+              g.where = gap_middle(a, b);
+              gaps.push_back({g, -1});
+            }
+          }
+          if (found->second.record < 0) continue;
+          Record& r = gaps[found->second.record];
+          if (r.last_path == path || distance_to_segment(r.gap.where, from, to) > p.R) continue;
+          r.last_path = path;
+          if (path < n) {
+            if (r.gap.followers_passing++ == 0) r.gap.first_follower = path;
+          } else {
+            r.gap.on_leader_path = true;
+          }
+        }
+      }
+    }
+  };
+  for (int i = 0; i < n; ++i) {
+    const auto [from, to] = follower_path(i);
+    walk(from, to, i);
+  }
+  for (std::size_t k = 1; k < leader_path.size(); ++k) walk(leader_path[k - 1], leader_path[k], n);
+  for (const Record& r : gaps) {
+    if (r.last_path < 0) continue;  // met near a probe, but not within R of a path
+    (r.gap.gap <= r.gap.body_width ? report.impassable_gaps : report.gaps_closed_by_zone)
+        .push_back(r.gap);
+  }
+  // By the first follower whose path passes them (the leader's path last), then by obstacle.
+  for (std::vector<ObstacleGap>* list : {&report.gaps_closed_by_zone, &report.impassable_gaps}) {
+    std::sort(list->begin(), list->end(), [&](const ObstacleGap& l, const ObstacleGap& r) {
+      const int lf = l.first_follower >= 0 ? l.first_follower : n;
+      const int rf = r.first_follower >= 0 ? r.first_follower : n;
+      return std::tie(lf, l.a, l.b) < std::tie(rf, r.a, r.b);
+    });
+  }
+  auto where = [&](const ObstacleGap& g) {
+    std::string on;
+    if (g.first_follower >= 0) {
+      on = "on the straight path of follower '" + m.followers[g.first_follower].name + "'";
+      if (g.followers_passing > 1)
+        on += " and " + std::to_string(g.followers_passing - 1) + " more";
+      if (g.on_leader_path) on += " and on the leader's path";
+    } else {
+      on = "on the leader's path";
+    }
+    return "obstacles[" + std::to_string(g.a) + "] and obstacles[" + std::to_string(g.b) +
+           "] leave a gap of " + fmt(g.gap) + " m at (" + fmt(g.where.x()) + ", " +
+           fmt(g.where.y()) + "), " + on;
+  };
+  const bool yields = safety_stage_active(p);
+  add_listed(
+      report.gaps_closed_by_zone, yields ? Severity::note : Severity::warning, "gap_closed_by_R",
+      [&](const ObstacleGap& g) {
+        return where(g) + ": wide enough for the bodies (" + fmt(g.body_width) +
+               " m with the safety margin) but narrower than 2R = " + fmt(zone_width) +
+               " m, so R closes it: followers pass it only when (6)'s zone yields (docs/safety.md, "
+               "liveness); " +
+               what_the_run_does(m);
+      },
+      "gap(s) on the way that R closes", add);
+  add_listed(
+      report.impassable_gaps, Severity::note, "gap_impassable",
+      [&](const ObstacleGap& g) {
+        return where(g) + ": narrower than a body of radius " + fmt(r_max) +
+               " with the safety margin (" + fmt(g.body_width) +
+               " m): impassable, followers must go round";
+      },
+      "impassable gap(s) on the way", add);
+}
+
 }  // namespace
 
 namespace {
@@ -434,11 +625,20 @@ void check_radius_against_offsets(const Model& m, CheckReport& report) {
   report.min_offset_distance = min_offset;
   report.offset_pair[0] = a;
   report.offset_pair[1] = b;
+  // Every pair within R, each once: O(N x offsets within R of one), with the grid's cells of R.
+  long within = 0;
+  for (int i = 0; i < m.follower_count(); ++i) {
+    grid.for_each_within(i, p.R, [&](int j, double) { within += j > i ? 1 : 0; });
+  }
+  report.offset_pairs_within_zone = within;
   if (!(p.R < min_offset)) {
     add(Severity::warning, "R_not_below_offsets",
         "R = " + fmt(p.R) + " is not below min |delta_i - delta_j| = " + fmt(min_offset) +
-            " (followers '" + m.followers[a].name + "' and '" + m.followers[b].name +
-            "'): the formation itself keeps them in each other's avoidance zone");
+            " (followers '" + m.followers[a].name + "' and '" + m.followers[b].name + "'; " +
+            std::to_string(within) + " pair(s) of targets within R in all): the formation itself " +
+            "keeps them in each other's avoidance zone, so they can reach their targets only "
+            "when " +
+            "(6)'s zone yields (docs/safety.md, liveness); " + what_the_run_does(m));
   }
 }
 
@@ -613,6 +813,7 @@ CheckReport check_scene(const Model& m, long max_samples) {
   check_first_step_translation(m, report);
   check_speed_limit(m, report);
   check_obstacles(m, report, finding_adder(report));
+  check_gaps(m, report, finding_adder(report));
   return report;
 }
 

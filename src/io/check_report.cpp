@@ -112,12 +112,29 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
                         {"time", d.time},
                         {"leader", json::array({d.where.x(), d.where.y()})}});
   }
+  auto gaps_json = [&](const std::vector<ObstacleGap>& gaps) {
+    json list = json::array();
+    for (const ObstacleGap& g : gaps) {
+      list.push_back(
+          {{"obstacles", json::array({g.a, g.b})},
+           {"gap", g.gap},
+           {"body_width", g.body_width},
+           {"where", json::array({g.where.x(), g.where.y()})},
+           {"first_follower",
+            g.first_follower >= 0 ? json(m.followers[g.first_follower].name) : json(nullptr)},
+           {"followers_passing", g.followers_passing},
+           {"on_leader_path", g.on_leader_path}});
+    }
+    return list;
+  };
   return {
       {"scene", m.name},
       {"obstacles",
        {{"count", m.obstacles.size()},
         {"blocked_targets", blocked},
-        {"narrow_doorways", doorways}}},
+        {"narrow_doorways", doorways},
+        {"closed_gaps", gaps_json(r.gaps_closed_by_zone)},
+        {"impassable_gaps", gaps_json(r.impassable_gaps)}}},
       {"source", m.source},
       {"verdict", verdict(r.findings)},
       {"findings", findings},
@@ -143,6 +160,7 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
          r.offset_pair[0] >= 0
              ? json::array({m.followers[r.offset_pair[0]].name, m.followers[r.offset_pair[1]].name})
              : json(nullptr)},
+        {"offset_pairs_within_radius", r.offset_pairs_within_zone},
         {"start_in_zone", names(m, r.start_in_zone)}}},
       {"box2d",
        {{"dt", m.dt},
@@ -192,7 +210,9 @@ std::string check_report_text(const Model& m, const CheckReport& r) {
   if (m.has_obstacles()) {
     o << "  obstacles: " << m.obstacles.size()
       << "; targets inside one: " << r.blocked_targets.size()
-      << " follower(s); doorways narrower than the formation: " << r.narrow_doorways.size() << "\n";
+      << " follower(s); doorways narrower than the formation: " << r.narrow_doorways.size()
+      << "; gaps on the way that R closes: " << r.gaps_closed_by_zone.size()
+      << ", impassable: " << r.impassable_gaps.size() << "\n";
   }
   o << "  sampled " << b.samples << " times (every " << b.stride << " step"
     << (b.stride > 1 ? "s" : "") << ")\n";

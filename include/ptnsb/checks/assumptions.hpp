@@ -86,6 +86,23 @@ struct NarrowDoorway {
   Vec2 where{0, 0};  ///< the leader's position then
 };
 
+/// A gap between two obstacles on the way of the followers (docs/obstacles.md, "Gaps that R
+/// closes"): its midpoint lies within R of a follower's straight path from its start to its
+/// target at t0 + 3T, or of the leader's path.
+struct ObstacleGap {
+  int a = 0, b = 0;       ///< obstacles, a < b
+  double gap = 0;         ///< smallest surface-to-surface distance between them (m)
+  double body_width = 0;  ///< 2 r_max + Box2D's skins + safety_margin: what the largest body needs
+  Vec2 where{0, 0};       ///< the middle of the gap (between the two closest points)
+  int first_follower = -1;  ///< the first follower whose straight path passes it; -1: the leader's
+  long followers_passing = 0;   ///< followers whose straight path passes it
+  bool on_leader_path = false;  ///< the leader's path passes it too
+};
+
+/// Probe points the gap check walks along the followers' straight paths and the leader's path, at
+/// most: the spacing grows beyond R to keep within it (the query radius grows with it).
+inline constexpr long kMaxGapProbes = 1000000;
+
 /// The leader's path sampled over the whole run (at most this many samples).
 inline constexpr long kMaxPathSamples = 20000;
 
@@ -98,7 +115,10 @@ struct CheckReport {
   double max_rij = 0;                      ///< largest r_i + r_j (0 with one follower)
   double min_offset_distance = kInfinity;  ///< min_{i != j} |delta_i - delta_j|
   int offset_pair[2] = {-1, -1};           ///< the followers that achieve it
-  std::vector<int> start_in_zone;          ///< followers starting within R of another
+  /// Pairs of followers whose offsets are within R of each other: the formation keeps them in
+  /// each other's zone (the paper assumes none).
+  long offset_pairs_within_zone = 0;
+  std::vector<int> start_in_zone;  ///< followers starting within R of another
   /// Followers that cannot reach their target by t0 + 3T at max_speed (empty when unlimited).
   std::vector<int> speed_limited_followers;
   double first_step_speed = 0;                 ///< estimated largest |u_i + w_i| on the first step
@@ -106,6 +126,10 @@ struct CheckReport {
   double max_translation = 0;                  ///< Box2D's b2_maxTranslation, m per step
   std::vector<BlockedTarget> blocked_targets;  ///< targets inside obstacles (followers in order)
   std::vector<NarrowDoorway> narrow_doorways;  ///< in the order the leader reaches them
+  /// Gaps on the way with body_width < gap < 2R: wide enough for the bodies, but a follower in
+  /// them is within R of both sides, so (6) holds it out (docs/safety.md, liveness).
+  std::vector<ObstacleGap> gaps_closed_by_zone;
+  std::vector<ObstacleGap> impassable_gaps;  ///< gaps on the way with gap <= body_width
   std::vector<Finding> findings;
 };
 /// `max_samples` bounds the formula samples (sample_bounds). Throws ModelError if `model` is not
