@@ -50,6 +50,14 @@ grep -q "4 runs: 2 completed, 2 failed, 0 missing" "$work/collect.txt" || fail "
 [ "$(wc -l <"$work/out/results.csv")" -eq 5 ] || fail "results.csv rows"
 head -1 "$work/out/results.csv" | grep -q '^index,safety,disturbance,status,exit_code,.*contacts.*,reason$' ||
   fail "results.csv header: $(head -1 "$work/out/results.csv")"
+# The paper's metrics first, in the README's order, the straight-line bound beside the time to
+# formation (summary.json's names: observer_error_at_T was renamed in schema 1).
+paper_metrics='contacts,collision_free,min_distance,min_clearance,observer_error_at_prescribed_time,'
+paper_metrics+='max_observer_error_after_prescribed_time,formation_error_at_prescribed_time,'
+paper_metrics+='max_formation_error_after_prescribed_time,max_input_norm,time_to_formation,'
+paper_metrics+='formation_lower_bound,efficiency,converged_fraction_at_prescribed_time,nonfinite_values,'
+head -1 "$work/out/results.csv" | grep -q "^index,safety,disturbance,status,exit_code,$paper_metrics" ||
+  fail "results.csv: the paper's metrics are not first: $(head -1 "$work/out/results.csv")"
 grep -q '^2,false,"\[""0"", ""0""\]",failed,1,.*fail-on-contact: Box2D reported [0-9]* contact(s)$' "$work/out/results.csv" ||
   fail "results.csv row 2: $(sed -n 4p "$work/out/results.csv")"
 
