@@ -28,6 +28,12 @@ def test_contacts_csv_bytes_equal(cli_run, python_run):
     ).read_bytes()
 
 
+def test_followers_csv_bytes_equal(cli_run, python_run):
+    a = (cli_run / "followers.csv").read_bytes()
+    assert a.count(b"\n") == 5  # the header and the four followers
+    assert a == pathlib.Path(python_run.out, "followers.csv").read_bytes()
+
+
 def test_trajectory_is_the_checked_in_one(python_run, source_dir):
     # tests/data holds the sha256 of the program's paper-corrected trajectory.csv.
     expected = (source_dir / "tests/data/paper-corrected.trajectory.sha256").read_text().split()[0]

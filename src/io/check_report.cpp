@@ -203,7 +203,10 @@ std::string check_report_text(const Model& m, const CheckReport& r) {
   o << "  R = " << fmt(p.R) << " vs max r_ij = " << fmt(r.max_rij) << ": "
     << mark(m.follower_count() < 2 || p.R > r.max_rij)
     << "; vs min |delta_i - delta_j| = " << fmt(r.min_offset_distance) << ": "
-    << mark(p.R < r.min_offset_distance) << "\n";
+    << mark(p.R < r.min_offset_distance);
+  if (r.offset_pairs_within_zone > 0)
+    o << " (" << r.offset_pairs_within_zone << " pair(s) within R)";
+  o << "\n";
   o << "  first step: ~" << fmt(r.first_step_speed) << " m/s * dt = " << fmt(r.first_step_move)
     << " m vs Box2D's " << fmt(r.max_translation)
     << " m per step: " << mark(r.first_step_move <= r.max_translation) << "\n";
