@@ -282,9 +282,16 @@ TEST(HostileNames, ARunNamedByEachNameRunsNothingAndItsOutputsParse) {
     } catch (const std::exception& e) {
       ADD_FAILURE() << name.label << ": scene.yaml: " << e.what();
     }
-    // trajectory.csv and contacts.csv: RFC 4180.
-    for (const char* file : {"trajectory.csv", "contacts.csv"}) {
+    // trajectory.csv, contacts.csv and followers.csv: RFC 4180.
+    for (const char* file : {"trajectory.csv", "contacts.csv", "followers.csv"}) {
       EXPECT_TRUE(parse_csv(read_file(run / file)).has_value()) << name.label << ": " << file;
+    }
+    // followers.csv carries the names: each one back in its row's name column.
+    if (const auto followers = parse_csv(read_file(run / "followers.csv"))) {
+      ASSERT_EQ(followers->size(), 3u) << name.label;
+      EXPECT_EQ(followers->at(1).at(1), name.text + "1") << name.label;
+      EXPECT_EQ(followers->at(2).at(1), name.text + "2") << name.label;
+      EXPECT_EQ(followers->at(2).size(), 10u) << name.label;
     }
     // viewer.html: the data element holds no '<' (no name can close it or open a comment) and
     // parses back to the names (tests/viewer/viewer_test.py loads such a page in a browser).
