@@ -318,12 +318,14 @@ int collect(const CollectDef& c) {
                                                   "collision_free",
                                                   "min_distance",
                                                   "min_clearance",
-                                                  "observer_error_at_T",
-                                                  "max_observer_error_after_T",
+                                                  "observer_error_at_prescribed_time",
+                                                  "max_observer_error_after_prescribed_time",
                                                   "formation_error_at_prescribed_time",
                                                   "max_formation_error_after_prescribed_time",
                                                   "max_input_norm",
                                                   "time_to_formation",
+                                                  "formation_lower_bound",
+                                                  "efficiency",
                                                   "converged_fraction_at_prescribed_time",
                                                   "nonfinite_values"};
   std::stable_sort(metrics.begin(), metrics.end(), [&](const std::string& a, const std::string& b) {
