@@ -274,7 +274,7 @@ TEST(ObstacleCheck, ADoorwayIsTheNearestPairTheLeaderPassesBetween) {
 }
 
 // The doorway's 0.8 m gap fits a body (0.23 m with the skins and the margin) but not two zones
-// of R = 0.5: R closes it (docs/safety.md, liveness). The check says what the run will do: a
+// of R = 0.5: R closes it (docs/liveness.md). The check says what the run will do: a
 // note with the safety layer on (the zone yields), a warning with it off (nothing does); with
 // R = 0.3 the zones leave it open.
 TEST(ObstacleCheck, AGapWiderThanTheBodiesButNarrowerThan2RIsClosedByR) {
@@ -299,7 +299,7 @@ TEST(ObstacleCheck, AGapWiderThanTheBodiesButNarrowerThan2RIsClosedByR) {
   ASSERT_NE(finding(report), nullptr);
   EXPECT_EQ(finding(report)->severity, Severity::note);
   EXPECT_NE(finding(report)->message.find("R closes it: followers pass it only when (6)'s zone "
-                                          "yields (docs/safety.md, liveness); with the safety "
+                                          "yields (docs/liveness.md); with the safety "
                                           "layer on, the liveness rule lets the zone yield"),
             std::string::npos)
       << finding(report)->message;

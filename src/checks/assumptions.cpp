@@ -12,7 +12,6 @@
 #include "ptnsb/controller/scale.hpp"
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/model/compile.hpp"
-#include "ptnsb/safety/safety_stage.hpp"
 
 namespace ptnsb {
 
@@ -304,15 +303,23 @@ void check_obstacles(const Model& m, CheckReport& report, Add&& add) {
       "doorway(s) narrower than the formation on the leader's path", add);
 }
 
-// What the run will do about a gap or a pair of targets that R closes (docs/safety.md,
-// liveness): the safety layer's liveness rule lets the zone yield while a follower is held; with
-// the layer off nothing does.
+// True when the run's liveness rule lets (6)'s zone yield: the safety layer on (not only a speed
+// limit) and `liveness` not switched off (docs/liveness.md).
+bool zone_yields(const Parameters& p) {
+  return p.safety && p.liveness;
+}
+
+// What the run will do about a gap or a pair of targets that R closes (docs/liveness.md): the
+// safety layer's liveness rule lets the zone yield while a follower is held; with the layer off,
+// or the rule, nothing does.
 std::string what_the_run_does(const Model& m) {
-  return safety_stage_active(m.params)
-             ? "with the safety layer on, the liveness rule lets the zone yield toward r_ij + "
-               "safety_margin while a follower is held there"
-             : "with the safety layer off nothing lets the zone yield: a follower held there "
-               "stays, and the formation does not form";
+  if (zone_yields(m.params)) {
+    return "with the safety layer on, the liveness rule lets the zone yield toward r_ij + "
+           "safety_margin while a follower is held there";
+  }
+  return std::string(m.params.safety ? "with liveness: false" : "with the safety layer off") +
+         " nothing lets the zone yield: a follower held there stays, and the formation does not "
+         "form";
 }
 
 // The middle of the gap between two disjoint convex obstacles: alternating projections onto
@@ -471,14 +478,14 @@ void check_gaps(const Model& m, CheckReport& report, Add&& add) {
            "] leave a gap of " + fmt(g.gap) + " m at (" + fmt(g.where.x()) + ", " +
            fmt(g.where.y()) + "), " + on;
   };
-  const bool yields = safety_stage_active(p);
+  const bool yields = zone_yields(p);
   add_listed(
       report.gaps_closed_by_zone, yields ? Severity::note : Severity::warning, "gap_closed_by_R",
       [&](const ObstacleGap& g) {
         return where(g) + ": wide enough for the bodies (" + fmt(g.body_width) +
                " m with the safety margin) but narrower than 2R = " + fmt(zone_width) +
-               " m, so R closes it: followers pass it only when (6)'s zone yields (docs/safety.md, "
-               "liveness); " +
+               " m, so R closes it: followers pass it only when (6)'s zone yields "
+               "(docs/liveness.md); " +
                what_the_run_does(m);
       },
       "gap(s) on the way that R closes", add);
@@ -638,7 +645,7 @@ void check_radius_against_offsets(const Model& m, CheckReport& report) {
             std::to_string(within) + " pair(s) of targets within R in all): the formation itself " +
             "keeps them in each other's avoidance zone, so they can reach their targets only "
             "when " +
-            "(6)'s zone yields (docs/safety.md, liveness); " + what_the_run_does(m));
+            "(6)'s zone yields (docs/liveness.md); " + what_the_run_does(m));
   }
 }
 

@@ -428,12 +428,11 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
   if (yielding) {
     const SafetyFollowerState& other = current_[yield_to];
     aside = aside_direction(state.position[yield_to], other.intent, f.position);
-    // At the speed bound with a finite limit; without one, at the formation's speed, at least
-    // R per yield_time (a follower at its target has almost none).
+    // At the formation's speed, at least R per yield_time (a follower at its target has almost
+    // none), within the speed bound: with a limit of 1 m/s that is the limit; with a vast one
+    // (1e300 means none binds) never a speed Box2D would clip.
     const double speed =
-        std::isfinite(p.max_speed)
-            ? speed_bound_
-            : std::min(speed_bound_, std::max(command.formation.norm(), p.R / p.yield_time));
+        std::min(speed_bound_, std::max(command.formation.norm(), p.R / p.yield_time));
     nominal = speed * aside;
   }
   const SafeVelocity safe = solve_safe_velocity(constraints.view(), nominal, speed_bound_);

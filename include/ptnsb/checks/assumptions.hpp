@@ -127,7 +127,7 @@ struct CheckReport {
   std::vector<BlockedTarget> blocked_targets;  ///< targets inside obstacles (followers in order)
   std::vector<NarrowDoorway> narrow_doorways;  ///< in the order the leader reaches them
   /// Gaps on the way with body_width < gap < 2R: wide enough for the bodies, but a follower in
-  /// them is within R of both sides, so (6) holds it out (docs/safety.md, liveness).
+  /// them is within R of both sides, so (6) holds it out (docs/liveness.md).
   std::vector<ObstacleGap> gaps_closed_by_zone;
   std::vector<ObstacleGap> impassable_gaps;  ///< gaps on the way with gap <= body_width
   std::vector<Finding> findings;
