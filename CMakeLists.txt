@@ -29,6 +29,9 @@ option(PTNSB_SANITIZE_THREAD "Build with ThreadSanitizer (the tsan preset)" OFF)
 option(PTNSB_BUILD_APP "Build the ptnsb program (needs CLI11)" ${PROJECT_IS_TOP_LEVEL})
 option(PTNSB_BUILD_TESTS "Build the tests (needs PTNSB_BUILD_APP)" ${PROJECT_IS_TOP_LEVEL})
 option(PTNSB_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+# The tests labelled `long` (ctest --preset long); the sanitizer presets skip them, as CI runs none
+# of them there.
+option(PTNSB_BUILD_LONG_TESTS "Build the tests labelled long (needs PTNSB_BUILD_TESTS)" ON)
 option(PTNSB_INSTALL "Generate the install rules (libraries, headers, CMake package, ptnsb.pc)"
   ${PROJECT_IS_TOP_LEVEL})
 option(PTNSB_BUILD_RENDER "Build the OSMesa renderer" ON)

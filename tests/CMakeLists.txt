@@ -164,11 +164,13 @@ gtest_discover_tests(ptnsb_property_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOU
 
 # The 10k swarm and the largest antipodal swaps at dt = 1e-4: label `long`, excluded from
 # `ctest --preset release`; `ctest --preset long` runs them.
-add_executable(ptnsb_long_tests scale_long_test.cpp crowds_long_test.cpp obstacles_long_test.cpp
-  baselines_long_test.cpp liveness_long_test.cpp)
-target_link_libraries(ptnsb_long_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
-target_compile_definitions(ptnsb_long_tests PRIVATE PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
-gtest_discover_tests(ptnsb_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)
+if(PTNSB_BUILD_LONG_TESTS)
+  add_executable(ptnsb_long_tests scale_long_test.cpp crowds_long_test.cpp obstacles_long_test.cpp
+    baselines_long_test.cpp liveness_long_test.cpp)
+  target_link_libraries(ptnsb_long_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
+  target_compile_definitions(ptnsb_long_tests PRIVATE PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+  gtest_discover_tests(ptnsb_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)
+endif()
 
 # Sweeps (docs/sweeps.md) end to end through the ptnsb program: the serial engine with a failing
 # run, SIGINT and resume; GNU parallel killed and resumed; a real Slurm cluster on localhost
