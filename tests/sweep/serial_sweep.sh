@@ -34,7 +34,8 @@ for i in 0 1 2 3; do
   [ -f "$work/out/runs/$i/summary.json" ] || fail "run $i has no summary"
   [ -f "$work/out/runs/$i/sweep-run.json" ] || fail "run $i has no marker"
 done
-grep -q '"status": "completed"' "$work/out/runs/1/sweep-run.json" || fail "run 1 not completed"
+grep -q '"status": "completed"' "$work/out/runs/1/sweep-run.json" ||
+  fail "run 1 not completed: $(cat "$work/out/runs/1/sweep-run.json"); run.log: $(tail -5 "$work/out/runs/1/run.log")"
 grep -q '"status": "failed"' "$work/out/runs/2/sweep-run.json" || fail "run 2 not recorded failed"
 grep -q '"exit_code": 1' "$work/out/runs/2/sweep-run.json" || fail "run 2's exit code"
 grep -q 'fail-on-contact: Box2D reported' "$work/out/runs/2/sweep-run.json" ||
