@@ -13,15 +13,18 @@ using testing::expect_every_follower_forms;
 using testing::liveness_swap;
 
 TEST(LivenessLong, SwapOf128) {
-  expect_every_follower_forms(liveness_swap(128, "star", "0.1", 60));
+  // 50 s: formed at 42.6 s; the layer as it was forms at 52.03 s (docs/liveness.md).
+  expect_every_follower_forms(liveness_swap(128, "star", "0.1", 50));
 }
 
 TEST(LivenessLong, SwapOf128ChainMixedRadii) {
-  expect_every_follower_forms(liveness_swap(128, "chain", "[0.05, 0.15]", 60));
+  // 52 s: formed at 45.8 s; the layer as it was forms at 56.16 s.
+  expect_every_follower_forms(liveness_swap(128, "chain", "[0.05, 0.15]", 52));
 }
 
 TEST(LivenessLong, SwapOf256) {
-  expect_every_follower_forms(liveness_swap(256, "star", "0.1", 120));
+  // 90 s: formed at 79.56 s; the layer as it was forms at 96.67 s.
+  expect_every_follower_forms(liveness_swap(256, "star", "0.1", 90));
 }
 
 class LivenessPermutationLong : public ::testing::TestWithParam<double> {};

@@ -47,7 +47,8 @@ TEST(Liveness, TwoSquadsCrossing) {
 }
 
 TEST(Liveness, FourSquadsCrossing) {
-  expect_every_follower_forms(liveness_scene("crossing-4"));
+  // 20 s: formed at 16.41 s; the layer as it was forms at 23.73 s (docs/liveness.md).
+  expect_every_follower_forms(liveness_scene("crossing-4", {{"time.duration", "20"}}));
 }
 
 class LivenessPermutation : public ::testing::TestWithParam<double> {};
