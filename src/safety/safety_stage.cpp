@@ -268,9 +268,10 @@ SafetyFollowerState progress_bookkeeping(const FollowerView& f, bool constrained
 //    free. The law applies the zone R - y (R - r_ij - margin) (zone_radius()): R is comfort, the
 //    sampled-data constraints are the guarantee, and every gap wider than the bodies plus the
 //    margin becomes passable.
-// 2. Shares by priority. Where either follower of a pair has been held, the higher-priority one
-//    takes 1 - kLowerShare of the pair's allowance and the other kLowerShare: the shares still
-//    sum to one, which is all the one-step proof uses. The highest-priority follower around
+// 2. Shares by priority (LivenessPriority: steps away from the target, then index). Where
+//    either follower of a pair has been held, the higher-priority one takes 1 - kLowerShare of
+//    the pair's allowance and the other kLowerShare: the shares still sum to one, which is all
+//    the one-step proof uses. The highest-priority follower around
 //    moves nearly as if the others stood still.
 // 3. Hand-over. A follower in front of a held, higher-priority neighbour, inside the corridor the
 //    neighbour's intent sweeps, moves out of the way (ahead and aside, on the side it already is)
@@ -405,8 +406,8 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
     };
     const auto visit = [&](int j, double) {
       const SafetyFollowerState& other = current_[j];
-      // Never to a priority that is i's own, handed on: a copy a step old can outrank its origin
-      // (its distance to go has shrunk since), and the two would give way to each other.
+      // Never to a priority that is i's own, handed on: a copy a step old outranks its origin once
+      // the origin has arrived (its count restarts), and the two would give way to each other.
       if (other.priority.origin == i) return;
       if (!(other.held_time > 0) || !other.priority.outranks(now.priority)) return;
       if (yield_to >= 0 && !other.priority.outranks(current_[yield_to].priority)) return;

@@ -43,9 +43,9 @@ Vec2 saturate_with_priority(const Vec2& avoidance, const Vec2& total, double max
 /// from the committed stage state: the steps it has been away from its target since it was last
 /// within the convergence tolerance, then the index of the follower it was inherited from and how
 /// many hand-overs ago, then its own index. Every follower away gains one step per step, so the
-/// order among them does not change until one arrives (as PIBT's priorities): a key that grew only
-/// while held, or one that compared distances to go, let two followers overtake each other in turn
-/// and give way to each other for ever (measured: the swap of 16 at dt = 1e-4). Every follower
+/// order among them does not change until one arrives (as PIBT's priorities): a key of time held,
+/// then distance to go, let two followers overtake each other in turn and give way to each other
+/// for ever (measured: the swap of 16 at dt = 1e-4). Every follower
 /// compares the same committed keys, so the order is the same on both sides of every pair.
 struct LivenessPriority {
   long away_steps = 0;  ///< steps since it was last within the convergence tolerance
