@@ -3,6 +3,8 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <climits>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -18,6 +20,7 @@
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/sim/monitor.hpp"
 #include "workflow/collect.hpp"
+#include "workflow/json_integer.hpp"
 #include "workflow/process.hpp"
 #include "workflow/sweep_directory.hpp"
 #include "workflow/text_file.hpp"
@@ -270,9 +273,19 @@ int collect(const CollectDef& c) {
     try {
       const json marker = json::parse(read_text(marker_path(dir, i)));
       row.status = marker.value("status", "failed");
-      row.exit_code = marker.value("exit_code", 0);
       row.reason = marker.value("reason", "");
-      if (row.status != "completed" && row.status != "failed") {
+      // Someone else's folder: an exit code that is not an integer of int's range (3.4e38, say)
+      // is not converted (a float-to-int overflow is undefined); the run is failed, with why.
+      const auto code = marker.find("exit_code");
+      const std::optional<std::int64_t> exit_code = code == marker.end()
+                                                        ? std::optional<std::int64_t>(0)
+                                                        : json_integer(*code, INT_MIN, INT_MAX);
+      const bool code_ok = exit_code.has_value();
+      if (code_ok) row.exit_code = static_cast<int>(*exit_code);
+      if (!code_ok) {
+        row.reason = "sweep-run.json's exit_code " + code->dump() + " is not an exit code";
+        row.status = "failed";
+      } else if (row.status != "completed" && row.status != "failed") {
         row.reason = "sweep-run.json's status is '" + row.status + "', not completed or failed";
         row.status = "failed";
       }

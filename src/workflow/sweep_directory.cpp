@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -13,6 +14,7 @@
 
 #include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/base/host.hpp"
+#include "workflow/json_integer.hpp"
 #include "workflow/text_file.hpp"
 
 namespace ptnsb::workflow::sweep {
@@ -47,7 +49,10 @@ Manifest Manifest::from_json(const nlohmann::json& j) {
   m.log = j.at("log").get<std::vector<bool>>();
   m.fixed = j.at("fixed_set").get<std::vector<std::string>>();
   m.options = j.at("run_options").get<std::vector<std::string>>();
-  m.runs = j.at("runs").get<long>();
+  const std::optional<std::int64_t> runs = json_integer(j.at("runs"), 0, INT32_MAX);
+  if (!runs)
+    throw std::invalid_argument("sweep.json's runs is not a run count: " + j.at("runs").dump());
+  m.runs = static_cast<long>(*runs);
   return m;
 }
 

@@ -20,6 +20,7 @@
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/model/model.hpp"
 #include "ptnsb/scene/scene.hpp"
+#include "workflow/json_integer.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -174,7 +175,12 @@ RunFacts run_facts(const fs::path& dir, const json& summary) {
   // summary.json says.
   const fs::path summary_file = dir / "summary.json";
   try {
-    facts.followers = summary.at("followers").get<int>();
+    const std::optional<std::int64_t> followers =
+        json_integer(summary.at("followers"), 0, INT32_MAX);
+    if (!followers) {
+      throw std::invalid_argument("followers is not a count: " + summary.at("followers").dump());
+    }
+    facts.followers = static_cast<int>(*followers);
     if (summary.contains("radii")) facts.radii = summary.at("radii").get<std::vector<double>>();
     if (summary.contains("obstacle_geometry")) {
       for (const json& o : summary.at("obstacle_geometry"))
