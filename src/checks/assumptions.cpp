@@ -401,7 +401,11 @@ void check_gaps(const Model& m, CheckReport& report, Add&& add) {
   std::vector<int> local;
   auto walk = [&](const Vec2& from, const Vec2& to, int path) {
     const double length = (to - from).norm();
-    const long probes = static_cast<long>(std::ceil(length / spacing));
+    const double probe_steps = std::ceil(length / spacing);
+    // A path that is not finite (a leader input of 1e300 overflows it, found by the run fuzzer)
+    // has no gap to report: converting NaN or infinity to a count would be undefined.
+    if (!(probe_steps >= 0 && probe_steps <= static_cast<double>(kMaxGapProbes))) return;
+    const auto probes = static_cast<long>(probe_steps);
     for (long k = 0; k <= probes; ++k) {
       const Vec2 at =
           probes > 0 ? from + (static_cast<double>(k) / static_cast<double>(probes)) * (to - from)
