@@ -262,17 +262,17 @@ SafetyFollowerState progress_bookkeeping(const FollowerView& f, bool constrained
 // Three parts, each read from the committed stage state of the neighbours (what they broadcast),
 // so that both sides of every pair decide alike and the step stays two-phase:
 //
-// 1. (6)'s zone yields. While a follower is held (away from its target, a constraint, (6) or a
-//    hand-over holding it, and making less than half the progress its formation velocity asks
-//    for), its yield y grows by dt / yield_time per step, and shrinks back as fast once it is
-//    free. The law applies the zone R - y (R - r_ij - margin) (zone_radius()): R is comfort, the
-//    sampled-data constraints are the guarantee, and every gap wider than the bodies plus the
-//    margin becomes passable.
+// 1. (6)'s zone yields. While a follower is held (away from its target, a constraint, (6) from
+//    t0 + 3T on, or a hand-over holding it, and making less than half the progress its formation
+//    velocity asks for), its yield y grows by dt / yield_time per step, and shrinks back as fast
+//    once it is free (nothing within R, nothing binding; in between it stays). The law applies the
+//    zone R - y (R - r_ij - margin) (zone_radius()): R is comfort, the sampled-data constraints are
+//    the guarantee, and every gap wider than the bodies plus the margin becomes passable.
 // 2. Shares by priority (LivenessPriority: steps away from the target, then index). Where
 //    either follower of a pair has been held, the higher-priority one takes 1 - kLowerShare of
 //    the pair's allowance and the other kLowerShare: the shares still sum to one, which is all
-//    the one-step proof uses. The highest-priority follower around
-//    moves nearly as if the others stood still.
+//    the one-step proof uses. The highest-priority follower around moves nearly as if the
+//    others stood still.
 // 3. Hand-over. A follower in front of a held, higher-priority neighbour, inside the corridor the
 //    neighbour's intent sweeps, moves out of the way (ahead and aside, on the side it already is)
 //    at the speed bound, and inherits the neighbour's priority for the step: a follower that
