@@ -49,8 +49,11 @@ TrajectoryTable read_trajectory_csv(const std::filesystem::path& file) {
   long line_number = 1;
   if (!std::getline(in, text)) fail(file, 1, "empty file, expected the header line");
   if (!text.empty() && text.back() == '\r') text.pop_back();
-  if (text != kHeader)
+  // With robots that turn, three more columns follow (heading, body_x, body_y): read past.
+  const bool robot_columns = text == csv::kTrajectoryRobotHeader;
+  if (text != kHeader && !robot_columns)
     fail(file, 1, "header is '" + text + "', expected '" + std::string(kHeader) + "'");
+  const int columns = kColumns + (robot_columns ? 3 : 0);
 
   TrajectoryTable table;
   int expected_agent = 0;
@@ -69,9 +72,9 @@ TrajectoryTable read_trajectory_csv(const std::filesystem::path& file) {
       if (comma == std::string_view::npos) break;
       rest.remove_prefix(comma + 1);
     }
-    if (count != kColumns)
+    if (count != columns)
       fail(file, line_number,
-           std::to_string(count) + " fields, expected " + std::to_string(kColumns));
+           std::to_string(count) + " fields, expected " + std::to_string(columns));
     double v[kColumns];
     for (int c = 0; c < kColumns; ++c) v[c] = parse_number(fields[c], file, line_number, c);
     const int agent = static_cast<int>(v[1]);

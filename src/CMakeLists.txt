@@ -42,7 +42,7 @@ target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::mupars
 # controller's (6) uses that query and its `neighbours: all` the cone projection.
 add_library(ptnsb_safety STATIC
   safety/nearest_obstacle.cpp safety/safe_commands.cpp safety/safe_velocity.cpp
-  safety/safety_stage.cpp)
+  safety/safety_stage.cpp safety/wheel_limit.cpp)
 target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_controller STATIC
@@ -52,7 +52,8 @@ add_library(ptnsb_controller STATIC
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::Threads
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
-add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/simulation.cpp sim/stepper.cpp)
+add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/plant.cpp sim/simulation.cpp
+  sim/stepper.cpp)
 target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 # The shipped scenes: every scenes/*.yaml compiled into the scene library, so that a name

@@ -23,7 +23,8 @@ add_executable(ptnsb_tests
   suggest_test.cpp
   indexed_overrides_test.cpp
   shipped_scenes_test.cpp
-  liveness_test.cpp)
+  liveness_test.cpp
+  robots_test.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 # GCC 12 warns maybe-uninitialized inside libstdc++'s std::regex (std::function in its NFA) when
 # optimising with the sanitizers: a false positive in the library's code, not ours, which
@@ -131,9 +132,12 @@ add_test(NAME example.own_world COMMAND own_world_example)
 
 if(TARGET ptnsb_render)
   add_subdirectory(render)
-  add_executable(ptnsb_render_loop_tests render_loop_test.cpp)
+  # robot_frames_test.cpp decodes its frames with stb_image (render/render_test_support.hpp).
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(STB_ROBOT_FRAMES REQUIRED IMPORTED_TARGET stb)
+  add_executable(ptnsb_render_loop_tests render_loop_test.cpp robot_frames_test.cpp)
   target_link_libraries(ptnsb_render_loop_tests PRIVATE ptnsb_core ptnsb_render GTest::gtest_main
-    ptnsb_warnings)
+    PkgConfig::STB_ROBOT_FRAMES ptnsb_warnings)
   target_compile_definitions(ptnsb_render_loop_tests PRIVATE
     PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
   gtest_discover_tests(ptnsb_render_loop_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)

@@ -80,10 +80,11 @@ std::vector<BadScene> bad_scenes() {
        "convergence_tolerance, "
        "neighbours, safety, safety_margin, safety_gain, max_speed, deadlock_window, "
        "deadlock_speed, deadlock_turn, liveness, yield_time, controller, orca_time_horizon, "
-       "cbf_gamma"},
+       "cbf_gamma, robot, lookahead, wheel_base, max_wheel_speed"},
       {"unknown_follower_key", edit("offset: [-1, 0]", "ofset: [-1, 0]"),
        "bad.yaml:6:30: followers[1].ofset: unknown key; did you mean 'offset'? expected one of: "
-       "name, start, offset, radius, initial_estimate, disturbance"},
+       "name, start, offset, radius, initial_estimate, disturbance, robot, lookahead, heading, "
+       "wheel_base, max_wheel_speed"},
       {"key_given_twice", edit("gamma: 1", "gamma: 1, gamma: 2"),
        "bad.yaml:2:24: parameters.gamma: key given twice"},
       {"dt_not_a_number", edit("dt: 0.01", "dt: fast"),
@@ -196,7 +197,7 @@ TEST(BadScenes, OverridesNameTheOverrideNotAPositionInTheFile) {
             "c_io, k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, "
             "convergence_tolerance, neighbours, safety, safety_margin, safety_gain, max_speed, "
             "deadlock_window, deadlock_speed, deadlock_turn, liveness, yield_time, controller, "
-            "orca_time_horizon, cbf_gamma");
+            "orca_time_horizon, cbf_gamma, robot, lookahead, wheel_base, max_wheel_speed");
   EXPECT_EQ(error_of_load("paper", {{"foo.bar", "1"}}),
             "--set foo.bar=1: foo: unknown key; expected one of: name, description, time, "
             "parameters, leader, disturbance, followers, graph, generate, obstacles");
@@ -241,9 +242,10 @@ TEST(BadScenes, AMappingOverrideMergesIntoTheScenesMappingKeyByKey) {
 TEST(BadScenes, MissingFilesAndDirectoriesAreNamed) {
   EXPECT_EQ(error_of_load("no/such.yaml"),
             "no/such.yaml: no such scene file, and not a shipped scene (shipped: corridor, "
-            "crowd-antipodal, crowd-crossing, crowd-permutation, doorway, paper, paper-corrected, "
-            "paper-random-starts, pillars-1k, swarm-100k, swarm-10k, swarm-1k; `ptnsb scene "
-            "--list` describes them)");
+            "crowd-antipodal, crowd-antipodal-diff-drive, crowd-crossing, crowd-permutation, "
+            "doorway, paper, paper-corrected, paper-random-starts, paper-unicycle, pillars-1k, "
+            "robotarium-arena, swarm-100k, swarm-10k, swarm-1k; `ptnsb scene --list` describes "
+            "them)");
   const std::string dir = fs::temp_directory_path().string();
   EXPECT_EQ(error_of_load(dir), dir + ": is a directory; expected a scene file (.yaml)");
 }

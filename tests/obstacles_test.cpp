@@ -211,7 +211,10 @@ TEST(ObstacleScenes, AClockwisePolygonIsTurnedCounterClockwise) {
 // The plug-in API and hand-built models get the same checks, by key path.
 TEST(ObstacleScenes, CompileNamesTheElementByKeyPath) {
   ModelDef def;
-  def.followers.push_back(Follower{"a", Vec2(0, 0), Vec2(1, 0), Vec2(0, 0), 0.1, {}});
+  Follower a;
+  a.name = "a";
+  a.offset = Vec2(1, 0);
+  def.followers.push_back(a);
   def.edges = {{kLeader, 0, 1.0}};
   def.duration = 1;
   // The key path of the ModelError that `f` throws, or "no error".

@@ -228,6 +228,7 @@ TEST(ParameterTable, EveryRowIsReadFromAScene) {
     if (std::holds_alternative<SignMode Parameters::*>(spec.member)) value = "implicit";
     if (std::holds_alternative<NeighbourRule Parameters::*>(spec.member)) value = "all";
     if (std::holds_alternative<ControllerKind Parameters::*>(spec.member)) value = "orca";
+    if (std::holds_alternative<RobotModel Parameters::*>(spec.member)) value = "unicycle";
     const Model model = paper_corrected({{"parameters." + std::string(spec.name), value}});
     EXPECT_EQ(parameter_text(spec, model.params), value) << spec.name;
   }

@@ -49,6 +49,7 @@ class ControllerView {
     positions_ = s.position;
     estimates_ = s.estimate;
     velocities_ = s.velocity;
+    headings_ = s.heading;
     targets_.reserve(positions_.size());
     for (const Follower& f : model_.followers) targets_.push_back(s.leader_position + f.offset);
   }
@@ -58,6 +59,9 @@ class ControllerView {
   const Model& model() const { return model_; }
   py::array_t<double> positions() const { return read_only(rows_of(positions_)); }
   py::array_t<double> velocities() const { return read_only(rows_of(velocities_)); }
+  py::array_t<double> headings() const {
+    return read_only(to_array(headings_, {static_cast<py::ssize_t>(headings_.size())}));
+  }
   py::array_t<double> estimates() const { return read_only(rows_of(estimates_)); }
   py::array_t<double> targets() const { return read_only(rows_of(targets_)); }
   py::array_t<double> leader_position() const {
@@ -96,6 +100,7 @@ class ControllerView {
   long step_ = 0;
   Vec2 leader_position_{0, 0};
   std::vector<Vec2> positions_, estimates_, velocities_, targets_;
+  std::vector<double> headings_;
   NeighbourGrid grid_;
   bool grid_built_ = false;
 };
@@ -320,7 +325,12 @@ void bind_simulation(py::module_& m) {
           "dt", [](const ControllerView& v) { return v.model().dt; },
           "the step the command is held for (s)")
       .def_property_readonly("positions", &ControllerView::positions,
-                             "p_i, shape (N, 2), as Box2D holds them (m)")
+                             "shape (N, 2), from Box2D (m): p_i, or for a robot that turns the "
+                             "point it is steered by, q_i = p_i + l (cos theta_i, sin theta_i), "
+                             "whose velocity the controller returns (docs/robots.md)")
+      .def_property_readonly("headings", &ControllerView::headings,
+                             "theta_i, shape (N,): the headings of robots that turn (rad; 0 for "
+                             "point robots)")
       .def_property_readonly("velocities", &ControllerView::velocities,
                              "shape (N, 2): the velocities the plant held over the previous step, "
                              "u_i + w_i (m/s); zeros at the first step")
@@ -347,6 +357,15 @@ void bind_simulation(py::module_& m) {
             return read_only(to_array(radii, {v.model().follower_count()}));
           },
           "r_i, shape (N,)")
+      .def_property_readonly(
+          "extents",
+          [](const ControllerView& v) {
+            std::vector<double> extents;
+            for (const Follower& f : v.model().followers) extents.push_back(f.extent());
+            return read_only(to_array(extents, {v.model().follower_count()}));
+          },
+          "r_i + l_i, shape (N,): the radius about positions[i] that holds the whole body (r_i "
+          "for point robots); the safety layer keeps these discs apart")
       .def_property_readonly("leader_position", &ControllerView::leader_position, "p_L, shape (2,)")
       .def("neighbours", &ControllerView::neighbours, py::arg("i"), py::arg("radius"),
            "The indices of the followers whose centres are within `radius` of follower i's, i "
@@ -448,6 +467,37 @@ void bind_simulation(py::module_& m) {
           },
           "copy, shape (agents, 2): the velocities the plant held over the last step, u_L and "
           "u_i + w_i")
+      .def_property_readonly(
+          "headings",
+          [](const Simulation& s) {
+            const std::vector<double>& h = s.state().heading;
+            return to_array(h, {static_cast<py::ssize_t>(h.size())});
+          },
+          "copy, shape (N,): theta_i, the followers' headings read back from Box2D (rad); 0 for "
+          "point robots (docs/robots.md)")
+      .def_property_readonly(
+          "body_positions",
+          [](const Simulation& s) {
+            return per_agent(s, s.state().leader_position,
+                             [&](int i) { return body_position(s.model(), s.state(), i); });
+          },
+          "copy, shape (agents, 2): the leader's position, then each follower's axle point p_i "
+          "(positions has the controlled point q_i = p_i + l (cos theta_i, sin theta_i) for a "
+          "robot that turns; the same as positions for point robots)")
+      .def_property_readonly(
+          "unicycle_commands",
+          [](const Simulation& s) {
+            const State& st = s.state();
+            std::vector<double> flat;
+            for (std::size_t i = 0; i < st.linear_speed.size(); ++i) {
+              flat.insert(flat.end(), {st.linear_speed[i], st.angular_velocity[i]});
+            }
+            return to_array(flat, {static_cast<py::ssize_t>(st.linear_speed.size()), 2});
+          },
+          "copy, shape (N, 2): (v_i, omega_i) the plant applied over the last step to each robot "
+          "that turns, forward speed (m/s) and turn rate (rad/s), from the command u_i by "
+          "v = e.u, omega = e_perp.u / l (the disturbance is added to the body's velocity); "
+          "zeros for point robots and before the first step")
       .def_property_readonly(
           "contact_count",
           [](const Simulation& s) { return static_cast<long>(s.plant().contacts().size()); },

@@ -767,11 +767,19 @@ void check_first_step_translation(const Model& m, CheckReport& report) {
 
 // Under a speed limit, prescribed time is feasible only if every target is reachable: follower
 // i must cover |p_L(t0 + 3T) + delta_i - p_i(t0)| by t0 + 3T, and then keep up with the leader.
+// A diff_drive robot's wheels bound its forward speed by max_wheel_speed as well: straight ahead
+// both wheels turn at v (docs/robots.md).
 void check_speed_limit(const Model& m, CheckReport& report) {
   const auto add = finding_adder(report);
   const Parameters& p = m.params;
   const SampledBounds& bounds = report.bounds;
-  if (!std::isfinite(p.max_speed)) return;
+  const auto own_limit = [&](const Follower& f) {
+    const bool wheels = f.robot.model == RobotModel::diff_drive;
+    return wheels ? std::min(p.max_speed, f.robot.max_wheel_speed) : p.max_speed;
+  };
+  bool limited = false;
+  for (const Follower& f : m.followers) limited = limited || std::isfinite(own_limit(f));
+  if (!limited) return;
   const double tau = p.prescribed_time(3);
   const long steps = std::lround((tau - p.t0) / m.dt);
   const long stride = std::max(1L, steps / 100000);  // a bounded leader path, as sample_bounds
@@ -781,16 +789,23 @@ void check_speed_limit(const Model& m, CheckReport& report) {
     const double span = static_cast<double>(std::min(stride, steps - k)) * m.dt;
     leader += span * Vec2((*m.leader_input.x)(t), (*m.leader_input.y)(t));
   }
-  std::vector<int> unreachable_in_time;
-  double worst = 0;
+  std::vector<int> unreachable_in_time, wheel_limited;
+  double worst = 0, worst_wheels = 0;
   for (int i = 0; i < m.follower_count(); ++i) {
-    const double path = (leader + m.followers[i].offset - m.followers[i].start).norm();
+    const Follower& f = m.followers[i];
+    const double path = (leader + f.offset - f.start).norm();
+    const double needed = path / (tau - p.t0);
     if (path > p.max_speed * (tau - p.t0)) {
       unreachable_in_time.push_back(i);
-      worst = std::max(worst, path / (tau - p.t0));
+      worst = std::max(worst, needed);
+    } else if (path > own_limit(f) * (tau - p.t0)) {
+      wheel_limited.push_back(i);
+      worst_wheels = std::max(worst_wheels, needed);
     }
   }
   report.speed_limited_followers = unreachable_in_time;
+  report.speed_limited_followers.insert(report.speed_limited_followers.end(),
+                                        wheel_limited.begin(), wheel_limited.end());
   if (!unreachable_in_time.empty()) {
     add(Severity::warning, "speed_limit_misses_prescribed_time",
         std::to_string(unreachable_in_time.size()) + " follower(s) (" +
@@ -799,11 +814,60 @@ void check_speed_limit(const Model& m, CheckReport& report) {
             " at max_speed = " + fmt(p.max_speed) + " m/s: it needs up to " + fmt(worst) +
             " m/s on a straight path; prescribed time cannot hold");
   }
+  if (!wheel_limited.empty()) {
+    add(Severity::warning, "wheel_limit_misses_prescribed_time",
+        std::to_string(wheel_limited.size()) + " diff_drive follower(s) (" +
+            names(m, wheel_limited) +
+            ") cannot reach their target p_L(t0+3T) + delta_i by t0 + 3T = " + fmt(tau) +
+            " with wheels of max_wheel_speed = " +
+            fmt(m.followers[wheel_limited.front()].robot.max_wheel_speed) +
+            " m/s (the most a robot drives straight ahead): it needs up to " +
+            fmt(worst_wheels) + " m/s on a straight path; prescribed time cannot hold");
+  }
+  if (!std::isfinite(p.max_speed)) return;
   if (bounds.leader_speed > p.max_speed) {
     add(Severity::warning, "leader_faster_than_speed_limit",
         "sup |u_L| = " + fmt(bounds.leader_speed) + " m/s exceeds max_speed = " + fmt(p.max_speed) +
             " m/s: the formation cannot keep up with the leader");
   }
+}
+
+// A robot that turns is steered through a point l ahead of its axle, at omega = (the law's
+// velocity across the heading) / l: a small l with a fast law turns the body more than Box2D
+// integrates in one step (b2_maxRotation, a quarter turn), and Box2D clips the turn silently.
+// The speed is the follower's own bound (max_speed, the wheel limit's farthest corner), else the
+// first step's estimate.
+void check_robots(const Model& m, CheckReport& report) {
+  const auto add = finding_adder(report);
+  const Parameters& p = m.params;
+  std::vector<int> too_short;
+  double worst_turn = 0, worst_speed = 0, shortest = kInfinity;
+  for (int i = 0; i < m.follower_count(); ++i) {
+    const Robot& robot = m.followers[i].robot;
+    if (!robot.turns()) continue;
+    double speed = std::isfinite(p.max_speed) ? p.max_speed : report.first_step_speed;
+    if (robot.model == RobotModel::diff_drive && std::isfinite(robot.max_wheel_speed)) {
+      speed = std::min(speed, robot.max_wheel_speed *
+                                  std::max(1.0, 2 * robot.lookahead / robot.wheel_base));
+    }
+    const double turn = speed / robot.lookahead * m.dt;
+    if (turn > kMaxRotationPerStep) {
+      too_short.push_back(i);
+      if (turn > worst_turn) {
+        worst_turn = turn;
+        worst_speed = speed;
+        shortest = robot.lookahead;
+      }
+    }
+  }
+  if (too_short.empty()) return;
+  add(Severity::warning, "lookahead_too_small_for_dt",
+      std::to_string(too_short.size()) + " turning follower(s) (" + names(m, too_short) +
+          ") can be asked to turn by up to " + fmt(worst_turn) + " rad in one step (omega = " +
+          fmt(worst_speed) + " m/s / lookahead " + fmt(shortest) + " m, times dt = " + fmt(m.dt) +
+          " s): Box2D turns a body at most a quarter turn (1.571 rad) per step and clips the "
+          "rest; use a lookahead of at least " +
+          fmt(worst_speed * m.dt / kMaxRotationPerStep) + " m, a smaller dt or a max_speed");
 }
 
 }  // namespace
@@ -823,6 +887,7 @@ CheckReport check_scene(const Model& m, long max_samples) {
   check_command_range(m, report);
   check_first_step_translation(m, report);
   check_speed_limit(m, report);
+  check_robots(m, report);
   check_obstacles(m, report, finding_adder(report));
   check_gaps(m, report, finding_adder(report));
   return report;

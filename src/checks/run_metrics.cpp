@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ptnsb/controller/scale.hpp"
+#include "ptnsb/safety/wheel_limit.hpp"
 
 namespace ptnsb {
 namespace {
@@ -120,7 +121,8 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
   const double observer_time = model.params.prescribed_time(1);
   const bool after_prescribed = has_reached(state.time, prescribed, model.dt);
   const bool after_T = has_reached(state.time, observer_time, model.dt);
-  double max_formation = 0, max_observer = 0;
+  double max_formation = 0, max_observer = 0, max_body_formation = 0;
+  const bool turning = model.has_turning_robots();
   const double tolerance = model.params.convergence_tolerance_or_default();
   m.convergence_tolerance = tolerance;
   long converged = 0;
@@ -146,7 +148,7 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
     m.max_input_norm = std::max(m.max_input_norm, c.input.norm());
     if (c.nearest >= 0) {
       m.min_distance = std::min(m.min_distance, c.nearest_distance);
-      const double r_ij = model.followers[i].radius + model.followers[c.nearest].radius;
+      const double r_ij = model.followers[i].extent() + model.followers[c.nearest].extent();
       m.min_clearance = std::min(m.min_clearance, c.nearest_distance - r_ij);
     }
     if (c.conflict && !had_conflict_[i]) {
@@ -156,7 +158,7 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
     if (c.contact) ++m.controller_contact_samples;
     if (c.nearest_obstacle >= 0) {
       m.min_obstacle_clearance =
-          std::min(m.min_obstacle_clearance, c.obstacle_distance - model.followers[i].radius);
+          std::min(m.min_obstacle_clearance, c.obstacle_distance - model.followers[i].extent());
       if (c.obstacle_contact) ++m.controller_obstacle_contact_samples;
     }
     if (c.safety_changed) ++m.safety_active_samples;
@@ -181,7 +183,24 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
       outcome.time_to_target.reset();
     }
     max_observer = std::max(max_observer, (state.estimate[i] - state.leader_position).norm());
+    const Robot& robot = model.followers[i].robot;
+    if (!turning) continue;
+    max_body_formation = std::max(max_body_formation, body_formation_error(model, state, i));
+    if (!robot.turns()) continue;
+    check(state.heading[i], i, "heading");
+    if (!std::isfinite(state.heading[i])) ++m.nonfinite_headings;
+    // The (v, omega) the stepper will set for this step's u_i (Stepper::set_plant_velocities).
+    const Vec2 e = heading_vector(state.heading[i]);
+    const double omega = (e.x() * c.input.y() - e.y() * c.input.x()) / robot.lookahead;
+    m.max_angular_speed = std::max(m.max_angular_speed, std::abs(omega));
+    const WheelLimit wheels(robot, e);
+    if (wheels.limited()) {
+      const double used = wheels.wheel_speed(c.input);
+      m.max_wheel_speed_used = std::max(m.max_wheel_speed_used, used);
+      if (used > robot.max_wheel_speed * (1 + 1e-9)) ++m.wheel_limit_exceeded_samples;
+    }
   }
+  if (!turning) max_body_formation = max_formation;
   if (after_prescribed) {
     if (!m.formation_error_at_prescribed_time) {
       m.formation_error_at_prescribed_time = max_formation;
@@ -189,6 +208,11 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
     }
     m.max_formation_error_after_prescribed_time =
         std::max(m.max_formation_error_after_prescribed_time, max_formation);
+    if (!m.body_formation_error_at_prescribed_time) {
+      m.body_formation_error_at_prescribed_time = max_body_formation;
+    }
+    m.max_body_formation_error_after_prescribed_time =
+        std::max(m.max_body_formation_error_after_prescribed_time, max_body_formation);
   }
   if (after_T) {
     if (!m.observer_error_at_T) m.observer_error_at_T = max_observer;

@@ -31,7 +31,7 @@ Vec2 preferred_velocity(const Model& model, const State& state, const Vec2& lead
 void observe_for_baseline(const Model& model, const State& state, const NeighbourGrid& grid,
                           double observer_unit_decay, int i, FollowerCommand& command) {
   const Parameters& p = model.params;
-  const double r_i = model.followers[i].radius;
+  const double r_i = model.followers[i].extent();
   command.next_estimate = observer_step_with_decay(model, state.estimate, state.leader_position, i,
                                                    observer_unit_decay);
   if (model.follower_count() > 1) {
@@ -39,7 +39,7 @@ void observe_for_baseline(const Model& model, const State& state, const Neighbou
     if (nearest.index >= 0) {
       command.nearest = nearest.index;
       command.nearest_distance = nearest.distance;
-      command.contact = nearest.distance <= r_i + model.followers[nearest.index].radius;
+      command.contact = nearest.distance <= r_i + model.followers[nearest.index].extent();
       command.conflict = nearest.distance <= p.R;
     }
   }

@@ -50,7 +50,7 @@ CbfProgram cbf_program(const Model& model, const State& state, const NeighbourGr
   std::vector<std::pair<int, double>> near;
   for (int i = 0; i < n; ++i) {
     const Vec2& p_i = state.position[i];
-    const double r_i = model.followers[i].radius;
+    const double r_i = model.followers[i].extent();
     if (n > 1) {
       near.clear();
       grid.for_each_within(i, pair_range, [&](int j, double d) {
@@ -58,7 +58,7 @@ CbfProgram cbf_program(const Model& model, const State& state, const NeighbourGr
       });
       std::sort(near.begin(), near.end());  // by j: the rows' order does not depend on the grid's
       for (const auto& [j, d] : near) {
-        const double D = r_i + model.followers[j].radius + p.safety_margin;
+        const double D = r_i + model.followers[j].extent() + p.safety_margin;
         if (cbf_range(gamma, D, speed_bound, 2) < d) continue;
         const Vec2 e = p_i - state.position[j];
         const double h = e.squaredNorm() - D * D;

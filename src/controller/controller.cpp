@@ -59,7 +59,7 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
     // Coincident centres have no direction: split them along x, in opposite senses for i and j.
     const Vec2 direction =
         nearest.distance > 0 ? Vec2(diff / nearest.distance) : Vec2(i < j ? 1.0 : -1.0, 0.0);
-    const double r_ij = model.followers[i].radius + model.followers[j].radius;
+    const double r_ij = model.followers[i].extent() + model.followers[j].extent();
     avoidance = avoidance_velocity(p, nearest.distance, direction, r_ij, gains.avoidance, dt,
                                    zone_radius(p, yield, r_ij));
     cmd.conflict = avoidance.conflict;
@@ -76,7 +76,7 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
     if (obstacle.index >= 0) {
       const double neighbour_gap =
           nearest.index >= 0
-              ? nearest.distance - model.followers[i].radius - model.followers[nearest.index].radius
+              ? nearest.distance - model.followers[i].extent() - model.followers[nearest.index].extent()
               : kInfinity;
       if (!all && obstacle.gap < neighbour_gap) {
         avoidance = avoidance_velocity(p, obstacle.surface.distance, obstacle.surface.normal,
@@ -112,7 +112,7 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
       grid.for_each_within(i, p.R, [&](int j, double d) {
         const Vec2 diff = state.position[i] - state.position[j];
         const Vec2 direction = d > 0 ? Vec2(diff / d) : Vec2(i < j ? 1.0 : -1.0, 0.0);
-        const double r_ij = model.followers[i].radius + model.followers[j].radius;
+        const double r_ij = model.followers[i].extent() + model.followers[j].extent();
         const AvoidanceVelocity v = avoidance_velocity(p, d, direction, r_ij, gains.avoidance, dt,
                                                        zone_radius(p, yield, r_ij));
         if (!v.conflict) return;
@@ -129,7 +129,7 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
           model.obstacles, p_i, p.R, [&](int, ObstacleShape shape, const SurfacePoint& sp) {
             if (!(sp.distance <= p.R)) return;
             const double contact_distance =
-                obstacle_contact_distance(shape, model.followers[i].radius);
+                obstacle_contact_distance(shape, model.followers[i].extent());
             const AvoidanceVelocity v =
                 avoidance_velocity(p, sp.distance, sp.normal, contact_distance, gains.avoidance, dt,
                                    zone_radius(p, yield, contact_distance));
@@ -155,7 +155,7 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
 NearestObstacle observe_nearest_obstacle(const Model& model, const State& state, int i,
                                          FollowerCommand& cmd) {
   const NearestObstacle obstacle =
-      nearest_obstacle_by_gap(model, state.position[i], model.followers[i].radius, model.params.R);
+      nearest_obstacle_by_gap(model, state.position[i], model.followers[i].extent(), model.params.R);
   cmd.nearest_obstacle = obstacle.index;
   if (obstacle.index >= 0) {
     cmd.obstacle_distance = obstacle.surface.distance;

@@ -67,7 +67,7 @@ void describe_followers(const Model& model, const State& state, ControllerWorksp
           cmd.nearest = nearest.index;
           cmd.nearest_distance = nearest.distance;
           cmd.contact =
-              nearest.distance <= model.followers[i].radius + model.followers[nearest.index].radius;
+              nearest.distance <= model.followers[i].extent() + model.followers[nearest.index].extent();
         }
       }
       if (model.has_obstacles()) {

@@ -208,7 +208,7 @@ void orca_commands(const Model& model, const State& state, const Vec2& leader_in
       cmd = FollowerCommand{};
       observe_for_baseline(model, state, grid, decay, i, cmd);
       const Vec2& p_i = state.position[i];
-      const double r_i = model.followers[i].radius;
+      const double r_i = model.followers[i].extent();
       const Vec2 preferred = preferred_velocity(model, state, leader_input, i, gain, speed);
       half_planes.clear();
       // Obstacles first: they are kept hard by the fallback.
@@ -238,7 +238,7 @@ void orca_commands(const Model& model, const State& state, const Vec2& leader_in
                           candidates.begin() + static_cast<std::ptrdiff_t>(keep), candidates.end());
         for (std::size_t k = 0; k < keep; ++k) {
           const int j = candidates[k].second;
-          const double r_j = model.followers[j].radius;
+          const double r_j = model.followers[j].extent();
           if (candidates[k].first > r_i + r_j + p.safety_margin + 2 * speed * tau) continue;
           half_planes.push_back(orca_half_plane({.relative_position = state.position[j] - p_i,
                                                  .relative_velocity = velocity[i] - velocity[j],

@@ -11,8 +11,9 @@
 
 namespace ptnsb {
 
-TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long every)
-    : path_(path), every_(std::max(1L, every)) {
+TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long every,
+                                       bool robot_columns)
+    : path_(path), every_(std::max(1L, every)), robot_columns_(robot_columns) {
   // A symbolic link planted in a run folder from someone else is replaced, never followed.
   std::error_code ec;
   if (std::filesystem::is_symlink(path, ec)) std::filesystem::remove(path, ec);
@@ -20,7 +21,8 @@ TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long e
   if (file_ == nullptr) {
     throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
   }
-  const std::string header = std::string(csv::kTrajectoryHeader) + "\n";
+  const std::string header =
+      std::string(robot_columns_ ? csv::kTrajectoryRobotHeader : csv::kTrajectoryHeader) + "\n";
   if (std::fputs(header.c_str(), file_) < 0) {
     error_ = "cannot write " + path.string() + ": " + std::strerror(errno);
   }
@@ -35,7 +37,7 @@ void TrajectoryRecorder::write(const Snapshot& s) {
   const State& state = s.state;
   line_.clear();
   auto row = [&](int agent, const Vec2& p, const Vec2& u, const Vec2& phat, double error,
-                 double nearest, bool conflict) {
+                 double nearest, bool conflict, double heading, const Vec2& body) {
     append_number(line_, state.time);
     line_ += ',';
     line_ += std::to_string(agent);
@@ -54,17 +56,31 @@ void TrajectoryRecorder::write(const Snapshot& s) {
       line_ += ',';
       append_number(line_, v);
     }
-    line_ += conflict ? ",1\n" : ",0\n";
+    line_ += conflict ? ",1" : ",0";
+    if (robot_columns_) {
+      // The heading and the axle point are Box2D's float32 values for a follower.
+      for (double v : {heading, body.x(), body.y()}) {
+        line_ += ',';
+        if (agent == 0) {
+          append_number(line_, v);
+        } else {
+          append_number_or_float(line_, v);
+        }
+      }
+    }
+    line_ += '\n';
   };
   double leader_nearest = kInfinity;
   for (const Vec2& p : state.position) {
     leader_nearest = std::min(leader_nearest, (p - state.leader_position).norm());
   }
-  row(0, state.leader_position, s.leader_input, state.leader_position, 0.0, leader_nearest, false);
+  row(0, state.leader_position, s.leader_input, state.leader_position, 0.0, leader_nearest, false,
+      0.0, state.leader_position);
   for (int i = 0; i < model.follower_count(); ++i) {
     const FollowerCommand& c = s.commands[i];
     row(i + 1, state.position[i], c.input, state.estimate[i], formation_error(model, state, i),
-        c.nearest_distance, c.conflict);
+        c.nearest_distance, c.conflict, robot_columns_ ? state.heading[i] : 0.0,
+        robot_columns_ ? body_position(model, state, i) : state.position[i]);
   }
   // One fwrite per step: a run stopped between steps leaves only whole lines.
   if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) {

@@ -74,6 +74,17 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
       {"observer_error_at_prescribed_time", optional_number(metrics.observer_error_at_T)},
       {"max_observer_error_after_prescribed_time",
        metrics.observer_error_at_T ? json(metrics.max_observer_error_after_T) : json(nullptr)},
+      // Robots that turn (docs/robots.md): the errors above are of the controlled point q_i, these
+      // of the body's axle point p_i (the same for point robots).
+      {"body_formation_error_at_prescribed_time",
+       optional_number(metrics.body_formation_error_at_prescribed_time)},
+      {"max_body_formation_error_after_prescribed_time",
+       metrics.body_formation_error_at_prescribed_time
+           ? json(metrics.max_body_formation_error_after_prescribed_time)
+           : json(nullptr)},
+      {"max_wheel_speed_used", metrics.max_wheel_speed_used},
+      {"wheel_limit_exceeded_samples", metrics.wheel_limit_exceeded_samples},
+      {"max_angular_speed", metrics.max_angular_speed},
       {"formation_error_final", metrics.max_formation_error_final},
       {"followers_away_final", metrics.followers_away_final},
       {"max_input_norm", metrics.max_input_norm},

@@ -134,6 +134,71 @@ void check_obstacle_starts(const Model& m) {
   }
 }
 
+// Follower i as a robot: what its scene entry said, else the parameters; a point robot has no
+// lookahead, so that q_i = p_i. The heading defaults towards the first target, p_L(t0) + delta_i.
+Robot resolve_robot(const Model& m, const Follower& f) {
+  const RobotDef& def = f.robot_def;
+  Robot robot;
+  robot.model = def.model.value_or(m.params.robot);
+  if (!robot.turns()) return robot;
+  robot.lookahead = def.lookahead.value_or(m.params.lookahead);
+  robot.wheel_base = def.wheel_base.value_or(m.params.wheel_base);
+  robot.max_wheel_speed = def.max_wheel_speed.value_or(m.params.max_wheel_speed);
+  if (def.heading) {
+    robot.heading = *def.heading;
+  } else {
+    const Vec2 to_target = m.leader_start + f.offset - f.start;
+    robot.heading = to_target.squaredNorm() > 0 ? std::atan2(to_target.y(), to_target.x()) : 0.0;
+  }
+  return robot;
+}
+
+void check_robot(const Model& m, int i) {
+  const Follower& f = m.followers[i];
+  const Robot& robot = f.robot;
+  if (!robot.turns()) return;
+  const std::string name = " (follower '" + f.name + "', robot " +
+                           std::string(to_name<RobotModel>(kRobotModelNames, robot.model)) + ")";
+  if (!(robot.lookahead > 0) || !std::isfinite(robot.lookahead)) {
+    throw ModelError(follower_path(i, "lookahead"),
+                     "expected a number > 0: the controlled point must lie ahead of the axle" +
+                         name,
+                     format_number(robot.lookahead));
+  }
+  if (!std::isfinite(robot.heading)) {
+    throw ModelError(follower_path(i, "heading"), "expected a finite angle in radians" + name,
+                     format_number(robot.heading));
+  }
+  const bool wheels = robot.model == RobotModel::diff_drive;
+  if (wheels && (!(robot.wheel_base > 0) || !std::isfinite(robot.wheel_base))) {
+    throw ModelError(follower_path(i, "wheel_base"), "expected a number > 0" + name,
+                     format_number(robot.wheel_base));
+  }
+  if (wheels && !(robot.max_wheel_speed > 0)) {
+    throw ModelError(follower_path(i, "max_wheel_speed"),
+                     "expected a number > 0 (absent means unlimited)" + name,
+                     format_number(robot.max_wheel_speed));
+  }
+  if (wheels && m.params.controller != ControllerKind::paper) {
+    throw ModelError("parameters.controller",
+                     "expected paper with diff_drive robots: the baselines (orca, cbf) keep the "
+                     "speed disk, not the wheel limit" + name,
+                     std::string(to_name<ControllerKind>(kControllerKindNames, m.params.controller)));
+  }
+  // The safety layer bounds how far q_i leaves the chord over a step by S^2 dt / (2 l): it needs
+  // a finite S (docs/robots.md).
+  const bool limited = std::isfinite(m.params.max_speed) ||
+                       (wheels && std::isfinite(robot.max_wheel_speed));
+  if (m.params.safety && !limited) {
+    throw ModelError("parameters.max_speed",
+                     "expected a finite max_speed (or, for diff_drive, max_wheel_speed) with "
+                     "safety: true and robots that turn: the layer's bound on the arc a turning "
+                     "robot's controlled point makes over one step grows with the speed squared" +
+                         name,
+                     "unlimited");
+  }
+}
+
 }  // namespace
 
 double obstacle_cell_size(const Model& m) {
@@ -183,6 +248,7 @@ void validate(const Model& m) {
     if (static_cast<bool>(f.disturbance.x) != static_cast<bool>(f.disturbance.y)) {
       throw ModelError(follower_path(i, "disturbance"), "expected both formulas or neither");
     }
+    check_robot(m, i);
   }
   if (m.graph.follower_count() != n) {
     throw ModelError("graph", "expected a graph of the model's " + std::to_string(n) +
@@ -217,6 +283,7 @@ Model compile(ModelDef def) {
   m.followers = std::move(def.followers);
   for (std::size_t i = 0; i < m.followers.size(); ++i) {
     if (m.followers[i].name.empty()) m.followers[i].name = std::to_string(i + 1);  // as scenes do
+    m.followers[i].robot = resolve_robot(m, m.followers[i]);
   }
   m.graph = Graph(m.follower_count(), def.edges);  // checks its own edges
   if (def.obstacles.size() > kMaxObstacles) {

@@ -13,8 +13,13 @@ long Model::step_count() const {
 
 double Model::max_radius() const {
   double r = 0;
-  for (const Follower& f : followers) r = std::max(r, f.radius);
+  for (const Follower& f : followers) r = std::max(r, f.extent());
   return r;
+}
+
+bool Model::has_turning_robots() const {
+  return std::any_of(followers.begin(), followers.end(),
+                     [](const Follower& f) { return f.robot.turns(); });
 }
 
 bool Model::disturbance_per_follower() const {
@@ -33,12 +38,16 @@ State State::initial(const Model& model) {
   s.position.reserve(n);
   s.estimate.reserve(n);
   for (const Follower& f : model.followers) {
-    s.position.push_back(f.start);
+    s.position.push_back(f.controlled_start());
     s.estimate.push_back(f.initial_estimate);
   }
   s.conflict_latch.assign(n, 0);
   s.velocity.assign(n, Vec2::Zero());
   s.zone_yield.assign(n, 0.0);
+  s.heading.reserve(n);
+  for (const Follower& f : model.followers) s.heading.push_back(f.robot.heading);
+  s.linear_speed.assign(n, 0.0);
+  s.angular_velocity.assign(n, 0.0);
   s.leader_position = model.leader_start;
   return s;
 }

@@ -66,6 +66,15 @@ constexpr ParameterSpec kTable[] = {
      "ORCA's time horizon tau: no collision within tau, for neighbours and obstacles", "s"},
     {"cbf_gamma", &P::cbf_gamma, Bound::positive,
      "the CBF-QP's gain: -grad h . u <= cbf_gamma h^3, h = d_ij^2 - D_ij^2", "1/(m^4 s)"},
+    {"robot", &P::robot, Bound::any,
+     "what every follower is: point (velocity set directly), unicycle or diff_drive, steered by "
+     "the point lookahead ahead of its axle (docs/robots.md); followers[i].robot overrides"},
+    {"lookahead", &P::lookahead, Bound::positive,
+     "l: how far ahead of the axle the controlled point q_i is, for unicycle and diff_drive", "m"},
+    {"wheel_base", &P::wheel_base, Bound::positive, "b: a diff_drive robot's wheel separation",
+     "m"},
+    {"max_wheel_speed", &P::max_wheel_speed, Bound::positive_or_unlimited,
+     "a diff_drive robot's wheel limit: abs(v) + abs(omega) b / 2 <= max_wheel_speed", "m/s"},
 };
 
 }  // namespace
@@ -126,6 +135,8 @@ std::string parameter_table_markdown() {
       accepts = name_list<NeighbourRule>(kNeighbourRuleNames);
     } else if (std::holds_alternative<ControllerKind Parameters::*>(spec.member)) {
       accepts = name_list<ControllerKind>(kControllerKindNames);
+    } else if (std::holds_alternative<RobotModel Parameters::*>(spec.member)) {
+      accepts = name_list<RobotModel>(kRobotModelNames);
     } else {
       accepts = spec.bound == Bound::any             ? "a finite number"
                 : spec.bound == Bound::non_negative  ? ">= 0"

@@ -18,7 +18,10 @@ std::vector<b2Body*> create_follower_bodies(b2World& world, const Model& model,
     b2BodyDef body_def;
     body_def.type = b2_dynamicBody;
     body_def.position.Set(static_cast<float>(f.start.x()), static_cast<float>(f.start.y()));
-    body_def.fixedRotation = true;
+    // A robot that turns is a body that rotates about its axle point p_i (the circle's centre);
+    // frictionless contacts never spin it, so its angle changes only as the loop sets omega_i.
+    body_def.fixedRotation = !f.robot.turns();
+    body_def.angle = static_cast<float>(f.robot.heading);
     body_def.linearDamping = 0;
     body_def.bullet = false;
     b2Body* body = world.CreateBody(&body_def);
@@ -96,6 +99,8 @@ static_assert(static_cast<float>(kPolygonSkin) == b2_polygonRadius,
               "kPolygonSkin must state Box2D's b2_polygonRadius (a float)");
 static_assert(kMaxTranslationPerStep == b2_maxTranslation,
               "kMaxTranslationPerStep must state Box2D's b2_maxTranslation");
+static_assert(static_cast<float>(kMaxRotationPerStep) == static_cast<float>(b2_maxRotation),
+              "kMaxRotationPerStep must state Box2D's b2_maxRotation");
 
 Box2DPlant::Box2DPlant(const Model& model, const PlantDef& def)
     : def_(def), owned_world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {
@@ -123,6 +128,16 @@ void Box2DPlant::set_velocities(std::span<const Vec2> velocity) {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     bodies_[i]->SetLinearVelocity(
         b2Vec2(static_cast<float>(velocity[i].x()), static_cast<float>(velocity[i].y())));
+  }
+}
+
+void Box2DPlant::read_headings(std::span<double> out) const {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) out[i] = bodies_[i]->GetAngle();
+}
+
+void Box2DPlant::set_angular_velocities(std::span<const double> angular_velocity) {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    bodies_[i]->SetAngularVelocity(static_cast<float>(angular_velocity[i]));
   }
 }
 

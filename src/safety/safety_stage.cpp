@@ -7,6 +7,7 @@
 
 #include "ptnsb/safety/nearest_obstacle.hpp"
 #include "ptnsb/safety/safe_velocity.hpp"
+#include "ptnsb/safety/wheel_limit.hpp"
 #include "safety/safety_filter.hpp"
 
 namespace ptnsb {
@@ -31,7 +32,7 @@ bool target_blocked(const Model& model, const State& state, int i, const Obstacl
   if (!(distance > 0)) return false;
   const double reach = std::min(distance, 4 * p.R);
   const Obstacle path = Obstacle::segment(p_i, p_i + to_target * (reach / distance));
-  const double r_i = model.followers[i].radius;
+  const double r_i = model.followers[i].extent();
   const double slack = r_i + kPolygonSkin + p.safety_margin;
   bool blocked = false;
   model.obstacle_index.for_each_near(
@@ -55,7 +56,7 @@ bool target_blocked(const Model& model, const State& state, int i, const Obstacl
 // not a deadlocked one).
 bool target_near_obstacle(const Model& model, const State& state, int i, double reach) {
   const Vec2 target = state.estimate[i] + model.followers[i].offset;
-  const double r_i = model.followers[i].radius;
+  const double r_i = model.followers[i].extent();
   bool near = false;
   model.obstacle_index.for_each_surface_near(
       model.obstacles, target, r_i + kPolygonSkin + reach,
@@ -71,10 +72,11 @@ struct FollowerView {
   const Model& model;
   const State& state;
   int i;
-  const Vec2& position;  // p_i
-  double radius;         // r_i
+  const Vec2& position;  // p_i (q_i for a robot that turns)
+  double radius;         // r_i (r_i + l_i for a robot that turns)
   const SafetyFollowerState& now;
   double speed_bound;
+  double disturbance;  // the bound the constraints guard against: k_w, plus the arc of turning
 };
 
 // The speed limit alone (the safety layer off).
@@ -149,7 +151,7 @@ void add_obstacle_constraints(const FollowerView& f, const FollowerCommand& comm
   const Parameters& p = model.params;
   if (!model.has_obstacles()) return;
   const double reach_o = f.radius + kPolygonSkin + p.safety_margin +
-                         model.dt * (f.speed_bound + p.k_w) / p.safety_gain;
+                         model.dt * (f.speed_bound + f.disturbance) / p.safety_gain;
   // The nominal command's (6) looked for obstacles within R of the same snapshot position with the
   // same surface_point(): if it found none (nearest_obstacle < 0), none is within reach_o <= R
   // either, and the query would add nothing.
@@ -159,7 +161,8 @@ void add_obstacle_constraints(const FollowerView& f, const FollowerCommand& comm
         if (!(sp.distance <= reach_o)) return;
         constraints.add(obstacle_constraint(sp.distance, sp.normal,
                                             obstacle_contact_distance(shape, f.radius),
-                                            p.safety_margin, model.dt, p.k_w, p.safety_gain));
+                                            p.safety_margin, model.dt, f.disturbance,
+                                            p.safety_gain));
       });
 }
 
@@ -313,19 +316,63 @@ bool safety_stage_active(const Parameters& p) {
   return p.safety || std::isfinite(p.max_speed);
 }
 
+bool safety_stage_active(const Model& model) {
+  if (safety_stage_active(model.params)) return true;
+  return std::any_of(model.followers.begin(), model.followers.end(),
+                     [](const Follower& f) { return WheelLimit(f.robot, Vec2(1, 0)).limited(); });
+}
+
+namespace {
+
+// The speed bound of follower i's commands (before any arc bound): the filter's S, within the
+// wheel limit's rhombus for a diff_drive robot (its farthest corner, max(1, 2 l / b) V_w).
+double own_speed_bound(const Follower& f, double filter_bound) {
+  const Robot& robot = f.robot;
+  if (robot.model != RobotModel::diff_drive || !std::isfinite(robot.max_wheel_speed)) {
+    return filter_bound;
+  }
+  const double corner =
+      robot.max_wheel_speed * std::max(1.0, 2 * robot.lookahead / robot.wheel_base);
+  return std::min(filter_bound, corner);
+}
+
+}  // namespace
+
 SafetyFilterDef safety_filter_def(const Model& model) {
   const Parameters& p = model.params;
-  return {.dt = model.dt,
-          .margin = p.safety_margin,
-          .max_speed = p.max_speed,
-          .k_w = p.k_w,
-          .kappa = p.safety_gain};
+  SafetyFilterDef def{.dt = model.dt,
+                      .margin = p.safety_margin,
+                      .max_speed = p.max_speed,
+                      .k_w = p.k_w,
+                      .kappa = p.safety_gain};
+  if (!model.has_turning_robots()) return def;
+  // Over one step a turning robot's controlled point leaves the chord by at most
+  // |u|^2 dt^2 / (2 l) (docs/robots.md): per unit of dt, S_i^2 dt / (2 l_i), one more disturbance
+  // the constraints guard against, the same for every pair (the largest).
+  const double filter_bound = filter_speed_bound(def);
+  double arc = 0;
+  for (const Follower& f : model.followers) {
+    if (!f.robot.turns()) continue;
+    const double s = own_speed_bound(f, filter_bound);
+    arc = std::max(arc, s * s * model.dt / (2 * f.robot.lookahead));
+  }
+  def.k_w += arc;
+  return def;
 }
 
 double command_speed_bound(const Model& model) {
   const Parameters& p = model.params;
-  if (!p.safety && !std::isfinite(p.max_speed)) return kInfinity;
-  return filter_speed_bound(safety_filter_def(model));
+  if (!safety_stage_active(model)) return kInfinity;
+  SafetyFilterDef def = safety_filter_def(model);
+  def.k_w = p.k_w;  // S is what Box2D allows less the disturbance proper
+  const double filter_bound = p.safety || std::isfinite(p.max_speed) ? filter_speed_bound(def)
+                                                                      : kInfinity;
+  if (!model.has_turning_robots()) return filter_bound;
+  double bound = 0;
+  for (const Follower& f : model.followers) {
+    bound = std::max(bound, own_speed_bound(f, filter_bound));
+  }
+  return bound;
 }
 
 double safety_reach(const Model& model, double speed_bound) {
@@ -349,17 +396,17 @@ Vec2 saturate_with_priority(const Vec2& avoidance, const Vec2& total, double max
 
 SafetyStage::SafetyStage(const Model& model)
     : model_(model),
-      active_(safety_stage_active(model.params)),
+      active_(safety_stage_active(model)),
       speed_bound_(command_speed_bound(model)),
       reach_(safety_reach(model, speed_bound_)),
       filter_(safety_filter_def(model)) {
   radii_.reserve(model.followers.size());
-  for (const Follower& f : model.followers) radii_.push_back(f.radius);
+  for (const Follower& f : model.followers) radii_.push_back(f.extent());
   current_.reserve(model.followers.size());
   for (const Follower& f : model.followers) {
     const int i = static_cast<int>(current_.size());
     SafetyFollowerState& s = current_.emplace_back();
-    s.progress_position = f.start;
+    s.progress_position = f.controlled_start();
     s.progress_estimate = f.initial_estimate;
     s.progress_since = model.params.t0;
     s.priority.origin = s.priority.self = i;
@@ -378,8 +425,16 @@ void SafetyStage::prepare(const State& state) {
 
 void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
   if (!active_) return;
+  const WheelLimit wheels(model_.followers[i].robot,
+                          model_.followers[i].robot.turns() ? heading_vector(state.heading[i])
+                                                            : Vec2(1, 0));
   if (!model_.params.safety) {
     limit_speed(speed_bound_, command);
+    if (wheels.limited()) {
+      const Vec2 limited = wheels.saturate_with_priority(command.avoidance, command.input);
+      command.saturated = command.saturated || limited != command.input;
+      command.input = limited;
+    }
     return;
   }
   const Parameters& p = model_.params;
@@ -388,9 +443,10 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
                        .state = state,
                        .i = i,
                        .position = state.position[i],
-                       .radius = model_.followers[i].radius,
+                       .radius = model_.followers[i].extent(),
                        .now = now,
-                       .speed_bound = speed_bound_};
+                       .speed_bound = speed_bound_,
+                       .disturbance = filter_.k_w};
   const bool resolving = state.time < now.resolving_until;
   const FollowedWall wall = resolving ? followed_wall(f) : FollowedWall{};
   ConstraintList constraints;
@@ -436,8 +492,30 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
         std::min(speed_bound_, std::max(command.formation.norm(), p.R / p.yield_time));
     nominal = speed * aside;
   }
-  const SafeVelocity safe = solve_safe_velocity(constraints.view(), nominal, speed_bound_);
+  // A diff_drive robot's wheel limit: the rhombus's four sides join the constraints, and a
+  // velocity the program could not make feasible is scaled into it (the wheels cannot exceed
+  // it; the least violation of the rest is what the layer reports).
+  const std::size_t neighbour_and_obstacle_count = constraints.view().size();
+  if (wheels.limited()) {
+    for (const HalfPlane& side : wheels.sides()) constraints.add(side);
+  }
+  SafeVelocity safe = solve_safe_velocity(constraints.view(), nominal, speed_bound_);
+  if (wheels.limited()) {
+    // The wheel limit binding is a speed limit, not a constraint holding the follower: only the
+    // neighbours' and obstacles' half-planes count as active (as the solver counts, to 1e-9).
+    safe.velocity = wheels.scale_into(safe.velocity);
+    if (safe.feasible) {
+      const auto view = constraints.view().first(neighbour_and_obstacle_count);
+      safe.active = static_cast<int>(std::count_if(view.begin(), view.end(), [&](const HalfPlane& h) {
+        return h.normal.dot(safe.velocity) - h.offset <=
+               1e-9 * std::max({1.0, std::abs(h.offset), safe.velocity.norm()});
+      }));
+    }
+  }
   const bool constrained = record_solution(safe, resolving || yielding, speed_bound_, command);
+  if (wheels.limited() && safe.changed && !constrained) {
+    command.saturated = wheels.usage(safe.velocity) >= 0.999999;
+  }
   next_[i] =
       resolving ? resolving_bookkeeping(f, wall) : progress_bookkeeping(f, constrained, command);
   if (p.liveness) {
@@ -479,9 +557,10 @@ void SafetyStage::detect_deadlock(const State& state, int i, FollowerCommand& co
                        .state = state,
                        .i = i,
                        .position = state.position[i],
-                       .radius = model_.followers[i].radius,
+                       .radius = model_.followers[i].extent(),
                        .now = current_[i],
-                       .speed_bound = speed_bound_};
+                       .speed_bound = speed_bound_,
+                       .disturbance = filter_.k_w};
   next_[i] = progress_bookkeeping(f, command.safety_changed, command);
 }
 

@@ -96,6 +96,23 @@ void read_leader(const Reader& r, const YAML::Node& node, ModelDef& m) {
   m.leader_input = r.vector_formula(r.required(node, path, "input"), child(path, "input"));
 }
 
+// A follower's own robot keys (docs/robots.md); the absent ones take the parameters'.
+void read_robot(const Reader& r, const YAML::Node& entry, const std::string& p, RobotDef& def) {
+  if (const YAML::Node node = entry["robot"]; node.IsDefined()) {
+    RobotModel model{};
+    if (!parse_name<RobotModel>(kRobotModelNames, r.text(node, child(p, "robot")), &model)) {
+      r.fail(node, child(p, "robot"),
+             "expected " + name_list<RobotModel>(kRobotModelNames) + ", got " + describe(node));
+    }
+    def.model = model;
+  }
+  for (auto [key, field] : {std::pair{"lookahead", &def.lookahead}, {"heading", &def.heading},
+                            {"wheel_base", &def.wheel_base},
+                            {"max_wheel_speed", &def.max_wheel_speed}}) {
+    if (entry[key].IsDefined()) *field = r.number(entry[key], child(p, key));
+  }
+}
+
 // Returns, per follower, the YAML node of its entry (for later error positions). With
 // `starts_generated` (generate.starts) the starts come from there, and a listed start is an error.
 std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, ModelDef& m,
@@ -109,7 +126,8 @@ std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, 
     const YAML::Node entry = node[i];
     const std::string p = item(path, i);
     r.check_keys(entry, p,
-                 {"name", "start", "offset", "radius", "initial_estimate", "disturbance"});
+                 {"name", "start", "offset", "radius", "initial_estimate", "disturbance", "robot",
+                  "lookahead", "heading", "wheel_base", "max_wheel_speed"});
     Follower f;
     f.name =
         entry["name"].IsDefined() ? r.text(entry["name"], child(p, "name")) : std::to_string(i + 1);
@@ -130,6 +148,7 @@ std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, 
     if (entry["disturbance"].IsDefined()) {
       f.disturbance = r.vector_formula(entry["disturbance"], child(p, "disturbance"));
     }
+    read_robot(r, entry, p, f.robot_def);
     m.followers.push_back(std::move(f));
     entries.push_back(entry);
   }

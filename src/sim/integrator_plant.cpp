@@ -6,8 +6,26 @@
 namespace ptnsb {
 
 IntegratorPlant::IntegratorPlant(const Model& model) {
-  for (const Follower& f : model.followers) position_.push_back(f.start);
+  for (const Follower& f : model.followers) {
+    position_.push_back(f.start);
+    heading_.push_back(f.robot.heading);
+  }
   velocity_.assign(position_.size(), Vec2::Zero());
+  angular_velocity_.assign(position_.size(), 0.0);
+}
+
+void IntegratorPlant::read_headings(std::span<double> out) const {
+  if (out.size() != heading_.size()) {
+    throw std::invalid_argument("IntegratorPlant::read_headings: expected one slot per follower");
+  }
+  std::copy(heading_.begin(), heading_.end(), out.begin());
+}
+
+void IntegratorPlant::set_angular_velocities(std::span<const double> angular_velocity) {
+  if (angular_velocity.size() != angular_velocity_.size()) {
+    throw std::invalid_argument("IntegratorPlant::set_angular_velocities: expected one per follower");
+  }
+  std::copy(angular_velocity.begin(), angular_velocity.end(), angular_velocity_.begin());
 }
 
 void IntegratorPlant::read_positions(std::span<Vec2> out) const {
@@ -25,7 +43,10 @@ void IntegratorPlant::set_velocities(std::span<const Vec2> velocity) {
 }
 
 void IntegratorPlant::step(double dt, long /*step*/, double /*time*/) {
-  for (std::size_t i = 0; i < position_.size(); ++i) position_[i] += dt * velocity_[i];
+  for (std::size_t i = 0; i < position_.size(); ++i) {
+    position_[i] += dt * velocity_[i];
+    heading_[i] += dt * angular_velocity_[i];
+  }
 }
 
 }  // namespace ptnsb

@@ -46,9 +46,16 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads,
   const int count = ThreadPool::useful_threads(threads, model_.follower_count());
   if (count > 1) workspace_.pool = std::make_shared<ThreadPool>(count);
   state_ = State::initial(model_);
-  // The plant is the integrator from the first step on: Box2D stores the starts in float.
-  plant_.read_positions(state_.position);
   const auto n = static_cast<std::size_t>(model_.follower_count());
+  turning_ = model_.has_turning_robots();
+  if (turning_) {
+    body_.assign(n, Vec2::Zero());
+    body_velocity_.assign(n, Vec2::Zero());
+    linear_speed_.assign(n, 0.0);
+    angular_velocity_.assign(n, 0.0);
+  }
+  // The plant is the integrator from the first step on: Box2D stores the starts in float.
+  read_plant();
   commands_.resize(n);
   disturbance_.assign(n, Vec2::Zero());
   velocity_.assign(n, Vec2::Zero());
@@ -182,19 +189,63 @@ void Stepper::compute_stages() {
   prepared_ = true;
 }
 
+// The state's positions from the plant's bodies: p_i, or for a robot that turns q_i = p_i +
+// l_i (cos theta_i, sin theta_i) with theta_i the body's angle.
+void Stepper::read_plant() {
+  if (!turning_) {
+    plant_.read_positions(state_.position);
+    return;
+  }
+  plant_.read_positions(body_);
+  plant_.read_headings(state_.heading);
+  for (int i = 0; i < model_.follower_count(); ++i) {
+    const Robot& robot = model_.followers[i].robot;
+    state_.position[i] =
+        robot.turns() ? Vec2(body_[i] + robot.lookahead * heading_vector(state_.heading[i]))
+                      : body_[i];
+  }
+}
+
 // What the plant holds over the step: u_i + w_i. Box2D clips a move above b2_maxTranslation
 // silently, so such steps are counted here.
+//
+// A robot that turns cannot move sideways: the law's u_i is for its controlled point q_i, and
+//   v_i = (cos theta, sin theta) . u_i,   omega_i = (-sin theta, cos theta) . u_i / l_i
+// is the one (v, omega) that gives q_i' = u_i (q_i' = v e + l omega e_perp, e the heading). The
+// body's axle point then moves with v_i e + w_i, so q_i' = u_i + w_i as for a point robot. Over a
+// step of dt Box2D moves the axle on the chord and turns the body by omega_i dt; q_i then ends
+// within l (omega_i dt)^2 / 2 <= |u_i|^2 dt^2 / (2 l) of q_i + dt (u_i + w_i): the bound the
+// safety layer adds to the disturbance (docs/robots.md).
 void Stepper::set_plant_velocities() {
   bool clipped = false;
   const double limit = plant_.max_translation_per_step();
+  const double turn_limit = plant_.max_rotation_per_step();
   for (std::size_t i = 0; i < velocity_.size(); ++i) {
     velocity_[i] = commands_[i].input + disturbance_[i];
-    const double displacement = velocity_[i].norm() * model_.dt;
+    Vec2 body_velocity = velocity_[i];
+    if (turning_) {
+      const Robot& robot = model_.followers[i].robot;
+      if (robot.turns()) {
+        const Vec2 e = heading_vector(state_.heading[i]);
+        const Vec2& u = commands_[i].input;
+        linear_speed_[i] = e.dot(u);
+        angular_velocity_[i] = (e.x() * u.y() - e.y() * u.x()) / robot.lookahead;
+        body_velocity = linear_speed_[i] * e + disturbance_[i];
+        if (std::abs(angular_velocity_[i]) * model_.dt > turn_limit) clipped = true;
+      }
+      body_velocity_[i] = body_velocity;
+    }
+    const double displacement = body_velocity.norm() * model_.dt;
     max_step_displacement_ = std::max(max_step_displacement_, displacement);
     if (displacement > limit) clipped = true;
   }
   if (clipped) ++clipped_steps_;
-  plant_.set_velocities(velocity_);
+  if (!turning_) {
+    plant_.set_velocities(velocity_);
+    return;
+  }
+  plant_.set_velocities(body_velocity_);
+  plant_.set_angular_velocities(angular_velocity_);
 }
 
 void Stepper::advance() {
@@ -208,8 +259,12 @@ void Stepper::commit() {
   if (!prepared_) throw std::logic_error("Stepper::commit: expected prepare() first");
   // Stage 6: the plant is the integrator; the controller's own state and the safety stage's take
   // the values computed from the snapshot (the second phase of the two-phase step).
-  plant_.read_positions(state_.position);
+  read_plant();
   state_.velocity = velocity_;  // what the plant held over the step (sizes equal: no allocation)
+  if (turning_) {
+    state_.linear_speed = linear_speed_;
+    state_.angular_velocity = angular_velocity_;
+  }
   commit_commands(commands_, state_);
   safety_.commit();
   if (safety_.active()) safety_.publish(state_);        // the liveness rule's zones, for the law

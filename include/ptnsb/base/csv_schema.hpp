@@ -24,6 +24,16 @@ inline constexpr std::array<std::string_view, 11> kTrajectoryColumns = {"t",
 inline constexpr std::string_view kTrajectoryHeader =
     "t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict";
 
+/// The columns trajectory.csv has after those, only when some follower is a robot that turns
+/// (docs/robots.md): x, y are then the controlled point q_i, and these the heading theta_i and
+/// the body's axle point p_i (the leader's row: 0 and its x, y).
+inline constexpr std::array<std::string_view, 3> kTrajectoryRobotColumns = {"heading", "body_x",
+                                                                            "body_y"};
+/// The header line of a trajectory.csv with robots that turn, without the newline.
+inline constexpr std::string_view kTrajectoryRobotHeader =
+    "t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,conflict,heading,body_x,"
+    "body_y";
+
 /// contacts.csv's header line, without the newline. agent_a and agent_b are agent numbers as in
 /// trajectory.csv's `agent` (followers 1..N), and t is the same instant as there: t0 + step dt.
 inline constexpr std::string_view kContactsHeader = "step,t,agent_a,agent_b,name_a,name_b,x,y";
@@ -63,5 +73,7 @@ constexpr bool trajectory_header_matches_columns() {
   return at == kTrajectoryHeader.size();
 }
 static_assert(trajectory_header_matches_columns());
+static_assert(kTrajectoryRobotHeader.substr(0, kTrajectoryHeader.size()) == kTrajectoryHeader &&
+              kTrajectoryRobotHeader.substr(kTrajectoryHeader.size()) == ",heading,body_x,body_y");
 
 }  // namespace ptnsb::csv

@@ -55,6 +55,19 @@ struct RunMetrics {
   /// Followers outside the convergence tolerance at the end of the run (0 when formed).
   long followers_away_final = 0;
 
+  // Robots that turn (docs/robots.md). The formation errors above are of the point the law
+  // controls, q_i (p_i for a point robot); these are of the body's axle point p_i.
+  std::optional<double> body_formation_error_at_prescribed_time;
+  double max_body_formation_error_after_prescribed_time = 0;
+  /// max over time and diff_drive followers of |v| + |omega| b / 2 (m/s), the (v, omega) the
+  /// step's final u_i asks of the wheels; 0 without diff_drive followers.
+  double max_wheel_speed_used = 0;
+  /// Follower-samples in which that exceeded the follower's max_wheel_speed (beyond 1e-9 of it).
+  long wheel_limit_exceeded_samples = 0;
+  double max_angular_speed = 0;  ///< max over time and turning followers of |omega_i| (rad/s)
+  /// Samples in which some non-finite heading was read from the plant.
+  long nonfinite_headings = 0;
+
   /// What each follower achieved, in scene order (followers.csv, docs/outputs.md).
   struct FollowerOutcome {
     /// The first sample time from which |p_i - p_L - delta_i| stayed within the convergence

@@ -17,8 +17,10 @@ namespace ptnsb {
 /// runs give byte-identical files. Rows are written whole; an I/O error stops the run.
 class TrajectoryRecorder : public Monitor {
  public:
-  /// Opens `path` for writing; throws std::runtime_error if it cannot.
-  TrajectoryRecorder(const std::filesystem::path& path, long every = 1);
+  /// Opens `path` for writing; throws std::runtime_error if it cannot. `robot_columns` adds
+  /// heading, body_x and body_y (csv::kTrajectoryRobotColumns): for a model with robots that turn
+  /// (Model::has_turning_robots()).
+  TrajectoryRecorder(const std::filesystem::path& path, long every = 1, bool robot_columns = false);
   ~TrajectoryRecorder() override;
   TrajectoryRecorder(const TrajectoryRecorder&) = delete;
   TrajectoryRecorder& operator=(const TrajectoryRecorder&) = delete;
@@ -33,6 +35,7 @@ class TrajectoryRecorder : public Monitor {
   std::filesystem::path path_;
   std::FILE* file_ = nullptr;
   long every_ = 1;
+  bool robot_columns_ = false;
   long last_written_ = -1;
   std::string line_;
   std::string error_;

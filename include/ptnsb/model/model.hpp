@@ -1,5 +1,7 @@
 #pragma once
 /// The immutable model of a run, as MuJoCo's mjModel: compiled once from a scene, then read-only.
+#include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,7 +13,31 @@
 
 namespace ptnsb {
 
-/// One follower: a circular rigid body of radius r_i with its formation offset delta_i.
+/// What a scene says of one follower as a robot; absent fields take the scene's parameters
+/// (robot, lookahead, wheel_base, max_wheel_speed) and the heading towards the first target.
+struct RobotDef {
+  std::optional<RobotModel> model;
+  std::optional<double> lookahead, heading, wheel_base, max_wheel_speed;
+};
+
+/// One follower as a robot, resolved by compile() (docs/robots.md). A point robot has l = 0, so
+/// that q_i = p_i and every formula of the law and the safety layer is the paper's, bit for bit.
+struct Robot {
+  RobotModel model = RobotModel::point;
+  double lookahead = 0;                 ///< l (m): q_i = p_i + l (cos theta_i, sin theta_i)
+  double heading = 0;                   ///< theta_i(t0) (rad)
+  double wheel_base = 0;                ///< b (m), diff_drive
+  double max_wheel_speed = kInfinity;   ///< (m/s), diff_drive: |v| + |omega| b / 2 <= it
+  bool turns() const { return model != RobotModel::point; }
+};
+
+/// The unit vector of heading theta: (cos theta, sin theta).
+inline Vec2 heading_vector(double theta) {
+  return {std::cos(theta), std::sin(theta)};
+}
+
+/// One follower: a circular rigid body of radius r_i with its formation offset delta_i. For a
+/// robot that turns, the law steers the point q_i ahead of its axle point p_i (docs/robots.md).
 struct Follower {
   std::string name;             ///< as written in the scene ("1", "2", ... by default)
   Vec2 start{0, 0};             ///< p_i(t0)
@@ -20,6 +46,17 @@ struct Follower {
   double radius = 0.1;          ///< r_i
   /// w_i(t) of (1); empty pointers mean the scene-wide disturbance.
   VectorExpression disturbance;
+  RobotDef robot_def;  ///< what the scene said of it as a robot
+  Robot robot;         ///< resolved by compile() from robot_def and the parameters
+
+  /// r_i + l_i: the radius of the disc about the controlled point q_i that holds the whole body
+  /// (its disc of radius r_i about p_i, l_i behind q_i). The law, the safety layer and the checks
+  /// keep these discs apart; for a point robot it is r_i.
+  double extent() const { return radius + robot.lookahead; }
+  /// q_i(t0) = p_i(t0) + l_i (cos theta_i(t0), sin theta_i(t0)); p_i(t0) for a point robot.
+  Vec2 controlled_start() const {
+    return robot.turns() ? Vec2(start + robot.lookahead * heading_vector(robot.heading)) : start;
+  }
 };
 
 /// The surface distance at which a follower of radius r touches `obstacle` in the plant: r, plus
@@ -54,8 +91,10 @@ struct Model {
   long step_count() const;
   /// Time of step k: t0 + k dt (no accumulated round-off).
   double time_at(long step) const { return params.t0 + static_cast<double>(step) * dt; }
-  /// Largest r_i.
+  /// Largest extent(): r_i for point robots, r_i + l_i for robots that turn.
   double max_radius() const;
+  /// True if some follower is a robot that turns (unicycle or diff_drive).
+  bool has_turning_robots() const;
   /// The formulas of w_i: follower i's own, else the scene-wide ones.
   const VectorExpression& disturbance_of(int i) const {
     return followers[i].disturbance.x ? followers[i].disturbance : disturbance;

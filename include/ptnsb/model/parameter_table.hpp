@@ -26,7 +26,7 @@ enum class Bound {
 struct ParameterSpec {
   std::string_view name;
   std::variant<double Parameters::*, bool Parameters::*, SignMode Parameters::*,
-               NeighbourRule Parameters::*, ControllerKind Parameters::*>
+               NeighbourRule Parameters::*, ControllerKind Parameters::*, RobotModel Parameters::*>
       member;
   Bound bound = Bound::any;  ///< for numbers only
   std::string_view doc;

@@ -46,6 +46,18 @@ enum class ControllerKind {
 inline constexpr EnumName<ControllerKind> kControllerKindNames[] = {
     {ControllerKind::paper, "paper"}, {ControllerKind::orca, "orca"}, {ControllerKind::cbf, "cbf"}};
 
+/// What a follower is as a robot (docs/robots.md): the disc whose velocity is set directly, or a
+/// body that turns, steered through the point q_i = p_i + l (cos theta_i, sin theta_i) ahead of
+/// its axle.
+enum class RobotModel {
+  point,       ///< a disc whose velocity is set in any direction (the paper's (1))
+  unicycle,    ///< forward speed v_i along the heading theta_i and turn rate omega_i
+  diff_drive,  ///< a unicycle driven by two wheels: |v| + |omega| b / 2 <= max_wheel_speed
+};
+inline constexpr EnumName<RobotModel> kRobotModelNames[] = {{RobotModel::point, "point"},
+                                                            {RobotModel::unicycle, "unicycle"},
+                                                            {RobotModel::diff_drive, "diff_drive"}};
+
 /// The names table of each enum a parameter can hold.
 inline std::span<const EnumName<SignMode>> enum_names(SignMode) {
   return kSignModeNames;
@@ -55,6 +67,9 @@ inline std::span<const EnumName<NeighbourRule>> enum_names(NeighbourRule) {
 }
 inline std::span<const EnumName<ControllerKind>> enum_names(ControllerKind) {
   return kControllerKindNames;
+}
+inline std::span<const EnumName<RobotModel>> enum_names(RobotModel) {
+  return kRobotModelNames;
 }
 
 /// Every constant of (3)-(8). Defaults are the paper's Sec. IV values (gamma as printed, 3).
@@ -109,6 +124,13 @@ struct Parameters {
   double orca_time_horizon =
       2.0;                 ///< tau of ORCA's velocity obstacles (s), for neighbours and obstacles
   double cbf_gamma = 100;  ///< gamma of the CBF condition -grad h . u <= gamma h^3 (Robotarium's)
+
+  // Robots that turn (docs/robots.md): every follower's default; followers[i] may override each.
+  RobotModel robot = RobotModel::point;  ///< point (the paper's), unicycle or diff_drive
+  double lookahead = 0.05;  ///< l (m): the controlled point q_i is l ahead of the axle point p_i
+  double wheel_base = 0.1;  ///< b (m): distance between a diff_drive robot's wheels
+  /// Largest wheel rim speed of a diff_drive robot (m/s): |v| + |omega| b / 2 <= it.
+  double max_wheel_speed = std::numeric_limits<double>::infinity();
 
   double convergence_tolerance_or_default() const {
     return convergence_tolerance > 0 ? convergence_tolerance : R / 10;

@@ -11,7 +11,9 @@ namespace ptnsb {
 struct State {
   long step = 0;                             ///< steps taken since t0
   double time = 0;                           ///< t0 + step dt
-  std::vector<Vec2> position;                ///< p_i, read back from the plant
+  /// The point the law controls, from the plant: p_i for a point robot, q_i = p_i + l_i (cos
+  /// theta_i, sin theta_i) for one that turns (body_position() gives p_i).
+  std::vector<Vec2> position;
   std::vector<Vec2> estimate;                ///< phat_i, the observer (5)
   std::vector<std::uint8_t> conflict_latch;  ///< 1 once follower i has had J_io != 0: psi uses mu_3
   /// u_i + w_i, the velocity the plant held over the previous step (zero at t0): the current
@@ -22,6 +24,13 @@ struct State {
   /// writes it here at each commit, so that the law reads it from the snapshot; 0 (or an empty
   /// vector) is the paper's R.
   std::vector<double> zone_yield;
+  /// theta_i (rad), from the plant: the heading of a robot that turns (0 for a point robot).
+  std::vector<double> heading;
+  /// (v_i, omega_i) the plant held over the previous step (zero at t0): a turning robot's forward
+  /// speed (m/s) and turn rate (rad/s), from u_i by (v, l omega) = R(theta)^T u (docs/robots.md),
+  /// the disturbance not included; zero for a point robot.
+  std::vector<double> linear_speed;
+  std::vector<double> angular_velocity;
   Vec2 leader_position{0, 0};  ///< p_L
   /// u_L(t_k), the leader's input over the step from this state: the Stepper sets it in stage 1
   /// (zero in State::initial). The paper's law does not read it (it estimates p_L with (5)); the
@@ -32,9 +41,24 @@ struct State {
   static State initial(const Model& model);
 };
 
-/// |p_i - p_L - delta_i|: the formation tracking error of Fig. 3.
+/// |q_i - p_L - delta_i|: the formation tracking error of Fig. 3, of the point the law controls
+/// (p_i for a point robot).
 inline double formation_error(const Model& model, const State& state, int i) {
   return (state.position[i] - state.leader_position - model.followers[i].offset).norm();
+}
+
+/// p_i, the body's axle point: q_i - l_i (cos theta_i, sin theta_i); q_i for a point robot.
+inline Vec2 body_position(const Model& model, const State& state, int i) {
+  const Robot& robot = model.followers[i].robot;
+  if (!robot.turns()) return state.position[i];
+  return state.position[i] - robot.lookahead * heading_vector(state.heading[i]);
+}
+
+/// |p_i - p_L - delta_i|: the formation error of the body (equal to formation_error() for a
+/// point robot, within l_i of it for one that turns).
+inline double body_formation_error(const Model& model, const State& state, int i) {
+  return (body_position(model, state, i) - state.leader_position - model.followers[i].offset)
+      .norm();
 }
 
 }  // namespace ptnsb

@@ -9,6 +9,10 @@ namespace ptnsb {
 /// static_asserts that it matches.
 inline constexpr double kMaxTranslationPerStep = 2.0;
 
+/// Box2D 2.4's b2_maxRotation: the largest turn of a body in one step, in radians (a quarter
+/// turn); Box2D clips a larger one silently (the plant static_asserts that it matches).
+inline constexpr double kMaxRotationPerStep = 0.5 * 3.14159265359;
+
 /// Box2D 2.4's b2_polygonRadius: the skin around polygon and edge shapes, in metres. A circle
 /// touches a polygon or a segment obstacle when its surface comes within this of the obstacle's,
 /// so the controller and the safety layer keep it as part of the distance (the plant

@@ -23,7 +23,8 @@ struct PlantDef {
 };
 
 /// Creates one dynamic body per follower in `world`: a circle fixture of radius r_i at p_i(t0),
-/// fixed rotation, no damping; user data left untouched. Returns them in follower order.
+/// no damping; fixed rotation for a point robot, its heading theta_i(t0) as the body's angle for
+/// one that turns; user data left untouched. Returns them in follower order.
 std::vector<b2Body*> create_follower_bodies(b2World& world, const Model& model,
                                             const PlantDef& def = {});
 
@@ -50,11 +51,17 @@ class Box2DPlant : public Plant {
   int follower_count() const override { return static_cast<int>(bodies_.size()); }
   void read_positions(std::span<Vec2> out) const override;
   void set_velocities(std::span<const Vec2> velocity) override;
+  /// The bodies' angles (float in Box2D).
+  void read_headings(std::span<double> out) const override;
+  /// SetAngularVelocity; a body of fixed rotation (a point robot) must get 0.
+  void set_angular_velocities(std::span<const double> angular_velocity) override;
   /// World::Step(dt) with the definition's iteration counts.
   void step(double dt, long step, double time) override;
   std::span<const ContactEvent> contacts() const override;
   /// b2_maxTranslation: Box2D clips a larger move per step silently.
   double max_translation_per_step() const override { return kMaxTranslationPerStep; }
+  /// b2_maxRotation: Box2D clips a larger turn per step silently.
+  double max_rotation_per_step() const override { return kMaxRotationPerStep; }
 
  private:
   PlantDef def_;

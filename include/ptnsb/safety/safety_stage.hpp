@@ -15,15 +15,22 @@
 
 namespace ptnsb {
 
-/// The filter settings of `model`: dt, safety_margin, max_speed, k_w and safety_gain.
+/// The filter settings of `model`: dt, safety_margin, max_speed, k_w and safety_gain. With robots
+/// that turn, k_w also carries the arc bound: max_i S_i^2 dt / (2 l_i), how far per unit of dt a
+/// controlled point can leave the chord over one step (docs/robots.md).
 SafetyFilterDef safety_filter_def(const Model& model);
 
-/// True when the stage changes anything: safety on, or a finite max_speed.
+/// True when the parameters alone make the stage change anything: safety on, or a finite
+/// max_speed.
 bool safety_stage_active(const Parameters& p);
+/// The same, or a diff_drive follower with a finite max_wheel_speed (the wheel limit).
+bool safety_stage_active(const Model& model);
 
 /// The speed S every command stays within: max_speed if finite; with the safety layer on and no
 /// limit, the most Box2D moves a body in one step less the disturbance, 2 m / dt - k_w (a larger
-/// command is clipped by Box2D, which would void the guarantee).
+/// command is clipped by Box2D, which would void the guarantee). A diff_drive robot's wheel limit
+/// bounds its own commands by its rhombus's farthest corner, max(1, 2 l / b) max_wheel_speed: S
+/// is the largest over the followers.
 double command_speed_bound(const Model& model);
 
 /// Two followers farther apart than this cannot come within r_i + r_j + margin in one step, even
@@ -120,7 +127,7 @@ class SafetyStage {
   SafetyStage(const SafetyStage&) = delete;  // its grid refers to the positions it was built on
   SafetyStage& operator=(const SafetyStage&) = delete;
 
-  /// safety_stage_active(model.params): false means apply() would change nothing.
+  /// safety_stage_active(model): false means apply() would change nothing.
   bool active() const { return active_; }
   /// command_speed_bound() and safety_reach() of the model.
   double speed_bound() const { return speed_bound_; }

@@ -1,7 +1,8 @@
 #pragma once
-/// The plant (1) with nothing but exact integration of the held velocity: p += dt v. No bodies, no
-/// collisions, no float positions: the reference that Box2D's results are compared with, and the
-/// plant of tests that must not depend on a physics engine.
+/// The plant (1) with nothing but exact integration of the held velocity: p += dt v, and for a
+/// robot that turns theta += dt omega (as Box2D integrates a body: the axle point on the chord).
+/// No bodies, no collisions, no float positions: the reference that Box2D's results are compared
+/// with, and the plant of tests that must not depend on a physics engine.
 #include <vector>
 
 #include "ptnsb/model/model.hpp"
@@ -16,11 +17,14 @@ class IntegratorPlant : public Plant {
   int follower_count() const override { return static_cast<int>(position_.size()); }
   void read_positions(std::span<Vec2> out) const override;
   void set_velocities(std::span<const Vec2> velocity) override;
+  void read_headings(std::span<double> out) const override;
+  void set_angular_velocities(std::span<const double> angular_velocity) override;
   void step(double dt, long step, double time) override;
   std::span<const ContactEvent> contacts() const override { return {}; }
 
  private:
   std::vector<Vec2> position_, velocity_;
+  std::vector<double> heading_, angular_velocity_;
 };
 
 }  // namespace ptnsb

@@ -102,13 +102,18 @@ class Stepper {
   /// before the first.
   std::span<const Vec2> velocities() const { return velocity_; }
   const Vec2& leader_input() const { return leader_input_; }
+  /// (v_i, omega_i) set on the plant by the last prepare() for robots that turn (forward speed in
+  /// m/s, turn rate in rad/s); empty when no follower turns.
+  std::span<const double> linear_speeds() const { return linear_speed_; }
+  std::span<const double> angular_velocities() const { return angular_velocity_; }
   Plant& plant() { return plant_; }
   /// The safety stage: its bounds and every follower's committed stage state.
   const SafetyStage& safety_stage() const { return safety_; }
 
   /// Threads the controller's loop runs on.
   int threads() const;
-  /// Steps in which some |u_i + w_i| dt exceeded the plant's max_translation_per_step().
+  /// Steps in which some body's move exceeded the plant's max_translation_per_step() or its turn
+  /// max_rotation_per_step().
   long clipped_steps() const { return clipped_steps_; }
   double max_step_displacement() const { return max_step_displacement_; }
 
@@ -118,6 +123,7 @@ class Stepper {
   std::size_t evaluator_of(const Expression& formula);
   void compute_stages();
   void set_plant_velocities();
+  void read_plant();
 
   const Model& model_;
   Plant& plant_;
@@ -128,6 +134,11 @@ class Stepper {
   SafetyStage safety_;
   std::vector<FollowerCommand> commands_;
   std::vector<Vec2> disturbance_, velocity_;
+  // Robots that turn (only when some follower does): the axle points read from the plant, the
+  // body velocities set on it, and the (v, omega) of each.
+  bool turning_ = false;
+  std::vector<Vec2> body_, body_velocity_;
+  std::vector<double> linear_speed_, angular_velocity_;
   Vec2 leader_input_{0, 0};
   // This run's own evaluation state of the model's formulas (Expression::Evaluator): runs of one
   // Model in several threads (Python's ptnsb.run releases the GIL) share nothing mutable.

@@ -1,0 +1,58 @@
+#include "ptnsb/safety/wheel_limit.hpp"
+
+#include <cmath>
+
+namespace ptnsb {
+
+WheelLimit::WheelLimit(const Robot& robot, const Vec2& heading)
+    : limited_(robot.model == RobotModel::diff_drive && std::isfinite(robot.max_wheel_speed)),
+      max_wheel_speed_(robot.max_wheel_speed) {
+  if (!limited_) return;
+  along_ = heading / robot.max_wheel_speed;
+  across_ = Vec2(-heading.y(), heading.x()) *
+            (robot.wheel_base / (2 * robot.lookahead * robot.max_wheel_speed));
+}
+
+double WheelLimit::usage(const Vec2& u) const {
+  if (!limited_) return 0;
+  return std::abs(along_.dot(u)) + std::abs(across_.dot(u));
+}
+
+double WheelLimit::wheel_speed(const Vec2& u) const {
+  return usage(u) * max_wheel_speed_;
+}
+
+std::array<HalfPlane, 4> WheelLimit::sides() const {
+  // s_a along.u + s_c across.u <= 1 for each pair of signs: -(s_a along + s_c across).u >= -1.
+  std::array<HalfPlane, 4> out;
+  int k = 0;
+  for (const double s_a : {1.0, -1.0}) {
+    for (const double s_c : {1.0, -1.0}) {
+      const Vec2 outward = s_a * along_ + s_c * across_;
+      const double length = outward.norm();
+      out[k++] = {-outward / length, -1.0 / length};
+    }
+  }
+  return out;
+}
+
+Vec2 WheelLimit::scale_into(const Vec2& u) const {
+  const double r = usage(u);
+  return r > 1 ? Vec2(u / r) : u;
+}
+
+Vec2 WheelLimit::saturate_with_priority(const Vec2& avoidance, const Vec2& total) const {
+  if (!(usage(total) > 1)) return total;
+  if (usage(avoidance) >= 1) return scale_into(avoidance);
+  // usage() is convex and piecewise linear: below 1 at s = 0, above at s = 1, so it crosses 1
+  // once. Bisection to round-off, kept on the inside.
+  const Vec2 formation = total - avoidance;
+  double inside = 0, outside = 1;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (inside + outside);
+    (usage(avoidance + mid * formation) <= 1 ? inside : outside) = mid;
+  }
+  return avoidance + inside * formation;
+}
+
+}  // namespace ptnsb
