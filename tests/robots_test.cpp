@@ -276,6 +276,18 @@ TEST(Robots, TheCheckFlagsAShortLookaheadAndWheelsTooSlowForThePrescribedTime) {
   EXPECT_TRUE(has_finding(scene("robotarium-arena", {{"T", "1"}, {"max_speed", "1"}}),
                           "wheel_limit_misses_prescribed_time"));
   EXPECT_FALSE(has_finding(scene("paper-unicycle"), "lookahead_too_small_for_dt"));
+  // Beyond what float and the coordinates allow: an error, so that `ptnsb run` refuses it.
+  EXPECT_TRUE(has_finding(scene("paper-unicycle", {{"lookahead", "1e-9"}}),
+                          "lookahead_out_of_range"));
+  EXPECT_FALSE(has_finding(scene("paper-unicycle"), "lookahead_out_of_range"));
+}
+
+// Any finite heading is kept in [-pi, pi] (Box2D stores the angle as a float).
+TEST(Robots, AHeadingIsKeptWithinPlusMinusPi) {
+  const Model model = scene("paper-unicycle", {{"followers[0].heading", "1e300"},
+                                               {"followers[1].heading", "7"}});
+  EXPECT_LE(std::abs(model.followers[0].robot.heading), M_PI);
+  EXPECT_NEAR(model.followers[1].robot.heading, 7 - 2 * M_PI, 1e-12);
 }
 
 }  // namespace

@@ -677,6 +677,7 @@ void check_starts_in_zone(const Model& m, CheckReport& report) {
 // The ranges Box2D's floats can hold (below).
 constexpr double kMaxCoordinate = 1e6;
 constexpr double kMaxSpeed = 1e6, kMinDt = 1e-9, kMaxDt = 1e6;
+constexpr double kMinLookahead = 1e-6;
 
 // Box2D stores positions as float: beyond 1e6 m its resolution (1/16 m) is coarser than any
 // body, and beyond FLT_MAX the conversion is undefined behaviour.
@@ -714,6 +715,15 @@ void check_command_range(const Model& m, CheckReport& report) {
   const SampledBounds& bounds = report.bounds;
   for (int i = 0; i < m.follower_count(); ++i) {
     const Follower& f = m.followers[i];
+    // omega = u / l: a lookahead below a micrometre could turn a command into a rate beyond
+    // float's range, and one beyond the coordinates' bound puts q_i there.
+    const double l = f.robot.lookahead;
+    if (f.robot.turns() && !(l >= kMinLookahead && l <= kMaxCoordinate)) {
+      add(Severity::error, "lookahead_out_of_range",
+          "followers[" + std::to_string(i) + "].lookahead = " + fmt(l) + " of follower '" +
+              f.name + "': expected " + fmt(kMinLookahead) + " to " + fmt(kMaxCoordinate) +
+              " m (omega = u / l, and Box2D keeps angular velocities as float)");
+    }
     if (f.radius <= kMaxCoordinate) continue;
     add(Severity::error, "radius_too_large",
         "followers[" + std::to_string(i) + "].radius = " + fmt(f.radius) + " of follower '" +

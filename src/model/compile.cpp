@@ -145,7 +145,9 @@ Robot resolve_robot(const Model& m, const Follower& f) {
   robot.wheel_base = def.wheel_base.value_or(m.params.wheel_base);
   robot.max_wheel_speed = def.max_wheel_speed.value_or(m.params.max_wheel_speed);
   if (def.heading) {
-    robot.heading = *def.heading;
+    // Any finite angle, kept in [-pi, pi] (Box2D stores it as a float).
+    robot.heading = std::isfinite(*def.heading) ? std::remainder(*def.heading, 2 * M_PI)
+                                                : *def.heading;
   } else {
     const Vec2 to_target = m.leader_start + f.offset - f.start;
     robot.heading = to_target.squaredNorm() > 0 ? std::atan2(to_target.y(), to_target.x()) : 0.0;

@@ -64,6 +64,16 @@ Model model_from_def(const FormationDef& def) {
     f.start = Vec2(p.x, p.y);
     f.offset = def.offsets[i];
     f.radius = circle_radius(def.bodies[i], i);
+    if (def.params.robot != RobotModel::point) {
+      // A robot that turns (docs/robots.md): its heading is the body's angle, and the body must
+      // be free to rotate, since the plug-in sets its angular velocity.
+      if (def.bodies[i]->IsFixedRotation()) {
+        throw std::invalid_argument("FormationDef.bodies[" + std::to_string(i) +
+                                    "]: params.robot turns, so the body must rotate (expected "
+                                    "fixedRotation false)");
+      }
+      f.robot_def.heading = def.bodies[i]->GetAngle();
+    }
     if (!def.initial_estimates.empty()) f.initial_estimate = def.initial_estimates[i];
     m.followers.push_back(std::move(f));
   }

@@ -39,7 +39,8 @@ struct FormationDef {
   std::vector<Edge> edges;              ///< communication graph; sender kLeader is the leader
   std::vector<Vec2> initial_estimates;  ///< phat_i(t0); empty means all zero
   std::vector<std::string> names;       ///< optional follower names for messages
-  Parameters params;                    ///< gains of (3)-(8)
+  Parameters params;                    ///< gains of (3)-(8); robot, lookahead, ... for robots that
+                                        ///< turn (their heading: the body's angle, docs/robots.md)
   double dt = 1e-3;                     ///< the step the world will be stepped with
   Vec2 leader_start{0, 0};
   /// Static convex obstacles (circles, segments, convex polygons: docs/obstacles.md), avoided by
