@@ -96,8 +96,7 @@ WheelRun run_reading_wheels(const Model& model, double wheel_base) {
       const b2Vec2 v = body->GetLinearVelocity();
       const double speed = std::hypot(v.x, v.y);  // w_i = 0: the body moves along its heading
       const double omega = body->GetAngularVelocity();
-      out.max_wheel_speed =
-          std::max(out.max_wheel_speed, speed + std::abs(omega) * wheel_base / 2);
+      out.max_wheel_speed = std::max(out.max_wheel_speed, speed + std::abs(omega) * wheel_base / 2);
     }
   }
   out.contacts = metrics.metrics().contacts + metrics.metrics().obstacle_contacts;
@@ -234,17 +233,18 @@ TEST(Robots, OneStepLeavesTheChordByAtMostTheArcBound) {
 TEST(Robots, BadRobotSettingsAreNamedByKeyPath) {
   const auto error_of = [](const std::string& parameters, const std::string& follower) {
     try {
-      load_scene_text("time: {dt: 1.0e-3, duration: 1}\n"
-                      "parameters: {" +
-                          parameters +
-                          "}\n"
-                          "leader: {start: [0, 0], input: [\"0\", \"0\"]}\n"
-                          "followers:\n"
-                          "  - {name: a, start: [0, 0], offset: [0, 2]" +
-                          follower +
-                          "}\n"
-                          "graph: {edges: [[L, a]]}\n",
-                      "bad.yaml");
+      load_scene_text(
+          "time: {dt: 1.0e-3, duration: 1}\n"
+          "parameters: {" +
+              parameters +
+              "}\n"
+              "leader: {start: [0, 0], input: [\"0\", \"0\"]}\n"
+              "followers:\n"
+              "  - {name: a, start: [0, 0], offset: [0, 2]" +
+              follower +
+              "}\n"
+              "graph: {edges: [[L, a]]}\n",
+          "bad.yaml");
     } catch (const std::exception& e) {
       return std::string(e.what());
     }
@@ -269,23 +269,23 @@ TEST(Robots, BadRobotSettingsAreNamedByKeyPath) {
 TEST(Robots, TheCheckFlagsAShortLookaheadAndWheelsTooSlowForThePrescribedTime) {
   EXPECT_FALSE(has_finding(scene("robotarium-arena"), "lookahead_too_small_for_dt"));
   EXPECT_TRUE(
-      has_finding(scene("robotarium-arena", {{"lookahead", "0.001"}, {"max_speed", "1"},
-                                             {"max_wheel_speed", "1"}}),
+      has_finding(scene("robotarium-arena",
+                        {{"lookahead", "0.001"}, {"max_speed", "1"}, {"max_wheel_speed", "1"}}),
                   "lookahead_too_small_for_dt"));
   EXPECT_FALSE(has_finding(scene("robotarium-arena"), "wheel_limit_misses_prescribed_time"));
   EXPECT_TRUE(has_finding(scene("robotarium-arena", {{"T", "1"}, {"max_speed", "1"}}),
                           "wheel_limit_misses_prescribed_time"));
   EXPECT_FALSE(has_finding(scene("paper-unicycle"), "lookahead_too_small_for_dt"));
   // Beyond what float and the coordinates allow: an error, so that `ptnsb run` refuses it.
-  EXPECT_TRUE(has_finding(scene("paper-unicycle", {{"lookahead", "1e-9"}}),
-                          "lookahead_out_of_range"));
+  EXPECT_TRUE(
+      has_finding(scene("paper-unicycle", {{"lookahead", "1e-9"}}), "lookahead_out_of_range"));
   EXPECT_FALSE(has_finding(scene("paper-unicycle"), "lookahead_out_of_range"));
 }
 
 // Any finite heading is kept in [-pi, pi] (Box2D stores the angle as a float).
 TEST(Robots, AHeadingIsKeptWithinPlusMinusPi) {
-  const Model model = scene("paper-unicycle", {{"followers[0].heading", "1e300"},
-                                               {"followers[1].heading", "7"}});
+  const Model model =
+      scene("paper-unicycle", {{"followers[0].heading", "1e300"}, {"followers[1].heading", "7"}});
   EXPECT_LE(std::abs(model.followers[0].robot.heading), M_PI);
   EXPECT_NEAR(model.followers[1].robot.heading, 7 - 2 * M_PI, 1e-12);
 }

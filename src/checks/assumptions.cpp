@@ -720,8 +720,8 @@ void check_command_range(const Model& m, CheckReport& report) {
     const double l = f.robot.lookahead;
     if (f.robot.turns() && !(l >= kMinLookahead && l <= kMaxCoordinate)) {
       add(Severity::error, "lookahead_out_of_range",
-          "followers[" + std::to_string(i) + "].lookahead = " + fmt(l) + " of follower '" +
-              f.name + "': expected " + fmt(kMinLookahead) + " to " + fmt(kMaxCoordinate) +
+          "followers[" + std::to_string(i) + "].lookahead = " + fmt(l) + " of follower '" + f.name +
+              "': expected " + fmt(kMinLookahead) + " to " + fmt(kMaxCoordinate) +
               " m (omega = u / l, and Box2D keeps angular velocities as float)");
     }
     if (f.radius <= kMaxCoordinate) continue;
@@ -814,8 +814,8 @@ void check_speed_limit(const Model& m, CheckReport& report) {
     }
   }
   report.speed_limited_followers = unreachable_in_time;
-  report.speed_limited_followers.insert(report.speed_limited_followers.end(),
-                                        wheel_limited.begin(), wheel_limited.end());
+  report.speed_limited_followers.insert(report.speed_limited_followers.end(), wheel_limited.begin(),
+                                        wheel_limited.end());
   if (!unreachable_in_time.empty()) {
     add(Severity::warning, "speed_limit_misses_prescribed_time",
         std::to_string(unreachable_in_time.size()) + " follower(s) (" +
@@ -831,8 +831,8 @@ void check_speed_limit(const Model& m, CheckReport& report) {
             ") cannot reach their target p_L(t0+3T) + delta_i by t0 + 3T = " + fmt(tau) +
             " with wheels of max_wheel_speed = " +
             fmt(m.followers[wheel_limited.front()].robot.max_wheel_speed) +
-            " m/s (the most a robot drives straight ahead): it needs up to " +
-            fmt(worst_wheels) + " m/s on a straight path; prescribed time cannot hold");
+            " m/s (the most a robot drives straight ahead): it needs up to " + fmt(worst_wheels) +
+            " m/s on a straight path; prescribed time cannot hold");
   }
   if (!std::isfinite(p.max_speed)) return;
   if (bounds.leader_speed > p.max_speed) {
@@ -857,8 +857,8 @@ void check_robots(const Model& m, CheckReport& report) {
     if (!robot.turns()) continue;
     double speed = std::isfinite(p.max_speed) ? p.max_speed : report.first_step_speed;
     if (robot.model == RobotModel::diff_drive && std::isfinite(robot.max_wheel_speed)) {
-      speed = std::min(speed, robot.max_wheel_speed *
-                                  std::max(1.0, 2 * robot.lookahead / robot.wheel_base));
+      speed = std::min(
+          speed, robot.max_wheel_speed * std::max(1.0, 2 * robot.lookahead / robot.wheel_base));
     }
     const double turn = speed / robot.lookahead * m.dt;
     if (turn > kMaxRotationPerStep) {

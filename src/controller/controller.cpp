@@ -74,10 +74,10 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
   if (model.has_obstacles()) {
     const NearestObstacle obstacle = observe_nearest_obstacle(model, state, i, cmd);
     if (obstacle.index >= 0) {
-      const double neighbour_gap =
-          nearest.index >= 0
-              ? nearest.distance - model.followers[i].extent() - model.followers[nearest.index].extent()
-              : kInfinity;
+      const double neighbour_gap = nearest.index >= 0
+                                       ? nearest.distance - model.followers[i].extent() -
+                                             model.followers[nearest.index].extent()
+                                       : kInfinity;
       if (!all && obstacle.gap < neighbour_gap) {
         avoidance = avoidance_velocity(p, obstacle.surface.distance, obstacle.surface.normal,
                                        obstacle.contact_distance, gains.avoidance, dt,
@@ -154,8 +154,8 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
 
 NearestObstacle observe_nearest_obstacle(const Model& model, const State& state, int i,
                                          FollowerCommand& cmd) {
-  const NearestObstacle obstacle =
-      nearest_obstacle_by_gap(model, state.position[i], model.followers[i].extent(), model.params.R);
+  const NearestObstacle obstacle = nearest_obstacle_by_gap(
+      model, state.position[i], model.followers[i].extent(), model.params.R);
   cmd.nearest_obstacle = obstacle.index;
   if (obstacle.index >= 0) {
     cmd.obstacle_distance = obstacle.surface.distance;

@@ -66,8 +66,8 @@ void describe_followers(const Model& model, const State& state, ControllerWorksp
         if (nearest.index >= 0) {
           cmd.nearest = nearest.index;
           cmd.nearest_distance = nearest.distance;
-          cmd.contact =
-              nearest.distance <= model.followers[i].extent() + model.followers[nearest.index].extent();
+          cmd.contact = nearest.distance <=
+                        model.followers[i].extent() + model.followers[nearest.index].extent();
         }
       }
       if (model.has_obstacles()) {

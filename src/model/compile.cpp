@@ -146,8 +146,8 @@ Robot resolve_robot(const Model& m, const Follower& f) {
   robot.max_wheel_speed = def.max_wheel_speed.value_or(m.params.max_wheel_speed);
   if (def.heading) {
     // Any finite angle, kept in [-pi, pi] (Box2D stores it as a float).
-    robot.heading = std::isfinite(*def.heading) ? std::remainder(*def.heading, 2 * M_PI)
-                                                : *def.heading;
+    robot.heading =
+        std::isfinite(*def.heading) ? std::remainder(*def.heading, 2 * M_PI) : *def.heading;
   } else {
     const Vec2 to_target = m.leader_start + f.offset - f.start;
     robot.heading = to_target.squaredNorm() > 0 ? std::atan2(to_target.y(), to_target.x()) : 0.0;
@@ -162,10 +162,10 @@ void check_robot(const Model& m, int i) {
   const std::string name = " (follower '" + f.name + "', robot " +
                            std::string(to_name<RobotModel>(kRobotModelNames, robot.model)) + ")";
   if (!(robot.lookahead > 0) || !std::isfinite(robot.lookahead)) {
-    throw ModelError(follower_path(i, "lookahead"),
-                     "expected a number > 0: the controlled point must lie ahead of the axle" +
-                         name,
-                     format_number(robot.lookahead));
+    throw ModelError(
+        follower_path(i, "lookahead"),
+        "expected a number > 0: the controlled point must lie ahead of the axle" + name,
+        format_number(robot.lookahead));
   }
   if (!std::isfinite(robot.heading)) {
     throw ModelError(follower_path(i, "heading"), "expected a finite angle in radians" + name,
@@ -182,15 +182,17 @@ void check_robot(const Model& m, int i) {
                      format_number(robot.max_wheel_speed));
   }
   if (wheels && m.params.controller != ControllerKind::paper) {
-    throw ModelError("parameters.controller",
-                     "expected paper with diff_drive robots: the baselines (orca, cbf) keep the "
-                     "speed disk, not the wheel limit" + name,
-                     std::string(to_name<ControllerKind>(kControllerKindNames, m.params.controller)));
+    throw ModelError(
+        "parameters.controller",
+        "expected paper with diff_drive robots: the baselines (orca, cbf) keep the "
+        "speed disk, not the wheel limit" +
+            name,
+        std::string(to_name<ControllerKind>(kControllerKindNames, m.params.controller)));
   }
   // The safety layer bounds how far q_i leaves the chord over a step by S^2 dt / (2 l): it needs
   // a finite S (docs/robots.md).
-  const bool limited = std::isfinite(m.params.max_speed) ||
-                       (wheels && std::isfinite(robot.max_wheel_speed));
+  const bool limited =
+      std::isfinite(m.params.max_speed) || (wheels && std::isfinite(robot.max_wheel_speed));
   if (m.params.safety && !limited) {
     throw ModelError("parameters.max_speed",
                      "expected a finite max_speed (or, for diff_drive, max_wheel_speed) with "

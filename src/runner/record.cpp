@@ -14,8 +14,8 @@ RecordedRun record_run(const Model& model, const CheckReport& report,
   const bool write = !options.out.empty();
   MetricsMonitor metrics;
   std::optional<TrajectoryRecorder> trajectory;
-  if (write && options.every > 0) trajectory.emplace(options.out / "trajectory.csv", options.every,
-                                                   model.has_turning_robots());
+  if (write && options.every > 0)
+    trajectory.emplace(options.out / "trajectory.csv", options.every, model.has_turning_robots());
   std::optional<ContactsRecorder> contacts;
   if (write) contacts.emplace(options.out / "contacts.csv");
   std::vector<Monitor*> monitors{&metrics};

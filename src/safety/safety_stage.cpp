@@ -159,10 +159,9 @@ void add_obstacle_constraints(const FollowerView& f, const FollowerCommand& comm
   model.obstacle_index.for_each_surface_near(
       model.obstacles, f.position, reach_o, [&](int, ObstacleShape shape, const SurfacePoint& sp) {
         if (!(sp.distance <= reach_o)) return;
-        constraints.add(obstacle_constraint(sp.distance, sp.normal,
-                                            obstacle_contact_distance(shape, f.radius),
-                                            p.safety_margin, model.dt, f.disturbance,
-                                            p.safety_gain));
+        constraints.add(
+            obstacle_constraint(sp.distance, sp.normal, obstacle_contact_distance(shape, f.radius),
+                                p.safety_margin, model.dt, f.disturbance, p.safety_gain));
       });
 }
 
@@ -365,8 +364,8 @@ double command_speed_bound(const Model& model) {
   if (!safety_stage_active(model)) return kInfinity;
   SafetyFilterDef def = safety_filter_def(model);
   def.k_w = p.k_w;  // S is what Box2D allows less the disturbance proper
-  const double filter_bound = p.safety || std::isfinite(p.max_speed) ? filter_speed_bound(def)
-                                                                      : kInfinity;
+  const double filter_bound =
+      p.safety || std::isfinite(p.max_speed) ? filter_speed_bound(def) : kInfinity;
   if (!model.has_turning_robots()) return filter_bound;
   double bound = 0;
   for (const Follower& f : model.followers) {
@@ -425,9 +424,9 @@ void SafetyStage::prepare(const State& state) {
 
 void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
   if (!active_) return;
-  const WheelLimit wheels(model_.followers[i].robot,
-                          model_.followers[i].robot.turns() ? heading_vector(state.heading[i])
-                                                            : Vec2(1, 0));
+  const WheelLimit wheels(model_.followers[i].robot, model_.followers[i].robot.turns()
+                                                         ? heading_vector(state.heading[i])
+                                                         : Vec2(1, 0));
   if (!model_.params.safety) {
     limit_speed(speed_bound_, command);
     if (wheels.limited()) {
@@ -506,10 +505,11 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
     safe.velocity = wheels.scale_into(safe.velocity);
     if (safe.feasible) {
       const auto view = constraints.view().first(neighbour_and_obstacle_count);
-      safe.active = static_cast<int>(std::count_if(view.begin(), view.end(), [&](const HalfPlane& h) {
-        return h.normal.dot(safe.velocity) - h.offset <=
-               1e-9 * std::max({1.0, std::abs(h.offset), safe.velocity.norm()});
-      }));
+      safe.active =
+          static_cast<int>(std::count_if(view.begin(), view.end(), [&](const HalfPlane& h) {
+            return h.normal.dot(safe.velocity) - h.offset <=
+                   1e-9 * std::max({1.0, std::abs(h.offset), safe.velocity.norm()});
+          }));
     }
   }
   const bool constrained = record_solution(safe, resolving || yielding, speed_bound_, command);

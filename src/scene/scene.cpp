@@ -106,7 +106,8 @@ void read_robot(const Reader& r, const YAML::Node& entry, const std::string& p, 
     }
     def.model = model;
   }
-  for (auto [key, field] : {std::pair{"lookahead", &def.lookahead}, {"heading", &def.heading},
+  for (auto [key, field] : {std::pair{"lookahead", &def.lookahead},
+                            {"heading", &def.heading},
                             {"wheel_base", &def.wheel_base},
                             {"max_wheel_speed", &def.max_wheel_speed}}) {
     if (entry[key].IsDefined()) *field = r.number(entry[key], child(p, key));

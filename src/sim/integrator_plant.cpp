@@ -23,7 +23,8 @@ void IntegratorPlant::read_headings(std::span<double> out) const {
 
 void IntegratorPlant::set_angular_velocities(std::span<const double> angular_velocity) {
   if (angular_velocity.size() != angular_velocity_.size()) {
-    throw std::invalid_argument("IntegratorPlant::set_angular_velocities: expected one per follower");
+    throw std::invalid_argument(
+        "IntegratorPlant::set_angular_velocities: expected one per follower");
   }
   std::copy(angular_velocity.begin(), angular_velocity.end(), angular_velocity_.begin());
 }

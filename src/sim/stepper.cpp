@@ -200,9 +200,9 @@ void Stepper::read_plant() {
   plant_.read_headings(state_.heading);
   for (int i = 0; i < model_.follower_count(); ++i) {
     const Robot& robot = model_.followers[i].robot;
-    state_.position[i] =
-        robot.turns() ? Vec2(body_[i] + robot.lookahead * heading_vector(state_.heading[i]))
-                      : body_[i];
+    state_.position[i] = robot.turns()
+                             ? Vec2(body_[i] + robot.lookahead * heading_vector(state_.heading[i]))
+                             : body_[i];
   }
 }
 

@@ -24,10 +24,10 @@ struct RobotDef {
 /// that q_i = p_i and every formula of the law and the safety layer is the paper's, bit for bit.
 struct Robot {
   RobotModel model = RobotModel::point;
-  double lookahead = 0;                 ///< l (m): q_i = p_i + l (cos theta_i, sin theta_i)
-  double heading = 0;                   ///< theta_i(t0) (rad)
-  double wheel_base = 0;                ///< b (m), diff_drive
-  double max_wheel_speed = kInfinity;   ///< (m/s), diff_drive: |v| + |omega| b / 2 <= it
+  double lookahead = 0;                ///< l (m): q_i = p_i + l (cos theta_i, sin theta_i)
+  double heading = 0;                  ///< theta_i(t0) (rad)
+  double wheel_base = 0;               ///< b (m), diff_drive
+  double max_wheel_speed = kInfinity;  ///< (m/s), diff_drive: |v| + |omega| b / 2 <= it
   bool turns() const { return model != RobotModel::point; }
 };
 

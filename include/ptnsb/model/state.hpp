@@ -9,8 +9,8 @@
 namespace ptnsb {
 
 struct State {
-  long step = 0;                             ///< steps taken since t0
-  double time = 0;                           ///< t0 + step dt
+  long step = 0;    ///< steps taken since t0
+  double time = 0;  ///< t0 + step dt
   /// The point the law controls, from the plant: p_i for a point robot, q_i = p_i + l_i (cos
   /// theta_i, sin theta_i) for one that turns (body_position() gives p_i).
   std::vector<Vec2> position;
