@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "ptnsb/model/model.hpp"
+
 namespace ptnsb::render {
 namespace {
 
@@ -24,6 +26,20 @@ std::uint8_t scaled_alpha(Colour colour, double factor) {
 
 Vec2 leader_or_follower(const FrameState& state, int index) {
   return index == kLeader ? state.leader : state.positions[static_cast<std::size_t>(index)];
+}
+
+/// Follower i's lookahead l_i: 0 for a point robot (and for a scene that lists none).
+double lookahead_of(const FrameScene& scene, std::size_t i) {
+  return i < scene.lookaheads.size() ? scene.lookaheads[i] : 0.0;
+}
+
+/// The centre of follower i's disc: its body's axle point p_i = q_i - l_i (cos theta_i, sin
+/// theta_i) for a robot that turns, the state's position itself for a point robot (so that its
+/// frames are drawn from exactly the same numbers as before robots turned).
+Vec2 disc_centre(const FrameScene& scene, const FrameState& state, std::size_t i) {
+  const double l = lookahead_of(scene, i);
+  if (!(l > 0) || i >= state.headings.size()) return state.positions[i];
+  return state.positions[i] - l * heading_vector(state.headings[i]);
 }
 
 }  // namespace
@@ -222,7 +238,7 @@ void build_world_layer(const FrameScene& scene, const FrameState& state, const T
     };
     for (int i = 0; i < n && static_cast<std::size_t>(i) < trails.followers.size(); ++i) {
       const auto fi = static_cast<std::size_t>(i);
-      polyline(trails.followers[fi], state.positions[fi], colour_of(i));
+      polyline(trails.followers[fi], disc_centre(scene, state, fi), colour_of(i));
     }
     polyline(trails.leader, state.leader, kLeaderColour);
   }
@@ -261,10 +277,15 @@ void build_world_layer(const FrameScene& scene, const FrameState& state, const T
   }
 
   // Followers: a filled disc of the true radius with a thin darker rim (drawn inside the disc,
-  // so the covered area is exactly radius r_i).
+  // so the covered area is exactly radius r_i). A robot that turns has its disc about its body
+  // p_i, a nose from the centre to the rim along its heading (dark, so that it reads on every
+  // follower colour) and a dot at the point the law steers, q_i, white in a dark ring so that it
+  // shows on the nose and on the disc alike; each is drawn with its own disc, so that a follower
+  // on top hides the nose of one beneath.
   for (int i = 0; i < n; ++i) {
     const auto fi = static_cast<std::size_t>(i);
-    const Vec2 c = camera.to_pixel(state.positions[fi]);
+    const Vec2 body = disc_centre(scene, state, fi);
+    const Vec2 c = camera.to_pixel(body);
     const double r = scene.radii[fi] * s;
     const Colour colour = colour_of(i);
     mesh.disc(c, r, colour);
@@ -273,6 +294,16 @@ void build_world_layer(const FrameScene& scene, const FrameState& state, const T
                        static_cast<std::uint8_t>(colour.g * 0.6),
                        static_cast<std::uint8_t>(colour.b * 0.6), 255};
       mesh.ring(c, r - 1.5 * unit, r, rim);
+    }
+    if (lookahead_of(scene, fi) > 0 && fi < state.headings.size()) {
+      const Vec2 rim_point =
+          camera.to_pixel(body + scene.radii[fi] * heading_vector(state.headings[fi]));
+      mesh.line(c, rim_point, std::clamp(0.2 * r, 1.5 * unit, 3 * unit), kNoseColour);
+      // On a disc of a few pixels a white core would hide the nose: the dot is then dark only.
+      const Vec2 q = camera.to_pixel(state.positions[fi]);
+      const double dot = std::clamp(0.2 * r, 1.25 * unit, 3.5 * unit);
+      mesh.disc(q, dot, kNoseColour.with_alpha(230));
+      if (dot > 2 * unit) mesh.disc(q, dot - unit, Colour{255, 255, 255, 255});
     }
   }
 

@@ -15,6 +15,7 @@ FrameScene FrameRecorder::scene_from(const Model& model, const RenderOptions& op
   for (const Follower& f : model.followers) {
     scene.names.push_back(f.name.empty() ? std::to_string(scene.names.size() + 1) : f.name);
     scene.radii.push_back(f.radius);
+    scene.lookaheads.push_back(f.robot.turns() ? f.robot.lookahead : 0.0);
     scene.offsets.push_back(f.offset);
   }
   scene.edges = options.edges ? *options.edges : model.graph.edges();
@@ -87,8 +88,16 @@ void FrameRecorder::take(const Snapshot& snapshot) {
   const State& state = snapshot.state;
   if (options_.trail_seconds > 0) {
     const std::size_t n = std::min(state.position.size(), last_trail_point_.size() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      add_trail_point(static_cast<int>(i), state.time, state.position[i]);
+    const auto& followers = snapshot.model.followers;
+    for (std::size_t i = 0; i < n; ++i) {
+      // A robot that turns leaves the trail of its body, p_i, which is what is seen to move; the
+      // controlled point q_i swings about it as it turns.
+      const bool turns =
+          i < followers.size() && followers[i].robot.turns() && i < state.heading.size();
+      add_trail_point(
+          static_cast<int>(i), state.time,
+          turns ? body_position(snapshot.model, state, static_cast<int>(i)) : state.position[i]);
+    }
     add_trail_point(kLeader, state.time, state.leader_position);
   }
   // PNGs on fps; a recorder with no output at all still takes its frames on fps.
@@ -107,6 +116,10 @@ void FrameRecorder::take(const Snapshot& snapshot) {
   // The renderer indexes positions by follower; a state of another size is the caller's bug,
   // but must not make the worker read out of bounds.
   request.state.positions.resize(snapshot.model.followers.size(), Vec2::Zero());
+  // Headings only matter for robots that turn; a point robot's (0, or none at all in a state made
+  // by hand) is padded alike.
+  request.state.headings = state.heading;
+  request.state.headings.resize(snapshot.model.followers.size(), 0.0);
   request.state.leader = state.leader_position;
   double max_error = 0;
   const auto& followers = snapshot.model.followers;

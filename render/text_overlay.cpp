@@ -170,7 +170,12 @@ void build_overlay(const FrameScene& scene, const FrameState& state, const Camer
   std::vector<std::string> lines;
   if (!scene.title.empty()) lines.push_back(scene.title);
   lines.push_back(format("t = %.3f s", state.time));
-  lines.push_back(format("max |p_i - p_L - delta_i| = %.4f m", state.max_formation_error));
+  // With robots that turn the error is of the controlled point q_i, not of the body p_i drawn.
+  const bool turning =
+      std::any_of(scene.lookaheads.begin(), scene.lookaheads.end(), [](double l) { return l > 0; });
+  lines.push_back(
+      format(turning ? "max |q_i - p_L - delta_i| = %.4f m" : "max |p_i - p_L - delta_i| = %.4f m",
+             state.max_formation_error));
   lines.push_back("contacts: " + std::to_string(state.contact_count));
   double panel_w = 0;
   for (const auto& l : lines) panel_w = std::max(panel_w, text_width(l, scale));

@@ -49,16 +49,19 @@ TrajectoryTable read_trajectory_csv(const std::filesystem::path& file) {
   long line_number = 1;
   if (!std::getline(in, text)) fail(file, 1, "empty file, expected the header line");
   if (!text.empty() && text.back() == '\r') text.pop_back();
-  // With robots that turn, three more columns follow (heading, body_x, body_y): read past.
+  // With robots that turn, three more columns follow (heading, body_x, body_y): the figures plot
+  // x, y (the controlled point); `ptnsb render --frames` needs the heading to draw the body.
   const bool robot_columns = text == csv::kTrajectoryRobotHeader;
   if (text != kHeader && !robot_columns)
     fail(file, 1, "header is '" + text + "', expected '" + std::string(kHeader) + "'");
-  const int columns = kColumns + (robot_columns ? 3 : 0);
+  constexpr int kRobotColumns = static_cast<int>(csv::kTrajectoryRobotColumns.size());
+  const int columns = kColumns + (robot_columns ? kRobotColumns : 0);
 
   TrajectoryTable table;
+  table.robot_columns = robot_columns;
   int expected_agent = 0;
   double step_time = 0;
-  std::string_view fields[kColumns];
+  std::string_view fields[kColumns + kRobotColumns];
   while (std::getline(in, text)) {
     ++line_number;
     if (!text.empty() && text.back() == '\r') text.pop_back();
@@ -67,7 +70,7 @@ TrajectoryTable read_trajectory_csv(const std::filesystem::path& file) {
     int count = 0;
     for (;;) {
       const std::size_t comma = rest.find(',');
-      if (count < kColumns) fields[count] = rest.substr(0, comma);
+      if (count < columns) fields[count] = rest.substr(0, comma);
       ++count;
       if (comma == std::string_view::npos) break;
       rest.remove_prefix(comma + 1);
@@ -108,6 +111,12 @@ TrajectoryTable read_trajectory_csv(const std::filesystem::path& file) {
     row.formation_error = v[8];
     row.nearest_distance = v[9];
     row.conflict = v[10] != 0;
+    row.body = row.position;
+    if (robot_columns) {
+      row.heading = parse_number(fields[kColumns], file, line_number, kColumns);
+      row.body = Vec2(parse_number(fields[kColumns + 1], file, line_number, kColumns + 1),
+                      parse_number(fields[kColumns + 2], file, line_number, kColumns + 2));
+    }
     table.rows.push_back(row);
     ++expected_agent;
   }

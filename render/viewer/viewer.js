@@ -22,6 +22,12 @@
   const err = new Float32Array(bytes(D.frames.errors).buffer);       // F x N
   const speed = new Float32Array(bytes(D.frames.speeds).buffer);     // F x N
   const flags = bytes(D.frames.flags);                               // F x N, bit 0: conflict
+  // Robots that turn (trajectory.csv's heading, body_x, body_y): pos is the point the law steers,
+  // q_i, and the disc is drawn about the body's axle point p_i, with a nose along the heading and
+  // a dot at q_i. Without those columns the body is pos itself and nothing else changes.
+  const robots = D.frames.bodies !== undefined;
+  const body = robots ? new Float32Array(bytes(D.frames.bodies).buffer) : pos;       // F x N x 2
+  const heading = robots ? new Float32Array(bytes(D.frames.headings).buffer) : null;  // F x N
   const names = D.names;
   const radii = D.radii;
   const offsets = D.offsets;        // null without scene.yaml
@@ -132,8 +138,8 @@
     }
   }
   function drawTrails(f) {
-    // the path from the first frame (at most 200 followers) or the last 40 frames, with at most
-    // ~1500 points per follower
+    // the path of the disc's centre from the first frame (at most 200 followers) or the last 40
+    // frames, with at most ~1500 points per follower
     const first = N <= 200 ? 0 : Math.max(0, f - 40);
     const stride = Math.max(1, Math.ceil((f - first) / 1500));
     ctx.lineWidth = 1.5;
@@ -143,11 +149,11 @@
       ctx.beginPath();
       for (const i of memberArrays[b]) {
         let k = first;
-        ctx.moveTo(px(pos[(k * N + i) * 2]), py(pos[(k * N + i) * 2 + 1]));
+        ctx.moveTo(px(body[(k * N + i) * 2]), py(body[(k * N + i) * 2 + 1]));
         for (k = first + stride; k < f; k += stride) {
-          ctx.lineTo(px(pos[(k * N + i) * 2]), py(pos[(k * N + i) * 2 + 1]));
+          ctx.lineTo(px(body[(k * N + i) * 2]), py(body[(k * N + i) * 2 + 1]));
         }
-        ctx.lineTo(px(pos[(f * N + i) * 2]), py(pos[(f * N + i) * 2 + 1]));
+        ctx.lineTo(px(body[(f * N + i) * 2]), py(body[(f * N + i) * 2 + 1]));
       }
       ctx.stroke();
     }
@@ -196,12 +202,13 @@
   const bucketPixel = bucketColour.map(c => abgr(c, 1));
   const ZONE = 'rgba(90,90,110,0.6)', ZONE_PIXEL = abgr('rgb(90,90,110)', 0.6);
   const SAFETY = 'rgba(230,40,40,0.22)', SAFETY_PIXEL = abgr('rgb(230,40,40)', 0.22);
-  // followers in view at frame f (with a margin of `reach` pixels)
+  // followers in view at frame f (with a margin of `reach` pixels), by their points p (pos, or
+  // body for the discs)
   const visible = new Uint32Array(N);
-  function inView(f, reach) {
+  function inView(f, reach, p = pos) {
     let count = 0;
     for (let i = 0; i < N; ++i) {
-      const x = px(pos[(f * N + i) * 2]), y = py(pos[(f * N + i) * 2 + 1]);
+      const x = px(p[(f * N + i) * 2]), y = py(p[(f * N + i) * 2 + 1]);
       if (x > -reach && y > -reach && x < view.width + reach && y < view.height + reach) visible[count++] = i;
     }
     return count;
@@ -260,11 +267,11 @@
     // discs of radius r_i, at least 1.5 pixels
     let reach = 0;
     for (let i = 0; i < N; ++i) reach = Math.max(reach, radii[i]);
-    const count = inView(f, Math.max(reach * cam.scale, 2));
+    const count = inView(f, Math.max(reach * cam.scale, 2), body);
     if (crowdFrame) {
       for (let k = 0; k < count; ++k) {
         const i = visible[k];
-        splat(px(pos[(f * N + i) * 2]), py(pos[(f * N + i) * 2 + 1]), Math.max(radii[i] * cam.scale, 1.5), -1,
+        splat(px(body[(f * N + i) * 2]), py(body[(f * N + i) * 2 + 1]), Math.max(radii[i] * cam.scale, 1.5), -1,
           bucketPixel[bucketOf[i]]);
       }
       return;
@@ -273,13 +280,45 @@
       ctx.fillStyle = bucketColour[b];
       ctx.beginPath();
       for (const i of memberArrays[b]) {
-        const x = px(pos[(f * N + i) * 2]), y = py(pos[(f * N + i) * 2 + 1]);
+        const x = px(body[(f * N + i) * 2]), y = py(body[(f * N + i) * 2 + 1]);
         const r = Math.max(radii[i] * cam.scale, 1.5);
         ctx.moveTo(x + r, y);
         ctx.arc(x, y, r, 0, 2 * Math.PI);
       }
       ctx.fill();
     }
+  }
+  function drawNoses(f) {
+    // robots that turn: a nose from the disc's centre to its rim along the heading (dark, so that
+    // it reads on every colour) and a white dot in a dark ring at q_i; left out on discs under 3
+    // pixels, where they would only blot the colour (zoom in to see them). One path each.
+    let reach = 0;
+    for (let i = 0; i < N; ++i) reach = Math.max(reach, radii[i]);
+    const count = inView(f, reach * cam.scale, body);
+    ctx.fillStyle = 'rgba(15,15,20,0.67)';
+    ctx.beginPath();
+    for (let k = 0; k < count; ++k) {
+      const i = visible[k], r = radii[i] * cam.scale;
+      if (r < 3) continue;
+      const x = px(body[(f * N + i) * 2]), y = py(body[(f * N + i) * 2 + 1]);
+      const ux = Math.cos(heading[f * N + i]), uy = -Math.sin(heading[f * N + i]);  // y down
+      const w = Math.min(Math.max(0.2 * r, 1.5), 3) / 2;
+      ctx.moveTo(x - uy * w, y + ux * w); ctx.lineTo(x + r * ux - uy * w, y + r * uy + ux * w);
+      ctx.lineTo(x + r * ux + uy * w, y + r * uy - ux * w); ctx.lineTo(x + uy * w, y - ux * w);
+      ctx.closePath();
+    }
+    ctx.fill();
+    ctx.beginPath();
+    for (let k = 0; k < count; ++k) {
+      const i = visible[k], r = radii[i] * cam.scale;
+      if (r < 3) continue;
+      const x = px(pos[(f * N + i) * 2]), y = py(pos[(f * N + i) * 2 + 1]);
+      const d = Math.min(Math.max(0.2 * r, 1.5), 3.5);
+      ctx.moveTo(x + d, y);
+      ctx.arc(x, y, d, 0, 2 * Math.PI);
+    }
+    ctx.fillStyle = '#fff'; ctx.fill();
+    ctx.strokeStyle = 'rgba(15,15,20,0.9)'; ctx.lineWidth = 1; ctx.stroke();
   }
   function drawLeader(f) {
     const x = px(leader[f * 2]), y = py(leader[f * 2 + 1]), s = 7;
@@ -336,7 +375,8 @@
     }
     ctx.lineWidth = 2;
     ctx.beginPath();
-    ctx.arc(x, y, Math.max(radii[i] * cam.scale, 3) + 4, 0, 2 * Math.PI);
+    const bx = px(body[(f * N + i) * 2]), by = py(body[(f * N + i) * 2 + 1]);  // the disc's centre
+    ctx.arc(bx, by, Math.max(radii[i] * cam.scale, 3) + 4, 0, 2 * Math.PI);
     ctx.stroke();
   }
   function drawScaleBar() {
@@ -374,6 +414,7 @@
     }
     drawFollowers(f);
     if (crowdFrame) layerEnd();
+    if (robots) drawNoses(f);
     drawLeader(f);
     if (toggles.deadlocks.checked) drawDeadlocks();
     if (toggles.contacts.checked) drawContacts();
@@ -437,7 +478,8 @@
       pctx.beginPath(); pctx.moveTo(x, plotPad.t); pctx.lineTo(x, plot.height - plotPad.b); pctx.stroke();
       pctx.fillText(label, x + 3, plot.height - 8);
     }
-    pctx.fillText('formation error |p_i - p_L - delta_i|: max (black) and median (grey) over followers' +
+    pctx.fillText('formation error |' + (robots ? 'q_i' : 'p_i') +
+      ' - p_L - delta_i|: max (black) and median (grey) over followers' +
       (selected >= 0 ? ', ' + names[selected] + ' (colour)' : '') + '; click to scrub',
       plotPad.l + 70, plotPad.t + 10);
     const stride = Math.max(1, Math.floor(F / (plot.width * 2)));
@@ -454,8 +496,8 @@
   function followerAt(cx, cy) {
     const f = frame;
     let best = -1, bestD = Infinity;
-    for (let i = 0; i < N; ++i) {
-      const dx = px(pos[(f * N + i) * 2]) - cx, dy = py(pos[(f * N + i) * 2 + 1]) - cy;
+    for (let i = 0; i < N; ++i) {  // the disc under the pointer, where it is drawn
+      const dx = px(body[(f * N + i) * 2]) - cx, dy = py(body[(f * N + i) * 2 + 1]) - cy;
       const d = dx * dx + dy * dy;
       const reach = Math.max(radii[i] * cam.scale, 6);
       if (d <= reach * reach && d < bestD) { best = i; bestD = d; }
@@ -468,6 +510,10 @@
     let text = 'follower ' + names[i] + ' (#' + (i + 1) + ')\n' +
       'formation error ' + err[f * N + i].toPrecision(4) + ' m\n' +
       'speed |u| ' + speed[f * N + i].toPrecision(4) + ' m/s\n';
+    if (robots) {  // trajectory.csv's heading counts whole turns (-11 rad and more): shown in (-pi, pi]
+      const h = heading[f * N + i];
+      text += 'heading ' + Math.atan2(Math.sin(h), Math.cos(h)).toFixed(3) + ' rad\n';
+    }
     if (flags[f * N + i] & 1) text += 'avoidance active (a neighbour within R)\n';
     text += 'neighbours: ' + (neighbours ? (neighbours[i].length ? neighbours[i].map(agentName).join(', ') : 'none')
       : '(no scene.yaml)');
@@ -602,6 +648,11 @@
     playing: () => playing,
     /// follower i's position in the frame shown, in metres
     position: i => [pos[(frame * N + i) * 2], pos[(frame * N + i) * 2 + 1]],
+    /// follower i's disc centre in the frame shown, in metres: its body p_i for a robot that
+    /// turns, its position otherwise
+    body: i => [body[(frame * N + i) * 2], body[(frame * N + i) * 2 + 1]],
+    /// follower i's heading in the frame shown (rad), or null without robots that turn
+    heading: i => (robots ? heading[frame * N + i] : null),
     selected: () => selected,
     describe: i => describe(i),
   });

@@ -22,6 +22,9 @@ namespace {
 // with 1000 followers (`ptnsb run ... --every 1`, file size / rows). Shortest round-trip numbers,
 // so a row cannot exceed 11 fields of at most 24 characters.
 constexpr double kTrajectoryBytesPerRow = 170;
+// Robots that turn: heading, body_x, body_y as float32 decimals, and x, y (q_i) in double.
+// Measured on robotarium-arena: 110 bytes per row as point robots, 167 as diff_drive.
+constexpr double kTrajectoryRobotBytesPerRow = 60;
 constexpr double kTrajectoryHeaderBytes = 80;
 // figures/: the .dat files gnuplot reads plus the PNG and SVG figures, per trajectory row: 186
 // (paper-corrected, 6 s), 169 (60 s) and 201 (swarm-1k with 200 followers, 2 s).
@@ -96,7 +99,10 @@ OutputEstimate estimate_outputs(const RunSize& s) {
     // Steps 0, every, 2 every, ... and always the last one.
     const long recorded = s.steps / s.every + 1 + (s.steps % s.every != 0 ? 1 : 0);
     e.trajectory_rows = static_cast<double>(recorded) * (followers + 1);
-    e.trajectory_bytes = kTrajectoryHeaderBytes + e.trajectory_rows * kTrajectoryBytesPerRow;
+    e.trajectory_bytes =
+        kTrajectoryHeaderBytes +
+        e.trajectory_rows *
+            (kTrajectoryBytesPerRow + (s.robot_columns ? kTrajectoryRobotBytesPerRow : 0.0));
     if (s.figures) e.figures_bytes = e.trajectory_rows * kFigureBytesPerRow;
   }
   const double pixels = static_cast<double>(s.width) * static_cast<double>(s.height);
@@ -120,9 +126,12 @@ OutputEstimate estimate_outputs(const RunSize& s) {
     const double samples = e.trajectory_rows / (followers + 1);
     // the page and its static part (names, radii, offsets, neighbours: 39 bytes per follower on
     // swarm-100k, 60 counted), then every sample, up to the limit
-    e.viewer_bytes = std::ceil(
-        std::min(kMaxViewerBytes, kViewerFixedBytes + followers * 60 +
-                                      samples * (followers * kViewerBytesPerFollowerFrame + 32)));
+    e.viewer_bytes = std::ceil(std::min(
+        kMaxViewerBytes,
+        kViewerFixedBytes + followers * 60 +
+            samples * (followers * (kViewerBytesPerFollowerFrame +
+                                    (s.robot_columns ? kViewerBytesPerRobotFollowerFrame : 0.0)) +
+                       32)));
     e.memory_bytes += kViewerMemoryCopies * e.viewer_bytes;
   }
   // The figures are drawn after the run, but the model is still loaded: counted on top.

@@ -18,6 +18,9 @@ struct RunSize {
   bool png = false;      ///< frames/*.png
   int width = 0, height = 0;
   bool viewer = false;  ///< viewer.html (at most kMaxViewerBytes, workflow/viewer.hpp)
+  /// Robots that turn: trajectory.csv's rows and the page's frames carry heading and body
+  /// position too (docs/robots.md).
+  bool robot_columns = false;
 };
 
 /// Estimated bytes, each part from a rate measured on this program's own outputs (the constants

@@ -64,8 +64,11 @@ void draw_frames(const fs::path& dir, const Model& model, const RenderRequest& r
     state.time = table.times[k];
     state.step = static_cast<long>(k);
     state.leader_position = table.at(k, 0).position;
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t i = 0; i < n; ++i) {
       state.position[i] = table.at(k, static_cast<int>(i) + 1).position;
+      // Robots that turn: the heading the frames draw the body and its nose from.
+      if (table.robot_columns) state.heading[i] = table.at(k, static_cast<int>(i) + 1).heading;
+    }
     while (seen < contacts.size() && contacts[seen].time <= state.time + 1e-12) ++seen;
     const Snapshot snapshot{model, state, {}, Vec2(0, 0), std::span(contacts.data(), seen)};
     if (k + 1 < table.times.size()) {
@@ -142,6 +145,7 @@ std::vector<std::string> render_run_folder(const RenderFolderDef& def) {
     // The same estimate as a run's, for what is drawn here.
     RunSize size;
     size.followers = model->follower_count();
+    size.robot_columns = model->has_turning_robots();
     size.steps = model->step_count();
     size.frames = plan.frame_count;
     size.video = plan.video;

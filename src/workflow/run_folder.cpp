@@ -42,6 +42,7 @@ void check_fits(const Model& model, const OutputPlan& plan, const fs::path& out,
   size.width = plan.width;
   size.height = plan.height;
   size.viewer = plan.viewer;
+  size.robot_columns = model.has_turning_robots();
   const OutputEstimate e = estimate_outputs(size);
   // The options that shrink what was estimated, for both messages.
   std::vector<std::string> shrink;

@@ -203,7 +203,34 @@ struct Frames {
   std::vector<double> times, leader;
   std::vector<float> positions, errors, speeds;
   std::vector<std::uint8_t> flags;
+  // With the robot columns only (robots that turn): theta_i and the body's axle point p_i, which
+  // the page draws the disc about (positions stay q_i, the point the law controls).
+  bool robots = false;
+  std::vector<float> headings, bodies;
 };
+
+// Whether trajectory.csv's header is the one with the robot columns (heading, body_x, body_y),
+// which make every frame larger: read before the frames' budget is set. Only the header's bytes
+// are read, and only from a regular file (read_frames() refuses any other).
+bool has_robot_columns(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return false;
+  std::ifstream in(file, std::ios::binary);
+  std::string head(csv::kTrajectoryRobotHeader.size() + 2, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
+  const std::string_view rest =
+      std::string_view(head).substr(std::min(head.size(), csv::kTrajectoryRobotHeader.size()));
+  return std::string_view(head).starts_with(csv::kTrajectoryRobotHeader) &&
+         (rest.starts_with('\n') || rest.starts_with("\r\n") || rest.empty());
+}
+
+// Bytes one frame of `followers` followers takes in the page.
+double bytes_per_frame(int followers, bool robots) {
+  return followers *
+             (kViewerBytesPerFollowerFrame + (robots ? kViewerBytesPerRobotFollowerFrame : 0.0)) +
+         32;
+}
 
 long count_lines(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -239,19 +266,23 @@ Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
   }
   Frames frames;
   frames.recorded = rows / agents;
-  const double per_frame = followers * kViewerBytesPerFollowerFrame + 32;
-  const long keep = std::max(2L, static_cast<long>(budget_bytes / per_frame));
-  const long stride = std::max(1L, (frames.recorded - 1 + keep - 2) / std::max(1L, keep - 1));
 
   std::ifstream in(file);
   std::string line;
   std::getline(in, line);
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != csv::kTrajectoryHeader) {
+  // With robots that turn, three more columns follow (heading, body_x, body_y).
+  const bool robot_columns = line == csv::kTrajectoryRobotHeader;
+  if (line != csv::kTrajectoryHeader && !robot_columns) {
     fail(file, 1,
          "the header is '" + line + "', expected '" + std::string(csv::kTrajectoryHeader) + "'");
   }
-  std::vector<std::string_view> f(csv::kTrajectoryColumns.size());
+  frames.robots = robot_columns;
+  const double per_frame = bytes_per_frame(followers, robot_columns);
+  const long keep = std::max(2L, static_cast<long>(budget_bytes / per_frame));
+  const long stride = std::max(1L, (frames.recorded - 1 + keep - 2) / std::max(1L, keep - 1));
+  std::vector<std::string_view> f(csv::kTrajectoryColumns.size() +
+                                  (robot_columns ? csv::kTrajectoryRobotColumns.size() : 0));
   for (long sample = 0; sample < frames.recorded; ++sample) {
     const bool kept = sample % stride == 0 || sample == frames.recorded - 1;
     for (long agent = 0; agent < agents; ++agent) {
@@ -271,7 +302,8 @@ Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
       if (column != f.size() - 1) {
         fail(file, line_number,
              "expected " + std::to_string(f.size()) + " columns (" +
-                 std::string(csv::kTrajectoryHeader) + ")");
+                 std::string(robot_columns ? csv::kTrajectoryRobotHeader : csv::kTrajectoryHeader) +
+                 ")");
       }
       const double t = number(f[0], file, line_number, "t");
       const double a = number(f[1], file, line_number, "agent");
@@ -300,6 +332,12 @@ Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
       frames.errors.push_back(
           static_cast<float>(number(f[8], file, line_number, "formation_error")));
       frames.flags.push_back(f[10] == "1" ? 1 : 0);
+      if (robot_columns) {
+        const std::size_t h = csv::kTrajectoryColumns.size();
+        frames.headings.push_back(static_cast<float>(number(f[h], file, line_number, "heading")));
+        frames.bodies.push_back(static_cast<float>(number(f[h + 1], file, line_number, "body_x")));
+        frames.bodies.push_back(static_cast<float>(number(f[h + 2], file, line_number, "body_y")));
+      }
     }
   }
   return frames;
@@ -463,7 +501,8 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
   const double budget = kMaxViewerBytes - kViewerFixedBytes -
                         static_cast<double>(static_part.size()) -
                         static_cast<double>(viewer_template().size());
-  const double per_frame = facts.followers * kViewerBytesPerFollowerFrame + 32;
+  const double per_frame =
+      bytes_per_frame(facts.followers, has_robot_columns(dir / "trajectory.csv"));
   if (budget < 2 * per_frame) {
     throw std::runtime_error("viewer: " + std::to_string(facts.followers) +
                              " followers do not fit in a viewer of at most " +
@@ -488,6 +527,8 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
     add(frames.leader[2 * k], frames.leader[2 * k + 1], 0);
     for (std::size_t i = 0; i < n; ++i) {
       add(frames.positions[2 * (k * n + i)], frames.positions[2 * (k * n + i) + 1], facts.radii[i]);
+      if (frames.robots)  // the disc is drawn about the body, up to l_i behind q_i
+        add(frames.bodies[2 * (k * n + i)], frames.bodies[2 * (k * n + i) + 1], facts.radii[i]);
     }
   }
   for (const Obstacle& o : facts.obstacles) {
@@ -503,6 +544,11 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
                     {"errors", base64(frames.errors)},
                     {"speeds", base64(frames.speeds)},
                     {"flags", base64(frames.flags)}};
+  // Only with robots that turn, so that a page of point robots is the same bytes as before.
+  if (frames.robots) {
+    data["frames"]["headings"] = base64(frames.headings);
+    data["frames"]["bodies"] = base64(frames.bodies);
+  }
 
   const std::string payload =
       escape_json_for_script(data.dump(-1, ' ', false, json::error_handler_t::replace));

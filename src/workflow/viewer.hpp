@@ -25,6 +25,9 @@ inline constexpr int kMaxViewerFollowers = 100000;
 /// Bytes of one follower in one frame (x, y, formation error and speed as float32, a flag byte),
 /// in base64, and of the page without frames: what the disk estimate and the decimation use.
 inline constexpr double kViewerBytesPerFollowerFrame = 17.0 * 4 / 3;
+/// What a follower adds to a frame when trajectory.csv has the robot columns (robots that turn,
+/// docs/robots.md): its heading and body position as float32, in base64.
+inline constexpr double kViewerBytesPerRobotFollowerFrame = 12.0 * 4 / 3;
 inline constexpr double kViewerFixedBytes = 64e3;
 
 /// How the page was made, for the caller's message.

@@ -20,15 +20,21 @@ struct FrameScene {
   double t0 = 0, T = 1;             ///< prescribed-time marks are t0 + T, t0 + 2T, t0 + 3T
   double duration = 0;              ///< simulated time after t0 (timeline length)
   std::vector<Obstacle> obstacles;  ///< static obstacles, drawn first in kObstacleColour
+  /// l_i of a robot that turns (docs/robots.md), 0 for a point robot: the disc of radius r_i is
+  /// then drawn l_i behind the controlled point, with a nose along its heading.
+  std::vector<double> lookaheads;
   int follower_count() const { return static_cast<int>(radii.size()); }
 };
 
 /// One simulated instant as the renderer sees it.
 struct FrameState {
   double time = 0;
-  std::vector<Vec2> positions;     ///< p_i
+  /// The point the law controls: p_i for a point robot, q_i = p_i + l_i (cos theta_i, sin
+  /// theta_i) for one that turns (State::position).
+  std::vector<Vec2> positions;
+  std::vector<double> headings;    ///< theta_i (rad), read only where FrameScene::lookaheads > 0
   Vec2 leader{0, 0};               ///< p_L
-  double max_formation_error = 0;  ///< max_i |p_i - p_L - delta_i|
+  double max_formation_error = 0;  ///< max_i |positions_i - p_L - delta_i|
   long contact_count = 0;          ///< contacts begun so far
 };
 
@@ -37,7 +43,7 @@ struct FrameState {
 struct TrailPoint {
   int agent = 0;  ///< follower index, or kLeader (-1) for the leader
   double time = 0;
-  Vec2 position{0, 0};
+  Vec2 position{0, 0};  ///< the disc's centre: p_i, also for a robot that turns (its body)
 };
 
 /// A frame request travelling from the simulation thread to the worker.

@@ -53,7 +53,10 @@ struct Trails {
 
 /// Appends the world layer of a frame to `mesh`, in drawing order: activation rings, trails,
 /// edges, formation targets, follower discs (true radius r_i), the leader marker and a red dot at
-/// every contact point so far. Each trail runs from its oldest point to the agent's position now.
+/// every contact point so far. Each trail runs from its oldest point to the agent's disc now.
+/// Rings, edges and targets are about the point the law controls (FrameState::positions); a robot
+/// that turns (FrameScene::lookaheads > 0) has its disc about its body p_i instead, with a nose
+/// along its heading and a dot at its controlled point q_i.
 void build_world_layer(const FrameScene& scene, const FrameState& state, const Trails& trails,
                        double trail_seconds, const std::vector<Vec2>& contact_points,
                        const Camera& camera, bool show_rings, bool show_edges, Mesh& mesh);

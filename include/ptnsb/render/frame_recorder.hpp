@@ -14,9 +14,9 @@ namespace ptnsb::render {
 /// The worker thread that draws and writes the frames (internal: render/async_frame_writer.hpp).
 class AsyncFrameWriter;
 
-/// Records frames of a run. Purely passive: it copies positions, leader, errors and new contact
-/// points out of each due snapshot and never writes to the model or state, so a run gives the
-/// same results with or without it.
+/// Records frames of a run. Purely passive: it copies positions, headings, leader, errors and new
+/// contact points out of each due snapshot and never writes to the model or state, so a run gives
+/// the same results with or without it.
 ///
 /// Usage from the app:
 ///

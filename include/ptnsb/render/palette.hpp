@@ -87,6 +87,10 @@ inline constexpr Colour kBackground{250, 250, 247, 255};
 inline constexpr Colour kLeaderColour{20, 20, 20, 255};
 inline constexpr Colour kEdgeColour{90, 90, 110, 110};
 inline constexpr Colour kContactColour{230, 0, 0, 255};
+/// The nose of a robot that turns (its heading, from the disc's centre to the rim) and the ring of
+/// the dot at its controlled point: near-black, partly transparent, so that it reads on every
+/// follower colour without hiding it.
+inline constexpr Colour kNoseColour{15, 15, 20, 170};
 inline constexpr Colour kTextColour{25, 25, 25, 255};
 /// Static obstacles: a dark slate, distinct from every follower colour and from the leader.
 inline constexpr Colour kObstacleColour{72, 84, 104, 255};
