@@ -9,6 +9,7 @@
 #include <string>
 
 #include "ptnsb/checks/assumptions.hpp"
+#include "ptnsb/controller/orca.hpp"
 #include "ptnsb/model/model_error.hpp"
 #include "ptnsb/plant/box2d_plant.hpp"
 #include "ptnsb/safety/wheel_limit.hpp"
@@ -61,10 +62,17 @@ TEST(Robots, TheUnicyclePaperSceneBringsEveryControlledPointInByThePrescribedTim
   }
 }
 
-// Coarse steps: the headings and everything else stay finite, the inputs bounded.
+// Coarse steps: the headings and everything else stay finite, the inputs bounded, and a turn
+// Box2D clips is one the check warned of.
 TEST(Robots, HeadingsStayFiniteAtCoarseDt) {
   for (double dt : {5e-3, 1e-2, 2e-2}) {
-    const RunMetrics m = run_metrics(scene("paper-unicycle", {{"time.dt", std::to_string(dt)}}));
+    const Model model = scene("paper-unicycle", {{"time.dt", std::to_string(dt)}});
+    RunEnd end;
+    const RunMetrics m = run_metrics(model, &end);
+    // Box2D clips a turn of more than a quarter per step: only where the check said it could.
+    if (end.clipped_turn_steps > 0) {
+      EXPECT_TRUE(has_finding(model, "lookahead_too_small_for_dt")) << "dt = " << dt;
+    }
     EXPECT_EQ(m.nonfinite_values, 0) << "dt = " << dt;
     EXPECT_EQ(m.nonfinite_headings, 0) << "dt = " << dt;
     EXPECT_LT(m.max_input_norm, 200) << "dt = " << dt;
@@ -148,8 +156,9 @@ TEST(Robots, TheArenaFormsContactFreeWithinTheWheelLimit) {
 }
 
 // `robot: point` is the paper's disc: a scene that says so, with the robot keys of a turning one
-// beside it (ignored for a point), runs the same steps bit for bit as the scene without them, and
-// its trajectory.csv has the original columns.
+// beside it (ignored for a point), runs the same steps bit for bit as the scene without them.
+// (That the scenes without them run as before robots existed was compared against the build
+// before, with cmp on trajectory.csv: docs/robots.md.)
 TEST(Robots, PointRobotsAreAsBeforeBitForBit) {
   const Model plain = scene("crowd-permutation", {{"duration", "3"}});
   const Model said = scene("crowd-permutation", {{"duration", "3"},
@@ -199,8 +208,8 @@ TEST(Robots, TheHeadingDefaultsTowardsTheFirstTargetAndQStartsAhead) {
 }
 
 // On the exact integrator, one step of (v, omega) from u moves q_i by dt u to within the arc
-// bound |u|^2 dt^2 / (2 l) that the safety layer adds (docs/robots.md), and not much less than
-// it for a turn across the heading: the bound is tight to a factor of two.
+// bound |u|^2 dt^2 / (2 l) that the safety layer adds (docs/robots.md), and by (e_perp.u)^2 dt^2
+// / (2 l) to leading order: the bound is reached for a turn across the heading.
 TEST(Robots, OneStepLeavesTheChordByAtMostTheArcBound) {
   const Model model = load_scene_text(
       "time: {dt: 1.0e-2, duration: 1}\n"
@@ -222,10 +231,11 @@ TEST(Robots, OneStepLeavesTheChordByAtMostTheArcBound) {
     const double off_chord = (stepper.state().position[0] - (q0 + model.dt * applied)).norm();
     const double bound = applied.squaredNorm() * model.dt * model.dt / (2 * 0.05);
     EXPECT_LE(off_chord, bound * (1 + 1e-9)) << u.transpose();
-    const double across = std::abs(applied.y());  // the heading is +x
-    if (across > 0.5) {
-      EXPECT_GT(off_chord, 0.25 * bound * across * across) << u.transpose();
-    }
+    // To leading order the arc leaves the chord by (e_perp.u)^2 dt^2 / (2 l) (the next term is
+    // (omega dt)^2 / 12 of it, 0.3 % here): the bound is tight for a turn across the heading.
+    const double across = applied.y();  // the heading is +x
+    const double leading = across * across * model.dt * model.dt / (2 * 0.05);
+    EXPECT_NEAR(off_chord, leading, 0.01 * bound) << u.transpose();
   }
 }
 
@@ -262,24 +272,75 @@ TEST(Robots, BadRobotSettingsAreNamedByKeyPath) {
             std::string::npos);
   EXPECT_NE(error_of("", ", robot: diff_drive, wheel_base: -1").find("followers[0].wheel_base"),
             std::string::npos);
+  // Beyond what float and the coordinates allow (omega = u / l): refused by compile(), so also
+  // for Python and the C++ API, which do not run the check.
+  EXPECT_NE(error_of("robot: unicycle, lookahead: 1.0e-9", "").find("parameters.lookahead"),
+            std::string::npos);
+  EXPECT_NE(error_of("robot: unicycle, lookahead: 1.0e+9", "").find("parameters.lookahead"),
+            std::string::npos);
+  EXPECT_NE(error_of("robot: diff_drive, max_wheel_speed: 1.0e+200", "")
+                .find("parameters.max_wheel_speed"),
+            std::string::npos);
 }
 
 // `ptnsb check` says when a lookahead is too short for dt (Box2D clips a turn of more than a
-// quarter per step) and when the wheels cannot reach the targets by t0 + 3T.
-TEST(Robots, TheCheckFlagsAShortLookaheadAndWheelsTooSlowForThePrescribedTime) {
-  EXPECT_FALSE(has_finding(scene("robotarium-arena"), "lookahead_too_small_for_dt"));
+// quarter per step: an error with the safety layer, whose arc bound it voids), when the wheels
+// cannot reach the targets by t0 + 3T, when the discs about the controlled points start
+// overlapping, when the arc term leaves the layer no room, and it checks R against r + l.
+TEST(Robots, TheCheckFlagsWhatTurningRobotsGetWrong) {
+  EXPECT_FALSE(has_finding(scene("paper-unicycle"), "lookahead_too_small_for_dt"));
   EXPECT_TRUE(
-      has_finding(scene("robotarium-arena",
-                        {{"lookahead", "0.001"}, {"max_speed", "1"}, {"max_wheel_speed", "1"}}),
-                  "lookahead_too_small_for_dt"));
+      has_finding(scene("paper-unicycle", {{"lookahead", "0.001"}}), "lookahead_too_small_for_dt"));
+  // A diff_drive robot turns at most 2 V_w / b whatever its lookahead: 3.8 rad/s here.
+  EXPECT_FALSE(has_finding(scene("robotarium-arena", {{"lookahead", "0.001"}}),
+                           "lookahead_too_small_for_dt"));
+  const std::vector<Finding> unicycles = check_model(
+      scene("crowd-antipodal-diff-drive", {{"robot", "unicycle"}, {"lookahead", "0.001"}}));
+  bool error = false;
+  for (const Finding& f : unicycles) {
+    error = error || (f.code == "lookahead_too_small_for_dt" && f.severity == Severity::error);
+  }
+  EXPECT_TRUE(error) << "with the safety layer on, a clipped turn is an error";
+
   EXPECT_FALSE(has_finding(scene("robotarium-arena"), "wheel_limit_misses_prescribed_time"));
   EXPECT_TRUE(has_finding(scene("robotarium-arena", {{"T", "1"}, {"max_speed", "1"}}),
                           "wheel_limit_misses_prescribed_time"));
-  EXPECT_FALSE(has_finding(scene("paper-unicycle"), "lookahead_too_small_for_dt"));
-  // Beyond what float and the coordinates allow: an error, so that `ptnsb run` refuses it.
-  EXPECT_TRUE(
-      has_finding(scene("paper-unicycle", {{"lookahead", "1e-9"}}), "lookahead_out_of_range"));
-  EXPECT_FALSE(has_finding(scene("paper-unicycle"), "lookahead_out_of_range"));
+
+  EXPECT_FALSE(has_finding(scene("robotarium-arena"), "controlled_discs_overlap_at_start"));
+  EXPECT_FALSE(has_finding(scene("robotarium-arena"), "R_not_above_rij"));
+  const Model long_nose = scene("robotarium-arena", {{"lookahead", "0.2"}});
+  EXPECT_TRUE(has_finding(long_nose, "controlled_discs_overlap_at_start"));
+  EXPECT_TRUE(has_finding(long_nose, "R_not_above_rij"));  // 2 (0.055 + 0.2) > R = 0.25
+
+  EXPECT_FALSE(has_finding(scene("crowd-antipodal-diff-drive"), "arc_bound_exceeds_speed"));
+  EXPECT_TRUE(has_finding(scene("crowd-antipodal-diff-drive",
+                                {{"robot", "unicycle"}, {"lookahead", "0.01"}, {"k_w", "0.5"}}),
+                          "arc_bound_exceeds_speed"));
+}
+
+// The plant must turn its bodies, and a law of final velocities (which skips the safety stage)
+// cannot drive wheels with a limit.
+TEST(Robots, TheStepperRefusesWhatCannotKeepTheRobotsModel) {
+  struct PointPlant final : Plant {
+    explicit PointPlant(int count) : n(count) {}
+    int follower_count() const override { return n; }
+    void read_positions(std::span<Vec2> out) const override {
+      std::fill(out.begin(), out.end(), Vec2::Zero());
+    }
+    void set_velocities(std::span<const Vec2>) override {}
+    void step(double, long, double) override {}
+    std::span<const ContactEvent> contacts() const override { return {}; }
+    int n;
+  };
+  const Model unicycles = scene("paper-unicycle");
+  PointPlant points(unicycles.follower_count());
+  EXPECT_THROW(Stepper(unicycles, points), std::invalid_argument);
+  const Model wheels = scene("crowd-antipodal-diff-drive");
+  IntegratorPlant plant(wheels);
+  EXPECT_THROW(Stepper(wheels, plant, 1, std::make_shared<OrcaController>()),
+               std::invalid_argument);
+  Stepper stepper(wheels, plant);
+  EXPECT_THROW(stepper.set_controller(std::make_shared<OrcaController>()), std::invalid_argument);
 }
 
 // Any finite heading is kept in [-pi, pi] (Box2D stores the angle as a float).

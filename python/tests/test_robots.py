@@ -44,10 +44,14 @@ def test_own_controller_steers_the_controlled_point_of_diff_drive_robots(source_
         return error * np.minimum(1.0, distance / view.dt) / np.maximum(distance, 1e-12)
 
     sim = ptnsb.Simulation(scene, controller=straight)
-    sim.step(10**6)
+    steps = 0
+    while not sim.done:
+        sim.step()
+        steps += 1
+        # The wheel limit held at every step: |v| + |omega| b / 2 <= 1 m/s.
+        v, omega = sim.unicycle_commands[:, 0], sim.unicycle_commands[:, 1]
+        assert np.all(np.abs(v) + np.abs(omega) * 0.1 / 2 <= 1 + 1e-9), steps
+    assert steps == 300
     assert sim.status == "completed" and sim.contact_count == 0
     assert seen["headings"].shape == (16,)
     assert np.allclose(seen["extents"], 0.1 + 0.05)
-    # The wheel limit held: |v| + |omega| b / 2 <= 1 m/s on the last step's applied commands.
-    v, omega = sim.unicycle_commands[:, 0], sim.unicycle_commands[:, 1]
-    assert np.all(np.abs(v) + np.abs(omega) * 0.1 / 2 <= 1 + 1e-9)

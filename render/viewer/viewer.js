@@ -288,6 +288,13 @@
       ctx.fill();
     }
   }
+  // A point robot among robots that turn: its body is the point the law steers (l = 0), and it
+  // has no heading to show.
+  function isPoint(f, i) {
+    const k = (f * N + i) * 2;
+    return body[k] === pos[k] && body[k + 1] === pos[k + 1];
+  }
+
   function drawNoses(f) {
     // robots that turn: a nose from the disc's centre to its rim along the heading (dark, so that
     // it reads on every colour) and a white dot in a dark ring at q_i; left out on discs under 3
@@ -299,7 +306,7 @@
     ctx.beginPath();
     for (let k = 0; k < count; ++k) {
       const i = visible[k], r = radii[i] * cam.scale;
-      if (r < 3) continue;
+      if (r < 3 || isPoint(f, i)) continue;
       const x = px(body[(f * N + i) * 2]), y = py(body[(f * N + i) * 2 + 1]);
       const ux = Math.cos(heading[f * N + i]), uy = -Math.sin(heading[f * N + i]);  // y down
       const w = Math.min(Math.max(0.2 * r, 1.5), 3) / 2;
@@ -311,7 +318,7 @@
     ctx.beginPath();
     for (let k = 0; k < count; ++k) {
       const i = visible[k], r = radii[i] * cam.scale;
-      if (r < 3) continue;
+      if (r < 3 || isPoint(f, i)) continue;
       const x = px(pos[(f * N + i) * 2]), y = py(pos[(f * N + i) * 2 + 1]);
       const d = Math.min(Math.max(0.2 * r, 1.5), 3.5);
       ctx.moveTo(x + d, y);

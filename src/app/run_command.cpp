@@ -202,6 +202,13 @@ int run(const RunCommand& c) {
                  "(largest %.3g m) and was clipped; reduce dt\n",
                  end.clipped_steps, end.max_step_displacement);
   }
+  if (end.clipped_turn_steps > 0) {
+    std::fprintf(stderr,
+                 "ptnsb: warning: in %ld steps a robot was asked to turn by more than Box2D's "
+                 "quarter turn per step (largest %.3g rad) and the turn was clipped; use a longer "
+                 "lookahead or a smaller dt (docs/robots.md)\n",
+                 end.clipped_turn_steps, end.max_step_turn);
+  }
   std::string written =
       every > 0 ? "scene.yaml, trajectory.csv, contacts.csv, followers.csv, summary.json"
                 : "scene.yaml, contacts.csv, followers.csv, summary.json";

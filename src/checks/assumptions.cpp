@@ -10,8 +10,10 @@
 #include <unordered_map>
 
 #include "ptnsb/controller/scale.hpp"
+#include "ptnsb/geometry/disc_overlap.hpp"
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/model/compile.hpp"
+#include "ptnsb/safety/safety_stage.hpp"
 
 namespace ptnsb {
 
@@ -138,8 +140,8 @@ double formation_width(const Model& m, const Vec2& e) {
   double lo = kInfinity, hi = -kInfinity;
   for (const Follower& f : m.followers) {
     const double s = f.offset.dot(across);
-    lo = std::min(lo, s - f.radius);
-    hi = std::max(hi, s + f.radius);
+    lo = std::min(lo, s - f.extent());
+    hi = std::max(hi, s + f.extent());
   }
   return hi - lo;
 }
@@ -193,7 +195,7 @@ void check_obstacles(const Model& m, CheckReport& report, Add&& add) {
   std::map<std::pair<int, int>, double> gaps;  // obstacle pairs seen near the leader
   std::set<std::pair<int, int>> reported;
   double reach = 0;  // the widest the formation can be: any doorway narrower is within it
-  for (const Follower& f : m.followers) reach = std::max(reach, 2 * (f.offset.norm() + f.radius));
+  for (const Follower& f : m.followers) reach = std::max(reach, 2 * (f.offset.norm() + f.extent()));
   Vec2 leader = m.leader_start;
   for (long k = 0; k <= steps; k += stride) {
     const double t = m.time_at(k);
@@ -203,10 +205,10 @@ void check_obstacles(const Model& m, CheckReport& report, Add&& add) {
       const Follower& f = m.followers[i];
       const Vec2 target = leader + f.offset;
       int hit = -1;
-      m.obstacle_index.for_each_near(target, f.radius + kPolygonSkin, [&](int o) {
+      m.obstacle_index.for_each_near(target, f.extent() + kPolygonSkin, [&](int o) {
         if (hit < 0 || o < hit) {
           const Obstacle& ob = m.obstacles[o];
-          if (surface_point(ob, target).distance <= obstacle_contact_distance(ob, f.radius)) {
+          if (surface_point(ob, target).distance <= obstacle_contact_distance(ob, f.extent())) {
             hit = o;
           }
         }
@@ -355,7 +357,7 @@ void check_gaps(const Model& m, CheckReport& report, Add&& add) {
   const Parameters& p = m.params;
   const double zone_width = 2 * p.R;
   double r_max = 0;
-  for (const Follower& f : m.followers) r_max = std::max(r_max, f.radius);
+  for (const Follower& f : m.followers) r_max = std::max(r_max, f.extent());
   // The leader's path, as check_obstacles samples it, and its position at t0 + 3T (or the end).
   const long steps = m.step_count();
   const long stride = std::max(1L, (steps + kMaxPathSamples - 1) / kMaxPathSamples);
@@ -374,7 +376,7 @@ void check_gaps(const Model& m, CheckReport& report, Add&& add) {
   const int n = m.follower_count();
   auto follower_path = [&](int i) {
     const Follower& f = m.followers[i];
-    return std::pair<Vec2, Vec2>{f.start, leader_at_target_time + f.offset};
+    return std::pair<Vec2, Vec2>{f.controlled_start(), leader_at_target_time + f.offset};
   };
   double total_length = 0;
   for (int i = 0; i < n; ++i) {
@@ -596,21 +598,25 @@ void check_gains(const Model& m, CheckReport& report) {
   if (!(p.alpha > 0)) add(Severity::warning, "alpha_not_positive", "alpha must be > 0");
 }
 
-// R against the bodies: every r_i + r_j must be below it.
+// R against the bodies: every r_i + r_j must be below it (r_i + l_i for robots that turn: the
+// disc about q_i the law keeps apart).
 void check_radius_against_bodies(const Model& m, CheckReport& report) {
   const auto add = finding_adder(report);
   const Parameters& p = m.params;
   double max_rij = 0;
   {
     std::vector<double> radii;
-    for (const Follower& f : m.followers) radii.push_back(f.radius);
+    for (const Follower& f : m.followers) radii.push_back(f.extent());
     std::sort(radii.rbegin(), radii.rend());
     if (radii.size() >= 2) max_rij = radii[0] + radii[1];
   }
   report.max_rij = max_rij;
   if (m.follower_count() >= 2 && !(p.R > max_rij)) {
     add(Severity::error, "R_not_above_rij",
-        "R = " + fmt(p.R) + " must exceed every r_i + r_j (largest " + fmt(max_rij) + ")");
+        "R = " + fmt(p.R) + " must exceed every r_i + r_j (largest " + fmt(max_rij) + ")" +
+            (m.has_turning_robots() ? "; for a robot that turns r_i is r_i + l_i, the disc about "
+                                      "the point it is steered by (docs/robots.md)"
+                                    : ""));
   }
 }
 
@@ -660,7 +666,7 @@ void check_starts_in_zone(const Model& m, CheckReport& report) {
   if (m.follower_count() < 2) return;
   NeighbourGrid grid;
   std::vector<Vec2> starts;
-  for (const Follower& f : m.followers) starts.push_back(f.start);
+  for (const Follower& f : m.followers) starts.push_back(f.controlled_start());
   grid.build(starts, p.R);
   std::vector<int> in_zone;
   for (int i = 0; i < m.follower_count(); ++i) {
@@ -677,7 +683,6 @@ void check_starts_in_zone(const Model& m, CheckReport& report) {
 // The ranges Box2D's floats can hold (below).
 constexpr double kMaxCoordinate = 1e6;
 constexpr double kMaxSpeed = 1e6, kMinDt = 1e-9, kMaxDt = 1e6;
-constexpr double kMinLookahead = 1e-6;
 
 // Box2D stores positions as float: beyond 1e6 m its resolution (1/16 m) is coarser than any
 // body, and beyond FLT_MAX the conversion is undefined behaviour.
@@ -715,15 +720,6 @@ void check_command_range(const Model& m, CheckReport& report) {
   const SampledBounds& bounds = report.bounds;
   for (int i = 0; i < m.follower_count(); ++i) {
     const Follower& f = m.followers[i];
-    // omega = u / l: a lookahead below a micrometre could turn a command into a rate beyond
-    // float's range, and one beyond the coordinates' bound puts q_i there.
-    const double l = f.robot.lookahead;
-    if (f.robot.turns() && !(l >= kMinLookahead && l <= kMaxCoordinate)) {
-      add(Severity::error, "lookahead_out_of_range",
-          "followers[" + std::to_string(i) + "].lookahead = " + fmt(l) + " of follower '" + f.name +
-              "': expected " + fmt(kMinLookahead) + " to " + fmt(kMaxCoordinate) +
-              " m (omega = u / l, and Box2D keeps angular velocities as float)");
-    }
     if (f.radius <= kMaxCoordinate) continue;
     add(Severity::error, "radius_too_large",
         "followers[" + std::to_string(i) + "].radius = " + fmt(f.radius) + " of follower '" +
@@ -757,7 +753,8 @@ void check_first_step_translation(const Model& m, CheckReport& report) {
   const SampledBounds& bounds = report.bounds;
   double max_start_error = 0;
   for (const Follower& f : m.followers) {
-    max_start_error = std::max(max_start_error, (f.initial_estimate + f.offset - f.start).norm());
+    max_start_error =
+        std::max(max_start_error, (f.initial_estimate + f.offset - f.controlled_start()).norm());
   }
   const double g0 = PrescribedGain{p.c_if, p.k_if, 2}.sampled(p, p.t0, m.dt);
   // Under a speed limit the command is saturated before the disturbance is added.
@@ -803,7 +800,7 @@ void check_speed_limit(const Model& m, CheckReport& report) {
   double worst = 0, worst_wheels = 0;
   for (int i = 0; i < m.follower_count(); ++i) {
     const Follower& f = m.followers[i];
-    const double path = (leader + f.offset - f.start).norm();
+    const double path = (leader + f.offset - f.controlled_start()).norm();
     const double needed = path / (tau - p.t0);
     if (path > p.max_speed * (tau - p.t0)) {
       unreachable_in_time.push_back(i);
@@ -845,39 +842,74 @@ void check_speed_limit(const Model& m, CheckReport& report) {
 // A robot that turns is steered through a point l ahead of its axle, at omega = (the law's
 // velocity across the heading) / l: a small l with a fast law turns the body more than Box2D
 // integrates in one step (b2_maxRotation, a quarter turn), and Box2D clips the turn silently.
-// The speed is the follower's own bound (max_speed, the wheel limit's farthest corner), else the
-// first step's estimate.
+// The rate is the follower's own bound: its speed bound (max_speed, else the first step's
+// estimated speed) over l, and for diff_drive at most 2 max_wheel_speed / b (the rhombus's
+// corner across the heading). With the safety layer on, a clipped turn voids the layer's bound
+// on the arc (docs/robots.md): an error then.
 void check_robots(const Model& m, CheckReport& report) {
+  if (!m.has_turning_robots()) return;
   const auto add = finding_adder(report);
   const Parameters& p = m.params;
   std::vector<int> too_short;
-  double worst_turn = 0, worst_speed = 0, shortest = kInfinity;
+  double worst_turn = 0, worst_rate = 0;
   for (int i = 0; i < m.follower_count(); ++i) {
     const Robot& robot = m.followers[i].robot;
     if (!robot.turns()) continue;
-    double speed = std::isfinite(p.max_speed) ? p.max_speed : report.first_step_speed;
+    const double speed = std::isfinite(p.max_speed) ? p.max_speed : report.first_step_speed;
+    double rate = speed / robot.lookahead;
     if (robot.model == RobotModel::diff_drive && std::isfinite(robot.max_wheel_speed)) {
-      speed = std::min(
-          speed, robot.max_wheel_speed * std::max(1.0, 2 * robot.lookahead / robot.wheel_base));
+      rate = std::min(rate, 2 * robot.max_wheel_speed / robot.wheel_base);
     }
-    const double turn = speed / robot.lookahead * m.dt;
+    const double turn = rate * m.dt;
     if (turn > kMaxRotationPerStep) {
       too_short.push_back(i);
       if (turn > worst_turn) {
         worst_turn = turn;
-        worst_speed = speed;
-        shortest = robot.lookahead;
+        worst_rate = rate;
       }
     }
   }
-  if (too_short.empty()) return;
-  add(Severity::warning, "lookahead_too_small_for_dt",
-      std::to_string(too_short.size()) + " turning follower(s) (" + names(m, too_short) +
-          ") can be asked to turn by up to " + fmt(worst_turn) + " rad in one step (omega = " +
-          fmt(worst_speed) + " m/s / lookahead " + fmt(shortest) + " m, times dt = " + fmt(m.dt) +
-          " s): Box2D turns a body at most a quarter turn (1.571 rad) per step and clips the "
-          "rest; use a lookahead of at least " +
-          fmt(worst_speed * m.dt / kMaxRotationPerStep) + " m, a smaller dt or a max_speed");
+  if (!too_short.empty()) {
+    add(p.safety ? Severity::error : Severity::warning, "lookahead_too_small_for_dt",
+        std::to_string(too_short.size()) + " turning follower(s) (" + names(m, too_short) +
+            ") can be asked to turn at up to " + fmt(worst_rate) + " rad/s, " + fmt(worst_turn) +
+            " rad in one step of dt = " + fmt(m.dt) +
+            " s: Box2D turns a body at most a quarter turn (1.571 rad) per step and clips the "
+            "rest" +
+            (p.safety ? ", which voids the safety layer's bound on the arc" : "") +
+            "; use a longer lookahead, a smaller dt or a lower max_speed (omega = u / l)");
+  }
+  // The discs about the controlled points, r_i + l_i, that the layer keeps apart: overlapping at
+  // t0 (the bodies themselves do not, compile() checks that), the layer first pushes them apart.
+  std::vector<Vec2> controlled;
+  std::vector<double> extents;
+  for (const Follower& f : m.followers) {
+    controlled.push_back(f.controlled_start());
+    extents.push_back(f.extent() + 0.5 * p.safety_margin);
+  }
+  if (const auto overlap =
+          first_disc_overlap(controlled, extents, m.max_radius() + p.safety_margin)) {
+    add(Severity::warning, "controlled_discs_overlap_at_start",
+        "followers '" + m.followers[overlap->j].name + "' and '" + m.followers[overlap->i].name +
+            "' start with the discs about their controlled points (radius r_i + l_i) " +
+            fmt(overlap->distance) +
+            " m apart, within r_i + l_i + r_j + l_j + safety_margin = " + fmt(overlap->limit) +
+            " m: the safety layer pushes them apart from the first step (a heading away from "
+            "each other, or a shorter lookahead, avoids it; docs/robots.md)");
+  }
+  // The disturbance bound with the arc term against the speed bound: a layer that must push
+  // faster than any command can go holds no pair at its distance.
+  if (p.safety) {
+    const SafetyFilterDef def = safety_filter_def(m);
+    const double speed_bound = command_speed_bound(m);
+    if (def.k_w >= speed_bound) {
+      add(Severity::warning, "arc_bound_exceeds_speed",
+          "the safety layer's disturbance bound k_w + the arc of turning robots, " + fmt(def.k_w) +
+              " m/s, is not below the speed bound S = " + fmt(speed_bound) +
+              " m/s: pairs near their distance cannot be kept there (infeasible steps); use a "
+              "longer lookahead, a smaller dt or a smaller k_w (docs/robots.md)");
+    }
+  }
 }
 
 }  // namespace

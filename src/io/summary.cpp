@@ -103,6 +103,8 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
                                      ? json(metrics.min_obstacle_clearance)
                                      : json(nullptr)},
       {"clipped_steps", end.clipped_steps},
+      {"clipped_turn_steps", end.clipped_turn_steps},
+      {"max_step_turn", end.max_step_turn},
       {"max_step_displacement", end.max_step_displacement},
       {"steps", end.steps},
       {"final_time", metrics.final_time},

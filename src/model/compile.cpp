@@ -134,6 +134,8 @@ void check_obstacle_starts(const Model& m) {
   }
 }
 
+constexpr double kMinLookahead = 1e-6, kMaxRobotLength = 1e6, kMaxWheelSpeed = 1e6;
+
 // Follower i as a robot: what its scene entry said, else the parameters; a point robot has no
 // lookahead, so that q_i = p_i. The heading defaults towards the first target, p_L(t0) + delta_i.
 Robot resolve_robot(const Model& m, const Follower& f) {
@@ -159,26 +161,36 @@ void check_robot(const Model& m, int i) {
   const Follower& f = m.followers[i];
   const Robot& robot = f.robot;
   if (!robot.turns()) return;
+  const RobotDef& def = f.robot_def;
   const std::string name = " (follower '" + f.name + "', robot " +
                            std::string(to_name<RobotModel>(kRobotModelNames, robot.model)) + ")";
-  if (!(robot.lookahead > 0) || !std::isfinite(robot.lookahead)) {
-    throw ModelError(
-        follower_path(i, "lookahead"),
-        "expected a number > 0: the controlled point must lie ahead of the axle" + name,
-        format_number(robot.lookahead));
+  // The key the value came from: the follower's own, else the parameter.
+  const auto key = [&](const std::optional<double>& own, const char* k) {
+    return own ? follower_path(i, k) : "parameters." + std::string(k);
+  };
+  // omega = u / l: below a micrometre a command's turn rate could leave float's range (Box2D
+  // keeps it as a float), beyond 1e6 m q_i would leave the coordinates'.
+  if (!(robot.lookahead >= kMinLookahead && robot.lookahead <= kMaxRobotLength)) {
+    throw ModelError(key(def.lookahead, "lookahead"),
+                     "expected a number from 1e-06 to 1e+06 m: the controlled point lies that far "
+                     "ahead of the axle, and omega = u / l" +
+                         name,
+                     format_number(robot.lookahead));
   }
   if (!std::isfinite(robot.heading)) {
     throw ModelError(follower_path(i, "heading"), "expected a finite angle in radians" + name,
                      format_number(robot.heading));
   }
   const bool wheels = robot.model == RobotModel::diff_drive;
-  if (wheels && (!(robot.wheel_base > 0) || !std::isfinite(robot.wheel_base))) {
-    throw ModelError(follower_path(i, "wheel_base"), "expected a number > 0" + name,
+  if (wheels && !(robot.wheel_base > 0 && robot.wheel_base <= kMaxRobotLength)) {
+    throw ModelError(key(def.wheel_base, "wheel_base"),
+                     "expected a number > 0 and <= 1e+06 m" + name,
                      format_number(robot.wheel_base));
   }
-  if (wheels && !(robot.max_wheel_speed > 0)) {
-    throw ModelError(follower_path(i, "max_wheel_speed"),
-                     "expected a number > 0 (absent means unlimited)" + name,
+  if (wheels && !(robot.max_wheel_speed > 0 &&
+                  (robot.max_wheel_speed <= kMaxWheelSpeed || std::isinf(robot.max_wheel_speed)))) {
+    throw ModelError(key(def.max_wheel_speed, "max_wheel_speed"),
+                     "expected a number > 0 and <= 1e+06 m/s (absent means unlimited)" + name,
                      format_number(robot.max_wheel_speed));
   }
   if (wheels && m.params.controller != ControllerKind::paper) {

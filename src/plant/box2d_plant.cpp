@@ -1,11 +1,13 @@
 #include "ptnsb/plant/box2d_plant.hpp"
 
 #include <box2d/b2_body.h>
+
 #include <box2d/b2_circle_shape.h>
 #include <box2d/b2_common.h>
 #include <box2d/b2_edge_shape.h>
 #include <box2d/b2_fixture.h>
 #include <box2d/b2_polygon_shape.h>
+#include <cmath>
 
 namespace ptnsb {
 
@@ -109,6 +111,7 @@ Box2DPlant::Box2DPlant(const Model& model, const PlantDef& def)
   // velocities every step, so sleeping would only add a one-step lag on slow followers.
   world_->SetAllowSleeping(false);
   bodies_ = create_follower_bodies(*world_, model, def_);
+  turning_ = model.has_turning_robots();
   listener_ =
       std::make_unique<ContactListener>(bodies_, create_obstacle_fixtures(*world_, model, def_));
   world_->SetContactListener(listener_.get());
@@ -144,6 +147,15 @@ void Box2DPlant::set_angular_velocities(std::span<const double> angular_velocity
 void Box2DPlant::step(double dt, long step, double time) {
   if (listener_) listener_->set_step(step, time);
   world_->Step(static_cast<float>(dt), def_.velocity_iterations, def_.position_iterations);
+  if (!turning_) return;
+  // Box2D adds omega dt to a float angle that it never wraps: after a few hundred turns each
+  // step's increment would be rounded to a sizeable share of itself, a disturbance the safety
+  // layer does not bound. The angle is kept within a turn of zero instead.
+  for (b2Body* body : bodies_) {
+    const float angle = body->GetAngle();
+    if (body->IsFixedRotation() || std::abs(angle) <= b2_pi) continue;
+    body->SetTransform(body->GetPosition(), std::remainder(angle, 2 * b2_pi));
+  }
 }
 
 std::span<const ContactEvent> Box2DPlant::contacts() const {

@@ -72,7 +72,17 @@ Model model_from_def(const FormationDef& def) {
                                     "]: params.robot turns, so the body must rotate (expected "
                                     "fixedRotation false)");
       }
-      f.robot_def.heading = def.bodies[i]->GetAngle();
+      // Box2D turns a body about its centre of mass: that must be the circle's centre, the axle
+      // point, or turning would move it.
+      const b2Body* body = def.bodies[i];
+      const auto* circle = static_cast<const b2CircleShape*>(body->GetFixtureList()->GetShape());
+      if (body->GetLocalCenter().LengthSquared() > 0 || circle->m_p.LengthSquared() > 0) {
+        throw std::invalid_argument(
+            "FormationDef.bodies[" + std::to_string(i) +
+            "]: params.robot turns, so the circle and the centre of mass must be at the body's "
+            "origin (the axle point the body turns about)");
+      }
+      f.robot_def.heading = body->GetAngle();
     }
     if (!def.initial_estimates.empty()) f.initial_estimate = def.initial_estimates[i];
     m.followers.push_back(std::move(f));

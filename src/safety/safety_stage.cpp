@@ -346,14 +346,21 @@ SafetyFilterDef safety_filter_def(const Model& model) {
                       .kappa = p.safety_gain};
   if (!model.has_turning_robots()) return def;
   // Over one step a turning robot's controlled point leaves the chord by at most
-  // |u|^2 dt^2 / (2 l) (docs/robots.md): per unit of dt, S_i^2 dt / (2 l_i), one more disturbance
-  // the constraints guard against, the same for every pair (the largest).
+  // (e_perp.u)^2 dt^2 / (2 l) (docs/robots.md, (R2)): per unit of dt, at most across_i^2 dt /
+  // (2 l_i), one more disturbance the constraints guard against, the same for every pair (the
+  // largest).
   const double filter_bound = filter_speed_bound(def);
   double arc = 0;
   for (const Follower& f : model.followers) {
-    if (!f.robot.turns()) continue;
-    const double s = own_speed_bound(f, filter_bound);
-    arc = std::max(arc, s * s * model.dt / (2 * f.robot.lookahead));
+    const Robot& robot = f.robot;
+    if (!robot.turns()) continue;
+    // (R2) is in the command across the heading: within S_i, and within the rhombus's corner
+    // across it, 2 l V_w / b, for a diff_drive robot.
+    double across = own_speed_bound(f, filter_bound);
+    if (robot.model == RobotModel::diff_drive && std::isfinite(robot.max_wheel_speed)) {
+      across = std::min(across, 2 * robot.lookahead * robot.max_wheel_speed / robot.wheel_base);
+    }
+    arc = std::max(arc, across * across * model.dt / (2 * robot.lookahead));
   }
   def.k_w += arc;
   return def;
@@ -502,7 +509,16 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
   if (wheels.limited()) {
     // The wheel limit binding is a speed limit, not a constraint holding the follower: only the
     // neighbours' and obstacles' half-planes count as active (as the solver counts, to 1e-9).
+    const Vec2 before = safe.velocity;
     safe.velocity = wheels.scale_into(safe.velocity);
+    if (!safe.feasible && safe.velocity != before) {
+      // Scaled into the rhombus: the violation is the one the applied velocity has.
+      double violation = 0;
+      for (const HalfPlane& h : constraints.view().first(neighbour_and_obstacle_count)) {
+        violation = std::max(violation, h.offset - h.normal.dot(safe.velocity));
+      }
+      safe.violation = violation;
+    }
     if (safe.feasible) {
       const auto view = constraints.view().first(neighbour_and_obstacle_count);
       safe.active =

@@ -8,29 +8,30 @@ WheelLimit::WheelLimit(const Robot& robot, const Vec2& heading)
     : limited_(robot.model == RobotModel::diff_drive && std::isfinite(robot.max_wheel_speed)),
       max_wheel_speed_(robot.max_wheel_speed) {
   if (!limited_) return;
-  along_ = heading / robot.max_wheel_speed;
-  across_ = Vec2(-heading.y(), heading.x()) *
-            (robot.wheel_base / (2 * robot.lookahead * robot.max_wheel_speed));
+  along_ = heading;
+  across_ = Vec2(-heading.y(), heading.x()) * (robot.wheel_base / (2 * robot.lookahead));
 }
 
-double WheelLimit::usage(const Vec2& u) const {
+double WheelLimit::wheel_speed(const Vec2& u) const {
   if (!limited_) return 0;
   return std::abs(along_.dot(u)) + std::abs(across_.dot(u));
 }
 
-double WheelLimit::wheel_speed(const Vec2& u) const {
-  return usage(u) * max_wheel_speed_;
+double WheelLimit::usage(const Vec2& u) const {
+  return limited_ ? wheel_speed(u) / max_wheel_speed_ : 0.0;
 }
 
 std::array<HalfPlane, 4> WheelLimit::sides() const {
-  // s_a along.u + s_c across.u <= 1 for each pair of signs: -(s_a along + s_c across).u >= -1.
+  // s_a along.u + s_c across.u <= V_w for each pair of signs, as unit normals:
+  // -(s_a along + s_c across).u / |.| >= -V_w / |.|. Scale-free: no 1 / V_w that a vast limit
+  // would underflow.
   std::array<HalfPlane, 4> out;
   int k = 0;
   for (const double s_a : {1.0, -1.0}) {
     for (const double s_c : {1.0, -1.0}) {
       const Vec2 outward = s_a * along_ + s_c * across_;
       const double length = outward.norm();
-      out[k++] = {-outward / length, -1.0 / length};
+      out[k++] = {-outward / length, -max_wheel_speed_ / length};
     }
   }
   return out;

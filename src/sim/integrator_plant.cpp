@@ -1,9 +1,13 @@
 #include "ptnsb/sim/integrator_plant.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace ptnsb {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
 
 IntegratorPlant::IntegratorPlant(const Model& model) {
   for (const Follower& f : model.followers) {
@@ -47,6 +51,8 @@ void IntegratorPlant::step(double dt, long /*step*/, double /*time*/) {
   for (std::size_t i = 0; i < position_.size(); ++i) {
     position_[i] += dt * velocity_[i];
     heading_[i] += dt * angular_velocity_[i];
+    if (std::abs(heading_[i]) > kPi)
+      heading_[i] = std::remainder(heading_[i], 2 * kPi);  // as Box2DPlant
   }
 }
 

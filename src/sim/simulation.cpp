@@ -23,6 +23,8 @@ RunEnd run_simulation(const Model& model, Plant& plant, std::span<Monitor* const
   end.steps = stepper.state().step;
   end.threads = stepper.threads();
   end.clipped_steps = stepper.clipped_steps();
+  end.clipped_turn_steps = stepper.clipped_turn_steps();
+  end.max_step_turn = stepper.max_step_turn();
   end.max_step_displacement = stepper.max_step_displacement();
   end.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -48,6 +48,11 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads,
   state_ = State::initial(model_);
   const auto n = static_cast<std::size_t>(model_.follower_count());
   turning_ = model_.has_turning_robots();
+  if (turning_ && !plant_.turns_bodies()) {
+    throw std::invalid_argument(
+        "Stepper: the model has robots that turn (docs/robots.md); expected a plant whose bodies "
+        "turn (Plant::turns_bodies(): Box2DPlant, IntegratorPlant)");
+  }
   if (turning_) {
     body_.assign(n, Vec2::Zero());
     body_velocity_.assign(n, Vec2::Zero());
@@ -75,7 +80,24 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads,
 
 void Stepper::set_controller(std::shared_ptr<NominalController> controller) {
   // The one place the law is chosen by parameters.controller (paper, orca or cbf).
-  controller_ = controller ? std::move(controller) : make_controller(model_);
+  std::shared_ptr<NominalController> law =
+      controller ? std::move(controller) : make_controller(model_);
+  // A law of final velocities never meets the safety stage, where a diff_drive robot's wheel
+  // limit is kept (docs/robots.md).
+  if (law->output() == NominalController::Output::final_velocity) {
+    for (const Follower& f : model_.followers) {
+      if (f.robot.model != RobotModel::diff_drive || !std::isfinite(f.robot.max_wheel_speed)) {
+        continue;
+      }
+      throw std::invalid_argument(
+          "Stepper::set_controller: expected a law of nominal velocities with diff_drive robots "
+          "(follower '" +
+          f.name +
+          "'): the wheel limit is kept by the safety stage, which a law of final velocities "
+          "skips");
+    }
+  }
+  controller_ = std::move(law);
 }
 
 void Stepper::set_leader_input(std::optional<Vec2> input) {
@@ -217,7 +239,7 @@ void Stepper::read_plant() {
 // within l (omega_i dt)^2 / 2 <= |u_i|^2 dt^2 / (2 l) of q_i + dt (u_i + w_i): the bound the
 // safety layer adds to the disturbance (docs/robots.md).
 void Stepper::set_plant_velocities() {
-  bool clipped = false;
+  bool clipped = false, turn_clipped = false;
   const double limit = plant_.max_translation_per_step();
   const double turn_limit = plant_.max_rotation_per_step();
   for (std::size_t i = 0; i < velocity_.size(); ++i) {
@@ -231,7 +253,9 @@ void Stepper::set_plant_velocities() {
         linear_speed_[i] = e.dot(u);
         angular_velocity_[i] = (e.x() * u.y() - e.y() * u.x()) / robot.lookahead;
         body_velocity = linear_speed_[i] * e + disturbance_[i];
-        if (std::abs(angular_velocity_[i]) * model_.dt > turn_limit) clipped = true;
+        const double turn = std::abs(angular_velocity_[i]) * model_.dt;
+        max_step_turn_ = std::max(max_step_turn_, turn);
+        if (turn > turn_limit) turn_clipped = true;
       }
       body_velocity_[i] = body_velocity;
     }
@@ -240,6 +264,7 @@ void Stepper::set_plant_velocities() {
     if (displacement > limit) clipped = true;
   }
   if (clipped) ++clipped_steps_;
+  if (turn_clipped) ++clipped_turn_steps_;
   if (!turning_) {
     plant_.set_velocities(velocity_);
     return;

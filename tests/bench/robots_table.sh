@@ -2,7 +2,8 @@
 # The robots table of README.md and docs/robots.md: each robot scene as shipped and with
 # `--set robot=point`, and swarm-10k as point, unicycle and diff_drive robots, RUNS runs each
 # (default 5; 3 for swarm-10k), interleaved. Prints one line per scene and model: the median cost
-# per follower-step of the loop (ns) and, from the first run, the verdicts.
+# per follower-step of the loop (ns), the verdicts of the first run (the runs are deterministic),
+# and the contacts, wheel-limit excesses and clipped steps summed over all runs.
 #   tests/bench/robots_table.sh [PTNSB_BINARY] [RUNS]
 set -euo pipefail
 binary=${1:-./build/release/ptnsb}
@@ -36,12 +37,14 @@ for summary in sorted(pathlib.Path(sys.argv[1]).glob("*/summary.json")):
 for (scene, model), summaries in runs.items():
     cost = statistics.median(s["wall_seconds"] / (s["steps"] * s["followers"]) * 1e9
                              for s in summaries)
-    s = summaries[0]
+    s = summaries[0]  # the runs are deterministic: the verdicts of one, the sums of all
+    total = lambda key: sum(r[key] for r in summaries)
     print(f"{scene} {model}: {cost:.0f} ns per follower-step (median of {len(summaries)}), "
-          f"contacts {s['contacts']} / {s['obstacle_contacts']}, "
           f"time to formation {s['time_to_formation']}, away {s['followers_away_final']}, "
-          f"max wheel speed used {s['max_wheel_speed_used']:.4g} m/s "
-          f"({s['wheel_limit_exceeded_samples']} samples over), "
+          f"max wheel speed used {max(r['max_wheel_speed_used'] for r in summaries):.4g} m/s, "
           f"max turn rate {s['max_angular_speed']:.3g} rad/s, "
-          f"deadlock events {s['deadlock_events']}, clipped steps {s['clipped_steps']}")
+          f"deadlock events {s['deadlock_events']}, infeasible samples "
+          f"{s['safety_infeasible_samples']}; over all runs: contacts {total('contacts')} / "
+          f"{total('obstacle_contacts')}, wheel limit exceeded {total('wheel_limit_exceeded_samples')}, "
+          f"clipped steps {total('clipped_steps')} moves / {total('clipped_turn_steps')} turns")
 PY

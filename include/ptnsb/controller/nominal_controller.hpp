@@ -28,7 +28,8 @@ class NominalController {
   /// What the law's FollowerCommand::input is, and so what the stepper does with it.
   enum class Output {
     /// A nominal velocity: the safety stage follows when the model turns it on
-    /// (safety_stage_active(model.params): `safety: true` or a finite `max_speed`).
+    /// (safety_stage_active(model): `safety: true`, a finite `max_speed`, or a diff_drive
+    /// robot's wheel limit).
     nominal,
     /// The final velocity: the law keeps its own constraints (ORCA's half-planes in the speed
     /// disk, a central CBF-QP over all pairs), and the safety stage does not change it, whatever
@@ -36,7 +37,8 @@ class NominalController {
     /// (SafetyStage::detect_deadlock(), docs/baselines.md), always: it sets deadlock_event and
     /// nothing else, with "held" meaning the law's safety_changed (it moved its own preferred
     /// velocity) or conflict (a follower or obstacle within R). Box2D and its contact check
-    /// still judge it.
+    /// still judge it. Refused with diff_drive robots that have a wheel limit (the stage keeps
+    /// it).
     final_velocity,
   };
   virtual Output output() const { return Output::nominal; }

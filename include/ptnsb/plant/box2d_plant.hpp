@@ -52,10 +52,12 @@ class Box2DPlant : public Plant {
   void read_positions(std::span<Vec2> out) const override;
   void set_velocities(std::span<const Vec2> velocity) override;
   /// The bodies' angles (float in Box2D).
+  bool turns_bodies() const override { return true; }
   void read_headings(std::span<double> out) const override;
   /// SetAngularVelocity; a body of fixed rotation (a point robot) must get 0.
   void set_angular_velocities(std::span<const double> angular_velocity) override;
-  /// World::Step(dt) with the definition's iteration counts.
+  /// World::Step(dt) with the definition's iteration counts; then the angle of every body that
+  /// turns is brought back within [-pi, pi] when it left it (docs/robots.md).
   void step(double dt, long step, double time) override;
   std::span<const ContactEvent> contacts() const override;
   /// b2_maxTranslation: Box2D clips a larger move per step silently.
@@ -69,6 +71,7 @@ class Box2DPlant : public Plant {
   b2World* world_ = nullptr;
   std::vector<b2Body*> bodies_;
   std::unique_ptr<ContactListener> listener_;
+  bool turning_ = false;  // some body turns (a robot that turns): its angle is wrapped
 };
 
 }  // namespace ptnsb

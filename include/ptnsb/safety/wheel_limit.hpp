@@ -35,7 +35,7 @@ class WheelLimit {
 
  private:
   bool limited_ = false;
-  Vec2 along_{1, 0}, across_{0, 1};  // e / V_w and e_perp b / (2 l V_w)
+  Vec2 along_{1, 0}, across_{0, 1};  // e and e_perp b / (2 l): wheel_speed = |along.u| + |across.u|
   double max_wheel_speed_ = kInfinity;
 };
 

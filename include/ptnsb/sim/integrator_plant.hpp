@@ -17,6 +17,7 @@ class IntegratorPlant : public Plant {
   int follower_count() const override { return static_cast<int>(position_.size()); }
   void read_positions(std::span<Vec2> out) const override;
   void set_velocities(std::span<const Vec2> velocity) override;
+  bool turns_bodies() const override { return true; }
   void read_headings(std::span<double> out) const override;
   void set_angular_velocities(std::span<const double> angular_velocity) override;
   void step(double dt, long step, double time) override;

@@ -24,8 +24,12 @@ struct RunEnd {
   /// Steps where some |u_i + w_i| dt exceeded the plant's largest faithful move per step
   /// (Plant::max_translation_per_step(): Box2D's b2_maxTranslation, which it clips silently).
   long clipped_steps = 0;
-  double max_step_displacement = 0;  ///< largest |u_i + w_i| dt
-  int threads = 1;                   ///< threads the controller's loop ran on
+  double max_step_displacement = 0;  ///< largest |u_i + w_i| dt (of the body: its axle point)
+  /// Steps where a robot that turns was asked to turn by more than the plant's largest faithful
+  /// turn (Box2D's b2_maxRotation, a quarter turn), and the largest turn asked (rad).
+  long clipped_turn_steps = 0;
+  double max_step_turn = 0;
+  int threads = 1;  ///< threads the controller's loop ran on
 };
 
 /// Sees every step's snapshot. Recorders (CSV, summary, frames) are monitors that never stop the

@@ -19,6 +19,9 @@ class Plant {
   /// Sets every follower's velocity, held over the next step (zero-order hold). For a robot that
   /// turns it is the body's (its axle point's) velocity, v_i (cos theta_i, sin theta_i) + w_i.
   virtual void set_velocities(std::span<const Vec2> velocity) = 0;
+  /// True if the plant's bodies turn (read_headings() and set_angular_velocities() do): a model
+  /// with robots that turn needs such a plant (the Stepper refuses another).
+  virtual bool turns_bodies() const { return false; }
   /// Writes every follower's heading theta_i (rad) into `out`; a plant whose bodies do not turn
   /// writes 0.
   virtual void read_headings(std::span<double> out) const;

@@ -112,9 +112,12 @@ class Stepper {
 
   /// Threads the controller's loop runs on.
   int threads() const;
-  /// Steps in which some body's move exceeded the plant's max_translation_per_step() or its turn
-  /// max_rotation_per_step().
+  /// Steps in which some body's move exceeded the plant's max_translation_per_step().
   long clipped_steps() const { return clipped_steps_; }
+  /// Steps in which a turn exceeded the plant's max_rotation_per_step() (robots that turn), and
+  /// the largest turn asked (rad).
+  long clipped_turn_steps() const { return clipped_turn_steps_; }
+  double max_step_turn() const { return max_step_turn_; }
   double max_step_displacement() const { return max_step_displacement_; }
 
  private:
@@ -151,7 +154,8 @@ class Stepper {
   std::unordered_map<const Expression*, std::size_t> formula_index_;  // while they are made
   bool per_follower_disturbance_ = false;
   bool prepared_ = false;
-  long clipped_steps_ = 0;
+  long clipped_steps_ = 0, clipped_turn_steps_ = 0;
+  double max_step_turn_ = 0;
   double max_step_displacement_ = 0;
 };
 
