@@ -857,7 +857,7 @@ void check_robots(const Model& m, CheckReport& report) {
     if (!robot.turns()) continue;
     const double speed = std::isfinite(p.max_speed) ? p.max_speed : report.first_step_speed;
     double rate = speed / robot.lookahead;
-    if (robot.model == RobotModel::diff_drive && std::isfinite(robot.max_wheel_speed)) {
+    if (robot.wheel_limited()) {
       rate = std::min(rate, 2 * robot.max_wheel_speed / robot.wheel_base);
     }
     const double turn = rate * m.dt;

@@ -318,7 +318,7 @@ bool safety_stage_active(const Parameters& p) {
 bool safety_stage_active(const Model& model) {
   if (safety_stage_active(model.params)) return true;
   return std::any_of(model.followers.begin(), model.followers.end(),
-                     [](const Follower& f) { return WheelLimit(f.robot, Vec2(1, 0)).limited(); });
+                     [](const Follower& f) { return f.robot.wheel_limited(); });
 }
 
 namespace {
@@ -327,7 +327,7 @@ namespace {
 // wheel limit's rhombus for a diff_drive robot (its farthest corner, max(1, 2 l / b) V_w).
 double own_speed_bound(const Follower& f, double filter_bound) {
   const Robot& robot = f.robot;
-  if (robot.model != RobotModel::diff_drive || !std::isfinite(robot.max_wheel_speed)) {
+  if (!robot.wheel_limited()) {
     return filter_bound;
   }
   const double corner =
@@ -357,7 +357,7 @@ SafetyFilterDef safety_filter_def(const Model& model) {
     // (R2) is in the command across the heading: within S_i, and within the rhombus's corner
     // across it, 2 l V_w / b, for a diff_drive robot.
     double across = own_speed_bound(f, filter_bound);
-    if (robot.model == RobotModel::diff_drive && std::isfinite(robot.max_wheel_speed)) {
+    if (robot.wheel_limited()) {
       across = std::min(across, 2 * robot.lookahead * robot.max_wheel_speed / robot.wheel_base);
     }
     arc = std::max(arc, across * across * model.dt / (2 * robot.lookahead));

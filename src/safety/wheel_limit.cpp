@@ -5,8 +5,7 @@
 namespace ptnsb {
 
 WheelLimit::WheelLimit(const Robot& robot, const Vec2& heading)
-    : limited_(robot.model == RobotModel::diff_drive && std::isfinite(robot.max_wheel_speed)),
-      max_wheel_speed_(robot.max_wheel_speed) {
+    : limited_(robot.wheel_limited()), max_wheel_speed_(robot.max_wheel_speed) {
   if (!limited_) return;
   along_ = heading;
   across_ = Vec2(-heading.y(), heading.x()) * (robot.wheel_base / (2 * robot.lookahead));

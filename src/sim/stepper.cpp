@@ -86,9 +86,7 @@ void Stepper::set_controller(std::shared_ptr<NominalController> controller) {
   // limit is kept (docs/robots.md).
   if (law->output() == NominalController::Output::final_velocity) {
     for (const Follower& f : model_.followers) {
-      if (f.robot.model != RobotModel::diff_drive || !std::isfinite(f.robot.max_wheel_speed)) {
-        continue;
-      }
+      if (!f.robot.wheel_limited()) continue;
       throw std::invalid_argument(
           "Stepper::set_controller: expected a law of nominal velocities with diff_drive robots "
           "(follower '" +

@@ -29,6 +29,10 @@ struct Robot {
   double wheel_base = 0;               ///< b (m), diff_drive
   double max_wheel_speed = kInfinity;  ///< (m/s), diff_drive: |v| + |omega| b / 2 <= it
   bool turns() const { return model != RobotModel::point; }
+  /// A diff_drive robot with a finite max_wheel_speed: the wheel limit applies (WheelLimit).
+  bool wheel_limited() const {
+    return model == RobotModel::diff_drive && max_wheel_speed < kInfinity;
+  }
 };
 
 /// The unit vector of heading theta: (cos theta, sin theta).
