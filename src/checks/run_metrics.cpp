@@ -191,7 +191,7 @@ std::string MetricsMonitor::on_step(const Snapshot& s) {
     if (!std::isfinite(state.heading[i])) ++m.nonfinite_headings;
     // The (v, omega) the stepper will set for this step's u_i (Stepper::set_plant_velocities).
     const Vec2 e = heading_vector(state.heading[i]);
-    const double omega = (e.x() * c.input.y() - e.y() * c.input.x()) / robot.lookahead;
+    const double omega = unicycle_command(e, c.input, robot.lookahead).angular_velocity;
     m.max_angular_speed = std::max(m.max_angular_speed, std::abs(omega));
     const WheelLimit wheels(robot, e);
     if (wheels.limited()) {

@@ -247,9 +247,9 @@ void Stepper::set_plant_velocities() {
       const Robot& robot = model_.followers[i].robot;
       if (robot.turns()) {
         const Vec2 e = heading_vector(state_.heading[i]);
-        const Vec2& u = commands_[i].input;
-        linear_speed_[i] = e.dot(u);
-        angular_velocity_[i] = (e.x() * u.y() - e.y() * u.x()) / robot.lookahead;
+        const UnicycleCommand command = unicycle_command(e, commands_[i].input, robot.lookahead);
+        linear_speed_[i] = command.linear_speed;
+        angular_velocity_[i] = command.angular_velocity;
         body_velocity = linear_speed_[i] * e + disturbance_[i];
         const double turn = std::abs(angular_velocity_[i]) * model_.dt;
         max_step_turn_ = std::max(max_step_turn_, turn);

@@ -40,6 +40,19 @@ inline Vec2 heading_vector(double theta) {
   return {std::cos(theta), std::sin(theta)};
 }
 
+/// What a robot that turns is asked for: forward speed v (m/s) and turn rate omega (rad/s).
+struct UnicycleCommand {
+  double linear_speed = 0;
+  double angular_velocity = 0;
+};
+
+/// (R1) of docs/robots.md: the one (v, omega) that moves the point `lookahead` ahead of the axle
+/// with velocity u, for the unit heading vector e: v = e.u, omega = e_perp.u / l. The Stepper
+/// applies it, the run metrics check the wheels with it.
+inline UnicycleCommand unicycle_command(const Vec2& heading, const Vec2& u, double lookahead) {
+  return {heading.dot(u), (heading.x() * u.y() - heading.y() * u.x()) / lookahead};
+}
+
 /// One follower: a circular rigid body of radius r_i with its formation offset delta_i. For a
 /// robot that turns, the law steers the point q_i ahead of its axle point p_i (docs/robots.md).
 struct Follower {
