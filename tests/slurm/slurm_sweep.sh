@@ -47,7 +47,7 @@ fail() {
 }
 for tool in munged slurmctld slurmd sbatch; do
   command -v "$tool" >/dev/null || PATH="$PATH:/usr/sbin"
-  command -v "$tool" >/dev/null || fail "$tool is not installed (bash .ci/setup installs slurm-wlm and munge)"
+  command -v "$tool" >/dev/null || fail "$tool is not installed (bash .ci/setup tests installs slurm-wlm and munge)"
 done
 
 # munge: a fresh key of our own, its socket in the temporary directory.

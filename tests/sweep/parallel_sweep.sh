@@ -6,7 +6,7 @@
 # event (tests/shell/event_wait.sh), none on a clock.
 # Usage: parallel_sweep.sh PTNSB
 source "$(dirname "$0")/sweep_test_support.sh"
-command -v parallel >/dev/null || fail "GNU parallel is not installed (bash .ci/setup)"
+command -v parallel >/dev/null || fail "GNU parallel is not installed (bash .ci/setup tests installs it)"
 
 # Runs 0-5 take 1000 steps; runs 6 and 7 take 1e8 (minutes to hours), so with two job slots
 # (one run a job) the sweep reaches a state it cannot leave by itself: runs 0-5 done, 6 and 7 in

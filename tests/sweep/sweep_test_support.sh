@@ -15,7 +15,7 @@ fail() {
   echo "FAIL: $*" >&2
   exit 1
 }
-command -v inotifywait >/dev/null || fail "inotifywait is not installed (bash .ci/setup installs inotify-tools)"
+command -v inotifywait >/dev/null || fail "inotifywait is not installed (bash .ci/setup tests installs inotify-tools)"
 
 # runs_in_progress DIR INDEX...: each run has a partial directory whose trajectory.csv is being
 # written (the sweep must keep the trajectory): the run is stepping, not starting or ending.

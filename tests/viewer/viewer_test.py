@@ -28,7 +28,7 @@ import shutil
 import subprocess
 import sys
 
-HELP = ("install Debian's chromium, chromium-driver and python3-selenium (bash .ci/setup does), "
+HELP = ("install Debian's chromium, chromium-driver and python3-selenium (bash .ci/setup tests does), "
         "and run this with /usr/bin/python3")
 try:
     from selenium import webdriver
