@@ -42,9 +42,34 @@ option(PTNSB_BUILD_FUZZ "Build the libFuzzer targets (clang only; the fuzz prese
 # be the first library of the process). Like the program, on by default only at the top level.
 option(PTNSB_BUILD_PYTHON "Build the Python module (pybind11, NumPy)" ${PROJECT_IS_TOP_LEVEL})
 
-# The static libraries are linked into the Python module, a shared object: position-independent
-# code everywhere (the program and the tests use the same objects).
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# ccache (Debian's, from .ci/setup), on in the project's release preset: a rebuild on the same
+# machine, and the package tests' builds of the same sources from another directory (a clone for
+# pip, add_subdirectory), become cache hits. CCACHE_BASEDIR makes paths below it relative, so a
+# tree laid out alike elsewhere under it hashes alike; -Werror changes no object, only whether the
+# build fails, so it is left out of the hash (the presets turn it on, a consumer's build does not).
+option(PTNSB_CCACHE "Compile through ccache (needs ccache on PATH)" OFF)
+set(PTNSB_CCACHE_BASEDIR "${PROJECT_SOURCE_DIR}" CACHE PATH
+  "ccache's base_dir: paths below it are hashed relative to the compiler's working directory")
+if(PTNSB_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(PTNSB_CCACHE_PROGRAM ccache)
+  if(NOT PTNSB_CCACHE_PROGRAM)
+    message(FATAL_ERROR "PTNSB_CCACHE is ON but ccache was not found: install it (Debian: "
+      "apt-get install ccache, as .ci/setup does) or configure with -DPTNSB_CCACHE=OFF")
+  endif()
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PTNSB_CCACHE_BASEDIR}
+    CCACHE_IGNOREOPTIONS=-Werror ${PTNSB_CCACHE_PROGRAM})
+endif()
+
+# Unity builds (CMake's): each target's sources compiled in batches of 8 per translation unit, so
+# the headers they share (the STL, Eigen, GoogleTest, pybind11) are parsed once per batch: the
+# full build's compile time falls by about a third (docs/benchmarks.md, "Build"). Names at file
+# scope (anonymous namespaces, statics) must therefore be unique within a target. Off for a
+# quicker edit-compile cycle on one file: -DPTNSB_UNITY_BUILD=OFF.
+option(PTNSB_UNITY_BUILD "Compile each target's sources in unity batches" ON)
+if(PTNSB_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 add_library(ptnsb_warnings INTERFACE)
 target_compile_options(ptnsb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

@@ -29,6 +29,9 @@ target_link_libraries(ptnsb_figures PUBLIC ptnsb_model Eigen3::Eigen
 set_target_properties(ptnsb_figures PROPERTIES EXPORT_NAME figures)
 add_library(ptnsb::figures ALIAS ptnsb_figures)
 
+# GCC takes a type of an anonymous namespace in a source included by a unity file for one of a
+# header, and warns (-Wsubobject-linkage) when a class of the renderer holds it: compiled alone.
+set_source_files_properties(async_frame_writer.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_library(ptnsb_render STATIC
   camera.cpp
   frame_geometry.cpp

@@ -135,7 +135,10 @@ target_link_libraries(ptnsb_workflow PUBLIC ptnsb_runner ptnsb_scene
 if(PTNSB_BUILD_RENDER AND PTNSB_BUILD_APP)
   target_link_libraries(ptnsb_workflow PRIVATE $<BUILD_INTERFACE:ptnsb_figures>
     $<BUILD_INTERFACE:ptnsb_render_loader>)
-  target_compile_definitions(ptnsb_workflow PRIVATE PTNSB_HAVE_RENDER=1)
+  # On the two files that read it only: the other files' compile lines stay those of a build
+  # without the program (pip's, add_subdirectory's), so one ccache serves them all.
+  set_property(SOURCE workflow/render_plan.cpp workflow/render_folder.cpp APPEND PROPERTY
+    COMPILE_DEFINITIONS PTNSB_HAVE_RENDER=1)
 endif()
 
 # Everything but the renderer and the program: what tests and the plug-in example link.

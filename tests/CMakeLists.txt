@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The test programs held half of the build's compile time and none of its hot loops: the code
+# under test is the libraries', compiled as the preset says (-O3 in release). So the test sources
+# are compiled at -O1 (it comes after the configuration's -O3/-O2 on the command line, and the last
+# -O wins), besides the unity batches every target has (top-level CMakeLists.txt).
+add_compile_options(-O1)
+
 add_executable(ptnsb_tests
   controller_test.cpp
   observer_test.cpp
@@ -112,11 +118,13 @@ endif()
 # add_subdirectory builds its own copy of the sources with its own flags, the same in every preset:
 # the release suite runs it, the sanitizer suites would only repeat it (3-4 minutes each).
 if(NOT PTNSB_SANITIZE AND NOT PTNSB_SANITIZE_THREAD)
+  # WORK beside the build directory, at its depth (tests/package/add_subdirectory.cmake says why).
   add_test(NAME package.add_subdirectory COMMAND ${CMAKE_COMMAND}
-    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-test-subdirectory
-    -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/package/add_subdirectory.cmake)
-  # It compiles the libraries own_world needs once more (unoptimised: about 65 s of CPU): COST
-  # starts it first, beside the rest of the suite.
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${PROJECT_BINARY_DIR}-package-test-subdirectory
+    -DCXX=${CMAKE_CXX_COMPILER} -DCCACHE=${PTNSB_CCACHE} -DCCACHE_BASEDIR=${PTNSB_CCACHE_BASEDIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/add_subdirectory.cmake)
+  # Through ccache its objects are the release build's; without, it compiles the libraries
+  # own_world needs once more: COST starts it first, beside the rest.
   set_tests_properties(package.add_subdirectory PROPERTIES TIMEOUT 600 LABELS package COST 2000)
 endif()
 

@@ -161,19 +161,16 @@ std::vector<BadScene> bad_scenes() {
   };
 }
 
-std::string error_of(const std::string& yaml) {
-  return testing::scene_error_of(yaml);
-}
 
 TEST(BadScenes, TheBaseSceneIsGood) {
-  EXPECT_EQ(error_of(kBase), "no error");
+  EXPECT_EQ(testing::scene_error_of(kBase), "no error");
 }
 
 TEST(BadScenes, EachGivesOneMessageWithLineColumnAndKeyPath) {
   const std::vector<BadScene> table = bad_scenes();
   EXPECT_GE(table.size(), 30u);
   for (const BadScene& bad : table) {
-    EXPECT_EQ(error_of(bad.yaml), bad.expected) << bad.name;
+    EXPECT_EQ(testing::scene_error_of(bad.yaml), bad.expected) << bad.name;
   }
 }
 

@@ -43,12 +43,12 @@ class BaselineCheck : public Monitor {
   long contacts_seen = 0;
 };
 
-struct Case {
+struct BaselineCase {
   const char* scene;
   const char* duration;  // shortened
 };
 
-void run_baseline(const Case& c, const char* controller) {
+void run_baseline(const BaselineCase& c, const char* controller) {
   const Model model =
       scene(c.scene, {{"parameters.controller", controller}, {"time.duration", c.duration}});
   MetricsMonitor metrics;
@@ -75,11 +75,11 @@ void run_baseline(const Case& c, const char* controller) {
 }
 
 // Every crowd and obstacle scene; pillars-1k briefly (its full run is in BaselineScenesLong).
-constexpr Case kCases[] = {{"crowd-antipodal", "4"},   {"crowd-crossing", "4"},
+constexpr BaselineCase kCases[] = {{"crowd-antipodal", "4"},   {"crowd-crossing", "4"},
                            {"crowd-permutation", "2"}, {"doorway", "5"},
                            {"corridor", "5"},          {"pillars-1k", "0.25"}};
 
-class BaselineScenes : public ::testing::TestWithParam<Case> {};
+class BaselineScenes : public ::testing::TestWithParam<BaselineCase> {};
 
 TEST_P(BaselineScenes, OrcaRunsWithContactsCounted) {
   run_baseline(GetParam(), "orca");
@@ -122,7 +122,7 @@ TEST(BaselineDeadlocks, AreDetectedForALawOfFinalVelocitiesWithoutChangingItsCom
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, BaselineScenes, ::testing::ValuesIn(kCases),
-                         [](const ::testing::TestParamInfo<Case>& param) {
+                         [](const ::testing::TestParamInfo<BaselineCase>& param) {
                            std::string name = param.param.scene;
                            for (char& ch : name) {
                              if (ch == '-') ch = '_';

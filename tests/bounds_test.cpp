@@ -58,10 +58,6 @@ Outcome run_ptnsb(const std::string& args, const std::string& environment = "") 
   return o;
 }
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
 // A quick run of the default scene: 11 steps, nothing drawn.
 const std::string kQuick = "paper-corrected --duration 0.01 --no-video --no-figures";
 // Refuses every run after its checks: the estimate reports no free space.
@@ -75,9 +71,9 @@ TEST(BoundsThreads, AboveTheHardwareThreadsIsRefusedAtOnceNamingTheLimit) {
   // Refused by the parser, before any scene is loaded: a scene that does not exist goes unread.
   const Outcome o = run_ptnsb("no-such-scene.yaml --threads 100000");
   EXPECT_EQ(o.status, 2) << o.err;
-  EXPECT_FALSE(contains(o.err, "no-such-scene")) << o.err;
+  EXPECT_FALSE(testing::contains(o.err, "no-such-scene")) << o.err;
   const int limit = ThreadPool::hardware_threads();
-  EXPECT_TRUE(contains(o.err, "--threads: expected 0 (all hardware threads) to " +
+  EXPECT_TRUE(testing::contains(o.err, "--threads: expected 0 (all hardware threads) to " +
                                   std::to_string(limit) +
                                   " (the hardware threads of this machine), got '100000'"))
       << o.err;
@@ -94,7 +90,7 @@ TEST(BoundsThreads, TheHardwareThreadsRunAndOneMoreIsRefused) {
   EXPECT_EQ(zero.status, 0) << zero.err;
   const Outcome past = run_ptnsb(kQuick + " --threads " + std::to_string(limit + 1));
   EXPECT_EQ(past.status, 2) << past.err;
-  EXPECT_TRUE(contains(past.err, "--threads: expected 0")) << past.err;
+  EXPECT_TRUE(testing::contains(past.err, "--threads: expected 0")) << past.err;
 }
 
 TEST(BoundsThreads, UsefulThreadsAreCappedByItemsPer512AndByTheHardware) {
@@ -189,7 +185,7 @@ TEST(BoundsScene, SixteenMebibytesOfTextLoadAndOneByteMoreIsRefused) {
     load_scene_file(path);
     ADD_FAILURE() << "a 40 GiB scene file was accepted";
   } catch (const SceneError& e) {
-    EXPECT_TRUE(contains(e.what(), "the scene is 42949672960 bytes, more than")) << e.what();
+    EXPECT_TRUE(testing::contains(e.what(), "the scene is 42949672960 bytes, more than")) << e.what();
   }
   fs::remove(path);
 }
@@ -269,7 +265,7 @@ TEST(BoundsScene, AHundredThousandObstaclesCompileAndOneMoreIsRefused) {
   const std::string generated = std::string(kSmall) +
                                 "generate:\n  obstacles: {shape: pillars, count: 100001, radius: "
                                 "0.1, box: [10, 10], center: [50, 50]}\n";
-  EXPECT_TRUE(contains(scene_error_of(generated), "generate.obstacles.count"))
+  EXPECT_TRUE(testing::contains(scene_error_of(generated), "generate.obstacles.count"))
       << scene_error_of(generated);
 }
 
@@ -298,7 +294,7 @@ generate:
   graph: {type: chain}
 )";
 
-std::string generated(const std::string& from, const std::string& to) {
+std::string generated_swarm(const std::string& from, const std::string& to) {
   std::string text = kGenerated;
   text.replace(text.find(from), from.size(), to);
   return text;
@@ -307,30 +303,30 @@ std::string generated(const std::string& from, const std::string& to) {
 TEST(BoundsScene, TenMillionGeneratedFollowersPassTheCountAndOneMoreIsRefused) {
   // At the bound the count is accepted and the offsets are laid out (160 MB); the start pattern
   // then refuses a jitter that lets bodies overlap, before anything bigger is built.
-  std::string at = generated("count: 10", "count: 10000000");
+  std::string at = generated_swarm("count: 10", "count: 10000000");
   at.replace(at.find("jitter: 0.1"), 11, "jitter: 0.2");
-  EXPECT_TRUE(contains(scene_error_of(at),
+  EXPECT_TRUE(testing::contains(scene_error_of(at),
                        "bad.yaml:8:13: generate.followers.starts: offset spacing - 2 sqrt(2) "
                        "jitter = "))
       << scene_error_of(at);
-  EXPECT_EQ(scene_error_of(generated("count: 10", "count: 10000001")),
+  EXPECT_EQ(scene_error_of(generated_swarm("count: 10", "count: 10000001")),
             "bad.yaml:6:12: generate.followers.count: expected an integer in [1, 10000000], got "
             "'10000001'");
 }
 
 TEST(BoundsScene, GeneratedColumnsTreeDegreeAndSeedAtTheirBoundsLoadAndPastThemAreRefused) {
-  EXPECT_EQ(scene_error_of(generated("spacing: 0.6}", "spacing: 0.6, columns: 100000000}")),
+  EXPECT_EQ(scene_error_of(generated_swarm("spacing: 0.6}", "spacing: 0.6, columns: 100000000}")),
             "no error");
-  EXPECT_EQ(scene_error_of(generated("spacing: 0.6}", "spacing: 0.6, columns: 100000001}")),
+  EXPECT_EQ(scene_error_of(generated_swarm("spacing: 0.6}", "spacing: 0.6, columns: 100000001}")),
             "bad.yaml:7:51: generate.followers.offsets.columns: expected an integer in [1, "
             "100000000], got '100000001'");
-  EXPECT_EQ(scene_error_of(generated("{type: chain}", "{type: k_ary_tree, k: 1000000}")),
+  EXPECT_EQ(scene_error_of(generated_swarm("{type: chain}", "{type: k_ary_tree, k: 1000000}")),
             "no error");
-  EXPECT_EQ(scene_error_of(generated("{type: chain}", "{type: k_ary_tree, k: 1000001}")),
+  EXPECT_EQ(scene_error_of(generated_swarm("{type: chain}", "{type: k_ary_tree, k: 1000001}")),
             "bad.yaml:9:32: generate.graph.k: expected an integer in [1, 1000000], got '1000001'");
-  EXPECT_EQ(scene_error_of(generated("seed: 1", "seed: 9007199254740992")), "no error");
+  EXPECT_EQ(scene_error_of(generated_swarm("seed: 1", "seed: 9007199254740992")), "no error");
   // 2^53 + 1 reads as the double 2^53; 2^53 + 2 is the next one.
-  EXPECT_EQ(scene_error_of(generated("seed: 1", "seed: 9007199254740994")),
+  EXPECT_EQ(scene_error_of(generated_swarm("seed: 1", "seed: 9007199254740994")),
             "bad.yaml:4:9: generate.seed: expected an integer in [0, 9007199254740992], got "
             "'9007199254740994'");
 }
@@ -339,10 +335,10 @@ TEST(BoundsScene, ARandomBoxOfAHundredMillionCellsLoadsAndALargerOneIsRefused) {
   // min_spacing = sqrt(2) (printed to 17 digits, so exactly std::sqrt(2.0)): cells of side 1.
   const std::string box =
       "{shape: random_box, size: [10000, 10000], min_spacing: 1.4142135623730951}";
-  EXPECT_EQ(scene_error_of(generated("{shape: jittered_offsets, jitter: 0.1}", box)), "no error");
+  EXPECT_EQ(scene_error_of(generated_swarm("{shape: jittered_offsets, jitter: 0.1}", box)), "no error");
   std::string larger = box;
   larger.replace(larger.find("10000,"), 6, "10000.5,");
-  EXPECT_EQ(scene_error_of(generated("{shape: jittered_offsets, jitter: 0.1}", larger)),
+  EXPECT_EQ(scene_error_of(generated_swarm("{shape: jittered_offsets, jitter: 0.1}", larger)),
             "bad.yaml:8:13: generate.followers.starts: the box is too large for its "
             "min_spacing: 10001 x 10000 cells of min_spacing / sqrt(2), more than 1e+08; shrink "
             "the box or raise min_spacing");
@@ -380,7 +376,7 @@ TEST(BoundsCheck, FormulasAreSampledAtMostTwoHundredThousandTimes) {
 }
 
 TEST(BoundsCheck, LemmaOneIsComputedUpToTwoThousandFollowersAndSkippedAbove) {
-  const Model past = load_scene_text(generated("count: 10", "count: 2001"), "a");
+  const Model past = load_scene_text(generated_swarm("count: 10", "count: 2001"), "a");
   const Lemma1 skipped = compute_lemma1(past);
   EXPECT_FALSE(skipped.computed);
   EXPECT_EQ(skipped.why_not, "N = 2001 > 2000: the dense eigenvalue computation is skipped");
@@ -389,7 +385,7 @@ TEST(BoundsCheck, LemmaOneIsComputedUpToTwoThousandFollowersAndSkippedAbove) {
   // minutes of CI (162 s of CPU under TSan).
   GTEST_SKIP() << "the dense computation at N = 2000 takes about 7 s in release, minutes here";
 #else
-  const Model at = load_scene_text(generated("count: 10", "count: 2000"), "a");
+  const Model at = load_scene_text(generated_swarm("count: 10", "count: 2000"), "a");
   EXPECT_TRUE(compute_lemma1(at).computed);
 #endif
 }
@@ -400,63 +396,63 @@ TEST(BoundsCheck, LemmaOneIsComputedUpToTwoThousandFollowersAndSkippedAbove) {
 TEST(BoundsRun, EveryOneIsAcceptedAndZeroIsRefused) {
   const Outcome at = run_ptnsb(kQuick + " --every 1", kNoDisk);
   EXPECT_EQ(at.status, 2);
-  EXPECT_TRUE(contains(at.err,
+  EXPECT_TRUE(testing::contains(at.err,
                        "(139924 bytes: trajectory.csv 9.43 kB, viewer.html 65.6 kB, "
                        "followers.csv 904 bytes, "))
       << at.err;
-  EXPECT_TRUE(contains(at.err, "shrink them with --every K (now 1: 55 rows)")) << at.err;
+  EXPECT_TRUE(testing::contains(at.err, "shrink them with --every K (now 1: 55 rows)")) << at.err;
   const Outcome past = run_ptnsb(kQuick + " --every 0", kNoDisk);
   EXPECT_EQ(past.status, 2);
-  EXPECT_TRUE(contains(past.err, "--every: expected a number > 0, got '0'")) << past.err;
+  EXPECT_TRUE(testing::contains(past.err, "--every: expected a number > 0, got '0'")) << past.err;
 }
 
 TEST(BoundsRun, AMillionTrajectoryRowsAreRecordedWholeAndMoreAreDecimated) {
   // paper-corrected: 5 agents; 199.999 s at dt = 1e-3 is 200000 sample times, 1e6 rows.
   const Outcome at =
       run_ptnsb("paper-corrected --no-video --no-figures --duration 199.999", kNoDisk);
-  EXPECT_FALSE(contains(at.err, "trajectory.csv records one step in")) << at.err;
-  EXPECT_TRUE(contains(at.err, "--every K (now 1: 1000000 rows)")) << at.err;
+  EXPECT_FALSE(testing::contains(at.err, "trajectory.csv records one step in")) << at.err;
+  EXPECT_TRUE(testing::contains(at.err, "--every K (now 1: 1000000 rows)")) << at.err;
   const Outcome past = run_ptnsb("paper-corrected --no-video --no-figures --duration 200", kNoDisk);
-  EXPECT_TRUE(contains(past.err,
+  EXPECT_TRUE(testing::contains(past.err,
                        "ptnsb: 4 followers x 200001 samples: trajectory.csv records one step in 2 "
                        "(choose with --every K, or --no-trajectory)"))
       << past.err;
-  EXPECT_TRUE(contains(past.err, "--every K (now 2: 500005 rows)")) << past.err;
+  EXPECT_TRUE(testing::contains(past.err, "--every K (now 2: 500005 rows)")) << past.err;
 }
 
 #if PTNSB_HAVE_RENDER
 TEST(BoundsRun, FramesOf8192PixelsAreAcceptedAndLargerOnesRefused) {
   const std::string frames = kQuick + " --frames";
   const Outcome at = run_ptnsb(frames + " --width 8192 --height 8192", kNoDisk);
-  EXPECT_TRUE(contains(at.err, kDiskRefusal)) << at.err;  // every size check passed
+  EXPECT_TRUE(testing::contains(at.err, kDiskRefusal)) << at.err;  // every size check passed
   const Outcome wide = run_ptnsb(frames + " --width 8193", kNoDisk);
   EXPECT_EQ(wide.status, 2);
-  EXPECT_TRUE(contains(wide.err, "ptnsb: render: width must be between 16 and 8192, got 8193"))
+  EXPECT_TRUE(testing::contains(wide.err, "ptnsb: render: width must be between 16 and 8192, got 8193"))
       << wide.err;
   const Outcome small = run_ptnsb(frames + " --width 16 --height 16", kNoDisk);
-  EXPECT_TRUE(contains(small.err, kDiskRefusal)) << small.err;
+  EXPECT_TRUE(testing::contains(small.err, kDiskRefusal)) << small.err;
   const Outcome low = run_ptnsb(frames + " --height 15", kNoDisk);
-  EXPECT_TRUE(contains(low.err, "ptnsb: render: height must be between 16 and 8192, got 15"))
+  EXPECT_TRUE(testing::contains(low.err, "ptnsb: render: height must be between 16 and 8192, got 15"))
       << low.err;
 }
 
 TEST(BoundsRun, AThousandFramesPerSecondAreAcceptedAndMoreRefused) {
   const std::string frames = kQuick + " --frames";
   const Outcome at = run_ptnsb(frames + " --fps 1000", kNoDisk);
-  EXPECT_TRUE(contains(at.err, kDiskRefusal)) << at.err;
+  EXPECT_TRUE(testing::contains(at.err, kDiskRefusal)) << at.err;
   const Outcome past = run_ptnsb(frames + " --fps 1000.5", kNoDisk);
   EXPECT_EQ(past.status, 2);
-  EXPECT_TRUE(contains(past.err, "ptnsb: render: fps must be in (0, 1000], got 1000.5"))
+  EXPECT_TRUE(testing::contains(past.err, "ptnsb: render: fps must be in (0, 1000], got 1000.5"))
       << past.err;
 }
 
 TEST(BoundsRun, AMillionFramesAreDrawnAndMoreAreRefused) {
   const std::string frames = "paper-corrected --no-video --no-figures --frames --fps 1000";
   const Outcome at = run_ptnsb(frames + " --duration 999.999", kNoDisk);
-  EXPECT_TRUE(contains(at.err, kDiskRefusal)) << at.err;
+  EXPECT_TRUE(testing::contains(at.err, kDiskRefusal)) << at.err;
   const Outcome past = run_ptnsb(frames + " --duration 1000", kNoDisk);
   EXPECT_EQ(past.status, 2);
-  EXPECT_TRUE(contains(past.err,
+  EXPECT_TRUE(testing::contains(past.err,
                        "ptnsb: 1000001 frames (duration 1000 s x --fps 1000, plus the first), more "
                        "than the 1000000 a run may draw (docs/bounds.md): lower --fps or "
                        "--duration, or drop --frames; nothing was run"))
@@ -465,25 +461,25 @@ TEST(BoundsRun, AMillionFramesAreDrawnAndMoreAreRefused) {
   // out instead.
   const Outcome automatic =
       run_ptnsb("paper-corrected --no-figures --fps 1000 --duration 40000", kNoDisk);
-  if (contains(automatic.err, "'ffmpeg' is not installed")) GTEST_SKIP() << "no ffmpeg";
-  EXPECT_TRUE(contains(automatic.err,
+  if (testing::contains(automatic.err, "'ffmpeg' is not installed")) GTEST_SKIP() << "no ffmpeg";
+  EXPECT_TRUE(testing::contains(automatic.err,
                        "ptnsb: note: no video by default for more than 1000000 frames (30 per "
                        "simulated second); ask for it with --video"))
       << automatic.err;
-  EXPECT_TRUE(contains(automatic.err, kDiskRefusal)) << automatic.err;
+  EXPECT_TRUE(testing::contains(automatic.err, kDiskRefusal)) << automatic.err;
 }
 
 TEST(BoundsRun, TwoHundredFollowersAreDrawnByDefaultAndMoreAreNot) {
   const std::string swarm = "'" PTNSB_SCENES_DIR "/swarm-1k.yaml' --duration 0.01 --no-figures";
   const Outcome at = run_ptnsb(swarm + " --set generate.followers.count=200", kNoDisk);
-  if (contains(at.err, "'ffmpeg' is not installed")) GTEST_SKIP() << "no ffmpeg";
-  EXPECT_TRUE(contains(at.err, ", video.mp4 ")) << at.err;
+  if (testing::contains(at.err, "'ffmpeg' is not installed")) GTEST_SKIP() << "no ffmpeg";
+  EXPECT_TRUE(testing::contains(at.err, ", video.mp4 ")) << at.err;
   const Outcome past = run_ptnsb(swarm + " --set generate.followers.count=201", kNoDisk);
-  EXPECT_TRUE(contains(past.err,
+  EXPECT_TRUE(testing::contains(past.err,
                        "ptnsb: note: no video by default for 201 followers (more than 200); ask "
                        "for it with --video"))
       << past.err;
-  EXPECT_FALSE(contains(past.err, ", video.mp4 ")) << past.err;
+  EXPECT_FALSE(testing::contains(past.err, ", video.mp4 ")) << past.err;
 }
 #endif
 
@@ -515,7 +511,7 @@ TEST(BoundsDisk, OutputsThatJustFitRunAndOneByteLessIsRefused) {
   const Outcome past = run_ptnsb(
       kQuick, "PTNSB_TEST_FREE_DISK_BYTES=" + std::to_string(static_cast<long>(estimate) - 1));
   EXPECT_EQ(past.status, 2);
-  EXPECT_TRUE(contains(past.err,
+  EXPECT_TRUE(testing::contains(past.err,
                        "free on the file system of out; shrink them with --every K (now "
                        "1: 55 rows), --no-trajectory, --no-viewer; nothing was run"))
       << past.err;
@@ -528,8 +524,8 @@ TEST(BoundsDisk, APetabyteTrajectoryIsRefusedOnARealDisk) {
                               "/swarm-1k.yaml' --set generate.followers.count=10000 --dt 1e-3 "
                               "--duration 1e6 --every 1 --no-video --no-figures");
   EXPECT_EQ(o.status, 2) << o.err;
-  EXPECT_TRUE(contains(o.err, kDiskRefusal + "1.7 PB (")) << o.err;
-  EXPECT_TRUE(contains(o.err,
+  EXPECT_TRUE(testing::contains(o.err, kDiskRefusal + "1.7 PB (")) << o.err;
+  EXPECT_TRUE(testing::contains(o.err,
                        "shrink them with --every K (now 1: 10001000010001 rows), "
                        "--no-trajectory, --no-viewer; nothing was run"))
       << o.err;
@@ -548,7 +544,7 @@ TEST(BoundsMemory, ARunThatJustFitsRunsAndOneByteLessIsRefused) {
                                              std::to_string(static_cast<long>(estimate) - 1));
   EXPECT_EQ(past.status, 2);
   EXPECT_TRUE(
-      contains(past.err,
+      testing::contains(past.err,
                "available (MemAvailable in /proc/meminfo); shrink it with fewer "
                "followers, --every K (now 1: 55 rows), --no-trajectory, --no-viewer; nothing "
                "was run"))

@@ -19,10 +19,6 @@ namespace {
 
 using testing::scene_error_of;
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
 // Every pair's distance against its radii, by brute force.
 void expect_no_overlap(const std::vector<Follower>& followers) {
   for (std::size_t i = 0; i < followers.size(); ++i) {
@@ -230,7 +226,7 @@ TEST(CrowdShapes, GeneratedStartsOfListedFollowersChangeWithTheSeedAndNeverOverl
 }
 
 // A generated scene around `followers` (a YAML block at the indentation of generate's keys).
-std::string generated(const std::string& followers) {
+std::string generated_crowd(const std::string& followers) {
   return "time: {dt: 0.01, duration: 1}\n"
          "leader: {input: [\"0\", \"0\"]}\n"
          "generate:\n" +
@@ -238,39 +234,39 @@ std::string generated(const std::string& followers) {
 }
 
 TEST(CrowdErrors, EveryBadCrowdInputNamesItsLineAndKey) {
-  EXPECT_TRUE(contains(scene_error_of(generated("  followers:\n"
+  EXPECT_TRUE(testing::contains(scene_error_of(generated_crowd("  followers:\n"
                                                 "    count: 16\n"
                                                 "    offsets: {shape: antipodal}\n"
                                                 "    starts: {shape: circle, radius: 0.3}\n")),
                        "bad.yaml:7:37: generate.followers.starts.radius: radius = 0.3 is too small "
                        "for 16 followers: neighbours on the circle are 2 radius sin(pi/N) = "))
       << "circle too small";
-  EXPECT_EQ(scene_error_of(generated("  followers:\n"
+  EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n"
                                      "    count: 16\n"
                                      "    offsets: {shape: antipodal}\n"
                                      "    starts: {shape: random_box, size: [5, 5], "
                                      "min_spacing: 0.3}\n")),
             "bad.yaml:6:22: generate.followers.offsets.shape: antipodal offsets need "
             "starts.shape: circle (the antipode is taken on the start circle)");
-  EXPECT_EQ(scene_error_of(generated("  followers:\n"
+  EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n"
                                      "    count: 16\n"
                                      "    offsets: {shape: crossing}\n"
                                      "    starts: {shape: circle, radius: 3}\n")),
             "bad.yaml:6:22: generate.followers.offsets.shape: crossing offsets need "
             "starts.shape: squads");
-  EXPECT_EQ(scene_error_of(generated("  followers:\n"
+  EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n"
                                      "    count: 16\n"
                                      "    offsets: {shape: permutation}\n"
                                      "    starts: {shape: jittered_offsets, jitter: 0.1}\n")),
             "bad.yaml:6:22: generate.followers.offsets.shape: offsets derived from the starts "
             "cannot be used with jittered_offsets starts, which are derived from the offsets");
-  EXPECT_EQ(scene_error_of(generated("  followers:\n"
+  EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n"
                                      "    count: 16\n"
                                      "    offsets: {shape: antipodal, spacing: 1}\n"
                                      "    starts: {shape: circle, radius: 3}\n")),
             "bad.yaml:6:42: generate.followers.offsets.spacing: antipodal offsets have no "
             "spacing: their targets come from the starts");
-  EXPECT_TRUE(contains(scene_error_of(generated("  followers:\n"
+  EXPECT_TRUE(testing::contains(scene_error_of(generated_crowd("  followers:\n"
                                                 "    count: 32\n"
                                                 "    offsets: {shape: crossing}\n"
                                                 "    starts: {shape: squads, spacing: 0.6, "
@@ -284,23 +280,23 @@ TEST(CrowdErrors, EveryBadCrowdInputNamesItsLineAndKey) {
       "    offsets: {shape: antipodal}\n"
       "    starts: {shape: circle, radius: 3}\n";
   EXPECT_EQ(
-      scene_error_of(generated("  followers:\n    count: 16\n    radius: [0.15, 0.05]\n" + circle)),
+      scene_error_of(generated_crowd("  followers:\n    count: 16\n    radius: [0.15, 0.05]\n" + circle)),
       "bad.yaml:6:13: generate.followers.radius: the range is inverted: expected "
       "[smallest, largest] with smallest <= largest");
   EXPECT_EQ(
-      scene_error_of(generated("  followers:\n    count: 16\n    radius: [0, 0.1]\n" + circle)),
+      scene_error_of(generated_crowd("  followers:\n    count: 16\n    radius: [0, 0.1]\n" + circle)),
       "bad.yaml:6:14: generate.followers.radius[0]: expected a number > 0, got '0'");
   EXPECT_EQ(
-      scene_error_of(generated("  followers:\n    count: 16\n    radius: [0.1, -1]\n" + circle)),
+      scene_error_of(generated_crowd("  followers:\n    count: 16\n    radius: [0.1, -1]\n" + circle)),
       "bad.yaml:6:19: generate.followers.radius[1]: expected a number > 0, got '-1'");
-  EXPECT_EQ(scene_error_of(generated("  followers:\n    count: 16\n    radius: [0.1]\n" + circle)),
+  EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n    count: 16\n    radius: [0.1]\n" + circle)),
             "bad.yaml:6:13: generate.followers.radius: expected a radius or a range [smallest, "
             "largest] of 2 numbers");
-  EXPECT_EQ(scene_error_of(generated("  followers:\n    count: 4\n" + circle +
+  EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n    count: 4\n" + circle +
                                      "  starts: {shape: circle, radius: 3}\n")),
             "bad.yaml:8:11: generate.starts: only for explicitly listed followers; generated "
             "followers take theirs from generate.followers.starts");
-  EXPECT_EQ(scene_error_of(generated("  followers:\n    count: 4\n    offsets: {shape: grid}\n"
+  EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n    count: 4\n    offsets: {shape: grid}\n"
                                      "    starts: {shape: circle, radius: 3}\n")),
             "bad.yaml:6:14: generate.followers.offsets.spacing: missing required key 'spacing'");
 }
@@ -349,7 +345,7 @@ TEST(CrowdErrors, GeneratedStartsOfListedFollowersRefuseAStartGivenTwiceAndBadLa
       "  - {offset: [0, -1], radius: 0.01}\n";
   const std::string on_circle =
       listed("random_box, size: [2, 2], min_spacing: 0.25", "circle, radius: 0.25");
-  EXPECT_TRUE(contains(scene_error_of(on_circle.substr(0, on_circle.find("followers:")) + four +
+  EXPECT_TRUE(testing::contains(scene_error_of(on_circle.substr(0, on_circle.find("followers:")) + four +
                                       "graph: {type: chain}\n"),
                        "bad.yaml:5:11: generate.starts: followers 1 and 3 (1-based) would start "
                        "overlapping: distance 0.5 <= r_i + r_j = 0.6"));

@@ -36,7 +36,7 @@ std::string read(const fs::path& path) {
   return text.str();
 }
 
-fs::path scratch(const std::string& name) {
+fs::path faults_dir(const std::string& name) {
   return testing::fresh_directory("faults_" + name);
 }
 
@@ -135,7 +135,7 @@ nlohmann::json summary_of(const fs::path& out) {
 }
 
 void interrupt_with(int signal_number, int expected_status) {
-  const fs::path dir = scratch("signal" + std::to_string(signal_number));
+  const fs::path dir = faults_dir("signal" + std::to_string(signal_number));
   const fs::path out = dir / "out";
   // 1e8 steps (minutes at the least), of which every 1000th is written: the run cannot end before
   // the signal, which is sent once it has written some whole steps.
@@ -177,7 +177,7 @@ graph: {type: chain}
 )";
 
 TEST(Faults, NonFiniteFormulaMissedBySamplingStopsTheRunNamingTheFollower) {
-  const fs::path dir = scratch("nan");
+  const fs::path dir = faults_dir("nan");
   std::ofstream(dir / "nan.yaml") << kNanAtStepOne;
   const Model model = load_scene_file(dir / "nan.yaml");
   const SampledBounds bounds = sample_bounds(model);
@@ -210,7 +210,7 @@ TEST(Faults, NonFiniteLeaderInputStopsTheLibraryRunNamingIt) {
 }
 
 TEST(Faults, ScenesWithErrorsAreRefusedBeforeTheOutputDirectory) {
-  const fs::path dir = scratch("refused");
+  const fs::path dir = faults_dir("refused");
   const fs::path out = dir / "out";
   Child child(dir, {"run", "paper-corrected", "--set", "disturbance=[\"0\", \"1/(t-1)\"]", "--out",
                     out.string()});
@@ -223,7 +223,7 @@ TEST(Faults, ScenesWithErrorsAreRefusedBeforeTheOutputDirectory) {
 }
 
 TEST(Faults, StrictRefusesAssumptionViolations) {
-  const fs::path dir = scratch("strict");
+  const fs::path dir = faults_dir("strict");
   Child child(dir, {"run", "paper", "--strict", "--out", (dir / "out").string()});
   ASSERT_EQ(child.wait(), 2) << child.err();
   EXPECT_NE(child.err().find("--strict"), std::string::npos);
@@ -232,7 +232,7 @@ TEST(Faults, StrictRefusesAssumptionViolations) {
 }
 
 TEST(Faults, WarningsAreRunAndRecordedInTheSummary) {
-  const fs::path dir = scratch("warnings");
+  const fs::path dir = faults_dir("warnings");
   Child child(dir, {"run", "paper", "--duration", "0.01", "--out", (dir / "out").string()});
   ASSERT_EQ(child.wait(), 0) << child.err();
   EXPECT_NE(child.err().find("ptnsb: warning: gamma = 3 is below"), std::string::npos);
@@ -246,7 +246,7 @@ TEST(Faults, WarningsAreRunAndRecordedInTheSummary) {
 }
 
 TEST(Faults, ExistingOutputIsKeptWithoutForce) {
-  const fs::path dir = scratch("force");
+  const fs::path dir = faults_dir("force");
   fs::create_directories(dir / "out");
   std::ofstream(dir / "out" / "summary.json") << "precious\n";
   Child child(dir,
@@ -262,7 +262,7 @@ TEST(Faults, ExistingOutputIsKeptWithoutForce) {
 }
 
 TEST(Faults, UnwritableOutputDirectoryIsAClearError) {
-  const fs::path dir = scratch("unwritable");
+  const fs::path dir = faults_dir("unwritable");
   // /proc refuses new directories even to root (the tests run as root in CI).
   Child child(dir, {"run", "paper-corrected", "--duration", "0.01", "--out", "/proc/ptnsb/out"});
   ASSERT_EQ(child.wait(), 2) << child.err();
@@ -278,7 +278,7 @@ TEST(Faults, UnwritableOutputDirectoryIsAClearError) {
 
 #if PTNSB_HAVE_RENDER  // figures need the renderer; the tsan preset builds without it
 TEST(Faults, AFigureFailureIsRecordedInTheSummary) {
-  const fs::path dir = scratch("figures");
+  const fs::path dir = faults_dir("figures");
   const fs::path out = dir / "out";
   fs::create_directories(out);
   std::ofstream(out / "figures") << "a file where the figures directory should be\n";
@@ -302,7 +302,7 @@ bool make_dev_full(const fs::path& path) {
 }
 
 TEST(Faults, FullDiskFailsTheRunWithAClearMessage) {
-  const fs::path dir = scratch("full");
+  const fs::path dir = faults_dir("full");
   const fs::path out = dir / "out";
   fs::create_directories(out);
   if (!make_dev_full(out / "trajectory.csv")) GTEST_SKIP() << "mknod needs CAP_MKNOD";
@@ -318,7 +318,7 @@ TEST(Faults, FullDiskFailsTheRunWithAClearMessage) {
 }
 
 TEST(Faults, AtomicWriteOnAFullDiskKeepsThePreviousFile) {
-  const fs::path dir = scratch("atomic");
+  const fs::path dir = faults_dir("atomic");
   const fs::path path = dir / "summary.json";
   write_file_atomically(path, "old\n");
   if (!make_dev_full(dir / "summary.json.tmp")) GTEST_SKIP() << "mknod needs CAP_MKNOD";

@@ -29,7 +29,7 @@ Model load(std::vector<Override> overrides) {
   return load_scene_text(kScene, "indexed.yaml", overrides);
 }
 
-SceneError error_of(std::vector<Override> overrides) {
+SceneError override_error_of(std::vector<Override> overrides) {
   try {
     load(overrides);
   } catch (const SceneError& e) {
@@ -66,34 +66,34 @@ TEST(IndexedOverrides, AStarSetsEveryItem) {
 }
 
 TEST(IndexedOverrides, AWrongValueNamesTheItemAndTheOverride) {
-  const SceneError e = error_of({{"followers[*].radius", "-1"}});
+  const SceneError e = override_error_of({{"followers[*].radius", "-1"}});
   EXPECT_STREQ(e.what(),
                "--set followers[*].radius=-1: followers[0].radius: expected a number > 0, got "
                "'-1'");
 }
 
 TEST(IndexedOverrides, AnIndexTheSceneDoesNotHaveIsAKeyError) {
-  SceneError e = error_of({{"followers[3].radius", "0.2"}});
+  SceneError e = override_error_of({{"followers[3].radius", "0.2"}});
   EXPECT_STREQ(e.what(),
                "--set followers[3].radius=0.2: followers[3]: index beyond the sequence: "
                "followers has 3 item(s), followers[0] to followers[2]");
   EXPECT_EQ(e.kind(), SceneError::Kind::key);
-  e = error_of({{"folowers[0].radius", "0.2"}});
+  e = override_error_of({{"folowers[0].radius", "0.2"}});
   EXPECT_STREQ(e.what(),
                "--set folowers[0].radius=0.2: folowers: is not in the scene, so it has no items "
                "to index; did you mean 'followers'?");
   EXPECT_EQ(e.kind(), SceneError::Kind::key);
-  e = error_of({{"parameters[0]", "1"}});
+  e = override_error_of({{"parameters[0]", "1"}});
   EXPECT_STREQ(e.what(),
                "--set parameters[0]=1: parameters: is a mapping, not a sequence to index");
   // The dotted spelling of an index says how to write it.
-  e = error_of({{"followers.0.radius", "0.2"}});
+  e = override_error_of({{"followers.0.radius", "0.2"}});
   EXPECT_STREQ(e.what(),
                "--set followers.0.radius=0.2: followers: cannot set a key inside a sequence; "
                "index it as followers[N] (from 0) or followers[*] (every item)");
   for (const char* bad : {"followers[x].radius", "followers[].radius", "followers[1",
                           "followers[1]x.radius", "[0].radius"}) {
-    e = error_of({{bad, "0.2"}});
+    e = override_error_of({{bad, "0.2"}});
     EXPECT_NE(std::string(e.what()).find("expected"), std::string::npos) << bad << ": " << e.what();
     EXPECT_EQ(e.path(), bad);
   }

@@ -32,16 +32,16 @@ double observer_error_at_T(const Model& model, double until = 0) {
   return worst;
 }
 
-struct Case {
+struct LeaderCase {
   const char* name;
   std::vector<Override> overrides;
 };
 
-void PrintTo(const Case& c, std::ostream* os) {
+void PrintTo(const LeaderCase& c, std::ostream* os) {
   *os << c.name;
 }
 
-class ObserverBand : public ::testing::TestWithParam<Case> {};
+class ObserverBand : public ::testing::TestWithParam<LeaderCase> {};
 
 TEST_P(ObserverBand, ErrorAtTShrinksWithDt) {
   double previous = 0;
@@ -61,10 +61,10 @@ TEST_P(ObserverBand, ErrorAtTShrinksWithDt) {
 
 INSTANTIATE_TEST_SUITE_P(
     Leaders, ObserverBand,
-    ::testing::Values(Case{"static",
+    ::testing::Values(LeaderCase{"static",
                            {{"leader.input", "[\"0\", \"0\"]"}, {"leader.start", "[3, -2]"}}},
-                      Case{"moving", {}},
-                      Case{"moving_implicit_sign", {{"sign_mode", "implicit"}}}),
+                      LeaderCase{"moving", {}},
+                      LeaderCase{"moving_implicit_sign", {{"sign_mode", "implicit"}}}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(Observer, StaticLeaderWithImplicitSignIsExactAtT) {

@@ -145,7 +145,7 @@ TEST(ObstacleSafety, TheOneStepGuaranteeHolds) {
 // ---------------------------------------------------------------------------------------------
 // Bad input: exact messages, located in the file, and the same checks in compile().
 
-const char* const kBase = R"(time: {dt: 0.01, duration: 1}
+const char* const kObstacleBase = R"(time: {dt: 0.01, duration: 1}
 parameters: {gamma: 1, R: 0.5}
 leader: {input: ["0", "0"]}
 followers:
@@ -157,7 +157,7 @@ obstacles:
 )";
 
 std::string with_obstacle(const std::string& line) {
-  return std::string(kBase) + "  - " + line + "\n";
+  return std::string(kObstacleBase) + "  - " + line + "\n";
 }
 
 TEST(ObstacleScenes, BadObstaclesGiveExactMessages) {

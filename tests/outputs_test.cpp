@@ -31,7 +31,7 @@ namespace {
 namespace fs = std::filesystem;
 
 /// A fresh, empty directory for one test.
-fs::path scratch(const std::string& name) {
+fs::path outputs_dir(const std::string& name) {
   const fs::path dir =
       fs::temp_directory_path() / ("ptnsb_outputs_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -162,7 +162,7 @@ TEST(NumberFormat, FloatsPrintAsTheFloatsShortestDecimal) {
 // Runs `scene` with `overrides`, then the run folder's scene.yaml with none: the same trajectory.
 void expect_scene_yaml_reproduces(const std::string& test, const std::string& scene,
                                   const std::vector<std::string>& overrides) {
-  const fs::path dir = scratch(test);
+  const fs::path dir = outputs_dir(test);
   const Result first =
       ptnsb(dir, std::vector<std::string>{"run", scene, "--out", (dir / "a").string()} + overrides +
                      kNoMedia);
@@ -197,7 +197,7 @@ TEST(RunFolder, SceneYamlReproducesAProceduralCrowd) {
 }
 
 TEST(RunFolder, SummarySaysWhichCodeAndWhichCommandMadeIt) {
-  const fs::path dir = scratch("provenance");
+  const fs::path dir = outputs_dir("provenance");
   const fs::path out = dir / "with space";
   const Result r =
       ptnsb(dir, {"run", "paper-corrected", "--duration", "0.5", "--set", "gamma=6.5", "--dt",
@@ -239,7 +239,7 @@ TEST(RunFolder, LabelIsTheNameThenTheOverrides) {
 // The video's overlay names the overrides as the banner does. `--set description=...` changes the
 // label and nothing else, so the first frame differs from an unmodified run's only by its title.
 TEST(RunFolder, OverlayTitleIsTheLabel) {
-  const fs::path dir = scratch("overlay");
+  const fs::path dir = outputs_dir("overlay");
   auto frame = [&](const std::string& name, std::vector<std::string> extra) {
     const Result r =
         ptnsb(dir, std::vector<std::string>{"run", "--duration", "0.05", "--frames", "--no-video",
@@ -271,7 +271,7 @@ graph: {edges: [[L, "a,b"], [L, "say \"hi\""]]}
 )";
 
 TEST(Contacts, NamesAreQuotedAndTIsTheInstantOfTheTouchingPositions) {
-  const fs::path dir = scratch("contacts");
+  const fs::path dir = outputs_dir("contacts");
   std::ofstream(dir / "collision.yaml") << kCollision;
   const Result r = ptnsb(dir, std::vector<std::string>{"run", (dir / "collision.yaml").string(),
                                                        "--out", (dir / "run").string()} +
@@ -307,7 +307,7 @@ TEST(Contacts, NamesAreQuotedAndTIsTheInstantOfTheTouchingPositions) {
 }
 
 TEST(Trajectory, FollowerPositionsAreTheFloatsShortestDecimals) {
-  const fs::path dir = scratch("floats");
+  const fs::path dir = outputs_dir("floats");
   const Result r = ptnsb(
       dir, std::vector<std::string>{"run", "--duration", "0.2", "--out", (dir / "run").string()} +
                kNoMedia);
@@ -416,7 +416,7 @@ std::vector<std::string> difference(const std::set<std::string>& a,
 }
 
 TEST(Schema, SummaryKeysAreSnakeCaseSaidOnceAndDocumented) {
-  const fs::path dir = scratch("schema");
+  const fs::path dir = outputs_dir("schema");
   const Result r = ptnsb(
       dir, std::vector<std::string>{"run", "--duration", "0.5", "--out", (dir / "run").string()} +
                kNoMedia);
@@ -494,7 +494,7 @@ void numeric_paths(const nlohmann::json& j, const std::string& path, std::set<st
 // the parameter table that docs/scenes.md prints): the default scene's run, and the doorway's,
 // whose obstacles, deadlocks and check of narrow doorways add nested numbers.
 TEST(Schema, EveryNumericSummaryFieldHasAUnit) {
-  const fs::path dir = scratch("units");
+  const fs::path dir = outputs_dir("units");
   std::set<std::string> paths;
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"run", "--duration", "0.5", "--out", (dir / "default").string()},
@@ -526,7 +526,7 @@ TEST(Schema, EveryNumericSummaryFieldHasAUnit) {
 // t0 + 3T reads as formed (it once led with "formation error at t0+3T 1.733"), the paper's
 // values as printed as not formed, with the count of followers away.
 TEST(ResultLine, SaysTheVerdictFirst) {
-  const fs::path dir = scratch("verdict");
+  const fs::path dir = outputs_dir("verdict");
   const Result formed =
       ptnsb(dir, std::vector<std::string>{"run", testing::scenes_dir() + "/crowd-antipodal.yaml",
                                           "--out", (dir / "crowd").string()} +
@@ -556,7 +556,7 @@ TEST(ResultLine, SaysTheVerdictFirst) {
 // doorway forms (its followers are held at the wall first), under max_speed = 2: its efficiency
 // is the time to formation over the straight-line bound.
 TEST(Verdicts, FollowersCsvAgreesWithTheSummary) {
-  const fs::path dir = scratch("followers_csv");
+  const fs::path dir = outputs_dir("followers_csv");
   const Result r = ptnsb(dir, std::vector<std::string>{"run", "doorway", "--no-trajectory", "--out",
                                                        (dir / "run").string()} +
                                   kNoMedia);
@@ -599,7 +599,7 @@ TEST(Verdicts, FollowersCsvAgreesWithTheSummary) {
 }
 
 TEST(Schema, CheckJsonKeysAreSnakeCaseSaidOnceAndDocumented) {
-  const fs::path dir = scratch("check_schema");
+  const fs::path dir = outputs_dir("check_schema");
   const Result r = ptnsb(dir, {"check", "--json", "paper"});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto report = nlohmann::json::parse(r.out);
@@ -628,7 +628,7 @@ TEST(Schema, TheSchemaTestsCatchABadKey) {
 // --- the command line --------------------------------------------------------------------------
 
 TEST(Cli, CheckJsonOnABadSceneIsAJsonErrorAndExit2) {
-  const fs::path dir = scratch("check_error");
+  const fs::path dir = outputs_dir("check_error");
   std::ofstream(dir / "bad.yaml") << "name: bad\ntime: {dt: 1.0e-3, duration: 1}\nparameters:\n"
                                      "  gamma: [1, 2]\n";
   const Result r = ptnsb(dir, {"check", "--json", (dir / "bad.yaml").string()});
@@ -650,7 +650,7 @@ TEST(Cli, CheckJsonOnABadSceneIsAJsonErrorAndExit2) {
 }
 
 TEST(Cli, SceneListNamesEveryBuiltInSceneWithItsDescription) {
-  const fs::path dir = scratch("list");
+  const fs::path dir = outputs_dir("list");
   const Result r = ptnsb(dir, {"scene", "--list"});
   ASSERT_EQ(r.status, 0) << r.err;
   int lines = 0;
@@ -666,7 +666,7 @@ TEST(Cli, SceneListNamesEveryBuiltInSceneWithItsDescription) {
 }
 
 TEST(Cli, ProgressWithoutATerminalIsPlainLines) {
-  const fs::path dir = scratch("progress");
+  const fs::path dir = outputs_dir("progress");
   const std::vector<std::string> run = {
       "run",   "--duration",           "3",          "--force",     "--no-trajectory",
       "--out", (dir / "run").string(), "--no-video", "--no-figures"};
@@ -688,7 +688,7 @@ TEST(Cli, ProgressWithoutATerminalIsPlainLines) {
 }
 
 TEST(Cli, QuietLeavesOnlyWarningsAndErrorsOnStderr) {
-  const fs::path dir = scratch("quiet");
+  const fs::path dir = outputs_dir("quiet");
   // paper-corrected has a note (avoidance active from t0) and no warning: nothing at all.
   const Result clean = ptnsb(dir, std::vector<std::string>{"run", "--quiet", "--duration", "0.5",
                                                            "--out", (dir / "a").string()} +

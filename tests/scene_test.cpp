@@ -71,9 +71,6 @@ TEST(Scenes, OverridesAreCheckedLikeTheFile) {
   EXPECT_THROW(parse_override("gamma"), SceneError);
 }
 
-std::string error_of(const std::string& yaml) {
-  return testing::scene_error_of(yaml);
-}
 
 const char* const kMinimal = R"(time: {dt: 0.01, duration: 1}
 leader: {input: ["0", "0"]}
@@ -84,29 +81,29 @@ graph: {type: chain}
 )";
 
 TEST(SceneErrors, NameFileLineColumnAndKeyPath) {
-  EXPECT_EQ(error_of(kMinimal), "no error");
+  EXPECT_EQ(testing::scene_error_of(kMinimal), "no error");
   std::string yaml = kMinimal;
   yaml.replace(yaml.find("offset: [-1, 0]"), 15, "offset: [-1]");
-  EXPECT_EQ(error_of(yaml),
+  EXPECT_EQ(testing::scene_error_of(yaml),
             "bad.yaml:5:29: followers[1].offset: expected a sequence of 2 numbers [x, y], got a "
             "sequence");
   yaml = kMinimal;
   yaml.replace(yaml.find("dt: 0.01"), 8, "dt: -1");
-  EXPECT_EQ(error_of(yaml), "bad.yaml:1:12: time.dt: expected a number > 0, got '-1'");
+  EXPECT_EQ(testing::scene_error_of(yaml), "bad.yaml:1:12: time.dt: expected a number > 0, got '-1'");
   yaml = std::string(kMinimal) + "colour: red\n";
-  EXPECT_NE(error_of(yaml).find("bad.yaml:7:1: colour: unknown key"), std::string::npos);
+  EXPECT_NE(testing::scene_error_of(yaml).find("bad.yaml:7:1: colour: unknown key"), std::string::npos);
   yaml = kMinimal;
   yaml.replace(yaml.find("[\"0\", \"0\"]"), 10, "[\"0\", \"sin(q)\"]");
   EXPECT_NE(
-      error_of(yaml).find("bad.yaml:2:28: leader.input[1]: in formula 'sin(q)': unknown name 'q'"),
+      testing::scene_error_of(yaml).find("bad.yaml:2:28: leader.input[1]: in formula 'sin(q)': unknown name 'q'"),
       std::string::npos)
-      << error_of(yaml);
+      << testing::scene_error_of(yaml);
   yaml = kMinimal;
   yaml.replace(yaml.find("[1, 1]"), 6, "[0.1, 0]");
-  EXPECT_NE(error_of(yaml).find("followers[1].start: follower '2' starts overlapping follower '1'"),
+  EXPECT_NE(testing::scene_error_of(yaml).find("followers[1].start: follower '2' starts overlapping follower '1'"),
             std::string::npos)
-      << error_of(yaml);
-  EXPECT_NE(error_of("time: [1\n").find("bad.yaml:"), std::string::npos);
+      << testing::scene_error_of(yaml);
+  EXPECT_NE(testing::scene_error_of("time: [1\n").find("bad.yaml:"), std::string::npos);
 }
 
 }  // namespace

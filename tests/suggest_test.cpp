@@ -39,7 +39,7 @@ TEST(Suggest, ClosestNameIsASlipNotAnyName) {
   EXPECT_EQ(did_you_mean("completely_different", keys), "");
 }
 
-std::string error_of(const std::string& scene, std::vector<Override> overrides) {
+std::string load_error_of(const std::string& scene, std::vector<Override> overrides) {
   try {
     load_scene(scene, overrides);
   } catch (const SceneError& e) {
@@ -49,21 +49,21 @@ std::string error_of(const std::string& scene, std::vector<Override> overrides) 
 }
 
 TEST(Suggest, UnknownKeysAndScenesSuggestTheNearest) {
-  EXPECT_NE(error_of("paper", {{"gama", "6"}})
+  EXPECT_NE(load_error_of("paper", {{"gama", "6"}})
                 .find("--set gama=6: parameters.gama: unknown key; did you mean 'gamma'? "
                       "expected one of: T, h, "),
             std::string::npos);
-  EXPECT_NE(error_of("paper", {{"tme.dt", "1"}}).find("tme: unknown key; did you mean 'time'?"),
+  EXPECT_NE(load_error_of("paper", {{"tme.dt", "1"}}).find("tme: unknown key; did you mean 'time'?"),
             std::string::npos);
-  EXPECT_NE(error_of("paper", {{"leader.inptu", "[\"0\", \"0\"]"}})
+  EXPECT_NE(load_error_of("paper", {{"leader.inptu", "[\"0\", \"0\"]"}})
                 .find("leader.inptu: unknown key; did you mean 'input'?"),
             std::string::npos);
-  const std::string scene = error_of("dorway", {});
+  const std::string scene = load_error_of("dorway", {});
   EXPECT_NE(scene.find("dorway: no such scene file, and not a shipped scene; did you mean "
                        "'doorway'? (shipped: corridor, crowd-antipodal, "),
             std::string::npos)
       << scene;
-  EXPECT_NE(error_of("zzz", {}).find(
+  EXPECT_NE(load_error_of("zzz", {}).find(
                 "zzz: no such scene file, and not a shipped scene (shipped: corridor, "),
             std::string::npos);
   try {

@@ -13,7 +13,7 @@ SweepSpec parse(const std::string& yaml) {
 }
 
 // The message of the SceneError `yaml` gives, or "" when it parses.
-std::string error_of(const std::string& yaml) {
+std::string sweep_error_of(const std::string& yaml) {
   try {
     validate_sweep(parse(yaml));
   } catch (const SceneError& e) {
@@ -72,42 +72,42 @@ TEST(Sweep, SequenceValuesBecomeFlowText) {
 }
 
 TEST(Sweep, ErrorsNameFileLineColumnAndKey) {
-  EXPECT_EQ(error_of("scene: paper-corrected\naxes:\n  gamma: {valus: [1]}\n"),
+  EXPECT_EQ(sweep_error_of("scene: paper-corrected\naxes:\n  gamma: {valus: [1]}\n"),
             "s.yaml:3:11: axes.gamma.valus: unknown key; did you mean 'values'? expected one of: "
             "values, from, to, step, count, log");
-  EXPECT_EQ(error_of("scene: paper-corrected\naxes:\n  gamma: {from: 1, to: 2, step: -1}\n"),
+  EXPECT_EQ(sweep_error_of("scene: paper-corrected\naxes:\n  gamma: {from: 1, to: 2, step: -1}\n"),
             "s.yaml:3:33: axes.gamma.step: the step must be non-zero and go from 1 towards 2, got "
             "'-1'");
-  EXPECT_EQ(error_of("scene: nowhere.yaml\naxes: {gamma: [1]}\n").substr(0, 28),
+  EXPECT_EQ(sweep_error_of("scene: nowhere.yaml\naxes: {gamma: [1]}\n").substr(0, 28),
             "s.yaml:1:8: scene: no such s");
-  EXPECT_EQ(error_of("scene: paper-corrected\nrepeat: 4\n"),
+  EXPECT_EQ(sweep_error_of("scene: paper-corrected\nrepeat: 4\n"),
             "s.yaml:2:9: repeat: repeat needs a seed key to vary (e.g. seed: generate.seed), or "
             "every repeat would be the same run");
-  EXPECT_EQ(error_of("scene: paper-corrected\naxes: {time.dt: {from: 0, to: 1, count: 3, log: "
+  EXPECT_EQ(sweep_error_of("scene: paper-corrected\naxes: {time.dt: {from: 0, to: 1, count: 3, log: "
                      "true}}\n"),
             "s.yaml:2:17: axes.time.dt: log spacing needs from and to > 0");
   // A value the scene refuses: located at the value, with the scene's own message.
-  const std::string bad = error_of("scene: paper-corrected\naxes:\n  gamma: [6, oops]\n");
+  const std::string bad = sweep_error_of("scene: paper-corrected\naxes:\n  gamma: [6, oops]\n");
   EXPECT_EQ(bad.substr(0, 43), "s.yaml:3:14: axes.gamma (gamma=oops): the s") << bad;
   EXPECT_NE(bad.find("expected a number"), std::string::npos) << bad;
-  const std::string key = error_of("scene: paper-corrected\naxes:\n  gama: [6]\n");
+  const std::string key = sweep_error_of("scene: paper-corrected\naxes:\n  gama: [6]\n");
   EXPECT_EQ(key.substr(0, 26), "s.yaml:3:10: axes.gama (ga") << key;
 }
 
 // `gamma` and `parameters.gamma` (or `dt` and `time.dt`) set one value: given twice, the sweep
 // made runs that differ only in their labels. An error names both keys and their lines.
 TEST(Sweep, AliasKeysAreOneKey) {
-  EXPECT_EQ(error_of("scene: paper-corrected\naxes:\n  gamma: [3, 6]\n  parameters.gamma: [9, "
+  EXPECT_EQ(sweep_error_of("scene: paper-corrected\naxes:\n  gamma: [3, 6]\n  parameters.gamma: [9, "
                      "12]\n"),
             "s.yaml:4:3: axes.parameters.gamma: the same key as axes.gamma (line 3) (both set "
             "parameters.gamma); give it once");
-  EXPECT_EQ(error_of("scene: paper-corrected\nset: {time.dt: 1.0e-3}\naxes:\n  dt: [1.0e-3, "
+  EXPECT_EQ(sweep_error_of("scene: paper-corrected\nset: {time.dt: 1.0e-3}\naxes:\n  dt: [1.0e-3, "
                      "5.0e-4]\n"),
             "s.yaml:4:3: axes.dt: the same key as set.time.dt (line 2) (both set time.dt); give "
             "it once");
-  EXPECT_EQ(error_of("scene: paper-corrected\naxes:\n  gamma: [3, 6]\n  gamma: [9]\n"),
+  EXPECT_EQ(sweep_error_of("scene: paper-corrected\naxes:\n  gamma: [3, 6]\n  gamma: [9]\n"),
             "s.yaml:4:3: axes.gamma: the same key as axes.gamma (line 3); give it once");
-  EXPECT_EQ(error_of("scene: paper-corrected\naxes: {parameters.gamma: [3, 6]}\nrepeat: 2\n"
+  EXPECT_EQ(sweep_error_of("scene: paper-corrected\naxes: {parameters.gamma: [3, 6]}\nrepeat: 2\n"
                      "seed: gamma\n"),
             "s.yaml:4:7: seed: 'gamma' is also axes.parameters.gamma (line 2) (both set "
             "parameters.gamma)");

@@ -13,6 +13,11 @@
 
 namespace ptnsb::testing {
 
+/// Whether `text` contains `part` (error messages, reports).
+inline bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
 inline std::string scenes_dir() {
   return PTNSB_SCENES_DIR;
 }
