@@ -1,12 +1,12 @@
 # The Python module `ptnsb` (docs/python.md): the compiled part ptnsb._core (pybind11) and the
 # pure-Python package around it, assembled in ${CMAKE_CURRENT_BINARY_DIR}/ptnsb so that
-# PYTHONPATH=build/release/python imports it. Configuring fails when Python, NumPy or pybind11 is
-# missing: pass -DPTNSB_BUILD_PYTHON=OFF to build without the module.
+# PYTHONPATH=build/release/python imports it. Configuring fails when Python's headers or pybind11
+# are missing: pass -DPTNSB_BUILD_PYTHON=OFF to build without the module.
 
 # The interpreter: the first python3 of PATH that can import NumPy, else /usr/bin/python3 (the one
 # Debian's python3-numpy and python3-pytest are for). Without this, a python3 earlier in PATH
-# (pyenv's shims, a virtualenv without NumPy) would be chosen and NumPy not found. Give
-# -DPython3_EXECUTABLE=... to choose another.
+# (pyenv's shims, a virtualenv without NumPy) would be chosen, and the module's tests could not
+# import it. Give -DPython3_EXECUTABLE=... to choose another.
 if(NOT Python3_EXECUTABLE)
   set(candidates "")
   string(REPLACE ":" ";" path_dirs "$ENV{PATH}")
@@ -25,22 +25,24 @@ if(NOT Python3_EXECUTABLE)
     endif()
   endforeach()
 endif()
-# Development.Module: an extension module does not link libpython.
-find_package(Python3 3.8 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+# Development.Module: an extension module does not link libpython. NumPy is needed only at run
+# time (pybind11's numpy.h imports it and uses no NumPy header), so a build for an interpreter
+# without NumPy (a fresh venv, before pip installs the dependency) works.
+find_package(Python3 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG)
 if(NOT pybind11_FOUND)
   message(FATAL_ERROR "PTNSB_BUILD_PYTHON is ON but pybind11 was not found: install it "
     "(Debian: apt-get install pybind11-dev, as .ci/setup does) or configure with "
     "-DPTNSB_BUILD_PYTHON=OFF")
 endif()
-message(STATUS "ptnsb Python module for ${Python3_EXECUTABLE} (Python ${Python3_VERSION}, NumPy "
-  "${Python3_NumPy_VERSION}, pybind11 ${pybind11_VERSION})")
+message(STATUS "ptnsb Python module for ${Python3_EXECUTABLE} (Python ${Python3_VERSION}, "
+  "pybind11 ${pybind11_VERSION})")
 
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/ptnsb)
 # NO_EXTRAS: no link-time optimisation of the module (the libraries are not built for it).
 pybind11_add_module(ptnsb_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp src/scene.cpp
   src/run.cpp src/simulation.cpp src/safety.cpp)
-target_link_libraries(ptnsb_python PRIVATE ptnsb_core Python3::NumPy ptnsb_warnings)
+target_link_libraries(ptnsb_python PRIVATE ptnsb_core ptnsb_warnings)
 # Internal headers of the layers it shares with the program (workflow/run_folder.hpp).
 target_include_directories(ptnsb_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 set_target_properties(ptnsb_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY
@@ -95,10 +97,26 @@ if(PTNSB_BUILD_TESTS)
   set_tests_properties(example.plot_fig3 PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
 
   # `pip install .` from a fresh clone into a venv, then import and a scene by name from another
-  # directory (tests/package/pip_install.cmake). It compiles the module's libraries once more
-  # (Release, -j2; measured in docs/python.md): COST starts it first. `ctest -L pip` runs it alone.
+  # directory (tests/package/pip_install.cmake). Through ccache (PTNSB_CCACHE) its compile is the
+  # release build's objects; without, it compiles the module's libraries once more (Release,
+  # -j2; measured in docs/python.md). COST starts it first. `ctest -L pip` runs it alone.
+  # A python3 of PATH that is not Debian's (pyenv's, a python.org build: its base prefix is not
+  # /usr), if there is one: the test also shows what pip says with it.
+  set(other_python "")
+  string(REPLACE ":" ";" path_dirs "$ENV{PATH}")
+  foreach(dir IN LISTS path_dirs)
+    if(dir AND EXISTS "${dir}/python3" AND NOT other_python)
+      execute_process(COMMAND ${dir}/python3 -c "import sys; print(sys.base_prefix)"
+        OUTPUT_VARIABLE base_prefix OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE rc ERROR_QUIET)
+      if(rc EQUAL 0 AND NOT base_prefix STREQUAL "/usr")
+        set(other_python ${dir}/python3)
+      endif()
+    endif()
+  endforeach()
   add_test(NAME package.pip_install COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-test-pip -DPYTHON=${Python3_EXECUTABLE}
+    -DOTHER_PYTHON=${other_python} -DCCACHE=${PTNSB_CCACHE}
+    -DCCACHE_BASEDIR=${PTNSB_CCACHE_BASEDIR}
     -P ${PROJECT_SOURCE_DIR}/tests/package/pip_install.cmake)
   set_tests_properties(package.pip_install PROPERTIES TIMEOUT 1800 LABELS "package;pip" COST 3000)
   if(PTNSB_INSTALL)

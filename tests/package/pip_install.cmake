@@ -1,16 +1,25 @@
-# The ctest `package.pip_install`: the README's pip install from a fresh clone, used from
+# The ctest `package.pip_install`: the documented pip install from a fresh clone, used from
 # somewhere else, as a new user would.
 #   1. `git clone SOURCE_DIR WORK/clone`: the committed HEAD, so a file the build needs but git
 #      does not hold fails here (uncommitted changes are not in the clone: a warning says so);
 #   2. `PYTHON -m venv --system-site-packages WORK/venv` (NumPy from Debian's python3-numpy);
-#   3. `WORK/venv/bin/pip install --no-build-isolation --no-index WORK/clone`: offline, with
-#      Debian's setuptools and wheel; setup.py builds the one target ptnsb_python with CMake
-#      (CMAKE_ARGS and CMAKE_CXX_COMPILER_LAUNCHER pass through from the environment);
+#   3. `WORK/venv/bin/pip install --no-index WORK/clone`, with pip's isolated build environment:
+#      the in-tree backend (python/packaging/ptnsb_backend.py) needs nothing from an index, so no
+#      setuptools and no wheel either; it builds the one target ptnsb_python with CMake in
+#      WORK/clone/build/python;
 #   4. in an empty WORK/elsewhere, `WORK/venv/bin/python -I tests/package/pip_check.py`: ptnsb
 #      imports from the venv, lists every shipped scene, has them as package data, and runs
 #      doorway by name into a run folder.
+# With CCACHE=ON (the release preset's PTNSB_CCACHE) the clone is built through ccache with its
+# base directory at CCACHE_BASEDIR, which holds both trees: build/python lies as deep in the clone
+# as build/release in SOURCE_DIR, so the objects the release build made are hits, and the test
+# costs a link instead of a compile while still running every step a user's install does.
+# OTHER_PYTHON (optional): a python3 that is not Debian's (pyenv's, say), without NumPy and without
+# setuptools or wheel: its venv's `pip install --no-index WORK/clone` must fail naming numpy, the
+# one thing it lacks, before anything is compiled (pip reads the backend's metadata first).
 # WORK is removed before and after (also when a step fails).
-#   cmake -DSOURCE_DIR=... -DWORK=... -DPYTHON=... -P pip_install.cmake
+#   cmake -DSOURCE_DIR=... -DWORK=... -DPYTHON=... [-DOTHER_PYTHON=...] [-DCCACHE=ON
+#     -DCCACHE_BASEDIR=...] -P pip_install.cmake
 cmake_minimum_required(VERSION 3.25)
 foreach(var SOURCE_DIR WORK PYTHON)
   if(NOT DEFINED ${var})
@@ -39,11 +48,36 @@ step("git clone ${SOURCE_DIR}" ${GIT} clone --quiet --no-hardlinks ${SOURCE_DIR}
 step("the clone's commit" ${GIT} -C ${WORK}/clone log -1 --format=%H)
 message(STATUS "  ${step_output}")
 
+set(pip_env --unset=PYTHONPATH PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_NO_CACHE_DIR=1)
+if(CCACHE)
+  list(APPEND pip_env "CMAKE_ARGS=-DPTNSB_CCACHE=ON -DPTNSB_CCACHE_BASEDIR=${CCACHE_BASEDIR}")
+endif()
+
+if(OTHER_PYTHON)
+  step("${OTHER_PYTHON} -m venv (not Debian's python3: no NumPy, setuptools or wheel in it)"
+    ${OTHER_PYTHON} -m venv ${WORK}/other-venv)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env ${pip_env}
+    ${WORK}/other-venv/bin/python -m pip install --no-index ${WORK}/clone
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc EQUAL 0 OR NOT "${out}${err}" MATCHES "No matching distribution found for numpy")
+    file(REMOVE_RECURSE ${WORK})
+    message(FATAL_ERROR "pip install with ${OTHER_PYTHON}, offline and without NumPy, should "
+      "fail naming numpy (exit ${rc}):\n${out}\n${err}")
+  endif()
+  if("${out}${err}" MATCHES "bdist_wheel|setuptools|ptnsb_python")
+    file(REMOVE_RECURSE ${WORK})
+    message(FATAL_ERROR "pip install with ${OTHER_PYTHON} asked for a build tool or compiled "
+      "before it found NumPy missing:\n${out}\n${err}")
+  endif()
+  message(STATUS "  ${OTHER_PYTHON}: pip says what is missing: "
+    "No matching distribution found for numpy")
+endif()
+
 step("python3 -m venv --system-site-packages (${PYTHON})"
   ${PYTHON} -m venv --system-site-packages ${WORK}/venv)
-step("pip install --no-build-isolation --no-index (CMake builds ptnsb_python)"
-  ${CMAKE_COMMAND} -E env PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_NO_CACHE_DIR=1
-  ${WORK}/venv/bin/python -m pip install --no-build-isolation --no-index ${WORK}/clone)
+step("pip install --no-index (isolated build; CMake builds ptnsb_python)"
+  ${CMAKE_COMMAND} -E env ${pip_env}
+  ${WORK}/venv/bin/python -m pip install --no-index ${WORK}/clone)
 step("import ptnsb and run doorway by name, from ${WORK}/elsewhere"
   ${CMAKE_COMMAND} -E chdir ${WORK}/elsewhere
   ${WORK}/venv/bin/python -I ${CMAKE_CURRENT_LIST_DIR}/pip_check.py ${WORK}/venv ${WORK}/clone)
