@@ -56,4 +56,15 @@ class ThreadPool {
   bool stop_ = false;
 };
 
+/// Runs fn(begin, end) over [0, n): on `pool`'s threads, or as the one block [0, n) on the caller
+/// when there is no pool (the result is the same either way, see ThreadPool).
+template <class Fn>
+void for_each_follower(ThreadPool* pool, std::int64_t n, Fn&& fn) {
+  if (pool != nullptr) {
+    pool->parallel_for(n, fn);
+  } else {
+    fn(std::int64_t{0}, n);
+  }
+}
+
 }  // namespace ptnsb

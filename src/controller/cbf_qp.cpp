@@ -153,11 +153,7 @@ void cbf_commands(const Model& model, const State& state, const Vec2& leader_inp
       out[i].input = nominal[i];
     }
   };
-  if (workspace.pool) {
-    workspace.pool->parallel_for(n, block);
-  } else {
-    block(0, n);
-  }
+  for_each_follower(workspace.pool.get(), n, block);
   const CbfProgram program = cbf_program(model, state, grid, nominal, speed);
   if (warm != nullptr && warm->cbf_input.size() != static_cast<std::size_t>(n)) {
     warm->cbf_input = nominal;

@@ -184,11 +184,7 @@ void compute_commands(const Model& model, const State& state, ControllerWorkspac
       out[i] = command_for(model, state, grid, gains, i);
     }
   };
-  if (workspace.pool) {
-    workspace.pool->parallel_for(n, block);
-  } else {
-    block(0, n);
-  }
+  for_each_follower(workspace.pool.get(), n, block);
 }
 
 void commit_commands(std::span<const FollowerCommand> commands, State& state) {

@@ -11,19 +11,6 @@
 #include "ptnsb/safety/nearest_obstacle.hpp"
 
 namespace ptnsb {
-namespace {
-
-// Runs block(begin, end) over [0, n) on the workspace's threads, or on the caller without any.
-template <class Block>
-void for_followers(ControllerWorkspace& workspace, int n, Block&& block) {
-  if (workspace.pool) {
-    workspace.pool->parallel_for(n, block);
-  } else {
-    block(0, n);
-  }
-}
-
-}  // namespace
 
 void PaperController::compute(const Model& model, const State& state,
                               ControllerWorkspace& workspace, std::span<FollowerCommand> out) {
@@ -56,7 +43,7 @@ void describe_followers(const Model& model, const State& state, ControllerWorksp
   if (n > 1) workspace.grid.build(state.position, p.R);
   const double decay = observer_unit_decay(p, state.time, model.dt);
   const NeighbourGrid& grid = workspace.grid;
-  for_followers(workspace, n, [&](std::int64_t begin, std::int64_t end) {
+  for_each_follower(workspace.pool.get(), n, [&](std::int64_t begin, std::int64_t end) {
     for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
       FollowerCommand cmd;
       cmd.next_estimate =

@@ -255,11 +255,7 @@ void orca_commands(const Model& model, const State& state, const Vec2& leader_in
       cmd.safety_violation = solution.violation;
     }
   };
-  if (workspace.pool) {
-    workspace.pool->parallel_for(n, block);
-  } else {
-    block(0, n);
-  }
+  for_each_follower(workspace.pool.get(), n, block);
 }
 
 void OrcaController::compute(const Model& model, const State& state, ControllerWorkspace& workspace,
