@@ -48,7 +48,7 @@ int spawn_and_wait(const SpawnDef& def) {
   std::vector<char*> args;
   for (const std::string& a : def.argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  const bool in_process = def.launch == Launch::in_process && g_program_main != nullptr;
+  const bool call_main = def.launch == Launch::fork_no_exec && g_program_main != nullptr;
   const pid_t parent = getpid();
   std::fflush(nullptr);  // nothing buffered here is written twice by a child that returns
   const pid_t pid = fork();
@@ -72,7 +72,7 @@ int spawn_and_wait(const SpawnDef& def) {
       std::fprintf(stderr, "ptnsb: cannot enter %s: %s\n", def.cwd.c_str(), std::strerror(errno));
       _exit(126);
     }
-    if (in_process) {
+    if (call_main) {
       // This program's own command line, as if exec'd: the process ends through exit(), so
       // ptnsb run's outputs are closed as they would be at the end of main().
       std::exit(g_program_main(static_cast<int>(def.argv.size()), args.data()));

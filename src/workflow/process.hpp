@@ -18,15 +18,16 @@ extern std::atomic<int> g_forward_as;
 /// child being waited for (which runs in its own process group).
 void install_signal_forwarding();
 
-/// This program's own `main`, for Launch::in_process: registered once by the program.
+/// This program's own `main`, for Launch::fork_no_exec: registered once by the program.
 using ProgramMain = int (*)(int argc, char** argv);
 void set_program_main(ProgramMain main);
 
-/// How a child process runs its command line: `exec` runs argv[0]; `in_process` (only for a
-/// command line of this very program) calls the registered ProgramMain in the forked child
-/// instead. That child is the same as an exec'd one (own process group, default signal handlers,
-/// the log as stdout/stderr, ends with exit()), but it skips exec and the dynamic loader.
-enum class Launch { exec, in_process };
+/// How a child process runs its command line: both fork; `exec` then runs argv[0];
+/// `fork_no_exec` (only for a command line of this very program) calls the registered ProgramMain
+/// in the forked child instead. That child is the same as an exec'd one (own process group, default
+/// signal handlers, the log as stdout/stderr, ends with exit()), but it skips exec and the dynamic
+/// loader.
+enum class Launch { exec, fork_no_exec };
 
 /// What to start and where.
 struct SpawnDef {

@@ -49,7 +49,7 @@ std::string last_line(const fs::path& path) {
   return last;
 }
 
-// How the runs of `m` are started: in_process when m.ptnsb is this program, unless the
+// How the runs of `m` are started: fork_no_exec when m.ptnsb is this program, unless the
 // environment sets PTNSB_SWEEP_EXEC (to anything but 0), which exec's every run. For ptnsb the
 // exec and the dynamic loader take a few ms per run.
 Launch run_launch(const Manifest& m) {
@@ -59,7 +59,7 @@ Launch run_launch(const Manifest& m) {
   }
   std::error_code ec;
   const bool same = fs::equivalent(m.ptnsb, "/proc/self/exe", ec);
-  return same && !ec ? Launch::in_process : Launch::exec;
+  return same && !ec ? Launch::fork_no_exec : Launch::exec;
 }
 
 // What waitpid's `status` and the run's summary say of how it ended.
