@@ -11,7 +11,7 @@
 
 namespace ptnsb {
 
-/// The controller's threads (internal: src/controller/thread_pool.hpp). Stepper (and so
+/// The controller's threads (internal: src/base/thread_pool.hpp). Stepper (and so
 /// FormationPlugin) makes one from its thread count; a workspace without one runs on the caller.
 class ThreadPool;
 

@@ -89,7 +89,7 @@ inline double obstacle_contact_distance(const Obstacle& obstacle, double r) {
 /// const reference; the mutable part lives in State.
 struct Model {
   std::string name;    ///< scene name
-  std::string source;  ///< file the scene came from ("<embedded:...>" for built-ins)
+  std::string source;  ///< file the scene came from ("<built-in NAME>" for a shipped scene)
   Parameters params;
   std::vector<Follower> followers;
   Graph graph;

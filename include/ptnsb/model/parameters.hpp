@@ -112,8 +112,8 @@ struct Parameters {
   double deadlock_turn = 2.0;
   /// The liveness rule (docs/liveness.md): while a follower is held away from its target, (6)'s
   /// zone yields from R towards r_ij + safety_margin over yield_time, and the pair constraints
-  /// are shared by priority (time held, then distance to go, then index), with followers in a
-  /// held one's way moving aside. false: the layer as before (symmetric shares, the full R).
+  /// are shared by priority (steps away from the target, then index), with followers in a held
+  /// one's way moving aside. false: the layer as before (symmetric shares, the full R).
   bool liveness = true;
   double yield_time = 0.25;  ///< seconds for (6)'s zone to yield fully while held (and to regrow)
 
