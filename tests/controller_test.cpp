@@ -134,7 +134,8 @@ TEST(Avoidance, ProjectorIsTheNullSpaceOfTheJacobian) {
   for (double d : {0.21, 0.3, 0.45, 0.5}) {
     const Vec2 pos = d * Vec2(0.6, 0.8);
     const Eigen::RowVector2d J = reference::avoidance_jacobian(pos, other, r, p.R);
-    const AvoidanceVelocity v = avoidance_velocity(p, d, pos / d, r, 3.0, 1e-3);
+    const AvoidanceVelocity v = avoidance_velocity(
+        p, {.distance = d, .direction = pos / d, .contact_distance = r, .gain = 3.0, .dt = 1e-3});
     EXPECT_TRUE(v.conflict);
     EXPECT_LT((J * v.projector).norm(), 1e-12 * J.norm()) << "d = " << d;
     // J (I - J^+ J) = 0 also with the paper's own J^+ = J^T (J J^T)^-1
@@ -154,7 +155,10 @@ TEST(Avoidance, OverflowFreeFormEqualsThePaperFormula) {
     const Eigen::Vector2d J_pinv = J.transpose() / J.squaredNorm();
     const double sign = static_cast<double>((f_tilde > 0) - (f_tilde < 0));
     const Vec2 paper = J_pinv * gain * f_tilde + p.k_w * sign * J.transpose() / J.norm();
-    const Vec2 ours = avoidance_velocity(p, d, pos / d, r, gain, dt).velocity;
+    const Vec2 ours =
+        avoidance_velocity(
+            p, {.distance = d, .direction = pos / d, .contact_distance = r, .gain = gain, .dt = dt})
+            .velocity;
     EXPECT_NEAR((paper - ours).norm(), 0.0, 1e-10 * paper.norm()) << "d = " << d;
     EXPECT_GT(ours.x(), 0.0);  // pushes away from the neighbour
   }
@@ -170,7 +174,11 @@ TEST(Avoidance, ComposedInputIsFiniteEverywhere) {
                      0.2 + 1e-6, 0.2001, 0.35, 0.5, 0.5 + 1e-12, 2.0}) {
       const Vec2 direction = d > 0 ? Vec2(0.6, 0.8) : Vec2(1, 0);
       for (double gain : {1.8, 1e3, 1e9}) {
-        const AvoidanceVelocity v = avoidance_velocity(p, d, direction, r, gain, 1e-3);
+        const AvoidanceVelocity v = avoidance_velocity(p, {.distance = d,
+                                                           .direction = direction,
+                                                           .contact_distance = r,
+                                                           .gain = gain,
+                                                           .dt = 1e-3});
         const Vec2 u = compose(v, formation);
         EXPECT_TRUE(u.allFinite()) << "d = " << d << " gain = " << gain;
         EXPECT_EQ(v.contact, d <= r) << "d = " << d;

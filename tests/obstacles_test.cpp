@@ -131,7 +131,12 @@ TEST(ObstacleSafety, TheOneStepGuaranteeHolds) {
       const SurfacePoint sp = surface_point(wall, p);
       const double r = 0.1, margin = 0.01, w_max = 0.5;
       if (sp.distance < r + margin) continue;  // starts outside the margin, as the layer keeps it
-      const HalfPlane h = obstacle_constraint(sp.distance, sp.normal, r, margin, dt, w_max);
+      const HalfPlane h = obstacle_constraint({.distance = sp.distance,
+                                               .normal = sp.normal,
+                                               .contact_distance = r,
+                                               .margin = margin,
+                                               .dt = dt,
+                                               .disturbance = w_max});
       const Vec2 nominal(4 * u(random), 4 * u(random));
       const SafeVelocity safe = solve_safe_velocity(std::span(&h, 1), nominal, 1e3);
       ASSERT_TRUE(safe.feasible);

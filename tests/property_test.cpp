@@ -219,7 +219,8 @@ RC_GTEST_PROP(ControllerProperties, NullSpaceProjectorIsIdempotentAndAnnihilates
   p.sign_mode = static_cast<SignMode>(*rc::gen::inRange(0, 3));
   const double dt = 1e-3;
   const double gain = *rc::gen::inRange(0, 1000) / dt / 1000.0;
-  const AvoidanceVelocity a = avoidance_velocity(p, d, direction, r_ij, gain, dt);
+  const AvoidanceVelocity a = avoidance_velocity(
+      p, {.distance = d, .direction = direction, .contact_distance = r_ij, .gain = gain, .dt = dt});
   const Mat2& P = a.projector;
   RC_ASSERT((P * P - P).cwiseAbs().maxCoeff() <= 1e-12);
   RC_ASSERT((P - P.transpose()).cwiseAbs().maxCoeff() <= 1e-15);  // an orthogonal projector

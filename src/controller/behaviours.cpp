@@ -13,13 +13,10 @@ namespace ptnsb {
 //   I - J^+ J = I - n n^T.
 // Every factor stays finite for every d in the zone: f itself, which overflows for d near r_ij, is
 // never formed. As d -> r_ij the velocity tends to k_w n, a push straight out.
-AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& direction,
-                                     double r_ij, double gain, double dt) {
-  return avoidance_velocity(p, d, direction, r_ij, gain, dt, p.R);
-}
-
-AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& direction,
-                                     double r_ij, double gain, double dt, double zone) {
+AvoidanceVelocity avoidance_velocity(const Parameters& p, const AvoidanceDef& def) {
+  const double d = def.distance, r_ij = def.contact_distance, gain = def.gain, dt = def.dt;
+  const double zone = def.zone.value_or(p.R);
+  const Vec2& direction = def.direction;
   AvoidanceVelocity out;
   out.contact = d <= r_ij;  // also with (6) switched off: the controller's own overlap record
   if (!p.avoidance || d > zone) return out;

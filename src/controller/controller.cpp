@@ -60,8 +60,12 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
     const Vec2 direction =
         nearest.distance > 0 ? Vec2(diff / nearest.distance) : Vec2(i < j ? 1.0 : -1.0, 0.0);
     const double r_ij = model.followers[i].extent() + model.followers[j].extent();
-    avoidance = avoidance_velocity(p, nearest.distance, direction, r_ij, gains.avoidance, dt,
-                                   zone_radius(p, yield, r_ij));
+    avoidance = avoidance_velocity(p, {.distance = nearest.distance,
+                                       .direction = direction,
+                                       .contact_distance = r_ij,
+                                       .gain = gains.avoidance,
+                                       .dt = dt,
+                                       .zone = zone_radius(p, yield, r_ij)});
     cmd.conflict = avoidance.conflict;
     cmd.contact = avoidance.contact;
   }
@@ -79,9 +83,13 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
                                              model.followers[nearest.index].extent()
                                        : kInfinity;
       if (!all && obstacle.gap < neighbour_gap) {
-        avoidance = avoidance_velocity(p, obstacle.surface.distance, obstacle.surface.normal,
-                                       obstacle.contact_distance, gains.avoidance, dt,
-                                       zone_radius(p, yield, obstacle.contact_distance));
+        avoidance =
+            avoidance_velocity(p, {.distance = obstacle.surface.distance,
+                                   .direction = obstacle.surface.normal,
+                                   .contact_distance = obstacle.contact_distance,
+                                   .gain = gains.avoidance,
+                                   .dt = dt,
+                                   .zone = zone_radius(p, yield, obstacle.contact_distance)});
         avoidance.contact = false;  // cmd.contact is the followers' own overlap record
         cmd.conflict = avoidance.conflict;
         cmd.avoiding_obstacle = true;
@@ -113,8 +121,12 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
         const Vec2 diff = state.position[i] - state.position[j];
         const Vec2 direction = d > 0 ? Vec2(diff / d) : Vec2(i < j ? 1.0 : -1.0, 0.0);
         const double r_ij = model.followers[i].extent() + model.followers[j].extent();
-        const AvoidanceVelocity v = avoidance_velocity(p, d, direction, r_ij, gains.avoidance, dt,
-                                                       zone_radius(p, yield, r_ij));
+        const AvoidanceVelocity v = avoidance_velocity(p, {.distance = d,
+                                                           .direction = direction,
+                                                           .contact_distance = r_ij,
+                                                           .gain = gains.avoidance,
+                                                           .dt = dt,
+                                                           .zone = zone_radius(p, yield, r_ij)});
         if (!v.conflict) return;
         stacked += v.velocity;
         contact = contact || v.contact;
@@ -131,8 +143,12 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
             const double contact_distance =
                 obstacle_contact_distance(shape, model.followers[i].extent());
             const AvoidanceVelocity v =
-                avoidance_velocity(p, sp.distance, sp.normal, contact_distance, gains.avoidance, dt,
-                                   zone_radius(p, yield, contact_distance));
+                avoidance_velocity(p, {.distance = sp.distance,
+                                       .direction = sp.normal,
+                                       .contact_distance = contact_distance,
+                                       .gain = gains.avoidance,
+                                       .dt = dt,
+                                       .zone = zone_radius(p, yield, contact_distance)});
             if (!v.conflict) return;
             stacked += v.velocity;
             if (count < normals.size()) normals[count++] = sp.normal;

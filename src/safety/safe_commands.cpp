@@ -15,12 +15,9 @@ void build_grid(NeighbourGrid& grid, const std::vector<Vec2>& positions, double 
   grid.build(positions, std::max(reach, 1e-9));
 }
 
-void add_neighbour_constraints(const NeighbourGrid& grid, const std::vector<Vec2>& positions,
-                               std::span<const double> radii, int i, double reach,
-                               const SafetyFilterDef& def, ConstraintList& constraints) {
+void add_neighbour_constraints(const NeighbourQuery& query, ConstraintList& constraints) {
   add_shared_neighbour_constraints(
-      grid, positions, radii, i, reach, def, [](int) { return 0.5; }, [](int, double) {},
-      constraints);
+      query, [](int) { return 0.5; }, [](int, double) {}, constraints);
 }
 
 }  // namespace safety_filter
@@ -96,7 +93,12 @@ std::vector<SafeVelocity> safe_commands(std::span<const Vec2> positions,
   out.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     safety_filter::ConstraintList constraints;
-    safety_filter::add_neighbour_constraints(grid, points, radii, static_cast<int>(i), reach, def,
+    safety_filter::add_neighbour_constraints({.grid = grid,
+                                              .positions = points,
+                                              .radii = radii,
+                                              .filter = def,
+                                              .i = static_cast<int>(i),
+                                              .reach = reach},
                                              constraints);
     out.push_back(solve_safe_velocity(constraints.view(), nominal[i], speed_bound));
   }

@@ -29,11 +29,12 @@ HalfPlane pair_constraint(const PairConstraintDef& def) {
   return {normal, -share * barrier * (d - min_distance) / def.dt + def.disturbance};
 }
 
-HalfPlane obstacle_constraint(double distance, const Vec2& normal, double contact_distance,
-                              double margin, double dt, double w_max, double kappa) {
-  const double min_distance = contact_distance + margin;
-  const double barrier = distance > min_distance ? (kappa > 0 ? std::min(kappa, 1.0) : 0.0) : 1.0;
-  return {normal, -barrier * (distance - min_distance) / dt + w_max};
+HalfPlane obstacle_constraint(const ObstacleConstraintDef& def) {
+  const double min_distance = def.contact_distance + def.margin;
+  const double kappa = def.kappa;
+  const double barrier =
+      def.distance > min_distance ? (kappa > 0 ? std::min(kappa, 1.0) : 0.0) : 1.0;
+  return {def.normal, -barrier * (def.distance - min_distance) / def.dt + def.disturbance};
 }
 
 Vec2 rotate_right(const Vec2& v, double angle) {

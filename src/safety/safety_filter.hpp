@@ -45,27 +45,36 @@ class ConstraintList {
 /// Builds `grid` on `positions` with the cell the neighbour query uses (the reach).
 void build_grid(NeighbourGrid& grid, const std::vector<Vec2>& positions, double reach);
 
-/// One half-plane per neighbour of follower i within `reach` in `grid` (built by build_grid() on
-/// `positions`): pair_constraint() with r_i = radii[i], r_j = radii[j] and def's margin, dt, k_w
-/// and kappa.
-void add_neighbour_constraints(const NeighbourGrid& grid, const std::vector<Vec2>& positions,
-                               std::span<const double> radii, int i, double reach,
-                               const SafetyFilterDef& def, ConstraintList& constraints);
+/// Follower i's neighbours: those within `reach` of it in `grid` (built by build_grid() on
+/// `positions`), with the radii and the filter's margin, dt, k_w and kappa their pair constraints
+/// use.
+struct NeighbourQuery {
+  const NeighbourGrid& grid;
+  const std::vector<Vec2>& positions;
+  std::span<const double> radii;
+  const SafetyFilterDef& filter;
+  int i = 0;
+  double reach = 0;
+};
+
+/// One half-plane per neighbour j of `query`: pair_constraint() with r_i = radii[i], r_j =
+/// radii[j] and the filter's margin, dt, k_w and kappa.
+void add_neighbour_constraints(const NeighbourQuery& query, ConstraintList& constraints);
 
 /// The same with follower i's share of each pair's allowance from `share_of(j)` (the liveness
 /// rule's priorities; 0.5 for every j gives add_neighbour_constraints() bit for bit), calling
 /// `visit(j, d)` for every neighbour within reach on the way.
 template <class ShareOf, class Visit>
-void add_shared_neighbour_constraints(const NeighbourGrid& grid, const std::vector<Vec2>& positions,
-                                      std::span<const double> radii, int i, double reach,
-                                      const SafetyFilterDef& def, ShareOf&& share_of, Visit&& visit,
-                                      ConstraintList& constraints) {
-  grid.for_each_within(i, reach, [&](int j, double d) {
+void add_shared_neighbour_constraints(const NeighbourQuery& query, ShareOf&& share_of,
+                                      Visit&& visit, ConstraintList& constraints) {
+  const int i = query.i;
+  const SafetyFilterDef& def = query.filter;
+  query.grid.for_each_within(i, query.reach, [&](int j, double d) {
     visit(j, d);
-    constraints.add(pair_constraint({.position = positions[i],
-                                     .other_position = positions[j],
-                                     .radius = radii[i],
-                                     .other_radius = radii[j],
+    constraints.add(pair_constraint({.position = query.positions[i],
+                                     .other_position = query.positions[j],
+                                     .radius = query.radii[i],
+                                     .other_radius = query.radii[j],
                                      .margin = def.margin,
                                      .dt = def.dt,
                                      .disturbance = def.k_w,

@@ -160,8 +160,13 @@ void add_obstacle_constraints(const FollowerView& f, const FollowerCommand& comm
       model.obstacles, f.position, reach_o, [&](int, ObstacleShape shape, const SurfacePoint& sp) {
         if (!(sp.distance <= reach_o)) return;
         constraints.add(
-            obstacle_constraint(sp.distance, sp.normal, obstacle_contact_distance(shape, f.radius),
-                                p.safety_margin, model.dt, f.disturbance, p.safety_gain));
+            obstacle_constraint({.distance = sp.distance,
+                                 .normal = sp.normal,
+                                 .contact_distance = obstacle_contact_distance(shape, f.radius),
+                                 .margin = p.safety_margin,
+                                 .dt = model.dt,
+                                 .disturbance = f.disturbance,
+                                 .kappa = p.safety_gain}));
       });
 }
 
@@ -280,15 +285,25 @@ SafetyFollowerState progress_bookkeeping(const FollowerView& f, bool constrained
 //    at the speed bound, and inherits the neighbour's priority for the step: a follower that
 //    blocks it in turn gives way to it (priority inheritance, as in PIBT).
 
-// True if q (radius r_q) stands in the corridor follower p (radius r_p) sweeps along its unit
-// intent: ahead of it, within `reach`, and nearer its line than the bodies plus `width`.
-bool in_corridor(const Vec2& p, double r_p, const Vec2& intent, const Vec2& q, double r_q,
-                 double reach, double width) {
+// The corridor a follower at `from` (radius `radius`) sweeps along its unit `intent`: ahead of
+// it, within `reach`, and nearer its line than the bodies plus `width`.
+struct Corridor {
+  Vec2 from{0, 0};
+  double radius = 0;
+  Vec2 intent{0, 0};  // zero: no corridor
+  double reach = 0;
+  double width = 0;
+};
+
+// True if a follower at q (radius r_q) stands in `corridor`.
+bool in_corridor(const Corridor& corridor, const Vec2& q, double r_q) {
+  const Vec2& intent = corridor.intent;
   if (!(intent.squaredNorm() > 0)) return false;
-  const Vec2 rel = q - p;
+  const Vec2 rel = q - corridor.from;
   const double along = intent.dot(rel);
   const double lateral = intent.x() * rel.y() - intent.y() * rel.x();
-  return along > 0 && along <= reach && std::abs(lateral) < r_p + r_q + width;
+  return along > 0 && along <= corridor.reach &&
+         std::abs(lateral) < corridor.radius + r_q + corridor.width;
 }
 
 // The unit vector from follower i towards its target as it estimates it (zero at the target).
@@ -460,6 +475,12 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
   // (ptnsb/safety/safe_commands.hpp). With the liveness rule, each pair's share comes from the
   // committed priorities, and the same pass finds the held neighbour whose way i stands in.
   int yield_to = -1;
+  const safety_filter::NeighbourQuery neighbours{.grid = grid_,
+                                                 .positions = state.position,
+                                                 .radii = radii_,
+                                                 .filter = filter_,
+                                                 .i = i,
+                                                 .reach = reach_};
   if (p.liveness) {
     const double width = filter_reach(filter_, 0, speed_bound_) - filter_.margin;
     const auto share_of = [&](int j) {
@@ -473,16 +494,18 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
       if (other.priority.origin == i) return;
       if (!(other.held_time > 0) || !other.priority.outranks(now.priority)) return;
       if (yield_to >= 0 && !other.priority.outranks(current_[yield_to].priority)) return;
-      if (in_corridor(state.position[j], radii_[j], other.intent, f.position, f.radius, reach_,
-                      filter_.margin + width)) {
+      const Corridor corridor{.from = state.position[j],
+                              .radius = radii_[j],
+                              .intent = other.intent,
+                              .reach = reach_,
+                              .width = filter_.margin + width};
+      if (in_corridor(corridor, f.position, f.radius)) {
         yield_to = j;
       }
     };
-    safety_filter::add_shared_neighbour_constraints(grid_, state.position, radii_, i, reach_,
-                                                    filter_, share_of, visit, constraints);
+    safety_filter::add_shared_neighbour_constraints(neighbours, share_of, visit, constraints);
   } else {
-    safety_filter::add_neighbour_constraints(grid_, state.position, radii_, i, reach_, filter_,
-                                             constraints);
+    safety_filter::add_neighbour_constraints(neighbours, constraints);
   }
   add_obstacle_constraints(f, command, constraints);
   const bool yielding = yield_to >= 0;

@@ -1,5 +1,7 @@
 #pragma once
 /// The two behaviours of Sec. III and their null-space composition (8), for one follower.
+#include <optional>
+
 #include "ptnsb/model/parameters.hpp"
 #include "ptnsb/model/types.hpp"
 
@@ -13,15 +15,20 @@ struct AvoidanceVelocity {
   bool contact = false;  ///< d <= r_ij, also with (6) off: overlap; (6) then uses a safe push
 };
 
-/// v_io of (6) against the nearest other follower.
-/// `gain` is the sampled c_io + k_io mu_2; `direction` is n = (p_i - p*)/d, chosen by the caller
-/// when d = 0.
-AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& direction,
-                                     double r_ij, double gain, double dt);
-/// The same with the zone `zone` (r_ij < zone <= R) in place of R: the liveness rule's yielded
-/// zone (zone_radius()).
-AvoidanceVelocity avoidance_velocity(const Parameters& p, double d, const Vec2& direction,
-                                     double r_ij, double gain, double dt, double zone);
+/// Follower i and what it avoids, for avoidance_velocity().
+struct AvoidanceDef {
+  double distance = 0;          ///< d: to the other follower's centre (or the obstacle's surface)
+  Vec2 direction{1, 0};         ///< n = (p_i - p*)/d, chosen by the caller when d = 0
+  double contact_distance = 0;  ///< r_ij (or the obstacle's contact distance)
+  double gain = 0;              ///< the sampled c_io + k_io mu_2
+  double dt = 0;                ///< the sampling step
+  /// The zone (r_ij < zone <= R) in place of R: the liveness rule's yielded zone (zone_radius());
+  /// none: R.
+  std::optional<double> zone = std::nullopt;
+};
+
+/// v_io of (6) against the nearest other follower (or an obstacle).
+AvoidanceVelocity avoidance_velocity(const Parameters& p, const AvoidanceDef& def);
 
 /// The zone of (6) that follower i applies to a neighbour or obstacle at contact distance
 /// `contact` (r_ij, or the obstacle's) once its zone has yielded by y in [0, 1]: R at y = 0,

@@ -58,14 +58,23 @@ struct PairConstraintDef {
 /// so the two shares still push apart.
 HalfPlane pair_constraint(const PairConstraintDef& def);
 
-/// Follower i's constraint against a static convex obstacle whose surface is at signed distance
-/// `distance` from p_i with unit outward normal `normal` at the closest point (surface_point()):
-///   n.u_i >= -kappa (d - D)/dt + w_max,   D = contact_distance + margin,
+/// Follower i and the static convex obstacle whose constraint obstacle_constraint() gives.
+struct ObstacleConstraintDef {
+  double distance = 0;          ///< d: signed distance of the surface from p_i (surface_point())
+  Vec2 normal{1, 0};            ///< n: unit outward normal at the closest point
+  double contact_distance = 0;  ///< where follower and obstacle touch
+  double margin = 0;            ///< added to it: D = contact_distance + margin
+  double dt = 0;                ///< the step the velocity is held for; must be > 0
+  double disturbance = 0;       ///< w_max >= 0: |w| <= w_max on top of the command
+  double kappa = 1.0;           ///< the barrier's gain, clamped to [0, 1]
+};
+
+/// Follower i's constraint against a static convex obstacle:
+///   n.u_i >= -kappa (d - D)/dt + w_max,
 /// kappa clamped to [0, 1] and 1 once d <= D. The follower takes the whole allowance (the obstacle
 /// does not move). When it holds and the plant holds u + w with |w| <= w_max for dt, the next
 /// distance to the obstacle is >= D (docs/obstacles.md).
-HalfPlane obstacle_constraint(double distance, const Vec2& normal, double contact_distance,
-                              double margin, double dt, double w_max, double kappa = 1.0);
+HalfPlane obstacle_constraint(const ObstacleConstraintDef& def);
 
 /// What solve_safe_velocity returns.
 struct SafeVelocity {
