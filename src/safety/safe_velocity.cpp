@@ -266,6 +266,15 @@ Vec2 least_violating(const HalfPlane* constraints, std::size_t count, double rad
 
 }  // namespace
 
+int count_binding(std::span<const HalfPlane> constraints, const Vec2& u) {
+  int count = 0;
+  for (const HalfPlane& h : constraints) {
+    if (!(length(h.normal) > 0)) continue;
+    if (h.normal.dot(u) - h.offset <= kActiveTolerance * term_size(h, u)) ++count;
+  }
+  return count;
+}
+
 SafeVelocity solve_safe_velocity(std::span<const HalfPlane> constraints, const Vec2& nominal,
                                  double max_speed) {
   const double speed_limit = max_speed > 0 ? max_speed : 0;  // NaN too: stand still
@@ -279,11 +288,15 @@ SafeVelocity solve_safe_velocity(std::span<const HalfPlane> constraints, const V
     }
     out.feasible = met;
     out.violation = met ? 0 : worst;
+    if (met) {
+      out.active = count_binding(constraints, u);
+      return out;
+    }
+    // Infeasible: the half-planes at the largest violation.
     for (const HalfPlane& h : constraints) {
       if (!(length(h.normal) > 0)) continue;
       const double tolerance = kActiveTolerance * term_size(h, u);
-      const double excess = h.offset - h.normal.dot(u);
-      if (met ? std::abs(excess) <= tolerance : excess >= out.violation - tolerance) ++out.active;
+      if (h.offset - h.normal.dot(u) >= out.violation - tolerance) ++out.active;
     }
     return out;
   };

@@ -531,7 +531,7 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
   SafeVelocity safe = solve_safe_velocity(constraints.view(), nominal, speed_bound_);
   if (wheels.limited()) {
     // The wheel limit binding is a speed limit, not a constraint holding the follower: only the
-    // neighbours' and obstacles' half-planes count as active (as the solver counts, to 1e-9).
+    // neighbours' and obstacles' half-planes count as active, counted as the solver counts.
     const Vec2 before = safe.velocity;
     safe.velocity = wheels.scale_into(safe.velocity);
     if (!safe.feasible && safe.velocity != before) {
@@ -544,11 +544,7 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
     }
     if (safe.feasible) {
       const auto view = constraints.view().first(neighbour_and_obstacle_count);
-      safe.active =
-          static_cast<int>(std::count_if(view.begin(), view.end(), [&](const HalfPlane& h) {
-            return h.normal.dot(safe.velocity) - h.offset <=
-                   1e-9 * std::max({1.0, std::abs(h.offset), safe.velocity.norm()});
-          }));
+      safe.active = count_binding(view, safe.velocity);
     }
   }
   const bool constrained = record_solution(safe, resolving || yielding, speed_bound_, command);

@@ -76,14 +76,20 @@ struct ObstacleConstraintDef {
 /// distance to the obstacle is >= D (docs/obstacles.md).
 HalfPlane obstacle_constraint(const ObstacleConstraintDef& def);
 
+/// The half-planes that bind at u: on their line to 1e-9 of the size of normal.u - offset's terms
+/// (|offset| + |n_x u_x| + |n_y u_y|), or beyond it; zero normals are not counted. What
+/// SafeVelocity::active counts for a feasible answer, and the safety stage for one it moved.
+int count_binding(std::span<const HalfPlane> constraints, const Vec2& u);
+
 /// What solve_safe_velocity returns.
 struct SafeVelocity {
   Vec2 velocity;     ///< the command to apply, |velocity| <= max_speed
   bool changed;      ///< velocity != nominal (bitwise; false whenever the nominal was admissible)
   bool feasible;     ///< every half-plane holds at velocity (to round-off)
   double violation;  ///< max_k (offset_k - normal_k.velocity) when infeasible (> 0), else 0
-  int active;        ///< half-planes that bind at velocity (equality, or the max violation when
-                     ///< infeasible, to 1e-9 relative); the speed limit is not counted
+  int active;        ///< half-planes that bind at velocity (count_binding() when feasible, the
+                     ///< max violation to 1e-9 relative when infeasible); the speed limit is not
+                     ///< counted
 };
 
 /// The velocity closest to `nominal` (min |u - nominal|^2) with normal_k.u >= offset_k for every
