@@ -14,6 +14,7 @@
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/safety/safety_stage.hpp"
+#include "ptnsb/safety/wheel_limit.hpp"
 
 namespace ptnsb {
 
@@ -857,8 +858,8 @@ void check_robots(const Model& m, CheckReport& report) {
     if (!robot.turns()) continue;
     const double speed = std::isfinite(p.max_speed) ? p.max_speed : report.first_step_speed;
     double rate = speed / robot.lookahead;
-    if (robot.wheel_limited()) {
-      rate = std::min(rate, 2 * robot.max_wheel_speed / robot.wheel_base);
+    if (const WheelLimit wheels(robot); wheels.limited()) {
+      rate = std::min(rate, wheels.max_turn_rate());
     }
     const double turn = rate * m.dt;
     if (turn > kMaxRotationPerStep) {

@@ -341,13 +341,8 @@ namespace {
 // The speed bound of follower i's commands (before any arc bound): the filter's S, within the
 // wheel limit's rhombus for a diff_drive robot (its farthest corner, max(1, 2 l / b) V_w).
 double own_speed_bound(const Follower& f, double filter_bound) {
-  const Robot& robot = f.robot;
-  if (!robot.wheel_limited()) {
-    return filter_bound;
-  }
-  const double corner =
-      robot.max_wheel_speed * std::max(1.0, 2 * robot.lookahead / robot.wheel_base);
-  return std::min(filter_bound, corner);
+  const WheelLimit wheels(f.robot);
+  return wheels.limited() ? std::min(filter_bound, wheels.farthest_corner()) : filter_bound;
 }
 
 }  // namespace
@@ -372,8 +367,8 @@ SafetyFilterDef safety_filter_def(const Model& model) {
     // (R2) is in the command across the heading: within S_i, and within the rhombus's corner
     // across it, 2 l V_w / b, for a diff_drive robot.
     double across = own_speed_bound(f, filter_bound);
-    if (robot.wheel_limited()) {
-      across = std::min(across, 2 * robot.lookahead * robot.max_wheel_speed / robot.wheel_base);
+    if (const WheelLimit wheels(robot); wheels.limited()) {
+      across = std::min(across, wheels.across_corner());
     }
     arc = std::max(arc, across * across * model.dt / (2 * robot.lookahead));
   }

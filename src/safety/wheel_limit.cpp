@@ -1,5 +1,6 @@
 #include "ptnsb/safety/wheel_limit.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ptnsb {
@@ -9,6 +10,10 @@ WheelLimit::WheelLimit(const Robot& robot, const Vec2& heading)
   if (!limited_) return;
   along_ = heading;
   across_ = Vec2(-heading.y(), heading.x()) * (robot.wheel_base / (2 * robot.lookahead));
+  const double l = robot.lookahead, b = robot.wheel_base, v_w = robot.max_wheel_speed;
+  across_corner_ = 2 * l * v_w / b;
+  farthest_corner_ = v_w * std::max(1.0, 2 * l / b);
+  max_turn_rate_ = 2 * v_w / b;
 }
 
 double WheelLimit::wheel_speed(const Vec2& u) const {

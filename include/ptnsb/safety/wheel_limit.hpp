@@ -15,10 +15,17 @@ namespace ptnsb {
 class WheelLimit {
  public:
   /// The limit of `robot` heading along the unit vector `heading`; not limited() unless the robot
-  /// is diff_drive with a finite max_wheel_speed.
-  WheelLimit(const Robot& robot, const Vec2& heading);
+  /// is diff_drive with a finite max_wheel_speed. The corners do not depend on the heading.
+  explicit WheelLimit(const Robot& robot, const Vec2& heading = Vec2(1, 0));
 
   bool limited() const { return limited_; }
+  /// The rhombus's corner across the heading, 2 l V_w / b (m/s): the fastest a turn on the spot
+  /// moves the controlled point (infinite when not limited()).
+  double across_corner() const { return across_corner_; }
+  /// The farther corner, V_w max(1, 2 l / b) (m/s): the fastest the controlled point moves at all.
+  double farthest_corner() const { return farthest_corner_; }
+  /// omega at the corner across, 2 V_w / b (rad/s): the fastest turn (infinite when not limited()).
+  double max_turn_rate() const { return max_turn_rate_; }
   /// (|v| + |omega| b / 2) / V_w for the velocity u of the controlled point: <= 1 within the
   /// limit (0 when not limited()).
   double usage(const Vec2& u) const;
@@ -37,6 +44,7 @@ class WheelLimit {
   bool limited_ = false;
   Vec2 along_{1, 0}, across_{0, 1};  // e and e_perp b / (2 l): wheel_speed = |along.u| + |across.u|
   double max_wheel_speed_ = kInfinity;
+  double across_corner_ = kInfinity, farthest_corner_ = kInfinity, max_turn_rate_ = kInfinity;
 };
 
 }  // namespace ptnsb
