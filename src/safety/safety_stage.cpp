@@ -439,18 +439,145 @@ void SafetyStage::prepare(const State& state) {
   if (model_.params.safety) safety_filter::build_grid(grid_, state.position, reach_);
 }
 
+namespace {
+
+// The speed limit and a diff_drive robot's wheel limit alone (the safety layer off).
+void limit_speed_and_wheels(double speed_bound, const WheelLimit& wheels,
+                            FollowerCommand& command) {
+  limit_speed(speed_bound, command);
+  if (wheels.limited()) {
+    const Vec2 limited = wheels.saturate_with_priority(command.avoidance, command.input);
+    command.saturated = command.saturated || limited != command.input;
+    command.input = limited;
+  }
+}
+
+// The neighbours' half-planes: the core safe_commands() runs too
+// (ptnsb/safety/safe_commands.hpp). With the liveness rule, each pair's share comes from the
+// committed priorities, and the same pass finds the held neighbour whose way i stands in: returns
+// it (-1: none).
+int add_neighbour_half_planes(const FollowerView& f,
+                              const safety_filter::NeighbourQuery& neighbours,
+                              std::span<const SafetyFollowerState> committed,
+                              ConstraintList& constraints) {
+  if (!f.model.params.liveness) {
+    safety_filter::add_neighbour_constraints(neighbours, constraints);
+    return -1;
+  }
+  const int i = f.i;
+  const SafetyFollowerState& now = f.now;
+  const SafetyFilterDef& filter = neighbours.filter;
+  const double width = filter_reach(filter, 0, f.speed_bound) - filter.margin;
+  int yield_to = -1;
+  const auto share_of = [&](int j) {
+    if (!(std::max(now.held_time, committed[j].held_time) > 0)) return 0.5;
+    return now.priority.outranks(committed[j].priority) ? 1.0 - kLowerShare : kLowerShare;
+  };
+  const auto visit = [&](int j, double) {
+    const SafetyFollowerState& other = committed[j];
+    // Never to a priority that is i's own, handed on: a copy a step old outranks its origin once
+    // the origin has arrived (its count restarts), and the two would give way to each other.
+    if (other.priority.origin == i) return;
+    if (!(other.held_time > 0) || !other.priority.outranks(now.priority)) return;
+    if (yield_to >= 0 && !other.priority.outranks(committed[yield_to].priority)) return;
+    const Corridor corridor{.from = neighbours.positions[j],
+                            .radius = neighbours.radii[j],
+                            .intent = other.intent,
+                            .reach = neighbours.reach,
+                            .width = filter.margin + width};
+    if (in_corridor(corridor, f.position, f.radius)) yield_to = j;
+  };
+  safety_filter::add_shared_neighbour_constraints(neighbours, share_of, visit, constraints);
+  return yield_to;
+}
+
+// The program within a diff_drive robot's wheel limit: the rhombus's four sides join the
+// constraints, and a velocity the program could not make feasible is scaled into it (the wheels
+// cannot exceed it; the least violation of the rest is what the layer reports).
+SafeVelocity solve_within_wheels(const WheelLimit& wheels, ConstraintList& constraints,
+                                 const Vec2& nominal, double speed_bound) {
+  if (!wheels.limited()) return solve_safe_velocity(constraints.view(), nominal, speed_bound);
+  const std::size_t neighbour_and_obstacle_count = constraints.view().size();
+  for (const HalfPlane& side : wheels.sides()) constraints.add(side);
+  SafeVelocity safe = solve_safe_velocity(constraints.view(), nominal, speed_bound);
+  // The wheel limit binding is a speed limit, not a constraint holding the follower: only the
+  // neighbours' and obstacles' half-planes count as active, counted as the solver counts.
+  const auto held_by = constraints.view().first(neighbour_and_obstacle_count);
+  const Vec2 before = safe.velocity;
+  safe.velocity = wheels.scale_into(safe.velocity);
+  if (!safe.feasible && safe.velocity != before) {
+    // Scaled into the rhombus: the violation is the one the applied velocity has.
+    double violation = 0;
+    for (const HalfPlane& h : held_by) {
+      violation = std::max(violation, h.offset - h.normal.dot(safe.velocity));
+    }
+    safe.violation = violation;
+  }
+  if (safe.feasible) safe.active = count_binding(held_by, safe.velocity);
+  return safe;
+}
+
+// What follower i's step did, for the liveness rule's bookkeeping.
+struct LivenessStep {
+  const FollowerCommand& command;
+  const Vec2& velocity;  // the applied velocity
+  bool constrained = false;
+  int yield_to = -1;  // the neighbour i gives way to (-1: none)
+  Vec2 aside{0, 0};   // the direction it moves out of the way in
+};
+
+// The liveness rule's next stage state of follower i: its zone's yield, intent, held time and
+// priority (docs/liveness.md).
+void liveness_bookkeeping(const FollowerView& f, const LivenessStep& step,
+                          std::span<const SafetyFollowerState> committed,
+                          SafetyFollowerState& next) {
+  const Model& model = f.model;
+  const Parameters& p = model.params;
+  const State& state = f.state;
+  const SafetyFollowerState& now = f.now;
+  const int i = f.i;
+  const FollowerCommand& command = step.command;
+  const bool yielding = step.yield_to >= 0;
+  const double error = formation_error(model, state, i);
+  const bool away = error > p.convergence_tolerance_or_default();
+  const Vec2 goal = goal_direction(model, state, i);
+  const double wanted = std::min(f.speed_bound, command.formation.norm());
+  // Held by (6) alone counts only from the prescribed time t0 + 3T on: before it, (6) steering a
+  // follower off its straight path is the paper's transient, which Theorem 1 lets converge by
+  // t0 + 3T (the paper scenes stay bit-identical with the layer on).
+  const bool by_zone = command.conflict && state.time >= p.prescribed_time(3) - 1e-9 * model.dt;
+  const bool held =
+      away && (step.constrained || yielding || by_zone) && step.velocity.dot(goal) < 0.5 * wanted;
+  // Free: nothing within R that the zone could apply to, no constraint binding, not giving way.
+  // Only then does the zone grow back; in between (within R but making progress) it stays, so
+  // that a pair chattering at the edge of each other's zone still yields.
+  const bool free = !(command.nearest_distance <= p.R) && command.nearest_obstacle < 0 &&
+                    !step.constrained && !yielding;
+  const double grow = model.dt / p.yield_time;
+  next.zone_yield = std::clamp(now.zone_yield + (held ? grow : free ? -grow : 0.0), 0.0, 1.0);
+  next.intent = yielding ? step.aside : goal;
+  // Both restart only at the target.
+  next.held_time = away ? now.held_time + (held ? model.dt : 0.0) : 0.0;
+  next.away_steps = away ? now.away_steps + 1 : 0;
+  const LivenessPriority own{.away_steps = next.away_steps, .origin = i, .depth = 0, .self = i};
+  next.priority = own;
+  if (yielding) {
+    LivenessPriority inherited = committed[step.yield_to].priority;
+    ++inherited.depth;
+    inherited.self = i;
+    if (inherited.outranks(own)) next.priority = inherited;
+  }
+}
+
+}  // namespace
+
 void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
   if (!active_) return;
   const WheelLimit wheels(model_.followers[i].robot, model_.followers[i].robot.turns()
                                                          ? heading_vector(state.heading[i])
                                                          : Vec2(1, 0));
   if (!model_.params.safety) {
-    limit_speed(speed_bound_, command);
-    if (wheels.limited()) {
-      const Vec2 limited = wheels.saturate_with_priority(command.avoidance, command.input);
-      command.saturated = command.saturated || limited != command.input;
-      command.input = limited;
-    }
+    limit_speed_and_wheels(speed_bound_, wheels, command);
     return;
   }
   const Parameters& p = model_.params;
@@ -466,42 +593,13 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
   const bool resolving = state.time < now.resolving_until;
   const FollowedWall wall = resolving ? followed_wall(f) : FollowedWall{};
   ConstraintList constraints;
-  // The neighbours' half-planes: the core safe_commands() runs too
-  // (ptnsb/safety/safe_commands.hpp). With the liveness rule, each pair's share comes from the
-  // committed priorities, and the same pass finds the held neighbour whose way i stands in.
-  int yield_to = -1;
   const safety_filter::NeighbourQuery neighbours{.grid = grid_,
                                                  .positions = state.position,
                                                  .radii = radii_,
                                                  .filter = filter_,
                                                  .i = i,
                                                  .reach = reach_};
-  if (p.liveness) {
-    const double width = filter_reach(filter_, 0, speed_bound_) - filter_.margin;
-    const auto share_of = [&](int j) {
-      if (!(std::max(now.held_time, current_[j].held_time) > 0)) return 0.5;
-      return now.priority.outranks(current_[j].priority) ? 1.0 - kLowerShare : kLowerShare;
-    };
-    const auto visit = [&](int j, double) {
-      const SafetyFollowerState& other = current_[j];
-      // Never to a priority that is i's own, handed on: a copy a step old outranks its origin once
-      // the origin has arrived (its count restarts), and the two would give way to each other.
-      if (other.priority.origin == i) return;
-      if (!(other.held_time > 0) || !other.priority.outranks(now.priority)) return;
-      if (yield_to >= 0 && !other.priority.outranks(current_[yield_to].priority)) return;
-      const Corridor corridor{.from = state.position[j],
-                              .radius = radii_[j],
-                              .intent = other.intent,
-                              .reach = reach_,
-                              .width = filter_.margin + width};
-      if (in_corridor(corridor, f.position, f.radius)) {
-        yield_to = j;
-      }
-    };
-    safety_filter::add_shared_neighbour_constraints(neighbours, share_of, visit, constraints);
-  } else {
-    safety_filter::add_neighbour_constraints(neighbours, constraints);
-  }
+  const int yield_to = add_neighbour_half_planes(f, neighbours, current_, constraints);
   add_obstacle_constraints(f, command, constraints);
   const bool yielding = yield_to >= 0;
   Vec2 aside{0, 0};
@@ -516,32 +614,7 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
         std::min(speed_bound_, std::max(command.formation.norm(), p.R / p.yield_time));
     nominal = speed * aside;
   }
-  // A diff_drive robot's wheel limit: the rhombus's four sides join the constraints, and a
-  // velocity the program could not make feasible is scaled into it (the wheels cannot exceed
-  // it; the least violation of the rest is what the layer reports).
-  const std::size_t neighbour_and_obstacle_count = constraints.view().size();
-  if (wheels.limited()) {
-    for (const HalfPlane& side : wheels.sides()) constraints.add(side);
-  }
-  SafeVelocity safe = solve_safe_velocity(constraints.view(), nominal, speed_bound_);
-  if (wheels.limited()) {
-    // The wheel limit binding is a speed limit, not a constraint holding the follower: only the
-    // neighbours' and obstacles' half-planes count as active, counted as the solver counts.
-    const Vec2 before = safe.velocity;
-    safe.velocity = wheels.scale_into(safe.velocity);
-    if (!safe.feasible && safe.velocity != before) {
-      // Scaled into the rhombus: the violation is the one the applied velocity has.
-      double violation = 0;
-      for (const HalfPlane& h : constraints.view().first(neighbour_and_obstacle_count)) {
-        violation = std::max(violation, h.offset - h.normal.dot(safe.velocity));
-      }
-      safe.violation = violation;
-    }
-    if (safe.feasible) {
-      const auto view = constraints.view().first(neighbour_and_obstacle_count);
-      safe.active = count_binding(view, safe.velocity);
-    }
-  }
+  const SafeVelocity safe = solve_within_wheels(wheels, constraints, nominal, speed_bound_);
   const bool constrained = record_solution(safe, resolving || yielding, speed_bound_, command);
   if (wheels.limited() && safe.changed && !constrained) {
     command.saturated = wheels.usage(safe.velocity) >= 0.999999;
@@ -549,36 +622,13 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
   next_[i] =
       resolving ? resolving_bookkeeping(f, wall) : progress_bookkeeping(f, constrained, command);
   if (p.liveness) {
-    SafetyFollowerState& next = next_[i];
-    const double error = formation_error(model_, state, i);
-    const bool away = error > p.convergence_tolerance_or_default();
-    const Vec2 goal = goal_direction(model_, state, i);
-    const double wanted = std::min(speed_bound_, command.formation.norm());
-    // Held by (6) alone counts only from the prescribed time t0 + 3T on: before it, (6) steering a
-    // follower off its straight path is the paper's transient, which Theorem 1 lets converge by
-    // t0 + 3T (the paper scenes stay bit-identical with the layer on).
-    const bool by_zone = command.conflict && state.time >= p.prescribed_time(3) - 1e-9 * model_.dt;
-    const bool held =
-        away && (constrained || yielding || by_zone) && safe.velocity.dot(goal) < 0.5 * wanted;
-    // Free: nothing within R that the zone could apply to, no constraint binding, not giving way.
-    // Only then does the zone grow back; in between (within R but making progress) it stays, so
-    // that a pair chattering at the edge of each other's zone still yields.
-    const bool free = !(command.nearest_distance <= p.R) && command.nearest_obstacle < 0 &&
-                      !constrained && !yielding;
-    const double step = model_.dt / p.yield_time;
-    next.zone_yield = std::clamp(now.zone_yield + (held ? step : free ? -step : 0.0), 0.0, 1.0);
-    next.intent = yielding ? aside : goal;
-    // Both restart only at the target.
-    next.held_time = away ? now.held_time + (held ? model_.dt : 0.0) : 0.0;
-    next.away_steps = away ? now.away_steps + 1 : 0;
-    const LivenessPriority own{.away_steps = next.away_steps, .origin = i, .depth = 0, .self = i};
-    next.priority = own;
-    if (yielding) {
-      LivenessPriority inherited = current_[yield_to].priority;
-      ++inherited.depth;
-      inherited.self = i;
-      if (inherited.outranks(own)) next.priority = inherited;
-    }
+    liveness_bookkeeping(f,
+                         {.command = command,
+                          .velocity = safe.velocity,
+                          .constrained = constrained,
+                          .yield_to = yield_to,
+                          .aside = aside},
+                         current_, next_[i]);
   }
 }
 
