@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "ptnsb/controller/scale.hpp"
 #include "ptnsb/safety/wheel_limit.hpp"
@@ -39,6 +42,145 @@ std::optional<double> first_within_reach(const Vec2& a, const Vec2& u, double sp
   }
   if (!(root <= span)) return std::nullopt;
   return root;
+}
+
+// The step's first non-finite value, named for the run's failure message; every one is counted.
+class FiniteCheck {
+ public:
+  FiniteCheck(const Snapshot& s, RunMetrics& m) : s_(s), m_(m) {}
+  void operator()(double value, int i, const char* what) {
+    if (std::isfinite(value)) return;
+    ++m_.nonfinite_values;
+    if (failure_.empty()) {
+      std::ostringstream msg;
+      msg << "non-finite " << what << " of follower '" << s_.model.followers[i].name << "' at step "
+          << s_.state.step << " (t = " << s_.state.time << ")";
+      failure_ = msg.str();
+    }
+  }
+  const std::string& failure() const { return failure_; }
+
+ private:
+  const Snapshot& s_;
+  RunMetrics& m_;
+  std::string failure_;
+};
+
+// What one step's followers reduce to.
+struct StepMaxima {
+  double formation = 0;       // max formation error
+  double observer = 0;        // max observer error
+  double body_formation = 0;  // max formation error of the bodies (robots that turn)
+  long converged = 0;         // followers within the tolerance
+};
+
+void check_follower_values(const Snapshot& s, int i, FiniteCheck& check) {
+  const State& state = s.state;
+  const FollowerCommand& c = s.commands[i];
+  check(state.position[i].x(), i, "position x");
+  check(state.position[i].y(), i, "position y");
+  check(state.estimate[i].x(), i, "estimate phat_x");
+  check(state.estimate[i].y(), i, "estimate phat_y");
+  check(c.input.x(), i, "input u_x");
+  check(c.input.y(), i, "input u_y");
+}
+
+// Distances, and the counts of what the controller and the safety layer flagged.
+void count_follower_events(const Snapshot& s, int i, std::vector<std::uint8_t>& had_conflict,
+                           RunMetrics& m) {
+  const Model& model = s.model;
+  const FollowerCommand& c = s.commands[i];
+  if (c.nearest >= 0) {
+    m.min_distance = std::min(m.min_distance, c.nearest_distance);
+    const double r_ij = model.followers[i].extent() + model.followers[c.nearest].extent();
+    m.min_clearance = std::min(m.min_clearance, c.nearest_distance - r_ij);
+  }
+  if (c.conflict && !had_conflict[i]) {
+    had_conflict[i] = 1;
+    ++m.conflict_followers;
+  }
+  if (c.contact) ++m.controller_contact_samples;
+  if (c.nearest_obstacle >= 0) {
+    m.min_obstacle_clearance =
+        std::min(m.min_obstacle_clearance, c.obstacle_distance - model.followers[i].extent());
+    if (c.obstacle_contact) ++m.controller_obstacle_contact_samples;
+  }
+  if (c.safety_changed) ++m.safety_active_samples;
+  if (c.safety_infeasible) ++m.safety_infeasible_samples;
+  if (c.saturated) ++m.saturated_samples;
+  m.max_safety_violation = std::max(m.max_safety_violation, c.safety_violation);
+  if (c.deadlock_event) {
+    ++m.deadlock_events;
+    ++m.follower_outcomes[i].deadlock_events;
+    if (m.deadlocks.size() < kMaxDeadlocksListed) {
+      m.deadlocks.push_back({model.followers[i].name, s.state.time});
+    }
+  }
+}
+
+// Follower i's formation and observer errors, and its outcome so far.
+void sample_follower_formation(const Snapshot& s, int i, double tolerance, StepMaxima& maxima,
+                               RunMetrics& m) {
+  const State& state = s.state;
+  const double error = formation_error(s.model, state, i);
+  maxima.formation = std::max(maxima.formation, error);
+  RunMetrics::FollowerOutcome& outcome = m.follower_outcomes[i];
+  outcome.final_formation_error = error;
+  if (error <= tolerance) {
+    ++maxima.converged;
+    if (!outcome.time_to_target) outcome.time_to_target = state.time;
+  } else {
+    outcome.time_to_target.reset();
+  }
+  maxima.observer = std::max(maxima.observer, (state.estimate[i] - state.leader_position).norm());
+}
+
+// A robot that turns: its heading, turn rate and wheel speeds.
+void sample_turning_follower(const Snapshot& s, int i, FiniteCheck& check, RunMetrics& m) {
+  const State& state = s.state;
+  const Robot& robot = s.model.followers[i].robot;
+  if (!robot.turns()) return;
+  check(state.heading[i], i, "heading");
+  if (!std::isfinite(state.heading[i])) ++m.nonfinite_headings;
+  // The (v, omega) the stepper will set for this step's u_i (Stepper::set_plant_velocities).
+  const Vec2 e = heading_vector(state.heading[i]);
+  const Vec2& input = s.commands[i].input;
+  const double omega = unicycle_command(e, input, robot.lookahead).angular_velocity;
+  m.max_angular_speed = std::max(m.max_angular_speed, std::abs(omega));
+  const WheelLimit wheels(robot, e);
+  if (wheels.limited()) {
+    const double used = wheels.wheel_speed(input);
+    m.max_wheel_speed_used = std::max(m.max_wheel_speed_used, used);
+    if (used > robot.max_wheel_speed * (1 + 1e-9)) ++m.wheel_limit_exceeded_samples;
+  }
+}
+
+// The step's maxima into the run's: at the prescribed time t0 + 3T and after, at T and after, and
+// the last.
+void record_step_maxima(const Snapshot& s, const StepMaxima& maxima, int n, RunMetrics& m) {
+  const Model& model = s.model;
+  const double time = s.state.time;
+  if (has_reached(time, model.params.prescribed_time(3), model.dt)) {
+    if (!m.formation_error_at_prescribed_time) {
+      m.formation_error_at_prescribed_time = maxima.formation;
+      m.converged_fraction_at_prescribed_time =
+          n > 0 ? static_cast<double>(maxima.converged) / n : 1.0;
+    }
+    m.max_formation_error_after_prescribed_time =
+        std::max(m.max_formation_error_after_prescribed_time, maxima.formation);
+    if (!m.body_formation_error_at_prescribed_time) {
+      m.body_formation_error_at_prescribed_time = maxima.body_formation;
+    }
+    m.max_body_formation_error_after_prescribed_time =
+        std::max(m.max_body_formation_error_after_prescribed_time, maxima.body_formation);
+  }
+  if (has_reached(time, model.params.prescribed_time(1), model.dt)) {
+    if (!m.observer_error_at_T) m.observer_error_at_T = maxima.observer;
+    m.max_observer_error_after_T = std::max(m.max_observer_error_after_T, maxima.observer);
+  }
+  m.max_formation_error_final = maxima.formation;
+  ++m.follower_samples_seen;
+  m.follower_samples += n;
 }
 
 }  // namespace
@@ -107,128 +249,41 @@ void MetricsMonitor::count_contacts(std::span<const ContactEvent> contacts) {
 
 std::string MetricsMonitor::on_step(const Snapshot& s) {
   const Model& model = s.model;
-  const State& state = s.state;
   const int n = model.follower_count();
   RunMetrics& m = metrics_;
   if (had_conflict_.empty()) had_conflict_.assign(n, 0);
   if (m.follower_outcomes.empty()) m.follower_outcomes.assign(n, {});
   m.time_origin = model.params.t0;
   update_lower_bound(s);
-  m.final_time = state.time;
+  m.final_time = s.state.time;
   count_contacts(s.contacts);
 
-  const double prescribed = model.params.prescribed_time(3);
-  const double observer_time = model.params.prescribed_time(1);
-  const bool after_prescribed = has_reached(state.time, prescribed, model.dt);
-  const bool after_T = has_reached(state.time, observer_time, model.dt);
-  double max_formation = 0, max_observer = 0, max_body_formation = 0;
-  const bool turning = model.has_turning_robots();
   const double tolerance = model.params.convergence_tolerance_or_default();
   m.convergence_tolerance = tolerance;
-  long converged = 0;
-  std::string failure;
-  auto check = [&](double value, int i, const char* what) {
-    if (std::isfinite(value)) return;
-    ++m.nonfinite_values;
-    if (failure.empty()) {
-      std::ostringstream msg;
-      msg << "non-finite " << what << " of follower '" << model.followers[i].name << "' at step "
-          << state.step << " (t = " << state.time << ")";
-      failure = msg.str();
-    }
-  };
+  const bool turning = model.has_turning_robots();
+  FiniteCheck check(s, m);
+  StepMaxima maxima;
   for (int i = 0; i < n; ++i) {
     const FollowerCommand& c = s.commands[i];
-    check(state.position[i].x(), i, "position x");
-    check(state.position[i].y(), i, "position y");
-    check(state.estimate[i].x(), i, "estimate phat_x");
-    check(state.estimate[i].y(), i, "estimate phat_y");
-    check(c.input.x(), i, "input u_x");
-    check(c.input.y(), i, "input u_y");
+    check_follower_values(s, i, check);
     m.max_input_norm = std::max(m.max_input_norm, c.input.norm());
-    if (c.nearest >= 0) {
-      m.min_distance = std::min(m.min_distance, c.nearest_distance);
-      const double r_ij = model.followers[i].extent() + model.followers[c.nearest].extent();
-      m.min_clearance = std::min(m.min_clearance, c.nearest_distance - r_ij);
-    }
-    if (c.conflict && !had_conflict_[i]) {
-      had_conflict_[i] = 1;
-      ++m.conflict_followers;
-    }
-    if (c.contact) ++m.controller_contact_samples;
-    if (c.nearest_obstacle >= 0) {
-      m.min_obstacle_clearance =
-          std::min(m.min_obstacle_clearance, c.obstacle_distance - model.followers[i].extent());
-      if (c.obstacle_contact) ++m.controller_obstacle_contact_samples;
-    }
-    if (c.safety_changed) ++m.safety_active_samples;
-    if (c.safety_infeasible) ++m.safety_infeasible_samples;
-    if (c.saturated) ++m.saturated_samples;
-    m.max_safety_violation = std::max(m.max_safety_violation, c.safety_violation);
-    if (c.deadlock_event) {
-      ++m.deadlock_events;
-      ++m.follower_outcomes[i].deadlock_events;
-      if (m.deadlocks.size() < kMaxDeadlocksListed) {
-        m.deadlocks.push_back({model.followers[i].name, state.time});
-      }
-    }
-    const double error = formation_error(model, state, i);
-    max_formation = std::max(max_formation, error);
-    RunMetrics::FollowerOutcome& outcome = m.follower_outcomes[i];
-    outcome.final_formation_error = error;
-    if (error <= tolerance) {
-      ++converged;
-      if (!outcome.time_to_target) outcome.time_to_target = state.time;
-    } else {
-      outcome.time_to_target.reset();
-    }
-    max_observer = std::max(max_observer, (state.estimate[i] - state.leader_position).norm());
-    const Robot& robot = model.followers[i].robot;
+    count_follower_events(s, i, had_conflict_, m);
+    sample_follower_formation(s, i, tolerance, maxima, m);
     if (!turning) continue;
-    max_body_formation = std::max(max_body_formation, body_formation_error(model, state, i));
-    if (!robot.turns()) continue;
-    check(state.heading[i], i, "heading");
-    if (!std::isfinite(state.heading[i])) ++m.nonfinite_headings;
-    // The (v, omega) the stepper will set for this step's u_i (Stepper::set_plant_velocities).
-    const Vec2 e = heading_vector(state.heading[i]);
-    const double omega = unicycle_command(e, c.input, robot.lookahead).angular_velocity;
-    m.max_angular_speed = std::max(m.max_angular_speed, std::abs(omega));
-    const WheelLimit wheels(robot, e);
-    if (wheels.limited()) {
-      const double used = wheels.wheel_speed(c.input);
-      m.max_wheel_speed_used = std::max(m.max_wheel_speed_used, used);
-      if (used > robot.max_wheel_speed * (1 + 1e-9)) ++m.wheel_limit_exceeded_samples;
-    }
+    maxima.body_formation =
+        std::max(maxima.body_formation, body_formation_error(model, s.state, i));
+    sample_turning_follower(s, i, check, m);
   }
-  if (!turning) max_body_formation = max_formation;
-  if (after_prescribed) {
-    if (!m.formation_error_at_prescribed_time) {
-      m.formation_error_at_prescribed_time = max_formation;
-      m.converged_fraction_at_prescribed_time = n > 0 ? static_cast<double>(converged) / n : 1.0;
-    }
-    m.max_formation_error_after_prescribed_time =
-        std::max(m.max_formation_error_after_prescribed_time, max_formation);
-    if (!m.body_formation_error_at_prescribed_time) {
-      m.body_formation_error_at_prescribed_time = max_body_formation;
-    }
-    m.max_body_formation_error_after_prescribed_time =
-        std::max(m.max_body_formation_error_after_prescribed_time, max_body_formation);
-  }
-  if (after_T) {
-    if (!m.observer_error_at_T) m.observer_error_at_T = max_observer;
-    m.max_observer_error_after_T = std::max(m.max_observer_error_after_T, max_observer);
-  }
-  m.max_formation_error_final = max_formation;
-  ++m.follower_samples_seen;
-  m.follower_samples += n;
+  if (!turning) maxima.body_formation = maxima.formation;
+  record_step_maxima(s, maxima, n, m);
   // Time to formation: the first sample from which every follower stays within the tolerance.
-  if (max_formation > tolerance) {
+  if (maxima.formation > tolerance) {
     in_formation_since_.reset();
   } else if (!in_formation_since_) {
-    in_formation_since_ = state.time;
+    in_formation_since_ = s.state.time;
   }
   m.time_to_formation = in_formation_since_;
-  return failure;
+  return check.failure();
 }
 
 void MetricsMonitor::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*/) {
