@@ -71,12 +71,10 @@ nlohmann::json findings_json(const std::vector<Finding>& findings) {
   return out;
 }
 
-nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
-  using nlohmann::json;
-  const Parameters& p = m.params;
-  const json findings = findings_json(r.findings);
-  const Lemma1& l = r.lemma1;
-  json lemma1 = {{"computed", l.computed}, {"why_not", l.why_not}, {"alpha", p.alpha}};
+namespace {
+
+nlohmann::json lemma1_json(const Parameters& p, const Lemma1& l) {
+  nlohmann::json lemma1 = {{"computed", l.computed}, {"why_not", l.why_not}, {"alpha", p.alpha}};
   if (l.computed) {
     lemma1["p_diagonal"] = numbers(l.p);
     lemma1["lambda_max_p"] = number(l.lambda_max_P);
@@ -87,7 +85,11 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
     lemma1["alpha_bound_paper"] = number(l.alpha_bound_paper);
     lemma1["alpha_bound_usual"] = number(l.alpha_bound_usual);
   }
-  const SampledBounds& b = r.bounds;
+  return lemma1;
+}
+
+nlohmann::json sampling_json(const SampledBounds& b) {
+  using nlohmann::json;
   json first_nonfinite = nullptr;
   if (b.first_nonfinite) {
     const NonFiniteSample& s = *b.first_nonfinite;
@@ -97,6 +99,31 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
                        {"step", s.step},
                        {"t", s.time}};
   }
+  return {{"samples", b.samples},
+          {"stride", b.stride},
+          {"finite", b.finite},
+          {"first_nonfinite", first_nonfinite}};
+}
+
+nlohmann::json gaps_json(const Model& m, const std::vector<ObstacleGap>& gaps) {
+  using nlohmann::json;
+  json list = json::array();
+  for (const ObstacleGap& g : gaps) {
+    list.push_back(
+        {{"obstacles", json::array({g.a, g.b})},
+         {"gap", g.gap},
+         {"body_width", g.body_width},
+         {"where", json::array({g.where.x(), g.where.y()})},
+         {"first_follower",
+          g.first_follower >= 0 ? json(m.followers[g.first_follower].name) : json(nullptr)},
+         {"followers_passing", g.followers_passing},
+         {"on_leader_path", g.on_leader_path}});
+  }
+  return list;
+}
+
+nlohmann::json obstacles_json(const Model& m, const CheckReport& r) {
+  using nlohmann::json;
   json blocked = json::array();
   for (const BlockedTarget& t : r.blocked_targets) {
     blocked.push_back({{"follower", m.followers[t.follower].name},
@@ -112,39 +139,40 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
                         {"time", d.time},
                         {"leader", json::array({d.where.x(), d.where.y()})}});
   }
-  auto gaps_json = [&](const std::vector<ObstacleGap>& gaps) {
-    json list = json::array();
-    for (const ObstacleGap& g : gaps) {
-      list.push_back(
-          {{"obstacles", json::array({g.a, g.b})},
-           {"gap", g.gap},
-           {"body_width", g.body_width},
-           {"where", json::array({g.where.x(), g.where.y()})},
-           {"first_follower",
-            g.first_follower >= 0 ? json(m.followers[g.first_follower].name) : json(nullptr)},
-           {"followers_passing", g.followers_passing},
-           {"on_leader_path", g.on_leader_path}});
-    }
-    return list;
-  };
+  return {{"count", m.obstacles.size()},
+          {"blocked_targets", blocked},
+          {"narrow_doorways", doorways},
+          {"closed_gaps", gaps_json(m, r.gaps_closed_by_zone)},
+          {"impassable_gaps", gaps_json(m, r.impassable_gaps)}};
+}
+
+nlohmann::json avoidance_zone_json(const Model& m, const CheckReport& r) {
+  using nlohmann::json;
+  return {
+      {"radius", m.params.R},
+      {"max_rij", number(r.max_rij)},
+      {"min_offset_distance", number(r.min_offset_distance)},
+      {"min_offset_pair", r.offset_pair[0] >= 0 ? json::array({m.followers[r.offset_pair[0]].name,
+                                                               m.followers[r.offset_pair[1]].name})
+                                                : json(nullptr)},
+      {"offset_pairs_within_radius", r.offset_pairs_within_zone},
+      {"start_in_zone", names(m, r.start_in_zone)}};
+}
+
+}  // namespace
+
+nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
+  const Parameters& p = m.params;
+  const SampledBounds& b = r.bounds;
   return {
       {"scene", m.name},
-      {"obstacles",
-       {{"count", m.obstacles.size()},
-        {"blocked_targets", blocked},
-        {"narrow_doorways", doorways},
-        {"closed_gaps", gaps_json(r.gaps_closed_by_zone)},
-        {"impassable_gaps", gaps_json(r.impassable_gaps)}}},
+      {"obstacles", obstacles_json(m, r)},
       {"source", m.source},
       {"verdict", verdict(r.findings)},
-      {"findings", findings},
+      {"findings", findings_json(r.findings)},
       {"assumption1", {{"holds", r.unreachable.empty()}, {"unreachable", names(m, r.unreachable)}}},
-      {"lemma1", lemma1},
-      {"sampling",
-       {{"samples", b.samples},
-        {"stride", b.stride},
-        {"finite", b.finite},
-        {"first_nonfinite", first_nonfinite}}},
+      {"lemma1", lemma1_json(p, r.lemma1)},
+      {"sampling", sampling_json(b)},
       {"leader_input",
        {{"gamma", p.gamma},
         {"sup_abs_x", number(b.leader_input_x)},
@@ -152,16 +180,7 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
         {"sup_norm", number(b.leader_speed)}}},
       {"disturbance", {{"k_w", p.k_w}, {"sup_norm", number(b.disturbance)}}},
       {"parameters", parameters_json(p)},
-      {"avoidance_zone",
-       {{"radius", p.R},
-        {"max_rij", number(r.max_rij)},
-        {"min_offset_distance", number(r.min_offset_distance)},
-        {"min_offset_pair",
-         r.offset_pair[0] >= 0
-             ? json::array({m.followers[r.offset_pair[0]].name, m.followers[r.offset_pair[1]].name})
-             : json(nullptr)},
-        {"offset_pairs_within_radius", r.offset_pairs_within_zone},
-        {"start_in_zone", names(m, r.start_in_zone)}}},
+      {"avoidance_zone", avoidance_zone_json(m, r)},
       {"box2d",
        {{"dt", m.dt},
         {"first_step_speed", number(r.first_step_speed)},
