@@ -243,90 +243,74 @@ std::string draw(const fs::path& dir, const Manifest& m,
   return {};
 }
 
-}  // namespace
-
-int collect(const CollectDef& c) {
-  const fs::path dir = c.dir;
-  Manifest m;
-  std::vector<std::vector<std::string>> values;
-  std::vector<Plot> plots;
+// The run's sweep-run.json into row: status, exit code and reason, judged (someone else's folder).
+void read_marker(const fs::path& dir, long i, Row& row) {
   try {
-    m = read_manifest(dir);
-    values = read_runs(dir, m);
-    for (const std::string& p : c.plots) plots.push_back(parse_plot(p, m));
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "ptnsb: collect: %s\n", e.what());
-    return 2;
-  }
-  std::vector<Row> rows(static_cast<std::size_t>(m.runs));
-  std::vector<std::string> metrics;  // every summary's scalar fields, in order of first appearance
-  std::set<std::string> seen;
-  std::vector<long> missing, failed;
-  for (long i = 0; i < m.runs; ++i) {
-    Row& row = rows[static_cast<std::size_t>(i)];
-    row.index = i;
-    if (!is_done(dir, i)) {
-      row.status = "missing";
-      missing.push_back(i);
-      continue;
-    }
-    try {
-      const json marker = json::parse(read_text(marker_path(dir, i)));
-      row.status = marker.value("status", "failed");
-      row.reason = marker.value("reason", "");
-      // Someone else's folder: an exit code that is not an integer of int's range (3.4e38, say)
-      // is not converted (a float-to-int overflow is undefined); the run is failed, with why.
-      const auto code = marker.find("exit_code");
-      const std::optional<std::int64_t> exit_code = code == marker.end()
-                                                        ? std::optional<std::int64_t>(0)
-                                                        : json_integer(*code, INT_MIN, INT_MAX);
-      const bool code_ok = exit_code.has_value();
-      if (code_ok) row.exit_code = static_cast<int>(*exit_code);
-      if (!code_ok) {
-        row.reason = "sweep-run.json's exit_code " + code->dump() + " is not an exit code";
-        row.status = "failed";
-      } else if (row.status != "completed" && row.status != "failed") {
-        row.reason = "sweep-run.json's status is '" + row.status + "', not completed or failed";
-        row.status = "failed";
-      }
-    } catch (const std::exception& e) {
+    const json marker = json::parse(read_text(marker_path(dir, i)));
+    row.status = marker.value("status", "failed");
+    row.reason = marker.value("reason", "");
+    // Someone else's folder: an exit code that is not an integer of int's range (3.4e38, say)
+    // is not converted (a float-to-int overflow is undefined); the run is failed, with why.
+    const auto code = marker.find("exit_code");
+    const std::optional<std::int64_t> exit_code = code == marker.end()
+                                                      ? std::optional<std::int64_t>(0)
+                                                      : json_integer(*code, INT_MIN, INT_MAX);
+    const bool code_ok = exit_code.has_value();
+    if (code_ok) row.exit_code = static_cast<int>(*exit_code);
+    if (!code_ok) {
+      row.reason = "sweep-run.json's exit_code " + code->dump() + " is not an exit code";
       row.status = "failed";
-      row.reason = std::string("unreadable sweep-run.json: ") + e.what();
-    }
-    // The summary of a run from someone else's folder is read bounded and judged against the
-    // schema: a completed run without a valid summary is counted failed, with the reason.
-    std::string problem;
-    json summary;
-    try {
-      const std::string text = read_text_or_empty(run_dir(dir, i) / "summary.json");
-      if (text.empty()) {
-        problem = "no summary.json";
-      } else {
-        summary = json::parse(text);
-        problem = summary_schema_problem(summary);
-      }
-    } catch (const std::exception& e) {
-      problem = std::string("unreadable summary.json: ") + e.what();
-    }
-    if (problem.empty()) {
-      for (const auto& [key, value] : summary.items()) {
-        if (!(value.is_number() || value.is_boolean() || value.is_null())) continue;
-        row.metrics[key] = value;
-        if (seen.insert(key).second) metrics.push_back(key);
-      }
-      if (row.reason.empty() && summary.contains("reason") && summary["reason"].is_string()) {
-        row.reason = summary["reason"].get<std::string>();
-      }
-    } else if (row.status == "completed") {
+    } else if (row.status != "completed" && row.status != "failed") {
+      row.reason = "sweep-run.json's status is '" + row.status + "', not completed or failed";
       row.status = "failed";
-      row.reason = problem;
-    } else if (row.reason.empty()) {
-      row.reason = problem;
     }
-    if (row.status != "completed") failed.push_back(i);
+  } catch (const std::exception& e) {
+    row.status = "failed";
+    row.reason = std::string("unreadable sweep-run.json: ") + e.what();
   }
+}
 
-  // The paper's metrics first (README, "Results"), then every other field in name order.
+// The metric columns: every summary's scalar fields, in order of first appearance.
+struct MetricColumns {
+  std::vector<std::string> names;
+  std::set<std::string> seen;
+};
+
+// The summary of a run from someone else's folder is read bounded and judged against the
+// schema: a completed run without a valid summary is counted failed, with the reason.
+void read_summary(const fs::path& dir, long i, Row& row, MetricColumns& columns) {
+  std::string problem;
+  json summary;
+  try {
+    const std::string text = read_text_or_empty(run_dir(dir, i) / "summary.json");
+    if (text.empty()) {
+      problem = "no summary.json";
+    } else {
+      summary = json::parse(text);
+      problem = summary_schema_problem(summary);
+    }
+  } catch (const std::exception& e) {
+    problem = std::string("unreadable summary.json: ") + e.what();
+  }
+  if (problem.empty()) {
+    for (const auto& [key, value] : summary.items()) {
+      if (!(value.is_number() || value.is_boolean() || value.is_null())) continue;
+      row.metrics[key] = value;
+      if (columns.seen.insert(key).second) columns.names.push_back(key);
+    }
+    if (row.reason.empty() && summary.contains("reason") && summary["reason"].is_string()) {
+      row.reason = summary["reason"].get<std::string>();
+    }
+  } else if (row.status == "completed") {
+    row.status = "failed";
+    row.reason = problem;
+  } else if (row.reason.empty()) {
+    row.reason = problem;
+  }
+}
+
+// The paper's metrics first (README, "Results"), then every other field in name order.
+void order_metrics(std::vector<std::string>& metrics) {
   static const std::vector<std::string> kFirst = {"contacts",
                                                   "collision_free",
                                                   "min_distance",
@@ -347,20 +331,59 @@ int collect(const CollectDef& c) {
     };
     return rank(a) < rank(b);
   });
-  std::string csv = "index";
+}
+
+// Every run, read from the sweep directory.
+struct CollectedRuns {
+  std::vector<Row> rows;
+  std::vector<std::string> metrics;  // ordered by order_metrics()
+  std::vector<long> missing, failed;
+};
+
+CollectedRuns read_rows(const fs::path& dir, const Manifest& m) {
+  CollectedRuns out;
+  out.rows.resize(static_cast<std::size_t>(m.runs));
+  MetricColumns columns;
+  for (long i = 0; i < m.runs; ++i) {
+    Row& row = out.rows[static_cast<std::size_t>(i)];
+    row.index = i;
+    if (!is_done(dir, i)) {
+      row.status = "missing";
+      out.missing.push_back(i);
+      continue;
+    }
+    read_marker(dir, i, row);
+    read_summary(dir, i, row, columns);
+    if (row.status != "completed") out.failed.push_back(i);
+  }
+  out.metrics = std::move(columns.names);
+  order_metrics(out.metrics);
+  return out;
+}
+
+// results.csv and the `runs` of results.json.
+struct ResultTables {
+  std::string csv;
+  json runs = json::array();
+};
+
+ResultTables result_tables(const Manifest& m, const std::vector<std::vector<std::string>>& values,
+                           const CollectedRuns& collected) {
+  ResultTables out;
+  std::string& csv = out.csv;
+  csv = "index";
   for (const std::string& col : m.columns) {
     csv += ',';
     csv += csv_field(col);
   }
   csv += ",status,exit_code";
-  for (const std::string& k : metrics) {
+  for (const std::string& k : collected.metrics) {
     csv += ',';
     csv += csv_field(k);
   }
   csv += ",reason\n";
-  json runs = json::array();
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const Row& row = rows[i];
+  for (std::size_t i = 0; i < collected.rows.size(); ++i) {
+    const Row& row = collected.rows[i];
     csv += std::to_string(row.index);
     json run_values = json::object();
     for (std::size_t k = 0; k < m.columns.size(); ++k) {
@@ -372,7 +395,7 @@ int collect(const CollectDef& c) {
     csv += row.status;
     csv += ',';
     if (row.status != "missing") csv += std::to_string(row.exit_code);
-    for (const std::string& k : metrics) {
+    for (const std::string& k : collected.metrics) {
       const auto it = row.metrics.find(k);
       csv += ',';
       if (it != row.metrics.end()) csv += csv_field(cell(*it));
@@ -386,22 +409,23 @@ int collect(const CollectDef& c) {
       entry["reason"] = row.reason;
       entry["metrics"] = row.metrics;
     }
-    runs.push_back(std::move(entry));
+    out.runs.push_back(std::move(entry));
   }
-  const long completed = m.runs - static_cast<long>(missing.size() + failed.size());
-  const json results = {{"sweep", m.name},    {"scene", m.scene},     {"columns", m.columns},
-                        {"metrics", metrics}, {"runs_total", m.runs}, {"completed", completed},
-                        {"failed", failed},   {"missing", missing},   {"runs", runs}};
-  write_file_atomically(dir / "results.csv", csv);
-  write_file_atomically(dir / "results.json",
-                        results.dump(1, ' ', false, json::error_handler_t::replace) + "\n");
+  return out;
+}
+
+// What collect wrote, and the failed and missing runs, on stderr.
+void print_counts(const fs::path& dir, const Manifest& m, const CollectedRuns& collected,
+                  long completed) {
+  const std::vector<long>& failed = collected.failed;
+  const std::vector<long>& missing = collected.missing;
   std::fprintf(stderr,
                "ptnsb: collect: %ld runs: %ld completed, %zu failed, %zu missing -> %s, %s\n",
                m.runs, completed, failed.size(), missing.size(), (dir / "results.csv").c_str(),
                (dir / "results.json").c_str());
   constexpr std::size_t kShownReasons = 20;
   for (std::size_t k = 0; k < failed.size() && k < kShownReasons; ++k) {
-    const Row& row = rows[static_cast<std::size_t>(failed[k])];
+    const Row& row = collected.rows[static_cast<std::size_t>(failed[k])];
     std::fprintf(stderr, "  failed %ld (exit %d): %s\n", row.index, row.exit_code,
                  row.reason.c_str());
   }
@@ -412,9 +436,43 @@ int collect(const CollectDef& c) {
     std::fprintf(stderr, "  missing (not run, or not finished): %s\n",
                  index_ranges(missing).c_str());
   }
-  int status = missing.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+int collect(const CollectDef& c) {
+  const fs::path dir = c.dir;
+  Manifest m;
+  std::vector<std::vector<std::string>> values;
+  std::vector<Plot> plots;
+  try {
+    m = read_manifest(dir);
+    values = read_runs(dir, m);
+    for (const std::string& p : c.plots) plots.push_back(parse_plot(p, m));
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "ptnsb: collect: %s\n", e.what());
+    return 2;
+  }
+  const CollectedRuns collected = read_rows(dir, m);
+  const ResultTables tables = result_tables(m, values, collected);
+  const long completed =
+      m.runs - static_cast<long>(collected.missing.size() + collected.failed.size());
+  const json results = {{"sweep", m.name},
+                        {"scene", m.scene},
+                        {"columns", m.columns},
+                        {"metrics", collected.metrics},
+                        {"runs_total", m.runs},
+                        {"completed", completed},
+                        {"failed", collected.failed},
+                        {"missing", collected.missing},
+                        {"runs", tables.runs}};
+  write_file_atomically(dir / "results.csv", tables.csv);
+  write_file_atomically(dir / "results.json",
+                        results.dump(1, ' ', false, json::error_handler_t::replace) + "\n");
+  print_counts(dir, m, collected, completed);
+  int status = collected.missing.empty() ? 0 : 1;
   for (const Plot& p : plots) {
-    const std::string error = draw(dir, m, values, rows, p);
+    const std::string error = draw(dir, m, values, collected.rows, p);
     if (!error.empty()) {
       std::fprintf(stderr, "ptnsb: collect: %s\n", error.c_str());
       status = 1;
