@@ -1,7 +1,9 @@
 # The layering rule, checked on every include of the project's own sources (run by ctest as
 # `layering`; `cmake -DSOURCE_DIR=... -P check_layers.cmake` by hand). Each layer may include
 # itself and the layers listed for it, and only the third-party headers listed for it; anything
-# else fails with the file, the line and the rule it breaks.
+# else fails with the file, the line and the rule it breaks. The layer table of
+# docs/architecture.md (its ```layers block) must say the same as the allowed_* lists below: a
+# layer missing on either side, or listed with other layers, fails too.
 #
 #   base <- geometry <- model <- safety <- controller <- sim <- plant (Box2D)
 #   model <- scene (yaml-cpp);  sim <- checks <- io (nlohmann_json);  sim <- render (OpenGL)
@@ -125,8 +127,77 @@ foreach(file IN LISTS files)
   endforeach()
 endforeach()
 
+# The same rule as docs/architecture.md states it: its fenced block "```layers" has one line
+# "layer: layers it may include besides itself" per layer, and must list what allowed_* lists.
+set(doc ${SOURCE_DIR}/docs/architecture.md)
+file(STRINGS ${doc} doc_lines)
+set(in_block FALSE)
+set(doc_layers "")
+foreach(line IN LISTS doc_lines)
+  if(line MATCHES "^```layers[ \t]*$")
+    set(in_block TRUE)
+  elseif(in_block AND line MATCHES "^```")
+    set(in_block FALSE)
+  elseif(in_block AND line MATCHES "^([a-z_]+):[ \t]*(.*)$")
+    set(layer ${CMAKE_MATCH_1})
+    string(REGEX REPLACE "[ \t]+" ";" listed "${CMAKE_MATCH_2}")
+    list(APPEND listed ${layer})
+    list(REMOVE_ITEM listed "")
+    list(REMOVE_DUPLICATES listed)
+    list(SORT listed)
+    set(doc_allowed_${layer} ${listed})
+    list(APPEND doc_layers ${layer})
+  elseif(in_block AND NOT line STREQUAL "")
+    message(SEND_ERROR "docs/architecture.md: the layers block has a line that is not "
+                       "'layer: layers': '${line}'")
+    math(EXPR violations "${violations} + 1")
+  endif()
+endforeach()
+get_cmake_property(variables VARIABLES)
+set(rule_layers "")
+foreach(variable IN LISTS variables)
+  if(variable MATCHES "^allowed_([a-z_]+)$")
+    list(APPEND rule_layers ${CMAKE_MATCH_1})
+  endif()
+endforeach()
+if(NOT doc_layers)
+  message(SEND_ERROR "docs/architecture.md has no ```layers block (the layer table the layering "
+                     "test compares with its allowed_* lists)")
+  math(EXPR violations "${violations} + 1")
+endif()
+set(all_layers ${rule_layers} ${doc_layers})
+list(REMOVE_DUPLICATES all_layers)
+foreach(layer IN LISTS all_layers)
+  set(rule ${allowed_${layer}})
+  if(DEFINED allowed_${layer})
+    list(APPEND rule ${layer})
+    list(REMOVE_DUPLICATES rule)
+    list(SORT rule)
+  endif()
+  if(NOT DEFINED allowed_${layer})
+    message(SEND_ERROR "docs/architecture.md lists layer '${layer}', which check_layers.cmake "
+                       "has no rule for")
+    math(EXPR violations "${violations} + 1")
+  elseif(NOT DEFINED doc_allowed_${layer})
+    if(doc_layers)
+      message(SEND_ERROR "docs/architecture.md's layers block has no line for layer '${layer}'")
+      math(EXPR violations "${violations} + 1")
+    endif()
+  elseif(NOT rule STREQUAL doc_allowed_${layer})
+    list(REMOVE_ITEM rule ${layer})
+    set(doc_rule ${doc_allowed_${layer}})
+    list(REMOVE_ITEM doc_rule ${layer})
+    string(REPLACE ";" " " rule "${rule}")
+    string(REPLACE ";" " " doc_rule "${doc_rule}")
+    message(SEND_ERROR "layer '${layer}': docs/architecture.md says it may include '${doc_rule}', "
+                       "check_layers.cmake says '${rule}'")
+    math(EXPR violations "${violations} + 1")
+  endif()
+endforeach()
+
 if(violations GREATER 0)
-  message(FATAL_ERROR "layering: ${violations} include(s) break the layering rule")
+  message(FATAL_ERROR "layering: ${violations} include(s) or layer table line(s) break the "
+                      "layering rule")
 endif()
 list(LENGTH files file_count)
 message(STATUS "layering: ${checked} includes in ${file_count} files follow the layering rule")
