@@ -168,29 +168,43 @@ std::string check_run_options(const std::vector<std::string>& options) {
   return {};
 }
 
-}  // namespace
-
-int ptnsb::app::command_line_main(int argc, char** argv) {
-  CLI::App app{
-      "ptnsb: prescribed-time formation tracking with null-space-based collision "
-      "avoidance, on Box2D"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", ptnsb::version_line(),
-                       "print the version and git commit, and exit");
-
+// Every subcommand's parsed options, and the subcommand CLI11 matched (whose operator bool is
+// true after parsing).
+struct Subcommands {
   ptnsb::app::RunCommand run_command;
   OutputFlags output_flags;
-  auto* run_app = app.add_subcommand("run", "run a scene headless and write its outputs");
-  add_run_options(run_app, run_command, output_flags);
-  run_app->footer(
+  CLI::App* run_app = nullptr;
+  ptnsb::app::RenderCommand render_command;
+  CLI::App* render_app = nullptr;
+  ptnsb::app::CheckCommand check_command;
+  CLI::App* check_app = nullptr;
+  std::string figures_dir;
+  CLI::App* figures_app = nullptr;
+  std::string scene_name;
+  bool list_scenes = false;
+  CLI::App* scene_app = nullptr;
+  ptnsb::workflow::SweepDef sweep_command;
+  bool jobs_over_cores = false;
+  CLI::App* sweep_app = nullptr;
+  ptnsb::workflow::SweepTaskDef task_command;
+  CLI::App* task_app = nullptr;
+  ptnsb::workflow::CollectDef collect_command;
+  CLI::App* collect_app = nullptr;
+};
+
+// `run` and `render`.
+void add_run_and_render(CLI::App& app, Subcommands& s) {
+  s.run_app = app.add_subcommand("run", "run a scene headless and write its outputs");
+  add_run_options(s.run_app, s.run_command, s.output_flags);
+  s.run_app->footer(
       "Outputs (docs/outputs.md): DIR/scene.yaml (the scene after --set/--dt/--duration: "
       "`ptnsb run DIR/scene.yaml` runs it again), trajectory.csv, contacts.csv, followers.csv, "
       "summary.json, viewer.html "
       "(the run in a browser), and video.mp4, frames/, figures/ when asked for or by default; "
       "`ptnsb render DIR` draws them later.");
 
-  ptnsb::app::RenderCommand render_command;
-  auto* render_app = app.add_subcommand(
+  ptnsb::app::RenderCommand& render_command = s.render_command;
+  auto* render_app = s.render_app = app.add_subcommand(
       "render", "draw the video, frames, figures or viewer of an existing run folder");
   render_app->add_option("dir", render_command.dir, "the --out directory of a run")->required();
   render_app->add_flag("--video", render_command.video, "write DIR/video.mp4 (needs ffmpeg)");
@@ -205,30 +219,31 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
       "Reads scene.yaml, trajectory.csv, contacts.csv and summary.json; --video and --frames "
       "need scene.yaml and trajectory.csv, --figures and --viewer trajectory.csv. Each output is "
       "written beside its target and renamed over it.");
+}
 
-  ptnsb::app::CheckCommand check_command;
-  auto* check_app = app.add_subcommand("check", "check a scene against the paper's assumptions");
-  add_scene_options(check_app, check_command.scene, false);
-  check_app->add_flag("--json", check_command.json,
-                      "print the findings as JSON on stdout; a scene that cannot be read prints "
-                      "{\"error\": {\"message\", \"file\", \"line\", \"column\", \"path\"}} and "
-                      "exits 2");
+// `check`, `figures` and `scene`.
+void add_check_figures_scene(CLI::App& app, Subcommands& s) {
+  s.check_app = app.add_subcommand("check", "check a scene against the paper's assumptions");
+  add_scene_options(s.check_app, s.check_command.scene, false);
+  s.check_app->add_flag("--json", s.check_command.json,
+                        "print the findings as JSON on stdout; a scene that cannot be read "
+                        "prints {\"error\": {\"message\", \"file\", \"line\", \"column\", "
+                        "\"path\"}} and exits 2");
 
-  std::string figures_dir;
-  auto* figures_app =
+  s.figures_app =
       app.add_subcommand("figures", "draw the paper's Figures 2-5 from a run's directory");
-  figures_app->add_option("dir", figures_dir, "the --out directory of a run")->required();
+  s.figures_app->add_option("dir", s.figures_dir, "the --out directory of a run")->required();
 
-  std::string scene_name;
-  bool list_scenes = false;
-  auto* scene_app =
-      app.add_subcommand("scene", "print a shipped scene's YAML, or list them (--list)");
-  auto* name_option = scene_app->add_option("name", scene_name, "shipped scene name");
-  scene_app->add_flag("--list,-l", list_scenes, "list the shipped scenes, one line each")
+  s.scene_app = app.add_subcommand("scene", "print a shipped scene's YAML, or list them (--list)");
+  auto* name_option = s.scene_app->add_option("name", s.scene_name, "shipped scene name");
+  s.scene_app->add_flag("--list,-l", s.list_scenes, "list the shipped scenes, one line each")
       ->excludes(name_option);
+}
 
-  ptnsb::workflow::SweepDef sweep_command;
-  auto* sweep_app = app.add_subcommand(
+// `sweep`.
+void add_sweep(CLI::App& app, Subcommands& s) {
+  ptnsb::workflow::SweepDef& sweep_command = s.sweep_command;
+  auto* sweep_app = s.sweep_app = app.add_subcommand(
       "sweep", "run a sweep file's runs (cartesian product of --set axes, repeats over a seed)");
   sweep_app->add_option("sweep", sweep_command.file, "sweep file (YAML; docs/sweeps.md)")
       ->required();
@@ -246,8 +261,7 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
                    "parallel: simultaneous runs (default: the online CPUs; at most the hardware "
                    "threads unless --jobs-over-cores)")
       ->check(CLI::Range(1, 4096));
-  bool jobs_over_cores = false;
-  sweep_app->add_flag("--jobs-over-cores", jobs_over_cores,
+  sweep_app->add_flag("--jobs-over-cores", s.jobs_over_cores,
                       "parallel: allow --jobs above the hardware threads (runs then contend for "
                       "the same cores)");
   sweep_app
@@ -271,9 +285,12 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
                       "slurm: wait for the array to finish (sbatch --wait), then report");
   sweep_app->add_option("--sbatch-arg", sweep_command.sbatch_args,
                         "slurm: another sbatch option (repeatable), e.g. --sbatch-arg=--qos=low");
+}
 
-  ptnsb::workflow::SweepTaskDef task_command;
-  auto* task_app = app.add_subcommand(
+// `sweep-task` and `collect`.
+void add_sweep_task_and_collect(CLI::App& app, Subcommands& s) {
+  ptnsb::workflow::SweepTaskDef& task_command = s.task_command;
+  auto* task_app = s.task_app = app.add_subcommand(
       "sweep-task", "run some runs of a prepared sweep directory (what the sweep engines start)");
   task_app->add_option("dir", task_command.dir, "the sweep directory")->required();
   task_app->add_option("indices", task_command.indices, "run indices");
@@ -282,8 +299,8 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
   task_app->add_option("--chunk", task_command.chunk, "runs per array task (C)")
       ->check(CLI::Range(1L, 1000000L));
 
-  ptnsb::workflow::CollectDef collect_command;
-  auto* collect_app = app.add_subcommand(
+  ptnsb::workflow::CollectDef& collect_command = s.collect_command;
+  auto* collect_app = s.collect_app = app.add_subcommand(
       "collect", "merge a sweep's summaries into DIR/results.csv and results.json");
   collect_app->add_option("dir", collect_command.dir, "the sweep directory")->required();
   collect_app
@@ -291,7 +308,61 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
                    "draw METRIC against an axis (METRIC:AXIS), or one curve per value of a second "
                    "(METRIC:AXIS,AXIS2), into DIR/plots/ (repeatable)")
       ->type_name("METRIC:AXIS[,AXIS2]");
+}
 
+// Runs the subcommand that was parsed; its exit status.
+int run_subcommand(Subcommands& s) {
+  if (*s.run_app) {
+    using ptnsb::workflow::Output;
+    const OutputFlags& f = s.output_flags;
+    ptnsb::workflow::RenderRequest& r = s.run_command.render;
+    r.video = f.video ? Output::on : f.no_video ? Output::off : Output::automatic;
+    r.figures = f.figures ? Output::on : f.no_figures ? Output::off : Output::automatic;
+    r.viewer = f.viewer ? Output::on : f.no_viewer ? Output::off : Output::automatic;
+    return ptnsb::app::run(s.run_command);
+  }
+  if (*s.figures_app) return ptnsb::app::figures(s.figures_dir);
+  if (*s.render_app) return ptnsb::app::render(s.render_command);
+  if (*s.check_app) return ptnsb::app::check(s.check_command);
+  if (*s.scene_app) {
+    if (s.list_scenes) return ptnsb::app::list_scenes();
+    if (s.scene_name.empty()) {
+      std::fprintf(stderr, "ptnsb: scene: expected a shipped scene name, or --list\n");
+      return 2;
+    }
+    return ptnsb::app::print_scene(s.scene_name);
+  }
+  if (*s.sweep_app) {
+    const int cores = ptnsb::ThreadPool::hardware_threads();
+    if (s.sweep_command.jobs > cores && !s.jobs_over_cores) {
+      std::fprintf(stderr,
+                   "ptnsb: sweep: --jobs: expected 1 to %d (the hardware threads of this "
+                   "machine; --jobs-over-cores allows more), got '%d'\n",
+                   cores, s.sweep_command.jobs);
+      return 2;
+    }
+    s.sweep_command.check_run_options = check_run_options;
+    return ptnsb::workflow::run_sweep(s.sweep_command);
+  }
+  if (*s.task_app) return ptnsb::workflow::run_sweep_task(s.task_command);
+  if (*s.collect_app) return ptnsb::workflow::collect(s.collect_command);
+  return 0;
+}
+
+}  // namespace
+
+int ptnsb::app::command_line_main(int argc, char** argv) {
+  CLI::App app{
+      "ptnsb: prescribed-time formation tracking with null-space-based collision "
+      "avoidance, on Box2D"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", ptnsb::version_line(),
+                       "print the version and git commit, and exit");
+  Subcommands s;
+  add_run_and_render(app, s);
+  add_check_figures_scene(app, s);
+  add_sweep(app, s);
+  add_sweep_task_and_collect(app, s);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -299,44 +370,11 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   const auto* const* args = argv;
-  run_command.command_line = ptnsb::app::shell_command_line(argc, args);
-  run_command.scene.in_order = ptnsb::app::overrides_in_order(*run_app);
-  check_command.scene.in_order = ptnsb::app::overrides_in_order(*check_app);
+  s.run_command.command_line = ptnsb::app::shell_command_line(argc, args);
+  s.run_command.scene.in_order = ptnsb::app::overrides_in_order(*s.run_app);
+  s.check_command.scene.in_order = ptnsb::app::overrides_in_order(*s.check_app);
   try {
-    if (*run_app) {
-      using ptnsb::workflow::Output;
-      const OutputFlags& f = output_flags;
-      ptnsb::workflow::RenderRequest& r = run_command.render;
-      r.video = f.video ? Output::on : f.no_video ? Output::off : Output::automatic;
-      r.figures = f.figures ? Output::on : f.no_figures ? Output::off : Output::automatic;
-      r.viewer = f.viewer ? Output::on : f.no_viewer ? Output::off : Output::automatic;
-      return ptnsb::app::run(run_command);
-    }
-    if (*figures_app) return ptnsb::app::figures(figures_dir);
-    if (*render_app) return ptnsb::app::render(render_command);
-    if (*check_app) return ptnsb::app::check(check_command);
-    if (*scene_app) {
-      if (list_scenes) return ptnsb::app::list_scenes();
-      if (scene_name.empty()) {
-        std::fprintf(stderr, "ptnsb: scene: expected a shipped scene name, or --list\n");
-        return 2;
-      }
-      return ptnsb::app::print_scene(scene_name);
-    }
-    if (*sweep_app) {
-      const int cores = ptnsb::ThreadPool::hardware_threads();
-      if (sweep_command.jobs > cores && !jobs_over_cores) {
-        std::fprintf(stderr,
-                     "ptnsb: sweep: --jobs: expected 1 to %d (the hardware threads of this "
-                     "machine; --jobs-over-cores allows more), got '%d'\n",
-                     cores, sweep_command.jobs);
-        return 2;
-      }
-      sweep_command.check_run_options = check_run_options;
-      return ptnsb::workflow::run_sweep(sweep_command);
-    }
-    if (*task_app) return ptnsb::workflow::run_sweep_task(task_command);
-    if (*collect_app) return ptnsb::workflow::collect(collect_command);
+    return run_subcommand(s);
   } catch (const ptnsb::SceneError& e) {
     std::fprintf(stderr, "ptnsb: %s\n", e.what());
     return 2;
@@ -344,7 +382,6 @@ int ptnsb::app::command_line_main(int argc, char** argv) {
     std::fprintf(stderr, "ptnsb: %s\n", e.what());
     return 1;
   }
-  return 0;
 }
 
 int main(int argc, char** argv) {
