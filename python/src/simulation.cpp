@@ -311,9 +311,8 @@ py::array_t<double> per_agent(const Simulation& sim, const Vec2& leader, Followe
   return to_array(values, {n + 1, 2});
 }
 
-}  // namespace
-
-void bind_simulation(py::module_& m) {
+// ptnsb.ControllerView: what a Python controller sees at one step.
+void bind_controller_view(py::module_& m) {
   py::class_<ControllerView>(
       m, "ControllerView",
       "What a controller f(view) sees at one step, before it is taken: copies of the state "
@@ -374,24 +373,11 @@ void bind_simulation(py::module_& m) {
         return "<ptnsb.ControllerView step " + std::to_string(v.step()) +
                ", t = " + py::repr(py::float_(v.t())).cast<std::string>() + ">";
       });
+}
 
-  py::class_<Simulation>(
-      m, "Simulation",
-      "The closed loop of a scene on Box2D, one step at a time, for your own loop:\n\n"
-      "    sim = ptnsb.Simulation(scene)\n"
-      "    while not sim.done:\n"
-      "        sim.step()\n"
-      "        print(sim.t, sim.positions[1])\n\n"
-      "It runs the same plant and Stepper as ptnsb.run and `ptnsb run`: after n steps, t and "
-      "positions are those of the rows of trajectory.csv at step n, bit for bit. Arrays are "
-      "indexed by agent as trajectory.csv: row 0 is the leader, rows 1..N the followers in scene "
-      "order. Every array property returns a new copy of the current values: it does not change "
-      "when the simulation steps on, and writing to it does not change the simulation.\n\n"
-      "Your own controller (docs/python.md): Simulation(scene, controller=f) calls f(view) -> "
-      "(N, 2) array before every step, and step(commands=U) takes U as the nominal commands of "
-      "its steps. Either replaces the paper's law only: the safety stage (with `safety: true`), "
-      "the speed limit (`max_speed`), the deadlock rule, Box2D and its contact check run on them "
-      "exactly as on the paper's commands.")
+// Simulation's construction and stepping, and what it says of the run.
+void bind_simulation_control(py::class_<Simulation>& simulation) {
+  simulation
       .def(py::init([](const Scene& scene, int threads, py::object controller) {
              return std::make_unique<Simulation>(scene, threads, std::move(controller));
            }),
@@ -432,7 +418,12 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly("reason", &Simulation::reason, "why the run failed ('' otherwise)")
       .def_property_readonly(
           "_scene_now", [](const Simulation& s) { return s.scene(); },
-          "the ptnsb.Scene being simulated (a new one after reset(seed=...))")
+          "the ptnsb.Scene being simulated (a new one after reset(seed=...))");
+}
+
+// Simulation's arrays of the current state, by agent.
+void bind_simulation_state(py::class_<Simulation>& simulation) {
+  simulation
       .def_property_readonly(
           "positions",
           [](const Simulation& s) {
@@ -466,7 +457,12 @@ void bind_simulation(py::module_& m) {
                              [&](int i) { return s.stepper().velocities()[i]; });
           },
           "copy, shape (agents, 2): the velocities the plant held over the last step, u_L and "
-          "u_i + w_i")
+          "u_i + w_i");
+}
+
+// Simulation's robots (headings, axle points, (v, omega)), contacts and threads.
+void bind_simulation_robots_and_contacts(py::class_<Simulation>& simulation) {
+  simulation
       .def_property_readonly(
           "headings",
           [](const Simulation& s) {
@@ -515,6 +511,32 @@ void bind_simulation(py::module_& m) {
                std::to_string(s.state().step) + "/" + std::to_string(s.model().step_count()) +
                ", " + s.status() + ">";
       });
+}
+
+}  // namespace
+
+void bind_simulation(py::module_& m) {
+  bind_controller_view(m);
+  py::class_<Simulation> simulation(
+      m, "Simulation",
+      "The closed loop of a scene on Box2D, one step at a time, for your own loop:\n\n"
+      "    sim = ptnsb.Simulation(scene)\n"
+      "    while not sim.done:\n"
+      "        sim.step()\n"
+      "        print(sim.t, sim.positions[1])\n\n"
+      "It runs the same plant and Stepper as ptnsb.run and `ptnsb run`: after n steps, t and "
+      "positions are those of the rows of trajectory.csv at step n, bit for bit. Arrays are "
+      "indexed by agent as trajectory.csv: row 0 is the leader, rows 1..N the followers in scene "
+      "order. Every array property returns a new copy of the current values: it does not change "
+      "when the simulation steps on, and writing to it does not change the simulation.\n\n"
+      "Your own controller (docs/python.md): Simulation(scene, controller=f) calls f(view) -> "
+      "(N, 2) array before every step, and step(commands=U) takes U as the nominal commands of "
+      "its steps. Either replaces the paper's law only: the safety stage (with `safety: true`), "
+      "the speed limit (`max_speed`), the deadlock rule, Box2D and its contact check run on them "
+      "exactly as on the paper's commands.");
+  bind_simulation_control(simulation);
+  bind_simulation_state(simulation);
+  bind_simulation_robots_and_contacts(simulation);
 }
 
 }  // namespace ptnsb::python
