@@ -126,7 +126,10 @@ void bind_errors(py::module_& m) {
   });
 }
 
-void bind_scene(py::module_& m) {
+namespace {
+
+// ptnsb.Scene and its properties.
+void bind_scene_class(py::module_& m) {
   py::class_<Scene>(m, "Scene",
                     "A compiled scene (ptnsb's immutable Model): what ptnsb.check, ptnsb.run and "
                     "ptnsb.Simulation take. Made by ptnsb.load_scene. Every property returns a new "
@@ -199,7 +202,10 @@ void bind_scene(py::module_& m) {
                " followers, dt = " + py::repr(py::float_(s.model->dt)).cast<std::string>() + ", " +
                std::to_string(s.model->step_count()) + " steps>";
       });
+}
 
+// The loaders ptnsb.load_scene, Scene.from_dict and Scene.with_overrides call.
+void bind_scene_loaders(py::module_& m) {
   m.def(
       "_load_scene",
       [](const std::string& name_or_path,
@@ -236,6 +242,13 @@ void bind_scene(py::module_& m) {
         return with_overrides(scene, to_overrides(overrides));
       },
       py::arg("scene"), py::arg("overrides"));
+}
+
+}  // namespace
+
+void bind_scene(py::module_& m) {
+  bind_scene_class(m);
+  bind_scene_loaders(m);
   m.def(
       "shipped_scenes",
       [] {
