@@ -29,11 +29,12 @@ HalfPlane pair_constraint(const PairConstraintDef& def) {
   return {normal, -share * barrier * (d - min_distance) / def.dt + def.disturbance};
 }
 
-HalfPlane obstacle_constraint(double distance, const Vec2& normal, double contact_distance,
-                              double margin, double dt, double w_max, double kappa) {
-  const double min_distance = contact_distance + margin;
-  const double barrier = distance > min_distance ? (kappa > 0 ? std::min(kappa, 1.0) : 0.0) : 1.0;
-  return {normal, -barrier * (distance - min_distance) / dt + w_max};
+HalfPlane obstacle_constraint(const ObstacleConstraintDef& def) {
+  const double min_distance = def.contact_distance + def.margin;
+  const double kappa = def.kappa;
+  const double barrier =
+      def.distance > min_distance ? (kappa > 0 ? std::min(kappa, 1.0) : 0.0) : 1.0;
+  return {def.normal, -barrier * (def.distance - min_distance) / def.dt + def.disturbance};
 }
 
 Vec2 rotate_right(const Vec2& v, double angle) {
@@ -265,6 +266,15 @@ Vec2 least_violating(const HalfPlane* constraints, std::size_t count, double rad
 
 }  // namespace
 
+int count_binding(std::span<const HalfPlane> constraints, const Vec2& u) {
+  int count = 0;
+  for (const HalfPlane& h : constraints) {
+    if (!(length(h.normal) > 0)) continue;
+    if (h.normal.dot(u) - h.offset <= kActiveTolerance * term_size(h, u)) ++count;
+  }
+  return count;
+}
+
 SafeVelocity solve_safe_velocity(std::span<const HalfPlane> constraints, const Vec2& nominal,
                                  double max_speed) {
   const double speed_limit = max_speed > 0 ? max_speed : 0;  // NaN too: stand still
@@ -278,11 +288,15 @@ SafeVelocity solve_safe_velocity(std::span<const HalfPlane> constraints, const V
     }
     out.feasible = met;
     out.violation = met ? 0 : worst;
+    if (met) {
+      out.active = count_binding(constraints, u);
+      return out;
+    }
+    // Infeasible: the half-planes at the largest violation.
     for (const HalfPlane& h : constraints) {
       if (!(length(h.normal) > 0)) continue;
       const double tolerance = kActiveTolerance * term_size(h, u);
-      const double excess = h.offset - h.normal.dot(u);
-      if (met ? std::abs(excess) <= tolerance : excess >= out.violation - tolerance) ++out.active;
+      if (h.offset - h.normal.dot(u) >= out.violation - tolerance) ++out.active;
     }
     return out;
   };
