@@ -199,11 +199,7 @@ void Stepper::compute_stages() {
         }
       }
     };
-    if (workspace_.pool) {
-      workspace_.pool->parallel_for(n, block);
-    } else {
-      block(0, n);
-    }
+    for_each_follower(workspace_.pool.get(), n, block);
   }
   set_plant_velocities();
   prepared_ = true;

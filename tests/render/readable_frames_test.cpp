@@ -1,4 +1,4 @@
-// Frames a reader can measure (issue 22): the scale bar is as long as its label says through the
+// Frames a reader can measure: the scale bar is as long as its label says through the
 // camera, the palette keeps 20 followers apart and colours more by index, trails keep the
 // simulation's resolution at a low fps, and the video's rate does not follow the PNGs' fps.
 #include <gtest/gtest.h>
