@@ -3,6 +3,7 @@
 #include <atomic>
 #include <exception>
 #include <future>
+#include <memory>
 
 #include "ptnsb/render/frame_geometry.hpp"
 #include "ptnsb/render/offscreen_context.hpp"
@@ -20,6 +21,50 @@ struct PngJob {
   long index = 0;
   std::shared_ptr<const std::vector<std::uint8_t>> pixels;
 };
+
+/// An image waiting for the video thread, which writes it `repeat` times.
+struct VideoJob {
+  int repeat = 0;
+  std::shared_ptr<const std::vector<std::uint8_t>> pixels;
+};
+
+/// Drawn images the video thread may hold besides the one it encodes: two let the next frame be
+/// drawn while one is converted and piped, and keep the memory to a few images.
+constexpr std::size_t kVideoQueueCapacity = 2;
+
+/// Images recycled between frames: a new 1280x720 image each frame would cost ~900 page faults.
+/// Each image taken from it goes back to it when the last thread (video, PNG encoders) is done.
+class ImagePool : public std::enable_shared_from_this<ImagePool> {
+ public:
+  std::shared_ptr<const std::vector<std::uint8_t>> copy(const std::uint8_t* pixels,
+                                                        std::size_t bytes) {
+    std::unique_ptr<std::vector<std::uint8_t>> image;
+    {
+      std::lock_guard lock(mutex_);
+      if (!free_.empty()) {
+        image = std::move(free_.back());
+        free_.pop_back();
+      }
+    }
+    if (!image) image = std::make_unique<std::vector<std::uint8_t>>();
+    image->assign(pixels, pixels + bytes);
+    return {image.release(), [pool = shared_from_this()](std::vector<std::uint8_t>* done) {
+              std::lock_guard lock(pool->mutex_);
+              pool->free_.emplace_back(done);
+            }};
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<std::vector<std::uint8_t>>> free_;
+};
+
+/// The memory a queued request holds, for the queue's budget.
+std::size_t request_bytes(const FrameRequest& r) {
+  return sizeof(FrameRequest) + r.state.positions.size() * sizeof(Vec2) +
+         r.state.headings.size() * sizeof(double) + r.new_contact_points.size() * sizeof(Vec2) +
+         r.new_trail_points.size() * sizeof(TrailPoint);
+}
 
 }  // namespace
 
@@ -46,10 +91,16 @@ struct AsyncFrameWriter::Shared {
   RenderOptions options;
   Camera fixed_camera;
 
-  std::mutex mutex;  // guards queue, closing, aborting
+  std::mutex mutex;  // guards queue, queued_bytes, closing, aborting
   std::condition_variable queue_not_full, queue_not_empty;
   std::deque<FrameRequest> queue;
+  std::size_t queued_bytes = 0;
   bool closing = false, aborting = false;
+
+  std::mutex video_mutex;  // guards video_queue, video_closing
+  std::condition_variable video_not_full, video_not_empty;
+  std::deque<VideoJob> video_queue;
+  bool video_closing = false;
 
   std::mutex png_mutex;  // guards png_queue, png_closing
   std::condition_variable png_not_full, png_not_empty;
@@ -57,8 +108,9 @@ struct AsyncFrameWriter::Shared {
   std::size_t png_capacity = 4;
   bool png_closing = false;
 
+  std::shared_ptr<ImagePool> images = std::make_shared<ImagePool>();
   std::unique_ptr<PngSequenceWriter> png;
-  std::unique_ptr<VideoEncoder> video;  // used by the render thread only
+  std::unique_ptr<VideoEncoder> video;  // used by the video thread only
 
   std::atomic<long> frames_written{0};
   std::atomic<bool> failed{false};
@@ -100,6 +152,59 @@ struct AsyncFrameWriter::Shared {
     }
   }
 
+  void push_video(VideoJob job) {
+    std::unique_lock lock(video_mutex);
+    video_not_full.wait(lock, [&] { return video_queue.size() < kVideoQueueCapacity; });
+    video_queue.push_back(std::move(job));
+    video_not_empty.notify_one();
+  }
+
+  void close_video() {
+    {
+      std::lock_guard lock(video_mutex);
+      video_closing = true;
+    }
+    video_not_empty.notify_all();
+  }
+
+  // The video's own thread: the RGBA -> YUV conversion and the writes to ffmpeg's pipe (which
+  // wait while ffmpeg encodes) overlap the drawing of the next frame.
+  void video_loop() {
+    for (;;) {
+      VideoJob job;
+      {
+        std::unique_lock lock(video_mutex);
+        video_not_empty.wait(lock, [&] { return video_closing || !video_queue.empty(); });
+        if (video_queue.empty()) break;
+        job = std::move(video_queue.front());
+        video_queue.pop_front();
+        video_not_full.notify_one();
+      }
+      if (failed) continue;
+      try {
+        for (int r = 0; r < job.repeat; ++r) {
+          video->write(job.pixels->data());
+          if (!png) ++frames_written;
+        }
+      } catch (const std::exception& e) {
+        fail(e.what());
+      }
+    }
+    bool abort_now;
+    {
+      std::lock_guard lock(mutex);
+      abort_now = aborting;
+    }
+    if (!failed && !abort_now) {
+      try {
+        video->finish();
+      } catch (const std::exception& e) {
+        fail(e.what());
+      }
+    }
+    video.reset();  // without finish(): stops ffmpeg and removes the partial file
+  }
+
   void render_loop(std::promise<void> started) {
     std::unique_ptr<OffscreenContext> context;
     try {
@@ -128,6 +233,7 @@ struct AsyncFrameWriter::Shared {
         if (aborting || queue.empty()) break;
         request = std::move(queue.front());
         queue.pop_front();
+        queued_bytes -= request_bytes(request);
         queue_not_full.notify_one();
       }
       if (failed) continue;  // keep draining so that submit() never blocks for ever
@@ -158,16 +264,10 @@ struct AsyncFrameWriter::Shared {
                           options.show_activation_rings, options.show_edges, mesh);
         build_overlay(scene, state, camera, options.show_scale_bar, mesh);
         context->draw(mesh, kBackground);
-        std::shared_ptr<std::vector<std::uint8_t>> copy;
-        if (png)
-          copy = std::make_shared<std::vector<std::uint8_t>>(context->pixels(),
-                                                             context->pixels() + image_bytes);
-        if (video) {
-          for (int r = 0; r < request.video_repeat; ++r) {
-            video->write(context->pixels());
-            if (!png) ++frames_written;
-          }
-        }
+        std::shared_ptr<const std::vector<std::uint8_t>> copy;
+        if (png || (video && request.video_repeat > 0))
+          copy = images->copy(context->pixels(), image_bytes);
+        if (video && request.video_repeat > 0) push_video({request.video_repeat, copy});
         if (png) {
           for (int r = 0; r < request.repeat; ++r) push_png({request.first_index + r, copy});
         }
@@ -175,19 +275,6 @@ struct AsyncFrameWriter::Shared {
         fail(e.what());
       }
     }
-    bool abort_now;
-    {
-      std::lock_guard lock(mutex);
-      abort_now = aborting;
-    }
-    if (video && !failed && !abort_now) {
-      try {
-        video->finish();
-      } catch (const std::exception& e) {
-        fail(e.what());
-      }
-    }
-    video.reset();  // without finish(): stops ffmpeg and removes the partial file
     context.reset();
   }
 };
@@ -229,6 +316,7 @@ AsyncFrameWriter::AsyncFrameWriter(FrameScene scene, RenderOptions options, Came
     s.video.reset();
     throw;
   }
+  if (s.video) video_thread_ = std::thread([shared = shared_] { shared->video_loop(); });
 }
 
 AsyncFrameWriter::~AsyncFrameWriter() {
@@ -244,26 +332,37 @@ AsyncFrameWriter::~AsyncFrameWriter() {
 
 void AsyncFrameWriter::submit(FrameRequest request) {
   Shared& s = *shared_;
-  if (s.failed || finished_) return;
+  if (s.failed || closed_) return;
+  const std::size_t bytes = request_bytes(request);
   std::unique_lock lock(s.mutex);
   s.queue_not_full.wait(lock, [&] {
-    return s.failed || s.queue.size() < static_cast<std::size_t>(s.options.queue_capacity);
+    return s.failed || s.queue.empty() || s.queued_bytes + bytes <= s.options.queue_bytes;
   });
   if (s.failed) return;
   s.queue.push_back(std::move(request));
+  s.queued_bytes += bytes;
   s.queue_not_empty.notify_one();
 }
 
-std::string AsyncFrameWriter::finish() {
-  if (finished_) return final_error_;
-  finished_ = true;
+void AsyncFrameWriter::close() {
+  if (closed_) return;
+  closed_ = true;
   Shared& s = *shared_;
   {
     std::lock_guard lock(s.mutex);
     s.closing = true;
   }
   s.queue_not_empty.notify_all();
+}
+
+std::string AsyncFrameWriter::finish() {
+  if (finished_) return final_error_;
+  finished_ = true;
+  close();
+  Shared& s = *shared_;
   if (render_thread_.joinable()) render_thread_.join();
+  s.close_video();
+  if (video_thread_.joinable()) video_thread_.join();
   {
     std::lock_guard lock(s.png_mutex);
     s.png_closing = true;

@@ -17,22 +17,23 @@ namespace ptnsb::render {
 
 /// Threading design
 /// ----------------
-/// The simulation thread calls submit() with a FrameRequest (a few hundred bytes of copied
-/// positions). Requests go into a bounded queue of options.queue_capacity entries; submit()
-/// blocks while the queue is full, so memory stays bounded and a slow disk slows the run down
-/// instead of growing the heap.
+/// The simulation thread calls submit() with a FrameRequest (its copied positions, trail points
+/// and contacts). Requests go into a queue of at most options.queue_bytes; submit() blocks only
+/// while it is full, so memory stays bounded, and otherwise the simulation runs at its own speed
+/// while the frames are drawn beside it (the run's loop is not slowed by drawing).
 ///
 /// ONE render thread owns the OSMesa context (a GL context is bound to one thread): it creates
 /// the context at start (the constructor waits for that and rethrows its failure), then for each
-/// request keeps the trail history, builds the mesh, draws, and writes the image `repeat` times:
-/// to ffmpeg's pipe directly (the video needs frames in order) and, for PNGs, to a second
-/// bounded queue served by options.png_threads encoder threads (PNG files are independent, so
-/// they may be finished in any order; each is complete under its final name).
+/// request keeps the trail history, builds the mesh, draws, and hands a copy of the image to the
+/// video thread (a queue of two images: the video needs frames in order), which converts it and
+/// writes it `video_repeat` times to ffmpeg's pipe while the next frame is drawn, and, for PNGs,
+/// to a second bounded queue served by options.png_threads encoder threads (PNG files are
+/// independent, so they may be finished in any order; each is complete under its final name).
 ///
 /// The first error of any thread is kept; after it, requests are dropped (the simulation is
-/// never affected) and finish() reports it. finish() drains both queues, joins every thread and
-/// finalizes the MP4. The destructor without finish() discards pending frames and removes a
-/// partial video.
+/// never affected) and finish() reports it. close() takes no more requests and returns at once;
+/// finish() closes, drains every queue, joins every thread and finalizes the MP4. The destructor
+/// without finish() discards pending frames and removes a partial video.
 /// The camera of a frame: `fixed` in CameraMode::fit; in follow mode one centred on the formation
 /// (the leader plus the mean offset) whose zoom depends on the scene only.
 Camera camera_for(const FrameScene& scene, const FrameState& state, const RenderOptions& options,
@@ -47,8 +48,10 @@ class AsyncFrameWriter {
   AsyncFrameWriter(const AsyncFrameWriter&) = delete;
   AsyncFrameWriter& operator=(const AsyncFrameWriter&) = delete;
 
-  /// Queues a frame; blocks while the queue is full. Dropped after an error.
+  /// Queues a frame; blocks while the queue is full. Dropped after an error or close().
   void submit(FrameRequest request);
+  /// Takes no more frames; the queued ones are still drawn and written. Does not wait.
+  void close();
   /// Drains, joins and finalizes. Returns the first error ("" if none). Idempotent.
   std::string finish();
   /// The first error so far ("" if none).
@@ -62,7 +65,9 @@ class AsyncFrameWriter {
   struct Shared;
   std::shared_ptr<Shared> shared_;
   std::thread render_thread_;
+  std::thread video_thread_;
   std::vector<std::thread> png_threads_;
+  bool closed_ = false;
   bool finished_ = false;
   std::string final_error_;
 };

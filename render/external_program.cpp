@@ -54,6 +54,10 @@ ChildProcess::ChildProcess(const std::filesystem::path& program,
   int pipe_fds[2] = {-1, -1};
   if (pipe_stdin && pipe2(pipe_fds, O_CLOEXEC) != 0)
     throw RenderError("render: cannot create a pipe: " + std::string(std::strerror(errno)));
+  // A video frame is about 1.4 MB (1280x720 YUV): a pipe of 1 MB (the usual maximum,
+  // /proc/sys/fs/pipe-max-size) instead of 64 kB takes it in one or two writes, not twenty. Where
+  // it is refused the default pipe only costs time.
+  if (pipe_stdin) (void)fcntl(pipe_fds[1], F_SETPIPE_SZ, 1 << 20);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   if (pipe_stdin)

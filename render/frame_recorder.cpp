@@ -145,11 +145,24 @@ void FrameRecorder::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*/
   if (ended_) return;
   take(final_snapshot);
   ended_ = true;
-  end_error_ = writer_->finish();
+  if (options_.finish_on_end) {
+    finish();
+  } else {
+    writer_->close();
+  }
+}
+
+std::string FrameRecorder::finish() {
+  if (!finished_) {
+    ended_ = true;
+    finished_ = true;
+    end_error_ = writer_->finish();
+  }
+  return end_error_;
 }
 
 std::string FrameRecorder::error() const {
-  return ended_ ? end_error_ : writer_->error();
+  return finished_ ? end_error_ : writer_->error();
 }
 
 long FrameRecorder::frames_written() const {

@@ -130,6 +130,12 @@ void ModuleFrameRecorder::on_end(const Snapshot& final_snapshot, const RunEnd& e
   recorder_->on_end(final_snapshot, end);
 }
 
+std::string ModuleFrameRecorder::finish() {
+  std::string error;
+  module_->finish_frame_recorder(recorder_, &error);
+  return error;
+}
+
 std::string ModuleFrameRecorder::error() const {
   std::string error;
   module_->frame_recorder_error(recorder_, &error);

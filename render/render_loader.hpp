@@ -34,8 +34,10 @@ class ModuleFrameRecorder final : public Monitor {
 
   std::string on_step(const Snapshot& snapshot) override;
   void on_end(const Snapshot& final_snapshot, const RunEnd& end) override;
-  /// The recorder's first error ("" if none); final after on_end.
+  /// The recorder's first error ("" if none); final after finish().
   std::string error() const;
+  /// Waits for the queued frames and the video (FrameRecorder::finish); returns error().
+  std::string finish();
 
  private:
   const RenderModuleV1* module_;

@@ -35,6 +35,14 @@ void frame_recorder_error(const Monitor* recorder, std::string* error) noexcept 
   }
 }
 
+void finish_frame_recorder(Monitor* recorder, std::string* error) noexcept {
+  try {
+    *error = static_cast<FrameRecorder*>(recorder)->finish();
+  } catch (const std::exception& e) {
+    *error = e.what();
+  }
+}
+
 }  // namespace
 }  // namespace ptnsb::render
 
@@ -47,6 +55,7 @@ ptnsb_render_module_v1() {
     t.create_frame_recorder = &ptnsb::render::create_frame_recorder;
     t.destroy_frame_recorder = &ptnsb::render::destroy_frame_recorder;
     t.frame_recorder_error = &ptnsb::render::frame_recorder_error;
+    t.finish_frame_recorder = &ptnsb::render::finish_frame_recorder;
     return t;
   }();
   return &table;

@@ -40,8 +40,10 @@ struct RenderModuleV1 {
   Monitor* (*create_frame_recorder)(const Model& model, const RenderOptions& options,
                                     std::string* error) noexcept = nullptr;
   void (*destroy_frame_recorder)(Monitor* recorder) noexcept = nullptr;
-  /// The recorder's first error ("" if none; final after on_end), into *error.
+  /// The recorder's first error ("" if none; final after finish), into *error.
   void (*frame_recorder_error)(const Monitor* recorder, std::string* error) noexcept = nullptr;
+  /// FrameRecorder::finish(): waits for the queued frames and the video; its error into *error.
+  void (*finish_frame_recorder)(Monitor* recorder, std::string* error) noexcept = nullptr;
 };
 
 /// The type of the exported kRenderModuleEntry function.

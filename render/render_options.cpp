@@ -40,7 +40,9 @@ void validate(const RenderOptions& options) {
     throw RenderError("render: margin_pixels must be >= 0 and leave room for the image, got " +
                       std::to_string(options.margin_pixels));
   check_range("msaa_samples", options.msaa_samples, 0, 16);
-  check_range("queue_capacity", options.queue_capacity, 1, 64);
+  if (options.queue_bytes < (std::size_t{1} << 20) || options.queue_bytes > (std::size_t{4} << 30))
+    throw RenderError("render: queue_bytes must be between 1 MB and 4 GB, got " +
+                      std::to_string(options.queue_bytes));
   check_range("png_compression_level", options.png_compression_level, 1, 9);
   check_range("png_threads", options.png_threads, 1, 16);
   check_range("video_crf", options.video_crf, 0, 51);

@@ -48,35 +48,36 @@ VideoEncoder::~VideoEncoder() {
 // Odd sizes are padded to even with black, as yuv420p needs.
 void VideoEncoder::convert(const std::uint8_t* rgba) {
   const int w = settings_.width, h = settings_.height, W = even_width(), H = even_height();
-  yuv_.assign(static_cast<std::size_t>(W) * H * 3 / 2, 0);
+  // Every byte is written below: no clearing (the buffer keeps its size from frame to frame).
+  yuv_.resize(static_cast<std::size_t>(W) * H * 3 / 2);
   std::uint8_t* y_plane = yuv_.data();
   std::uint8_t* u_plane = y_plane + static_cast<std::size_t>(W) * H;
   std::uint8_t* v_plane = u_plane + static_cast<std::size_t>(W / 2) * (H / 2);
   if (w == W && h == H) {
-    // Even sizes (the usual case): straight loops over two rows at a time.
+    // Even sizes (the usual case): plain loops the compiler vectorizes, luma per row, then chroma
+    // per two rows; the same integer arithmetic as the padded case below.
+    for (int y = 0; y < H; ++y) {
+      const std::uint8_t* row = rgba + static_cast<std::size_t>(y) * w * 4;
+      std::uint8_t* out = y_plane + static_cast<std::size_t>(y) * W;
+      for (int x = 0; x < W; ++x) {
+        const int r = row[4 * x], g = row[4 * x + 1], b = row[4 * x + 2];
+        out[x] = static_cast<std::uint8_t>(((66 * r + 129 * g + 25 * b + 128) >> 8) + 16);
+      }
+    }
     for (int y = 0; y < H; y += 2) {
       const std::uint8_t* row0 = rgba + static_cast<std::size_t>(y) * w * 4;
       const std::uint8_t* row1 = row0 + static_cast<std::size_t>(w) * 4;
-      std::uint8_t* y0 = y_plane + static_cast<std::size_t>(y) * W;
-      std::uint8_t* y1 = y0 + W;
       std::uint8_t* u = u_plane + static_cast<std::size_t>(y / 2) * (W / 2);
       std::uint8_t* v = v_plane + static_cast<std::size_t>(y / 2) * (W / 2);
-      for (int x = 0; x < W; x += 2) {
-        const std::uint8_t* p[4] = {row0 + x * 4, row0 + x * 4 + 4, row1 + x * 4, row1 + x * 4 + 4};
-        int r = 2, g = 2, b = 2;  // + 2: rounding of the 2x2 average
-        for (int k = 0; k < 4; ++k) {
-          const int pr = p[k][0], pg = p[k][1], pb = p[k][2];
-          (k < 2 ? y0 : y1)[x + (k & 1)] =
-              static_cast<std::uint8_t>(((66 * pr + 129 * pg + 25 * pb + 128) >> 8) + 16);
-          r += pr;
-          g += pg;
-          b += pb;
-        }
-        r >>= 2;
-        g >>= 2;
-        b >>= 2;
-        u[x / 2] = static_cast<std::uint8_t>(((-38 * r - 74 * g + 112 * b + 128) >> 8) + 128);
-        v[x / 2] = static_cast<std::uint8_t>(((112 * r - 94 * g - 18 * b + 128) >> 8) + 128);
+      for (int x = 0; x < W / 2; ++x) {
+        // + 2: rounding of the 2x2 average
+        const int r = (row0[8 * x] + row0[8 * x + 4] + row1[8 * x] + row1[8 * x + 4] + 2) >> 2;
+        const int g =
+            (row0[8 * x + 1] + row0[8 * x + 5] + row1[8 * x + 1] + row1[8 * x + 5] + 2) >> 2;
+        const int b =
+            (row0[8 * x + 2] + row0[8 * x + 6] + row1[8 * x + 2] + row1[8 * x + 6] + 2) >> 2;
+        u[x] = static_cast<std::uint8_t>(((-38 * r - 74 * g + 112 * b + 128) >> 8) + 128);
+        v[x] = static_cast<std::uint8_t>(((112 * r - 94 * g - 18 * b + 128) >> 8) + 128);
       }
     }
     return;

@@ -34,8 +34,8 @@ TEST(RenderOptions, InvalidFieldsAreNamedWithTheValue) {
   options.fps = 0;
   EXPECT_NE(message_of(options).find("fps must be in (0, 1000]"), std::string::npos);
   options = {};
-  options.queue_capacity = 0;
-  EXPECT_NE(message_of(options).find("queue_capacity"), std::string::npos);
+  options.queue_bytes = 1000;
+  EXPECT_NE(message_of(options).find("queue_bytes"), std::string::npos);
   options = {};
   options.png = true;  // no out_dir
   EXPECT_NE(message_of(options).find("out_dir must be set"), std::string::npos);

@@ -40,10 +40,14 @@ class FrameRecorder : public Monitor {
   /// Copies the snapshot if a frame is due. Returns "" unless options.stop_run_on_error and a
   /// sink has failed.
   std::string on_step(const Snapshot& snapshot) override;
-  /// Takes the last frame if due, flushes, joins the worker and finalizes the MP4.
+  /// Takes the last frame if due; with options.finish_on_end (the default) then finish(), else
+  /// the frames still queued are drawn and written while the caller goes on.
   void on_end(const Snapshot& final_snapshot, const RunEnd& end) override;
+  /// Flushes, joins the worker and finalizes the MP4; returns error(). Takes no frame after it.
+  /// Idempotent.
+  std::string finish();
 
-  /// The first error of the worker ("" if none); final after on_end.
+  /// The first error of the worker ("" if none); final after finish().
   std::string error() const;
   /// PNG frames taken (frames on `fps`), or video frames when recording only the video.
   long frames_taken() const {
@@ -74,6 +78,7 @@ class FrameRecorder : public Monitor {
   std::vector<TrailPoint> pending_trail_;
   std::size_t contacts_sent_ = 0;
   bool ended_ = false;
+  bool finished_ = false;
   std::string end_error_;
 };
 

@@ -1,5 +1,6 @@
 #pragma once
 /// Everything that configures a recording: outputs, image size, frame rate, camera, decorations.
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <span>
@@ -62,7 +63,10 @@ struct RenderOptions {
   /// Multisample anti-aliasing samples; 0 (default) uses the mesh's 1-pixel alpha fringe instead,
   /// which looks alike and is ~5x cheaper on llvmpipe. Falls back to 0 if refused.
   int msaa_samples = 0;
-  int queue_capacity = 6;         ///< frames in flight between simulation and worker, 1..64
+  /// Memory the frames waiting to be drawn may take (their copied positions, trails and contacts:
+  /// about 2 kB a frame on the paper's scene), 1 MB..4 GB. The simulation waits only when it is
+  /// full, so drawing does not slow the run down; at least one frame is always queued.
+  std::size_t queue_bytes = std::size_t{64} << 20;
   int png_compression_level = 1;  ///< zlib level 1..9 (1: fastest, ~9 ms per 1280x720 frame)
   int png_threads = 2;            ///< PNG encoder threads, 1..16 (files are still written in order)
 
@@ -73,6 +77,10 @@ struct RenderOptions {
   /// When true, a failed sink (disk full, ffmpeg died) makes on_step return the error, which
   /// stops the run; by default the run goes on and the error is reported by error().
   bool stop_run_on_error = false;
+  /// When true (default), on_end waits until the last frame is written and the video finalized.
+  /// When false, on_end only queues the last frame and FrameRecorder::finish() waits, so that the
+  /// caller may do other work (the figures) while the video is finished.
+  bool finish_on_end = true;
 };
 
 /// Throws RenderError naming the first invalid field, what was expected and what was given,
