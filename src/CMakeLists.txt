@@ -126,7 +126,8 @@ add_custom_command(OUTPUT ${embedded_viewer_cpp}
 add_library(ptnsb_workflow STATIC workflow/collect.cpp workflow/directory_lock.cpp
   workflow/output_estimate.cpp workflow/process.cpp workflow/render_plan.cpp workflow/run_folder.cpp
   workflow/sweep_directory.cpp workflow/sweep_engines.cpp workflow/text_file.cpp
-  workflow/render_folder.cpp workflow/viewer.cpp ${embedded_viewer_cpp})
+  workflow/render_folder.cpp workflow/viewer.cpp workflow/finish_run_folder.cpp
+  ${embedded_viewer_cpp})
 target_link_libraries(ptnsb_workflow PUBLIC ptnsb_runner ptnsb_scene
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 # The render plan (workflow/render_plan.cpp) uses the renderer's in-process parts only: the

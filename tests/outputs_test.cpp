@@ -435,10 +435,12 @@ TEST(Schema, SummaryKeysAreSnakeCaseSaidOnceAndDocumented) {
     }
   }
   // Every written key documented, every documented key written (figures_error only when the
-  // figures failed; obstacle_geometry only in a scene with obstacles, so the doorway's keys count).
+  // figures failed, viewer_error when the viewer did; obstacle_geometry only in a scene with
+  // obstacles, so the doorway's keys count).
   const std::set<std::string> documented = documented_keys("`summary.json`");
   std::set<std::string> written = top_level_keys(summary);
   written.insert("figures_error");
+  written.insert("viewer_error");
   const Result doorway = ptnsb(
       dir, std::vector<std::string>{"run", testing::scenes_dir() + "/doorway.yaml", "--duration",
                                     "0.1", "--out", (dir / "doorway").string()} +

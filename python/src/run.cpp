@@ -13,6 +13,7 @@
 #include "ptnsb/io/check_report.hpp"
 #include "ptnsb/runner/record.hpp"
 #include "ptnsb/scene/scene.hpp"
+#include "workflow/finish_run_folder.hpp"
 #include "workflow/run_folder.hpp"
 #include "workflow/viewer.hpp"
 
@@ -217,13 +218,17 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
     py::gil_scoped_release release;
     recorded = record_run(model, report, options);
   }
-  // viewer.html, as `ptnsb run` writes it (workflow/viewer.hpp): a failure is said, not raised,
-  // since the run and its other files are complete.
-  if (out && recorded.trajectory_written) {
-    try {
-      workflow::write_viewer(*out);
-    } catch (const std::exception& e) {
-      if (PyErr_WarnEx(PyExc_RuntimeWarning, e.what(), 1) < 0) throw py::error_already_set();
+  // viewer.html and summary.json's render_seconds, as `ptnsb run` finishes its folder
+  // (workflow/finish_run_folder.hpp): a failed viewer fails the run in the summary, as there, and
+  // is said as a warning, since the run and its other files are complete.
+  if (out) {
+    workflow::FinishDef finish;
+    finish.out = *out;
+    // As `ptnsb run` plans it: a page for every scene it can hold (workflow/viewer.hpp).
+    finish.viewer = model.follower_count() <= workflow::kMaxViewerFollowers;
+    const workflow::FinishResult finished = workflow::finish_run_folder(finish, recorded);
+    for (const std::string& error : finished.errors) {
+      if (PyErr_WarnEx(PyExc_RuntimeWarning, error.c_str(), 1) < 0) throw py::error_already_set();
     }
   }
   signals.raise_if_interrupted();

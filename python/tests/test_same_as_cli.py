@@ -12,7 +12,7 @@ from conftest import equals_csv, run_cli
 
 # summary.json fields that differ between two runs of the same scene: wall-clock and memory, and
 # how the run was started (argv for the program, "python: ptnsb.run" from Python).
-VOLATILE = {"wall_seconds", "peak_rss_bytes", "command_line"}
+VOLATILE = {"wall_seconds", "render_seconds", "peak_rss_bytes", "command_line"}
 
 
 def test_trajectory_csv_bytes_equal(cli_run, python_run):

@@ -1,5 +1,5 @@
 add_executable(ptnsb main.cpp run_command.cpp check_command.cpp scene_command.cpp
-  scene_options.cpp figures_command.cpp render_command.cpp run_folder.cpp command_line.cpp)
+  scene_options.cpp figures_command.cpp render_command.cpp run_provenance.cpp command_line.cpp)
 target_link_libraries(ptnsb PRIVATE ptnsb_core CLI11::CLI11 ptnsb_warnings)
 target_include_directories(ptnsb PRIVATE ${PROJECT_SOURCE_DIR}/src)  # base/thread_pool.hpp, workflow/
 # Never ptnsb_render itself: the program must not link OSMesa. Figures and the render options are

@@ -16,9 +16,9 @@
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/runner/record.hpp"
 #include "ptnsb/scene/scene.hpp"
-#include "run_folder.hpp"
+#include "run_provenance.hpp"
+#include "workflow/finish_run_folder.hpp"
 #include "workflow/run_folder.hpp"
-#include "workflow/viewer.hpp"
 
 namespace fs = std::filesystem;
 
@@ -95,51 +95,41 @@ workflow::OutputPlan output_plan(const RunCommand& c, const workflow::RenderPlan
   return o;
 }
 
-}  // namespace
-
-int run(const RunCommand& c) {
-  quiet_flag() = c.quiet;
-  if (c.scene.scene.empty()) {
-    info(
-        "ptnsb: no scene given: running the built-in '%s' (Sec. IV of the paper with "
-        "gamma = 6); `ptnsb scene %s` prints it\n",
-        std::string(kDefaultScene).c_str(), std::string(kDefaultScene).c_str());
-  }
-  const Model model = load(c.scene);
-  // Signals are caught from here on: one that arrives during the check stops before anything
-  // is written.
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  // The pipeline every run goes through (workflow/run_folder.hpp): the check gate, then, with the
-  // outputs planned, the folder's rules, the estimate, the folder and scene.yaml.
+// The run's folder, ready to record into: the check gate, the render plan, the folder's rules,
+// the estimate, the folder (locked) and scene.yaml. Returns an exit code when the run stops here.
+struct PreparedRun {
   CheckReport report;
   workflow::RenderPlan plan;
   long every = 0;
-  const fs::path out = c.out.empty() ? workflow::default_run_folder(model.name) : fs::path(c.out);
+  fs::path out;
   std::optional<workflow::DirectoryLock> folder_lock;  // held until the run's files are closed
+};
+
+std::optional<int> prepare(const RunCommand& c, const Model& model, PreparedRun& p) {
+  p.out = c.out.empty() ? workflow::default_run_folder(model.name) : fs::path(c.out);
   try {
-    report = workflow::check_gate(model, c.strict, {},
-                                  [](const CheckReport& r) { print_findings(r.findings); });
+    p.report = workflow::check_gate(model, c.strict, {},
+                                    [](const CheckReport& r) { print_findings(r.findings); });
     if (g_stop.load()) {
       std::fprintf(stderr, "ptnsb: interrupted before the run; nothing was written\n");
       return 128 + g_signal.load();
     }
-    every = trajectory_every(model, c.every, c.no_trajectory);
+    p.every = trajectory_every(model, c.every, c.no_trajectory);
     try {
-      plan = workflow::plan_render(c.render, model, every > 0);
+      p.plan = workflow::plan_render(c.render, model, p.every > 0);
     } catch (const std::invalid_argument& e) {
       std::fprintf(stderr, "ptnsb: %s; nothing was run\n", e.what());
       return 2;
     }
-    for (const std::string& note : plan.notes) info("ptnsb: note: %s\n", note.c_str());
+    for (const std::string& note : p.plan.notes) info("ptnsb: note: %s\n", note.c_str());
     workflow::RunFolderDef folder;
-    folder.out = out;
+    folder.out = p.out;
     folder.force = c.force;
-    folder.outputs = output_plan(c, plan, every);
+    folder.outputs = output_plan(c, p.plan, p.every);
     folder.scene_source = scene_argument(c.scene);
     folder.overrides = overrides(c.scene);
     folder.origin = "ptnsb run";
-    folder_lock.emplace(workflow::prepare_run_folder(model, folder));
+    p.folder_lock.emplace(workflow::prepare_run_folder(model, folder));
   } catch (const workflow::RunRefused& e) {
     if (e.refusal == workflow::Refusal::scene_errors) {
       std::fprintf(stderr, "ptnsb: the scene has errors; nothing was run\n");
@@ -148,46 +138,30 @@ int run(const RunCommand& c) {
     }
     return e.refusal == workflow::Refusal::cannot_write_scene ? 1 : 2;
   }
+  return std::nullopt;
+}
 
-  // The recorders, the run and summary.json are the runner's (ptnsb/runner/record.hpp, shared
-  // with the Python module); the progress line and the video frames are this program's.
-  RecordOptions options;
-  options.out = out;
-  options.every = every;
-  options.threads = c.threads;
-  options.stop_requested = &g_stop;
-  options.provenance = run_provenance(c);
-  ProgressMonitor progress(c.quiet && c.progress == ProgressMode::automatic ? ProgressMode::never
-                                                                            : c.progress);
-  options.monitors.push_back(&progress);
-  std::unique_ptr<Monitor> frames;
-  try {
-    workflow::RenderRequest request = c.render;
-    request.title = run_label(c.scene, model);  // the overlay names the overrides, as the banner
-    frames = workflow::make_frame_recorder(request, model, out, plan);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ptnsb: cannot start the video/frame recorder: %s\n", e.what());
-    return 1;
-  }
-  if (frames) options.monitors.push_back(frames.get());
-  options.monitor_error = [&] { return workflow::frame_recorder_error(frames.get()); };
+// The video/frame recorder, drawing beside the run; its video is finished by finish_run_folder
+// while the figures are made. Throws when it cannot start.
+std::unique_ptr<Monitor> start_frames(const RunCommand& c, const Model& model,
+                                      const PreparedRun& p) {
+  workflow::RenderRequest request = c.render;
+  request.title = run_label(c.scene, model);  // the overlay names the overrides, as the banner
+  request.finish_later = true;
+  return workflow::make_frame_recorder(request, model, p.out, p.plan);
+}
 
-  info("ptnsb: running '%s': %d followers, dt = %g, %ld steps -> %s\n",
-       run_label(c.scene, model).c_str(), model.follower_count(), model.dt, model.step_count(),
-       out.c_str());
-  RecordedRun recorded;
-  try {
-    recorded = record_run(model, report, options);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ptnsb: %s\n", e.what());
-    return 1;
-  }
-  RunEnd& end = recorded.end;
-  nlohmann::json& summary = recorded.summary;
-
+void print_result(const RecordedRun& recorded, const workflow::FinishResult& finished) {
+  const RunEnd& end = recorded.end;
+  const nlohmann::json& summary = recorded.summary;
   const RunMetrics& m = recorded.metrics;
-  info("ptnsb: %s after %ld steps in %.2f s%s%s\n", summary["status"].get<std::string>().c_str(),
-       end.steps, end.wall_seconds, end.reason.empty() ? "" : ": ", end.reason.c_str());
+  // The loop's time (wall_seconds), then what drawing added after it (render_seconds).
+  char drawing[64] = "";
+  if (finished.render_seconds >= 0.005) {
+    std::snprintf(drawing, sizeof drawing, ", then %.2f s drawing", finished.render_seconds);
+  }
+  info("ptnsb: %s after %ld steps in %.2f s%s%s%s\n", summary["status"].get<std::string>().c_str(),
+       end.steps, end.wall_seconds, drawing, end.reason.empty() ? "" : ": ", end.reason.c_str());
   // The verdict first, then the paper's metrics (Theorem 1's errors, distances, inputs).
   info(
       "  %s; min distance %.4g m (clearance %.4g m), formation error at t0+3T %s, max after %s, "
@@ -209,62 +183,23 @@ int run(const RunCommand& c) {
                  "lookahead or a smaller dt (docs/robots.md)\n",
                  end.clipped_turn_steps, end.max_step_turn);
   }
+}
+
+void print_outputs(const fs::path& out, const PreparedRun& p, const workflow::FinishResult& f) {
   std::string written =
-      every > 0 ? "scene.yaml, trajectory.csv, contacts.csv, followers.csv, summary.json"
-                : "scene.yaml, contacts.csv, followers.csv, summary.json";
-  if (plan.video) written += ", video.mp4";
-  if (plan.frames) written += ", frames/";
-  if (plan.figures && !recorded.trajectory_written) {
-    std::fprintf(stderr, "ptnsb: no figures: trajectory.csv could not be written\n");
-  } else if (plan.figures) {
-    // After the summary: the figures read it, and a figure failure loses no other output.
-    const std::string error = workflow::make_run_figures(out);
-    if (error.empty()) {
-      written += ", figures/";
-    } else {
-      std::fprintf(stderr, "ptnsb: %s\n", error.c_str());
-      // The summary said "completed": say in it what failed, so scripts do not see success.
-      if (end.status == RunStatus::completed) {
-        end.status = RunStatus::failed;
-        summary["status"] = "failed";
-        summary["reason"] = error;
-      }
-      summary["figures_error"] = error;
-      try {
-        write_summary(out / "summary.json", summary);
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "ptnsb: %s\n", e.what());
-      }
-    }
-  }
-  if (plan.viewer && recorded.trajectory_written) {
-    // Last: the page shows the final summary. A failure loses no other output, and is said in
-    // the summary as a figure failure is.
-    try {
-      const workflow::ViewerResult viewer = workflow::write_viewer(out, run_label(c.scene, model));
-      written += ", viewer.html";
-      if (viewer.frames < viewer.recorded_samples) {
-        info("ptnsb: note: viewer.html keeps %ld of the %ld recorded samples (at most %.0f MB)\n",
-             viewer.frames, viewer.recorded_samples, workflow::kMaxViewerBytes / 1e6);
-      }
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "ptnsb: %s\n", e.what());
-      if (end.status == RunStatus::completed) {
-        end.status = RunStatus::failed;
-        summary["status"] = "failed";
-        summary["reason"] = e.what();
-      }
-      summary["viewer_error"] = e.what();
-      try {
-        write_summary(out / "summary.json", summary);
-      } catch (const std::exception& write_error) {
-        std::fprintf(stderr, "ptnsb: %s\n", write_error.what());
-      }
-    }
-  }
+      p.every > 0 ? "scene.yaml, trajectory.csv, contacts.csv, followers.csv, summary.json"
+                  : "scene.yaml, contacts.csv, followers.csv, summary.json";
+  if (p.plan.video) written += ", video.mp4";
+  if (p.plan.frames) written += ", frames/";
+  for (const std::string& output : f.written) written += ", " + output;
   info("  outputs in %s: %s\n", out.c_str(), written.c_str());
-  if (c.fail_on_contact && m.contacts > 0 && end.status == RunStatus::completed) {
-    std::fprintf(stderr, "ptnsb: --fail-on-contact: Box2D reported %ld contact(s)\n", m.contacts);
+}
+
+int exit_code(const RunCommand& c, const RecordedRun& recorded) {
+  const RunEnd& end = recorded.end;
+  if (c.fail_on_contact && recorded.metrics.contacts > 0 && end.status == RunStatus::completed) {
+    std::fprintf(stderr, "ptnsb: --fail-on-contact: Box2D reported %ld contact(s)\n",
+                 recorded.metrics.contacts);
     return 1;
   }
   switch (end.status) {
@@ -276,6 +211,72 @@ int run(const RunCommand& c) {
       return 128 + g_signal.load();
   }
   return 1;
+}
+
+}  // namespace
+
+int run(const RunCommand& c) {
+  quiet_flag() = c.quiet;
+  if (c.scene.scene.empty()) {
+    info(
+        "ptnsb: no scene given: running the built-in '%s' (Sec. IV of the paper with "
+        "gamma = 6); `ptnsb scene %s` prints it\n",
+        std::string(kDefaultScene).c_str(), std::string(kDefaultScene).c_str());
+  }
+  const Model model = load(c.scene);
+  // Signals are caught from here on: one that arrives during the check stops before anything
+  // is written.
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  // The pipeline every run goes through (workflow/run_folder.hpp), then the recording, then
+  // finish_run_folder (workflow/finish_run_folder.hpp), which Python's ptnsb.run() shares.
+  PreparedRun prepared;
+  if (const std::optional<int> stopped = prepare(c, model, prepared)) return *stopped;
+
+  // The recorders, the run and summary.json are the runner's (ptnsb/runner/record.hpp, shared
+  // with the Python module); the progress line and the video frames are this program's.
+  RecordOptions options;
+  options.out = prepared.out;
+  options.every = prepared.every;
+  options.threads = c.threads;
+  options.stop_requested = &g_stop;
+  options.provenance = run_provenance(c);
+  ProgressMonitor progress(c.quiet && c.progress == ProgressMode::automatic ? ProgressMode::never
+                                                                            : c.progress);
+  options.monitors.push_back(&progress);
+  std::unique_ptr<Monitor> frames;
+  try {
+    frames = start_frames(c, model, prepared);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ptnsb: cannot start the video/frame recorder: %s\n", e.what());
+    return 1;
+  }
+  if (frames) options.monitors.push_back(frames.get());
+  options.monitor_error = [&] { return workflow::frame_recorder_error(frames.get()); };
+
+  info("ptnsb: running '%s': %d followers, dt = %g, %ld steps -> %s\n",
+       run_label(c.scene, model).c_str(), model.follower_count(), model.dt, model.step_count(),
+       prepared.out.c_str());
+  RecordedRun recorded;
+  try {
+    recorded = record_run(model, prepared.report, options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ptnsb: %s\n", e.what());
+    return 1;
+  }
+  workflow::FinishDef finish;
+  finish.out = prepared.out;
+  finish.figures = prepared.plan.figures;
+  finish.viewer = prepared.plan.viewer;
+  finish.viewer_label = run_label(c.scene, model);
+  finish.frames = frames.get();
+  const workflow::FinishResult finished = workflow::finish_run_folder(finish, recorded);
+  for (const std::string& error : finished.errors)
+    std::fprintf(stderr, "ptnsb: %s\n", error.c_str());
+  for (const std::string& note : finished.notes) info("ptnsb: note: %s\n", note.c_str());
+  print_result(recorded, finished);
+  print_outputs(prepared.out, prepared, finished);
+  return exit_code(c, recorded);
 }
 
 }  // namespace ptnsb::app

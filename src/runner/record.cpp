@@ -53,6 +53,9 @@ RecordedRun record_run(const Model& model, const CheckReport& report,
   recorded.summary =
       make_summary(model, recorded.metrics, end, report.findings, options.provenance);
   recorded.summary["check"] = summary_check_json(model, report);  // the numbers behind the findings
+  // What drawing adds after the loop; the caller's finish step (workflow/finish_run_folder.hpp)
+  // sets it when it draws, so that a run that draws nothing says exactly 0.
+  recorded.summary["render_seconds"] = 0.0;
   if (write) write_summary(options.out / "summary.json", recorded.summary);
   return recorded;
 }

@@ -87,6 +87,7 @@ render::RenderOptions frame_options(const RenderRequest& c, const std::filesyste
       std::min(render::RenderOptions{}.margin_pixels, std::min(c.width, c.height) / 4.0);
   o.camera = c.camera;
   o.title = c.title;
+  o.finish_on_end = !c.finish_later;
   return o;
 }
 
@@ -192,6 +193,11 @@ std::string frame_recorder_error(const Monitor* recorder) {
   return frames != nullptr ? frames->error() : std::string();
 }
 
+std::string finish_frame_recorder(Monitor* recorder) {
+  auto* frames = dynamic_cast<render::ModuleFrameRecorder*>(recorder);
+  return frames != nullptr ? frames->finish() : std::string();
+}
+
 std::string make_run_figures(const fs::path& out) {
   try {
     std::ifstream in(out / "summary.json");
@@ -239,6 +245,9 @@ std::unique_ptr<Monitor> make_frame_recorder(const RenderRequest&, const Model&,
   return nullptr;
 }
 std::string frame_recorder_error(const Monitor*) {
+  return {};
+}
+std::string finish_frame_recorder(Monitor*) {
   return {};
 }
 std::string make_run_figures(const fs::path&) {

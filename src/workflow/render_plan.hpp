@@ -30,6 +30,9 @@ struct RenderRequest {
   int width = 1280, height = 720;
   render::CameraMode camera = render::CameraMode::fit;
   std::string title;  ///< the frames' overlay: the scene and its overrides
+  /// The recorder's on_end does not wait for the video: finish_frame_recorder() does, so that the
+  /// figures are made while it is finished (`ptnsb run`, through finish_run_folder).
+  bool finish_later = false;
 };
 
 /// The decisions for one run, made before anything is written.
@@ -66,6 +69,9 @@ std::unique_ptr<Monitor> make_frame_recorder(const RenderRequest& request, const
                                              std::vector<Vec2> leader_path = {});
 /// The recorder's first error ("" if none or no recorder).
 std::string frame_recorder_error(const Monitor* recorder);
+/// Waits for the recorder's queued frames and its video (nothing without a recorder); returns its
+/// first error ("" if none).
+std::string finish_frame_recorder(Monitor* recorder);
 
 /// Figures 2-5 into out/figures from out/trajectory.csv and summary.json; returns "" or the error.
 std::string make_run_figures(const std::filesystem::path& out);

@@ -1,4 +1,4 @@
-#include "run_folder.hpp"
+#include "run_provenance.hpp"
 
 #include "ptnsb/base/scene_label.hpp"
 #include "ptnsb/scene/scene.hpp"
