@@ -14,7 +14,7 @@ add_custom_target(ptnsb_git_commit
   BYPRODUCTS ${git_commit_cpp}
   COMMENT "Reading the git commit" VERBATIM)
 
-add_library(ptnsb_base STATIC base/atomic_file.cpp base/file_name.cpp base/gnuplot_quote.cpp
+add_library(ptnsb_base STATIC base/atomic_file.cpp base/csv_reader.cpp base/file_name.cpp base/gnuplot_quote.cpp
   base/host.cpp base/number_format.cpp base/shell_quote.cpp base/suggest.cpp base/text_file.cpp
   base/thread_pool.cpp base/utf8.cpp base/version.cpp ${git_commit_cpp})
 add_dependencies(ptnsb_base ptnsb_git_commit)

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/csv_reader.hpp"
 #include "ptnsb/base/csv_schema.hpp"
 #include "ptnsb/base/text_file.hpp"
 #include "ptnsb/io/summary.hpp"
@@ -249,98 +250,71 @@ long count_lines(const fs::path& file) {
   return lines;
 }
 
-Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) {
-    fail(file, 0,
-         fs::exists(file, ec) ? "is not a regular file (expected the trajectory.csv of a run)"
-                              : "is missing: the viewer replays trajectory.csv (a run "
-                                "with --no-trajectory or every=0 has none)");
-  }
-  const long agents = followers + 1;
-  const long rows = count_lines(file) - 1;
-  if (rows < agents || rows % agents != 0) {
-    fail(file, 0,
-         std::to_string(rows) + " rows, expected a multiple of " + std::to_string(agents) +
-             " (the leader and " + std::to_string(followers) + " followers per step)");
-  }
-  Frames frames;
-  frames.recorded = rows / agents;
+// Samples between two kept frames, so that `recorded` samples fit in `budget_bytes`.
+long frame_stride(long recorded, int followers, bool robots, double budget_bytes) {
+  const long keep =
+      std::max(2L, static_cast<long>(budget_bytes / bytes_per_frame(followers, robots)));
+  return std::max(1L, (recorded - 1 + keep - 2) / std::max(1L, keep - 1));
+}
 
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  // With robots that turn, three more columns follow (heading, body_x, body_y).
-  const bool robot_columns = line == csv::kTrajectoryRobotHeader;
-  if (line != csv::kTrajectoryHeader && !robot_columns) {
-    fail(file, 1,
-         "the header is '" + line + "', expected '" + std::string(csv::kTrajectoryHeader) + "'");
+// One checked row of trajectory.csv (csv::TrajectoryReader) into the frames.
+void add_row(Frames& frames, int agent, const std::vector<double>& v) {
+  if (agent == 0) {
+    frames.times.push_back(v[0]);
+    frames.leader.push_back(v[2]);
+    frames.leader.push_back(v[3]);
+    return;
   }
-  frames.robots = robot_columns;
-  const double per_frame = bytes_per_frame(followers, robot_columns);
-  const long keep = std::max(2L, static_cast<long>(budget_bytes / per_frame));
-  const long stride = std::max(1L, (frames.recorded - 1 + keep - 2) / std::max(1L, keep - 1));
-  std::vector<std::string_view> f(csv::kTrajectoryColumns.size() +
-                                  (robot_columns ? csv::kTrajectoryRobotColumns.size() : 0));
-  for (long sample = 0; sample < frames.recorded; ++sample) {
-    const bool kept = sample % stride == 0 || sample == frames.recorded - 1;
-    for (long agent = 0; agent < agents; ++agent) {
-      if (!std::getline(in, line)) fail(file, sample * agents + agent + 2, "the file ends early");
-      if (!kept) continue;
-      const long line_number = sample * agents + agent + 2;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      std::size_t at = 0;
-      std::size_t column = 0;
-      for (; column < f.size(); ++column) {
-        const std::size_t comma = line.find(',', at);
-        f[column] = std::string_view(line).substr(
-            at, comma == std::string::npos ? std::string::npos : comma - at);
-        if (comma == std::string::npos) break;
-        at = comma + 1;
+  frames.positions.push_back(static_cast<float>(v[2]));
+  frames.positions.push_back(static_cast<float>(v[3]));
+  frames.speeds.push_back(static_cast<float>(std::hypot(v[4], v[5])));
+  frames.errors.push_back(static_cast<float>(v[8]));
+  frames.flags.push_back(v[10] != 0 ? 1 : 0);
+  if (frames.robots) {
+    const std::size_t h = csv::kTrajectoryColumns.size();
+    frames.headings.push_back(static_cast<float>(v[h]));
+    frames.bodies.push_back(static_cast<float>(v[h + 1]));
+    frames.bodies.push_back(static_cast<float>(v[h + 2]));
+  }
+}
+
+// trajectory.csv, checked by the reader the figures and frames use too (ptnsb/base/csv_reader.hpp),
+// every row; only the kept samples are stored.
+Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
+  try {
+    csv::TrajectoryReader reader(file);
+    const long agents = followers + 1;
+    const long rows = count_lines(file) - 1;
+    if (rows < agents || rows % agents != 0) {
+      fail(file, 0,
+           std::to_string(rows) + " rows, expected a multiple of " + std::to_string(agents) +
+               " (the leader and " + std::to_string(followers) + " followers per step)");
+    }
+    Frames frames;
+    frames.recorded = rows / agents;
+    frames.robots = reader.robot_columns();
+    const long stride = frame_stride(frames.recorded, followers, frames.robots, budget_bytes);
+    std::vector<double> values;
+    while (reader.next(values)) {
+      if (reader.agent() >= agents) {
+        fail(file, reader.line(),
+             "agent " + std::to_string(reader.agent()) + ", but the run has " +
+                 std::to_string(followers) + " followers");
       }
-      if (column != f.size() - 1) {
-        fail(file, line_number,
-             "expected " + std::to_string(f.size()) + " columns (" +
-                 std::string(robot_columns ? csv::kTrajectoryRobotHeader : csv::kTrajectoryHeader) +
-                 ")");
-      }
-      const double t = number(f[0], file, line_number, "t");
-      const double a = number(f[1], file, line_number, "agent");
-      if (a != static_cast<double>(agent)) {
-        fail(file, line_number,
-             "agent is " + std::string(f[1]) + ", expected " + std::to_string(agent) +
-                 " (agents in order, every step)");
-      }
-      const double x = number(f[2], file, line_number, "x");
-      const double y = number(f[3], file, line_number, "y");
-      if (agent == 0) {
-        if (!frames.times.empty() && !(t > frames.times.back())) {
-          fail(file, line_number,
-               "t is " + std::string(f[0]) + ", expected a time after the last step's");
-        }
-        frames.times.push_back(t);
-        frames.leader.push_back(x);
-        frames.leader.push_back(y);
-        continue;
-      }
-      const double ux = number(f[4], file, line_number, "u_x");
-      const double uy = number(f[5], file, line_number, "u_y");
-      frames.positions.push_back(static_cast<float>(x));
-      frames.positions.push_back(static_cast<float>(y));
-      frames.speeds.push_back(static_cast<float>(std::hypot(ux, uy)));
-      frames.errors.push_back(
-          static_cast<float>(number(f[8], file, line_number, "formation_error")));
-      frames.flags.push_back(f[10] == "1" ? 1 : 0);
-      if (robot_columns) {
-        const std::size_t h = csv::kTrajectoryColumns.size();
-        frames.headings.push_back(static_cast<float>(number(f[h], file, line_number, "heading")));
-        frames.bodies.push_back(static_cast<float>(number(f[h + 1], file, line_number, "body_x")));
-        frames.bodies.push_back(static_cast<float>(number(f[h + 2], file, line_number, "body_y")));
+      const long sample = reader.steps() - 1;
+      if (sample % stride == 0 || sample == frames.recorded - 1) {
+        add_row(frames, reader.agent(), values);
       }
     }
+    if (reader.agent_count() != agents) {
+      fail(file, 0,
+           std::to_string(reader.agent_count()) + " agents per step, expected " +
+               std::to_string(agents) + " (the leader and the run's followers)");
+    }
+    return frames;
+  } catch (const csv::CsvError& e) {
+    throw std::runtime_error("viewer: " + std::string(e.what()));
   }
-  return frames;
 }
 
 json contacts_json(const fs::path& file) {

@@ -36,8 +36,10 @@ struct TrajectoryTable {
   int follower_count() const { return agent_count - 1; }
 };
 
-/// Throws RenderError ("figures: trajectory.csv line 12: ...") on a missing file, a wrong header,
-/// a malformed number, agents out of order or an incomplete step.
+/// The file as csv::TrajectoryReader (ptnsb/base/csv_reader.hpp) reads it, the viewer's reader too.
+/// Throws RenderError ("figures: trajectory.csv line 12: ...") on a file that is not valid there:
+/// missing, a wrong header, a malformed or non-finite number, a blank line, agents out of order,
+/// an incomplete step.
 TrajectoryTable read_trajectory_csv(const std::filesystem::path& file);
 
 }  // namespace ptnsb::render

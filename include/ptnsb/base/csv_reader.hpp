@@ -1,0 +1,71 @@
+#pragma once
+/// Reading trajectory.csv back: the one definition of a valid file, shared by the figures and
+/// `ptnsb render`'s frames (render/trajectory_table.hpp) and viewer.html (workflow/viewer.hpp), so
+/// that a file one of them draws the other does not refuse. The columns are csv_schema.hpp's.
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ptnsb::csv {
+
+/// A file that is not a valid trajectory.csv: what() is "FILE line N: reason" ("FILE: reason"
+/// when no line is at fault); the callers prefix it with their own name ("figures: ").
+class CsvError : public std::runtime_error {
+ public:
+  CsvError(const std::filesystem::path& file, long line, const std::string& reason);
+  long line() const { return line_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  long line_;
+  std::string reason_;
+};
+
+/// trajectory.csv row by row, checked as it is read. A valid file is what the run's writer makes:
+///  - a regular file (not a link to /dev/zero, a FIFO) whose first line is kTrajectoryHeader or
+///    kTrajectoryRobotHeader (a final CR on any line is dropped);
+///  - then one row per recorded step and agent, no blank line, each with the header's number of
+///    fields, every field a finite decimal number as std::from_chars reads it (no leading '+',
+///    no "nan" or "inf", no spaces);
+///  - agent an integer; each step lists agents 0 (the leader) to N in order, every step the same
+///    N >= 1, all its rows at the leader's t, and t increases from step to step;
+///  - at least one step, the last one complete.
+class TrajectoryReader {
+ public:
+  /// Opens `file` and checks its header; throws CsvError.
+  explicit TrajectoryReader(const std::filesystem::path& file);
+
+  /// The next row's fields into `values` (columns() of them); false at the end of the file, after
+  /// checking that the last step is complete. Throws CsvError on the first fault.
+  bool next(std::vector<double>& values);
+
+  bool robot_columns() const { return robot_columns_; }
+  int columns() const { return columns_; }
+  /// Agents per step (N + 1), known once the second step begins or the file ends; 0 before.
+  int agent_count() const { return agent_count_; }
+  /// The agent of the row last read (0: the leader), and whether it began a step.
+  int agent() const { return agent_; }
+  long steps() const { return steps_; }  ///< steps begun so far
+  long line() const { return line_; }    ///< of the row last read
+  const std::filesystem::path& file() const { return file_; }
+
+ private:
+  [[noreturn]] void fail(const std::string& reason) const;
+  void check_row(const std::vector<double>& values);
+
+  std::filesystem::path file_;
+  std::ifstream in_;
+  std::string text_;
+  bool robot_columns_ = false;
+  int columns_ = 0;
+  int agent_count_ = 0;
+  int agent_ = -1;
+  int expected_agent_ = 0;
+  long steps_ = 0;
+  long line_ = 1;
+  double step_time_ = 0;
+};
+
+}  // namespace ptnsb::csv

@@ -1,0 +1,124 @@
+#include "ptnsb/base/csv_reader.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <string_view>
+#include <system_error>
+
+#include "ptnsb/base/csv_schema.hpp"
+
+namespace ptnsb::csv {
+namespace {
+
+std::string located(const std::filesystem::path& file, long line, const std::string& reason) {
+  return file.string() + (line > 0 ? " line " + std::to_string(line) : std::string()) + ": " +
+         reason;
+}
+
+}  // namespace
+
+CsvError::CsvError(const std::filesystem::path& file, long line, const std::string& reason)
+    : std::runtime_error(located(file, line, reason)), line_(line), reason_(reason) {}
+
+TrajectoryReader::TrajectoryReader(const std::filesystem::path& file) : file_(file) {
+  // A run folder may come from someone else: a trajectory.csv that is a link to /dev/zero or a
+  // FIFO would be read without end (or block), so only a regular file is opened.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    line_ = 0;
+    fail(std::filesystem::exists(file, ec)
+             ? "is not a regular file (expected the trajectory.csv of a run)"
+             : "is missing (expected the trajectory.csv of a run; a run with --no-trajectory or "
+               "every=0 has none)");
+  }
+  in_.open(file, std::ios::binary);
+  if (!in_) {
+    line_ = 0;
+    fail("cannot be opened (expected the trajectory.csv of a run)");
+  }
+  if (!std::getline(in_, text_)) fail("empty file, expected the header line");
+  if (!text_.empty() && text_.back() == '\r') text_.pop_back();
+  // With robots that turn, three more columns follow (heading, body_x, body_y).
+  robot_columns_ = text_ == kTrajectoryRobotHeader;
+  if (text_ != kTrajectoryHeader && !robot_columns_) {
+    fail("header is '" + text_ + "', expected '" + std::string(kTrajectoryHeader) + "'");
+  }
+  columns_ = static_cast<int>(kTrajectoryColumns.size() +
+                              (robot_columns_ ? kTrajectoryRobotColumns.size() : 0));
+}
+
+void TrajectoryReader::fail(const std::string& reason) const {
+  throw CsvError(file_, line_, reason);
+}
+
+bool TrajectoryReader::next(std::vector<double>& values) {
+  if (!std::getline(in_, text_)) {
+    if (steps_ == 0) fail("no data rows");
+    if (agent_count_ == 0) agent_count_ = expected_agent_;
+    if (expected_agent_ != agent_count_) fail("the last step is incomplete");
+    if (agent_count_ < 2) fail("no follower rows (agents 1..N)");
+    return false;
+  }
+  ++line_;
+  if (!text_.empty() && text_.back() == '\r') text_.pop_back();
+  if (text_.empty()) fail("blank line (every line is a row of a step)");
+  values.resize(static_cast<std::size_t>(columns_));
+  std::string_view rest(text_);
+  int count = 0;
+  for (;;) {
+    const std::size_t comma = rest.find(',');
+    const std::string_view field = rest.substr(0, comma);
+    if (count < columns_) {
+      double& value = values[static_cast<std::size_t>(count)];
+      const auto result = std::from_chars(field.data(), field.data() + field.size(), value);
+      if (field.empty() || result.ec != std::errc() || result.ptr != field.data() + field.size() ||
+          !std::isfinite(value)) {
+        fail("column " + std::to_string(count + 1) + " (" +
+             std::string(count < static_cast<int>(kTrajectoryColumns.size())
+                             ? kTrajectoryColumns[static_cast<std::size_t>(count)]
+                             : kTrajectoryRobotColumns[static_cast<std::size_t>(count) -
+                                                       kTrajectoryColumns.size()]) +
+             ") is '" + std::string(field) + "', expected a finite number");
+      }
+    }
+    ++count;
+    if (comma == std::string_view::npos) break;
+    rest.remove_prefix(comma + 1);
+  }
+  if (count != columns_) {
+    fail(std::to_string(count) + " fields, expected " + std::to_string(columns_));
+  }
+  check_row(values);
+  return true;
+}
+
+void TrajectoryReader::check_row(const std::vector<double>& values) {
+  const double t = values[0];
+  if (!(values[1] >= 0 && values[1] <= 1e9)) fail("agent is not an index >= 0");
+  const auto agent = static_cast<int>(values[1]);
+  if (agent != values[1]) fail("agent is not an index >= 0");
+  if (agent == 0) {
+    if (steps_ > 0) {
+      if (agent_count_ == 0) agent_count_ = expected_agent_;
+      if (expected_agent_ != agent_count_) {
+        fail("the step at t = " + std::to_string(step_time_) + " has " +
+             std::to_string(expected_agent_) + " agents, expected " + std::to_string(agent_count_));
+      }
+      if (!(t > step_time_)) fail("t is not after the last step's");
+    }
+    ++steps_;
+    step_time_ = t;
+    expected_agent_ = 0;
+  }
+  if (steps_ == 0) fail("the first row must be agent 0 (the leader)");
+  if (agent != expected_agent_) {
+    fail("agent " + std::to_string(agent) + " where agent " + std::to_string(expected_agent_) +
+         " was expected (rows of a step must list agents 0..N in order)");
+  }
+  if (t != step_time_) fail("time differs from the leader row of the same step");
+  if (agent_count_ > 0 && agent >= agent_count_) fail("more agents than in the first step");
+  agent_ = agent;
+  ++expected_agent_;
+}
+
+}  // namespace ptnsb::csv
