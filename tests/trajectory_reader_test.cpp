@@ -114,5 +114,38 @@ TEST(TrajectoryReader, TheFiguresAndTheViewerAgreeOnWhatIsValid) {
   }
 }
 
+// contacts.csv has one reader too, with the same rules: the viewer and `ptnsb render` call it.
+TEST(TrajectoryReader, ContactsFollowTheSameRules) {
+  const fs::path dir = testing::fresh_directory("contacts_reader");
+  const std::string header = "step,t,agent_a,agent_b,name_a,name_b,x,y\n";
+  const std::string row = "12,0.012,1,2,\"a,b\",c,0.5,-1\n";
+  struct Case {
+    const char* what;
+    std::string text;
+    bool valid;
+  };
+  const Case cases[] = {
+      {"as written", header + row + row, true},
+      {"a leading '+'", header + "12,+0.012,1,2,a,c,0.5,-1\n", false},
+      {"a nan", header + "12,0.012,1,2,a,c,nan,-1\n", false},
+      {"a blank line", header + row + "\n" + row, false},
+      {"an open quote", header + "12,0.012,1,2,\"a,c,0.5,-1\n", false},
+  };
+  for (const Case& c : cases) {
+    std::ofstream(dir / "contacts.csv", std::ios::binary | std::ios::trunc) << c.text;
+    bool accepted = true;
+    try {
+      const std::vector<csv::ContactRow> rows = csv::read_contacts_csv(dir / "contacts.csv", 100);
+      if (c.valid) {
+        ASSERT_EQ(rows.size(), 2u) << c.what;
+        EXPECT_EQ(rows[0].name_a, "a,b");
+      }
+    } catch (const csv::CsvError&) {
+      accepted = false;
+    }
+    EXPECT_EQ(accepted, c.valid) << c.what;
+  }
+}
+
 }  // namespace
 }  // namespace ptnsb

@@ -15,6 +15,50 @@ std::string located(const std::filesystem::path& file, long line, const std::str
          reason;
 }
 
+// Splits one CSV line into fields per RFC 4180 (quoted fields, doubled quotes); false when a
+// quote is not closed.
+bool split_csv_line(std::string_view line, std::vector<std::string>& fields) {
+  fields.clear();
+  std::string field;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        field += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.push_back(std::move(field));
+      field.clear();
+    } else {
+      field += c;
+    }
+  }
+  fields.push_back(std::move(field));
+  return !quoted;
+}
+
+double number(std::string_view field, const std::filesystem::path& file, long line,
+              std::string_view column) {
+  double value = 0;
+  const char* begin = field.data();
+  const char* end = begin + field.size();
+  const auto result = std::from_chars(begin, end, value);
+  if (field.empty() || result.ec != std::errc() || result.ptr != end || !std::isfinite(value)) {
+    throw CsvError(
+        file, line,
+        std::string(column) + " is '" + std::string(field) + "', expected a finite number");
+  }
+  return value;
+}
+
 }  // namespace
 
 CsvError::CsvError(const std::filesystem::path& file, long line, const std::string& reason)
@@ -119,6 +163,48 @@ void TrajectoryReader::check_row(const std::vector<double>& values) {
   if (agent_count_ > 0 && agent >= agent_count_) fail("more agents than in the first step");
   agent_ = agent;
   ++expected_agent_;
+}
+
+bool split_csv(std::string_view line, std::vector<std::string>& fields) {
+  return split_csv_line(line, fields);
+}
+
+std::vector<ContactRow> read_contacts_csv(const std::filesystem::path& file, std::size_t limit) {
+  namespace fs = std::filesystem;
+  std::vector<ContactRow> rows;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return rows;  // a folder may have none
+  if (!fs::is_regular_file(file, ec))
+    throw CsvError(file, 0, "is not a regular file (expected the contacts.csv of a run)");
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != csv::kContactsHeader) {
+    throw CsvError(file, 1,
+                   "the header is '" + line + "', expected '" + std::string(kContactsHeader) + "'");
+  }
+  std::vector<std::string> fields;
+  long line_number = 1;
+  while (rows.size() < limit && std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) throw CsvError(file, line_number, "blank line (every line is a contact)");
+    if (!split_csv(line, fields) || fields.size() != 8) {
+      throw CsvError(file, line_number, "expected 8 fields (" + std::string(kContactsHeader) + ")");
+    }
+    ContactRow c;
+    c.step = static_cast<long>(number(fields[0], file, line_number, "step"));
+    c.t = number(fields[1], file, line_number, "t");
+    c.agent_a = fields[2];
+    c.agent_b = fields[3];
+    c.name_a = fields[4];
+    c.name_b = fields[5];
+    c.x = number(fields[6], file, line_number, "x");
+    c.y = number(fields[7], file, line_number, "y");
+    rows.push_back(std::move(c));
+  }
+  return rows;
 }
 
 }  // namespace ptnsb::csv

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -73,48 +72,6 @@ std::string base64(const void* data, std::size_t size) {
 template <typename T>
 std::string base64(const std::vector<T>& values) {
   return base64(values.data(), values.size() * sizeof(T));
-}
-
-// Splits one CSV line into fields per RFC 4180 (quoted fields, doubled quotes); false when a
-// quote is not closed.
-bool split_csv(std::string_view line, std::vector<std::string>& fields) {
-  fields.clear();
-  std::string field;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        field += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.push_back(std::move(field));
-      field.clear();
-    } else {
-      field += c;
-    }
-  }
-  fields.push_back(std::move(field));
-  return !quoted;
-}
-
-double number(std::string_view field, const fs::path& file, long line, std::string_view column) {
-  double value = 0;
-  const char* begin = field.data();
-  const char* end = begin + field.size();
-  const auto result = std::from_chars(begin, end, value);
-  if (field.empty() || result.ec != std::errc() || result.ptr != end || !std::isfinite(value)) {
-    fail(file, line,
-         std::string(column) + " is '" + std::string(field) + "', expected a finite number");
-  }
-  return value;
 }
 
 // The static facts of the run: from scene.yaml when there is one, else from summary.json.
@@ -319,7 +276,13 @@ Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
 
 json contacts_json(const fs::path& file) {
   json list = json::array();
-  for (const ContactRow& c : read_contacts_csv(file, kMaxViewerContacts)) {
+  std::vector<csv::ContactRow> rows;
+  try {
+    rows = csv::read_contacts_csv(file, kMaxViewerContacts);
+  } catch (const csv::CsvError& e) {
+    throw std::runtime_error("viewer: " + std::string(e.what()));
+  }
+  for (const csv::ContactRow& c : rows) {
     list.push_back({{"t", c.t}, {"a", c.name_a}, {"b", c.name_b}, {"x", c.x}, {"y", c.y}});
   }
   std::stable_sort(list.begin(), list.end(), [](const json& p, const json& q) {
@@ -329,43 +292,6 @@ json contacts_json(const fs::path& file) {
 }
 
 }  // namespace
-
-std::vector<ContactRow> read_contacts_csv(const fs::path& file, std::size_t limit) {
-  std::vector<ContactRow> rows;
-  std::error_code ec;
-  if (!fs::exists(file, ec)) return rows;  // a folder may have none
-  if (!fs::is_regular_file(file, ec))
-    fail(file, 0, "is not a regular file (expected the contacts.csv of a run)");
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != csv::kContactsHeader) {
-    fail(file, 1,
-         "the header is '" + line + "', expected '" + std::string(csv::kContactsHeader) + "'");
-  }
-  std::vector<std::string> fields;
-  long line_number = 1;
-  while (rows.size() < limit && std::getline(in, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (!split_csv(line, fields) || fields.size() != 8) {
-      fail(file, line_number, "expected 8 fields (" + std::string(csv::kContactsHeader) + ")");
-    }
-    ContactRow c;
-    c.step = static_cast<long>(number(fields[0], file, line_number, "step"));
-    c.t = number(fields[1], file, line_number, "t");
-    c.agent_a = fields[2];
-    c.agent_b = fields[3];
-    c.name_a = fields[4];
-    c.name_b = fields[5];
-    c.x = number(fields[6], file, line_number, "x");
-    c.y = number(fields[7], file, line_number, "y");
-    rows.push_back(std::move(c));
-  }
-  return rows;
-}
 
 std::string_view viewer_template() {
   return embedded_viewer_template();

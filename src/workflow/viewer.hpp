@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "ptnsb/base/csv_reader.hpp"
+
 namespace ptnsb::workflow {
 
 /// The file's size limit: frames are dropped evenly in time (every k-th recorded sample, and
@@ -45,16 +47,9 @@ struct ViewerResult {
 /// that is missing or malformed and what was expected.
 ViewerResult write_viewer(const std::filesystem::path& dir, std::string_view label = {});
 
-/// One row of contacts.csv, as the viewer and `ptnsb render` read it back.
-struct ContactRow {
-  long step = 0;
-  double t = 0;
-  std::string agent_a, agent_b, name_a, name_b;  ///< agent numbers (or "obstacle:k"), names
-  double x = 0, y = 0;
-};
-/// contacts.csv of a run folder, at most `limit` rows; an absent file has none. Throws
-/// std::runtime_error naming the file and line of a wrong header or a malformed row.
-std::vector<ContactRow> read_contacts_csv(const std::filesystem::path& file, std::size_t limit);
+/// contacts.csv is read by the reader trajectory.csv has (ptnsb/base/csv_reader.hpp).
+using csv::ContactRow;
+using csv::read_contacts_csv;
 
 /// The template with the code inlined and the data's marker (for tests).
 std::string_view viewer_template();

@@ -1,11 +1,13 @@
 #pragma once
-/// Reading trajectory.csv back: the one definition of a valid file, shared by the figures and
-/// `ptnsb render`'s frames (render/trajectory_table.hpp) and viewer.html (workflow/viewer.hpp), so
-/// that a file one of them draws the other does not refuse. The columns are csv_schema.hpp's.
+/// Reading trajectory.csv and contacts.csv back: the one definition of a valid file, shared by the
+/// figures and `ptnsb render`'s frames (render/trajectory_table.hpp) and viewer.html
+/// (workflow/viewer.hpp), so that a file one of them draws the other does not refuse. The columns
+/// are csv_schema.hpp's.
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ptnsb::csv {
@@ -67,5 +69,22 @@ class TrajectoryReader {
   long line_ = 1;
   double step_time_ = 0;
 };
+
+/// One row of contacts.csv, as the viewer and `ptnsb render` read it back.
+struct ContactRow {
+  long step = 0;
+  double t = 0;
+  std::string agent_a, agent_b, name_a, name_b;  ///< agent numbers (or "obstacle:k"), names
+  double x = 0, y = 0;
+};
+
+/// contacts.csv of a run folder, at most `limit` rows; an absent file has none. Valid as
+/// trajectory.csv is: a regular file, kContactsHeader, no blank line, 8 fields per row (RFC 4180
+/// quoting, csv::append_csv_field), step, t, x, y finite numbers. Throws CsvError.
+std::vector<ContactRow> read_contacts_csv(const std::filesystem::path& file, std::size_t limit);
+
+/// Splits one CSV line into fields per RFC 4180 (quoted fields, doubled quotes); false when a
+/// quote is not closed.
+bool split_csv(std::string_view line, std::vector<std::string>& fields);
 
 }  // namespace ptnsb::csv
