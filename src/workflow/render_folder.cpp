@@ -85,9 +85,8 @@ void draw_frames(const fs::path& dir, const Model& model, const RenderRequest& r
 }
 #endif
 
-}  // namespace
-
-std::vector<std::string> render_run_folder(const RenderFolderDef& def) {
+// The folder is a run folder with the files what is asked for needs.
+void check_folder(const RenderFolderDef& def) {
   const fs::path& dir = def.dir;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
@@ -113,64 +112,92 @@ std::vector<std::string> render_run_folder(const RenderFolderDef& def) {
     need(dir, "scene.yaml", what,
          "the scene.yaml the run wrote (a run of a scene made from text in Python has none)");
   }
-  // No run may write into the folder while it is redrawn.
-  std::optional<DirectoryLock> lock;
+}
+
+#if PTNSB_HAVE_RENDER
+// The same estimate as a run's, for what is drawn here: refused when the disk cannot take it.
+void check_disk_for_frames(const fs::path& dir, const Model& model, const RenderRequest& request,
+                           const RenderPlan& plan) {
+  RunSize size;
+  size.followers = model.follower_count();
+  size.robot_columns = model.has_turning_robots();
+  size.steps = model.step_count();
+  size.frames = plan.frame_count;
+  size.video = plan.video;
+  size.png = plan.frames;
+  size.width = request.width;
+  size.height = request.height;
+  const OutputEstimate estimate = estimate_outputs(size);
+  const double drawn = estimate.disk_bytes() - estimate.fixed_bytes - estimate.followers_bytes;
+  const double free = free_disk_bytes(dir);
+  if (free >= 0 && drawn > free) {
+    bad_input("the " + std::string(plan.video ? "video" : "frames") + " would take about " +
+              describe_bytes(drawn) + ", more than the " + describe_bytes(free) +
+              " free on the file system of " + dir.string() + "; lower --fps, --width or --height");
+  }
+}
+
+// The video and/or frames of the folder, from its scene.yaml and trajectory.csv.
+void redraw_frames(const RenderFolderDef& def, std::vector<std::string>& written) {
+  std::optional<Model> model;
   try {
-    lock.emplace(dir, "a run");
+    model.emplace(load_scene_file(def.dir / "scene.yaml"));
+  } catch (const std::exception& e) {
+    bad_input(std::string(e.what()) + " (expected the scene.yaml the run wrote)");
+  }
+  RenderRequest request = def.render;
+  request.video = def.video ? Output::on : Output::off;
+  request.figures = Output::off;
+  request.viewer = Output::off;
+  request.frames = def.frames;
+  if (request.title.empty()) request.title = model->name;
+  RenderPlan plan;
+  try {
+    plan = plan_render(request, *model, true);
   } catch (const std::invalid_argument& e) {
     bad_input(e.what());
   }
+  check_disk_for_frames(def.dir, *model, request, plan);
+  try {
+    draw_frames(def.dir, *model, request, plan);
+  } catch (const std::exception& e) {
+    throw RenderFolderError(false, std::string("render: ") + e.what());
+  }
+  if (plan.video) written.emplace_back("video.mp4");
+  if (plan.frames) written.emplace_back("frames/");
+}
+#endif
 
+void redraw_viewer(const fs::path& dir, std::vector<std::string>& written) {
+  const double free = free_disk_bytes(dir);
+  if (free >= 0 && kMaxViewerBytes > free) {
+    bad_input("viewer.html may take up to " + describe_bytes(kMaxViewerBytes) + ", more than the " +
+              describe_bytes(free) + " free on the file system of " + dir.string());
+  }
+  try {
+    write_viewer(dir);
+  } catch (const std::exception& e) {
+    throw RenderFolderError(false, e.what());
+  }
+  written.emplace_back("viewer.html");
+}
+
+}  // namespace
+
+std::vector<std::string> render_run_folder(const RenderFolderDef& def) {
+  check_folder(def);
+  // No run may write into the folder while it is redrawn.
+  std::optional<DirectoryLock> lock;
+  try {
+    lock.emplace(def.dir, "a run");
+  } catch (const std::invalid_argument& e) {
+    bad_input(e.what());
+  }
   std::vector<std::string> written;
 #if PTNSB_HAVE_RENDER
-  std::optional<Model> model;
-  RenderPlan plan;
-  if (def.video || def.frames) {
-    try {
-      model.emplace(load_scene_file(dir / "scene.yaml"));
-    } catch (const std::exception& e) {
-      bad_input(std::string(e.what()) + " (expected the scene.yaml the run wrote)");
-    }
-    RenderRequest request = def.render;
-    request.video = def.video ? Output::on : Output::off;
-    request.figures = Output::off;
-    request.viewer = Output::off;
-    request.frames = def.frames;
-    if (request.title.empty()) request.title = model->name;
-    try {
-      plan = plan_render(request, *model, true);
-    } catch (const std::invalid_argument& e) {
-      bad_input(e.what());
-    }
-    // The same estimate as a run's, for what is drawn here.
-    RunSize size;
-    size.followers = model->follower_count();
-    size.robot_columns = model->has_turning_robots();
-    size.steps = model->step_count();
-    size.frames = plan.frame_count;
-    size.video = plan.video;
-    size.png = plan.frames;
-    size.width = request.width;
-    size.height = request.height;
-    const OutputEstimate estimate = estimate_outputs(size);
-    const double drawn = estimate.disk_bytes() - estimate.fixed_bytes - estimate.followers_bytes;
-    const double free = free_disk_bytes(dir);
-    if (free >= 0 && drawn > free) {
-      bad_input("the " + std::string(plan.video ? "video" : "frames") + " would take about " +
-                describe_bytes(drawn) + ", more than the " + describe_bytes(free) +
-                " free on the file system of " + dir.string() +
-                "; lower --fps, --width or --height");
-    }
-    try {
-      draw_frames(dir, *model, request, plan);
-    } catch (const std::exception& e) {
-      throw RenderFolderError(false, std::string("render: ") + e.what());
-    }
-    if (plan.video) written.emplace_back("video.mp4");
-    if (plan.frames) written.emplace_back("frames/");
-  }
+  if (def.video || def.frames) redraw_frames(def, written);
   if (def.figures) {
-    if (const std::string error = make_run_figures(dir); !error.empty()) {
+    if (const std::string error = make_run_figures(def.dir); !error.empty()) {
       throw RenderFolderError(false, "render: " + error);
     }
     written.emplace_back("figures/");
@@ -180,20 +207,7 @@ std::vector<std::string> render_run_folder(const RenderFolderDef& def) {
     bad_input("this ptnsb was built without the renderer (PTNSB_BUILD_RENDER): only --viewer");
   }
 #endif
-  if (def.viewer) {
-    const double free = free_disk_bytes(dir);
-    if (free >= 0 && kMaxViewerBytes > free) {
-      bad_input("viewer.html may take up to " + describe_bytes(kMaxViewerBytes) +
-                ", more than the " + describe_bytes(free) + " free on the file system of " +
-                dir.string());
-    }
-    try {
-      write_viewer(dir);
-    } catch (const std::exception& e) {
-      throw RenderFolderError(false, e.what());
-    }
-    written.emplace_back("viewer.html");
-  }
+  if (def.viewer) redraw_viewer(def.dir, written);
   return written;
 }
 

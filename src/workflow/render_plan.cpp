@@ -91,24 +91,32 @@ render::RenderOptions frame_options(const RenderRequest& c, const std::filesyste
   return o;
 }
 
-bool decide(Output wanted, bool small_enough, bool tool_found, const std::string& what,
-            const std::string& tool, const std::string& package, int followers,
-            std::vector<std::string>& notes) {
-  if (wanted == Output::off) return false;
-  if (!tool_found) {
-    if (wanted == Output::on) {
-      throw std::invalid_argument(what + " needs the program '" + tool +
+// One drawn output's decision: whether it was asked for, and what it needs.
+struct OutputDecision {
+  Output wanted = Output::automatic;
+  bool small_enough = true;  ///< at most kMaxFollowersToDraw followers
+  std::string what;          ///< "video", "figures": the output and its flag
+  std::string tool;          ///< the program it needs
+  std::string package;       ///< the Debian package of the program
+  int followers = 0;
+};
+
+bool decide(const OutputDecision& d, std::vector<std::string>& notes) {
+  if (d.wanted == Output::off) return false;
+  if (render::find_program(d.tool).empty()) {
+    if (d.wanted == Output::on) {
+      throw std::invalid_argument(d.what + " needs the program '" + d.tool +
                                   "', which is not on PATH; install the Debian package '" +
-                                  package + "'");
+                                  d.package + "'");
     }
-    notes.push_back("no " + what + ": '" + tool + "' is not installed (Debian package '" + package +
-                    "')");
+    notes.push_back("no " + d.what + ": '" + d.tool + "' is not installed (Debian package '" +
+                    d.package + "')");
     return false;
   }
-  if (wanted == Output::automatic && !small_enough) {
-    notes.push_back("no " + what + " by default for " + std::to_string(followers) +
+  if (d.wanted == Output::automatic && !d.small_enough) {
+    notes.push_back("no " + d.what + " by default for " + std::to_string(d.followers) +
                     " followers (more than " + std::to_string(kMaxFollowersToDraw) +
-                    "); ask for it with --" + (what == "video" ? "video" : "figures"));
+                    "); ask for it with --" + d.what);
     return false;
   }
   return true;
@@ -120,8 +128,8 @@ RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_tra
   RenderPlan plan;
   plan.viewer = plan_viewer(c.viewer, have_trajectory, model.follower_count(), plan.notes);
   const bool small = model.follower_count() <= kMaxFollowersToDraw;
-  plan.video = decide(c.video, small, !render::find_program("ffmpeg").empty(), "video", "ffmpeg",
-                      "ffmpeg", model.follower_count(), plan.notes);
+  plan.video =
+      decide({c.video, small, "video", "ffmpeg", "ffmpeg", model.follower_count()}, plan.notes);
   plan.frames = c.frames;
   Output figures = c.figures;
   if (!have_trajectory && figures != Output::off) {
@@ -130,8 +138,8 @@ RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_tra
     }
     figures = Output::off;
   }
-  plan.figures = decide(figures, small, !render::find_program("gnuplot").empty(), "figures",
-                        "gnuplot", "gnuplot-nox", model.follower_count(), plan.notes);
+  plan.figures = decide(
+      {figures, small, "figures", "gnuplot", "gnuplot-nox", model.follower_count()}, plan.notes);
   // Counted in double (render::expected_frame_count's formula), so that no count wraps. PNGs are
   // taken at --fps, the video at its own rate.
   const double png_frames = std::floor(model.duration * c.fps + 1e-6) + 1;

@@ -319,8 +319,9 @@ std::string escape_json_for_script(std::string_view text) {
   return out;
 }
 
-ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
-  const fs::path summary_file = dir / "summary.json";
+namespace {
+
+json read_summary(const fs::path& summary_file) {
   json summary;
   try {
     summary = json::parse(read_text_file(summary_file, kMaxSummaryBytes, "summary.json"));
@@ -333,7 +334,34 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
     fail(summary_file, 0, std::string("not JSON: ") + e.what());
   }
   if (!summary.is_object()) fail(summary_file, 0, "expected a JSON object (the summary of a run)");
-  const RunFacts facts = run_facts(dir, summary);
+  return summary;
+}
+
+// summary.json's deadlocks name the follower; the page draws by index. In time order.
+json deadlocks_json(const json& summary, const RunFacts& facts) {
+  std::map<std::string, int> index;
+  for (int i = 0; i < facts.followers; ++i)
+    index.emplace(facts.names[static_cast<std::size_t>(i)], i);
+  json deadlocks = json::array();
+  if (summary.contains("deadlocks") && summary["deadlocks"].is_array()) {
+    for (const json& d : summary["deadlocks"]) {
+      if (!d.is_object() || !d.contains("follower") || !d.contains("t") || !d["t"].is_number())
+        continue;
+      const json& who = d["follower"];
+      const auto found = who.is_string() ? index.find(who.get<std::string>()) : index.end();
+      if (found == index.end()) continue;
+      deadlocks.push_back({{"follower", found->second}, {"t", d["t"].get<double>()}});
+    }
+  }
+  std::stable_sort(deadlocks.begin(), deadlocks.end(), [](const json& p, const json& q) {
+    return p.at("t").get<double>() < q.at("t").get<double>();
+  });
+  return deadlocks;
+}
+
+// The page's data without its frames: the run's facts, contacts, deadlocks and summary.
+json static_data(const fs::path& dir, const json& summary, const RunFacts& facts,
+                 std::string_view label) {
   double R = 0, t0 = 0, T = 1;
   try {
     const json& p = summary.at("parameters");
@@ -341,9 +369,8 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
     t0 = p.at("t0").get<double>();
     T = p.at("T").get<double>();
   } catch (const std::exception& e) {
-    fail(summary_file, 0, std::string(e.what()) + ": expected parameters.R, t0 and T");
+    fail(dir / "summary.json", 0, std::string(e.what()) + ": expected parameters.R, t0 and T");
   }
-
   json data;
   data["format"] = 1;
   std::string title(label);
@@ -368,25 +395,7 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
   for (const Obstacle& o : facts.obstacles) obstacles.push_back(obstacle_json(o));
   data["obstacles"] = obstacles;
   data["contacts"] = contacts_json(dir / "contacts.csv");
-  // summary.json's deadlocks name the follower; the page draws by index.
-  std::map<std::string, int> index;
-  for (int i = 0; i < facts.followers; ++i)
-    index.emplace(facts.names[static_cast<std::size_t>(i)], i);
-  json deadlocks = json::array();
-  if (summary.contains("deadlocks") && summary["deadlocks"].is_array()) {
-    for (const json& d : summary["deadlocks"]) {
-      if (!d.is_object() || !d.contains("follower") || !d.contains("t") || !d["t"].is_number())
-        continue;
-      const json& who = d["follower"];
-      const auto found = who.is_string() ? index.find(who.get<std::string>()) : index.end();
-      if (found == index.end()) continue;
-      deadlocks.push_back({{"follower", found->second}, {"t", d["t"].get<double>()}});
-    }
-  }
-  std::stable_sort(deadlocks.begin(), deadlocks.end(), [](const json& p, const json& q) {
-    return p.at("t").get<double>() < q.at("t").get<double>();
-  });
-  data["deadlocks"] = deadlocks;
+  data["deadlocks"] = deadlocks_json(summary, facts);
   json brief = json::object();
   for (const char* key :
        {"status", "contacts", "min_distance", "min_clearance", "time_to_formation",
@@ -395,7 +404,73 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
     if (summary.contains(key)) brief[key] = summary[key];
   }
   data["summary"] = brief;
+  return data;
+}
 
+// The view's bounds: every kept position (with its radius), the leader, targets, obstacles.
+json view_bounds(const Frames& frames, const RunFacts& facts) {
+  double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
+  auto add = [&](double x, double y, double r) {
+    lo_x = std::min(lo_x, x - r);
+    lo_y = std::min(lo_y, y - r);
+    hi_x = std::max(hi_x, x + r);
+    hi_y = std::max(hi_y, y + r);
+  };
+  const auto n = static_cast<std::size_t>(facts.followers);
+  for (std::size_t k = 0; k < frames.times.size(); ++k) {
+    add(frames.leader[2 * k], frames.leader[2 * k + 1], 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      add(frames.positions[2 * (k * n + i)], frames.positions[2 * (k * n + i) + 1], facts.radii[i]);
+      if (frames.robots)  // the disc is drawn about the body, up to l_i behind q_i
+        add(frames.bodies[2 * (k * n + i)], frames.bodies[2 * (k * n + i) + 1], facts.radii[i]);
+    }
+  }
+  for (const Obstacle& o : facts.obstacles) {
+    const Box box = bounding_box(o);
+    add(box.min.x(), box.min.y(), 0);
+    add(box.max.x(), box.max.y(), 0);
+  }
+  return {lo_x, lo_y, hi_x, hi_y};
+}
+
+json frames_json(const Frames& frames) {
+  json out = {{"count", static_cast<long>(frames.times.size())},
+              {"times", base64(frames.times)},
+              {"leader", base64(frames.leader)},
+              {"positions", base64(frames.positions)},
+              {"errors", base64(frames.errors)},
+              {"speeds", base64(frames.speeds)},
+              {"flags", base64(frames.flags)}};
+  // Only with robots that turn, so that a page of point robots is the same bytes as before.
+  if (frames.robots) {
+    out["headings"] = base64(frames.headings);
+    out["bodies"] = base64(frames.bodies);
+  }
+  return out;
+}
+
+// The template with `data` in place of its marker.
+std::string page_with(const json& data) {
+  const std::string payload =
+      escape_json_for_script(data.dump(-1, ' ', false, json::error_handler_t::replace));
+  const std::string_view page = viewer_template();
+  const std::size_t marker = page.find(kDataMarker);
+  if (marker == std::string_view::npos)
+    throw std::logic_error("viewer: the template has no data marker");
+  std::string html;
+  html.reserve(page.size() + payload.size());
+  html.append(page.substr(0, marker));
+  html.append(payload);
+  html.append(page.substr(marker + kDataMarker.size()));
+  return html;
+}
+
+}  // namespace
+
+ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
+  const json summary = read_summary(dir / "summary.json");
+  const RunFacts facts = run_facts(dir, summary);
+  json data = static_data(dir, summary, facts, label);
   // The static part's size, then as many frames as fit under the limit.
   const std::string static_part = data.dump(-1, ' ', false, json::error_handler_t::replace);
   const double budget = kMaxViewerBytes - kViewerFixedBytes -
@@ -414,53 +489,9 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
   data["recorded_samples"] = frames.recorded;
   data["decimated"] = kept < frames.recorded;
   data["limit_bytes"] = kMaxViewerBytes;
-  // The view's bounds: every kept position (with its radius), the leader, targets, obstacles.
-  double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
-  auto add = [&](double x, double y, double r) {
-    lo_x = std::min(lo_x, x - r);
-    lo_y = std::min(lo_y, y - r);
-    hi_x = std::max(hi_x, x + r);
-    hi_y = std::max(hi_y, y + r);
-  };
-  const auto n = static_cast<std::size_t>(facts.followers);
-  for (std::size_t k = 0; k < static_cast<std::size_t>(kept); ++k) {
-    add(frames.leader[2 * k], frames.leader[2 * k + 1], 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      add(frames.positions[2 * (k * n + i)], frames.positions[2 * (k * n + i) + 1], facts.radii[i]);
-      if (frames.robots)  // the disc is drawn about the body, up to l_i behind q_i
-        add(frames.bodies[2 * (k * n + i)], frames.bodies[2 * (k * n + i) + 1], facts.radii[i]);
-    }
-  }
-  for (const Obstacle& o : facts.obstacles) {
-    const Box box = bounding_box(o);
-    add(box.min.x(), box.min.y(), 0);
-    add(box.max.x(), box.max.y(), 0);
-  }
-  data["bounds"] = {lo_x, lo_y, hi_x, hi_y};
-  data["frames"] = {{"count", kept},
-                    {"times", base64(frames.times)},
-                    {"leader", base64(frames.leader)},
-                    {"positions", base64(frames.positions)},
-                    {"errors", base64(frames.errors)},
-                    {"speeds", base64(frames.speeds)},
-                    {"flags", base64(frames.flags)}};
-  // Only with robots that turn, so that a page of point robots is the same bytes as before.
-  if (frames.robots) {
-    data["frames"]["headings"] = base64(frames.headings);
-    data["frames"]["bodies"] = base64(frames.bodies);
-  }
-
-  const std::string payload =
-      escape_json_for_script(data.dump(-1, ' ', false, json::error_handler_t::replace));
-  const std::string_view page = viewer_template();
-  const std::size_t marker = page.find(kDataMarker);
-  if (marker == std::string_view::npos)
-    throw std::logic_error("viewer: the template has no data marker");
-  std::string html;
-  html.reserve(page.size() + payload.size());
-  html.append(page.substr(0, marker));
-  html.append(payload);
-  html.append(page.substr(marker + kDataMarker.size()));
+  data["bounds"] = view_bounds(frames, facts);
+  data["frames"] = frames_json(frames);
+  const std::string html = page_with(data);
   ViewerResult result;
   result.file = dir / "viewer.html";
   result.recorded_samples = frames.recorded;
