@@ -115,14 +115,17 @@ bool TrajectoryReader::next(std::vector<double>& values) {
     if (count < columns_) {
       double& value = values[static_cast<std::size_t>(count)];
       const auto result = std::from_chars(field.data(), field.data() + field.size(), value);
+      // t and agent must be finite; any other column may be "inf" or "nan" as the writer puts
+      // them (number_format.hpp: a lone follower's nearest_distance is inf).
       if (field.empty() || result.ec != std::errc() || result.ptr != field.data() + field.size() ||
-          !std::isfinite(value)) {
+          (count < 2 && !std::isfinite(value))) {
         fail("column " + std::to_string(count + 1) + " (" +
              std::string(count < static_cast<int>(kTrajectoryColumns.size())
                              ? kTrajectoryColumns[static_cast<std::size_t>(count)]
                              : kTrajectoryRobotColumns[static_cast<std::size_t>(count) -
                                                        kTrajectoryColumns.size()]) +
-             ") is '" + std::string(field) + "', expected a finite number");
+             ") is '" + std::string(field) + "', expected a number" +
+             (count < 2 ? " (finite)" : ""));
       }
     }
     ++count;

@@ -29,8 +29,9 @@ class CsvError : public std::runtime_error {
 ///  - a regular file (not a link to /dev/zero, a FIFO) whose first line is kTrajectoryHeader or
 ///    kTrajectoryRobotHeader (a final CR on any line is dropped);
 ///  - then one row per recorded step and agent, no blank line, each with the header's number of
-///    fields, every field a finite decimal number as std::from_chars reads it (no leading '+',
-///    no "nan" or "inf", no spaces);
+///    fields, every field a number as std::from_chars reads it and the writer writes it
+///    (number_format.hpp: no leading '+', no spaces; "inf" and "nan" only outside t and agent,
+///    as a lone follower's nearest_distance is inf);
 ///  - agent an integer; each step lists agents 0 (the leader) to N in order, every step the same
 ///    N >= 1, all its rows at the leader's t, and t increases from step to step;
 ///  - at least one step, the last one complete.
