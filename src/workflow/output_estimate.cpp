@@ -65,10 +65,13 @@ constexpr double kFollowersMemoryBytesPerFollower = kFollowersBytesPerFollower +
 constexpr double kTrajectoryBufferBytesPerFollower = 2 * kTrajectoryBytesPerRow;
 // Rendering (OSMesa/llvmpipe context, frame queue, PNG encoders): paper-corrected with --frames at
 // 1280x720 peaked 78.5 MB above headless, at 2560x1440 223 MB: 52 bytes per pixel (about 13 RGBA
-// frames in flight) plus 30 MB. With --video instead of --frames: 10 bytes per pixel in-process.
+// frames in flight) plus 30 MB. With --video instead of --frames: 10 bytes per pixel in-process,
+// and 16 more since the video has a thread of its own with its queue of drawn images
+// (`/usr/bin/time -f %M ptnsb run -q --no-figures --no-viewer` peaked at 116.2 MB against
+// 101.3 MB before it, at 1280x720).
 constexpr double kRenderFixedBytes = 30e6;
 constexpr double kPngMemoryBytesPerPixel = 52;
-constexpr double kVideoMemoryBytesPerPixel = 10;
+constexpr double kVideoMemoryBytesPerPixel = 26;
 // ffmpeg (a child process, but the same machine's memory): VmHWM 83.6 MB at 1280x720 and 156 MB at
 // 2560x1440, polled from /proc/<pid>/status during a 3 s run: 27 bytes per pixel plus 59 MB.
 constexpr double kFfmpegFixedBytes = 60e6;
