@@ -118,7 +118,13 @@ OutputEstimate estimate_outputs(const RunSize& s) {
   e.memory_bytes = followers * (kRunBytesPerFollower + kFollowersMemoryBytesPerFollower) +
                    static_cast<double>(s.obstacles) * kRunBytesPerObstacle;
   if (s.every > 0) e.memory_bytes += (followers + 1) * kTrajectoryBufferBytesPerFollower;
-  if (s.video || s.png) e.memory_bytes += kRenderFixedBytes;
+  if (s.video || s.png) {
+    e.memory_bytes += kRenderFixedBytes;
+    // The frames waiting to be drawn (render::RenderOptions::queue_bytes, 64 MB at most): each
+    // holds a position and heading per agent (24 bytes) and its share of the trails; the loop may
+    // run ahead of the drawing by all of them.
+    e.memory_bytes += std::min(64e6, frames * (followers + 1) * 48);
+  }
   if (s.png) e.memory_bytes += pixels * kPngMemoryBytesPerPixel;
   if (s.video) {
     e.memory_bytes += pixels * (kVideoMemoryBytesPerPixel + kFfmpegBytesPerPixel);
