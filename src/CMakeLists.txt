@@ -14,7 +14,7 @@ add_custom_target(ptnsb_git_commit
   BYPRODUCTS ${git_commit_cpp}
   COMMENT "Reading the git commit" VERBATIM)
 
-add_library(ptnsb_base STATIC base/atomic_file.cpp base/file_name.cpp base/gnuplot_quote.cpp
+add_library(ptnsb_base STATIC base/atomic_file.cpp base/csv_reader.cpp base/file_name.cpp base/gnuplot_quote.cpp
   base/host.cpp base/number_format.cpp base/shell_quote.cpp base/suggest.cpp base/text_file.cpp
   base/thread_pool.cpp base/utf8.cpp base/version.cpp ${git_commit_cpp})
 add_dependencies(ptnsb_base ptnsb_git_commit)
@@ -126,7 +126,8 @@ add_custom_command(OUTPUT ${embedded_viewer_cpp}
 add_library(ptnsb_workflow STATIC workflow/collect.cpp workflow/directory_lock.cpp
   workflow/output_estimate.cpp workflow/process.cpp workflow/render_plan.cpp workflow/run_folder.cpp
   workflow/sweep_directory.cpp workflow/sweep_engines.cpp workflow/text_file.cpp
-  workflow/render_folder.cpp workflow/viewer.cpp ${embedded_viewer_cpp})
+  workflow/render_folder.cpp workflow/viewer.cpp workflow/finish_run_folder.cpp
+  ${embedded_viewer_cpp})
 target_link_libraries(ptnsb_workflow PUBLIC ptnsb_runner ptnsb_scene
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 # The render plan (workflow/render_plan.cpp) uses the renderer's in-process parts only: the

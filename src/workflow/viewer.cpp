@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -15,6 +14,7 @@
 #include <vector>
 
 #include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/csv_reader.hpp"
 #include "ptnsb/base/csv_schema.hpp"
 #include "ptnsb/base/text_file.hpp"
 #include "ptnsb/io/summary.hpp"
@@ -72,48 +72,6 @@ std::string base64(const void* data, std::size_t size) {
 template <typename T>
 std::string base64(const std::vector<T>& values) {
   return base64(values.data(), values.size() * sizeof(T));
-}
-
-// Splits one CSV line into fields per RFC 4180 (quoted fields, doubled quotes); false when a
-// quote is not closed.
-bool split_csv(std::string_view line, std::vector<std::string>& fields) {
-  fields.clear();
-  std::string field;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        field += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.push_back(std::move(field));
-      field.clear();
-    } else {
-      field += c;
-    }
-  }
-  fields.push_back(std::move(field));
-  return !quoted;
-}
-
-double number(std::string_view field, const fs::path& file, long line, std::string_view column) {
-  double value = 0;
-  const char* begin = field.data();
-  const char* end = begin + field.size();
-  const auto result = std::from_chars(begin, end, value);
-  if (field.empty() || result.ec != std::errc() || result.ptr != end || !std::isfinite(value)) {
-    fail(file, line,
-         std::string(column) + " is '" + std::string(field) + "', expected a finite number");
-  }
-  return value;
 }
 
 // The static facts of the run: from scene.yaml when there is one, else from summary.json.
@@ -249,103 +207,82 @@ long count_lines(const fs::path& file) {
   return lines;
 }
 
-Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) {
-    fail(file, 0,
-         fs::exists(file, ec) ? "is not a regular file (expected the trajectory.csv of a run)"
-                              : "is missing: the viewer replays trajectory.csv (a run "
-                                "with --no-trajectory or every=0 has none)");
-  }
-  const long agents = followers + 1;
-  const long rows = count_lines(file) - 1;
-  if (rows < agents || rows % agents != 0) {
-    fail(file, 0,
-         std::to_string(rows) + " rows, expected a multiple of " + std::to_string(agents) +
-             " (the leader and " + std::to_string(followers) + " followers per step)");
-  }
-  Frames frames;
-  frames.recorded = rows / agents;
+// Samples between two kept frames, so that `recorded` samples fit in `budget_bytes`.
+long frame_stride(long recorded, int followers, bool robots, double budget_bytes) {
+  const long keep =
+      std::max(2L, static_cast<long>(budget_bytes / bytes_per_frame(followers, robots)));
+  return std::max(1L, (recorded - 1 + keep - 2) / std::max(1L, keep - 1));
+}
 
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  // With robots that turn, three more columns follow (heading, body_x, body_y).
-  const bool robot_columns = line == csv::kTrajectoryRobotHeader;
-  if (line != csv::kTrajectoryHeader && !robot_columns) {
-    fail(file, 1,
-         "the header is '" + line + "', expected '" + std::string(csv::kTrajectoryHeader) + "'");
+// One checked row of trajectory.csv (csv::TrajectoryReader) into the frames.
+void add_row(Frames& frames, int agent, const std::vector<double>& v) {
+  if (agent == 0) {
+    frames.times.push_back(v[0]);
+    frames.leader.push_back(v[2]);
+    frames.leader.push_back(v[3]);
+    return;
   }
-  frames.robots = robot_columns;
-  const double per_frame = bytes_per_frame(followers, robot_columns);
-  const long keep = std::max(2L, static_cast<long>(budget_bytes / per_frame));
-  const long stride = std::max(1L, (frames.recorded - 1 + keep - 2) / std::max(1L, keep - 1));
-  std::vector<std::string_view> f(csv::kTrajectoryColumns.size() +
-                                  (robot_columns ? csv::kTrajectoryRobotColumns.size() : 0));
-  for (long sample = 0; sample < frames.recorded; ++sample) {
-    const bool kept = sample % stride == 0 || sample == frames.recorded - 1;
-    for (long agent = 0; agent < agents; ++agent) {
-      if (!std::getline(in, line)) fail(file, sample * agents + agent + 2, "the file ends early");
-      if (!kept) continue;
-      const long line_number = sample * agents + agent + 2;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      std::size_t at = 0;
-      std::size_t column = 0;
-      for (; column < f.size(); ++column) {
-        const std::size_t comma = line.find(',', at);
-        f[column] = std::string_view(line).substr(
-            at, comma == std::string::npos ? std::string::npos : comma - at);
-        if (comma == std::string::npos) break;
-        at = comma + 1;
+  frames.positions.push_back(static_cast<float>(v[2]));
+  frames.positions.push_back(static_cast<float>(v[3]));
+  frames.speeds.push_back(static_cast<float>(std::hypot(v[4], v[5])));
+  frames.errors.push_back(static_cast<float>(v[8]));
+  frames.flags.push_back(v[10] != 0 ? 1 : 0);
+  if (frames.robots) {
+    const std::size_t h = csv::kTrajectoryColumns.size();
+    frames.headings.push_back(static_cast<float>(v[h]));
+    frames.bodies.push_back(static_cast<float>(v[h + 1]));
+    frames.bodies.push_back(static_cast<float>(v[h + 2]));
+  }
+}
+
+// trajectory.csv, checked by the reader the figures and frames use too (ptnsb/base/csv_reader.hpp),
+// every row; only the kept samples are stored.
+Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
+  try {
+    csv::TrajectoryReader reader(file);
+    const long agents = followers + 1;
+    const long rows = count_lines(file) - 1;
+    if (rows < agents || rows % agents != 0) {
+      fail(file, 0,
+           std::to_string(rows) + " rows, expected a multiple of " + std::to_string(agents) +
+               " (the leader and " + std::to_string(followers) + " followers per step)");
+    }
+    Frames frames;
+    frames.recorded = rows / agents;
+    frames.robots = reader.robot_columns();
+    const long stride = frame_stride(frames.recorded, followers, frames.robots, budget_bytes);
+    std::vector<double> values;
+    while (reader.next(values)) {
+      if (reader.agent() >= agents) {
+        fail(file, reader.line(),
+             "agent " + std::to_string(reader.agent()) + ", but the run has " +
+                 std::to_string(followers) + " followers");
       }
-      if (column != f.size() - 1) {
-        fail(file, line_number,
-             "expected " + std::to_string(f.size()) + " columns (" +
-                 std::string(robot_columns ? csv::kTrajectoryRobotHeader : csv::kTrajectoryHeader) +
-                 ")");
-      }
-      const double t = number(f[0], file, line_number, "t");
-      const double a = number(f[1], file, line_number, "agent");
-      if (a != static_cast<double>(agent)) {
-        fail(file, line_number,
-             "agent is " + std::string(f[1]) + ", expected " + std::to_string(agent) +
-                 " (agents in order, every step)");
-      }
-      const double x = number(f[2], file, line_number, "x");
-      const double y = number(f[3], file, line_number, "y");
-      if (agent == 0) {
-        if (!frames.times.empty() && !(t > frames.times.back())) {
-          fail(file, line_number,
-               "t is " + std::string(f[0]) + ", expected a time after the last step's");
-        }
-        frames.times.push_back(t);
-        frames.leader.push_back(x);
-        frames.leader.push_back(y);
-        continue;
-      }
-      const double ux = number(f[4], file, line_number, "u_x");
-      const double uy = number(f[5], file, line_number, "u_y");
-      frames.positions.push_back(static_cast<float>(x));
-      frames.positions.push_back(static_cast<float>(y));
-      frames.speeds.push_back(static_cast<float>(std::hypot(ux, uy)));
-      frames.errors.push_back(
-          static_cast<float>(number(f[8], file, line_number, "formation_error")));
-      frames.flags.push_back(f[10] == "1" ? 1 : 0);
-      if (robot_columns) {
-        const std::size_t h = csv::kTrajectoryColumns.size();
-        frames.headings.push_back(static_cast<float>(number(f[h], file, line_number, "heading")));
-        frames.bodies.push_back(static_cast<float>(number(f[h + 1], file, line_number, "body_x")));
-        frames.bodies.push_back(static_cast<float>(number(f[h + 2], file, line_number, "body_y")));
+      const long sample = reader.steps() - 1;
+      if (sample % stride == 0 || sample == frames.recorded - 1) {
+        add_row(frames, reader.agent(), values);
       }
     }
+    if (reader.agent_count() != agents) {
+      fail(file, 0,
+           std::to_string(reader.agent_count()) + " agents per step, expected " +
+               std::to_string(agents) + " (the leader and the run's followers)");
+    }
+    return frames;
+  } catch (const csv::CsvError& e) {
+    throw std::runtime_error("viewer: " + std::string(e.what()));
   }
-  return frames;
 }
 
 json contacts_json(const fs::path& file) {
   json list = json::array();
-  for (const ContactRow& c : read_contacts_csv(file, kMaxViewerContacts)) {
+  std::vector<csv::ContactRow> rows;
+  try {
+    rows = csv::read_contacts_csv(file, kMaxViewerContacts);
+  } catch (const csv::CsvError& e) {
+    throw std::runtime_error("viewer: " + std::string(e.what()));
+  }
+  for (const csv::ContactRow& c : rows) {
     list.push_back({{"t", c.t}, {"a", c.name_a}, {"b", c.name_b}, {"x", c.x}, {"y", c.y}});
   }
   std::stable_sort(list.begin(), list.end(), [](const json& p, const json& q) {
@@ -355,43 +292,6 @@ json contacts_json(const fs::path& file) {
 }
 
 }  // namespace
-
-std::vector<ContactRow> read_contacts_csv(const fs::path& file, std::size_t limit) {
-  std::vector<ContactRow> rows;
-  std::error_code ec;
-  if (!fs::exists(file, ec)) return rows;  // a folder may have none
-  if (!fs::is_regular_file(file, ec))
-    fail(file, 0, "is not a regular file (expected the contacts.csv of a run)");
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != csv::kContactsHeader) {
-    fail(file, 1,
-         "the header is '" + line + "', expected '" + std::string(csv::kContactsHeader) + "'");
-  }
-  std::vector<std::string> fields;
-  long line_number = 1;
-  while (rows.size() < limit && std::getline(in, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (!split_csv(line, fields) || fields.size() != 8) {
-      fail(file, line_number, "expected 8 fields (" + std::string(csv::kContactsHeader) + ")");
-    }
-    ContactRow c;
-    c.step = static_cast<long>(number(fields[0], file, line_number, "step"));
-    c.t = number(fields[1], file, line_number, "t");
-    c.agent_a = fields[2];
-    c.agent_b = fields[3];
-    c.name_a = fields[4];
-    c.name_b = fields[5];
-    c.x = number(fields[6], file, line_number, "x");
-    c.y = number(fields[7], file, line_number, "y");
-    rows.push_back(std::move(c));
-  }
-  return rows;
-}
 
 std::string_view viewer_template() {
   return embedded_viewer_template();
@@ -419,8 +319,9 @@ std::string escape_json_for_script(std::string_view text) {
   return out;
 }
 
-ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
-  const fs::path summary_file = dir / "summary.json";
+namespace {
+
+json read_summary(const fs::path& summary_file) {
   json summary;
   try {
     summary = json::parse(read_text_file(summary_file, kMaxSummaryBytes, "summary.json"));
@@ -433,7 +334,34 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
     fail(summary_file, 0, std::string("not JSON: ") + e.what());
   }
   if (!summary.is_object()) fail(summary_file, 0, "expected a JSON object (the summary of a run)");
-  const RunFacts facts = run_facts(dir, summary);
+  return summary;
+}
+
+// summary.json's deadlocks name the follower; the page draws by index. In time order.
+json deadlocks_json(const json& summary, const RunFacts& facts) {
+  std::map<std::string, int> index;
+  for (int i = 0; i < facts.followers; ++i)
+    index.emplace(facts.names[static_cast<std::size_t>(i)], i);
+  json deadlocks = json::array();
+  if (summary.contains("deadlocks") && summary["deadlocks"].is_array()) {
+    for (const json& d : summary["deadlocks"]) {
+      if (!d.is_object() || !d.contains("follower") || !d.contains("t") || !d["t"].is_number())
+        continue;
+      const json& who = d["follower"];
+      const auto found = who.is_string() ? index.find(who.get<std::string>()) : index.end();
+      if (found == index.end()) continue;
+      deadlocks.push_back({{"follower", found->second}, {"t", d["t"].get<double>()}});
+    }
+  }
+  std::stable_sort(deadlocks.begin(), deadlocks.end(), [](const json& p, const json& q) {
+    return p.at("t").get<double>() < q.at("t").get<double>();
+  });
+  return deadlocks;
+}
+
+// The page's data without its frames: the run's facts, contacts, deadlocks and summary.
+json static_data(const fs::path& dir, const json& summary, const RunFacts& facts,
+                 std::string_view label) {
   double R = 0, t0 = 0, T = 1;
   try {
     const json& p = summary.at("parameters");
@@ -441,9 +369,8 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
     t0 = p.at("t0").get<double>();
     T = p.at("T").get<double>();
   } catch (const std::exception& e) {
-    fail(summary_file, 0, std::string(e.what()) + ": expected parameters.R, t0 and T");
+    fail(dir / "summary.json", 0, std::string(e.what()) + ": expected parameters.R, t0 and T");
   }
-
   json data;
   data["format"] = 1;
   std::string title(label);
@@ -468,25 +395,7 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
   for (const Obstacle& o : facts.obstacles) obstacles.push_back(obstacle_json(o));
   data["obstacles"] = obstacles;
   data["contacts"] = contacts_json(dir / "contacts.csv");
-  // summary.json's deadlocks name the follower; the page draws by index.
-  std::map<std::string, int> index;
-  for (int i = 0; i < facts.followers; ++i)
-    index.emplace(facts.names[static_cast<std::size_t>(i)], i);
-  json deadlocks = json::array();
-  if (summary.contains("deadlocks") && summary["deadlocks"].is_array()) {
-    for (const json& d : summary["deadlocks"]) {
-      if (!d.is_object() || !d.contains("follower") || !d.contains("t") || !d["t"].is_number())
-        continue;
-      const json& who = d["follower"];
-      const auto found = who.is_string() ? index.find(who.get<std::string>()) : index.end();
-      if (found == index.end()) continue;
-      deadlocks.push_back({{"follower", found->second}, {"t", d["t"].get<double>()}});
-    }
-  }
-  std::stable_sort(deadlocks.begin(), deadlocks.end(), [](const json& p, const json& q) {
-    return p.at("t").get<double>() < q.at("t").get<double>();
-  });
-  data["deadlocks"] = deadlocks;
+  data["deadlocks"] = deadlocks_json(summary, facts);
   json brief = json::object();
   for (const char* key :
        {"status", "contacts", "min_distance", "min_clearance", "time_to_formation",
@@ -495,7 +404,73 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
     if (summary.contains(key)) brief[key] = summary[key];
   }
   data["summary"] = brief;
+  return data;
+}
 
+// The view's bounds: every kept position (with its radius), the leader, targets, obstacles.
+json view_bounds(const Frames& frames, const RunFacts& facts) {
+  double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
+  auto add = [&](double x, double y, double r) {
+    lo_x = std::min(lo_x, x - r);
+    lo_y = std::min(lo_y, y - r);
+    hi_x = std::max(hi_x, x + r);
+    hi_y = std::max(hi_y, y + r);
+  };
+  const auto n = static_cast<std::size_t>(facts.followers);
+  for (std::size_t k = 0; k < frames.times.size(); ++k) {
+    add(frames.leader[2 * k], frames.leader[2 * k + 1], 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      add(frames.positions[2 * (k * n + i)], frames.positions[2 * (k * n + i) + 1], facts.radii[i]);
+      if (frames.robots)  // the disc is drawn about the body, up to l_i behind q_i
+        add(frames.bodies[2 * (k * n + i)], frames.bodies[2 * (k * n + i) + 1], facts.radii[i]);
+    }
+  }
+  for (const Obstacle& o : facts.obstacles) {
+    const Box box = bounding_box(o);
+    add(box.min.x(), box.min.y(), 0);
+    add(box.max.x(), box.max.y(), 0);
+  }
+  return {lo_x, lo_y, hi_x, hi_y};
+}
+
+json frames_json(const Frames& frames) {
+  json out = {{"count", static_cast<long>(frames.times.size())},
+              {"times", base64(frames.times)},
+              {"leader", base64(frames.leader)},
+              {"positions", base64(frames.positions)},
+              {"errors", base64(frames.errors)},
+              {"speeds", base64(frames.speeds)},
+              {"flags", base64(frames.flags)}};
+  // Only with robots that turn, so that a page of point robots is the same bytes as before.
+  if (frames.robots) {
+    out["headings"] = base64(frames.headings);
+    out["bodies"] = base64(frames.bodies);
+  }
+  return out;
+}
+
+// The template with `data` in place of its marker.
+std::string page_with(const json& data) {
+  const std::string payload =
+      escape_json_for_script(data.dump(-1, ' ', false, json::error_handler_t::replace));
+  const std::string_view page = viewer_template();
+  const std::size_t marker = page.find(kDataMarker);
+  if (marker == std::string_view::npos)
+    throw std::logic_error("viewer: the template has no data marker");
+  std::string html;
+  html.reserve(page.size() + payload.size());
+  html.append(page.substr(0, marker));
+  html.append(payload);
+  html.append(page.substr(marker + kDataMarker.size()));
+  return html;
+}
+
+}  // namespace
+
+ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
+  const json summary = read_summary(dir / "summary.json");
+  const RunFacts facts = run_facts(dir, summary);
+  json data = static_data(dir, summary, facts, label);
   // The static part's size, then as many frames as fit under the limit.
   const std::string static_part = data.dump(-1, ' ', false, json::error_handler_t::replace);
   const double budget = kMaxViewerBytes - kViewerFixedBytes -
@@ -514,53 +489,9 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
   data["recorded_samples"] = frames.recorded;
   data["decimated"] = kept < frames.recorded;
   data["limit_bytes"] = kMaxViewerBytes;
-  // The view's bounds: every kept position (with its radius), the leader, targets, obstacles.
-  double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
-  auto add = [&](double x, double y, double r) {
-    lo_x = std::min(lo_x, x - r);
-    lo_y = std::min(lo_y, y - r);
-    hi_x = std::max(hi_x, x + r);
-    hi_y = std::max(hi_y, y + r);
-  };
-  const auto n = static_cast<std::size_t>(facts.followers);
-  for (std::size_t k = 0; k < static_cast<std::size_t>(kept); ++k) {
-    add(frames.leader[2 * k], frames.leader[2 * k + 1], 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      add(frames.positions[2 * (k * n + i)], frames.positions[2 * (k * n + i) + 1], facts.radii[i]);
-      if (frames.robots)  // the disc is drawn about the body, up to l_i behind q_i
-        add(frames.bodies[2 * (k * n + i)], frames.bodies[2 * (k * n + i) + 1], facts.radii[i]);
-    }
-  }
-  for (const Obstacle& o : facts.obstacles) {
-    const Box box = bounding_box(o);
-    add(box.min.x(), box.min.y(), 0);
-    add(box.max.x(), box.max.y(), 0);
-  }
-  data["bounds"] = {lo_x, lo_y, hi_x, hi_y};
-  data["frames"] = {{"count", kept},
-                    {"times", base64(frames.times)},
-                    {"leader", base64(frames.leader)},
-                    {"positions", base64(frames.positions)},
-                    {"errors", base64(frames.errors)},
-                    {"speeds", base64(frames.speeds)},
-                    {"flags", base64(frames.flags)}};
-  // Only with robots that turn, so that a page of point robots is the same bytes as before.
-  if (frames.robots) {
-    data["frames"]["headings"] = base64(frames.headings);
-    data["frames"]["bodies"] = base64(frames.bodies);
-  }
-
-  const std::string payload =
-      escape_json_for_script(data.dump(-1, ' ', false, json::error_handler_t::replace));
-  const std::string_view page = viewer_template();
-  const std::size_t marker = page.find(kDataMarker);
-  if (marker == std::string_view::npos)
-    throw std::logic_error("viewer: the template has no data marker");
-  std::string html;
-  html.reserve(page.size() + payload.size());
-  html.append(page.substr(0, marker));
-  html.append(payload);
-  html.append(page.substr(marker + kDataMarker.size()));
+  data["bounds"] = view_bounds(frames, facts);
+  data["frames"] = frames_json(frames);
+  const std::string html = page_with(data);
   ViewerResult result;
   result.file = dir / "viewer.html";
   result.recorded_samples = frames.recorded;
