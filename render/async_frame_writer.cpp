@@ -260,8 +260,11 @@ struct AsyncFrameWriter::Shared {
         const Camera camera = camera_for(scene, state, options, fixed_camera);
         mesh.clear();
         if (options.show_axes) build_axes(camera, mesh);
-        build_world_layer(scene, state, trails, options.trail_seconds, contact_points, camera,
-                          options.show_activation_rings, options.show_edges, mesh);
+        build_world_layer(scene, state, trails, contact_points, camera,
+                          {.trail_seconds = options.trail_seconds,
+                           .show_rings = options.show_activation_rings,
+                           .show_edges = options.show_edges},
+                          mesh);
         build_overlay(scene, state, camera, options.show_scale_bar, mesh);
         context->draw(mesh, kBackground);
         std::shared_ptr<const std::vector<std::uint8_t>> copy;

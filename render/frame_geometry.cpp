@@ -175,8 +175,9 @@ void Mesh::polyline(const std::vector<Vec2>& points, const std::vector<Colour>& 
 }
 
 void build_world_layer(const FrameScene& scene, const FrameState& state, const Trails& trails,
-                       double trail_seconds, const std::vector<Vec2>& contact_points,
-                       const Camera& camera, bool show_rings, bool show_edges, Mesh& mesh) {
+                       const std::vector<Vec2>& contact_points, const Camera& camera,
+                       const WorldLayerDef& layer, Mesh& mesh) {
+  const double trail_seconds = layer.trail_seconds;
   const int n = scene.follower_count();
   const double s = camera.scale;
   // Pixel sizes of the decorations grow gently with the image, so 4K frames stay readable.
@@ -209,7 +210,7 @@ void build_world_layer(const FrameScene& scene, const FrameState& state, const T
     }
   }
 
-  if (show_rings) {
+  if (layer.show_rings) {
     for (int i = 0; i < n; ++i) {
       const Vec2 c = camera.to_pixel(state.positions[static_cast<std::size_t>(i)]);
       const double r = scene.activation_radius * s;
@@ -245,7 +246,7 @@ void build_world_layer(const FrameScene& scene, const FrameState& state, const T
 
   // Directed edges sender -> receiver: a thin line from the sender's rim to the receiver's rim
   // with an arrowhead at the receiver.
-  if (show_edges) {
+  if (layer.show_edges) {
     for (const Edge& edge : scene.edges) {
       if (edge.receiver < 0 || edge.receiver >= n || edge.sender < kLeader || edge.sender >= n)
         continue;

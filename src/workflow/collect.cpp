@@ -23,7 +23,7 @@
 #include "workflow/json_integer.hpp"
 #include "workflow/process.hpp"
 #include "workflow/sweep_directory.hpp"
-#include "workflow/text_file.hpp"
+#include "workflow/folder_text.hpp"
 
 namespace ptnsb::workflow {
 namespace {

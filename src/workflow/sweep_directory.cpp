@@ -15,7 +15,7 @@
 #include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/base/host.hpp"
 #include "workflow/json_integer.hpp"
-#include "workflow/text_file.hpp"
+#include "workflow/folder_text.hpp"
 
 namespace ptnsb::workflow::sweep {
 

@@ -22,7 +22,7 @@
 #include "workflow/directory_lock.hpp"
 #include "workflow/process.hpp"
 #include "workflow/sweep_directory.hpp"
-#include "workflow/text_file.hpp"
+#include "workflow/folder_text.hpp"
 
 namespace ptnsb::workflow {
 namespace {

@@ -57,8 +57,15 @@ struct Trails {
 /// Rings, edges and targets are about the point the law controls (FrameState::positions); a robot
 /// that turns (FrameScene::lookaheads > 0) has its disc about its body p_i instead, with a nose
 /// along its heading and a dot at its controlled point q_i.
+/// What the world layer draws besides the agents (RenderOptions' settings of the same names).
+struct WorldLayerDef {
+  double trail_seconds = 2;  ///< trails fade out over this long; 0: no trails
+  bool show_rings = true;    ///< the activation ring of radius R about each follower
+  bool show_edges = true;    ///< the graph's edges, sender -> receiver
+};
+
 void build_world_layer(const FrameScene& scene, const FrameState& state, const Trails& trails,
-                       double trail_seconds, const std::vector<Vec2>& contact_points,
-                       const Camera& camera, bool show_rings, bool show_edges, Mesh& mesh);
+                       const std::vector<Vec2>& contact_points, const Camera& camera,
+                       const WorldLayerDef& layer, Mesh& mesh);
 
 }  // namespace ptnsb::render

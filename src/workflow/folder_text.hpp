@@ -1,6 +1,7 @@
 #pragma once
 // Reading the small text files of run folders and sweep directories (manifests, markers,
-// summaries, logs): base/text_file.hpp's bounded reader with one limit for all of them.
+// summaries, logs): base/text_file.hpp's bounded reader with one limit for all of them. (Named
+// for what it reads, so that it is not mistaken for base/text_file.hpp, which it wraps.)
 #include <cstddef>
 #include <filesystem>
 #include <string>

@@ -1,4 +1,4 @@
-#include "workflow/text_file.hpp"
+#include "workflow/folder_text.hpp"
 
 #include "ptnsb/base/text_file.hpp"
 
