@@ -161,7 +161,6 @@ std::vector<BadScene> bad_scenes() {
   };
 }
 
-
 TEST(BadScenes, TheBaseSceneIsGood) {
   EXPECT_EQ(testing::scene_error_of(kBase), "no error");
 }

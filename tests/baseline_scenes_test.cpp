@@ -76,8 +76,8 @@ void run_baseline(const BaselineCase& c, const char* controller) {
 
 // Every crowd and obstacle scene; pillars-1k briefly (its full run is in BaselineScenesLong).
 constexpr BaselineCase kCases[] = {{"crowd-antipodal", "4"},   {"crowd-crossing", "4"},
-                           {"crowd-permutation", "2"}, {"doorway", "5"},
-                           {"corridor", "5"},          {"pillars-1k", "0.25"}};
+                                   {"crowd-permutation", "2"}, {"doorway", "5"},
+                                   {"corridor", "5"},          {"pillars-1k", "0.25"}};
 
 class BaselineScenes : public ::testing::TestWithParam<BaselineCase> {};
 

@@ -74,8 +74,8 @@ TEST(BoundsThreads, AboveTheHardwareThreadsIsRefusedAtOnceNamingTheLimit) {
   EXPECT_FALSE(testing::contains(o.err, "no-such-scene")) << o.err;
   const int limit = ThreadPool::hardware_threads();
   EXPECT_TRUE(testing::contains(o.err, "--threads: expected 0 (all hardware threads) to " +
-                                  std::to_string(limit) +
-                                  " (the hardware threads of this machine), got '100000'"))
+                                           std::to_string(limit) +
+                                           " (the hardware threads of this machine), got '100000'"))
       << o.err;
   EXPECT_FALSE(fs::exists(o.out));
 }
@@ -185,7 +185,8 @@ TEST(BoundsScene, SixteenMebibytesOfTextLoadAndOneByteMoreIsRefused) {
     load_scene_file(path);
     ADD_FAILURE() << "a 40 GiB scene file was accepted";
   } catch (const SceneError& e) {
-    EXPECT_TRUE(testing::contains(e.what(), "the scene is 42949672960 bytes, more than")) << e.what();
+    EXPECT_TRUE(testing::contains(e.what(), "the scene is 42949672960 bytes, more than"))
+        << e.what();
   }
   fs::remove(path);
 }
@@ -305,9 +306,10 @@ TEST(BoundsScene, TenMillionGeneratedFollowersPassTheCountAndOneMoreIsRefused) {
   // then refuses a jitter that lets bodies overlap, before anything bigger is built.
   std::string at = generated_swarm("count: 10", "count: 10000000");
   at.replace(at.find("jitter: 0.1"), 11, "jitter: 0.2");
-  EXPECT_TRUE(testing::contains(scene_error_of(at),
-                       "bad.yaml:8:13: generate.followers.starts: offset spacing - 2 sqrt(2) "
-                       "jitter = "))
+  EXPECT_TRUE(
+      testing::contains(scene_error_of(at),
+                        "bad.yaml:8:13: generate.followers.starts: offset spacing - 2 sqrt(2) "
+                        "jitter = "))
       << scene_error_of(at);
   EXPECT_EQ(scene_error_of(generated_swarm("count: 10", "count: 10000001")),
             "bad.yaml:6:12: generate.followers.count: expected an integer in [1, 10000000], got "
@@ -335,7 +337,8 @@ TEST(BoundsScene, ARandomBoxOfAHundredMillionCellsLoadsAndALargerOneIsRefused) {
   // min_spacing = sqrt(2) (printed to 17 digits, so exactly std::sqrt(2.0)): cells of side 1.
   const std::string box =
       "{shape: random_box, size: [10000, 10000], min_spacing: 1.4142135623730951}";
-  EXPECT_EQ(scene_error_of(generated_swarm("{shape: jittered_offsets, jitter: 0.1}", box)), "no error");
+  EXPECT_EQ(scene_error_of(generated_swarm("{shape: jittered_offsets, jitter: 0.1}", box)),
+            "no error");
   std::string larger = box;
   larger.replace(larger.find("10000,"), 6, "10000.5,");
   EXPECT_EQ(scene_error_of(generated_swarm("{shape: jittered_offsets, jitter: 0.1}", larger)),
@@ -397,8 +400,8 @@ TEST(BoundsRun, EveryOneIsAcceptedAndZeroIsRefused) {
   const Outcome at = run_ptnsb(kQuick + " --every 1", kNoDisk);
   EXPECT_EQ(at.status, 2);
   EXPECT_TRUE(testing::contains(at.err,
-                       "(139924 bytes: trajectory.csv 9.43 kB, viewer.html 65.6 kB, "
-                       "followers.csv 904 bytes, "))
+                                "(139924 bytes: trajectory.csv 9.43 kB, viewer.html 65.6 kB, "
+                                "followers.csv 904 bytes, "))
       << at.err;
   EXPECT_TRUE(testing::contains(at.err, "shrink them with --every K (now 1: 55 rows)")) << at.err;
   const Outcome past = run_ptnsb(kQuick + " --every 0", kNoDisk);
@@ -413,9 +416,10 @@ TEST(BoundsRun, AMillionTrajectoryRowsAreRecordedWholeAndMoreAreDecimated) {
   EXPECT_FALSE(testing::contains(at.err, "trajectory.csv records one step in")) << at.err;
   EXPECT_TRUE(testing::contains(at.err, "--every K (now 1: 1000000 rows)")) << at.err;
   const Outcome past = run_ptnsb("paper-corrected --no-video --no-figures --duration 200", kNoDisk);
-  EXPECT_TRUE(testing::contains(past.err,
-                       "ptnsb: 4 followers x 200001 samples: trajectory.csv records one step in 2 "
-                       "(choose with --every K, or --no-trajectory)"))
+  EXPECT_TRUE(
+      testing::contains(past.err,
+                        "ptnsb: 4 followers x 200001 samples: trajectory.csv records one step in 2 "
+                        "(choose with --every K, or --no-trajectory)"))
       << past.err;
   EXPECT_TRUE(testing::contains(past.err, "--every K (now 2: 500005 rows)")) << past.err;
 }
@@ -427,12 +431,14 @@ TEST(BoundsRun, FramesOf8192PixelsAreAcceptedAndLargerOnesRefused) {
   EXPECT_TRUE(testing::contains(at.err, kDiskRefusal)) << at.err;  // every size check passed
   const Outcome wide = run_ptnsb(frames + " --width 8193", kNoDisk);
   EXPECT_EQ(wide.status, 2);
-  EXPECT_TRUE(testing::contains(wide.err, "ptnsb: render: width must be between 16 and 8192, got 8193"))
+  EXPECT_TRUE(
+      testing::contains(wide.err, "ptnsb: render: width must be between 16 and 8192, got 8193"))
       << wide.err;
   const Outcome small = run_ptnsb(frames + " --width 16 --height 16", kNoDisk);
   EXPECT_TRUE(testing::contains(small.err, kDiskRefusal)) << small.err;
   const Outcome low = run_ptnsb(frames + " --height 15", kNoDisk);
-  EXPECT_TRUE(testing::contains(low.err, "ptnsb: render: height must be between 16 and 8192, got 15"))
+  EXPECT_TRUE(
+      testing::contains(low.err, "ptnsb: render: height must be between 16 and 8192, got 15"))
       << low.err;
 }
 
@@ -452,19 +458,21 @@ TEST(BoundsRun, AMillionFramesAreDrawnAndMoreAreRefused) {
   EXPECT_TRUE(testing::contains(at.err, kDiskRefusal)) << at.err;
   const Outcome past = run_ptnsb(frames + " --duration 1000", kNoDisk);
   EXPECT_EQ(past.status, 2);
-  EXPECT_TRUE(testing::contains(past.err,
-                       "ptnsb: 1000001 frames (duration 1000 s x --fps 1000, plus the first), more "
-                       "than the 1000000 a run may draw (docs/bounds.md): lower --fps or "
-                       "--duration, or drop --frames; nothing was run"))
+  EXPECT_TRUE(testing::contains(
+      past.err,
+      "ptnsb: 1000001 frames (duration 1000 s x --fps 1000, plus the first), more "
+      "than the 1000000 a run may draw (docs/bounds.md): lower --fps or "
+      "--duration, or drop --frames; nothing was run"))
       << past.err;
   // Not asked for: the automatic video (30 frames per simulated second, whatever --fps) is left
   // out instead.
   const Outcome automatic =
       run_ptnsb("paper-corrected --no-figures --fps 1000 --duration 40000", kNoDisk);
   if (testing::contains(automatic.err, "'ffmpeg' is not installed")) GTEST_SKIP() << "no ffmpeg";
-  EXPECT_TRUE(testing::contains(automatic.err,
-                       "ptnsb: note: no video by default for more than 1000000 frames (30 per "
-                       "simulated second); ask for it with --video"))
+  EXPECT_TRUE(
+      testing::contains(automatic.err,
+                        "ptnsb: note: no video by default for more than 1000000 frames (30 per "
+                        "simulated second); ask for it with --video"))
       << automatic.err;
   EXPECT_TRUE(testing::contains(automatic.err, kDiskRefusal)) << automatic.err;
 }
@@ -475,9 +483,10 @@ TEST(BoundsRun, TwoHundredFollowersAreDrawnByDefaultAndMoreAreNot) {
   if (testing::contains(at.err, "'ffmpeg' is not installed")) GTEST_SKIP() << "no ffmpeg";
   EXPECT_TRUE(testing::contains(at.err, ", video.mp4 ")) << at.err;
   const Outcome past = run_ptnsb(swarm + " --set generate.followers.count=201", kNoDisk);
-  EXPECT_TRUE(testing::contains(past.err,
-                       "ptnsb: note: no video by default for 201 followers (more than 200); ask "
-                       "for it with --video"))
+  EXPECT_TRUE(
+      testing::contains(past.err,
+                        "ptnsb: note: no video by default for 201 followers (more than 200); ask "
+                        "for it with --video"))
       << past.err;
   EXPECT_FALSE(testing::contains(past.err, ", video.mp4 ")) << past.err;
 }
@@ -512,8 +521,8 @@ TEST(BoundsDisk, OutputsThatJustFitRunAndOneByteLessIsRefused) {
       kQuick, "PTNSB_TEST_FREE_DISK_BYTES=" + std::to_string(static_cast<long>(estimate) - 1));
   EXPECT_EQ(past.status, 2);
   EXPECT_TRUE(testing::contains(past.err,
-                       "free on the file system of out; shrink them with --every K (now "
-                       "1: 55 rows), --no-trajectory, --no-viewer; nothing was run"))
+                                "free on the file system of out; shrink them with --every K (now "
+                                "1: 55 rows), --no-trajectory, --no-viewer; nothing was run"))
       << past.err;
   EXPECT_FALSE(fs::exists(past.out));
 }
@@ -526,8 +535,8 @@ TEST(BoundsDisk, APetabyteTrajectoryIsRefusedOnARealDisk) {
   EXPECT_EQ(o.status, 2) << o.err;
   EXPECT_TRUE(testing::contains(o.err, kDiskRefusal + "1.7 PB (")) << o.err;
   EXPECT_TRUE(testing::contains(o.err,
-                       "shrink them with --every K (now 1: 10001000010001 rows), "
-                       "--no-trajectory, --no-viewer; nothing was run"))
+                                "shrink them with --every K (now 1: 10001000010001 rows), "
+                                "--no-trajectory, --no-viewer; nothing was run"))
       << o.err;
   EXPECT_FALSE(fs::exists(o.out));
 }
@@ -543,11 +552,11 @@ TEST(BoundsMemory, ARunThatJustFitsRunsAndOneByteLessIsRefused) {
   const Outcome past = run_ptnsb(kQuick, "PTNSB_TEST_AVAILABLE_MEMORY_BYTES=" +
                                              std::to_string(static_cast<long>(estimate) - 1));
   EXPECT_EQ(past.status, 2);
-  EXPECT_TRUE(
-      testing::contains(past.err,
-               "available (MemAvailable in /proc/meminfo); shrink it with fewer "
-               "followers, --every K (now 1: 55 rows), --no-trajectory, --no-viewer; nothing "
-               "was run"))
+  EXPECT_TRUE(testing::contains(
+      past.err,
+      "available (MemAvailable in /proc/meminfo); shrink it with fewer "
+      "followers, --every K (now 1: 55 rows), --no-trajectory, --no-viewer; nothing "
+      "was run"))
       << past.err;
   EXPECT_FALSE(fs::exists(past.out));
 }

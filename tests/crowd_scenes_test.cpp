@@ -234,71 +234,75 @@ std::string generated_crowd(const std::string& followers) {
 }
 
 TEST(CrowdErrors, EveryBadCrowdInputNamesItsLineAndKey) {
-  EXPECT_TRUE(testing::contains(scene_error_of(generated_crowd("  followers:\n"
-                                                "    count: 16\n"
-                                                "    offsets: {shape: antipodal}\n"
-                                                "    starts: {shape: circle, radius: 0.3}\n")),
-                       "bad.yaml:7:37: generate.followers.starts.radius: radius = 0.3 is too small "
-                       "for 16 followers: neighbours on the circle are 2 radius sin(pi/N) = "))
-      << "circle too small";
-  EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n"
+  EXPECT_TRUE(testing::contains(
+      scene_error_of(generated_crowd("  followers:\n"
                                      "    count: 16\n"
                                      "    offsets: {shape: antipodal}\n"
-                                     "    starts: {shape: random_box, size: [5, 5], "
-                                     "min_spacing: 0.3}\n")),
+                                     "    starts: {shape: circle, radius: 0.3}\n")),
+      "bad.yaml:7:37: generate.followers.starts.radius: radius = 0.3 is too small "
+      "for 16 followers: neighbours on the circle are 2 radius sin(pi/N) = "))
+      << "circle too small";
+  EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n"
+                                           "    count: 16\n"
+                                           "    offsets: {shape: antipodal}\n"
+                                           "    starts: {shape: random_box, size: [5, 5], "
+                                           "min_spacing: 0.3}\n")),
             "bad.yaml:6:22: generate.followers.offsets.shape: antipodal offsets need "
             "starts.shape: circle (the antipode is taken on the start circle)");
   EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n"
-                                     "    count: 16\n"
-                                     "    offsets: {shape: crossing}\n"
-                                     "    starts: {shape: circle, radius: 3}\n")),
+                                           "    count: 16\n"
+                                           "    offsets: {shape: crossing}\n"
+                                           "    starts: {shape: circle, radius: 3}\n")),
             "bad.yaml:6:22: generate.followers.offsets.shape: crossing offsets need "
             "starts.shape: squads");
   EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n"
-                                     "    count: 16\n"
-                                     "    offsets: {shape: permutation}\n"
-                                     "    starts: {shape: jittered_offsets, jitter: 0.1}\n")),
+                                           "    count: 16\n"
+                                           "    offsets: {shape: permutation}\n"
+                                           "    starts: {shape: jittered_offsets, jitter: 0.1}\n")),
             "bad.yaml:6:22: generate.followers.offsets.shape: offsets derived from the starts "
             "cannot be used with jittered_offsets starts, which are derived from the offsets");
   EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n"
-                                     "    count: 16\n"
-                                     "    offsets: {shape: antipodal, spacing: 1}\n"
-                                     "    starts: {shape: circle, radius: 3}\n")),
+                                           "    count: 16\n"
+                                           "    offsets: {shape: antipodal, spacing: 1}\n"
+                                           "    starts: {shape: circle, radius: 3}\n")),
             "bad.yaml:6:42: generate.followers.offsets.spacing: antipodal offsets have no "
             "spacing: their targets come from the starts");
-  EXPECT_TRUE(testing::contains(scene_error_of(generated_crowd("  followers:\n"
-                                                "    count: 32\n"
-                                                "    offsets: {shape: crossing}\n"
-                                                "    starts: {shape: squads, spacing: 0.6, "
-                                                "distance: 2}\n")),
-                       "bad.yaml:7:53: generate.followers.starts.distance: distance = 2 is too "
-                       "small for squads of 16 and 16 followers at spacing 0.6: they would come "
-                       "closer than spacing at the start or after crossing; distance must be at "
-                       "least 2.4"))
+  EXPECT_TRUE(
+      testing::contains(scene_error_of(generated_crowd("  followers:\n"
+                                                       "    count: 32\n"
+                                                       "    offsets: {shape: crossing}\n"
+                                                       "    starts: {shape: squads, spacing: 0.6, "
+                                                       "distance: 2}\n")),
+                        "bad.yaml:7:53: generate.followers.starts.distance: distance = 2 is too "
+                        "small for squads of 16 and 16 followers at spacing 0.6: they would come "
+                        "closer than spacing at the start or after crossing; distance must be at "
+                        "least 2.4"))
       << "squads too close";
   const std::string circle =
       "    offsets: {shape: antipodal}\n"
       "    starts: {shape: circle, radius: 3}\n";
+  EXPECT_EQ(scene_error_of(generated_crowd(
+                "  followers:\n    count: 16\n    radius: [0.15, 0.05]\n" + circle)),
+            "bad.yaml:6:13: generate.followers.radius: the range is inverted: expected "
+            "[smallest, largest] with smallest <= largest");
+  EXPECT_EQ(scene_error_of(
+                generated_crowd("  followers:\n    count: 16\n    radius: [0, 0.1]\n" + circle)),
+            "bad.yaml:6:14: generate.followers.radius[0]: expected a number > 0, got '0'");
+  EXPECT_EQ(scene_error_of(
+                generated_crowd("  followers:\n    count: 16\n    radius: [0.1, -1]\n" + circle)),
+            "bad.yaml:6:19: generate.followers.radius[1]: expected a number > 0, got '-1'");
   EXPECT_EQ(
-      scene_error_of(generated_crowd("  followers:\n    count: 16\n    radius: [0.15, 0.05]\n" + circle)),
-      "bad.yaml:6:13: generate.followers.radius: the range is inverted: expected "
-      "[smallest, largest] with smallest <= largest");
-  EXPECT_EQ(
-      scene_error_of(generated_crowd("  followers:\n    count: 16\n    radius: [0, 0.1]\n" + circle)),
-      "bad.yaml:6:14: generate.followers.radius[0]: expected a number > 0, got '0'");
-  EXPECT_EQ(
-      scene_error_of(generated_crowd("  followers:\n    count: 16\n    radius: [0.1, -1]\n" + circle)),
-      "bad.yaml:6:19: generate.followers.radius[1]: expected a number > 0, got '-1'");
-  EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n    count: 16\n    radius: [0.1]\n" + circle)),
-            "bad.yaml:6:13: generate.followers.radius: expected a radius or a range [smallest, "
-            "largest] of 2 numbers");
+      scene_error_of(generated_crowd("  followers:\n    count: 16\n    radius: [0.1]\n" + circle)),
+      "bad.yaml:6:13: generate.followers.radius: expected a radius or a range [smallest, "
+      "largest] of 2 numbers");
   EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n    count: 4\n" + circle +
-                                     "  starts: {shape: circle, radius: 3}\n")),
+                                           "  starts: {shape: circle, radius: 3}\n")),
             "bad.yaml:8:11: generate.starts: only for explicitly listed followers; generated "
             "followers take theirs from generate.followers.starts");
-  EXPECT_EQ(scene_error_of(generated_crowd("  followers:\n    count: 4\n    offsets: {shape: grid}\n"
+  EXPECT_EQ(
+      scene_error_of(generated_crowd("  followers:\n    count: 4\n    offsets: {shape: grid}\n"
                                      "    starts: {shape: circle, radius: 3}\n")),
-            "bad.yaml:6:14: generate.followers.offsets.spacing: missing required key 'spacing'");
+      "bad.yaml:6:14: generate.followers.offsets.spacing: missing required key 'spacing'");
 }
 
 const char* const kListed = R"(time: {dt: 0.01, duration: 1}
@@ -345,10 +349,11 @@ TEST(CrowdErrors, GeneratedStartsOfListedFollowersRefuseAStartGivenTwiceAndBadLa
       "  - {offset: [0, -1], radius: 0.01}\n";
   const std::string on_circle =
       listed("random_box, size: [2, 2], min_spacing: 0.25", "circle, radius: 0.25");
-  EXPECT_TRUE(testing::contains(scene_error_of(on_circle.substr(0, on_circle.find("followers:")) + four +
-                                      "graph: {type: chain}\n"),
-                       "bad.yaml:5:11: generate.starts: followers 1 and 3 (1-based) would start "
-                       "overlapping: distance 0.5 <= r_i + r_j = 0.6"));
+  EXPECT_TRUE(
+      testing::contains(scene_error_of(on_circle.substr(0, on_circle.find("followers:")) + four +
+                                       "graph: {type: chain}\n"),
+                        "bad.yaml:5:11: generate.starts: followers 1 and 3 (1-based) would start "
+                        "overlapping: distance 0.5 <= r_i + r_j = 0.6"));
   // Without generate.starts a listed follower still needs its start.
   EXPECT_EQ(scene_error_of(listed("generate:\n  seed: 3\n  starts: {shape: random_box, size: [2, "
                                   "2], min_spacing: 0.25}\n",

@@ -62,7 +62,7 @@ TEST_P(ObserverBand, ErrorAtTShrinksWithDt) {
 INSTANTIATE_TEST_SUITE_P(
     Leaders, ObserverBand,
     ::testing::Values(LeaderCase{"static",
-                           {{"leader.input", "[\"0\", \"0\"]"}, {"leader.start", "[3, -2]"}}},
+                                 {{"leader.input", "[\"0\", \"0\"]"}, {"leader.start", "[3, -2]"}}},
                       LeaderCase{"moving", {}},
                       LeaderCase{"moving_implicit_sign", {{"sign_mode", "implicit"}}}),
     [](const auto& param_info) { return std::string(param_info.param.name); });

@@ -71,7 +71,6 @@ TEST(Scenes, OverridesAreCheckedLikeTheFile) {
   EXPECT_THROW(parse_override("gamma"), SceneError);
 }
 
-
 const char* const kMinimal = R"(time: {dt: 0.01, duration: 1}
 leader: {input: ["0", "0"]}
 followers:
@@ -89,18 +88,21 @@ TEST(SceneErrors, NameFileLineColumnAndKeyPath) {
             "sequence");
   yaml = kMinimal;
   yaml.replace(yaml.find("dt: 0.01"), 8, "dt: -1");
-  EXPECT_EQ(testing::scene_error_of(yaml), "bad.yaml:1:12: time.dt: expected a number > 0, got '-1'");
+  EXPECT_EQ(testing::scene_error_of(yaml),
+            "bad.yaml:1:12: time.dt: expected a number > 0, got '-1'");
   yaml = std::string(kMinimal) + "colour: red\n";
-  EXPECT_NE(testing::scene_error_of(yaml).find("bad.yaml:7:1: colour: unknown key"), std::string::npos);
+  EXPECT_NE(testing::scene_error_of(yaml).find("bad.yaml:7:1: colour: unknown key"),
+            std::string::npos);
   yaml = kMinimal;
   yaml.replace(yaml.find("[\"0\", \"0\"]"), 10, "[\"0\", \"sin(q)\"]");
-  EXPECT_NE(
-      testing::scene_error_of(yaml).find("bad.yaml:2:28: leader.input[1]: in formula 'sin(q)': unknown name 'q'"),
-      std::string::npos)
+  EXPECT_NE(testing::scene_error_of(yaml).find(
+                "bad.yaml:2:28: leader.input[1]: in formula 'sin(q)': unknown name 'q'"),
+            std::string::npos)
       << testing::scene_error_of(yaml);
   yaml = kMinimal;
   yaml.replace(yaml.find("[1, 1]"), 6, "[0.1, 0]");
-  EXPECT_NE(testing::scene_error_of(yaml).find("followers[1].start: follower '2' starts overlapping follower '1'"),
+  EXPECT_NE(testing::scene_error_of(yaml).find(
+                "followers[1].start: follower '2' starts overlapping follower '1'"),
             std::string::npos)
       << testing::scene_error_of(yaml);
   EXPECT_NE(testing::scene_error_of("time: [1\n").find("bad.yaml:"), std::string::npos);

@@ -53,8 +53,9 @@ TEST(Suggest, UnknownKeysAndScenesSuggestTheNearest) {
                 .find("--set gama=6: parameters.gama: unknown key; did you mean 'gamma'? "
                       "expected one of: T, h, "),
             std::string::npos);
-  EXPECT_NE(load_error_of("paper", {{"tme.dt", "1"}}).find("tme: unknown key; did you mean 'time'?"),
-            std::string::npos);
+  EXPECT_NE(
+      load_error_of("paper", {{"tme.dt", "1"}}).find("tme: unknown key; did you mean 'time'?"),
+      std::string::npos);
   EXPECT_NE(load_error_of("paper", {{"leader.inptu", "[\"0\", \"0\"]"}})
                 .find("leader.inptu: unknown key; did you mean 'input'?"),
             std::string::npos);

@@ -83,9 +83,10 @@ TEST(Sweep, ErrorsNameFileLineColumnAndKey) {
   EXPECT_EQ(sweep_error_of("scene: paper-corrected\nrepeat: 4\n"),
             "s.yaml:2:9: repeat: repeat needs a seed key to vary (e.g. seed: generate.seed), or "
             "every repeat would be the same run");
-  EXPECT_EQ(sweep_error_of("scene: paper-corrected\naxes: {time.dt: {from: 0, to: 1, count: 3, log: "
+  EXPECT_EQ(
+      sweep_error_of("scene: paper-corrected\naxes: {time.dt: {from: 0, to: 1, count: 3, log: "
                      "true}}\n"),
-            "s.yaml:2:17: axes.time.dt: log spacing needs from and to > 0");
+      "s.yaml:2:17: axes.time.dt: log spacing needs from and to > 0");
   // A value the scene refuses: located at the value, with the scene's own message.
   const std::string bad = sweep_error_of("scene: paper-corrected\naxes:\n  gamma: [6, oops]\n");
   EXPECT_EQ(bad.substr(0, 43), "s.yaml:3:14: axes.gamma (gamma=oops): the s") << bad;
@@ -97,18 +98,19 @@ TEST(Sweep, ErrorsNameFileLineColumnAndKey) {
 // `gamma` and `parameters.gamma` (or `dt` and `time.dt`) set one value: given twice, the sweep
 // made runs that differ only in their labels. An error names both keys and their lines.
 TEST(Sweep, AliasKeysAreOneKey) {
-  EXPECT_EQ(sweep_error_of("scene: paper-corrected\naxes:\n  gamma: [3, 6]\n  parameters.gamma: [9, "
+  EXPECT_EQ(
+      sweep_error_of("scene: paper-corrected\naxes:\n  gamma: [3, 6]\n  parameters.gamma: [9, "
                      "12]\n"),
-            "s.yaml:4:3: axes.parameters.gamma: the same key as axes.gamma (line 3) (both set "
-            "parameters.gamma); give it once");
+      "s.yaml:4:3: axes.parameters.gamma: the same key as axes.gamma (line 3) (both set "
+      "parameters.gamma); give it once");
   EXPECT_EQ(sweep_error_of("scene: paper-corrected\nset: {time.dt: 1.0e-3}\naxes:\n  dt: [1.0e-3, "
-                     "5.0e-4]\n"),
+                           "5.0e-4]\n"),
             "s.yaml:4:3: axes.dt: the same key as set.time.dt (line 2) (both set time.dt); give "
             "it once");
   EXPECT_EQ(sweep_error_of("scene: paper-corrected\naxes:\n  gamma: [3, 6]\n  gamma: [9]\n"),
             "s.yaml:4:3: axes.gamma: the same key as axes.gamma (line 3); give it once");
   EXPECT_EQ(sweep_error_of("scene: paper-corrected\naxes: {parameters.gamma: [3, 6]}\nrepeat: 2\n"
-                     "seed: gamma\n"),
+                           "seed: gamma\n"),
             "s.yaml:4:7: seed: 'gamma' is also axes.parameters.gamma (line 2) (both set "
             "parameters.gamma)");
   // Distinct keys are fine.

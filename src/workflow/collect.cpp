@@ -20,10 +20,10 @@
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/sim/monitor.hpp"
 #include "workflow/collect.hpp"
+#include "workflow/folder_text.hpp"
 #include "workflow/json_integer.hpp"
 #include "workflow/process.hpp"
 #include "workflow/sweep_directory.hpp"
-#include "workflow/folder_text.hpp"
 
 namespace ptnsb::workflow {
 namespace {

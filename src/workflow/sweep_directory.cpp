@@ -14,8 +14,8 @@
 
 #include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/base/host.hpp"
-#include "workflow/json_integer.hpp"
 #include "workflow/folder_text.hpp"
+#include "workflow/json_integer.hpp"
 
 namespace ptnsb::workflow::sweep {
 

@@ -20,9 +20,9 @@
 #include "ptnsb/base/shell_quote.hpp"
 #include "ptnsb/scene/sweep.hpp"
 #include "workflow/directory_lock.hpp"
+#include "workflow/folder_text.hpp"
 #include "workflow/process.hpp"
 #include "workflow/sweep_directory.hpp"
-#include "workflow/folder_text.hpp"
 
 namespace ptnsb::workflow {
 namespace {
