@@ -90,7 +90,8 @@ add_library(ptnsb_scene STATIC scene/scene.cpp scene/procedural.cpp scene/sweep.
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
 target_link_libraries(ptnsb_scene PUBLIC ptnsb_model PRIVATE yaml-cpp $<BUILD_INTERFACE:ptnsb_warnings>)
 
-add_library(ptnsb_checks STATIC checks/assumptions.cpp checks/run_metrics.cpp)
+add_library(ptnsb_checks STATIC checks/assumptions.cpp checks/leader_path.cpp
+  checks/obstacle_checks.cpp checks/run_metrics.cpp)
 target_link_libraries(ptnsb_checks PUBLIC ptnsb_sim PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_plant STATIC

@@ -3,12 +3,11 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <set>
-#include <sstream>
-#include <tuple>
-#include <unordered_map>
+#include <optional>
 
+#include "checks/check_support.hpp"
+#include "checks/leader_path.hpp"
+#include "checks/obstacle_checks.hpp"
 #include "ptnsb/controller/scale.hpp"
 #include "ptnsb/geometry/disc_overlap.hpp"
 #include "ptnsb/geometry/neighbour_grid.hpp"
@@ -19,13 +18,9 @@ namespace ptnsb {
 
 namespace {
 
-std::string fmt(double x) {
-  if (std::isnan(x)) return "NaN";
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
+using detail::finding_adder;
+using detail::fmt;
+using detail::what_the_run_does;
 
 std::string names(const Model& m, const std::vector<int>& indices, std::size_t limit = 10) {
   std::string out;
@@ -132,389 +127,6 @@ std::vector<Finding> check_model(const Model& m, long max_samples) {
 }
 
 namespace {
-
-// Formation width across the unit direction `e` of the leader's motion: the extent of the bodies
-// p_L + delta_i (radius r_i) along e's normal.
-double formation_width(const Model& m, const Vec2& e) {
-  const Vec2 across(-e.y(), e.x());
-  double lo = kInfinity, hi = -kInfinity;
-  for (const Follower& f : m.followers) {
-    const double s = f.offset.dot(across);
-    lo = std::min(lo, s - f.extent());
-    hi = std::max(hi, s + f.extent());
-  }
-  return hi - lo;
-}
-
-// Whether `obstacle` reaches into the open segment (from, to): a solid one with its inside, a
-// segment obstacle by crossing it. One that only touches an end (a funnel's wall meeting a
-// block's corner) does not. Its signed distance is convex along a line (it is convex), so a
-// ternary search finds its least value.
-bool crosses(const Obstacle& obstacle, const Vec2& from, const Vec2& to) {
-  constexpr double kEnd = 1e-3;  // of the segment's length, kept off each end
-  double lo = kEnd, hi = 1 - kEnd;
-  auto distance = [&](double s) {
-    return surface_point(obstacle, from + s * (to - from)).distance;
-  };
-  for (int k = 0; k < 60; ++k) {
-    const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
-    if (distance(a) < distance(b)) {
-      hi = b;
-    } else {
-      lo = a;
-    }
-  }
-  const double least = std::min({distance(kEnd), distance(1 - kEnd), distance(0.5 * (lo + hi))});
-  return obstacle.shape == ObstacleShape::segment ? least <= 1e-9 : least < -1e-9;
-}
-
-// Targets inside obstacles and doorways narrower than the formation, along the leader's path
-// sampled over the whole run (docs/obstacles.md).
-// One finding per item for the first few of `items`, then one "and N more WHAT" finding.
-template <class Item, class Describe, class Add>
-void add_listed(const std::vector<Item>& items, Severity severity, const std::string& code,
-                Describe&& describe, const std::string& what, Add&& add) {
-  constexpr std::size_t kListed = 5;
-  for (std::size_t k = 0; k < std::min(kListed, items.size()); ++k) {
-    add(severity, code, describe(items[k]));
-  }
-  if (items.size() > kListed) {
-    add(severity, code,
-        "and " + std::to_string(items.size() - kListed) + " more " + what +
-            " (ptnsb check --json lists them all)");
-  }
-}
-
-template <class Add>
-void check_obstacles(const Model& m, CheckReport& report, Add&& add) {
-  if (!m.has_obstacles()) return;
-  const long steps = m.step_count();
-  const long stride = std::max(1L, (steps + kMaxPathSamples - 1) / kMaxPathSamples);
-  const int n = m.follower_count();
-  std::vector<int> blocked_index(n, -1);
-  std::map<std::pair<int, int>, double> gaps;  // obstacle pairs seen near the leader
-  std::set<std::pair<int, int>> reported;
-  double reach = 0;  // the widest the formation can be: any doorway narrower is within it
-  for (const Follower& f : m.followers) reach = std::max(reach, 2 * (f.offset.norm() + f.extent()));
-  Vec2 leader = m.leader_start;
-  for (long k = 0; k <= steps; k += stride) {
-    const double t = m.time_at(k);
-    const double span = static_cast<double>(std::min(stride, std::max(1L, steps - k))) * m.dt;
-    const Vec2 u((*m.leader_input.x)(t), (*m.leader_input.y)(t));
-    for (int i = 0; i < n; ++i) {
-      const Follower& f = m.followers[i];
-      const Vec2 target = leader + f.offset;
-      int hit = -1;
-      m.obstacle_index.for_each_near(target, f.extent() + kPolygonSkin, [&](int o) {
-        if (hit < 0 || o < hit) {
-          const Obstacle& ob = m.obstacles[o];
-          if (surface_point(ob, target).distance <= obstacle_contact_distance(ob, f.extent())) {
-            hit = o;
-          }
-        }
-      });
-      if (hit < 0) continue;
-      if (blocked_index[i] < 0) {
-        blocked_index[i] = static_cast<int>(report.blocked_targets.size());
-        report.blocked_targets.push_back({i, hit, t, 0});
-      }
-      report.blocked_targets[blocked_index[i]].duration += span;
-    }
-    // Doorways: two obstacles whose distances from the leader add up to about their gap, with no
-    // third one across the line between them; of those, the pair nearest the leader (least sum)
-    // is the doorway it passes at this sample. In a field of pillars most pairs on either side
-    // of the path have others between them, or nearer ones inside them.
-    const double speed = u.norm();
-    if (speed > 0 && std::isfinite(speed)) {
-      std::vector<std::pair<int, SurfacePoint>> near;
-      m.obstacle_index.for_each_near(leader, reach, [&](int o) {
-        const SurfacePoint sp = surface_point(m.obstacles[o], leader);
-        if (sp.distance <= reach) near.push_back({o, sp});
-      });
-      const double width = formation_width(m, u / speed);
-      const double step_length = speed * span;
-      struct Pair {
-        double sum, gap;
-        std::pair<int, int> key;
-        std::size_t x, y;
-      };
-      std::vector<Pair> passing;
-      for (std::size_t x = 0; x < near.size(); ++x) {
-        for (std::size_t y = x + 1; y < near.size(); ++y) {
-          const std::pair<int, int> key = std::minmax(near[x].first, near[y].first);
-          auto found = gaps.find(key);
-          if (found == gaps.end()) {
-            found = gaps.emplace(key, obstacle_gap(m.obstacles[key.first], m.obstacles[key.second]))
-                        .first;
-          }
-          const double gap = found->second;
-          const double sum = near[x].second.distance + near[y].second.distance;
-          if (gap > 0 && sum <= gap + step_length) passing.push_back({sum, gap, key, x, y});
-        }
-      }
-      std::sort(passing.begin(), passing.end(), [](const Pair& l, const Pair& r) {
-        return l.sum < r.sum || (l.sum == r.sum && l.key < r.key);
-      });
-      std::pair<int, int> door{-1, -1};
-      double door_gap = 0;
-      for (const Pair& c : passing) {
-        const SurfacePoint& sx = near[c.x].second;
-        const SurfacePoint& sy = near[c.y].second;
-        // The line across the doorway, from the closest point of one to that of the other. It
-        // lies within max(d_x, d_y) of the leader, so only nearer obstacles can cross it.
-        const Vec2 from = leader - sx.distance * sx.normal;
-        const Vec2 to = leader - sy.distance * sy.normal;
-        const double within = std::max(sx.distance, sy.distance);
-        bool crossed = false;
-        for (std::size_t z = 0; z < near.size() && !crossed; ++z) {
-          crossed = z != c.x && z != c.y && near[z].second.distance < within &&
-                    crosses(m.obstacles[near[z].first], from, to);
-        }
-        if (!crossed) {
-          door = c.key;
-          door_gap = c.gap;
-          break;
-        }
-      }
-      if (door.first >= 0 && door_gap < width && !reported.count(door)) {
-        reported.insert(door);
-        report.narrow_doorways.push_back({door.first, door.second, door_gap, width, t, leader});
-      }
-    }
-    leader += span * u;
-  }
-  // One finding each for the first few; the report's lists hold them all.
-  add_listed(
-      report.blocked_targets, Severity::warning, "target_inside_obstacle",
-      [&](const BlockedTarget& b) {
-        return "the target p_L + delta_i of follower '" + m.followers[b.follower].name +
-               "' lies inside or touching obstacles[" + std::to_string(b.obstacle) +
-               "] from t = " + fmt(b.first_time) + " for " + fmt(b.duration) +
-               " s (sampled): the formation cannot hold there";
-      },
-      "follower(s) whose target lies inside or touching an obstacle at some time", add);
-  add_listed(
-      report.narrow_doorways, Severity::note, "doorway_narrower_than_formation",
-      [&](const NarrowDoorway& d) {
-        return "the leader passes between obstacles[" + std::to_string(d.a) + "] and obstacles[" +
-               std::to_string(d.b) + "] at t = " + fmt(d.time) + " (" + fmt(d.where.x()) + ", " +
-               fmt(d.where.y()) + "): their gap " + fmt(d.gap) +
-               " m is narrower than the formation's width " + fmt(d.width) +
-               " m across the direction of motion";
-      },
-      "doorway(s) narrower than the formation on the leader's path", add);
-}
-
-// True when the run's liveness rule lets (6)'s zone yield: the safety layer on (not only a speed
-// limit) and `liveness` not switched off (docs/liveness.md).
-bool zone_yields(const Parameters& p) {
-  return p.safety && p.liveness;
-}
-
-// What the run will do about a gap or a pair of targets that R closes (docs/liveness.md): the
-// safety layer's liveness rule lets the zone yield while a follower is held; with the layer off,
-// or the rule, nothing does.
-std::string what_the_run_does(const Model& m) {
-  if (zone_yields(m.params)) {
-    return "with the safety layer on, the liveness rule lets the zone yield toward r_ij + "
-           "safety_margin while a follower is held there";
-  }
-  return std::string(m.params.safety ? "with liveness: false" : "with the safety layer off") +
-         " nothing lets the zone yield: a follower held there stays, and the formation does not "
-         "form";
-}
-
-// The middle of the gap between two disjoint convex obstacles: alternating projections onto
-// the two converge to a closest pair of points.
-Vec2 gap_middle(const Obstacle& a, const Obstacle& b) {
-  const Box box_a = bounding_box(a), box_b = bounding_box(b);
-  Vec2 on_b = 0.5 * (box_b.min + box_b.max);
-  Vec2 on_a = 0.5 * (box_a.min + box_a.max);
-  for (int k = 0; k < 64; ++k) {
-    const SurfacePoint sa = surface_point(a, on_b);
-    on_a = on_b - sa.distance * sa.normal;
-    const SurfacePoint sb = surface_point(b, on_a);
-    on_b = on_a - sb.distance * sb.normal;
-  }
-  return 0.5 * (on_a + on_b);
-}
-
-double distance_to_segment(const Vec2& p, const Vec2& from, const Vec2& to) {
-  const Vec2 d = to - from;
-  const double length2 = d.squaredNorm();
-  const double s = length2 > 0 ? std::clamp((p - from).dot(d) / length2, 0.0, 1.0) : 0.0;
-  return (p - (from + s * d)).norm();
-}
-
-// Gaps between two obstacles narrower than 2R on the way of the followers: the middle of the gap
-// within R of a follower's straight path from its start to its target at t0 + 3T, or of the
-// leader's path. Probes walk every path at a spacing of at least R (more when the paths are long,
-// to stay within kMaxGapProbes), each querying the obstacle index: O(probes x obstacles near a
-// probe), with each pair's gap computed once.
-template <class Add>
-void check_gaps(const Model& m, CheckReport& report, Add&& add) {
-  if (!m.has_obstacles() || m.follower_count() == 0) return;
-  const Parameters& p = m.params;
-  const double zone_width = 2 * p.R;
-  double r_max = 0;
-  for (const Follower& f : m.followers) r_max = std::max(r_max, f.extent());
-  // The leader's path, as check_obstacles samples it, and its position at t0 + 3T (or the end).
-  const long steps = m.step_count();
-  const long stride = std::max(1L, (steps + kMaxPathSamples - 1) / kMaxPathSamples);
-  const double target_time = std::min(p.prescribed_time(3), m.time_at(steps));
-  std::vector<Vec2> leader_path{m.leader_start};
-  Vec2 leader_at_target_time = m.leader_start;
-  for (long k = 0; k < steps; k += stride) {
-    const double t = m.time_at(k);
-    const double span = static_cast<double>(std::min(stride, steps - k)) * m.dt;
-    const Vec2 u((*m.leader_input.x)(t), (*m.leader_input.y)(t));
-    if (!u.allFinite()) break;  // formula_not_finite says so
-    leader_path.push_back(leader_path.back() + span * u);
-    if (t + span <= target_time + 0.5 * m.dt) leader_at_target_time = leader_path.back();
-  }
-  // Paths 0..N-1: the followers' straight paths; path N: the leader's, piece by piece.
-  const int n = m.follower_count();
-  auto follower_path = [&](int i) {
-    const Follower& f = m.followers[i];
-    return std::pair<Vec2, Vec2>{f.controlled_start(), leader_at_target_time + f.offset};
-  };
-  double total_length = 0;
-  for (int i = 0; i < n; ++i) {
-    const auto [from, to] = follower_path(i);
-    total_length += (to - from).norm();
-  }
-  for (std::size_t k = 1; k < leader_path.size(); ++k) {
-    total_length += (leader_path[k] - leader_path[k - 1]).norm();
-  }
-  const double pieces = static_cast<double>(n + leader_path.size());
-  const double spacing =
-      std::max(p.R, total_length / std::max(1.0, static_cast<double>(kMaxGapProbes) - pieces));
-  const double query = zone_width + 0.5 * spacing;
-
-  struct Candidate {
-    int record = -1;  // index in `gaps`, -1: not a gap narrower than 2R
-  };
-  std::unordered_map<std::uint64_t, Candidate> seen;  // obstacle pairs met near a probe
-  struct Record {
-    ObstacleGap gap;
-    int last_path = -1;
-  };
-  std::vector<Record> gaps;
-  std::vector<int> local;
-  auto walk = [&](const Vec2& from, const Vec2& to, int path) {
-    const double length = (to - from).norm();
-    const double probe_steps = std::ceil(length / spacing);
-    // A path that is not finite (a leader input of 1e300 overflows it, found by the run fuzzer)
-    // has no gap to report: converting NaN or infinity to a count would be undefined.
-    if (!(probe_steps >= 0 && probe_steps <= static_cast<double>(kMaxGapProbes))) return;
-    const auto probes = static_cast<long>(probe_steps);
-    for (long k = 0; k <= probes; ++k) {
-      const Vec2 at =
-          probes > 0 ? from + (static_cast<double>(k) / static_cast<double>(probes)) * (to - from)
-                     : from;
-      local.clear();
-      m.obstacle_index.for_each_surface_near(m.obstacles, at, query,
-                                             [&](int o, ObstacleShape, const SurfacePoint& sp) {
-                                               if (sp.distance <= query) local.push_back(o);
-                                             });
-      std::sort(local.begin(), local.end());
-      for (std::size_t x = 0; x < local.size(); ++x) {
-        for (std::size_t y = x + 1; y < local.size(); ++y) {
-          const std::uint64_t key =
-              static_cast<std::uint64_t>(local[x]) << 32 | static_cast<std::uint32_t>(local[y]);
-          auto [found, inserted] = seen.try_emplace(key);
-          if (inserted) {
-            const Obstacle& a = m.obstacles[local[x]];
-            const Obstacle& b = m.obstacles[local[y]];
-            const double gap = obstacle_gap(a, b);
-            if (gap > 0 && gap < zone_width) {
-              found->second.record = static_cast<int>(gaps.size());
-              ObstacleGap g;
-              g.a = local[x];
-              g.b = local[y];
-              g.gap = gap;
-              g.body_width = obstacle_contact_distance(a, r_max) +
-                             obstacle_contact_distance(b, r_max) + p.safety_margin;
-              g.where = gap_middle(a, b);
-              gaps.push_back({g, -1});
-            }
-          }
-          if (found->second.record < 0) continue;
-          Record& r = gaps[found->second.record];
-          if (r.last_path == path || distance_to_segment(r.gap.where, from, to) > p.R) continue;
-          r.last_path = path;
-          if (path < n) {
-            if (r.gap.followers_passing++ == 0) r.gap.first_follower = path;
-          } else {
-            r.gap.on_leader_path = true;
-          }
-        }
-      }
-    }
-  };
-  for (int i = 0; i < n; ++i) {
-    const auto [from, to] = follower_path(i);
-    walk(from, to, i);
-  }
-  for (std::size_t k = 1; k < leader_path.size(); ++k) walk(leader_path[k - 1], leader_path[k], n);
-  for (const Record& r : gaps) {
-    if (r.last_path < 0) continue;  // met near a probe, but not within R of a path
-    (r.gap.gap <= r.gap.body_width ? report.impassable_gaps : report.gaps_closed_by_zone)
-        .push_back(r.gap);
-  }
-  // By the first follower whose path passes them (the leader's path last), then by obstacle.
-  for (std::vector<ObstacleGap>* list : {&report.gaps_closed_by_zone, &report.impassable_gaps}) {
-    std::sort(list->begin(), list->end(), [&](const ObstacleGap& l, const ObstacleGap& r) {
-      const int lf = l.first_follower >= 0 ? l.first_follower : n;
-      const int rf = r.first_follower >= 0 ? r.first_follower : n;
-      return std::tie(lf, l.a, l.b) < std::tie(rf, r.a, r.b);
-    });
-  }
-  auto where = [&](const ObstacleGap& g) {
-    std::string on;
-    if (g.first_follower >= 0) {
-      on = "on the straight path of follower '" + m.followers[g.first_follower].name + "'";
-      if (g.followers_passing > 1)
-        on += " and " + std::to_string(g.followers_passing - 1) + " more";
-      if (g.on_leader_path) on += " and on the leader's path";
-    } else {
-      on = "on the leader's path";
-    }
-    return "obstacles[" + std::to_string(g.a) + "] and obstacles[" + std::to_string(g.b) +
-           "] leave a gap of " + fmt(g.gap) + " m at (" + fmt(g.where.x()) + ", " +
-           fmt(g.where.y()) + "), " + on;
-  };
-  const bool yields = zone_yields(p);
-  add_listed(
-      report.gaps_closed_by_zone, yields ? Severity::note : Severity::warning, "gap_closed_by_R",
-      [&](const ObstacleGap& g) {
-        return where(g) + ": wide enough for the bodies (" + fmt(g.body_width) +
-               " m with the safety margin) but narrower than 2R = " + fmt(zone_width) +
-               " m, so R closes it: followers pass it only when (6)'s zone yields "
-               "(docs/liveness.md); " +
-               what_the_run_does(m);
-      },
-      "gap(s) on the way that R closes", add);
-  add_listed(
-      report.impassable_gaps, Severity::note, "gap_impassable",
-      [&](const ObstacleGap& g) {
-        return where(g) + ": narrower than a body of radius " + fmt(r_max) +
-               " with the safety margin (" + fmt(g.body_width) +
-               " m): impassable, followers must go round";
-      },
-      "impassable gap(s) on the way", add);
-}
-
-}  // namespace
-
-namespace {
-
-// A callable add(severity, code, message) that appends one finding to `report`.
-auto finding_adder(CheckReport& report) {
-  return [&report](Severity s, std::string code, std::string message) {
-    report.findings.push_back({s, std::move(code), std::move(message)});
-  };
-}
 
 // Assumption 1: a directed spanning tree rooted at the leader.
 void check_assumption1(const Model& m, CheckReport& report) {
@@ -775,8 +387,9 @@ void check_first_step_translation(const Model& m, CheckReport& report) {
 // Under a speed limit, prescribed time is feasible only if every target is reachable: follower
 // i must cover |p_L(t0 + 3T) + delta_i - p_i(t0)| by t0 + 3T, and then keep up with the leader.
 // A diff_drive robot's wheels bound its forward speed by max_wheel_speed as well: straight ahead
-// both wheels turn at v (docs/robots.md).
-void check_speed_limit(const Model& m, CheckReport& report) {
+// both wheels turn at v (docs/robots.md). p_L(t0 + 3T) is read off the leader's path, which then
+// reaches t0 + 3T.
+void check_speed_limit(const Model& m, const detail::LeaderPath* leader_path, CheckReport& report) {
   const auto add = finding_adder(report);
   const Parameters& p = m.params;
   const SampledBounds& bounds = report.bounds;
@@ -784,18 +397,9 @@ void check_speed_limit(const Model& m, CheckReport& report) {
     const bool wheels = f.robot.model == RobotModel::diff_drive;
     return wheels ? std::min(p.max_speed, f.robot.max_wheel_speed) : p.max_speed;
   };
-  bool limited = false;
-  for (const Follower& f : m.followers) limited = limited || std::isfinite(own_limit(f));
-  if (!limited) return;
+  if (!detail::any_speed_limit(m)) return;
   const double tau = p.prescribed_time(3);
-  const long steps = std::lround((tau - p.t0) / m.dt);
-  const long stride = std::max(1L, steps / 100000);  // a bounded leader path, as sample_bounds
-  Vec2 leader = m.leader_start;
-  for (long k = 0; k < steps; k += stride) {
-    const double t = m.time_at(k);
-    const double span = static_cast<double>(std::min(stride, steps - k)) * m.dt;
-    leader += span * Vec2((*m.leader_input.x)(t), (*m.leader_input.y)(t));
-  }
+  const Vec2 leader = leader_path->at_step(detail::prescribed_time_step(m));
   std::vector<int> unreachable_in_time, wheel_limited;
   double worst = 0, worst_wheels = 0;
   for (int i = 0; i < m.follower_count(); ++i) {
@@ -928,10 +532,15 @@ CheckReport check_scene(const Model& m, long max_samples) {
   check_coordinates(m, report);
   check_command_range(m, report);
   check_first_step_translation(m, report);
-  check_speed_limit(m, report);
+  // The leader's path, sampled once for the checks that follow it.
+  std::optional<detail::LeaderPath> path;
+  if (m.has_obstacles() || detail::any_speed_limit(m)) path.emplace(m, detail::leader_path_end(m));
+  check_speed_limit(m, path ? &*path : nullptr, report);
   check_robots(m, report);
-  check_obstacles(m, report, finding_adder(report));
-  check_gaps(m, report, finding_adder(report));
+  if (path) {
+    detail::check_obstacles(m, *path, report);
+    detail::check_gaps(m, *path, report);
+  }
   return report;
 }
 

@@ -88,6 +88,11 @@ class ObstacleIndex {
   template <class Fn>
   void for_each_near(const Vec2& p, double radius, Fn&& fn) const;
 
+  /// Calls fn(k, box_k) once for each obstacle k whose bounding box box_k overlaps `box`
+  /// (for_each_near's query is the square of side 2 radius about p).
+  template <class Fn>
+  void for_each_in_box(const Box& box, Fn&& fn) const;
+
   /// As for_each_near, calling fn(k, shape, surface_point(obstacles[k], p)), where `obstacles` are
   /// the ones the index was built from. A circle's surface point comes from the index's own copy
   /// of it (bitwise the same), so a query among pillars reads only the index's cells, not the
@@ -110,9 +115,9 @@ class ObstacleIndex {
     std::int32_t cell_x;  // the column of the cell this entry lists the obstacle in
     ObstacleShape shape;
   };
-  // Calls fn(entry) for each entry of for_each_near.
+  // Calls fn(entry) for each entry whose box overlaps [qx0, qx1] x [qy0, qy1].
   template <class Fn>
-  void for_each_entry_near(const Vec2& p, double radius, Fn&& fn) const;
+  void for_each_entry_in(double qx0, double qy0, double qx1, double qy1, Fn&& fn) const;
   // The cell column (row) of x (y), clamped to the grid; inline: queries call it per candidate.
   std::int64_t clamp_x(double x) const {
     const double c = std::floor((x - min_x_) / cell_);
@@ -131,24 +136,31 @@ class ObstacleIndex {
 
 template <class Fn>
 void ObstacleIndex::for_each_near(const Vec2& p, double radius, Fn&& fn) const {
-  for_each_entry_near(p, radius, [&](const Entry& e) { fn(e.obstacle); });
+  for_each_entry_in(p.x() - radius, p.y() - radius, p.x() + radius, p.y() + radius,
+                    [&](const Entry& e) { fn(e.obstacle); });
+}
+
+template <class Fn>
+void ObstacleIndex::for_each_in_box(const Box& box, Fn&& fn) const {
+  for_each_entry_in(box.min.x(), box.min.y(), box.max.x(), box.max.y(),
+                    [&](const Entry& e) { fn(e.obstacle, e.box); });
 }
 
 template <class Fn>
 void ObstacleIndex::for_each_surface_near(std::span<const Obstacle> obstacles, const Vec2& p,
                                           double radius, Fn&& fn) const {
-  for_each_entry_near(p, radius, [&](const Entry& e) {
-    fn(e.obstacle, e.shape,
-       e.shape == ObstacleShape::circle ? circle_surface_point(e.center, e.radius, p)
-                                        : surface_point(obstacles[e.obstacle], p));
-  });
+  for_each_entry_in(
+      p.x() - radius, p.y() - radius, p.x() + radius, p.y() + radius, [&](const Entry& e) {
+        fn(e.obstacle, e.shape,
+           e.shape == ObstacleShape::circle ? circle_surface_point(e.center, e.radius, p)
+                                            : surface_point(obstacles[e.obstacle], p));
+      });
 }
 
 template <class Fn>
-void ObstacleIndex::for_each_entry_near(const Vec2& p, double radius, Fn&& fn) const {
+void ObstacleIndex::for_each_entry_in(double qx0, double qy0, double qx1, double qy1,
+                                      Fn&& fn) const {
   if (size_ == 0) return;
-  const double qx0 = p.x() - radius, qy0 = p.y() - radius;
-  const double qx1 = p.x() + radius, qy1 = p.y() + radius;
   if (!(qx1 >= min_x_ && qy1 >= min_y_ && qx0 <= min_x_ + cell_ * static_cast<double>(nx_) &&
         qy0 <= min_y_ + cell_ * static_cast<double>(ny_))) {
     return;  // outside the grid (or not finite)
