@@ -52,8 +52,9 @@ Lemma1 compute_lemma1(const Model& model, int max_followers) {
     return out;
   }
   out.p = lu.solve(Eigen::VectorXd::Ones(n));
-  const Eigen::MatrixXd P = out.p.asDiagonal();
-  const Eigen::MatrixXd Q = P * H + H.transpose() * P;
+  // P is diagonal: P H scales H's rows and H^T P its columns, each entry p_i H_ij as the dense
+  // product gives it (the other terms are zeros), without the dense product's n^3.
+  const Eigen::MatrixXd Q = out.p.asDiagonal() * H + H.transpose() * out.p.asDiagonal();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> q_eigen(Q, Eigen::EigenvaluesOnly);
   out.q_eigenvalues = q_eigen.eigenvalues();
   out.lambda_max_P = out.p.maxCoeff();

@@ -225,12 +225,13 @@ struct Door {
 // The pairs are searched in rings of doubling radius rho: a pair of sum <= rho has both members
 // within rho - (the most negative distance, inside an obstacle) of the leader, and so has every
 // obstacle that can cross its line, so the nearest pair found within the ring is the nearest of
-// all. The search stops once rho exceeds the formation's width plus the step: a doorway found
-// beyond is at least as wide as the formation and not reported. Within a ring, a pair the leader
-// passes between is nearly opposite: with a, b the unit vectors from the leader to their closest
-// points at distances d_a, d_b > 0, (d_a + d_b)^2 - |a d_a - b d_b|^2 = 2 d_a d_b (1 + a.b) and
-// d_a + d_b - |a d_a - b d_b| <= step give 1 + a.b <= step (1/d_a + 1/d_b), so each obstacle is
-// paired only with those in a narrow window of directions opposite it.
+// all; its nearer member is within rho / 2, so a ring with no obstacle there is skipped. The search
+// stops once rho exceeds the formation's width plus the step: a doorway found beyond is at least as
+// wide as the formation and not reported. Within a ring, a pair the leader passes between is nearly
+// opposite: with a, b the unit vectors from the leader to their closest points at distances d_a,
+// d_b > 0, (d_a + d_b)^2 - |a d_a - b d_b|^2 = 2 d_a d_b (1 + a.b) and d_a + d_b - |a d_a - b d_b|
+// <= step give 1 + a.b <= step (1/d_a + 1/d_b), so each obstacle is paired only with those in a
+// narrow window of directions opposite it.
 class DoorwayFinder {
  public:
   DoorwayFinder(const Model& m, double reach) : m_(m), reach_(reach) {
@@ -242,19 +243,26 @@ class DoorwayFinder {
   template <class Width>
   Door find(const Vec2& leader, double step_length, Width&& width) {
     const double slack = search_slack(leader.cwiseAbs().maxCoeff() + reach_);
-    double inside = 0;  // the most negative distance (the leader inside an obstacle), <= 0
+    auto half_of = [&](double rho) { return std::min(reach_, 0.5 * rho * (1 + 1e-9) + slack); };
+    // Any query finds the obstacles the leader is inside: the most negative distance, <= 0.
+    gather(leader, half_of(first_ring_));
+    double inside = 0;
+    for (const Near& o : near_) inside = std::min(inside, o.surface.distance);
     double stop = kInfinity;
     for (double rho = first_ring_;;) {
       const double radius = (rho - inside) * (1 + 1e-9) + slack;
       const bool everything = !(radius < reach_);
-      gather(leader, everything ? reach_ : radius);
-      for (const Near& o : near_) inside = std::min(inside, o.surface.distance);
-      if (!everything && (rho - inside) * (1 + 1e-9) + slack > radius) continue;  // wider ring
-      const Door door = nearest_uncrossed(leader, step_length, everything ? kInfinity : rho, slack);
-      if (door.key.first >= 0 || everything) return door;
+      // A pair of sum <= rho has its nearer member within rho / 2: none there, none in the ring.
+      if (rho != first_ring_ && !everything) gather(leader, half_of(rho));
+      if (everything || !near_.empty()) {
+        gather(leader, everything ? reach_ : radius);
+        const Door door =
+            nearest_uncrossed(leader, step_length, everything ? kInfinity : rho, slack);
+        if (door.key.first >= 0 || everything) return door;
+      }
       if (stop == kInfinity) stop = (width() + step_length) * (1 + 1e-9) + slack;
       if (rho >= stop) return {};
-      rho *= 2;
+      rho = std::min(2 * rho, stop);
     }
   }
 
@@ -262,7 +270,6 @@ class DoorwayFinder {
   struct Near {
     int obstacle;
     SurfacePoint surface;
-    double angle;  // of the direction from the leader to its closest point
   };
   struct Pair {
     double sum, gap;
@@ -273,12 +280,10 @@ class DoorwayFinder {
   // The obstacles within `radius` of the leader, as the index lists them.
   void gather(const Vec2& leader, double radius) {
     near_.clear();
-    m_.obstacle_index.for_each_surface_near(
-        m_.obstacles, leader, radius, [&](int o, ObstacleShape, const SurfacePoint& sp) {
-          if (sp.distance <= radius) {
-            near_.push_back({o, sp, std::atan2(-sp.normal.y(), -sp.normal.x())});
-          }
-        });
+    m_.obstacle_index.for_each_surface_near(m_.obstacles, leader, radius,
+                                            [&](int o, ObstacleShape, const SurfacePoint& sp) {
+                                              if (sp.distance <= radius) near_.push_back({o, sp});
+                                            });
   }
 
   double gap(int a, int b) {
@@ -287,41 +292,68 @@ class DoorwayFinder {
     return found->second;
   }
 
-  // Calls fn(x, y) for every pair of near_ that can be one the leader passes between (and
-  // some that cannot): an obstacle the leader is inside or on with every other, and each one
-  // outside with those no nearer in the window of directions opposite it.
+  // Whether near_[x] comes before near_[y] in the order that lists each pair once, from its
+  // nearer member.
+  bool nearer(std::size_t x, std::size_t y) const {
+    const double dx = near_[x].surface.distance, dy = near_[y].surface.distance;
+    return dx < dy || (dx == dy && x < y);
+  }
+
+  // Calls fn(x, y) for every pair of near_ of sum <= bound that can be one the leader passes
+  // between (and some that cannot), from its nearer member x, which is then within bound / 2:
+  // an obstacle the leader is inside or on with every other, one outside with those outside
+  // in the window of directions opposite it. Among few, the window is tested pair by pair;
+  // among many, the others are sorted by direction and each window is a range.
   template <class Fn>
-  void for_each_opposite_pair(double step, Fn&& fn) {
-    by_angle_.clear();
+  void for_each_opposite_pair(double step, double bound, Fn&& fn) {
+    const double half_bound = 0.5 * bound * (1 + 1e-9) + step;
+    nearer_half_.clear();
     for (std::size_t x = 0; x < near_.size(); ++x) {
-      if (near_[x].surface.distance > 0) {
-        by_angle_.push_back(x);
-      } else {
+      if (near_[x].surface.distance <= half_bound) nearer_half_.push_back(x);
+    }
+    constexpr std::size_t kPairByPair = 4096;  // pairs tested one by one, at most
+    if (nearer_half_.size() * near_.size() <= kPairByPair) {
+      for (const std::size_t x : nearer_half_) {
         for (std::size_t y = 0; y < near_.size(); ++y) {
-          if (y != x && (near_[y].surface.distance > 0 || y > x)) fn(x, y);
+          if (y != x && nearer(x, y) && maybe_passing(x, y, step)) fn(x, y);
         }
       }
+      return;
+    }
+    for_each_opposite_pair_by_direction(step, fn);
+  }
+
+  template <class Fn>
+  void for_each_opposite_pair_by_direction(double step, Fn&& fn) {
+    angle_.resize(near_.size());
+    by_angle_.clear();
+    for (std::size_t y = 0; y < near_.size(); ++y) {
+      const Vec2& n = near_[y].surface.normal;
+      angle_[y] = std::atan2(-n.y(), -n.x());
+      if (near_[y].surface.distance > 0) by_angle_.push_back(y);
     }
     std::sort(by_angle_.begin(), by_angle_.end(), [&](std::size_t l, std::size_t r) {
-      return near_[l].angle < near_[r].angle || (near_[l].angle == near_[r].angle && l < r);
+      return angle_[l] < angle_[r] || (angle_[l] == angle_[r] && l < r);
     });
-    auto nearer = [&](std::size_t l, std::size_t r) {  // the order that lists each pair once
-      const double dl = near_[l].surface.distance, dr = near_[r].surface.distance;
-      return dl < dr || (dl == dr && l < r);
-    };
     auto visit = [&](std::size_t x, double lo, double hi) {
       auto it = std::lower_bound(by_angle_.begin(), by_angle_.end(), lo,
-                                 [&](std::size_t k, double a) { return near_[k].angle < a; });
-      for (; it != by_angle_.end() && near_[*it].angle <= hi; ++it) {
-        if (nearer(x, *it) && maybe_passing(near_[x].surface, near_[*it].surface, step)) {
-          fn(x, *it);
-        }
+                                 [&](std::size_t k, double a) { return angle_[k] < a; });
+      for (; it != by_angle_.end() && angle_[*it] <= hi; ++it) {
+        if (nearer(x, *it) && maybe_passing(x, *it, step)) fn(x, *it);
       }
     };
-    for (const std::size_t x : by_angle_) {
-      const double c = 2 * step / near_[x].surface.distance * (1 + 1e-9) + 1e-12;
+    for (const std::size_t x : nearer_half_) {
+      const double d = near_[x].surface.distance;
+      if (d <= 0) {  // inside or on: paired with every other
+        for (std::size_t y = 0; y < near_.size(); ++y) {
+          if (y != x && nearer(x, y)) fn(x, y);
+        }
+        continue;
+      }
+      // 1 + a.b <= 2 step / d_x for b no nearer: b within acos(1 - c) of -a.
+      const double c = 2 * step / d * (1 + 1e-9) + 1e-12;
       const double half = c >= 2 ? kPi : std::acos(1 - c) * (1 + 1e-6) + 1e-9;
-      double centre = near_[x].angle + kPi;
+      double centre = angle_[x] + kPi;
       if (centre > kPi) centre -= 2 * kPi;
       if (half >= kPi) {
         visit(x, -kInfinity, kInfinity);
@@ -333,8 +365,12 @@ class DoorwayFinder {
     }
   }
 
-  // The test above for one pair outside both, with room for rounding.
-  static bool maybe_passing(const SurfacePoint& a, const SurfacePoint& b, double step) {
+  // The test above for a pair (true when the leader is inside or on one), with room for
+  // rounding.
+  bool maybe_passing(std::size_t x, std::size_t y, double step) const {
+    const SurfacePoint& a = near_[x].surface;
+    const SurfacePoint& b = near_[y].surface;
+    if (!(a.distance > 0 && b.distance > 0)) return true;
     const double product = a.distance * b.distance;
     return (1 + a.normal.dot(b.normal)) * product <=
            step * (a.distance + b.distance) + 1e-12 * product;
@@ -344,7 +380,7 @@ class DoorwayFinder {
   // other obstacle of near_ nearer than both crosses.
   Door nearest_uncrossed(const Vec2& leader, double step_length, double bound, double slack) {
     passing_.clear();
-    for_each_opposite_pair(step_length + slack, [&](std::size_t x, std::size_t y) {
+    for_each_opposite_pair(step_length + slack, bound, [&](std::size_t x, std::size_t y) {
       const std::pair<int, int> key = std::minmax(near_[x].obstacle, near_[y].obstacle);
       const double sum = near_[x].surface.distance + near_[y].surface.distance;
       if (!(sum <= bound)) return;
@@ -362,10 +398,16 @@ class DoorwayFinder {
       const Vec2 from = leader - sx.distance * sx.normal;
       const Vec2 to = leader - sy.distance * sy.normal;
       const double within = std::max(sx.distance, sy.distance);
+      const Vec2 margin = Vec2::Constant(1e-6 + slack);  // crosses() tests within 1e-9
+      const Box line{from.cwiseMin(to) - margin, from.cwiseMax(to) + margin};
       bool crossed = false;
       for (std::size_t z = 0; z < near_.size() && !crossed; ++z) {
-        crossed = z != c.x && z != c.y && near_[z].surface.distance < within &&
-                  crosses(m_.obstacles[near_[z].obstacle], from, to);
+        if (z == c.x || z == c.y || !(near_[z].surface.distance < within)) continue;
+        const Obstacle& obstacle = m_.obstacles[near_[z].obstacle];
+        const Box box = bounding_box(obstacle);
+        crossed = box.max.x() >= line.min.x() && box.min.x() <= line.max.x() &&
+                  box.max.y() >= line.min.y() && box.min.y() <= line.max.y() &&
+                  crosses(obstacle, from, to);
       }
       if (!crossed) return {c.key, c.gap};
     }
@@ -377,6 +419,8 @@ class DoorwayFinder {
   double first_ring_ = 1;
   std::unordered_map<std::uint64_t, double> gaps_;  // each pair's gap, computed once
   std::vector<Near> near_;
+  std::vector<std::size_t> nearer_half_;  // those of near_ within half the sum searched
+  std::vector<double> angle_;             // of the direction from the leader to each one
   std::vector<std::size_t> by_angle_;
   std::vector<Pair> passing_;
 };
