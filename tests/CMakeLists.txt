@@ -18,6 +18,7 @@ add_executable(ptnsb_tests
   outputs_test.cpp
   sweep_test.cpp
   obstacles_test.cpp
+  obstacle_check_grid_test.cpp
   baselines_test.cpp
   baseline_scenes_test.cpp
   suggest_test.cpp
