@@ -22,3 +22,10 @@ add_executable(ptnsb_obstacle_bench obstacle_bench.cpp)
 target_link_libraries(ptnsb_obstacle_bench PRIVATE ptnsb_core ptnsb_warnings)
 target_compile_definitions(ptnsb_obstacle_bench PRIVATE
   PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# Check benchmark: `ptnsb check` (compile and check_scene) with 1e3 to 1e6 generated pillars
+# (docs/obstacles.md).
+add_executable(ptnsb_check_bench check_bench.cpp)
+target_link_libraries(ptnsb_check_bench PRIVATE ptnsb_core ptnsb_warnings)
+target_compile_definitions(ptnsb_check_bench PRIVATE
+  PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
