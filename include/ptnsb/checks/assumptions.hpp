@@ -103,7 +103,9 @@ struct ObstacleGap {
 /// most: the spacing grows beyond R to keep within it (the query radius grows with it).
 inline constexpr long kMaxGapProbes = 1000000;
 
-/// The leader's path sampled over the whole run (at most this many samples).
+/// The leader's path is sampled once, over the whole run (to t0 + 3T when a speed limit needs it
+/// there and the run ends before), at most this many times: every check that follows it (the
+/// speed limit, targets, doorways, gaps) reads that one sampling.
 inline constexpr long kMaxPathSamples = 20000;
 
 /// The check of a scene with the numbers behind every verdict, for `ptnsb check` (text and
