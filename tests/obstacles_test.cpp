@@ -15,6 +15,7 @@
 #include "ptnsb/io/check_report.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/safety/safe_velocity.hpp"
+#include "ptnsb/scene/procedural.hpp"
 #include "test_support.hpp"
 
 namespace ptnsb {
@@ -71,6 +72,46 @@ TEST(ObstacleGeometry, TheObstacleLiesBehindTheSupportingLine) {
         EXPECT_LE(sp.normal.dot(x - p), -sp.distance + 1e-12) << to_string(o.shape);
       }
     }
+  }
+}
+
+// Generated pillars keep their gaps, their clearance from every start and their box, by a scan
+// of every pair: in a crowded box (cells of the gap's width), in a box large for its count (wider
+// cells) and in a long thin one (columns clamped).
+TEST(ObstaclePattern, PillarsKeepTheirGapsClearanceAndBoxByBruteForce) {
+  std::vector<Follower> followers(3);
+  followers[0].start = Vec2(0, 0);
+  followers[1].start = Vec2(3, 1);
+  followers[2].start = Vec2(-200, 0);  // outside every box
+  for (Follower& f : followers) f.radius = 0.1;
+  struct Field {
+    int count;
+    Vec2 size;
+  };
+  for (const Field& field :
+       {Field{250, Vec2(20, 20)}, Field{50, Vec2(2000, 1500)}, Field{400, Vec2(5000, 3)}}) {
+    ObstaclePattern pattern;
+    pattern.count = field.count;
+    pattern.size = field.size;
+    pattern.radius = 0.2;
+    pattern.min_gap = 0.5;
+    pattern.clearance = 0.3;
+    const std::vector<Obstacle> pillars = generate_obstacles(pattern, followers, 7);
+    ASSERT_EQ(static_cast<int>(pillars.size()), field.count);
+    int too_close = 0, on_a_start = 0, outside = 0;
+    for (std::size_t a = 0; a < pillars.size(); ++a) {
+      const Vec2 c = pillars[a].center;
+      if (std::abs(c.x()) > field.size.x() / 2 || std::abs(c.y()) > field.size.y() / 2) ++outside;
+      for (const Follower& f : followers) {
+        if ((f.start - c).norm() < pattern.radius + pattern.clearance + f.radius) ++on_a_start;
+      }
+      for (std::size_t b = a + 1; b < pillars.size(); ++b) {
+        if ((pillars[b].center - c).norm() < 2 * pattern.radius + pattern.min_gap) ++too_close;
+      }
+    }
+    EXPECT_EQ(too_close, 0) << field.count << " pillars in " << field.size.transpose();
+    EXPECT_EQ(on_a_start, 0) << field.count << " pillars in " << field.size.transpose();
+    EXPECT_EQ(outside, 0) << field.count << " pillars in " << field.size.transpose();
   }
 }
 

@@ -478,13 +478,83 @@ std::vector<Edge> generate_edges(const GraphPattern& pattern, int follower_count
   return edges;
 }
 
+namespace {
+
+// The pillars placed so far, by cell over the pattern's box: a dense array of
+// list heads (a pillar's centre always lies in the box) with the lists threaded through `next`,
+// so a rejection test is nine array reads. Hashing every cell instead cost 92 % of the start of a
+// run among 1e6 pillars. Which pillars a query visits, and so every placement, is the same as
+// with any other grid of that side: the test is whether any pillar within reach exists.
+class PillarGrid {
+ public:
+  // `reach`: the distance within which a pillar rejects another. Cells are at least that wide,
+  // and wider where the box is large for the count, so that there are at most about 4 cells per
+  // pillar; columns and rows are clamped to that too (a clamped cell holds more pillars, but a
+  // pair within reach still lies in adjacent cells, so the test is unchanged).
+  PillarGrid(const ObstaclePattern& pattern, double reach)
+      : origin_(pattern.center - pattern.size / 2) {
+    const double max_cells = 4.0 * std::max(pattern.count, 1) + 64;
+    const double area = std::max(pattern.size.x() * pattern.size.y(), 0.0);
+    cell_ = std::max({reach, std::sqrt(area / max_cells), 1e-9});
+    columns_ = cells_along(pattern.size.x(), max_cells);
+    rows_ = cells_along(pattern.size.y(), std::max(1.0, max_cells / static_cast<double>(columns_)));
+    heads_.assign(static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_), -1);
+  }
+
+  void add(const Vec2& p, int index) {
+    const std::int64_t c = cell_index(column_of(p), row_of(p));
+    if (next_.size() <= static_cast<std::size_t>(index)) next_.resize(index + 1, -1);
+    next_[index] = heads_[c];
+    heads_[c] = index;
+  }
+
+  /// True if fn(j) holds for no pillar j in the 3 x 3 cells around p.
+  template <typename Fn>
+  bool none_near(const Vec2& p, Fn&& fn) const {
+    const std::int64_t cx = column_of(p), cy = row_of(p);
+    for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, rows_ - 1);
+         ++y) {
+      for (std::int64_t x = std::max<std::int64_t>(cx - 1, 0); x <= std::min(cx + 1, columns_ - 1);
+           ++x) {
+        for (int j = heads_[cell_index(x, y)]; j >= 0; j = next_[j]) {
+          if (fn(j)) return false;
+        }
+      }
+    }
+    return true;
+  }
+
+ private:
+  std::int64_t cells_along(double extent, double at_most) const {
+    return static_cast<std::int64_t>(std::clamp(std::ceil(extent / cell_) + 1, 1.0, at_most));
+  }
+  std::int64_t column_of(const Vec2& p) const {
+    return std::clamp<std::int64_t>(
+        static_cast<std::int64_t>(std::floor((p.x() - origin_.x()) / cell_)), 0, columns_ - 1);
+  }
+  std::int64_t row_of(const Vec2& p) const {
+    return std::clamp<std::int64_t>(
+        static_cast<std::int64_t>(std::floor((p.y() - origin_.y()) / cell_)), 0, rows_ - 1);
+  }
+  std::int64_t cell_index(std::int64_t x, std::int64_t y) const { return y * columns_ + x; }
+
+  Vec2 origin_;
+  double cell_ = 1;
+  std::int64_t columns_ = 1, rows_ = 1;
+  std::vector<int> heads_;
+  std::vector<int> next_;
+};
+
+}  // namespace
+
 std::vector<Obstacle> generate_obstacles(const ObstaclePattern& pattern,
                                          const std::vector<Follower>& followers,
                                          std::uint64_t seed) {
   Random random(seed ^ kObstacleStream);
   std::vector<Obstacle> out;
   out.reserve(static_cast<std::size_t>(pattern.count));
-  // Follower starts and placed pillars, each hashed by cell for the rejection test.
+  // Follower starts hashed by cell (they may lie outside the box), placed pillars in a PillarGrid,
+  // for the rejection test.
   using Cells = std::unordered_map<std::int64_t, std::vector<int>>;
   auto cell_of = [](const Vec2& p, double side) {
     return std::pair<std::int64_t, std::int64_t>(
@@ -502,8 +572,7 @@ std::vector<Obstacle> generate_obstacles(const ObstaclePattern& pattern,
   }
   std::vector<Vec2> centres;
   const double pillar_reach = 2 * pattern.radius + pattern.min_gap;
-  const double cell = std::max(pillar_reach, 1e-9);
-  Cells cells;
+  PillarGrid placed_pillars(pattern, pillar_reach);
   // True if fn(j) holds for no j listed in the 3 x 3 cells around p.
   auto none_near = [&](const Cells& grid, const Vec2& p, double side, auto&& fn) {
     const auto [cx, cy] = cell_of(p, side);
@@ -524,15 +593,14 @@ std::vector<Obstacle> generate_obstacles(const ObstaclePattern& pattern,
     for (int attempt = 0; attempt < kTries && !placed; ++attempt) {
       const Vec2 c = pattern.center + Vec2(random.uniform(-0.5, 0.5) * pattern.size.x(),
                                            random.uniform(-0.5, 0.5) * pattern.size.y());
-      const bool free = none_near(cells, c, cell,
-                                  [&](int j) { return (centres[j] - c).norm() < pillar_reach; }) &&
-                        none_near(start_cells, c, start_cell, [&](int j) {
+      const bool free = placed_pillars.none_near(c, [&](int j) {
+        return (centres[j] - c).norm() < pillar_reach;
+      }) && none_near(start_cells, c, start_cell, [&](int j) {
                           return (followers[j].start - c).norm() <
                                  pattern.radius + pattern.clearance + followers[j].radius;
                         });
       if (!free) continue;
-      const auto [cx, cy] = cell_of(c, cell);
-      cells[key(cx, cy)].push_back(static_cast<int>(centres.size()));
+      placed_pillars.add(c, static_cast<int>(centres.size()));
       centres.push_back(c);
       out.push_back(Obstacle::circle(c, pattern.radius));
       placed = true;
