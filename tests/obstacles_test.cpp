@@ -87,12 +87,16 @@ TEST(ObstaclePattern, PillarsKeepTheirGapsClearanceAndBoxByBruteForce) {
   struct Field {
     int count;
     Vec2 size;
+    Vec2 center{0, 0};
   };
-  for (const Field& field :
-       {Field{250, Vec2(20, 20)}, Field{50, Vec2(2000, 1500)}, Field{400, Vec2(5000, 3)}}) {
+  // The last: a box of 1e300 m (the reader takes any finite box); under UBSan it catches an
+  // unclamped conversion of a cell coordinate.
+  for (const Field& field : {Field{250, Vec2(20, 20)}, Field{50, Vec2(2000, 1500)},
+                             Field{400, Vec2(5000, 3)}, Field{5, Vec2(1e300, 1e300)}}) {
     ObstaclePattern pattern;
     pattern.count = field.count;
     pattern.size = field.size;
+    pattern.center = field.center;
     pattern.radius = 0.2;
     pattern.min_gap = 0.5;
     pattern.clearance = 0.3;
@@ -101,7 +105,11 @@ TEST(ObstaclePattern, PillarsKeepTheirGapsClearanceAndBoxByBruteForce) {
     int too_close = 0, on_a_start = 0, outside = 0;
     for (std::size_t a = 0; a < pillars.size(); ++a) {
       const Vec2 c = pillars[a].center;
-      if (std::abs(c.x()) > field.size.x() / 2 || std::abs(c.y()) > field.size.y() / 2) ++outside;
+      const Vec2 from_center = c - field.center;
+      if (!(std::abs(from_center.x()) <= field.size.x() / 2 &&
+            std::abs(from_center.y()) <= field.size.y() / 2)) {
+        ++outside;
+      }
       for (const Follower& f : followers) {
         if ((f.start - c).norm() < pattern.radius + pattern.clearance + f.radius) ++on_a_start;
       }

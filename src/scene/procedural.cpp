@@ -526,15 +526,21 @@ class PillarGrid {
 
  private:
   std::int64_t cells_along(double extent, double at_most) const {
-    return static_cast<std::int64_t>(std::clamp(std::ceil(extent / cell_) + 1, 1.0, at_most));
+    return to_cell(std::ceil(extent / cell_), static_cast<std::int64_t>(at_most) - 1) + 1;
+  }
+  // A cell coordinate clamped to [0, last] while still a double: a box of 1e300 m (finite, as
+  // the reader asks) or an overflowing corner gives huge, infinite or NaN quotients, which
+  // converted to an integer unclamped would be undefined.
+  static std::int64_t to_cell(double v, std::int64_t last) {
+    if (!(v >= 0)) return 0;  // also NaN
+    if (v >= static_cast<double>(last)) return last;
+    return static_cast<std::int64_t>(v);
   }
   std::int64_t column_of(const Vec2& p) const {
-    return std::clamp<std::int64_t>(
-        static_cast<std::int64_t>(std::floor((p.x() - origin_.x()) / cell_)), 0, columns_ - 1);
+    return to_cell(std::floor((p.x() - origin_.x()) / cell_), columns_ - 1);
   }
   std::int64_t row_of(const Vec2& p) const {
-    return std::clamp<std::int64_t>(
-        static_cast<std::int64_t>(std::floor((p.y() - origin_.y()) / cell_)), 0, rows_ - 1);
+    return to_cell(std::floor((p.y() - origin_.y()) / cell_), rows_ - 1);
   }
   std::int64_t cell_index(std::int64_t x, std::int64_t y) const { return y * columns_ + x; }
 
@@ -556,10 +562,16 @@ std::vector<Obstacle> generate_obstacles(const ObstaclePattern& pattern,
   // Follower starts hashed by cell (they may lie outside the box), placed pillars in a PillarGrid,
   // for the rejection test.
   using Cells = std::unordered_map<std::int64_t, std::vector<int>>;
+  // Cell coordinates clamped to +-2^30 as doubles (a point of a 1e300 m box would overflow the
+  // conversion, and the key below its int64); clamping keeps neighbours in adjacent cells, so the
+  // rejection test, which checks distances, is unchanged.
   auto cell_of = [](const Vec2& p, double side) {
-    return std::pair<std::int64_t, std::int64_t>(
-        static_cast<std::int64_t>(std::floor(p.x() / side)),
-        static_cast<std::int64_t>(std::floor(p.y() / side)));
+    auto coordinate = [side](double v) {
+      const double c = std::floor(v / side);
+      constexpr double kLimit = 1 << 30;
+      return static_cast<std::int64_t>(c >= kLimit ? kLimit : (c >= -kLimit ? c : -kLimit));
+    };
+    return std::pair<std::int64_t, std::int64_t>(coordinate(p.x()), coordinate(p.y()));
   };
   auto key = [](std::int64_t cx, std::int64_t cy) { return cx * 0x100000000LL + cy; };
   double r_max = 0;
