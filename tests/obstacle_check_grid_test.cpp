@@ -12,6 +12,7 @@
 #include <tuple>
 #include <vector>
 
+#include "checks/obstacle_checks.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "test_support.hpp"
@@ -68,23 +69,6 @@ struct BruteForce {
   std::vector<BlockedTarget> blocked;
   std::vector<NarrowDoorway> doorways;
 };
-
-// Whether `o` reaches into the open segment (from, to), as the check decides it: the least of
-// its convex surface distance along the segment by ternary search.
-bool crosses(const Obstacle& o, const Vec2& from, const Vec2& to) {
-  auto distance = [&](double s) { return surface_point(o, from + s * (to - from)).distance; };
-  double lo = 1e-3, hi = 1 - 1e-3;
-  for (int k = 0; k < 60; ++k) {
-    const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
-    if (distance(a) < distance(b)) {
-      hi = b;
-    } else {
-      lo = a;
-    }
-  }
-  const double least = std::min({distance(1e-3), distance(1 - 1e-3), distance(0.5 * (lo + hi))});
-  return o.shape == ObstacleShape::segment ? least <= 1e-9 : least < -1e-9;
-}
 
 BruteForce brute_force(const Model& m) {
   BruteForce out;
@@ -147,7 +131,7 @@ BruteForce brute_force(const Model& m) {
       for (std::size_t z = 0; z < near.size() && !crossed; ++z) {
         crossed = z != c.x && z != c.y &&
                   near[z].second.distance < std::max(sx.distance, sy.distance) &&
-                  crosses(m.obstacles[near[z].first], from, to);
+                  detail::crosses(m.obstacles[near[z].first], from, to);
       }
       if (crossed) continue;
       const Vec2 across(-u.y() / speed, u.x() / speed);

@@ -50,28 +50,6 @@ double formation_width(const Model& m, const Vec2& e) {
   return hi - lo;
 }
 
-// Whether `obstacle` reaches into the open segment (from, to): a solid one with its inside, a
-// segment obstacle by crossing it. One that only touches an end (a funnel's wall meeting a
-// block's corner) does not. Its signed distance is convex along a line (it is convex), so a
-// ternary search finds its least value.
-bool crosses(const Obstacle& obstacle, const Vec2& from, const Vec2& to) {
-  constexpr double kEnd = 1e-3;  // of the segment's length, kept off each end
-  double lo = kEnd, hi = 1 - kEnd;
-  auto distance = [&](double s) {
-    return surface_point(obstacle, from + s * (to - from)).distance;
-  };
-  for (int k = 0; k < 60; ++k) {
-    const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
-    if (distance(a) < distance(b)) {
-      hi = b;
-    } else {
-      lo = a;
-    }
-  }
-  const double least = std::min({distance(kEnd), distance(1 - kEnd), distance(0.5 * (lo + hi))});
-  return obstacle.shape == ObstacleShape::segment ? least <= 1e-9 : least < -1e-9;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Targets inside obstacles
 
@@ -689,6 +667,28 @@ void add_gap_findings(const Model& m, double r_max, CheckReport& report) {
 }
 
 }  // namespace
+
+// Whether `obstacle` reaches into the open segment (from, to): a solid one with its inside, a
+// segment obstacle by crossing it. One that only touches an end (a funnel's wall meeting a
+// block's corner) does not. Its signed distance is convex along a line (it is convex), so a
+// ternary search finds its least value.
+bool crosses(const Obstacle& obstacle, const Vec2& from, const Vec2& to) {
+  constexpr double kEnd = 1e-3;  // of the segment's length, kept off each end
+  double lo = kEnd, hi = 1 - kEnd;
+  auto distance = [&](double s) {
+    return surface_point(obstacle, from + s * (to - from)).distance;
+  };
+  for (int k = 0; k < 60; ++k) {
+    const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
+    if (distance(a) < distance(b)) {
+      hi = b;
+    } else {
+      lo = a;
+    }
+  }
+  const double least = std::min({distance(kEnd), distance(1 - kEnd), distance(0.5 * (lo + hi))});
+  return obstacle.shape == ObstacleShape::segment ? least <= 1e-9 : least < -1e-9;
+}
 
 void check_obstacles(const Model& m, const LeaderPath& path, CheckReport& report) {
   if (!m.has_obstacles()) return;

@@ -15,4 +15,8 @@ void check_obstacles(const Model& m, const LeaderPath& path, CheckReport& report
 // report.impassable_gaps and their findings.
 void check_gaps(const Model& m, const LeaderPath& path, CheckReport& report);
 
+// Whether `obstacle` reaches into the open segment (from, to): the doorway test's "no nearer
+// obstacle crosses the line" (also the brute-force reference of tests/obstacle_check_grid_test).
+bool crosses(const Obstacle& obstacle, const Vec2& from, const Vec2& to);
+
 }  // namespace ptnsb::detail
