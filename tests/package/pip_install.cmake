@@ -16,7 +16,8 @@
 # costs a link instead of a compile while still running every step a user's install does.
 # OTHER_PYTHON (optional): a python3 that is not Debian's (pyenv's, say), without NumPy and without
 # setuptools or wheel: its venv's `pip install --no-index WORK/clone` must fail naming numpy, the
-# one thing it lacks, before anything is compiled (pip reads the backend's metadata first).
+# one thing it lacks, before anything is compiled (pip reads the backend's metadata first); then,
+# with --no-deps, build, install, import and run doorway (NumPy lent from Debian's, below).
 # WORK is removed before and after (also when a step fails).
 #   cmake -DSOURCE_DIR=... -DWORK=... -DPYTHON=... [-DOTHER_PYTHON=...] [-DCCACHE=ON
 #     -DCCACHE_BASEDIR=...] -P pip_install.cmake
@@ -71,6 +72,40 @@ if(OTHER_PYTHON)
   endif()
   message(STATUS "  ${OTHER_PYTHON}: pip says what is missing: "
     "No matching distribution found for numpy")
+  # Then the install itself with that interpreter, NumPy left to the user (--no-deps): the wheel
+  # builds with no setuptools or wheel, and the module, built against that interpreter's headers,
+  # imports and runs doorway once NumPy is there. With no index to install it from, Debian's
+  # NumPy (built for the same CPython minor version) is made visible to that venv alone, through
+  # a .pth file naming a directory that holds only a link to it.
+  step("pip install --no-deps --no-index with ${OTHER_PYTHON}"
+    ${CMAKE_COMMAND} -E env ${pip_env}
+    ${WORK}/other-venv/bin/python -m pip install --no-deps --no-index ${WORK}/clone)
+  execute_process(COMMAND ${WORK}/other-venv/bin/python -c
+    "import sys, sysconfig; print(sysconfig.get_paths()['purelib']); print('%d.%d' % sys.version_info[:2])"
+    OUTPUT_VARIABLE other_info OUTPUT_STRIP_TRAILING_WHITESPACE)
+  string(REPLACE "\n" ";" other_info "${other_info}")
+  list(GET other_info 0 other_site)
+  list(GET other_info 1 other_version)
+  execute_process(COMMAND ${PYTHON} -c
+    "import sys, numpy, os; print('%d.%d' % sys.version_info[:2]); print(os.path.dirname(numpy.__file__))"
+    OUTPUT_VARIABLE debian_info OUTPUT_STRIP_TRAILING_WHITESPACE)
+  string(REPLACE "\n" ";" debian_info "${debian_info}")
+  list(GET debian_info 0 debian_version)
+  list(GET debian_info 1 debian_numpy)
+  if(NOT other_version STREQUAL debian_version)
+    file(REMOVE_RECURSE ${WORK})
+    message(FATAL_ERROR "${OTHER_PYTHON} is Python ${other_version}, Debian's NumPy is for "
+      "${debian_version}: this test cannot lend it NumPy offline")
+  endif()
+  file(MAKE_DIRECTORY ${WORK}/debian-numpy)
+  file(CREATE_LINK ${debian_numpy} ${WORK}/debian-numpy/numpy SYMBOLIC)
+  file(WRITE ${other_site}/debian-numpy.pth "${WORK}/debian-numpy\n")
+  file(MAKE_DIRECTORY ${WORK}/other-elsewhere)
+  step("import ptnsb and run doorway by name with ${OTHER_PYTHON}, from ${WORK}/other-elsewhere"
+    ${CMAKE_COMMAND} -E chdir ${WORK}/other-elsewhere
+    ${WORK}/other-venv/bin/python -I ${CMAKE_CURRENT_LIST_DIR}/pip_check.py ${WORK}/other-venv
+    ${WORK}/clone)
+  message(STATUS "  ${step_output}")
 endif()
 
 step("python3 -m venv --system-site-packages (${PYTHON})"
