@@ -24,6 +24,12 @@ if(NOT Python3_EXECUTABLE)
       break()
     endif()
   endforeach()
+  # None has NumPy yet (the README's first command installs only what the build needs; the test
+  # command adds Debian's python3-numpy): Debian's python3 all the same, so that the module built
+  # now is the one the tests import once NumPy is there, not pyenv's first on PATH.
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python of the ptnsb module")
+  endif()
 endif()
 # Development.Module: an extension module does not link libpython. NumPy is needed only at run
 # time (pybind11's numpy.h imports it and uses no NumPy header), so a build for an interpreter
