@@ -40,6 +40,26 @@ TEST(Assumption1, UnreachableFollowerIsNamed) {
   EXPECT_TRUE(testing::scene("paper-corrected").graph.unreachable_from_leader().empty());
 }
 
+// The map form of an edge, as docs/scenes.md gives it, with and without a weight: the first
+// edge without one made yaml-cpp throw its internal "invalid node" (a missing key's node of a
+// const map assigned to another node).
+TEST(Graph, EdgesAsMapsWithAndWithoutWeights) {
+  const Model model = load_scene_text(R"(time: {dt: 0.01, duration: 0.1}
+parameters: {gamma: 1, R: 0.5}
+leader: {input: ["0", "0"]}
+followers:
+  - {name: a, start: [1, 0], offset: [1, 0]}
+  - {name: b, start: [-1, 0], offset: [-1, 0]}
+graph: {edges: [{from: L, to: a}, {from: a, to: b, weight: 0.5}]}
+)",
+                                      "map-edges.yaml");
+  EXPECT_EQ(model.graph.leader_weight(0), 1.0);
+  EXPECT_EQ(model.graph.leader_weight(1), 0.0);
+  ASSERT_EQ(model.graph.neighbours_end(1) - model.graph.neighbours_begin(1), 1);
+  EXPECT_EQ(model.graph.neighbours_begin(1)->sender, 0);
+  EXPECT_EQ(model.graph.neighbours_begin(1)->weight, 0.5);
+}
+
 TEST(Graph, AdjacencyListsMatchTheEdges) {
   const Graph g(3, {{kLeader, 0, 2.0}, {0, 1, 1.0}, {2, 1, 0.5}, {1, 2, 1.0}});
   EXPECT_EQ(g.leader_weight(0), 2.0);

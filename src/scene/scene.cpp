@@ -255,7 +255,8 @@ void read_graph(const Reader& r, const YAML::Node& node, ModelDef& m, NodeIndex&
         r.check_keys(e, ep, {"from", "to", "weight"});
         from = r.required(e, ep, "from");
         to = r.required(e, ep, "to");
-        weight = e["weight"];
+        // A missing key of a const map is an invalid node, which yaml-cpp refuses to assign.
+        if (e["weight"].IsDefined()) weight = e["weight"];
       } else {
         r.fail(e, ep,
                "expected [sender, receiver], [sender, receiver, weight] or "
