@@ -156,6 +156,9 @@ std::vector<BadScene> bad_scenes() {
       {"formula_unknown_variable", edit("[\"0\", \"0\"]", "[\"x*t\", \"0\"]"),
        "bad.yaml:3:19: leader.input[0]: in formula 'x*t': unknown name 'x' (a formula may use t, "
        "i, pi, e and muparser's functions)"},
+      {"formula_comma", edit("[\"0\", \"0\"]", "[\"1,2\", \"0\"]"),
+       "bad.yaml:3:20: leader.input[0]: in formula '1,2': one formula is one expression, but ',' "
+       "separates 2 here (a vector is a YAML list: [\"1\", \"2\"])"},
       {"formula_not_a_string", edit("[\"0\", \"0\"]", "[[0], \"0\"]"),
        "bad.yaml:3:18: leader.input[0]: expected a formula of t, got a sequence"},
   };

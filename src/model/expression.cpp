@@ -5,6 +5,7 @@
 #include <cmath>
 #include <mutex>
 #include <numbers>
+#include <string>
 
 namespace ptnsb {
 
@@ -23,6 +24,25 @@ struct Expression::Impl {
     parser.DefineVar("i", &i);
     parser.SetExpr(text);
     parser.Eval();  // parses now: syntax errors and unknown names surface at load time
+    // muparser's comma operator: "1,2" is two results, of which Eval() keeps the last, so a typo
+    // for a vector would be a silently different formula. One formula is one expression.
+    if (parser.GetNumResults() > 1) {
+      throw ExpressionError{"one formula is one expression, but ',' separates " +
+                                std::to_string(parser.GetNumResults()) +
+                                " here (a vector is a YAML list: [\"1\", \"2\"])",
+                            top_level_comma(text)};
+    }
+  }
+
+  // Where the first comma outside parentheses is (a function's arguments are inside them).
+  static int top_level_comma(const std::string& text) {
+    int depth = 0;
+    for (std::size_t k = 0; k < text.size(); ++k) {
+      if (text[k] == '(') ++depth;
+      if (text[k] == ')') --depth;
+      if (text[k] == ',' && depth == 0) return static_cast<int>(k);
+    }
+    return 0;
   }
 
   double evaluate(double time, double follower) {
