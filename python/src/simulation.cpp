@@ -215,7 +215,10 @@ class Simulation {
       if (*seed < 0) {
         throw std::invalid_argument("reset: expected seed >= 0, got " + std::to_string(*seed));
       }
+      // The seed replaces an earlier one (of a reset before, or of the scene's own overrides):
+      // appended each time, 500 resets made 500 overrides, each applied again at every reset.
       std::vector<Override> overrides = scene_.overrides;
+      std::erase_if(overrides, [](const Override& o) { return o.key == "generate.seed"; });
       overrides.push_back({"generate.seed", std::to_string(*seed)});
       Model model = [&] {
         try {

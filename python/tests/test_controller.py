@@ -1,6 +1,8 @@
 """Your own controller in ptnsb's loop (docs/python.md, "Your own controller"): commands from
 outside go through the same stages as the paper's law; ptnsb.safe_commands is the stage's filter."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -175,6 +177,18 @@ def test_reset_with_a_seed_generates_the_procedural_scene_again(source_dir):
     assert sim.step(3) == 3
     with pytest.raises(ValueError, match="procedural"):
         ptnsb.Simulation(ptnsb.load_scene("paper-corrected")).reset(seed=1)
+
+
+def test_reset_with_a_seed_replaces_the_seed_it_gave_before(source_dir, tmp_path):
+    scene = ptnsb.load_scene(source_dir / "scenes/crowd-permutation.yaml",
+                             overrides={"duration": 0.01, "generate.seed": 3})
+    sim = ptnsb.Simulation(scene)
+    for seed in (5, 6, 7):
+        sim.reset(seed=seed)
+    ptnsb.run(sim.scene, out=tmp_path / "run", every=0)
+    overrides = json.loads((tmp_path / "run" / "summary.json").read_text())["overrides"]
+    seeds = [o for o in overrides if "generate.seed" in json.dumps(o)]
+    assert len(seeds) == 1 and "7" in json.dumps(seeds[0]), overrides
 
 
 def test_set_leader_input(antipodal):
