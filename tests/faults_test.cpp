@@ -161,6 +161,10 @@ TEST(Faults, SigintLeavesWholeOutputsAndExits130) {
 TEST(Faults, SigtermLeavesWholeOutputsAndExits143) {
   interrupt_with(SIGTERM, 143);
 }
+// A closed terminal or a dropped ssh session: the run is stopped as by SIGTERM, not lost.
+TEST(Faults, SighupLeavesWholeOutputsAndExits129) {
+  interrupt_with(SIGHUP, 129);
+}
 
 // A scene whose follower '3' has a disturbance that is NaN at step 1 only. With 400001 samples the
 // pre-run check samples every 3rd step (it samples at most 200000 times) and cannot see it: the

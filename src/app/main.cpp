@@ -2,8 +2,8 @@
 //
 // This file only wires the command line to the subcommands (commands.hpp, one file each).
 // Exit status: 0 success; 1 the run failed (non-finite value, I/O error); 2 bad input (scene,
-// options, output directory), nothing written; 130/143 interrupted by SIGINT/SIGTERM (outputs
-// closed and valid).
+// options, output directory), nothing written; 130/143/129 interrupted by SIGINT/SIGTERM/SIGHUP
+// (outputs closed and valid).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>

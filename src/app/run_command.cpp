@@ -30,7 +30,7 @@ std::atomic<int> g_signal{0};
 
 std::atomic<int> g_signal_count{0};
 
-// A SIGINT/SIGTERM asks the run to stop after its step and close every output. A second one
+// A SIGINT/SIGTERM/SIGHUP asks the run to stop after its step and close every output. A second one
 // (a user pressing Ctrl-C twice, a terminal signalling the group) asks the same: the outputs are
 // still written; only then does the handler step aside, so that a third terminates at once (for
 // a step that never ends).
@@ -228,6 +228,7 @@ int run(const RunCommand& c) {
   // is written.
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  std::signal(SIGHUP, on_signal);  // a closed terminal or a dropped ssh session, as SIGTERM
   // The pipeline every run goes through (workflow/run_folder.hpp), then the recording, then
   // finish_run_folder (workflow/finish_run_folder.hpp), which Python's ptnsb.run() shares.
   PreparedRun prepared;
