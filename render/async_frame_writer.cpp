@@ -4,6 +4,7 @@
 #include <exception>
 #include <future>
 #include <memory>
+#include <optional>
 
 #include "ptnsb/render/frame_geometry.hpp"
 #include "ptnsb/render/offscreen_context.hpp"
@@ -31,6 +32,53 @@ struct VideoJob {
 /// Drawn images the video thread may hold besides the one it encodes: two let the next frame be
 /// drawn while one is converted and piped, and keep the memory to a few images.
 constexpr std::size_t kVideoQueueCapacity = 2;
+
+// A FIFO of at most `capacity` jobs between threads (the video's and the PNG writers'): push waits
+// while it is full, pop while it is empty and open, and pop gives nothing once it is closed and
+// drained, which ends the consumer's loop.
+template <typename Job>
+class BoundedQueue {
+ public:
+  explicit BoundedQueue(std::size_t capacity) : capacity_(capacity) {}
+
+  /// Before the consumers start.
+  void set_capacity(std::size_t capacity) {
+    std::lock_guard lock(mutex_);
+    capacity_ = capacity;
+  }
+
+  void push(Job job) {
+    std::unique_lock lock(mutex_);
+    not_full_.wait(lock, [&] { return queue_.size() < capacity_; });
+    queue_.push_back(std::move(job));
+    not_empty_.notify_one();
+  }
+
+  std::optional<Job> pop() {
+    std::unique_lock lock(mutex_);
+    not_empty_.wait(lock, [&] { return closing_ || !queue_.empty(); });
+    if (queue_.empty()) return std::nullopt;
+    std::optional<Job> job(std::move(queue_.front()));
+    queue_.pop_front();
+    not_full_.notify_one();
+    return job;
+  }
+
+  void close() {
+    {
+      std::lock_guard lock(mutex_);
+      closing_ = true;
+    }
+    not_empty_.notify_all();
+  }
+
+ private:
+  std::mutex mutex_;  // guards queue_, capacity_, closing_
+  std::condition_variable not_full_, not_empty_;
+  std::deque<Job> queue_;
+  std::size_t capacity_;
+  bool closing_ = false;
+};
 
 /// Images recycled between frames: a new 1280x720 image each frame would cost ~900 page faults.
 /// Each image taken from it goes back to it when the last thread (video, PNG encoders) is done.
@@ -97,16 +145,8 @@ struct AsyncFrameWriter::Shared {
   std::size_t queued_bytes = 0;
   bool closing = false, aborting = false;
 
-  std::mutex video_mutex;  // guards video_queue, video_closing
-  std::condition_variable video_not_full, video_not_empty;
-  std::deque<VideoJob> video_queue;
-  bool video_closing = false;
-
-  std::mutex png_mutex;  // guards png_queue, png_closing
-  std::condition_variable png_not_full, png_not_empty;
-  std::deque<PngJob> png_queue;
-  std::size_t png_capacity = 4;
-  bool png_closing = false;
+  BoundedQueue<VideoJob> video_queue{kVideoQueueCapacity};
+  BoundedQueue<PngJob> png_queue{4};  // 2 per PNG thread, set before they start
 
   std::shared_ptr<ImagePool> images = std::make_shared<ImagePool>();
   std::unique_ptr<PngSequenceWriter> png;
@@ -124,24 +164,11 @@ struct AsyncFrameWriter::Shared {
     failed = true;
   }
 
-  void push_png(PngJob job) {
-    std::unique_lock lock(png_mutex);
-    png_not_full.wait(lock, [&] { return png_queue.size() < png_capacity; });
-    png_queue.push_back(std::move(job));
-    png_not_empty.notify_one();
-  }
+  void push_png(PngJob job) { png_queue.push(std::move(job)); }
 
   void png_loop() {
-    for (;;) {
-      PngJob job;
-      {
-        std::unique_lock lock(png_mutex);
-        png_not_empty.wait(lock, [&] { return png_closing || !png_queue.empty(); });
-        if (png_queue.empty()) return;
-        job = std::move(png_queue.front());
-        png_queue.pop_front();
-        png_not_full.notify_one();
-      }
+    while (std::optional<PngJob> next = png_queue.pop()) {
+      const PngJob& job = *next;
       if (failed) continue;
       try {
         png->write(job.index, job.pixels->data());
@@ -152,34 +179,15 @@ struct AsyncFrameWriter::Shared {
     }
   }
 
-  void push_video(VideoJob job) {
-    std::unique_lock lock(video_mutex);
-    video_not_full.wait(lock, [&] { return video_queue.size() < kVideoQueueCapacity; });
-    video_queue.push_back(std::move(job));
-    video_not_empty.notify_one();
-  }
+  void push_video(VideoJob job) { video_queue.push(std::move(job)); }
 
-  void close_video() {
-    {
-      std::lock_guard lock(video_mutex);
-      video_closing = true;
-    }
-    video_not_empty.notify_all();
-  }
+  void close_video() { video_queue.close(); }
 
   // The video's own thread: the RGBA -> YUV conversion and the writes to ffmpeg's pipe (which
   // wait while ffmpeg encodes) overlap the drawing of the next frame.
   void video_loop() {
-    for (;;) {
-      VideoJob job;
-      {
-        std::unique_lock lock(video_mutex);
-        video_not_empty.wait(lock, [&] { return video_closing || !video_queue.empty(); });
-        if (video_queue.empty()) break;
-        job = std::move(video_queue.front());
-        video_queue.pop_front();
-        video_not_full.notify_one();
-      }
+    while (std::optional<VideoJob> next = video_queue.pop()) {
+      const VideoJob& job = *next;
       if (failed) continue;
       try {
         for (int r = 0; r < job.repeat; ++r) {
@@ -297,7 +305,7 @@ AsyncFrameWriter::AsyncFrameWriter(FrameScene scene, RenderOptions options, Came
         VideoSettings{s.options.out_dir / s.options.video_file, s.options.width, s.options.height,
                       s.options.video_fps, s.options.video_preset, s.options.video_crf});
   if (s.png) {
-    s.png_capacity = static_cast<std::size_t>(2 * s.options.png_threads);
+    s.png_queue.set_capacity(static_cast<std::size_t>(2 * s.options.png_threads));
     for (int k = 0; k < s.options.png_threads; ++k)
       png_threads_.emplace_back([shared = shared_] { shared->png_loop(); });
   }
@@ -310,11 +318,7 @@ AsyncFrameWriter::AsyncFrameWriter(FrameScene scene, RenderOptions options, Came
     ready.get();
   } catch (...) {
     render_thread_.join();
-    {
-      std::lock_guard lock(s.png_mutex);
-      s.png_closing = true;
-    }
-    s.png_not_empty.notify_all();
+    s.png_queue.close();
     for (auto& t : png_threads_) t.join();
     s.video.reset();
     throw;
@@ -366,11 +370,7 @@ std::string AsyncFrameWriter::finish() {
   if (render_thread_.joinable()) render_thread_.join();
   s.close_video();
   if (video_thread_.joinable()) video_thread_.join();
-  {
-    std::lock_guard lock(s.png_mutex);
-    s.png_closing = true;
-  }
-  s.png_not_empty.notify_all();
+  s.png_queue.close();
   for (auto& t : png_threads_) t.join();
   final_error_ = error();
   return final_error_;
