@@ -8,6 +8,7 @@
 #include <string>
 #include <system_error>
 
+#include "ptnsb/model/model.hpp"
 #include "workflow/viewer.hpp"
 
 namespace fs = std::filesystem;
@@ -189,6 +190,15 @@ std::string describe_bytes(double bytes) {
   char text[32];
   std::snprintf(text, sizeof text, unit == 0 ? "%.0f %s" : "%.3g %s", scaled, kUnits[unit]);
   return text;
+}
+
+RunSize run_size_of(const Model& model) {
+  RunSize size;
+  size.followers = model.follower_count();
+  size.obstacles = static_cast<long>(model.obstacles.size());
+  size.steps = model.step_count();
+  size.robot_columns = model.has_turning_robots();
+  return size;
 }
 
 }  // namespace ptnsb::workflow

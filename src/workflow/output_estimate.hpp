@@ -4,6 +4,10 @@
 #include <filesystem>
 #include <string>
 
+namespace ptnsb {
+struct Model;
+}
+
 namespace ptnsb::workflow {
 
 /// The inputs that size a run's outputs and memory.
@@ -22,6 +26,10 @@ struct RunSize {
   /// position too (docs/robots.md).
   bool robot_columns = false;
 };
+
+/// The model's part of a RunSize: followers, obstacles, steps and the robot columns; the caller
+/// adds what its outputs are.
+RunSize run_size_of(const Model& model);
 
 /// Estimated bytes, each part from a rate measured on this program's own outputs (the constants
 /// in output_estimate.cpp say how). contacts.csv is not included: it grows with the contacts, which

@@ -118,10 +118,7 @@ void check_folder(const RenderFolderDef& def) {
 // The same estimate as a run's, for what is drawn here: refused when the disk cannot take it.
 void check_disk_for_frames(const fs::path& dir, const Model& model, const RenderRequest& request,
                            const RenderPlan& plan) {
-  RunSize size;
-  size.followers = model.follower_count();
-  size.robot_columns = model.has_turning_robots();
-  size.steps = model.step_count();
+  RunSize size = run_size_of(model);  // its obstacles size the memory only, not the disk
   size.frames = plan.frame_count;
   size.video = plan.video;
   size.png = plan.frames;

@@ -30,10 +30,7 @@ std::string joined(const std::vector<std::string>& items) {
 // outputs exceed the free space of `out`'s file system or whose memory exceeds MemAvailable.
 void check_fits(const Model& model, const OutputPlan& plan, const fs::path& out,
                 const OptionWords& words) {
-  RunSize size;
-  size.followers = model.follower_count();
-  size.obstacles = static_cast<long>(model.obstacles.size());
-  size.steps = model.step_count();
+  RunSize size = run_size_of(model);
   size.every = plan.every;
   size.figures = plan.figures;
   size.frames = plan.frames;
@@ -42,7 +39,6 @@ void check_fits(const Model& model, const OutputPlan& plan, const fs::path& out,
   size.width = plan.width;
   size.height = plan.height;
   size.viewer = plan.viewer;
-  size.robot_columns = model.has_turning_robots();
   const OutputEstimate e = estimate_outputs(size);
   // The options that shrink what was estimated, for both messages.
   std::vector<std::string> shrink;
