@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ptnsb/base/output_directory.hpp"
 #include "ptnsb/render/render_error.hpp"
 
 extern char** environ;
@@ -64,9 +65,20 @@ ChildProcess::ChildProcess(const std::filesystem::path& program,
     posix_spawn_file_actions_adddup2(&actions, pipe_fds[0], STDIN_FILENO);
   else
     posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  // The log may sit in a folder from someone else: created new, never through a planted link.
+  int log_fd = -1;
+  try {
+    log_fd = create_fresh_file(log_file);
+  } catch (const std::exception& e) {
+    if (pipe_stdin) {
+      close(pipe_fds[0]);
+      close(pipe_fds[1]);
+    }
+    posix_spawn_file_actions_destroy(&actions);
+    throw RenderError(std::string("render: ") + e.what());
+  }
+  posix_spawn_file_actions_adddup2(&actions, log_fd, STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, log_fd, STDERR_FILENO);
   // After the log is opened: a relative log path is the caller's, not the child's. The program
   // is then started by its absolute path (a relative one would be looked up from the new folder).
   std::filesystem::path executable = program;
@@ -92,6 +104,7 @@ ChildProcess::ChildProcess(const std::filesystem::path& program,
       posix_spawn(&pid_, executable.c_str(), &actions, &attributes, argv.data(), environ);
   posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
+  close(log_fd);
   if (pipe_stdin) close(pipe_fds[0]);
   if (rc != 0) {
     if (pipe_stdin) close(pipe_fds[1]);

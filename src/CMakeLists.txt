@@ -15,7 +15,7 @@ add_custom_target(ptnsb_git_commit
   COMMENT "Reading the git commit" VERBATIM)
 
 add_library(ptnsb_base STATIC base/atomic_file.cpp base/csv_reader.cpp base/file_name.cpp base/gnuplot_quote.cpp
-  base/host.cpp base/number_format.cpp base/shell_quote.cpp base/suggest.cpp base/text_file.cpp
+  base/host.cpp base/number_format.cpp base/output_directory.cpp base/shell_quote.cpp base/suggest.cpp base/text_file.cpp
   base/thread_pool.cpp base/utf8.cpp base/version.cpp ${git_commit_cpp})
 add_dependencies(ptnsb_base ptnsb_git_commit)
 # Public headers: include/ptnsb/ (installed). Internal headers live next to their sources and are

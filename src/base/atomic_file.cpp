@@ -1,5 +1,7 @@
 #include "ptnsb/base/atomic_file.hpp"
 
+#include "ptnsb/base/output_directory.hpp"
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -31,11 +33,9 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     std::remove(temporary.c_str());
     throw std::runtime_error("cannot " + std::string(what) + " " + path.string() + ": " + reason);
   };
-  // A run folder may come from someone else: a temporary planted there as a symbolic link to a
-  // file of the user's is removed (the link, not what it points to) before it is created.
-  std::error_code ec;
-  if (std::filesystem::is_symlink(temporary, ec)) std::filesystem::remove(temporary, ec);
-  std::FILE* file = std::fopen(temporary.c_str(), "wbe");  // e: not inherited by child programs
+  // A run folder may come from someone else: whatever is at the temporary's name (a planted
+  // link) is replaced, never followed (output_directory.hpp).
+  std::FILE* file = ::fdopen(create_fresh_file(temporary), "wb");
   if (file == nullptr) fail("create");
   const bool written = std::fwrite(content.data(), 1, content.size(), file) == content.size();
   const bool flushed = std::fflush(file) == 0;

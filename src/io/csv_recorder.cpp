@@ -8,16 +8,16 @@
 #include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/base/csv_schema.hpp"
 #include "ptnsb/base/number_format.hpp"
+#include "ptnsb/base/output_directory.hpp"
 
 namespace ptnsb {
 
 TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long every,
                                        bool robot_columns)
     : path_(path), every_(std::max(1L, every)), robot_columns_(robot_columns) {
-  // A symbolic link planted in a run folder from someone else is replaced, never followed.
-  std::error_code ec;
-  if (std::filesystem::is_symlink(path, ec)) std::filesystem::remove(path, ec);
-  file_ = std::fopen(path.c_str(), "wbe");  // e: not inherited by ffmpeg or gnuplot
+  // A symbolic link planted in a run folder from someone else is replaced, never followed
+  // (base/output_directory.hpp); the descriptor is not inherited by ffmpeg or gnuplot.
+  file_ = ::fdopen(create_fresh_file(path), "wb");
   if (file_ == nullptr) {
     throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
   }

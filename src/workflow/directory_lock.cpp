@@ -6,6 +6,7 @@
 #include <sys/sysmacros.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -42,8 +43,13 @@ std::string holder(int fd) {
 DirectoryLock::DirectoryLock(const std::filesystem::path& path, const std::string& who) {
   std::error_code ec;
   const bool directory = std::filesystem::is_directory(path, ec);
-  fd_ = directory ? open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)
-                  : open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // A lock file planted as a link is replaced (a link to a missing file would have created it),
+  // never opened through; a regular one is kept, as other holders lock the same file.
+  const auto open_lock = [&] {
+    return ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  };
+  fd_ = directory ? open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC) : open_lock();
+  if (!directory && fd_ < 0 && errno == ELOOP && ::unlink(path.c_str()) == 0) fd_ = open_lock();
   if (fd_ >= 0 && flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
   std::string by = fd_ >= 0 ? holder(fd_) : std::string();
   if (fd_ >= 0) close(fd_);

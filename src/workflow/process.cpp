@@ -12,6 +12,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "ptnsb/base/output_directory.hpp"
+
 namespace ptnsb::workflow {
 
 std::atomic<int> g_stop_signal{0};
@@ -50,9 +52,14 @@ int spawn_and_wait(const SpawnDef& def) {
   args.push_back(nullptr);
   const bool call_main = def.launch == Launch::fork_no_exec && g_program_main != nullptr;
   const pid_t parent = getpid();
+  // The log may sit in a folder from someone else: created new, never through a planted link.
+  const int log_fd = def.log.empty() ? -1 : create_fresh_file(def.log);
   std::fflush(nullptr);  // nothing buffered here is written twice by a child that returns
   const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("cannot fork: ") + std::strerror(errno));
+  if (pid < 0) {
+    if (log_fd >= 0) close(log_fd);
+    throw std::runtime_error(std::string("cannot fork: ") + std::strerror(errno));
+  }
   if (pid == 0) {
     setpgid(0, 0);  // the parent forwards each stop signal exactly once, to this group
     prctl(PR_SET_PDEATHSIG, SIGTERM);  // and a killed parent leaves no child behind
@@ -61,12 +68,10 @@ int spawn_and_wait(const SpawnDef& def) {
     // A stop forwarded between fork() and here reached the parent's handler, inherited: it
     // recorded the signal in this copy and forwarded it nowhere. Honour it now, or it is lost.
     if (const int s = g_stop_signal.load(); s != 0) _exit(128 + s);
-    if (!def.log.empty()) {
-      const int fd = open(def.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-      if (fd < 0) _exit(126);
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-      close(fd);
+    if (log_fd >= 0) {
+      dup2(log_fd, STDOUT_FILENO);
+      dup2(log_fd, STDERR_FILENO);
+      close(log_fd);
     }
     if (!def.cwd.empty() && chdir(def.cwd.c_str()) != 0) {
       std::fprintf(stderr, "ptnsb: cannot enter %s: %s\n", def.cwd.c_str(), std::strerror(errno));
@@ -81,6 +86,7 @@ int spawn_and_wait(const SpawnDef& def) {
     std::fprintf(stderr, "ptnsb: cannot run %s: %s\n", args[0], std::strerror(errno));
     _exit(127);
   }
+  if (log_fd >= 0) close(log_fd);
   setpgid(pid, pid);  // also from here, so that no signal can arrive before the group exists
   g_child.store(pid);
   // A stop that arrived before the child was known is forwarded now.

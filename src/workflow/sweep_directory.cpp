@@ -14,6 +14,7 @@
 
 #include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/base/host.hpp"
+#include "ptnsb/base/output_directory.hpp"
 #include "workflow/folder_text.hpp"
 #include "workflow/json_integer.hpp"
 
@@ -149,8 +150,13 @@ bool parse_partial_name(const std::string& name, std::string& host, long& pid) {
 void append_log(const fs::path& dir, long index, const std::string& status) {
   const std::string line = std::to_string(index) + " " + status + " " + hostname() + " " +
                            std::to_string(getpid()) + "\n";
-  const int fd = open((dir / "runs.log").c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) return;
+  // Appended to; a link planted at its name is replaced, never written through.
+  int fd = -1;
+  try {
+    fd = create_fresh_file(dir / "runs.log", true);
+  } catch (const std::runtime_error&) {
+    return;
+  }
   // One write(2) of a short line with O_APPEND: lines of concurrent tasks never interleave.
   [[maybe_unused]] const ssize_t n = write(fd, line.data(), line.size());
   close(fd);
@@ -175,6 +181,13 @@ std::vector<std::vector<std::string>> read_runs(const fs::path& dir, const Manif
   return out;
 }
 
+// A sweep directory may come from someone else: a runs/ or runs/.partial that is a link would
+// have every run written wherever it points (base/output_directory.hpp).
+static void ensure_runs_folders(const fs::path& dir) {
+  ensure_output_directory(dir / "runs", "sweep");
+  ensure_output_directory(dir / "runs" / ".partial", "sweep");
+}
+
 void prepare_directory(const fs::path& dir, const SweepSpec& s, const Manifest& m) {
   const std::string table = runs_table(s);
   if (fs::exists(dir / "sweep.json")) {
@@ -190,12 +203,12 @@ void prepare_directory(const fs::path& dir, const SweepSpec& s, const Manifest& 
       write_file_atomically(dir / "sweep.json", to_text(m.to_json()));
     }
   } else {
-    fs::create_directories(dir / "runs" / ".partial");
+    ensure_runs_folders(dir);
     write_file_atomically(dir / "runs.tsv", table);
     write_file_atomically(dir / "sweep.yaml", read_text(s.source));
     write_file_atomically(dir / "sweep.json", to_text(m.to_json()));  // last: DIR is a sweep
   }
-  fs::create_directories(dir / "runs" / ".partial");
+  ensure_runs_folders(dir);
 }
 
 fs::path run_dir(const fs::path& dir, long index) {
@@ -255,6 +268,12 @@ Outcome finish_attempt(const fs::path& dir, long index, const fs::path& partial,
     const int error = errno;
     fs::remove_all(partial, ec);
     if (error == EEXIST || error == ENOTEMPTY) return Outcome::duplicate;  // another was first
+    std::error_code link_ec;
+    if (fs::is_symlink(target, link_ec)) {
+      throw std::runtime_error(target.string() +
+                               " is a symbolic link; expected the run's own folder (ptnsb does "
+                               "not write through links: remove the link)");
+    }
     throw std::runtime_error("cannot rename " + partial.string() + " to " + target.string() + ": " +
                              std::strerror(error));
   }

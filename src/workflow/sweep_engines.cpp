@@ -17,6 +17,7 @@
 #include "ptnsb/base/atomic_file.hpp"
 #include "ptnsb/base/file_name.hpp"
 #include "ptnsb/base/host.hpp"
+#include "ptnsb/base/output_directory.hpp"
 #include "ptnsb/base/shell_quote.hpp"
 #include "ptnsb/scene/sweep.hpp"
 #include "workflow/directory_lock.hpp"
@@ -305,7 +306,7 @@ int run_slurm(const fs::path& dir, const Manifest& m, const SweepDef& c, long ch
     array += '%';
     array += std::to_string(c.max_running);
   }
-  fs::create_directories(dir / "slurm");
+  ensure_output_directory(dir / "slurm", "sweep");  // Slurm writes the tasks' logs there
   const fs::path abs = fs::absolute(dir);
   // The sweep's name is someone else's text: in the script only as a safe name, which can
   // neither end a line nor mean anything to bash or sbatch.
