@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 
@@ -62,6 +63,7 @@ unsigned char* zlib_compress(unsigned char* data, int data_length, int* out_leng
 #pragma GCC diagnostic pop
 
 #include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/output_directory.hpp"
 #include "ptnsb/render/render_error.hpp"
 
 namespace ptnsb::render {
@@ -69,11 +71,14 @@ namespace ptnsb::render {
 PngSequenceWriter::PngSequenceWriter(std::filesystem::path directory, int width, int height,
                                      int compression_level)
     : directory_(std::move(directory)), width_(width), height_(height) {
+  // A run folder may come from someone else (base/output_directory.hpp): a frames/ that is a
+  // link is refused, and each frame is created new, never through a link planted at its name.
+  try {
+    ensure_output_directory(directory_, "render");
+  } catch (const std::runtime_error& e) {
+    throw RenderError(std::string("render: ") + e.what());
+  }
   std::error_code ec;
-  std::filesystem::create_directories(directory_, ec);
-  if (ec)
-    throw RenderError("render: cannot create frame directory " + directory_.string() + ": " +
-                      ec.message());
   for (const auto& entry : std::filesystem::directory_iterator(directory_, ec)) {
     const std::string name = entry.path().filename().string();
     if (name.rfind("frame_", 0) == 0 &&
@@ -103,8 +108,20 @@ void PngSequenceWriter::write(long index, const std::uint8_t* rgba) const {
     rgb[q + 1] = rgba[p + 1];
     rgb[q + 2] = rgba[p + 2];
   }
-  if (!stbi_write_png(temporary.c_str(), width_, height_, 3, rgb.data(), width_ * 3)) {
-    const std::string reason = std::strerror(errno);
+  std::FILE* file = nullptr;
+  try {
+    file = ::fdopen(create_fresh_file(temporary), "wb");
+  } catch (const std::runtime_error& e) {
+    throw RenderError(std::string("render: ") + e.what());
+  }
+  const auto to_file = [](void* context, void* data, int size) {
+    std::fwrite(data, 1, static_cast<std::size_t>(size), static_cast<std::FILE*>(context));
+  };
+  const bool encoded = file != nullptr && stbi_write_png_to_func(to_file, file, width_, height_, 3,
+                                                                 rgb.data(), width_ * 3) != 0;
+  const bool written = file != nullptr && std::ferror(file) == 0;
+  const std::string reason = encoded ? std::strerror(errno) : "the PNG encoder failed";
+  if (file == nullptr || std::fclose(file) != 0 || !encoded || !written) {
     std::error_code ec;
     std::filesystem::remove(temporary, ec);
     throw RenderError("render: cannot write " + temporary.string() + " (" + reason + ")");

@@ -1,24 +1,70 @@
 #include "ptnsb/render/video_encoder.hpp"
 
 #include <cstdio>
+#include <fstream>
+#include <stdexcept>
 #include <system_error>
 
-#include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/output_directory.hpp"
 #include "ptnsb/render/render_error.hpp"
 
 namespace ptnsb::render {
 
+// ffmpeg 5.1 exits 0 when it cannot write the index (a disk that fills at the end: "Error writing
+// trailer"); the file it leaves starts as a video and plays as nothing.
+std::string mp4_file_problem(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!in || ec) return "it cannot be read";
+  if (size == 0) return "it is empty";
+  bool has_index = false, has_frames = false;
+  std::uintmax_t at = 0;
+  for (int box = 0; at < size; ++box) {
+    unsigned char header[16];
+    in.seekg(static_cast<std::streamoff>(at));
+    if (size - at < 8 || !in.read(reinterpret_cast<char*>(header), 8))
+      return "it ends inside a box header at byte " + std::to_string(at);
+    std::uintmax_t length = (std::uintmax_t{header[0]} << 24) | (std::uintmax_t{header[1]} << 16) |
+                            (std::uintmax_t{header[2]} << 8) | header[3];
+    const std::string type(reinterpret_cast<const char*>(header + 4), 4);
+    if (length == 1) {  // a 64-bit size follows
+      if (size - at < 16 || !in.read(reinterpret_cast<char*>(header + 8), 8))
+        return "it ends inside the size of box '" + type + "'";
+      length = 0;
+      for (int k = 8; k < 16; ++k) length = (length << 8) | header[k];
+    } else if (length == 0) {  // the box runs to the end of the file
+      length = size - at;
+    }
+    if (box == 0 && type != "ftyp") return "it does not start with an 'ftyp' box";
+    if (length < 8 || length > size - at)
+      return "box '" + type + "' at byte " + std::to_string(at) + " claims " +
+             std::to_string(length) + " bytes, " + std::to_string(size - at) + " are left";
+    has_index = has_index || type == "moov";
+    has_frames = has_frames || type == "mdat";
+    at += length;
+  }
+  if (!has_frames) return "it has no frames ('mdat' box)";
+  if (!has_index) return "it has no index ('moov' box: \"moov atom not found\")";
+  return {};
+}
+
 VideoEncoder::VideoEncoder(VideoSettings settings) : settings_(std::move(settings)) {
   const std::filesystem::path ffmpeg = require_program("render", "ffmpeg", "ffmpeg");
-  temporary_ = temporary_path(settings_.file);
+  std::filesystem::path folder = settings_.file.parent_path();
+  if (folder.empty()) folder = ".";
+  // The run folder may come from someone else (base/output_directory.hpp): ffmpeg writes the
+  // video and its log by name in a folder made here for it, and finish() renames the video into
+  // place, replacing a planted link instead of writing through it.
+  try {
+    ensure_output_directory(folder, "render");
+    work_ = std::make_unique<PrivateDirectory>(folder, "video");
+  } catch (const std::runtime_error& e) {
+    throw RenderError(std::string("render: ") + e.what());
+  }
+  temporary_ = *work_ / settings_.file.filename().string();
   log_ = settings_.file;
   log_ += ".log";
-  std::error_code ec;
-  if (settings_.file.has_parent_path())
-    std::filesystem::create_directories(settings_.file.parent_path(), ec);
-  if (ec)
-    throw RenderError("render: cannot create directory " + settings_.file.parent_path().string() +
-                      ": " + ec.message());
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.9g", settings_.fps);
   const std::vector<std::string> arguments = {
@@ -30,16 +76,24 @@ VideoEncoder::VideoEncoder(VideoSettings settings) : settings_(std::move(setting
       // output: H.264, moov atom first
       "-c:v", "libx264", "-preset", settings_.preset, "-crf", std::to_string(settings_.crf),
       "-pix_fmt", "yuv420p", "-r", rate, "-movflags", "+faststart", "-f", "mp4",
-      temporary_.string()};
-  ffmpeg_ = std::make_unique<ChildProcess>(ffmpeg, arguments, log_, true);
+      settings_.file.filename().string()};
+  ffmpeg_ =
+      std::make_unique<ChildProcess>(ffmpeg, arguments, *work_ / "ffmpeg.log", true, work_->path());
 }
 
 VideoEncoder::~VideoEncoder() {
-  if (!finished_ && ffmpeg_) {
-    ffmpeg_->wait();
-    std::error_code ec;
-    std::filesystem::remove(temporary_, ec);
-  }
+  // Without finish(): ffmpeg is stopped and its folder, the partial video in it, removed.
+  if (!finished_ && ffmpeg_) ffmpeg_->wait();
+}
+
+std::string VideoEncoder::fail(const std::string& what) {
+  finished_ = true;
+  // The log is kept beside the video's name for the user to read; the partial file goes with
+  // the private folder.
+  std::error_code ec;
+  std::filesystem::remove(log_, ec);  // an earlier run's; a link is removed, not followed
+  const bool kept = work_->move_out("ffmpeg.log", log_).empty();
+  return "render: " + what + (kept ? " (log: " + log_.string() + ")" : std::string());
 }
 
 // RGBA -> yuv420p, BT.601 limited range (what ffmpeg's own conversion produces by default), with
@@ -115,31 +169,37 @@ void VideoEncoder::write(const std::uint8_t* rgba) {
   convert(rgba);
   if (!ffmpeg_->write_all(yuv_.data(), yuv_.size())) {
     const int status = ffmpeg_->wait();
-    finished_ = true;
-    std::error_code ec;
-    std::filesystem::remove(temporary_, ec);
-    throw RenderError("render: ffmpeg stopped accepting frames after " + std::to_string(frames_) +
-                      " (" + ffmpeg_->last_error() + ", exit status " + std::to_string(status) +
-                      "): " + ffmpeg_->log_tail());
+    throw RenderError(fail("ffmpeg stopped accepting frames after " + std::to_string(frames_) +
+                           " (" + ffmpeg_->last_error() + ", exit status " +
+                           std::to_string(status) + "): " + ffmpeg_->log_tail()));
   }
   ++frames_;
 }
 
 void VideoEncoder::finish() {
   if (finished_) return;
-  finished_ = true;
   const int status = ffmpeg_->wait();
-  std::error_code ec;
   if (status != 0) {
-    std::filesystem::remove(temporary_, ec);
-    throw RenderError("render: ffmpeg failed with exit status " + std::to_string(status) +
-                      " writing " + settings_.file.string() + ": " + ffmpeg_->log_tail() +
-                      " (log: " + log_.string() + ")");
+    throw RenderError(fail("ffmpeg failed with exit status " + std::to_string(status) +
+                           " writing " + settings_.file.string() + ": " + ffmpeg_->log_tail()));
   }
-  if (const std::string error = rename_into_place(temporary_, settings_.file); !error.empty()) {
+  // Its exit status is not enough: at -loglevel error anything in the log is an error ffmpeg
+  // reported and survived, and the file must be a whole MP4.
+  if (const std::string said = ffmpeg_->log_tail(); !said.empty()) {
+    throw RenderError(fail("ffmpeg exited 0 but reported an error writing " +
+                           settings_.file.string() + ": " + said));
+  }
+  if (const std::string problem = mp4_file_problem(temporary_); !problem.empty()) {
+    throw RenderError(fail("ffmpeg exited 0 but " + settings_.file.string() +
+                           " is not a complete MP4: " + problem));
+  }
+  finished_ = true;
+  if (const std::string error = work_->move_out(temporary_.filename().string(), settings_.file);
+      !error.empty()) {
     throw RenderError("render: " + error);
   }
-  std::filesystem::remove(log_, ec);
+  std::error_code ec;
+  std::filesystem::remove(log_, ec);  // an earlier failure's log
 }
 
 }  // namespace ptnsb::render

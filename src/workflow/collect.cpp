@@ -16,6 +16,7 @@
 #include "ptnsb/base/csv_schema.hpp"
 #include "ptnsb/base/file_name.hpp"
 #include "ptnsb/base/gnuplot_quote.hpp"
+#include "ptnsb/base/output_directory.hpp"
 #include "ptnsb/base/utf8.hpp"
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/sim/monitor.hpp"
@@ -178,7 +179,11 @@ std::string draw(const fs::path& dir, const Manifest& m,
     return "--plot " + p.metric + ": no completed run has a numeric '" + p.metric + "'";
   }
   const fs::path plots = dir / "plots";
-  fs::create_directories(plots);
+  // A sweep directory may come from someone else (base/output_directory.hpp): a plots/ that is a
+  // link is refused, and the four files are made in a folder just made here (gnuplot writes its
+  // images by name), then renamed into plots/: a planted link there is replaced, never followed.
+  ensure_output_directory(plots, "collect --plot");
+  const PrivateDirectory work(plots, "plot");
   std::string base = plot_file_name(p.metric) + "_vs_" + plot_file_name(p.axes[0]) +
                      (grouped ? "_by_" + plot_file_name(p.axes[1]) : "");
   std::string dat = "# " + p.axes[0] + " " + p.metric + " (every run), then the mean per " +
@@ -196,7 +201,7 @@ std::string draw(const fs::path& dir, const Manifest& m,
     }
     dat += "\n\n";
   }
-  write_file_atomically(plots / (base + ".dat"), dat);
+  write_file_atomically(work / (base + ".dat"), dat);
   // No user text in the script but through gnuplot_quote(): a single-quoted literal, in which
   // gnuplot expands no backticks and no macros, on one line (docs/security.md).
   const auto q = [](const std::string& text) { return gnuplot_quote(text); };
@@ -228,16 +233,23 @@ std::string draw(const fs::path& dir, const Manifest& m,
         plot + "\n";
   gp += "set terminal svg noenhanced size 900,600\nset output " + q(base + ".svg") + "\n" + plot +
         "\n";
-  write_file_atomically(plots / (base + ".gp"), gp);
-  // In the plots folder, so that the script names its files without the sweep's path.
-  const int status =
-      spawn_and_wait({{"gnuplot", base + ".gp"}, plots / (base + ".log"), plots, Launch::exec});
+  write_file_atomically(work / (base + ".gp"), gp);
+  // In its own folder, so that the script names its files without the sweep's path.
+  const int status = spawn_and_wait(
+      {{"gnuplot", base + ".gp"}, work / (base + ".log"), work.path(), Launch::exec});
+  std::error_code ec;
+  fs::remove(plots / (base + ".log"), ec);  // an earlier run's; a link is removed, not followed
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    (void)work.move_out(base + ".log", plots / (base + ".log"));
     return "gnuplot failed on " + (plots / (base + ".gp")).string() + " (see " +
            (plots / (base + ".log")).string() + ")";
   }
-  std::error_code ec;
-  fs::remove(plots / (base + ".log"), ec);
+  for (const char* extension : {".dat", ".gp", ".png", ".svg"}) {
+    if (const std::string error = work.move_out(base + extension, plots / (base + extension));
+        !error.empty()) {
+      return error;
+    }
+  }
   std::fprintf(stderr, "ptnsb: collect: %s.png and .svg (%ld points)\n", (plots / base).c_str(),
                plotted);
   return {};

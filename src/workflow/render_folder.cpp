@@ -158,7 +158,10 @@ void redraw_frames(const RenderFolderDef& def, std::vector<std::string>& written
   try {
     draw_frames(def.dir, *model, request, plan);
   } catch (const std::exception& e) {
-    throw RenderFolderError(false, std::string("render: ") + e.what());
+    // the renderer's own messages (RenderError) start with "render: " already
+    const std::string message = e.what();
+    throw RenderFolderError(false,
+                            message.rfind("render: ", 0) == 0 ? message : "render: " + message);
   }
   if (plan.video) written.emplace_back("video.mp4");
   if (plan.frames) written.emplace_back("frames/");

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "ptnsb/base/output_directory.hpp"
 #include "ptnsb/render/external_program.hpp"
 
 namespace ptnsb::render {
@@ -18,12 +19,18 @@ struct VideoSettings {
   int crf = 23;
 };
 
+/// Why `file` is not a complete MP4 ("" if it is): its top-level boxes must chain from the first
+/// byte to the last, start with `ftyp` and hold the frames (`mdat`) and the index (`moov`).
+std::string mp4_file_problem(const std::filesystem::path& file);
+
 /// Converts each RGBA frame to yuv420p (BT.601, limited range; odd sizes padded to even with
 /// black) and pipes it to `ffmpeg -f rawvideo -pix_fmt yuv420p -s WxH -r fps -i - -c:v libx264
 /// -movflags +faststart -f mp4 FILE.tmp`.
-/// finish() closes the pipe, checks ffmpeg's exit status and renames FILE.tmp to FILE; on any
-/// failure the .tmp is removed and an earlier FILE is left untouched. ffmpeg's messages go to
-/// FILE.log (removed on success).
+/// ffmpeg writes in a folder made for it beside FILE (`.ptnsb-video-XXXXXX`,
+/// base/output_directory.hpp). finish() closes the pipe, checks ffmpeg's exit status, its log
+/// (empty at -loglevel error unless it reported an error) and the file's MP4 boxes (the index
+/// included), and renames the video to FILE, replacing a link there, never following it. On any
+/// failure an earlier FILE is left untouched and ffmpeg's messages are kept in FILE.log.
 class VideoEncoder {
  public:
   /// Throws RenderError if ffmpeg is not on PATH or cannot be started.
@@ -41,7 +48,10 @@ class VideoEncoder {
   void convert(const std::uint8_t* rgba);
   std::vector<std::uint8_t> yuv_;
   VideoSettings settings_;
-  std::filesystem::path temporary_, log_;
+  /// Marks the encoder finished, keeps ffmpeg's log as FILE.log and returns the message.
+  std::string fail(const std::string& what);
+  std::filesystem::path temporary_, log_;  ///< the video in work_, and FILE.log
+  std::unique_ptr<PrivateDirectory> work_;
   std::unique_ptr<ChildProcess> ffmpeg_;
   long frames_ = 0;
   bool finished_ = false;
