@@ -206,7 +206,7 @@ set_tests_properties(slurm.sweep PROPERTIES LABELS slurm TIMEOUT 600)
 # Files from someone else (tests/hostile/): the hostile-name corpus through every writer of user
 # text, and links planted in a run folder.
 add_executable(ptnsb_untrusted_tests hostile/hostile_names_test.cpp
-  hostile/planted_links_test.cpp)
+  hostile/planted_links_test.cpp hostile/corrupt_outputs_test.cpp)
 target_link_libraries(ptnsb_untrusted_tests PRIVATE ptnsb_core nlohmann_json::nlohmann_json
   GTest::gtest_main ptnsb_warnings)
 if(TARGET ptnsb_render)
@@ -217,3 +217,12 @@ target_compile_definitions(ptnsb_untrusted_tests PRIVATE PTNSB_BINARY="$<TARGET_
   PTNSB_HAVE_RENDER=$<BOOL:$<TARGET_EXISTS:ptnsb_render>>)
 add_dependencies(ptnsb_untrusted_tests ptnsb)
 gtest_discover_tests(ptnsb_untrusted_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# A link planted at every name any command writes in a folder (the names recorded with strace
+# from the commands themselves, tests/hostile/planted_links_every_name.py): none is written
+# through. It runs gnuplot, ffmpeg and GNU parallel for real.
+if(TARGET ptnsb_render)
+  add_test(NAME hostile.planted_links_every_name COMMAND /usr/bin/python3
+    ${CMAKE_CURRENT_SOURCE_DIR}/hostile/planted_links_every_name.py $<TARGET_FILE:ptnsb>
+    ${CMAKE_CURRENT_BINARY_DIR}/planted_links_every_name)
+  set_tests_properties(hostile.planted_links_every_name PROPERTIES TIMEOUT 600)
+endif()

@@ -7,6 +7,7 @@
 
 #include <poll.h>
 #include <sys/inotify.h>
+#include <sys/resource.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -43,12 +44,20 @@ fs::path faults_dir(const std::string& name) {
 /// The real binary as a child process, stdout and stderr to files in `dir`.
 class Child {
  public:
-  Child(const fs::path& dir, std::vector<std::string> args) : dir_(dir) {
+  /// `file_size_limit` > 0: no file the child writes may grow past it (RLIMIT_FSIZE, SIGXFSZ
+  /// ignored), so a write past it fails with EFBIG as one on a full disk fails with ENOSPC.
+  Child(const fs::path& dir, std::vector<std::string> args, rlim_t file_size_limit = 0)
+      : dir_(dir) {
     pid_ = ::fork();
     if (pid_ == 0) {
       if (!std::freopen((dir / "stdout.txt").c_str(), "w", stdout) ||
           !std::freopen((dir / "stderr.txt").c_str(), "w", stderr)) {
         ::_exit(127);
+      }
+      if (file_size_limit > 0) {
+        std::signal(SIGXFSZ, SIG_IGN);
+        const rlimit limit{file_size_limit, file_size_limit};
+        if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(127);
       }
       std::vector<char*> argv;
       static std::string binary = PTNSB_BINARY;
@@ -298,22 +307,21 @@ TEST(Faults, AFigureFailureIsRecordedInTheSummary) {
 }
 #endif
 
-// A full disk: trajectory.csv is a device node of /dev/full's (character device 1, 7), where every
-// write fails with ENOSPC. (Not a symbolic link to /dev/full: ptnsb replaces a link planted in a
-// run folder instead of writing through it, tests/hostile/planted_links_test.cpp.)
-bool make_dev_full(const fs::path& path) {
-  return ::mknod(path.c_str(), S_IFCHR | 0666, makedev(1, 7)) == 0;
-}
+// A full disk, as a file-size limit: ptnsb replaces whatever is at an output's name (a planted
+// link, or a device node such as /dev/full's), so the failing write has to come from the system.
+// A write past RLIMIT_FSIZE fails with EFBIG ("File too large") where a full disk gives ENOSPC;
+// both take the same path through the writers.
+constexpr rlim_t kSmallDisk = 100 * 1024;  // trajectory.csv needs about 4.7 MB, the rest < 10 kB
 
 TEST(Faults, FullDiskFailsTheRunWithAClearMessage) {
   const fs::path dir = faults_dir("full");
   const fs::path out = dir / "out";
   fs::create_directories(out);
-  if (!make_dev_full(out / "trajectory.csv")) GTEST_SKIP() << "mknod needs CAP_MKNOD";
-  Child child(dir, {"run", "paper-corrected", "--force", "--out", out.string()});
+  Child child(dir, {"run", "paper-corrected", "--force", "--out", out.string(), "--no-video"},
+              kSmallDisk);
   ASSERT_EQ(child.wait(), 1) << child.err();
   const std::string reason =
-      "cannot write " + (out / "trajectory.csv").string() + ": No space left on device";
+      "cannot write " + (out / "trajectory.csv").string() + ": File too large";
   EXPECT_NE(child.err().find(reason), std::string::npos) << child.err();
   const nlohmann::json summary = summary_of(out);
   EXPECT_EQ(summary["status"], "failed");
@@ -325,13 +333,23 @@ TEST(Faults, AtomicWriteOnAFullDiskKeepsThePreviousFile) {
   const fs::path dir = faults_dir("atomic");
   const fs::path path = dir / "summary.json";
   write_file_atomically(path, "old\n");
-  if (!make_dev_full(dir / "summary.json.tmp")) GTEST_SKIP() << "mknod needs CAP_MKNOD";
+  // A device node at the temporary's name is replaced, not written to (it could be a link's
+  // stand-in); the full disk is this process's own file-size limit, lifted again after.
+  (void)::mknod((dir / "summary.json.tmp").c_str(), S_IFCHR | 0666, makedev(1, 7));
+  rlimit before{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &before), 0);
+  const auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);
+  rlimit small = before;
+  small.rlim_cur = 4096;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
   try {
     write_file_atomically(path, std::string(1 << 16, 'x'));
-    ADD_FAILURE() << "writing to /dev/full succeeded";
+    ADD_FAILURE() << "writing past the file-size limit succeeded";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), "cannot write " + path.string() + ": No space left on device");
+    EXPECT_EQ(std::string(e.what()), "cannot write " + path.string() + ": File too large");
   }
+  ::setrlimit(RLIMIT_FSIZE, &before);
+  std::signal(SIGXFSZ, previous_handler);
   EXPECT_EQ(read(path), "old\n");
   EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "summary.json.tmp")));
   fs::remove_all(dir);

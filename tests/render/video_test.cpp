@@ -3,8 +3,11 @@
 
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "ptnsb/render/external_program.hpp"
 #include "ptnsb/render/video_encoder.hpp"
@@ -117,6 +120,47 @@ TEST(Video, OddSizesArePaddedToEven) {
   EXPECT_EQ(std::stol(info["streams"][0]["nb_read_frames"].get<std::string>()), 11);
 }
 
+/// The names of what a video leaves behind in `dir` besides the video: its folder for ffmpeg
+/// (.ptnsb-video-*) and temporaries.
+std::vector<std::string> video_litter(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(".ptnsb-", 0) == 0 || entry.path().extension() == ".tmp") names.push_back(name);
+  }
+  return names;
+}
+
+TEST(Video, AnMp4IsCompleteOnlyWithWholeBoxesAndItsIndex) {
+  const auto dir = testing::fresh_directory("mp4_boxes");
+  record_video(dir, 160, 120, 10, 0.5);
+  std::ifstream in(dir / "video.mp4", std::ios::binary);
+  const std::string video{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(mp4_file_problem(dir / "video.mp4"), "");
+  EXPECT_EQ(video_litter(dir), std::vector<std::string>{});
+  const auto write = [&](const char* name, const std::string& bytes) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    return mp4_file_problem(dir / name);
+  };
+  EXPECT_NE(write("empty.mp4", ""), "");
+  EXPECT_NE(write("text.mp4", "not a video at all, but long enough to hold box headers"), "");
+  EXPECT_NE(write("cut.mp4", video.substr(0, video.size() - 300)), "");
+  EXPECT_NE(write("header_cut.mp4", video.substr(0, 36)), "");
+  // The same boxes without the index: "moov atom not found" for a player.
+  std::string without_index;
+  for (std::size_t at = 0; at + 8 <= video.size();) {
+    const auto byte = [&](std::size_t k) { return static_cast<std::uint8_t>(video[at + k]); };
+    std::size_t length = (std::size_t{byte(0)} << 24) | (std::size_t{byte(1)} << 16) |
+                         (std::size_t{byte(2)} << 8) | byte(3);
+    if (length == 0) length = video.size() - at;
+    ASSERT_GE(length, 8u);
+    if (video.compare(at + 4, 4, "moov") != 0) without_index += video.substr(at, length);
+    at += length;
+  }
+  ASSERT_LT(without_index.size(), video.size());
+  EXPECT_NE(write("no_index.mp4", without_index).find("moov"), std::string::npos);
+}
+
 TEST(Video, FailingFfmpegKeepsTheEarlierVideoAndSaysWhy) {
   const auto dir = testing::fresh_directory("out");
   std::ofstream(dir / "video.mp4") << "earlier video";
@@ -135,7 +179,8 @@ TEST(Video, FailingFfmpegKeepsTheEarlierVideoAndSaysWhy) {
   std::stringstream content;
   content << in.rdbuf();
   EXPECT_EQ(content.str(), "earlier video");
-  EXPECT_FALSE(std::filesystem::exists(dir / "video.mp4.tmp"));
+  EXPECT_EQ(video_litter(dir), std::vector<std::string>{});
+  EXPECT_TRUE(std::filesystem::exists(dir / "video.mp4.log")) << "ffmpeg's log is kept";
 }
 
 }  // namespace
