@@ -217,6 +217,15 @@ target_compile_definitions(ptnsb_untrusted_tests PRIVATE PTNSB_BINARY="$<TARGET_
   PTNSB_HAVE_RENDER=$<BOOL:$<TARGET_EXISTS:ptnsb_render>>)
 add_dependencies(ptnsb_untrusted_tests ptnsb)
 gtest_discover_tests(ptnsb_untrusted_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# docs/tutorial.md runs as written and prints what it shows (tests/docs/tutorial_runs_as_written.py):
+# its scene, checks, error message, run, jq and head blocks, wall times aside.
+if(TARGET ptnsb_render)
+  add_test(NAME docs.tutorial COMMAND /usr/bin/python3
+    ${CMAKE_CURRENT_SOURCE_DIR}/docs/tutorial_runs_as_written.py $<TARGET_FILE_DIR:ptnsb>
+    ${CMAKE_CURRENT_BINARY_DIR}/tutorial_runs_as_written)
+  set_tests_properties(docs.tutorial PROPERTIES TIMEOUT 300)
+endif()
+
 # A link planted at every name any command writes in a folder (the names recorded with strace
 # from the commands themselves, tests/hostile/planted_links_every_name.py): none is written
 # through. It runs gnuplot, ffmpeg and GNU parallel for real.
