@@ -157,6 +157,7 @@ class Simulation {
 
   // Up to n steps (fewer when the run ends); returns how many were taken.
   long step(long n, py::object commands) {
+    refuse_while_stepping("step()");
     if (n < 0) throw std::invalid_argument("step: expected n >= 0, got " + std::to_string(n));
     if (done_ && n > 0) {
       throw std::runtime_error("step: the run has ended (" + status() + " at step " +
@@ -169,6 +170,8 @@ class Simulation {
       std::shared_ptr<NominalController> law;
       ~Restore() { stepper.set_controller(law); }
     };
+    // Declared before `restore`, so that it is cleared after the law is put back.
+    const Stepping stepping(stepping_);
     std::optional<Restore> restore;
     if (!commands.is_none()) {
       if (!controller_.is_none()) {
@@ -193,6 +196,7 @@ class Simulation {
   }
 
   void set_leader_input(py::object input) {
+    refuse_while_stepping("set_leader_input()");
     if (input.is_none()) {
       stepper_->set_leader_input(std::nullopt);
       return;
@@ -211,6 +215,7 @@ class Simulation {
 
   // A fresh run of the scene (a procedural one generated again from `seed` when given).
   void reset(std::optional<std::int64_t> seed) {
+    refuse_while_stepping("reset()");
     if (seed) {
       if (*seed < 0) {
         throw std::invalid_argument("reset: expected seed >= 0, got " + std::to_string(*seed));
@@ -256,6 +261,27 @@ class Simulation {
   const std::string& reason() const { return reason_; }
 
  private:
+  // Marks the Simulation as inside step() for the guard's lifetime.
+  struct Stepping {
+    bool& flag;
+    explicit Stepping(bool& f) : flag(f) { flag = true; }
+    ~Stepping() { flag = false; }
+    Stepping(const Stepping&) = delete;
+    Stepping& operator=(const Stepping&) = delete;
+  };
+
+  // step() runs Python code between its steps: the controller f, and signal handlers (at
+  // PyErr_CheckSignals, or at any bytecode of f). A call from there that changes or frees the
+  // stepper would pull it from under the loop: reset() freed the Stepper that step()'s guard then
+  // wrote to, and a nested step() or reset() made the outer step() miscount its steps.
+  void refuse_while_stepping(const char* call) const {
+    if (!stepping_) return;
+    throw std::runtime_error(std::string("Simulation.") + call +
+                             " called while Simulation.step() is running (from a controller or "
+                             "a signal handler); call it after step() returns, or raise an "
+                             "exception there to stop step()");
+  }
+
   // The scene at t0: a new plant, stepper and metrics.
   void start() {
     validate(model());  // before any body is made of it, as run_simulation does
@@ -296,6 +322,7 @@ class Simulation {
   std::unique_ptr<Stepper> stepper_;
   std::unique_ptr<MetricsMonitor> metrics_;  // stops at the first non-finite value, as a run does
   bool done_ = false;
+  bool stepping_ = false;  // inside step(): see refuse_while_stepping()
   RunStatus status_ = RunStatus::completed;
   std::string reason_;
 };
