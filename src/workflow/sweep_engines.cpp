@@ -282,6 +282,26 @@ int run_parallel(const fs::path& dir, const Manifest& m, const SweepDef& c, long
   return finish(dir, m);
 }
 
+// An #SBATCH directive's value: one line of the script, which sbatch reads without a shell, so it
+// is not quoted but refused when it holds a control character (a line break would end the
+// directive, and bash would run the rest of the value as a command).
+void check_sbatch_value(const std::string& option, const std::string& value) {
+  for (std::size_t k = 0; k < value.size(); ++k) {
+    const auto byte = static_cast<unsigned char>(value[k]);
+    if (byte < 0x20 || byte == 0x7f) {
+      char code[32];
+      std::snprintf(code, sizeof code, "the control character 0x%02x", byte);
+      const std::string what = byte == '\n'   ? "a line break"
+                               : byte == '\r' ? "a carriage return"
+                                              : code;
+      throw std::invalid_argument(option +
+                                  ": expected a value on one line without control characters "
+                                  "(it becomes an #SBATCH line of sweep.sbatch), got " +
+                                  what + " at character " + std::to_string(k + 1));
+    }
+  }
+}
+
 int run_slurm(const fs::path& dir, const Manifest& m, const SweepDef& c, long chunk) {
   const long tasks = (m.runs + chunk - 1) / chunk;
   if (tasks > kMaxArrayTasks) {
@@ -380,6 +400,10 @@ int run_sweep(const SweepDef& c) {
   const fs::path dir = c.out;
   const bool local = c.engine != SweepEngine::slurm;
   try {
+    // Before the directory is made: a refused value writes nothing.
+    check_sbatch_value("--partition", c.partition);
+    check_sbatch_value("--time", c.time);
+    check_sbatch_value("--mem", c.mem);
     fs::create_directories(dir);
     std::optional<DirectoryLock> lock;  // held while a local engine runs
     if (local) lock.emplace(dir / ".lock", "another `ptnsb sweep`");

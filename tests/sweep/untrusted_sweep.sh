@@ -91,6 +91,17 @@ EOF2
 ( cd "$work/hs/slurm" && SLURM_ARRAY_TASK_ID=0 bash sweep.sbatch >/dev/null 2>&1 ) ||
   fail "the sbatch script does not run: $(cat "$work/hs/slurm/sweep.sbatch")"
 [ -f "$work/hs/runs/0/sweep-run.json" ] || fail "the sbatch script ran no run"
+# --time, --partition and --mem become #SBATCH lines of the script: a line break in one ended the
+# directive, and bash ran the rest of the value. Refused before the directory is made.
+for option in --time --partition --mem; do
+  status=0
+  ( cd "$work" && "$ptnsb" sweep tiny.yaml --out "$work/nl$option" --engine slurm --emit-only \
+    "$option" $'1:00\ntouch PWNED5' >"$work/nl.txt" 2>&1 ) || status=$?
+  [ "$status" -eq 2 ] || fail "$option with a line break: exit $status: $(cat "$work/nl.txt")"
+  grep -q -- "$option: expected a value on one line without control characters (it becomes an #SBATCH line of sweep.sbatch), got a line break at character 5" \
+    "$work/nl.txt" || fail "$option with a line break: $(cat "$work/nl.txt")"
+  [ ! -e "$work/nl$option" ] || fail "a refused $option wrote $work/nl$option"
+done
 pwned="$(find "$work" -name 'PWNED*')"
 [ -z "$pwned" ] || fail "a sweep's name ran a command: $pwned"
-echo "untrusted_sweep: 13 passed, 0 failed"
+echo "untrusted_sweep: 14 passed, 0 failed"
