@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "ptnsb/base/utf8.hpp"
 #include "ptnsb/scene/scene.hpp"
 #include "ptnsb/scene/sweep.hpp"
 #include "test_support.hpp"
@@ -122,7 +123,8 @@ std::vector<BadScene> bad_scenes() {
       {"negative_dt", edit("dt: 0.01", "dt: -1e-3"),
        "bad.yaml:1:12: time.dt: expected a number > 0, got '-1e-3'"},
       {"too_many_steps", edit("dt: 0.01, duration: 1", "dt: 1e-9, duration: 10"),
-       "bad.yaml:1:12: time.dt: duration / dt exceeds 1e9 steps"},
+       "bad.yaml:1:28: time.duration: duration / dt is 1e+10 steps, more than 1e9: expected a "
+       "duration <= 1 s for time.dt = 1e-09 s, got '10'"},
       {"zero_R", edit("R: 0.5", "R: 0"),
        "bad.yaml:2:27: parameters.R: expected a number > 0, got '0'"},
       {"negative_gain", edit("gamma: 1", "gamma: 1, alpha: -13"),
@@ -205,6 +207,29 @@ TEST(BadScenes, OverridesNameTheOverrideNotAPositionInTheFile) {
   EXPECT_EQ(error_of_load("paper", {{"leader.input", "[\"sin(q)\", \"0\"]"}}),
             "--set leader.input=[\"sin(q)\", \"0\"]: leader.input[0]: in formula 'sin(q)': "
             "unknown name 'q' (a formula may use t, i, pi, e and muparser's functions)");
+}
+
+// A run of too many steps names the duration, which makes it long, not dt (dt has its own bounds).
+TEST(BadScenes, TooManyStepsBlameTheDurationWithTheBound) {
+  EXPECT_EQ(error_of_load("paper", {{"time.duration", "1e300"}}),
+            "--set time.duration=1e300: time.duration: duration / dt is 1e+303 steps, more than "
+            "1e9: expected a duration <= 1e+06 s for time.dt = 0.001 s, got '1e300'");
+}
+
+// Text from a scene is echoed in errors at most 200 characters long: a 100 kB formula was echoed
+// whole. A multi-byte character is not cut.
+TEST(BadScenes, LongTextInErrorsIsEchoedTruncated) {
+  std::string formula;
+  while (formula.size() < 100000) formula += "t+";
+  formula += "q";
+  const std::string error =
+      testing::scene_error_of(edit("[\"0\", \"0\"]", "[\"" + formula + "\", \"0\"]"));
+  EXPECT_LT(error.size(), 700u) << error.substr(0, 1000);
+  EXPECT_TRUE(testing::contains(error, "in formula 't+t+t+")) << error.substr(0, 1000);
+  EXPECT_TRUE(testing::contains(error, "... (100001 characters)': ")) << error.substr(0, 1000);
+  const std::string accents = std::string(199, 'a') + "\xc3\xa9\xc3\xa9";  // 201 characters
+  EXPECT_EQ(excerpt(accents), std::string(199, 'a') + "\xc3\xa9... (201 characters)");
+  EXPECT_EQ(excerpt(accents.substr(0, 201)), accents.substr(0, 201));  // 200: whole
 }
 
 // A mapping given to --set (or Python's overrides) merges into the scene's mapping key by key:

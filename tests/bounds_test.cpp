@@ -281,7 +281,8 @@ TEST(BoundsScene, ABillionStepsLoadAndOneMoreIsRefused) {
   const Model at = load_scene_text(with("dt: 0.01, duration: 1", "dt: 0.5, duration: 5e8"), "a");
   EXPECT_EQ(at.step_count(), 1000000000L);
   EXPECT_EQ(scene_error_of(with("dt: 0.01, duration: 1", "dt: 0.5, duration: 500000000.5")),
-            "bad.yaml:1:12: time.dt: duration / dt exceeds 1e9 steps");
+            "bad.yaml:1:27: time.duration: duration / dt is 1000000001 steps, more than 1e9: "
+            "expected a duration <= 5e+08 s for time.dt = 0.5 s, got '500000000.5'");
 }
 
 const char* const kGenerated = R"(time: {dt: 0.01, duration: 1}

@@ -131,3 +131,27 @@ def test_ctrl_c_stops_the_run_and_keeps_the_outputs(tmp_path):
     assert 0 < summary["steps"] < scene.step_count
     lines = (tmp_path / "r/trajectory.csv").read_text().splitlines()
     assert len(lines) > 1 and all(line.count(",") == 10 for line in lines)
+
+
+@pytest.mark.parametrize(
+    "argument, follower, expected",
+    [
+        ("positions", 1, r"safe_commands: positions\[1\] \(follower 1\) is \(1e\+308, 0\): "
+         r"expected finite coordinates with \|x\|, \|y\| <= 1e6 m"),
+        ("nominal", 2, r"safe_commands: nominal\[2\] \(follower 2\) is \(1e\+308, 0\): "
+         r"expected finite components"),
+        ("radii", 0, r"safe_commands: radii\[0\] \(follower 0\) is 1e\+308: expected a finite "
+         r"radius in \[0, 1e6\] m"),
+    ],
+)
+def test_safe_commands_names_the_argument_and_follower_out_of_range(argument, follower, expected):
+    # Positions at 1e308 made the neighbour grid's extent infinite, and the error was "cannot
+    # create std::vector larger than max_size()".
+    arrays = {
+        "positions": [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]],
+        "nominal": [[0.0, 0.0], [0.0, 0.0], [0.0, 0.0]],
+        "radii": [0.1, 0.1, 0.1],
+    }
+    arrays[argument][follower] = 1e308 if argument == "radii" else [1e308, 0.0]
+    with pytest.raises(ValueError, match=expected):
+        ptnsb.safe_commands(arrays["positions"], arrays["radii"], arrays["nominal"], dt=0.01)

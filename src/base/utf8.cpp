@@ -1,5 +1,7 @@
 #include "ptnsb/base/utf8.hpp"
 
+#include <algorithm>
+
 namespace ptnsb {
 
 std::string well_formed_utf8(std::string_view text) {
@@ -38,6 +40,19 @@ std::string well_formed_utf8(std::string_view text) {
     }
   }
   return out;
+}
+
+std::string excerpt(std::string_view text, std::size_t max_characters) {
+  // A character begins at every byte that is not a continuation byte (10xxxxxx).
+  const auto begins = [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; };
+  std::size_t characters = 0, cut = text.size();
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (!begins(text[i])) continue;
+    if (characters == max_characters) cut = std::min(cut, i);
+    ++characters;
+  }
+  if (characters <= max_characters) return std::string(text);
+  return std::string(text.substr(0, cut)) + "... (" + std::to_string(characters) + " characters)";
 }
 
 }  // namespace ptnsb

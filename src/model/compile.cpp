@@ -63,43 +63,6 @@ std::string obstacle_path(std::size_t k) {
   return "obstacles[" + std::to_string(k) + "]";
 }
 
-void check_obstacle(const Obstacle& o, std::size_t k) {
-  const std::string path = obstacle_path(k);
-  switch (o.shape) {
-    case ObstacleShape::circle:
-      check_finite(o.center, path + ".center");
-      if (!(o.radius > 0) || !std::isfinite(o.radius)) {
-        throw ModelError(path + ".radius", "expected a number > 0", format_number(o.radius));
-      }
-      return;
-    case ObstacleShape::segment:
-      if (o.points.size() != 2) {
-        throw ModelError(path, "expected a segment of 2 points (from, to), got " +
-                                   std::to_string(o.points.size()));
-      }
-      check_finite(o.points[0], path + ".from");
-      check_finite(o.points[1], path + ".to");
-      if (!((o.points[1] - o.points[0]).norm() > 0)) {
-        throw ModelError(path + ".to", "degenerate segment: 'from' and 'to' are the same point");
-      }
-      return;
-    case ObstacleShape::polygon: {
-      for (std::size_t j = 0; j < o.points.size(); ++j) {
-        check_finite(o.points[j], path + ".points[" + std::to_string(j) + "]");
-      }
-      bool reversed = false;
-      if (std::string problem = polygon_problem(o.points, &reversed); !problem.empty()) {
-        throw ModelError(path + ".points", problem);
-      }
-      if (reversed) {
-        throw ModelError(path + ".points",
-                         "expected counter-clockwise points (compile() turns clockwise ones)");
-      }
-      return;
-    }
-  }
-}
-
 // A follower that starts inside or touching an obstacle is pushed out by a contact impulse before
 // any controller step, and (6) is undefined there.
 void check_obstacle_starts(const Model& m) {
@@ -217,6 +180,42 @@ void check_robot(const Model& m, int i) {
 
 }  // namespace
 
+void check_obstacle(const Obstacle& o, const std::string& path) {
+  switch (o.shape) {
+    case ObstacleShape::circle:
+      check_finite(o.center, path + ".center");
+      if (!(o.radius > 0) || !std::isfinite(o.radius)) {
+        throw ModelError(path + ".radius", "expected a number > 0", format_number(o.radius));
+      }
+      return;
+    case ObstacleShape::segment:
+      if (o.points.size() != 2) {
+        throw ModelError(path, "expected a segment of 2 points (from, to), got " +
+                                   std::to_string(o.points.size()));
+      }
+      check_finite(o.points[0], path + ".from");
+      check_finite(o.points[1], path + ".to");
+      if (!((o.points[1] - o.points[0]).norm() > 0)) {
+        throw ModelError(path + ".to", "degenerate segment: 'from' and 'to' are the same point");
+      }
+      return;
+    case ObstacleShape::polygon: {
+      for (std::size_t j = 0; j < o.points.size(); ++j) {
+        check_finite(o.points[j], path + ".points[" + std::to_string(j) + "]");
+      }
+      bool reversed = false;
+      if (std::string problem = polygon_problem(o.points, &reversed); !problem.empty()) {
+        throw ModelError(path + ".points", problem);
+      }
+      if (reversed) {
+        throw ModelError(path + ".points",
+                         "expected counter-clockwise points (compile() turns clockwise ones)");
+      }
+      return;
+    }
+  }
+}
+
 double obstacle_cell_size(const Model& m) {
   return std::max(m.params.R, 2 * m.max_radius() + m.params.safety_margin);
 }
@@ -243,7 +242,15 @@ void validate(const Model& m) {
   if (!(m.duration >= 0) || !std::isfinite(m.duration)) {
     throw ModelError("time.duration", "expected a number >= 0", format_number(m.duration));
   }
-  if (m.duration / m.dt > 1e9) throw ModelError("time.dt", "duration / dt exceeds 1e9 steps");
+  // The duration is what makes a run long (dt has its own bounds, docs/checks.md): it is named.
+  if (m.duration / m.dt > 1e9) {
+    throw ModelError(
+        "time.duration",
+        "duration / dt is " + format_number(m.duration / m.dt) +
+            " steps, more than 1e9: expected a duration <= " + format_number(1e9 * m.dt) +
+            " s for time.dt = " + format_number(m.dt) + " s",
+        format_number(m.duration));
+  }
   check_finite(m.leader_start, "leader.start");
   for (const VectorExpression* f : {&m.leader_input, &m.disturbance}) {
     if (!f->x || !f->y) {
@@ -272,7 +279,8 @@ void validate(const Model& m) {
                                   std::to_string(m.graph.follower_count()));
   }
   check_starts(m);
-  for (std::size_t k = 0; k < m.obstacles.size(); ++k) check_obstacle(m.obstacles[k], k);
+  for (std::size_t k = 0; k < m.obstacles.size(); ++k)
+    check_obstacle(m.obstacles[k], obstacle_path(k));
   if (m.obstacle_index.size() != m.obstacles.size()) {
     throw ModelError("obstacles", "expected the obstacle index built for them (" +
                                       std::to_string(m.obstacles.size()) +
@@ -322,7 +330,7 @@ Model compile(ModelDef def) {
         std::reverse(o.points.begin(), o.points.end());
       }
     }
-    check_obstacle(o, k);
+    check_obstacle(o, obstacle_path(k));
   }
   if (!m.obstacles.empty()) {
     // Any cell is correct; R or a body's reach makes a query visit a handful. (A bad R or radius

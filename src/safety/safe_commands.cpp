@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "ptnsb/base/number_format.hpp"
 #include "safety/safety_filter.hpp"
 
 namespace ptnsb {
@@ -63,24 +64,37 @@ std::vector<SafeVelocity> safe_commands(std::span<const Vec2> positions,
         "safe_commands: expected max_speed >= 0 (m/s; inf: no limit), got " +
         std::to_string(def.max_speed));
   }
+  // The pre-run check's bounds on a scene (docs/checks.md: coordinate_too_large,
+  // speed_too_large, radius_too_large): beyond them a pair's distance or a command's square
+  // overflows (positions at 1e308 sized the neighbour grid from an infinite extent, and failed
+  // with "cannot create std::vector larger than max_size()").
+  constexpr double kLimit = 1e6;
+  const auto vector_text = [](const Vec2& v) {
+    std::string text = "(";
+    text.append(format_number(v.x())).append(", ").append(format_number(v.y())).append(")");
+    return text;
+  };
+  const auto within = [&](const Vec2& v) {
+    return v.allFinite() && v.cwiseAbs().maxCoeff() <= kLimit;
+  };
   double max_radius = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string which = " of follower " + std::to_string(i);
-    if (!positions[i].allFinite()) {
-      throw std::invalid_argument(
-          "safe_commands: expected finite positions, got a non-finite "
-          "one" +
-          which);
+    std::string which = "[";
+    which.append(std::to_string(i)).append("] (follower ").append(std::to_string(i)).append(")");
+    if (!within(positions[i])) {
+      throw std::invalid_argument("safe_commands: positions" + which + " is " +
+                                  vector_text(positions[i]) +
+                                  ": expected finite coordinates with |x|, |y| <= 1e6 m");
     }
-    if (!nominal[i].allFinite()) {
-      throw std::invalid_argument(
-          "safe_commands: expected finite nominal commands, got a "
-          "non-finite one" +
-          which);
+    if (!within(nominal[i])) {
+      throw std::invalid_argument("safe_commands: nominal" + which + " is " +
+                                  vector_text(nominal[i]) +
+                                  ": expected finite components with |u_x|, |u_y| <= 1e6 m/s");
     }
-    if (!(std::isfinite(radii[i]) && radii[i] >= 0)) {
-      throw std::invalid_argument("safe_commands: expected radii >= 0 (m), got " +
-                                  std::to_string(radii[i]) + which);
+    if (!(std::isfinite(radii[i]) && radii[i] >= 0 && radii[i] <= kLimit)) {
+      throw std::invalid_argument("safe_commands: radii" + which + " is " +
+                                  format_number(radii[i]) +
+                                  ": expected a finite radius in [0, 1e6] m");
     }
     max_radius = std::max(max_radius, radii[i]);
   }

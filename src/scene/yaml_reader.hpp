@@ -21,6 +21,7 @@
 
 #include "ptnsb/base/suggest.hpp"
 #include "ptnsb/base/text_file.hpp"
+#include "ptnsb/base/utf8.hpp"
 #include "ptnsb/geometry/vec2.hpp"
 #include "ptnsb/model/expression.hpp"
 #include "ptnsb/scene/scene.hpp"
@@ -62,7 +63,7 @@ inline std::string describe(const YAML::Node& node) {
     case YAML::NodeType::Null:
       return "nothing (null)";
     case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
+      return "'" + excerpt(node.Scalar()) + "'";  // at most 200 characters of someone's text
     case YAML::NodeType::Sequence:
       return "a sequence";
     case YAML::NodeType::Map:
@@ -181,7 +182,7 @@ class Reader {
     } catch (const ExpressionError& error) {
       // A quoted scalar's text starts one column after its mark.
       const int quote = node.Tag() == "!" ? 1 : 0;
-      fail(node, path, "in formula '" + node.Scalar() + "': " + error.message,
+      fail(node, path, "in formula '" + excerpt(node.Scalar()) + "': " + excerpt(error.message),
            quote + std::clamp(error.position, 0, static_cast<int>(node.Scalar().size())));
     }
   }

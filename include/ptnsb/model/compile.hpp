@@ -53,6 +53,12 @@ void check_unique_names(const std::vector<Follower>& followers);
 /// inside or touching an obstacle (`obstacles[k]`, `followers[i].start`). Throws ModelError.
 void validate(const Model& model);
 
+/// The checks validate() makes of one obstacle, `path` naming it in errors (`obstacles[3]`, or
+/// `obstacle_geometry[3]` of a summary.json read back): finite numbers; a circle's radius > 0; a
+/// segment of 2 distinct points; a polygon of at least 3 points, convex, with a non-zero area,
+/// counter-clockwise. Throws ModelError (`PATH.points: expected at least 3 points, got 0`).
+void check_obstacle(const Obstacle& obstacle, const std::string& path);
+
 /// The side of the obstacle index's cells compile() uses: the larger of R and a follower's reach.
 double obstacle_cell_size(const Model& model);
 

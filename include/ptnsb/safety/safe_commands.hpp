@@ -32,8 +32,10 @@ double filter_reach(const SafetyFilterDef& def, double max_radius, double speed_
 /// Every follower's safe command: for follower i, the velocity closest to nominal[i] within the
 /// speed disk |u| <= S that meets pair_constraint() against every other follower within
 /// filter_reach() (solve_safe_velocity(); feasible = false marks the least-violating one). One
-/// position, radius and nominal per follower, all finite, radii >= 0, dt > 0, margin >= 0,
-/// k_w >= 0, kappa in (0, 1]: std::invalid_argument naming what was wrong otherwise. Static
+/// position, radius and nominal per follower, within the pre-run check's bounds (coordinates and
+/// command components finite with magnitude <= 1e6, radii in [0, 1e6]), dt > 0, margin >= 0,
+/// k_w >= 0, kappa in (0, 1]: std::invalid_argument naming the argument and the follower at fault
+/// otherwise ("safe_commands: positions[3] (follower 3) is (1e+308, 0): expected ..."). Static
 /// obstacles and the deadlock rule are the stage's (they need the model and the stage's state).
 std::vector<SafeVelocity> safe_commands(std::span<const Vec2> positions,
                                         std::span<const double> radii,
