@@ -206,7 +206,7 @@ set_tests_properties(slurm.sweep PROPERTIES LABELS slurm TIMEOUT 600)
 # Files from someone else (tests/hostile/): the hostile-name corpus through every writer of user
 # text, and links planted in a run folder.
 add_executable(ptnsb_untrusted_tests hostile/hostile_names_test.cpp
-  hostile/planted_links_test.cpp)
+  hostile/planted_links_test.cpp hostile/crafted_run_folders_test.cpp)
 target_link_libraries(ptnsb_untrusted_tests PRIVATE ptnsb_core nlohmann_json::nlohmann_json
   GTest::gtest_main ptnsb_warnings)
 if(TARGET ptnsb_render)

@@ -10,6 +10,8 @@
 namespace ptnsb::csv {
 namespace {
 
+constexpr std::string_view kWhat = "the trajectory.csv of a run";
+
 std::string located(const std::filesystem::path& file, long line, const std::string& reason) {
   return file.string() + (line > 0 ? " line " + std::to_string(line) : std::string()) + ": " +
          reason;
@@ -61,6 +63,32 @@ double number(std::string_view field, const std::filesystem::path& file, long li
 
 }  // namespace
 
+bool read_line(std::istream& in, std::string& line, std::size_t max_bytes,
+               const std::filesystem::path& file, long line_number, std::string_view what) {
+  line.clear();
+  std::streambuf* buffer = in.rdbuf();
+  if (buffer == nullptr || !in.good()) return false;
+  bool extracted = false;
+  for (;;) {
+    const int c = buffer->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      if (!extracted) return false;
+      break;
+    }
+    extracted = true;
+    if (c == '\n') break;
+    if (line.size() == max_bytes) {
+      throw CsvError(file, line_number,
+                     "line is longer than " + std::to_string(max_bytes) + " bytes; expected " +
+                         std::string(what));
+    }
+    line.push_back(static_cast<char>(c));
+  }
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return true;
+}
+
 CsvError::CsvError(const std::filesystem::path& file, long line, const std::string& reason)
     : std::runtime_error(located(file, line, reason)), line_(line), reason_(reason) {}
 
@@ -80,8 +108,9 @@ TrajectoryReader::TrajectoryReader(const std::filesystem::path& file) : file_(fi
     line_ = 0;
     fail("cannot be opened (expected the trajectory.csv of a run)");
   }
-  if (!std::getline(in_, text_)) fail("empty file, expected the header line");
-  if (!text_.empty() && text_.back() == '\r') text_.pop_back();
+  if (!read_line(in_, text_, kMaxTrajectoryLineBytes, file_, line_, kWhat)) {
+    fail("empty file, expected the header line");
+  }
   // With robots that turn, three more columns follow (heading, body_x, body_y).
   robot_columns_ = text_ == kTrajectoryRobotHeader;
   if (text_ != kTrajectoryHeader && !robot_columns_) {
@@ -96,7 +125,7 @@ void TrajectoryReader::fail(const std::string& reason) const {
 }
 
 bool TrajectoryReader::next(std::vector<double>& values) {
-  if (!std::getline(in_, text_)) {
+  if (!read_line(in_, text_, kMaxTrajectoryLineBytes, file_, line_ + 1, kWhat)) {
     if (steps_ == 0) fail("no data rows");
     if (agent_count_ == 0) agent_count_ = expected_agent_;
     if (expected_agent_ != agent_count_) fail("the last step is incomplete");
@@ -104,7 +133,6 @@ bool TrajectoryReader::next(std::vector<double>& values) {
     return false;
   }
   ++line_;
-  if (!text_.empty() && text_.back() == '\r') text_.pop_back();
   if (text_.empty()) fail("blank line (every line is a row of a step)");
   values.resize(static_cast<std::size_t>(columns_));
   std::string_view rest(text_);
@@ -179,19 +207,20 @@ std::vector<ContactRow> read_contacts_csv(const std::filesystem::path& file, std
   if (!fs::exists(file, ec)) return rows;  // a folder may have none
   if (!fs::is_regular_file(file, ec))
     throw CsvError(file, 0, "is not a regular file (expected the contacts.csv of a run)");
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   std::string line;
-  std::getline(in, line);
-  if (!line.empty() && line.back() == '\r') line.pop_back();
+  constexpr std::string_view what = "the contacts.csv of a run";
+  // The header is known: no more of its line is read than it has.
+  read_line(in, line, kContactsHeader.size() + 1, file, 1, what);
   if (line != csv::kContactsHeader) {
     throw CsvError(file, 1,
                    "the header is '" + line + "', expected '" + std::string(kContactsHeader) + "'");
   }
   std::vector<std::string> fields;
   long line_number = 1;
-  while (rows.size() < limit && std::getline(in, line)) {
+  while (rows.size() < limit &&
+         read_line(in, line, kMaxContactsLineBytes, file, line_number + 1, what)) {
     ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) throw CsvError(file, line_number, "blank line (every line is a contact)");
     if (!split_csv(line, fields) || fields.size() != 8) {
       throw CsvError(file, line_number, "expected 8 fields (" + std::string(kContactsHeader) + ")");

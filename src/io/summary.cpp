@@ -7,6 +7,7 @@
 #include "ptnsb/base/version.hpp"
 #include "ptnsb/io/check_report.hpp"
 #include "ptnsb/io/peak_memory.hpp"
+#include "ptnsb/model/compile.hpp"
 
 namespace ptnsb {
 namespace {
@@ -153,6 +154,111 @@ nlohmann::json obstacle_json(const Obstacle& o) {
     entry["points"] = points;
   }
   return entry;
+}
+
+namespace {
+
+// A JSON value in an error message: short, whatever the file holds.
+std::string shown(const nlohmann::json& value) {
+  std::string text = value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  constexpr std::size_t kShown = 80;
+  if (text.size() > kShown) {
+    text = text.substr(0, kShown) + "... (" + std::to_string(text.size()) + " characters)";
+  }
+  return text;
+}
+
+double finite_number(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_number() || !std::isfinite(value.get<double>())) {
+    throw std::invalid_argument(path + ": expected a finite number, got " + shown(value));
+  }
+  return value.get<double>();
+}
+
+Vec2 point_of(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_array() || value.size() != 2) {
+    throw std::invalid_argument(path + ": expected a point [x, y], got " + shown(value));
+  }
+  return Vec2(finite_number(value[0], path + "[0]"), finite_number(value[1], path + "[1]"));
+}
+
+const nlohmann::json& member(const nlohmann::json& object, const char* key,
+                             const std::string& path) {
+  const auto found = object.find(key);
+  if (found == object.end()) throw std::invalid_argument(path + ": has no '" + key + "'");
+  return *found;
+}
+
+}  // namespace
+
+std::vector<Obstacle> read_summary_obstacles(const nlohmann::json& summary) {
+  std::vector<Obstacle> obstacles;
+  if (!summary.is_object() || !summary.contains("obstacle_geometry")) return obstacles;
+  const nlohmann::json& list = summary.at("obstacle_geometry");
+  if (!list.is_array() || list.size() > kMaxObstaclesListed) {
+    throw std::invalid_argument(
+        "obstacle_geometry: expected an array of at most " + std::to_string(kMaxObstaclesListed) +
+        " obstacles, got " +
+        (list.is_array() ? std::to_string(list.size()) + " of them" : shown(list)));
+  }
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string path = "obstacle_geometry[" + std::to_string(k) + "]";
+    const nlohmann::json& o = list[k];
+    if (!o.is_object()) throw std::invalid_argument(path + ": expected an object, got " + shown(o));
+    const nlohmann::json& type = member(o, "type", path);
+    Obstacle obstacle;
+    if (type == "circle") {
+      obstacle = Obstacle::circle(point_of(member(o, "center", path), path + ".center"),
+                                  finite_number(member(o, "radius", path), path + ".radius"));
+    } else if (type == "segment" || type == "polygon") {
+      const nlohmann::json& points = member(o, "points", path);
+      if (!points.is_array()) {
+        throw std::invalid_argument(path + ".points: expected an array of points, got " +
+                                    shown(points));
+      }
+      std::vector<Vec2> vertices;
+      vertices.reserve(points.size());
+      for (std::size_t j = 0; j < points.size(); ++j) {
+        vertices.push_back(point_of(points[j], path + ".points[" + std::to_string(j) + "]"));
+      }
+      if (type == "segment") {
+        if (vertices.size() != 2) {
+          throw std::invalid_argument(path + ".points: expected a segment of 2 points, got " +
+                                      std::to_string(vertices.size()));
+        }
+        obstacle = Obstacle::segment(vertices[0], vertices[1]);
+      } else {
+        obstacle = Obstacle::polygon(std::move(vertices));
+      }
+    } else {
+      throw std::invalid_argument(path + ".type: expected \"circle\", \"segment\" or " +
+                                  "\"polygon\", got " + shown(type));
+    }
+    check_obstacle(obstacle, path);  // the scene's own checks (model/compile.hpp)
+    obstacles.push_back(std::move(obstacle));
+  }
+  return obstacles;
+}
+
+std::vector<double> read_summary_radii(const nlohmann::json& summary) {
+  std::vector<double> radii;
+  if (!summary.is_object() || !summary.contains("radii")) return radii;
+  const nlohmann::json& list = summary.at("radii");
+  if (!list.is_array() || list.size() > static_cast<std::size_t>(kMaxFollowersWithRadii)) {
+    throw std::invalid_argument(
+        "radii: expected an array of at most " + std::to_string(kMaxFollowersWithRadii) +
+        " radii, got " +
+        (list.is_array() ? std::to_string(list.size()) + " of them" : shown(list)));
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "radii[" + std::to_string(i) + "]";
+    const double r = finite_number(list[i], path);
+    if (!(r > 0)) {
+      throw std::invalid_argument(path + ": expected a finite number > 0, got " + shown(list[i]));
+    }
+    radii.push_back(r);
+  }
+  return radii;
 }
 
 nlohmann::json summary_check_json(const Model& model, const CheckReport& report) {

@@ -30,9 +30,12 @@ void need(const fs::path& dir, const char* name, const std::string& output, cons
   std::error_code ec;
   const fs::path file = dir / name;
   if (fs::is_regular_file(file, ec)) return;
-  bad_input(dir.string() + " has no " + name +
-            (fs::exists(file, ec) ? " (not a regular file)" : "") + ", which " + output +
-            " needs; expected " + expected);
+  if (fs::exists(file, ec) || fs::is_symlink(file, ec)) {
+    bad_input(file.string() + " is not a regular file (a link to a device, a FIFO, a directory " +
+              "or a broken link), and " + output + " needs it; expected " + expected);
+  }
+  bad_input(dir.string() + " has no " + name + ", which " + output + " needs; expected " +
+            expected);
 }
 
 #if PTNSB_HAVE_RENDER
@@ -93,10 +96,16 @@ void check_folder(const RenderFolderDef& def) {
     bad_input(dir.string() + (fs::exists(dir, ec) ? " is not a directory" : " does not exist") +
               "; expected the --out directory of `ptnsb run` or Python's ptnsb.run(out=...)");
   }
-  if (!fs::is_regular_file(dir / "summary.json", ec)) {
-    bad_input(dir.string() +
-              " is not a run folder: it has no summary.json; expected the --out directory of "
-              "`ptnsb run` or Python's ptnsb.run(out=...)");
+  const fs::path summary = dir / "summary.json";
+  if (!fs::is_regular_file(summary, ec)) {
+    // A link to /dev/zero, a FIFO or a directory is there, but is no summary of a run.
+    bad_input(fs::exists(summary, ec) || fs::is_symlink(summary, ec)
+                  ? summary.string() +
+                        " is not a regular file (a link to a device, a FIFO, a directory or a "
+                        "broken link); expected the summary.json of a run"
+                  : dir.string() +
+                        " is not a run folder: it has no summary.json; expected the --out "
+                        "directory of `ptnsb run` or Python's ptnsb.run(out=...)");
   }
   if (!def.video && !def.frames && !def.figures && !def.viewer) {
     bad_input("nothing to draw: ask for --video, --frames, --figures or --viewer");

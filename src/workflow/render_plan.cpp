@@ -10,13 +10,14 @@
 #if PTNSB_HAVE_RENDER
 #include <nlohmann/json.hpp>
 
-#include <fstream>
-
+#include "ptnsb/base/text_file.hpp"
+#include "ptnsb/io/summary.hpp"
 #include "ptnsb/render/external_program.hpp"
 #include "ptnsb/render/figures.hpp"
 #include "ptnsb/render/frame_schedule.hpp"
 #include "ptnsb/render/render_error.hpp"
 #include "render/render_loader.hpp"
+#include "workflow/folder_text.hpp"
 #endif
 
 namespace fs = std::filesystem;
@@ -208,33 +209,29 @@ std::string finish_frame_recorder(Monitor* recorder) {
 
 std::string make_run_figures(const fs::path& out) {
   try {
-    std::ifstream in(out / "summary.json");
-    const nlohmann::json summary = nlohmann::json::parse(in);
-    const nlohmann::json& p = summary.at("parameters");
+    // Through the bounded reader: a summary.json of someone else's folder may be a 6 GB file.
+    const fs::path summary_file = out / "summary.json";
     render::FigureOptions options;
-    options.t0 = p.at("t0").get<double>();
-    options.T = p.at("T").get<double>();
-    options.R = p.at("R").get<double>();
-    if (summary.contains("radii")) options.radii = summary.at("radii").get<std::vector<double>>();
-    if (summary.contains("obstacle_geometry")) {
-      for (const nlohmann::json& o : summary.at("obstacle_geometry")) {
-        const std::string type = o.at("type").get<std::string>();
-        if (type == "circle") {
-          const auto c = o.at("center").get<std::vector<double>>();
-          options.obstacles.push_back(Obstacle::circle(Vec2(c.at(0), c.at(1)), o.at("radius")));
-        } else {
-          std::vector<Vec2> points;
-          for (const nlohmann::json& q : o.at("points")) points.emplace_back(q.at(0), q.at(1));
-          options.obstacles.push_back(type == "segment"
-                                          ? Obstacle::segment(points.at(0), points.at(1))
-                                          : Obstacle::polygon(points));
-        }
-      }
+    try {
+      const nlohmann::json summary = nlohmann::json::parse(read_text(summary_file));
+      const nlohmann::json& p = summary.at("parameters");
+      options.t0 = p.at("t0").get<double>();
+      options.T = p.at("T").get<double>();
+      options.R = p.at("R").get<double>();
+      options.radii = read_summary_radii(summary);
+      options.obstacles = read_summary_obstacles(summary);
+    } catch (const TextFileError&) {
+      throw;  // it names the file already
+    } catch (const std::exception& e) {
+      throw std::runtime_error(summary_file.string() + ": " + e.what() +
+                               " (expected the summary.json of a run)");
     }
     render::make_figures(out, options);
     return {};
   } catch (const std::exception& e) {
-    return std::string("figures: ") + e.what();
+    // The renderer's own messages (RenderError) start with "figures: " already.
+    const std::string message = e.what();
+    return message.starts_with("figures: ") ? message : "figures: " + message;
   }
 }
 

@@ -84,18 +84,18 @@ struct RunFacts {
   std::vector<Obstacle> obstacles;
 };
 
-Obstacle obstacle_from_json(const json& o) {
-  const std::string type = o.at("type").get<std::string>();
-  if (type == "circle") {
-    const auto c = o.at("center").get<std::vector<double>>();
-    return Obstacle::circle(Vec2(c.at(0), c.at(1)), o.at("radius").get<double>());
-  }
-  std::vector<Vec2> points;
-  for (const json& q : o.at("points"))
-    points.emplace_back(q.at(0).get<double>(), q.at(1).get<double>());
-  if (type == "segment") return Obstacle::segment(points.at(0), points.at(1));
-  if (type == "polygon") return Obstacle::polygon(points);
-  throw std::runtime_error("obstacle type '" + type + "', expected circle, segment or polygon");
+// Bytes one frame of `followers` followers takes in the page.
+double bytes_per_frame(int followers, bool robots) {
+  return followers *
+             (kViewerBytesPerFollowerFrame + (robots ? kViewerBytesPerRobotFollowerFrame : 0.0)) +
+         32;
+}
+
+// The page holds at least two frames: more followers than that allows cannot make one.
+std::string too_many_followers(int followers) {
+  return std::to_string(followers) + " followers do not fit in a viewer of at most " +
+         std::to_string(static_cast<long>(kMaxViewerBytes / 1e6)) +
+         " MB (two frames and the names need more)";
 }
 
 RunFacts run_facts(const fs::path& dir, const json& summary) {
@@ -139,11 +139,13 @@ RunFacts run_facts(const fs::path& dir, const json& summary) {
       throw std::invalid_argument("followers is not a count: " + summary.at("followers").dump());
     }
     facts.followers = static_cast<int>(*followers);
-    if (summary.contains("radii")) facts.radii = summary.at("radii").get<std::vector<double>>();
-    if (summary.contains("obstacle_geometry")) {
-      for (const json& o : summary.at("obstacle_geometry"))
-        facts.obstacles.push_back(obstacle_from_json(o));
+    // Before a name or radius is made for each: 2e7 followers took 4.4 GB and 40 s before the
+    // page's size check below refused them, and 5e7 ended in bad_alloc.
+    if (2 * bytes_per_frame(facts.followers, false) > kMaxViewerBytes) {
+      throw std::invalid_argument(too_many_followers(facts.followers));
     }
+    facts.radii = read_summary_radii(summary);
+    facts.obstacles = read_summary_obstacles(summary);
   } catch (const std::exception& e) {
     fail(summary_file, 0, std::string(e.what()) + " (expected the summary.json of a run)");
   }
@@ -183,27 +185,35 @@ bool has_robot_columns(const fs::path& file) {
          (rest.starts_with('\n') || rest.starts_with("\r\n") || rest.empty());
 }
 
-// Bytes one frame of `followers` followers takes in the page.
-double bytes_per_frame(int followers, bool robots) {
-  return followers *
-             (kViewerBytesPerFollowerFrame + (robots ? kViewerBytesPerRobotFollowerFrame : 0.0)) +
-         32;
-}
-
+// The lines of trajectory.csv, each checked against the reader's bound as it is counted: a sparse
+// 6 GB file (one line of NULs) was read to its end before the reader saw its first line.
 long count_lines(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) fail(file, 0, "cannot open it (expected the trajectory.csv of a run)");
   std::vector<char> buffer(1 << 20);
   long lines = 0;
-  char last = '\n';
+  std::size_t length = 0;  // of the line being counted
   while (in) {
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
     const std::streamsize got = in.gcount();
     if (got <= 0) break;
-    lines += std::count(buffer.data(), buffer.data() + got, '\n');
-    last = buffer[static_cast<std::size_t>(got - 1)];
+    const char* at = buffer.data();
+    const char* const end = at + got;
+    while (at != end) {
+      const auto* newline = static_cast<const char*>(std::memchr(at, '\n', end - at));
+      length += static_cast<std::size_t>((newline != nullptr ? newline : end) - at);
+      if (length > csv::kMaxTrajectoryLineBytes) {
+        fail(file, lines + 1,
+             "line is longer than " + std::to_string(csv::kMaxTrajectoryLineBytes) +
+                 " bytes; expected the trajectory.csv of a run");
+      }
+      if (newline == nullptr) break;
+      ++lines;
+      length = 0;
+      at = newline + 1;
+    }
   }
-  if (last != '\n') ++lines;
+  if (length > 0) ++lines;
   return lines;
 }
 
@@ -479,10 +489,7 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
   const double per_frame =
       bytes_per_frame(facts.followers, has_robot_columns(dir / "trajectory.csv"));
   if (budget < 2 * per_frame) {
-    throw std::runtime_error("viewer: " + std::to_string(facts.followers) +
-                             " followers do not fit in a viewer of at most " +
-                             std::to_string(static_cast<long>(kMaxViewerBytes / 1e6)) +
-                             " MB (two frames and the names need more)");
+    throw std::runtime_error("viewer: " + too_many_followers(facts.followers));
   }
   const Frames frames = read_frames(dir / "trajectory.csv", facts.followers, budget);
   const long kept = static_cast<long>(frames.times.size());

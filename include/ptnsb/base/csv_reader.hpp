@@ -5,6 +5,7 @@
 /// are csv_schema.hpp's.
 #include <filesystem>
 #include <fstream>
+#include <istream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -25,6 +26,21 @@ class CsvError : public std::runtime_error {
   std::string reason_;
 };
 
+/// The longest line of trajectory.csv read: a row is at most 14 numbers of at most 24 characters
+/// (number_format.hpp's shortest round trip) and 13 commas, 349 bytes. A longer line (a sparse
+/// 6 GB file is one line of NULs) is an error at its line number, read no further than this.
+inline constexpr std::size_t kMaxTrajectoryLineBytes = 4096;
+/// The longest line of contacts.csv read: a row holds two follower names, each at most a 16 MiB
+/// scene's text, quoted with every '"' doubled.
+inline constexpr std::size_t kMaxContactsLineBytes = std::size_t{64} << 20;
+
+/// The next line of `in` into `line`, without its '\n' and a final '\r'; false at the end of the
+/// file. At most `max_bytes` are kept: a longer line throws CsvError(file, line_number, "line is
+/// longer than MAX bytes; expected WHAT") after reading max_bytes + 1 of it, so no line of a file
+/// from someone else takes more memory than the bound.
+bool read_line(std::istream& in, std::string& line, std::size_t max_bytes,
+               const std::filesystem::path& file, long line_number, std::string_view what);
+
 /// trajectory.csv row by row, checked as it is read. A valid file is what the run's writer makes:
 ///  - a regular file (not a link to /dev/zero, a FIFO) whose first line is kTrajectoryHeader or
 ///    kTrajectoryRobotHeader (a final CR on any line is dropped);
@@ -34,7 +50,8 @@ class CsvError : public std::runtime_error {
 ///    as a lone follower's nearest_distance is inf);
 ///  - agent an integer; each step lists agents 0 (the leader) to N in order, every step the same
 ///    N >= 1, all its rows at the leader's t, and t increases from step to step;
-///  - at least one step, the last one complete.
+///  - at least one step, the last one complete;
+///  - no line longer than kMaxTrajectoryLineBytes.
 class TrajectoryReader {
  public:
   /// Opens `file` and checks its header; throws CsvError.
@@ -81,7 +98,8 @@ struct ContactRow {
 
 /// contacts.csv of a run folder, at most `limit` rows; an absent file has none. Valid as
 /// trajectory.csv is: a regular file, kContactsHeader, no blank line, 8 fields per row (RFC 4180
-/// quoting, csv::append_csv_field), step, t, x, y finite numbers. Throws CsvError.
+/// quoting, csv::append_csv_field), step, t, x, y finite numbers, no line longer than
+/// kMaxContactsLineBytes. Throws CsvError.
 std::vector<ContactRow> read_contacts_csv(const std::filesystem::path& file, std::size_t limit);
 
 /// Splits one CSV line into fields per RFC 4180 (quoted fields, doubled quotes); false when a

@@ -43,6 +43,19 @@ nlohmann::json summary_check_json(const Model& model, const CheckReport& report)
 /// circle, {"type", "points"} otherwise (metres).
 nlohmann::json obstacle_json(const Obstacle& obstacle);
 
+/// summary.json's `obstacle_geometry` read back (none when the key is absent), for the figures and
+/// the viewer of a run folder without scene.yaml. The file may come from someone else: the list
+/// must be an array of at most kMaxObstaclesListed objects as obstacle_json() writes them, each
+/// checked as a scene's obstacle is (check_obstacle: finite numbers, a radius > 0, a polygon of at
+/// least 3 points, convex, counter-clockwise). Throws std::invalid_argument naming the element:
+/// "obstacle_geometry[0].points: expected at least 3 points, got 0".
+std::vector<Obstacle> read_summary_obstacles(const nlohmann::json& summary);
+
+/// summary.json's `radii` read back (empty when the key is absent): an array of at most
+/// kMaxFollowersWithRadii numbers, each finite and > 0. Throws std::invalid_argument ("radii[2]:
+/// expected a finite number > 0, got -1").
+std::vector<double> read_summary_radii(const nlohmann::json& summary);
+
 /// Writes `summary` to `path` atomically (pretty-printed).
 void write_summary(const std::filesystem::path& path, const nlohmann::json& summary);
 
