@@ -139,8 +139,8 @@ RunFacts run_facts(const fs::path& dir, const json& summary) {
       throw std::invalid_argument("followers is not a count: " + summary.at("followers").dump());
     }
     facts.followers = static_cast<int>(*followers);
-    // Before a name or radius is made for each: 2e7 followers took 4.4 GB and 40 s before the
-    // page's size check below refused them, and 5e7 ended in bad_alloc.
+    // Before a name or radius is made for each: 2e7 or 5e7 followers ran out of memory (bad_alloc
+    // under a 1 GiB limit) before the page's size check below refused them.
     if (2 * bytes_per_frame(facts.followers, false) > kMaxViewerBytes) {
       throw std::invalid_argument(too_many_followers(facts.followers));
     }
