@@ -227,6 +227,19 @@ if(TARGET ptnsb_render)
   set_tests_properties(docs.tutorial PROPERTIES TIMEOUT 300)
 endif()
 
+# Every table of measured numbers written by a script of docs/tables/ (docs/tables/doctable.py):
+# the rows of seconds are run again and compared with the documents; the rest under `long`.
+file(GLOB table_scripts ${PROJECT_SOURCE_DIR}/docs/tables/*.py)
+list(FILTER table_scripts EXCLUDE REGEX "doctable\\.py$")
+foreach(script ${table_scripts})
+  get_filename_component(table ${script} NAME_WE)
+  add_test(NAME docs.tables.${table} COMMAND /usr/bin/python3 ${script} --check --rows cheap)
+  add_test(NAME docs.tables.${table}.long COMMAND /usr/bin/python3 ${script} --check --rows all)
+  set_tests_properties(docs.tables.${table} docs.tables.${table}.long PROPERTIES
+    ENVIRONMENT PTNSB=$<TARGET_FILE:ptnsb> TIMEOUT 600)
+  set_tests_properties(docs.tables.${table}.long PROPERTIES LABELS long TIMEOUT 3600)
+endforeach()
+
 # A link planted at every name any command writes in a folder (the names recorded with strace
 # from the commands themselves, tests/hostile/planted_links_every_name.py): none is written
 # through. It runs gnuplot, ffmpeg and GNU parallel for real.

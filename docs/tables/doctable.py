@@ -1,0 +1,171 @@
+"""Tables of measured numbers in README.md and docs/, written by the commands that measure them.
+
+Each table has a script beside this file (one per table) that lists its rows as runs of the `ptnsb`
+program and says how each cell comes from the run's summary.json. In the document, the table sits
+between two markers that name its script:
+
+    <!-- table paper_results: python3 docs/tables/paper_results.py --write -->
+    | ... |
+    <!-- end of table paper_results -->
+
+`--write` runs every row and rewrites the table in place; `--check` runs the rows and compares
+them with the document, cell by cell (`--rows cheap` only the rows marked cheap: the ctest
+`docs.tables`; the others are the `long` label's). A cell that is a wall time is written but not
+compared: it is the machine's, not the program's.
+
+The program is `$PTNSB`, or build/release/ptnsb of this checkout.
+"""
+import argparse
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+SOURCE = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+PROGRAM = os.environ.get("PTNSB", os.path.join(SOURCE, "build", "release", "ptnsb"))
+
+
+class Cell:
+    """A cell measured from a run: `value(summary)` gives its text. A timing is not compared; the
+    parts of a cell that match `mask` (a regular expression: the wall time in a cell of several
+    numbers) are not either. `overrides`: --set values of this cell's own run, added to its
+    row's (one row, several controllers)."""
+
+    def __init__(self, value, timing=False, mask=None, overrides=()):
+        self.value, self.timing, self.mask, self.overrides = value, timing, mask, list(overrides)
+
+    def same(self, shown, measured):
+        if self.timing:
+            return True
+        if self.mask:
+            return re.sub(self.mask, "", shown) == re.sub(self.mask, "", measured)
+        return shown == measured
+
+
+def field(name, fmt):
+    """The summary's `name` through `fmt`, or "not reached" when it is null."""
+    return Cell(lambda s: "not reached" if s.get(name) is None else fmt(s[name]))
+
+
+def sig(digits):
+    """A number to `digits` significant digits, as %g writes it."""
+    return lambda x: "%.*g" % (digits, x)
+
+
+def fixed(decimals):
+    return lambda x: "%.*f" % (decimals, x)
+
+
+def cost_per_follower_step(s):
+    """The closed loop's wall time per follower-step, in microseconds (Box2D included)."""
+    return "%.3g" % (1e6 * s["wall_seconds"] / (s["followers"] * s["steps"]))
+
+
+class Row:
+    """A row: its label cells (text), the run (scene and --set overrides, other options) and its
+    measured cells. `cheap`: the ctest docs.tables re-runs it (seconds, not minutes)."""
+
+    def __init__(self, labels, scene, overrides=(), cells=(), options=(), cheap=True):
+        self.labels, self.scene, self.overrides = list(labels), scene, list(overrides)
+        self.cells, self.options, self.cheap = list(cells), list(options), cheap
+
+    def command(self, cell=None):
+        sets = []
+        for o in self.overrides + (cell.overrides if cell else []):
+            sets += ["--set", o]
+        return ["ptnsb", "run", self.scene] + sets + self.options
+
+
+_runs = {}
+
+
+def run(row, cell=None):
+    """summary.json of the run of a row's cell (one run per distinct command in a process)."""
+    key = tuple(row.command(cell))
+    if key not in _runs:
+        with tempfile.TemporaryDirectory(prefix="ptnsb-table-") as out:
+            argv = [PROGRAM] + row.command(cell)[1:] + [
+                "--out", out, "--force", "--no-video", "--no-figures", "--no-viewer",
+                "--no-trajectory", "--quiet"]
+            result = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                    text=True)
+            path = os.path.join(out, "summary.json")
+            if not os.path.exists(path):
+                raise RuntimeError("%s exited %d without summary.json: %s" % (
+                    " ".join(argv), result.returncode, result.stdout[-2000:]))
+            with open(path) as f:
+                _runs[key] = json.load(f)
+    return _runs[key]
+
+
+def markdown_row(cells):
+    return "| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |"
+
+
+def split_row(line):
+    cells = re.split(r"(?<!\\) \| ", line.strip()[2:-2])
+    return [c.replace("\\|", "|") for c in cells]
+
+
+def markers(name, script):
+    return ("<!-- table %s: python3 docs/tables/%s --write -->" % (name, script),
+            "<!-- end of table %s -->" % name)
+
+
+def main(name, document, header, rows):
+    parser = argparse.ArgumentParser(description="the table '%s' of %s" % (name, document))
+    mode = parser.add_mutually_exclusive_group(required=True)
+    mode.add_argument("--write", action="store_true", help="run every row and rewrite the table")
+    mode.add_argument("--check", action="store_true", help="compare the rows with the document")
+    parser.add_argument("--rows", choices=["cheap", "all"], default="all")
+    args = parser.parse_args()
+    script = os.path.basename(sys.argv[0])
+    begin, end = markers(name, script)
+    path = os.path.join(SOURCE, document)
+    text = open(path).read()
+    if begin not in text or end not in text:
+        print("%s: no table '%s' between\n  %s\nand\n  %s" % (document, name, begin, end),
+              file=sys.stderr)
+        return 1
+    start = text.index(begin) + len(begin) + 1
+    stop = text.index(end)
+    shown = [line for line in text[start:stop].splitlines() if line.startswith("|")][2:]
+    shown_by_label = {}
+    for line in shown:
+        cells = split_row(line)
+        shown_by_label[tuple(cells[:len(rows[0].labels)])] = cells
+    chosen = [r for r in rows if args.rows == "all" or r.cheap]
+    lines, failures = [], []
+    for row in rows:
+        if row not in chosen:
+            old = shown_by_label.get(tuple(row.labels))
+            lines.append(markdown_row(old) if old else markdown_row(row.labels + ["?"] *
+                                                                     len(row.cells)))
+            continue
+        cells = row.labels + [c.value(run(row, c)) for c in row.cells]
+        lines.append(markdown_row(cells))
+        old = shown_by_label.get(tuple(row.labels))
+        if old is None:
+            failures.append("row %s is not in the document" % " / ".join(row.labels))
+            continue
+        for k, cell in enumerate(row.cells):
+            column = len(row.labels) + k
+            if column >= len(old) or not cell.same(old[column], cells[column]):
+                failures.append("row %s, column '%s': the document says %r, `%s` gives %r" % (
+                    " / ".join(row.labels), header[column],
+                    old[column] if column < len(old) else None, " ".join(row.command(cell)),
+                    cells[column]))
+    if args.write:
+        table = "\n".join([markdown_row(header), "|" + "---|" * len(header)] + lines) + "\n"
+        with open(path, "w") as f:
+            f.write(text[:start] + table + text[stop:])
+        print("%s: table '%s' written, %d rows" % (document, name, len(rows)))
+        return 0
+    for failure in failures:
+        print("%s, table '%s': %s" % (document, name, failure), file=sys.stderr)
+    print("%s, table '%s': %d rows checked, %d cells differ" % (
+        document, name, len(chosen), len(failures)))
+    return 1 if failures else 0

@@ -1,0 +1,40 @@
+#!/usr/bin/env python3
+"""README.md, "Obstacles": the obstacle scenes as shipped (and with the flags in the first
+column), Box2D's contacts of followers with each other and with obstacles, the time to re-form
+after the obstacles and the deadlock rule's events."""
+import sys
+
+from doctable import Cell, Row, field, main, sig
+
+HEADER = ["scene (`scenes/*.yaml`)", "followers", "obstacles", "contacts", "obstacle contacts",
+          "time to re-form (s)", "deadlock events"]
+
+
+def formed(s):
+    if s.get("time_to_formation") is not None:
+        return "%.4g" % s["time_to_formation"]
+    away = s.get("followers_away_final", 0)
+    return "not formed: %d follower%s away" % (away, "" if away == 1 else "s")
+
+
+def row(label, scene, overrides=(), options=(), cheap=True):
+    return Row([label], scene, overrides, [
+        field("followers", str), field("obstacle_count", str), field("contacts", str),
+        field("obstacle_contacts", str), Cell(formed), field("deadlock_events", str)],
+        options, cheap)
+
+
+ROWS = [
+    row("doorway", "doorway"),
+    row("doorway, `--dt 1e-2`", "doorway", options=["--dt", "1e-2"]),
+    row("doorway, `--dt 1e-4`", "doorway", options=["--dt", "1e-4"], cheap=False),
+    row("doorway, `--set avoidance=false --set safety=false`", "doorway",
+        ["avoidance=false", "safety=false"]),
+    row("corridor", "corridor"),
+    row("pillars-1k (R = 0.25, 90 s)", "pillars-1k", cheap=False),
+    row("pillars-1k, `--set R=0.5 --set duration=30`", "pillars-1k", ["R=0.5", "duration=30"],
+        cheap=False),
+]
+
+if __name__ == "__main__":
+    sys.exit(main("obstacle_results", "README.md", HEADER, ROWS))
