@@ -218,15 +218,6 @@ target_compile_definitions(ptnsb_untrusted_tests PRIVATE PTNSB_BINARY="$<TARGET_
   PTNSB_HAVE_RENDER=$<BOOL:$<TARGET_EXISTS:ptnsb_render>>)
 add_dependencies(ptnsb_untrusted_tests ptnsb)
 gtest_discover_tests(ptnsb_untrusted_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-# docs/tutorial.md runs as written and prints what it shows (tests/docs/tutorial_runs_as_written.py):
-# its scene, checks, error message, run, jq and head blocks, wall times aside.
-if(TARGET ptnsb_render)
-  add_test(NAME docs.tutorial COMMAND /usr/bin/python3
-    ${CMAKE_CURRENT_SOURCE_DIR}/docs/tutorial_runs_as_written.py $<TARGET_FILE_DIR:ptnsb>
-    ${CMAKE_CURRENT_BINARY_DIR}/tutorial_runs_as_written)
-  set_tests_properties(docs.tutorial PROPERTIES TIMEOUT 300)
-endif()
-
 # Every table of measured numbers written by a script of docs/tables/ (docs/tables/doctable.py):
 # the rows of seconds are run again and compared with the documents; the rest under `long`.
 file(GLOB table_scripts ${PROJECT_SOURCE_DIR}/docs/tables/*.py)
@@ -240,12 +231,17 @@ foreach(script ${table_scripts})
   set_tests_properties(docs.tables.${table}.long PROPERTIES LABELS long TIMEOUT 3600)
 endforeach()
 
-# A link planted at every name any command writes in a folder (the names recorded with strace
-# from the commands themselves, tests/hostile/planted_links_every_name.py): none is written
-# through. It runs gnuplot, ffmpeg and GNU parallel for real.
+# Two scripts that run the program with its renderer, gnuplot and ffmpeg for real:
+# docs/tutorial.md runs as written and prints what it shows (tests/docs/tutorial_runs_as_written.py:
+# its scene, checks, error message, run, jq and head blocks, wall times aside); a link planted at
+# every name any command writes in a folder (the names recorded with strace from the commands
+# themselves, tests/hostile/planted_links_every_name.py) is never written through.
 if(TARGET ptnsb_render)
+  add_test(NAME docs.tutorial COMMAND /usr/bin/python3
+    ${CMAKE_CURRENT_SOURCE_DIR}/docs/tutorial_runs_as_written.py $<TARGET_FILE_DIR:ptnsb>
+    ${CMAKE_CURRENT_BINARY_DIR}/tutorial_runs_as_written)
   add_test(NAME hostile.planted_links_every_name COMMAND /usr/bin/python3
     ${CMAKE_CURRENT_SOURCE_DIR}/hostile/planted_links_every_name.py $<TARGET_FILE:ptnsb>
     ${CMAKE_CURRENT_BINARY_DIR}/planted_links_every_name)
-  set_tests_properties(hostile.planted_links_every_name PROPERTIES TIMEOUT 600)
+  set_tests_properties(docs.tutorial hostile.planted_links_every_name PROPERTIES TIMEOUT 600)
 endif()

@@ -189,18 +189,27 @@ const nlohmann::json& member(const nlohmann::json& object, const char* key,
   return *found;
 }
 
+// summary[key], refused unless it is an array of at most `most` entries (counted before anything
+// is made for them).
+const nlohmann::json& bounded_array(const nlohmann::json& summary, const char* key,
+                                    std::size_t most, const char* entries) {
+  const nlohmann::json& list = summary.at(key);
+  if (!list.is_array() || list.size() > most) {
+    throw std::invalid_argument(
+        std::string(key) + ": expected an array of at most " + std::to_string(most) + " " +
+        entries + ", got " +
+        (list.is_array() ? std::to_string(list.size()) + " of them" : shown(list)));
+  }
+  return list;
+}
+
 }  // namespace
 
 std::vector<Obstacle> read_summary_obstacles(const nlohmann::json& summary) {
   std::vector<Obstacle> obstacles;
   if (!summary.is_object() || !summary.contains("obstacle_geometry")) return obstacles;
-  const nlohmann::json& list = summary.at("obstacle_geometry");
-  if (!list.is_array() || list.size() > kMaxObstaclesListed) {
-    throw std::invalid_argument(
-        "obstacle_geometry: expected an array of at most " + std::to_string(kMaxObstaclesListed) +
-        " obstacles, got " +
-        (list.is_array() ? std::to_string(list.size()) + " of them" : shown(list)));
-  }
+  const nlohmann::json& list =
+      bounded_array(summary, "obstacle_geometry", kMaxObstaclesListed, "obstacles");
   for (std::size_t k = 0; k < list.size(); ++k) {
     const std::string path = "obstacle_geometry[" + std::to_string(k) + "]";
     const nlohmann::json& o = list[k];
@@ -243,13 +252,8 @@ std::vector<Obstacle> read_summary_obstacles(const nlohmann::json& summary) {
 std::vector<double> read_summary_radii(const nlohmann::json& summary) {
   std::vector<double> radii;
   if (!summary.is_object() || !summary.contains("radii")) return radii;
-  const nlohmann::json& list = summary.at("radii");
-  if (!list.is_array() || list.size() > static_cast<std::size_t>(kMaxFollowersWithRadii)) {
-    throw std::invalid_argument(
-        "radii: expected an array of at most " + std::to_string(kMaxFollowersWithRadii) +
-        " radii, got " +
-        (list.is_array() ? std::to_string(list.size()) + " of them" : shown(list)));
-  }
+  const nlohmann::json& list =
+      bounded_array(summary, "radii", static_cast<std::size_t>(kMaxFollowersWithRadii), "radii");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = "radii[" + std::to_string(i) + "]";
     const double r = finite_number(list[i], path);
