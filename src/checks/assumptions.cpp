@@ -121,6 +121,13 @@ SampledBounds sample_bounds(const Model& model, long max_samples) {
         b.disturbance = std::max(b.disturbance, std::hypot(wx, wy));
     }
   }
+  if (model.leader_path) {
+    // A recorded path: its suprema exactly (the formulas of leader.input are not used).
+    const Vec2 largest = model.leader_path->max_abs_velocity();
+    b.leader_input_x = largest.x();
+    b.leader_input_y = largest.y();
+    b.leader_speed = model.leader_path->max_speed();
+  }
   return b;
 }
 
@@ -273,6 +280,90 @@ void check_radius_against_offsets(const Model& m, CheckReport& report) {
   }
 }
 
+// A formation that changes shape (offsets: or offset formulas), sampled at most
+// kMaxShapeSamples times over the run (and at every shape's time and the end of its blend): two
+// targets closer than their bodies (r_i + r_j) or than R at some t, and a target that moves faster
+// than max_speed (|u_L + delta_i'|, the speed the shape asks for once formed).
+void check_moving_offsets(const Model& m, CheckReport& report) {
+  if (!m.offsets_vary()) return;
+  const auto add = finding_adder(report);
+  const Parameters& p = m.params;
+  const int n = m.follower_count();
+  const long steps = m.step_count();
+  const long stride = std::max(1L, (steps + kMaxShapeSamples - 1) / kMaxShapeSamples);
+  std::vector<double> times;
+  for (long k = 0; k <= steps; k += stride) times.push_back(m.time_at(k));
+  const double end = m.time_at(steps);
+  for (const ShapeKey& key : m.offset_schedule.keys) {
+    for (double t : {key.time, key.time + key.over / 2, key.time + key.over}) {
+      if (t >= p.t0 && t <= end) times.push_back(t);
+    }
+  }
+  std::sort(times.begin(), times.end());
+  // The first time each kind of closeness is seen, with the closest pair then.
+  struct Close {
+    bool found = false;
+    double time = 0, distance = 0, limit = 0;
+    int i = 0, j = 0;
+  } overlap, within;
+  struct Fast {
+    bool found = false;
+    double time = 0, speed = 0;
+    int i = 0;
+  } fast;
+  const bool limited = std::isfinite(p.max_speed);
+  std::vector<Vec2> targets(static_cast<std::size_t>(n));
+  NeighbourGrid grid;
+  for (double t : times) {
+    for (int i = 0; i < n; ++i) targets[i] = m.offset_at(i, t);
+    if (n >= 2 && (!overlap.found || !within.found)) {
+      grid.build(targets, p.R);
+      Close now_overlap, now_within;
+      for (int i = 0; i < n; ++i) {
+        grid.for_each_within(i, p.R, [&](int j, double d) {
+          if (j <= i) return;
+          const double bodies = m.followers[i].extent() + m.followers[j].extent();
+          Close& kind = d <= bodies ? now_overlap : now_within;
+          if (!kind.found || d < kind.distance)
+            kind = {true, t, d, d <= bodies ? bodies : p.R, i, j};
+        });
+      }
+      if (!overlap.found && now_overlap.found) overlap = now_overlap;
+      if (!within.found && now_within.found) within = now_within;
+    }
+    if (limited && !fast.found) {
+      const Vec2 leader = m.leader_velocity(t);
+      for (int i = 0; i < n; ++i) {
+        const double speed = (leader + m.offset_rate_at(i, t)).norm();
+        if (speed > p.max_speed && (!fast.found || speed > fast.speed)) fast = {true, t, speed, i};
+      }
+    }
+  }
+  const auto pair = [&](const Close& c) {
+    return "followers '" + m.followers[c.i].name + "' and '" + m.followers[c.j].name + "'";
+  };
+  if (overlap.found) {
+    add(Severity::warning, "moving_targets_overlap",
+        "at t = " + fmt(overlap.time) + " the shape puts the targets of " + pair(overlap) + " " +
+            fmt(overlap.distance) + " m apart, within their bodies' r_i + r_j = " +
+            fmt(overlap.limit) + " m: the formation cannot be reached then (sampled)");
+  }
+  if (within.found) {
+    add(Severity::warning, "moving_targets_within_radius",
+        "at t = " + fmt(within.time) + " the shape puts the targets of " + pair(within) + " " +
+            fmt(within.distance) + " m apart, within R = " + fmt(p.R) +
+            ": the formation itself keeps them in each other's avoidance zone then, so they reach "
+            "their targets only when (6)'s zone yields (docs/liveness.md); " +
+            what_the_run_does(m) + " (sampled)");
+  }
+  if (fast.found) {
+    add(Severity::warning, "moving_targets_faster_than_speed_limit",
+        "at t = " + fmt(fast.time) + " the target of follower '" + m.followers[fast.i].name +
+            "' moves at |u_L + delta_i'| = " + fmt(fast.speed) + " m/s, above max_speed = " +
+            fmt(p.max_speed) + " m/s: the follower cannot keep up with its shape then (sampled)");
+  }
+}
+
 // Followers that start inside each other's zone: (6) is active from the first step.
 void check_starts_in_zone(const Model& m, CheckReport& report) {
   const auto add = finding_adder(report);
@@ -406,7 +497,7 @@ void check_speed_limit(const Model& m, const detail::LeaderPath* leader_path, Ch
   double worst = 0, worst_wheels = 0;
   for (int i = 0; i < m.follower_count(); ++i) {
     const Follower& f = m.followers[i];
-    const double path = (leader + f.offset - f.controlled_start()).norm();
+    const double path = (leader + m.offset_at(i, tau) - f.controlled_start()).norm();
     const double needed = path / (tau - p.t0);
     if (path > p.max_speed * (tau - p.t0)) {
       unreachable_in_time.push_back(i);
@@ -530,6 +621,7 @@ CheckReport check_scene(const Model& m, long max_samples) {
   check_gains(m, report);
   check_radius_against_bodies(m, report);
   check_radius_against_offsets(m, report);
+  check_moving_offsets(m, report);
   check_starts_in_zone(m, report);
   check_coordinates(m, report);
   check_command_range(m, report);

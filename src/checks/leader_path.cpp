@@ -7,13 +7,18 @@
 
 namespace ptnsb::detail {
 
-LeaderPath::LeaderPath(const Model& m, long last_step) : dt_(m.dt) {
+LeaderPath::LeaderPath(const Model& m, long last_step) : dt_(m.dt), recorded_(m.leader_path.get()) {
   const long last = std::max(0L, last_step);
   stride_ = std::max(1L, (last + kMaxPathSamples - 1) / kMaxPathSamples);
   samples_.reserve(static_cast<std::size_t>(last / stride_ + 1));
   Vec2 leader = m.leader_start;
   for (long k = 0; k <= last; k += stride_) {
     const double t = m.time_at(k);
+    if (m.leader_path) {
+      // A recorded path: the leader is on it at every step (the Stepper puts it there).
+      samples_.push_back({k, t, m.leader_path->position(t), m.leader_path->velocity(t)});
+      continue;
+    }
     const Vec2 u((*m.leader_input.x)(t), (*m.leader_input.y)(t));
     samples_.push_back({k, t, leader, u});
     leader += span(samples_.size() - 1, last) * u;

@@ -29,6 +29,7 @@ class LeaderPath {
   double span(std::size_t j, long end) const;
   // Where sample j's move takes the leader on a path that ends at step `end`.
   Vec2 after(std::size_t j, long end) const {
+    if (recorded_ != nullptr) return recorded_->position(samples_[j].time + span(j, end));
     return samples_[j].position + span(j, end) * samples_[j].input;
   }
   // p_L at step `end` (0 <= end <= last_step): the start moved by every sample before `end`.
@@ -37,6 +38,7 @@ class LeaderPath {
  private:
   double dt_ = 0;
   long stride_ = 1;
+  const RecordedPath* recorded_ = nullptr;  // the model's recorded path (leader.path), if any
   std::vector<LeaderSample> samples_;
 };
 

@@ -65,6 +65,33 @@ bool target_touches(const Obstacle& obstacle, const Box& box, const Vec2& target
   return surface_point(obstacle, target).distance <= obstacle_contact_distance(obstacle, extent);
 }
 
+// For a formation that changes shape, the box of each follower's delta_i(t) over the run: a
+// schedule's blends stay between its shapes (the smoothstep stays in [0, 1]), formulas are
+// sampled as the leader's path is (LeaderPath's times), plus their value at t0. Empty for
+// constant offsets.
+std::vector<Box> offset_boxes(const Model& m) {
+  std::vector<Box> boxes;
+  if (!m.offsets_vary()) return boxes;
+  for (int i = 0; i < m.follower_count(); ++i) {
+    const Vec2& first = m.followers[i].offset;
+    Box box{first, first};
+    const auto grow = [&](const Vec2& v) {
+      if (!finite(v)) return;
+      box.min = box.min.cwiseMin(v);
+      box.max = box.max.cwiseMax(v);
+    };
+    if (!m.offset_schedule.empty()) {
+      for (const ShapeKey& key : m.offset_schedule.keys) grow(key.shape[i]);
+    } else {
+      const long steps = m.step_count();
+      const long stride = std::max(1L, (steps + kMaxPathSamples - 1) / kMaxPathSamples);
+      for (long k = 0; k <= steps; k += stride) grow(m.offset_at(i, m.time_at(k)));
+    }
+    boxes.push_back(box);
+  }
+  return boxes;
+}
+
 // A follower and an obstacle its target may touch while the leader is in one stretch of its
 // path.
 struct TargetCandidate {
@@ -83,12 +110,19 @@ class TargetBodies {
     std::vector<Obstacle> bodies;
     bodies.reserve(m.followers.size());
     double largest = 0;
-    for (const Follower& f : m.followers) {
-      bodies.push_back(Obstacle::circle(f.offset, f.extent()));
-      const Vec2 reach = Vec2::Constant(f.extent() + kPolygonSkin);
-      reach_.min = reach_.min.cwiseMin(f.offset - reach);
-      reach_.max = reach_.max.cwiseMax(f.offset + reach);
-      largest = std::max(largest, f.extent());
+    const std::vector<Box> moving = offset_boxes(m);
+    for (std::size_t i = 0; i < m.followers.size(); ++i) {
+      const Follower& f = m.followers[i];
+      // A formation that changes shape: the body about the centre of the box of delta_i(t),
+      // grown by half its diagonal, holds every target body of follower i.
+      const Vec2 centre = moving.empty() ? f.offset : Vec2((moving[i].min + moving[i].max) / 2);
+      const double extent =
+          f.extent() + (moving.empty() ? 0.0 : (moving[i].max - moving[i].min).norm() / 2);
+      bodies.push_back(Obstacle::circle(centre, extent));
+      const Vec2 reach = Vec2::Constant(extent + kPolygonSkin);
+      reach_.min = reach_.min.cwiseMin(centre - reach);
+      reach_.max = reach_.max.cwiseMax(centre + reach);
+      largest = std::max(largest, extent);
     }
     // Within a stretch the leader moves about one target body, so few obstacles meet a body.
     stretch_ = 2 * (largest + kPolygonSkin);
@@ -141,13 +175,13 @@ std::size_t stretch_end(const std::vector<LeaderSample>& samples, std::size_t fi
 // such sample adds its span to its duration.
 void add_blocked_at(const Model& m, const LeaderPath& path, std::size_t j,
                     const std::vector<TargetCandidate>& candidates, std::vector<int>& listed,
-                    CheckReport& report) {
+                    bool offsets_vary, CheckReport& report) {
   const LeaderSample& sample = path.samples()[j];
   const double span = path.span(j, m.step_count());
   for (std::size_t c = 0; c < candidates.size();) {
     const int i = candidates[c].follower;
     const Follower& f = m.followers[i];
-    const Vec2 target = sample.position + f.offset;
+    const Vec2 target = sample.position + (offsets_vary ? m.offset_at(i, sample.time) : f.offset);
     int hit = -1;
     for (; c < candidates.size() && candidates[c].follower == i; ++c) {
       const TargetCandidate& k = candidates[c];
@@ -172,6 +206,7 @@ void find_blocked_targets(const Model& m, const LeaderPath& path, CheckReport& r
   const TargetBodies bodies(m);
   std::vector<int> listed(m.followers.size(), -1);
   std::vector<TargetCandidate> candidates;
+  const bool offsets_vary = m.offsets_vary();
   std::size_t j = 0;
   while (j < samples.size() && samples[j].step <= steps) {
     if (!finite(samples[j].position)) {  // a target at infinity reaches nothing
@@ -182,7 +217,7 @@ void find_blocked_targets(const Model& m, const LeaderPath& path, CheckReport& r
     const std::size_t end = stretch_end(samples, j, steps, bodies.stretch(), leader);
     bodies.candidates(m.obstacle_index, leader, candidates);
     for (; j < end; ++j) {
-      if (!candidates.empty()) add_blocked_at(m, path, j, candidates, listed, report);
+      if (!candidates.empty()) add_blocked_at(m, path, j, candidates, listed, offsets_vary, report);
     }
   }
 }

@@ -22,8 +22,11 @@ double baseline_formation_gain(const Model& model, const State& state) {
 
 Vec2 preferred_velocity(const Model& model, const State& state, const Vec2& leader_input, int i,
                         double gain, double speed_bound) {
-  const Vec2 target = state.leader_position + model.followers[i].offset;
-  const Vec2 v = leader_input + gain * (target - state.position[i]);
+  const Vec2 target = state.leader_position + target_offset(model, state, i);
+  // The target moves with u_L and, for a formation that changes shape, delta_i'.
+  const Vec2 target_rate =
+      state.offset_rate.empty() ? leader_input : Vec2(leader_input + state.offset_rate[i]);
+  const Vec2 v = target_rate + gain * (target - state.position[i]);
   const double speed = v.norm();
   return speed > speed_bound ? Vec2(v * (speed_bound / speed)) : v;
 }

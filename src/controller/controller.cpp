@@ -102,8 +102,15 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
   // (7): formation, with the per-follower gain switch latched at the first conflict.
   const bool latched = state.conflict_latch[i] != 0 || cmd.conflict;
   const double psi = latched ? gains.formation_latched : gains.formation_free;
-  const Vec2 formation_error = state.estimate[i] + model.followers[i].offset - state.position[i];
-  const Vec2 formation = formation_velocity(p, formation_error, estimate_rate, psi, dt);
+  const Vec2 formation_error =
+      state.estimate[i] + target_offset(model, state, i) - state.position[i];
+  // The target phat_i + delta_i moves with phat_i' and, for a formation that changes shape, with
+  // delta_i' too: both are fed forward (delta_i bounded with a bounded derivative keeps Theorem
+  // 1's argument, docs/implementation.md).
+  const Vec2 formation =
+      state.offset_rate.empty()
+          ? formation_velocity(p, formation_error, estimate_rate, psi, dt)
+          : formation_velocity(p, formation_error, estimate_rate + state.offset_rate[i], psi, dt);
   cmd.formation = formation;
 
   if (all && (cmd.nearest >= 0 || cmd.nearest_obstacle >= 0)) {

@@ -215,6 +215,56 @@ void check_robot(const Model& m, int i) {
   }
 }
 
+// `offsets:`: times that increase, blends of positive length that end before the next shape's
+// time, one finite offset per follower in every shape; and offsets from one place only.
+void check_offset_schedule(const Model& m) {
+  const OffsetSchedule& schedule = m.offset_schedule;
+  const auto n = static_cast<std::size_t>(m.follower_count());
+  for (std::size_t k = 0; k < schedule.keys.size(); ++k) {
+    const ShapeKey& key = schedule.keys[k];
+    const std::string path = "offsets[" + std::to_string(k) + "]";
+    if (!std::isfinite(key.time)) {
+      throw ModelError(path + ".t", "expected a finite time", format_number(key.time));
+    }
+    if (k == 0 && key.over != 0) {
+      throw ModelError(path + ".over",
+                       "expected no 'over' on the first shape: there is nothing to blend from");
+    }
+    if (k > 0) {
+      const ShapeKey& before = schedule.keys[k - 1];
+      if (!(key.over > 0) || !std::isfinite(key.over)) {
+        throw ModelError(path + ".over",
+                         "expected a finite number of seconds > 0 for the blend from the shape "
+                         "before (delta_i' must stay bounded)",
+                         format_number(key.over));
+      }
+      if (!(key.time >= before.time + before.over)) {
+        throw ModelError(path + ".t",
+                         "expected a time at or after " + format_number(before.time + before.over) +
+                             " (offsets[" + std::to_string(k - 1) +
+                             "] and the end of its blend): times increase and blends do not "
+                             "overlap",
+                         format_number(key.time));
+      }
+    }
+    if (key.shape.size() != n) {
+      throw ModelError(path + ".shape", "expected one offset [x, y] per follower (" +
+                                            std::to_string(n) + "), got " +
+                                            std::to_string(key.shape.size()));
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      check_finite(key.shape[i], path + ".shape[" + std::to_string(i) + "]");
+    }
+  }
+  if (schedule.empty()) return;
+  for (int i = 0; i < m.follower_count(); ++i) {
+    if (m.followers[i].offset_formula.x) {
+      throw ModelError(follower_path(i, "offset"),
+                       "given twice: here and by offsets (the schedule of shapes); remove one");
+    }
+  }
+}
+
 }  // namespace
 
 double obstacle_cell_size(const Model& m) {
@@ -261,6 +311,9 @@ void validate(const Model& m) {
       throw ModelError(follower_path(i, "radius"), "expected a number > 0",
                        format_number(f.radius));
     }
+    if (static_cast<bool>(f.offset_formula.x) != static_cast<bool>(f.offset_formula.y)) {
+      throw ModelError(follower_path(i, "offset"), "expected both formulas or neither");
+    }
     if (static_cast<bool>(f.disturbance.x) != static_cast<bool>(f.disturbance.y)) {
       throw ModelError(follower_path(i, "disturbance"), "expected both formulas or neither");
     }
@@ -271,6 +324,7 @@ void validate(const Model& m) {
                                   " followers, got one of " +
                                   std::to_string(m.graph.follower_count()));
   }
+  check_offset_schedule(m);
   check_starts(m);
   for (std::size_t k = 0; k < m.obstacles.size(); ++k) check_obstacle(m.obstacles[k], k);
   if (m.obstacle_index.size() != m.obstacles.size()) {
@@ -297,8 +351,15 @@ Model compile(ModelDef def) {
   m.leader_input = {or_zero(def.leader_input.x), or_zero(def.leader_input.y)};
   m.disturbance = {or_zero(def.disturbance.x), or_zero(def.disturbance.y)};
   m.followers = std::move(def.followers);
+  m.leader_path = std::move(def.leader_path);
+  if (m.leader_path) m.leader_start = m.leader_path->position(m.params.t0);
+  m.offset_schedule = std::move(def.offset_schedule);
+  if (!m.offset_schedule.empty()) check_offset_schedule(m);  // before it is evaluated
+  const bool offsets_vary = m.offsets_vary();
   for (std::size_t i = 0; i < m.followers.size(); ++i) {
     if (m.followers[i].name.empty()) m.followers[i].name = std::to_string(i + 1);  // as scenes do
+    // delta_i(t0), which the starts' heading, the checks and the pictures of t0 use.
+    if (offsets_vary) m.followers[i].offset = m.offset_at(static_cast<int>(i), m.params.t0);
     m.followers[i].robot = resolve_robot(m, m.followers[i]);
   }
   m.graph = Graph(m.follower_count(), def.edges);  // checks its own edges

@@ -30,6 +30,34 @@ bool Model::disturbance_per_follower() const {
   return false;
 }
 
+bool Model::offsets_vary() const {
+  if (!offset_schedule.empty()) return true;
+  return std::any_of(followers.begin(), followers.end(),
+                     [](const Follower& f) { return static_cast<bool>(f.offset_formula.x); });
+}
+
+Vec2 Model::offset_at(int i, double t) const {
+  if (!offset_schedule.empty()) return offset_schedule.offset(i, t);
+  const Follower& f = followers[i];
+  if (!f.offset_formula.x) return f.offset;
+  const double number = static_cast<double>(i + 1);
+  return {(*f.offset_formula.x)(t, number), (*f.offset_formula.y)(t, number)};
+}
+
+Vec2 Model::offset_rate_at(int i, double t) const {
+  if (!offset_schedule.empty()) return offset_schedule.rate(i, t);
+  const Follower& f = followers[i];
+  if (!f.offset_formula.x) return Vec2::Zero();
+  const double number = static_cast<double>(i + 1);
+  return {central_derivative([&](double s) { return (*f.offset_formula.x)(s, number); }, t),
+          central_derivative([&](double s) { return (*f.offset_formula.y)(s, number); }, t)};
+}
+
+Vec2 Model::leader_velocity(double t) const {
+  if (leader_path) return leader_path->velocity(t);
+  return {(*leader_input.x)(t), (*leader_input.y)(t)};
+}
+
 State State::initial(const Model& model) {
   State s;
   s.step = 0;
@@ -49,6 +77,14 @@ State State::initial(const Model& model) {
   s.linear_speed.assign(n, 0.0);
   s.angular_velocity.assign(n, 0.0);
   s.leader_position = model.leader_start;
+  if (model.offsets_vary()) {
+    s.offset.reserve(n);
+    s.offset_rate.reserve(n);
+    for (int i = 0; i < n; ++i) {
+      s.offset.push_back(model.offset_at(i, s.time));
+      s.offset_rate.push_back(model.offset_rate_at(i, s.time));
+    }
+  }
   return s;
 }
 

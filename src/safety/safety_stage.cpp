@@ -27,7 +27,7 @@ constexpr double kMaxFollowWindows = 8;
 bool target_blocked(const Model& model, const State& state, int i, const Obstacle& followed) {
   const Parameters& p = model.params;
   const Vec2& p_i = state.position[i];
-  const Vec2 to_target = state.estimate[i] + model.followers[i].offset - p_i;
+  const Vec2 to_target = state.estimate[i] + target_offset(model, state, i) - p_i;
   const double distance = to_target.norm();
   if (!(distance > 0)) return false;
   const double reach = std::min(distance, 4 * p.R);
@@ -55,7 +55,7 @@ bool target_blocked(const Model& model, const State& state, int i, const Obstacl
 // reach R, in (6)'s zone, where (6) itself holds the follower off its target (a held follower,
 // not a deadlocked one).
 bool target_near_obstacle(const Model& model, const State& state, int i, double reach) {
-  const Vec2 target = state.estimate[i] + model.followers[i].offset;
+  const Vec2 target = state.estimate[i] + target_offset(model, state, i);
   const double r_i = model.followers[i].extent();
   bool near = false;
   model.obstacle_index.for_each_surface_near(
@@ -308,7 +308,7 @@ bool in_corridor(const Corridor& corridor, const Vec2& q, double r_q) {
 
 // The unit vector from follower i towards its target as it estimates it (zero at the target).
 Vec2 goal_direction(const Model& model, const State& state, int i) {
-  const Vec2 to_target = state.estimate[i] + model.followers[i].offset - state.position[i];
+  const Vec2 to_target = state.estimate[i] + target_offset(model, state, i) - state.position[i];
   const double distance = to_target.norm();
   return distance > 0 ? Vec2(to_target / distance) : Vec2(0, 0);
 }

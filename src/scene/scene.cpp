@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -18,7 +19,9 @@
 
 #include "procedural_reader.hpp"
 #include "ptnsb/base/atomic_file.hpp"
+#include "ptnsb/base/number_format.hpp"
 #include "ptnsb/base/suggest.hpp"
+#include "ptnsb/base/text_file.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/model/parameter_table.hpp"
 #include "yaml_reader.hpp"
@@ -51,7 +54,11 @@ constexpr std::string_view kLeaderName = "L";
 using NodeIndex = std::unordered_map<std::string, YAML::Node>;
 constexpr std::string_view kTopLevelKeys[] = {"name",     "description", "time",      "parameters",
                                               "leader",   "disturbance", "followers", "graph",
-                                              "generate", "obstacles"};
+                                              "generate", "obstacles",   "offsets"};
+// The name a run folder gives the copy of a leader's recorded path (leader.path.file).
+constexpr std::string_view kLeaderPathCopy = "leader-path.csv";
+// The largest leader path file read: the scene's own limit.
+constexpr std::uintmax_t kMaxPathFileBytes = kMaxSceneBytes;
 
 // Values are read for their type here; compile() checks their bounds (and the loader points at
 // the node compile() names).
@@ -89,11 +96,217 @@ void read_parameters(const Reader& r, const YAML::Node& node, Parameters& p) {
   }
 }
 
+// The file a scene's `file:` names: a shipped scene's from the files shipped beside it (compiled
+// in, as the scenes are), else relative to the scene file's folder (absolute as written).
+std::string read_scene_data(const Reader& r, const YAML::Node& node, const std::string& path,
+                            const std::string& file, std::string* shown) {
+  const std::string& source = r.file();
+  if (source.starts_with("<built-in ")) {
+    for (const EmbeddedSceneFile& data : embedded_scene_files()) {
+      if (data.name == file) {
+        *shown = "<built-in " + file + ">";
+        return std::string(data.text);
+      }
+    }
+    r.fail(node, path, "no file '" + file + "' is shipped beside the scenes");
+  }
+  const std::filesystem::path resolved = std::filesystem::path(file).is_absolute()
+                                             ? std::filesystem::path(file)
+                                             : std::filesystem::path(source).parent_path() / file;
+  *shown = resolved.string();
+  try {
+    return read_text_file(resolved, kMaxPathFileBytes, "leader path file");
+  } catch (const TextFileError& e) {
+    r.fail(node, path, e.what());
+  }
+}
+
+// A number of a path file as std::from_chars reads it (no spaces, no '+').
+bool parse_field(std::string_view text, double& value) {
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return error == std::errc() && end == text.data() + text.size();
+}
+
+// `leader.path`: {file, columns: [t, x, y], interpolate: linear | cubic}. The file is CSV with a
+// header naming its columns; every other line is one sample. Times must increase and every value
+// be finite; an error names the path file, the line and the column (1-based characters).
+std::shared_ptr<const RecordedPath> read_leader_path(const Reader& r, const YAML::Node& node,
+                                                     const std::string& path) {
+  r.check_keys(node, path, {"file", "columns", "interpolate"});
+  const YAML::Node file_node = r.required(node, path, "file");
+  const std::string file = r.nonempty_text(file_node, child(path, "file"));
+  std::array<std::string, 3> columns = {"t", "x", "y"};
+  if (const YAML::Node c = node["columns"]; c.IsDefined()) {
+    if (!c.IsSequence() || c.size() != 3) {
+      r.fail(c, child(path, "columns"),
+             "expected the names of 3 columns [time, x, y], got " + describe(c));
+    }
+    for (std::size_t k = 0; k < 3; ++k) {
+      columns[k] = r.nonempty_text(c[k], item(child(path, "columns"), k));
+    }
+  }
+  PathInterpolation how = PathInterpolation::linear;
+  if (const YAML::Node i = node["interpolate"]; i.IsDefined()) {
+    const std::string name = r.text(i, child(path, "interpolate"));
+    if (name == "cubic") {
+      how = PathInterpolation::cubic;
+    } else if (name != "linear") {
+      r.fail(i, child(path, "interpolate"), "expected linear or cubic, got " + describe(i));
+    }
+  }
+  std::string shown;
+  const std::string text = read_scene_data(r, file_node, child(path, "file"), file, &shown);
+  const auto fail_at = [&](long line, std::size_t column, const std::string& why) {
+    throw SceneError(shown, static_cast<int>(line), static_cast<int>(column + 1), "", why);
+  };
+  std::vector<double> times;
+  std::vector<Vec2> points;
+  std::array<std::size_t, 3> index{};
+  std::size_t field_count = 0;
+  long line = 0;
+  bool header = true;
+  for (std::size_t at = 0; at < text.size();) {
+    std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) end = text.size();
+    std::string_view row(text.data() + at, end - at);
+    at = end + 1;
+    ++line;
+    if (!row.empty() && row.back() == '\r') row.remove_suffix(1);
+    if (line == 1 && row.starts_with("\xEF\xBB\xBF")) row.remove_prefix(3);
+    if (row.empty()) continue;  // a blank line (the final newline's)
+    // The fields and the column each begins at (numbers need no quoting, and none is unquoted).
+    std::vector<std::pair<std::string_view, std::size_t>> fields;
+    for (std::size_t from = 0;;) {
+      const std::size_t comma = std::min(row.find(',', from), row.size());
+      fields.emplace_back(row.substr(from, comma - from), from);
+      if (comma == row.size()) break;
+      from = comma + 1;
+    }
+    if (header) {
+      header = false;
+      field_count = fields.size();
+      for (std::size_t k = 0; k < 3; ++k) {
+        const auto named = std::find_if(fields.begin(), fields.end(),
+                                        [&](const auto& f) { return f.first == columns[k]; });
+        if (named == fields.end()) {
+          fail_at(line, 0,
+                  "the header has no column '" + columns[k] +
+                      "' (leader.path.columns names the "
+                      "time, x and y columns; the header is '" +
+                      std::string(row) + "')");
+        }
+        index[k] = static_cast<std::size_t>(named - fields.begin());
+      }
+      continue;
+    }
+    if (fields.size() != field_count) {
+      fail_at(line, 0,
+              "expected " + std::to_string(field_count) + " fields as the header has, got " +
+                  std::to_string(fields.size()));
+    }
+    std::array<double, 3> value{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      const auto& [field, column] = fields[index[k]];
+      if (!parse_field(field, value[k])) {
+        fail_at(line, column,
+                "column '" + columns[k] + "': expected a number, got '" + std::string(field) + "'");
+      }
+      if (!std::isfinite(value[k])) {
+        fail_at(line, column,
+                "column '" + columns[k] + "': expected a finite number, got '" +
+                    std::string(field) + "'");
+      }
+    }
+    if (!times.empty() && !(value[0] > times.back())) {
+      fail_at(line, fields[index[0]].second,
+              "column '" + columns[0] + "': the times must increase, but " +
+                  std::string(fields[index[0]].first) + " follows " + format_number(times.back()) +
+                  " (line " + std::to_string(line - 1) + " or before)");
+    }
+    times.push_back(value[0]);
+    points.emplace_back(value[1], value[2]);
+  }
+  if (times.size() < 2) {
+    fail_at(line, 0,
+            "expected a header and at least 2 samples, got " + std::to_string(times.size()) +
+                " sample(s)");
+  }
+  return std::make_shared<const RecordedPath>(std::move(times), std::move(points), how, file);
+}
+
 void read_leader(const Reader& r, const YAML::Node& node, ModelDef& m) {
   const std::string path = "leader";
-  r.check_keys(node, path, {"start", "input"});
+  r.check_keys(node, path, {"start", "input", "path"});
+  if (const YAML::Node recorded = node["path"]; recorded.IsDefined()) {
+    // The path gives p_L(t0) and u_L: neither may be given besides it.
+    for (const char* key : {"start", "input"}) {
+      if (node[key].IsDefined()) {
+        r.fail(node[key], child(path, key),
+               std::string("given with leader.path, which gives the leader's ") +
+                   (key == std::string("start") ? "start (its position at t0)"
+                                                : "input (its derivative)") +
+                   "; remove one of them");
+      }
+    }
+    m.leader_path = read_leader_path(r, recorded, child(path, "path"));
+    return;
+  }
   if (node["start"].IsDefined()) m.leader_start = r.vec2(node["start"], child(path, "start"));
   m.leader_input = r.vector_formula(r.required(node, path, "input"), child(path, "input"));
+}
+
+// delta_i: two numbers [x, y] (constant), or two formulas of t and i (a number is a formula too),
+// as the leader's input is written.
+void read_offset(const Reader& r, const YAML::Node& node, const std::string& path, Follower& f) {
+  const auto is_number = [](const YAML::Node& item) {
+    double value = 0;
+    return item.IsScalar() && YAML::convert<double>::decode(item, value);
+  };
+  if (!node.IsSequence() || node.size() != 2 || (is_number(node[0]) && is_number(node[1])) ||
+      !node[0].IsScalar() || !node[1].IsScalar()) {
+    f.offset = r.vec2(node, path);
+    return;
+  }
+  f.offset_formula = r.vector_formula(node, path);
+}
+
+// `offsets:`, the schedule of shapes: [{t, shape: [[x, y], ...], over}, ...] (docs/scenes.md).
+// compile() checks the times, the blends and the sizes; `nodes` lets the loader point at them.
+void read_offset_schedule(const Reader& r, const YAML::Node& node, ModelDef& m, NodeIndex& nodes) {
+  const std::string path = "offsets";
+  if (!node.IsSequence() || node.size() == 0) {
+    r.fail(node, path,
+           "expected a non-empty sequence of shapes [{t: 0, shape: [[x, y], ...]}, {t: 8, over: "
+           "2, shape: ...}], got " +
+               describe(node));
+  }
+  for (std::size_t k = 0; k < node.size(); ++k) {
+    const YAML::Node entry = node[k];
+    const std::string p = item(path, k);
+    r.check_keys(entry, p, {"t", "shape", "over"});
+    nodes[p] = entry;
+    ShapeKey key;
+    const YAML::Node t = r.required(entry, p, "t");
+    key.time = r.number(t, child(p, "t"));
+    nodes[child(p, "t")] = t;
+    if (const YAML::Node over = entry["over"]; over.IsDefined()) {
+      key.over = r.number(over, child(p, "over"));
+      nodes[child(p, "over")] = over;
+    }
+    const YAML::Node shape = r.required(entry, p, "shape");
+    const std::string sp = child(p, "shape");
+    nodes[sp] = shape;
+    if (!shape.IsSequence()) {
+      r.fail(
+          shape, sp,
+          "expected a sequence of offsets [[x, y], ...], one per follower, got " + describe(shape));
+    }
+    for (std::size_t i = 0; i < shape.size(); ++i) {
+      key.shape.push_back(r.vec2(shape[i], item(sp, i)));
+      nodes[item(sp, i)] = shape[i];
+    }
+    m.offset_schedule.keys.push_back(std::move(key));
+  }
 }
 
 // A follower's own robot keys (docs/robots.md); the absent ones take the parameters'.
@@ -117,7 +330,7 @@ void read_robot(const Reader& r, const YAML::Node& entry, const std::string& p, 
 // Returns, per follower, the YAML node of its entry (for later error positions). With
 // `starts_generated` (generate.starts) the starts come from there, and a listed start is an error.
 std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, ModelDef& m,
-                                       bool starts_generated) {
+                                       bool starts_generated, bool offsets_scheduled) {
   const std::string path = "followers";
   if (!node.IsSequence() || node.size() == 0) {
     r.fail(node, path, "expected a non-empty sequence of followers, got " + describe(node));
@@ -141,7 +354,12 @@ std::vector<YAML::Node> read_followers(const Reader& r, const YAML::Node& node, 
       r.fail(entry["start"], child(p, "start"),
              "given twice: here and by generate.starts; remove one of them");
     }
-    f.offset = r.vec2(r.required(entry, p, "offset"), child(p, "offset"));
+    if (!offsets_scheduled) {
+      read_offset(r, r.required(entry, p, "offset"), child(p, "offset"), f);
+    } else if (entry["offset"].IsDefined()) {
+      r.fail(entry["offset"], child(p, "offset"),
+             "given twice: here and by offsets (the schedule of shapes); remove one of them");
+    }
     if (entry["radius"].IsDefined()) f.radius = r.number(entry["radius"], child(p, "radius"));
     if (entry["initial_estimate"].IsDefined()) {
       f.initial_estimate = r.vec2(entry["initial_estimate"], child(p, "initial_estimate"));
@@ -300,7 +518,8 @@ YAML::Node locate(const YAML::Node& root, const NodeIndex& nodes,
     if (cut == std::string::npos || cut == 0) break;
     path.resize(cut);
   }
-  for (const char* top : {"time", "parameters", "leader", "disturbance", "graph", "obstacles"}) {
+  for (const char* top :
+       {"time", "parameters", "leader", "disturbance", "graph", "obstacles", "offsets"}) {
     if (path == top && root[top].IsDefined()) return root[top];
   }
   return root;
@@ -679,9 +898,17 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
                                             ? procedural::read_generate(r, generate, root)
                                             : procedural::GenerateSpec{};
   const std::vector<YAML::Node> entries =
-      spec.followers
-          ? procedural::generate_followers(r, generate, spec, m)
-          : read_followers(r, r.required(root, "", "followers"), m, spec.starts.has_value());
+      spec.followers ? procedural::generate_followers(r, generate, spec, m)
+                     : read_followers(r, r.required(root, "", "followers"), m,
+                                      spec.starts.has_value(), root["offsets"].IsDefined());
+  if (const YAML::Node schedule = root["offsets"]; schedule.IsDefined()) {
+    if (spec.followers) {
+      r.fail(schedule, "offsets",
+             "given with generated followers, whose offsets generate.followers.offsets gives; "
+             "a schedule of shapes needs listed followers");
+    }
+    read_offset_schedule(r, schedule, m, nodes);
+  }
   if (spec.starts) procedural::generate_listed_starts(r, generate, spec, m);
   if (spec.obstacles) procedural::generate_obstacles(r, generate, spec, m);
   try {
@@ -757,9 +984,13 @@ Model load_scene_file(const std::filesystem::path& path, std::span<const Overrid
   return load_scene_text(read_scene_file(path), path.string(), overrides);
 }
 
-std::string effective_scene_yaml(const std::string& name_or_path,
-                                 std::span<const Override> overrides, std::string_view header) {
-  std::string text, source;
+namespace {
+
+// The scene's tree after the overrides, its name filled in, and the header: what
+// effective_scene_yaml emits. Sets `source` to what names the scene in errors.
+YAML::Node effective_tree(const std::string& name_or_path, std::span<const Override> overrides,
+                          std::string& source) {
+  std::string text;
   resolve_scene(name_or_path, text, source);
   // The caller has compiled this scene with these overrides (a run does, before it writes
   // anything), so the tree parses and the overrides apply; they are not compiled again, which
@@ -773,6 +1004,10 @@ std::string effective_scene_yaml(const std::string& name_or_path,
   if (!root.IsMap()) throw SceneError(source, 0, 0, "", "expected a mapping at the top");
   for (const Override& o : overrides) apply_override(root, o);
   if (!root["name"].IsDefined()) root["name"] = source;  // the name load_scene_text gives it
+  return root;
+}
+
+std::string emit_with_header(const YAML::Node& root, std::string_view header) {
   YAML::Emitter out;
   out << root;
   std::string yaml;
@@ -785,9 +1020,32 @@ std::string effective_scene_yaml(const std::string& name_or_path,
   return yaml + out.c_str() + "\n";
 }
 
+}  // namespace
+
+std::string effective_scene_yaml(const std::string& name_or_path,
+                                 std::span<const Override> overrides, std::string_view header) {
+  std::string source;
+  return emit_with_header(effective_tree(name_or_path, overrides, source), header);
+}
+
 void write_effective_scene(const std::filesystem::path& path, const std::string& name_or_path,
                            std::span<const Override> overrides, std::string_view header) {
-  write_file_atomically(path, effective_scene_yaml(name_or_path, overrides, header));
+  std::string source;
+  YAML::Node root = effective_tree(name_or_path, overrides, source);
+  const YAML::Node leader = root["leader"];
+  const YAML::Node recorded = leader.IsMap() ? leader["path"] : YAML::Node();
+  if (recorded.IsDefined() && recorded.IsMap() && recorded["file"].IsDefined() &&
+      recorded["file"].IsScalar()) {
+    // The recorded path goes with the run: read as the loader read it (bounded, or the shipped
+    // copy), written beside scene.yaml, which names the copy from then on.
+    YAML::Node file = root["leader"]["path"]["file"];
+    const Reader r(source);
+    std::string shown;
+    const std::string text = read_scene_data(r, file, "leader.path.file", file.Scalar(), &shown);
+    write_file_atomically(path.parent_path() / kLeaderPathCopy, text);
+    root["leader"]["path"]["file"] = std::string(kLeaderPathCopy);
+  }
+  write_file_atomically(path, emit_with_header(root, header));
 }
 
 std::string scene_description(std::string_view yaml) {

@@ -75,6 +75,15 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads,
       follower_formulas_.push_back({evaluator_of(*w.x), evaluator_of(*w.y)});
     }
   }
+  if (model_.offsets_vary()) {
+    state_.offset.resize(n);  // State::initial filled them at t0; stage 1 sets them each step
+    state_.offset_rate.resize(n);
+    offset_formulas_.resize(n);
+    for (int i = 0; i < model_.follower_count(); ++i) {
+      const VectorExpression& delta = model_.followers[i].offset_formula;
+      if (delta.x) offset_formulas_[i] = {evaluator_of(*delta.x), evaluator_of(*delta.y)};
+    }
+  }
   formula_index_.clear();  // only needed while the evaluators are made
 }
 
@@ -123,6 +132,10 @@ std::string Stepper::evaluate_inputs() {
   const double t = state_.time;
   if (leader_input_override_) {
     leader_input_ = *leader_input_override_;  // finite: set_leader_input() checked it
+  } else if (m.leader_path) {
+    // A recorded path: u_L held over the step is the mean of p_L' over it, so that the leader
+    // is on the path at every step (commit() puts it there, without the round-off of a sum).
+    leader_input_ = (m.leader_path->position(m.time_at(k + 1)) - m.leader_path->position(t)) / m.dt;
   } else {
     leader_input_ = Vec2(formulas_[leader_formulas_.x](t), formulas_[leader_formulas_.y](t));
   }
@@ -142,6 +155,9 @@ std::string Stepper::evaluate_inputs() {
       disturbance_[i] = Vec2(formulas_[w.x](t, number), formulas_[w.y](t, number));
     }
   }
+  if (!state_.offset.empty()) {
+    if (std::string reason = evaluate_offsets(); !reason.empty()) return reason;
+  }
   for (int i = 0; i < m.follower_count(); ++i) {
     for (int c = 0; c < 2; ++c) {
       if (std::isfinite(disturbance_[i][c])) continue;
@@ -150,6 +166,44 @@ std::string Stepper::evaluate_inputs() {
                              std::string("disturbance w_") + (c == 0 ? "x" : "y") +
                                  " of follower '" + m.followers[i].name + "'",
                              disturbance_[i][c], c == 0 ? *e.x : *e.y);
+    }
+  }
+  return {};
+}
+
+// delta_i(t_k) and delta_i'(t_k) into the state, for (7) and the safety stage: the schedule's
+// blend and its exact derivative, or this run's Evaluators of the offset formulas and their
+// central_derivative() (of the formula, not of sampled values).
+std::string Stepper::evaluate_offsets() {
+  const Model& m = model_;
+  const double t = state_.time;
+  for (int i = 0; i < m.follower_count(); ++i) {
+    if (!m.offset_schedule.empty()) {
+      state_.offset[i] = m.offset_schedule.offset(i, t);
+      state_.offset_rate[i] = m.offset_schedule.rate(i, t);
+      continue;
+    }
+    const Follower& f = m.followers[i];
+    if (!f.offset_formula.x) {
+      state_.offset[i] = f.offset;
+      state_.offset_rate[i] = Vec2::Zero();
+      continue;
+    }
+    const double number = static_cast<double>(i + 1);
+    const FormulaPair& pair = offset_formulas_[static_cast<std::size_t>(i)];
+    for (int c = 0; c < 2; ++c) {
+      Expression::Evaluator& delta = formulas_[c == 0 ? pair.x : pair.y];
+      const double value = delta(t, number);
+      const double rate = central_derivative([&](double s) { return delta(s, number); }, t);
+      if (!std::isfinite(value) || !std::isfinite(rate)) {
+        return nonfinite_input(
+            state_.step, t,
+            std::string(std::isfinite(value) ? "rate of offset delta_" : "offset delta_") +
+                (c == 0 ? "x" : "y") + " of follower '" + f.name + "'",
+            std::isfinite(value) ? rate : value, delta.formula());
+      }
+      state_.offset[i][c] = value;
+      state_.offset_rate[i][c] = rate;
     }
   }
   return {};
@@ -166,6 +220,9 @@ std::string Stepper::prepare(const Vec2& leader_input, std::span<const Vec2> dis
     if (!disturbance[i].allFinite()) {
       return "non-finite extra velocity of follower '" + model_.followers[i].name + "'";
     }
+  }
+  if (!state_.offset.empty()) {
+    if (std::string reason = evaluate_offsets(); !reason.empty()) return reason;
   }
   leader_input_ = leader_input;
   if (disturbance.empty()) {
@@ -290,6 +347,9 @@ void Stepper::commit() {
   state_.leader_position += model_.dt * leader_input_;  // (2), zero-order hold on u_L
   ++state_.step;
   state_.time = model_.time_at(state_.step);
+  if (model_.leader_path && !leader_input_override_) {
+    state_.leader_position = model_.leader_path->position(state_.time);  // on the path
+  }
   prepared_ = false;
 }
 

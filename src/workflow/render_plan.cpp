@@ -61,8 +61,11 @@ std::vector<Vec2> sample_leader_path(const Model& model) {
   for (long k = 0; k < steps; k += stride) {
     const double t = model.time_at(k);
     const long span = std::min(stride, steps - k);
-    leader += static_cast<double>(span) * model.dt *
-              Vec2((*model.leader_input.x)(t), (*model.leader_input.y)(t));
+    if (model.leader_path) {
+      leader = model.leader_path->position(model.time_at(k + span));  // the recorded path
+    } else {
+      leader += static_cast<double>(span) * model.dt * model.leader_velocity(t);
+    }
     path.push_back(leader);
   }
   return path;

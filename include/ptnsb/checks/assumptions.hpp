@@ -107,6 +107,9 @@ inline constexpr long kMaxGapProbes = 1000000;
 /// there and the run ends before), at most this many times: every check that follows it (the
 /// speed limit, targets, doorways, gaps) reads that one sampling.
 inline constexpr long kMaxPathSamples = 20000;
+/// The most times the check samples a formation that changes shape (every pair of targets at
+/// each, by a grid of cell R), besides each shape's time and the middle and end of its blend.
+inline constexpr long kMaxShapeSamples = 2000;
 
 /// The check of a scene with the numbers behind every verdict, for `ptnsb check` (text and
 /// --json) and summary.json.

@@ -3,6 +3,7 @@
 /// plug-in both describe a run as a ModelDef and call compile(), so every Model that reaches the
 /// controller, the checks or a plant has passed the same checks.
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,11 @@ struct ModelDef {
   Vec2 leader_start{0, 0};
   VectorExpression leader_input;  ///< u_L(t); null components mean 0
   VectorExpression disturbance;   ///< scene-wide w_i(t); null components mean 0
+  /// A recorded leader path (p_L(t0) is then its position at t0, whatever leader_start says).
+  std::shared_ptr<const RecordedPath> leader_path;
+  /// Every follower's delta_i(t) as a schedule of shapes; then no follower has offset formulas,
+  /// and compile() sets each follower's offset to delta_i(t0).
+  OffsetSchedule offset_schedule;
   double dt = 1e-3;
   double duration = 0;
   /// Static obstacles; compile() checks them and turns clockwise polygons counter-clockwise.

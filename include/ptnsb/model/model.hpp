@@ -1,6 +1,7 @@
 #pragma once
 /// The immutable model of a run, as MuJoCo's mjModel: compiled once from a scene, then read-only.
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -8,6 +9,7 @@
 #include "ptnsb/geometry/obstacle.hpp"
 #include "ptnsb/model/expression.hpp"
 #include "ptnsb/model/graph.hpp"
+#include "ptnsb/model/moving_targets.hpp"
 #include "ptnsb/model/parameters.hpp"
 #include "ptnsb/model/types.hpp"
 
@@ -56,9 +58,12 @@ inline UnicycleCommand unicycle_command(const Vec2& heading, const Vec2& u, doub
 /// One follower: a circular rigid body of radius r_i with its formation offset delta_i. For a
 /// robot that turns, the law steers the point q_i ahead of its axle point p_i (docs/robots.md).
 struct Follower {
-  std::string name;             ///< as written in the scene ("1", "2", ... by default)
-  Vec2 start{0, 0};             ///< p_i(t0)
-  Vec2 offset{0, 0};            ///< delta_i: desired position relative to the leader
+  std::string name;   ///< as written in the scene ("1", "2", ... by default)
+  Vec2 start{0, 0};   ///< p_i(t0)
+  Vec2 offset{0, 0};  ///< delta_i: desired position relative to the leader (at t0)
+  /// delta_i(t) as two formulas of t and i (docs/scenes.md); null: `offset` (or the model's
+  /// offset schedule) holds. compile() sets `offset` to delta_i(t0).
+  VectorExpression offset_formula;
   Vec2 initial_estimate{0, 0};  ///< phat_i(t0), not given by the paper: default 0
   double radius = 0.1;          ///< r_i
   /// w_i(t) of (1); empty pointers mean the scene-wide disturbance.
@@ -94,10 +99,16 @@ struct Model {
   std::vector<Follower> followers;
   Graph graph;
   Vec2 leader_start{0, 0};        ///< p_L(t0)
-  VectorExpression leader_input;  ///< u_L(t) of (2)
-  VectorExpression disturbance;   ///< w_i(t) of (1) for followers without their own
-  double dt = 1e-3;               ///< sampling period: controller and Box2D step
-  double duration = 6.0;          ///< simulated time after t0
+  VectorExpression leader_input;  ///< u_L(t) of (2), unless leader_path is set
+  /// A recorded leader path (leader.path): p_L(t) and u_L(t) = p_L'(t) from it, and leader_input
+  /// is not used. Null: the formulas.
+  std::shared_ptr<const RecordedPath> leader_path;
+  /// delta_i(t) of every follower as a schedule of shapes (`offsets:`); empty: each follower's
+  /// own offset (or offset_formula).
+  OffsetSchedule offset_schedule;
+  VectorExpression disturbance;  ///< w_i(t) of (1) for followers without their own
+  double dt = 1e-3;              ///< sampling period: controller and Box2D step
+  double duration = 6.0;         ///< simulated time after t0
   /// Static convex obstacles (docs/obstacles.md); polygons counter-clockwise.
   std::vector<Obstacle> obstacles;
   /// The grid over `obstacles`, built once by compile() (validate() checks it matches).
@@ -120,6 +131,17 @@ struct Model {
   /// must be evaluated per follower.
   bool disturbance_per_follower() const;
   bool has_obstacles() const { return !obstacles.empty(); }
+  /// True if some delta_i changes with time (a schedule, or a follower's offset formulas): the
+  /// Stepper then evaluates delta_i(t) and delta_i'(t) at every step (State::offset).
+  bool offsets_vary() const;
+  /// delta_i(t): the schedule's, the formulas' (at i + 1), else the constant offset. Thread-safe
+  /// (formulas evaluate under their lock); a run's loop uses its own Evaluators (the Stepper).
+  Vec2 offset_at(int i, double t) const;
+  /// delta_i'(t): the exact derivative of the schedule's blend, central_derivative() of the
+  /// formulas, else 0.
+  Vec2 offset_rate_at(int i, double t) const;
+  /// u_L(t): the recorded path's derivative, else the formulas of leader.input. Thread-safe.
+  Vec2 leader_velocity(double t) const;
 };
 
 }  // namespace ptnsb

@@ -36,15 +36,25 @@ struct State {
   /// (zero in State::initial). The paper's law does not read it (it estimates p_L with (5)); the
   /// baselines steer by it (docs/baselines.md)
   Vec2 leader_input{0, 0};
+  /// delta_i(t_k) and delta_i'(t_k) when the model's offsets change with time
+  /// (Model::offsets_vary()): the Stepper sets them in stage 1, State::initial at t0. Empty for
+  /// constant offsets, which are the model's (target_offset()).
+  std::vector<Vec2> offset, offset_rate;
 
   /// The state at t0: starts, initial estimates, no latch set.
   static State initial(const Model& model);
 };
 
+/// delta_i at the state's time: State::offset when the offsets change with time, else the
+/// model's constant offset.
+inline const Vec2& target_offset(const Model& model, const State& state, int i) {
+  return state.offset.empty() ? model.followers[i].offset : state.offset[i];
+}
+
 /// |q_i - p_L - delta_i|: the formation tracking error of Fig. 3, of the point the law controls
 /// (p_i for a point robot).
 inline double formation_error(const Model& model, const State& state, int i) {
-  return (state.position[i] - state.leader_position - model.followers[i].offset).norm();
+  return (state.position[i] - state.leader_position - target_offset(model, state, i)).norm();
 }
 
 /// p_i, the body's axle point: q_i - l_i (cos theta_i, sin theta_i); q_i for a point robot.
@@ -57,7 +67,7 @@ inline Vec2 body_position(const Model& model, const State& state, int i) {
 /// |p_i - p_L - delta_i|: the formation error of the body (equal to formation_error() for a
 /// point robot, within l_i of it for one that turns).
 inline double body_formation_error(const Model& model, const State& state, int i) {
-  return (body_position(model, state, i) - state.leader_position - model.followers[i].offset)
+  return (body_position(model, state, i) - state.leader_position - target_offset(model, state, i))
       .norm();
 }
 

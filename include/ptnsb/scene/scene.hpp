@@ -73,6 +73,13 @@ struct EmbeddedScene {
   std::string_view yaml;
 };
 std::span<const EmbeddedScene> embedded_scenes();
+/// The data files shipped beside the scenes (every scenes/*.csv, compiled in as the scenes are):
+/// what a shipped scene's `leader.path.file` names. Sorted by name.
+struct EmbeddedSceneFile {
+  std::string_view name;  ///< the file name, e.g. "leader-from-data.csv"
+  std::string_view text;
+};
+std::span<const EmbeddedSceneFile> embedded_scene_files();
 /// The shipped scene called `name`, with or without ".yaml"; nullptr if there is none.
 const EmbeddedScene* find_embedded_scene(std::string_view name);
 /// Why `name` is no shipped scene: "not a shipped scene; did you mean 'doorway'? (shipped:
@@ -97,8 +104,10 @@ std::string effective_scene_yaml(const std::string& name_or_path,
                                  std::span<const Override> overrides, std::string_view header = {});
 
 /// Writes effective_scene_yaml(...) to `path` atomically (base/atomic_file.hpp): the scene.yaml of
-/// a run folder, from which `ptnsb run DIR/scene.yaml` reproduces the run. Throws SceneError or
-/// std::runtime_error (I/O).
+/// a run folder, from which `ptnsb run DIR/scene.yaml` reproduces the run. A scene whose leader
+/// replays a recorded path (leader.path) gets a copy of its file beside `path`, as
+/// `leader-path.csv` (written atomically too), and scene.yaml names that copy, so that the folder
+/// reruns on its own. Throws SceneError or std::runtime_error (I/O).
 void write_effective_scene(const std::filesystem::path& path, const std::string& name_or_path,
                            std::span<const Override> overrides, std::string_view header = {});
 

@@ -122,6 +122,7 @@ class Stepper {
 
  private:
   std::string evaluate_inputs();
+  std::string evaluate_offsets();
   // The index in formulas_ of this run's Evaluator of `formula` (one per distinct formula).
   std::size_t evaluator_of(const Expression& formula);
   void compute_stages();
@@ -151,6 +152,7 @@ class Stepper {
   std::vector<Expression::Evaluator> formulas_;
   FormulaPair leader_formulas_, disturbance_formulas_;
   std::vector<FormulaPair> follower_formulas_;  // per follower, when per_follower_disturbance_
+  std::vector<FormulaPair> offset_formulas_;    // per follower, when the offsets vary
   std::unordered_map<const Expression*, std::size_t> formula_index_;  // while they are made
   bool per_follower_disturbance_ = false;
   bool prepared_ = false;
