@@ -300,7 +300,8 @@ void check_moving_offsets(const Model& m, CheckReport& report) {
     }
   }
   std::sort(times.begin(), times.end());
-  // The first time each kind of closeness is seen, with the closest pair then.
+  // The closest pair of overlapping targets over the run, the first time two targets come
+  // within R, and the fastest target.
   struct Close {
     bool found = false;
     double time = 0, distance = 0, limit = 0;
@@ -316,22 +317,22 @@ void check_moving_offsets(const Model& m, CheckReport& report) {
   NeighbourGrid grid;
   for (double t : times) {
     for (int i = 0; i < n; ++i) targets[i] = m.offset_at(i, t);
-    if (n >= 2 && (!overlap.found || !within.found)) {
+    if (n >= 2) {
       grid.build(targets, p.R);
-      Close now_overlap, now_within;
+      Close now;
       for (int i = 0; i < n; ++i) {
         grid.for_each_within(i, p.R, [&](int j, double d) {
           if (j <= i) return;
           const double bodies = m.followers[i].extent() + m.followers[j].extent();
-          Close& kind = d <= bodies ? now_overlap : now_within;
-          if (!kind.found || d < kind.distance)
-            kind = {true, t, d, d <= bodies ? bodies : p.R, i, j};
+          if (d <= bodies && (!overlap.found || d < overlap.distance)) {
+            overlap = {true, t, d, bodies, i, j};
+          }
+          if (!now.found || d < now.distance) now = {true, t, d, p.R, i, j};
         });
       }
-      if (!overlap.found && now_overlap.found) overlap = now_overlap;
-      if (!within.found && now_within.found) within = now_within;
+      if (!within.found && now.found) within = now;
     }
-    if (limited && !fast.found) {
+    if (limited) {
       const Vec2 leader = m.leader_velocity(t);
       for (int i = 0; i < n; ++i) {
         const double speed = (leader + m.offset_rate_at(i, t)).norm();
@@ -350,7 +351,7 @@ void check_moving_offsets(const Model& m, CheckReport& report) {
   }
   if (within.found) {
     add(Severity::warning, "moving_targets_within_radius",
-        "at t = " + fmt(within.time) + " the shape puts the targets of " + pair(within) + " " +
+        "from t = " + fmt(within.time) + " on the shape puts the targets of " + pair(within) + " " +
             fmt(within.distance) + " m apart, within R = " + fmt(p.R) +
             ": the formation itself keeps them in each other's avoidance zone then, so they reach "
             "their targets only when (6)'s zone yields (docs/liveness.md); " +

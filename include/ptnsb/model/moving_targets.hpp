@@ -2,8 +2,6 @@
 /// Targets that move besides the leader: formation offsets delta_i(t) that change with time (a
 /// schedule of shapes, or formulas of t and i), and a leader that replays a recorded path
 /// (docs/scenes.md, "Formations that change shape" and "A leader from data").
-#include <cmath>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -13,14 +11,14 @@ namespace ptnsb {
 
 /// The derivative of a smooth scalar function f at t by the five-point central difference of f
 /// itself (never of sampled values): (f(t-2h) - 8 f(t-h) + 8 f(t+h) - f(t+2h)) / (12 h) with
-/// h = 2^-10 max(1, |t|) (a power of two, so t +- h and t +- 2h are exact near t). Its
-/// truncation error is h^4 |f^(5)| / 30, its round-off about 1.5 eps |f| / h: for |t| <= 1 below
-/// 3e-14 |f^(5)| + 4e-13 |f|. A kink of f (abs, min, if) within 2h of t gives a mean of the two
-/// slopes there. muparser has no symbolic derivative; this is how the offsets' formulas are
-/// differentiated for (7)'s feed-forward.
+/// h = 2^-10 s. Its truncation error is h^4 |f^(5)| / 30, about 3e-14 |f^(5)|; its round-off
+/// about eps (1.5 |f| + 0.75 |t f'|) / h, about 3.4e-13 |f| + 1.7e-13 |t f'| (eps = 2.2e-16, the
+/// rounding of f's values and of t +- h). A kink of f (abs, min, if) within 2h of t gives a mean
+/// of the two slopes there. muparser has no symbolic derivative; this is how the offsets'
+/// formulas are differentiated for (7)'s feed-forward.
 template <class Function>
 double central_derivative(Function&& f, double t) {
-  const double h = std::ldexp(std::fmax(1.0, std::fabs(t)), -10);
+  constexpr double h = 1.0 / 1024;  // a power of two: t +- h and t +- 2h round as t does
   return (f(t - 2 * h) - 8 * f(t - h) + 8 * f(t + h) - f(t + 2 * h)) / (12 * h);
 }
 
