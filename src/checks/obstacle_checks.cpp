@@ -39,11 +39,13 @@ double search_slack(double scale) {
 
 // Formation width across the unit direction `e` of the leader's motion: the extent of the bodies
 // p_L + delta_i (radius r_i) along e's normal.
-double formation_width(const Model& m, const Vec2& e) {
+// For a formation that changes shape (`offsets_vary`), its shape at time t.
+double formation_width(const Model& m, const Vec2& e, bool offsets_vary, double t) {
   const Vec2 across(-e.y(), e.x());
   double lo = kInfinity, hi = -kInfinity;
-  for (const Follower& f : m.followers) {
-    const double s = f.offset.dot(across);
+  for (int i = 0; i < m.follower_count(); ++i) {
+    const Follower& f = m.followers[i];
+    const double s = (offsets_vary ? m.offset_at(i, t) : f.offset).dot(across);
     lo = std::min(lo, s - f.extent());
     hi = std::max(hi, s + f.extent());
   }
@@ -442,7 +444,16 @@ class DoorwayFinder {
 void find_narrow_doorways(const Model& m, const LeaderPath& path, CheckReport& report) {
   const long steps = m.step_count();
   double reach = 0;  // the widest the formation can be: any doorway narrower is within it
-  for (const Follower& f : m.followers) reach = std::max(reach, 2 * (f.offset.norm() + f.extent()));
+  const std::vector<Box> moving = offset_boxes(m);
+  for (std::size_t i = 0; i < m.followers.size(); ++i) {
+    const Follower& f = m.followers[i];
+    // A formation that changes shape reaches as far as the box of its offsets does.
+    const double offset = moving.empty()
+                              ? f.offset.norm()
+                              : moving[i].min.cwiseAbs().cwiseMax(moving[i].max.cwiseAbs()).norm();
+    reach = std::max(reach, 2 * (offset + f.extent()));
+  }
+  const bool offsets_vary = !moving.empty();
   DoorwayFinder finder(m, reach);
   std::set<std::pair<int, int>> reported;
   Vec2 width_direction(kInfinity, kInfinity);  // the formation's width, across the last direction
@@ -454,9 +465,9 @@ void find_narrow_doorways(const Model& m, const LeaderPath& path, CheckReport& r
     if (!(speed > 0 && std::isfinite(speed)) || !finite(s.position)) continue;
     auto width = [&] {
       const Vec2 e = s.input / speed;
-      if (e != width_direction) {
+      if (e != width_direction || offsets_vary) {
         width_direction = e;
-        width_across = formation_width(m, e);
+        width_across = formation_width(m, e, offsets_vary, s.time);
       }
       return width_across;
     };
