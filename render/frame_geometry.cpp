@@ -268,9 +268,11 @@ void build_world_layer(const FrameScene& scene, const FrameState& state, const T
     }
   }
 
-  // Formation targets p_L + delta_i: a small cross in the follower's colour.
+  // Formation targets p_L + delta_i: a small cross in the follower's colour (the shape of this
+  // time when the formation changes shape).
+  const std::vector<Vec2>& offsets = state.offsets.empty() ? scene.offsets : state.offsets;
   for (int i = 0; i < n; ++i) {
-    const Vec2 c = camera.to_pixel(state.leader + scene.offsets[static_cast<std::size_t>(i)]);
+    const Vec2 c = camera.to_pixel(state.leader + offsets[static_cast<std::size_t>(i)]);
     const double h = 6 * unit;
     const Colour colour = colour_of(i).with_alpha(200);
     mesh.line(c - Vec2(h, h), c + Vec2(h, h), 1.5 * unit, colour);

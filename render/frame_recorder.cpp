@@ -121,6 +121,7 @@ void FrameRecorder::take(const Snapshot& snapshot) {
   request.state.headings = state.heading;
   request.state.headings.resize(snapshot.model.followers.size(), 0.0);
   request.state.leader = state.leader_position;
+  if (state.offset.size() == snapshot.model.followers.size()) request.state.offsets = state.offset;
   double max_error = 0;
   const auto& followers = snapshot.model.followers;
   for (std::size_t i = 0; i < followers.size() && i < state.position.size(); ++i)

@@ -31,6 +31,8 @@
   const names = D.names;
   const radii = D.radii;
   const offsets = D.offsets;        // null without scene.yaml
+  // A formation that changes shape: delta_i at each frame's time, F x N x 2 (else offsets holds).
+  const moving = D.frames.offsets !== undefined ? new Float32Array(bytes(D.frames.offsets).buffer) : null;
   const neighbours = D.neighbours;  // per follower: the agents it hears (-1 = leader), or null
   const t0 = times[0], tEnd = times[F - 1];
 
@@ -255,7 +257,9 @@
     for (let b = 0; b < BUCKETS; ++b) {
       ctx.beginPath();
       for (const i of memberArrays[b]) {
-        const x = px(lx + offsets[i][0]), y = py(ly + offsets[i][1]);
+        const dx = moving ? moving[(f * N + i) * 2] : offsets[i][0];
+        const dy = moving ? moving[(f * N + i) * 2 + 1] : offsets[i][1];
+        const x = px(lx + dx), y = py(ly + dy);
         if (crowd) { ctx.rect(x - 1, y - 1, 2, 2); continue; }
         ctx.moveTo(x - s, y - s); ctx.lineTo(x + s, y + s);
         ctx.moveTo(x - s, y + s); ctx.lineTo(x + s, y - s);

@@ -68,6 +68,8 @@ void draw_frames(const fs::path& dir, const Model& model, const RenderRequest& r
       state.position[i] = table.at(k, static_cast<int>(i) + 1).position;
       // Robots that turn: the heading the frames draw the body and its nose from.
       if (table.robot_columns) state.heading[i] = table.at(k, static_cast<int>(i) + 1).heading;
+      // A formation that changes shape: the targets of this time (State::initial sized them).
+      if (!state.offset.empty()) state.offset[i] = model.offset_at(static_cast<int>(i), state.time);
     }
     while (seen < contacts.size() && contacts[seen].time <= state.time + 1e-12) ++seen;
     const Snapshot snapshot{model, state, {}, Vec2(0, 0), std::span(contacts.data(), seen)};

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -82,6 +83,9 @@ struct RunFacts {
   std::optional<std::vector<Vec2>> offsets;
   std::optional<std::vector<std::vector<int>>> neighbours;
   std::vector<Obstacle> obstacles;
+  /// The scene, when its formation changes shape: the page draws the targets of each frame's
+  /// time (frames.offsets), delta_i(t) from it.
+  std::shared_ptr<const Model> moving_shape;
 };
 
 Obstacle obstacle_from_json(const json& o) {
@@ -127,6 +131,7 @@ RunFacts run_facts(const fs::path& dir, const json& summary) {
     facts.offsets = std::move(offsets);
     facts.neighbours = std::move(neighbours);
     facts.obstacles = model.obstacles;
+    if (model.offsets_vary()) facts.moving_shape = std::make_shared<const Model>(model);
     return facts;
   }
   // A folder without scene.yaml (Python's ptnsb.run of a scene made from text): what
@@ -476,8 +481,11 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
   const double budget = kMaxViewerBytes - kViewerFixedBytes -
                         static_cast<double>(static_part.size()) -
                         static_cast<double>(viewer_template().size());
+  // A formation that changes shape adds its targets to every frame: 8 bytes per follower, in
+  // base64.
   const double per_frame =
-      bytes_per_frame(facts.followers, has_robot_columns(dir / "trajectory.csv"));
+      bytes_per_frame(facts.followers, has_robot_columns(dir / "trajectory.csv")) +
+      (facts.moving_shape ? 8.0 * 4 / 3 * facts.followers : 0.0);
   if (budget < 2 * per_frame) {
     throw std::runtime_error("viewer: " + std::to_string(facts.followers) +
                              " followers do not fit in a viewer of at most " +
@@ -491,6 +499,19 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
   data["limit_bytes"] = kMaxViewerBytes;
   data["bounds"] = view_bounds(frames, facts);
   data["frames"] = frames_json(frames);
+  if (facts.moving_shape) {
+    // delta_i at every kept frame's time, F x N x 2, as positions are.
+    std::vector<float> offsets;
+    offsets.reserve(frames.times.size() * static_cast<std::size_t>(facts.followers) * 2);
+    for (double t : frames.times) {
+      for (int i = 0; i < facts.followers; ++i) {
+        const Vec2 d = facts.moving_shape->offset_at(i, t);
+        offsets.push_back(static_cast<float>(d.x()));
+        offsets.push_back(static_cast<float>(d.y()));
+      }
+    }
+    data["frames"]["offsets"] = base64(offsets);
+  }
   const std::string html = page_with(data);
   ViewerResult result;
   result.file = dir / "viewer.html";

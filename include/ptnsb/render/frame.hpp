@@ -32,8 +32,10 @@ struct FrameState {
   /// The point the law controls: p_i for a point robot, q_i = p_i + l_i (cos theta_i, sin
   /// theta_i) for one that turns (State::position).
   std::vector<Vec2> positions;
-  std::vector<double> headings;    ///< theta_i (rad), read only where FrameScene::lookaheads > 0
-  Vec2 leader{0, 0};               ///< p_L
+  std::vector<double> headings;  ///< theta_i (rad), read only where FrameScene::lookaheads > 0
+  Vec2 leader{0, 0};             ///< p_L
+  /// delta_i(t) when the formation changes shape (State::offset); empty: FrameScene::offsets.
+  std::vector<Vec2> offsets;
   double max_formation_error = 0;  ///< max_i |positions_i - p_L - delta_i|
   long contact_count = 0;          ///< contacts begun so far
 };
