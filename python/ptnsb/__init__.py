@@ -74,7 +74,8 @@ def _override_text(value):
     if isinstance(value, str):
         return value
     if isinstance(value, (list, tuple, dict)):
-        return _json.dumps(value, default=float)  # JSON is YAML's flow style
+        # JSON is YAML's flow style; NumPy arrays inside (a path's samples) as lists
+        return _json.dumps(value, default=lambda v: v.tolist() if hasattr(v, "tolist") else float(v))
     if hasattr(value, "item"):  # a NumPy scalar
         return _override_text(value.item())
     return str(value)

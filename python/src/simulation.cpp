@@ -51,9 +51,14 @@ class ControllerView {
     velocities_ = s.velocity;
     headings_ = s.heading;
     targets_.reserve(positions_.size());
-    for (const Follower& f : model_.followers) targets_.push_back(s.leader_position + f.offset);
+    offsets_.reserve(positions_.size());
+    for (int i = 0; i < model_.follower_count(); ++i) {
+      offsets_.push_back(target_offset(model_, s, i));  // delta_i(t): the shape of this step
+      targets_.push_back(s.leader_position + offsets_.back());
+    }
   }
 
+  const std::vector<Vec2>& offsets() const { return offsets_; }
   double t() const { return t_; }
   long step() const { return step_; }
   const Model& model() const { return model_; }
@@ -99,7 +104,7 @@ class ControllerView {
   double t_ = 0;
   long step_ = 0;
   Vec2 leader_position_{0, 0};
-  std::vector<Vec2> positions_, estimates_, velocities_, targets_;
+  std::vector<Vec2> positions_, estimates_, velocities_, targets_, offsets_;
   std::vector<double> headings_;
   NeighbourGrid grid_;
   bool grid_built_ = false;
@@ -344,13 +349,9 @@ void bind_controller_view(py::module_& m) {
                              "follower now (the true leader position; estimates + offsets is "
                              "the limited-information one)")
       .def_property_readonly(
-          "offsets",
-          [](const ControllerView& v) {
-            std::vector<Vec2> offsets;
-            for (const Follower& f : v.model().followers) offsets.push_back(f.offset);
-            return read_only(rows_of(offsets));
-          },
-          "delta_i, shape (N, 2)")
+          "offsets", [](const ControllerView& v) { return read_only(rows_of(v.offsets())); },
+          "delta_i(t), shape (N, 2): the formation's shape now (it changes with t under offset "
+          "formulas or an offsets schedule)")
       .def_property_readonly(
           "radii",
           [](const ControllerView& v) {

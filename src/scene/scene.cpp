@@ -127,13 +127,69 @@ bool parse_field(std::string_view text, double& value) {
   return error == std::errc() && end == text.data() + text.size();
 }
 
-// `leader.path`: {file, columns: [t, x, y], interpolate: linear | cubic}. The file is CSV with a
-// header naming its columns; every other line is one sample. Times must increase and every value
-// be finite; an error names the path file, the line and the column (1-based characters).
+// How a recorded path is read between its samples: `interpolate`, linear by default.
+PathInterpolation read_interpolation(const Reader& r, const YAML::Node& node,
+                                     const std::string& path) {
+  const YAML::Node i = node["interpolate"];
+  if (!i.IsDefined()) return PathInterpolation::linear;
+  const std::string name = r.text(i, child(path, "interpolate"));
+  if (name == "cubic") return PathInterpolation::cubic;
+  if (name != "linear") {
+    r.fail(i, child(path, "interpolate"), "expected linear or cubic, got " + describe(i));
+  }
+  return PathInterpolation::linear;
+}
+
+// `leader.path.samples`: the samples in the scene itself, [[t, x, y], ...] (what Python's
+// arrays become), each located in the scene file when it is refused.
+std::shared_ptr<const RecordedPath> read_inline_path(const Reader& r, const YAML::Node& node,
+                                                     const std::string& path,
+                                                     PathInterpolation how) {
+  const YAML::Node samples = node["samples"];
+  const std::string sp = child(path, "samples");
+  if (!samples.IsSequence() || samples.size() < 2) {
+    r.fail(samples, sp, "expected at least 2 samples [[t, x, y], ...], got " + describe(samples));
+  }
+  std::vector<double> times;
+  std::vector<Vec2> points;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const YAML::Node sample = samples[k];
+    const std::string p = item(sp, k);
+    if (!sample.IsSequence() || sample.size() != 3) {
+      r.fail(sample, p, "expected a sample [t, x, y], got " + describe(sample));
+    }
+    const double t = r.number(sample[0], item(p, 0));
+    if (!times.empty() && !(t > times.back())) {
+      r.fail(sample[0], item(p, 0),
+             "the times must increase, but " + sample[0].Scalar() + " follows " +
+                 format_number(times.back()));
+    }
+    times.push_back(t);
+    points.emplace_back(r.number(sample[1], item(p, 1)), r.number(sample[2], item(p, 2)));
+  }
+  return std::make_shared<const RecordedPath>(std::move(times), std::move(points), how);
+}
+
+// `leader.path`: {file, columns: [t, x, y], interpolate: linear | cubic}, or {samples: [[t, x,
+// y], ...], interpolate}. The file is CSV with a header naming its columns; every other line is
+// one sample. Times must increase and every value be finite; an error names the path file, the
+// line and the column (1-based characters).
 std::shared_ptr<const RecordedPath> read_leader_path(const Reader& r, const YAML::Node& node,
                                                      const std::string& path) {
-  r.check_keys(node, path, {"file", "columns", "interpolate"});
-  const YAML::Node file_node = r.required(node, path, "file");
+  r.check_keys(node, path, {"file", "columns", "interpolate", "samples"});
+  const PathInterpolation how = read_interpolation(r, node, path);
+  if (node["samples"].IsDefined() == node["file"].IsDefined()) {
+    r.fail(node, path,
+           "expected exactly one of 'file' (a CSV file of samples) or 'samples' ([[t, x, y], "
+           "...])");
+  }
+  if (node["samples"].IsDefined()) {
+    if (node["columns"].IsDefined()) {
+      r.fail(node["columns"], child(path, "columns"), "names a file's columns; 'samples' has none");
+    }
+    return read_inline_path(r, node, path, how);
+  }
+  const YAML::Node file_node = node["file"];
   const std::string file = r.nonempty_text(file_node, child(path, "file"));
   std::array<std::string, 3> columns = {"t", "x", "y"};
   if (const YAML::Node c = node["columns"]; c.IsDefined()) {
@@ -143,15 +199,6 @@ std::shared_ptr<const RecordedPath> read_leader_path(const Reader& r, const YAML
     }
     for (std::size_t k = 0; k < 3; ++k) {
       columns[k] = r.nonempty_text(c[k], item(child(path, "columns"), k));
-    }
-  }
-  PathInterpolation how = PathInterpolation::linear;
-  if (const YAML::Node i = node["interpolate"]; i.IsDefined()) {
-    const std::string name = r.text(i, child(path, "interpolate"));
-    if (name == "cubic") {
-      how = PathInterpolation::cubic;
-    } else if (name != "linear") {
-      r.fail(i, child(path, "interpolate"), "expected linear or cubic, got " + describe(i));
     }
   }
   std::string shown;
@@ -240,7 +287,8 @@ void read_leader(const Reader& r, const YAML::Node& node, ModelDef& m) {
   if (const YAML::Node recorded = node["path"]; recorded.IsDefined()) {
     // The path gives p_L(t0) and u_L: neither may be given besides it.
     for (const char* key : {"start", "input"}) {
-      if (node[key].IsDefined()) {
+      // null says "none" (an override that swaps a leader's formulas for a path sets them so)
+      if (node[key].IsDefined() && !node[key].IsNull()) {
         r.fail(node[key], child(path, key),
                std::string("given with leader.path, which gives the leader's ") +
                    (key == std::string("start") ? "start (its position at t0)"
