@@ -189,6 +189,9 @@ void print_outputs(const fs::path& out, const PreparedRun& p, const workflow::Fi
   std::string written =
       p.every > 0 ? "scene.yaml, trajectory.csv, contacts.csv, followers.csv, summary.json"
                   : "scene.yaml, contacts.csv, followers.csv, summary.json";
+  std::error_code ec;
+  // A leader that replays a recorded path: its copy, which scene.yaml names.
+  if (fs::is_regular_file(out / "leader-path.csv", ec)) written += ", leader-path.csv";
   if (p.plan.video) written += ", video.mp4";
   if (p.plan.frames) written += ", frames/";
   for (const std::string& output : f.written) written += ", " + output;
