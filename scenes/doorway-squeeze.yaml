@@ -6,8 +6,10 @@
 # from x = -2, so the column's front (1.2 m ahead) reaches the wall at x = 3 at t = 4.75 s and its
 # back (1.2 m behind) leaves it at x = 3.2 at t = 8: the column is formed over [3, 4.5] s and the
 # diamond over [8.5, 10] s, blends of the quintic smoothstep whose largest rate is 15/8 of a
-# follower's move over the blend (|delta_i'| <= 0.94 m/s here, within the 2 m/s limit beside the
-# leader's 0.8 m/s). Otherwise doorway's: the safety layer, max_speed 2, gamma 1.
+# follower's move over the blend: followers 3 and 4 move sqrt(0.4^2 + 1^2) = 1.08 m in 1.5 s, so
+# |delta_i'| <= 1.35 m/s and their targets' speed |u_L + delta_i'| <= 1.80 m/s, within the 2 m/s
+# limit (`ptnsb check doorway-squeeze` finds no target faster). Otherwise doorway's: the safety
+# layer, max_speed 2, gamma 1.
 name: doorway-squeeze
 description: "doorway, with the diamond becoming a column to pass the 0.8 m doorway and a diamond again"
 time: {t0: 0, dt: 1.0e-3, duration: 16}

@@ -10,6 +10,9 @@
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
+
+#include "ptnsb/base/shell_quote.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/controller/nominal_controller.hpp"
 #include "ptnsb/model/state.hpp"
@@ -292,6 +295,29 @@ TEST(LeaderPath, RefusesDecreasingTimesAndNonFiniteValuesWithFileLineAndColumn) 
     missing = e.what();
   }
   EXPECT_PRED2(contains, missing, "leader.path.file: " + file);
+}
+
+// `ptnsb run` copies the recorded path into the run folder and scene.yaml names the copy: the
+// folder reruns on its own, to the same trajectory.
+TEST(LeaderPath, ARunFolderCarriesItsPathAndRerunsIt) {
+  const auto dir = testing::fresh_directory("leader_path_run");
+  const auto run = [&](const std::string& scene, const std::string& out) {
+    const std::string command = "cd " + shell_quote(dir.string()) + " && " +
+                                shell_quote(PTNSB_BINARY) + " run " + shell_quote(scene) +
+                                " --duration 0.5 --no-video --no-figures --no-viewer --out " +
+                                shell_quote(out) + " >/dev/null 2>&1";
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  ASSERT_EQ(run("leader-from-data", "first"), 0);
+  EXPECT_EQ(testing::read_file(dir / "first" / "leader-path.csv"),
+            testing::read_file(testing::scenes_dir() + "/leader-from-data.csv"));
+  EXPECT_PRED2(contains, testing::read_file(dir / "first" / "scene.yaml"), "file: leader-path.csv");
+  // From another directory, so that only the folder's own copy can be found.
+  ASSERT_EQ(run((dir / "first" / "scene.yaml").string(), "second"), 0);
+  EXPECT_EQ(testing::read_file(dir / "second" / "trajectory.csv"),
+            testing::read_file(dir / "first" / "trajectory.csv"));
+  EXPECT_FALSE(testing::read_file(dir / "first" / "trajectory.csv").empty());
 }
 
 }  // namespace
