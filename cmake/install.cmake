@@ -54,7 +54,9 @@ endif()
 if(TARGET ptnsb_render_module)
   install(TARGETS ptnsb_render_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ptnsb)
 endif()
-file(GLOB ptnsb_shipped_scenes ${PROJECT_SOURCE_DIR}/scenes/*.yaml)
+# With the data files beside them (scenes/*.csv: a leader's recorded path), so that the copies
+# run as files too.
+file(GLOB ptnsb_shipped_scenes ${PROJECT_SOURCE_DIR}/scenes/*.yaml ${PROJECT_SOURCE_DIR}/scenes/*.csv)
 install(FILES ${ptnsb_shipped_scenes} DESTINATION ${CMAKE_INSTALL_DATADIR}/ptnsb/scenes)
 install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/CITATION.cff
   DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -114,6 +114,9 @@ def wheel_files(core):
     if not scenes:
         raise BuildError("no scenes/*.yaml in " + ROOT)
     files += [("ptnsb/scenes/" + os.path.basename(p), p) for p in scenes]
+    # The data files beside them (a leader's recorded path), so that the copies run as files.
+    data = sorted(glob.glob(os.path.join(ROOT, "scenes", "*.csv")))
+    files += [("ptnsb/scenes/" + os.path.basename(p), p) for p in data]
     return files
 
 
