@@ -210,8 +210,10 @@ std::string check_report_text(const Model& m, const CheckReport& r) {
   } else {
     o << "  Lemma 1: not computed: " << l.why_not << "\n";
   }
-  o << "  gamma = " << fmt(p.gamma) << " vs sampled sup |u_L,x| = " << fmt(b.leader_input_x)
-    << ", sup |u_L,y| = " << fmt(b.leader_input_y) << ": "
+  // A recorded path's suprema are its own, not sampled (docs/checks.md).
+  o << "  gamma = " << fmt(p.gamma)
+    << (m.leader_path ? " vs the recorded path's sup |u_L,x| = " : " vs sampled sup |u_L,x| = ")
+    << fmt(b.leader_input_x) << ", sup |u_L,y| = " << fmt(b.leader_input_y) << ": "
     << mark(p.gamma >= std::max(b.leader_input_x, b.leader_input_y)) << "\n";
   o << "  k_w = " << fmt(p.k_w) << " vs sampled sup |w_i| = " << fmt(b.disturbance) << ": "
     << mark(p.k_w >= b.disturbance) << "\n";
