@@ -202,14 +202,17 @@ void MetricsMonitor::update_lower_bound(const Snapshot& s) {
   if (!std::isfinite(speed)) return;
   const double tolerance = model.params.convergence_tolerance_or_default();
   const double t0 = model.params.t0;
-  auto target_from_start = [&](const Vec2& leader, int i) {
-    return leader + model.followers[i].offset - model.followers[i].start;
+  // A formation that changes shape: the target p_L + delta_i(t) of the sample, moving with
+  // u_L + delta_i' over the step (the shape's rate held, as u_L is).
+  auto target_from_start = [&](const Vec2& leader, const std::vector<Vec2>& offsets, int i) {
+    return leader + (offsets.empty() ? model.followers[i].offset : offsets[i]) -
+           model.followers[i].start;
   };
   if (!lower_bound_started_) {
     lower_bound_started_ = true;
     out_of_reach_.clear();
     for (int i = 0; i < model.follower_count(); ++i) {
-      if (!(target_from_start(state.leader_position, i).norm() <= tolerance)) {
+      if (!(target_from_start(state.leader_position, state.offset, i).norm() <= tolerance)) {
         out_of_reach_.push_back(i);
       }
     }
@@ -218,9 +221,11 @@ void MetricsMonitor::update_lower_bound(const Snapshot& s) {
     const double reach = speed * (previous_time_ - t0) + tolerance;
     std::size_t kept = 0;
     for (const int i : out_of_reach_) {
-      const std::optional<double> s_reached =
-          first_within_reach(target_from_start(previous_leader_position_, i),
-                             previous_leader_input_, speed, reach, span);
+      const std::optional<double> s_reached = first_within_reach(
+          target_from_start(previous_leader_position_, previous_offsets_, i),
+          previous_offset_rates_.empty() ? previous_leader_input_
+                                         : Vec2(previous_leader_input_ + previous_offset_rates_[i]),
+          speed, reach, span);
       if (s_reached) {
         lower_bound_ = std::max(lower_bound_, previous_time_ + *s_reached - t0);
       } else {
@@ -232,6 +237,8 @@ void MetricsMonitor::update_lower_bound(const Snapshot& s) {
   previous_time_ = state.time;
   previous_leader_position_ = state.leader_position;
   previous_leader_input_ = s.leader_input;
+  previous_offsets_ = state.offset;  // sizes stay: no allocation after the first
+  previous_offset_rates_ = state.offset_rate;
   if (out_of_reach_.empty()) {
     metrics_.formation_lower_bound = lower_bound_;
   } else {

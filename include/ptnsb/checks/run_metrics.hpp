@@ -123,6 +123,8 @@ class MetricsMonitor : public Monitor {
   double lower_bound_ = 0;
   double previous_time_ = 0;
   Vec2 previous_leader_position_{0, 0}, previous_leader_input_{0, 0};
+  // delta_i and delta_i' of the previous sample, when the formation changes shape (else empty).
+  std::vector<Vec2> previous_offsets_, previous_offset_rates_;
 };
 
 }  // namespace ptnsb
