@@ -197,7 +197,9 @@ add_test(NAME sweep.parallel
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/parallel_sweep.sh $<TARGET_FILE:ptnsb>)
 add_test(NAME sweep.untrusted
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/untrusted_sweep.sh $<TARGET_FILE:ptnsb>)
-set_tests_properties(sweep.serial sweep.parallel sweep.untrusted PROPERTIES LABELS sweep
+add_test(NAME sweep.plot
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/plot_sweep.sh $<TARGET_FILE:ptnsb>)
+set_tests_properties(sweep.serial sweep.parallel sweep.untrusted sweep.plot PROPERTIES LABELS sweep
   TIMEOUT 300)
 add_test(NAME slurm.sweep
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep.sh $<TARGET_FILE:ptnsb>)

@@ -22,6 +22,7 @@
 #include "ptnsb/base/number_format.hpp"
 #include "ptnsb/base/scene_label.hpp"
 #include "ptnsb/base/version.hpp"
+#include "ptnsb/io/summary_units.hpp"
 #include "ptnsb/model/parameter_table.hpp"
 #include "test_support.hpp"
 
@@ -522,6 +523,29 @@ TEST(Schema, EveryNumericSummaryFieldHasAUnit) {
   }
   EXPECT_TRUE(missing.empty()) << "numeric fields of summary.json without a unit:"
                                << joined(missing);
+}
+
+// docs/outputs.md's units table is the code's (ptnsb/io/summary_units.hpp, which collect --plot
+// labels its axes with): the same fields, each with the same unit (the doc's remark in
+// parentheses aside: "count (follower-samples)" is "count").
+TEST(Schema, UnitsTableIsTheCodes) {
+  const std::map<std::string, std::string> documented = documented_units();
+  std::vector<std::string> differ;
+  for (const auto& [field, unit] : documented) {
+    const std::string_view code = summary_field_unit(field);
+    const std::string doc_unit = unit.substr(0, unit.find(" ("));
+    if (code != doc_unit)
+      differ.push_back(field + ": docs/outputs.md '" + doc_unit + "', the code '" +
+                       std::string(code) + "'");
+  }
+  for (const SummaryFieldUnit& entry : kSummaryFieldUnits)
+    if (!documented.contains(std::string(entry.field)))
+      differ.push_back(std::string(entry.field) + ": in the code, not in docs/outputs.md");
+  EXPECT_TRUE(differ.empty()) << "the units of docs/outputs.md and of summary_units.hpp differ:"
+                              << joined(differ);
+  EXPECT_EQ(summary_field_unit("min_distance"), "m");
+  EXPECT_EQ(summary_field_unit("parameters.R"), "m");
+  EXPECT_EQ(summary_field_unit("time.dt"), "s");
 }
 
 // The result line says the verdict first, then the paper's metrics: a crowd that formed after

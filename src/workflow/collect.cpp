@@ -19,6 +19,7 @@
 #include "ptnsb/base/output_directory.hpp"
 #include "ptnsb/base/utf8.hpp"
 #include "ptnsb/io/summary.hpp"
+#include "ptnsb/io/summary_units.hpp"
 #include "ptnsb/sim/monitor.hpp"
 #include "workflow/collect.hpp"
 #include "workflow/folder_text.hpp"
@@ -138,6 +139,20 @@ std::string plot_file_name(std::string text) {
   return safe_file_name(text, "_");
 }
 
+// An axis's label: the metric or scene key with its unit (summary.json's units table, the
+// parameter table), "min_distance (m)"; a pure number or a key without a unit has none.
+std::string axis_label(const std::string& key) {
+  const std::string_view unit = summary_field_unit(key);
+  return unit.empty() || unit == "1" ? key : key + " (" + std::string(unit) + ")";
+}
+
+// gnuplot's point type of series k: open shapes first (square, circle, triangles, diamond), then
+// crosses, so that a marker over another of the same place leaves the one beneath in view.
+int series_point_type(std::size_t k) {
+  static constexpr int kPointTypes[] = {4, 6, 8, 10, 12, 1, 2, 3};
+  return kPointTypes[k % std::size(kPointTypes)];
+}
+
 // Writes DIR/plots/<metric>_vs_<axis>[_by_<axis2>].{dat,gp} and draws .png and .svg with gnuplot.
 // Every completed run with a numeric metric is a point; with repeats, a line joins the means.
 std::string draw(const fs::path& dir, const Manifest& m,
@@ -209,7 +224,7 @@ std::string draw(const fs::path& dir, const Manifest& m,
   const bool log_x = m.log[x];
   gp += "# " + base + ": the metric against the sweep's axis, from ../results.csv; redraw with " +
         "`gnuplot " + base + ".gp`\n";
-  gp += "set xlabel " + q(p.axes[0]) + "\nset ylabel " + q(p.metric) +
+  gp += "set xlabel " + q(axis_label(p.axes[0])) + "\nset ylabel " + q(axis_label(p.metric)) +
         "\nset grid\nset key outside right\n";
   if (log_x) gp += "set logscale x\n";
   if (!numeric_x) {
@@ -222,12 +237,17 @@ std::string draw(const fs::path& dir, const Manifest& m,
   gp += "set title " + q(m.name + ": " + p.metric) + "\n";
   const std::string data = q(base + ".dat");
   std::string plot = "plot ";
+  // Each series its own colour, open marker and dash pattern, so that two series of equal values
+  // still show both (the dashes interleave, the markers differ); the key shows line and marker.
   for (std::size_t k = 0; k < groups.size(); ++k) {
     const std::string title = grouped ? q(p.axes[1] + " = " + groups[k]) : q("runs");
+    const std::string style = " lc " + std::to_string(k + 1) + " pt " +
+                              std::to_string(series_point_type(k)) + " dt " +
+                              std::to_string(k % 5 + 1);
     plot += (k ? ", " : "") + data + " index " + std::to_string(2 * k) +
-            " using 1:2 with points pt 7 ps 0.5 lc " + std::to_string(k + 1) + " title " + title +
-            ", " + data + " index " + std::to_string(2 * k + 1) + " using 1:2 with lines lw 2 lc " +
-            std::to_string(k + 1) + " notitle";
+            " using 1:2 with points ps 0.8" + style + " notitle, " + data + " index " +
+            std::to_string(2 * k + 1) + " using 1:2 with linespoints lw 2 ps 1.4" + style +
+            " title " + title;
   }
   gp += "set terminal pngcairo noenhanced size 900,600\nset output " + q(base + ".png") + "\n" +
         plot + "\n";
