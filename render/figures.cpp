@@ -15,6 +15,7 @@
 #include "ptnsb/base/gnuplot_quote.hpp"
 #include "ptnsb/base/number_format.hpp"
 #include "ptnsb/base/output_directory.hpp"
+#include "ptnsb/render/camera.hpp"
 #include "ptnsb/render/external_program.hpp"
 #include "ptnsb/render/palette.hpp"
 #include "ptnsb/render/render_error.hpp"
@@ -77,6 +78,8 @@ struct DataFiles {
   /// More than FigureOptions::max_followers_drawn_one_by_one: Figs. 3-5 draw the median and the
   /// extremes over followers from this file instead of one line per follower.
   fs::path over_followers;
+  /// Everything Fig. 2 draws: the paths, starts, formation polygons and obstacles.
+  Bounds fig2_bounds;
 };
 
 /// The median of `values` (reordered).
@@ -102,6 +105,7 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
                   true,
                   {},
                   {},
+                  {},
                   {}};
   const int n = table.follower_count();
   const std::size_t steps = table.times.size();
@@ -113,6 +117,7 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
     trajectories << "# agent " << a << "\n";
     for (std::size_t k = 0; k < steps; ++k) {
       const Vec2& p = table.at(k, a).position;
+      files.fig2_bounds.add(p);
       trajectories << number(p.x()) << ' ' << number(p.y()) << '\n';
     }
     trajectories << "\n\n";
@@ -129,7 +134,10 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
     for (const Obstacle& o : options.obstacles) {
       if (o.shape == ObstacleShape::segment) {
         any_segment = true;
-        for (const Vec2& q : o.points) segments << number(q.x()) << ' ' << number(q.y()) << '\n';
+        for (const Vec2& q : o.points) {
+          files.fig2_bounds.add(q);
+          segments << number(q.x()) << ' ' << number(q.y()) << '\n';
+        }
         segments << "\n";
         continue;
       }
@@ -144,6 +152,7 @@ DataFiles write_data(const TrajectoryTable& table, const fs::path& dir,
       }
       for (std::size_t k = 0; k <= outline.size(); ++k) {
         const Vec2& q = outline[k % outline.size()];
+        files.fig2_bounds.add(q);
         areas << number(q.x()) << ' ' << number(q.y()) << '\n';
       }
       areas << "\n";
@@ -311,11 +320,53 @@ std::string follower_colour_hex(int follower_1_based, int follower_count) {
   return hex(follower_colour(follower_1_based - 1, follower_count));
 }
 
-std::string fig2(const DataFiles& d, int n) {
+// Fig. 2's page: the image is as tall as the data needs at the full width (a wide scene such as
+// the doorway once filled a third of a 1100 x 800 image, under a key beside it), at most the
+// other figures' height; the key goes in a strip below the plot, the margins are fixed, so that
+// the plot's box and the data's ranges say where everything is (tests/render/figures_test.cpp).
+struct Fig2Page {
+  int width = 0, height = 0;
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;  ///< the ranges: the data with 4% on each side
+  int key_rows = 1;
+};
+constexpr int kFig2Left = 80, kFig2Right = 30, kFig2Top = 45, kFig2Bottom = 55, kFig2KeyRow = 22,
+              kFig2KeyColumns = 4;
+
+Fig2Page fig2_page(const DataFiles& d, int n, int width, int height) {
+  const int entries = (d.obstacle_areas.empty() && d.obstacle_segments.empty() ? 0 : 1) +
+                      (d.polygon_times.empty() ? 0 : 1) + (d.over_followers.empty() ? n : 1) + 3;
+  Fig2Page page;
+  page.width = width;
+  page.key_rows = (entries + kFig2KeyColumns - 1) / kFig2KeyColumns;
+  Bounds b = d.fig2_bounds;
+  if (b.empty()) b.add(Vec2(0, 0), 1);
+  const Vec2 size = (b.max - b.min).cwiseMax(Vec2(1e-6, 1e-6));
+  const Vec2 pad = 0.04 * size;
+  page.x0 = b.min.x() - pad.x();
+  page.x1 = b.max.x() + pad.x();
+  page.y0 = b.min.y() - pad.y();
+  page.y1 = b.max.y() + pad.y();
+  const double plot_w = width - kFig2Left - kFig2Right;
+  const double fixed = kFig2Top + kFig2Bottom + page.key_rows * kFig2KeyRow + 10;
+  const double wanted = fixed + plot_w * (page.y1 - page.y0) / (page.x1 - page.x0);
+  page.height = static_cast<int>(std::clamp(std::ceil(wanted), fixed + 0.25 * plot_w,
+                                            std::max<double>(height, fixed + 0.25 * plot_w)));
+  return page;
+}
+
+std::string fig2(const DataFiles& d, int n, const Fig2Page& page) {
   std::ostringstream s;
+  const double h = page.height, w = page.width;
   s << "set title 'Fig. 2: formation trajectories'\n"
-       "set xlabel 'x (m)'; set ylabel 'y (m)'\nset size ratio -1\nset key outside right top\n"
-       "set grid lc rgb '#dddddd'\n";
+       "set xlabel 'x (m)'; set ylabel 'y (m)'\nset size ratio -1\n"
+    << "set lmargin at screen " << number(kFig2Left / w) << "; set rmargin at screen "
+    << number(1 - kFig2Right / w) << "\nset tmargin at screen " << number(1 - kFig2Top / h)
+    << "; set bmargin at screen " << number((kFig2Bottom + page.key_rows * kFig2KeyRow + 10) / h)
+    << "\nset xrange [" << number(page.x0) << ":" << number(page.x1) << "]; set yrange ["
+    << number(page.y0) << ":" << number(page.y1) << "]\n"
+    << "set key at screen 0.5, screen " << number((page.key_rows * kFig2KeyRow + 5) / h)
+    << " center top horizontal maxcols " << kFig2KeyColumns << " samplen 3\n"
+    << "set grid lc rgb '#dddddd'\n";
   s << "plot ";
   const std::string obstacle = hex(kObstacleColour);
   if (!d.obstacle_areas.empty()) {
@@ -338,21 +389,26 @@ std::string fig2(const DataFiles& d, int n) {
     s << quoted(d.polygons) << " index " << m << " with linespoints dt 2 lw 1 pt 6 ps 0.8 "
       << "lc rgb '#888888' title " << quoted(title) << ", \\\n  ";
   }
+  // The leader's path beneath the followers' and thinner: followers that ride on it (the
+  // doorway's 1 and 2, offset along it) stay in view.
+  s << quoted(d.trajectories)
+    << " index 0 with lines lw 1.25 lc rgb 'black' title 'leader', \\\n  ";
   // Many followers: one key entry for all (their colours follow the index).
   const bool one_by_one = d.over_followers.empty();
   for (int a = 1; a <= n; ++a)
-    s << quoted(d.trajectories) << " index " << a << " with lines lw " << (one_by_one ? "2" : "1")
+    // followers drawn first are wider, so that one on another's path shows beside it
+    s << quoted(d.trajectories) << " index " << a << " with lines lw "
+      << (one_by_one ? number(std::round(10 * (2 + 2.0 * (n - a) / std::max(n - 1, 1))) / 10) : "1")
       << " lc rgb '" << follower_colour_hex(a, n) << "' title "
       << (one_by_one ? quoted("follower " + std::to_string(a))
           : a == 1   ? quoted("followers 1-" + std::to_string(n) + " (colour by index)")
                      : quoted(""))
       << ", \\\n  ";
-  s << quoted(d.trajectories) << " index 0 with lines lw 2.5 lc rgb 'black' title 'leader', \\\n  "
-    << quoted(d.starts) << " using 2:3 every ::1 with points pt 7 ps 1.3 lc rgb '#333333' "
+  s << quoted(d.starts) << " using 2:3 every ::1 with points pt 7 ps 1.3 lc rgb '#333333' "
     << "title 'follower starts', \\\n  " << quoted(d.starts)
     << " using 2:3 every ::0::0 with points pt 5 ps 1.5 lc rgb 'black' "
     << "title 'leader start'\n";
-  s << "set size noratio\n";
+  s << "set size noratio\nunset lmargin; unset rmargin; unset tmargin; unset bmargin\n";
   return s.str();
 }
 
@@ -501,18 +557,21 @@ FigureFiles make_figures(const fs::path& run_dir, const FigureOptions& options) 
 
   struct Figure {
     std::string name, body;
+    int width, height;
   };
-  const std::vector<Figure> figures = {{"fig2_trajectories", fig2(data, n)},
-                                       {"fig3_formation_error", fig3(data, n, options, t_end)},
-                                       {"fig4_inputs", fig4(data, n, options, t_end)},
-                                       {"fig5_distances", fig5(data, n, options, t_end)}};
+  const Fig2Page page = fig2_page(data, n, options.width, options.height);
+  const std::vector<Figure> figures = {
+      {"fig2_trajectories", fig2(data, n, page), page.width, page.height},
+      {"fig3_formation_error", fig3(data, n, options, t_end), options.width, options.height},
+      {"fig4_inputs", fig4(data, n, options, t_end), options.width, options.height},
+      {"fig5_distances", fig5(data, n, options, t_end), options.width, options.height}};
   FigureFiles result;
   std::ostringstream script;
   script << "# Generated by ptnsb (render/figures.cpp) from ../trajectory.csv; redraw in this "
             "folder with `gnuplot figures.gp`\nset encoding utf8\n";
-  const std::string size = std::to_string(options.width) + "," + std::to_string(options.height);
   std::vector<std::string> outputs;
   for (const Figure& f : figures) {
+    const std::string size = std::to_string(f.width) + "," + std::to_string(f.height);
     for (const char* extension : {".png", ".svg"}) {
       const std::string output = f.name + extension;
       outputs.push_back(output);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -66,7 +67,13 @@ TEST(Figures, WritesFourPngsAndSvgsFromTrajectoryCsv) {
     const auto svg = run_dir / "figures" / (std::string(name) + ".svg");
     const testing::Image image = testing::load_png(png);
     EXPECT_EQ(image.width, 900) << png;
-    EXPECT_EQ(image.height, 640) << png;
+    // Fig. 2 is as tall as its data needs at that width, at most the others' height
+    if (std::string(name) == "fig2_trajectories") {
+      EXPECT_LE(image.height, 640) << png;
+      EXPECT_GE(image.height, 200) << png;
+    } else {
+      EXPECT_EQ(image.height, 640) << png;
+    }
     std::ifstream in(svg);
     std::stringstream text;
     text << in.rdbuf();
@@ -201,6 +208,81 @@ TEST(Figures, TimeMarkLabelsNeverShareARow) {
   }
   EXPECT_EQ(labels, 6) << script;  // three marks in each of the two panels
   EXPECT_EQ(heights.size(), 3u) << script;
+}
+
+// The number after `key` in `text` ("set xrange [" -> its first number), or NaN.
+double number_after(const std::string& text, const std::string& key, std::size_t from = 0) {
+  const std::size_t at = text.find(key, from);
+  return at == std::string::npos ? std::nan("")
+                                 : std::strtod(text.c_str() + at + key.size(), nullptr);
+}
+
+// Fig. 2 of a wide scene (a wall 26 m long beside the paper's 3 m of paths: the doorway's shape)
+// fills its image: the ranges are the data's (every point of the .dat files inside, at most 10%
+// more on a side), the image is as tall as the data at its width, so that the data's box, at
+// `size ratio -1` in the fixed margins, covers over half of the image (a third of the height
+// before); and the leader's line is drawn before (beneath) the followers' and thinner.
+TEST(Figures, Fig2IsScaledToItsDataWithTheLeaderBeneath) {
+  ASSERT_FALSE(find_program("gnuplot").empty()) << "install the Debian package 'gnuplot-nox'";
+  const auto run_dir = testing::fresh_directory("run");
+  write_csv(run_dir, 6.0, 10);
+  FigureOptions options;
+  options.radii = {0.1, 0.1, 0.1, 0.1};
+  options.obstacles = {Obstacle::segment(Vec2(-12, -1.5), Vec2(14, -1.5))};
+  make_figures(run_dir, options);
+  const std::string script = figure_script(run_dir, "fig2_trajectories");
+  ASSERT_FALSE(script.empty());
+  const double width = number_after(script, "size "),
+               height =
+                   number_after(script, "size " + std::to_string(static_cast<int>(width)) + ",");
+  const double x0 = number_after(script, "set xrange ["),
+               x1 = number_after(script, ":", script.find("set xrange ["));
+  const double y0 = number_after(script, "set yrange ["),
+               y1 = number_after(script, ":", script.find("set yrange ["));
+  const double left = number_after(script, "set lmargin at screen "),
+               right = number_after(script, "set rmargin at screen "),
+               top = number_after(script, "set tmargin at screen "),
+               bottom = number_after(script, "set bmargin at screen ");
+  ASSERT_FALSE(std::isnan(x0 + x1 + y0 + y1 + left + right + top + bottom + width + height))
+      << "fig2 sets no explicit ranges and margins:\n"
+      << script;
+  // every point of the data files Fig. 2 reads lies inside the ranges, which add at most 10%
+  double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
+  for (const char* file : {"trajectories.dat", "obstacle_segments.dat", "polygons.dat"}) {
+    std::ifstream in(run_dir / "figures" / file);
+    ASSERT_TRUE(in) << file;
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream row(line);
+      double x = 0, y = 0;
+      row >> x >> y;
+      lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x), lo_y = std::min(lo_y, y),
+      hi_y = std::max(hi_y, y);
+    }
+  }
+  EXPECT_TRUE(x0 <= lo_x && hi_x <= x1 && y0 <= lo_y && hi_y <= y1)
+      << "ranges [" << x0 << ", " << x1 << "] x [" << y0 << ", " << y1 << "], data [" << lo_x
+      << ", " << hi_x << "] x [" << lo_y << ", " << hi_y << "]";
+  EXPECT_LE(x1 - x0, 1.1 * (hi_x - lo_x));
+  EXPECT_LE(y1 - y0, 1.1 * (hi_y - lo_y));
+  // the data's box at size ratio -1 in the plot's box, against the whole image
+  const double plot_w = (right - left) * width, plot_h = (top - bottom) * height;
+  const double scale = std::min(plot_w / (x1 - x0), plot_h / (y1 - y0));
+  const double used = (x1 - x0) * scale * (y1 - y0) * scale / (width * height);
+  EXPECT_GE(used, 0.5) << "the data covers " << used << " of the " << width << " x " << height
+                       << " image";
+  EXPECT_GE((y1 - y0) * scale / height, 0.5)
+      << "the data uses " << (y1 - y0) * scale / height << " of the image's height";
+  // the leader's line (index 0) before every follower's, and thinner
+  const std::size_t plot = script.find("\nplot ");
+  const std::size_t leader = script.find("index 0 with lines lw", plot);
+  const double leader_lw = number_after(script, "lw ", leader);
+  for (int a = 1; a <= 4; ++a) {
+    const std::size_t follower = script.find("index " + std::to_string(a) + " with lines lw", plot);
+    ASSERT_NE(follower, std::string::npos) << script;
+    EXPECT_LT(leader, follower) << "follower " << a << " is drawn beneath the leader's line";
+    EXPECT_LT(leader_lw, number_after(script, "lw ", follower)) << "follower " << a;
+  }
 }
 
 TEST(Figures, MissingGnuplotIsReportedWithItsDebianPackage) {
