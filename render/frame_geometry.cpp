@@ -297,9 +297,14 @@ void build_world_layer(const FrameScene& scene, const FrameState& state, const T
       mesh.ring(c, r - 1.5 * unit, r, rim);
     }
     if (lookahead_of(scene, fi) > 0 && fi < state.headings.size()) {
+      // To the rim, and at least kMinNosePixels from the centre: on a disc of a few pixels (the
+      // paper-unicycle's at the default camera, about 4) a nose inside it would not show.
       const Vec2 rim_point =
           camera.to_pixel(body + scene.radii[fi] * heading_vector(state.headings[fi]));
-      mesh.line(c, rim_point, std::clamp(0.2 * r, 1.5 * unit, 3 * unit), kNoseColour);
+      const Vec2 nose_end = r >= kMinNosePixels * unit || r <= 0
+                                ? rim_point
+                                : c + (rim_point - c) * (kMinNosePixels * unit / r);
+      mesh.line(c, nose_end, std::clamp(0.2 * r, 1.5 * unit, 3 * unit), kNoseColour);
       // On a disc of a few pixels a white core would hide the nose: the dot is then dark only.
       const Vec2 q = camera.to_pixel(state.positions[fi]);
       const double dot = std::clamp(0.2 * r, 1.25 * unit, 3.5 * unit);

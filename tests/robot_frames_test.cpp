@@ -3,10 +3,12 @@
 // robot keeps its plain disc.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 
 #include "ptnsb/model/model.hpp"
 #include "ptnsb/model/state.hpp"
+#include "ptnsb/render/frame_geometry.hpp"
 #include "ptnsb/render/frame_recorder.hpp"
 #include "ptnsb/render/palette.hpp"
 #include "render/render_test_support.hpp"
@@ -111,6 +113,52 @@ TEST(RobotFrames, NoseAlongTheHeadingDiscAboutTheBody) {
   // The dot at q: a white core.
   const Vec2 q = kBody + kLookahead * e;
   EXPECT_EQ(ahead.at(pixel(q)), (Colour{255, 255, 255, 255})) << describe(ahead.at(pixel(q)));
+}
+
+// A robot of a few pixels (the paper-unicycle's are about 4 at the default camera) still shows
+// its heading: the nose reaches kMinNosePixels from the centre, out of the disc, along the
+// heading and not behind it; turned by pi, the other way.
+TEST(RobotFrames, TinyRobotsNoseReachesOutOfItsDisc) {
+  const Model model = one_robot(RobotModel::unicycle);
+  const double theta = 2.5;  // up and left: clear of the leader and the target
+  const Vec2 e = heading_vector(theta);
+  RenderOptions options;
+  Camera camera;
+  auto draw_far = [&](double heading, const std::string& name) {
+    options.out_dir = testing::fresh_directory(name);
+    options.png = true;
+    options.width = 640;
+    options.height = 480;
+    options.edges = std::vector<Edge>{};
+    options.extra_points = {Vec2(-20, -20), Vec2(20, 20)};  // about 9 pixels per metre
+    {
+      FrameRecorder recorder(model, options);
+      camera = recorder.fixed_camera();
+      std::vector<FollowerCommand> commands(1);
+      const Snapshot snapshot{model, at_heading(model, heading), commands, Vec2(0, 0), {}};
+      recorder.on_end(snapshot, RunEnd{});
+      EXPECT_EQ(recorder.error(), "");
+    }
+    return testing::load_png(options.out_dir / "frames/frame_000000.png");
+  };
+  const testing::Image ahead = draw_far(theta, "tiny-ahead");
+  const testing::Image turned = draw_far(theta + std::numbers::pi, "tiny-turned");
+  const double r = kRadius * camera.scale;
+  ASSERT_LT(r, 5) << "the disc must be tiny";
+  const double unit = std::max(1.0, camera.height / 720.0);
+  // beyond the rim, short of the nose's end: 0.8 of the shortest nose, at least 1.5 px past r
+  const double reach = std::max(0.8 * kMinNosePixels * unit, r + 1.5);
+  const Vec2 c = camera.to_pixel(kBody);
+  const Vec2 dir(e.x(), -e.y());  // the image's y grows downwards
+  const Vec2 front = c + reach * dir, back = c - reach * dir;
+  auto dark = [](Colour a) {
+    return a.r + a.g + a.b + 200 < kBackground.r + kBackground.g + kBackground.b;
+  };
+  EXPECT_TRUE(dark(ahead.at(front))) << "no nose " << reach << " px ahead of a disc of " << r
+                                     << " px: " << describe(ahead.at(front));
+  EXPECT_EQ(ahead.at(back), kBackground) << describe(ahead.at(back));
+  EXPECT_TRUE(dark(turned.at(back))) << "the turned robot's nose: " << describe(turned.at(back));
+  EXPECT_EQ(turned.at(front), kBackground) << describe(turned.at(front));
 }
 
 // A point robot at the same place has no nose: its disc is its colour all round the centre.

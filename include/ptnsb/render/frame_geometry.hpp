@@ -9,6 +9,11 @@
 
 namespace ptnsb::render {
 
+/// The shortest nose (heading marker) of a robot that turns, from its disc's centre, in pixels
+/// at 720 rows (scaled with the image height): a disc smaller than that gets a nose that sticks
+/// out of it, so that its heading shows at any zoom.
+inline constexpr double kMinNosePixels = 8;
+
 /// A vertex in pixel coordinates (see Camera) with a straight-alpha colour.
 struct Vertex {
   float x = 0, y = 0;
