@@ -34,15 +34,23 @@
   const neighbours = D.neighbours;  // per follower: the agents it hears (-1 = leader), or null
   const t0 = times[0], tEnd = times[F - 1];
 
-  // ---- colours: 20 distinct for small N, else a colour map by index (no repeats) -------------
-  const PALETTE = ['#1f77b4', '#ff7f0e', '#2ca02c', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f',
-    '#bcbd22', '#17becf', '#393b79', '#aec7e8', '#ffbb78', '#98df8a', '#c5b0d5', '#c49c94',
-    '#f7b6d2', '#637939', '#dbdb8d', '#9edae5', '#843c39'];
-  const BUCKETS = N <= PALETTE.length ? N : 64;  // colours drawn with one path each
+  // ---- colours: the frames' and the video's (render/palette.hpp, written in by viewer.cpp) ----
+  // Up to its 20 colours one each; beyond, the colour map by index, in 64 buckets drawn with one
+  // path each, each the map's colour at its middle follower.
+  const PALETTE = D.colours.palette;
+  const MAP = D.colours.colour_map.map(h => [1, 3, 5].map(k => parseInt(h.substr(k, 2), 16)));
+  function hex(rgb) { return '#' + rgb.map(v => v.toString(16).padStart(2, '0')).join(''); }
+  function colourMap(x) {  // palette.hpp's colour_map(): linear between the anchors
+    const at = Math.min(Math.max(x, 0), 1) * (MAP.length - 1), k = Math.floor(at);
+    if (k + 1 >= MAP.length) return hex(MAP[MAP.length - 1]);
+    const f = at - k;
+    return hex(MAP[k].map((u, c) => Math.floor(u + (MAP[k + 1][c] - u) * f + 0.5)));
+  }
+  const BUCKETS = N <= PALETTE.length ? N : 64;
   const bucketColour = [];
   for (let b = 0; b < BUCKETS; ++b) {
-    bucketColour.push(N <= PALETTE.length ? PALETTE[b]
-      : 'hsl(' + Math.round(300 * b / (BUCKETS - 1)) + ',70%,45%)');
+    const middle = (Math.ceil(b * N / BUCKETS) + Math.ceil((b + 1) * N / BUCKETS) - 1) / 2;
+    bucketColour.push(N <= PALETTE.length ? PALETTE[b] : colourMap(middle / (N - 1)));
   }
   const bucketOf = new Uint16Array(N);
   for (let i = 0; i < N; ++i) bucketOf[i] = N <= PALETTE.length ? i : Math.floor(i * BUCKETS / N);
@@ -59,7 +67,7 @@
   const scrub = $('scrub'), clock = $('clock'), playButton = $('play');
   const tip = $('tip'), info = $('info');
   const toggles = {};
-  for (const k of ['trails', 'zones', 'targets', 'obstacles', 'safety', 'deadlocks', 'contacts']) {
+  for (const k of ['trails', 'zones', 'targets', 'obstacles', 'safety', 'deadlocks', 'contacts', 'legend']) {
     toggles[k] = $('show-' + k);
   }
   // Trails of thousands of followers are unreadable and slow: off by default above 200.
@@ -107,8 +115,12 @@
   function fit() {
     const b = D.bounds;  // [xmin, ymin, xmax, ymax], every follower, the leader, obstacles
     const w = Math.max(b[2] - b[0], 1e-6), h = Math.max(b[3] - b[1], 1e-6);
-    cam.scale = 0.92 * Math.min(view.width / w, view.height / h);
-    cam.cx = (b[0] + b[2]) / 2; cam.cy = (b[1] + b[3]) / 2;
+    // the run right of the legend, when it is shown and leaves the run half the width or more
+    const legend = $('legend');
+    let left = toggles.legend.checked ? legend.offsetLeft + legend.offsetWidth + 8 : 0;
+    if (left > view.width / 2) left = 0;
+    cam.scale = 0.92 * Math.min((view.width - left) / w, view.height / h);
+    cam.cx = (b[0] + b[2]) / 2 - left / 2 / cam.scale; cam.cy = (b[1] + b[3]) / 2;
     changed();
   }
   // world -> canvas pixel (y up in the world, down on the canvas)
@@ -335,15 +347,23 @@
     ctx.closePath();
     ctx.fill();
   }
+  // Contacts so far: a red cross where two followers touched, a red ring where a follower
+  // touched an obstacle (contacts.csv's obstacle:k); counted as drawn, for the test hook.
+  const contactMarks = { followers: 0, obstacles: 0 };
+  function contactCross(x, y) {
+    const s = 6;
+    ctx.moveTo(x - s, y - s); ctx.lineTo(x + s, y + s);
+    ctx.moveTo(x - s, y + s); ctx.lineTo(x + s, y - s);
+  }
+  function contactRing(x, y) { ctx.moveTo(x + 6, y); ctx.arc(x, y, 6, 0, 2 * Math.PI); }
   function drawContacts() {
     ctx.strokeStyle = '#e60000';
     ctx.lineWidth = 2.5;
     ctx.beginPath();
     for (const c of D.contacts) {
       if (c.t > simTime + 1e-9) break;  // sorted by time
-      const x = px(c.x), y = py(c.y), s = 6;
-      ctx.moveTo(x - s, y - s); ctx.lineTo(x + s, y + s);
-      ctx.moveTo(x - s, y + s); ctx.lineTo(x + s, y - s);
+      if (c.obstacle) { contactRing(px(c.x), py(c.y)); ++contactMarks.obstacles; }
+      else { contactCross(px(c.x), py(c.y)); ++contactMarks.followers; }
     }
     ctx.stroke();
   }
@@ -424,6 +444,7 @@
     if (robots) drawNoses(f);
     drawLeader(f);
     if (toggles.deadlocks.checked) drawDeadlocks();
+    contactMarks.followers = contactMarks.obstacles = 0;
     if (toggles.contacts.checked) drawContacts();
     drawSelection(f);
     drawScaleBar();
@@ -445,7 +466,10 @@
       medErr[k] = N ? tmp[N >> 1] : 0;
     }
   }
-  const plotPad = { l: 52, r: 12, t: 12, b: 22 };
+  // The caption has a strip of its own above the curves' area, and the labels of the prescribed
+  // times two rows below it, so that no curve runs over text and no label over another.
+  const plotPad = { l: 52, r: 12, t: 22, b: 32 };
+  let plotLayout = null;  // what drawPlot() last drew where (the test hook)
   let plotTop = 1e-3;
   for (let k = 0; k < F; ++k) plotTop = Math.max(plotTop, maxErr[k]);
   let plotLow = plotTop;
@@ -462,6 +486,8 @@
     pctx.beginPath();
     for (let k = 0; k < F; k += stride) {
       const x = plotX(times[k]), y = plotY(values(k));
+      plotLayout.curveTop = Math.min(plotLayout.curveTop, y);
+      plotLayout.curveBottom = Math.max(plotLayout.curveBottom, y);
       if (k === 0) pctx.moveTo(x, y); else pctx.lineTo(x, y);
     }
     pctx.stroke();
@@ -478,17 +504,43 @@
       pctx.beginPath(); pctx.moveTo(plotPad.l, y); pctx.lineTo(plot.width - plotPad.r, y); pctx.stroke();
       pctx.fillText(e.toExponential(0) + ' m', 4, y + 4);
     }
-    for (const [k, label] of [[1, 't0+T'], [2, 't0+2T'], [3, 't0+3T']]) {
+    const layout = { area: [plotPad.l, plotPad.t, plot.width - plotPad.r, plot.height - plotPad.b],
+      labels: [], caption: null, curveTop: Infinity, curveBottom: -Infinity };
+    const box = (text, x, y) => {  // canvas box [x0, y0, x1, y1] of text drawn at (x, baseline y)
+      const m = pctx.measureText(text);
+      return [x, y - m.actualBoundingBoxAscent, x + m.width, y + m.actualBoundingBoxDescent];
+    };
+    // Prescribed times: each label right of its line in the first of two rows where it clears
+    // the labels before it; else its short form ("2T"); else after the last label of a row.
+    const rowY = [plot.height - plotPad.b + 13, plot.height - plotPad.b + 26], rowEnd = [-Infinity, -Infinity];
+    for (const [k, label, short] of [[1, 't0+T', 'T'], [2, 't0+2T', '2T'], [3, 't0+3T', '3T']]) {
       const t = D.t0 + k * D.T;
       if (t > tEnd) continue;
       const x = plotX(t);
       pctx.beginPath(); pctx.moveTo(x, plotPad.t); pctx.lineTo(x, plot.height - plotPad.b); pctx.stroke();
-      pctx.fillText(label, x + 3, plot.height - 8);
+      let placed = null;
+      for (const text of [label, short]) {
+        const w = pctx.measureText(text).width;
+        const at = Math.min(x + 3, plot.width - 2 - w);
+        const row = rowEnd.findIndex(end => at >= end + 4);
+        if (row >= 0) { placed = [text, at, row]; break; }
+      }
+      if (!placed) {
+        const row = rowEnd[0] <= rowEnd[1] ? 0 : 1;
+        placed = [short, rowEnd[row] + 4, row];
+      }
+      const [text, at, row] = placed;
+      pctx.fillText(text, at, rowY[row]);
+      const b = box(text, at, rowY[row]);
+      rowEnd[row] = b[2];
+      layout.labels.push({ text, box: b });
     }
-    pctx.fillText('formation error |' + (robots ? 'q_i' : 'p_i') +
+    const caption = 'formation error |' + (robots ? 'q_i' : 'p_i') +
       ' - p_L - delta_i|: max (black) and median (grey) over followers' +
-      (selected >= 0 ? ', ' + names[selected] + ' (colour)' : '') + '; click to scrub',
-      plotPad.l + 70, plotPad.t + 10);
+      (selected >= 0 ? ', ' + names[selected] + ' (colour)' : '') + '; click to scrub';
+    pctx.fillText(caption, plotPad.l, 14);
+    layout.caption = box(caption, plotPad.l, 14);
+    plotLayout = layout;
     const stride = Math.max(1, Math.floor(F / (plot.width * 2)));
     pctx.lineWidth = 1.5;
     plotCurve(k => medErr[k], stride, '#999');
@@ -538,7 +590,9 @@
     if (s.time_to_formation === null) lines.push('not formed (outside the convergence tolerance at the end)');
     add('formed at t =', s.time_to_formation, ' s');
     add('final formation error', s.formation_error_final, ' m');
-    add('contacts', s.contacts);
+    // summary.json counts follower pairs (contacts) and obstacles (obstacle_contacts) apart
+    add('contacts between followers', s.contacts);
+    add('contacts with obstacles', s.obstacle_contacts);
     add('deadlock events', s.deadlock_events);
     add('safety layer active in', s.safety_active_fraction === undefined ? undefined
       : (100 * s.safety_active_fraction).toFixed(2) + '%', ' of follower-samples');
@@ -546,6 +600,66 @@
     return lines.join('\n');
   }
   function updateInfo() { info.textContent = selected >= 0 ? describe(selected) : describeRun(); }
+
+  // ---- the legend: every mark of the plane, each with a swatch drawn as the plane draws it -----
+  function buildLegend() {
+    const legend = $('legend');
+    const SW = 14;
+    function entry(parent, label, paint, colour) {
+      const row = document.createElement('div');
+      row.className = 'entry';
+      const c = document.createElement('canvas');
+      c.width = SW; c.height = SW;
+      const g = c.getContext('2d');
+      paint(g, SW / 2, SW / 2);
+      if (colour) row.dataset.colour = colour;
+      const text = document.createElement('span');
+      text.textContent = label;
+      row.append(c, text);
+      parent.append(row);
+      return row;
+    }
+    const disc = colour => (g, x, y) => { g.fillStyle = colour; g.beginPath(); g.arc(x, y, 5.5, 0, 2 * Math.PI); g.fill(); };
+    const list = document.createElement('div');
+    if (N <= PALETTE.length) {
+      const followers = document.createElement('div');
+      if (N > 10) followers.className = 'columns';
+      followers.id = 'legend-followers';
+      // column by column, as the frames' legend
+      const rows = N > 10 ? Math.ceil(N / 2) : N;
+      for (let r = 0; r < rows; ++r) {
+        for (const i of N > 10 ? [r, r + rows] : [r]) {
+          if (i < N) entry(followers, 'follower ' + names[i], disc(colourOf(i)), colourOf(i)).dataset.follower = i;
+          else followers.append(document.createElement('div'));
+        }
+      }
+      list.append(followers);
+    } else {
+      entry(list, 'followers 1..' + N + ' by index', (g) => {
+        for (let x = 0; x < SW; ++x) { g.fillStyle = colourMap(x / (SW - 1)); g.fillRect(x, 2, 1, SW - 4); }
+      });
+    }
+    entry(list, 'leader', (g, x, y) => {
+      g.fillStyle = '#141414'; g.beginPath();
+      g.moveTo(x, y - 6); g.lineTo(x + 6, y); g.lineTo(x, y + 6); g.lineTo(x - 6, y); g.closePath(); g.fill();
+    });
+    entry(list, 'target p_L + delta_i', (g, x, y) => {
+      g.strokeStyle = '#555'; g.lineWidth = 1.5; g.beginPath();
+      g.moveTo(x - 4, y - 4); g.lineTo(x + 4, y + 4); g.moveTo(x - 4, y + 4); g.lineTo(x + 4, y - 4); g.stroke();
+    });
+    entry(list, 'R zone', (g, x, y) => { g.strokeStyle = ZONE; g.beginPath(); g.arc(x, y, 6, 0, 2 * Math.PI); g.stroke(); });
+    entry(list, 'avoidance active (d <= R)', (g, x, y) => { g.fillStyle = SAFETY; g.beginPath(); g.arc(x, y, 6.5, 0, 2 * Math.PI); g.fill(); });
+    if (D.obstacles.length) entry(list, 'obstacle', (g) => { g.fillStyle = '#485468'; g.fillRect(2, 2, SW - 4, SW - 4); });
+    entry(list, 'deadlock', (g, x, y) => {
+      g.fillStyle = '#f0a000'; g.strokeStyle = '#7a4a00'; g.beginPath();
+      g.moveTo(x, y - 6); g.lineTo(x + 6, y + 4.5); g.lineTo(x - 6, y + 4.5); g.closePath(); g.fill(); g.stroke();
+    });
+    const red = g => { g.strokeStyle = '#e60000'; g.lineWidth = 2; g.beginPath(); };
+    entry(list, 'contact of two followers', (g, x, y) => { red(g); g.moveTo(x - 5, y - 5); g.lineTo(x + 5, y + 5); g.moveTo(x - 5, y + 5); g.lineTo(x + 5, y - 5); g.stroke(); });
+    entry(list, 'contact with an obstacle', (g, x, y) => { red(g); g.arc(x, y, 5, 0, 2 * Math.PI); g.stroke(); });
+    legend.append(list);
+  }
+  function updateLegend() { $('legend').style.display = toggles.legend.checked ? '' : 'none'; }
 
   // ---- events -------------------------------------------------------------------------------
   let drag = null;
@@ -608,6 +722,7 @@
   playButton.addEventListener('click', () => setPlaying(!playing));
   $('fit').addEventListener('click', fit);
   for (const k in toggles) toggles[k].addEventListener('change', changed);
+  toggles.legend.addEventListener('change', updateLegend);
   window.addEventListener('keydown', e => {
     if (e.key === ' ') { e.preventDefault(); setPlaying(!playing); }
     if (e.key === 'f') fit();
@@ -662,8 +777,18 @@
     heading: i => (robots ? heading[frame * N + i] : null),
     selected: () => selected,
     describe: i => describe(i),
+    /// the info box's text now
+    info: () => info.textContent,
+    /// follower i's colour ("#rrggbb") as the plane and its trail draw it
+    colour: i => colourOf(i),
+    /// the contact marks drawn now: crosses between followers, rings at obstacles
+    contactMarks: () => ({ followers: contactMarks.followers, obstacles: contactMarks.obstacles }),
+    /// the plot as last drawn, in its canvas's pixels: the curves' area [x0, y0, x1, y1], the
+    /// caption's box, each prescribed-time label {text, box}, the curves' highest and lowest y
+    plotLayout: () => JSON.parse(JSON.stringify(plotLayout)),
   });
 
+  buildLegend();
   resize();
   fit();
   setTime(t0, false);

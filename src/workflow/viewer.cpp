@@ -19,6 +19,7 @@
 #include "ptnsb/base/text_file.hpp"
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/model/model.hpp"
+#include "ptnsb/render/palette.hpp"
 #include "ptnsb/scene/scene.hpp"
 #include "workflow/json_integer.hpp"
 
@@ -293,7 +294,14 @@ json contacts_json(const fs::path& file) {
     throw std::runtime_error("viewer: " + std::string(e.what()));
   }
   for (const csv::ContactRow& c : rows) {
-    list.push_back({{"t", c.t}, {"a", c.name_a}, {"b", c.name_b}, {"x", c.x}, {"y", c.y}});
+    // A follower's contact with a static obstacle names "obstacle:k" as agent_b (docs/outputs.md):
+    // the page draws and counts it apart from the contacts between followers.
+    list.push_back({{"t", c.t},
+                    {"a", c.name_a},
+                    {"b", c.name_b},
+                    {"x", c.x},
+                    {"y", c.y},
+                    {"obstacle", c.agent_b.starts_with("obstacle:")}});
   }
   std::stable_sort(list.begin(), list.end(), [](const json& p, const json& q) {
     return p.at("t").get<double>() < q.at("t").get<double>();
@@ -345,6 +353,26 @@ json read_summary(const fs::path& summary_file) {
   }
   if (!summary.is_object()) fail(summary_file, 0, "expected a JSON object (the summary of a run)");
   return summary;
+}
+
+// "#rrggbb" of a colour of the frames' palette.
+std::string hex_colour(const render::Colour& c) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string out = "#";
+  for (const std::uint8_t v : {c.r, c.g, c.b}) {
+    out += kDigits[v >> 4];
+    out += kDigits[v & 15];
+  }
+  return out;
+}
+
+// The frames' and the video's follower colours (ptnsb/render/palette.hpp), so that the page
+// colours every follower as they do: the palette up to its size, the colour map beyond.
+json palette_json() {
+  json palette = json::array(), map = json::array();
+  for (const render::Colour& c : render::kFollowerPalette) palette.push_back(hex_colour(c));
+  for (const render::Colour& c : render::kFollowerColourMap) map.push_back(hex_colour(c));
+  return {{"palette", palette}, {"colour_map", map}};
 }
 
 // summary.json's deadlocks name the follower; the page draws by index. In time order.
@@ -406,11 +434,12 @@ json static_data(const fs::path& dir, const json& summary, const RunFacts& facts
   data["obstacles"] = obstacles;
   data["contacts"] = contacts_json(dir / "contacts.csv");
   data["deadlocks"] = deadlocks_json(summary, facts);
+  data["colours"] = palette_json();
   json brief = json::object();
   for (const char* key :
-       {"status", "contacts", "min_distance", "min_clearance", "time_to_formation",
-        "formation_error_final", "formation_error_at_prescribed_time", "deadlock_events",
-        "safety_active_fraction", "saturated_fraction", "collision_free"}) {
+       {"status", "contacts", "obstacle_contacts", "min_distance", "min_clearance",
+        "time_to_formation", "formation_error_final", "formation_error_at_prescribed_time",
+        "deadlock_events", "safety_active_fraction", "saturated_fraction", "collision_free"}) {
     if (summary.contains(key)) brief[key] = summary[key];
   }
   data["summary"] = brief;

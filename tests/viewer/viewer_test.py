@@ -13,6 +13,13 @@ only where its layer is (trails, R zones, targets, safety activity in this run; 
 deadlocks and contacts in a copy of it whose files list one of each, redrawn with `ptnsb render
 DIR --viewer`).
 
+pictures (part of correctness): the doorway without avoidance and safety (`--set avoidance=false --set safety=false`:
+contacts between followers and with the walls) shows summary.json's two contact counts in its info
+box and draws as many marks of each kind; on it (also in a window 480 px wide) and on the paper's
+and the arena's runs no curve of the plot reaches its caption and no two prescribed-time labels overlap; on robotarium-arena (20 followers)
+every follower's colour (the hook, its disc's pixels, its legend swatch) is the frames' palette,
+read from include/ptnsb/render/palette.hpp, and the legend lists every follower and every mark.
+
 frame-rate: scenes/swarm-10k.yaml for 0.5 s; the page plays and the intervals between
 requestAnimationFrame callbacks are measured: the median must be at most 1000/30 ms.
 
@@ -21,6 +28,7 @@ measured frames). Fails loudly when chromium, chromedriver or selenium is missin
 """
 import json
 import math
+import re
 
 import numpy
 import os
@@ -402,8 +410,128 @@ def correctness(ptnsb, work, screenshots):
             page.d.save_screenshot(os.path.join(screenshots, "viewer-events.png"))
         errors = page.console_errors()
         check(not errors, f"console errors: {errors}")
+        page = Page(driver, os.path.join(paper, "viewer.html"))
+        check_plot_text(page, "paper")
+        pictures(ptnsb, work, driver)
     finally:
         driver.quit()
+
+
+def frames_palette():
+    """kFollowerPalette of include/ptnsb/render/palette.hpp, as (r, g, b) tuples."""
+    header = os.path.join(os.path.dirname(__file__), "..", "..", "include", "ptnsb", "render",
+                          "palette.hpp")
+    with open(header) as f:
+        text = f.read()
+    block = text[text.index("kFollowerPalette{{"):]
+    block = block[:block.index("}};")]
+    return [tuple(int(v) for v in m) for m in
+            re.findall(r"\{(\d+), (\d+), (\d+), 255\}", block)]
+
+
+def hex_rgb(text):
+    return tuple(int(text[k:k + 2], 16) for k in (1, 3, 5))
+
+
+def boxes_overlap(a, b):
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+def check_plot_text(page, what):
+    """No curve of the plot reaches its caption; no two prescribed-time labels overlap, and each
+    stays inside the canvas."""
+    layout = page.js("return window.ptnsbViewer.plotLayout();")
+    caption = layout["caption"]
+    check(caption[3] < layout["curveTop"], f"{what}: the plot's curves reach y = "
+          f"{layout['curveTop']:.1f} px, over the caption (down to {caption[3]:.1f} px)")
+    labels = layout["labels"]
+    width = page.js("return document.getElementById('plot').width;")
+    height = page.js("return document.getElementById('plot').height;")
+    for k, a in enumerate(labels):
+        box = a["box"]
+        check(0 <= box[0] and box[2] <= width and 0 <= box[1] and box[3] <= height,
+              f"{what}: label {a['text']} at {box} leaves the plot's {width} x {height} canvas")
+        check(not boxes_overlap(box, caption), f"{what}: label {a['text']} overlaps the caption")
+        for b in labels[k + 1:]:
+            check(not boxes_overlap(box, b["box"]),
+                  f"{what}: labels {a['text']} {box} and {b['text']} {b['box']} overlap")
+    print(f"{what}: caption clear of the curves, labels {[a['text'] for a in labels]} apart")
+
+
+def pictures(ptnsb, work, driver):
+    doorway = os.path.join(work, "doorway-touching")
+    run(ptnsb, "run", "doorway", "--out", doorway, "--force", "--no-video", "--no-figures", "-q",
+        "--set", "avoidance=false", "--set", "safety=false")
+    with open(os.path.join(doorway, "summary.json")) as f:
+        summary = json.load(f)
+    pairs, walls = summary["contacts"], summary["obstacle_contacts"]
+    check(pairs > 0 and walls > 0, f"the doorway without avoidance: {pairs} contacts between "
+          f"followers and {walls} with obstacles, expected some of each")
+    page = Page(driver, os.path.join(doorway, "viewer.html"))
+    page.scrub(summary["final_time"])
+    info = page.js("return window.ptnsbViewer.info();")
+    for line in (f"contacts between followers {pairs}", f"contacts with obstacles {walls}"):
+        check(line in info.split("\n"), f"doorway: the info box does not say '{line}':\n{info}")
+    marks = page.js("return window.ptnsbViewer.contactMarks();")
+    check(marks == {"followers": pairs, "obstacles": walls},
+          f"doorway: {marks} contact marks drawn, summary.json has {pairs} between followers and "
+          f"{walls} with obstacles")
+    check_plot_text(page, "doorway")
+    # in a narrow window the prescribed times' lines stand about 25 px apart (T = 1 s of 16 s)
+    size = driver.get_window_size()
+    driver.set_window_size(480, size["height"])
+    page.wait(lambda d: d.execute_script("return document.getElementById('plot').width <= 480 && "
+                                         "window.ptnsbViewer.drawn()"))
+    check_plot_text(page, "doorway, 480 px wide")
+    driver.set_window_size(size["width"], size["height"])
+    page.wait(lambda d: d.execute_script("return document.getElementById('plot').width > 480 && "
+                                         "window.ptnsbViewer.drawn()"))
+    check(not page.console_errors(), f"console errors: {page.console_errors()}")
+
+    arena = os.path.join(work, "robotarium-arena")
+    run(ptnsb, "run", "robotarium-arena", "--out", arena, "--force", "--no-video", "--no-figures",
+        "-q")
+    palette = frames_palette()
+    check(len(palette) == 20, f"palette.hpp: {len(palette)} colours read, expected 20")
+    page = Page(driver, os.path.join(arena, "viewer.html"))
+    n = page.js("return window.ptnsbViewer.followerCount;")
+    page.scrub(page.js("return window.ptnsbViewer.frameTime();") + 1e6)  # the last frame
+    for name in ("trails", "zones", "targets", "safety", "contacts", "deadlocks"):
+        page.set_toggle(name, False)
+    scale = page.js("return window.ptnsbViewer.scale();")
+    swatches = page.js(
+        "return Array.from(document.querySelectorAll('#legend-followers [data-follower]')).map(e => {"
+        "  const c = e.querySelector('canvas'), d = c.getContext('2d').getImageData(c.width / 2,"
+        "    c.height / 2, 1, 1).data;"
+        "  return [+e.dataset.follower, e.dataset.colour, [d[0], d[1], d[2]], e.textContent]; });")
+    check(sorted(s[0] for s in swatches) == list(range(n)),
+          f"the legend lists followers {[s[0] for s in swatches]}, expected 0..{n - 1}")
+    radius = 0.055
+    for i in range(n):
+        want = palette[i]
+        hook = hex_rgb(page.js("return window.ptnsbViewer.colour(arguments[0]);", i))
+        check(hook == want, f"follower {i + 1}: the viewer's colour {hook}, the frames' {want}")
+        # the disc's pixel half-way to its rim, across the heading (clear of the nose and dot)
+        bx, by = page.js("return window.ptnsbViewer.body(arguments[0]);", i)
+        h = page.js("return window.ptnsbViewer.heading(arguments[0]);", i)
+        x, y = page.project(bx - 0.5 * radius * math.sin(h), by + 0.5 * radius * math.cos(h))
+        pixel = page.line(round(x), round(y), 1, 1)[0]
+        check(colour_distance(pixel, want) <= 6,
+              f"follower {i + 1}: its disc is drawn in {pixel}, the frames' colour is {want} "
+              f"({scale:.0f} px/m)")
+    for follower, colour, pixel, label in swatches:
+        check(hex_rgb(colour) == palette[follower] and colour_distance(pixel, palette[follower]) <= 6,
+              f"legend '{label}': swatch {colour}, pixel {pixel}, the frames' colour is "
+              f"{palette[follower]}")
+    legend = page.js("return document.getElementById('legend').innerText;")
+    for mark in ("leader", "target", "R zone", "avoidance active", "obstacle", "deadlock",
+                 "contact of two followers", "contact with an obstacle"):
+        check(mark in legend, f"robotarium-arena: the legend has no '{mark}':\n{legend}")
+    check(page.js("return document.getElementById('legend').offsetWidth > 0;"),
+          "the legend is not shown")
+    check_plot_text(page, "robotarium-arena")
+    check(not page.console_errors(), f"console errors: {page.console_errors()}")
+    print(f"pictures: {pairs} + {walls} contacts said apart; {n} follower colours as the frames'")
 
 
 def frame_rate(ptnsb, work, screenshots, scene):
