@@ -6,6 +6,7 @@
 
 #include "async_frame_writer.hpp"
 #include "ptnsb/render/render_error.hpp"
+#include "text_overlay.hpp"
 
 namespace ptnsb::render {
 
@@ -27,7 +28,17 @@ FrameScene FrameRecorder::scene_from(const Model& model, const RenderOptions& op
   return scene;
 }
 
-Camera FrameRecorder::fit_camera(const Model& model, const RenderOptions& options) {
+namespace {
+
+// The margin of the fit camera: room for the timeline and the overlay panels, about a tenth of
+// the height at the top and bottom.
+double fit_margin(const RenderOptions& options) {
+  return options.margin_pixels + 0.1 * options.height;
+}
+
+}  // namespace
+
+Bounds FrameRecorder::fit_bounds(const Model& model, const RenderOptions& options) {
   Bounds bounds;
   double reach = model.params.R;  // rings of radius R are drawn around followers
   for (const Follower& f : model.followers) reach = std::max(reach, f.radius);
@@ -46,9 +57,12 @@ Camera FrameRecorder::fit_camera(const Model& model, const RenderOptions& option
     for (const Follower& f : model.followers) bounds.add(p + f.offset, reach);
   }
   for (const Vec2& p : options.extra_points) bounds.add(p);
-  // Leave room for the overlay panels: about a tenth of the height at the top and bottom.
-  const double margin = options.margin_pixels + 0.1 * options.height;
-  return Camera::fit(bounds, options.width, options.height, margin);
+  return bounds;
+}
+
+Camera FrameRecorder::fit_camera(const Model& model, const RenderOptions& options) {
+  return Camera::fit(fit_bounds(model, options), options.width, options.height,
+                     fit_margin(options));
 }
 
 FrameRecorder::FrameRecorder(const Model& model, RenderOptions options)
@@ -62,6 +76,14 @@ FrameRecorder::FrameRecorder(const Model& model, RenderOptions options)
                         std::to_string(model.follower_count() - 1) + " (sender -1 = leader)");
   camera_ = fit_camera(model, options_);
   FrameScene scene = scene_from(model, options_);
+  // The info panel and the legend clear of the scene: in the corners, or down the left side with
+  // the scene beside them.
+  if (options_.camera == CameraMode::fit) {
+    const PanelPlacement panels =
+        place_panels(scene, fit_bounds(model, options_), camera_, fit_margin(options_));
+    camera_ = panels.camera;
+    scene.panels_in_column = panels.column;
+  }
   // Half a pixel at the scale the frames are drawn (the follow camera's zoom is fixed too).
   const double scale = options_.camera == CameraMode::fit
                            ? camera_.scale

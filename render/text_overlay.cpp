@@ -157,16 +157,10 @@ void build_axes(const Camera& camera, Mesh& mesh) {
   }
 }
 
-void build_overlay(const FrameScene& scene, const FrameState& state, const Camera& camera,
-                   bool show_scale_bar, Mesh& mesh) {
-  const int width = camera.width, height = camera.height;
-  const double scale = font_scale(height);
-  const double line = 12 * scale;  // stb_easy_font's line height is 12 font pixels
-  const double pad = 8 * scale;
-  const Colour panel{255, 255, 255, 215};
-  const Colour frame_line{60, 60, 60, 160};
+namespace {
 
-  // Top-left panel: title, time, error, contacts.
+// The info panel's lines: title, time, error, contacts.
+std::vector<std::string> info_lines(const FrameScene& scene, const FrameState& state) {
   std::vector<std::string> lines;
   if (!scene.title.empty()) lines.push_back(scene.title);
   lines.push_back(format("t = %.3f s", state.time));
@@ -177,6 +171,115 @@ void build_overlay(const FrameScene& scene, const FrameState& state, const Camer
       format(turning ? "max |q_i - p_L - delta_i| = %.4f m" : "max |p_i - p_L - delta_i| = %.4f m",
              state.max_formation_error));
   lines.push_back("contacts: " + std::to_string(state.contact_count));
+  return lines;
+}
+
+// The legend's rows: one per follower up to 20 (two columns above 10), else the colour bar's
+// two, then the leader and the target.
+struct LegendShape {
+  bool palette = true;
+  int columns = 1, rows = 0, bar_rows = 0;
+  double column_w = 0, box_w = 0, box_h = 0;
+};
+const std::vector<std::string> kLegendTail = {"leader", "target p_L + delta_i"};
+
+LegendShape legend_shape(const FrameScene& scene, double scale) {
+  const double line = 12 * scale, pad = 8 * scale, swatch = 8 * scale;
+  const int n = scene.follower_count();
+  LegendShape shape;
+  shape.palette = uses_palette(n);
+  shape.columns = shape.palette && n > 10 ? 2 : 1;
+  shape.rows = shape.palette ? (n + shape.columns - 1) / shape.columns : 0;
+  shape.bar_rows = shape.palette ? 0 : 2;
+  if (shape.palette) {
+    for (int i = 0; i < n; ++i)
+      shape.column_w =
+          std::max(shape.column_w,
+                   text_width("follower " + scene.names[static_cast<std::size_t>(i)], scale));
+  }
+  shape.column_w += swatch + 2 * pad;
+  double w = shape.columns * shape.column_w;
+  for (const auto& l : kLegendTail) w = std::max(w, text_width(l, scale) + swatch + 2 * pad);
+  if (!shape.palette && n > 0) {
+    w = std::max(w, text_width("followers by index (" + std::to_string(n) + "):", scale));
+    w = std::max(w, 120 * scale + 2 * pad + text_width(scene.names.front(), scale) +
+                        text_width(scene.names.back(), scale));
+  }
+  shape.box_w = w + 2 * pad;
+  shape.box_h = static_cast<double>(shape.rows + shape.bar_rows + 2) * line + pad;
+  return shape;
+}
+
+// The info panel about as wide as it gets over a run: the last time's digits, an error below
+// 100 m, up to 999 contacts (a wider line widens the panel rightwards, away from the scene).
+Vec2 info_size(const FrameScene& scene, double scale) {
+  FrameState wide;
+  wide.time = -(scene.t0 + scene.duration);  // the last time's digits and a sign
+  wide.max_formation_error = 99.9999;
+  wide.contact_count = 999;
+  double w = 0;
+  const std::vector<std::string> lines = info_lines(scene, wide);
+  for (const auto& l : lines) w = std::max(w, text_width(l, scale));
+  const double pad = 8 * scale;
+  return {w + 2 * pad, static_cast<double>(lines.size()) * 12 * scale + pad};
+}
+
+bool overlaps(const PixelBox& a, const PixelBox& b) {
+  return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+}
+
+}  // namespace
+
+PanelPlacement place_panels(const FrameScene& scene, const Bounds& bounds, const Camera& fitted,
+                            double margin) {
+  const double scale = font_scale(fitted.height), pad = 8 * scale;
+  const Vec2 info = info_size(scene, scale);
+  const LegendShape legend = legend_shape(scene, scale);
+  auto scene_box = [&](const Camera& camera) {
+    const Vec2 a = camera.to_pixel(bounds.min), b = camera.to_pixel(bounds.max);
+    return PixelBox{std::min(a.x(), b.x()), std::min(a.y(), b.y()), std::max(a.x(), b.x()),
+                    std::max(a.y(), b.y())};
+  };
+  PanelPlacement corners;
+  corners.camera = fitted;
+  corners.info = {pad, pad, pad + info.x(), pad + info.y()};
+  corners.legend = {fitted.width - pad - legend.box_w, pad, fitted.width - pad, pad + legend.box_h};
+  if (bounds.empty()) return corners;
+  const PixelBox box = scene_box(fitted);
+  if (!overlaps(box, corners.info) && !overlaps(box, corners.legend)) return corners;
+  // Both panels down the left side, the scene fitted into the rest of the width (with the fit's
+  // margin on its right): for a scene as tall as the frame (robotarium-arena's walls) the side
+  // strips are too narrow for either panel, but one column of both costs it little.
+  const double column = std::max(info.x(), legend.box_w) + 2 * pad;
+  const double bottom = fitted.height - 4 * 12 * scale;  // the timeline panel's top
+  if (pad + info.y() + pad + legend.box_h > bottom - pad) return corners;
+  // The fit's margin above and below, a pad beside: the scene's centre right of the column.
+  const Vec2 size = (bounds.max - bounds.min).cwiseMax(Vec2(1e-6, 1e-6));
+  Camera camera = fitted;
+  camera.scale = std::min((fitted.width - column - 2 * pad) / size.x(),
+                          std::max(1.0, fitted.height - 2 * margin) / size.y());
+  camera.centre = 0.5 * (bounds.min + bounds.max);
+  camera.centre.x() -= 0.5 * column / camera.scale;
+  PanelPlacement placed;
+  placed.camera = camera;
+  placed.info = {pad, pad, pad + info.x(), pad + info.y()};
+  placed.legend = {pad, placed.info.y1 + pad, pad + legend.box_w,
+                   placed.info.y1 + pad + legend.box_h};
+  placed.column = true;
+  return placed;
+}
+
+void build_overlay(const FrameScene& scene, const FrameState& state, const Camera& camera,
+                   bool show_scale_bar, Mesh& mesh) {
+  const int width = camera.width, height = camera.height;
+  const double scale = font_scale(height);
+  const double line = 12 * scale;  // stb_easy_font's line height is 12 font pixels
+  const double pad = 8 * scale;
+  const Colour panel{255, 255, 255, 215};
+  const Colour frame_line{60, 60, 60, 160};
+
+  // Top-left panel: title, time, error, contacts.
+  const std::vector<std::string> lines = info_lines(scene, state);
   double panel_w = 0;
   for (const auto& l : lines) panel_w = std::max(panel_w, text_width(l, scale));
   const Vec2 p0(pad, pad);
@@ -212,7 +315,7 @@ void build_overlay(const FrameScene& scene, const FrameState& state, const Camer
       bar_first = scene.names.front();
       bar_last = scene.names.back();
     }
-    const std::vector<std::string> tail = {"leader", "target p_L + delta_i"};
+    const std::vector<std::string>& tail = kLegendTail;
     double column_w = 0;
     for (const Entry& e : followers) column_w = std::max(column_w, text_width(e.label, scale));
     column_w += swatch + 2 * pad;
@@ -225,9 +328,11 @@ void build_overlay(const FrameScene& scene, const FrameState& state, const Camer
     }
     const int bar_rows = palette ? 0 : 2;
     const double box_w = w + 2 * pad;
-    const Vec2 q0(width - pad - box_w, pad);
     const double box_h = static_cast<double>(rows + bar_rows + 2) * line + pad;
-    const Vec2 q1(width - pad, pad + box_h);
+    // Top right, or below the info panel down the left side (place_panels()).
+    const Vec2 q0 = scene.panels_in_column ? Vec2(pad, pad + info_size(scene, scale).y() + pad)
+                                           : Vec2(width - pad - box_w, pad);
+    const Vec2 q1 = q0 + Vec2(box_w, box_h);
     mesh.quad(q0, Vec2(q1.x(), q0.y()), q1, Vec2(q0.x(), q1.y()), panel);
     auto row_y = [&](int row) { return q0.y() + 0.6 * pad + static_cast<double>(row) * line; };
     for (std::size_t k = 0; k < followers.size(); ++k) {

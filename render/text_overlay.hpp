@@ -44,6 +44,24 @@ double axis_step(const Camera& camera);
 /// the x coordinate of each labelled along the top of the timeline panel, the y along the left.
 void build_axes(const Camera& camera, Mesh& mesh);
 
+/// A rectangle in pixels, y down.
+struct PixelBox {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+/// Where the info panel and the legend go, and the camera that leaves them clear of the scene.
+struct PanelPlacement {
+  Camera camera;
+  PixelBox info, legend;  ///< the info panel at its widest over the run, and the legend
+  bool column = false;    ///< both down the left side (FrameScene::panels_in_column)
+};
+/// The panels in the top corners when they miss the scene's box `bounds` as `fitted` shows it;
+/// else both stacked down the left side, and the camera refitted into the width beside them
+/// (robotarium-arena, whose walls span the frame's height, had both over its top wall); the
+/// corners again when the column would not fit above the timeline.
+/// `margin` is the one Camera::fit gave `fitted`, kept on every side of the refitted scene.
+PanelPlacement place_panels(const FrameScene& scene, const Bounds& bounds, const Camera& fitted,
+                            double margin);
+
 /// Appends the overlay: top-left panel (title, sim time, max formation error, contacts), the
 /// legend (one swatch per follower up to 20, in two columns above 10; beyond, the colour map by
 /// index as one bar from the first follower to the last), the scale bar, and the timeline bar

@@ -146,7 +146,8 @@ if(TARGET ptnsb_render)
   # robot_frames_test.cpp decodes its frames with stb_image (render/render_test_support.hpp).
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(STB_ROBOT_FRAMES REQUIRED IMPORTED_TARGET stb)
-  add_executable(ptnsb_render_loop_tests render_loop_test.cpp robot_frames_test.cpp)
+  add_executable(ptnsb_render_loop_tests render_loop_test.cpp robot_frames_test.cpp
+    overlay_placement_test.cpp)
   target_link_libraries(ptnsb_render_loop_tests PRIVATE ptnsb_core ptnsb_render GTest::gtest_main
     PkgConfig::STB_ROBOT_FRAMES ptnsb_warnings)
   target_compile_definitions(ptnsb_render_loop_tests PRIVATE

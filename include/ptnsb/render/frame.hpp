@@ -23,6 +23,9 @@ struct FrameScene {
   /// l_i of a robot that turns (docs/robots.md), 0 for a point robot: the disc of radius r_i is
   /// then drawn l_i behind the controlled point, with a nose along its heading.
   std::vector<double> lookaheads;
+  /// The info panel and the legend stacked down the left side, beside the scene, instead of in
+  /// the top corners over it (render/text_overlay.hpp, place_panels()).
+  bool panels_in_column = false;
   int follower_count() const { return static_cast<int>(radii.size()); }
 };
 

@@ -62,6 +62,9 @@ class FrameRecorder : public Monitor {
   static FrameScene scene_from(const Model& model, const RenderOptions& options);
   /// The fit-mode camera: starts, leader start, leader_path (+ offsets) and extra_points.
   static Camera fit_camera(const Model& model, const RenderOptions& options);
+  /// What fit_camera() shows: the box of those points (with R about the followers' and their
+  /// targets) and the obstacles.
+  static Bounds fit_bounds(const Model& model, const RenderOptions& options);
 
  private:
   void take(const Snapshot& snapshot);
