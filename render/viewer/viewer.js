@@ -115,12 +115,16 @@
   function fit() {
     const b = D.bounds;  // [xmin, ymin, xmax, ymax], every follower, the leader, obstacles
     const w = Math.max(b[2] - b[0], 1e-6), h = Math.max(b[3] - b[1], 1e-6);
-    // the run right of the legend, when it is shown and leaves the run half the width or more
+    // the run between the legend (left) and the info box (right), where that leaves it half
+    // the width or more; else right of the legend alone, or the whole width
     const legend = $('legend');
     let left = toggles.legend.checked ? legend.offsetLeft + legend.offsetWidth + 8 : 0;
     if (left > view.width / 2) left = 0;
-    cam.scale = 0.92 * Math.min((view.width - left) / w, view.height / h);
-    cam.cx = (b[0] + b[2]) / 2 - left / 2 / cam.scale; cam.cy = (b[1] + b[3]) / 2;
+    let right = view.width - info.offsetWidth - 16;
+    if (right - left < view.width / 2) right = view.width;
+    cam.scale = 0.92 * Math.min((right - left) / w, view.height / h);
+    cam.cx = (b[0] + b[2]) / 2 - ((left + right) / 2 - view.width / 2) / cam.scale;
+    cam.cy = (b[1] + b[3]) / 2;
     changed();
   }
   // world -> canvas pixel (y up in the world, down on the canvas)
@@ -789,9 +793,9 @@
   });
 
   buildLegend();
+  updateInfo();
   resize();
   fit();
   setTime(t0, false);
-  updateInfo();
   requestAnimationFrame(tick);
 })();
