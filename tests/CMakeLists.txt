@@ -147,7 +147,8 @@ if(TARGET ptnsb_render)
   # robot_frames_test.cpp decodes its frames with stb_image (render/render_test_support.hpp).
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(STB_ROBOT_FRAMES REQUIRED IMPORTED_TARGET stb)
-  add_executable(ptnsb_render_loop_tests render_loop_test.cpp robot_frames_test.cpp)
+  add_executable(ptnsb_render_loop_tests render_loop_test.cpp robot_frames_test.cpp
+    overlay_placement_test.cpp)
   target_link_libraries(ptnsb_render_loop_tests PRIVATE ptnsb_core ptnsb_render GTest::gtest_main
     PkgConfig::STB_ROBOT_FRAMES ptnsb_warnings)
   target_compile_definitions(ptnsb_render_loop_tests PRIVATE
@@ -198,7 +199,9 @@ add_test(NAME sweep.parallel
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/parallel_sweep.sh $<TARGET_FILE:ptnsb>)
 add_test(NAME sweep.untrusted
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/untrusted_sweep.sh $<TARGET_FILE:ptnsb>)
-set_tests_properties(sweep.serial sweep.parallel sweep.untrusted PROPERTIES LABELS sweep
+add_test(NAME sweep.plot
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/plot_sweep.sh $<TARGET_FILE:ptnsb>)
+set_tests_properties(sweep.serial sweep.parallel sweep.untrusted sweep.plot PROPERTIES LABELS sweep
   TIMEOUT 300)
 add_test(NAME slurm.sweep
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep.sh $<TARGET_FILE:ptnsb>)
