@@ -222,7 +222,7 @@ def check(scene):
     return _core.check(_scene(scene))
 
 
-def run(scene, out=None, threads=1, every=1, force=False, strict=False):
+def run(scene, out=None, threads=1, every=1, force=False, strict=False, controller=None):
     """Runs a scene from t0 to t0 + duration on Box2D, as `ptnsb run` does.
 
     scene: a ptnsb.Scene, or a file or shipped scene name to load.
@@ -235,6 +235,12 @@ def run(scene, out=None, threads=1, every=1, force=False, strict=False):
     every: keep (and write) every every-th step and always the last, as --every; 0 keeps no
         trajectory (the summary is still made).
     strict: refuse a scene that violates the paper's assumptions (warnings of the check).
+    controller: None (the scene's own law), or your f(view) -> (N, 2) array of nominal
+        velocities, as ptnsb.Simulation(scene, controller=f) takes it: called before every step
+        (and once for the final sample) with a ptnsb.ControllerView; the folder is the one the
+        program writes with the scene's law, from f's commands. An exception raised in f stops the
+        run at that step (status "failed", the reason naming it; KeyboardInterrupt: "interrupted"),
+        the folder is finished, then the exception is raised.
     A scene whose check finds errors is refused with ptnsb.CheckError (a ValueError), as the
     program refuses it. Ctrl-C stops the run after its step (the outputs are written, status
     "interrupted") and raises KeyboardInterrupt.
@@ -242,7 +248,9 @@ def run(scene, out=None, threads=1, every=1, force=False, strict=False):
     """
     scene = _scene(scene)
     out_text = None if out is None else _os.fspath(out)
-    data = _core._run(scene, out_text, int(threads), int(every), bool(force), bool(strict))
+    data = _core._run(
+        scene, out_text, int(threads), int(every), bool(force), bool(strict), controller
+    )
     return RunResult(scene, out_text, data)
 
 

@@ -13,6 +13,7 @@
 #include "ptnsb/io/check_report.hpp"
 #include "ptnsb/runner/record.hpp"
 #include "ptnsb/scene/scene.hpp"
+#include "python_controller.hpp"
 #include "workflow/finish_run_folder.hpp"
 #include "workflow/run_folder.hpp"
 #include "workflow/viewer.hpp"
@@ -138,6 +139,17 @@ class PythonSignals : public Monitor {
   std::optional<py::error_already_set> error_;
 };
 
+// Stops the run as failed at the step where the user's f raised (after the recorders have seen
+// it), naming the exception; ptnsb.run raises it once the folder is finished.
+class ControllerFailure : public Monitor {
+ public:
+  explicit ControllerFailure(const PythonController& law) : law_(law) {}
+  std::string on_step(const Snapshot&) override { return law_.failure(); }
+
+ private:
+  const PythonController& law_;
+};
+
 // A refusal of the pipeline (workflow/run_folder.hpp) as the Python exception a user expects.
 [[noreturn]] void raise(const workflow::RunRefused& e) {
   switch (e.refusal) {
@@ -164,9 +176,15 @@ class PythonSignals : public Monitor {
 }
 
 py::dict run(const Scene& scene, const std::optional<std::string>& out, int threads, long every,
-             bool force, bool strict) {
+             bool force, bool strict, py::object controller) {
   const Model& model = *scene.model;
   check_threads(threads);
+  if (!controller.is_none() && !PyCallable_Check(controller.ptr())) {
+    throw py::type_error(
+        "run: expected controller to be a function f(view) -> (N, 2) array, or None for the "
+        "scene's own law, got " +
+        py::str(py::type::of(controller)).cast<std::string>());
+  }
   if (every < 0) throw std::invalid_argument("every: expected 0 (no trajectory) or K >= 1");
   const double samples = every > 0 ? static_cast<double>(model.step_count() / every + 2) : 0;
   if (samples * (model.follower_count() + 1) > kMaxArrayRows) {
@@ -184,6 +202,11 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
   for (const Override& o : scene.overrides)
     provenance.overrides.push_back(workflow::override_text(o));
   provenance.command_line = "python: ptnsb.run";
+  if (!controller.is_none()) {
+    // Which law ran: scene.yaml's parameters.controller reruns the scene's own, not f.
+    const py::object name = py::getattr(controller, "__qualname__", py::str(py::repr(controller)));
+    provenance.command_line += "(controller=" + py::str(name).cast<std::string>() + ")";
+  }
   try {
     report = workflow::check_gate(model, strict, words);
     if (out) {
@@ -205,13 +228,22 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
   std::atomic<bool> stop{false};
   ArrayRecorder arrays(model, every);
   PythonSignals signals(stop);
+  std::shared_ptr<PythonController> law;
+  std::optional<ControllerFailure> law_failure;
+  if (!controller.is_none()) {
+    law = std::make_shared<PythonController>(controller, scene.model,
+                                             PythonController::OnError::stop, &stop);
+    law_failure.emplace(*law);
+  }
   RecordOptions options;
+  options.controller = law;
   if (out) options.out = *out;
   options.every = every;
   options.threads = threads;
   options.stop_requested = &stop;
   options.monitors.push_back(&arrays);
   options.monitors.push_back(&signals);
+  if (law_failure) options.monitors.push_back(&*law_failure);
   options.provenance = provenance;
   RecordedRun recorded;
   {
@@ -231,6 +263,9 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
       if (PyErr_WarnEx(PyExc_RuntimeWarning, error.c_str(), 1) < 0) throw py::error_already_set();
     }
   }
+  if (law) {
+    if (std::exception_ptr error = law->take_error()) rethrow_controller_error(error);
+  }
   signals.raise_if_interrupted();
 
   py::dict result = arrays.arrays(model);
@@ -242,7 +277,7 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
 
 void bind_run(py::module_& m) {
   m.def("_run", &run, py::arg("scene"), py::arg("out"), py::arg("threads"), py::arg("every"),
-        py::arg("force"), py::arg("strict"));
+        py::arg("force"), py::arg("strict"), py::arg("controller") = py::none());
 }
 
 }  // namespace ptnsb::python

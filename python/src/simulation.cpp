@@ -5,141 +5,29 @@
 // speed limit, deadlock rule, Box2D and contact check as the paper's law.
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "bindings.hpp"
+#include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/checks/run_metrics.hpp"
 #include "ptnsb/controller/nominal_controller.hpp"
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/plant/box2d_plant.hpp"
+#include "ptnsb/runner/record.hpp"
 #include "ptnsb/scene/scene.hpp"
+#include "ptnsb/sim/simulation.hpp"
 #include "ptnsb/sim/stepper.hpp"
+#include "python_controller.hpp"
+#include "workflow/run_folder.hpp"
 
 namespace ptnsb::python {
 namespace {
-
-// A NumPy array that refuses writes: what a controller's view hands out.
-template <class T>
-py::array_t<T> read_only(py::array_t<T> array) {
-  array.attr("setflags")(py::arg("write") = false);
-  return array;
-}
-
-py::array_t<double> rows_of(const std::vector<Vec2>& values) {
-  std::vector<double> flat;
-  flat.reserve(2 * values.size());
-  for (const Vec2& v : values) flat.insert(flat.end(), {v.x(), v.y()});
-  return to_array(flat, {static_cast<py::ssize_t>(values.size()), 2});
-}
-
-// What f(view) sees at step k: copies of State_k, followers in scene order (row i is follower
-// i + 1 of the agent-indexed arrays), so it stays valid after the step.
-class ControllerView {
- public:
-  ControllerView(const Stepper& stepper, std::shared_ptr<const Model> model)
-      : model_holder_(std::move(model)), model_(*model_holder_) {
-    const State& s = stepper.state();
-    t_ = s.time;
-    step_ = s.step;
-    leader_position_ = s.leader_position;
-    positions_ = s.position;
-    estimates_ = s.estimate;
-    velocities_ = s.velocity;
-    headings_ = s.heading;
-    targets_.reserve(positions_.size());
-    for (const Follower& f : model_.followers) targets_.push_back(s.leader_position + f.offset);
-  }
-
-  double t() const { return t_; }
-  long step() const { return step_; }
-  const Model& model() const { return model_; }
-  py::array_t<double> positions() const { return read_only(rows_of(positions_)); }
-  py::array_t<double> velocities() const { return read_only(rows_of(velocities_)); }
-  py::array_t<double> headings() const {
-    return read_only(to_array(headings_, {static_cast<py::ssize_t>(headings_.size())}));
-  }
-  py::array_t<double> estimates() const { return read_only(rows_of(estimates_)); }
-  py::array_t<double> targets() const { return read_only(rows_of(targets_)); }
-  py::array_t<double> leader_position() const {
-    return read_only(to_array({leader_position_.x(), leader_position_.y()}, {2}));
-  }
-
-  // The followers within `radius` of follower i (centre distance), i excluded, ascending.
-  py::array_t<long> neighbours(int i, double radius) {
-    const int n = model_.follower_count();
-    if (i < 0 || i >= n) {
-      throw py::index_error("neighbours: expected a follower index in [0, " + std::to_string(n) +
-                            "), got " + std::to_string(i));
-    }
-    if (!(radius >= 0) || !std::isfinite(radius)) {
-      throw std::invalid_argument("neighbours: expected a finite radius >= 0 (m), got " +
-                                  std::to_string(radius));
-    }
-    std::vector<long> found;
-    if (n > 1) {
-      if (!grid_built_) {  // one grid per view, its cell the first radius asked for
-        grid_.build(positions_, std::max(radius, 1e-9));
-        grid_built_ = true;
-      }
-      grid_.for_each_within(i, radius, [&](int j, double) { found.push_back(j); });
-    }
-    std::sort(found.begin(), found.end());
-    py::array_t<long> out(static_cast<py::ssize_t>(found.size()));
-    std::copy(found.begin(), found.end(), out.mutable_data());
-    return read_only(out);
-  }
-
- private:
-  std::shared_ptr<const Model> model_holder_;  // a view kept after reset(seed=...) stays valid
-  const Model& model_;
-  double t_ = 0;
-  long step_ = 0;
-  Vec2 leader_position_{0, 0};
-  std::vector<Vec2> positions_, estimates_, velocities_, targets_;
-  std::vector<double> headings_;
-  NeighbourGrid grid_;
-  bool grid_built_ = false;
-};
-
-// An (N, 2) array of real numbers as N finite velocities; `what` names the value in errors.
-std::vector<Vec2> to_commands(py::handle value, const Model& model, const std::string& what) {
-  const int n = model.follower_count();
-  const std::string expected = "an array of shape (" + std::to_string(n) +
-                               ", 2), one nominal velocity (u_x, u_y) in m/s per follower";
-  if (value.is_none()) throw py::type_error(what + ": expected " + expected + ", got None");
-  py::array array = py::module_::import("numpy").attr("asarray")(value);
-  const char kind = array.dtype().kind();
-  if (kind != 'f' && kind != 'i' && kind != 'u') {
-    throw py::type_error(what + ": expected " + expected + " of floats, got dtype " +
-                         py::str(array.dtype()).cast<std::string>());
-  }
-  if (array.ndim() != 2 || array.shape(0) != n || array.shape(1) != 2) {
-    std::ostringstream shape;
-    shape << "(";
-    for (py::ssize_t d = 0; d < array.ndim(); ++d) shape << (d ? ", " : "") << array.shape(d);
-    shape << (array.ndim() == 1 ? ",)" : ")");
-    throw std::invalid_argument(what + ": expected " + expected + ", got shape " + shape.str());
-  }
-  const auto doubles =
-      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array);
-  const double* data = doubles.data();
-  std::vector<Vec2> out(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    out[i] = Vec2(data[2 * i], data[2 * i + 1]);
-    if (!out[i].allFinite()) {
-      throw std::invalid_argument(what + ": expected finite velocities, got (" +
-                                  py::repr(py::float_(out[i].x())).cast<std::string>() + ", " +
-                                  py::repr(py::float_(out[i].y())).cast<std::string>() +
-                                  ") in row " + std::to_string(i) + " (follower '" +
-                                  model.followers[i].name + "')");
-    }
-  }
-  return out;
-}
 
 class Simulation {
  public:
@@ -154,9 +42,18 @@ class Simulation {
     }
     start();
   }
+  // The stepper (and the law holding f) go before controller_ and the scene.
+  ~Simulation() {
+    stepper_.reset();
+    python_law_.reset();
+  }
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
 
   // Up to n steps (fewer when the run ends); returns how many were taken.
   long step(long n, py::object commands) {
+    refuse_other_threads("step()");
+    refuse_while_stepping("step()");
     if (n < 0) throw std::invalid_argument("step: expected n >= 0, got " + std::to_string(n));
     if (done_ && n > 0) {
       throw std::runtime_error("step: the run has ended (" + status() + " at step " +
@@ -169,6 +66,9 @@ class Simulation {
       std::shared_ptr<NominalController> law;
       ~Restore() { stepper.set_controller(law); }
     };
+    // Declared before `restore`, so that it is cleared after the law is put back.
+    const Stepping stepping(stepping_);
+    stepping_thread_ = std::this_thread::get_id();
     std::optional<Restore> restore;
     if (!commands.is_none()) {
       if (!controller_.is_none()) {
@@ -180,19 +80,43 @@ class Simulation {
       restore.emplace(Restore{*stepper_, stepper_->controller()});  // the scene's law, as it was
       stepper_->set_controller(external_);
     }
+    // C++ steps without the GIL, so that Simulations in other threads step meanwhile; f takes it
+    // for its call only (PythonController), and every 256 steps it is taken to run Python's
+    // signal handlers (Ctrl-C in a long step(n)). The guard above refuses other threads' calls.
+    const auto started = std::chrono::steady_clock::now();
     long taken = 0;
-    while (taken < n && !done_) {
-      if (!advance()) break;  // a monitor stopped the run: the state did not move
-      ++taken;
-      // The last step: the monitors see the final sample at once, so done is true now.
-      if (!done_ && stepper_->state().step == model().step_count()) advance();
-      // Ctrl-C in a long step(n).
-      if (taken % 256 == 0 && PyErr_CheckSignals() != 0) throw py::error_already_set();
+    bool f_raised = false;
+    std::optional<py::error_already_set> signal_error;
+    {
+      py::gil_scoped_release release;
+      try {
+        while (taken < n && !done_) {
+          if (!advance()) break;  // a monitor stopped the run: the state did not move
+          ++taken;
+          // The last step: the monitors see the final sample at once, so done is true now.
+          if (!done_ && stepper_->state().step == model().step_count()) advance();
+          if (taken % 256 == 0) {
+            py::gil_scoped_acquire gil;
+            if (PyErr_CheckSignals() != 0) {
+              signal_error.emplace();  // fetched with the GIL; raised once it is back
+              break;
+            }
+          }
+        }
+      } catch (const ControllerRaised&) {
+        f_raised = true;  // the state is that of the step f was called for
+      }
     }
+    wall_seconds_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (f_raised) rethrow_controller_error(python_law_->take_error());
+    if (signal_error) throw *signal_error;
     return taken;
   }
 
   void set_leader_input(py::object input) {
+    refuse_other_threads("set_leader_input()");
+    refuse_while_stepping("set_leader_input()");
     if (input.is_none()) {
       stepper_->set_leader_input(std::nullopt);
       return;
@@ -211,6 +135,8 @@ class Simulation {
 
   // A fresh run of the scene (a procedural one generated again from `seed` when given).
   void reset(std::optional<std::int64_t> seed) {
+    refuse_other_threads("reset()");
+    refuse_while_stepping("reset()");
     if (seed) {
       if (*seed < 0) {
         throw std::invalid_argument("reset: expected seed >= 0, got " + std::to_string(*seed));
@@ -243,11 +169,42 @@ class Simulation {
     start();
   }
 
+  // summary.json of the run so far (runner/record.hpp's run_summary, as record_run writes it):
+  // the metrics monitor's copy is ended at the current state, as a run's would be there.
+  py::object summary() {
+    refuse_other_threads("summary()");
+    if (!report_) {
+      py::gil_scoped_release release;
+      report_ = check_scene(model());
+    }
+    MetricsMonitor metrics = *metrics_;
+    RunEnd end = run_end_of(*stepper_, done_ ? status_ : RunStatus::completed, reason_);
+    end.wall_seconds = wall_seconds_;
+    metrics.on_end(stepper_->snapshot(), end);
+    RunProvenance provenance;
+    for (const Override& o : scene_.overrides) {
+      provenance.overrides.push_back(workflow::override_text(o));
+    }
+    provenance.command_line = "python: ptnsb.Simulation";
+    nlohmann::json summary = run_summary(model(), metrics.metrics(), end, *report_, provenance);
+    if (!done_) summary["status"] = "running";  // as Simulation.status says
+    return to_python(summary);
+  }
+
   const Scene& scene() const { return scene_; }
   const Model& model() const { return *scene_.model; }
-  const State& state() const { return stepper_->state(); }
-  const Stepper& stepper() const { return *stepper_; }
-  const Plant& plant() const { return *plant_; }
+  const State& state() const {
+    refuse_other_threads("a property");
+    return stepper_->state();
+  }
+  const Stepper& stepper() const {
+    refuse_other_threads("a property");
+    return *stepper_;
+  }
+  const Plant& plant() const {
+    refuse_other_threads("a property");
+    return *plant_;
+  }
   bool done() const { return done_; }
   bool has_controller() const { return !controller_.is_none(); }
   std::string status() const {
@@ -256,14 +213,50 @@ class Simulation {
   const std::string& reason() const { return reason_; }
 
  private:
+  // Marks the Simulation as inside step() for the guard's lifetime.
+  struct Stepping {
+    bool& flag;
+    explicit Stepping(bool& f) : flag(f) { flag = true; }
+    ~Stepping() { flag = false; }
+    Stepping(const Stepping&) = delete;
+    Stepping& operator=(const Stepping&) = delete;
+  };
+
+  // step() runs Python code between its steps: the controller f, and signal handlers (at
+  // PyErr_CheckSignals, or at any bytecode of f). A call from there that changes or frees the
+  // stepper would pull it from under the loop: reset() freed the Stepper that step()'s guard then
+  // wrote to, and a nested step() or reset() made the outer step() miscount its steps.
+  void refuse_while_stepping(const char* call) const {
+    if (!stepping_) return;
+    throw std::runtime_error(std::string("Simulation.") + call +
+                             " called while Simulation.step() is running (from a controller or "
+                             "a signal handler); call it after step() returns, or raise an "
+                             "exception there to stop step()");
+  }
+
+  // step() runs without the GIL, so another Python thread may call in meanwhile: it would read
+  // or change the state the stepping thread is writing. Calls from the stepping thread itself (f,
+  // a signal handler) are refused_while_stepping's or allowed (reading).
+  void refuse_other_threads(const char* call) const {
+    if (!stepping_ || stepping_thread_ == std::this_thread::get_id()) return;
+    throw std::runtime_error(std::string("Simulation.") + call +
+                             " called from another thread while Simulation.step() runs in one; "
+                             "give each thread a Simulation of its own");
+  }
+
   // The scene at t0: a new plant, stepper and metrics.
   void start() {
     validate(model());  // before any body is made of it, as run_simulation does
     stepper_.reset();
     plant_ = std::make_unique<Box2DPlant>(model());
     external_ = std::make_shared<ExternalCommands>(model().follower_count());
-    stepper_ = std::make_unique<Stepper>(model(), *plant_, threads_,
-                                         controller_.is_none() ? nullptr : external_);
+    python_law_.reset();
+    if (!controller_.is_none()) {
+      python_law_ = std::make_shared<PythonController>(controller_, scene_.model,
+                                                       PythonController::OnError::propagate);
+    }
+    stepper_ = std::make_unique<Stepper>(model(), *plant_, threads_, python_law_);
+    wall_seconds_ = 0;
     metrics_ = std::make_unique<MetricsMonitor>();
     done_ = false;
     status_ = RunStatus::completed;
@@ -271,12 +264,8 @@ class Simulation {
   }
 
   // One Stepper::step, the controller f called first; returns whether the state moved.
+  // Without the GIL: f is called from the stepper's stage 2 (PythonController), with it.
   bool advance() {
-    if (!controller_.is_none()) {
-      py::object view = py::cast(ControllerView(*stepper_, scene_.model));
-      py::object commands = controller_(view);  // an exception propagates with its traceback
-      external_->set(to_commands(commands, model(), "controller: f(view) returned"));
-    }
     Monitor* monitors[] = {metrics_.get()};
     const long before = stepper_->state().step;
     const Stepper::Outcome outcome = stepper_->step(monitors);
@@ -291,11 +280,16 @@ class Simulation {
   Scene scene_;
   int threads_ = 1;
   py::object controller_;
+  std::shared_ptr<PythonController> python_law_;  // f as the stepper's law; null without f
   std::unique_ptr<Box2DPlant> plant_;
   std::shared_ptr<ExternalCommands> external_;
   std::unique_ptr<Stepper> stepper_;
   std::unique_ptr<MetricsMonitor> metrics_;  // stops at the first non-finite value, as a run does
   bool done_ = false;
+  bool stepping_ = false;              // inside step(): see refuse_while_stepping()
+  std::thread::id stepping_thread_;    // the thread of the step() running, when stepping_
+  double wall_seconds_ = 0;            // in step() since t0
+  std::optional<CheckReport> report_;  // the scene's check, made by the first summary()
   RunStatus status_ = RunStatus::completed;
   std::string reason_;
 };
@@ -312,70 +306,6 @@ py::array_t<double> per_agent(const Simulation& sim, const Vec2& leader, Followe
     values.insert(values.end(), {v.x(), v.y()});
   }
   return to_array(values, {n + 1, 2});
-}
-
-// ptnsb.ControllerView: what a Python controller sees at one step.
-void bind_controller_view(py::module_& m) {
-  py::class_<ControllerView>(
-      m, "ControllerView",
-      "What a controller f(view) sees at one step, before it is taken: copies of the state "
-      "(read-only NumPy arrays, float64). Rows are followers in scene order, as the (N, 2) "
-      "array f returns (row i is agent i + 1 of Simulation.positions).")
-      .def_property_readonly("t", &ControllerView::t, "the time of this step (s)")
-      .def_property_readonly("step", &ControllerView::step, "the step index k")
-      .def_property_readonly(
-          "dt", [](const ControllerView& v) { return v.model().dt; },
-          "the step the command is held for (s)")
-      .def_property_readonly("positions", &ControllerView::positions,
-                             "shape (N, 2), from Box2D (m): p_i, or for a robot that turns the "
-                             "point it is steered by, q_i = p_i + l (cos theta_i, sin theta_i), "
-                             "whose velocity the controller returns (docs/robots.md)")
-      .def_property_readonly("headings", &ControllerView::headings,
-                             "theta_i, shape (N,): the headings of robots that turn (rad; 0 for "
-                             "point robots)")
-      .def_property_readonly("velocities", &ControllerView::velocities,
-                             "shape (N, 2): the velocities the plant held over the previous step, "
-                             "u_i + w_i (m/s); zeros at the first step")
-      .def_property_readonly("estimates", &ControllerView::estimates,
-                             "phat_i, shape (N, 2): each follower's observer (5) estimate of the "
-                             "leader's position (it keeps running under any controller)")
-      .def_property_readonly("targets", &ControllerView::targets,
-                             "p_L + delta_i, shape (N, 2): where the formation wants each "
-                             "follower now (the true leader position; estimates + offsets is "
-                             "the limited-information one)")
-      .def_property_readonly(
-          "offsets",
-          [](const ControllerView& v) {
-            std::vector<Vec2> offsets;
-            for (const Follower& f : v.model().followers) offsets.push_back(f.offset);
-            return read_only(rows_of(offsets));
-          },
-          "delta_i, shape (N, 2)")
-      .def_property_readonly(
-          "radii",
-          [](const ControllerView& v) {
-            std::vector<double> radii;
-            for (const Follower& f : v.model().followers) radii.push_back(f.radius);
-            return read_only(to_array(radii, {v.model().follower_count()}));
-          },
-          "r_i, shape (N,)")
-      .def_property_readonly(
-          "extents",
-          [](const ControllerView& v) {
-            std::vector<double> extents;
-            for (const Follower& f : v.model().followers) extents.push_back(f.extent());
-            return read_only(to_array(extents, {v.model().follower_count()}));
-          },
-          "r_i + l_i, shape (N,): the radius about positions[i] that holds the whole body (r_i "
-          "for point robots); the safety layer keeps these discs apart")
-      .def_property_readonly("leader_position", &ControllerView::leader_position, "p_L, shape (2,)")
-      .def("neighbours", &ControllerView::neighbours, py::arg("i"), py::arg("radius"),
-           "The indices of the followers whose centres are within `radius` of follower i's, i "
-           "excluded, ascending (an int array; a neighbour grid, so cheap for any N).")
-      .def("__repr__", [](const ControllerView& v) {
-        return "<ptnsb.ControllerView step " + std::to_string(v.step()) +
-               ", t = " + py::repr(py::float_(v.t())).cast<std::string>() + ">";
-      });
 }
 
 // Simulation's construction and stepping, and what it says of the run.
@@ -419,6 +349,12 @@ void bind_simulation_control(py::class_<Simulation>& simulation) {
           "status", &Simulation::status,
           "'running', then 'completed' or 'failed' (reason says why), as summary.json's status")
       .def_property_readonly("reason", &Simulation::reason, "why the run failed ('' otherwise)")
+      .def("summary", &Simulation::summary,
+           "The run's verdicts so far as a dict with summary.json's fields (docs/outputs.md): "
+           "time_to_formation, min_distance, contacts, formation_error_at_prescribed_time, ..., "
+           "made by the code that writes summary.json, as if the run ended at the current step "
+           "(status 'running' until done; then what ptnsb.run's summary.json says, but for "
+           "wall_seconds, peak_rss_bytes and command_line, 'python: ptnsb.Simulation').")
       .def_property_readonly(
           "_scene_now", [](const Simulation& s) { return s.scene(); },
           "the ptnsb.Scene being simulated (a new one after reset(seed=...))");

@@ -9,6 +9,16 @@
 
 namespace ptnsb {
 
+nlohmann::json run_summary(const Model& model, const RunMetrics& metrics, const RunEnd& end,
+                           const CheckReport& report, const RunProvenance& provenance) {
+  nlohmann::json summary = make_summary(model, metrics, end, report.findings, provenance);
+  summary["check"] = summary_check_json(model, report);  // the numbers behind the findings
+  // What drawing adds after the loop; the caller's finish step (workflow/finish_run_folder.hpp)
+  // sets it when it draws, so that a run that draws nothing says exactly 0.
+  summary["render_seconds"] = 0.0;
+  return summary;
+}
+
 RecordedRun record_run(const Model& model, const CheckReport& report,
                        const RecordOptions& options) {
   const bool write = !options.out.empty();
@@ -26,6 +36,7 @@ RecordedRun record_run(const Model& model, const CheckReport& report,
   RunOptions run_options;
   run_options.stop_requested = options.stop_requested;
   run_options.threads = options.threads;
+  run_options.controller = options.controller;
   RecordedRun recorded;
   RunEnd& end = recorded.end;
   end = run_simulation(model, monitors, run_options);
@@ -50,12 +61,7 @@ RecordedRun record_run(const Model& model, const CheckReport& report,
       }
     }
   }
-  recorded.summary =
-      make_summary(model, recorded.metrics, end, report.findings, options.provenance);
-  recorded.summary["check"] = summary_check_json(model, report);  // the numbers behind the findings
-  // What drawing adds after the loop; the caller's finish step (workflow/finish_run_folder.hpp)
-  // sets it when it draws, so that a run that draws nothing says exactly 0.
-  recorded.summary["render_seconds"] = 0.0;
+  recorded.summary = run_summary(model, recorded.metrics, end, report, options.provenance);
   if (write) write_summary(options.out / "summary.json", recorded.summary);
   return recorded;
 }

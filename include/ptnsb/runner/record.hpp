@@ -5,12 +5,14 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/checks/run_metrics.hpp"
+#include "ptnsb/controller/nominal_controller.hpp"
 #include "ptnsb/io/summary.hpp"
 #include "ptnsb/sim/monitor.hpp"
 
@@ -34,6 +36,9 @@ struct RecordOptions {
   std::function<std::string()> monitor_error;
   /// How the run was asked for (summary.json's `overrides` and `command_line`).
   RunProvenance provenance;
+  /// The nominal law (RunOptions::controller); null: the one the scene's parameters.controller
+  /// names. Python's ptnsb.run(controller=f) gives its own.
+  std::shared_ptr<NominalController> controller;
 };
 
 struct RecordedRun {
@@ -42,6 +47,13 @@ struct RecordedRun {
   nlohmann::json summary;  ///< as written to summary.json
   bool trajectory_written = false;  ///< trajectory.csv was recorded without an error
 };
+
+/// summary.json of a run that has done `end` with `metrics` (MetricsMonitor's, after its on_end):
+/// make_summary with "check" (summary_check_json of `report`) and "render_seconds" 0, which the
+/// run's finish step sets when it draws. What record_run writes, and what Python's
+/// Simulation.summary() returns for the run so far.
+nlohmann::json run_summary(const Model& model, const RunMetrics& metrics, const RunEnd& end,
+                           const CheckReport& report, const RunProvenance& provenance);
 
 /// Runs `model` on Box2D (run_simulation of ptnsb/plant/box2d_simulation.hpp) with the recorders
 /// of `ptnsb run`, then makes the summary (make_summary, with "check": summary_check_json of
