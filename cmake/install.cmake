@@ -6,7 +6,7 @@
 #   lib/cmake/ptnsb ptnsbConfig.cmake, ptnsbConfigVersion.cmake, ptnsbTargets*.cmake
 #   lib/pkgconfig   ptnsb.pc
 #   bin/            the ptnsb program (PTNSB_BUILD_APP)
-#   share/ptnsb/scenes  the shipped scenes (scenes/*.yaml; also compiled into the libraries)
+#   share/ptnsb/scenes  the shipped scenes (scenes/*.yaml and liveness/*.yaml; also compiled in)
 #   lib/python3/dist-packages/ptnsb  the Python module (PTNSB_BUILD_PYTHON; python/CMakeLists.txt,
 #                   PTNSB_PYTHON_INSTALL_DIR)
 # Every DESTINATION is relative, so `cmake --install BUILD --prefix DIR` writes under DIR only.
@@ -56,5 +56,8 @@ if(TARGET ptnsb_render_module)
 endif()
 file(GLOB ptnsb_shipped_scenes ${PROJECT_SOURCE_DIR}/scenes/*.yaml)
 install(FILES ${ptnsb_shipped_scenes} DESTINATION ${CMAKE_INSTALL_DATADIR}/ptnsb/scenes)
+file(GLOB ptnsb_shipped_liveness_scenes ${PROJECT_SOURCE_DIR}/scenes/liveness/*.yaml)
+install(FILES ${ptnsb_shipped_liveness_scenes}
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/ptnsb/scenes/liveness)
 install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/CITATION.cff
   DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -56,22 +56,31 @@ add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/plant.cpp sim/simulati
   sim/stepper.cpp)
 target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
-# The shipped scenes: every scenes/*.yaml compiled into the scene library, so that a name
-# (`ptnsb run doorway`, ptnsb.load_scene("doorway")) works the same from the build tree, an
-# install, a pip-installed module and a library user's program, with no file to find at run time.
-# A new file in scenes/ is picked up at the next build (CONFIGURE_DEPENDS).
-file(GLOB scene_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.yaml)
+# The shipped scenes: every scenes/*.yaml and scenes/liveness/*.yaml (the liveness benchmark's,
+# docs/liveness.md) compiled into the scene library by the file's stem, so that a name
+# (`ptnsb run doorway`, `ptnsb run u-trap`, ptnsb.load_scene("doorway")) works the same from the
+# build tree, an install, a pip-installed module and a library user's program, with no file to
+# find at run time. A new file in either folder is picked up at the next build (CONFIGURE_DEPENDS);
+# two files of one stem are refused here.
+file(GLOB scene_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.yaml
+  ${PROJECT_SOURCE_DIR}/scenes/liveness/*.yaml)
 set(PTNSB_EMBEDDED_SCENES "")
 foreach(scene_file IN LISTS scene_files)
   get_filename_component(scene ${scene_file} NAME_WLE)
+  if(DEFINED scene_file_of_${scene})
+    message(FATAL_ERROR "two shipped scenes are called '${scene}': ${scene_file_of_${scene}} and "
+      "${scene_file}; rename one (a shipped scene is found by its file's stem)")
+  endif()
+  file(RELATIVE_PATH scene_file_of_${scene} ${PROJECT_SOURCE_DIR}/scenes ${scene_file})
   list(APPEND PTNSB_EMBEDDED_SCENES ${scene})
 endforeach()
 list(SORT PTNSB_EMBEDDED_SCENES)  # by name: paper before paper-corrected
 set(embedded_entries "")
 foreach(scene IN LISTS PTNSB_EMBEDDED_SCENES)
-  set(scene_file ${PROJECT_SOURCE_DIR}/scenes/${scene}.yaml)
+  set(scene_file ${PROJECT_SOURCE_DIR}/scenes/${scene_file_of_${scene}})
   file(READ ${scene_file} scene_yaml)
-  string(APPEND embedded_entries "    {\"${scene}\", R\"ptnsb_yaml(${scene_yaml})ptnsb_yaml\"},\n")
+  string(APPEND embedded_entries
+    "    {\"${scene}\", R\"ptnsb_yaml(${scene_yaml})ptnsb_yaml\", \"${scene_file_of_${scene}}\"},\n")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${scene_file})
 endforeach()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp CONTENT

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ptnsb/base/shell_quote.hpp"
 #include "ptnsb/scene/scene.hpp"
@@ -19,10 +21,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The stems of scenes/*.yaml and scenes/liveness/*.yaml.
 std::set<std::string> files_in_scenes() {
   std::set<std::string> names;
-  for (const fs::directory_entry& e : fs::directory_iterator(testing::scenes_dir())) {
-    if (e.path().extension() == ".yaml") names.insert(e.path().stem().string());
+  for (const fs::path& dir :
+       {fs::path(testing::scenes_dir()), testing::scenes_dir() / fs::path("liveness")}) {
+    for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+      if (e.path().extension() == ".yaml") names.insert(e.path().stem().string());
+    }
   }
   return names;
 }
@@ -31,9 +37,9 @@ TEST(ShippedScenes, EveryFileInScenesIsShippedByItsName) {
   std::set<std::string> shipped;
   for (const EmbeddedScene& s : embedded_scenes()) {
     shipped.insert(std::string(s.name));
-    EXPECT_EQ(testing::read_file(testing::scenes_dir() + "/" + std::string(s.name) + ".yaml"),
-              s.yaml)
+    EXPECT_EQ(testing::read_file(testing::scenes_dir() + "/" + std::string(s.file)), s.yaml)
         << s.name;
+    EXPECT_EQ(fs::path(s.file).stem().string(), s.name);
     EXPECT_FALSE(scene_description(s.yaml).empty()) << s.name << " has no description";
     EXPECT_EQ(find_embedded_scene(std::string(s.name) + ".yaml"), &s);
   }
@@ -42,6 +48,35 @@ TEST(ShippedScenes, EveryFileInScenesIsShippedByItsName) {
   EXPECT_EQ(find_embedded_scene("no-such-scene"), nullptr);
   EXPECT_EQ(load_scene("doorway").name, "doorway");
   EXPECT_EQ(load_scene("doorway").source, "<built-in doorway>");
+}
+
+// The liveness benchmark's scenes (scenes/liveness/, docs/liveness.md) by name, as any other.
+TEST(ShippedScenes, TheLivenessScenesAreShippedByName) {
+  for (const char* name :
+       {"swap-128", "doorway-narrow", "corridor-single-file", "crossing-4", "u-trap"}) {
+    const EmbeddedScene* scene = find_embedded_scene(name);
+    ASSERT_NE(scene, nullptr) << name;
+    EXPECT_EQ(scene->file, "liveness/" + std::string(name) + ".yaml");
+    EXPECT_EQ(load_scene(name).source, "<built-in " + std::string(name) + ">");
+  }
+}
+
+// A path that is no file, whose stem is a shipped scene (`ptnsb run scenes/doorway.yaml` from
+// outside the checkout), is answered with that name.
+TEST(ShippedScenes, AMissingPathSuggestsTheShippedSceneOfItsStem) {
+  for (const auto& [path, name] : std::vector<std::pair<std::string, std::string>>{
+           {"scenes/doorway.yaml", "doorway"},
+           {"no/such/dir/paper-corrected.yaml", "paper-corrected"},
+           {"scenes/liveness/u-trap.yaml", "u-trap"},
+           {"scenes/dorway.yaml", "doorway"}}) {
+    try {
+      load_scene(path);
+      ADD_FAILURE() << path << " loaded";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find("did you mean '" + name + "'?"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 struct Output {
@@ -104,6 +139,20 @@ TEST(ShippedScenes, TheProgramFindsThemByNameFromAnyDirectory) {
   EXPECT_NE(beyond.err.find("followers[9]: index beyond the sequence"), std::string::npos)
       << beyond.err;
   fs::remove_all(dir);
+}
+
+// The program says the same, and runs a liveness scene by name from a directory without scenes/.
+TEST(ShippedScenes, TheProgramSuggestsTheNameOfAMissingPathAndRunsLivenessScenes) {
+  const fs::path dir = testing::fresh_directory("shipped_scenes_paths");
+  const Output missing = ptnsb_in(dir, "run scenes/doorway.yaml --no-video --no-figures -q");
+  EXPECT_EQ(missing.status, 2) << missing.err;
+  EXPECT_NE(missing.err.find("scenes/doorway.yaml: no such scene file, and not a shipped scene; "
+                             "did you mean 'doorway'?"),
+            std::string::npos)
+      << missing.err;
+  const Output check = ptnsb_in(dir, "check u-trap --json");
+  EXPECT_EQ(check.status, 0) << check.err;
+  EXPECT_NE(check.out.find("<built-in u-trap>"), std::string::npos) << check.out;
 }
 
 }  // namespace

@@ -114,6 +114,8 @@ def wheel_files(core):
     if not scenes:
         raise BuildError("no scenes/*.yaml in " + ROOT)
     files += [("ptnsb/scenes/" + os.path.basename(p), p) for p in scenes]
+    liveness = sorted(glob.glob(os.path.join(ROOT, "scenes", "liveness", "*.yaml")))
+    files += [("ptnsb/scenes/liveness/" + os.path.basename(p), p) for p in liveness]
     return files
 
 

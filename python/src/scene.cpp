@@ -7,6 +7,7 @@
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/io/check_report.hpp"
 #include "ptnsb/scene/scene.hpp"
+#include "python_controller.hpp"
 
 namespace ptnsb::python {
 namespace {
@@ -196,6 +197,29 @@ void bind_scene_class(py::module_& m) {
             return to_array({p.x(), p.y()}, {2});
           },
           "p_L(t0), shape (2,)")
+      .def_property_readonly(
+          "graph", [](const Scene& s) { return GraphView{s.model}; },
+          "the communication graph (ptnsb.Graph): a_ij between followers (numbered 0..N-1, "
+          "agents 1..N) and the leader's b_i, as a ControllerView's graph")
+      .def(
+          "leader_input",
+          [](const Scene& s, py::array_t<double, py::array::forcecast> t) {
+            // u_L(t) of (2) from the scene's formulas; t may be a number or an array of times.
+            const Model& scene_model = *s.model;
+            std::vector<double> values;
+            values.reserve(2 * static_cast<std::size_t>(t.size()));
+            const double* times = t.data();
+            for (py::ssize_t k = 0; k < t.size(); ++k) {
+              values.push_back((*scene_model.leader_input.x)(times[k]));
+              values.push_back((*scene_model.leader_input.y)(times[k]));
+            }
+            std::vector<py::ssize_t> shape(t.shape(), t.shape() + t.ndim());
+            shape.push_back(2);
+            return to_array(values, shape);
+          },
+          py::arg("t"),
+          "u_L(t), the leader's input of the scene's leader.input formulas (m/s): shape (2,) for "
+          "a time t (s), (..., 2) for an array of times")
       .def("__repr__", [](const Scene& s) {
         return "<ptnsb.Scene '" + s.model->name +
                "': " + std::to_string(s.model->follower_count()) +

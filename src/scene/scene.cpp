@@ -748,7 +748,12 @@ std::string unknown_scene_message(std::string_view name) {
     names.push_back(scene.name);
     known += (known.empty() ? "" : ", ") + std::string(scene.name);
   }
-  const std::string near = closest_name(name, names);
+  // A path (`scenes/doorway.yaml` from outside the checkout) is judged by its file's stem.
+  if (const std::size_t slash = name.find_last_of('/'); slash != std::string_view::npos) {
+    name.remove_prefix(slash + 1);
+  }
+  const std::string near =
+      find_embedded_scene(name) != nullptr ? std::string(name) : closest_name(name, names);
   return "not a shipped scene" + (near.empty() ? " " : "; did you mean '" + near + "'? ") +
          "(shipped: " + known + "; `ptnsb scene --list` describes them)";
 }

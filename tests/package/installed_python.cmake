@@ -24,8 +24,9 @@ include(${CMAKE_CURRENT_LIST_DIR}/step.cmake)
 
 step("install into ${prefix}" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 
-file(GLOB shipped RELATIVE ${SCENES_DIR} ${SCENES_DIR}/*.yaml)
-file(GLOB installed RELATIVE ${prefix}/share/ptnsb/scenes ${prefix}/share/ptnsb/scenes/*.yaml)
+file(GLOB shipped RELATIVE ${SCENES_DIR} ${SCENES_DIR}/*.yaml ${SCENES_DIR}/liveness/*.yaml)
+file(GLOB installed RELATIVE ${prefix}/share/ptnsb/scenes ${prefix}/share/ptnsb/scenes/*.yaml
+  ${prefix}/share/ptnsb/scenes/liveness/*.yaml)
 if(NOT shipped STREQUAL installed)
   file(REMOVE_RECURSE ${WORK})
   message(FATAL_ERROR "share/ptnsb/scenes holds '${installed}', not the shipped '${shipped}'")

@@ -16,13 +16,16 @@ where = pathlib.Path(ptnsb.__file__).resolve()
 assert venv in where.parents, "ptnsb imported from %s, not from the venv %s" % (where, venv)
 assert clone not in where.parents, "ptnsb imported from the clone: %s" % where
 
-shipped = sorted(p.stem for p in (clone / "scenes").glob("*.yaml"))
+files = {p.stem: p.relative_to(clone / "scenes") for p in (clone / "scenes").glob("*.yaml")}
+files.update({p.stem: p.relative_to(clone / "scenes")
+              for p in (clone / "scenes" / "liveness").glob("*.yaml")})
+shipped = sorted(files)
 assert ptnsb.shipped_scenes() == shipped, (ptnsb.shipped_scenes(), shipped)
 
 data = importlib.resources.files("ptnsb") / "scenes"
-for name in shipped:
-    text = (data / (name + ".yaml")).read_text()
-    assert text == (clone / "scenes" / (name + ".yaml")).read_text(), name
+for name, relative in files.items():
+    text = (data / str(relative)).read_text()
+    assert text == (clone / "scenes" / relative).read_text(), name
 
 scene = ptnsb.load_scene("doorway", overrides={"duration": 0.05})
 assert scene.source == "<built-in doorway>", scene.source

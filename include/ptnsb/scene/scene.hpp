@@ -65,18 +65,21 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
 /// Reads and compiles a scene file.
 Model load_scene_file(const std::filesystem::path& path, std::span<const Override> overrides = {});
 
-/// The shipped scenes, every scenes/*.yaml of the source tree compiled into the library (so a
-/// name works the same in the build tree, an install and the Python module): name -> YAML text,
-/// sorted by name. `cmake --install` also copies the files to share/ptnsb/scenes.
+/// The shipped scenes, every scenes/*.yaml and scenes/liveness/*.yaml of the source tree compiled
+/// into the library by the file's stem (so a name works the same in the build tree, an install
+/// and the Python module): name -> YAML text, sorted by name. `cmake --install` also copies the
+/// files to share/ptnsb/scenes (and its liveness/).
 struct EmbeddedScene {
   std::string_view name;
   std::string_view yaml;
+  std::string_view file;  ///< the file it was made from, under scenes/: "liveness/u-trap.yaml"
 };
 std::span<const EmbeddedScene> embedded_scenes();
 /// The shipped scene called `name`, with or without ".yaml"; nullptr if there is none.
 const EmbeddedScene* find_embedded_scene(std::string_view name);
 /// Why `name` is no shipped scene: "not a shipped scene; did you mean 'doorway'? (shipped:
-/// corridor, ...; `ptnsb scene --list` describes them)".
+/// corridor, ...; `ptnsb scene --list` describes them)". A path whose file's stem is a shipped
+/// scene's name (`scenes/doorway.yaml` run from another directory) suggests that name.
 std::string unknown_scene_message(std::string_view name);
 /// The scene `ptnsb run` uses when none is given.
 inline constexpr std::string_view kDefaultScene = "paper-corrected";
