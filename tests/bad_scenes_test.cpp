@@ -241,10 +241,10 @@ TEST(BadScenes, AMappingOverrideMergesIntoTheScenesMappingKeyByKey) {
 TEST(BadScenes, MissingFilesAndDirectoriesAreNamed) {
   EXPECT_EQ(error_of_load("no/such.yaml"),
             "no/such.yaml: no such scene file, and not a shipped scene (shipped: corridor, "
-            "crowd-antipodal, crowd-antipodal-diff-drive, crowd-crossing, crowd-permutation, "
-            "doorway, paper, paper-corrected, paper-random-starts, paper-unicycle, pillars-1k, "
-            "robotarium-arena, swarm-100k, swarm-10k, swarm-1k; `ptnsb scene --list` describes "
-            "them)");
+            "corridor-single-file, crossing-4, crowd-antipodal, crowd-antipodal-diff-drive, "
+            "crowd-crossing, crowd-permutation, doorway, doorway-narrow, paper, paper-corrected, "
+            "paper-random-starts, paper-unicycle, pillars-1k, robotarium-arena, swap-128, "
+            "swarm-100k, swarm-10k, swarm-1k, u-trap; `ptnsb scene --list` describes them)");
   const std::string dir = fs::temp_directory_path().string();
   EXPECT_EQ(error_of_load(dir), dir + ": is a directory; expected a scene file (.yaml)");
 }

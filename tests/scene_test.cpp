@@ -53,7 +53,7 @@ TEST(Scenes, OnlyThePaperAsPrintedUsesTheChatteringSign) {
 
 TEST(Scenes, BuiltInScenesAreTheFilesInScenes) {
   for (const EmbeddedScene& s : embedded_scenes()) {
-    std::ifstream in(testing::scenes_dir() + "/" + std::string(s.name) + ".yaml");
+    std::ifstream in(testing::scenes_dir() + "/" + std::string(s.file));
     std::stringstream text;
     text << in.rdbuf();
     EXPECT_EQ(text.str(), s.yaml) << s.name;

@@ -61,7 +61,7 @@ TEST(Suggest, UnknownKeysAndScenesSuggestTheNearest) {
             std::string::npos);
   const std::string scene = load_error_of("dorway", {});
   EXPECT_NE(scene.find("dorway: no such scene file, and not a shipped scene; did you mean "
-                       "'doorway'? (shipped: corridor, crowd-antipodal, "),
+                       "'doorway'? (shipped: corridor, corridor-single-file, crossing-4, "),
             std::string::npos)
       << scene;
   EXPECT_NE(load_error_of("zzz", {}).find(

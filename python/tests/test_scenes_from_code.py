@@ -42,7 +42,8 @@ def same_scene(a, b):
 
 
 def test_every_shipped_scene_has_its_name(source_dir):
-    files = sorted(p.stem for p in (pathlib.Path(source_dir) / "scenes").glob("*.yaml"))
+    scenes = pathlib.Path(source_dir) / "scenes"
+    files = sorted(p.stem for p in [*scenes.glob("*.yaml"), *scenes.glob("liveness/*.yaml")])
     assert ptnsb.shipped_scenes() == files
     assert ptnsb.builtin_scenes() == files
     doorway = ptnsb.load_scene("doorway")
