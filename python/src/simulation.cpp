@@ -1,8 +1,9 @@
 // ptnsb.Simulation: the closed loop one step at a time for a user's own loop, on the same Box2D
 // plant and Stepper as run() (src/sim/simulation.cpp), so that after n steps its state is the one
-// trajectory.csv records at step n. Commands from outside (step(commands=U), a controller f) are
-// the nominal law of the Stepper (ExternalCommands), so they run through the same safety stage,
-// speed limit, deadlock rule, Box2D and contact check as the paper's law.
+// trajectory.csv records at step n. Commands from outside (step(commands=U): ExternalCommands; a
+// controller f: PythonController, python_controller.hpp) are the nominal law of the Stepper, so
+// they run through the same safety stage, speed limit, deadlock rule, Box2D and contact check as
+// the paper's law.
 #include <pybind11/stl.h>
 
 #include <chrono>
