@@ -53,6 +53,15 @@ target_link_libraries(ptnsb_python PRIVATE ptnsb_core ptnsb_warnings)
 target_include_directories(ptnsb_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 set_target_properties(ptnsb_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY
   ${package_dir})
+# The render module beside _core, where its loader looks (render/render_loader.cpp: around the
+# shared object it is linked into), so that ptnsb.run(video=...) draws from the build tree. A
+# build without the renderer (the pip backend's) has none: video="auto" then makes no video.
+if(TARGET ptnsb_render_module)
+  add_custom_command(TARGET ptnsb_python POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:ptnsb_render_module> ${package_dir}/
+    VERBATIM)
+  add_dependencies(ptnsb_python ptnsb_render_module)
+endif()
 
 # The pure-Python files beside the module, copied at build time (an edit is picked up by the next
 # build).

@@ -222,7 +222,19 @@ def check(scene):
     return _core.check(_scene(scene))
 
 
-def run(scene, out=None, threads=1, every=1, force=False, strict=False, controller=None):
+def _drawn(value, what):
+    """False, True or "auto" as the program's --no-X, --X and its default."""
+    if value is False or value is None:
+        return "off"
+    if value is True:
+        return "on"
+    if value == "auto":
+        return "auto"
+    raise TypeError("%s: expected False, True or 'auto', got %r" % (what, value))
+
+
+def run(scene, out=None, threads=1, every=1, force=False, strict=False, controller=None,
+        video=False, figures=False):
     """Runs a scene from t0 to t0 + duration on Box2D, as `ptnsb run` does.
 
     scene: a ptnsb.Scene, or a file or shipped scene name to load.
@@ -241,6 +253,10 @@ def run(scene, out=None, threads=1, every=1, force=False, strict=False, controll
         program writes with the scene's law, from f's commands. An exception raised in f stops the
         run at that step (status "failed", the reason naming it; KeyboardInterrupt: "interrupted"),
         the folder is finished, then the exception is raised.
+    video, figures: video.mp4 and figures/ in the folder, as the program's --video and
+        --figures (True), or "auto" as its default (when ffmpeg, gnuplot, and for the video the
+        render module, are there, and at most 200 followers); False (the default) draws neither:
+        `ptnsb render DIR --video --figures` draws them afterwards.
     A scene whose check finds errors is refused with ptnsb.CheckError (a ValueError), as the
     program refuses it. Ctrl-C stops the run after its step (the outputs are written, status
     "interrupted") and raises KeyboardInterrupt.
@@ -249,7 +265,8 @@ def run(scene, out=None, threads=1, every=1, force=False, strict=False, controll
     scene = _scene(scene)
     out_text = None if out is None else _os.fspath(out)
     data = _core._run(
-        scene, out_text, int(threads), int(every), bool(force), bool(strict), controller
+        scene, out_text, int(threads), int(every), bool(force), bool(strict), controller,
+        _drawn(video, "video"), _drawn(figures, "figures"),
     )
     return RunResult(scene, out_text, data)
 

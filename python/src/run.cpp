@@ -9,12 +9,14 @@
 #include <system_error>
 
 #include "bindings.hpp"
+#include "ptnsb/base/scene_label.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/io/check_report.hpp"
 #include "ptnsb/runner/record.hpp"
 #include "ptnsb/scene/scene.hpp"
 #include "python_controller.hpp"
 #include "workflow/finish_run_folder.hpp"
+#include "workflow/render_plan.hpp"
 #include "workflow/run_folder.hpp"
 #include "workflow/viewer.hpp"
 
@@ -22,6 +24,13 @@ namespace fs = std::filesystem;
 
 namespace ptnsb::python {
 namespace {
+
+// The scene's overrides as `--set` texts ("gamma=6"): summary.json's `overrides`, the label.
+std::vector<std::string> provenance_overrides(const Scene& scene) {
+  std::vector<std::string> texts;
+  for (const Override& o : scene.overrides) texts.push_back(workflow::override_text(o));
+  return texts;
+}
 
 // Agent-samples above which run() refuses to keep the trajectory in memory (about 65 bytes each:
 // 6.5 GB); every=K or every=0 shrink it.
@@ -175,8 +184,35 @@ class ControllerFailure : public Monitor {
   throw py::error_already_set();
 }
 
+// "off", "on", "auto" (ptnsb.run's False, True, "auto") as the program's --no-X, --X, default.
+workflow::Output output_of(const std::string& value, const char* what) {
+  if (value == "off") return workflow::Output::off;
+  if (value == "on") return workflow::Output::on;
+  if (value == "auto") return workflow::Output::automatic;
+  throw std::invalid_argument(std::string(what) + ": expected False, True or 'auto', got '" +
+                              value + "'");
+}
+
+// What the run draws: the program's plan_render (workflow/render_plan.hpp) for `video` and
+// `figures` as asked. The render module is looked for beside the Python module: where it is not
+// found, "auto" makes no video (with a warning, as the program's note), True is refused.
+workflow::RenderPlan python_render_plan(workflow::RenderRequest& request, const Model& model,
+                                        bool have_trajectory) {
+  try {
+    return workflow::plan_render(request, model, have_trajectory);
+  } catch (const std::invalid_argument& e) {
+    const std::string why = e.what();
+    if (request.video != workflow::Output::automatic || why.rfind("render:", 0) != 0) throw;
+    request.video = workflow::Output::off;
+    workflow::RenderPlan plan = workflow::plan_render(request, model, have_trajectory);
+    plan.notes.push_back("no video: " + why);
+    return plan;
+  }
+}
+
 py::dict run(const Scene& scene, const std::optional<std::string>& out, int threads, long every,
-             bool force, bool strict, py::object controller) {
+             bool force, bool strict, py::object controller, const std::string& video,
+             const std::string& figures) {
   const Model& model = *scene.model;
   check_threads(threads);
   if (!controller.is_none() && !PyCallable_Check(controller.ptr())) {
@@ -194,13 +230,23 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
         "trajectory in memory; record fewer with every=K, or none with every=0");
   }
 
+  workflow::RenderRequest request;
+  request.video = output_of(video, "video");
+  request.figures = output_of(figures, "figures");
+  request.title = scene_label(model.name, provenance_overrides(scene));
+  request.finish_later = true;  // the video is finished while the figures are made
+  if (!out && (request.video == workflow::Output::on || request.figures == workflow::Output::on)) {
+    throw std::invalid_argument("video=True and figures=True need a run folder: give out=DIR");
+  }
+  if (!out) request.video = request.figures = workflow::Output::off;
+  const workflow::RenderPlan plan = python_render_plan(request, model, every > 0);
+
   // The pipeline of `ptnsb run` (workflow/run_folder.hpp), in its order, in Python's words.
   const workflow::OptionWords words = workflow::python_words();
   CheckReport report;
   std::optional<workflow::DirectoryLock> folder_lock;  // held until the run's files are closed
   RunProvenance provenance;
-  for (const Override& o : scene.overrides)
-    provenance.overrides.push_back(workflow::override_text(o));
+  provenance.overrides = provenance_overrides(scene);
   provenance.command_line = "python: ptnsb.run";
   if (!controller.is_none()) {
     // Which law ran: scene.yaml's parameters.controller reruns the scene's own, not f.
@@ -214,6 +260,13 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
       folder.out = *out;
       folder.force = force;
       folder.outputs.every = every;
+      folder.outputs.figures = plan.figures;
+      folder.outputs.video = plan.video;
+      folder.outputs.frames = plan.frame_count;
+      folder.outputs.width = request.width;
+      folder.outputs.height = request.height;
+      if (plan.figures) folder.outputs.shrink.emplace_back("figures=False");
+      if (plan.video) folder.outputs.shrink.emplace_back("video=False");
       // scene.yaml when the scene came from a file or a built-in name (which it re-reads).
       folder.scene_source = scene.source;
       folder.overrides = scene.overrides;
@@ -224,6 +277,16 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
   } catch (const workflow::RunRefused& e) {
     raise(e);
   }
+
+  // Why "auto" draws no video or figures (the program's notes); the viewer is planned below.
+  for (const std::string& note : plan.notes) {
+    if (note.rfind("no viewer", 0) == 0) continue;
+    const std::string text = "ptnsb.run: " + note;
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, text.c_str(), 1) < 0) throw py::error_already_set();
+  }
+  // The video's frames, drawn beside the loop on the render module's threads (as the program's).
+  std::unique_ptr<Monitor> frames;
+  if (out) frames = workflow::make_frame_recorder(request, model, *out, plan);
 
   std::atomic<bool> stop{false};
   ArrayRecorder arrays(model, every);
@@ -244,6 +307,8 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
   options.monitors.push_back(&arrays);
   options.monitors.push_back(&signals);
   if (law_failure) options.monitors.push_back(&*law_failure);
+  if (frames) options.monitors.push_back(frames.get());
+  options.monitor_error = [&] { return workflow::frame_recorder_error(frames.get()); };
   options.provenance = provenance;
   RecordedRun recorded;
   {
@@ -258,7 +323,14 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
     finish.out = *out;
     // As `ptnsb run` plans it: a page for every scene it can hold (workflow/viewer.hpp).
     finish.viewer = model.follower_count() <= workflow::kMaxViewerFollowers;
-    const workflow::FinishResult finished = workflow::finish_run_folder(finish, recorded);
+    finish.figures = plan.figures;
+    finish.frames = frames.get();
+    finish.viewer_label = request.title;
+    workflow::FinishResult finished;
+    {
+      py::gil_scoped_release release;  // the video's last frames and gnuplot: no Python
+      finished = workflow::finish_run_folder(finish, recorded);
+    }
     for (const std::string& error : finished.errors) {
       if (PyErr_WarnEx(PyExc_RuntimeWarning, error.c_str(), 1) < 0) throw py::error_already_set();
     }
@@ -277,7 +349,8 @@ py::dict run(const Scene& scene, const std::optional<std::string>& out, int thre
 
 void bind_run(py::module_& m) {
   m.def("_run", &run, py::arg("scene"), py::arg("out"), py::arg("threads"), py::arg("every"),
-        py::arg("force"), py::arg("strict"), py::arg("controller") = py::none());
+        py::arg("force"), py::arg("strict"), py::arg("controller") = py::none(),
+        py::arg("video") = "off", py::arg("figures") = "off");
 }
 
 }  // namespace ptnsb::python

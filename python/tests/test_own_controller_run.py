@@ -208,3 +208,27 @@ def test_simulation_summary_is_the_runs_summary_json(paper_corrected, python_run
     for key in final:
         assert final[key] == written[key], key
     assert math.isfinite(final["time_to_formation"])
+
+
+def test_video_and_figures_are_the_programs_default_folder(binary, tmp_path, paper_corrected):
+    """video=True, figures=True (refused where ffmpeg, gnuplot or the render module is missing,
+    so this fails loudly there) draw the files `ptnsb run` draws by default, byte for byte."""
+    ptnsb.run(paper_corrected, out=tmp_path / "py", video=True, figures=True,
+              controller=the_scenes_law)
+    run_cli(binary, "run", "paper-corrected", "--out", str(tmp_path / "cli"), "-q")
+
+    def files(folder):
+        return sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
+
+    names = files(tmp_path / "cli")
+    assert "video.mp4" in names and "figures/fig3_formation_error.png" in names, names
+    assert files(tmp_path / "py") == names
+    for name in names:
+        if name in ("scene.yaml", "summary.json"):  # the origin in the header; timings
+            continue
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    assert summary_without_volatile(tmp_path / "py") == summary_without_volatile(tmp_path / "cli")
+    with pytest.raises(ValueError, match="need a run folder"):
+        ptnsb.run(paper_corrected, video=True)
+    with pytest.raises(TypeError, match="expected False, True or 'auto'"):
+        ptnsb.run(paper_corrected, out=tmp_path / "x", figures="yes")
