@@ -5,8 +5,11 @@ the checkout's root with the built module:
     PYTHONPATH=build/release/python python3 python/bench/threads_bench.py [SIMS] [REPEATS] [--controller]
 
 --controller steps each Simulation with a Python controller that returns the scene's law
-(view.nominal), so that f takes the GIL at every step."""
+(view.nominal), so that f takes the GIL at every step. --processes runs the share of each "thread"
+in a process of its own instead (no GIL shared): the control that says what the cores give when
+other jobs load them."""
 
+import multiprocessing
 import os
 import statistics
 import sys
@@ -16,14 +19,15 @@ import time
 import ptnsb
 
 
-def run_all(scene, sims, threads, controller):
+def run_all(scene, sims, threads, controller, processes=False):
     def work(count):
         for _ in range(count):
             sim = ptnsb.Simulation(scene, controller=controller)
             sim.step(scene.step_count)
 
     shares = [sims // threads + (1 if k < sims % threads else 0) for k in range(threads)]
-    workers = [threading.Thread(target=work, args=(n,)) for n in shares]
+    kind = multiprocessing.get_context("fork").Process if processes else threading.Thread
+    workers = [kind(target=work, args=(n,)) for n in shares]
     start = time.perf_counter()
     for w in workers:
         w.start()
@@ -37,17 +41,18 @@ def main():
     sims = int(args[0]) if args else 50
     repeats = int(args[1]) if len(args) > 1 else 5
     controller = (lambda view: view.nominal) if "--controller" in sys.argv else None
+    processes = "--processes" in sys.argv
     scene = ptnsb.load_scene("paper-corrected")
     # 1 and 2 threads alternate, so that a change in the machine's load meets both alike.
     times = {1: [], 2: []}
     for _ in range(repeats):
         for threads in (1, 2):
-            times[threads].append(run_all(scene, sims, threads, controller))
+            times[threads].append(run_all(scene, sims, threads, controller, processes))
     medians = {threads: statistics.median(values) for threads, values in times.items()}
     for threads, values in times.items():
-        print(f"{threads} thread(s): {sims} simulations of {scene.step_count} steps, median of "
+        print(f"{threads} {'process(es)' if processes else 'thread(s)'}: {sims} simulations of {scene.step_count} steps, median of "
               f"{repeats}: {medians[threads]:.3f} s ({', '.join(f'{t:.3f}' for t in values)})")
-    print(f"speed-up 2 threads / 1 thread: {medians[1] / medians[2]:.2f}x "
+    print(f"speed-up 2 / 1: {medians[1] / medians[2]:.2f}x "
           f"(load average after: {os.getloadavg()[0]:.2f}, {os.cpu_count()} cores)")
 
 
