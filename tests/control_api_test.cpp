@@ -12,6 +12,7 @@
 #include "ptnsb/safety/safety_stage.hpp"
 #include "ptnsb/scene/scene.hpp"
 #include "ptnsb/sim/integrator_plant.hpp"
+#include "ptnsb/sim/simulation.hpp"
 #include "ptnsb/sim/stepper.hpp"
 
 namespace ptnsb {
@@ -106,6 +107,42 @@ TEST(ControlApi, ALawOfFinalVelocitiesIsNotFilteredAndTheLawCanBeSwapped) {
   stepper.set_controller(nullptr);  // the paper's law, filtered and limited again
   ASSERT_FALSE(stepper.step({}).stop);
   for (const FollowerCommand& c : stepper.commands()) EXPECT_LE(c.input.norm(), 2.0 + 1e-12);
+}
+
+// A monitor that keeps every step's commands.
+class CommandLog final : public Monitor {
+ public:
+  std::string on_step(const Snapshot& s) override {
+    for (const FollowerCommand& c : s.commands) inputs.push_back(c.input);
+    return {};
+  }
+  std::vector<Vec2> inputs;
+};
+
+// run_simulation with RunOptions::controller runs that law (Python's ptnsb.run(controller=f)
+// gives its own this way), and without it the one the scene names; run_end_of says where it
+// ended.
+TEST(ControlApi, RunSimulationRunsTheLawOfItsOptions) {
+  const Model model = antipodal(false, {{"duration", "0.05"}});
+  const auto run = [&](std::shared_ptr<NominalController> law) {
+    IntegratorPlant plant(model);
+    CommandLog log;
+    Monitor* monitors[] = {&log};
+    RunOptions options;
+    options.controller = std::move(law);
+    const RunEnd end = run_simulation(model, plant, monitors, options);
+    EXPECT_EQ(end.status, RunStatus::completed);
+    EXPECT_EQ(end.steps, model.step_count());
+    return log.inputs;
+  };
+  auto still = std::make_shared<ExternalCommands>(model.follower_count());
+  const std::vector<Vec2> external = run(still);
+  ASSERT_EQ(external.size(), static_cast<std::size_t>(model.follower_count()) *
+                                 static_cast<std::size_t>(model.step_count() + 1));
+  for (const Vec2& u : external) ASSERT_EQ(u, Vec2::Zero());
+  const std::vector<Vec2> law = run(nullptr);
+  EXPECT_EQ(law, run(std::make_shared<PaperController>()));
+  EXPECT_NE(law, external);
 }
 
 TEST(ControlApi, DescribeFollowersReportsNeighboursAndRunsTheObserver) {
