@@ -206,12 +206,20 @@ class Simulation {
     refuse_other_threads("a property");
     return *plant_;
   }
-  bool done() const { return done_; }
+  // done_, status_ and reason_ are written by the stepping thread without the GIL.
+  bool done() const {
+    refuse_other_threads("a property");
+    return done_;
+  }
   bool has_controller() const { return !controller_.is_none(); }
   std::string status() const {
+    refuse_other_threads("a property");
     return done_ ? std::string(to_string(status_)) : std::string("running");
   }
-  const std::string& reason() const { return reason_; }
+  const std::string& reason() const {
+    refuse_other_threads("a property");
+    return reason_;
+  }
 
  private:
   // Marks the Simulation as inside step() for the guard's lifetime.

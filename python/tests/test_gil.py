@@ -62,7 +62,8 @@ def test_another_threads_step_and_reset_are_refused_while_one_steps(paper_correc
     refusals = []
 
     def then_try_to_change_it():
-        for call in (lambda: sim.step(1), sim.reset, lambda: sim.set_leader_input(None)):
+        for call in (lambda: sim.step(1), sim.reset, lambda: sim.set_leader_input(None),
+                     sim.summary, lambda: sim.done, lambda: sim.reason, lambda: sim.positions):
             try:
                 call()
             except RuntimeError as e:
@@ -76,7 +77,7 @@ def test_another_threads_step_and_reset_are_refused_while_one_steps(paper_correc
     finally:
         record["finished"].set()
         thread.join()
-    assert len(refusals) == 3, refusals
+    assert len(refusals) == 7, refusals
     assert all("from another thread" in r for r in refusals), refusals
 
 
