@@ -9,6 +9,8 @@ The Python face of the C++ library (docs/python.md):
     result.summary["contacts"], result.positions.shape   # (samples, agents, 2)
     sim = ptnsb.Simulation(scene)            # one step at a time, from your own loop
     sim = ptnsb.Simulation(scene, controller=f)   # your f(view) -> (N, 2) nominal commands
+    ptnsb.run(scene, out="runs/f", controller=f)  # the same run folder, from f's commands
+    sim.summary()                            # summary.json's verdicts so far
     ptnsb.safe_commands(positions, radii, nominal, dt)   # the safety layer as a function
     run = ptnsb.load_run("runs/a")           # trajectory, contacts, summary
 
@@ -23,6 +25,7 @@ import os as _os
 from ._core import (
     CheckError,
     ControllerView,
+    Graph,
     Scene,
     SceneError,
     SceneKeyError,
@@ -39,6 +42,7 @@ from ._runs import RunFolder, RunResult, load_run
 __all__ = [
     "CheckError",
     "ControllerView",
+    "Graph",
     "RunFolder",
     "RunResult",
     "Scene",
