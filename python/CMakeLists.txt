@@ -47,12 +47,21 @@ message(STATUS "ptnsb Python module for ${Python3_EXECUTABLE} (Python ${Python3_
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/ptnsb)
 # NO_EXTRAS: no link-time optimisation of the module (the libraries are not built for it).
 pybind11_add_module(ptnsb_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp src/scene.cpp
-  src/run.cpp src/simulation.cpp src/safety.cpp)
+  src/run.cpp src/simulation.cpp src/controller.cpp src/safety.cpp)
 target_link_libraries(ptnsb_python PRIVATE ptnsb_core ptnsb_warnings)
 # Internal headers of the layers it shares with the program (workflow/run_folder.hpp).
 target_include_directories(ptnsb_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 set_target_properties(ptnsb_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY
   ${package_dir})
+# The render module beside _core, where its loader looks (render/render_loader.cpp: around the
+# shared object it is linked into), so that ptnsb.run(video=...) draws from the build tree. A
+# build without the renderer (the pip backend's) has none: video="auto" then makes no video.
+if(TARGET ptnsb_render_module)
+  add_custom_command(TARGET ptnsb_python POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:ptnsb_render_module> ${package_dir}/
+    VERBATIM)
+  add_dependencies(ptnsb_python ptnsb_render_module)
+endif()
 
 # The pure-Python files beside the module, copied at build time (an edit is picked up by the next
 # build).

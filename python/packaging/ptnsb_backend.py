@@ -117,6 +117,8 @@ def wheel_files(core):
     # The data files beside them (a leader's recorded path), so that the copies run as files.
     data = sorted(glob.glob(os.path.join(ROOT, "scenes", "*.csv")))
     files += [("ptnsb/scenes/" + os.path.basename(p), p) for p in data]
+    liveness = sorted(glob.glob(os.path.join(ROOT, "scenes", "liveness", "*.yaml")))
+    files += [("ptnsb/scenes/liveness/" + os.path.basename(p), p) for p in liveness]
     return files
 
 

@@ -9,6 +9,8 @@ The Python face of the C++ library (docs/python.md):
     result.summary["contacts"], result.positions.shape   # (samples, agents, 2)
     sim = ptnsb.Simulation(scene)            # one step at a time, from your own loop
     sim = ptnsb.Simulation(scene, controller=f)   # your f(view) -> (N, 2) nominal commands
+    ptnsb.run(scene, out="runs/f", controller=f)  # the same run folder, from f's commands
+    sim.summary()                            # summary.json's verdicts so far
     ptnsb.safe_commands(positions, radii, nominal, dt)   # the safety layer as a function
     run = ptnsb.load_run("runs/a")           # trajectory, contacts, summary
 
@@ -23,6 +25,7 @@ import os as _os
 from ._core import (
     CheckError,
     ControllerView,
+    Graph,
     Scene,
     SceneError,
     SceneKeyError,
@@ -39,6 +42,7 @@ from ._runs import RunFolder, RunResult, load_run
 __all__ = [
     "CheckError",
     "ControllerView",
+    "Graph",
     "RunFolder",
     "RunResult",
     "Scene",
@@ -223,7 +227,19 @@ def check(scene):
     return _core.check(_scene(scene))
 
 
-def run(scene, out=None, threads=1, every=1, force=False, strict=False):
+def _drawn(value, what):
+    """False, True or "auto" as the program's --no-X, --X and its default."""
+    if value is False or value is None:
+        return "off"
+    if value is True:
+        return "on"
+    if value == "auto":
+        return "auto"
+    raise TypeError("%s: expected False, True or 'auto', got %r" % (what, value))
+
+
+def run(scene, out=None, threads=1, every=1, force=False, strict=False, controller=None,
+        video=False, figures=False):
     """Runs a scene from t0 to t0 + duration on Box2D, as `ptnsb run` does.
 
     scene: a ptnsb.Scene, or a file or shipped scene name to load.
@@ -236,6 +252,16 @@ def run(scene, out=None, threads=1, every=1, force=False, strict=False):
     every: keep (and write) every every-th step and always the last, as --every; 0 keeps no
         trajectory (the summary is still made).
     strict: refuse a scene that violates the paper's assumptions (warnings of the check).
+    controller: None (the scene's own law), or your f(view) -> (N, 2) array of nominal
+        velocities, as ptnsb.Simulation(scene, controller=f) takes it: called before every step
+        (and once for the final sample) with a ptnsb.ControllerView; the folder is the one the
+        program writes with the scene's law, from f's commands. An exception raised in f stops the
+        run at that step (status "failed", the reason naming it; KeyboardInterrupt: "interrupted"),
+        the folder is finished, then the exception is raised.
+    video, figures: video.mp4 and figures/ in the folder, as the program's --video and
+        --figures (True), or "auto" as its default (when ffmpeg, gnuplot, and for the video the
+        render module, are there, and at most 200 followers); False (the default) draws neither:
+        `ptnsb render DIR --video --figures` draws them afterwards.
     A scene whose check finds errors is refused with ptnsb.CheckError (a ValueError), as the
     program refuses it. Ctrl-C stops the run after its step (the outputs are written, status
     "interrupted") and raises KeyboardInterrupt.
@@ -243,7 +269,10 @@ def run(scene, out=None, threads=1, every=1, force=False, strict=False):
     """
     scene = _scene(scene)
     out_text = None if out is None else _os.fspath(out)
-    data = _core._run(scene, out_text, int(threads), int(every), bool(force), bool(strict))
+    data = _core._run(
+        scene, out_text, int(threads), int(every), bool(force), bool(strict), controller,
+        _drawn(video, "video"), _drawn(figures, "figures"),
+    )
     return RunResult(scene, out_text, data)
 
 
