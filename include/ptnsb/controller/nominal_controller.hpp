@@ -9,10 +9,11 @@
 ///
 /// Laws shipped here: PaperController, the paper's (5)-(8) (compute_commands), and
 /// ExternalCommands, the nominal velocities a caller gives (Python's sim.step(commands=U); a
-/// Python controller f is a law of the module's own, PythonController); the baselines OrcaController (ptnsb/controller/orca.hpp)
-/// and CbfQpController (cbf_qp.hpp), docs/baselines.md. make_controller() is the one that
-/// `parameters.controller` names, every Stepper's default. describe_followers() fills what every
-/// law reports besides u_i, so a new law only decides the velocities.
+/// Python controller f is a law of the module's own, PythonController); the baselines
+/// OrcaController (ptnsb/controller/orca.hpp) and CbfQpController (cbf_qp.hpp), docs/baselines.md.
+/// make_controller() is the one that `parameters.controller` names, every Stepper's default.
+/// describe_followers() fills what every law reports besides u_i, so a new law only decides the
+/// velocities.
 #include <memory>
 #include <span>
 #include <vector>
