@@ -32,10 +32,12 @@ class Cell:
     """A cell measured from a run: `value(summary)` gives its text. A timing is not compared; the
     parts of a cell that match `mask` (a regular expression: the wall time in a cell of several
     numbers) are not either. `overrides`: --set values of this cell's own run, added to its
-    row's (one row, several controllers)."""
+    row's (one row, several controllers). `trajectory`: the cell is `value(summary, path)` of the
+    run's trajectory.csv, every step recorded (`--every 1`); the run then writes it."""
 
-    def __init__(self, value, timing=False, mask=None, overrides=()):
+    def __init__(self, value, timing=False, mask=None, overrides=(), trajectory=False):
         self.value, self.timing, self.mask, self.overrides = value, timing, mask, list(overrides)
+        self.trajectory = trajectory
 
     def same(self, shown, measured):
         if self.timing:
@@ -80,16 +82,21 @@ class Row:
 
 
 _runs = {}
+_trajectory_cells = {}
 
 
 def run(row, cell=None):
-    """summary.json of the run of a row's cell (one run per distinct command in a process)."""
+    """summary.json of the run of a row's cell (one run per distinct command in a process). When a
+    cell of the same run reads trajectory.csv, the run records it and those cells are measured
+    before its folder goes."""
     key = tuple(row.command(cell))
     if key not in _runs:
+        readers = [c for c in row.cells if c.trajectory and
+                   tuple(row.command(c)) == key]
         with tempfile.TemporaryDirectory(prefix="ptnsb-table-") as out:
             argv = [PROGRAM] + row.command(cell)[1:] + [
-                "--out", out, "--force", "--no-video", "--no-figures", "--no-viewer",
-                "--no-trajectory", "--quiet"]
+                "--out", out, "--force", "--no-video", "--no-figures", "--no-viewer", "--quiet"]
+            argv += ["--every", "1"] if readers else ["--no-trajectory"]
             result = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                     text=True)
             path = os.path.join(out, "summary.json")
@@ -98,7 +105,18 @@ def run(row, cell=None):
                     " ".join(argv), result.returncode, result.stdout[-2000:]))
             with open(path) as f:
                 _runs[key] = json.load(f)
+            for c in readers:
+                _trajectory_cells[(key, id(c))] = c.value(
+                    _runs[key], os.path.join(out, "trajectory.csv"))
     return _runs[key]
+
+
+def measure(row, cell):
+    """The text of a row's cell."""
+    summary = run(row, cell)
+    if cell.trajectory:
+        return _trajectory_cells[(tuple(row.command(cell)), id(cell))]
+    return cell.value(summary)
 
 
 def markdown_row(cells):
@@ -145,7 +163,7 @@ def main(name, document, header, rows):
             lines.append(markdown_row(old) if old else markdown_row(row.labels + ["?"] *
                                                                      len(row.cells)))
             continue
-        cells = row.labels + [c.value(run(row, c)) for c in row.cells]
+        cells = row.labels + [measure(row, c) for c in row.cells]
         lines.append(markdown_row(cells))
         old = shown_by_label.get(tuple(row.labels))
         if old is None:
