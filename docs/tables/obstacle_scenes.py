@@ -1,0 +1,41 @@
+#!/usr/bin/env python3
+"""docs/obstacles.md, "Scenes and measurements": the doorway and the corridor as shipped (and with
+the flags in the first column), one run each with `--threads 1`: Box2D's contacts, the time to
+re-form, the deadlock rule's events and what it left unresolved, the controller's closest approach
+to an obstacle and the safety layer's infeasible follower-samples."""
+import sys
+
+from doctable import Cell, Row, field, main
+
+HEADER = ["scene", "followers", "obstacles", "contacts", "obstacle contacts",
+          "time to re-form (s)", "deadlock events", "unresolved", "min obstacle clearance (m)",
+          "infeasible steps"]
+
+
+def formed(s):
+    if s.get("time_to_formation") is not None:
+        return "%.4g" % s["time_to_formation"]
+    away = s.get("followers_away_final", 0)
+    return "not formed: %d follower%s away" % (away, "" if away == 1 else "s")
+
+
+def row(label, scene, overrides=(), options=(), cheap=True):
+    return Row([label], scene, overrides, [
+        field("followers", str), field("obstacle_count", str), field("contacts", str),
+        field("obstacle_contacts", str), Cell(formed), field("deadlock_events", str),
+        field("unresolved_deadlock_followers", str),
+        field("min_obstacle_clearance", lambda x: "%.3g" % x),
+        field("safety_infeasible_samples", str)], list(options) + ["--threads", "1"], cheap)
+
+
+ROWS = [
+    row("doorway", "doorway"),
+    row("doorway, `--dt 1e-2`", "doorway", options=["--dt", "1e-2"]),
+    row("doorway, `--dt 1e-4`", "doorway", options=["--dt", "1e-4"], cheap=False),
+    row("doorway, `--set avoidance=false --set safety=false`", "doorway",
+        ["avoidance=false", "safety=false"]),
+    row("corridor", "corridor"),
+]
+
+if __name__ == "__main__":
+    sys.exit(main("obstacle_scenes", "docs/obstacles.md", HEADER, ROWS))
