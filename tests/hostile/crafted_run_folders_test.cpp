@@ -29,6 +29,15 @@ namespace fs = std::filesystem;
 constexpr rlim_t kAddressSpaceLimit = rlim_t{1} << 30;
 constexpr std::uintmax_t kSparseBytes = std::uintmax_t{6} << 30;
 
+// A sanitizer build reserves terabytes of address space for its shadow memory at start, so it
+// cannot run under an address-space limit: there the tests check the refusals and messages, and
+// the release build checks them under the limit too.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
 struct Outcome {
   int status = -1;  // the exit status, or 128 + the signal
   std::string output;
@@ -44,8 +53,10 @@ Outcome ptnsb_limited(const std::vector<std::string>& args, const fs::path& log)
   argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
-    const rlimit limit{kAddressSpaceLimit, kAddressSpaceLimit};
-    setrlimit(RLIMIT_AS, &limit);
+    if (!kSanitized) {
+      const rlimit limit{kAddressSpaceLimit, kAddressSpaceLimit};
+      setrlimit(RLIMIT_AS, &limit);
+    }
     const int out = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int in = open("/dev/null", O_RDONLY);
     if (out < 0 || in < 0) _exit(126);

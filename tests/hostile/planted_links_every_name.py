@@ -32,9 +32,15 @@ def fail(message):
     print("FAIL: " + message, file=sys.stderr)
 
 
-def run(argv, cwd=None):
-    return subprocess.run(argv, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                          text=True, errors="replace")
+def run(argv, cwd=None, env=None):
+    return subprocess.run(argv, cwd=cwd, env=env, stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, text=True, errors="replace")
+
+
+# LeakSanitizer cannot run under ptrace: in the sanitizer build the traced run (only that one)
+# goes without leak checking; every other run keeps it.
+TRACED_ENV = dict(os.environ, ASAN_OPTIONS=":".join(
+    o for o in (os.environ.get("ASAN_OPTIONS", ""), "detect_leaks=0") if o))
 
 
 # One short run's folder, the input of render and figures; one sweep's directory, collect's.
@@ -161,7 +167,7 @@ def main():
         trace = os.path.join(base, "trace.txt")
         traced = run([STRACE, "-f", "-y", "-qq", "-s", "4096", "-o", trace, "-e",
                       "trace=open,openat,creat,mkdir,mkdirat,rename,renameat,renameat2"]
-                     + command(clean))
+                     + command(clean), env=TRACED_ENV)
         if traced.returncode != 0:
             fail("%s: the clean run failed (%d): %s" % (name, traced.returncode, traced.stdout))
             continue
