@@ -5,7 +5,7 @@ safety layer, the deadlock and liveness rules), ORCA and the CBF-QP, one run eac
 in these scenes)."""
 import sys
 
-from doctable import Cell, Row, cost_per_follower_step, main
+from doctable import Cell, Row, cost_per_follower_step, formation_time, main
 
 HEADER = ["scene", "N", "controller", "contacts (followers / obstacles)",
           "closest approach / (r_i + r_j)", "time to formation (s)", "deadlock events",
@@ -20,8 +20,7 @@ CHEAP = ("doorway", "corridor")
 
 
 def formed(s):
-    t = s.get("time_to_formation")
-    return "not formed" if t is None else "%.4g" % t
+    return formation_time(s)
 
 
 ROWS = [Row([scene, str(n), label], scene, ["controller=" + controller], [

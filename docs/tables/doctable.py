@@ -61,6 +61,20 @@ def fixed(decimals):
     return lambda x: "%.*f" % (decimals, x)
 
 
+def formation_time(s, unit="", away=""):
+    """time_to_formation to 4 significant digits (with ` unit`), or "not formed"; with `away` =
+    "count" that is "not formed: 3 away", with "followers" "not formed: 3 followers away"."""
+    t = s.get("time_to_formation")
+    if t is not None:
+        return "%.4g" % t + (" " + unit if unit else "")
+    if not away:
+        return "not formed"
+    n = s.get("followers_away_final", 0)
+    if away == "count":
+        return "not formed: %d away" % n
+    return "not formed: %d follower%s away" % (n, "" if n == 1 else "s")
+
+
 def cost_per_follower_step(s):
     """The closed loop's wall time per follower-step, in microseconds (Box2D included)."""
     return "%.3g" % (1e6 * s["wall_seconds"] / (s["followers"] * s["steps"]))

@@ -18,7 +18,7 @@ wall time per follower-step (a timing: written, not compared)."""
 import math
 import sys
 
-from doctable import Cell, Row, main
+from doctable import Cell, Row, formation_time, main
 
 HEADER = ["scene", "N", "RVO2 v2.0.3 (reference)", "time to formation", "lower bound",
           "efficiency", "deadlock events", "cost per follower-step", "without the rule", "ORCA",
@@ -26,13 +26,8 @@ HEADER = ["scene", "N", "RVO2 v2.0.3 (reference)", "time to formation", "lower b
 
 
 def formed(s):
-    t = s.get("time_to_formation")
-    if t is None:
-        text = "not formed: %d away" % s["followers_away_final"]
-    else:
-        text = "%.4g s" % t
     touches = s["contacts"] + s["obstacle_contacts"]
-    return text + (", %d contacts" % touches if touches else "")
+    return formation_time(s, "s", "count") + (", %d contacts" % touches if touches else "")
 
 
 def efficiency(note):

@@ -4,17 +4,14 @@ column), Box2D's contacts of followers with each other and with obstacles, the t
 after the obstacles and the deadlock rule's events."""
 import sys
 
-from doctable import Cell, Row, field, main, sig
+from doctable import Cell, Row, field, formation_time, main, sig
 
 HEADER = ["scene (`scenes/*.yaml`)", "followers", "obstacles", "contacts", "obstacle contacts",
           "time to re-form (s)", "deadlock events"]
 
 
 def formed(s):
-    if s.get("time_to_formation") is not None:
-        return "%.4g" % s["time_to_formation"]
-    away = s.get("followers_away_final", 0)
-    return "not formed: %d follower%s away" % (away, "" if away == 1 else "s")
+    return formation_time(s, away="followers")
 
 
 def row(label, scene, overrides=(), options=(), cheap=True):

@@ -5,7 +5,7 @@ re-form, the deadlock rule's events and what it left unresolved, the controller'
 to an obstacle and the safety layer's infeasible follower-samples."""
 import sys
 
-from doctable import Cell, Row, field, main
+from doctable import Cell, Row, field, formation_time, main
 
 HEADER = ["scene", "followers", "obstacles", "contacts", "obstacle contacts",
           "time to re-form (s)", "deadlock events", "unresolved", "min obstacle clearance (m)",
@@ -13,10 +13,7 @@ HEADER = ["scene", "followers", "obstacles", "contacts", "obstacle contacts",
 
 
 def formed(s):
-    if s.get("time_to_formation") is not None:
-        return "%.4g" % s["time_to_formation"]
-    away = s.get("followers_away_final", 0)
-    return "not formed: %d follower%s away" % (away, "" if away == 1 else "s")
+    return formation_time(s, away="followers")
 
 
 def row(label, scene, overrides=(), options=(), cheap=True):

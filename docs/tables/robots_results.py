@@ -14,7 +14,7 @@ import subprocess
 import sys
 import tempfile
 
-from doctable import PROGRAM, Cell, Row, main, run
+from doctable import Cell, PROGRAM, Row, formation_time, main, run
 
 HEADER = ["scene", "model", "contacts (followers / obstacles)", "time to formation",
           "max wheel speed used (limit)", "max turn rate", "infeasible samples",
@@ -30,8 +30,7 @@ def contacts(s):
 
 
 def formed(s):
-    t = s.get("time_to_formation")
-    return "not formed" if t is None else "%.4g s" % t
+    return formation_time(s, "s")
 
 
 def wheels(s):

@@ -8,7 +8,7 @@ import csv
 import math
 import sys
 
-from doctable import Cell, Row, main
+from doctable import Cell, Row, formation_time, main
 
 HEADER = ["scene", "sign_mode", "contacts", "time to formation (s)", "final error (m)",
           "max |u| (m/s)", "mean |du| (m/s)"]
@@ -36,9 +36,7 @@ def mean_input_change(s, trajectory):
 
 
 def formed(s):
-    if s["time_to_formation"] is not None:
-        return "%.4g" % s["time_to_formation"]
-    return "not formed: %d away" % s["followers_away_final"]
+    return formation_time(s, away="count")
 
 
 def formed_at_3t(s):

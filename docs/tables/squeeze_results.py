@@ -3,14 +3,13 @@
 doorway-squeeze, whose diamond becomes a column for the wall and a diamond again, as shipped."""
 import sys
 
-from doctable import Cell, Row, field, main
+from doctable import Cell, Row, field, formation_time, main
 
 HEADER = ["scene", "time to formation (s)", "deadlock events", "contacts", "obstacle contacts"]
 
 
 def formed(s):
-    t = s.get("time_to_formation")
-    return "not formed" if t is None else "%.4g" % t
+    return formation_time(s)
 
 
 ROWS = [Row([scene], scene, [], [Cell(formed), field("deadlock_events", str),
