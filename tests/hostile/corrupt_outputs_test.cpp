@@ -17,6 +17,8 @@
 namespace ptnsb {
 namespace {
 
+// The video needs the renderer: a build without it (the TSan preset) has nothing to test here.
+#if PTNSB_HAVE_RENDER
 namespace fs = std::filesystem;
 
 using testing::fresh_directory;
@@ -54,7 +56,6 @@ std::vector<std::string> litter(const fs::path& dir) {
   return names;
 }
 
-#if PTNSB_HAVE_RENDER
 TEST(CorruptOutputs, AVideoWhoseIndexDidNotFitFailsTheRenderAndKeepsTheEarlierVideo) {
   ASSERT_TRUE(fs::exists("/usr/bin/ffmpeg")) << "install ffmpeg: bash .ci/setup tests";
   const fs::path dir = fresh_directory("full_disk");
