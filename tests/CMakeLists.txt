@@ -224,7 +224,7 @@ add_dependencies(ptnsb_untrusted_tests ptnsb)
 gtest_discover_tests(ptnsb_untrusted_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # Every table of measured numbers written by a script of docs/tables/ (docs/tables/doctable.py):
 # the rows of seconds are run again and compared with the documents; the rest under `long`.
-file(GLOB table_scripts ${PROJECT_SOURCE_DIR}/docs/tables/*.py)
+file(GLOB table_scripts CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/tables/*.py)
 list(FILTER table_scripts EXCLUDE REGEX "doctable\\.py$")
 foreach(script ${table_scripts})
   get_filename_component(table ${script} NAME_WE)
