@@ -14,11 +14,14 @@ def formed(s):
     return formation_time(s, away="followers")
 
 
+def obstacle_cells():
+    """The columns this table shares with docs/obstacles.md's (obstacle_scenes.py)."""
+    return [field("followers", str), field("obstacle_count", str), field("contacts", str),
+            field("obstacle_contacts", str), Cell(formed), field("deadlock_events", str)]
+
+
 def row(label, scene, overrides=(), options=(), cheap=True):
-    return Row([label], scene, overrides, [
-        field("followers", str), field("obstacle_count", str), field("contacts", str),
-        field("obstacle_contacts", str), Cell(formed), field("deadlock_events", str)],
-        options, cheap)
+    return Row([label], scene, overrides, obstacle_cells(), options, cheap)
 
 
 ROWS = [

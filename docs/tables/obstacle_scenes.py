@@ -5,25 +5,19 @@ re-form, the deadlock rule's events and what it left unresolved, the controller'
 to an obstacle and the safety layer's infeasible follower-samples."""
 import sys
 
-from doctable import Cell, Row, field, formation_time, main
+from doctable import Row, field, main
+from obstacle_results import obstacle_cells
 
 HEADER = ["scene", "followers", "obstacles", "contacts", "obstacle contacts",
           "time to re-form (s)", "deadlock events", "unresolved", "min obstacle clearance (m)",
           "infeasible steps"]
 
 
-def formed(s):
-    return formation_time(s, away="followers")
-
-
 def row(label, scene, overrides=(), options=(), cheap=True):
-    return Row([label], scene, overrides, [
-        field("followers", str), field("obstacle_count", str), field("contacts", str),
-        field("obstacle_contacts", str), Cell(formed), field("deadlock_events", str),
+    return Row([label], scene, overrides, obstacle_cells() + [
         field("unresolved_deadlock_followers", str),
         field("min_obstacle_clearance", lambda x: "%.3g" % x),
         field("safety_infeasible_samples", str)], list(options) + ["--threads", "1"], cheap)
-
 
 ROWS = [
     row("doorway", "doorway"),

@@ -70,6 +70,18 @@ py::tuple in_neighbours(const Model& model, int i) {
       read_only_array(to_array(weights, {static_cast<py::ssize_t>(edges.size())})));
 }
 
+// One field of every follower-to-follower edge, in the scene's order (the leader's edges are
+// Graph.leader_weights), as a read-only array.
+template <class T, class Field>
+py::array_t<T> edge_column(const GraphView& g, Field Edge::*field) {
+  std::vector<T> values;
+  for (const Edge& e : g.model->graph.edges())
+    if (e.sender != kLeader) values.push_back(static_cast<T>(e.*field));
+  py::array_t<T> out(static_cast<py::ssize_t>(values.size()));
+  std::copy(values.begin(), values.end(), out.mutable_data());
+  return read_only_array(out);
+}
+
 // Dense (N, N) A above this many followers would be more than 800 MB.
 constexpr int kMaxDenseGraph = 10000;
 
@@ -83,35 +95,13 @@ void bind_graph(py::module_& m) {
       .def_property_readonly(
           "follower_count", [](const GraphView& g) { return g.model->follower_count(); }, "N")
       .def_property_readonly(
-          "senders",
-          [](const GraphView& g) {
-            std::vector<long> values;
-            for (const Edge& e : g.model->graph.edges())
-              if (e.sender != kLeader) values.push_back(e.sender);
-            py::array_t<long> out(static_cast<py::ssize_t>(values.size()));
-            std::copy(values.begin(), values.end(), out.mutable_data());
-            return read_only_array(out);
-          },
+          "senders", [](const GraphView& g) { return edge_column<long>(g, &Edge::sender); },
           "j of every follower-to-follower edge, shape (E,), in the scene's order")
       .def_property_readonly(
-          "receivers",
-          [](const GraphView& g) {
-            std::vector<long> values;
-            for (const Edge& e : g.model->graph.edges())
-              if (e.sender != kLeader) values.push_back(e.receiver);
-            py::array_t<long> out(static_cast<py::ssize_t>(values.size()));
-            std::copy(values.begin(), values.end(), out.mutable_data());
-            return read_only_array(out);
-          },
+          "receivers", [](const GraphView& g) { return edge_column<long>(g, &Edge::receiver); },
           "i of every follower-to-follower edge, shape (E,): i receives j's estimate")
       .def_property_readonly(
-          "weights",
-          [](const GraphView& g) {
-            std::vector<double> values;
-            for (const Edge& e : g.model->graph.edges())
-              if (e.sender != kLeader) values.push_back(e.weight);
-            return read_only_array(to_array(values, {static_cast<py::ssize_t>(values.size())}));
-          },
+          "weights", [](const GraphView& g) { return edge_column<double>(g, &Edge::weight); },
           "a_ij of every follower-to-follower edge, shape (E,)")
       .def_property_readonly(
           "leader_weights",
