@@ -109,11 +109,12 @@ fs::path crafted(const std::string& name, const std::function<void(nlohmann::jso
   return dir;
 }
 
-// The viewer and the figures of `dir` both fail with a message containing `file` and `what`.
+// The viewer and the figures of `dir` both fail with a message containing `file` and `what` (the
+// figures where the program has its renderer: the TSan build has none).
 void expect_refused(const fs::path& dir, const std::string& file, const std::string& what) {
-  for (const std::vector<std::string>& command :
-       {std::vector<std::string>{"render", dir.string(), "--viewer"},
-        std::vector<std::string>{"figures", dir.string()}}) {
+  std::vector<std::vector<std::string>> commands = {{"render", dir.string(), "--viewer"}};
+  if (PTNSB_HAVE_RENDER) commands.push_back({"figures", dir.string()});
+  for (const std::vector<std::string>& command : commands) {
     const Outcome o =
         ptnsb_limited(command, dir.parent_path() / (dir.filename().string() + ".log"));
     EXPECT_TRUE(o.status == 1 || o.status == 2) << command[0] << ": status " << o.status << "\n"
