@@ -24,13 +24,18 @@ def row(label, scene, overrides=(), options=(), cheap=True):
     return Row([label], scene, overrides, obstacle_cells(), options, cheap)
 
 
-ROWS = [
-    row("doorway", "doorway"),
-    row("doorway, `--dt 1e-2`", "doorway", options=["--dt", "1e-2"]),
-    row("doorway, `--dt 1e-4`", "doorway", options=["--dt", "1e-4"], cheap=False),
-    row("doorway, `--set avoidance=false --set safety=false`", "doorway",
-        ["avoidance=false", "safety=false"]),
-    row("corridor", "corridor"),
+# The doorway and corridor runs, which docs/obstacles.md's table (obstacle_scenes.py) shows too:
+# (label, scene, overrides, options, cheap).
+DOORWAY_AND_CORRIDOR = [
+    ("doorway", "doorway", [], [], True),
+    ("doorway, `--dt 1e-2`", "doorway", [], ["--dt", "1e-2"], True),
+    ("doorway, `--dt 1e-4`", "doorway", [], ["--dt", "1e-4"], False),
+    ("doorway, `--set avoidance=false --set safety=false`", "doorway",
+     ["avoidance=false", "safety=false"], [], True),
+    ("corridor", "corridor", [], [], True),
+]
+
+ROWS = [row(*r) for r in DOORWAY_AND_CORRIDOR] + [
     row("pillars-1k (R = 0.25, 90 s)", "pillars-1k", cheap=False),
     row("pillars-1k, `--set R=0.5 --set duration=30`", "pillars-1k", ["R=0.5", "duration=30"],
         cheap=False),

@@ -6,7 +6,7 @@ to an obstacle and the safety layer's infeasible follower-samples."""
 import sys
 
 from doctable import Row, field, main
-from obstacle_results import obstacle_cells
+from obstacle_results import DOORWAY_AND_CORRIDOR, obstacle_cells
 
 HEADER = ["scene", "followers", "obstacles", "contacts", "obstacle contacts",
           "time to re-form (s)", "deadlock events", "unresolved", "min obstacle clearance (m)",
@@ -19,14 +19,7 @@ def row(label, scene, overrides=(), options=(), cheap=True):
         field("min_obstacle_clearance", lambda x: "%.3g" % x),
         field("safety_infeasible_samples", str)], list(options) + ["--threads", "1"], cheap)
 
-ROWS = [
-    row("doorway", "doorway"),
-    row("doorway, `--dt 1e-2`", "doorway", options=["--dt", "1e-2"]),
-    row("doorway, `--dt 1e-4`", "doorway", options=["--dt", "1e-4"], cheap=False),
-    row("doorway, `--set avoidance=false --set safety=false`", "doorway",
-        ["avoidance=false", "safety=false"]),
-    row("corridor", "corridor"),
-]
+ROWS = [row(*r) for r in DOORWAY_AND_CORRIDOR]
 
 if __name__ == "__main__":
     sys.exit(main("obstacle_scenes", "docs/obstacles.md", HEADER, ROWS))
