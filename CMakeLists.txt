@@ -114,6 +114,13 @@ find_package(muparser REQUIRED)
 find_package(box2d REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# Random123 is header-only and has no CMake package: the counter-based generator of
+# src/base/counter_random.cpp (only there, so an installed ptnsb does not need it).
+find_path(PTNSB_RANDOM123_INCLUDE_DIR Random123/philox.h)
+if(NOT PTNSB_RANDOM123_INCLUDE_DIR)
+  message(FATAL_ERROR "Random123/philox.h not found: install Debian's librandom123-dev "
+                      "(bash .ci/setup does), or set PTNSB_RANDOM123_INCLUDE_DIR")
+endif()
 if(PTNSB_BUILD_TESTS AND NOT PTNSB_BUILD_APP)
   message(FATAL_ERROR "PTNSB_BUILD_TESTS needs PTNSB_BUILD_APP (the tests run the ptnsb program)")
 endif()

@@ -14,7 +14,7 @@ add_custom_target(ptnsb_git_commit
   BYPRODUCTS ${git_commit_cpp}
   COMMENT "Reading the git commit" VERBATIM)
 
-add_library(ptnsb_base STATIC base/atomic_file.cpp base/csv_reader.cpp base/file_name.cpp base/gnuplot_quote.cpp
+add_library(ptnsb_base STATIC base/atomic_file.cpp base/counter_random.cpp base/csv_reader.cpp base/file_name.cpp base/gnuplot_quote.cpp
   base/host.cpp base/number_format.cpp base/output_directory.cpp base/shell_quote.cpp base/suggest.cpp base/text_file.cpp
   base/thread_pool.cpp base/utf8.cpp base/version.cpp ${git_commit_cpp})
 add_dependencies(ptnsb_base ptnsb_git_commit)
@@ -23,6 +23,7 @@ add_dependencies(ptnsb_base ptnsb_git_commit)
 target_include_directories(ptnsb_base PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ptnsb_base PUBLIC cxx_std_20)
+target_include_directories(ptnsb_base SYSTEM PRIVATE ${PTNSB_RANDOM123_INCLUDE_DIR})
 target_compile_definitions(ptnsb_base PRIVATE PTNSB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ptnsb_base PUBLIC Threads::Threads PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 

@@ -42,6 +42,7 @@ set(allowed_python
 set(thirdparty_box2d "plant")
 set(thirdparty_yaml-cpp "scene")
 set(thirdparty_muParser.h "model")
+set(thirdparty_Random123 "base")
 set(thirdparty_GL "render")
 set(thirdparty_stb_image_write.h "render")
 set(thirdparty_stb_easy_font.h "render")

@@ -1,0 +1,33 @@
+#pragma once
+/// Counter-based random numbers: every value is a pure function of a seed and a counter (Philox
+/// 4x32-10; Salmon, Moraes, Dror and Shaw, "Parallel random numbers: as easy as 1, 2, 3", SC
+/// 2011), so a run's random values never depend on the order they are drawn in or on the thread
+/// count, and a seed reproduces them. The counter names what a value is for: the step, the edge
+/// or follower, and a stream (which random quantity), so two quantities never share a value.
+#include <array>
+#include <cstdint>
+
+namespace ptnsb {
+
+/// Which random quantity a value is for; one stream each, so that turning one imperfection on
+/// changes no other's values.
+enum class RandomStream : std::uint32_t {
+  message_loss = 1,        ///< whether a message is lost (Bernoulli, or a Gilbert-Elliott state's)
+  message_delay = 2,       ///< a message's delay, in steps
+  loss_state = 3,          ///< a Gilbert-Elliott chain's transition
+  position_noise = 4,      ///< a measurement's error of a neighbour's or obstacle's position
+  localisation_noise = 5,  ///< a follower's error of its own position
+  actuation_noise = 6,     ///< a body's velocity error
+};
+
+/// Four independent 32-bit words for (seed; step, index, stream, lane).
+std::array<std::uint32_t, 4> counter_random_words(std::uint64_t seed, std::uint64_t step,
+                                                  std::uint32_t index, RandomStream stream,
+                                                  std::uint32_t lane = 0);
+
+/// Two independent uniform numbers in [0, 1), 53 bits each, for (seed; step, index, stream,
+/// lane).
+std::array<double, 2> counter_uniform(std::uint64_t seed, std::uint64_t step, std::uint32_t index,
+                                      RandomStream stream, std::uint32_t lane = 0);
+
+}  // namespace ptnsb
