@@ -33,7 +33,7 @@ target_link_libraries(ptnsb_geometry PUBLIC ptnsb_base Eigen3::Eigen
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_model STATIC
-  model/compile.cpp model/expression.cpp model/graph.cpp model/model.cpp model/moving_targets.cpp
+  model/compile.cpp model/expression.cpp model/graph.cpp model/model.cpp model/moving_targets.cpp model/network.cpp
   model/parameter_table.cpp)
 target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::muparser
   $<BUILD_INTERFACE:ptnsb_warnings>)
@@ -53,7 +53,7 @@ add_library(ptnsb_controller STATIC
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::Threads
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
-add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/plant.cpp sim/simulation.cpp
+add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/network_stage.cpp sim/plant.cpp sim/simulation.cpp
   sim/stepper.cpp)
 target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 

@@ -35,8 +35,7 @@ void observe_for_baseline(const Model& model, const State& state, const Neighbou
                           double observer_unit_decay, int i, FollowerCommand& command) {
   const Parameters& p = model.params;
   const double r_i = model.followers[i].extent();
-  command.next_estimate = observer_step_with_decay(model, state.estimate, state.leader_position, i,
-                                                   observer_unit_decay);
+  command.next_estimate = observer_step_with_decay(model, state, i, observer_unit_decay);
   if (model.follower_count() > 1) {
     const NeighbourGrid::Nearest nearest = grid.nearest(i);
     if (nearest.index >= 0) {

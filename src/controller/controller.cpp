@@ -41,8 +41,7 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
   const double yield = state.zone_yield.empty() ? 0.0 : state.zone_yield[i];
 
   // (5): the observer, from the snapshot estimates.
-  cmd.next_estimate = observer_step_with_decay(model, state.estimate, state.leader_position, i,
-                                               gains.observer_unit_decay);
+  cmd.next_estimate = observer_step_with_decay(model, state, i, gains.observer_unit_decay);
   const Vec2 estimate_rate = (cmd.next_estimate - state.estimate[i]) / dt;
 
   // (6): collision avoidance against the nearest other follower p*_i (the paper's rule), or

@@ -46,8 +46,7 @@ void describe_followers(const Model& model, const State& state, ControllerWorksp
   for_each_follower(workspace.pool.get(), n, [&](std::int64_t begin, std::int64_t end) {
     for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
       FollowerCommand cmd;
-      cmd.next_estimate =
-          observer_step_with_decay(model, state.estimate, state.leader_position, i, decay);
+      cmd.next_estimate = observer_step_with_decay(model, state, i, decay);
       if (n > 1) {
         const NeighbourGrid::Nearest nearest = grid.nearest(i);
         if (nearest.index >= 0) {

@@ -162,4 +162,31 @@ void write_followers_csv(const std::filesystem::path& path, const Model& model,
   write_file_atomically(path, out);
 }
 
+void write_links_csv(const std::filesystem::path& path, const Model& model,
+                     std::span<const LinkCounters> links, long steps) {
+  std::string out = std::string(csv::kLinksHeader) + "\n";
+  const auto name = [&](int index) {
+    return index == kLeader ? std::string("L") : model.followers[index].name;
+  };
+  const double dt = model.dt;
+  for (std::size_t l = 0; l < links.size() && l < model.network.links.size(); ++l) {
+    const NetworkLink& link = model.network.links[l];
+    const LinkCounters& c = links[l];
+    csv::append_csv_field(out, name(link.sender));
+    out += ',';
+    csv::append_csv_field(out, name(link.receiver));
+    out += ',' + std::to_string(c.sent) + ',' + std::to_string(c.delivered) + ',' +
+           std::to_string(c.dropped) + ',';
+    append_number(out, steps > 0
+                           ? static_cast<double>(c.age_sum_steps) / static_cast<double>(steps) * dt
+                           : 0.0);
+    out += ',';
+    append_number(out, static_cast<double>(c.max_age_steps) * dt);
+    out += ',';
+    append_number(out, static_cast<double>(c.steps_in_range) * dt);
+    out += '\n';
+  }
+  write_file_atomically(path, out);
+}
+
 }  // namespace ptnsb

@@ -16,6 +16,62 @@ nlohmann::json optional_number(const std::optional<double>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
 
+// A limit that may be infinite (no limit): null then.
+nlohmann::json limit_json(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json delay_json(const MessageDelay& delay) {
+  return {{"min", delay.min}, {"max", delay.max}};
+}
+
+nlohmann::json loss_json(const MessageLoss& loss) {
+  switch (loss.kind) {
+    case MessageLoss::Kind::none:
+      return {{"model", "none"}, {"mean", 0.0}};
+    case MessageLoss::Kind::bernoulli:
+      return {
+          {"model", "bernoulli"}, {"probability", loss.probability}, {"mean", loss.mean_loss()}};
+    case MessageLoss::Kind::gilbert_elliott:
+      break;
+  }
+  return {{"model", "gilbert_elliott"},          {"p_good_to_bad", loss.p_good_to_bad},
+          {"p_bad_to_good", loss.p_bad_to_good}, {"loss_good", loss.loss_good},
+          {"loss_bad", loss.loss_bad},           {"mean", loss.mean_loss()}};
+}
+
+// The network's verdicts and its settings as given (docs/outputs.md), for a scene with one.
+void add_network_summary(const Model& model, const RunEnd& end, nlohmann::json& summary) {
+  const NetworkModel& net = model.network;
+  const NetworkTotals& totals = end.network;
+  summary["messages_sent"] = totals.sent;
+  summary["messages_delivered"] = totals.delivered;
+  summary["messages_dropped"] = totals.dropped;
+  summary["max_message_age"] = static_cast<double>(totals.max_age_steps) * model.dt;
+  summary["leader_unreachable_time"] =
+      static_cast<double>(totals.leader_unreachable_steps) * model.dt;
+  nlohmann::json edges = nlohmann::json::array();
+  for (const LinkOverride& o : net.def.edges) {
+    nlohmann::json e = {
+        {"from", o.sender == kLeader ? std::string("L") : model.followers[o.sender].name},
+        {"to", model.followers[o.receiver].name}};
+    if (o.delay) e["delay"] = delay_json(*o.delay);
+    if (o.loss) e["loss"] = loss_json(*o.loss);
+    edges.push_back(std::move(e));
+  }
+  summary["network"] = {{"delay", delay_json(net.def.delay)},
+                        {"loss", loss_json(net.def.loss)},
+                        {"rate", limit_json(net.def.rate)},
+                        {"trigger", net.def.trigger},
+                        {"range", limit_json(net.def.range)},
+                        {"line_of_sight", net.def.line_of_sight},
+                        {"seed", net.def.seed},
+                        {"edges", std::move(edges)},
+                        {"links", net.links.size()},
+                        {"broadcast_period_steps", net.broadcast_period_steps},
+                        {"max_delay_steps", net.max_delay_steps}};
+}
+
 }  // namespace
 
 nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const RunEnd& end,
@@ -120,6 +176,7 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
       {"assumption_violations", violations},
       {"findings", findings_json(findings)},
   };
+  if (model.network.present) add_network_summary(model, end, summary);
   // Obstacles of scenes with few, for Fig. 2 drawn later from the run directory alone.
   if (!model.obstacles.empty() && model.obstacles.size() <= kMaxObstaclesListed) {
     json list = json::array();

@@ -371,6 +371,7 @@ Model compile(ModelDef def) {
     m.followers[i].robot = resolve_robot(m, m.followers[i]);
   }
   m.graph = Graph(m.follower_count(), def.edges);  // checks its own edges
+  if (def.network) m.network = compile_network(*def.network, m);
   if (def.obstacles.size() > kMaxObstacles) {
     throw ModelError("obstacles",
                      "expected at most " + std::to_string(kMaxObstacles) +

@@ -77,6 +77,13 @@ State State::initial(const Model& model) {
   s.linear_speed.assign(n, 0.0);
   s.angular_velocity.assign(n, 0.0);
   s.leader_position = model.leader_start;
+  if (model.network.present) {
+    s.heard.reserve(model.network.links.size());
+    for (const NetworkLink& link : model.network.links) {
+      s.heard.push_back(link.sender == kLeader ? s.leader_position : s.estimate[link.sender]);
+    }
+    s.heard_sent_step.assign(model.network.links.size(), 0);
+  }
   if (model.offsets_vary()) {
     s.offset.reserve(n);
     s.offset_rate.reserve(n);

@@ -54,6 +54,14 @@ RecordedRun record_run(const Model& model, const CheckReport& report,
   if (write) {
     try {
       write_followers_csv(options.out / "followers.csv", model, recorded.metrics);
+      if (model.network.present) {
+        write_links_csv(options.out / "links.csv", model, end.links, end.network.steps);
+      } else {
+        // An earlier run's in a folder run again (--force): it would describe a network this run
+        // does not have. remove() takes a link itself, never what it points at.
+        std::error_code ignored;
+        std::filesystem::remove(options.out / "links.csv", ignored);
+      }
     } catch (const std::exception& e) {
       if (end.status == RunStatus::completed) {
         end.status = RunStatus::failed;

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -54,7 +55,7 @@ constexpr std::string_view kLeaderName = "L";
 using NodeIndex = std::unordered_map<std::string, YAML::Node>;
 constexpr std::string_view kTopLevelKeys[] = {"name",     "description", "time",      "parameters",
                                               "leader",   "disturbance", "followers", "graph",
-                                              "generate", "obstacles",   "offsets"};
+                                              "generate", "obstacles",   "offsets",   "network"};
 // The name a run folder gives the copy of a leader's recorded path (leader.path.file).
 constexpr std::string_view kLeaderPathCopy = "leader-path.csv";
 // The largest leader path file read: the scene's own limit.
@@ -486,6 +487,101 @@ void read_obstacles(const Reader& r, const YAML::Node& node, ModelDef& m, NodeIn
   }
 }
 
+// A message's delay: seconds, or {uniform: [a, b]} (docs/imperfect-information.md).
+MessageDelay read_message_delay(const Reader& r, const YAML::Node& node, const std::string& path) {
+  if (node.IsMap()) {
+    r.check_keys(node, path, {"uniform"});
+    const YAML::Node bounds = r.required(node, path, "uniform");
+    const std::string p = child(path, "uniform");
+    if (!bounds.IsSequence() || bounds.size() != 2) {
+      r.fail(bounds, p, "expected [a, b], the range in seconds, got " + describe(bounds));
+    }
+    return {r.number(bounds[0], item(p, 0)), r.number(bounds[1], item(p, 1))};
+  }
+  if (!node.IsScalar()) {
+    r.fail(node, path, "expected a delay in seconds or {uniform: [a, b]}, got " + describe(node));
+  }
+  const double seconds = r.number(node, path);
+  return {seconds, seconds};
+}
+
+// A message's loss: a probability, or {gilbert_elliott: {p_good_to_bad, p_bad_to_good,
+// loss_good, loss_bad}}.
+MessageLoss read_message_loss(const Reader& r, const YAML::Node& node, const std::string& path) {
+  MessageLoss loss;
+  if (node.IsMap()) {
+    r.check_keys(node, path, {"gilbert_elliott"});
+    const YAML::Node chain = r.required(node, path, "gilbert_elliott");
+    const std::string p = child(path, "gilbert_elliott");
+    r.expect_map(chain, p);
+    r.check_keys(chain, p, {"p_good_to_bad", "p_bad_to_good", "loss_good", "loss_bad"});
+    loss.kind = MessageLoss::Kind::gilbert_elliott;
+    loss.p_good_to_bad = r.number(r.required(chain, p, "p_good_to_bad"), child(p, "p_good_to_bad"));
+    loss.p_bad_to_good = r.number(r.required(chain, p, "p_bad_to_good"), child(p, "p_bad_to_good"));
+    loss.loss_good = r.number_or(chain, p, "loss_good", 0.0);
+    loss.loss_bad = r.number_or(chain, p, "loss_bad", 1.0);
+    return loss;
+  }
+  if (!node.IsScalar()) {
+    r.fail(node, path,
+           "expected a loss probability or {gilbert_elliott: {p_good_to_bad, p_bad_to_good, "
+           "loss_good, loss_bad}}, got " +
+               describe(node));
+  }
+  loss.kind = MessageLoss::Kind::bernoulli;
+  loss.probability = r.number(node, path);
+  return loss;
+}
+
+// `network:`, what the graph's messages go through; compile() checks the bounds and the edges.
+void read_network(const Reader& r, const YAML::Node& node, ModelDef& m, NodeIndex& nodes) {
+  const std::string path = "network";
+  r.expect_map(node, path);
+  r.check_keys(node, path,
+               {"delay", "loss", "rate", "trigger", "range", "line_of_sight", "edges", "seed"});
+  NetworkDef def;
+  for (auto it = node.begin(); it != node.end(); ++it)
+    nodes[child(path, it->first.Scalar())] = it->second;
+  if (node["delay"].IsDefined())
+    def.delay = read_message_delay(r, node["delay"], child(path, "delay"));
+  if (node["loss"].IsDefined()) def.loss = read_message_loss(r, node["loss"], child(path, "loss"));
+  def.rate = r.number_or(node, path, "rate", kInfinity);
+  def.trigger = r.number_or(node, path, "trigger", 0.0);
+  def.range = r.number_or(node, path, "range", kInfinity);
+  if (node["line_of_sight"].IsDefined()) {
+    def.line_of_sight = r.boolean(node["line_of_sight"], child(path, "line_of_sight"));
+  }
+  if (node["seed"].IsDefined()) {
+    def.seed = static_cast<std::uint64_t>(
+        r.integer(node["seed"], child(path, "seed"), 0, std::numeric_limits<long>::max()));
+  }
+  if (const YAML::Node edges = node["edges"]; edges.IsDefined()) {
+    const std::string lp = child(path, "edges");
+    if (!edges.IsSequence()) {
+      r.fail(edges, lp, "expected a sequence of {from, to, delay, loss}, got " + describe(edges));
+    }
+    for (std::size_t k = 0; k < edges.size(); ++k) {
+      const YAML::Node e = edges[k];
+      const std::string ep = item(lp, k);
+      r.expect_map(e, ep);
+      r.check_keys(e, ep, {"from", "to", "delay", "loss"});
+      nodes[ep] = e;
+      LinkOverride o;
+      o.sender = follower_by_name(r, m, r.required(e, ep, "from"), child(ep, "from"));
+      o.receiver = follower_by_name(r, m, r.required(e, ep, "to"), child(ep, "to"));
+      if (e["delay"].IsDefined()) o.delay = read_message_delay(r, e["delay"], child(ep, "delay"));
+      if (e["loss"].IsDefined()) o.loss = read_message_loss(r, e["loss"], child(ep, "loss"));
+      if (!o.delay && !o.loss)
+        r.fail(e, ep, "expected a delay or a loss for this edge, got neither");
+      for (const char* key : {"delay", "loss"}) {
+        if (e[key].IsDefined()) nodes[child(ep, key)] = e[key];
+      }
+      def.edges.push_back(o);
+    }
+  }
+  m.network = std::move(def);
+}
+
 // Records, for every explicit edge, the nodes of its sender, receiver and weight, so that the edge
 // errors compile() reports (graph.edges[k].to, ...) point at the file.
 void read_graph(const Reader& r, const YAML::Node& node, ModelDef& m, NodeIndex& nodes) {
@@ -566,8 +662,8 @@ YAML::Node locate(const YAML::Node& root, const NodeIndex& nodes,
     if (cut == std::string::npos || cut == 0) break;
     path.resize(cut);
   }
-  for (const char* top :
-       {"time", "parameters", "leader", "disturbance", "graph", "obstacles", "offsets"}) {
+  for (const char* top : {"time", "parameters", "leader", "disturbance", "graph", "obstacles",
+                          "offsets", "network"}) {
     if (path == top && root[top].IsDefined()) return root[top];
   }
   return root;
@@ -966,6 +1062,8 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
     } else {
       read_graph(r, r.required(root, "", "graph"), m, nodes);
     }
+    // After the followers are named: its edges name them.
+    if (root["network"].IsDefined()) read_network(r, root["network"], m, nodes);
     return compile(std::move(m));
   } catch (const ModelError& error) {
     // compile() names the element; point at it in the file (or at the --set that made it).

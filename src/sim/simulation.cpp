@@ -18,6 +18,11 @@ RunEnd run_end_of(const Stepper& stepper, RunStatus status, std::string reason) 
   end.clipped_turn_steps = stepper.clipped_turn_steps();
   end.max_step_turn = stepper.max_step_turn();
   end.max_step_displacement = stepper.max_step_displacement();
+  if (stepper.network_stage().active()) {
+    end.network = stepper.network_stage().totals();
+    const auto links = stepper.network_stage().links();
+    end.links.assign(links.begin(), links.end());
+  }
   return end;
 }
 

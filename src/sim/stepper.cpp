@@ -32,7 +32,7 @@ int Stepper::threads() const {
 
 Stepper::Stepper(const Model& model, Plant& plant, int threads,
                  std::shared_ptr<NominalController> controller)
-    : model_(model), plant_(plant), safety_(model) {
+    : model_(model), plant_(plant), safety_(model), network_(model) {
   set_controller(std::move(controller));
   validate(model_);
   if (threads < 0)
@@ -238,6 +238,9 @@ void Stepper::compute_stages() {
   // Stage 2: the nominal controller (by default the law parameters.controller names, the paper's
   // (5)-(8) unless set), from the one snapshot state_, which carries this step's u_L.
   state_.leader_input = leader_input_;
+  // Stage 1b: the network (docs/imperfect-information.md): what each follower's links deliver at
+  // this step, into state_.heard, which the observer reads. Nothing without a network.
+  network_.exchange(state_, workspace_.pool.get());
   controller_->compute(model_, state_, workspace_, commands_);
   // Stage 2b: the safety stage (docs/safety.md), per follower from the same snapshot and the
   // stage's committed state, so the result does not depend on follower order or thread count

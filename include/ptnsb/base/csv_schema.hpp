@@ -44,6 +44,11 @@ inline constexpr std::string_view kFollowersHeader =
     "agent,name,radius,start_x,start_y,offset_x,offset_y,time_to_target,final_formation_error,"
     "deadlock_events";
 
+/// links.csv's header line, without the newline: one row per link of the network (a scene with a
+/// `network:`), sender and receiver by name (the leader is L); ages and time in range in seconds.
+inline constexpr std::string_view kLinksHeader =
+    "sender,receiver,sent,delivered,dropped,mean_age,max_age,time_in_range";
+
 /// Appends `text` as one CSV field per RFC 4180: as it is, unless it holds a comma, a double
 /// quote, CR or LF; then inside double quotes, each double quote doubled (`a,"b` -> `"a,""b"`).
 /// Every CSV writer puts text fields (names) through here, so no name can shift a column.

@@ -10,6 +10,7 @@
 /// c -> alpha w_i c and k -> alpha w_i. That is stable for every gain, reaches m_i exactly on the
 /// step that reaches t0 + T, and needs no matrix solve.
 #include "ptnsb/model/model.hpp"
+#include "ptnsb/model/state.hpp"
 
 namespace ptnsb {
 
@@ -21,6 +22,9 @@ struct ReceivedMean {
 
 ReceivedMean received_mean(const Model& model, const std::vector<Vec2>& estimates,
                            const Vec2& leader_position, int i);
+/// The same of what follower i holds in `state`: with a network (Model::network), the values last
+/// delivered on its links (State::heard), else the snapshot's estimates and leader position.
+ReceivedMean received_mean(const Model& model, const State& state, int i);
 
 /// Decay over [t, t + dt] of the own-estimate error of a follower with in-weight w_i = 1. The
 /// exponent of PrescribedGain::decay is linear in c and k, so in-weight w gives this to the power
@@ -30,5 +34,9 @@ double observer_unit_decay(const Parameters& p, double t, double dt);
 /// phat_i at t + dt from the snapshot estimates at t, given observer_unit_decay(p, t, dt).
 Vec2 observer_step_with_decay(const Model& model, const std::vector<Vec2>& estimates,
                               const Vec2& leader_position, int i, double unit_decay);
+/// The same from what follower i holds in `state` (received_mean(model, state, i)) and its own
+/// current estimate: a delay on what it receives never delays its own estimate, so the step stays
+/// a convex combination of its inputs (docs/imperfect-information.md).
+Vec2 observer_step_with_decay(const Model& model, const State& state, int i, double unit_decay);
 
 }  // namespace ptnsb

@@ -2,6 +2,7 @@
 /// Tidy CSV of a run, one row per recorded step and agent (docs/outputs.md).
 #include <cstdio>
 #include <filesystem>
+#include <span>
 #include <string>
 
 #include "ptnsb/checks/run_metrics.hpp"
@@ -62,6 +63,11 @@ void write_contacts_csv(const std::filesystem::path& path, const Model& model,
 }  // namespace ptnsb
 
 namespace ptnsb {
+
+/// Writes `links.csv` (csv::kLinksHeader), one row per link of the model's network in
+/// NetworkModel::links order, from a run's counters (RunEnd::links).
+void write_links_csv(const std::filesystem::path& path, const Model& model,
+                     std::span<const LinkCounters> links, long steps);
 
 /// Writes `followers.csv` (csv::kFollowersHeader), one row per follower in scene order, from the
 /// scene and what the run measured (RunMetrics::follower_outcomes), atomically; throws

@@ -4,6 +4,7 @@
 /// controller, the checks or a plant has passed the same checks.
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,8 @@ struct ModelDef {
   double duration = 0;
   /// Static obstacles; compile() checks them and turns clockwise polygons counter-clockwise.
   std::vector<Obstacle> obstacles;
+  /// The `network:` section, if the scene has one (docs/imperfect-information.md).
+  std::optional<NetworkDef> network;
 };
 
 /// The most static obstacles a model may have, explicit and generated together. Measured with
@@ -64,6 +67,11 @@ void validate(const Model& model);
 /// segment of 2 distinct points; a polygon of at least 3 points, convex, with a non-zero area,
 /// counter-clockwise. Throws ModelError (`PATH.points: expected at least 3 points, got 0`).
 void check_obstacle(const Obstacle& obstacle, const std::string& path);
+
+/// The `network:` section resolved on `model`'s graph and dt: every link's delay in steps and
+/// loss, the broadcast period. Throws ModelError (`network.loss`, `network.edges[k]`, ...) for a
+/// value out of its bounds or an override of an edge the graph does not have.
+NetworkModel compile_network(const NetworkDef& def, const Model& model);
 
 /// The side of the obstacle index's cells compile() uses: the larger of R and a follower's reach.
 double obstacle_cell_size(const Model& model);

@@ -33,6 +33,11 @@ class Graph {
   /// Followers whose estimates follower i receives, with a_ij.
   const Neighbour* neighbours_begin(int i) const { return neighbours_.data() + offsets_[i]; }
   const Neighbour* neighbours_end(int i) const { return neighbours_.data() + offsets_[i + 1]; }
+  /// The index of follower i's first neighbour slot: its neighbours are slots first_slot(i) ..
+  /// first_slot(i + 1) - 1 of all the followers' lists, in follower order (NetworkModel's links).
+  std::int64_t first_slot(int i) const { return offsets_[i]; }
+  /// The number of neighbour slots: the follower-to-follower edges.
+  std::int64_t slot_count() const { return offsets_.empty() ? 0 : offsets_.back(); }
   /// b_i: weight of the leader edge into follower i (0 if none).
   double leader_weight(int i) const { return leader_weight_[i]; }
   /// d_i + b_i: the row sum of H = L + B for follower i.

@@ -10,6 +10,7 @@
 #include "ptnsb/model/expression.hpp"
 #include "ptnsb/model/graph.hpp"
 #include "ptnsb/model/moving_targets.hpp"
+#include "ptnsb/model/network.hpp"
 #include "ptnsb/model/parameters.hpp"
 #include "ptnsb/model/types.hpp"
 
@@ -113,6 +114,9 @@ struct Model {
   std::vector<Obstacle> obstacles;
   /// The grid over `obstacles`, built once by compile() (validate() checks it matches).
   ObstacleIndex obstacle_index;
+  /// What the graph's messages go through (`network:`); network.present false: nothing, every
+  /// follower reads its senders' current values.
+  NetworkModel network;
 
   int follower_count() const { return static_cast<int>(followers.size()); }
   /// Number of steps of a full run: round(duration / dt).

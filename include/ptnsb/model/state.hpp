@@ -40,6 +40,13 @@ struct State {
   /// (Model::offsets_vary()): the Stepper sets them in stage 1, State::initial at t0. Empty for
   /// constant offsets, which are the model's (target_offset()).
   std::vector<Vec2> offset, offset_rate;
+  /// What each follower holds of what it receives when the model has a network
+  /// (Model::network.present): per link of NetworkModel::links, the value last delivered (a
+  /// follower's estimate phat_j, or the leader's position) and the step it was sent at. At t0
+  /// every receiver holds its senders' values of t0. Empty without a network: every follower
+  /// then reads its senders' current values (estimate, leader_position).
+  std::vector<Vec2> heard;
+  std::vector<long> heard_sent_step;
 
   /// The state at t0: starts, initial estimates, no latch set.
   static State initial(const Model& model);

@@ -1,8 +1,10 @@
 #pragma once
 /// Per-step monitors, as Drake's: they read each snapshot and may ask the run to stop.
 #include <string>
+#include <vector>
 
 #include "ptnsb/base/enum_names.hpp"
+#include "ptnsb/sim/network_stage.hpp"
 #include "ptnsb/sim/snapshot.hpp"
 
 namespace ptnsb {
@@ -30,6 +32,10 @@ struct RunEnd {
   long clipped_turn_steps = 0;
   double max_step_turn = 0;
   int threads = 1;  ///< threads the controller's loop ran on
+  /// With a network (Model::network.present): its totals and each link's counters, in the order
+  /// of NetworkModel::links; zero and empty without one.
+  NetworkTotals network;
+  std::vector<LinkCounters> links;
 };
 
 /// Sees every step's snapshot. Recorders (CSV, summary, frames) are monitors that never stop the

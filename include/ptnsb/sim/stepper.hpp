@@ -6,6 +6,8 @@
 ///
 ///   1. inputs     u_L(t_k) and w_i(t_k) from the model's formulas (a non-finite value stops the
 ///                 run, naming the formula);
+///   1b. network   with a `network:` section, every link sends and delivers this step's messages
+///                 into State::heard (NetworkStage), which the observer reads;
 ///   2. nominal    the nominal controller (ptnsb/controller/nominal_controller.hpp; the law
 ///                 parameters.controller names, make_controller(), unless another is given):
 ///                 every follower's command from the one snapshot State_k, which carries u_L(t_k)
@@ -41,6 +43,7 @@
 #include "ptnsb/controller/nominal_controller.hpp"
 #include "ptnsb/safety/safety_stage.hpp"
 #include "ptnsb/sim/monitor.hpp"
+#include "ptnsb/sim/network_stage.hpp"
 #include "ptnsb/sim/plant.hpp"
 
 namespace ptnsb {
@@ -109,6 +112,9 @@ class Stepper {
   Plant& plant() { return plant_; }
   /// The safety stage: its bounds and every follower's committed stage state.
   const SafetyStage& safety_stage() const { return safety_; }
+  /// The network stage: what the links delivered, and their counters (inactive without a
+  /// `network:` section).
+  const NetworkStage& network_stage() const { return network_; }
 
   /// Threads the controller's loop runs on.
   int threads() const;
@@ -136,6 +142,7 @@ class Stepper {
   std::shared_ptr<NominalController> controller_;
   std::optional<Vec2> leader_input_override_;
   SafetyStage safety_;
+  NetworkStage network_;
   std::vector<FollowerCommand> commands_;
   std::vector<Vec2> disturbance_, velocity_;
   // Robots that turn (only when some follower does): the axle points read from the plant, the

@@ -1,0 +1,218 @@
+#include "ptnsb/sim/network_stage.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "base/thread_pool.hpp"
+#include "ptnsb/base/counter_random.hpp"
+#include "ptnsb/geometry/obstacle.hpp"
+
+namespace ptnsb {
+namespace {
+
+// The link's index as the counter's index word (links are fewer than 2^32: Graph's edges fit
+// in memory).
+std::uint32_t link_word(std::size_t link) {
+  return static_cast<std::uint32_t>(link);
+}
+
+// True if an obstacle crosses or touches the segment a-b.
+bool sight_blocked(const Model& model, const Vec2& a, const Vec2& b) {
+  if (model.obstacles.empty() || a == b) return false;
+  const Obstacle line = Obstacle::segment(a, b);
+  const Box box{a.cwiseMin(b), a.cwiseMax(b)};
+  bool blocked = false;
+  model.obstacle_index.for_each_in_box(box, [&](std::size_t k, const Box&) {
+    if (!blocked && obstacle_gap(line, model.obstacles[k]) <= 0) blocked = true;
+  });
+  return blocked;
+}
+
+}  // namespace
+
+NetworkStage::NetworkStage(const Model& model) : model_(model) {
+  if (!active()) return;
+  const NetworkModel& net = model.network;
+  const int n = model.follower_count();
+  const std::size_t links = net.links.size();
+  window_ = net.max_delay_steps + 1;
+  const auto window = static_cast<std::size_t>(window_);
+  history_.assign((static_cast<std::size_t>(n) + 1) * window, Vec2::Zero());
+  broadcast_.assign(static_cast<std::size_t>(n) + 1, 0);
+  last_broadcast_.assign(static_cast<std::size_t>(n), Vec2::Zero());
+  arrival_sent_.assign(links * window, -1);
+  arrival_count_.assign(links * window, 0);
+  bad_state_.assign(links, 0);
+  in_range_.assign(links, 1);
+  counters_.assign(links, LinkCounters{});
+  out_links_.resize(static_cast<std::size_t>(n) + 1);
+  for (std::size_t l = 0; l < links; ++l) {
+    out_links_[static_cast<std::size_t>(sender_slot(model, net.links[l].sender))].push_back(
+        static_cast<int>(l));
+  }
+}
+
+bool NetworkStage::link_in_range(const State& state, const NetworkLink& link) const {
+  const NetworkDef& def = model_.network.def;
+  if (!model_.network.switches()) return true;
+  const Vec2& to = state.position[link.receiver];
+  const Vec2& from = link.sender == kLeader ? state.leader_position : state.position[link.sender];
+  if ((to - from).norm() > def.range) return false;
+  return !def.line_of_sight || !sight_blocked(model_, from, to);
+}
+
+void NetworkStage::exchange(State& state, ThreadPool* pool) {
+  if (!active() || state.step == step_) return;
+  step_ = state.step;
+  const NetworkModel& net = model_.network;
+  const int n = model_.follower_count();
+  const std::int64_t k = state.step;
+  const auto at = static_cast<std::size_t>(k % window_);
+  // Senders: who broadcasts at step k, and its value kept for the messages' delays.
+  const auto window = static_cast<std::size_t>(window_);
+  for_each_follower(pool, n + 1, [&](std::int64_t begin, std::int64_t end) {
+    for (std::int64_t j = begin; j < end; ++j) {
+      const auto s = static_cast<std::size_t>(j);
+      if (j == n) {  // the leader: every step
+        history_[s * window + at] = state.leader_position;
+        broadcast_[s] = 1;
+        continue;
+      }
+      const Vec2& estimate = state.estimate[s];
+      bool sends = k % net.broadcast_period_steps == 0;
+      if (sends && net.def.trigger > 0 && k > 0) {
+        sends = (estimate - last_broadcast_[s]).norm() > net.def.trigger;
+      }
+      broadcast_[s] = sends ? 1 : 0;
+      if (!sends) continue;
+      history_[s * window + at] = estimate;
+      last_broadcast_[s] = estimate;
+    }
+  });
+  // Links, by receiver: send, then deliver what arrives.
+  for_each_follower(pool, n, [&](std::int64_t begin, std::int64_t end) {
+    for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) carry(state, i);
+  });
+  if (net.switches()) count_unreachable();
+}
+
+void NetworkStage::carry(State& state, int receiver) {
+  const NetworkModel& net = model_.network;
+  const std::uint64_t seed = net.def.seed;
+  const std::int64_t k = state.step;
+  const auto window = static_cast<std::size_t>(window_);
+  const Graph& g = model_.graph;
+  const auto visit = [&](std::size_t l) {
+    const NetworkLink& link = net.links[l];
+    LinkCounters& count = counters_[l];
+    const bool in_range = link_in_range(state, link);
+    in_range_[l] = in_range ? 1 : 0;
+    if (in_range) ++count.steps_in_range;
+    const auto sender = static_cast<std::size_t>(sender_slot(model_, link.sender));
+    if (broadcast_[sender] != 0) {
+      ++count.sent;
+      const std::array<double, 2> draw = counter_uniform(seed, static_cast<std::uint64_t>(k),
+                                                         link_word(l), RandomStream::message_loss);
+      bool lost = false;
+      switch (link.loss.kind) {
+        case MessageLoss::Kind::none:
+          break;
+        case MessageLoss::Kind::bernoulli:
+          lost = draw[0] < link.loss.probability;
+          break;
+        case MessageLoss::Kind::gilbert_elliott: {
+          // The chain moves once per message, then the state's loss rate applies.
+          const double move =
+              bad_state_[l] != 0 ? link.loss.p_bad_to_good : link.loss.p_good_to_bad;
+          if (draw[1] < move) bad_state_[l] = bad_state_[l] != 0 ? 0 : 1;
+          lost = draw[0] < (bad_state_[l] != 0 ? link.loss.loss_bad : link.loss.loss_good);
+          break;
+        }
+      }
+      if (!in_range || lost) {
+        ++count.dropped;
+      } else {
+        std::int64_t delay = link.min_delay_steps;
+        if (link.max_delay_steps > link.min_delay_steps) {
+          const double u = counter_uniform(seed, static_cast<std::uint64_t>(k), link_word(l),
+                                           RandomStream::message_delay)[0];
+          const std::int64_t span = link.max_delay_steps - link.min_delay_steps + 1;
+          delay += std::min(span - 1, static_cast<std::int64_t>(u * static_cast<double>(span)));
+        }
+        const std::size_t slot = l * window + static_cast<std::size_t>((k + delay) % window_);
+        arrival_sent_[slot] = k;  // sends come in step order: the newest for that arrival
+        ++arrival_count_[slot];
+      }
+    }
+    // Deliver: what arrives at step k (a message sent now with no delay included).
+    const std::size_t slot = l * window + static_cast<std::size_t>(k % window_);
+    if (arrival_count_[slot] > 0) {
+      count.delivered += arrival_count_[slot];
+      const std::int64_t sent = arrival_sent_[slot];
+      if (sent > state.heard_sent_step[l]) {
+        state.heard[l] = history_[sender * window + static_cast<std::size_t>(sent % window_)];
+        state.heard_sent_step[l] = static_cast<long>(sent);
+      }
+      arrival_count_[slot] = 0;
+      arrival_sent_[slot] = -1;
+    }
+    const std::int64_t age = k - state.heard_sent_step[l];
+    count.max_age_steps = std::max(count.max_age_steps, age);
+    count.age_sum_steps += age;
+  };
+  for (std::int64_t s = g.first_slot(receiver); s < g.first_slot(receiver + 1); ++s) {
+    visit(static_cast<std::size_t>(s));
+  }
+  if (const int l = net.leader_link[receiver]; l >= 0) visit(static_cast<std::size_t>(l));
+}
+
+// Breadth-first from the leader over the links in range and in sight at this step.
+void NetworkStage::count_unreachable() {
+  const NetworkModel& net = model_.network;
+  const int n = model_.follower_count();
+  std::vector<std::uint8_t> reached(static_cast<std::size_t>(n), 0);
+  std::vector<int> frontier;
+  for (int l : out_links_[static_cast<std::size_t>(n)]) {
+    const int i = net.links[static_cast<std::size_t>(l)].receiver;
+    if (in_range_[static_cast<std::size_t>(l)] != 0 && reached[i] == 0) {
+      reached[i] = 1;
+      frontier.push_back(i);
+    }
+  }
+  std::size_t count = frontier.size();
+  while (!frontier.empty()) {
+    const int j = frontier.back();
+    frontier.pop_back();
+    for (int l : out_links_[static_cast<std::size_t>(j)]) {
+      const int i = net.links[static_cast<std::size_t>(l)].receiver;
+      if (in_range_[static_cast<std::size_t>(l)] != 0 && reached[i] == 0) {
+        reached[i] = 1;
+        frontier.push_back(i);
+        ++count;
+      }
+    }
+  }
+  if (count < static_cast<std::size_t>(n)) ++leader_unreachable_steps_;
+}
+
+NetworkTotals NetworkStage::totals() const {
+  NetworkTotals t;
+  for (const LinkCounters& c : counters_) {
+    t.sent += c.sent;
+    t.delivered += c.delivered;
+    t.dropped += c.dropped;
+    t.max_age_steps = std::max(t.max_age_steps, c.max_age_steps);
+  }
+  t.leader_unreachable_steps = leader_unreachable_steps_;
+  t.steps = step_ + 1;
+  return t;
+}
+
+std::size_t NetworkStage::memory_bytes() const {
+  return history_.size() * sizeof(Vec2) + broadcast_.size() +
+         last_broadcast_.size() * sizeof(Vec2) + arrival_sent_.size() * sizeof(std::int64_t) +
+         arrival_count_.size() * sizeof(std::uint32_t) + bad_state_.size() + in_range_.size() +
+         counters_.size() * sizeof(LinkCounters);
+}
+
+}  // namespace ptnsb
