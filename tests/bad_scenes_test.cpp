@@ -74,7 +74,7 @@ std::vector<BadScene> bad_scenes() {
        "bad.yaml:1:1: expected a mapping at the top of the scene, got a sequence"},
       {"unknown_top_key", std::string(kBase) + "colour: red\n",
        "bad.yaml:10:1: colour: unknown key; expected one of: name, description, time, parameters, "
-       "leader, disturbance, followers, graph, generate, obstacles, offsets"},
+       "leader, disturbance, followers, graph, generate, obstacles, offsets, network"},
       {"unknown_parameter", edit("gamma: 1", "gama: 1"),
        "bad.yaml:2:14: parameters.gama: unknown key; did you mean 'gamma'? expected one of: T, h, "
        "alpha, c, gamma, c_io, k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, "
@@ -163,6 +163,30 @@ std::vector<BadScene> bad_scenes() {
        "separates 2 here (a vector is a YAML list: [\"1\", \"2\"])"},
       {"formula_not_a_string", edit("[\"0\", \"0\"]", "[[0], \"0\"]"),
        "bad.yaml:3:18: leader.input[0]: expected a formula of t, got a sequence"},
+      // The network (docs/imperfect-information.md).
+      {"network_negative_delay", std::string(kBase) + "network: {delay: -0.1}\n",
+       "bad.yaml:10:18: network.delay: expected a delay in seconds >= 0, got '-0.1'"},
+      {"network_delay_range_reversed",
+       std::string(kBase) + "network: {delay: {uniform: [0.05, 0.01]}}\n",
+       "bad.yaml:10:28: network.delay.uniform: expected [a, b] with a <= b, got [0.05, 0.01]"},
+      {"network_loss_above_one", std::string(kBase) + "network: {loss: 1.5}\n",
+       "bad.yaml:10:17: network.loss: expected a probability in [0, 1], got '1.5'"},
+      {"network_loss_model_misspelt",
+       std::string(kBase) + "network: {loss: {gilbert_elliot: {p_good_to_bad: 0.1}}}\n",
+       "bad.yaml:10:18: network.loss.gilbert_elliot: unknown key; did you mean 'gilbert_elliott'? "
+       "expected one of: gilbert_elliott"},
+      {"network_edge_not_in_graph",
+       std::string(kBase) + "network: {edges: [{from: a, to: c, delay: 0.1}]}\n",
+       "bad.yaml:10:19: network.edges[0]: expected an edge of the graph (from -> to), got a -> c, "
+       "which the graph does not have"},
+      {"network_edge_twice",
+       std::string(kBase) +
+           "network: {edges: [{from: a, to: b, loss: 0.1}, {from: a, to: b, delay: 0.1}]}\n",
+       "bad.yaml:10:48: network.edges[1]: expected each edge once, got a -> b again (also "
+       "network.edges[0])"},
+      {"network_range_zero", std::string(kBase) + "network: {range: 0}\n",
+       "bad.yaml:10:18: network.range: expected a distance in m > 0 (inf or absent: any "
+       "distance), got '0'"},
   };
 }
 
@@ -199,9 +223,10 @@ TEST(BadScenes, OverridesNameTheOverrideNotAPositionInTheFile) {
             "convergence_tolerance, neighbours, safety, safety_margin, safety_gain, max_speed, "
             "deadlock_window, deadlock_speed, deadlock_turn, liveness, yield_time, controller, "
             "orca_time_horizon, cbf_gamma, robot, lookahead, wheel_base, max_wheel_speed");
-  EXPECT_EQ(error_of_load("paper", {{"foo.bar", "1"}}),
-            "--set foo.bar=1: foo: unknown key; expected one of: name, description, time, "
-            "parameters, leader, disturbance, followers, graph, generate, obstacles, offsets");
+  EXPECT_EQ(
+      error_of_load("paper", {{"foo.bar", "1"}}),
+      "--set foo.bar=1: foo: unknown key; expected one of: name, description, time, "
+      "parameters, leader, disturbance, followers, graph, generate, obstacles, offsets, network");
   EXPECT_EQ(error_of_load("paper", {{"name.x", "1"}}),
             "--set name.x=1: name: cannot set a key inside 'paper'; expected a mapping");
   EXPECT_EQ(error_of_load("paper", {{"leader.input", "[\"sin(q)\", \"0\"]"}}),

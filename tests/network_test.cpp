@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "ptnsb/base/counter_random.hpp"
+#include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/sim/integrator_plant.hpp"
 #include "ptnsb/sim/stepper.hpp"
@@ -327,6 +328,49 @@ TEST(Network, LeaderUnreachableTimeIsTheRecomputedOne) {
   const double reported = std::stod(summary.substr(where + key.size()));
   EXPECT_GT(unreachable, 0) << "the range should cut some link in this run";
   EXPECT_NEAR(reported, static_cast<double>(unreachable) * model.dt, 1e-9);
+}
+
+// The check's worst-case lag (every link holding its oldest value at once, times sup |u_L|)
+// bounds the largest formation error the run settles at, less the chattering the run has
+// without a network (0.019 m): a chain of four, the leader at 5 m/s.
+TEST(Network, TheCheckPredictsTheLagTheRunShows) {
+  const double chattering =
+      testing::run_metrics(load_scene("paper-corrected")).max_formation_error_after_prescribed_time;
+  // First order in the lag: at 0.1 s per link (0.4 s in all) the run's 2.36 m is 18 % above it.
+  for (const char* network :
+       {"{delay: 0.02}", "{delay: 0.05, rate: 250}", "{rate: 100}", "{rate: 50, delay: 0.01}"}) {
+    const Model model = load_scene("paper-corrected", std::vector<Override>{{"network", network}});
+    const CheckReport report = check_scene(model);
+    const RunMetrics run = testing::run_metrics(model);
+    ASSERT_GT(report.network_worst_lag_error, 0) << network;
+    // A bound (first order), which the hold of one link's oldest value by the next need not
+    // meet exactly: within 5 % above it and 15 % below.
+    const double measured = run.max_formation_error_after_prescribed_time - chattering;
+    EXPECT_LE(measured, 1.05 * report.network_worst_lag_error) << network;
+    EXPECT_GE(measured, 0.85 * report.network_worst_lag_error) << network;
+  }
+  const CheckReport fixed = check_scene(
+      load_scene("paper-corrected", std::vector<Override>{{"network", "{delay: 0.05}"}}));
+  EXPECT_DOUBLE_EQ(fixed.network_max_lag, fixed.network_worst_lag);
+  EXPECT_NEAR(fixed.network_max_lag, 4 * 0.05, 1e-12);
+  const CheckReport lossy =
+      check_scene(load_scene("paper-corrected", std::vector<Override>{{"network", "{loss: 0.2}"}}));
+  EXPECT_TRUE(std::isinf(lossy.network_worst_lag_error));
+  EXPECT_NEAR(lossy.network_max_lag, 4 * 0.25e-3, 1e-12);  // a quarter step per link
+}
+
+TEST(Network, TheCheckWarnsOfFollowersOutOfReachAtTheStart) {
+  const Model model =
+      load_scene("paper-corrected", std::vector<Override>{{"network", "{range: 0.55}"}});
+  const CheckReport report = check_scene(model);
+  // L (0, 0) -> 1 (0.5, 0.3) is 0.58 m: the whole chain is cut from the leader.
+  EXPECT_EQ(report.network_unreachable_at_start, (std::vector<int>{0, 1, 2, 3}));
+  bool warned = false;
+  for (const Finding& f : report.findings) warned |= f.code == "network_unreachable_at_start";
+  EXPECT_TRUE(warned);
+  EXPECT_TRUE(
+      check_scene(load_scene("paper-corrected", std::vector<Override>{{"network", "{range: 0.8}"}}))
+          .network_unreachable_at_start.empty());
 }
 
 }  // namespace

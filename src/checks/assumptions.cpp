@@ -150,6 +150,116 @@ void check_assumption1(const Model& m, CheckReport& report) {
   }
 }
 
+// The network (docs/imperfect-information.md). A delay on what a follower hears is a lag, never
+// instability: with the leader moving at a steady velocity, follower i's estimate settles at the
+// leader's position lag_i ago, lag_i = sum_j w_ij (lag_j + age_ij) / w_i (the leader's lag 0),
+// age_ij the age of what link j -> i holds. With mean ages (the mean delay, half a broadcast
+// period's hold, and the wait a lost message adds: a share p lost adds p / (1 - p) periods) it is
+// the mean lag; with the largest (the largest delay and a whole period's hold less a step), the
+// lag when every link holds its oldest at once, as synchronised broadcasts do: the formation's
+// error bound, finite only without losses. The fixed point is found by sweeps (a contraction on
+// a graph the leader reaches).
+std::vector<double> network_lags(const Model& m, const std::vector<double>& age) {
+  const Graph& g = m.graph;
+  const NetworkModel& net = m.network;
+  const int n = m.follower_count();
+  std::vector<double> lag(static_cast<std::size_t>(n), 0.0);
+  for (int sweep = 0; sweep < 10000; ++sweep) {
+    double change = 0;
+    for (int i = 0; i < n; ++i) {
+      if (g.in_weight(i) <= 0) continue;
+      double sum = 0;
+      if (const int l = net.leader_link[i]; l >= 0) sum += g.leader_weight(i) * age[l];
+      const std::int64_t first = g.first_slot(i);
+      for (auto* s = g.neighbours_begin(i); s != g.neighbours_end(i); ++s) {
+        const auto slot = static_cast<std::size_t>(first + (s - g.neighbours_begin(i)));
+        sum += s->weight * (lag[s->sender] + age[slot]);
+      }
+      const double next = sum / g.in_weight(i);
+      change = std::max(change, std::abs(next - lag[i]));
+      lag[i] = next;
+    }
+    if (change <= 1e-12 * (1 + *std::max_element(lag.begin(), lag.end()))) break;
+  }
+  return lag;
+}
+
+void check_network(const Model& m, CheckReport& report) {
+  if (!m.network.present) return;
+  const auto add = finding_adder(report);
+  const NetworkModel& net = m.network;
+  const int n = m.follower_count();
+  const double period = static_cast<double>(net.broadcast_period_steps);
+  std::vector<double> mean_age(net.links.size()), worst_age(net.links.size());
+  bool lossy = false;
+  for (std::size_t l = 0; l < net.links.size(); ++l) {
+    const NetworkLink& link = net.links[l];
+    const double loss = std::min(link.loss.mean_loss(), 1 - 1e-9);
+    lossy = lossy || loss > 0;
+    // The leader sends every step; a follower every `period` steps.
+    const double every = link.sender == kLeader ? 1.0 : period;
+    mean_age[l] = m.dt * (0.5 * static_cast<double>(link.min_delay_steps + link.max_delay_steps) +
+                          0.5 * (every - 1) + every * loss / (1 - loss));
+    worst_age[l] = m.dt * (static_cast<double>(link.max_delay_steps) + every - 1);
+  }
+  std::vector<double> lag = network_lags(m, mean_age);
+  const std::vector<double> worst = network_lags(m, worst_age);
+  for (int i = 0; i < n; ++i) {
+    if (lag[i] > report.network_max_lag) {
+      report.network_max_lag = lag[i];
+      report.network_lag_follower = i;
+    }
+    report.network_worst_lag = std::max(report.network_worst_lag, worst[i]);
+  }
+  report.network_lag = std::move(lag);
+  report.network_lag_error = report.bounds.leader_speed * report.network_max_lag;
+  // Losses have no worst case: a link may lose every message for as long as it likes.
+  report.network_worst_lag_error =
+      lossy ? kInfinity : report.bounds.leader_speed * report.network_worst_lag;
+  if (report.network_lag_follower >= 0 && report.network_max_lag > 0) {
+    const Severity severity = report.network_lag_error > m.params.convergence_tolerance
+                                  ? Severity::warning
+                                  : Severity::note;
+    add(severity, "network_lag",
+        "the network's delays make follower " + m.followers[report.network_lag_follower].name +
+            "'s estimate trail the leader by about " + fmt(report.network_max_lag) +
+            " s on average" +
+            (lossy ? std::string(" (losses give no bound)")
+                   : " (at most " + fmt(report.network_worst_lag) + " s)") +
+            ": with sup |u_L| = " + fmt(report.bounds.leader_speed) +
+            " m/s its formation error stays about " + fmt(report.network_lag_error) + " m" +
+            (lossy ? std::string() : " (up to " + fmt(report.network_worst_lag_error) + " m)") +
+            " after t0 + 3T (convergence tolerance " + fmt(m.params.convergence_tolerance) +
+            " m); a delay on what followers hear costs a lag, never stability");
+  }
+  if (!net.switches()) return;
+  // Links in range (and in sight) at t0, as the run's first step finds them.
+  std::vector<std::uint8_t> up(net.links.size(), 0);
+  const auto position = [&](int who) {
+    return who == kLeader ? m.leader_start : m.followers[who].controlled_start();
+  };
+  for (std::size_t l = 0; l < net.links.size(); ++l) {
+    const Vec2 from = position(net.links[l].sender), to = position(net.links[l].receiver);
+    up[l] = (to - from).norm() <= net.def.range &&
+                    (!net.def.line_of_sight ||
+                     !segment_blocked(m.obstacles, m.obstacle_index, from, to))
+                ? 1
+                : 0;
+  }
+  const std::vector<std::uint8_t> reached = reached_over(net, n, up);
+  for (int i = 0; i < n; ++i) {
+    if (reached[i] == 0) report.network_unreachable_at_start.push_back(i);
+  }
+  const std::vector<int>& cut = report.network_unreachable_at_start;
+  if (!cut.empty()) {
+    add(Severity::warning, "network_unreachable_at_start",
+        "at t0 the leader has no path over links within network.range = " + fmt(net.def.range) +
+            " m" + (net.def.line_of_sight ? std::string(" and in sight") : std::string()) +
+            " to follower" + std::string(cut.size() > 1 ? "s " : " ") + names(m, cut) +
+            ": they hold what they last heard until a path forms");
+  }
+}
+
 // Lemma 1 and the observer gain. Lemma 1 makes Q positive definite whenever H is invertible
 // (Assumption 1 holds, which is when it is computed), so no finding guards it: the report still
 // carries lambda_min(Q).
@@ -619,6 +729,7 @@ CheckReport check_scene(const Model& m, long max_samples) {
   check_assumption1(m, report);
   check_lemma1(m, report);
   check_sampled_inputs(m, max_samples, report);
+  check_network(m, report);  // after the sampled sup |u_L|, which the lag costs
   check_gains(m, report);
   check_radius_against_bodies(m, report);
   check_radius_against_offsets(m, report);

@@ -249,4 +249,15 @@ ObstacleIndex::ObstacleIndex(std::span<const Obstacle> obstacles, double cell) {
   }
 }
 
+bool segment_blocked(std::span<const Obstacle> obstacles, const ObstacleIndex& index, const Vec2& a,
+                     const Vec2& b) {
+  if (obstacles.empty() || a == b) return false;
+  const Obstacle line = Obstacle::segment(a, b);
+  bool blocked = false;
+  index.for_each_in_box(Box{a.cwiseMin(b), a.cwiseMax(b)}, [&](std::size_t k, const Box&) {
+    if (!blocked && obstacle_gap(line, obstacles[k]) <= 0) blocked = true;
+  });
+  return blocked;
+}
+
 }  // namespace ptnsb

@@ -159,6 +159,19 @@ nlohmann::json avoidance_zone_json(const Model& m, const CheckReport& r) {
       {"start_in_zone", names(m, r.start_in_zone)}};
 }
 
+// The network's lag and reachability at t0 (docs/imperfect-information.md); null without one.
+nlohmann::json network_check_json(const Model& m, const CheckReport& r) {
+  if (!m.network.present) return nullptr;
+  return {{"max_lag", r.network_max_lag},
+          {"max_lag_follower", r.network_lag_follower >= 0
+                                   ? nlohmann::json(m.followers[r.network_lag_follower].name)
+                                   : nlohmann::json(nullptr)},
+          {"lag_formation_error", r.network_lag_error},
+          {"worst_lag", r.network_worst_lag},
+          {"worst_lag_formation_error", number(r.network_worst_lag_error)},
+          {"unreachable_at_start", names(m, r.network_unreachable_at_start)}};
+}
+
 }  // namespace
 
 nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
@@ -186,6 +199,7 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
         {"first_step_speed", number(r.first_step_speed)},
         {"first_step_move", number(r.first_step_move)},
         {"max_translation", r.max_translation}}},
+      {"network", network_check_json(m, r)},
   };
 }
 
@@ -231,6 +245,12 @@ std::string check_report_text(const Model& m, const CheckReport& r) {
   o << "  first step: ~" << fmt(r.first_step_speed) << " m/s * dt = " << fmt(r.first_step_move)
     << " m vs Box2D's " << fmt(r.max_translation)
     << " m per step: " << mark(r.first_step_move <= r.max_translation) << "\n";
+  if (m.network.present) {
+    o << "  network: " << m.network.links.size() << " links; estimates trail the leader by up to ~"
+      << fmt(r.network_max_lag) << " s (~" << fmt(r.network_lag_error)
+      << " m of formation error); followers out of the leader's reach at t0: "
+      << r.network_unreachable_at_start.size() << "\n";
+  }
   if (m.has_obstacles()) {
     o << "  obstacles: " << m.obstacles.size()
       << "; targets inside one: " << r.blocked_targets.size()

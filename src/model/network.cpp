@@ -161,4 +161,28 @@ NetworkModel compile_network(const NetworkDef& def, const Model& m) {
   return net;
 }
 
+std::vector<std::uint8_t> reached_over(const NetworkModel& network, int follower_count,
+                                       const std::vector<std::uint8_t>& up) {
+  const auto n = static_cast<std::size_t>(follower_count);
+  std::vector<std::vector<int>> receivers(n + 1);  // per sender, the leader last
+  for (std::size_t l = 0; l < network.links.size(); ++l) {
+    if (up[l] == 0) continue;
+    const int sender = network.links[l].sender;
+    receivers[sender == kLeader ? n : static_cast<std::size_t>(sender)].push_back(
+        network.links[l].receiver);
+  }
+  std::vector<std::uint8_t> reached(n, 0);
+  std::vector<std::size_t> frontier{n};
+  while (!frontier.empty()) {
+    const std::size_t j = frontier.back();
+    frontier.pop_back();
+    for (int i : receivers[j]) {
+      if (reached[static_cast<std::size_t>(i)] != 0) continue;
+      reached[static_cast<std::size_t>(i)] = 1;
+      frontier.push_back(static_cast<std::size_t>(i));
+    }
+  }
+  return reached;
+}
+
 }  // namespace ptnsb

@@ -496,7 +496,11 @@ MessageDelay read_message_delay(const Reader& r, const YAML::Node& node, const s
     if (!bounds.IsSequence() || bounds.size() != 2) {
       r.fail(bounds, p, "expected [a, b], the range in seconds, got " + describe(bounds));
     }
-    return {r.number(bounds[0], item(p, 0)), r.number(bounds[1], item(p, 1))};
+    const MessageDelay delay{r.number(bounds[0], item(p, 0)), r.number(bounds[1], item(p, 1))};
+    if (!(delay.min <= delay.max)) {
+      r.fail(bounds, p, "expected [a, b] with a <= b, got " + r.set_value(bounds, p));
+    }
+    return delay;
   }
   if (!node.IsScalar()) {
     r.fail(node, path, "expected a delay in seconds or {uniform: [a, b]}, got " + describe(node));

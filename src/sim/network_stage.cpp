@@ -16,18 +16,6 @@ std::uint32_t link_word(std::size_t link) {
   return static_cast<std::uint32_t>(link);
 }
 
-// True if an obstacle crosses or touches the segment a-b.
-bool sight_blocked(const Model& model, const Vec2& a, const Vec2& b) {
-  if (model.obstacles.empty() || a == b) return false;
-  const Obstacle line = Obstacle::segment(a, b);
-  const Box box{a.cwiseMin(b), a.cwiseMax(b)};
-  bool blocked = false;
-  model.obstacle_index.for_each_in_box(box, [&](std::size_t k, const Box&) {
-    if (!blocked && obstacle_gap(line, model.obstacles[k]) <= 0) blocked = true;
-  });
-  return blocked;
-}
-
 }  // namespace
 
 NetworkStage::NetworkStage(const Model& model) : model_(model) {
@@ -45,11 +33,6 @@ NetworkStage::NetworkStage(const Model& model) : model_(model) {
   bad_state_.assign(links, 0);
   in_range_.assign(links, 1);
   counters_.assign(links, LinkCounters{});
-  out_links_.resize(static_cast<std::size_t>(n) + 1);
-  for (std::size_t l = 0; l < links; ++l) {
-    out_links_[static_cast<std::size_t>(sender_slot(model, net.links[l].sender))].push_back(
-        static_cast<int>(l));
-  }
 }
 
 bool NetworkStage::link_in_range(const State& state, const NetworkLink& link) const {
@@ -58,7 +41,7 @@ bool NetworkStage::link_in_range(const State& state, const NetworkLink& link) co
   const Vec2& to = state.position[link.receiver];
   const Vec2& from = link.sender == kLeader ? state.leader_position : state.position[link.sender];
   if ((to - from).norm() > def.range) return false;
-  return !def.line_of_sight || !sight_blocked(model_, from, to);
+  return !def.line_of_sight || !segment_blocked(model_.obstacles, model_.obstacle_index, from, to);
 }
 
 void NetworkStage::exchange(State& state, ThreadPool* pool) {
@@ -166,33 +149,11 @@ void NetworkStage::carry(State& state, int receiver) {
   if (const int l = net.leader_link[receiver]; l >= 0) visit(static_cast<std::size_t>(l));
 }
 
-// Breadth-first from the leader over the links in range and in sight at this step.
+// Whether some follower has no path from the leader over the links in range and in sight now.
 void NetworkStage::count_unreachable() {
-  const NetworkModel& net = model_.network;
-  const int n = model_.follower_count();
-  std::vector<std::uint8_t> reached(static_cast<std::size_t>(n), 0);
-  std::vector<int> frontier;
-  for (int l : out_links_[static_cast<std::size_t>(n)]) {
-    const int i = net.links[static_cast<std::size_t>(l)].receiver;
-    if (in_range_[static_cast<std::size_t>(l)] != 0 && reached[i] == 0) {
-      reached[i] = 1;
-      frontier.push_back(i);
-    }
-  }
-  std::size_t count = frontier.size();
-  while (!frontier.empty()) {
-    const int j = frontier.back();
-    frontier.pop_back();
-    for (int l : out_links_[static_cast<std::size_t>(j)]) {
-      const int i = net.links[static_cast<std::size_t>(l)].receiver;
-      if (in_range_[static_cast<std::size_t>(l)] != 0 && reached[i] == 0) {
-        reached[i] = 1;
-        frontier.push_back(i);
-        ++count;
-      }
-    }
-  }
-  if (count < static_cast<std::size_t>(n)) ++leader_unreachable_steps_;
+  const std::vector<std::uint8_t> reached =
+      reached_over(model_.network, model_.follower_count(), in_range_);
+  if (std::find(reached.begin(), reached.end(), 0) != reached.end()) ++leader_unreachable_steps_;
 }
 
 NetworkTotals NetworkStage::totals() const {

@@ -135,6 +135,18 @@ struct CheckReport {
   /// them is within R of both sides, so (6) holds it out (docs/liveness.md).
   std::vector<ObstacleGap> gaps_closed_by_zone;
   std::vector<ObstacleGap> impassable_gaps;  ///< gaps on the way with gap <= body_width
+  /// With a network (docs/imperfect-information.md): the mean age of what each follower's
+  /// estimate is built from, in s (the leader's position reaches it that late on average), the
+  /// largest of them and its follower, and the formation lag it costs, sup |u_L| times it.
+  std::vector<double> network_lag;
+  int network_lag_follower = -1;
+  double network_max_lag = 0, network_lag_error = 0;
+  /// The same with every link holding its oldest value at once (the largest delay, a whole
+  /// broadcast period's hold): the bound of the lag and of the formation error it costs, infinite
+  /// with losses.
+  double network_worst_lag = 0, network_worst_lag_error = 0;
+  /// Followers with no path from the leader over links within range and sight at t0.
+  std::vector<int> network_unreachable_at_start;
   std::vector<Finding> findings;
 };
 /// `max_samples` bounds the formula samples (sample_bounds). Throws ModelError if `model` is not

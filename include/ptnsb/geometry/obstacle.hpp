@@ -134,6 +134,11 @@ class ObstacleIndex {
   std::vector<Entry> entries_;            // by cell, in obstacle order within a cell
 };
 
+/// True if an obstacle of `obstacles` (indexed by `index`) crosses or touches the segment a-b: the
+/// line of sight between two followers (the network's `line_of_sight`).
+bool segment_blocked(std::span<const Obstacle> obstacles, const ObstacleIndex& index, const Vec2& a,
+                     const Vec2& b);
+
 template <class Fn>
 void ObstacleIndex::for_each_near(const Vec2& p, double radius, Fn&& fn) const {
   for_each_entry_in(p.x() - radius, p.y() - radius, p.x() + radius, p.y() + radius,

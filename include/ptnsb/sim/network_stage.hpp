@@ -76,7 +76,6 @@ class NetworkStage {
   std::vector<std::uint8_t> in_range_;   // per link, this step
   std::vector<LinkCounters> counters_;
   std::int64_t leader_unreachable_steps_ = 0;
-  std::vector<std::vector<int>> out_links_;  // per sender (followers, then the leader): its links
 };
 
 /// The index of `sender` in NetworkStage's per-sender lists: the follower, or N for the leader.
