@@ -330,33 +330,31 @@ TEST(Network, LeaderUnreachableTimeIsTheRecomputedOne) {
   EXPECT_NEAR(reported, static_cast<double>(unreachable) * model.dt, 1e-9);
 }
 
-// The check's worst-case lag (every link holding its oldest value at once, times sup |u_L|)
-// bounds the largest formation error the run settles at, less the chattering the run has
-// without a network (0.019 m): a chain of four, the leader at 5 m/s.
+// The check's worst-case lag (every link holding its oldest value at once, one step more per
+// hop from a follower, times sup |u_L|) bounds the largest formation error the run settles at: a
+// chain of four, the leader at 5 m/s. Without delays the hops alone give 3 dt.
 TEST(Network, TheCheckPredictsTheLagTheRunShows) {
-  const double chattering =
-      testing::run_metrics(load_scene("paper-corrected")).max_formation_error_after_prescribed_time;
   // First order in the lag: at 0.1 s per link (0.4 s in all) the run's 2.36 m is 18 % above it.
-  for (const char* network :
-       {"{delay: 0.02}", "{delay: 0.05, rate: 250}", "{rate: 100}", "{rate: 50, delay: 0.01}"}) {
+  for (const char* network : {"{delay: 0}", "{delay: 0.02}", "{delay: 0.05, rate: 250}",
+                              "{rate: 100}", "{rate: 50, delay: 0.01}"}) {
     const Model model = load_scene("paper-corrected", std::vector<Override>{{"network", network}});
     const CheckReport report = check_scene(model);
     const RunMetrics run = testing::run_metrics(model);
     ASSERT_GT(report.network_worst_lag_error, 0) << network;
     // A bound (first order), which the hold of one link's oldest value by the next need not
-    // meet exactly: within 5 % above it and 15 % below.
-    const double measured = run.max_formation_error_after_prescribed_time - chattering;
-    EXPECT_LE(measured, 1.05 * report.network_worst_lag_error) << network;
+    // meet exactly: within 5 % (and the switching term's few mm) above it and 15 % below.
+    const double measured = run.max_formation_error_after_prescribed_time;
+    EXPECT_LE(measured, 1.05 * report.network_worst_lag_error + 0.005) << network;
     EXPECT_GE(measured, 0.85 * report.network_worst_lag_error) << network;
   }
   const CheckReport fixed = check_scene(
       load_scene("paper-corrected", std::vector<Override>{{"network", "{delay: 0.05}"}}));
   EXPECT_DOUBLE_EQ(fixed.network_max_lag, fixed.network_worst_lag);
-  EXPECT_NEAR(fixed.network_max_lag, 4 * 0.05, 1e-12);
+  EXPECT_NEAR(fixed.network_max_lag, 4 * 0.05 + 3e-3, 1e-12);
   const CheckReport lossy =
       check_scene(load_scene("paper-corrected", std::vector<Override>{{"network", "{loss: 0.2}"}}));
   EXPECT_TRUE(std::isinf(lossy.network_worst_lag_error));
-  EXPECT_NEAR(lossy.network_max_lag, 4 * 0.25e-3, 1e-12);  // a quarter step per link
+  EXPECT_NEAR(lossy.network_max_lag, 4 * 0.25e-3 + 3e-3, 1e-12);  // a quarter step per link
 }
 
 TEST(Network, TheCheckWarnsOfFollowersOutOfReachAtTheStart) {

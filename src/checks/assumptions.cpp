@@ -153,7 +153,8 @@ void check_assumption1(const Model& m, CheckReport& report) {
 // The network (docs/imperfect-information.md). A delay on what a follower hears is a lag, never
 // instability: with the leader moving at a steady velocity, follower i's estimate settles at the
 // leader's position lag_i ago, lag_i = sum_j w_ij (lag_j + age_ij) / w_i (the leader's lag 0),
-// age_ij the age of what link j -> i holds. With mean ages (the mean delay, half a broadcast
+// age_ij the age of what link j -> i holds, one step more from a follower (its estimate is the
+// output of the step before). With mean ages (the mean delay, half a broadcast
 // period's hold, and the wait a lost message adds: a share p lost adds p / (1 - p) periods) it is
 // the mean lag; with the largest (the largest delay and a whole period's hold less a step), the
 // lag when every link holds its oldest at once, as synchronised broadcasts do: the formation's
@@ -198,9 +199,12 @@ void check_network(const Model& m, CheckReport& report) {
     lossy = lossy || loss > 0;
     // The leader sends every step; a follower every `period` steps.
     const double every = link.sender == kLeader ? 1.0 : period;
+    // A follower's estimate is its observer's output of the step before: one step per hop, the
+    // sampled observer's own lag, with or without a network.
+    const double hop = link.sender == kLeader ? 0.0 : 1.0;
     mean_age[l] = m.dt * (0.5 * static_cast<double>(link.min_delay_steps + link.max_delay_steps) +
-                          0.5 * (every - 1) + every * loss / (1 - loss));
-    worst_age[l] = m.dt * (static_cast<double>(link.max_delay_steps) + every - 1);
+                          0.5 * (every - 1) + every * loss / (1 - loss) + hop);
+    worst_age[l] = m.dt * (static_cast<double>(link.max_delay_steps) + every - 1 + hop);
   }
   std::vector<double> lag = network_lags(m, mean_age);
   const std::vector<double> worst = network_lags(m, worst_age);

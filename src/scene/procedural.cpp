@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -451,8 +452,65 @@ std::vector<Vec2> generate_starts(const StartPattern& pattern, const std::vector
   return make_starts(pattern, Radii(radii, false), {}, random).points;
 }
 
+namespace {
+
+// Follower j into follower i when their offsets are within `radius` and j's is nearer the
+// leader's (offset 0), and the leader into those within `radius` of it, found through cells of
+// side `radius`: O(N) for a formation of bounded density. Every edge points away from the
+// leader, so the graph has no cycle (H is triangular, each eigenvalue an in-weight >= 1: the
+// observer converges as on a tree), yet a follower has several paths, which a network's range
+// can cut one by one.
+std::vector<Edge> neighbour_edges(double radius, std::span<const Vec2> offsets) {
+  if (!(radius > 0) || !std::isfinite(radius)) throw PatternError("radius must be a number > 0");
+  std::map<std::pair<long, long>, std::vector<int>> cells;
+  const auto cell_of = [&](const Vec2& p) {
+    return std::pair<long, long>{static_cast<long>(std::floor(p.x() / radius)),
+                                 static_cast<long>(std::floor(p.y() / radius))};
+  };
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    cells[cell_of(offsets[i])].push_back(static_cast<int>(i));
+  }
+  std::vector<Edge> edges;
+  bool leader_reaches = false;
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    const auto receiver = static_cast<int>(i);
+    if (offsets[i].norm() <= radius) {
+      edges.push_back({kLeader, receiver, 1.0});
+      leader_reaches = true;
+    }
+    const auto [cx, cy] = cell_of(offsets[i]);
+    for (long dx = -1; dx <= 1; ++dx) {
+      for (long dy = -1; dy <= 1; ++dy) {
+        const auto it = cells.find({cx + dx, cy + dy});
+        if (it == cells.end()) continue;
+        for (int j : it->second) {
+          const double nearer = offsets[i].norm() - offsets[j].norm();
+          // Ties by index, so that two followers equally far never receive each other.
+          const bool inward = nearer > 0 || (nearer == 0 && j < receiver);
+          if (j != receiver && inward && (offsets[i] - offsets[j]).norm() <= radius) {
+            edges.push_back({j, receiver, 1.0});
+          }
+        }
+      }
+    }
+  }
+  if (!leader_reaches) {
+    throw PatternError("no follower's offset is within radius " + std::to_string(radius) +
+                       " m of the leader: the leader would reach none");
+  }
+  return edges;
+}
+
+}  // namespace
+
 std::vector<Edge> generate_edges(const GraphPattern& pattern, int follower_count,
-                                 std::uint64_t seed) {
+                                 std::uint64_t seed, std::span<const Vec2> offsets) {
+  if (pattern.type == GraphPattern::Type::neighbours) {
+    if (offsets.size() != static_cast<std::size_t>(follower_count)) {
+      throw PatternError("the neighbours graph needs every follower's offset");
+    }
+    return neighbour_edges(pattern.radius, offsets);
+  }
   std::vector<Edge> edges;
   edges.reserve(follower_count);
   Random random(seed ^ kGraphStream);
@@ -470,6 +528,7 @@ std::vector<Edge> generate_edges(const GraphPattern& pattern, int follower_count
         sender = static_cast<int>(random.below(static_cast<std::uint64_t>(i) + 1)) - 1;
         break;
       case GraphPattern::Type::star:
+      case GraphPattern::Type::neighbours:
         sender = kLeader;
         break;
     }

@@ -145,7 +145,7 @@ FollowerPattern read_follower_pattern(const Reader& r, const YAML::Node& node,
 
 template <class Reader>
 GraphPattern read_graph_pattern(const Reader& r, const YAML::Node& node, const std::string& path) {
-  r.check_keys(node, path, {"type", "k"});
+  r.check_keys(node, path, {"type", "k", "radius"});
   GraphPattern g;
   const std::string type = r.text(r.required(node, path, "type"), path + ".type");
   if (type == "chain") {
@@ -157,12 +157,18 @@ GraphPattern read_graph_pattern(const Reader& r, const YAML::Node& node, const s
     g.type = GraphPattern::Type::random_tree;
   } else if (type == "star") {
     g.type = GraphPattern::Type::star;
+  } else if (type == "neighbours") {
+    g.type = GraphPattern::Type::neighbours;
+    g.radius = r.positive(r.required(node, path, "radius"), path + ".radius");
   } else {
     r.fail(node["type"], path + ".type",
-           "expected chain, k_ary_tree, random_tree or star, got '" + type + "'");
+           "expected chain, k_ary_tree, random_tree, star or neighbours, got '" + type + "'");
   }
   if (g.type != GraphPattern::Type::k_ary_tree && node["k"].IsDefined()) {
     r.fail(node["k"], path + ".k", "only a k_ary_tree has k");
+  }
+  if (g.type != GraphPattern::Type::neighbours && node["radius"].IsDefined()) {
+    r.fail(node["radius"], path + ".radius", "only a neighbours graph has a radius");
   }
   return g;
 }
@@ -301,7 +307,11 @@ template <class Reader>
 void generate_graph(const Reader& r, const YAML::Node& node, const GenerateSpec& spec,
                     ModelDef& m) {
   try {
-    m.edges = generate_edges(*spec.graph, static_cast<int>(m.followers.size()), spec.seed);
+    std::vector<Vec2> offsets;
+    offsets.reserve(m.followers.size());
+    for (const Follower& f : m.followers) offsets.push_back(f.offset);
+    m.edges =
+        generate_edges(*spec.graph, static_cast<int>(m.followers.size()), spec.seed, offsets);
   } catch (const PatternError& error) {
     r.fail(node["graph"], "generate.graph", error.what());
   }

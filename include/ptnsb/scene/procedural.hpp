@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <span>
 #include <vector>
 
 #include "ptnsb/model/graph.hpp"
@@ -105,9 +106,14 @@ struct GraphPattern {
     k_ary_tree,   ///< follower i (1-based) receives from follower floor((i - 1) / k) (0 = leader)
     random_tree,  ///< follower i receives from a uniformly random one of L, 1, ..., i - 1
     star,         ///< every follower receives from the leader (depth 1)
+    /// follower j into follower i when their offsets are within `radius` and j's is nearer the
+    /// leader, and the leader into every follower whose offset is within `radius` of it: no
+    /// cycle, but many paths, which a network's range then cuts as the followers move
+    neighbours,
   };
   Type type = Type::chain;
-  int k = 2;  ///< k_ary_tree only
+  int k = 2;          ///< k_ary_tree only
+  double radius = 0;  ///< neighbours only (m)
 };
 
 /// A pattern that cannot be realised (e.g. the box cannot hold the followers at that spacing).
@@ -154,13 +160,14 @@ std::vector<Follower> generate_followers(const FollowerPattern& pattern, std::ui
 std::vector<Vec2> generate_starts(const StartPattern& pattern, const std::vector<double>& radii,
                                   std::uint64_t seed);
 
-/// The edges of `pattern` over `follower_count` followers.
 /// The pillars of `pattern`, clear of `followers`' start bodies, seeded like the starts.
 std::vector<Obstacle> generate_obstacles(const ObstaclePattern& pattern,
                                          const std::vector<Follower>& followers,
                                          std::uint64_t seed);
 
+/// The edges of `pattern` over `follower_count` followers; `offsets` (one per follower) for the
+/// neighbours pattern, which throws PatternError if the leader reaches none of them.
 std::vector<Edge> generate_edges(const GraphPattern& pattern, int follower_count,
-                                 std::uint64_t seed);
+                                 std::uint64_t seed, std::span<const Vec2> offsets = {});
 
 }  // namespace ptnsb
