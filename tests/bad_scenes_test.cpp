@@ -293,9 +293,10 @@ TEST(BadScenes, MissingFilesAndDirectoriesAreNamed) {
             "no/such.yaml: no such scene file, and not a shipped scene (shipped: corridor, "
             "corridor-single-file, crossing-4, crowd-antipodal, crowd-antipodal-diff-drive, "
             "crowd-crossing, crowd-permutation, doorway, doorway-narrow, doorway-squeeze, "
-            "leader-from-data, paper, paper-corrected, paper-random-starts, paper-rotating, "
-            "paper-unicycle, pillars-1k, robotarium-arena, swap-128, swarm-100k, swarm-10k, "
-            "swarm-1k, u-trap; `ptnsb scene --list` describes them)");
+            "leader-from-data, paper, paper-corrected, paper-delay, paper-lossy, "
+            "paper-random-starts, paper-rotating, paper-unicycle, pillars-1k, robotarium-arena, "
+            "swap-128, swarm-100k, swarm-10k, swarm-1k, swarm-1k-range, u-trap; `ptnsb scene "
+            "--list` describes them)");
   const std::string dir = fs::temp_directory_path().string();
   EXPECT_EQ(error_of_load(dir), dir + ": is a directory; expected a scene file (.yaml)");
 }

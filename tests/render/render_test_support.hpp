@@ -84,7 +84,9 @@ inline void drive(Monitor& recorder, const Model& model, double dt, long steps,
     if (k < steps) {
       EXPECT_EQ(recorder.on_step(snapshot), "");
     } else {
-      recorder.on_end(snapshot, RunEnd{RunStatus::completed, "", steps, 0});
+      RunEnd end;
+      end.steps = steps;
+      recorder.on_end(snapshot, end);
     }
   }
 }
