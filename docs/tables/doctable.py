@@ -13,9 +13,15 @@ them with the document, cell by cell (`--rows cheap` only the rows marked cheap:
 `docs.tables`; the others are the `long` label's). A cell that is a wall time is written but not
 compared: it is the machine's, not the program's.
 
-The program is `$PTNSB`, or build/release/ptnsb of this checkout.
+A row that is not one `ptnsb run` (a benchmark program, a sweep, a script of tests/bench/)
+names a `Program` instead of a scene. A table with rows that only `long` runs says below it, inside
+the markers, when `--write` last ran them.
+
+The program is `$PTNSB`, or build/release/ptnsb of this checkout; the benchmark programs are
+`$PTNSB_BENCH`, or tests/bench/ beside that program.
 """
 import argparse
+import datetime
 import json
 import math
 import os
@@ -26,6 +32,7 @@ import tempfile
 
 SOURCE = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 PROGRAM = os.environ.get("PTNSB", os.path.join(SOURCE, "build", "release", "ptnsb"))
+BENCH = os.environ.get("PTNSB_BENCH", os.path.join(os.path.dirname(PROGRAM), "tests", "bench"))
 
 
 class Cell:
@@ -80,15 +87,75 @@ def cost_per_follower_step(s):
     return "%.3g" % (1e6 * s["wall_seconds"] / (s["followers"] * s["steps"]))
 
 
-class Row:
-    """A row: its label cells (text), the run (scene and --set overrides, other options) and its
-    measured cells. `cheap`: the ctest docs.tables re-runs it (seconds, not minutes)."""
+def executable(word):
+    """A word of a Program's argv as it runs: "ptnsb" is the program, "bench/NAME" the benchmark
+    program NAME of the same build; "{program}" and "{bench}" inside a word are their paths."""
+    if word == "ptnsb":
+        return PROGRAM
+    if word.startswith("bench/"):
+        return os.path.join(BENCH, word[len("bench/"):])
+    return word.replace("{program}", PROGRAM).replace("{bench}", BENCH)
 
-    def __init__(self, labels, scene, overrides=(), cells=(), options=(), cheap=True):
+
+class Program:
+    """What a row measures when it is not one `ptnsb run`: `argv` runs once per process (rows that
+    share the Program share the run) in this checkout, with "{out}" in a word replaced by a scratch
+    directory, and `parse(stdout, out)` gives what the row's cells read (they get it as `s`).
+    `measure(out)` replaces the run for what is not one command (repeated runs, a scene written
+    first); `argv` is then what a failure shows."""
+
+    def __init__(self, argv, parse=None, measure=None, env=None):
+        self.argv, self.parse, self.measure, self.env = list(argv), parse, measure, env
+
+    def result(self):
+        with tempfile.TemporaryDirectory(prefix="ptnsb-table-") as out:
+            if self.measure is not None:
+                return self.measure(out)
+            argv = [executable(w).replace("{out}", out) for w in self.argv]
+            env = dict(os.environ, **self.env) if self.env else None
+            done = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                  cwd=SOURCE, env=env)
+            if done.returncode != 0:
+                raise RuntimeError("%s exited %d: %s" % (" ".join(argv), done.returncode,
+                                                         done.stderr[-2000:]))
+            return self.parse(done.stdout, out)
+
+
+def output(argv, out=None):
+    """The standard output of `argv` (its words as Program's), which must exit 0."""
+    argv = [executable(w).replace("{out}", out or "") for w in argv]
+    done = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          cwd=SOURCE)
+    if done.returncode != 0:
+        raise RuntimeError("%s exited %d: %s" % (" ".join(argv), done.returncode,
+                                                 done.stderr[-2000:]))
+    return done.stdout
+
+
+def markdown_table(text):
+    """The rows of the first Markdown table in a program's output, each a dict by the header's
+    column names (the benchmark programs print their results so)."""
+    lines = [line for line in text.splitlines() if line.startswith("|")]
+    if len(lines) < 2:
+        raise RuntimeError("no Markdown table in the output:\n" + text[-2000:])
+    header = split_row(lines[0])
+    return [dict(zip(header, split_row(line))) for line in lines[2:]]
+
+
+class Row:
+    """A row: its label cells (text), the run (scene and --set overrides, other options; or a
+    `program`) and its measured cells. `cheap`: the ctest docs.tables re-runs it (seconds, not
+    minutes)."""
+
+    def __init__(self, labels, scene=None, overrides=(), cells=(), options=(), cheap=True,
+                 program=None):
         self.labels, self.scene, self.overrides = list(labels), scene, list(overrides)
         self.cells, self.options, self.cheap = list(cells), list(options), cheap
+        self.program = program
 
     def command(self, cell=None):
+        if self.program is not None:
+            return self.program.argv
         sets = []
         for o in self.overrides + (cell.overrides if cell else []):
             sets += ["--set", o]
@@ -97,12 +164,17 @@ class Row:
 
 _runs = {}
 _trajectory_cells = {}
+_programs = {}
 
 
 def run(row, cell=None):
     """summary.json of the run of a row's cell (one run per distinct command in a process). When a
     cell of the same run reads trajectory.csv, the run records it and those cells are measured
-    before its folder goes."""
+    before its folder goes. A Program's result instead, once per Program."""
+    if row.program is not None:
+        if id(row.program) not in _programs:
+            _programs[id(row.program)] = (row.program, row.program.result())
+        return _programs[id(row.program)][1]
     key = tuple(row.command(cell))
     if key not in _runs:
         readers = [c for c in row.cells if c.trajectory and
@@ -140,6 +212,9 @@ def markdown_row(cells):
 def split_row(line):
     cells = re.split(r"(?<!\\) \| ", line.strip()[2:-2])
     return [c.replace("\\|", "|") for c in cells]
+
+
+DATED = "Rows that only the `long` test re-runs were last measured on "
 
 
 def markers(name, script):
@@ -192,6 +267,12 @@ def main(name, document, header, rows):
                     cells[column]))
     if args.write:
         table = "\n".join([markdown_row(header), "|" + "---|" * len(header)] + lines) + "\n"
+        if not all(r.cheap for r in rows):
+            dated = [line for line in text[start:stop].splitlines() if line.startswith(DATED)]
+            if args.rows == "all":
+                dated = [DATED + datetime.date.today().isoformat() + "."]
+            if dated:
+                table += "\n" + dated[0] + "\n"
         with open(path, "w") as f:
             f.write(text[:start] + table + text[stop:])
         print("%s: table '%s' written, %d rows" % (document, name, len(rows)))
