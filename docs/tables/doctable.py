@@ -21,6 +21,7 @@ The program is `$PTNSB`, or build/release/ptnsb of this checkout; the benchmark 
 `$PTNSB_BENCH`, or tests/bench/ beside that program.
 """
 import argparse
+import csv
 import datetime
 import json
 import math
@@ -140,6 +141,43 @@ def markdown_table(text):
         raise RuntimeError("no Markdown table in the output:\n" + text[-2000:])
     header = split_row(lines[0])
     return [dict(zip(header, split_row(line))) for line in lines[2:]]
+
+
+def sweep(path, settings=None):
+    """A Program: `ptnsb sweep PATH --engine serial` of a sweep file of this checkout, then `ptnsb
+    collect`; its result is results.csv, a list of dicts of text (one a run, by column).
+    `settings` (a dict) is added to the file as its `set:` (which it must not have), in a copy."""
+    argv = ["ptnsb", "sweep", path, "--out", "{out}/sweep", "--engine", "serial"]
+    shown = list(argv)
+    if settings:
+        shown[2] = "%s (with set: %s)" % (path, json.dumps(settings))
+
+    def measure(out):
+        if settings:
+            # The copy's scene by name or as an absolute path: a relative one is the file's.
+            lines = open(os.path.join(SOURCE, path)).read().splitlines()
+            for k, line in enumerate(lines):
+                m = re.match(r"scene:\s*(\S+\.ya?ml)\s*$", line)
+                if m and not os.path.isabs(m.group(1)):
+                    lines[k] = "scene: " + os.path.normpath(
+                        os.path.join(SOURCE, os.path.dirname(path), m.group(1)))
+                if line.startswith("set:"):
+                    raise RuntimeError("%s has a set: of its own" % path)
+            copy = os.path.join(out, os.path.basename(path))
+            with open(copy, "w") as f:
+                f.write("\n".join(lines + ["set: " + json.dumps(settings)]) + "\n")
+            argv[2] = copy
+        output(argv, out)
+        output(["ptnsb", "collect", out + "/sweep"])
+        with open(os.path.join(out, "sweep", "results.csv")) as f:
+            runs = list(csv.DictReader(f))
+        failed = [r for r in runs if r["status"] != "completed"]
+        if failed:
+            raise RuntimeError("%s: %d runs did not complete, the first: %s" % (
+                path, len(failed), failed[0]))
+        return runs
+
+    return Program(shown + ["&&", "ptnsb", "collect", "{out}/sweep"], measure=measure)
 
 
 class Row:
