@@ -10,7 +10,8 @@ import sys
 from doctable import Cell, Row, main, sweep
 
 HEADER = ["sign_mode", "gamma", "dt", "observer error at T", "formation error at 3T",
-          "max formation error after 3T", "time to formation", "max |u|", "contacts", "min clearance (m)"]
+          "max formation error after 3T", "time to formation", "max |u|", "contacts",
+          "min clearance (m)"]
 SWEEPS = {"implicit (as shipped)": sweep("sweeps/gamma-dt.yaml"),
           "sign (`set: {sign_mode: sign}`)": sweep("sweeps/gamma-dt.yaml", {"sign_mode": "sign"})}
 
