@@ -180,6 +180,22 @@ def sweep(path, settings=None):
     return Program(shown + ["&&", "ptnsb", "collect", "{out}/sweep"], measure=measure)
 
 
+def bench(argv):
+    """A Program whose output is a Markdown table (the benchmark programs print theirs so): its
+    result is the table's rows, dicts by column name."""
+    return Program(argv, parse=lambda stdout, out: markdown_table(stdout))
+
+
+def table_cell(key, value, column, timing=False):
+    """The cell `column` of the row of a `bench()` table whose column `key` is `value`."""
+    def cell(rows):
+        match = [r for r in rows if r[key] == value]
+        if len(match) != 1:
+            raise RuntimeError("%d rows with %s = %s in the output" % (len(match), key, value))
+        return match[0][column]
+    return Cell(cell, timing=timing)
+
+
 class Row:
     """A row: its label cells (text), the run (scene and --set overrides, other options; or a
     `program`) and its measured cells. `cheap`: the ctest docs.tables re-runs it (seconds, not
