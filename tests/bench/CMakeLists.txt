@@ -29,3 +29,8 @@ add_executable(ptnsb_check_bench check_bench.cpp)
 target_link_libraries(ptnsb_check_bench PRIVATE ptnsb_core ptnsb_warnings)
 target_compile_definitions(ptnsb_check_bench PRIVATE
   PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# Solver benchmark: one solve_safe_velocity() per case, kept, moved or infeasible (docs/safety.md,
+# "Cost").
+add_executable(ptnsb_solver_bench solver_bench.cpp)
+target_link_libraries(ptnsb_solver_bench PRIVATE ptnsb_core ptnsb_warnings)
