@@ -34,7 +34,7 @@ target_link_libraries(ptnsb_geometry PUBLIC ptnsb_base Eigen3::Eigen
 
 add_library(ptnsb_model STATIC
   model/compile.cpp model/expression.cpp model/graph.cpp model/model.cpp model/moving_targets.cpp
-  model/parameter_table.cpp)
+  model/parameter_table.cpp model/sensing.cpp)
 target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::muparser
   $<BUILD_INTERFACE:ptnsb_warnings>)
 
@@ -53,8 +53,8 @@ add_library(ptnsb_controller STATIC
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::Threads
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
-add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/plant.cpp sim/simulation.cpp
-  sim/stepper.cpp)
+add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/own_position_sensor.cpp sim/plant.cpp
+  sim/simulation.cpp sim/stepper.cpp)
 target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 # The shipped scenes: every scenes/*.yaml and scenes/liveness/*.yaml (the liveness benchmark's,
@@ -113,12 +113,12 @@ ${embedded_files}    {\"\", \"\"}};
 }  // namespace ptnsb
 " @ONLY)
 
-add_library(ptnsb_scene STATIC scene/scene.cpp scene/procedural.cpp scene/sweep.cpp
+add_library(ptnsb_scene STATIC scene/scene.cpp scene/procedural.cpp scene/sensing_reader.cpp scene/sweep.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
 target_link_libraries(ptnsb_scene PUBLIC ptnsb_model PRIVATE yaml-cpp $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_checks STATIC checks/assumptions.cpp checks/leader_path.cpp
-  checks/obstacle_checks.cpp checks/run_metrics.cpp)
+  checks/obstacle_checks.cpp checks/run_metrics.cpp checks/sensing_checks.cpp)
 target_link_libraries(ptnsb_checks PUBLIC ptnsb_sim PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_plant STATIC

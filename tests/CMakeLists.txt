@@ -34,7 +34,8 @@ add_executable(ptnsb_tests
   robots_test.cpp
   finish_run_folder_test.cpp
   trajectory_reader_test.cpp
-  moving_targets_test.cpp)
+  moving_targets_test.cpp
+  sensing_test.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core GTest::gtest_main ptnsb_warnings)
 # GCC 12 warns maybe-uninitialized inside libstdc++'s std::regex (std::function in its NFA) when
 # optimising with the sanitizers: a false positive in the library's code, not ours, which

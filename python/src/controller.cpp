@@ -156,6 +156,7 @@ ControllerView::ControllerView(std::shared_ptr<const Model> model, const State& 
   leader_position_ = s.leader_position;
   leader_input_ = s.leader_input;
   positions_ = s.position;
+  own_positions_ = s.own_position.empty() ? s.position : s.own_position;
   estimates_ = s.estimate;
   velocities_ = s.velocity;
   headings_ = s.heading;
@@ -169,6 +170,9 @@ ControllerView::ControllerView(std::shared_ptr<const Model> model, const State& 
 
 py::array_t<double> ControllerView::positions() const {
   return read_only_array(vec2_rows(positions_));
+}
+py::array_t<double> ControllerView::own_positions() const {
+  return read_only_array(vec2_rows(own_positions_));
 }
 py::array_t<double> ControllerView::velocities() const {
   return read_only_array(vec2_rows(velocities_));
@@ -357,6 +361,12 @@ void bind_controller_view(py::module_& m) {
                              "shape (N, 2), from Box2D (m): p_i, or for a robot that turns the "
                              "point it is steered by, q_i = p_i + l (cos theta_i, sin theta_i), "
                              "whose velocity the controller returns (docs/robots.md)")
+      .def_property_readonly("own_positions", &ControllerView::own_positions,
+                             "shape (N, 2): each follower's measurement of its own position, as "
+                             "the paper's formation behaviour (7) reads it: with the scene's "
+                             "sensing.localisation_delay and localisation_noise, positions[i] of "
+                             "d steps ago (the start before t0 + d dt) plus the step's noise; "
+                             "equal to positions without them (docs/imperfect-information.md)")
       .def_property_readonly("headings", &ControllerView::headings,
                              "theta_i, shape (N,): the headings of robots that turn (rad; 0 for "
                              "point robots)")

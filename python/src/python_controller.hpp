@@ -46,6 +46,8 @@ class ControllerView {
   const Model& model() const { return *model_; }
   const std::shared_ptr<const Model>& model_holder() const { return model_; }
   py::array_t<double> positions() const;
+  /// What each follower measures of its own position (`sensing:`): positions() without it.
+  py::array_t<double> own_positions() const;
   py::array_t<double> velocities() const;
   py::array_t<double> headings() const;
   py::array_t<double> estimates() const;
@@ -63,7 +65,7 @@ class ControllerView {
   double t_ = 0;
   long step_ = 0;
   Vec2 leader_position_{0, 0}, leader_input_{0, 0};
-  std::vector<Vec2> positions_, estimates_, velocities_, targets_, offsets_;
+  std::vector<Vec2> positions_, own_positions_, estimates_, velocities_, targets_, offsets_;
   std::vector<double> headings_;
   NeighbourGrid grid_;
   bool grid_built_ = false;

@@ -1,6 +1,7 @@
 // ptnsb.Scene, load_scene, check: the scene loader and the pre-run check.
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <utility>
 
 #include "bindings.hpp"
@@ -170,6 +171,34 @@ void bind_scene_class(py::module_& m) {
       .def_property_readonly(
           "parameters", [](const Scene& s) { return to_python(parameters_json(s.model->params)); },
           "every parameter of (3)-(8), as summary.json's 'parameters'")
+      .def_property_readonly(
+          "sensing",
+          [](const Scene& s) -> py::object {
+            const Model& model = *s.model;
+            const Sensing& sensing = model.sensing;
+            if (!sensing.given) return py::none();
+            const LocalisationNoise& noise = sensing.localisation_noise;
+            py::dict out;
+            out["localisation_delay"] = sensing.localisation_delay;
+            out["delay_steps"] = localisation_delay_steps(sensing, model.dt);
+            py::dict noise_dict;
+            noise_dict["kind"] = !noise.active()                                  ? "none"
+                                 : noise.kind == LocalisationNoise::Kind::uniform ? "uniform"
+                                                                                  : "gaussian";
+            noise_dict["bound"] = noise.active() && std::isfinite(noise.bound)
+                                      ? py::object(py::float_(noise.bound))
+                                      : py::none();
+            noise_dict["sigma"] = noise.sigma;
+            out["localisation_noise"] = noise_dict;
+            out["seed"] = sensing.seed;
+            const double cap = kappa_cap(sensing, localisation_delay_steps(sensing, model.dt));
+            out["gain_cap"] = std::isfinite(cap) ? py::object(py::float_(cap)) : py::none();
+            return out;
+          },
+          "the scene's sensing: section (docs/imperfect-information.md) as a dict: "
+          "localisation_delay (s) and delay_steps, localisation_noise (kind none, uniform or "
+          "gaussian; bound and sigma in m), seed, and gain_cap (the cap on (7)'s per-step gain, "
+          "auto resolved; None without one); None when the scene has no sensing: section")
       .def_property_readonly(
           "radii",
           [](const Scene& s) {

@@ -8,6 +8,7 @@
 #include "checks/check_support.hpp"
 #include "checks/leader_path.hpp"
 #include "checks/obstacle_checks.hpp"
+#include "checks/sensing_checks.hpp"
 #include "ptnsb/controller/scale.hpp"
 #include "ptnsb/geometry/disc_overlap.hpp"
 #include "ptnsb/geometry/neighbour_grid.hpp"
@@ -632,6 +633,7 @@ CheckReport check_scene(const Model& m, long max_samples) {
   if (m.has_obstacles() || detail::any_speed_limit(m)) path.emplace(m, detail::leader_path_end(m));
   check_speed_limit(m, path ? &*path : nullptr, report);
   check_robots(m, report);
+  detail::check_sensing(m, report);
   if (path) {
     detail::check_obstacles(m, *path, report);
     detail::check_gaps(m, *path, report);

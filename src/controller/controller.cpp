@@ -1,5 +1,6 @@
 #include "ptnsb/controller/controller.hpp"
 
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 #include <string>
@@ -26,10 +27,21 @@ struct StepGains {
   double formation_latched;    // psi from the first conflict on: c_if + k_if mu_3
 };
 
-StepGains gains_at(const Parameters& p, double t, double dt) {
-  return {observer_unit_decay(p, t, dt), PrescribedGain{p.c_io, p.k_io, 2}.sampled(p, t, dt),
-          PrescribedGain{p.c_if, p.k_if, 2}.sampled(p, t, dt),
-          PrescribedGain{p.c_if, p.k_if, 3}.sampled(p, t, dt)};
+StepGains gains_at(const Model& model, double t) {
+  const Parameters& p = model.params;
+  const double dt = model.dt;
+  StepGains gains{observer_unit_decay(p, t, dt),
+                  PrescribedGain{p.c_io, p.k_io, 2}.sampled(p, t, dt),
+                  PrescribedGain{p.c_if, p.k_if, 2}.sampled(p, t, dt),
+                  PrescribedGain{p.c_if, p.k_if, 3}.sampled(p, t, dt)};
+  // sensing.gain_cap: (7)'s per-step gain kappa = dt psi at most the cap, which keeps the loop
+  // with a late own position stable near t0 + lT (docs/imperfect-information.md, "The gain cap").
+  if (model.sensing.gain_cap.kind != GainCap::Kind::none) {
+    const double cap = kappa_cap(model.sensing, localisation_delay_steps(model.sensing, dt)) / dt;
+    gains.formation_free = std::min(gains.formation_free, cap);
+    gains.formation_latched = std::min(gains.formation_latched, cap);
+  }
+  return gains;
 }
 
 FollowerCommand command_for(const Model& model, const State& state, const NeighbourGrid& grid,
@@ -102,8 +114,10 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
   // (7): formation, with the per-follower gain switch latched at the first conflict.
   const bool latched = state.conflict_latch[i] != 0 || cmd.conflict;
   const double psi = latched ? gains.formation_latched : gains.formation_free;
+  // f~_if = phat_i + delta_i - p_i with p_i as follower i measures it (`sensing:`; the true
+  // position without it): (6) above and the safety stage read relative positions.
   const Vec2 formation_error =
-      state.estimate[i] + target_offset(model, state, i) - state.position[i];
+      state.estimate[i] + target_offset(model, state, i) - own_position(state, i);
   // The target phat_i + delta_i moves with phat_i' and, for a formation that changes shape, with
   // delta_i' too: both are fed forward (delta_i bounded with a bounded derivative keeps Theorem
   // 1's argument, docs/implementation.md).
@@ -192,15 +206,18 @@ void compute_commands(const Model& model, const State& state, ControllerWorkspac
   const int n = model.follower_count();
   const auto count = static_cast<std::size_t>(n);
   if (out.size() != count || state.position.size() != count || state.estimate.size() != count ||
-      state.conflict_latch.size() != count) {
+      state.conflict_latch.size() != count ||
+      (!state.own_position.empty() && state.own_position.size() != count)) {
     throw std::invalid_argument("compute_commands: expected the model's " + std::to_string(n) +
                                 " followers in every span, got out " + std::to_string(out.size()) +
                                 ", positions " + std::to_string(state.position.size()) +
                                 ", estimates " + std::to_string(state.estimate.size()) +
-                                ", latches " + std::to_string(state.conflict_latch.size()));
+                                ", latches " + std::to_string(state.conflict_latch.size()) +
+                                ", own positions " + std::to_string(state.own_position.size()) +
+                                " (or none)");
   }
   if (n > 1) workspace.grid.build(state.position, model.params.R);
-  const StepGains gains = gains_at(model.params, state.time, model.dt);
+  const StepGains gains = gains_at(model, state.time);
   const NeighbourGrid& grid = workspace.grid;
   auto block = [&](std::int64_t begin, std::int64_t end) {
     for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {

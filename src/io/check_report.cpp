@@ -159,12 +159,50 @@ nlohmann::json avoidance_zone_json(const Model& m, const CheckReport& r) {
       {"start_in_zone", names(m, r.start_in_zone)}};
 }
 
+// `sensing:` as the run uses it and the windows before the prescribed times where a late own
+// position makes (7)'s loop unstable (docs/imperfect-information.md).
+nlohmann::json sensing_json(const Model& m, const SensingReport& r) {
+  using nlohmann::json;
+  const Sensing& s = m.sensing;
+  const LocalisationNoise& noise = s.localisation_noise;
+  const char* kind = !noise.active()                                  ? "none"
+                     : noise.kind == LocalisationNoise::Kind::uniform ? "uniform"
+                                                                      : "gaussian";
+  json windows = json::array();
+  for (const LatencyWindow& w : r.windows) {
+    windows.push_back({{"l", w.l},
+                       {"prescribed_time", w.tau},
+                       {"start", w.start},
+                       {"steps", w.steps},
+                       {"growth", number(w.growth)},
+                       {"removed_by_cap", w.removed_by_cap},
+                       {"growth_with_cap", number(w.growth_with_cap)}});
+  }
+  const char* cap = s.gain_cap.kind == GainCap::Kind::none        ? "none"
+                    : s.gain_cap.kind == GainCap::Kind::automatic ? "auto"
+                                                                  : "value";
+  return {{"localisation_delay", s.localisation_delay},
+          {"delay_steps", r.delay_steps},
+          {"levin_may_bound", r.bound},
+          {"gain_cap", cap},
+          {"kappa_cap", number(r.kappa_cap)},
+          {"cap_l1_gain", number(r.cap_l1_gain)},
+          {"localisation_noise",
+           {{"kind", kind},
+            {"bound", noise.active() ? number(noise.bound) : json(nullptr)},
+            {"sigma", noise.active() && noise.kind == LocalisationNoise::Kind::gaussian
+                          ? json(noise.sigma)
+                          : json(nullptr)}}},
+          {"seed", s.seed},
+          {"windows", windows}};
+}
+
 }  // namespace
 
 nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
   const Parameters& p = m.params;
   const SampledBounds& b = r.bounds;
-  return {
+  nlohmann::json out = {
       {"scene", m.name},
       {"obstacles", obstacles_json(m, r)},
       {"source", m.source},
@@ -187,6 +225,8 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
         {"first_step_move", number(r.first_step_move)},
         {"max_translation", r.max_translation}}},
   };
+  out["sensing"] = r.sensing.given ? sensing_json(m, r.sensing) : nlohmann::json(nullptr);
+  return out;
 }
 
 std::string check_report_text(const Model& m, const CheckReport& r) {
@@ -237,6 +277,25 @@ std::string check_report_text(const Model& m, const CheckReport& r) {
       << " follower(s); doorways narrower than the formation: " << r.narrow_doorways.size()
       << "; gaps on the way that R closes: " << r.gaps_closed_by_zone.size()
       << ", impassable: " << r.impassable_gaps.size() << "\n";
+  }
+  if (r.sensing.given) {
+    o << "  sensing: " << sensing_text(m.sensing, m.dt) << "; Levin-May bound on kappa "
+      << fmt(r.sensing.bound);
+    if (std::isfinite(r.sensing.cap_l1_gain)) {
+      o << "; capped at " << fmt(r.sensing.kappa_cap) << ", l1 gain of the loop "
+        << fmt(r.sensing.cap_l1_gain);
+    }
+    o << "\n";
+    for (const LatencyWindow& w : r.sensing.windows) {
+      o << "    kappa of mu_" << w.l << " above it on [" << fmt(w.start) << ", " << fmt(w.tau)
+        << ") s (" << w.steps << " steps): growth " << fmt(w.growth);
+      if (std::isfinite(r.sensing.kappa_cap)) {
+        o << ", " << fmt(w.growth_with_cap) << " with gain_cap "
+          << (w.removed_by_cap ? "(removed)" : "(VIOLATED)") << "\n";
+      } else {
+        o << " (VIOLATED; no gain_cap)\n";
+      }
+    }
   }
   o << "  sampled " << b.samples << " times (every " << b.stride << " step"
     << (b.stride > 1 ? "s" : "") << ")\n";

@@ -301,6 +301,7 @@ void validate(const Model& m) {
             " s for time.dt = " + format_number(m.dt) + " s",
         format_number(m.duration));
   }
+  check_sensing(m.sensing, m.dt, m.duration);
   check_finite(m.leader_start, "leader.start");
   for (const VectorExpression* f : {&m.leader_input, &m.disturbance}) {
     if (!f->x || !f->y) {
@@ -353,6 +354,7 @@ Model compile(ModelDef def) {
   if (m.params.convergence_tolerance == 0) m.params.convergence_tolerance = m.params.R / 10;
   m.dt = def.dt;
   m.duration = def.duration;
+  m.sensing = def.sensing;
   m.leader_start = def.leader_start;
   const auto zero = std::make_shared<const Expression>("0");
   auto or_zero = [&](std::shared_ptr<const Expression> f) { return f ? f : zero; };

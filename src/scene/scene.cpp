@@ -24,6 +24,7 @@
 #include "ptnsb/base/text_file.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/model/parameter_table.hpp"
+#include "sensing_reader.hpp"
 #include "yaml_reader.hpp"
 
 namespace ptnsb {
@@ -54,7 +55,7 @@ constexpr std::string_view kLeaderName = "L";
 using NodeIndex = std::unordered_map<std::string, YAML::Node>;
 constexpr std::string_view kTopLevelKeys[] = {"name",     "description", "time",      "parameters",
                                               "leader",   "disturbance", "followers", "graph",
-                                              "generate", "obstacles",   "offsets"};
+                                              "generate", "obstacles",   "offsets",   "sensing"};
 // The name a run folder gives the copy of a leader's recorded path (leader.path.file).
 constexpr std::string_view kLeaderPathCopy = "leader-path.csv";
 // The largest leader path file read: the scene's own limit.
@@ -566,8 +567,8 @@ YAML::Node locate(const YAML::Node& root, const NodeIndex& nodes,
     if (cut == std::string::npos || cut == 0) break;
     path.resize(cut);
   }
-  for (const char* top :
-       {"time", "parameters", "leader", "disturbance", "graph", "obstacles", "offsets"}) {
+  for (const char* top : {"time", "parameters", "leader", "disturbance", "graph", "obstacles",
+                          "offsets", "sensing"}) {
     if (path == top && root[top].IsDefined()) return root[top];
   }
   return root;
@@ -940,6 +941,8 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
     m.disturbance = r.vector_formula(root["disturbance"], "disturbance");
   }
   if (root["obstacles"].IsDefined()) read_obstacles(r, root["obstacles"], m, nodes);
+  if (root["sensing"].IsDefined())
+    scene_reading::read_sensing(r, root["sensing"], m.sensing, nodes);
   // Followers and graph: explicit, or generated (src/scene/procedural_reader.hpp).
   const YAML::Node generate = root["generate"];
   const procedural::GenerateSpec spec = generate.IsDefined()

@@ -32,7 +32,7 @@ int Stepper::threads() const {
 
 Stepper::Stepper(const Model& model, Plant& plant, int threads,
                  std::shared_ptr<NominalController> controller)
-    : model_(model), plant_(plant), safety_(model) {
+    : model_(model), plant_(plant), safety_(model), own_position_sensor_(model) {
   set_controller(std::move(controller));
   validate(model_);
   if (threads < 0)
@@ -61,6 +61,7 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads,
   }
   // The plant is the integrator from the first step on: Box2D stores the starts in float.
   read_plant();
+  if (own_position_sensor_.active()) own_position_sensor_.measure(state_);
   commands_.resize(n);
   disturbance_.assign(n, Vec2::Zero());
   velocity_.assign(n, Vec2::Zero());
@@ -350,6 +351,7 @@ void Stepper::commit() {
   if (model_.leader_path && !leader_input_override_) {
     state_.leader_position = model_.leader_path->position(state_.time);  // on the path
   }
+  if (own_position_sensor_.active()) own_position_sensor_.measure(state_);  // of step k + 1
   prepared_ = false;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ptnsb/base/enum_names.hpp"
+#include "ptnsb/checks/sensing_check.hpp"
 #include "ptnsb/model/model.hpp"
 
 namespace ptnsb {
@@ -135,6 +136,7 @@ struct CheckReport {
   /// them is within R of both sides, so (6) holds it out (docs/liveness.md).
   std::vector<ObstacleGap> gaps_closed_by_zone;
   std::vector<ObstacleGap> impassable_gaps;  ///< gaps on the way with gap <= body_width
+  SensingReport sensing;                     ///< a late or noisy own position (`sensing:`)
   std::vector<Finding> findings;
 };
 /// `max_samples` bounds the formula samples (sample_bounds). Throws ModelError if `model` is not

@@ -115,6 +115,20 @@ inline constexpr SummaryFieldUnit kSummaryFieldUnits[] = {
     {"check.obstacles.impassable_gaps[].gap", "m"},
     {"check.obstacles.impassable_gaps[].body_width", "m"},
     {"check.obstacles.impassable_gaps[].where[]", "m"},
+    {"check.sensing.localisation_delay", "s"},
+    {"check.sensing.delay_steps", "count"},
+    {"check.sensing.levin_may_bound", "1"},
+    {"check.sensing.kappa_cap", "1"},
+    {"check.sensing.cap_l1_gain", "1"},
+    {"check.sensing.localisation_noise.bound", "m"},
+    {"check.sensing.localisation_noise.sigma", "m"},
+    {"check.sensing.seed", "1"},
+    {"check.sensing.windows[].l", "1"},
+    {"check.sensing.windows[].prescribed_time", "s"},
+    {"check.sensing.windows[].start", "s"},
+    {"check.sensing.windows[].steps", "count"},
+    {"check.sensing.windows[].growth", "1"},
+    {"check.sensing.windows[].growth_with_cap", "1"},
 };
 
 /// The unit of summary.json's field `field` ("min_distance" -> "m"), of a parameter

@@ -32,6 +32,8 @@ struct ModelDef {
   double duration = 0;
   /// Static obstacles; compile() checks them and turns clockwise polygons counter-clockwise.
   std::vector<Obstacle> obstacles;
+  /// `sensing:` (docs/imperfect-information.md); default: (7) reads the true position.
+  Sensing sensing;
 };
 
 /// The most static obstacles a model may have, explicit and generated together. Measured with
@@ -53,10 +55,11 @@ void check_unique_names(const std::vector<Follower>& followers);
 
 /// The checks compile() makes, for a Model built another way (public entry points call it):
 /// at least one follower; unique names; radii, coordinates, dt, duration and every parameter
-/// within their bounds (parameter_table()); at most 1e9 steps; a graph of N followers; formulas
-/// present; no two followers starting with overlapping bodies; obstacles finite, non-degenerate,
-/// convex polygons counter-clockwise, the obstacle index built for them, and no follower starting
-/// inside or touching an obstacle (`obstacles[k]`, `followers[i].start`). Throws ModelError.
+/// within their bounds (parameter_table()); `sensing:` (check_sensing()); at most 1e9 steps; a
+/// graph of N followers; formulas present; no two followers starting with overlapping bodies;
+/// obstacles finite, non-degenerate, convex polygons counter-clockwise, the obstacle index built
+/// for them, and no follower starting inside or touching an obstacle (`obstacles[k]`,
+/// `followers[i].start`). Throws ModelError.
 void validate(const Model& model);
 
 /// The checks validate() makes of one obstacle, `path` naming it in errors (`obstacles[3]`, or

@@ -11,6 +11,7 @@
 #include "ptnsb/model/graph.hpp"
 #include "ptnsb/model/moving_targets.hpp"
 #include "ptnsb/model/parameters.hpp"
+#include "ptnsb/model/sensing.hpp"
 #include "ptnsb/model/types.hpp"
 
 namespace ptnsb {
@@ -113,6 +114,8 @@ struct Model {
   std::vector<Obstacle> obstacles;
   /// The grid over `obstacles`, built once by compile() (validate() checks it matches).
   ObstacleIndex obstacle_index;
+  /// What each follower's (7) knows of its own position (`sensing:`); default: the true one.
+  Sensing sensing;
 
   int follower_count() const { return static_cast<int>(followers.size()); }
   /// Number of steps of a full run: round(duration / dt).

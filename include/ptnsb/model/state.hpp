@@ -40,6 +40,11 @@ struct State {
   /// (Model::offsets_vary()): the Stepper sets them in stage 1, State::initial at t0. Empty for
   /// constant offsets, which are the model's (target_offset()).
   std::vector<Vec2> offset, offset_rate;
+  /// What follower i's formation behaviour (7) reads as its own position when the model's
+  /// `sensing:` measures it (measures_own_position()): p_i of d steps ago (its start before
+  /// t0 + d dt) plus the noise drawn for (step, i). The Stepper sets it; empty otherwise, and (7)
+  /// reads `position`.
+  std::vector<Vec2> own_position;
 
   /// The state at t0: starts, initial estimates, no latch set.
   static State initial(const Model& model);
@@ -49,6 +54,11 @@ struct State {
 /// model's constant offset.
 inline const Vec2& target_offset(const Model& model, const State& state, int i) {
   return state.offset.empty() ? model.followers[i].offset : state.offset[i];
+}
+
+/// The own position (7) of follower i reads: State::own_position when measured, else p_i.
+inline const Vec2& own_position(const State& state, int i) {
+  return state.own_position.empty() ? state.position[i] : state.own_position[i];
 }
 
 /// |q_i - p_L - delta_i|: the formation tracking error of Fig. 3, of the point the law controls

@@ -23,7 +23,8 @@
 ///                 become State::velocity, estimates and latches
 ///                 take the values computed in 2, so does the safety stage's state
 ///                 (SafetyStage::commit()), the leader moves by dt u_L (zero-order hold), and the
-///                 time becomes t_{k+1}.
+///                 time becomes t_{k+1}; with `sensing:`, each follower's own position as its (7)
+///                 will read it is measured (OwnPositionSensor, State::own_position).
 ///
 /// After step k returns, state() is State_{k+1}: there is no deferred half-step. A program that
 /// steps its own Box2D world (FormationPlugin) calls the phases itself: prepare() (1-2 with its own
@@ -41,6 +42,7 @@
 #include "ptnsb/controller/nominal_controller.hpp"
 #include "ptnsb/safety/safety_stage.hpp"
 #include "ptnsb/sim/monitor.hpp"
+#include "ptnsb/sim/own_position_sensor.hpp"
 #include "ptnsb/sim/plant.hpp"
 
 namespace ptnsb {
@@ -136,6 +138,7 @@ class Stepper {
   std::shared_ptr<NominalController> controller_;
   std::optional<Vec2> leader_input_override_;
   SafetyStage safety_;
+  OwnPositionSensor own_position_sensor_;  // `sensing:`: what (7) reads as p_i
   std::vector<FollowerCommand> commands_;
   std::vector<Vec2> disturbance_, velocity_;
   // Robots that turn (only when some follower does): the axle points read from the plant, the

@@ -1,0 +1,63 @@
+#include "sensing_reader.hpp"
+
+#include "ptnsb/geometry/vec2.hpp"
+
+namespace ptnsb::scene_reading {
+
+void read_sensing(const Reader& r, const YAML::Node& node, Sensing& s,
+                  std::unordered_map<std::string, YAML::Node>& nodes) {
+  const std::string path = "sensing";
+  r.check_keys(node, path, kSensingKeys);
+  nodes[path] = node;
+  s.given = true;
+  if (const YAML::Node delay = node["localisation_delay"]; delay.IsDefined()) {
+    s.localisation_delay = r.number(delay, child(path, "localisation_delay"));
+    nodes[child(path, "localisation_delay")] = delay;
+  }
+  if (const YAML::Node noise = node["localisation_noise"]; noise.IsDefined()) {
+    const std::string p = child(path, "localisation_noise");
+    nodes[p] = noise;
+    LocalisationNoise& n = s.localisation_noise;
+    if (noise.IsMap()) {
+      // {gaussian: sigma, bound: b}: N(0, sigma^2 I_2) truncated to the disc of radius b.
+      r.check_keys(noise, p, {"gaussian", "bound"});
+      const YAML::Node sigma = r.required(noise, p, "gaussian");
+      n.kind = LocalisationNoise::Kind::gaussian;
+      n.sigma = r.number(sigma, child(p, "gaussian"));
+      nodes[child(p, "gaussian")] = sigma;
+      n.bound = kInfinity;
+      if (const YAML::Node bound = noise["bound"]; bound.IsDefined()) {
+        n.bound = r.number(bound, child(p, "bound"));
+        nodes[child(p, "bound")] = bound;
+      }
+    } else if (noise.IsScalar()) {
+      n.kind = LocalisationNoise::Kind::uniform;  // a number: the radius of a uniform disc
+      n.bound = r.number(noise, p);
+    } else {
+      r.fail(noise, p,
+             "expected a number of metres (the radius of a uniform disc) or {gaussian: sigma, "
+             "bound: b}, got " +
+                 describe(noise));
+    }
+  }
+  if (const YAML::Node seed = node["seed"]; seed.IsDefined()) {
+    s.seed = static_cast<std::uint64_t>(
+        r.integer(seed, child(path, "seed"), 0, 9007199254740992L));  // 2^53: exact as a double
+  }
+  if (const YAML::Node cap = node["gain_cap"]; cap.IsDefined()) {
+    const std::string p = child(path, "gain_cap");
+    nodes[p] = cap;
+    if (cap.IsScalar() && cap.Scalar() == "auto") {
+      s.gain_cap.kind = GainCap::Kind::automatic;
+    } else {
+      double value = 0;
+      if (!cap.IsScalar() || !YAML::convert<double>::decode(cap, value)) {
+        r.fail(cap, p, "expected a number in (0, 1) or auto, got " + describe(cap));
+      }
+      s.gain_cap.kind = GainCap::Kind::value;
+      s.gain_cap.value = r.number(cap, p);
+    }
+  }
+}
+
+}  // namespace ptnsb::scene_reading
