@@ -23,10 +23,11 @@ namespace {
 namespace fs = std::filesystem;
 
 // Each step's largest formation error |p_i - p_L - delta_i| over the followers (true positions),
-// and every position and measured own position, for the bit-exact comparisons.
+// and every position, measured own position and command, for the bit-exact comparisons (the
+// positions are Box2D's floats; the commands keep every bit of the law's doubles).
 struct SensingRecord : Monitor {
   std::vector<double> largest_error;
-  std::vector<std::vector<Vec2>> positions, own_positions;
+  std::vector<std::vector<Vec2>> positions, own_positions, inputs;
   std::string on_step(const Snapshot& s) override {
     double largest = 0;
     for (int i = 0; i < s.model.follower_count(); ++i) {
@@ -35,6 +36,8 @@ struct SensingRecord : Monitor {
     largest_error.push_back(largest);
     positions.push_back(s.state.position);
     own_positions.push_back(s.state.own_position);
+    inputs.emplace_back();
+    for (const FollowerCommand& c : s.commands) inputs.back().push_back(c.input);
     return {};
   }
 };
@@ -272,6 +275,7 @@ TEST(Sensing, TheSeedAloneChoosesTheNoiseAndThreadsChangeNoBit) {
   const SensingRecord c = record_sensing(testing::scene("paper-corrected", other));
   EXPECT_TRUE(same_sensing_bits(a.positions, b.positions));
   EXPECT_TRUE(same_sensing_bits(a.own_positions, b.own_positions));
+  EXPECT_TRUE(same_sensing_bits(a.inputs, b.inputs));
   EXPECT_FALSE(same_sensing_bits(a.positions, c.positions));
 
   const Model swarm = testing::scene("swarm-1k", {{"time.duration", "0.5"},
@@ -285,6 +289,7 @@ TEST(Sensing, TheSeedAloneChoosesTheNoiseAndThreadsChangeNoBit) {
   EXPECT_EQ(parallel.threads, 2);
   EXPECT_TRUE(same_sensing_bits(s1.positions, s2.positions));
   EXPECT_TRUE(same_sensing_bits(s1.own_positions, s2.own_positions));
+  EXPECT_TRUE(same_sensing_bits(s1.inputs, s2.inputs));
 }
 
 // Bad values name the key path (and the line of the file, or the --set), as every other key.
