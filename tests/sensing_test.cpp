@@ -16,6 +16,7 @@
 #include "ptnsb/io/check_report.hpp"
 #include "ptnsb/model/sensing.hpp"
 #include "test_support.hpp"
+#include "workflow/output_estimate.hpp"
 
 namespace ptnsb {
 namespace {
@@ -290,6 +291,16 @@ TEST(Sensing, TheSeedAloneChoosesTheNoiseAndThreadsChangeNoBit) {
   EXPECT_TRUE(same_sensing_bits(s1.positions, s2.positions));
   EXPECT_TRUE(same_sensing_bits(s1.own_positions, s2.own_positions));
   EXPECT_TRUE(same_sensing_bits(s1.inputs, s2.inputs));
+}
+
+// The run's memory estimate (docs/bounds.md) counts the d + 1 past positions the sensor keeps per
+// follower, so that `ptnsb run` refuses a delay whose ring does not fit before it starts.
+TEST(Sensing, TheMemoryEstimateCountsTheSensorsRing) {
+  const Model plain = testing::scene("paper-corrected");
+  const Model late = testing::scene("paper-corrected", {{"sensing.localisation_delay", "2"}});
+  const double without = workflow::estimate_outputs(workflow::run_size_of(plain)).memory_bytes;
+  const double with = workflow::estimate_outputs(workflow::run_size_of(late)).memory_bytes;
+  EXPECT_EQ(with - without, 4.0 * 2001 * 16);
 }
 
 // Bad values name the key path (and the line of the file, or the --set), as every other key.

@@ -119,6 +119,8 @@ OutputEstimate estimate_outputs(const RunSize& s) {
   e.memory_bytes = followers * (kRunBytesPerFollower + kFollowersMemoryBytesPerFollower) +
                    static_cast<double>(s.obstacles) * kRunBytesPerObstacle;
   if (s.every > 0) e.memory_bytes += (followers + 1) * kTrajectoryBufferBytesPerFollower;
+  // The own-position sensor's ring: d + 1 positions of 16 bytes per follower.
+  e.memory_bytes += followers * static_cast<double>(s.own_position_slots) * 16;
   if (s.video || s.png) {
     e.memory_bytes += kRenderFixedBytes;
     // The frames waiting to be drawn (render::RenderOptions::queue_bytes, 64 MB at most): each
@@ -198,6 +200,9 @@ RunSize run_size_of(const Model& model) {
   size.obstacles = static_cast<long>(model.obstacles.size());
   size.steps = model.step_count();
   size.robot_columns = model.has_turning_robots();
+  if (measures_own_position(model.sensing, model.dt)) {
+    size.own_position_slots = localisation_delay_steps(model.sensing, model.dt) + 1;
+  }
   return size;
 }
 

@@ -25,6 +25,9 @@ struct RunSize {
   /// Robots that turn: trajectory.csv's rows and the page's frames carry heading and body
   /// position too (docs/robots.md).
   bool robot_columns = false;
+  /// `sensing:` with a delay of d steps (or noise): the d + 1 past positions each follower's
+  /// own-position sensor keeps (OwnPositionSensor); 0 without.
+  long own_position_slots = 0;
 };
 
 /// The model's part of a RunSize: followers, obstacles, steps and the robot columns; the caller
