@@ -25,6 +25,7 @@
 #include "ptnsb/base/text_file.hpp"
 #include "ptnsb/model/compile.hpp"
 #include "ptnsb/model/parameter_table.hpp"
+#include "sensing_reader.hpp"
 #include "yaml_reader.hpp"
 
 namespace ptnsb {
@@ -53,9 +54,9 @@ using scene_reading::Reader;
 constexpr std::string_view kLeaderName = "L";
 // Key path -> the node it was read from, for the errors compile() reports by path.
 using NodeIndex = std::unordered_map<std::string, YAML::Node>;
-constexpr std::string_view kTopLevelKeys[] = {"name",     "description", "time",      "parameters",
-                                              "leader",   "disturbance", "followers", "graph",
-                                              "generate", "obstacles",   "offsets",   "network"};
+constexpr std::string_view kTopLevelKeys[] = {
+    "name",  "description", "time",      "parameters", "leader",  "disturbance", "followers",
+    "graph", "generate",    "obstacles", "offsets",    "network", "sensing"};
 // The name a run folder gives the copy of a leader's recorded path (leader.path.file).
 constexpr std::string_view kLeaderPathCopy = "leader-path.csv";
 // The largest leader path file read: the scene's own limit.
@@ -667,7 +668,7 @@ YAML::Node locate(const YAML::Node& root, const NodeIndex& nodes,
     path.resize(cut);
   }
   for (const char* top : {"time", "parameters", "leader", "disturbance", "graph", "obstacles",
-                          "offsets", "network"}) {
+                          "offsets", "network", "sensing"}) {
     if (path == top && root[top].IsDefined()) return root[top];
   }
   return root;
@@ -1040,6 +1041,8 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
     m.disturbance = r.vector_formula(root["disturbance"], "disturbance");
   }
   if (root["obstacles"].IsDefined()) read_obstacles(r, root["obstacles"], m, nodes);
+  if (root["sensing"].IsDefined())
+    scene_reading::read_sensing(r, root["sensing"], m.sensing, nodes);
   // Followers and graph: explicit, or generated (src/scene/procedural_reader.hpp).
   const YAML::Node generate = root["generate"];
   const procedural::GenerateSpec spec = generate.IsDefined()

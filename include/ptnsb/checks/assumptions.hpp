@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ptnsb/base/enum_names.hpp"
+#include "ptnsb/checks/sensing_check.hpp"
 #include "ptnsb/model/model.hpp"
 
 namespace ptnsb {
@@ -147,6 +148,7 @@ struct CheckReport {
   double network_worst_lag = 0, network_worst_lag_error = 0;
   /// Followers with no path from the leader over links within range and sight at t0.
   std::vector<int> network_unreachable_at_start;
+  SensingReport sensing;  ///< a late or noisy own position (`sensing:`)
   std::vector<Finding> findings;
 };
 /// `max_samples` bounds the formula samples (sample_bounds). Throws ModelError if `model` is not

@@ -12,6 +12,7 @@
 #include "ptnsb/model/moving_targets.hpp"
 #include "ptnsb/model/network.hpp"
 #include "ptnsb/model/parameters.hpp"
+#include "ptnsb/model/sensing.hpp"
 #include "ptnsb/model/types.hpp"
 
 namespace ptnsb {
@@ -117,6 +118,8 @@ struct Model {
   /// What the graph's messages go through (`network:`); network.present false: nothing, every
   /// follower reads its senders' current values.
   NetworkModel network;
+  /// What each follower's (7) knows of its own position (`sensing:`); default: the true one.
+  Sensing sensing;
 
   int follower_count() const { return static_cast<int>(followers.size()); }
   /// Number of steps of a full run: round(duration / dt).
