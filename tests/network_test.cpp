@@ -73,6 +73,9 @@ TEST(Network, AnIdealNetworkChangesNoBitOnAnyShippedScene) {
   for (const EmbeddedScene& shipped : embedded_scenes()) {
     const std::string name(shipped.name);
     const Model plain = load_scene(name);
+    // A network scene's run without its network is another shipped scene's (paper-delay's is
+    // paper-corrected's).
+    if (plain.network.present) continue;
     const Model ideal = load_scene(name, std::vector<Override>{{"network", "{delay: 0, loss: 0}"}});
     ASSERT_TRUE(ideal.network.present) << name;
     // Every link carries every step: a few hundred steps cover the transients of each scene.
