@@ -160,6 +160,32 @@ ControllerView::ControllerView(std::shared_ptr<const Model> model, const State& 
   estimates_ = s.estimate;
   velocities_ = s.velocity;
   headings_ = s.heading;
+  // The links as the network has them (Model::network.links): each follower's neighbour slots
+  // in order, then one per follower the leader reaches. Without a network they carry the
+  // senders' current values, age 0, which is what the paper's observer reads.
+  const Graph& g = model_->graph;
+  for (int i = 0; i < model_->follower_count(); ++i) {
+    for (auto* n = g.neighbours_begin(i); n != g.neighbours_end(i); ++n) {
+      received_senders_.push_back(n->sender + 1);
+      received_receivers_.push_back(i + 1);
+    }
+  }
+  for (int i = 0; i < model_->follower_count(); ++i) {
+    if (g.leader_weight(i) <= 0) continue;
+    received_senders_.push_back(0);
+    received_receivers_.push_back(i + 1);
+  }
+  for (std::size_t l = 0; l < received_senders_.size(); ++l) {
+    const long sender = received_senders_[l];
+    if (!s.heard.empty()) {
+      received_.push_back(s.heard[l]);
+      received_ages_.push_back(static_cast<double>(s.step - s.heard_sent_step[l]) * model_->dt);
+    } else {
+      received_.push_back(sender == 0 ? s.leader_position
+                                      : s.estimate[static_cast<std::size_t>(sender - 1)]);
+      received_ages_.push_back(0.0);
+    }
+  }
   targets_.reserve(positions_.size());
   offsets_.reserve(positions_.size());
   for (int i = 0; i < model_->follower_count(); ++i) {
@@ -191,6 +217,23 @@ py::array_t<double> ControllerView::leader_position() const {
 }
 py::array_t<double> ControllerView::leader_input() const {
   return read_only_array(vec2_array(leader_input_));
+}
+py::array_t<double> ControllerView::received() const {
+  return read_only_array(vec2_rows(received_));
+}
+py::array_t<double> ControllerView::received_ages() const {
+  return read_only_array(
+      to_array(received_ages_, {static_cast<py::ssize_t>(received_ages_.size())}));
+}
+py::array_t<long> ControllerView::received_senders() const {
+  py::array_t<long> out(static_cast<py::ssize_t>(received_senders_.size()));
+  std::copy(received_senders_.begin(), received_senders_.end(), out.mutable_data());
+  return read_only_array(out);
+}
+py::array_t<long> ControllerView::received_receivers() const {
+  py::array_t<long> out(static_cast<py::ssize_t>(received_receivers_.size()));
+  std::copy(received_receivers_.begin(), received_receivers_.end(), out.mutable_data());
+  return read_only_array(out);
 }
 
 py::array_t<double> ControllerView::nominal() {
@@ -406,6 +449,19 @@ void bind_controller_view(py::module_& m) {
       .def_property_readonly("leader_input", &ControllerView::leader_input,
                              "u_L(t), shape (2,): the leader's input over this step (m/s), the "
                              "scene's formula or Simulation.set_leader_input's value")
+      .def_property_readonly(
+          "received", &ControllerView::received,
+          "shape (L, 2): what each link holds, as the observer reads it: one row per link, every "
+          "follower's incoming follower links in order, then the leader links; with the scene's "
+          "network: the value last delivered (a sender's estimate, or the leader's position), "
+          "without one the sender's current value (docs/imperfect-information.md)")
+      .def_property_readonly("received_ages", &ControllerView::received_ages,
+                             "shape (L,): how old each link's value is (s; 0 without a network)")
+      .def_property_readonly("received_senders", &ControllerView::received_senders,
+                             "shape (L,): each link's sender as an agent number (0 the leader, "
+                             "i + 1 follower i)")
+      .def_property_readonly("received_receivers", &ControllerView::received_receivers,
+                             "shape (L,): each link's receiver as an agent number (i + 1)")
       .def_property_readonly(
           "graph", [](const ControllerView& v) { return GraphView{v.model_holder()}; },
           "the communication graph (ptnsb.Graph): a_ij, b_i, followers numbered as the rows")

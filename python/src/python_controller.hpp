@@ -54,6 +54,12 @@ class ControllerView {
   py::array_t<double> targets() const;
   py::array_t<double> leader_position() const;
   py::array_t<double> leader_input() const;
+  /// What each follower holds of each link (the network's links order: every follower's
+  /// neighbours, then the leader links): the value, its age (s), and the link's two ends.
+  py::array_t<double> received() const;
+  py::array_t<double> received_ages() const;
+  py::array_t<long> received_senders() const;
+  py::array_t<long> received_receivers() const;
   /// The scene's own law's commands u_i of this step, before the safety stage (computed on the
   /// first call; RuntimeError after f has returned unless it was asked for during the call).
   py::array_t<double> nominal();
@@ -66,6 +72,9 @@ class ControllerView {
   long step_ = 0;
   Vec2 leader_position_{0, 0}, leader_input_{0, 0};
   std::vector<Vec2> positions_, own_positions_, estimates_, velocities_, targets_, offsets_;
+  std::vector<Vec2> received_;
+  std::vector<double> received_ages_;
+  std::vector<long> received_senders_, received_receivers_;
   std::vector<double> headings_;
   NeighbourGrid grid_;
   bool grid_built_ = false;

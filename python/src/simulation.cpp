@@ -454,6 +454,48 @@ void bind_simulation_robots_and_contacts(py::class_<Simulation>& simulation) {
       .def_property_readonly(
           "threads", [](const Simulation& s) { return s.stepper().threads(); },
           "threads the controller's loop runs on")
+      .def_property_readonly(
+          "links",
+          [](const Simulation& s) -> py::object {
+            const NetworkStage& network = s.stepper().network_stage();
+            if (!network.active()) return py::none();
+            const Model& m = s.model();
+            const double dt = m.dt;
+            const double steps = static_cast<double>(network.totals().steps);
+            std::vector<double> sender, receiver, sent, delivered, dropped, mean_age, max_age,
+                in_range;
+            const auto counters = network.links();
+            for (std::size_t l = 0; l < counters.size(); ++l) {
+              const NetworkLink& link = m.network.links[l];
+              const LinkCounters& c = counters[l];
+              sender.push_back(link.sender == kLeader ? 0.0 : link.sender + 1.0);
+              receiver.push_back(link.receiver + 1.0);
+              sent.push_back(static_cast<double>(c.sent));
+              delivered.push_back(static_cast<double>(c.delivered));
+              dropped.push_back(static_cast<double>(c.dropped));
+              mean_age.push_back(steps > 0 ? static_cast<double>(c.age_sum_steps) / steps * dt
+                                           : 0.0);
+              max_age.push_back(static_cast<double>(c.max_age_steps) * dt);
+              in_range.push_back(static_cast<double>(c.steps_in_range) * dt);
+            }
+            const auto column = [](const std::vector<double>& v) {
+              return to_array(v, {static_cast<py::ssize_t>(v.size())});
+            };
+            py::dict out;
+            out["sender"] = column(sender);
+            out["receiver"] = column(receiver);
+            out["sent"] = column(sent);
+            out["delivered"] = column(delivered);
+            out["dropped"] = column(dropped);
+            out["mean_age"] = column(mean_age);
+            out["max_age"] = column(max_age);
+            out["time_in_range"] = column(in_range);
+            return out;
+          },
+          "the network's counters so far (a scene with `network:`; None without): a dict of "
+          "arrays, one entry per link as links.csv has them (docs/outputs.md), sender and "
+          "receiver as agent numbers (0 the leader, i + 1 follower i), ages and time in range "
+          "in seconds")
       .def("__repr__", [](const Simulation& s) {
         return "<ptnsb.Simulation '" + s.model().name + "': step " +
                std::to_string(s.state().step) + "/" + std::to_string(s.model().step_count()) +
