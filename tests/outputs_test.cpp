@@ -450,6 +450,15 @@ TEST(Schema, SummaryKeysAreSnakeCaseSaidOnceAndDocumented) {
   const auto with_obstacles =
       nlohmann::json::parse(testing::read_file(dir / "doorway" / "summary.json"));
   for (const std::string& key : top_level_keys(with_obstacles)) written.insert(key);
+  // A network's keys come only with one (docs/imperfect-information.md).
+  const Result lossy =
+      ptnsb(dir, std::vector<std::string>{"run", "paper-lossy", "--duration", "0.1", "--out",
+                                          (dir / "lossy").string()} +
+                     kNoMedia);
+  ASSERT_EQ(lossy.status, 0) << lossy.err;
+  for (const std::string& key :
+       top_level_keys(nlohmann::json::parse(testing::read_file(dir / "lossy" / "summary.json"))))
+    written.insert(key);
   EXPECT_TRUE(difference(written, documented).empty())
       << "written, not in docs/outputs.md:" << joined(difference(written, documented));
   EXPECT_TRUE(difference(documented, written).empty())
@@ -502,7 +511,12 @@ TEST(Schema, EveryNumericSummaryFieldHasAUnit) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"run", "--duration", "0.5", "--out", (dir / "default").string()},
         std::vector<std::string>{"run", testing::scenes_dir() + "/doorway.yaml", "--out",
-                                 (dir / "doorway").string()}}) {
+                                 (dir / "doorway").string()},
+        // Every number of a network: a rate, a range, an edge's own delay and loss.
+        std::vector<std::string>{"run", "paper-lossy", "--duration", "0.2", "--set",
+                                 "network.rate=500", "--set", "network.range=10", "--set",
+                                 "network.edges=[{from: L, to: \"1\", delay: 0.01, loss: 0.1}]",
+                                 "--out", (dir / "network").string()}}) {
     const Result r = ptnsb(dir, args + kNoMedia);
     ASSERT_EQ(r.status, 0) << r.err;
     numeric_paths(nlohmann::json::parse(testing::read_file(args.back() + "/summary.json")), "",
@@ -510,6 +524,8 @@ TEST(Schema, EveryNumericSummaryFieldHasAUnit) {
   }
   ASSERT_TRUE(paths.count("deadlocks[].t") && paths.count("check.obstacles.narrow_doorways[].gap"))
       << "the doorway's run no longer has the nested numbers this test is for";
+  ASSERT_TRUE(paths.count("network.edges[].loss.probability") && paths.count("network.range"))
+      << "the network run no longer has the nested numbers this test is for";
   const std::map<std::string, std::string> units = documented_units();
   std::vector<std::string> missing;
   for (const std::string& path : paths) {
