@@ -7,6 +7,7 @@
 #include "bindings.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/io/check_report.hpp"
+#include "ptnsb/io/summary.hpp"
 #include "ptnsb/scene/scene.hpp"
 #include "python_controller.hpp"
 
@@ -171,6 +172,16 @@ void bind_scene_class(py::module_& m) {
       .def_property_readonly(
           "parameters", [](const Scene& s) { return to_python(parameters_json(s.model->params)); },
           "every parameter of (3)-(8), as summary.json's 'parameters'")
+      .def_property_readonly(
+          "network",
+          [](const Scene& s) -> py::object {
+            if (!s.model->network.present) return py::none();
+            return to_python(network_json(*s.model));
+          },
+          "the scene's network: section (docs/imperfect-information.md) as summary.json's "
+          "'network' has it: delay (min, max in s), loss (model, its numbers, mean), rate (Hz; "
+          "None: every step), trigger, range (m; None: any), line_of_sight, seed, edges, links, "
+          "broadcast_period_steps, max_delay_steps; None without the section")
       .def_property_readonly(
           "sensing",
           [](const Scene& s) -> py::object {

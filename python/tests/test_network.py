@@ -65,3 +65,13 @@ def test_the_links_counters_are_those_of_links_csv(tmp_path):
             assert int(row[column]) == links[column][k], (k, column)
         assert abs(float(row["max_age"]) - links["max_age"][k]) < 1e-12
     assert links["dropped"].sum() > 0
+
+
+def test_the_scene_says_what_its_network_is():
+    network = ptnsb.load_scene("paper-lossy").network
+    assert network["loss"]["model"] == "gilbert_elliott"
+    assert abs(network["loss"]["mean"] - 0.02 / 0.22) < 1e-15
+    assert network["rate"] is None and network["links"] == 4
+    assert ptnsb.load_scene("paper-corrected").network is None
+    delayed = ptnsb.load_scene("paper-corrected").with_overrides({"network.delay": 0.02})
+    assert delayed.network["delay"] == {"min": 0.02, "max": 0.02}

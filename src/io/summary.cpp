@@ -42,7 +42,6 @@ nlohmann::json loss_json(const MessageLoss& loss) {
 
 // The network's verdicts and its settings as given (docs/outputs.md), for a scene with one.
 void add_network_summary(const Model& model, const RunEnd& end, nlohmann::json& summary) {
-  const NetworkModel& net = model.network;
   const NetworkTotals& totals = end.network;
   summary["messages_sent"] = totals.sent;
   summary["messages_delivered"] = totals.delivered;
@@ -50,6 +49,14 @@ void add_network_summary(const Model& model, const RunEnd& end, nlohmann::json& 
   summary["max_message_age"] = static_cast<double>(totals.max_age_steps) * model.dt;
   summary["leader_unreachable_time"] =
       static_cast<double>(totals.leader_unreachable_steps) * model.dt;
+  summary["network"] = network_json(model);
+}
+
+}  // namespace
+
+nlohmann::json network_json(const Model& model) {
+  const NetworkModel& net = model.network;
+  if (!net.present) return nullptr;
   nlohmann::json edges = nlohmann::json::array();
   for (const LinkOverride& o : net.def.edges) {
     nlohmann::json e = {
@@ -59,20 +66,18 @@ void add_network_summary(const Model& model, const RunEnd& end, nlohmann::json& 
     if (o.loss) e["loss"] = loss_json(*o.loss);
     edges.push_back(std::move(e));
   }
-  summary["network"] = {{"delay", delay_json(net.def.delay)},
-                        {"loss", loss_json(net.def.loss)},
-                        {"rate", limit_json(net.def.rate)},
-                        {"trigger", net.def.trigger},
-                        {"range", limit_json(net.def.range)},
-                        {"line_of_sight", net.def.line_of_sight},
-                        {"seed", net.def.seed},
-                        {"edges", std::move(edges)},
-                        {"links", net.links.size()},
-                        {"broadcast_period_steps", net.broadcast_period_steps},
-                        {"max_delay_steps", net.max_delay_steps}};
+  return {{"delay", delay_json(net.def.delay)},
+          {"loss", loss_json(net.def.loss)},
+          {"rate", limit_json(net.def.rate)},
+          {"trigger", net.def.trigger},
+          {"range", limit_json(net.def.range)},
+          {"line_of_sight", net.def.line_of_sight},
+          {"seed", net.def.seed},
+          {"edges", std::move(edges)},
+          {"links", net.links.size()},
+          {"broadcast_period_steps", net.broadcast_period_steps},
+          {"max_delay_steps", net.max_delay_steps}};
 }
-
-}  // namespace
 
 nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const RunEnd& end,
                             const std::vector<Finding>& findings, const RunProvenance& provenance) {

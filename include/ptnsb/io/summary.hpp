@@ -35,6 +35,10 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
                             const std::vector<Finding>& findings,
                             const RunProvenance& provenance = {});
 
+/// The model's `network:` section as summary.json's `network` has it (docs/outputs.md); null
+/// without one.
+nlohmann::json network_json(const Model& model);
+
 /// The check report (check_report_json) as summary.json's `check`: without the keys the summary
 /// already has at its top level (scene, source, findings, parameters), so nothing is said twice.
 nlohmann::json summary_check_json(const Model& model, const CheckReport& report);
