@@ -374,5 +374,22 @@ TEST(Network, TheCheckWarnsOfFollowersOutOfReachAtTheStart) {
           .network_unreachable_at_start.empty());
 }
 
+// The run's memory estimate counts the network's buffers as the stage allocates them: every
+// sender's past values over the largest delay, every link's arrival slots and counters, and what
+// each link holds in the state.
+TEST(Network, TheMemoryEstimateIsWhatTheStageAllocates) {
+  const Model model = load_scene(
+      "paper-corrected", std::vector<Override>{{"network", "{delay: {uniform: [0, 0.05]}}"}});
+  const NetworkStage stage(model);
+  const State state = State::initial(model);
+  EXPECT_EQ(NetworkStage::memory_estimate(model), stage.memory_bytes() +
+                                                      state.heard.size() * sizeof(Vec2) +
+                                                      state.heard_sent_step.size() * sizeof(long));
+  // 5 senders and 4 links over 51 steps of delay: the history dominates.
+  EXPECT_EQ(stage.memory_bytes(),
+            5 * 51 * 16 + 5 + 4 * 16 + 4 * 51 * 12 + 2 * 4 + 4 * sizeof(LinkCounters));
+  EXPECT_EQ(NetworkStage::memory_estimate(load_scene("paper-corrected")), 0u);
+}
+
 }  // namespace
 }  // namespace ptnsb

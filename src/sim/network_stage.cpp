@@ -176,4 +176,15 @@ std::size_t NetworkStage::memory_bytes() const {
          counters_.size() * sizeof(LinkCounters);
 }
 
+std::size_t NetworkStage::memory_estimate(const Model& model) {
+  if (!model.network.present) return 0;
+  const auto n = static_cast<std::size_t>(model.follower_count());
+  const std::size_t links = model.network.links.size();
+  const auto window = static_cast<std::size_t>(model.network.max_delay_steps + 1);
+  const std::size_t stage = (n + 1) * window * sizeof(Vec2) + (n + 1) + n * sizeof(Vec2) +
+                            links * window * (sizeof(std::int64_t) + sizeof(std::uint32_t)) +
+                            2 * links + links * sizeof(LinkCounters);
+  return stage + links * (sizeof(Vec2) + sizeof(long));  // State::heard, heard_sent_step
+}
+
 }  // namespace ptnsb

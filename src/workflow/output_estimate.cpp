@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "ptnsb/model/model.hpp"
+#include "ptnsb/sim/network_stage.hpp"
 #include "workflow/viewer.hpp"
 
 namespace fs = std::filesystem;
@@ -121,6 +122,7 @@ OutputEstimate estimate_outputs(const RunSize& s) {
   if (s.every > 0) e.memory_bytes += (followers + 1) * kTrajectoryBufferBytesPerFollower;
   // The own-position sensor's ring: d + 1 positions of 16 bytes per follower.
   e.memory_bytes += followers * static_cast<double>(s.own_position_slots) * 16;
+  e.memory_bytes += s.network_bytes;
   if (s.video || s.png) {
     e.memory_bytes += kRenderFixedBytes;
     // The frames waiting to be drawn (render::RenderOptions::queue_bytes, 64 MB at most): each
@@ -203,6 +205,7 @@ RunSize run_size_of(const Model& model) {
   if (measures_own_position(model.sensing, model.dt)) {
     size.own_position_slots = localisation_delay_steps(model.sensing, model.dt) + 1;
   }
+  size.network_bytes = static_cast<double>(NetworkStage::memory_estimate(model));
   return size;
 }
 

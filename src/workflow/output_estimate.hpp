@@ -28,6 +28,8 @@ struct RunSize {
   /// `sensing:` with a delay of d steps (or noise): the d + 1 past positions each follower's
   /// own-position sensor keeps (OwnPositionSensor); 0 without.
   long own_position_slots = 0;
+  /// `network:`: the bytes of its histories, queues and counters (NetworkStage::memory_estimate).
+  double network_bytes = 0;
 };
 
 /// The model's part of a RunSize: followers, obstacles, steps and the robot columns; the caller

@@ -164,12 +164,16 @@ inline constexpr SummaryFieldUnit kSummaryFieldUnits[] = {
 };
 
 /// The unit of summary.json's field `field` ("min_distance" -> "m"), of a parameter
-/// ("parameters.R" or "R" -> the parameter table's unit) or of a scene's time key ("time.dt" ->
-/// "s"); "" when there is none.
+/// ("parameters.R" or "R" -> the parameter table's unit) or of a scene's time or network key
+/// ("time.dt", "network.delay" -> "s"); "" when there is none.
 inline std::string_view summary_field_unit(std::string_view field) {
   for (const SummaryFieldUnit& entry : kSummaryFieldUnits)
     if (entry.field == field) return entry.unit;
   if (field == "time.dt" || field == "time.duration" || field == "time.t0") return "s";
+  // A sweep's network axes (sweeps/delay-loss.yaml): the scene keys of docs/scenes.md.
+  if (field == "network.delay") return "s";
+  if (field == "network.loss") return "1";
+  if (field == "network.trigger") return "m";
   if (field.starts_with("parameters.")) field.remove_prefix(std::string_view("parameters.").size());
   if (const ParameterSpec* spec = find_parameter(field)) return spec->unit;
   return {};

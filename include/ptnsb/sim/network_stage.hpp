@@ -51,8 +51,11 @@ class NetworkStage {
   void exchange(State& state, ThreadPool* pool);
   std::span<const LinkCounters> links() const { return counters_; }
   NetworkTotals totals() const;
-  /// Bytes the stage holds for its histories, queues and counters (docs/bounds.md).
+  /// Bytes the stage holds for its histories, queues and counters.
   std::size_t memory_bytes() const;
+  /// What memory_bytes() will be for `model`, and State::heard with it, before anything is
+  /// allocated: the run's memory estimate (workflow/output_estimate.hpp).
+  static std::size_t memory_estimate(const Model& model);
 
  private:
   void send(const State& state, std::int64_t begin, std::int64_t end);
