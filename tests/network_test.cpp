@@ -389,6 +389,17 @@ TEST(Network, TheMemoryEstimateIsWhatTheStageAllocates) {
   EXPECT_EQ(stage.memory_bytes(),
             5 * 51 * 16 + 5 + 4 * 16 + 4 * 51 * 12 + 2 * 4 + 4 * sizeof(LinkCounters));
   EXPECT_EQ(NetworkStage::memory_estimate(load_scene("paper-corrected")), 0u);
+  // A delay longer than the run keeps no more than the run: its messages never arrive.
+  const Model endless = load_scene(
+      "paper-corrected", std::vector<Override>{{"network", "{delay: 1000}"}, {"duration", "0.1"}});
+  const NetworkStage never(endless);
+  EXPECT_EQ(NetworkStage::memory_estimate(endless),
+            never.memory_bytes() + 4 * (sizeof(Vec2) + sizeof(long)));
+  EXPECT_LT(never.memory_bytes(), 5 * 101 * 16 + 4 * 101 * 12 + 1000u);
+  RunEnd end;
+  testing::run_metrics(endless, &end);
+  EXPECT_EQ(end.network.delivered, 0);
+  EXPECT_EQ(end.network.sent, 4 * 101);
 }
 
 }  // namespace

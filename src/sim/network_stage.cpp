@@ -23,7 +23,8 @@ NetworkStage::NetworkStage(const Model& model) : model_(model) {
   const NetworkModel& net = model.network;
   const int n = model.follower_count();
   const std::size_t links = net.links.size();
-  window_ = net.max_delay_steps + 1;
+  // A message due after the last step never arrives: no need to keep more than the run's length.
+  window_ = std::min<std::int64_t>(net.max_delay_steps, model.step_count()) + 1;
   const auto window = static_cast<std::size_t>(window_);
   history_.assign((static_cast<std::size_t>(n) + 1) * window, Vec2::Zero());
   broadcast_.assign(static_cast<std::size_t>(n) + 1, 0);
@@ -122,9 +123,11 @@ void NetworkStage::carry(State& state, int receiver) {
           const std::int64_t span = link.max_delay_steps - link.min_delay_steps + 1;
           delay += std::min(span - 1, static_cast<std::int64_t>(u * static_cast<double>(span)));
         }
-        const std::size_t slot = l * window + static_cast<std::size_t>((k + delay) % window_);
-        arrival_sent_[slot] = k;  // sends come in step order: the newest for that arrival
-        ++arrival_count_[slot];
+        if (k + delay <= model_.step_count()) {  // else still in flight when the run ends
+          const std::size_t slot = l * window + static_cast<std::size_t>((k + delay) % window_);
+          arrival_sent_[slot] = k;  // sends come in step order: the newest for that arrival
+          ++arrival_count_[slot];
+        }
       }
     }
     // Deliver: what arrives at step k (a message sent now with no delay included).
@@ -180,7 +183,8 @@ std::size_t NetworkStage::memory_estimate(const Model& model) {
   if (!model.network.present) return 0;
   const auto n = static_cast<std::size_t>(model.follower_count());
   const std::size_t links = model.network.links.size();
-  const auto window = static_cast<std::size_t>(model.network.max_delay_steps + 1);
+  const auto window = static_cast<std::size_t>(
+      std::min<std::int64_t>(model.network.max_delay_steps, model.step_count()) + 1);
   const std::size_t stage = (n + 1) * window * sizeof(Vec2) + (n + 1) + n * sizeof(Vec2) +
                             links * window * (sizeof(std::int64_t) + sizeof(std::uint32_t)) +
                             2 * links + links * sizeof(LinkCounters);

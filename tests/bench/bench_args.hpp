@@ -1,12 +1,15 @@
 #pragma once
 // What the benchmark programs share: the options --steps K, --repeats R, --sizes a,b,c, and a
 // timed run.
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <string>
 #include <vector>
 
 #include "ptnsb/checks/run_metrics.hpp"
 #include "ptnsb/plant/box2d_simulation.hpp"
+#include "ptnsb/scene/scene.hpp"
 
 namespace ptnsb::bench {
 
@@ -37,6 +40,37 @@ inline bool read_shared_option(int argc, char** argv, int* a, Args& args) {
     return false;
   }
   return true;
+}
+
+/// Reads every argument as a shared option into `args` (its defaults as the caller set them);
+/// false, with the usage on stderr, at the first that is not one.
+inline bool read_shared_options(int argc, char** argv, Args& args) {
+  for (int a = 1; a < argc; ++a) {
+    if (!read_shared_option(argc, argv, &a, args)) {
+      std::string sizes;
+      for (const std::string& s : args.sizes) sizes += (sizes.empty() ? "" : ",") + s;
+      std::fprintf(stderr, "usage: %s [--steps K] [--repeats R] [--sizes %s]\n", argv[0],
+                   sizes.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+/// The median of `values` (the mean of the middle two for an even count).
+inline double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+/// scenes/swarm-SIZE.yaml with `overrides`, cut to `steps` steps.
+inline Model swarm_scene(const std::string& size, long steps,
+                         const std::vector<Override>& overrides) {
+  Model model =
+      load_scene_file(std::string(PTNSB_SCENES_DIR) + "/swarm-" + size + ".yaml", overrides);
+  model.duration = static_cast<double>(steps) * model.dt;
+  return model;
 }
 
 /// Runs `model` on Box2D with a metrics monitor: the wall-clock seconds of the whole run, and what

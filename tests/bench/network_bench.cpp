@@ -20,11 +20,6 @@
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
 constexpr const char* kEverythingOn =
     "{delay: {uniform: [0.005, 0.02]}, loss: {gilbert_elliott: {p_good_to_bad: 0.05, "
     "p_bad_to_good: 0.3}}, rate: 200, range: 3}";
@@ -32,10 +27,7 @@ constexpr const char* kEverythingOn =
 ptnsb::Model swarm(const std::string& size, long steps, bool network) {
   std::vector<ptnsb::Override> o;
   if (network) o.push_back({"network", kEverythingOn});
-  ptnsb::Model model =
-      ptnsb::load_scene_file(std::string(PTNSB_SCENES_DIR) + "/swarm-" + size + ".yaml", o);
-  model.duration = static_cast<double>(steps) * model.dt;
-  return model;
+  return ptnsb::bench::swarm_scene(size, steps, o);
 }
 
 }  // namespace
@@ -44,12 +36,7 @@ int main(int argc, char** argv) {
   ptnsb::bench::Args args;
   args.steps = 100;
   args.sizes = {"1k", "100k"};
-  for (int a = 1; a < argc; ++a) {
-    if (!ptnsb::bench::read_shared_option(argc, argv, &a, args)) {
-      std::fprintf(stderr, "usage: %s [--steps K] [--repeats R] [--sizes 1k,100k]\n", argv[0]);
-      return 2;
-    }
-  }
+  if (!ptnsb::bench::read_shared_options(argc, argv, args)) return 2;
   std::printf("steps per run: %ld, repeats: %d, 1 thread, medians; ns per follower-step\n\n",
               args.steps, args.repeats);
   std::printf(
@@ -81,7 +68,8 @@ int main(int argc, char** argv) {
     const double bytes = static_cast<double>(ptnsb::NetworkStage::memory_estimate(on)) /
                          static_cast<double>(on.follower_count());
     std::printf("| %d | %.0f | %.0f | %.3f | %ld | %.0f bytes |\n", off.follower_count(),
-                median(off_ns), median(on_ns), median(ratio), messages, bytes);
+                ptnsb::bench::median(off_ns), ptnsb::bench::median(on_ns),
+                ptnsb::bench::median(ratio), messages, bytes);
   }
   return 0;
 }

@@ -61,12 +61,7 @@ int main(int argc, char** argv) {
   ptnsb::bench::Args args;
   args.steps = 100;
   args.sizes = {"1k", "10k"};
-  for (int a = 1; a < argc; ++a) {
-    if (!ptnsb::bench::read_shared_option(argc, argv, &a, args)) {
-      std::fprintf(stderr, "usage: %s [--steps K] [--repeats R] [--sizes 1k,10k]\n", argv[0]);
-      return 2;
-    }
-  }
+  if (!ptnsb::bench::read_shared_options(argc, argv, args)) return 2;
   const int counts[] = {0, 100, 10000, 10000};  // the last one far from the swarm
   std::printf("steps per run: %ld, repeats: %d, 1 thread, medians; ns per follower-step\n\n",
               args.steps, args.repeats);

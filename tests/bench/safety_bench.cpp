@@ -16,10 +16,7 @@
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
+using ptnsb::bench::median;
 
 // The swarm scene with the layer off (the paper's law alone), the speed limit alone, the safety
 // layer with the same limit as it was before the liveness rule (liveness: false), or with it: the
@@ -34,10 +31,7 @@ ptnsb::Model swarm(const std::string& size, long steps, Mode mode) {
       {"parameters.liveness", mode == Mode::liveness ? "true" : "false"}};
   // The swarm scenes set a limit and the layer; off means neither (1e300 m/s: no limit binds).
   o.push_back({"parameters.max_speed", mode == Mode::off ? "1e300" : "2"});
-  ptnsb::Model model =
-      ptnsb::load_scene_file(std::string(PTNSB_SCENES_DIR) + "/swarm-" + size + ".yaml", o);
-  model.duration = static_cast<double>(steps) * model.dt;
-  return model;
+  return ptnsb::bench::swarm_scene(size, steps, o);
 }
 
 }  // namespace
@@ -45,12 +39,7 @@ ptnsb::Model swarm(const std::string& size, long steps, Mode mode) {
 int main(int argc, char** argv) {
   ptnsb::bench::Args args;
   args.steps = 100;
-  for (int a = 1; a < argc; ++a) {
-    if (!ptnsb::bench::read_shared_option(argc, argv, &a, args)) {
-      std::fprintf(stderr, "usage: %s [--steps K] [--repeats R] [--sizes 1k,10k,100k]\n", argv[0]);
-      return 2;
-    }
-  }
+  if (!ptnsb::bench::read_shared_options(argc, argv, args)) return 2;
   const long steps = args.steps;
   const int repeats = args.repeats;
   const std::vector<std::string>& sizes = args.sizes;

@@ -9,7 +9,8 @@
 /// unless it holds a newer one already. Every random value is a pure function of (seed, step,
 /// link, stream) (base/counter_random.hpp) and each link's state is its own, so the result does
 /// not depend on thread count or order. Memory: each sender keeps max_delay + 1 past values, each
-/// link max_delay + 1 arrival slots.
+/// link max_delay + 1 arrival slots (at most the run's steps + 1: a message due after the last
+/// step is never delivered).
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -64,7 +65,7 @@ class NetworkStage {
   void count_unreachable();
 
   const Model& model_;
-  std::int64_t window_ = 1;  // max_delay_steps + 1
+  std::int64_t window_ = 1;  // min(max_delay_steps, step_count) + 1
   long step_ = -1;           // the last step exchanged
   // Sender j (a follower; the leader at index N): its value of step s at j * window_ + s % window_,
   // and whether it broadcast at step s.
