@@ -310,8 +310,7 @@ void generate_graph(const Reader& r, const YAML::Node& node, const GenerateSpec&
     std::vector<Vec2> offsets;
     offsets.reserve(m.followers.size());
     for (const Follower& f : m.followers) offsets.push_back(f.offset);
-    m.edges =
-        generate_edges(*spec.graph, static_cast<int>(m.followers.size()), spec.seed, offsets);
+    m.edges = generate_edges(*spec.graph, static_cast<int>(m.followers.size()), spec.seed, offsets);
   } catch (const PatternError& error) {
     r.fail(node["graph"], "generate.graph", error.what());
   }

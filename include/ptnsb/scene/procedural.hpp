@@ -6,10 +6,10 @@
 /// every platform (a fixed 64-bit generator and our own conversion to doubles, no std
 /// distributions).
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
-#include <span>
 #include <vector>
 
 #include "ptnsb/model/graph.hpp"
