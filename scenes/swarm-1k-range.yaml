@@ -1,11 +1,13 @@
 # swarm-1k's 1000 followers and leader, but talking over radio links of limited range
-# (docs/imperfect-information.md): each follower receives every follower whose offset is within
-# 0.9 m of its own (its 8 grid neighbours at spacing 0.6), and the followers within 0.9 m of the
-# leader receive it. A message is delivered only while its two ends are within network.range =
-# 0.9 m when it is sent, so the graph switches as the jittered starts close in on the grid:
-# links between diagonal neighbours (0.85 m apart in the formation) come and go. Every message
-# also takes 20 ms. `ptnsb check` says which followers the leader cannot reach at t0, and
-# summary.json how long some follower had no path from the leader (leader_unreachable_time).
+# (docs/imperfect-information.md). Each follower receives every follower whose offset is within
+# 1.3 m of its own and nearer the leader (generate.graph type neighbours: several paths into each,
+# no cycle), and the followers within 1.3 m of the leader receive it. A message is delivered only
+# while its two ends are within network.range = 1.3 m when it is sent, so the graph switches as
+# the jittered starts close in on the grid: links 1.2 m apart in the formation are cut while the
+# starts stretch them, and the other paths carry the estimates meanwhile. dt is 2.5e-3, half
+# swarm-1k's: the graph is about 22 hops deep, and the sampled observer lags one step per hop.
+# `ptnsb check` says which followers the leader cannot reach at t0, and summary.json how long
+# some follower had no path from the leader (leader_unreachable_time).
 name: swarm-1k-range
 description: "1000 followers over range-limited radio links: a graph that switches as they move"
 time: {t0: 0, dt: 2.5e-3, duration: 4}

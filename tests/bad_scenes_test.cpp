@@ -185,8 +185,8 @@ std::vector<BadScene> bad_scenes() {
        "bad.yaml:10:48: network.edges[1]: expected each edge once, got a -> b again (also "
        "network.edges[0])"},
       {"network_range_zero", std::string(kBase) + "network: {range: 0}\n",
-       "bad.yaml:10:18: network.range: expected a distance in m > 0 (inf or absent: any "
-       "distance), got '0'"},
+       "bad.yaml:10:18: network.range: expected a distance in m > 0 (absent: any distance), got "
+       "'0'"},
   };
 }
 

@@ -206,23 +206,45 @@ TEST(Network, BurstyLossHasTheChainsMeanBurstLength) {
   EXPECT_NEAR(model.network.def.loss.mean_loss(), loss, 1e-15);
 }
 
-// Every imperfection of the network on, on a thousand followers (the pool splits them): two
-// threads give the bits of one; the same seed the same bits, another seed others.
+// The counters of every link and the totals, for comparing two runs.
+std::vector<std::int64_t> counters_of(const Model& model, long steps, int threads) {
+  IntegratorPlant plant(model);
+  Stepper stepper(model, plant, threads);
+  for (long k = 0; k < steps && !stepper.step({}).stop; ++k) {
+  }
+  std::vector<std::int64_t> out;
+  for (const LinkCounters& c : stepper.network_stage().links()) {
+    out.insert(out.end(), {c.sent, c.delivered, c.dropped, c.max_age_steps, c.age_sum_steps,
+                           c.steps_in_range});
+  }
+  const NetworkTotals t = stepper.network_stage().totals();
+  out.insert(out.end(), {t.sent, t.delivered, t.dropped, t.leader_unreachable_steps});
+  return out;
+}
+
+// Every imperfection of the network on, on 1100 followers of swarm-1k-range (the pool splits
+// them from 1024; links cut by range as the swarm forms): two threads give the bits and the
+// counters of one; the same seed the same bits, another seed others.
 TEST(Network, ThreadsChangeNoBitAndTheSeedReproducesTheRun) {
   const std::vector<Override> network = {
       {"network",
-       "{delay: {uniform: [0.005, 0.02]}, loss: {gilbert_elliott: {p_good_to_bad: 0.05, "
-       "p_bad_to_good: 0.3}}, rate: 100, trigger: 0.00001, range: 30, seed: 11}"},
+       "{delay: {uniform: [0.0025, 0.02]}, loss: {gilbert_elliott: {p_good_to_bad: 0.05, "
+       "p_bad_to_good: 0.3}}, rate: 200, trigger: 0.00001, range: 1.25, seed: 11}"},
       {"duration", "0.25"},
-      {"generate.followers.count", "1100"}};  // two threads from 1024 (ThreadPool)
-  const Model model = load_scene("swarm-1k", network);
-  const long steps = 50;
+      {"generate.followers.count", "1100"}};
+  const Model model = load_scene("swarm-1k-range", network);
+  const long steps = 100;
   const std::vector<double> one = network_trace(model, steps, 1);
   EXPECT_TRUE(same_bits(one, network_trace(model, steps, 2)));
   EXPECT_TRUE(same_bits(one, network_trace(model, steps, 1)));
+  const std::vector<std::int64_t> counted = counters_of(model, steps, 1);
+  EXPECT_EQ(counted, counters_of(model, steps, 2));
+  // The range cut some messages, and the losses others (totals: sent, delivered, dropped).
+  const std::size_t totals = counted.size() - 4;
+  EXPECT_GT(counted[totals + 2], 0) << "nothing dropped: the test would not see a cut or a loss";
   std::vector<Override> other = network;
   other[0].value.replace(other[0].value.find("seed: 11"), 8, "seed: 12");
-  EXPECT_FALSE(same_bits(one, network_trace(load_scene("swarm-1k", other), steps, 1)));
+  EXPECT_FALSE(same_bits(one, network_trace(load_scene("swarm-1k-range", other), steps, 1)));
 }
 
 // Whatever the delays, on any graph (cycles included), a follower's next estimate lies in the
@@ -358,6 +380,48 @@ TEST(Network, TheCheckPredictsTheLagTheRunShows) {
       check_scene(load_scene("paper-corrected", std::vector<Override>{{"network", "{loss: 0.2}"}}));
   EXPECT_TRUE(std::isinf(lossy.network_worst_lag_error));
   EXPECT_NEAR(lossy.network_max_lag, 4 * 0.25e-3 + 3e-3, 1e-12);  // a quarter step per link
+}
+
+// The check's mean age of what a link holds against the run's, under losses: independent ones
+// (p / (1 - p) messages lost in a row before now) and the Gilbert-Elliott bursts of paper-lossy
+// (the chain's own runs, 4.5 times more than independent losses of the same rate would give).
+TEST(Network, TheCheckKnowsTheMeanAgeOfWhatALossyLinkHolds) {
+  for (const char* loss : {"{loss: 0.3}",
+                           "{loss: {gilbert_elliott: {p_good_to_bad: 0.02, "
+                           "p_bad_to_good: 0.2}}}"}) {
+    // 60 s: bursts are long against the messages of a short run; the links' mean pooled.
+    const Model model =
+        load_scene("paper-corrected", std::vector<Override>{{"network", loss}, {"duration", "60"}});
+    const CheckReport report = check_scene(model);
+    RunEnd end;
+    testing::run_metrics(model, &end);
+    ASSERT_EQ(end.links.size(), report.network_link_mean_age.size());
+    double measured = 0, predicted = 0;
+    for (std::size_t l = 0; l < end.links.size(); ++l) {
+      measured += static_cast<double>(end.links[l].age_sum_steps) /
+                  static_cast<double>(end.network.steps) * model.dt;
+      // The check's age has the hop's step from a follower: the run's does not.
+      predicted += report.network_link_mean_age[l] -
+                   (model.network.links[l].sender == kLeader ? 0.0 : model.dt);
+    }
+    EXPECT_NEAR(measured, predicted, 0.1 * predicted) << loss;
+  }
+  // Losses, a trigger or a range leave the lag without a bound; a link that never delivers
+  // leaves its followers stale.
+  for (const char* unbounded : {"{loss: 0.1}", "{trigger: 0.01}", "{range: 100}"}) {
+    EXPECT_TRUE(std::isinf(
+        check_scene(load_scene("paper-corrected", std::vector<Override>{{"network", unbounded}}))
+            .network_worst_lag_error))
+        << unbounded;
+  }
+  const CheckReport never =
+      check_scene(load_scene("paper-corrected", std::vector<Override>{{"network",
+                                                                       "{edges: [{from: "
+                                                                       "\"2\", to: \"3\", "
+                                                                       "loss: 1}]}"}}));
+  EXPECT_TRUE(std::isinf(never.network_max_lag));
+  EXPECT_TRUE(std::isinf(never.network_lag[3]));  // 4 hears 3, which hears the dead link
+  EXPECT_TRUE(std::isfinite(never.network_lag[1]));
 }
 
 TEST(Network, TheCheckWarnsOfFollowersOutOfReachAtTheStart) {

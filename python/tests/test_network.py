@@ -67,6 +67,19 @@ def test_the_links_counters_are_those_of_links_csv(tmp_path):
     assert links["dropped"].sum() > 0
 
 
+def test_a_fixed_delay_delivers_all_but_the_last_messages_and_ages_them_by_it():
+    sim = ptnsb.Simulation(ptnsb.load_scene("paper-delay"))
+    while not sim.done:
+        sim.step(1000)
+    links = sim.links
+    # 6001 steps exchanged, 50 steps of delay: the last 50 of each link's messages in flight.
+    assert list(links["sent"]) == [6001] * 4
+    assert list(links["delivered"]) == [6001 - 50] * 4
+    assert list(links["dropped"]) == [0] * 4
+    assert np.allclose(links["max_age"], 0.05)
+    assert np.allclose(links["time_in_range"], 6.001)
+
+
 def test_the_scene_says_what_its_network_is():
     network = ptnsb.load_scene("paper-lossy").network
     assert network["loss"]["model"] == "gilbert_elliott"

@@ -1,8 +1,11 @@
 #include "ptnsb/checks/assumptions.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "checks/check_support.hpp"
@@ -153,35 +156,104 @@ void check_assumption1(const Model& m, CheckReport& report) {
 
 // The network (docs/imperfect-information.md). A delay on what a follower hears is a lag, never
 // instability: with the leader moving at a steady velocity, follower i's estimate settles at the
-// leader's position lag_i ago, lag_i = sum_j w_ij (lag_j + age_ij) / w_i (the leader's lag 0),
-// age_ij the age of what link j -> i holds, one step more from a follower (its estimate is the
-// output of the step before). With mean ages (the mean delay, half a broadcast
-// period's hold, and the wait a lost message adds: a share p lost adds p / (1 - p) periods) it is
-// the mean lag; with the largest (the largest delay and a whole period's hold less a step), the
-// lag when every link holds its oldest at once, as synchronised broadcasts do: the formation's
-// error bound, finite only without losses. The fixed point is found by sweeps (a contraction on
-// a graph the leader reaches).
+// leader's position lag_i ago, w_i lag_i - sum_j a_ij lag_j = sum_j a_ij age_ij + b_i age_iL, age
+// the age of what a link holds, one step more from a follower (its estimate is the output of the
+// step before): H lag = the ages' weighted sum, H = L + B invertible under Assumption 1 and solved
+// by sparse LU. With mean ages (the mean delay, half a broadcast period's hold, and the mean run
+// of lost messages before now) it is the mean lag; with the largest (the largest delay and a whole
+// period less a step), the lag when every link holds its oldest value at once: the formation
+// error's bound, which losses, a trigger or links cut by range or sight leave without (a link may
+// hold its value for as long as they last).
+
+// The mean number of messages lost in a row before now on a link: sum over a >= 1 of P(the last a
+// were lost) = pi D (P D)^(a-1) 1 for the loss chain (P its transitions, D the loss in each
+// state, pi stationary; a two-state chain is reversible, so backwards is as forwards). p / (1 - p)
+// for Bernoulli; infinite when a link can lose for ever (a run that does not end).
+double mean_lost_run(const MessageLoss& loss) {
+  switch (loss.kind) {
+    case MessageLoss::Kind::none:
+      return 0;
+    case MessageLoss::Kind::bernoulli:
+      return loss.probability >= 1 ? kInfinity : loss.probability / (1 - loss.probability);
+    case MessageLoss::Kind::gilbert_elliott:
+      break;
+  }
+  const double gb = loss.p_good_to_bad, bg = loss.p_bad_to_good;
+  const double bad = gb + bg > 0 ? gb / (gb + bg) : 0;
+  // v = pi D, then v <- v P D: row vectors over (good, bad).
+  double v_good = (1 - bad) * loss.loss_good, v_bad = bad * loss.loss_bad;
+  double sum = 0;
+  for (long a = 1; a <= 10000000; ++a) {
+    const double term = v_good + v_bad;
+    sum += term;
+    if (term <= 1e-15 * sum || term == 0) return sum;
+    const double g = (v_good * (1 - gb) + v_bad * bg) * loss.loss_good;
+    const double b = (v_good * gb + v_bad * (1 - bg)) * loss.loss_bad;
+    v_good = g;
+    v_bad = b;
+  }
+  return kInfinity;  // a run of losses that (nearly) never ends
+}
+
+// lag per follower for link ages `age` (s): infinite for a follower that hears, directly or
+// through others, a link that never delivers; NaN for all when the leader does not reach every
+// follower (Assumption 1 fails: no steady lag).
 std::vector<double> network_lags(const Model& m, const std::vector<double>& age) {
   const Graph& g = m.graph;
   const NetworkModel& net = m.network;
   const int n = m.follower_count();
   std::vector<double> lag(static_cast<std::size_t>(n), 0.0);
-  for (int sweep = 0; sweep < 10000; ++sweep) {
-    double change = 0;
-    for (int i = 0; i < n; ++i) {
-      if (g.in_weight(i) <= 0) continue;
-      double sum = 0;
-      if (const int l = net.leader_link[i]; l >= 0) sum += g.leader_weight(i) * age[l];
-      const std::int64_t first = g.first_slot(i);
-      for (auto* s = g.neighbours_begin(i); s != g.neighbours_end(i); ++s) {
-        const auto slot = static_cast<std::size_t>(first + (s - g.neighbours_begin(i)));
-        sum += s->weight * (lag[s->sender] + age[slot]);
+  if (!g.unreachable_from_leader().empty()) {
+    std::fill(lag.begin(), lag.end(), std::numeric_limits<double>::quiet_NaN());
+    return lag;
+  }
+  // Followers a never-delivering link reaches hold a stale value for ever: infinite lag, and so
+  // every follower that hears them.
+  std::vector<std::uint8_t> live(net.links.size(), 1);
+  for (std::size_t l = 0; l < net.links.size(); ++l) live[l] = std::isfinite(age[l]) ? 1 : 0;
+  std::vector<std::uint8_t> stale(static_cast<std::size_t>(n), 0);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t l = 0; l < net.links.size(); ++l) {
+      const NetworkLink& link = net.links[l];
+      const bool bad = live[l] == 0 || (link.sender != kLeader && stale[link.sender] != 0);
+      if (bad && stale[link.receiver] == 0) {
+        stale[link.receiver] = 1;
+        changed = true;
       }
-      const double next = sum / g.in_weight(i);
-      change = std::max(change, std::abs(next - lag[i]));
-      lag[i] = next;
     }
-    if (change <= 1e-12 * (1 + *std::max_element(lag.begin(), lag.end()))) break;
+  }
+  // The others: H lag = b over them alone (none of them hears a stale one).
+  std::vector<int> index(static_cast<std::size_t>(n), -1);
+  int count = 0;
+  for (int i = 0; i < n; ++i) {
+    if (stale[i] == 0) index[i] = count++;
+  }
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(count);
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int i = 0; i < n; ++i) {
+    if (stale[i] != 0) continue;
+    entries.emplace_back(index[i], index[i], g.in_weight(i));
+    if (const int l = net.leader_link[i]; l >= 0) rhs[index[i]] += g.leader_weight(i) * age[l];
+    const std::int64_t first = g.first_slot(i);
+    for (auto* s = g.neighbours_begin(i); s != g.neighbours_end(i); ++s) {
+      const auto slot = static_cast<std::size_t>(first + (s - g.neighbours_begin(i)));
+      rhs[index[i]] += s->weight * age[slot];
+      entries.emplace_back(index[i], index[s->sender], -s->weight);
+    }
+  }
+  Eigen::SparseMatrix<double> h(count, count);
+  h.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
+  solver.compute(h);
+  const Eigen::VectorXd solution =
+      solver.info() == Eigen::Success ? Eigen::VectorXd(solver.solve(rhs)) : Eigen::VectorXd();
+  for (int i = 0; i < n; ++i) {
+    if (stale[i] != 0 || solution.size() != count) {
+      lag[i] = stale[i] != 0 ? kInfinity : std::numeric_limits<double>::quiet_NaN();
+    } else {
+      lag[i] = solution[index[i]];
+    }
   }
   return lag;
 }
@@ -192,21 +264,31 @@ void check_network(const Model& m, CheckReport& report) {
   const NetworkModel& net = m.network;
   const int n = m.follower_count();
   const double period = static_cast<double>(net.broadcast_period_steps);
+  const double run_steps = static_cast<double>(m.step_count());
   std::vector<double> mean_age(net.links.size()), worst_age(net.links.size());
-  bool lossy = false;
+  // What leaves the lag without a bound: losses, a trigger's hold, links cut by range or sight.
+  bool unbounded = net.def.trigger > 0 || net.switches();
+  bool ideal = !unbounded && net.broadcast_period_steps == 1;
   for (std::size_t l = 0; l < net.links.size(); ++l) {
     const NetworkLink& link = net.links[l];
-    const double loss = std::min(link.loss.mean_loss(), 1 - 1e-9);
-    lossy = lossy || loss > 0;
+    unbounded = unbounded || link.loss.mean_loss() > 0;
+    ideal = ideal && link.max_delay_steps == 0 && link.loss.mean_loss() == 0;
     // The leader sends every step; a follower every `period` steps.
     const double every = link.sender == kLeader ? 1.0 : period;
     // A follower's estimate is its observer's output of the step before: one step per hop, the
     // sampled observer's own lag, with or without a network.
     const double hop = link.sender == kLeader ? 0.0 : 1.0;
-    mean_age[l] = m.dt * (0.5 * static_cast<double>(link.min_delay_steps + link.max_delay_steps) +
-                          0.5 * (every - 1) + every * loss / (1 - loss) + hop);
-    worst_age[l] = m.dt * (static_cast<double>(link.max_delay_steps) + every - 1 + hop);
+    // A link whose messages are all lost, or all due after the run, never delivers.
+    const bool never = link.loss.mean_loss() >= 1 ||
+                       static_cast<double>(link.min_delay_steps) > run_steps || every > run_steps;
+    mean_age[l] =
+        never ? kInfinity
+              : m.dt * (0.5 * static_cast<double>(link.min_delay_steps + link.max_delay_steps) +
+                        0.5 * (every - 1) + every * mean_lost_run(link.loss) + hop);
+    worst_age[l] =
+        never ? kInfinity : m.dt * (static_cast<double>(link.max_delay_steps) + every - 1 + hop);
   }
+  report.network_link_mean_age = mean_age;
   std::vector<double> lag = network_lags(m, mean_age);
   const std::vector<double> worst = network_lags(m, worst_age);
   for (int i = 0; i < n; ++i) {
@@ -218,24 +300,40 @@ void check_network(const Model& m, CheckReport& report) {
   }
   report.network_lag = std::move(lag);
   report.network_lag_error = report.bounds.leader_speed * report.network_max_lag;
-  // Losses have no worst case: a link may lose every message for as long as it likes.
+  if (unbounded) report.network_worst_lag = kInfinity;
   report.network_worst_lag_error =
-      lossy ? kInfinity : report.bounds.leader_speed * report.network_worst_lag;
-  if (report.network_lag_follower >= 0 && report.network_max_lag > 0) {
-    const Severity severity = report.network_lag_error > m.params.convergence_tolerance
-                                  ? Severity::warning
-                                  : Severity::note;
-    add(severity, "network_lag",
-        "the network's delays make follower " + m.followers[report.network_lag_follower].name +
-            "'s estimate trail the leader by about " + fmt(report.network_max_lag) +
-            " s on average" +
-            (lossy ? std::string(" (losses give no bound)")
-                   : " (at most " + fmt(report.network_worst_lag) + " s)") +
-            ": with sup |u_L| = " + fmt(report.bounds.leader_speed) +
-            " m/s its formation error stays about " + fmt(report.network_lag_error) + " m" +
-            (lossy ? std::string() : " (up to " + fmt(report.network_worst_lag_error) + " m)") +
-            " after t0 + 3T (convergence tolerance " + fmt(m.params.convergence_tolerance) +
-            " m); a delay on what followers hear costs a lag, never stability");
+      unbounded ? kInfinity : report.bounds.leader_speed * report.network_worst_lag;
+  // An ideal network (nothing delayed, lost, held or cut) costs only the observer's own lag.
+  if (report.network_lag_follower >= 0 && report.network_max_lag > 0 && !ideal) {
+    const std::string& who = m.followers[report.network_lag_follower].name;
+    if (std::isinf(report.network_max_lag)) {
+      add(Severity::warning, "network_never_delivers",
+          "follower " + who +
+              " hears, directly or through others, a link that delivers nothing in the run (every "
+              "message lost, or due after the end): its estimate keeps a stale value");
+    } else {
+      const Severity severity = report.network_lag_error > m.params.convergence_tolerance
+                                    ? Severity::warning
+                                    : Severity::note;
+      add(severity, "network_lag",
+          "the network's delays make follower " + who + "'s estimate trail the leader by about " +
+              fmt(report.network_max_lag) + " s on average" +
+              (unbounded ? std::string(" (losses, a trigger or a range give no bound)")
+                         : " (at most " + fmt(report.network_worst_lag) + " s)") +
+              ": with sup |u_L| = " + fmt(report.bounds.leader_speed) +
+              " m/s its formation error stays about " + fmt(report.network_lag_error) + " m" +
+              (unbounded ? std::string()
+                         : " (up to " + fmt(report.network_worst_lag_error) + " m)") +
+              " after t0 + 3T (convergence tolerance " + fmt(m.params.convergence_tolerance) +
+              " m); a delay on what followers hear costs a lag, never stability");
+    }
+  }
+  if (m.params.controller != ControllerKind::paper) {
+    add(Severity::warning, "network_unused_by_baseline",
+        "parameters.controller = " +
+            std::string(to_name<ControllerKind>(kControllerKindNames, m.params.controller)) +
+            " steers by the leader's true position and velocity, not by what the network "
+            "delivers: the network changes nothing it reads");
   }
   if (!net.switches()) return;
   // Links in range (and in sight) at t0, as the run's first step finds them.

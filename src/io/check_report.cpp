@@ -162,12 +162,12 @@ nlohmann::json avoidance_zone_json(const Model& m, const CheckReport& r) {
 // The network's lag and reachability at t0 (docs/imperfect-information.md); null without one.
 nlohmann::json network_check_json(const Model& m, const CheckReport& r) {
   if (!m.network.present) return nullptr;
-  return {{"max_lag", r.network_max_lag},
+  return {{"max_lag", number(r.network_max_lag)},
           {"max_lag_follower", r.network_lag_follower >= 0
                                    ? nlohmann::json(m.followers[r.network_lag_follower].name)
                                    : nlohmann::json(nullptr)},
-          {"lag_formation_error", r.network_lag_error},
-          {"worst_lag", r.network_worst_lag},
+          {"lag_formation_error", number(r.network_lag_error)},
+          {"worst_lag", number(r.network_worst_lag)},
           {"worst_lag_formation_error", number(r.network_worst_lag_error)},
           {"unreachable_at_start", names(m, r.network_unreachable_at_start)}};
 }
@@ -286,10 +286,15 @@ std::string check_report_text(const Model& m, const CheckReport& r) {
     << " m vs Box2D's " << fmt(r.max_translation)
     << " m per step: " << mark(r.first_step_move <= r.max_translation) << "\n";
   if (m.network.present) {
-    o << "  network: " << m.network.links.size() << " links; estimates trail the leader by up to ~"
-      << fmt(r.network_max_lag) << " s (~" << fmt(r.network_lag_error)
-      << " m of formation error); followers out of the leader's reach at t0: "
-      << r.network_unreachable_at_start.size() << "\n";
+    o << "  network: " << m.network.links.size() << " links; estimates trail the leader by ~"
+      << fmt(r.network_max_lag) << " s on average (~" << fmt(r.network_lag_error)
+      << " m of formation error), "
+      << (std::isinf(r.network_worst_lag)
+              ? std::string("with no bound (losses, a trigger or a range)")
+              : "at most " + fmt(r.network_worst_lag) + " s (" + fmt(r.network_worst_lag_error) +
+                    " m)")
+      << "; followers out of the leader's reach at t0: " << r.network_unreachable_at_start.size()
+      << "\n";
   }
   if (m.has_obstacles()) {
     o << "  obstacles: " << m.obstacles.size()

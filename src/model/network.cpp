@@ -60,9 +60,7 @@ long delay_steps(double seconds, double dt, const std::string& path) {
   if (steps > 1e7) {
     throw ModelError(path,
                      "expected a delay of at most 1e7 steps (" + format_number(1e7 * dt) +
-                         " s at dt = " + format_number(dt) +
-                         " s): every sender keeps that many "
-                         "past estimates",
+                         " s at dt = " + format_number(dt) + " s)",
                      format_number(seconds));
   }
   return static_cast<long>(steps);
@@ -92,7 +90,7 @@ NetworkModel compile_network(const NetworkDef& def, const Model& m) {
   const std::string path = "network";
   check_loss(def.loss, path + ".loss");
   if (!(def.rate > 0) || std::isnan(def.rate)) {
-    throw ModelError(path + ".rate", "expected a rate in Hz > 0 (inf or absent: every step)",
+    throw ModelError(path + ".rate", "expected a rate in Hz > 0 (absent: every step)",
                      format_number(def.rate));
   }
   if (!(def.trigger >= 0) || !std::isfinite(def.trigger)) {
@@ -100,7 +98,7 @@ NetworkModel compile_network(const NetworkDef& def, const Model& m) {
                      format_number(def.trigger));
   }
   if (!(def.range > 0) || std::isnan(def.range)) {
-    throw ModelError(path + ".range", "expected a distance in m > 0 (inf or absent: any distance)",
+    throw ModelError(path + ".range", "expected a distance in m > 0 (absent: any distance)",
                      format_number(def.range));
   }
   // A rate slower than one message per step: every round(1 / (rate dt)) steps.

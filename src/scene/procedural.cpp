@@ -460,6 +460,10 @@ namespace {
 // leader, so the graph has no cycle (H is triangular, each eigenvalue an in-weight >= 1: the
 // observer converges as on a tree), yet a follower has several paths, which a network's range
 // can cut one by one.
+// A bound on the edges of a neighbours graph (about 1.5 GB of them, and the model's lists): a
+// radius near the formation's size would make N^2.
+constexpr std::size_t kMaxNeighbourEdges = 50000000;
+
 std::vector<Edge> neighbour_edges(double radius, std::span<const Vec2> offsets) {
   if (!(radius > 0) || !std::isfinite(radius)) throw PatternError("radius must be a number > 0");
   std::map<std::pair<long, long>, std::vector<int>> cells;
@@ -483,6 +487,12 @@ std::vector<Edge> neighbour_edges(double radius, std::span<const Vec2> offsets) 
       for (long dy = -1; dy <= 1; ++dy) {
         const auto it = cells.find({cx + dx, cy + dy});
         if (it == cells.end()) continue;
+        if (edges.size() > kMaxNeighbourEdges) {
+          throw PatternError("more than " + std::to_string(kMaxNeighbourEdges) +
+                             " edges within radius " + std::to_string(radius) +
+                             " m: a smaller radius, about the spacing of the offsets, gives a "
+                             "handful per follower");
+        }
         for (int j : it->second) {
           const double nearer = offsets[i].norm() - offsets[j].norm();
           // Ties by index, so that two followers equally far never receive each other.
@@ -492,6 +502,16 @@ std::vector<Edge> neighbour_edges(double radius, std::span<const Vec2> offsets) 
           }
         }
       }
+    }
+  }
+  std::vector<std::uint8_t> heard(offsets.size(), 0);
+  for (const Edge& e : edges) heard[static_cast<std::size_t>(e.receiver)] = 1;
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    if (heard[i] == 0) {
+      throw PatternError("follower " + std::to_string(i + 1) + " has no offset within radius " +
+                         std::to_string(radius) +
+                         " m nearer the leader than its own, and so receives nothing: widen the "
+                         "radius");
     }
   }
   if (!leader_reaches) {

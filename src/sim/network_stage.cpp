@@ -108,7 +108,9 @@ void NetworkStage::carry(State& state, int receiver) {
           // The chain moves once per message, then the state's loss rate applies.
           const double move =
               bad_state_[l] != 0 ? link.loss.p_bad_to_good : link.loss.p_good_to_bad;
-          if (draw[1] < move) bad_state_[l] = bad_state_[l] != 0 ? 0 : 1;
+          const double turn = counter_uniform(seed, static_cast<std::uint64_t>(k), link_word(l),
+                                              RandomStream::loss_state)[0];
+          if (turn < move) bad_state_[l] = bad_state_[l] != 0 ? 0 : 1;
           lost = draw[0] < (bad_state_[l] != 0 ? link.loss.loss_bad : link.loss.loss_good);
           break;
         }

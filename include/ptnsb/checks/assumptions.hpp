@@ -140,11 +140,14 @@ struct CheckReport {
   /// estimate is built from, in s (the leader's position reaches it that late on average), the
   /// largest of them and its follower, and the formation lag it costs, sup |u_L| times it.
   std::vector<double> network_lag;
+  /// The mean age (s) of what each link holds, in NetworkModel::links order (infinite for a link
+  /// that never delivers).
+  std::vector<double> network_link_mean_age;
   int network_lag_follower = -1;
   double network_max_lag = 0, network_lag_error = 0;
   /// The same with every link holding its oldest value at once (the largest delay, a whole
   /// broadcast period's hold): the bound of the lag and of the formation error it costs, infinite
-  /// with losses.
+  /// with losses, a trigger, or range or sight (a link may hold its value as long as they last).
   double network_worst_lag = 0, network_worst_lag_error = 0;
   /// Followers with no path from the leader over links within range and sight at t0.
   std::vector<int> network_unreachable_at_start;

@@ -79,7 +79,7 @@ struct NetworkModel {
 };
 
 /// Which followers the leader reaches over the links `up` marks (one flag per link of
-/// `network`, NetworkModel::links order): 1 per follower reached, breadth-first from the leader.
+/// `network`, NetworkModel::links order): 1 per follower reached (a search from the leader).
 std::vector<std::uint8_t> reached_over(const NetworkModel& network, int follower_count,
                                        const std::vector<std::uint8_t>& up);
 
