@@ -55,6 +55,16 @@ class Cell:
         return shown == measured
 
 
+class NotRun(Cell):
+    """A cell of a measured row that the script does not run: its run is too long to repeat (more
+    than ten minutes), so the cell says where its numbers are instead (a table by hand beside
+    this one, with its command and the date it was measured). Its text is always `text`."""
+
+    def __init__(self, text):
+        super().__init__(lambda s: text)
+        self.text = text
+
+
 def field(name, fmt):
     """The summary's `name` through `fmt`, or "not reached" when it is null."""
     return Cell(lambda s: "not reached" if s.get(name) is None else fmt(s[name]))
@@ -253,6 +263,8 @@ def run(row, cell=None):
 
 def measure(row, cell):
     """The text of a row's cell."""
+    if isinstance(cell, NotRun):
+        return cell.text
     summary = run(row, cell)
     if cell.trajectory:
         return _trajectory_cells[(tuple(row.command(cell)), id(cell))]
