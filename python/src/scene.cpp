@@ -131,6 +131,30 @@ void bind_errors(py::module_& m) {
 
 namespace {
 
+// Scene.sensing: the scene's sensing: section as a dict, None without one.
+py::object sensing_dict(const Scene& s) {
+  const Model& model = *s.model;
+  const Sensing& sensing = model.sensing;
+  if (!sensing.given) return py::none();
+  const LocalisationNoise& noise = sensing.localisation_noise;
+  py::dict out;
+  out["localisation_delay"] = sensing.localisation_delay;
+  out["delay_steps"] = localisation_delay_steps(sensing, model.dt);
+  py::dict noise_dict;
+  noise_dict["kind"] = !noise.active()                                  ? "none"
+                       : noise.kind == LocalisationNoise::Kind::uniform ? "uniform"
+                                                                        : "gaussian";
+  noise_dict["bound"] = noise.active() && std::isfinite(noise.bound)
+                            ? py::object(py::float_(noise.bound))
+                            : py::none();
+  noise_dict["sigma"] = noise.sigma;
+  out["localisation_noise"] = noise_dict;
+  out["seed"] = sensing.seed;
+  const double cap = kappa_cap(sensing, localisation_delay_steps(sensing, model.dt));
+  out["gain_cap"] = std::isfinite(cap) ? py::object(py::float_(cap)) : py::none();
+  return out;
+}
+
 // ptnsb.Scene and its properties.
 void bind_scene_class(py::module_& m) {
   py::class_<Scene>(m, "Scene",
@@ -183,29 +207,7 @@ void bind_scene_class(py::module_& m) {
           "None: every step), trigger, range (m; None: any), line_of_sight, seed, edges, links, "
           "broadcast_period_steps, max_delay_steps; None without the section")
       .def_property_readonly(
-          "sensing",
-          [](const Scene& s) -> py::object {
-            const Model& model = *s.model;
-            const Sensing& sensing = model.sensing;
-            if (!sensing.given) return py::none();
-            const LocalisationNoise& noise = sensing.localisation_noise;
-            py::dict out;
-            out["localisation_delay"] = sensing.localisation_delay;
-            out["delay_steps"] = localisation_delay_steps(sensing, model.dt);
-            py::dict noise_dict;
-            noise_dict["kind"] = !noise.active()                                  ? "none"
-                                 : noise.kind == LocalisationNoise::Kind::uniform ? "uniform"
-                                                                                  : "gaussian";
-            noise_dict["bound"] = noise.active() && std::isfinite(noise.bound)
-                                      ? py::object(py::float_(noise.bound))
-                                      : py::none();
-            noise_dict["sigma"] = noise.sigma;
-            out["localisation_noise"] = noise_dict;
-            out["seed"] = sensing.seed;
-            const double cap = kappa_cap(sensing, localisation_delay_steps(sensing, model.dt));
-            out["gain_cap"] = std::isfinite(cap) ? py::object(py::float_(cap)) : py::none();
-            return out;
-          },
+          "sensing", &sensing_dict,
           "the scene's sensing: section (docs/imperfect-information.md) as a dict: "
           "localisation_delay (s) and delay_steps, localisation_noise (kind none, uniform or "
           "gaussian; bound and sigma in m), seed, and gain_cap (the cap on (7)'s per-step gain, "
