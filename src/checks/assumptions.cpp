@@ -343,11 +343,7 @@ void check_network(const Model& m, CheckReport& report) {
   };
   for (std::size_t l = 0; l < net.links.size(); ++l) {
     const Vec2 from = position(net.links[l].sender), to = position(net.links[l].receiver);
-    up[l] = (to - from).norm() <= net.def.range &&
-                    (!net.def.line_of_sight ||
-                     !segment_blocked(m.obstacles, m.obstacle_index, from, to))
-                ? 1
-                : 0;
+    up[l] = link_carries(net, m.obstacles, m.obstacle_index, from, to) ? 1 : 0;
   }
   const std::vector<std::uint8_t> reached = reached_over(net, n, up);
   for (int i = 0; i < n; ++i) {

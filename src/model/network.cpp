@@ -159,6 +159,12 @@ NetworkModel compile_network(const NetworkDef& def, const Model& m) {
   return net;
 }
 
+bool link_carries(const NetworkModel& network, std::span<const Obstacle> obstacles,
+                  const ObstacleIndex& index, const Vec2& from, const Vec2& to) {
+  if ((to - from).norm() > network.def.range) return false;
+  return !network.def.line_of_sight || !segment_blocked(obstacles, index, from, to);
+}
+
 std::vector<std::uint8_t> reached_over(const NetworkModel& network, int follower_count,
                                        const std::vector<std::uint8_t>& up) {
   const auto n = static_cast<std::size_t>(follower_count);

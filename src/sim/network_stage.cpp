@@ -37,12 +37,10 @@ NetworkStage::NetworkStage(const Model& model) : model_(model) {
 }
 
 bool NetworkStage::link_in_range(const State& state, const NetworkLink& link) const {
-  const NetworkDef& def = model_.network.def;
   if (!model_.network.switches()) return true;
   const Vec2& to = state.position[link.receiver];
   const Vec2& from = link.sender == kLeader ? state.leader_position : state.position[link.sender];
-  if ((to - from).norm() > def.range) return false;
-  return !def.line_of_sight || !segment_blocked(model_.obstacles, model_.obstacle_index, from, to);
+  return link_carries(model_.network, model_.obstacles, model_.obstacle_index, from, to);
 }
 
 void NetworkStage::exchange(State& state, ThreadPool* pool) {

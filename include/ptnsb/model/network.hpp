@@ -5,9 +5,11 @@
 /// step, as the paper's observer (5) assumes.
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "ptnsb/geometry/obstacle.hpp"
 #include "ptnsb/model/types.hpp"
 
 namespace ptnsb {
@@ -77,6 +79,12 @@ struct NetworkModel {
   /// True if range or line of sight can cut links, so the graph switches.
   bool switches() const { return def.range < kInfinity || def.line_of_sight; }
 };
+
+/// True if a message sent now from `from` to `to` can arrive as far as range and sight go: the
+/// two ends are within `network.def.range` and, with `line_of_sight`, no obstacle crosses the
+/// segment between them. The run (NetworkStage) and the check's links at t0 both ask this.
+bool link_carries(const NetworkModel& network, std::span<const Obstacle> obstacles,
+                  const ObstacleIndex& index, const Vec2& from, const Vec2& to);
 
 /// Which followers the leader reaches over the links `up` marks (one flag per link of
 /// `network`, NetworkModel::links order): 1 per follower reached (a search from the leader).
