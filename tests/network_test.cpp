@@ -24,6 +24,7 @@
 #include "ptnsb/sim/integrator_plant.hpp"
 #include "ptnsb/sim/stepper.hpp"
 #include "test_support.hpp"
+#include "workflow/output_estimate.hpp"
 
 namespace ptnsb {
 namespace {
@@ -353,6 +354,102 @@ TEST(Network, LeaderUnreachableTimeIsTheRecomputedOne) {
   const double reported = std::stod(summary.substr(where + key.size()));
   EXPECT_GT(unreachable, 0) << "the range should cut some link in this run";
   EXPECT_NEAR(reported, static_cast<double>(unreachable) * model.dt, 1e-9);
+}
+
+// received.csv's rows of one run folder: per recorded step, one (t, sender, receiver, age) per
+// link.
+struct ReceivedRow {
+  double t = 0;
+  std::string sender, receiver;
+  double age = 0;
+};
+std::vector<ReceivedRow> read_received(const std::string& dir) {
+  std::ifstream csv(dir + "/received.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "t,sender,receiver,age");
+  std::vector<ReceivedRow> rows;
+  while (std::getline(csv, line)) {
+    std::stringstream row(line);
+    ReceivedRow r;
+    std::string t, age;
+    std::getline(row, t, ',');
+    std::getline(row, r.sender, ',');
+    std::getline(row, r.receiver, ',');
+    std::getline(row, age, ',');
+    r.t = std::stod(t);
+    r.age = std::stod(age);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+// `ptnsb run ARGUMENTS`; "" when it succeeds, else its exit status and stderr (for the failure).
+std::string run_ptnsb(const std::string& arguments) {
+  const std::string err = testing::fresh_directory("received-stderr").string() + "/stderr";
+  const std::string command = std::string(PTNSB_BINARY) +
+                              " run --no-video --no-figures --no-viewer --quiet --force " +
+                              arguments + " 2>" + err;
+  const int status = std::system(command.c_str());
+  return status == 0 ? std::string()
+                     : command + ": status " + std::to_string(status) + ": " +
+                           testing::read_file(err);
+}
+
+// A fixed delay of d: every receiver holds a value exactly d old once the first message arrives,
+// and until then its senders' values of t0 (age t - t0).
+TEST(Network, ReceivedAgesAreTheDelayOnceTheFirstMessageArrives) {
+  const std::string out = testing::fresh_directory("received-delay").string();
+  ASSERT_EQ("", run_ptnsb("paper-delay --every 1 --set duration=0.2 --out " + out));
+  const Model model = load_scene("paper-delay");
+  const std::vector<ReceivedRow> rows = read_received(out);
+  const std::size_t links = model.network.links.size();
+  ASSERT_EQ(links, 4u);  // L -> 1 -> 2 -> 3 -> 4
+  ASSERT_EQ(rows.size(), links * static_cast<std::size_t>(std::lround(0.2 / model.dt) + 1));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const double t = rows[r].t - model.params.t0;
+    EXPECT_NEAR(rows[r].age, std::min(t, 0.05), 1e-12)
+        << "t = " << rows[r].t << ", " << rows[r].sender << " -> " << rows[r].receiver;
+  }
+  // links.csv's order: the follower links, then the leader's.
+  EXPECT_EQ(rows[0].sender + ">" + rows[0].receiver, "1>2");
+  EXPECT_EQ(rows[3].sender + ">" + rows[3].receiver, "L>1");
+}
+
+// Bursty loss: a link's oldest value over received.csv's steps is links.csv's max_age, and
+// received.csv is only there for a run with a network (a folder run again without one loses it).
+TEST(Network, ReceivedAgesAgreeWithTheLinkCounters) {
+  const std::string out = testing::fresh_directory("received-lossy").string();
+  ASSERT_EQ("", run_ptnsb("paper-lossy --every 1 --out " + out));
+  const std::vector<ReceivedRow> rows = read_received(out);
+  std::map<std::pair<std::string, std::string>, double> oldest;
+  for (const ReceivedRow& r : rows) {
+    double& o = oldest[{r.sender, r.receiver}];
+    o = std::max(o, r.age);
+  }
+  std::ifstream links(out + "/links.csv");
+  std::string line;
+  std::getline(links, line);
+  int compared = 0;
+  while (std::getline(links, line)) {
+    std::vector<std::string> f;
+    std::stringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) f.push_back(field);
+    ASSERT_EQ(f.size(), 8u) << line;
+    const double max_age = std::stod(f[6]);
+    EXPECT_GT(max_age, 0.002) << "the loss should leave some value old: " << line;
+    EXPECT_NEAR(oldest.at({f[0], f[1]}), max_age, 1e-12) << line;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4);
+  // The run's disk estimate counts received.csv at no less than its size.
+  workflow::RunSize size = workflow::run_size_of(load_scene("paper-lossy"));
+  size.every = 1;
+  EXPECT_GE(workflow::estimate_outputs(size).received_bytes,
+            static_cast<double>(std::filesystem::file_size(out + "/received.csv")));
+  ASSERT_EQ("", run_ptnsb("paper-corrected --every 10 --out " + out));
+  EXPECT_FALSE(std::filesystem::exists(out + "/received.csv"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/links.csv"));
 }
 
 // The check's worst-case lag (every link holding its oldest value at once, one step more per

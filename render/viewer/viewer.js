@@ -34,6 +34,17 @@
   // A formation that changes shape: delta_i at each frame's time, F x N x 2 (else offsets holds).
   const moving = D.frames.offsets !== undefined ? new Float32Array(bytes(D.frames.offsets).buffer) : null;
   const neighbours = D.neighbours;  // per follower: the agents it hears (-1 = leader), or null
+  // A network (scene.yaml's `network:`): links[l] = [sender (-1 = leader), receiver] in links.csv's
+  // order, the age up to which each link's value is fresh, and per frame the age of the value each
+  // receiver holds (received.csv), F x L; null for a folder without received.csv.
+  const links = D.links ? D.links.ends : null;
+  const freshAge = D.links ? D.links.fresh_age : null;
+  const L = links ? links.length : 0;
+  const ages = D.frames.ages !== undefined ? new Float32Array(bytes(D.frames.ages).buffer) : null;
+  const incoming = [];  // per follower: the links it receives over
+  for (let i = 0; i < N; ++i) incoming.push([]);
+  for (let l = 0; l < L; ++l) incoming[links[l][1]].push(l);
+  function stale(f, l) { return ages !== null && ages[f * L + l] > freshAge[l] + 1e-9; }
   const t0 = times[0], tEnd = times[F - 1];
 
   // ---- colours: the frames' and the video's (render/palette.hpp, written in by viewer.cpp) ----
@@ -69,11 +80,14 @@
   const scrub = $('scrub'), clock = $('clock'), playButton = $('play');
   const tip = $('tip'), info = $('info');
   const toggles = {};
-  for (const k of ['trails', 'zones', 'targets', 'obstacles', 'safety', 'deadlocks', 'contacts', 'legend']) {
+  for (const k of ['trails', 'zones', 'targets', 'obstacles', 'links', 'safety', 'deadlocks', 'contacts', 'legend']) {
     toggles[k] = $('show-' + k);
   }
-  // Trails of thousands of followers are unreadable and slow: off by default above 200.
+  // Trails of thousands of followers are unreadable and slow: off by default above 200; links
+  // likewise above 400, and absent without a network.
   if (N > 200) toggles.trails.checked = false;
+  if (L > 400) toggles.links.checked = false;
+  if (L === 0) { toggles.links.checked = false; $('links-toggle').style.display = 'none'; }
   $('title').textContent = D.title;
   document.title = D.title + ' - ptnsb viewer';
   scrub.min = t0; scrub.max = tEnd; scrub.value = t0;
@@ -391,6 +405,26 @@
     ctx.fill();
     ctx.stroke();
   }
+  // Every link of the network, sender to receiver: solid while its value is fresh, faint and
+  // dashed once it is older than its delays and broadcast period allow (lost, out of range, out
+  // of sight or not sent).
+  function drawLinks(f) {
+    const end = j => (j < 0 ? [px(leader[f * 2]), py(leader[f * 2 + 1])]
+      : [px(pos[(f * N + j) * 2]), py(pos[(f * N + j) * 2 + 1])]);
+    ctx.lineWidth = 1;
+    for (const old of [false, true]) {
+      ctx.strokeStyle = old ? 'rgba(90, 107, 125, 0.25)' : 'rgba(60, 80, 110, 0.75)';
+      ctx.setLineDash(old ? [3, 4] : []);
+      ctx.beginPath();
+      for (let l = 0; l < L; ++l) {
+        if (stale(f, l) !== old) continue;
+        const a = end(links[l][0]), b = end(links[l][1]);
+        ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]);
+      }
+      ctx.stroke();
+    }
+    ctx.setLineDash([]);
+  }
   function drawSelection(f) {
     if (selected < 0) return;
     const i = selected;
@@ -434,6 +468,7 @@
     ctx.fillStyle = '#fafaf7';
     ctx.fillRect(0, 0, view.width, view.height);
     if (toggles.obstacles.checked) drawObstacles();
+    if (toggles.links.checked) drawLinks(f);
     // Crowds: the zones and discs are written into one pixel layer, drawn over trails and targets.
     crowdFrame = inView(f, Math.max(D.R * cam.scale, 2)) > CROWD;
     if (crowdFrame) {
@@ -584,6 +619,13 @@
     if (flags[f * N + i] & 1) text += 'avoidance active (a neighbour within R)\n';
     text += 'neighbours: ' + (neighbours ? (neighbours[i].length ? neighbours[i].map(agentName).join(', ') : 'none')
       : '(no scene.yaml)');
+    if (L > 0 && ages !== null) {  // what it holds of each sender, and how old (received.csv)
+      text += '\nreceived (age):';
+      for (const l of incoming[i]) {
+        text += '\n  ' + agentName(links[l][0]) + ' ' + ages[f * L + l].toFixed(3) + ' s' +
+          (stale(f, l) ? ' (stale)' : '');
+      }
+    }
     return text;
   }
   function describeRun() {
@@ -771,6 +813,8 @@
     frameTime: () => times[frame],
     frameCount: F,
     followerCount: N,
+    /// the network's links (0 without one)
+    linkCount: L,
     /// true when the last change (scrub, zoom, toggle, ...) has been drawn
     drawn: () => drawnVersion === version,
     /// rAF intervals while playing, and draw() durations, in ms (the last 600 of each)

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <string_view>
 #include <system_error>
 
@@ -237,6 +238,67 @@ std::vector<ContactRow> read_contacts_csv(const std::filesystem::path& file, std
     rows.push_back(std::move(c));
   }
   return rows;
+}
+
+std::vector<float> read_received_csv(const std::filesystem::path& file,
+                                     std::span<const std::pair<std::string, std::string>> ends,
+                                     long samples, const std::function<bool(long)>& keep) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  constexpr std::string_view what = "the received.csv of a run";
+  if (!fs::is_regular_file(file, ec))
+    throw CsvError(file, 0, "is not a regular file (expected the received.csv of a run)");
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  read_line(in, line, kReceivedHeader.size() + 1, file, 1, what);
+  if (line != kReceivedHeader) {
+    throw CsvError(file, 1,
+                   "the header is '" + line + "', expected '" + std::string(kReceivedHeader) + "'");
+  }
+  const auto links = static_cast<long>(ends.size());
+  std::vector<float> ages;
+  std::vector<std::string> fields;
+  long line_number = 1, rows = 0;
+  double sample_time = 0, last_time = -std::numeric_limits<double>::infinity();
+  while (read_line(in, line, kMaxContactsLineBytes, file, line_number + 1, what)) {
+    ++line_number;
+    if (line.empty()) throw CsvError(file, line_number, "blank line (every line is a link's age)");
+    if (!split_csv(line, fields) || fields.size() != 4) {
+      throw CsvError(file, line_number, "expected 4 fields (" + std::string(kReceivedHeader) + ")");
+    }
+    const long sample = links > 0 ? rows / links : 0;
+    const long link = links > 0 ? rows % links : 0;
+    if (sample >= samples) {
+      throw CsvError(file, line_number,
+                     "more rows than " + std::to_string(samples) + " recorded steps of " +
+                         std::to_string(links) + " links (trajectory.csv's steps)");
+    }
+    const double t = number(fields[0], file, line_number, "t");
+    if (link == 0) {
+      if (!(t > last_time)) throw CsvError(file, line_number, "t does not increase");
+      sample_time = last_time = t;
+    } else if (t != sample_time) {
+      throw CsvError(file, line_number, "t differs from its step's first row");
+    }
+    const auto& [sender, receiver] = ends[static_cast<std::size_t>(link)];
+    if (fields[1] != sender || fields[2] != receiver) {
+      throw CsvError(file, line_number,
+                     "link " + fields[1] + " -> " + fields[2] + ", expected " + sender + " -> " +
+                         receiver + " (the scene's network, in links.csv's order)");
+    }
+    const double age = number(fields[3], file, line_number, "age");
+    if (!(age >= 0) || !std::isfinite(age))
+      throw CsvError(file, line_number, "age is not a finite number >= 0");
+    if (keep(sample)) ages.push_back(static_cast<float>(age));
+    ++rows;
+  }
+  if (rows != samples * links) {
+    throw CsvError(file, line_number,
+                   std::to_string(rows) + " rows, expected " + std::to_string(samples * links) +
+                       " (" + std::to_string(samples) + " recorded steps of " +
+                       std::to_string(links) + " links)");
+  }
+  return ages;
 }
 
 }  // namespace ptnsb::csv

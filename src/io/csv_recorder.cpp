@@ -12,63 +12,102 @@
 
 namespace ptnsb {
 
-TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long every,
-                                       bool robot_columns)
-    : path_(path), every_(std::max(1L, every)), robot_columns_(robot_columns) {
+namespace {
+
+// A link's end as links.csv and received.csv name it: the leader is L, a follower its name.
+std::string_view link_end_name(const Model& model, int agent) {
+  return agent == kLeader ? std::string_view("L") : std::string_view(model.followers[agent].name);
+}
+
+}  // namespace
+
+SampledCsvRecorder::SampledCsvRecorder(const std::filesystem::path& path, long every,
+                                       std::string_view header)
+    : path_(path), every_(std::max(1L, every)) {
   // A symbolic link planted in a run folder from someone else is replaced, never followed
   // (base/output_directory.hpp); the descriptor is not inherited by ffmpeg or gnuplot.
   file_ = ::fdopen(create_fresh_file(path), "wb");
   if (file_ == nullptr) {
     throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
   }
-  const std::string header =
-      std::string(robot_columns_ ? csv::kTrajectoryRobotHeader : csv::kTrajectoryHeader) + "\n";
-  if (std::fputs(header.c_str(), file_) < 0) {
+  const std::string first_line = std::string(header) + "\n";
+  if (std::fputs(first_line.c_str(), file_) < 0) {
     error_ = "cannot write " + path.string() + ": " + std::strerror(errno);
   }
 }
 
-TrajectoryRecorder::~TrajectoryRecorder() {
+SampledCsvRecorder::~SampledCsvRecorder() {
   if (file_ != nullptr) std::fclose(file_);
 }
 
-void TrajectoryRecorder::write(const Snapshot& s) {
+void SampledCsvRecorder::write(const Snapshot& s) {
+  line_.clear();
+  format(s, line_);
+  // One fwrite per step: a run stopped between steps leaves only whole lines.
+  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) {
+    error_ = "cannot write " + path_.string() + ": " + std::strerror(errno);
+  }
+  last_written_ = s.state.step;
+}
+
+std::string SampledCsvRecorder::on_step(const Snapshot& s) {
+  if (!error_.empty()) return error_;
+  const bool last = s.state.step == s.model.step_count();
+  if (s.state.step % every_ == 0 || last) write(s);
+  return error_;
+}
+
+void SampledCsvRecorder::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*/) {
+  if (file_ == nullptr) return;
+  if (error_.empty() && last_written_ != final_snapshot.state.step) write(final_snapshot);
+  if (std::fclose(file_) != 0 && error_.empty()) {
+    error_ = "cannot close " + path_.string() + ": " + std::strerror(errno);
+  }
+  file_ = nullptr;
+}
+
+TrajectoryRecorder::TrajectoryRecorder(const std::filesystem::path& path, long every,
+                                       bool robot_columns)
+    : SampledCsvRecorder(path, every,
+                         robot_columns ? csv::kTrajectoryRobotHeader : csv::kTrajectoryHeader),
+      robot_columns_(robot_columns) {}
+
+void TrajectoryRecorder::format(const Snapshot& s, std::string& line) {
   const Model& model = s.model;
   const State& state = s.state;
-  line_.clear();
   auto row = [&](int agent, const Vec2& p, const Vec2& u, const Vec2& phat, double error,
                  double nearest, bool conflict, double heading, const Vec2& body) {
-    append_number(line_, state.time);
-    line_ += ',';
-    line_ += std::to_string(agent);
+    append_number(line, state.time);
+    line += ',';
+    line += std::to_string(agent);
     // Followers' positions are Box2D's float32 values: their shortest decimal is the float's.
     // The leader's are integrated in double, and some of those happen to be exact floats
     // (1.5118115093137874e-15): they keep the double's decimal.
     for (double v : {p.x(), p.y()}) {
-      line_ += ',';
+      line += ',';
       if (agent == 0) {
-        append_number(line_, v);
+        append_number(line, v);
       } else {
-        append_number_or_float(line_, v);
+        append_number_or_float(line, v);
       }
     }
     for (double v : {u.x(), u.y(), phat.x(), phat.y(), error, nearest}) {
-      line_ += ',';
-      append_number(line_, v);
+      line += ',';
+      append_number(line, v);
     }
-    line_ += conflict ? ",1" : ",0";
+    line += conflict ? ",1" : ",0";
     if (robot_columns_) {
       // The heading and the axle point are Box2D's float32 values for a follower.
       for (double v : {heading, body.x(), body.y()}) {
-        line_ += ',';
+        line += ',';
         if (agent == 0) {
-          append_number(line_, v);
+          append_number(line, v);
         } else {
-          append_number_or_float(line_, v);
+          append_number_or_float(line, v);
         }
       }
     }
-    line_ += '\n';
+    line += '\n';
   };
   double leader_nearest = kInfinity;
   for (const Vec2& p : state.position) {
@@ -82,27 +121,25 @@ void TrajectoryRecorder::write(const Snapshot& s) {
         c.nearest_distance, c.conflict, robot_columns_ ? state.heading[i] : 0.0,
         robot_columns_ ? body_position(model, state, i) : state.position[i]);
   }
-  // One fwrite per step: a run stopped between steps leaves only whole lines.
-  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) {
-    error_ = "cannot write " + path_.string() + ": " + std::strerror(errno);
-  }
-  last_written_ = state.step;
 }
 
-std::string TrajectoryRecorder::on_step(const Snapshot& s) {
-  if (!error_.empty()) return error_;
-  const bool last = s.state.step == s.model.step_count();
-  if (s.state.step % every_ == 0 || last) write(s);
-  return error_;
-}
+ReceivedRecorder::ReceivedRecorder(const std::filesystem::path& path, long every)
+    : SampledCsvRecorder(path, every, csv::kReceivedHeader) {}
 
-void TrajectoryRecorder::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*/) {
-  if (file_ == nullptr) return;
-  if (error_.empty() && last_written_ != final_snapshot.state.step) write(final_snapshot);
-  if (std::fclose(file_) != 0 && error_.empty()) {
-    error_ = "cannot close " + path_.string() + ": " + std::strerror(errno);
+void ReceivedRecorder::format(const Snapshot& s, std::string& line) {
+  const Model& model = s.model;
+  const State& state = s.state;
+  const std::vector<NetworkLink>& links = model.network.links;
+  for (std::size_t l = 0; l < links.size() && l < state.heard_sent_step.size(); ++l) {
+    append_number(line, state.time);
+    line += ',';
+    csv::append_csv_field(line, link_end_name(model, links[l].sender));
+    line += ',';
+    csv::append_csv_field(line, link_end_name(model, links[l].receiver));
+    line += ',';
+    append_number(line, static_cast<double>(state.step - state.heard_sent_step[l]) * model.dt);
+    line += '\n';
   }
-  file_ = nullptr;
 }
 
 void ContactsRecorder::on_end(const Snapshot& final_snapshot, const RunEnd& /*end*/) {
@@ -165,16 +202,13 @@ void write_followers_csv(const std::filesystem::path& path, const Model& model,
 void write_links_csv(const std::filesystem::path& path, const Model& model,
                      std::span<const LinkCounters> links, long steps) {
   std::string out = std::string(csv::kLinksHeader) + "\n";
-  const auto name = [&](int index) {
-    return index == kLeader ? std::string("L") : model.followers[index].name;
-  };
   const double dt = model.dt;
   for (std::size_t l = 0; l < links.size() && l < model.network.links.size(); ++l) {
     const NetworkLink& link = model.network.links[l];
     const LinkCounters& c = links[l];
-    csv::append_csv_field(out, name(link.sender));
+    csv::append_csv_field(out, link_end_name(model, link.sender));
     out += ',';
-    csv::append_csv_field(out, name(link.receiver));
+    csv::append_csv_field(out, link_end_name(model, link.receiver));
     out += ',' + std::to_string(c.sent) + ',' + std::to_string(c.delivered) + ',' +
            std::to_string(c.dropped) + ',';
     append_number(out, steps > 0

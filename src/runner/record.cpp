@@ -26,11 +26,16 @@ RecordedRun record_run(const Model& model, const CheckReport& report,
   std::optional<TrajectoryRecorder> trajectory;
   if (write && options.every > 0)
     trajectory.emplace(options.out / "trajectory.csv", options.every, model.has_turning_robots());
+  // What each receiver holds, at the steps trajectory.csv records (the viewer's links).
+  std::optional<ReceivedRecorder> received;
+  if (trajectory && model.network.present)
+    received.emplace(options.out / "received.csv", options.every);
   std::optional<ContactsRecorder> contacts;
   if (write) contacts.emplace(options.out / "contacts.csv");
   std::vector<Monitor*> monitors{&metrics};
   if (contacts) monitors.push_back(&*contacts);
   if (trajectory) monitors.push_back(&*trajectory);
+  if (received) monitors.push_back(&*received);
   monitors.insert(monitors.end(), options.monitors.begin(), options.monitors.end());
 
   RunOptions run_options;
@@ -42,7 +47,7 @@ RecordedRun record_run(const Model& model, const CheckReport& report,
   end = run_simulation(model, monitors, run_options);
   for (const std::string& error :
        {trajectory ? trajectory->error() : std::string(),
-        contacts ? contacts->error() : std::string(),
+        received ? received->error() : std::string(), contacts ? contacts->error() : std::string(),
         options.monitor_error ? options.monitor_error() : std::string()}) {
     if (!error.empty() && end.status == RunStatus::completed) {
       end.status = RunStatus::failed;
@@ -61,6 +66,11 @@ RecordedRun record_run(const Model& model, const CheckReport& report,
         // does not have. remove() takes a link itself, never what it points at.
         std::error_code ignored;
         std::filesystem::remove(options.out / "links.csv", ignored);
+      }
+      if (!received) {
+        // Likewise, and for a run that records no trajectory: its steps would not match.
+        std::error_code ignored;
+        std::filesystem::remove(options.out / "received.csv", ignored);
       }
     } catch (const std::exception& e) {
       if (end.status == RunStatus::completed) {

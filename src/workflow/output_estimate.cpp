@@ -28,6 +28,10 @@ constexpr double kTrajectoryBytesPerRow = 170;
 // Measured on robotarium-arena: 110 bytes per row as point robots, 167 as diff_drive.
 constexpr double kTrajectoryRobotBytesPerRow = 60;
 constexpr double kTrajectoryHeaderBytes = 80;
+// received.csv: 16.4 bytes per row on swarm-1k-range (`ptnsb run swarm-1k-range --duration 0.1
+// --every 1`, (file size - 22) / rows), 14.1 on paper-lossy (6 s). A row is t, two names and an
+// age; longer names and times with more digits make it longer, so the estimate takes about twice.
+constexpr double kReceivedBytesPerRow = 30;
 // figures/: the .dat files gnuplot reads plus the PNG and SVG figures, per trajectory row: 186
 // (paper-corrected, 6 s), 169 (60 s) and 201 (swarm-1k with 200 followers, 2 s).
 constexpr double kFigureBytesPerRow = 210;
@@ -109,6 +113,8 @@ OutputEstimate estimate_outputs(const RunSize& s) {
         e.trajectory_rows *
             (kTrajectoryBytesPerRow + (s.robot_columns ? kTrajectoryRobotBytesPerRow : 0.0));
     if (s.figures) e.figures_bytes = e.trajectory_rows * kFigureBytesPerRow;
+    e.received_bytes =
+        static_cast<double>(recorded) * static_cast<double>(s.network_links) * kReceivedBytesPerRow;
   }
   const double pixels = static_cast<double>(s.width) * static_cast<double>(s.height);
   const auto frames = static_cast<double>(s.frames);
@@ -206,6 +212,7 @@ RunSize run_size_of(const Model& model) {
     size.own_position_slots = localisation_delay_steps(model.sensing, model.dt) + 1;
   }
   size.network_bytes = static_cast<double>(NetworkStage::memory_estimate(model));
+  if (model.network.present) size.network_links = static_cast<long>(model.network.links.size());
   return size;
 }
 

@@ -30,6 +30,8 @@ struct RunSize {
   long own_position_slots = 0;
   /// `network:`: the bytes of its histories, queues and counters (NetworkStage::memory_estimate).
   double network_bytes = 0;
+  /// `network:`: its links (NetworkModel::links), one row each per recorded step of received.csv.
+  long network_links = 0;
 };
 
 /// The model's part of a RunSize: followers, obstacles, steps and the robot columns; the caller
@@ -43,13 +45,14 @@ struct OutputEstimate {
   double trajectory_rows = 0;  ///< rows of trajectory.csv, header excluded
   double trajectory_bytes = 0, figures_bytes = 0, video_bytes = 0, frames_bytes = 0;
   double viewer_bytes = 0;
+  double received_bytes = 0;   ///< received.csv: a network's links, per recorded step
   double followers_bytes = 0;  ///< followers.csv, one row per follower
   double fixed_bytes = 0;      ///< summary.json and contacts.csv with no contacts
   double memory_bytes = 0;     ///< the run's own memory (followers, buffers, rendering, ffmpeg)
   /// Sum of the file sizes.
   double disk_bytes() const {
     return trajectory_bytes + figures_bytes + video_bytes + frames_bytes + viewer_bytes +
-           followers_bytes + fixed_bytes;
+           received_bytes + followers_bytes + fixed_bytes;
   }
 };
 

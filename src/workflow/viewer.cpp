@@ -87,6 +87,13 @@ struct RunFacts {
   /// The scene, when its formation changes shape: the page draws the targets of each frame's
   /// time (frames.offsets), delta_i(t) from it.
   std::shared_ptr<const Model> moving_shape;
+  /// With a network (scene.yaml's `network:`): each link's sender and receiver (-1: the leader)
+  /// and names as received.csv gives them, in NetworkModel::links order, and the age (s) up to
+  /// which a working link's value is fresh: its longest delay plus its sender's broadcast period,
+  /// less a step. The page fades a link whose value is older.
+  std::vector<std::pair<int, int>> links;
+  std::vector<std::pair<std::string, std::string>> link_names;
+  std::vector<double> fresh_age;
 };
 
 // Bytes one frame of `followers` followers takes in the page.
@@ -132,6 +139,18 @@ RunFacts run_facts(const fs::path& dir, const json& summary) {
     facts.offsets = std::move(offsets);
     facts.neighbours = std::move(neighbours);
     facts.obstacles = model.obstacles;
+    if (model.network.present) {
+      const auto name = [&](int agent) {
+        return agent == kLeader ? std::string("L") : model.followers[agent].name;
+      };
+      for (const NetworkLink& link : model.network.links) {
+        facts.links.emplace_back(link.sender == kLeader ? -1 : link.sender, link.receiver);
+        facts.link_names.emplace_back(name(link.sender), name(link.receiver));
+        const long period = link.sender == kLeader ? 1 : model.network.broadcast_period_steps;
+        facts.fresh_age.push_back(static_cast<double>(link.max_delay_steps + period - 1) *
+                                  model.dt);
+      }
+    }
     if (model.offsets_vary()) facts.moving_shape = std::make_shared<const Model>(model);
     return facts;
   }
@@ -166,6 +185,8 @@ RunFacts run_facts(const fs::path& dir, const json& summary) {
 // The frames kept from trajectory.csv: every `stride`-th recorded sample, and the last.
 struct Frames {
   long recorded = 0;
+  long stride = 1;  // samples between two kept frames (and the last one is kept)
+  bool kept(long sample) const { return sample % stride == 0 || sample == recorded - 1; }
   std::vector<double> times, leader;
   std::vector<float> positions, errors, speeds;
   std::vector<std::uint8_t> flags;
@@ -266,7 +287,7 @@ Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
     Frames frames;
     frames.recorded = rows / agents;
     frames.robots = reader.robot_columns();
-    const long stride = frame_stride(frames.recorded, followers, frames.robots, budget_bytes);
+    frames.stride = frame_stride(frames.recorded, followers, frames.robots, budget_bytes);
     std::vector<double> values;
     while (reader.next(values)) {
       if (reader.agent() >= agents) {
@@ -275,9 +296,7 @@ Frames read_frames(const fs::path& file, int followers, double budget_bytes) {
                  std::to_string(followers) + " followers");
       }
       const long sample = reader.steps() - 1;
-      if (sample % stride == 0 || sample == frames.recorded - 1) {
-        add_row(frames, reader.agent(), values);
-      }
+      if (frames.kept(sample)) add_row(frames, reader.agent(), values);
     }
     if (reader.agent_count() != agents) {
       fail(file, 0,
@@ -524,7 +543,8 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
   // base64.
   const double per_frame =
       bytes_per_frame(facts.followers, has_robot_columns(dir / "trajectory.csv")) +
-      (facts.moving_shape ? 8.0 * 4 / 3 * facts.followers : 0.0);
+      (facts.moving_shape ? 8.0 * 4 / 3 * facts.followers : 0.0) +
+      4.0 * 4 / 3 * static_cast<double>(facts.links.size());  // received.csv's ages
   if (budget < 2 * per_frame) {
     throw std::runtime_error("viewer: " + too_many_followers(facts.followers));
   }
@@ -547,6 +567,23 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
       }
     }
     data["frames"]["offsets"] = base64(offsets);
+  }
+  if (!facts.links.empty()) {
+    data["links"] = {{"ends", facts.links}, {"fresh_age", facts.fresh_age}};
+    // Each kept frame's ages, F x links, when the run recorded them (an older folder has none:
+    // the page then draws every link as it is without ages).
+    const fs::path received = dir / "received.csv";
+    std::error_code ec;
+    if (fs::exists(received, ec)) {
+      std::vector<float> ages;
+      try {
+        ages = csv::read_received_csv(received, facts.link_names, frames.recorded,
+                                      [&](long sample) { return frames.kept(sample); });
+      } catch (const csv::CsvError& e) {
+        throw std::runtime_error("viewer: " + std::string(e.what()));
+      }
+      data["frames"]["ages"] = base64(ages);
+    }
   }
   const std::string html = page_with(data);
   ViewerResult result;

@@ -67,6 +67,9 @@ COMMANDS = [
     ("run", nothing, lambda d: [PTNSB, "run", "paper-corrected", "--out", d, "--force",
                                 "--duration", "1", "--video", "--figures", "--frames",
                                 "--viewer"]),
+    # a network's outputs too: links.csv and received.csv
+    ("run-network", nothing, lambda d: [PTNSB, "run", "paper-lossy", "--out", d, "--force",
+                                        "--duration", "1", "--no-video", "--no-figures"]),
     ("render", make_run_folder, lambda d: [PTNSB, "render", d, "--video", "--frames"]),
     ("figures", make_run_folder, lambda d: [PTNSB, "figures", d]),
     ("sweep", nothing, lambda d: [PTNSB, "sweep", SWEEP_FILE, "--out", d]),

@@ -11,7 +11,8 @@ view and then zoomed in on each follower until one recorded step moves it by 6 p
 that a page drawing the next or the previous step fails); then each toggle changes pixels, and
 only where its layer is (trails, R zones, targets, safety activity in this run; obstacles,
 deadlocks and contacts in a copy of it whose files list one of each, redrawn with `ptnsb render
-DIR --viewer`).
+DIR --viewer`); on paper-lossy, the links toggle draws each link between its two ends and a
+follower's description lists received.csv's ages of what it holds, old ones marked stale.
 
 pictures (part of correctness): the doorway without avoidance and safety (`--set avoidance=false --set safety=false`:
 contacts between followers and with the walls) shows summary.json's two contact counts in its info
@@ -413,8 +414,58 @@ def correctness(ptnsb, work, screenshots):
         page = Page(driver, os.path.join(paper, "viewer.html"))
         check_plot_text(page, "paper")
         pictures(ptnsb, work, driver)
+        network_links(ptnsb, work, driver)
     finally:
         driver.quit()
+
+
+def segment_distance(p, a, b):
+    """Distance from p to the segment a-b, in pixels."""
+    ax, ay = b[0] - a[0], b[1] - a[1]
+    length2 = ax * ax + ay * ay
+    u = 0 if length2 == 0 else max(0, min(1, ((p[0] - a[0]) * ax + (p[1] - a[1]) * ay) / length2))
+    return distance(p, (a[0] + u * ax, a[1] + u * ay))
+
+
+def network_links(ptnsb, work, driver):
+    """paper-lossy's links at a time when bursts have left some value old: the links toggle
+    draws every link, sender to receiver, and nothing else; hovering a follower lists what it
+    holds of each sender with received.csv's age, old ones marked stale."""
+    lossy = os.path.join(work, "lossy")
+    run(ptnsb, "run", "paper-lossy", "--out", lossy, "--force", "--every", "1", "--no-video",
+        "--no-figures", "-q")
+    rows, order = read_trajectory(os.path.join(lossy, "trajectory.csv"))
+    names = {"L": 0, "1": 1, "2": 2, "3": 3, "4": 4}  # agent numbers of trajectory.csv
+    received = {}
+    with open(os.path.join(lossy, "received.csv")) as f:
+        check(next(f).strip() == "t,sender,receiver,age", "received.csv's header")
+        for line in f:
+            t, sender, receiver, age = line.strip().split(",")
+            received.setdefault(t, []).append((sender, receiver, float(age)))
+    # A fixed delay of 0 (fresh: age 0): a time with a stale link and a fresh one, after t = 1.
+    when = next((t for t in order if float(t) > 1 and any(a > 0 for *_, a in received[t]) and
+                 any(a == 0 for *_, a in received[t])), None)
+    if not check(when is not None, "paper-lossy never holds an old value beside a fresh one"):
+        return
+    page = Page(driver, os.path.join(lossy, "viewer.html"))
+    check(page.js("return window.ptnsbViewer.linkCount;") == 4, "the page has not 4 links")
+    page.scrub(float(when))
+    check(page.js("return window.ptnsbViewer.frameTime();") == float(when),
+          f"the page shows t = {page.js('return window.ptnsbViewer.frameTime();')}, not {when}")
+    ends = [(page.project(*rows[when][names[s]]), page.project(*rows[when][names[r]]))
+            for s, r, _ in received[when]]
+    middles = [((a[0] + b[0]) / 2, (a[1] + b[1]) / 2) for a, b in ends]
+    check_toggle(page, "links",
+                 lambda x, y: any(segment_distance((x, y), a, b) <= 3 for a, b in ends), middles,
+                 "the segments from each link's sender to its receiver")
+    for sender, receiver, age in received[when]:
+        text = page.js("return window.ptnsbViewer.describe(arguments[0]);", names[receiver] - 1)
+        line = ("leader" if sender == "L" else sender) + f" {age:.3f} s" + (" (stale)" if age > 0 else "")
+        check(re.search("^  " + re.escape(line) + "$", text, re.M) is not None,
+              f"follower {receiver}'s description lacks '{line}' at t = {when}: {text!r}")
+    print(f"links: 4 links drawn at t = {when}, ages {[a for *_, a in received[when]]} listed")
+    errors = page.console_errors()
+    check(not errors, f"console errors: {errors}")
 
 
 def frames_palette():

@@ -5,10 +5,13 @@
 /// are csv_schema.hpp's.
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <istream>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace ptnsb::csv {
@@ -101,6 +104,17 @@ struct ContactRow {
 /// quoting, csv::append_csv_field), step, t, x, y finite numbers, no line longer than
 /// kMaxContactsLineBytes. Throws CsvError.
 std::vector<ContactRow> read_contacts_csv(const std::filesystem::path& file, std::size_t limit);
+
+/// received.csv of a run folder, read for the viewer: `ends` names each link's sender and
+/// receiver (NetworkModel::links order, as the writer names them), `samples` is the number of
+/// steps trajectory.csv records, and the ages of the samples `keep` selects come back sample after
+/// sample, link after link (float32, s). Valid as contacts.csv is: a regular file,
+/// kReceivedHeader, then per sample one row per link in order with its names, one t per sample
+/// increasing, each age a finite number >= 0, exactly `samples` samples. Throws CsvError naming
+/// the line.
+std::vector<float> read_received_csv(const std::filesystem::path& file,
+                                     std::span<const std::pair<std::string, std::string>> ends,
+                                     long samples, const std::function<bool(long)>& keep);
 
 /// Splits one CSV line into fields per RFC 4180 (quoted fields, doubled quotes); false when a
 /// quote is not closed.

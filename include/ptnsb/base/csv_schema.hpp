@@ -49,6 +49,11 @@ inline constexpr std::string_view kFollowersHeader =
 inline constexpr std::string_view kLinksHeader =
     "sender,receiver,sent,delivered,dropped,mean_age,max_age,time_in_range";
 
+/// received.csv's header line, without the newline: per step trajectory.csv records, one row per
+/// link of the network in links.csv's order: the age (s) of the value the receiver holds from the
+/// sender (now minus the step it was sent at).
+inline constexpr std::string_view kReceivedHeader = "t,sender,receiver,age";
+
 /// Appends `text` as one CSV field per RFC 4180: as it is, unless it holds a comma, a double
 /// quote, CR or LF; then inside double quotes, each double quote doubled (`a,"b` -> `"a,""b"`).
 /// Every CSV writer puts text fields (names) through here, so no name can shift a column.

@@ -4,42 +4,72 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "ptnsb/checks/run_metrics.hpp"
 #include "ptnsb/sim/monitor.hpp"
 
 namespace ptnsb {
 
-/// Streams `trajectory.csv`: t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,
-/// conflict. Agent 0 is the leader (phat = its position, formation error 0, nearest distance to the
-/// nearest follower); agents 1..N are the followers in scene order. Every `every`-th step is
-/// recorded, and always the last one. Numbers are shortest round-trip decimals (x and y of the
-/// float's when they are float32 values, as Box2D's are), so two identical
-/// runs give byte-identical files. Rows are written whole; an I/O error stops the run.
-class TrajectoryRecorder : public Monitor {
+/// A CSV file streamed during a run, one block of rows per recorded step: every `every`-th step
+/// and always the last one. The header goes first; each step's rows are formatted whole and
+/// written with one fwrite, so a run stopped between steps leaves only whole lines; an I/O error
+/// stops the run. trajectory.csv and received.csv record the same steps.
+class SampledCsvRecorder : public Monitor {
  public:
-  /// Opens `path` for writing; throws std::runtime_error if it cannot. `robot_columns` adds
-  /// heading, body_x and body_y (csv::kTrajectoryRobotColumns): for a model with robots that turn
-  /// (Model::has_turning_robots()).
-  TrajectoryRecorder(const std::filesystem::path& path, long every = 1, bool robot_columns = false);
-  ~TrajectoryRecorder() override;
-  TrajectoryRecorder(const TrajectoryRecorder&) = delete;
-  TrajectoryRecorder& operator=(const TrajectoryRecorder&) = delete;
+  ~SampledCsvRecorder() override;
+  SampledCsvRecorder(const SampledCsvRecorder&) = delete;
+  SampledCsvRecorder& operator=(const SampledCsvRecorder&) = delete;
 
   std::string on_step(const Snapshot& snapshot) override;
   void on_end(const Snapshot& final_snapshot, const RunEnd& end) override;
   /// Error from writing or closing the file (empty if none).
   const std::string& error() const { return error_; }
 
+ protected:
+  /// Creates `path` (a planted symbolic link is replaced, never followed) and writes `header`
+  /// and a newline; throws std::runtime_error if it cannot create it.
+  SampledCsvRecorder(const std::filesystem::path& path, long every, std::string_view header);
+  /// Appends the rows of one recorded step to `line`.
+  virtual void format(const Snapshot& snapshot, std::string& line) = 0;
+
  private:
   void write(const Snapshot& snapshot);
   std::filesystem::path path_;
   std::FILE* file_ = nullptr;
   long every_ = 1;
-  bool robot_columns_ = false;
   long last_written_ = -1;
   std::string line_;
   std::string error_;
+};
+
+/// Streams `trajectory.csv`: t,agent,x,y,u_x,u_y,phat_x,phat_y,formation_error,nearest_distance,
+/// conflict. Agent 0 is the leader (phat = its position, formation error 0, nearest distance to the
+/// nearest follower); agents 1..N are the followers in scene order. Numbers are shortest
+/// round-trip decimals (x and y of the float's when they are float32 values, as Box2D's are), so
+/// two identical runs give byte-identical files.
+class TrajectoryRecorder : public SampledCsvRecorder {
+ public:
+  /// Opens `path` for writing; throws std::runtime_error if it cannot. `robot_columns` adds
+  /// heading, body_x and body_y (csv::kTrajectoryRobotColumns): for a model with robots that turn
+  /// (Model::has_turning_robots()).
+  TrajectoryRecorder(const std::filesystem::path& path, long every = 1, bool robot_columns = false);
+
+ private:
+  void format(const Snapshot& snapshot, std::string& line) override;
+  bool robot_columns_ = false;
+};
+
+/// Streams `received.csv` (csv::kReceivedHeader) for a model with a network: per recorded step,
+/// one row per link of NetworkModel::links, the age (s) of the value its receiver holds from its
+/// sender, State::heard_sent_step to now. The viewer fades a link whose value is old and lists a
+/// follower's ages.
+class ReceivedRecorder : public SampledCsvRecorder {
+ public:
+  ReceivedRecorder(const std::filesystem::path& path, long every = 1);
+
+ private:
+  void format(const Snapshot& snapshot, std::string& line) override;
 };
 
 /// Writes contacts.csv at the end of the run (write_contacts_csv); never stops the run.
