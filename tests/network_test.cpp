@@ -391,9 +391,9 @@ std::string run_ptnsb(const std::string& arguments) {
                               " run --no-video --no-figures --no-viewer --quiet --force " +
                               arguments + " 2>" + err;
   const int status = std::system(command.c_str());
-  return status == 0 ? std::string()
-                     : command + ": status " + std::to_string(status) + ": " +
-                           testing::read_file(err);
+  return status == 0
+             ? std::string()
+             : command + ": status " + std::to_string(status) + ": " + testing::read_file(err);
 }
 
 // A fixed delay of d: every receiver holds a value exactly d old once the first message arrives,
@@ -533,6 +533,23 @@ TEST(Network, TheCheckWarnsOfFollowersOutOfReachAtTheStart) {
   EXPECT_TRUE(
       check_scene(load_scene("paper-corrected", std::vector<Override>{{"network", "{range: 0.8}"}}))
           .network_unreachable_at_start.empty());
+}
+
+// A network that loses every message: every follower's estimate keeps its start, which the check
+// says (it once divided by zero on the empty system of followers that hear anything), and the run
+// goes to its end.
+TEST(Network, ANetworkThatDeliversNothingIsWarnedOfAndRuns) {
+  const Model model =
+      load_scene("paper-corrected", std::vector<Override>{{"network", "{loss: 1}"}});
+  const CheckReport report = check_scene(model);
+  bool warned = false;
+  for (const Finding& f : report.findings) warned |= f.code == "network_never_delivers";
+  EXPECT_TRUE(warned);
+  EXPECT_TRUE(std::isinf(report.network_max_lag));
+  RunEnd end;
+  testing::run_metrics(model, &end);
+  EXPECT_EQ(end.status, RunStatus::completed) << end.reason;
+  EXPECT_EQ(end.network.delivered, 0);
 }
 
 // The run's memory estimate counts the network's buffers as the stage allocates them: every

@@ -242,6 +242,12 @@ std::vector<double> network_lags(const Model& m, const std::vector<double>& age)
       entries.emplace_back(index[i], index[s->sender], -s->weight);
     }
   }
+  if (count == 0) {
+    // Every follower is stale (every link loses every message): nothing to solve, and Eigen's
+    // SparseLU divides by zero on an empty matrix.
+    std::fill(lag.begin(), lag.end(), kInfinity);
+    return lag;
+  }
   Eigen::SparseMatrix<double> h(count, count);
   h.setFromTriplets(entries.begin(), entries.end());
   Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
