@@ -34,7 +34,7 @@ target_link_libraries(ptnsb_geometry PUBLIC ptnsb_base Eigen3::Eigen
 
 add_library(ptnsb_model STATIC
 model/compile.cpp model/expression.cpp model/graph.cpp model/model.cpp model/moving_targets.cpp
-  model/network.cpp model/parameter_table.cpp model/sensing.cpp)
+  model/network.cpp model/parameter_table.cpp model/sensing.cpp model/actuation.cpp)
 target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::muparser
   $<BUILD_INTERFACE:ptnsb_warnings>)
 
@@ -54,7 +54,7 @@ target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/network_stage.cpp
-  sim/own_position_sensor.cpp sim/plant.cpp sim/simulation.cpp sim/stepper.cpp)
+  sim/own_position_sensor.cpp sim/seen_position_sensor.cpp sim/plant.cpp sim/simulation.cpp sim/stepper.cpp)
 target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 # The shipped scenes: every scenes/*.yaml and scenes/liveness/*.yaml (the liveness benchmark's,

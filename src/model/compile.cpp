@@ -302,6 +302,12 @@ void validate(const Model& m) {
         format_number(m.duration));
   }
   check_sensing(m.sensing, m.dt, m.duration);
+  check_actuation(m.actuation);
+  if (m.has_turning_robots() && (m.actuation.active() || senses_neighbours(m.sensing, m.dt))) {
+    throw ModelError(m.actuation.active() ? "actuation" : "sensing",
+                     "expected point robots: a lagged or noisy actuation and late or noisy "
+                     "measurements of the neighbours are modelled for point robots only");
+  }
   check_finite(m.leader_start, "leader.start");
   for (const VectorExpression* f : {&m.leader_input, &m.disturbance}) {
     if (!f->x || !f->y) {
@@ -355,6 +361,7 @@ Model compile(ModelDef def) {
   m.dt = def.dt;
   m.duration = def.duration;
   m.sensing = def.sensing;
+  m.actuation = def.actuation;
   m.leader_start = def.leader_start;
   const auto zero = std::make_shared<const Expression>("0");
   auto or_zero = [&](std::shared_ptr<const Expression> f) { return f ? f : zero; };

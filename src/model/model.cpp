@@ -84,6 +84,7 @@ State State::initial(const Model& model) {
     }
     s.heard_sent_step.assign(model.network.links.size(), 0);
   }
+  if (model.actuation.lag > 0) s.actuator_velocity.assign(n, Vec2::Zero());
   if (model.offsets_vary()) {
     s.offset.reserve(n);
     s.offset_rate.reserve(n);

@@ -27,6 +27,11 @@ class ConstraintList {
     }
     ++count_;
   }
+  /// The half-planes added so far, to change in place.
+  std::span<HalfPlane> edit() {
+    return count_ <= on_stack_.size() ? std::span<HalfPlane>(on_stack_.data(), count_)
+                                      : std::span<HalfPlane>(spill_);
+  }
   std::span<const HalfPlane> view() const {
     return count_ <= on_stack_.size() ? std::span<const HalfPlane>(on_stack_.data(), count_)
                                       : std::span<const HalfPlane>(spill_);

@@ -77,6 +77,9 @@ struct FollowerView {
   const SafetyFollowerState& now;
   double speed_bound;
   double disturbance;  // the bound the constraints guard against: k_w, plus the arc of turning
+  // added to an obstacle's contact distance: safety_margin, with `sensing:` plus the inflation
+  // E and less the worst-case adversary's b
+  double obstacle_margin;
 };
 
 // The speed limit alone (the safety layer off).
@@ -150,7 +153,7 @@ void add_obstacle_constraints(const FollowerView& f, const FollowerCommand& comm
   const Model& model = f.model;
   const Parameters& p = model.params;
   if (!model.has_obstacles()) return;
-  const double reach_o = f.radius + kPolygonSkin + p.safety_margin +
+  const double reach_o = f.radius + kPolygonSkin + f.obstacle_margin +
                          model.dt * (f.speed_bound + f.disturbance) / p.safety_gain;
   // The nominal command's (6) looked for obstacles within R of the same snapshot position with the
   // same surface_point(): if it found none (nearest_obstacle < 0), none is within reach_o <= R
@@ -163,7 +166,7 @@ void add_obstacle_constraints(const FollowerView& f, const FollowerCommand& comm
             obstacle_constraint({.distance = sp.distance,
                                  .normal = sp.normal,
                                  .contact_distance = obstacle_contact_distance(shape, f.radius),
-                                 .margin = p.safety_margin,
+                                 .margin = f.obstacle_margin,
                                  .dt = model.dt,
                                  .disturbance = f.disturbance,
                                  .kappa = p.safety_gain}));
@@ -347,7 +350,11 @@ double own_speed_bound(const Follower& f, double filter_bound) {
 
 }  // namespace
 
-SafetyFilterDef safety_filter_def(const Model& model) {
+namespace {
+
+// The filter settings of the parameters and robots alone, before the imperfections of
+// `sensing:` and `actuation:`.
+SafetyFilterDef exact_filter_def(const Model& model) {
   const Parameters& p = model.params;
   SafetyFilterDef def{.dt = model.dt,
                       .margin = p.safety_margin,
@@ -376,10 +383,41 @@ SafetyFilterDef safety_filter_def(const Model& model) {
   return def;
 }
 
+}  // namespace
+
+double body_speed_bound(const Model& model) {
+  return command_speed_bound(model) + model.params.k_w + model.actuation.noise;
+}
+
+double sensing_inflation(const Model& model) {
+  const Sensing& s = model.sensing;
+  if (!s.inflate || !senses_neighbours(s, model.dt)) return 0;
+  const double bound = sensing_error_bound(s, model.dt, body_speed_bound(model));
+  return std::isfinite(bound) ? bound : 0.0;  // an unbounded Gaussian: no bound (the check warns)
+}
+
+double worst_case_sensing_error(const Model& model) {
+  const PositionNoise& noise = model.sensing.position_noise;
+  return noise.kind == PositionNoise::Kind::worst_case && noise.active() ? noise.bound : 0.0;
+}
+
+SafetyFilterDef safety_filter_def(const Model& model) {
+  SafetyFilterDef def = exact_filter_def(model);
+  // The actuation's velocity error is one more disturbance on top of every command.
+  if (model.actuation.noise > 0) def.k_w += model.actuation.noise;
+  // Each end of a pair is seen within E of where it is (noise and delay): the pair keeps 2 E more.
+  // The worst-case adversary sees every distance b too long at each end, 2 b for a pair; the
+  // constraint reads the distance only as d - D, so that is D 2 b shorter.
+  if (senses_neighbours(model.sensing, model.dt)) {
+    def.margin += 2 * (sensing_inflation(model) - worst_case_sensing_error(model));
+  }
+  return def;
+}
+
 double command_speed_bound(const Model& model) {
   const Parameters& p = model.params;
   if (!safety_stage_active(model)) return kInfinity;
-  SafetyFilterDef def = safety_filter_def(model);
+  SafetyFilterDef def = exact_filter_def(model);
   def.k_w = p.k_w;  // S is what Box2D allows less the disturbance proper
   const double filter_bound =
       p.safety || std::isfinite(p.max_speed) ? filter_speed_bound(def) : kInfinity;
@@ -415,7 +453,12 @@ SafetyStage::SafetyStage(const Model& model)
       active_(safety_stage_active(model)),
       speed_bound_(command_speed_bound(model)),
       reach_(safety_reach(model, speed_bound_)),
-      filter_(safety_filter_def(model)) {
+      filter_(safety_filter_def(model)),
+      obstacle_margin_(model.params.safety_margin),
+      lag_factor_(lag_factor(model.actuation, model.dt)) {
+  if (senses_neighbours(model.sensing, model.dt)) {
+    obstacle_margin_ += sensing_inflation(model) - worst_case_sensing_error(model);
+  }
   radii_.reserve(model.followers.size());
   for (const Follower& f : model.followers) radii_.push_back(f.extent());
   current_.reserve(model.followers.size());
@@ -440,6 +483,16 @@ void SafetyStage::prepare(const State& state) {
 }
 
 namespace {
+
+// `actuation.lag`: the body moves at x' + w + noise with x' = a x + (1 - a) u, so each half-plane
+// n.v >= b that the proof needs of the velocity held is one on the command,
+// n.u >= (b - a n.x) / (1 - a): still linear in u (docs/imperfect-information.md).
+void constrain_lagged_velocity(double a, const Vec2& actuator_velocity,
+                               ConstraintList& constraints) {
+  for (HalfPlane& h : constraints.edit()) {
+    h.offset = (h.offset - a * h.normal.dot(actuator_velocity)) / (1 - a);
+  }
+}
 
 // The speed limit and a diff_drive robot's wheel limit alone (the safety layer off).
 void limit_speed_and_wheels(double speed_bound, const WheelLimit& wheels,
@@ -589,7 +642,8 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
                        .radius = model_.followers[i].extent(),
                        .now = now,
                        .speed_bound = speed_bound_,
-                       .disturbance = filter_.k_w};
+                       .disturbance = filter_.k_w,
+                       .obstacle_margin = obstacle_margin_};
   const bool resolving = state.time < now.resolving_until;
   const FollowedWall wall = resolving ? followed_wall(f) : FollowedWall{};
   ConstraintList constraints;
@@ -601,6 +655,9 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
                                                  .reach = reach_};
   const int yield_to = add_neighbour_half_planes(f, neighbours, current_, constraints);
   add_obstacle_constraints(f, command, constraints);
+  if (!state.actuator_velocity.empty()) {
+    constrain_lagged_velocity(lag_factor_, state.actuator_velocity[i], constraints);
+  }
   const bool yielding = yield_to >= 0;
   Vec2 aside{0, 0};
   Vec2 nominal = deadlock_turn(f, resolving, wall, command);
@@ -640,7 +697,8 @@ void SafetyStage::detect_deadlock(const State& state, int i, FollowerCommand& co
                        .radius = model_.followers[i].extent(),
                        .now = current_[i],
                        .speed_bound = speed_bound_,
-                       .disturbance = filter_.k_w};
+                       .disturbance = filter_.k_w,
+                       .obstacle_margin = obstacle_margin_};
   next_[i] = progress_bookkeeping(f, command.safety_changed, command);
 }
 

@@ -56,7 +56,7 @@ constexpr std::string_view kLeaderName = "L";
 using NodeIndex = std::unordered_map<std::string, YAML::Node>;
 constexpr std::string_view kTopLevelKeys[] = {
     "name",  "description", "time",      "parameters", "leader",  "disturbance", "followers",
-    "graph", "generate",    "obstacles", "offsets",    "network", "sensing"};
+    "graph", "generate",    "obstacles", "offsets",    "network", "sensing",     "actuation"};
 // The name a run folder gives the copy of a leader's recorded path (leader.path.file).
 constexpr std::string_view kLeaderPathCopy = "leader-path.csv";
 // The largest leader path file read: the scene's own limit.
@@ -668,7 +668,7 @@ YAML::Node locate(const YAML::Node& root, const NodeIndex& nodes,
     path.resize(cut);
   }
   for (const char* top : {"time", "parameters", "leader", "disturbance", "graph", "obstacles",
-                          "offsets", "network", "sensing"}) {
+                          "offsets", "network", "sensing", "actuation"}) {
     if (path == top && root[top].IsDefined()) return root[top];
   }
   return root;
@@ -1043,6 +1043,8 @@ Model load_scene_text(std::string_view yaml, const std::string& source,
   if (root["obstacles"].IsDefined()) read_obstacles(r, root["obstacles"], m, nodes);
   if (root["sensing"].IsDefined())
     scene_reading::read_sensing(r, root["sensing"], m.sensing, nodes);
+  if (root["actuation"].IsDefined())
+    scene_reading::read_actuation(r, root["actuation"], m.actuation, nodes);
   // Followers and graph: explicit, or generated (src/scene/procedural_reader.hpp).
   const YAML::Node generate = root["generate"];
   const procedural::GenerateSpec spec = generate.IsDefined()

@@ -3,6 +3,41 @@
 #include "ptnsb/geometry/vec2.hpp"
 
 namespace ptnsb::scene_reading {
+namespace {
+
+// `sensing.position_noise`: b (uniform in the disc), {gaussian: sigma, bound: b} or
+// {worst_case: b}.
+void read_position_noise(const Reader& r, const YAML::Node& noise, const std::string& p,
+                         PositionNoise& n, std::unordered_map<std::string, YAML::Node>& nodes) {
+  nodes[p] = noise;
+  if (noise.IsMap() && noise["worst_case"].IsDefined()) {
+    r.check_keys(noise, p, {"worst_case"});
+    n.kind = PositionNoise::Kind::worst_case;
+    n.bound = r.number(noise["worst_case"], child(p, "worst_case"));
+    nodes[child(p, "worst_case")] = noise["worst_case"];
+  } else if (noise.IsMap()) {
+    r.check_keys(noise, p, {"gaussian", "bound", "worst_case"});
+    const YAML::Node sigma = r.required(noise, p, "gaussian");
+    n.kind = PositionNoise::Kind::gaussian;
+    n.sigma = r.number(sigma, child(p, "gaussian"));
+    nodes[child(p, "gaussian")] = sigma;
+    n.bound = kInfinity;
+    if (const YAML::Node bound = noise["bound"]; bound.IsDefined()) {
+      n.bound = r.number(bound, child(p, "bound"));
+      nodes[child(p, "bound")] = bound;
+    }
+  } else if (noise.IsScalar()) {
+    n.kind = PositionNoise::Kind::uniform;  // a number: the radius of a uniform disc
+    n.bound = r.number(noise, p);
+  } else {
+    r.fail(noise, p,
+           "expected a number of metres (the radius of a uniform disc), {gaussian: sigma, "
+           "bound: b} or {worst_case: b}, got " +
+               describe(noise));
+  }
+}
+
+}  // namespace
 
 void read_sensing(const Reader& r, const YAML::Node& node, Sensing& s,
                   std::unordered_map<std::string, YAML::Node>& nodes) {
@@ -40,6 +75,16 @@ void read_sensing(const Reader& r, const YAML::Node& node, Sensing& s,
                  describe(noise));
     }
   }
+  if (const YAML::Node delay = node["delay"]; delay.IsDefined()) {
+    s.delay = r.number(delay, child(path, "delay"));
+    nodes[child(path, "delay")] = delay;
+  }
+  if (const YAML::Node noise = node["position_noise"]; noise.IsDefined()) {
+    read_position_noise(r, noise, child(path, "position_noise"), s.position_noise, nodes);
+  }
+  if (const YAML::Node inflate = node["inflate"]; inflate.IsDefined()) {
+    s.inflate = r.boolean(inflate, child(path, "inflate"));
+  }
   if (const YAML::Node seed = node["seed"]; seed.IsDefined()) {
     s.seed = static_cast<std::uint64_t>(
         r.integer(seed, child(path, "seed"), 0, 9007199254740992L));  // 2^53: exact as a double
@@ -57,6 +102,26 @@ void read_sensing(const Reader& r, const YAML::Node& node, Sensing& s,
       s.gain_cap.kind = GainCap::Kind::value;
       s.gain_cap.value = r.number(cap, p);
     }
+  }
+}
+
+void read_actuation(const Reader& r, const YAML::Node& node, Actuation& a,
+                    std::unordered_map<std::string, YAML::Node>& nodes) {
+  const std::string path = "actuation";
+  r.check_keys(node, path, kActuationKeys);
+  nodes[path] = node;
+  a.given = true;
+  if (const YAML::Node noise = node["noise"]; noise.IsDefined()) {
+    a.noise = r.number(noise, child(path, "noise"));
+    nodes[child(path, "noise")] = noise;
+  }
+  if (const YAML::Node lag = node["lag"]; lag.IsDefined()) {
+    a.lag = r.number(lag, child(path, "lag"));
+    nodes[child(path, "lag")] = lag;
+  }
+  if (const YAML::Node seed = node["seed"]; seed.IsDefined()) {
+    a.seed = static_cast<std::uint64_t>(
+        r.integer(seed, child(path, "seed"), 0, 9007199254740992L));  // 2^53: exact as a double
   }
 }
 

@@ -32,7 +32,12 @@ int Stepper::threads() const {
 
 Stepper::Stepper(const Model& model, Plant& plant, int threads,
                  std::shared_ptr<NominalController> controller)
-    : model_(model), plant_(plant), safety_(model), network_(model), own_position_sensor_(model) {
+    : model_(model),
+      plant_(plant),
+      safety_(model),
+      network_(model),
+      own_position_sensor_(model),
+      seen_position_sensor_(model) {
   set_controller(std::move(controller));
   validate(model_);
   if (threads < 0)
@@ -62,6 +67,9 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads,
   // The plant is the integrator from the first step on: Box2D stores the starts in float.
   read_plant();
   if (own_position_sensor_.active()) own_position_sensor_.measure(state_);
+  if (seen_position_sensor_.active()) seen_position_sensor_.measure(state_, seen_position_);
+  lag_factor_ = lag_factor(model_.actuation, model_.dt);
+  if (!state_.actuator_velocity.empty()) next_actuator_velocity_ = state_.actuator_velocity;
   commands_.resize(n);
   disturbance_.assign(n, Vec2::Zero());
   velocity_.assign(n, Vec2::Zero());
@@ -242,7 +250,10 @@ void Stepper::compute_stages() {
   // Stage 1b: the network (docs/imperfect-information.md): what each follower's links deliver at
   // this step, into state_.heard, which the observer reads. Nothing without a network.
   network_.exchange(state_, workspace_.pool.get());
-  controller_->compute(model_, state_, workspace_, commands_);
+  // With `sensing:` seeing the neighbours late or noisy, the law, the safety stage and a
+  // controller of one's own read the seen positions (docs/imperfect-information.md).
+  const State& seen = perceived_state();
+  controller_->compute(model_, seen, workspace_, commands_);
   // Stage 2b: the safety stage (docs/safety.md), per follower from the same snapshot and the
   // stage's committed state, so the result does not depend on follower order or thread count
   // either. A law that gives final velocities (ORCA, the CBF-QP) keeps its own constraints: of
@@ -250,20 +261,54 @@ void Stepper::compute_stages() {
   const bool final_velocity = controller_->output() == NominalController::Output::final_velocity;
   if (safety_.active() || final_velocity) {
     const int n = model_.follower_count();
-    if (!final_velocity) safety_.prepare(state_);
+    if (!final_velocity) safety_.prepare(seen);
     auto block = [&](std::int64_t begin, std::int64_t end) {
       for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
         if (final_velocity) {
-          safety_.detect_deadlock(state_, i, commands_[i]);
+          safety_.detect_deadlock(seen, i, commands_[i]);
         } else {
-          safety_.apply(state_, i, commands_[i]);
+          safety_.apply(seen, i, commands_[i]);
         }
       }
     };
     for_each_follower(workspace_.pool.get(), n, block);
   }
+  if (&seen != &state_) record_true_distances();
   set_plant_velocities();
   prepared_ = true;
+}
+
+const State& Stepper::perceived_state() {
+  if (!seen_position_sensor_.active()) return state_;
+  perceived_ = state_;  // same sizes from the second step on: no allocation
+  perceived_.position = seen_position_;
+  // (7) still reads its own position as `sensing.localisation_*` make it, the true one without.
+  if (perceived_.own_position.empty()) perceived_.own_position = state_.position;
+  return perceived_;
+}
+
+// The judge's view of what stage 2 computed from seen positions: the nearest follower, its
+// distance and overlap, and the nearest obstacle's, from the true positions, so that
+// trajectory.csv, the verdicts and the controller-contact count are the true ones.
+void Stepper::record_true_distances() {
+  const int n = model_.follower_count();
+  if (n > 1) true_grid_.build(state_.position, model_.params.R);
+  auto block = [&](std::int64_t begin, std::int64_t end) {
+    for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
+      FollowerCommand& cmd = commands_[i];
+      const NeighbourGrid::Nearest nearest =
+          n > 1 ? true_grid_.nearest(i) : NeighbourGrid::Nearest{};
+      cmd.nearest = nearest.index;
+      cmd.nearest_distance = nearest.distance;
+      cmd.contact =
+          nearest.index >= 0 && nearest.distance <= model_.followers[i].extent() +
+                                                        model_.followers[nearest.index].extent();
+      if (!model_.has_obstacles()) continue;
+      cmd.obstacle_contact = false;
+      observe_nearest_obstacle(model_, state_, i, cmd);
+    }
+  };
+  for_each_follower(workspace_.pool.get(), n, block);
 }
 
 // The state's positions from the plant's bodies: p_i, or for a robot that turns q_i = p_i +
@@ -297,8 +342,19 @@ void Stepper::set_plant_velocities() {
   bool clipped = false, turn_clipped = false;
   const double limit = plant_.max_translation_per_step();
   const double turn_limit = plant_.max_rotation_per_step();
+  const bool lagged = !state_.actuator_velocity.empty();
+  const double a = lag_factor_;
   for (std::size_t i = 0; i < velocity_.size(); ++i) {
-    velocity_[i] = commands_[i].input + disturbance_[i];
+    if (lagged) {
+      // `actuation.lag`: x_k = a x_{k-1} + (1 - a) u_k, committed with the step.
+      next_actuator_velocity_[i] = a * state_.actuator_velocity[i] + (1 - a) * commands_[i].input;
+      velocity_[i] = next_actuator_velocity_[i] + disturbance_[i];
+    } else {
+      velocity_[i] = commands_[i].input + disturbance_[i];
+    }
+    if (model_.actuation.noise > 0) {
+      velocity_[i] += actuation_noise(model_.actuation, state_.step, static_cast<int>(i));
+    }
     Vec2 body_velocity = velocity_[i];
     if (turning_) {
       const Robot& robot = model_.followers[i].robot;
@@ -341,6 +397,7 @@ void Stepper::commit() {
   // the values computed from the snapshot (the second phase of the two-phase step).
   read_plant();
   state_.velocity = velocity_;  // what the plant held over the step (sizes equal: no allocation)
+  if (!state_.actuator_velocity.empty()) state_.actuator_velocity = next_actuator_velocity_;
   if (turning_) {
     state_.linear_speed = linear_speed_;
     state_.angular_velocity = angular_velocity_;
@@ -355,6 +412,7 @@ void Stepper::commit() {
     state_.leader_position = model_.leader_path->position(state_.time);  // on the path
   }
   if (own_position_sensor_.active()) own_position_sensor_.measure(state_);  // of step k + 1
+  if (seen_position_sensor_.active()) seen_position_sensor_.measure(state_, seen_position_);
   prepared_ = false;
 }
 

@@ -37,6 +37,8 @@ struct ModelDef {
   std::optional<NetworkDef> network;
   /// `sensing:` (docs/imperfect-information.md); default: (7) reads the true position.
   Sensing sensing;
+  /// `actuation:` (docs/imperfect-information.md); default: every command carried out exactly.
+  Actuation actuation;
 };
 
 /// The most static obstacles a model may have, explicit and generated together. Measured with

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ptnsb/geometry/obstacle.hpp"
+#include "ptnsb/model/actuation.hpp"
 #include "ptnsb/model/expression.hpp"
 #include "ptnsb/model/graph.hpp"
 #include "ptnsb/model/moving_targets.hpp"
@@ -120,6 +121,8 @@ struct Model {
   NetworkModel network;
   /// What each follower's (7) knows of its own position (`sensing:`); default: the true one.
   Sensing sensing;
+  /// How each body carries out its command (`actuation:`); default: exactly.
+  Actuation actuation;
 
   int follower_count() const { return static_cast<int>(followers.size()); }
   /// Number of steps of a full run: round(duration / dt).

@@ -27,6 +27,27 @@ struct LocalisationNoise {
   }
 };
 
+/// The error of every measurement of a neighbour's or an obstacle's position, drawn afresh at every
+/// step (`sensing.position_noise`, docs/imperfect-information.md, "Sensing neighbours and
+/// obstacles").
+struct PositionNoise {
+  enum class Kind {
+    none,        ///< no noise (also a bound of 0)
+    uniform,     ///< each follower is seen displaced uniformly in the disc of radius `bound`
+    gaussian,    ///< N(0, sigma^2 I_2), truncated to the disc of radius `bound` (infinite: none)
+    worst_case,  ///< the adversary: every measured distance `bound` too long at each end (a pair
+                 ///< 2 bound farther apart than it is, an obstacle bound farther)
+  };
+  Kind kind = Kind::none;
+  double bound = 0;  ///< m: the disc's radius; infinite for an untruncated Gaussian
+  double sigma = 0;  ///< m: the Gaussian's standard deviation per axis
+  bool active() const {
+    return kind != Kind::none && bound > 0 && !(kind == Kind::gaussian && sigma == 0);
+  }
+  /// True for the random kinds (uniform, gaussian) when active: each step draws a displacement.
+  bool random() const { return active() && kind != Kind::worst_case; }
+};
+
 /// The cap on (7)'s per-step gain kappa = 1 - decay = dt psi (docs/imperfect-information.md, "The
 /// gain cap").
 struct GainCap {
@@ -46,11 +67,23 @@ struct Sensing {
   LocalisationNoise localisation_noise;
   std::uint64_t seed = 1;  ///< keys every random value (base/counter_random.hpp)
   GainCap gain_cap;
+  /// s: the age of every measurement of the neighbours and obstacles that (6), the safety layer
+  /// and the liveness rule read (whole steps of dt)
+  double delay = 0;
+  PositionNoise position_noise;
+  /// The safety layer widens its separations by the measurements' error bound
+  /// (sensing_error_bound()); false: it does not, and the guarantee is lost (for tests).
+  bool inflate = true;
 };
 
 /// Every key of `sensing:`, in the order docs list them.
-inline constexpr std::string_view kSensingKeys[] = {"localisation_delay", "localisation_noise",
-                                                    "seed", "gain_cap"};
+inline constexpr std::string_view kSensingKeys[] = {"localisation_delay",
+                                                    "localisation_noise",
+                                                    "seed",
+                                                    "gain_cap",
+                                                    "delay",
+                                                    "position_noise",
+                                                    "inflate"};
 
 /// The delay in whole steps: round(localisation_delay / dt).
 long localisation_delay_steps(const Sensing& sensing, double dt);
@@ -58,6 +91,27 @@ long localisation_delay_steps(const Sensing& sensing, double dt);
 /// True when (7) reads anything but the true position: a delay of at least one step, or noise.
 /// False (State::own_position stays empty, the run bit-identical) otherwise.
 bool measures_own_position(const Sensing& sensing, double dt);
+
+/// The age of the neighbours' and obstacles' measurements in whole steps: round(delay / dt).
+long sensing_delay_steps(const Sensing& sensing, double dt);
+
+/// True when (6), the safety layer and the liveness rule read anything but the true positions: a
+/// sensing delay of at least one step, or position noise of any kind.
+bool senses_neighbours(const Sensing& sensing, double dt);
+
+/// True when they read positions other than the true ones (a delay, or random position noise):
+/// the Stepper then measures every follower's seen position (NeighbourSensor).
+bool measures_seen_positions(const Sensing& sensing, double dt);
+
+/// The displacement follower j is seen with at step k by everyone who measures it (m): a pure
+/// function of (seed; step, follower), RandomStream::position_noise. Zero unless random.
+Vec2 position_noise(const Sensing& sensing, long step, int follower);
+
+/// The largest error of one end of a measurement (m): the position noise's bound plus how far a
+/// body moves over the sensing delay at `body_speed` (its command bound plus its disturbances),
+/// d dt body_speed. Infinite for an unbounded Gaussian. A pair's distance is seen within twice
+/// this of the true one, an obstacle's within once (docs/imperfect-information.md).
+double sensing_error_bound(const Sensing& sensing, double dt, double body_speed);
 
 /// The stability bound of x_{k+1} = x_k - kappa x_{k-d} (Levin and May, 1976): the recurrence is
 /// asymptotically stable iff 0 < kappa < 2 cos(d pi / (2 d + 1)); 2 at d = 0, 1 at d = 1, about
@@ -82,5 +136,9 @@ void check_sensing(const Sensing& sensing, double dt, double duration);
 /// The section as it reads in the check report: "delay 0.1 s (100 steps), noise uniform 0.01 m,
 /// seed 1, gain_cap none".
 std::string sensing_text(const Sensing& sensing, double dt);
+
+/// The neighbours' and obstacles' part as it reads in the check report: "delay 0.02 s (2 steps),
+/// position noise uniform in a disc of 0.01 m, inflation on".
+std::string neighbour_sensing_text(const Sensing& sensing, double dt);
 
 }  // namespace ptnsb

@@ -52,6 +52,10 @@ struct State {
   /// t0 + d dt) plus the noise drawn for (step, i). The Stepper sets it; empty otherwise, and (7)
   /// reads `position`.
   std::vector<Vec2> own_position;
+  /// x_i, the velocity each body's actuator held over the previous step when the model's
+  /// `actuation:` has a lag (zero at t0): x_k = a x_{k-1} + (1 - a) u_k, the body moving at
+  /// x_k + w_k plus the actuation noise. The Stepper sets it; empty without a lag.
+  std::vector<Vec2> actuator_velocity;
 
   /// The state at t0: starts, initial estimates, no latch set.
   static State initial(const Model& model);

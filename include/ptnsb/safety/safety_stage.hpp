@@ -17,8 +17,25 @@ namespace ptnsb {
 
 /// The filter settings of `model`: dt, safety_margin, max_speed, k_w and safety_gain. With robots
 /// that turn, k_w also carries the arc bound: max_i S_i^2 dt / (2 l_i), how far per unit of dt a
-/// controlled point can leave the chord over one step (docs/robots.md).
+/// controlled point can leave the chord over one step (docs/robots.md). With `actuation.noise`,
+/// k_w carries its bound too; with `sensing:` seeing the neighbours late or noisy, the margin is
+/// widened by 2 sensing_inflation() and narrowed by 2 worst_case_sensing_error()
+/// (docs/imperfect-information.md, "Which guarantees survive sensing and actuation").
 SafetyFilterDef safety_filter_def(const Model& model);
+
+/// The largest speed a body moves at: command_speed_bound() + k_w + `actuation.noise`.
+double body_speed_bound(const Model& model);
+
+/// E, how far from where it is each end of a measurement the safety layer reads may be seen:
+/// the position noise's bound plus the sensing delay times body_speed_bound()
+/// (sensing_error_bound()). The layer keeps a pair 2 E and an obstacle E farther. 0 with
+/// `sensing.inflate: false`, without late or noisy neighbours, and for an unbounded Gaussian (which
+/// has no bound; the check warns).
+double sensing_inflation(const Model& model);
+
+/// b of `position_noise: {worst_case: b}`: every distance the layer reads is b too long at each
+/// end (a pair 2 b, an obstacle b); 0 otherwise.
+double worst_case_sensing_error(const Model& model);
 
 /// True when the parameters alone make the stage change anything: safety on, or a finite
 /// max_speed.
@@ -164,8 +181,10 @@ class SafetyStage {
   bool active_ = false;
   double speed_bound_ = kInfinity, reach_ = 0;
   SafetyFilterDef filter_;
-  std::vector<double> radii_;  // r_i, for the filter's core
-  NeighbourGrid grid_;         // cell = reach_, rebuilt by prepare() when the safety layer is on
+  double obstacle_margin_ = 0;  // safety_margin, with `sensing:` + E - b (safety_filter_def())
+  double lag_factor_ = 0;       // a = exp(-dt / lag) of `actuation:`
+  std::vector<double> radii_;   // r_i, for the filter's core
+  NeighbourGrid grid_;          // cell = reach_, rebuilt by prepare() when the safety layer is on
   std::vector<SafetyFollowerState> current_, next_;
 };
 

@@ -26,7 +26,10 @@
 ///                 take the values computed in 2, so does the safety stage's state
 ///                 (SafetyStage::commit()), the leader moves by dt u_L (zero-order hold), and the
 ///                 time becomes t_{k+1}; with `sensing:`, each follower's own position as its (7)
-///                 will read it is measured (OwnPositionSensor, State::own_position).
+///                 will read it is measured (OwnPositionSensor, State::own_position), and with
+///                 `sensing.delay` or `position_noise` the positions everyone is seen at
+///                 (SeenPositionSensor): stage 2 then reads a copy of the state with those
+///                 positions, and the commands' distances are the true ones again after it.
 ///
 /// After step k returns, state() is State_{k+1}: there is no deferred half-step. A program that
 /// steps its own Box2D world (FormationPlugin) calls the phases itself: prepare() (1-2 with its own
@@ -47,6 +50,7 @@
 #include "ptnsb/sim/network_stage.hpp"
 #include "ptnsb/sim/own_position_sensor.hpp"
 #include "ptnsb/sim/plant.hpp"
+#include "ptnsb/sim/seen_position_sensor.hpp"
 
 namespace ptnsb {
 
@@ -136,6 +140,12 @@ class Stepper {
   void compute_stages();
   void set_plant_velocities();
   void read_plant();
+  // The state stage 2 reads: state_, or with `sensing:` seeing the neighbours late or noisy a
+  // copy of it with the seen positions (perceived_).
+  const State& perceived_state();
+  // The commands' judge fields (nearest, distances, overlaps) from the true positions, after a
+  // stage 2 that read seen ones.
+  void record_true_distances();
 
   const Model& model_;
   Plant& plant_;
@@ -145,7 +155,15 @@ class Stepper {
   std::optional<Vec2> leader_input_override_;
   SafetyStage safety_;
   NetworkStage network_;
-  OwnPositionSensor own_position_sensor_;  // `sensing:`: what (7) reads as p_i
+  OwnPositionSensor own_position_sensor_;    // `sensing:`: what (7) reads as p_i
+  SeenPositionSensor seen_position_sensor_;  // `sensing:`: where (6) and the safety layer see
+  std::vector<Vec2> seen_position_;          // each follower, for this step
+  State perceived_;                          // state_ with seen_position_ (when seen late/noisy)
+  NeighbourGrid true_grid_;                  // on the true positions, for the judge fields
+  // `actuation:`: a = exp(-dt / lag), and the actuator velocities of this step (committed into
+  // State::actuator_velocity).
+  double lag_factor_ = 0;
+  std::vector<Vec2> next_actuator_velocity_;
   std::vector<FollowerCommand> commands_;
   std::vector<Vec2> disturbance_, velocity_;
   // Robots that turn (only when some follower does): the axle points read from the plant, the

@@ -1,0 +1,43 @@
+#include "ptnsb/model/actuation.hpp"
+
+#include <array>
+#include <cmath>
+
+#include "ptnsb/base/counter_random.hpp"
+#include "ptnsb/base/number_format.hpp"
+#include "ptnsb/model/model_error.hpp"
+
+namespace ptnsb {
+
+double lag_factor(const Actuation& actuation, double dt) {
+  return actuation.lag > 0 ? std::exp(-dt / actuation.lag) : 0.0;
+}
+
+Vec2 actuation_noise(const Actuation& actuation, long step, int follower) {
+  if (!(actuation.noise > 0)) return Vec2::Zero();
+  const std::array<double, 2> u =
+      counter_uniform(actuation.seed, static_cast<std::uint64_t>(step),
+                      static_cast<std::uint32_t>(follower), RandomStream::actuation_noise);
+  const double radius = actuation.noise * std::sqrt(u[0]);  // uniform in the disc
+  const double angle = 2 * M_PI * u[1];
+  return {radius * std::cos(angle), radius * std::sin(angle)};
+}
+
+void check_actuation(const Actuation& a) {
+  if (!(a.noise >= 0) || !std::isfinite(a.noise)) {
+    throw ModelError("actuation.noise", "expected a speed bound in m/s >= 0",
+                     format_number(a.noise));
+  }
+  if (!(a.lag >= 0) || !std::isfinite(a.lag)) {
+    throw ModelError("actuation.lag", "expected a time constant in seconds >= 0",
+                     format_number(a.lag));
+  }
+}
+
+std::string actuation_text(const Actuation& a, double dt) {
+  std::string out = "noise " + format_number(a.noise) + " m/s, lag " + format_number(a.lag) + " s";
+  if (a.lag > 0) out += " (a = " + format_number(lag_factor(a, dt)) + " per step)";
+  return out + ", seed " + std::to_string(a.seed);
+}
+
+}  // namespace ptnsb
