@@ -851,6 +851,7 @@ CheckReport check_scene(const Model& m, long max_samples) {
     detail::check_obstacles(m, *path, report);
     detail::check_gaps(m, *path, report);
   }
+  detail::check_sensing_inflation(m, report);
   return report;
 }
 

@@ -6,6 +6,7 @@
 
 #include "checks/check_support.hpp"
 #include "ptnsb/controller/scale.hpp"
+#include "ptnsb/safety/safety_stage.hpp"
 
 namespace ptnsb {
 namespace {
@@ -150,6 +151,71 @@ void check_sensing(const Model& m, CheckReport& report) {
                    : std::string("; sensing.gain_cap: auto keeps kappa below the bound")) +
               " (docs/imperfect-information.md)");
     }
+  }
+}
+
+void check_sensing_inflation(const Model& m, CheckReport& report) {
+  const Sensing& s = m.sensing;
+  SensingReport& out = report.sensing;
+  if (!s.given || !senses_neighbours(s, m.dt)) return;
+  const auto add = finding_adder(report);
+  const Parameters& p = m.params;
+  out.neighbour_delay_steps = sensing_delay_steps(s, m.dt);
+  out.inflation = sensing_inflation(m);
+  out.pair_separation =
+      2 * m.max_radius() + p.safety_margin + 2 * (out.inflation - worst_case_sensing_error(m));
+  if (std::abs(static_cast<double>(out.neighbour_delay_steps) * m.dt - s.delay) > 1e-9 * m.dt) {
+    add(Severity::note, "sensing_delay_rounded",
+        "sensing.delay = " + fmt(s.delay) + " s is " + fmt(s.delay / m.dt) + " steps of dt = " +
+            fmt(m.dt) + " s; the run uses " + std::to_string(out.neighbour_delay_steps));
+  }
+  const PositionNoise& noise = s.position_noise;
+  if (noise.kind == PositionNoise::Kind::gaussian && noise.active() &&
+      !std::isfinite(noise.bound)) {
+    add(Severity::warning, "position_noise_unbounded",
+        "sensing.position_noise is Gaussian (sigma " + fmt(noise.sigma) +
+            " m) without a bound: the safety layer has no error to widen its separations by, "
+            "and no step is guaranteed free of contact; give {gaussian: " +
+            fmt(noise.sigma) + ", bound: b} for one");
+  }
+  if (!p.safety) {
+    add(Severity::warning, "sensing_without_safety_layer",
+        "the neighbours are seen late or noisy and parameters.safety is off: nothing widens the "
+        "separations by the measurements' error, and no step is guaranteed free of contact");
+    return;
+  }
+  if (!s.inflate) {
+    add(Severity::warning, "sensing_inflation_off",
+        "sensing.inflate is false: the safety layer does not widen its separations by the "
+        "measurements' error, and its zero-contact guarantee does not hold with late or noisy "
+        "neighbours (docs/imperfect-information.md)");
+    return;
+  }
+  const std::string inflation =
+      "the safety layer keeps each pair 2 E = " + fmt(2 * out.inflation) +
+      " m and each obstacle E = " + fmt(out.inflation) +
+      " m farther (E: the position noise's bound plus the sensing delay times the body speed "
+      "bound " +
+      fmt(body_speed_bound(m)) + " m/s)";
+  if (out.pair_separation >= p.R) {
+    add(Severity::warning, "sensing_inflation_beyond_R",
+        inflation + ": followers of the largest radius then keep " + fmt(out.pair_separation) +
+            " m apart, at least parameters.R = " + fmt(p.R) +
+            ": the layer holds pairs outside (6)'s zone, where (6) never acts");
+  }
+  for (const std::vector<ObstacleGap>* list :
+       {&report.impassable_gaps, &report.gaps_closed_by_zone}) {
+    for (const ObstacleGap& g : *list) {
+      if (g.gap > g.body_width && g.gap <= g.body_width + 2 * out.inflation) {
+        ++out.gaps_closed_by_inflation;
+      }
+    }
+  }
+  if (out.gaps_closed_by_inflation > 0) {
+    add(Severity::warning, "gap_closed_by_inflation",
+        inflation + ": " + std::to_string(out.gaps_closed_by_inflation) +
+            " gap(s) on the way between obstacles that the largest follower passes without it "
+            "are too narrow with it");
   }
 }
 

@@ -8,4 +8,10 @@ namespace ptnsb::detail {
 /// Fills report.sensing and adds its findings; nothing without a `sensing:` section.
 void check_sensing(const Model& model, CheckReport& report);
 
+/// The safety layer's inflation for late or noisy neighbours (`sensing.delay`,
+/// `position_noise`): fills report.sensing's inflation fields and adds findings when it does not
+/// fit within R or a gap on the way, when it is off, and for noise without a bound. After the gap
+/// check (it reads report.impassable_gaps and gaps_closed_by_zone).
+void check_sensing_inflation(const Model& model, CheckReport& report);
+
 }  // namespace ptnsb::detail

@@ -172,6 +172,20 @@ nlohmann::json network_check_json(const Model& m, const CheckReport& r) {
           {"unreachable_at_start", names(m, r.network_unreachable_at_start)}};
 }
 
+// `sensing.position_noise` as the run uses it.
+nlohmann::json position_noise_json(const PositionNoise& noise) {
+  using nlohmann::json;
+  const char* kind = !noise.active()                                 ? "none"
+                     : noise.kind == PositionNoise::Kind::uniform    ? "uniform"
+                     : noise.kind == PositionNoise::Kind::worst_case ? "worst_case"
+                                                                     : "gaussian";
+  return {
+      {"kind", kind},
+      {"bound", noise.active() ? number(noise.bound) : json(nullptr)},
+      {"sigma", noise.active() && noise.kind == PositionNoise::Kind::gaussian ? json(noise.sigma)
+                                                                              : json(nullptr)}};
+}
+
 // `sensing:` as the run uses it and the windows before the prescribed times where a late own
 // position makes (7)'s loop unstable (docs/imperfect-information.md).
 nlohmann::json sensing_json(const Model& m, const SensingReport& r) {
@@ -207,7 +221,14 @@ nlohmann::json sensing_json(const Model& m, const SensingReport& r) {
                           ? json(noise.sigma)
                           : json(nullptr)}}},
           {"seed", s.seed},
-          {"windows", windows}};
+          {"windows", windows},
+          {"neighbour_delay", s.delay},
+          {"neighbour_delay_steps", r.neighbour_delay_steps},
+          {"position_noise", position_noise_json(s.position_noise)},
+          {"inflate", s.inflate},
+          {"inflation", r.inflation},
+          {"pair_separation", r.pair_separation},
+          {"gaps_closed_by_inflation", r.gaps_closed_by_inflation}};
 }
 
 }  // namespace
@@ -240,6 +261,12 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
       {"network", network_check_json(m, r)},
   };
   out["sensing"] = r.sensing.given ? sensing_json(m, r.sensing) : nlohmann::json(nullptr);
+  out["actuation"] = m.actuation.given
+                         ? nlohmann::json{{"noise", m.actuation.noise},
+                                          {"lag", m.actuation.lag},
+                                          {"lag_factor", lag_factor(m.actuation, m.dt)},
+                                          {"seed", m.actuation.seed}}
+                         : nlohmann::json(nullptr);
   return out;
 }
 
@@ -322,6 +349,13 @@ std::string check_report_text(const Model& m, const CheckReport& r) {
       }
     }
   }
+  if (r.sensing.given && senses_neighbours(m.sensing, m.dt)) {
+    o << "  sensing of the neighbours: " << neighbour_sensing_text(m.sensing, m.dt)
+      << "; safety layer inflation E = " << fmt(r.sensing.inflation)
+      << " m per end, pair separation " << fmt(r.sensing.pair_separation) << " m (R "
+      << fmt(m.params.R) << "), gaps closed by it " << r.sensing.gaps_closed_by_inflation << "\n";
+  }
+  if (m.actuation.given) o << "  actuation: " << actuation_text(m.actuation, m.dt) << "\n";
   o << "  sampled " << b.samples << " times (every " << b.stride << " step"
     << (b.stride > 1 ? "s" : "") << ")\n";
   for (const Finding& f : r.findings) {

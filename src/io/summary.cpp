@@ -8,6 +8,7 @@
 #include "ptnsb/io/check_report.hpp"
 #include "ptnsb/io/peak_memory.hpp"
 #include "ptnsb/model/compile.hpp"
+#include "ptnsb/safety/safety_stage.hpp"
 
 namespace ptnsb {
 namespace {
@@ -50,6 +51,48 @@ void add_network_summary(const Model& model, const RunEnd& end, nlohmann::json& 
   summary["leader_unreachable_time"] =
       static_cast<double>(totals.leader_unreachable_steps) * model.dt;
   summary["network"] = network_json(model);
+}
+
+// A measurement noise of `sensing:`: its kind, bound and sigma (null where it has none).
+template <class Noise>
+nlohmann::json noise_json(const Noise& noise, const char* kind) {
+  using nlohmann::json;
+  const auto finite_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  return {{"kind", noise.active() ? kind : "none"},
+          {"bound", noise.active() ? finite_or_null(noise.bound) : json(nullptr)},
+          {"sigma", noise.active() && noise.sigma > 0 ? json(noise.sigma) : json(nullptr)}};
+}
+
+// `sensing:` as run (docs/imperfect-information.md), with the safety layer's inflation E.
+nlohmann::json sensing_json(const Model& model) {
+  const Sensing& s = model.sensing;
+  const LocalisationNoise& own = s.localisation_noise;
+  const PositionNoise& seen = s.position_noise;
+  const char* own_kind = own.kind == LocalisationNoise::Kind::uniform ? "uniform" : "gaussian";
+  const char* seen_kind = seen.kind == PositionNoise::Kind::uniform      ? "uniform"
+                          : seen.kind == PositionNoise::Kind::worst_case ? "worst_case"
+                                                                         : "gaussian";
+  const char* cap = s.gain_cap.kind == GainCap::Kind::none        ? "none"
+                    : s.gain_cap.kind == GainCap::Kind::automatic ? "auto"
+                                                                  : "value";
+  return {{"localisation_delay", s.localisation_delay},
+          {"localisation_noise", noise_json(own, own_kind)},
+          {"gain_cap", cap},
+          {"delay", s.delay},
+          {"delay_steps", sensing_delay_steps(s, model.dt)},
+          {"position_noise", noise_json(seen, seen_kind)},
+          {"inflate", s.inflate},
+          {"inflation", sensing_inflation(model)},
+          {"seed", s.seed}};
+}
+
+// `actuation:` as run.
+nlohmann::json actuation_json(const Model& model) {
+  const Actuation& a = model.actuation;
+  return {{"noise", a.noise},
+          {"lag", a.lag},
+          {"lag_factor", lag_factor(a, model.dt)},
+          {"seed", a.seed}};
 }
 
 }  // namespace
@@ -182,6 +225,8 @@ nlohmann::json make_summary(const Model& model, const RunMetrics& metrics, const
       {"findings", findings_json(findings)},
   };
   if (model.network.present) add_network_summary(model, end, summary);
+  if (model.sensing.given) summary["sensing"] = sensing_json(model);
+  if (model.actuation.given) summary["actuation"] = actuation_json(model);
   // Obstacles of scenes with few, for Fig. 2 drawn later from the run directory alone.
   if (!model.obstacles.empty() && model.obstacles.size() <= kMaxObstaclesListed) {
     json list = json::array();

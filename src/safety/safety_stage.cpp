@@ -393,7 +393,11 @@ double sensing_inflation(const Model& model) {
   const Sensing& s = model.sensing;
   if (!s.inflate || !senses_neighbours(s, model.dt)) return 0;
   const double bound = sensing_error_bound(s, model.dt, body_speed_bound(model));
-  return std::isfinite(bound) ? bound : 0.0;  // an unbounded Gaussian: no bound (the check warns)
+  if (std::isfinite(bound)) return bound;
+  // An unbounded Gaussian has no bound (the check warns): the delay's part alone.
+  Sensing delay_only = s;
+  delay_only.position_noise = PositionNoise{};
+  return sensing_error_bound(delay_only, model.dt, body_speed_bound(model));
 }
 
 double worst_case_sensing_error(const Model& model) {

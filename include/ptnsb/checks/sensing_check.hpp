@@ -36,6 +36,16 @@ struct SensingReport {
   /// cap"); infinite without a cap or with one at or above the bound.
   double cap_l1_gain = kInfinity;
   std::vector<LatencyWindow> windows;  ///< one per tau = t0 + 2T, t0 + 3T with a window in the run
+  /// round(sensing.delay / dt): the age of the neighbours' and obstacles' measurements (steps)
+  long neighbour_delay_steps = 0;
+  /// E of sensing_inflation(): the safety layer keeps a pair 2 E and an obstacle E farther (m)
+  double inflation = 0;
+  /// The centre distance the safety layer keeps between two followers of the largest radius:
+  /// 2 r_max + safety_margin + 2 E (less 2 b for the worst-case adversary) (m)
+  double pair_separation = 0;
+  /// Gaps on the way (ObstacleGap) that a follower passes without the inflation and not with it:
+  /// gap in (body_width, body_width + 2 E]
+  long gaps_closed_by_inflation = 0;
 };
 
 /// The recurrence x_{k+1} = x_k - kappa_k x_{k-d} from step `first` (x = 1 at it and on the d
