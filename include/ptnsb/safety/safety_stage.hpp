@@ -29,8 +29,8 @@ double body_speed_bound(const Model& model);
 /// E, how far from where it is each end of a measurement the safety layer reads may be seen:
 /// the position noise's bound plus the sensing delay times body_speed_bound()
 /// (sensing_error_bound()). The layer keeps a pair 2 E and an obstacle E farther. 0 with
-/// `sensing.inflate: false`, without late or noisy neighbours, and for an unbounded Gaussian (which
-/// has no bound; the check warns).
+/// `sensing.inflate: false` and without late or noisy neighbours; the delay's part alone for an
+/// unbounded Gaussian (which has no bound; the check warns).
 double sensing_inflation(const Model& model);
 
 /// b of `position_noise: {worst_case: b}`: every distance the layer reads is b too long at each
