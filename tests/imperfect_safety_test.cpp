@@ -111,7 +111,7 @@ void expect_no_contact_with_inflation_and_contact_without(const ImperfectRun& ru
 }
 
 const std::vector<Override> kStrongImperfections = {
-    {"sensing", "{delay: 0.02, position_noise: {worst_case: 0.03}}"},
+    {"sensing", "{delay: 0.01, position_noise: {worst_case: 0.05}}"},
     {"actuation", "{lag: 0.03, noise: 0.2}"}};
 
 TEST(ImperfectSafety, BoundedImperfectionsTogetherLeaveNoContactInTheCrowds) {
@@ -132,6 +132,18 @@ TEST(ImperfectSafety, BoundedImperfectionsTogetherLeaveNoContactAmongThePillars)
        {{"time.duration", "5"},
         {"sensing", "{delay: 0.01, position_noise: {worst_case: 0.01}}"},
         {"actuation", "{lag: 0.02, noise: 0.1}"}}});
+}
+
+// A lag alone (50 ms, a = 0.82 a step): the constraints on the blended velocity
+// v = a x + (1 - a) u keep the dense permutation free of contact; constraints on u alone, as
+// without a lag, let one pair touch.
+TEST(ImperfectSafety, TheConstraintsOnTheLaggedVelocityKeepTheCrowdApart) {
+  RunEnd end;
+  const RunMetrics m = testing::run_metrics(
+      testing::scene("crowd-permutation", {{"actuation", "{lag: 0.05}"}}), &end);
+  ASSERT_EQ(end.status, RunStatus::completed) << end.reason;
+  EXPECT_EQ(m.contacts, 0);
+  EXPECT_EQ(m.controller_contact_samples, 0);
 }
 
 // Everything random at once on 1100 followers of the swarm, neighbours within R from the start
@@ -224,9 +236,9 @@ TEST(ImperfectSafety, TheBodyVelocityIsTheLaggedCommandPlusBoundedNoise) {
 TEST(ImperfectSafety, TheCheckReportsTheInflation) {
   const Model model = testing::scene("crowd-antipodal", kStrongImperfections);
   const CheckReport report = check_scene(model);
-  // E = b + d dt (S + k_w + actuation noise) = 0.03 + 2 * 0.01 * (2 + 2 + 0.2).
-  EXPECT_NEAR(report.sensing.inflation, 0.03 + 2 * 0.01 * 4.2, 1e-12);
-  EXPECT_EQ(report.sensing.neighbour_delay_steps, 2);
+  // E = b + d dt (S + k_w + actuation noise) = 0.05 + 1 * 0.01 * (2 + 2 + 0.2).
+  EXPECT_NEAR(report.sensing.inflation, 0.05 + 0.01 * 4.2, 1e-12);
+  EXPECT_EQ(report.sensing.neighbour_delay_steps, 1);
   const auto has = [](const CheckReport& r, const std::string& code) {
     for (const Finding& f : r.findings) {
       if (f.code == code) return true;

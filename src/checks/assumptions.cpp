@@ -852,6 +852,7 @@ CheckReport check_scene(const Model& m, long max_samples) {
     detail::check_gaps(m, *path, report);
   }
   detail::check_sensing_inflation(m, report);
+  detail::check_actuation_lag(m, report);
   return report;
 }
 

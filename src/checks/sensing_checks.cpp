@@ -219,5 +219,25 @@ void check_sensing_inflation(const Model& m, CheckReport& report) {
   }
 }
 
+void check_actuation_lag(const Model& m, CheckReport& report) {
+  const Actuation& a = m.actuation;
+  if (!(a.lag > 0) || !m.params.safety) return;
+  const double share = 1 - lag_factor(a, m.dt);
+  const double counter = share * command_speed_bound(m);
+  const double push = m.params.k_w + a.noise;
+  if (push <= counter) return;
+  finding_adder(report)(
+      Severity::warning, "actuation_lag_band_infeasible",
+      "with actuation.lag = " + fmt(a.lag) + " s only 1 - a = " + fmt(share) +
+          " of a command reaches the velocity within a step: the safety layer can counter " +
+          fmt(counter) +
+          " m/s of it there, less than the disturbance bound k_w plus the "
+          "actuation noise, " +
+          fmt(push) +
+          " m/s; within its band of a neighbour or an obstacle its program is then infeasible, "
+          "and the zero-contact guarantee holds only as far as the disturbance stays below " +
+          fmt(counter) + " m/s (docs/imperfect-information.md)");
+}
+
 }  // namespace detail
 }  // namespace ptnsb

@@ -14,4 +14,8 @@ void check_sensing(const Model& model, CheckReport& report);
 /// check (it reads report.impassable_gaps and gaps_closed_by_zone).
 void check_sensing_inflation(const Model& model, CheckReport& report);
 
+/// `actuation.lag` with the safety layer on: a warning when the share of a command that reaches
+/// the velocity in one step, (1 - a) S, cannot counter k_w plus the actuation noise.
+void check_actuation_lag(const Model& model, CheckReport& report);
+
 }  // namespace ptnsb::detail
