@@ -292,7 +292,7 @@ TEST(BadScenes, MissingFilesAndDirectoriesAreNamed) {
   EXPECT_EQ(error_of_load("no/such.yaml"),
             "no/such.yaml: no such scene file, and not a shipped scene (shipped: corridor, "
             "corridor-single-file, crossing-4, crowd-antipodal, crowd-antipodal-diff-drive, "
-            "crowd-crossing, crowd-permutation, doorway, doorway-narrow, doorway-squeeze, "
+            "crowd-crossing, crowd-noisy, crowd-permutation, doorway, doorway-narrow, doorway-squeeze, "
             "leader-from-data, paper, paper-corrected, paper-delay, paper-latency, paper-lossy, "
             "paper-random-starts, paper-rotating, paper-unicycle, pillars-1k, robotarium-arena, "
             "swap-128, swarm-100k, swarm-10k, swarm-1k, swarm-1k-range, u-trap; `ptnsb scene "

@@ -367,6 +367,7 @@ TEST(CrowdScenes, ShippedCrowdScenesLoadAndPassTheCheck) {
     int count;
   } scenes[] = {{"crowd-antipodal", 16},
                 {"crowd-crossing", 32},
+                {"crowd-noisy", 16},
                 {"crowd-permutation", 100},
                 {"paper-random-starts", 4}};
   for (const auto& s : scenes) {

@@ -39,7 +39,8 @@ INSTANTIATE_TEST_SUITE_P(Crowds, AntipodalSwap,
 // The shipped crowd scenes as they are: the crossing squads and the dense permutation include
 // followers that reach their targets early and stand on others' paths.
 TEST(Crowds, EveryShippedCrowdSceneFormsContactFree) {
-  for (const char* name : {"crowd-antipodal", "crowd-crossing", "crowd-permutation"}) {
+  for (const char* name :
+       {"crowd-antipodal", "crowd-crossing", "crowd-permutation", "crowd-noisy"}) {
     SCOPED_TRACE(name);
     testing::expect_swap_forms_contact_free(testing::scene(name));
   }

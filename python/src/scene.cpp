@@ -8,6 +8,7 @@
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/io/check_report.hpp"
 #include "ptnsb/io/summary.hpp"
+#include "ptnsb/safety/safety_stage.hpp"
 #include "ptnsb/scene/scene.hpp"
 #include "python_controller.hpp"
 
@@ -152,6 +153,34 @@ py::object sensing_dict(const Scene& s) {
   out["seed"] = sensing.seed;
   const double cap = kappa_cap(sensing, localisation_delay_steps(sensing, model.dt));
   out["gain_cap"] = std::isfinite(cap) ? py::object(py::float_(cap)) : py::none();
+  // The neighbours' and obstacles' measurements, and the safety layer's inflation E for them.
+  const PositionNoise& seen = sensing.position_noise;
+  out["delay"] = sensing.delay;
+  out["neighbour_delay_steps"] = sensing_delay_steps(sensing, model.dt);
+  py::dict seen_dict;
+  seen_dict["kind"] = !seen.active()                                 ? "none"
+                      : seen.kind == PositionNoise::Kind::uniform    ? "uniform"
+                      : seen.kind == PositionNoise::Kind::worst_case ? "worst_case"
+                                                                     : "gaussian";
+  seen_dict["bound"] =
+      seen.active() && std::isfinite(seen.bound) ? py::object(py::float_(seen.bound)) : py::none();
+  seen_dict["sigma"] = seen.sigma;
+  out["position_noise"] = seen_dict;
+  out["inflate"] = sensing.inflate;
+  out["inflation"] = sensing_inflation(model);
+  return out;
+}
+
+// Scene.actuation: the scene's actuation: section as a dict, None without one.
+py::object actuation_dict(const Scene& s) {
+  const Model& model = *s.model;
+  const Actuation& a = model.actuation;
+  if (!a.given) return py::none();
+  py::dict out;
+  out["noise"] = a.noise;
+  out["lag"] = a.lag;
+  out["lag_factor"] = lag_factor(a, model.dt);
+  out["seed"] = a.seed;
   return out;
 }
 
@@ -211,7 +240,14 @@ void bind_scene_class(py::module_& m) {
           "the scene's sensing: section (docs/imperfect-information.md) as a dict: "
           "localisation_delay (s) and delay_steps, localisation_noise (kind none, uniform or "
           "gaussian; bound and sigma in m), seed, and gain_cap (the cap on (7)'s per-step gain, "
-          "auto resolved; None without one); None when the scene has no sensing: section")
+          "auto resolved; None without one); for the neighbours and obstacles delay (s) and "
+          "neighbour_delay_steps, position_noise (kind none, uniform, gaussian or worst_case), "
+          "inflate and inflation (E, m: the safety layer keeps pairs 2 E and obstacles E "
+          "farther); None when the scene has no sensing: section")
+      .def_property_readonly("actuation", &actuation_dict,
+                             "the scene's actuation: section (docs/imperfect-information.md) as "
+                             "a dict: noise (m/s), lag (s), lag_factor (a = exp(-dt / lag)) and "
+                             "seed; None when the scene has no actuation: section")
       .def_property_readonly(
           "radii",
           [](const Scene& s) {

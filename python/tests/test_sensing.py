@@ -54,3 +54,36 @@ def test_a_controller_sees_the_true_position_of_d_steps_ago(paper_corrected):
                      controller=lambda v: plain.append(v.own_positions - v.positions) or
                      v.nominal).step(10**6)
     assert plain and all(not d.any() for d in plain)
+
+
+def test_late_noisy_neighbours_and_the_actuation_by_override(paper_corrected):
+    scene = paper_corrected.with_overrides({
+        "sensing.delay": 0.02, "sensing.position_noise": {"worst_case": 0.01},
+        "actuation.lag": 0.03, "actuation.noise": 0.1, "parameters.safety": True,
+        "parameters.max_speed": 10})
+    sensing = scene.sensing
+    assert sensing["delay"] == 0.02 and sensing["neighbour_delay_steps"] == 20
+    assert sensing["position_noise"] == {"kind": "worst_case", "bound": 0.01, "sigma": 0.0}
+    assert sensing["inflate"] is True
+    # E = b + d dt (S + k_w + actuation noise) = 0.01 + 0.02 (10 + 2 + 0.1).
+    assert sensing["inflation"] == pytest.approx(0.01 + 0.02 * 12.1)
+    assert scene.actuation == {"noise": 0.1, "lag": 0.03,
+                               "lag_factor": pytest.approx(np.exp(-1e-3 / 0.03)), "seed": 1}
+    assert paper_corrected.actuation is None
+    with pytest.raises(ptnsb.SceneError, match="actuation.lag: expected a time constant"):
+        paper_corrected.with_overrides({"actuation.lag": -1})
+
+
+def test_a_controller_sees_the_neighbours_where_they_were_d_steps_ago(paper_corrected):
+    scene = paper_corrected.with_overrides({"sensing.delay": 0.02, "duration": 0.2})
+    seen, truth = [], []
+
+    def law(view):
+        seen.append(view.positions.copy())
+        truth.append(view.own_positions.copy())  # no localisation_*: the true positions
+        return view.nominal
+
+    ptnsb.Simulation(scene, controller=law).step(10**6)
+    assert len(seen) == 201
+    for k, positions in enumerate(seen):
+        np.testing.assert_array_equal(positions, truth[max(0, k - 20)])
