@@ -459,6 +459,15 @@ TEST(Schema, SummaryKeysAreSnakeCaseSaidOnceAndDocumented) {
   for (const std::string& key :
        top_level_keys(nlohmann::json::parse(testing::read_file(dir / "lossy" / "summary.json"))))
     written.insert(key);
+  // So do the sensing and actuation sections'.
+  const Result noisy =
+      ptnsb(dir, std::vector<std::string>{"run", "crowd-noisy", "--duration", "0.1", "--out",
+                                          (dir / "noisy").string()} +
+                     kNoMedia);
+  ASSERT_EQ(noisy.status, 0) << noisy.err;
+  for (const std::string& key :
+       top_level_keys(nlohmann::json::parse(testing::read_file(dir / "noisy" / "summary.json"))))
+    written.insert(key);
   EXPECT_TRUE(difference(written, documented).empty())
       << "written, not in docs/outputs.md:" << joined(difference(written, documented));
   EXPECT_TRUE(difference(documented, written).empty())
@@ -516,7 +525,13 @@ TEST(Schema, EveryNumericSummaryFieldHasAUnit) {
         std::vector<std::string>{"run", "paper-lossy", "--duration", "0.2", "--set",
                                  "network.rate=500", "--set", "network.range=10", "--set",
                                  "network.edges=[{from: L, to: \"1\", delay: 0.01, loss: 0.1}]",
-                                 "--out", (dir / "network").string()}}) {
+                                 "--out", (dir / "network").string()},
+        // Every number of the sensing and actuation sections: both noises bounded, a gain cap.
+        std::vector<std::string>{"run", "crowd-noisy", "--duration", "0.1", "--set",
+                                 "sensing.localisation_noise={gaussian: 0.01, bound: 0.02}",
+                                 "--set", "sensing.position_noise={gaussian: 0.01, bound: 0.02}",
+                                 "--set", "actuation.noise=0.1", "--out",
+                                 (dir / "noisy").string()}}) {
     const Result r = ptnsb(dir, args + kNoMedia);
     ASSERT_EQ(r.status, 0) << r.err;
     numeric_paths(nlohmann::json::parse(testing::read_file(args.back() + "/summary.json")), "",

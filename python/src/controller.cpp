@@ -403,13 +403,17 @@ void bind_controller_view(py::module_& m) {
       .def_property_readonly("positions", &ControllerView::positions,
                              "shape (N, 2), from Box2D (m): p_i, or for a robot that turns the "
                              "point it is steered by, q_i = p_i + l (cos theta_i, sin theta_i), "
-                             "whose velocity the controller returns (docs/robots.md)")
+                             "whose velocity the controller returns (docs/robots.md); with the "
+                             "scene's sensing.delay or position_noise, where each follower is "
+                             "seen: d steps ago plus the step's displacement "
+                             "(docs/imperfect-information.md)")
       .def_property_readonly("own_positions", &ControllerView::own_positions,
                              "shape (N, 2): each follower's measurement of its own position, as "
                              "the paper's formation behaviour (7) reads it: with the scene's "
-                             "sensing.localisation_delay and localisation_noise, positions[i] of "
-                             "d steps ago (the start before t0 + d dt) plus the step's noise; "
-                             "equal to positions without them (docs/imperfect-information.md)")
+                             "sensing.localisation_delay and localisation_noise, the true "
+                             "position of d steps ago (the start before t0 + d dt) plus the "
+                             "step's noise; the true position without them "
+                             "(docs/imperfect-information.md)")
       .def_property_readonly("headings", &ControllerView::headings,
                              "theta_i, shape (N,): the headings of robots that turn (rad; 0 for "
                              "point robots)")

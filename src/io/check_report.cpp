@@ -261,12 +261,13 @@ nlohmann::json check_report_json(const Model& m, const CheckReport& r) {
       {"network", network_check_json(m, r)},
   };
   out["sensing"] = r.sensing.given ? sensing_json(m, r.sensing) : nlohmann::json(nullptr);
-  out["actuation"] = m.actuation.given
-                         ? nlohmann::json{{"noise", m.actuation.noise},
-                                          {"lag", m.actuation.lag},
-                                          {"lag_factor", lag_factor(m.actuation, m.dt)},
-                                          {"seed", m.actuation.seed}}
-                         : nlohmann::json(nullptr);
+  // Only for a scene with the section: the reports of every other scene are unchanged.
+  if (m.actuation.given) {
+    out["actuation"] = {{"noise", m.actuation.noise},
+                        {"lag", m.actuation.lag},
+                        {"lag_factor", lag_factor(m.actuation, m.dt)},
+                        {"seed", m.actuation.seed}};
+  }
   return out;
 }
 
