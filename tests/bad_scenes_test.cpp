@@ -74,7 +74,8 @@ std::vector<BadScene> bad_scenes() {
        "bad.yaml:1:1: expected a mapping at the top of the scene, got a sequence"},
       {"unknown_top_key", std::string(kBase) + "colour: red\n",
        "bad.yaml:10:1: colour: unknown key; expected one of: name, description, time, parameters, "
-       "leader, disturbance, followers, graph, generate, obstacles, offsets, network, sensing"},
+       "leader, disturbance, followers, graph, generate, obstacles, offsets, network, sensing, "
+       "actuation"},
       {"unknown_parameter", edit("gamma: 1", "gama: 1"),
        "bad.yaml:2:14: parameters.gama: unknown key; did you mean 'gamma'? expected one of: T, h, "
        "alpha, c, gamma, c_io, k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, "
@@ -226,7 +227,7 @@ TEST(BadScenes, OverridesNameTheOverrideNotAPositionInTheFile) {
   EXPECT_EQ(error_of_load("paper", {{"foo.bar", "1"}}),
             "--set foo.bar=1: foo: unknown key; expected one of: name, description, time, "
             "parameters, leader, disturbance, followers, graph, generate, obstacles, offsets, "
-            "network, sensing");
+            "network, sensing, actuation");
   EXPECT_EQ(error_of_load("paper", {{"name.x", "1"}}),
             "--set name.x=1: name: cannot set a key inside 'paper'; expected a mapping");
   EXPECT_EQ(error_of_load("paper", {{"leader.input", "[\"sin(q)\", \"0\"]"}}),
@@ -289,14 +290,15 @@ TEST(BadScenes, AMappingOverrideMergesIntoTheScenesMappingKeyByKey) {
 }
 
 TEST(BadScenes, MissingFilesAndDirectoriesAreNamed) {
-  EXPECT_EQ(error_of_load("no/such.yaml"),
-            "no/such.yaml: no such scene file, and not a shipped scene (shipped: corridor, "
-            "corridor-single-file, crossing-4, crowd-antipodal, crowd-antipodal-diff-drive, "
-            "crowd-crossing, crowd-noisy, crowd-permutation, doorway, doorway-narrow, doorway-squeeze, "
-            "leader-from-data, paper, paper-corrected, paper-delay, paper-latency, paper-lossy, "
-            "paper-random-starts, paper-rotating, paper-unicycle, pillars-1k, robotarium-arena, "
-            "swap-128, swarm-100k, swarm-10k, swarm-1k, swarm-1k-range, u-trap; `ptnsb scene "
-            "--list` describes them)");
+  EXPECT_EQ(
+      error_of_load("no/such.yaml"),
+      "no/such.yaml: no such scene file, and not a shipped scene (shipped: corridor, "
+      "corridor-single-file, crossing-4, crowd-antipodal, crowd-antipodal-diff-drive, "
+      "crowd-crossing, crowd-noisy, crowd-permutation, doorway, doorway-narrow, doorway-squeeze, "
+      "leader-from-data, paper, paper-corrected, paper-delay, paper-latency, paper-lossy, "
+      "paper-random-starts, paper-rotating, paper-unicycle, pillars-1k, robotarium-arena, "
+      "swap-128, swarm-100k, swarm-10k, swarm-1k, swarm-1k-range, u-trap; `ptnsb scene "
+      "--list` describes them)");
   const std::string dir = fs::temp_directory_path().string();
   EXPECT_EQ(error_of_load(dir), dir + ": is a directory; expected a scene file (.yaml)");
 }

@@ -324,8 +324,8 @@ TEST(Sensing, BadValuesNameTheirKeyPath) {
   EXPECT_TRUE(testing::contains(error_of({{"sensing.localisation_dealy", "0.1"}}),
                                 "sensing.localisation_dealy: unknown key; did you mean "
                                 "'localisation_delay'?"));
-  EXPECT_TRUE(testing::contains(error_of({{"sensing.position_noise", "0.1"}}),
-                                "sensing.position_noise: unknown key"));
+  EXPECT_TRUE(testing::contains(error_of({{"sensing.velocity_noise", "0.1"}}),
+                                "sensing.velocity_noise: unknown key"));
   EXPECT_TRUE(testing::contains(error_of({{"sensing.localisation_noise", "-1"}}),
                                 "sensing.localisation_noise: expected a number of metres >= 0"));
   EXPECT_TRUE(testing::contains(error_of({{"sensing.localisation_noise", "{bound: 1}"}}),

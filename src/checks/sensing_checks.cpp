@@ -162,8 +162,7 @@ void check_sensing_inflation(const Model& m, CheckReport& report) {
   const Parameters& p = m.params;
   out.neighbour_delay_steps = sensing_delay_steps(s, m.dt);
   out.inflation = sensing_inflation(m);
-  out.pair_separation =
-      2 * m.max_radius() + p.safety_margin + 2 * (out.inflation - worst_case_sensing_error(m));
+  out.pair_separation = 2 * m.max_radius() + p.safety_margin + 2 * out.inflation;
   if (std::abs(static_cast<double>(out.neighbour_delay_steps) * m.dt - s.delay) > 1e-9 * m.dt) {
     add(Severity::note, "sensing_delay_rounded",
         "sensing.delay = " + fmt(s.delay) + " s is " + fmt(s.delay / m.dt) + " steps of dt = " +

@@ -40,8 +40,8 @@ struct SensingReport {
   long neighbour_delay_steps = 0;
   /// E of sensing_inflation(): the safety layer keeps a pair 2 E and an obstacle E farther (m)
   double inflation = 0;
-  /// The centre distance the safety layer keeps between two followers of the largest radius:
-  /// 2 r_max + safety_margin + 2 E (less 2 b for the worst-case adversary) (m)
+  /// The centre distance the safety layer keeps between two followers of the largest radius, as
+  /// exactly measured: 2 r_max + safety_margin + 2 E (m)
   double pair_separation = 0;
   /// Gaps on the way (ObstacleGap) that a follower passes without the inflation and not with it:
   /// gap in (body_width, body_width + 2 E]
