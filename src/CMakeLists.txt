@@ -43,7 +43,7 @@ target_link_libraries(ptnsb_model PUBLIC ptnsb_geometry PRIVATE muparser::mupars
 # controller's (6) uses that query and its `neighbours: all` the cone projection.
 add_library(ptnsb_safety STATIC
   safety/nearest_obstacle.cpp safety/safe_commands.cpp safety/safe_velocity.cpp
-  safety/safety_stage.cpp safety/wheel_limit.cpp)
+  safety/safety_stage.cpp safety/wheel_limit.cpp safety/liveness_messages.cpp)
 target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_controller STATIC

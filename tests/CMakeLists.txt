@@ -37,7 +37,8 @@ add_executable(ptnsb_tests
   moving_targets_test.cpp
   network_test.cpp
   sensing_test.cpp
-  imperfect_safety_test.cpp)
+  imperfect_safety_test.cpp
+  liveness_network_test.cpp)
 target_link_libraries(ptnsb_tests PRIVATE ptnsb_core rapidcheck_gtest rapidcheck GTest::gtest_main
   ptnsb_warnings)
 # GCC 12 warns maybe-uninitialized inside libstdc++'s std::regex (std::function in its NFA) when

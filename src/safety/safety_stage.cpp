@@ -1,6 +1,7 @@
 #include "ptnsb/safety/safety_stage.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -459,7 +460,8 @@ SafetyStage::SafetyStage(const Model& model)
       reach_(safety_reach(model, speed_bound_)),
       filter_(safety_filter_def(model)),
       obstacle_margin_(model.params.safety_margin),
-      lag_factor_(lag_factor(model.actuation, model.dt)) {
+      lag_factor_(lag_factor(model.actuation, model.dt)),
+      messages_(model) {
   if (senses_neighbours(model.sensing, model.dt)) {
     obstacle_margin_ += sensing_inflation(model) - worst_case_sensing_error(model);
   }
@@ -475,6 +477,11 @@ SafetyStage::SafetyStage(const Model& model)
     s.priority.origin = s.priority.self = i;
   }
   next_ = current_;
+  if (messages_.active()) {
+    peers_.resize(model.followers.size());
+    next_peers_.resize(model.followers.size());
+    granted_.resize(model.followers.size());
+  }
 }
 
 void SafetyStage::publish(State& state) const {
@@ -509,42 +516,112 @@ void limit_speed_and_wheels(double speed_bound, const WheelLimit& wheels,
   }
 }
 
+// Follower i's view of its neighbours' liveness broadcasts when they travel over a network
+// (LivenessMessages): its committed records of them, sorted by neighbour, and the records and
+// grants of this step.
+struct PeerView {
+  const LivenessMessages& messages;
+  std::span<const PeerRecord> committed;
+  std::vector<PeerRecord>& next;
+  std::vector<int>& granted;  // the neighbours granted a lease with this step's broadcast
+};
+
+// What follower i gives way to: the neighbour (-1: none) and its broadcast as i holds it.
+struct YieldTo {
+  int neighbour = -1;
+  LivenessBroadcast broadcast;
+};
+
+LivenessBroadcast broadcast_of(const SafetyFollowerState& s) {
+  return {.priority = s.priority, .held_time = s.held_time, .intent = s.intent};
+}
+
+// The records i keeps of neighbours out of reach this step: those whose lease, granted or held,
+// has not expired (a granted one binds when the neighbour comes back). Then sorted by neighbour.
+void carry_live_leases(std::span<const PeerRecord> committed, long now,
+                       std::vector<PeerRecord>& next) {
+  std::sort(next.begin(), next.end(),
+            [](const PeerRecord& a, const PeerRecord& b) { return a.neighbour < b.neighbour; });
+  const std::size_t visited = next.size();
+  for (const PeerRecord& r : committed) {
+    if (r.granted_until < now && r.lease_until < now) continue;
+    const auto end = next.begin() + static_cast<std::ptrdiff_t>(visited);
+    const auto at = std::lower_bound(
+        next.begin(), end, r.neighbour,
+        [](const PeerRecord& a, int neighbour) { return a.neighbour < neighbour; });
+    if (at == end || at->neighbour != r.neighbour) next.push_back(r);
+  }
+  std::inplace_merge(
+      next.begin(), next.begin() + static_cast<std::ptrdiff_t>(visited), next.end(),
+      [](const PeerRecord& a, const PeerRecord& b) { return a.neighbour < b.neighbour; });
+}
+
 // The neighbours' half-planes: the core safe_commands() runs too
 // (ptnsb/safety/safe_commands.hpp). With the liveness rule, each pair's share comes from the
-// committed priorities, and the same pass finds the held neighbour whose way i stands in: returns
-// it (-1: none).
-int add_neighbour_half_planes(const FollowerView& f,
-                              const safety_filter::NeighbourQuery& neighbours,
-                              std::span<const SafetyFollowerState> committed,
-                              ConstraintList& constraints) {
+// priorities (the committed ones, or over a network the leases of `peers`), and the same pass
+// finds the held neighbour whose way i stands in.
+YieldTo add_neighbour_half_planes(const FollowerView& f,
+                                  const safety_filter::NeighbourQuery& neighbours,
+                                  std::span<const SafetyFollowerState> committed,
+                                  PeerView* peers, ConstraintList& constraints) {
   if (!f.model.params.liveness) {
     safety_filter::add_neighbour_constraints(neighbours, constraints);
-    return -1;
+    return {};
   }
   const int i = f.i;
+  const long step = f.state.step;
   const SafetyFollowerState& now = f.now;
   const SafetyFilterDef& filter = neighbours.filter;
   const double width = filter_reach(filter, 0, f.speed_bound) - filter.margin;
-  int yield_to = -1;
+  YieldTo yield_to;
   const auto share_of = [&](int j) {
+    if (peers != nullptr) return LivenessMessages::share(peers->next.back(), step);
     if (!(std::max(now.held_time, committed[j].held_time) > 0)) return 0.5;
     return now.priority.outranks(committed[j].priority) ? 1.0 - kLowerShare : kLowerShare;
   };
+  // What i holds of j: its committed state, or over a network what was delivered (after this
+  // step's arrivals), with i's lease to it granted or renewed.
+  const auto heard_of = [&](int j) -> const LivenessBroadcast* {
+    if (peers == nullptr) return nullptr;
+    const auto at = std::lower_bound(
+        peers->committed.begin(), peers->committed.end(), j,
+        [](const PeerRecord& a, int neighbour) { return a.neighbour < neighbour; });
+    PeerRecord& record = peers->next.emplace_back();
+    if (at != peers->committed.end() && at->neighbour == j) record = *at;
+    record.neighbour = j;
+    peers->messages.receive(i, j, step, neighbours.positions[j], f.position, record);
+    if (record.heard_step < 0) return nullptr;
+    const LivenessBroadcast& heard = record.heard;
+    if (peers->messages.broadcasts(step) && std::max(now.held_time, heard.held_time) > 0 &&
+        heard.priority.outranks(now.priority)) {
+      peers->messages.grant(record, step, peers->granted);
+    }
+    return &heard;
+  };
   const auto visit = [&](int j, double) {
-    const SafetyFollowerState& other = committed[j];
+    LivenessBroadcast direct;
+    const LivenessBroadcast* other = nullptr;
+    if (peers != nullptr) {
+      other = heard_of(j);
+      if (other == nullptr) return;  // nothing heard: no hand-over to it
+    } else {
+      direct = broadcast_of(committed[j]);
+      other = &direct;
+    }
     // Never to a priority that is i's own, handed on: a copy a step old outranks its origin once
     // the origin has arrived (its count restarts), and the two would give way to each other.
-    if (other.priority.origin == i) return;
-    if (!(other.held_time > 0) || !other.priority.outranks(now.priority)) return;
-    if (yield_to >= 0 && !other.priority.outranks(committed[yield_to].priority)) return;
+    if (other->priority.origin == i) return;
+    if (!(other->held_time > 0) || !other->priority.outranks(now.priority)) return;
+    if (yield_to.neighbour >= 0 && !other->priority.outranks(yield_to.broadcast.priority)) return;
     const Corridor corridor{.from = neighbours.positions[j],
                             .radius = neighbours.radii[j],
-                            .intent = other.intent,
+                            .intent = other->intent,
                             .reach = neighbours.reach,
                             .width = filter.margin + width};
-    if (in_corridor(corridor, f.position, f.radius)) yield_to = j;
+    if (in_corridor(corridor, f.position, f.radius)) yield_to = {.neighbour = j, .broadcast = *other};
   };
   safety_filter::add_shared_neighbour_constraints(neighbours, share_of, visit, constraints);
+  if (peers != nullptr) carry_live_leases(peers->committed, step, peers->next);
   return yield_to;
 }
 
@@ -579,14 +656,13 @@ struct LivenessStep {
   const FollowerCommand& command;
   const Vec2& velocity;  // the applied velocity
   bool constrained = false;
-  int yield_to = -1;  // the neighbour i gives way to (-1: none)
-  Vec2 aside{0, 0};   // the direction it moves out of the way in
+  const YieldTo& yield_to;  // the neighbour i gives way to, and its priority as i holds it
+  Vec2 aside{0, 0};         // the direction it moves out of the way in
 };
 
 // The liveness rule's next stage state of follower i: its zone's yield, intent, held time and
 // priority (docs/liveness.md).
 void liveness_bookkeeping(const FollowerView& f, const LivenessStep& step,
-                          std::span<const SafetyFollowerState> committed,
                           SafetyFollowerState& next) {
   const Model& model = f.model;
   const Parameters& p = model.params;
@@ -594,7 +670,7 @@ void liveness_bookkeeping(const FollowerView& f, const LivenessStep& step,
   const SafetyFollowerState& now = f.now;
   const int i = f.i;
   const FollowerCommand& command = step.command;
-  const bool yielding = step.yield_to >= 0;
+  const bool yielding = step.yield_to.neighbour >= 0;
   const double error = formation_error(model, state, i);
   const bool away = error > p.convergence_tolerance_or_default();
   const Vec2 goal = goal_direction(model, state, i);
@@ -619,7 +695,7 @@ void liveness_bookkeeping(const FollowerView& f, const LivenessStep& step,
   const LivenessPriority own{.away_steps = next.away_steps, .origin = i, .depth = 0, .self = i};
   next.priority = own;
   if (yielding) {
-    LivenessPriority inherited = committed[step.yield_to].priority;
+    LivenessPriority inherited = step.yield_to.broadcast.priority;
     ++inherited.depth;
     inherited.self = i;
     if (inherited.outranks(own)) next.priority = inherited;
@@ -657,17 +733,27 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
                                                  .filter = filter_,
                                                  .i = i,
                                                  .reach = reach_};
-  const int yield_to = add_neighbour_half_planes(f, neighbours, current_, constraints);
+  std::optional<PeerView> peers;
+  if (messages_.active()) {
+    next_peers_[i].clear();
+    granted_[i].clear();
+    peers.emplace(PeerView{.messages = messages_,
+                           .committed = peers_[i],
+                           .next = next_peers_[i],
+                           .granted = granted_[i]});
+  }
+  const YieldTo yield_to =
+      add_neighbour_half_planes(f, neighbours, current_, peers ? &*peers : nullptr, constraints);
   add_obstacle_constraints(f, command, constraints);
   if (!state.actuator_velocity.empty()) {
     constrain_lagged_velocity(lag_factor_, state.actuator_velocity[i], constraints);
   }
-  const bool yielding = yield_to >= 0;
+  const bool yielding = yield_to.neighbour >= 0;
   Vec2 aside{0, 0};
   Vec2 nominal = deadlock_turn(f, resolving, wall, command);
   if (yielding) {
-    const SafetyFollowerState& other = current_[yield_to];
-    aside = aside_direction(state.position[yield_to], other.intent, f.position);
+    aside = aside_direction(state.position[yield_to.neighbour], yield_to.broadcast.intent,
+                            f.position);
     // At the formation's speed, at least R per yield_time (a follower at its target has almost
     // none), within the speed bound: with a limit of 1 m/s that is the limit; with a vast one
     // (1e300 means none binds) never a speed Box2D would clip.
@@ -689,7 +775,10 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
                           .constrained = constrained,
                           .yield_to = yield_to,
                           .aside = aside},
-                         current_, next_[i]);
+                         next_[i]);
+    if (messages_.active() && messages_.broadcasts(state.step)) {
+      messages_.publish(i, state.step, broadcast_of(next_[i]), granted_[i]);
+    }
   }
 }
 
@@ -708,6 +797,7 @@ void SafetyStage::detect_deadlock(const State& state, int i, FollowerCommand& co
 
 void SafetyStage::commit() {
   current_ = next_;
+  if (messages_.active()) std::swap(peers_, next_peers_);
 }
 
 }  // namespace ptnsb

@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "ptnsb/model/model.hpp"
+#include "ptnsb/safety/liveness_messages.hpp"
 #include "ptnsb/sim/network_stage.hpp"
 #include "workflow/viewer.hpp"
 
@@ -205,7 +206,8 @@ RunSize run_size_of(const Model& model) {
   if (measures_own_position(model.sensing, model.dt)) {
     size.own_position_slots = localisation_delay_steps(model.sensing, model.dt) + 1;
   }
-  size.network_bytes = static_cast<double>(NetworkStage::memory_estimate(model));
+  size.network_bytes = static_cast<double>(NetworkStage::memory_estimate(model) +
+                                           LivenessMessages::memory_estimate(model));
   return size;
 }
 

@@ -18,6 +18,8 @@ enum class RandomStream : std::uint32_t {
   position_noise = 4,      ///< a measurement's error of a neighbour's or obstacle's position
   localisation_noise = 5,  ///< a follower's error of its own position
   actuation_noise = 6,     ///< a body's velocity error
+  liveness_loss = 7,       ///< whether a liveness broadcast is lost (safety/liveness_messages.hpp)
+  liveness_delay = 8,      ///< a liveness broadcast's delay, in steps
 };
 
 /// Four independent 32-bit words for (seed; step, index, stream, lane).

@@ -11,6 +11,7 @@
 #include "ptnsb/geometry/neighbour_grid.hpp"
 #include "ptnsb/model/command.hpp"
 #include "ptnsb/model/state.hpp"
+#include "ptnsb/safety/liveness_messages.hpp"
 #include "ptnsb/safety/safe_commands.hpp"
 
 namespace ptnsb {
@@ -62,36 +63,6 @@ double safety_reach(const Model& model, double speed_bound);
 /// formation part (total - avoidance) scaled by the largest factor in [0, 1] that keeps the
 /// total within S.
 Vec2 saturate_with_priority(const Vec2& avoidance, const Vec2& total, double max_speed);
-
-/// A follower's priority under the liveness rule (docs/liveness.md), as its neighbours read it
-/// from the committed stage state: the steps it has been away from its target since it was last
-/// within the convergence tolerance, then the index of the follower it was inherited from and how
-/// many hand-overs ago, then its own index. Every follower away gains one step per step, so the
-/// order among them does not change until one arrives (as PIBT's priorities): a key of time held,
-/// then distance to go, let two followers overtake each other in turn and give way to each other
-/// for ever (measured: the swap of 16 at dt = 1e-4). Every follower
-/// compares the same committed keys, so the order is the same on both sides of every pair.
-struct LivenessPriority {
-  long away_steps = 0;  ///< steps since it was last within the convergence tolerance
-  int origin = 0;       ///< the follower whose priority this is (itself unless inherited)
-  int depth = 0;        ///< hand-overs from the origin (0: its own)
-  int self = 0;         ///< the follower holding it
-
-  /// A strict total order: longer away first, then the lower origin, then the fewer hand-overs,
-  /// then the lower index.
-  bool outranks(const LivenessPriority& other) const {
-    if (away_steps != other.away_steps) return away_steps > other.away_steps;
-    if (origin != other.origin) return origin < other.origin;
-    if (depth != other.depth) return depth < other.depth;
-    return self < other.self;
-  }
-};
-
-/// The liveness rule's share of a pair's allowance for the lower-priority follower (the higher
-/// one takes 1 - kLowerShare): small enough that the higher one moves nearly as if the other
-/// stood still, not zero, so that with the disturbance bound k_w > 0 the lower one is not made to
-/// retreat at every step (docs/liveness.md).
-inline constexpr double kLowerShare = 0.25;
 
 /// What the stage carries for one follower from one step to the next: the deadlock rule's
 /// progress check and the window of its turn (docs/safety.md, "Deadlocks"), and the liveness
@@ -186,6 +157,11 @@ class SafetyStage {
   std::vector<double> radii_;   // r_i, for the filter's core
   NeighbourGrid grid_;          // cell = reach_, rebuilt by prepare() when the safety layer is on
   std::vector<SafetyFollowerState> current_, next_;
+  // The liveness rule's broadcasts over a network (inactive without one): the history, each
+  // follower's records of its neighbours (committed and next) and this step's grants.
+  LivenessMessages messages_;
+  std::vector<std::vector<PeerRecord>> peers_, next_peers_;
+  std::vector<std::vector<int>> granted_;
 };
 
 }  // namespace ptnsb
