@@ -51,8 +51,7 @@ LivenessMessages::LivenessMessages(const Model& model) : model_(model) {
 }
 
 bool LivenessMessages::arrives(int sender, int receiver, long sent, long now,
-                               const Vec2& sender_position,
-                               const Vec2& receiver_position) const {
+                               const Vec2& sender_position, const Vec2& receiver_position) const {
   if (sent < 0 || !broadcasts(sent)) return false;
   const std::uint64_t seed = model_.network.def.seed;
   const auto step = static_cast<std::uint64_t>(sent);

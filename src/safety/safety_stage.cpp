@@ -1,9 +1,9 @@
 #include "ptnsb/safety/safety_stage.hpp"
 
 #include <algorithm>
-#include <optional>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "ptnsb/safety/nearest_obstacle.hpp"
@@ -562,8 +562,8 @@ void carry_live_leases(std::span<const PeerRecord> committed, long now,
 // finds the held neighbour whose way i stands in.
 YieldTo add_neighbour_half_planes(const FollowerView& f,
                                   const safety_filter::NeighbourQuery& neighbours,
-                                  std::span<const SafetyFollowerState> committed,
-                                  PeerView* peers, ConstraintList& constraints) {
+                                  std::span<const SafetyFollowerState> committed, PeerView* peers,
+                                  ConstraintList& constraints) {
   if (!f.model.params.liveness) {
     safety_filter::add_neighbour_constraints(neighbours, constraints);
     return {};
@@ -618,7 +618,8 @@ YieldTo add_neighbour_half_planes(const FollowerView& f,
                             .intent = other->intent,
                             .reach = neighbours.reach,
                             .width = filter.margin + width};
-    if (in_corridor(corridor, f.position, f.radius)) yield_to = {.neighbour = j, .broadcast = *other};
+    if (in_corridor(corridor, f.position, f.radius))
+      yield_to = {.neighbour = j, .broadcast = *other};
   };
   safety_filter::add_shared_neighbour_constraints(neighbours, share_of, visit, constraints);
   if (peers != nullptr) carry_live_leases(peers->committed, step, peers->next);
@@ -752,8 +753,8 @@ void SafetyStage::apply(const State& state, int i, FollowerCommand& command) {
   Vec2 aside{0, 0};
   Vec2 nominal = deadlock_turn(f, resolving, wall, command);
   if (yielding) {
-    aside = aside_direction(state.position[yield_to.neighbour], yield_to.broadcast.intent,
-                            f.position);
+    aside =
+        aside_direction(state.position[yield_to.neighbour], yield_to.broadcast.intent, f.position);
     // At the formation's speed, at least R per yield_time (a follower at its target has almost
     // none), within the speed bound: with a limit of 1 m/s that is the limit; with a vast one
     // (1e300 means none binds) never a speed Box2D would clip.
