@@ -89,6 +89,13 @@ void LivenessMessages::receive(int receiver, int sender, long now, const Vec2& s
   }
 }
 
+LivenessBroadcast LivenessMessages::heard_now(const PeerRecord& record, long now) {
+  LivenessBroadcast b = record.heard;
+  const long late = now - 1 - record.heard_step;
+  if (b.priority.away_steps > 0 && late > 0) b.priority.away_steps += late;
+  return b;
+}
+
 void LivenessMessages::grant(PeerRecord& record, long now, std::vector<int>& granted) const {
   record.granted_until = now + lease_steps_;
   granted.push_back(record.neighbour);

@@ -581,8 +581,7 @@ YieldTo add_neighbour_half_planes(const FollowerView& f,
   };
   // What i holds of j: its committed state, or over a network what was delivered (after this
   // step's arrivals), with i's lease to it granted or renewed.
-  const auto heard_of = [&](int j) -> const LivenessBroadcast* {
-    if (peers == nullptr) return nullptr;
+  const auto heard_of = [&](int j) -> std::optional<LivenessBroadcast> {
     const auto at = std::lower_bound(
         peers->committed.begin(), peers->committed.end(), j,
         [](const PeerRecord& a, int neighbour) { return a.neighbour < neighbour; });
@@ -590,24 +589,18 @@ YieldTo add_neighbour_half_planes(const FollowerView& f,
     if (at != peers->committed.end() && at->neighbour == j) record = *at;
     record.neighbour = j;
     peers->messages.receive(i, j, step, neighbours.positions[j], f.position, record);
-    if (record.heard_step < 0) return nullptr;
-    const LivenessBroadcast& heard = record.heard;
+    if (record.heard_step < 0) return std::nullopt;
+    const LivenessBroadcast heard = LivenessMessages::heard_now(record, step);
     if (peers->messages.broadcasts(step) && std::max(now.held_time, heard.held_time) > 0 &&
         heard.priority.outranks(now.priority)) {
       peers->messages.grant(record, step, peers->granted);
     }
-    return &heard;
+    return heard;
   };
   const auto visit = [&](int j, double) {
-    LivenessBroadcast direct;
-    const LivenessBroadcast* other = nullptr;
-    if (peers != nullptr) {
-      other = heard_of(j);
-      if (other == nullptr) return;  // nothing heard: no hand-over to it
-    } else {
-      direct = broadcast_of(committed[j]);
-      other = &direct;
-    }
+    const std::optional<LivenessBroadcast> other =
+        peers != nullptr ? heard_of(j) : std::optional(broadcast_of(committed[j]));
+    if (!other) return;  // nothing heard of it: no hand-over to it
     // Never to a priority that is i's own, handed on: a copy a step old outranks its origin once
     // the origin has arrived (its count restarts), and the two would give way to each other.
     if (other->priority.origin == i) return;

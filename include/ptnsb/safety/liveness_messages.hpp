@@ -108,6 +108,14 @@ class LivenessMessages {
   void receive(int receiver, int sender, long now, const Vec2& sender_position,
                const Vec2& receiver_position, PeerRecord& record) const;
 
+  /// What follower i holds of the neighbour of `record` at step `now`, brought to the time of its
+  /// own committed state (that of step now - 1): a follower away gains one step of priority per
+  /// step, so a key sent at step s is counted now - 1 - s steps further, and compares with i's
+  /// own as keys of one time do (a late key would otherwise rank below every current one). One
+  /// that arrived meanwhile is overrated until its next broadcast is delivered: that costs
+  /// progress, never a contact (the leases decide the shares). Only for a record that has heard.
+  static LivenessBroadcast heard_now(const PeerRecord& record, long now);
+
   /// The share of the pair's allowance follower i takes against the neighbour `record` is of
   /// at step `now`: kLowerShare under a live lease it granted, 1 - kLowerShare under a live
   /// lease it holds, 1/2 otherwise.
