@@ -16,6 +16,7 @@
 #include "ptnsb/controller/nominal_controller.hpp"
 #include "ptnsb/safety/safety_stage.hpp"
 #include "test_support.hpp"
+#include "workflow/output_estimate.hpp"
 
 namespace ptnsb {
 namespace {
@@ -275,6 +276,19 @@ TEST(ImperfectSafety, BadValuesNameTheirKeyPath) {
   EXPECT_TRUE(testing::contains(error_of({{"actuation.lag", "-0.1"}}), "actuation.lag"));
   EXPECT_TRUE(testing::contains(error_of({{"actuation.noise", "-1"}}), "actuation.noise"));
   EXPECT_TRUE(testing::contains(error_of({{"actuation", "{drift: 1}"}}), "actuation.drift"));
+}
+
+// The run's memory estimate counts the seen-position sensor's ring (d + 1 positions per
+// follower) and the state copy stage 2 reads at no less than measured: 2033 bytes per follower at
+// a delay of 80 steps (output_estimate.cpp says how).
+TEST(ImperfectSafety, TheMemoryEstimateCountsTheSeenPositions) {
+  const Model plain = testing::scene("swarm-1k");
+  const Model late =
+      testing::scene("swarm-1k", {{"sensing", "{delay: 0.4, position_noise: 0.001}"}});
+  ASSERT_EQ(sensing_delay_steps(late.sensing, late.dt), 80);
+  const double without = workflow::estimate_outputs(workflow::run_size_of(plain)).memory_bytes;
+  const double with = workflow::estimate_outputs(workflow::run_size_of(late)).memory_bytes;
+  EXPECT_GE(with - without, 2033.0 * late.follower_count());
 }
 
 }  // namespace

@@ -58,6 +58,13 @@ constexpr double kFollowersHeaderBytes = 104;
 // 1925 bytes for the model, the controller's state and workspace, and Box2D's bodies, fixtures,
 // broad-phase proxies and contacts.
 constexpr double kRunBytesPerFollower = 2000;
+// Neighbours seen late or noisy (`sensing.delay`, `position_noise`): besides the sensor's ring of
+// d + 1 positions (16 bytes each), the copy of the state stage 2 reads, the seen positions and
+// their start. `ptnsb run swarm-100k --duration 0.5 --no-trajectory --no-video --no-figures
+// --no-viewer --set 'sensing={delay: 0.4, position_noise: 0.001}'` (80 steps) peaked 203.3 MB
+// above `--set 'sensing={delay: 0}'`: 2033 bytes per follower, 81 x 16 for the ring and 737 for
+// the rest. Rounded up.
+constexpr double kPerceivedBytesPerFollower = 800;
 // An obstacle's Box2D fixture, its entry in the obstacle index and its place in the model: 520
 // to 730 bytes each, measured with `ptnsb run` of 2 followers among 1e4, 1e5 and 1e6 generated
 // pillars for 2 steps (peak RSS less a run without obstacles; docs/bounds.md). Rounded up.
@@ -129,6 +136,10 @@ OutputEstimate estimate_outputs(const RunSize& s) {
   if (s.every > 0) e.memory_bytes += (followers + 1) * kTrajectoryBufferBytesPerFollower;
   // The own-position sensor's ring: d + 1 positions of 16 bytes per follower.
   e.memory_bytes += followers * static_cast<double>(s.own_position_slots) * 16;
+  if (s.seen_position_slots > 0) {
+    e.memory_bytes +=
+        followers * (static_cast<double>(s.seen_position_slots) * 16 + kPerceivedBytesPerFollower);
+  }
   e.memory_bytes += s.network_bytes;
   if (s.video || s.png) {
     e.memory_bytes += kRenderFixedBytes;
@@ -211,6 +222,9 @@ RunSize run_size_of(const Model& model) {
   size.robot_columns = model.has_turning_robots();
   if (measures_own_position(model.sensing, model.dt)) {
     size.own_position_slots = localisation_delay_steps(model.sensing, model.dt) + 1;
+  }
+  if (measures_seen_positions(model.sensing, model.dt)) {
+    size.seen_position_slots = sensing_delay_steps(model.sensing, model.dt) + 1;
   }
   size.network_bytes = static_cast<double>(NetworkStage::memory_estimate(model) +
                                            LivenessMessages::memory_estimate(model));

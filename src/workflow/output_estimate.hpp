@@ -28,6 +28,10 @@ struct RunSize {
   /// `sensing:` with a delay of d steps (or noise): the d + 1 past positions each follower's
   /// own-position sensor keeps (OwnPositionSensor); 0 without.
   long own_position_slots = 0;
+  /// `sensing:` with a delay of d steps on the neighbours (or position noise): the d + 1 past
+  /// positions per follower of the seen-position sensor, and the state copy stage 2 reads; 0
+  /// without.
+  long seen_position_slots = 0;
   /// `network:`: the bytes of its histories, queues and counters (NetworkStage::memory_estimate).
   double network_bytes = 0;
   /// `network:`: its links (NetworkModel::links), one row each per recorded step of received.csv.

@@ -35,9 +35,11 @@ target_compile_definitions(ptnsb_check_bench PRIVATE
 add_executable(ptnsb_solver_bench solver_bench.cpp)
 target_link_libraries(ptnsb_solver_bench PRIVATE ptnsb_core ptnsb_warnings)
 
-# Network benchmark: the loop with the network off and with every imperfection on
+# Imperfections benchmark: the loop with every imperfection off and on (network, sensing,
+# actuation)
 # (docs/imperfect-information.md).
 add_executable(ptnsb_network_bench network_bench.cpp)
 target_link_libraries(ptnsb_network_bench PRIVATE ptnsb_core ptnsb_warnings)
+target_include_directories(ptnsb_network_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the estimate
 target_compile_definitions(ptnsb_network_bench PRIVATE
   PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
