@@ -28,7 +28,8 @@ target_compile_definitions(ptnsb_base PRIVATE PTNSB_VERSION="${PROJECT_VERSION}"
 target_link_libraries(ptnsb_base PUBLIC Threads::Threads PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_geometry STATIC
-  geometry/disc_overlap.cpp geometry/neighbour_grid.cpp geometry/obstacle.cpp)
+  geometry/disc_overlap.cpp geometry/neighbour_grid.cpp geometry/obstacle.cpp
+  geometry/way_planner.cpp)
 target_link_libraries(ptnsb_geometry PUBLIC ptnsb_base Eigen3::Eigen
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
@@ -49,7 +50,8 @@ target_link_libraries(ptnsb_safety PUBLIC ptnsb_geometry ptnsb_model PRIVATE $<B
 add_library(ptnsb_controller STATIC
   controller/behaviours.cpp controller/controller.cpp controller/observer.cpp
   controller/nominal_controller.cpp controller/reference.cpp controller/scale.cpp
-  controller/baseline.cpp controller/orca.cpp controller/cbf_qp.cpp controller/sparse_qp.cpp)
+  controller/baseline.cpp controller/orca.cpp controller/cbf_qp.cpp controller/sparse_qp.cpp
+  controller/wayfinding.cpp)
 target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::Threads
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 

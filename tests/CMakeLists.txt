@@ -31,6 +31,7 @@ add_executable(ptnsb_tests
   indexed_overrides_test.cpp
   shipped_scenes_test.cpp
   liveness_test.cpp
+  wayfinding_test.cpp
   robots_test.cpp
   finish_run_folder_test.cpp
   trajectory_reader_test.cpp

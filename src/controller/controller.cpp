@@ -9,6 +9,7 @@
 #include "ptnsb/controller/behaviours.hpp"
 #include "ptnsb/controller/observer.hpp"
 #include "ptnsb/controller/scale.hpp"
+#include "ptnsb/controller/wayfinding.hpp"
 #include "ptnsb/safety/nearest_obstacle.hpp"
 #include "ptnsb/safety/safe_velocity.hpp"
 
@@ -115,13 +116,21 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
   const double psi = latched ? gains.formation_latched : gains.formation_free;
   // f~_if = phat_i + delta_i - p_i with p_i as follower i measures it (`sensing:`; the true
   // position without it): (6) above and the safety stage read relative positions.
-  const Vec2 formation_error =
-      state.estimate[i] + target_offset(model, state, i) - own_position(state, i);
+  const Vec2 target = state.estimate[i] + target_offset(model, state, i);
+  const Vec2 formation_error = target - own_position(state, i);
+  // The way-finding layer (docs/obstacles.md, "Way-finding"): with the segment to the target
+  // blocked, (7) steers towards the next corner of a shortest way, by an error as long as the way
+  // and without the target's feed-forward (which points through the obstacle); otherwise the
+  // paper's (7) below.
+  const WaySteer way = p.wayfinding && model.has_obstacles()
+                           ? steer_way(model, state, i, own_position(state, i), target, cmd)
+                           : WaySteer{};
   // The target phat_i + delta_i moves with phat_i' and, for a formation that changes shape, with
   // delta_i' too: both are fed forward (delta_i bounded with a bounded derivative keeps Theorem
   // 1's argument, docs/implementation.md).
   const Vec2 formation =
-      state.offset_rate.empty()
+      way.steered ? formation_velocity(p, way.error, Vec2::Zero(), psi, dt)
+      : state.offset_rate.empty()
           ? formation_velocity(p, formation_error, estimate_rate, psi, dt)
           : formation_velocity(p, formation_error, estimate_rate + state.offset_rate[i], psi, dt);
   cmd.formation = formation;
@@ -236,6 +245,7 @@ void commit_commands(std::span<const FollowerCommand> commands, State& state) {
     state.estimate[i] = commands[i].next_estimate;
     if (commands[i].conflict) state.conflict_latch[i] = 1;
   }
+  commit_ways(commands, state);
 }
 
 }  // namespace ptnsb

@@ -84,6 +84,10 @@ State State::initial(const Model& model) {
     }
     s.heard_sent_step.assign(model.network.links.size(), 0);
   }
+  if (model.has_obstacles() && model.params.wayfinding) {
+    s.way_plan.assign(n, nullptr);
+    s.way_next.assign(n, 0);
+  }
   if (model.offsets_vary()) {
     s.offset.reserve(n);
     s.offset_rate.reserve(n);

@@ -59,6 +59,9 @@ constexpr ParameterSpec kTable[] = {
      "(docs/liveness.md); false: symmetric shares and the full R"},
     {"yield_time", &P::yield_time, Bound::positive,
      "seconds for (6)'s zone to yield from R to r_i + r_j + safety_margin while held", "s"},
+    {"wayfinding", &P::wayfinding, Bound::any,
+     "when the segment to its target is blocked by an obstacle, (7) steers along a shortest way "
+     "round the obstacles (docs/obstacles.md); false: (7) is the paper's everywhere"},
     {"controller", &P::controller, Bound::any,
      "the law: paper, or the baselines orca or cbf in place of it and the safety layer "
      "(docs/baselines.md)"},

@@ -116,6 +116,10 @@ struct Parameters {
   /// one's way moving aside. false: the layer as before (symmetric shares, the full R).
   bool liveness = true;
   double yield_time = 0.25;  ///< seconds for (6)'s zone to yield fully while held (and to regrow)
+  /// The way-finding layer (docs/obstacles.md, "Way-finding"): when the segment from a follower to
+  /// its target comes within its clearance of an obstacle, (7) steers along a shortest way round
+  /// them instead. Without obstacles, or with the segment clear, (7) is the paper's.
+  bool wayfinding = true;
 
   // Baselines on the same plant (docs/baselines.md).
   /// Which law makes the commands: the paper's, or a baseline that replaces both the paper's law

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "ptnsb/model/command.hpp"
 #include "ptnsb/model/model.hpp"
 
 namespace ptnsb {
@@ -52,6 +53,11 @@ struct State {
   /// t0 + d dt) plus the noise drawn for (step, i). The Stepper sets it; empty otherwise, and (7)
   /// reads `position`.
   std::vector<Vec2> own_position;
+  /// The way-finding layer's plans (docs/obstacles.md, "Way-finding"): follower i's way to its
+  /// target and the point of it steered towards last, or null when its segment to the target was
+  /// clear. Written at commit from the commands; empty without obstacles or with the layer off.
+  std::vector<std::shared_ptr<const WayPlan>> way_plan;
+  std::vector<int> way_next;
 
   /// The state at t0: starts, initial estimates, no latch set.
   static State initial(const Model& model);

@@ -1,0 +1,131 @@
+// Way-finding (docs/obstacles.md, "Way-finding"): the planner's ways against hand-computed
+// shortest paths, and the shipped scenes where the way to a target is not straight (a room with
+// an off-axis door, a serpentine, a fence of pillars with gaps narrower than a body): every
+// follower forms, contact-free, with the layer on; the same scenes with it off do not form.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "liveness_support.hpp"
+#include "ptnsb/controller/wayfinding.hpp"
+#include "ptnsb/geometry/way_planner.hpp"
+#include "ptnsb/sim/integrator_plant.hpp"
+#include "ptnsb/sim/stepper.hpp"
+
+namespace ptnsb {
+namespace {
+
+using testing::expect_every_follower_forms;
+
+WaySearch plan_among(const std::vector<Obstacle>& obstacles, double clearance, const Vec2& start,
+                     const Vec2& goal) {
+  const ObstacleIndex index(obstacles, 0.5);
+  WayPlannerDef def;
+  def.clearance = {clearance, clearance};
+  def.cell = clearance / 2;
+  def.piece = 0.5;
+  return plan_way(obstacles, index, obstacles_bounding_box(obstacles), def, start, goal);
+}
+
+// Round the end of a wall from (2, -1) to (2, 1), from (0, 0) to (4, 0), with clearance c: the
+// shortest way is the two tangents from the start and the goal to the circle of radius c about
+// the end (2, 1), and the arc between them. With |E - S| = sqrt(5) and the angle SEG = acos(-3/5),
+// the arc turns by pi - SEG + 2 asin(c / sqrt(5)).
+TEST(WayPlanner, RoundAWallEndIsTheHandComputedGeodesic) {
+  const double c = 0.12;
+  const std::vector<Obstacle> wall = {Obstacle::segment({2, -1}, {2, 1})};
+  const WaySearch way = plan_among(wall, c, {0, 0}, {4, 0});
+  ASSERT_EQ(way.result, WaySearch::Result::found);
+  const double arc = std::numbers::pi - std::acos(-0.6) + 2 * std::asin(c / std::sqrt(5.0));
+  const double geodesic = 2 * std::sqrt(5.0 - c * c) + c * arc;
+  EXPECT_GE(way.length, geodesic - 1e-9);
+  EXPECT_LE(way.length, geodesic * 1.01) << "geodesic " << geodesic;
+  // Every leg keeps the clearance, and the way ends at the goal.
+  Vec2 from(0, 0);
+  for (const Vec2& q : way.points) {
+    EXPECT_GE(segment_obstacle_distance(wall[0], from, q), c - 1e-12);
+    from = q;
+  }
+  EXPECT_EQ(way.points.back(), Vec2(4, 0));
+}
+
+// In the open, and past obstacles that do not come within the clearance, the way is the segment.
+TEST(WayPlanner, AClearSegmentIsTheWay) {
+  const std::vector<Obstacle> pillar = {Obstacle::circle({2, 1}, 0.5)};
+  const WaySearch way = plan_among(pillar, 0.12, {0, 0}, {4, 0});
+  ASSERT_EQ(way.result, WaySearch::Result::found);
+  EXPECT_EQ(way.points, std::vector<Vec2>{Vec2(4, 0)});
+  EXPECT_DOUBLE_EQ(way.length, 4.0);
+  const ObstacleIndex index(pillar, 0.5);
+  EXPECT_FALSE(way_blocked(pillar, index, {0.12, 0.12}, {0, 0}, {4, 0}, 0.5));
+  EXPECT_TRUE(way_blocked(pillar, index, {0.12, 0.12}, {0, 0.5}, {4, 0.5}, 0.5));
+}
+
+// A goal inside a closed box has no way; one within the clearance of a wall is refused as such.
+TEST(WayPlanner, AClosedBoxIsUnreachable) {
+  const std::vector<Obstacle> box = {
+      Obstacle::segment({-1, -1}, {1, -1}), Obstacle::segment({1, -1}, {1, 1}),
+      Obstacle::segment({1, 1}, {-1, 1}), Obstacle::segment({-1, 1}, {-1, -1})};
+  EXPECT_EQ(plan_among(box, 0.12, {3, 0}, {0, 0}).result, WaySearch::Result::unreachable);
+  EXPECT_EQ(plan_among(box, 0.12, {3, 0}, {0.95, 0}).result, WaySearch::Result::goal_blocked);
+}
+
+// Steps `model` on the exact integrator with `threads` threads; every state's positions, step by
+// step, and the number of steps (7) steered along a way.
+std::pair<std::vector<double>, long> way_trace(const Model& model, long steps, int threads) {
+  IntegratorPlant plant(model);
+  Stepper stepper(model, plant, threads);
+  std::vector<double> trace;
+  long steered = 0;
+  for (long k = 0; k < steps; ++k) {
+    if (stepper.step({}).stop) break;
+    for (const Vec2& p : stepper.state().position) trace.insert(trace.end(), {p.x(), p.y()});
+    for (const FollowerCommand& c : stepper.commands()) steered += c.way_steered ? 1 : 0;
+  }
+  return {trace, steered};
+}
+
+// The plans live in the state and are made from the snapshot alone: the run with two threads is
+// the run with one, bit for bit, and the layer did steer.
+TEST(Wayfinding, TheThreadCountChangesNoBit) {
+  const Model model = testing::scene("pillars-gaps", {{"time.duration", "24"}});
+  const auto [one, steered] = way_trace(model, 24000, 1);
+  const auto [two, steered_two] = way_trace(model, 24000, 2);
+  EXPECT_GT(steered, 0);
+  EXPECT_EQ(steered, steered_two);
+  ASSERT_EQ(one.size(), two.size());
+  EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(double)), 0);
+}
+
+class WayfindingScene : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(WayfindingScene, EveryFollowerFormsContactFree) {
+  expect_every_follower_forms(testing::scene(GetParam()));
+}
+
+// The check can fail: with the layer off (the code before it) the same scenes do not form.
+TEST_P(WayfindingScene, WithoutTheLayerItDoesNotForm) {
+  const RunMetrics m =
+      testing::run_metrics(testing::scene(GetParam(), {{"parameters.wayfinding", "false"}}));
+  EXPECT_EQ(m.contacts + m.obstacle_contacts, 0);
+  EXPECT_FALSE(m.time_to_formation.has_value());
+  EXPECT_GT(m.followers_away_final, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Wayfinding, WayfindingScene,
+                         ::testing::Values("room-door", "serpentine", "pillars-gaps"),
+                         [](const auto& param_info) {
+                           std::string name = param_info.param;
+                           for (char& ch : name) {
+                             if (ch == '-') ch = '_';
+                           }
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace ptnsb
