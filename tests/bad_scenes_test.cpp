@@ -80,7 +80,8 @@ std::vector<BadScene> bad_scenes() {
        "alpha, c, gamma, c_io, k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, "
        "convergence_tolerance, "
        "neighbours, safety, safety_margin, safety_gain, max_speed, deadlock_window, "
-       "deadlock_speed, deadlock_turn, liveness, yield_time, controller, orca_time_horizon, "
+       "deadlock_speed, deadlock_turn, liveness, yield_time, wayfinding, controller, "
+       "orca_time_horizon, "
        "cbf_gamma, robot, lookahead, wheel_base, max_wheel_speed"},
       {"unknown_follower_key", edit("offset: [-1, 0]", "ofset: [-1, 0]"),
        "bad.yaml:6:30: followers[1].ofset: unknown key; did you mean 'offset'? expected one of: "
@@ -221,7 +222,8 @@ TEST(BadScenes, OverridesNameTheOverrideNotAPositionInTheFile) {
             "T, h, alpha, c, gamma, "
             "c_io, k_io, R, k_w, c_if, k_if, sign_mode, boundary_layer, avoidance, "
             "convergence_tolerance, neighbours, safety, safety_margin, safety_gain, max_speed, "
-            "deadlock_window, deadlock_speed, deadlock_turn, liveness, yield_time, controller, "
+            "deadlock_window, deadlock_speed, deadlock_turn, liveness, yield_time, wayfinding, "
+            "controller, "
             "orca_time_horizon, cbf_gamma, robot, lookahead, wheel_base, max_wheel_speed");
   EXPECT_EQ(error_of_load("paper", {{"foo.bar", "1"}}),
             "--set foo.bar=1: foo: unknown key; expected one of: name, description, time, "
@@ -294,8 +296,9 @@ TEST(BadScenes, MissingFilesAndDirectoriesAreNamed) {
             "corridor-single-file, crossing-4, crowd-antipodal, crowd-antipodal-diff-drive, "
             "crowd-crossing, crowd-permutation, doorway, doorway-narrow, doorway-squeeze, "
             "leader-from-data, paper, paper-corrected, paper-delay, paper-latency, paper-lossy, "
-            "paper-random-starts, paper-rotating, paper-unicycle, pillars-1k, robotarium-arena, "
-            "swap-128, swarm-100k, swarm-10k, swarm-1k, swarm-1k-range, u-trap; `ptnsb scene "
+            "paper-random-starts, paper-rotating, paper-unicycle, pillars-1k, pillars-gaps, "
+            "robotarium-arena, room-door, serpentine, swap-128, swarm-100k, swarm-10k, swarm-1k, "
+            "swarm-1k-range, u-trap; `ptnsb scene "
             "--list` describes them)");
   const std::string dir = fs::temp_directory_path().string();
   EXPECT_EQ(error_of_load(dir), dir + ": is a directory; expected a scene file (.yaml)");

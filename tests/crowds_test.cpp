@@ -214,9 +214,12 @@ TEST(SafetyStage, FollowersInAnyOrderGiveTheSameCommandsAndStageState) {
   long events = 0;
   expect_stage_independent_of_follower_order(face_to_face(0.5), &events);
   EXPECT_GT(events, 0);  // the deadlock rule's state machine ran
-  long doorway_events = 0;
-  expect_stage_independent_of_follower_order(testing::scene("doorway"), &doorway_events);
+  // The doorway without the way-finding layer (the rule fires there), and with it (its plans).
+  long doorway_events = 0, way_events = 0;
+  expect_stage_independent_of_follower_order(
+      testing::scene("doorway", {{"parameters.wayfinding", "false"}}), &doorway_events);
   EXPECT_GT(doorway_events, 0);
+  expect_stage_independent_of_follower_order(testing::scene("doorway"), &way_events);
   // The liveness rule's priorities and hand-overs (docs/liveness.md): the two squads crossing at
   // 1 m/s, where followers give way to held ones and inherit their priority.
   long crossing_events = 0, handovers = 0;

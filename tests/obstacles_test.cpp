@@ -523,8 +523,9 @@ TEST(ObstacleRuns, NeverInsideAnObstacleAtCoarseAndFineSteps) {
 
 // A U-shaped trap of three convex pieces, open towards the follower, its target straight behind
 // the trap's bottom: the follower runs in, is held, the deadlock rule fires (and is reported).
+// Without the way-finding layer, which would steer round the trap's wall from the start.
 const char* const kTrap = R"(time: {dt: 0.005, duration: 20}
-parameters: {gamma: 1, safety: true, max_speed: 2}
+parameters: {gamma: 1, safety: true, max_speed: 2, wayfinding: false}
 leader: {start: [0, 0], input: ["0", "0"]}
 followers:
   - {name: a, start: [-3, 0], offset: [3, 0], radius: 0.1}

@@ -510,8 +510,9 @@ TEST(Schema, EveryNumericSummaryFieldHasAUnit) {
   std::set<std::string> paths;
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"run", "--duration", "0.5", "--out", (dir / "default").string()},
-        std::vector<std::string>{"run", testing::scenes_dir() + "/doorway.yaml", "--out",
-                                 (dir / "doorway").string()},
+        // Without the way-finding layer, whose way through the doorway has no deadlocks.
+        std::vector<std::string>{"run", testing::scenes_dir() + "/doorway.yaml", "--set",
+                                 "wayfinding=false", "--out", (dir / "doorway").string()},
         // Every number of a network: a rate, a range, an edge's own delay and loss.
         std::vector<std::string>{"run", "paper-lossy", "--duration", "0.2", "--set",
                                  "network.rate=500", "--set", "network.range=10", "--set",
@@ -595,13 +596,14 @@ TEST(ResultLine, SaysTheVerdictFirst) {
 // followers.csv: one row per follower with the scene's numbers and what the run measured, the
 // same times to target as summary.json's (bit for bit: shortest round-trip decimals), the
 // largest of which is time_to_formation; the deadlock events add up to the summary's. The
-// doorway forms (its followers are held at the wall first), under max_speed = 2: its efficiency
-// is the time to formation over the straight-line bound.
+// doorway forms (without the way-finding layer its followers are held at the wall first), under
+// max_speed = 2: its efficiency is the time to formation over the straight-line bound.
 TEST(Verdicts, FollowersCsvAgreesWithTheSummary) {
   const fs::path dir = outputs_dir("followers_csv");
-  const Result r = ptnsb(dir, std::vector<std::string>{"run", "doorway", "--no-trajectory", "--out",
-                                                       (dir / "run").string()} +
-                                  kNoMedia);
+  const Result r =
+      ptnsb(dir, std::vector<std::string>{"run", "doorway", "--set", "wayfinding=false",
+                                          "--no-trajectory", "--out", (dir / "run").string()} +
+                     kNoMedia);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto summary = nlohmann::json::parse(testing::read_file(dir / "run" / "summary.json"));
   const auto rows = read_csv(dir / "run" / "followers.csv");

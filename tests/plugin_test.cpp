@@ -154,6 +154,7 @@ PillarRun pillar_run(bool avoid, bool create_bodies = true) {
   def.create_obstacle_bodies = create_bodies;
   def.params.avoidance = avoid;
   def.params.safety = avoid;
+  def.params.wayfinding = avoid;  // off too, or (7) itself steers round the pillar
   def.params.max_speed = 2;
   def.dt = 1e-3;
   def.leader_start = {2, 0};

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ptnsb/controller/scale.hpp"
+#include "ptnsb/controller/wayfinding.hpp"
 #include "ptnsb/safety/wheel_limit.hpp"
 
 namespace ptnsb {
@@ -192,6 +193,34 @@ std::optional<double> RunMetrics::efficiency() const {
   return (*time_to_formation - time_origin) / *formation_lower_bound;
 }
 
+// How much longer than `reach` follower i's way from its start to the target at `offset` from its
+// start is: <= 0 when the straight segment is clear (the straight bound then holds as it is) or
+// the geodesic is within reach; the geodesic in the free space of the obstacles inflated by its
+// clearance otherwise (way_planner.hpp). A target within the clearance of an obstacle has no way
+// to it and keeps the straight bound; one cut off from the start is measured again once the
+// target has moved R.
+double geodesic_deficit(const Model& model, int i, const Vec2& offset, double reach) {
+  const Vec2& start = model.followers[i].start;
+  const Vec2 target = start + offset;
+  const WayPlannerDef def = way_planner_def(model, i);
+  if (!way_blocked(model.obstacles, model.obstacle_index, def.clearance, start, target,
+                   def.piece)) {
+    return 0;
+  }
+  const WaySearch way = plan_way(model.obstacles, model.obstacle_index,
+                                 obstacles_bounding_box(model.obstacles), def, start, target);
+  switch (way.result) {
+    case WaySearch::Result::found:
+      return way.length - reach;
+    case WaySearch::Result::goal_blocked:
+      return 0;
+    case WaySearch::Result::unreachable:
+    case WaySearch::Result::budget:
+      break;
+  }
+  return model.params.R;
+}
+
 // The straight-line bound (RunMetrics::formation_lower_bound), over the interval from the
 // previous sample to this one: O(followers still out of reach) per step, no allocation after the
 // first.
@@ -221,16 +250,53 @@ void MetricsMonitor::update_lower_bound(const Snapshot& s) {
     const double reach = speed * (previous_time_ - t0) + tolerance;
     std::size_t kept = 0;
     for (const int i : out_of_reach_) {
-      const std::optional<double> s_reached = first_within_reach(
-          target_from_start(previous_leader_position_, previous_offsets_, i),
-          previous_offset_rates_.empty() ? previous_leader_input_
-                                         : Vec2(previous_leader_input_ + previous_offset_rates_[i]),
-          speed, reach, span);
-      if (s_reached) {
-        lower_bound_ = std::max(lower_bound_, previous_time_ + *s_reached - t0);
-      } else {
-        out_of_reach_[kept++] = i;
+      const Vec2 rate = previous_offset_rates_.empty()
+                            ? previous_leader_input_
+                            : Vec2(previous_leader_input_ + previous_offset_rates_[i]);
+      if (!geodesic_deficit_.empty() && std::isfinite(geodesic_deficit_[i])) {
+        // The straight bound was met with the straight way blocked: the way round is longer. It
+        // shortens by at most (|target'| + speed) per second, so it is measured again only once
+        // that could have closed the deficit of the last measurement.
+        geodesic_deficit_[i] -= (rate.norm() + speed) * span;
+        if (geodesic_deficit_[i] > 0) {
+          out_of_reach_[kept++] = i;
+          continue;
+        }
+        const double deficit =
+            geodesic_deficit(model, i, target_from_start(state.leader_position, state.offset, i),
+                             speed * (state.time - t0) + tolerance);
+        if (deficit <= 0) {
+          lower_bound_ = std::max(lower_bound_, state.time - t0);  // to within one step
+        } else {
+          geodesic_deficit_[i] = deficit;
+          out_of_reach_[kept++] = i;
+        }
+        continue;
       }
+      const std::optional<double> s_reached =
+          first_within_reach(target_from_start(previous_leader_position_, previous_offsets_, i),
+                             rate, speed, reach, span);
+      if (!s_reached) {
+        out_of_reach_[kept++] = i;
+        continue;
+      }
+      if (model.has_obstacles()) {
+        // Within reach in a straight line; among obstacles the way is the shortest one in the
+        // free space of the obstacles inflated by the follower's clearance (the geodesic).
+        const double t_reached = previous_time_ + *s_reached;
+        const Vec2 target =
+            target_from_start(previous_leader_position_, previous_offsets_, i) + *s_reached * rate;
+        const double deficit =
+            geodesic_deficit(model, i, target, speed * (t_reached - t0) + tolerance);
+        if (deficit > 0) {
+          if (geodesic_deficit_.empty())
+            geodesic_deficit_.assign(model.follower_count(), kInfinity);
+          geodesic_deficit_[i] = deficit;
+          out_of_reach_[kept++] = i;
+          continue;
+        }
+      }
+      lower_bound_ = std::max(lower_bound_, previous_time_ + *s_reached - t0);
     }
     out_of_reach_.resize(kept);
   }

@@ -79,11 +79,16 @@ struct RunMetrics {
   };
   std::vector<FollowerOutcome> follower_outcomes;
 
-  /// The straight-line bound on the time to formation, in s after t0: the largest over followers
-  /// of the earliest t - t0 at which |p_L(t) + delta_i - p_i(t0)| - convergence_tolerance <=
-  /// max_speed (t - t0), that is, at which a follower that had gone straight at max_speed from its
-  /// start could be within the tolerance of its moving target. The leader moves in straight
+  /// The straight-line (geodesic) bound on the time to formation, in s after t0: the largest over
+  /// followers of the earliest t - t0 at which |p_L(t) + delta_i - p_i(t0)| - convergence_tolerance
+  /// <= max_speed (t - t0), that is, at which a follower that had gone straight at max_speed from
+  /// its start could be within the tolerance of its moving target. The leader moves in straight
   /// lines between samples (u_L is held over each step), so the time is exact for its path.
+  /// Among obstacles, where the segment from the start to the target is blocked by the obstacles
+  /// inflated by the follower's clearance (way_clearance()), the distance is the geodesic, the
+  /// length of the shortest way in their free space (plan_way(), an any-angle search on a grid: at
+  /// most about 1% longer than the exact one), and the time is that of the first sample at which
+  /// it is within reach. A target with no way to it is not within reach.
   /// None when max_speed is unlimited (the bound would be 0 and say nothing) or some follower
   /// could not be within reach by the end of the run.
   std::optional<double> formation_lower_bound;
@@ -119,6 +124,9 @@ class MetricsMonitor : public Monitor {
   // The straight-line bound: the followers not yet within reach, and the previous sample, whose
   // step to this one the leader made in a straight line.
   std::vector<int> out_of_reach_;
+  // Per follower, how much longer than its reach its way round the obstacles was when last
+  // measured (infinite: the straight bound applies); empty until the first such follower.
+  std::vector<double> geodesic_deficit_;
   bool lower_bound_started_ = false;
   double lower_bound_ = 0;
   double previous_time_ = 0;
