@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "liveness_support.hpp"
+#include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/controller/wayfinding.hpp"
 #include "ptnsb/geometry/way_planner.hpp"
 #include "ptnsb/sim/integrator_plant.hpp"
@@ -73,6 +74,37 @@ TEST(WayPlanner, AClosedBoxIsUnreachable) {
       Obstacle::segment({1, 1}, {-1, 1}), Obstacle::segment({-1, 1}, {-1, -1})};
   EXPECT_EQ(plan_among(box, 0.12, {3, 0}, {0, 0}).result, WaySearch::Result::unreachable);
   EXPECT_EQ(plan_among(box, 0.12, {3, 0}, {0.95, 0}).result, WaySearch::Result::goal_blocked);
+}
+
+// `ptnsb check`: a target in a closed box is reported unreachable, with the follower and where;
+// the other follower's, outside it, is not.
+TEST(WayCheck, ATargetInAClosedBoxIsUnreachable) {
+  const Model model = load_scene_text(R"(time: {dt: 0.01, duration: 5}
+parameters: {gamma: 1, safety: true, max_speed: 1}
+leader: {start: [0, 0], input: ["0", "0"]}
+followers:
+  - {name: a, start: [-3, 0], offset: [3, 0], radius: 0.1}
+  - {name: b, start: [-3, 1], offset: [0, 1], radius: 0.1}
+graph: {edges: [[L, a], [a, b]]}
+obstacles:
+  - {type: polygon, points: [[2, -1], [4, -1], [4, -0.8], [2, -0.8]]}
+  - {type: polygon, points: [[2, 0.8], [4, 0.8], [4, 1], [2, 1]]}
+  - {type: polygon, points: [[2, -1], [2.2, -1], [2.2, 1], [2, 1]]}
+  - {type: polygon, points: [[3.8, -1], [4, -1], [4, 1], [3.8, 1]]}
+)",
+                                      "box.yaml");
+  const CheckReport report = check_scene(model);
+  ASSERT_EQ(report.unreachable_targets.size(), 1u);
+  EXPECT_EQ(report.unreachable_targets[0].follower, 0);
+  EXPECT_EQ(report.unreachable_targets[0].target, Vec2(3, 0));
+  EXPECT_DOUBLE_EQ(report.unreachable_targets[0].time, 5.0);
+  bool found = false;
+  for (const Finding& f : report.findings) found = found || f.code == "target_unreachable";
+  EXPECT_TRUE(found);
+  // The shipped way-finding scenes have a way to every target.
+  for (const char* name : {"room-door", "serpentine", "pillars-gaps"}) {
+    EXPECT_TRUE(check_scene(testing::scene(name)).unreachable_targets.empty()) << name;
+  }
 }
 
 // Steps `model` on the exact integrator with `threads` threads; every state's positions, step by

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "checks/check_support.hpp"
+#include "ptnsb/controller/wayfinding.hpp"
 #include "ptnsb/geometry/obstacle.hpp"
 #include "ptnsb/model/compile.hpp"
 
@@ -493,6 +494,15 @@ void add_obstacle_findings(const Model& m, CheckReport& report) {
       },
       "follower(s) whose target lies inside or touching an obstacle at some time", add);
   add_listed(
+      report.unreachable_targets, Severity::warning, "target_unreachable",
+      [&](const UnreachableTarget& u) {
+        return "the target p_L + delta_i of follower '" + m.followers[u.follower].name +
+               "' at t = " + fmt(u.time) + ", (" + fmt(u.target.x()) + ", " + fmt(u.target.y()) +
+               "), has no way to it from the follower's start among the obstacles: it cannot "
+               "arrive";
+      },
+      "follower(s) whose target at the end has no way to it", add);
+  add_listed(
       report.narrow_doorways, Severity::note, "doorway_narrower_than_formation",
       [&](const NarrowDoorway& d) {
         return "the leader passes between obstacles[" + std::to_string(d.a) + "] and obstacles[" +
@@ -736,10 +746,31 @@ bool crosses(const Obstacle& obstacle, const Vec2& from, const Vec2& to) {
   return obstacle.shape == ObstacleShape::segment ? least <= 1e-9 : least < -1e-9;
 }
 
+// Targets at the end of the run cut off from their followers' starts: one way search each (the
+// way-finding layer's planner, plan_way()), which returns at once where the segment is clear. A
+// target within the clearance of an obstacle is the blocked targets' finding, not this one; a
+// search that exceeds its budget says nothing.
+void find_unreachable_targets(const Model& m, const LeaderPath& path, CheckReport& report) {
+  if (path.samples().empty()) return;
+  const long end = leader_path_end(m);
+  const double time = m.time_at(end);
+  const Vec2 leader = path.at_step(end);
+  const Box box = obstacles_bounding_box(m.obstacles);
+  for (int i = 0; i < m.follower_count(); ++i) {
+    const Vec2 target = leader + m.offset_at(i, time);
+    const WaySearch way = plan_way(m.obstacles, m.obstacle_index, box, way_planner_def(m, i),
+                                   m.followers[i].start, target);
+    if (way.result == WaySearch::Result::unreachable) {
+      report.unreachable_targets.push_back({i, time, target});
+    }
+  }
+}
+
 void check_obstacles(const Model& m, const LeaderPath& path, CheckReport& report) {
   if (!m.has_obstacles()) return;
   find_blocked_targets(m, path, report);
   find_narrow_doorways(m, path, report);
+  find_unreachable_targets(m, path, report);
   add_obstacle_findings(m, report);
 }
 

@@ -139,8 +139,15 @@ nlohmann::json obstacles_json(const Model& m, const CheckReport& r) {
                         {"time", d.time},
                         {"leader", json::array({d.where.x(), d.where.y()})}});
   }
+  json unreachable = json::array();
+  for (const UnreachableTarget& u : r.unreachable_targets) {
+    unreachable.push_back({{"follower", m.followers[u.follower].name},
+                           {"time", u.time},
+                           {"target", json::array({u.target.x(), u.target.y()})}});
+  }
   return {{"count", m.obstacles.size()},
           {"blocked_targets", blocked},
+          {"unreachable_targets", unreachable},
           {"narrow_doorways", doorways},
           {"closed_gaps", gaps_json(m, r.gaps_closed_by_zone)},
           {"impassable_gaps", gaps_json(m, r.impassable_gaps)}};

@@ -77,6 +77,14 @@ struct BlockedTarget {
   double duration = 0;    ///< total sampled time blocked (samples x their spacing)
 };
 
+/// A follower whose target at the end of the run has no way to it from its start: it is cut off
+/// by obstacles inflated by its clearance (docs/obstacles.md, "Way-finding").
+struct UnreachableTarget {
+  int follower = 0;
+  double time = 0;    ///< the end of the leader's path
+  Vec2 target{0, 0};  ///< p_L(time) + delta_i(time)
+};
+
 /// Two obstacles the leader passes between whose gap is narrower than the formation is wide
 /// across the leader's direction of motion there (docs/obstacles.md, "Doorways").
 struct NarrowDoorway {
@@ -132,6 +140,7 @@ struct CheckReport {
   double max_translation = 0;                  ///< Box2D's b2_maxTranslation, m per step
   std::vector<BlockedTarget> blocked_targets;  ///< targets inside obstacles (followers in order)
   std::vector<NarrowDoorway> narrow_doorways;  ///< in the order the leader reaches them
+  std::vector<UnreachableTarget> unreachable_targets;  ///< followers in order
   /// Gaps on the way with body_width < gap < 2R: wide enough for the bodies, but a follower in
   /// them is within R of both sides, so (6) holds it out (docs/liveness.md).
   std::vector<ObstacleGap> gaps_closed_by_zone;
