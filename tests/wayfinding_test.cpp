@@ -67,6 +67,32 @@ TEST(WayPlanner, AClearSegmentIsTheWay) {
   EXPECT_TRUE(way_blocked(pillar, index, {0.12, 0.12}, {0, 0.5}, {4, 0.5}, 0.5));
 }
 
+// The time bound of a run uses the geodesic: one follower at (0, 0) with its target at (4, 0)
+// behind a wall from (2, -1) to (2, 1) (a segment: Box2D's skin makes its clearance r + 0.01 +
+// margin = 0.12), a still leader and a 1 m/s limit. The bound is (geodesic - tolerance) / speed,
+// to within one step and the planner's 1%; the straight segment would give 3.99 s.
+TEST(WayBound, TheTimeBoundIsTheGeodesicOverTheSpeed) {
+  const Model model = load_scene_text(R"(time: {dt: 0.001, duration: 8}
+parameters: {gamma: 1, safety: true, max_speed: 1, convergence_tolerance: 0.01}
+leader: {start: [4, 0], input: ["0", "0"]}
+followers:
+  - {name: a, start: [0, 0], offset: [0, 0], radius: 0.1}
+graph: {edges: [[L, a]]}
+obstacles:
+  - {type: segment, from: [2, -1], to: [2, 1]}
+)",
+                                      "wall.yaml");
+  const double c = 0.12;
+  const double arc = std::numbers::pi - std::acos(-0.6) + 2 * std::asin(c / std::sqrt(5.0));
+  const double geodesic = 2 * std::sqrt(5.0 - c * c) + c * arc;
+  const RunMetrics m = testing::run_metrics(model);
+  ASSERT_TRUE(m.formation_lower_bound.has_value());
+  EXPECT_GE(*m.formation_lower_bound, geodesic - 0.01 - 1e-9);
+  EXPECT_LE(*m.formation_lower_bound, (geodesic - 0.01) * 1.01 + 0.001);
+  ASSERT_TRUE(m.time_to_formation.has_value());
+  EXPECT_GE(*m.time_to_formation, *m.formation_lower_bound);
+}
+
 // A goal inside a closed box has no way; one within the clearance of a wall is refused as such.
 TEST(WayPlanner, AClosedBoxIsUnreachable) {
   const std::vector<Obstacle> box = {
