@@ -23,6 +23,12 @@ target_link_libraries(ptnsb_obstacle_bench PRIVATE ptnsb_core ptnsb_warnings)
 target_compile_definitions(ptnsb_obstacle_bench PRIVATE
   PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 
+# Way-finding benchmark: the loop with the way-finding layer on and off (docs/obstacles.md).
+add_executable(ptnsb_wayfinding_bench wayfinding_bench.cpp)
+target_link_libraries(ptnsb_wayfinding_bench PRIVATE ptnsb_core ptnsb_warnings)
+target_compile_definitions(ptnsb_wayfinding_bench PRIVATE
+  PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
 # Check benchmark: `ptnsb check` (compile and check_scene) with 1e3 to 1e6 generated pillars
 # (docs/obstacles.md).
 add_executable(ptnsb_check_bench check_bench.cpp)
