@@ -17,8 +17,9 @@ namespace {
 constexpr long kSwarmSteps = 200;
 
 ptnsb::Model pillars_1k(long steps, bool way) {
-  ptnsb::Model model = ptnsb::load_scene_file(std::string(PTNSB_SCENES_DIR) + "/pillars-1k.yaml",
-                                              {{"parameters.wayfinding", way ? "true" : "false"}});
+  const std::vector<ptnsb::Override> o = {{"parameters.wayfinding", way ? "true" : "false"}};
+  ptnsb::Model model =
+      ptnsb::load_scene_file(std::string(PTNSB_SCENES_DIR) + "/pillars-1k.yaml", o);
   model.duration = static_cast<double>(steps) * model.dt;
   return model;
 }
