@@ -109,6 +109,8 @@ inline constexpr SummaryFieldUnit kSummaryFieldUnits[] = {
     {"check.obstacles.narrow_doorways[].gap", "m"},
     {"check.obstacles.narrow_doorways[].formation_width", "m"},
     {"check.obstacles.narrow_doorways[].leader[]", "m"},
+    {"check.obstacles.unreachable_targets[].time", "s"},
+    {"check.obstacles.unreachable_targets[].target[]", "m"},
     {"check.obstacles.closed_gaps[].gap", "m"},
     {"check.obstacles.closed_gaps[].body_width", "m"},
     {"check.obstacles.closed_gaps[].where[]", "m"},
