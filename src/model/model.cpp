@@ -85,6 +85,10 @@ State State::initial(const Model& model) {
     s.heard_sent_step.assign(model.network.links.size(), 0);
   }
   if (model.actuation.lag > 0) s.actuator_velocity.assign(n, Vec2::Zero());
+  if (model.has_obstacles() && model.params.wayfinding) {
+    s.way_plan.assign(n, nullptr);
+    s.way_next.assign(n, 0);
+  }
   if (model.offsets_vary()) {
     s.offset.reserve(n);
     s.offset_rate.reserve(n);

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "ptnsb/model/command.hpp"
 #include "ptnsb/model/model.hpp"
 
 namespace ptnsb {
@@ -56,6 +57,11 @@ struct State {
   /// `actuation:` has a lag (zero at t0): x_k = a x_{k-1} + (1 - a) u_k, the body moving at
   /// x_k + w_k plus the actuation noise. The Stepper sets it; empty without a lag.
   std::vector<Vec2> actuator_velocity;
+  /// The way-finding layer's plans (docs/obstacles.md, "Way-finding"): follower i's way to its
+  /// target and the point of it steered towards last, or null when its segment to the target was
+  /// clear. Written at commit from the commands; empty without obstacles or with the layer off.
+  std::vector<std::shared_ptr<const WayPlan>> way_plan;
+  std::vector<int> way_next;
 
   /// The state at t0: starts, initial estimates, no latch set.
   static State initial(const Model& model);
