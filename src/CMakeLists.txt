@@ -56,7 +56,7 @@ target_link_libraries(ptnsb_controller PUBLIC ptnsb_model ptnsb_safety Threads::
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_sim STATIC sim/integrator_plant.cpp sim/network_stage.cpp
-  sim/own_position_sensor.cpp sim/seen_position_sensor.cpp sim/plant.cpp sim/simulation.cpp sim/stepper.cpp)
+  sim/position_sensor.cpp sim/plant.cpp sim/simulation.cpp sim/stepper.cpp)
 target_link_libraries(ptnsb_sim PUBLIC ptnsb_controller PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 # The shipped scenes: every scenes/*.yaml and scenes/liveness/*.yaml (the liveness benchmark's,

@@ -1,24 +1,39 @@
 #include "sensing_reader.hpp"
 
+#include <string>
+#include <type_traits>
+
 #include "ptnsb/geometry/vec2.hpp"
 
 namespace ptnsb::scene_reading {
 namespace {
 
-// `sensing.position_noise`: b (uniform in the disc), {gaussian: sigma, bound: b} or
-// {worst_case: b}.
-void read_position_noise(const Reader& r, const YAML::Node& noise, const std::string& p,
-                         PositionNoise& n, std::unordered_map<std::string, YAML::Node>& nodes) {
+// A disc noise: b (uniform in the disc of radius b) or {gaussian: sigma, bound: b}, and for
+// `sensing.position_noise` ({worst_case: b} allowed) the adversary too. `localisation_noise`
+// (LocalisationNoise) and `position_noise` (PositionNoise) share the shape.
+template <class Noise>
+void read_disc_noise(const Reader& r, const YAML::Node& noise, const std::string& p, Noise& n,
+                     std::unordered_map<std::string, YAML::Node>& nodes) {
+  constexpr bool worst_case = std::is_same_v<Noise, PositionNoise>;
   nodes[p] = noise;
-  if (noise.IsMap() && noise["worst_case"].IsDefined()) {
-    r.check_keys(noise, p, {"worst_case"});
-    n.kind = PositionNoise::Kind::worst_case;
-    n.bound = r.number(noise["worst_case"], child(p, "worst_case"));
-    nodes[child(p, "worst_case")] = noise["worst_case"];
-  } else if (noise.IsMap()) {
-    r.check_keys(noise, p, {"gaussian", "bound", "worst_case"});
+  if constexpr (worst_case) {
+    if (noise.IsMap() && noise["worst_case"].IsDefined()) {
+      r.check_keys(noise, p, {"worst_case"});
+      n.kind = PositionNoise::Kind::worst_case;
+      n.bound = r.number(noise["worst_case"], child(p, "worst_case"));
+      nodes[child(p, "worst_case")] = noise["worst_case"];
+      return;
+    }
+  }
+  if (noise.IsMap()) {
+    // {gaussian: sigma, bound: b}: N(0, sigma^2 I_2) truncated to the disc of radius b.
+    if constexpr (worst_case) {
+      r.check_keys(noise, p, {"gaussian", "bound", "worst_case"});
+    } else {
+      r.check_keys(noise, p, {"gaussian", "bound"});
+    }
     const YAML::Node sigma = r.required(noise, p, "gaussian");
-    n.kind = PositionNoise::Kind::gaussian;
+    n.kind = Noise::Kind::gaussian;
     n.sigma = r.number(sigma, child(p, "gaussian"));
     nodes[child(p, "gaussian")] = sigma;
     n.bound = kInfinity;
@@ -27,13 +42,14 @@ void read_position_noise(const Reader& r, const YAML::Node& noise, const std::st
       nodes[child(p, "bound")] = bound;
     }
   } else if (noise.IsScalar()) {
-    n.kind = PositionNoise::Kind::uniform;  // a number: the radius of a uniform disc
+    n.kind = Noise::Kind::uniform;  // a number: the radius of a uniform disc
     n.bound = r.number(noise, p);
   } else {
     r.fail(noise, p,
-           "expected a number of metres (the radius of a uniform disc), {gaussian: sigma, "
-           "bound: b} or {worst_case: b}, got " +
-               describe(noise));
+           std::string("expected a number of metres (the radius of a uniform disc)") +
+               (worst_case ? ", {gaussian: sigma, bound: b} or {worst_case: b}"
+                           : " or {gaussian: sigma, bound: b}") +
+               ", got " + describe(noise));
   }
 }
 
@@ -50,37 +66,14 @@ void read_sensing(const Reader& r, const YAML::Node& node, Sensing& s,
     nodes[child(path, "localisation_delay")] = delay;
   }
   if (const YAML::Node noise = node["localisation_noise"]; noise.IsDefined()) {
-    const std::string p = child(path, "localisation_noise");
-    nodes[p] = noise;
-    LocalisationNoise& n = s.localisation_noise;
-    if (noise.IsMap()) {
-      // {gaussian: sigma, bound: b}: N(0, sigma^2 I_2) truncated to the disc of radius b.
-      r.check_keys(noise, p, {"gaussian", "bound"});
-      const YAML::Node sigma = r.required(noise, p, "gaussian");
-      n.kind = LocalisationNoise::Kind::gaussian;
-      n.sigma = r.number(sigma, child(p, "gaussian"));
-      nodes[child(p, "gaussian")] = sigma;
-      n.bound = kInfinity;
-      if (const YAML::Node bound = noise["bound"]; bound.IsDefined()) {
-        n.bound = r.number(bound, child(p, "bound"));
-        nodes[child(p, "bound")] = bound;
-      }
-    } else if (noise.IsScalar()) {
-      n.kind = LocalisationNoise::Kind::uniform;  // a number: the radius of a uniform disc
-      n.bound = r.number(noise, p);
-    } else {
-      r.fail(noise, p,
-             "expected a number of metres (the radius of a uniform disc) or {gaussian: sigma, "
-             "bound: b}, got " +
-                 describe(noise));
-    }
+    read_disc_noise(r, noise, child(path, "localisation_noise"), s.localisation_noise, nodes);
   }
   if (const YAML::Node delay = node["delay"]; delay.IsDefined()) {
     s.delay = r.number(delay, child(path, "delay"));
     nodes[child(path, "delay")] = delay;
   }
   if (const YAML::Node noise = node["position_noise"]; noise.IsDefined()) {
-    read_position_noise(r, noise, child(path, "position_noise"), s.position_noise, nodes);
+    read_disc_noise(r, noise, child(path, "position_noise"), s.position_noise, nodes);
   }
   if (const YAML::Node inflate = node["inflate"]; inflate.IsDefined()) {
     s.inflate = r.boolean(inflate, child(path, "inflate"));

@@ -36,8 +36,8 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads,
       plant_(plant),
       safety_(model),
       network_(model),
-      own_position_sensor_(model),
-      seen_position_sensor_(model) {
+      own_position_sensor_(model, PositionSensor::Of::own),
+      seen_position_sensor_(model, PositionSensor::Of::seen) {
   set_controller(std::move(controller));
   validate(model_);
   if (threads < 0)
@@ -66,7 +66,7 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads,
   }
   // The plant is the integrator from the first step on: Box2D stores the starts in float.
   read_plant();
-  if (own_position_sensor_.active()) own_position_sensor_.measure(state_);
+  if (own_position_sensor_.active()) own_position_sensor_.measure(state_, state_.own_position);
   if (seen_position_sensor_.active()) seen_position_sensor_.measure(state_, seen_position_);
   lag_factor_ = lag_factor(model_.actuation, model_.dt);
   if (!state_.actuator_velocity.empty()) next_actuator_velocity_ = state_.actuator_velocity;
@@ -411,7 +411,8 @@ void Stepper::commit() {
   if (model_.leader_path && !leader_input_override_) {
     state_.leader_position = model_.leader_path->position(state_.time);  // on the path
   }
-  if (own_position_sensor_.active()) own_position_sensor_.measure(state_);  // of step k + 1
+  // of step k + 1
+  if (own_position_sensor_.active()) own_position_sensor_.measure(state_, state_.own_position);
   if (seen_position_sensor_.active()) seen_position_sensor_.measure(state_, seen_position_);
   prepared_ = false;
 }

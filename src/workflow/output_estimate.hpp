@@ -26,7 +26,7 @@ struct RunSize {
   /// position too (docs/robots.md).
   bool robot_columns = false;
   /// `sensing:` with a delay of d steps (or noise): the d + 1 past positions each follower's
-  /// own-position sensor keeps (OwnPositionSensor); 0 without.
+  /// own-position sensor keeps (PositionSensor::Of::own); 0 without.
   long own_position_slots = 0;
   /// `sensing:` with a delay of d steps on the neighbours (or position noise): the d + 1 past
   /// positions per follower of the seen-position sensor, and the state copy stage 2 reads; 0

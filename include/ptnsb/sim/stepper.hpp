@@ -26,9 +26,9 @@
 ///                 take the values computed in 2, so does the safety stage's state
 ///                 (SafetyStage::commit()), the leader moves by dt u_L (zero-order hold), and the
 ///                 time becomes t_{k+1}; with `sensing:`, each follower's own position as its (7)
-///                 will read it is measured (OwnPositionSensor, State::own_position), and with
-///                 `sensing.delay` or `position_noise` the positions everyone is seen at
-///                 (SeenPositionSensor): stage 2 then reads a copy of the state with those
+///                 will read it is measured (PositionSensor::Of::own, State::own_position), and
+///                 with `sensing.delay` or `position_noise` the positions everyone is seen at
+///                 (PositionSensor::Of::seen): stage 2 then reads a copy of the state with those
 ///                 positions, and the commands' distances are the true ones again after it.
 ///
 /// After step k returns, state() is State_{k+1}: there is no deferred half-step. A program that
@@ -48,9 +48,8 @@
 #include "ptnsb/safety/safety_stage.hpp"
 #include "ptnsb/sim/monitor.hpp"
 #include "ptnsb/sim/network_stage.hpp"
-#include "ptnsb/sim/own_position_sensor.hpp"
 #include "ptnsb/sim/plant.hpp"
-#include "ptnsb/sim/seen_position_sensor.hpp"
+#include "ptnsb/sim/position_sensor.hpp"
 
 namespace ptnsb {
 
@@ -155,11 +154,11 @@ class Stepper {
   std::optional<Vec2> leader_input_override_;
   SafetyStage safety_;
   NetworkStage network_;
-  OwnPositionSensor own_position_sensor_;    // `sensing:`: what (7) reads as p_i
-  SeenPositionSensor seen_position_sensor_;  // `sensing:`: where (6) and the safety layer see
-  std::vector<Vec2> seen_position_;          // each follower, for this step
-  State perceived_;                          // state_ with seen_position_ (when seen late/noisy)
-  NeighbourGrid true_grid_;                  // on the true positions, for the judge fields
+  PositionSensor own_position_sensor_;   // `sensing:`: what (7) reads as p_i
+  PositionSensor seen_position_sensor_;  // `sensing:`: where (6) and the safety layer see
+  std::vector<Vec2> seen_position_;      // each follower, for this step
+  State perceived_;                      // state_ with seen_position_ (when seen late/noisy)
+  NeighbourGrid true_grid_;              // on the true positions, for the judge fields
   // `actuation:`: a = exp(-dt / lag), and the actuator velocities of this step (committed into
   // State::actuator_velocity).
   double lag_factor_ = 0;

@@ -1,26 +1,29 @@
-#include "ptnsb/sim/own_position_sensor.hpp"
+#include "ptnsb/sim/position_sensor.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace ptnsb {
 
-OwnPositionSensor::OwnPositionSensor(const Model& model) : model_(model) {
+PositionSensor::PositionSensor(const Model& model, Of what) : model_(model), what_(what) {
+  const Sensing& s = model.sensing;
+  const double delay = what == Of::own ? s.localisation_delay : s.delay;
   // The Stepper validates the model after its members are made: a model that check_sensing()
   // refuses (a delay beyond the run, a dt that is not a number > 0) allocates nothing here.
-  if (!(model.dt > 0) || !std::isfinite(model.dt) || !(model.sensing.localisation_delay >= 0) ||
-      !(model.sensing.localisation_delay <= model.duration)) {
+  if (!(model.dt > 0) || !std::isfinite(model.dt) || !(delay >= 0) || !(delay <= model.duration)) {
     return;
   }
-  active_ = measures_own_position(model.sensing, model.dt);
-  delay_ = localisation_delay_steps(model.sensing, model.dt);
+  active_ =
+      what == Of::own ? measures_own_position(s, model.dt) : measures_seen_positions(s, model.dt);
+  delay_ =
+      what == Of::own ? localisation_delay_steps(s, model.dt) : sensing_delay_steps(s, model.dt);
   if (delay_ > model.step_count()) active_ = false;  // refused by validate() next
   if (!active_) return;
   slots_ = static_cast<std::size_t>(delay_) + 1;
   ring_.resize(slots_ * static_cast<std::size_t>(model.follower_count()));
 }
 
-void OwnPositionSensor::measure(State& state) {
+void PositionSensor::measure(const State& state, std::vector<Vec2>& measured) {
   const auto n = static_cast<std::size_t>(model_.follower_count());
   const long k = state.step;
   if (k == 0) start_ = state.position;
@@ -30,9 +33,12 @@ void OwnPositionSensor::measure(State& state) {
   const Vec2* late = k >= delay_
                          ? ring_.data() + (static_cast<std::size_t>(k - delay_) % slots_) * n
                          : start_.data();
-  state.own_position.resize(n);
+  measured.resize(n);
+  const Sensing& s = model_.sensing;
   for (std::size_t i = 0; i < n; ++i) {
-    state.own_position[i] = late[i] + localisation_noise(model_.sensing, k, static_cast<int>(i));
+    const int follower = static_cast<int>(i);
+    measured[i] = late[i] + (what_ == Of::own ? localisation_noise(s, k, follower)
+                                              : position_noise(s, k, follower));
   }
 }
 
