@@ -4,20 +4,10 @@
 #include <cmath>
 #include <string>
 
+#include "ptnsb/geometry/segment.hpp"
+
 namespace ptnsb {
 namespace {
-
-double cross(const Vec2& a, const Vec2& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
-
-// Closest point of segment [a, b] to p.
-Vec2 closest_on_segment(const Vec2& a, const Vec2& b, const Vec2& p) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double s = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return a + s * ab;
-}
 
 // Distance from p to the "core" of an obstacle (a circle's centre point, or the segment/polygon
 // itself) and the core's inflation radius: surface distance = core distance - inflation.
@@ -152,9 +142,7 @@ double obstacle_gap(const Obstacle& a, const Obstacle& b) {
       for (std::size_t j = 0; j < edges(b); ++j) {
         const Vec2& q0 = b.points[j];
         const Vec2& q1 = b.points[(j + 1) % b.points.size()];
-        const double d1 = cross(p1 - p0, q0 - p0), d2 = cross(p1 - p0, q1 - p0);
-        const double d3 = cross(q1 - q0, p0 - q0), d4 = cross(q1 - q0, p1 - q0);
-        if (((d1 < 0) != (d2 < 0)) && ((d3 < 0) != (d4 < 0))) return 0;
+        if (segments_cross(p0, p1, q0, q1)) return 0;
       }
     }
   }

@@ -8,25 +8,14 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "ptnsb/geometry/segment.hpp"
+
 namespace ptnsb {
 namespace {
 
-double way_cross(const Vec2& a, const Vec2& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
-
 double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  const Vec2 d = p - (a + t * ab);
+  const Vec2 d = p - closest_on_segment(a, b, p);
   return std::hypot(d.x(), d.y());
-}
-
-bool segments_cross(const Vec2& p0, const Vec2& p1, const Vec2& q0, const Vec2& q1) {
-  const double d1 = way_cross(p1 - p0, q0 - p0), d2 = way_cross(p1 - p0, q1 - p0);
-  const double d3 = way_cross(q1 - q0, p0 - q0), d4 = way_cross(q1 - q0, p1 - q0);
-  return ((d1 < 0) != (d2 < 0)) && ((d3 < 0) != (d4 < 0));
 }
 
 double segment_segment_distance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
@@ -37,7 +26,7 @@ double segment_segment_distance(const Vec2& a, const Vec2& b, const Vec2& c, con
 
 bool inside_convex(const std::vector<Vec2>& ccw, const Vec2& p) {
   for (std::size_t k = 0; k < ccw.size(); ++k) {
-    if (way_cross(ccw[(k + 1) % ccw.size()] - ccw[k], p - ccw[k]) < 0) return false;
+    if (cross(ccw[(k + 1) % ccw.size()] - ccw[k], p - ccw[k]) < 0) return false;
   }
   return true;
 }

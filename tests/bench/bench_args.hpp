@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "ptnsb/checks/run_metrics.hpp"
+#include "ptnsb/model/compile.hpp"
 #include "ptnsb/plant/box2d_simulation.hpp"
+#include "ptnsb/scene/procedural.hpp"
 #include "ptnsb/scene/scene.hpp"
 
 namespace ptnsb::bench {
@@ -71,6 +73,27 @@ inline Model swarm_scene(const std::string& size, long steps,
       load_scene_file(std::string(PTNSB_SCENES_DIR) + "/swarm-" + size + ".yaml", overrides);
   model.duration = static_cast<double>(steps) * model.dt;
   return model;
+}
+
+/// Adds `count` generated pillars (radius 5 cm, 5 cm apart and from every start) over twice the
+/// followers' extent, centred on them, or with `beside` moved beside them, out of every
+/// follower's reach for a short run (only the cost of having them is then measured).
+inline void add_pillars(Model& model, int count, bool beside = false) {
+  Vec2 lo = model.followers[0].start, hi = lo;
+  for (const Follower& f : model.followers) {
+    lo = lo.cwiseMin(f.start);
+    hi = hi.cwiseMax(f.start);
+  }
+  ObstaclePattern pillars;
+  pillars.count = count;
+  pillars.radius = 0.05;
+  pillars.min_gap = 0.05;
+  pillars.clearance = 0.05;
+  pillars.center = 0.5 * (lo + hi) + (beside ? Vec2(3 * (hi.x() - lo.x()) + 10, 0) : Vec2(0, 0));
+  pillars.size = 2 * (hi - lo);
+  model.obstacles = generate_obstacles(pillars, model.followers, 1);
+  model.obstacle_index = ObstacleIndex(model.obstacles, obstacle_cell_size(model));
+  validate(model);
 }
 
 /// Runs `model` on Box2D with a metrics monitor: the wall-clock seconds of the whole run, and what

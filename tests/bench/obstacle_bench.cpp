@@ -20,11 +20,6 @@
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
 // `far`: the same pillars moved beside the swarm, out of every follower's reach for the run, so
 // that only the cost of having them (index queries, Box2D's broad phase) is measured, not that of
 // going round them.
@@ -34,24 +29,7 @@ ptnsb::Model swarm(const std::string& size, long steps, int obstacles, bool far 
   ptnsb::Model model =
       ptnsb::load_scene_file(std::string(PTNSB_SCENES_DIR) + "/swarm-" + size + ".yaml", o);
   model.duration = static_cast<double>(steps) * model.dt;
-  if (obstacles > 0) {
-    ptnsb::Vec2 lo = model.followers[0].start, hi = lo;
-    for (const ptnsb::Follower& f : model.followers) {
-      lo = lo.cwiseMin(f.start);
-      hi = hi.cwiseMax(f.start);
-    }
-    ptnsb::ObstaclePattern pillars;
-    pillars.count = obstacles;
-    pillars.radius = 0.05;
-    pillars.min_gap = 0.05;
-    pillars.clearance = 0.05;
-    pillars.center =
-        0.5 * (lo + hi) + (far ? ptnsb::Vec2(3 * (hi.x() - lo.x()) + 10, 0) : ptnsb::Vec2(0, 0));
-    pillars.size = 2 * (hi - lo);
-    model.obstacles = ptnsb::generate_obstacles(pillars, model.followers, 1);
-    model.obstacle_index = ptnsb::ObstacleIndex(model.obstacles, ptnsb::obstacle_cell_size(model));
-    ptnsb::validate(model);
-  }
+  if (obstacles > 0) ptnsb::bench::add_pillars(model, obstacles, far);
   return model;
 }
 
@@ -85,8 +63,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "  %s repeat %d: %.0f / %.0f / %.0f / %.0f ns\n", size.c_str(), r,
                    times[0].back(), times[1].back(), times[2].back(), times[3].back());
     }
-    const double a = median(times[0]), b = median(times[1]), c = median(times[2]);
-    const double d = median(times[3]);
+    const double a = ptnsb::bench::median(times[0]), b = ptnsb::bench::median(times[1]),
+                 c = ptnsb::bench::median(times[2]);
+    const double d = ptnsb::bench::median(times[3]);
     std::printf(
         "| %d | %.0f | %.0f | %.0f | %.0f | %.2f | %.2f | %.2f | %ld / %ld / %ld | %ld / %ld |\n",
         models[0].follower_count(), a, b, c, d, b / a, c / a, d / a, metrics[0].contacts,

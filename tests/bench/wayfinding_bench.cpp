@@ -31,21 +31,7 @@ ptnsb::Model swarm_among_pillars(bool way) {
                                 {{"parameters.safety", "true"},
                                  {"parameters.max_speed", "2"},
                                  {"parameters.wayfinding", way ? "true" : "false"}});
-  ptnsb::Vec2 lo = model.followers[0].start, hi = lo;
-  for (const ptnsb::Follower& f : model.followers) {
-    lo = lo.cwiseMin(f.start);
-    hi = hi.cwiseMax(f.start);
-  }
-  ptnsb::ObstaclePattern pillars;
-  pillars.count = 10000;
-  pillars.radius = 0.05;
-  pillars.min_gap = 0.05;
-  pillars.clearance = 0.05;
-  pillars.center = 0.5 * (lo + hi);
-  pillars.size = 2 * (hi - lo);
-  model.obstacles = ptnsb::generate_obstacles(pillars, model.followers, 1);
-  model.obstacle_index = ptnsb::ObstacleIndex(model.obstacles, ptnsb::obstacle_cell_size(model));
-  ptnsb::validate(model);
+  ptnsb::bench::add_pillars(model, 10000);
   return model;
 }
 
