@@ -104,6 +104,21 @@ TEST(WayPlanner, AClosedBoxIsUnreachable) {
 
 // `ptnsb check`: a target in a closed box is reported unreachable, with the follower and where;
 // the other follower's, outside it, is not.
+// The check's way searches share one budget: on pillars-1k (1000 followers, most of them across
+// the field from their targets) it stops early and says how many it searched, where one search
+// per follower took 30 s; the small scenes are searched whole and say nothing.
+TEST(WayCheck, TheSearchForUnreachableTargetsKeepsToItsBudget) {
+  const auto budget_note = [](const CheckReport& report) {
+    for (const Finding& f : report.findings) {
+      if (f.code == "target_search_budget") return f.message;
+    }
+    return std::string();
+  };
+  const std::string note = budget_note(check_scene(testing::scene("pillars-1k")));
+  EXPECT_TRUE(testing::contains(note, "of 1000 followers")) << note;
+  EXPECT_EQ(budget_note(check_scene(testing::scene("pillars-gaps"))), "");
+}
+
 TEST(WayCheck, ATargetInAClosedBoxIsUnreachable) {
   const Model model = load_scene_text(R"(time: {dt: 0.01, duration: 5}
 parameters: {gamma: 1, safety: true, max_speed: 1}

@@ -746,6 +746,12 @@ bool crosses(const Obstacle& obstacle, const Vec2& from, const Vec2& to) {
   return obstacle.shape == ObstacleShape::segment ? least <= 1e-9 : least < -1e-9;
 }
 
+// Grid points the check's way searches expand at most, over all followers: a search across a
+// large pillar field expands thousands, and one per follower of pillars-1k took 30 s of the
+// check (0.5 s before the searches). Followers beyond the budget are not searched, and the check
+// says so.
+constexpr std::size_t kCheckWaySearchBudget = 400'000;
+
 // Targets at the end of the run cut off from their followers' starts: one way search each (the
 // way-finding layer's planner, plan_way()), which returns at once where the segment is clear. A
 // target within the clearance of an obstacle is the blocked targets' finding, not this one; a
@@ -756,13 +762,30 @@ void find_unreachable_targets(const Model& m, const LeaderPath& path, CheckRepor
   const double time = m.time_at(end);
   const Vec2 leader = path.at_step(end);
   const Box box = obstacles_bounding_box(m.obstacles);
+  std::size_t left = kCheckWaySearchBudget;
+  int unsearched = 0;
   for (int i = 0; i < m.follower_count(); ++i) {
+    if (left == 0) {
+      ++unsearched;
+      continue;
+    }
     const Vec2 target = leader + m.offset_at(i, time);
-    const WaySearch way = plan_way(m.obstacles, m.obstacle_index, box, way_planner_def(m, i),
-                                   m.followers[i].start, target);
+    WayPlannerDef def = way_planner_def(m, i);
+    def.budget = std::min(def.budget, left);
+    const WaySearch way =
+        plan_way(m.obstacles, m.obstacle_index, box, def, m.followers[i].start, target);
+    left -= std::min(left, way.expanded);
     if (way.result == WaySearch::Result::unreachable) {
       report.unreachable_targets.push_back({i, time, target});
     }
+  }
+  if (unsearched > 0) {
+    finding_adder(report)(Severity::note, "target_search_budget",
+                          "the search for targets with no way to them stopped after " +
+                              std::to_string(m.follower_count() - unsearched) + " of " +
+                              std::to_string(m.follower_count()) + " followers (its budget of " +
+                              std::to_string(kCheckWaySearchBudget) +
+                              " grid points): the other followers' targets are not checked");
   }
 }
 
