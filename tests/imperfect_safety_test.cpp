@@ -35,11 +35,7 @@ struct BitsRecord : Monitor {
 
 BitsRecord record_bits(const Model& model, int threads = 1) {
   BitsRecord out;
-  Monitor* monitors[] = {&out};
-  RunOptions options;
-  options.threads = threads;
-  const RunEnd end = run_simulation(model, monitors, options);
-  EXPECT_EQ(end.status, RunStatus::completed) << end.reason;
+  testing::run_recorded(model, out, threads);
   return out;
 }
 

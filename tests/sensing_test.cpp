@@ -45,11 +45,7 @@ struct SensingRecord : Monitor {
 
 SensingRecord record_sensing(const Model& model, int threads = 1, RunEnd* end = nullptr) {
   SensingRecord out;
-  Monitor* monitors[] = {&out};
-  RunOptions options;
-  options.threads = threads;
-  const RunEnd e = run_simulation(model, monitors, options);
-  EXPECT_EQ(e.status, RunStatus::completed) << e.reason;
+  const RunEnd e = testing::run_recorded(model, out, threads);
   if (end != nullptr) *end = e;
   return out;
 }

@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers for the tests: scenes as YAML text, runs through the library API.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -33,6 +34,17 @@ inline RunMetrics run_metrics(const Model& model, RunEnd* end = nullptr) {
   const RunEnd e = run_simulation(model, monitors);
   if (end != nullptr) *end = e;
   return metrics.metrics();
+}
+
+/// Runs `model` headless on `threads` threads with `monitor` (which records what the test
+/// compares), expecting it to complete; returns how it ended.
+inline RunEnd run_recorded(const Model& model, Monitor& monitor, int threads = 1) {
+  Monitor* monitors[] = {&monitor};
+  RunOptions options;
+  options.threads = threads;
+  const RunEnd end = run_simulation(model, monitors, options);
+  EXPECT_EQ(end.status, RunStatus::completed) << end.reason;
+  return end;
 }
 
 /// A fresh, empty directory for one test: TMPDIR/ptnsb_<name>_<pid>, so that suites of several
