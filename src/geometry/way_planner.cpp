@@ -183,7 +183,9 @@ WaySearch plan_way(std::span<const Obstacle> obstacles, const ObstacleIndex& ind
     return std::pair{static_cast<std::int64_t>(std::floor(p.x() / h)),
                      static_cast<std::int64_t>(std::floor(p.y() / h))};
   };
-  const auto [gx, gy] = cell_of(goal);
+  // Not a structured binding: clang before 16 cannot capture one in a lambda (the fuzz build).
+  const std::pair<std::int64_t, std::int64_t> goal_cell = cell_of(goal);
+  const std::int64_t gx = goal_cell.first, gy = goal_cell.second;
   const auto near_goal = [&](std::int64_t ix, std::int64_t iy) {
     return ix >= gx - 1 && ix <= gx + 2 && iy >= gy - 1 && iy <= gy + 2;
   };
