@@ -53,9 +53,14 @@ double segment_obstacle_distance(const Obstacle& o, const Vec2& a, const Vec2& b
 
 bool way_blocked(std::span<const Obstacle> obstacles, const ObstacleIndex& index,
                  const Clearance& clearance, const Vec2& a, const Vec2& b, double piece) {
-  if (obstacles.empty()) return false;
   const double length = (b - a).norm();
-  const auto pieces = static_cast<long>(std::max(1.0, std::ceil(length / piece)));
+  // A non-finite end (a run whose estimates diverged) has nothing to steer round: the law is
+  // the paper's there. At most kMaxPieces pieces, so that no segment costs more than that many
+  // index queries (a segment of 1e300 m would otherwise never end).
+  if (obstacles.empty() || !std::isfinite(length)) return false;
+  constexpr double kMaxPieces = 1e5;
+  const auto pieces =
+      static_cast<long>(std::min(kMaxPieces, std::max(1.0, std::ceil(length / piece))));
   const double reach = clearance.max();
   bool blocked = false;
   for (long k = 0; k < pieces && !blocked; ++k) {
@@ -99,6 +104,15 @@ WaySearch plan_way(std::span<const Obstacle> obstacles, const ObstacleIndex& ind
   WaySearch out;
   const Clearance& clearance = def.clearance;
   const double h = def.cell;
+  // Ends that are not finite, or so far out that the grid's indices would overflow (a diverged
+  // run's target), are not searched: the search says nothing, as when it runs out of budget.
+  const auto on_grid = [&](const Vec2& p) {
+    return std::abs(p.x()) / h < 1e15 && std::abs(p.y()) / h < 1e15;  // false for inf and NaN
+  };
+  if (!(h > 0) || !on_grid(start) || !on_grid(goal)) {
+    out.result = WaySearch::Result::budget;
+    return out;
+  }
   const auto free_point = [&](const Vec2& p) {
     bool free = true;
     index.for_each_surface_near(obstacles, p, clearance.max(),
