@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -65,6 +66,21 @@ TEST(WayPlanner, AClearSegmentIsTheWay) {
   const ObstacleIndex index(pillar, 0.5);
   EXPECT_FALSE(way_blocked(pillar, index, {0.12, 0.12}, {0, 0}, {4, 0}, 0.5));
   EXPECT_TRUE(way_blocked(pillar, index, {0.12, 0.12}, {0, 0.5}, {4, 0.5}, 0.5));
+}
+
+// A diverged run's target (infinite, NaN or 1e300 m away) is neither steered round nor searched:
+// the fuzzer found an infinite segment's piece count cast to an integer.
+TEST(WayPlanner, NonFiniteOrFarEndsAreNotSearched) {
+  const std::vector<Obstacle> pillar = {Obstacle::circle({2, 1}, 0.5)};
+  const ObstacleIndex index(pillar, 0.5);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const Vec2& far : {Vec2(inf, 0), Vec2(0, std::nan("")), Vec2(1e300, 1e300)}) {
+    EXPECT_FALSE(way_blocked(pillar, index, {0.12, 0.12}, {0, 0.5}, far, 0.5)) << far.transpose();
+    EXPECT_EQ(plan_among(pillar, 0.12, {0, 0.5}, far).result, WaySearch::Result::budget)
+        << far.transpose();
+  }
+  // 1e9 m is still walked, in at most 1e5 pieces.
+  EXPECT_TRUE(way_blocked(pillar, index, {0.12, 0.12}, {0, 0.5}, {1e9, 0.5}, 0.5));
 }
 
 // The time bound of a run uses the geodesic: one follower at (0, 0) with its target at (4, 0)
