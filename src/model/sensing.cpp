@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 #include "ptnsb/base/counter_random.hpp"
 #include "ptnsb/base/number_format.hpp"
@@ -91,76 +92,66 @@ double sensing_error_bound(const Sensing& sensing, double dt, double body_speed)
   return steps > 0 ? noise + static_cast<double>(steps) * dt * body_speed : noise;
 }
 
-void check_sensing(const Sensing& s, double dt, double duration) {
-  const std::string path = "sensing.";
-  if (!(s.localisation_delay >= 0) || !std::isfinite(s.localisation_delay)) {
-    throw ModelError(path + "localisation_delay", "expected a number of seconds >= 0",
-                     format_number(s.localisation_delay));
+namespace {
+
+// A delay of `sensing:` (`key`): a number of seconds >= 0, of at most the run's steps (`steps`,
+// rounded), else `never` says what would not arrive.
+void check_delay(double seconds, long steps, double dt, double duration, const std::string& key,
+                 const std::string& never) {
+  if (!(seconds >= 0) || !std::isfinite(seconds)) {
+    throw ModelError(key, "expected a number of seconds >= 0", format_number(seconds));
   }
   if (std::isfinite(duration) && std::isfinite(dt) && dt > 0 &&
-      localisation_delay_steps(s, dt) > std::lround(duration / dt)) {
-    throw ModelError(path + "localisation_delay",
-                     "expected at most time.duration = " + format_number(duration) +
-                         " s: a follower would never receive a measurement of its own position",
-                     format_number(s.localisation_delay));
+      steps > std::lround(duration / dt)) {
+    throw ModelError(key,
+                     "expected at most time.duration = " + format_number(duration) + " s: " + never,
+                     format_number(seconds));
   }
-  const LocalisationNoise& noise = s.localisation_noise;
-  const std::string noise_path = path + "localisation_noise";
-  if (noise.kind == LocalisationNoise::Kind::uniform &&
-      (!(noise.bound >= 0) || !std::isfinite(noise.bound))) {
-    throw ModelError(noise_path,
-                     "expected a number of metres >= 0 (the radius of a uniform disc) or "
-                     "{gaussian: sigma, bound: b}",
+}
+
+// A disc noise of `sensing:` (LocalisationNoise or PositionNoise, at `key`): a uniform disc's
+// radius, a worst case's bound (PositionNoise) >= 0 and finite; a Gaussian's sigma >= 0 and its
+// bound > 0. `forms` lists what the key accepts, for the uniform disc's message.
+template <class Noise>
+void check_disc_noise(const Noise& noise, const std::string& key, const std::string& forms) {
+  if (noise.kind == Noise::Kind::uniform && (!(noise.bound >= 0) || !std::isfinite(noise.bound))) {
+    throw ModelError(key, "expected a number of metres >= 0 (the radius of a uniform disc)" + forms,
                      format_number(noise.bound));
   }
-  if (noise.kind == LocalisationNoise::Kind::gaussian) {
+  if constexpr (std::is_same_v<Noise, PositionNoise>) {
+    if (noise.kind == Noise::Kind::worst_case &&
+        (!(noise.bound >= 0) || !std::isfinite(noise.bound))) {
+      throw ModelError(key + ".worst_case", "expected a number of metres >= 0",
+                       format_number(noise.bound));
+    }
+  }
+  if (noise.kind == Noise::Kind::gaussian) {
     if (!(noise.sigma >= 0) || !std::isfinite(noise.sigma)) {
-      throw ModelError(noise_path + ".gaussian", "expected a standard deviation in metres >= 0",
+      throw ModelError(key + ".gaussian", "expected a standard deviation in metres >= 0",
                        format_number(noise.sigma));
     }
     if (!(noise.bound > 0)) {
       throw ModelError(
-          noise_path + ".bound",
+          key + ".bound",
           "expected a number of metres > 0 (absent: no bound, which the check warns of)",
           format_number(noise.bound));
     }
   }
-  if (!(s.delay >= 0) || !std::isfinite(s.delay)) {
-    throw ModelError(path + "delay", "expected a number of seconds >= 0", format_number(s.delay));
-  }
-  if (std::isfinite(duration) && std::isfinite(dt) && dt > 0 &&
-      sensing_delay_steps(s, dt) > std::lround(duration / dt)) {
-    throw ModelError(path + "delay",
-                     "expected at most time.duration = " + format_number(duration) +
-                         " s: no measurement of a neighbour would arrive in the run",
-                     format_number(s.delay));
-  }
-  const PositionNoise& position = s.position_noise;
-  const std::string position_path = path + "position_noise";
-  if (position.kind == PositionNoise::Kind::uniform &&
-      (!(position.bound >= 0) || !std::isfinite(position.bound))) {
-    throw ModelError(position_path,
-                     "expected a number of metres >= 0 (the radius of a uniform disc), "
-                     "{gaussian: sigma, bound: b} or {worst_case: b}",
-                     format_number(position.bound));
-  }
-  if (position.kind == PositionNoise::Kind::worst_case &&
-      (!(position.bound >= 0) || !std::isfinite(position.bound))) {
-    throw ModelError(position_path + ".worst_case", "expected a number of metres >= 0",
-                     format_number(position.bound));
-  }
-  if (position.kind == PositionNoise::Kind::gaussian) {
-    if (!(position.sigma >= 0) || !std::isfinite(position.sigma)) {
-      throw ModelError(position_path + ".gaussian", "expected a standard deviation in metres >= 0",
-                       format_number(position.sigma));
-    }
-    if (!(position.bound > 0)) {
-      throw ModelError(
-          position_path + ".bound",
-          "expected a number of metres > 0 (absent: no bound, which the check warns of)",
-          format_number(position.bound));
-    }
-  }
+}
+
+}  // namespace
+
+void check_sensing(const Sensing& s, double dt, double duration) {
+  const std::string path = "sensing.";
+  check_delay(s.localisation_delay, localisation_delay_steps(s, dt), dt, duration,
+              path + "localisation_delay",
+              "a follower would never receive a measurement of its own position");
+  check_disc_noise(s.localisation_noise, path + "localisation_noise",
+                   " or {gaussian: sigma, bound: b}");
+  check_delay(s.delay, sensing_delay_steps(s, dt), dt, duration, path + "delay",
+              "no measurement of a neighbour would arrive in the run");
+  check_disc_noise(s.position_noise, path + "position_noise",
+                   ", {gaussian: sigma, bound: b} or {worst_case: b}");
   if (s.gain_cap.kind == GainCap::Kind::value && !(s.gain_cap.value > 0 && s.gain_cap.value < 1)) {
     throw ModelError(path + "gain_cap", "expected a number in (0, 1) or auto",
                      format_number(s.gain_cap.value));
