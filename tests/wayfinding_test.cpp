@@ -83,6 +83,32 @@ TEST(WayPlanner, NonFiniteOrFarEndsAreNotSearched) {
   EXPECT_TRUE(way_blocked(pillar, index, {0.12, 0.12}, {0, 0.5}, {1e9, 0.5}, 0.5));
 }
 
+// The visibility tests' work is budgeted as well as the grid points: with a piece of 1 mm, each
+// test from the start to a point of the search walks thousands of pieces, so a search round the
+// wall that a wide budget finds stops once its visibility budget is spent, says so, and overruns
+// it by at most one expansion's 18 tests. The fuzzer found a scene whose check ran past its time
+// limit on the grid points' budget alone.
+TEST(WayPlanner, TheVisibilityTestsKeepToTheirBudget) {
+  const std::vector<Obstacle> wall = {Obstacle::segment({2, -1}, {2, 1})};
+  const ObstacleIndex index(wall, 0.5);
+  WayPlannerDef def;
+  def.clearance = {0.12, 0.12};
+  def.cell = 0.06;
+  def.piece = 0.001;
+  const Box box = obstacles_bounding_box(wall);
+  const WaySearch wide = plan_way(wall, index, box, def, {0, 0}, {4, 0});
+  ASSERT_EQ(wide.result, WaySearch::Result::found);
+  ASSERT_GT(wide.visibility_work, 100'000u);
+  for (const std::size_t budget : {std::size_t{0}, std::size_t{10'000}, wide.visibility_work / 2}) {
+    def.visibility_budget = budget;
+    const WaySearch cut = plan_way(wall, index, box, def, {0, 0}, {4, 0});
+    EXPECT_EQ(cut.result, WaySearch::Result::budget) << budget;
+    // One test in the searched region (4.4 m by 2.6 m) is at most 5000 pieces of 1 mm, each
+    // measuring the wall at most once.
+    EXPECT_LE(cut.visibility_work, budget + 18 * 2 * 5000) << budget;
+  }
+}
+
 // The time bound of a run uses the geodesic: one follower at (0, 0) with its target at (4, 0)
 // behind a wall from (2, -1) to (2, 1) (a segment: Box2D's skin makes its clearance r + 0.01 +
 // margin = 0.12), a still leader and a 1 m/s limit. The bound is (geodesic - tolerance) / speed,

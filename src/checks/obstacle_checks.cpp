@@ -748,9 +748,12 @@ bool crosses(const Obstacle& obstacle, const Vec2& from, const Vec2& to) {
 
 // Grid points the check's way searches expand at most, over all followers: a search across a
 // large pillar field expands thousands, and one per follower of pillars-1k took 30 s of the
-// check (0.5 s before the searches). Followers beyond the budget are not searched, and the check
-// says so.
+// check (0.5 s before the searches). Their visibility tests' work (way_blocked()'s index queries
+// and obstacles measured) is shared the same way: a small piece in a large region makes one test
+// cost up to 1e5 queries, which the grid points alone do not bound (a fuzzed scene's check ran
+// for minutes). Followers beyond either budget are not searched, and the check says so.
 constexpr std::size_t kCheckWaySearchBudget = 400'000;
+constexpr std::size_t kCheckWayVisibilityBudget = 50'000'000;
 
 // Targets at the end of the run cut off from their followers' starts: one way search each (the
 // way-finding layer's planner, plan_way()), which returns at once where the segment is clear. A
@@ -762,30 +765,34 @@ void find_unreachable_targets(const Model& m, const LeaderPath& path, CheckRepor
   const double time = m.time_at(end);
   const Vec2 leader = path.at_step(end);
   const Box box = obstacles_bounding_box(m.obstacles);
-  std::size_t left = kCheckWaySearchBudget;
+  std::size_t points_left = kCheckWaySearchBudget, work_left = kCheckWayVisibilityBudget;
   int unsearched = 0;
   for (int i = 0; i < m.follower_count(); ++i) {
-    if (left == 0) {
+    if (points_left == 0 || work_left == 0) {
       ++unsearched;
       continue;
     }
     const Vec2 target = leader + m.offset_at(i, time);
     WayPlannerDef def = way_planner_def(m, i);
-    def.budget = std::min(def.budget, left);
+    def.budget = std::min(def.budget, points_left);
+    def.visibility_budget = std::min(def.visibility_budget, work_left);
     const WaySearch way =
         plan_way(m.obstacles, m.obstacle_index, box, def, m.followers[i].start, target);
-    left -= std::min(left, way.expanded);
+    points_left -= std::min(points_left, way.expanded);
+    work_left -= std::min(work_left, way.visibility_work);
     if (way.result == WaySearch::Result::unreachable) {
       report.unreachable_targets.push_back({i, time, target});
     }
   }
   if (unsearched > 0) {
-    finding_adder(report)(Severity::note, "target_search_budget",
-                          "the search for targets with no way to them stopped after " +
-                              std::to_string(m.follower_count() - unsearched) + " of " +
-                              std::to_string(m.follower_count()) + " followers (its budget of " +
-                              std::to_string(kCheckWaySearchBudget) +
-                              " grid points): the other followers' targets are not checked");
+    finding_adder(report)(
+        Severity::note, "target_search_budget",
+        "the search for targets with no way to them stopped after " +
+            std::to_string(m.follower_count() - unsearched) + " of " +
+            std::to_string(m.follower_count()) + " followers (its budget of " +
+            std::to_string(kCheckWaySearchBudget) + " grid points and " +
+            std::to_string(kCheckWayVisibilityBudget) +
+            " units of visibility work): the other followers' targets are not checked");
   }
 }
 

@@ -52,7 +52,8 @@ double segment_obstacle_distance(const Obstacle& o, const Vec2& a, const Vec2& b
 }
 
 bool way_blocked(std::span<const Obstacle> obstacles, const ObstacleIndex& index,
-                 const Clearance& clearance, const Vec2& a, const Vec2& b, double piece) {
+                 const Clearance& clearance, const Vec2& a, const Vec2& b, double piece,
+                 std::size_t* work) {
   const double length = (b - a).norm();
   // A non-finite end (a run whose estimates diverged) has nothing to steer round: the law is
   // the paper's there. At most kMaxPieces pieces, so that no segment costs more than that many
@@ -63,7 +64,9 @@ bool way_blocked(std::span<const Obstacle> obstacles, const ObstacleIndex& index
       static_cast<long>(std::min(kMaxPieces, std::max(1.0, std::ceil(length / piece))));
   const double reach = clearance.max();
   bool blocked = false;
-  for (long k = 0; k < pieces && !blocked; ++k) {
+  std::size_t measured = 0;
+  long k = 0;
+  for (; k < pieces && !blocked; ++k) {
     // Consecutive pieces share their ends exactly (the same formula at the same k).
     const Vec2 q0 =
         k == 0 ? a : Vec2(a + (b - a) * (static_cast<double>(k) / static_cast<double>(pieces)));
@@ -77,6 +80,7 @@ bool way_blocked(std::span<const Obstacle> obstacles, const ObstacleIndex& index
       if (blocked) return;
       const Obstacle& obstacle = obstacles[o];
       const double c = clearance.of(obstacle.shape);
+      ++measured;
       const double d = segment_obstacle_distance(obstacle, q0, q1);
       if (!(d < c)) return;
       // A start already within the clearance may move away or along the surface, not closer.
@@ -84,6 +88,7 @@ bool way_blocked(std::span<const Obstacle> obstacles, const ObstacleIndex& index
       if (d < std::min(c, from_start)) blocked = true;
     });
   }
+  if (work != nullptr) *work += static_cast<std::size_t>(k) + measured;
   return blocked;
 }
 
@@ -122,7 +127,7 @@ WaySearch plan_way(std::span<const Obstacle> obstacles, const ObstacleIndex& ind
     return free;
   };
   const auto blocked = [&](const Vec2& a, const Vec2& b) {
-    return way_blocked(obstacles, index, clearance, a, b, def.piece);
+    return way_blocked(obstacles, index, clearance, a, b, def.piece, &out.visibility_work);
   };
   if (!free_point(goal)) {
     out.result = WaySearch::Result::goal_blocked;
@@ -225,7 +230,9 @@ WaySearch plan_way(std::span<const Obstacle> obstacles, const ObstacleIndex& ind
       std::reverse(out.points.begin(), out.points.end());
       return out;
     }
-    if (++out.expanded > def.budget) {
+    // Both budgets are checked once an expansion: its at most 18 visibility tests overrun the
+    // second by at most 18 tests.
+    if (++out.expanded > def.budget || out.visibility_work > def.visibility_budget) {
       out.result = WaySearch::Result::budget;
       return out;
     }

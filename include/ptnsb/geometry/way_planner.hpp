@@ -27,8 +27,10 @@ double segment_obstacle_distance(const Obstacle& obstacle, const Vec2& a, const 
 /// itself is (a point already within the clearance may still move away or along the surface).
 /// Walks the segment in pieces of `piece` metres through the index: only obstacles near the
 /// segment are measured.
+/// `work`, if given, is increased by the index queries made plus the obstacles measured.
 bool way_blocked(std::span<const Obstacle> obstacles, const ObstacleIndex& index,
-                 const Clearance& clearance, const Vec2& a, const Vec2& b, double piece);
+                 const Clearance& clearance, const Vec2& a, const Vec2& b, double piece,
+                 std::size_t* work = nullptr);
 
 /// What plan_way() found.
 struct WaySearch {
@@ -36,13 +38,15 @@ struct WaySearch {
     found,         ///< `points` is the way
     unreachable,   ///< no way: the goal is cut off from the start within the searched region
     goal_blocked,  ///< the goal itself lies within the clearance of an obstacle
-    budget,        ///< the search expanded its budget of grid points without reaching the goal
+    budget,  ///< the search used its budget of grid points or pieces without reaching the goal
   };
   Result result = Result::unreachable;
   /// The way's corners after the start, ending at the goal (found only).
   std::vector<Vec2> points;
   double length = 0;         ///< the way's length from the start (found only)
   std::size_t expanded = 0;  ///< grid points expanded
+  std::size_t visibility_work =
+      0;  ///< way_blocked()'s work (its index queries plus obstacles measured)
 };
 
 /// What plan_way() searches with.
@@ -51,6 +55,10 @@ struct WayPlannerDef {
   double cell = 0.1;            ///< spacing of the grid points (m), anchored at the origin
   double piece = 1;             ///< way_blocked()'s piece length
   std::size_t budget = 200000;  ///< most grid points expanded
+  /// Most work of the search's visibility tests (way_blocked()'s index queries plus obstacles
+  /// measured): with a small piece in a large region one test costs up to 1e5 queries, so the grid
+  /// points alone do not bound the search's time (about 6 ns a unit among pillars).
+  std::size_t visibility_budget = 20'000'000;
 };
 
 /// The shortest way from `start` to `goal` among grid points free of the inflated obstacles,
