@@ -157,7 +157,8 @@ TEST(WayCheck, TheSearchForUnreachableTargetsKeepsToItsBudget) {
     return std::string();
   };
   const std::string note = budget_note(check_scene(testing::scene("pillars-1k")));
-  EXPECT_TRUE(testing::contains(note, "of 1000 followers")) << note;
+  // docs/obstacles.md gives the count.
+  EXPECT_TRUE(testing::contains(note, "after 9 of 1000 followers")) << note;
   EXPECT_EQ(budget_note(check_scene(testing::scene("pillars-gaps"))), "");
 }
 
