@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -13,11 +15,15 @@
 #include <vector>
 
 #include "liveness_support.hpp"
+#include "ptnsb/base/csv_reader.hpp"
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/controller/wayfinding.hpp"
 #include "ptnsb/geometry/way_planner.hpp"
+#include "ptnsb/runner/record.hpp"
 #include "ptnsb/sim/integrator_plant.hpp"
 #include "ptnsb/sim/stepper.hpp"
+#include "test_support.hpp"
+#include "workflow/output_estimate.hpp"
 
 namespace ptnsb {
 namespace {
@@ -242,6 +248,89 @@ INSTANTIATE_TEST_SUITE_P(Wayfinding, WayfindingScene,
                            }
                            return name;
                          });
+
+// ways.csv (the viewer's planned paths): at each recorded step, the corners still ahead of every
+// follower the layer steers along a way, from the one it steers towards, exactly as its command
+// had them; none for a follower steered straight. The disk estimate covers the file, and a run
+// without obstacles in the same folder removes an earlier run's.
+TEST(WaysCsv, HoldsTheCornersAheadOfEachFollowerSteeredAlongAWay) {
+  const Model model = testing::scene("room-door", {{"time.duration", "4"}});
+  // What the commands steered along, per step: follower, then its corners ahead.
+  struct Expected : Monitor {
+    std::vector<double> times;
+    std::vector<std::vector<std::pair<int, std::vector<Vec2>>>> ways;
+    std::string on_step(const Snapshot& s) override {
+      times.push_back(s.state.time);
+      auto& now = ways.emplace_back();
+      for (int i = 0; i < s.model.follower_count(); ++i) {
+        const FollowerCommand& c = s.commands[i];
+        if (!c.way_steered) continue;
+        const WayPlan& way =
+            c.way_update == WayUpdate::planned ? *c.way_plan : *s.state.way_plan[i];
+        now.emplace_back(i, std::vector<Vec2>(way.points.begin() + c.way_next, way.points.end()));
+      }
+      return {};
+    }
+  } expected;
+  const std::filesystem::path out = testing::fresh_directory("ways-csv");
+  RecordOptions options;
+  options.out = out;
+  options.monitors = {&expected};
+  ASSERT_EQ(record_run(model, check_scene(model), options).end.status, RunStatus::completed);
+  const csv::WaysFrames read =
+      csv::read_ways_csv(out / "ways.csv", model.follower_count(), expected.times);
+  ASSERT_EQ(read.starts.size(), expected.times.size() + 1);
+  std::size_t steered = 0;
+  for (std::size_t k = 0; k < expected.times.size(); ++k) {
+    std::size_t r = read.starts[k];
+    for (const auto& [i, corners] : expected.ways[k]) {
+      for (const Vec2& c : corners) {
+        ASSERT_LT(r, read.starts[k + 1]) << "t = " << expected.times[k];
+        EXPECT_EQ(read.agents[r], static_cast<std::uint32_t>(i));
+        EXPECT_EQ(read.points[2 * r], static_cast<float>(c.x()));
+        EXPECT_EQ(read.points[2 * r + 1], static_cast<float>(c.y()));
+        ++r;
+      }
+      ++steered;
+    }
+    EXPECT_EQ(r, read.starts[k + 1]) << "t = " << expected.times[k];
+  }
+  EXPECT_GT(steered, 100u) << "room-door's followers should be steered along ways";
+  workflow::RunSize size = workflow::run_size_of(model);
+  size.every = 1;
+  EXPECT_GE(workflow::estimate_outputs(size).ways_bytes,
+            static_cast<double>(std::filesystem::file_size(out / "ways.csv")));
+  const Model open = testing::scene("paper-corrected", {{"time.duration", "1"}});
+  RecordOptions again;
+  again.out = out;
+  ASSERT_EQ(record_run(open, check_scene(open), again).end.status, RunStatus::completed);
+  EXPECT_FALSE(std::filesystem::exists(out / "ways.csv"));
+}
+
+// A ways.csv that is not what a run writes is refused with its line.
+TEST(WaysCsv, AReadOfACorruptFileNamesTheLine) {
+  const std::filesystem::path dir = testing::fresh_directory("ways-csv-corrupt");
+  const std::vector<double> times = {0, 0.5};
+  // The line and the reason, or {0, ""} when the file is read.
+  const auto error_of = [&](const std::string& text) {
+    std::ofstream(dir / "ways.csv") << text;
+    try {
+      (void)csv::read_ways_csv(dir / "ways.csv", 2, times);
+    } catch (const csv::CsvError& e) {
+      return std::pair{e.line(), e.reason()};
+    }
+    return std::pair{0L, std::string()};
+  };
+  const std::string header = "t,agent,corner,x,y\n";
+  EXPECT_EQ(error_of(header + "0,1,0,1,2\n0,1,1,3,4\n0.5,2,0,1,1\n").second, "");
+  const auto [agent_line, agent] = error_of(header + "0,1,0,1,2\n0,3,0,1,2\n");
+  EXPECT_EQ(agent_line, 3);
+  EXPECT_TRUE(testing::contains(agent, "from 1 to 2")) << agent;
+  EXPECT_TRUE(testing::contains(error_of(header + "0,1,0,1,2\n0,1,2,1,2\n").second, "expected 1"));
+  EXPECT_TRUE(testing::contains(error_of(header + "0.5,1,0,1,2\n0,1,0,1,2\n").second, "decreases"));
+  EXPECT_TRUE(testing::contains(error_of(header + "0,1,0,nan,2\n").second, "x is"));
+  EXPECT_EQ(error_of("t,agent,x,y\n").first, 1);
+}
 
 }  // namespace
 }  // namespace ptnsb

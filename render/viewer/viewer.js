@@ -45,6 +45,21 @@
   for (let i = 0; i < N; ++i) incoming.push([]);
   for (let l = 0; l < L; ++l) incoming[links[l][1]].push(l);
   function stale(f, l) { return ages !== null && ages[f * L + l] > freshAge[l] + 1e-9; }
+  // The way-finding layer's ways (ways.csv): per frame, rows [wayStarts[f], wayStarts[f + 1]) of
+  // wayAgents (the follower) and wayPoints (x, y): the corners still ahead of each follower that
+  // is steered along a way, in order. null without ways.csv.
+  const ways = D.frames.ways !== undefined ? D.frames.ways : null;
+  const wayStarts = ways ? new Uint32Array(bytes(ways.starts).buffer) : null;
+  const wayAgents = ways ? new Uint32Array(bytes(ways.agents).buffer) : null;
+  const wayPoints = ways ? new Float32Array(bytes(ways.points).buffer) : null;
+  function wayOf(f, i) {  // follower i's corners ahead in frame f, [[x, y], ...] (metres)
+    const out = [];
+    if (!ways) return out;
+    for (let r = wayStarts[f]; r < wayStarts[f + 1]; ++r) {
+      if (wayAgents[r] === i) out.push([wayPoints[2 * r], wayPoints[2 * r + 1]]);
+    }
+    return out;
+  }
   const t0 = times[0], tEnd = times[F - 1];
 
   // ---- colours: the frames' and the video's (render/palette.hpp, written in by viewer.cpp) ----
@@ -442,6 +457,25 @@
       ctx.stroke();
       ctx.setLineDash([]);
     }
+    // Its planned way round the obstacles, from where it is through the corners ahead.
+    const way = wayOf(f, i);
+    if (way.length > 0) {
+      ctx.strokeStyle = colourOf(i);
+      ctx.lineWidth = 2;
+      ctx.setLineDash([6, 4]);
+      ctx.beginPath();
+      ctx.moveTo(x, y);
+      for (const [wx, wy] of way) ctx.lineTo(px(wx), py(wy));
+      ctx.stroke();
+      ctx.setLineDash([]);
+      ctx.fillStyle = colourOf(i);
+      for (const [wx, wy] of way) {
+        ctx.beginPath();
+        ctx.arc(px(wx), py(wy), 3, 0, 2 * Math.PI);
+        ctx.fill();
+      }
+      ctx.strokeStyle = '#000';
+    }
     ctx.lineWidth = 2;
     ctx.beginPath();
     const bx = px(body[(f * N + i) * 2]), by = py(body[(f * N + i) * 2 + 1]);  // the disc's centre
@@ -619,6 +653,11 @@
     if (flags[f * N + i] & 1) text += 'avoidance active (a neighbour within R)\n';
     text += 'neighbours: ' + (neighbours ? (neighbours[i].length ? neighbours[i].map(agentName).join(', ') : 'none')
       : '(no scene.yaml)');
+    if (ways) {  // the way-finding layer's way (ways.csv), drawn dashed when selected
+      const way = wayOf(f, i);
+      text += '\nway: ' + (way.length ? way.length + ' corner' + (way.length > 1 ? 's' : '') +
+        ' ahead (dashed)' : 'straight to its target');
+    }
     if (L > 0 && ages !== null) {  // what it holds of each sender, and how old (received.csv)
       text += '\nreceived (age):';
       for (const l of incoming[i]) {
@@ -828,6 +867,9 @@
     /// follower i's heading in the frame shown (rad), or null without robots that turn
     heading: i => (robots ? heading[frame * N + i] : null),
     selected: () => selected,
+    /// follower i's planned way in the frame shown (ways.csv): its corners ahead, [[x, y], ...]
+    /// in metres, drawn dashed from it when it is selected; [] when (7) steers it straight
+    way: i => wayOf(frame, i),
     describe: i => describe(i),
     /// the info box's text now
     info: () => info.textContent,

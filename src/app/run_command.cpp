@@ -195,6 +195,7 @@ void print_outputs(const fs::path& out, const PreparedRun& p, const workflow::Fi
   // A scene with a network: each link's counters (an earlier run's is removed by the run).
   if (fs::is_regular_file(out / "links.csv", ec)) written += ", links.csv";
   if (fs::is_regular_file(out / "received.csv", ec)) written += ", received.csv";
+  if (fs::is_regular_file(out / "ways.csv", ec)) written += ", ways.csv";
   if (p.plan.video) written += ", video.mp4";
   if (p.plan.frames) written += ", frames/";
   for (const std::string& output : f.written) written += ", " + output;

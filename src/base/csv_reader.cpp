@@ -197,6 +197,83 @@ void TrajectoryReader::check_row(const std::vector<double>& values) {
   ++expected_agent_;
 }
 
+WaysFrames read_ways_csv(const std::filesystem::path& file, int followers,
+                         std::span<const double> times) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  constexpr std::string_view what = "the ways.csv of a run";
+  if (!fs::is_regular_file(file, ec))
+    throw CsvError(file, 0, "is not a regular file (expected the ways.csv of a run)");
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  read_line(in, line, kWaysHeader.size() + 1, file, 1, what);
+  if (line != kWaysHeader) {
+    throw CsvError(file, 1,
+                   "the header is '" + line + "', expected '" + std::string(kWaysHeader) + "'");
+  }
+  WaysFrames out;
+  out.starts.assign(1, 0);
+  std::vector<std::string> fields;
+  long line_number = 1;
+  double last_time = -std::numeric_limits<double>::infinity();
+  long last_agent = 0, last_corner = -1;
+  std::size_t frame = 0;  // the first kept frame not before the row's time
+  const auto whole = [&](const std::string& field, std::string_view column) {
+    const double value = number(field, file, line_number, column);
+    if (value != std::floor(value) || std::abs(value) > 1e9) {
+      throw CsvError(file, line_number,
+                     std::string(column) + " is '" + field + "', expected a whole number");
+    }
+    return static_cast<long>(value);
+  };
+  while (read_line(in, line, kMaxContactsLineBytes, file, line_number + 1, what)) {
+    ++line_number;
+    if (line.empty()) throw CsvError(file, line_number, "blank line (every line is a corner)");
+    if (!split_csv(line, fields) || fields.size() != 5) {
+      throw CsvError(file, line_number, "expected 5 fields (" + std::string(kWaysHeader) + ")");
+    }
+    const double t = number(fields[0], file, line_number, "t");
+    if (t < last_time) throw CsvError(file, line_number, "t decreases");
+    const long agent = whole(fields[1], "agent");
+    if (agent < 1 || agent > followers) {
+      throw CsvError(file, line_number,
+                     "agent is " + fields[1] + ", expected a follower's number from 1 to " +
+                         std::to_string(followers));
+    }
+    const long corner = whole(fields[2], "corner");
+    const bool same_way = t == last_time && agent == last_agent;
+    if (corner != (same_way ? last_corner + 1 : 0)) {
+      throw CsvError(file, line_number,
+                     "corner is " + fields[2] + ", expected " +
+                         std::to_string(same_way ? last_corner + 1 : 0) +
+                         " (each way's corners count from 0, in order)");
+    }
+    if (!same_way && t == last_time && agent < last_agent) {
+      throw CsvError(file, line_number,
+                     "agent " + fields[1] + " comes after agent " + std::to_string(last_agent) +
+                         " at the same t");
+    }
+    const double x = number(fields[3], file, line_number, "x");
+    const double y = number(fields[4], file, line_number, "y");
+    last_time = t;
+    last_agent = agent;
+    last_corner = corner;
+    while (frame < times.size() && times[frame] < t) {
+      out.starts.push_back(static_cast<std::uint32_t>(out.agents.size()));
+      ++frame;
+    }
+    if (frame < times.size() && times[frame] == t) {
+      out.agents.push_back(static_cast<std::uint32_t>(agent - 1));
+      out.points.push_back(static_cast<float>(x));
+      out.points.push_back(static_cast<float>(y));
+    }
+  }
+  while (out.starts.size() < times.size() + 1) {
+    out.starts.push_back(static_cast<std::uint32_t>(out.agents.size()));
+  }
+  return out;
+}
+
 bool split_csv(std::string_view line, std::vector<std::string>& fields) {
   return split_csv_line(line, fields);
 }

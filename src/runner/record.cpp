@@ -30,12 +30,17 @@ RecordedRun record_run(const Model& model, const CheckReport& report,
   std::optional<ReceivedRecorder> received;
   if (trajectory && model.network.present)
     received.emplace(options.out / "received.csv", options.every);
+  // The corners ahead of each follower steered along a way (the viewer's planned paths).
+  std::optional<WaysRecorder> ways;
+  if (trajectory && model.params.wayfinding && model.has_obstacles())
+    ways.emplace(options.out / "ways.csv", options.every);
   std::optional<ContactsRecorder> contacts;
   if (write) contacts.emplace(options.out / "contacts.csv");
   std::vector<Monitor*> monitors{&metrics};
   if (contacts) monitors.push_back(&*contacts);
   if (trajectory) monitors.push_back(&*trajectory);
   if (received) monitors.push_back(&*received);
+  if (ways) monitors.push_back(&*ways);
   monitors.insert(monitors.end(), options.monitors.begin(), options.monitors.end());
 
   RunOptions run_options;
@@ -47,7 +52,8 @@ RecordedRun record_run(const Model& model, const CheckReport& report,
   end = run_simulation(model, monitors, run_options);
   for (const std::string& error :
        {trajectory ? trajectory->error() : std::string(),
-        received ? received->error() : std::string(), contacts ? contacts->error() : std::string(),
+        received ? received->error() : std::string(), ways ? ways->error() : std::string(),
+        contacts ? contacts->error() : std::string(),
         options.monitor_error ? options.monitor_error() : std::string()}) {
     if (!error.empty() && end.status == RunStatus::completed) {
       end.status = RunStatus::failed;
@@ -67,10 +73,12 @@ RecordedRun record_run(const Model& model, const CheckReport& report,
         std::error_code ignored;
         std::filesystem::remove(options.out / "links.csv", ignored);
       }
-      if (!received) {
-        // Likewise, and for a run that records no trajectory: its steps would not match.
+      // Likewise, and for a run that records no trajectory: its steps would not match.
+      for (const auto& [absent, name] :
+           {std::pair{!received, "received.csv"}, std::pair{!ways, "ways.csv"}}) {
+        if (!absent) continue;
         std::error_code ignored;
-        std::filesystem::remove(options.out / "received.csv", ignored);
+        std::filesystem::remove(options.out / name, ignored);
       }
     } catch (const std::exception& e) {
       if (end.status == RunStatus::completed) {

@@ -33,6 +33,11 @@ constexpr double kTrajectoryHeaderBytes = 80;
 // --every 1`, (file size - 22) / rows), 14.1 on paper-lossy (6 s). A row is t, two names and an
 // age; longer names and times with more digits make it longer, so the estimate takes about twice.
 constexpr double kReceivedBytesPerRow = 30;
+// ways.csv: 30.6 bytes per row on room-door, 28.0 on serpentine, 32.0 on pillars-gaps; at most 4,
+// 10 and 7 corners ahead of one follower, and 3.75, 10 and 3.75 rows per follower in the busiest
+// recorded step (`ptnsb run SCENE`, the rows of ways.csv per t and agent). The estimate takes 10
+// corners ahead of every follower at every recorded step, of 36 bytes each.
+constexpr double kWaysBytesPerFollowerRow = 10 * 36;
 // figures/: the .dat files gnuplot reads plus the PNG and SVG figures, per trajectory row: 186
 // (paper-corrected, 6 s), 169 (60 s) and 201 (swarm-1k with 200 followers, 2 s).
 constexpr double kFigureBytesPerRow = 210;
@@ -123,6 +128,7 @@ OutputEstimate estimate_outputs(const RunSize& s) {
     if (s.figures) e.figures_bytes = e.trajectory_rows * kFigureBytesPerRow;
     e.received_bytes =
         static_cast<double>(recorded) * static_cast<double>(s.network_links) * kReceivedBytesPerRow;
+    if (s.ways) e.ways_bytes = static_cast<double>(recorded) * followers * kWaysBytesPerFollowerRow;
   }
   const double pixels = static_cast<double>(s.width) * static_cast<double>(s.height);
   const auto frames = static_cast<double>(s.frames);
@@ -229,6 +235,7 @@ RunSize run_size_of(const Model& model) {
   size.network_bytes = static_cast<double>(NetworkStage::memory_estimate(model) +
                                            LivenessMessages::memory_estimate(model));
   if (model.network.present) size.network_links = static_cast<long>(model.network.links.size());
+  size.ways = model.params.wayfinding && model.has_obstacles();
   return size;
 }
 

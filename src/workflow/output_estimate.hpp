@@ -36,6 +36,8 @@ struct RunSize {
   double network_bytes = 0;
   /// `network:`: its links (NetworkModel::links), one row each per recorded step of received.csv.
   long network_links = 0;
+  /// Obstacles with the way-finding layer on: ways.csv's corners, per recorded step.
+  bool ways = false;
 };
 
 /// The model's part of a RunSize: followers, obstacles, steps and the robot columns; the caller
@@ -50,13 +52,14 @@ struct OutputEstimate {
   double trajectory_bytes = 0, figures_bytes = 0, video_bytes = 0, frames_bytes = 0;
   double viewer_bytes = 0;
   double received_bytes = 0;   ///< received.csv: a network's links, per recorded step
+  double ways_bytes = 0;       ///< ways.csv: the corners ahead of followers on a way
   double followers_bytes = 0;  ///< followers.csv, one row per follower
   double fixed_bytes = 0;      ///< summary.json and contacts.csv with no contacts
   double memory_bytes = 0;     ///< the run's own memory (followers, buffers, rendering, ffmpeg)
   /// Sum of the file sizes.
   double disk_bytes() const {
     return trajectory_bytes + figures_bytes + video_bytes + frames_bytes + viewer_bytes +
-           received_bytes + followers_bytes + fixed_bytes;
+           received_bytes + ways_bytes + followers_bytes + fixed_bytes;
   }
 };
 

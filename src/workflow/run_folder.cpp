@@ -59,6 +59,7 @@ void check_fits(const Model& model, const OutputPlan& plan, const fs::path& out,
                                {"frames/", e.frames_bytes},
                                {"viewer.html", e.viewer_bytes},
                                {"received.csv", e.received_bytes},
+                               {"ways.csv", e.ways_bytes},
                                {"followers.csv", e.followers_bytes},
                                {"summary.json and contacts.csv", e.fixed_bytes}}) {
       if (bytes > 0) parts.push_back(std::string(name) + " " + describe_bytes(bytes));

@@ -541,10 +541,23 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
                         static_cast<double>(viewer_template().size());
   // A formation that changes shape adds its targets to every frame: 8 bytes per follower, in
   // base64.
-  const double per_frame =
-      bytes_per_frame(facts.followers, has_robot_columns(dir / "trajectory.csv")) +
-      (facts.moving_shape ? 8.0 * 4 / 3 * facts.followers : 0.0) +
-      4.0 * 4 / 3 * static_cast<double>(facts.links.size());  // received.csv's ages
+  double per_frame = bytes_per_frame(facts.followers, has_robot_columns(dir / "trajectory.csv")) +
+                     (facts.moving_shape ? 8.0 * 4 / 3 * facts.followers : 0.0) +
+                     4.0 * 4 / 3 * static_cast<double>(facts.links.size());  // received.csv's ages
+  // ways.csv's corners, at most as many per frame as its rows per recorded step on average: the
+  // recorded steps counted from trajectory.csv's size at 170 bytes a row, fewer than there are.
+  const fs::path ways = dir / "ways.csv";
+  std::error_code ways_ec;
+  const bool has_ways = fs::is_regular_file(ways, ways_ec);
+  double ways_per_frame = 0;
+  if (has_ways) {
+    const double recorded_at_least =
+        std::max(1.0, static_cast<double>(fs::file_size(dir / "trajectory.csv", ways_ec)) /
+                          (170.0 * (facts.followers + 1)));
+    // A row of about 30 bytes becomes 12 binary ones, 16 in base64.
+    ways_per_frame = static_cast<double>(fs::file_size(ways, ways_ec)) / recorded_at_least * 0.6;
+  }
+  per_frame += ways_per_frame;
   if (budget < 2 * per_frame) {
     throw std::runtime_error("viewer: " + too_many_followers(facts.followers));
   }
@@ -584,6 +597,18 @@ ViewerResult write_viewer(const fs::path& dir, std::string_view label) {
       }
       data["frames"]["ages"] = base64(ages);
     }
+  }
+  if (has_ways) {
+    // The corners ahead of each follower on a way, per kept frame: the selected one's are drawn.
+    csv::WaysFrames corners;
+    try {
+      corners = csv::read_ways_csv(ways, facts.followers, frames.times);
+    } catch (const csv::CsvError& e) {
+      throw std::runtime_error("viewer: " + std::string(e.what()));
+    }
+    data["frames"]["ways"] = {{"starts", base64(corners.starts)},
+                              {"agents", base64(corners.agents)},
+                              {"points", base64(corners.points)}};
   }
   const std::string html = page_with(data);
   ViewerResult result;

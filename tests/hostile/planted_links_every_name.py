@@ -70,6 +70,9 @@ COMMANDS = [
     # a network's outputs too: links.csv and received.csv
     ("run-network", nothing, lambda d: [PTNSB, "run", "paper-lossy", "--out", d, "--force",
                                         "--duration", "1", "--no-video", "--no-figures"]),
+    # the way-finding layer's ways.csv too
+    ("run-ways", nothing, lambda d: [PTNSB, "run", "room-door", "--out", d, "--force",
+                                     "--duration", "1", "--no-video", "--no-figures"]),
     ("render", make_run_folder, lambda d: [PTNSB, "render", d, "--video", "--frames"]),
     ("figures", make_run_folder, lambda d: [PTNSB, "figures", d]),
     ("sweep", nothing, lambda d: [PTNSB, "sweep", SWEEP_FILE, "--out", d]),

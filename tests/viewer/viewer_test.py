@@ -415,6 +415,7 @@ def correctness(ptnsb, work, screenshots):
         check_plot_text(page, "paper")
         pictures(ptnsb, work, driver)
         network_links(ptnsb, work, driver)
+        planned_way(ptnsb, work, driver)
     finally:
         driver.quit()
 
@@ -464,6 +465,55 @@ def network_links(ptnsb, work, driver):
         check(re.search("^  " + re.escape(line) + "$", text, re.M) is not None,
               f"follower {receiver}'s description lacks '{line}' at t = {when}: {text!r}")
     print(f"links: 4 links drawn at t = {when}, ages {[a for *_, a in received[when]]} listed")
+    errors = page.console_errors()
+    check(not errors, f"console errors: {errors}")
+
+
+def planned_way(ptnsb, work, driver):
+    """room-door, where the way-finding layer steers the followers round the room's wall to its
+    door: a follower selected with a click has its way of ways.csv in the hook and drawn, dashed
+    from it through each corner ahead; one that (7) steers straight has none."""
+    room = os.path.join(work, "room")
+    run(ptnsb, "run", "room-door", "--out", room, "--force", "--duration", "4", "--no-video",
+        "--no-figures", "-q")
+    rows, order = read_trajectory(os.path.join(room, "trajectory.csv"))
+    ways = {}
+    with open(os.path.join(room, "ways.csv")) as f:
+        check(next(f).strip() == "t,agent,corner,x,y", "ways.csv's header")
+        for line in f:
+            t, agent, corner, x, y = line.strip().split(",")
+            ways.setdefault(t, {}).setdefault(int(agent), []).append((float(x), float(y)))
+    when = next((t for t in order if float(t) >= 1 and t in ways and
+                 any(len(w) >= 2 for w in ways[t].values())), None)
+    if not check(when is not None, "room-door steers no follower along a way of 2 corners"):
+        return
+    agent = next(a for a, w in ways[when].items() if len(w) >= 2)
+    page = Page(driver, os.path.join(room, "viewer.html"))
+    page.scrub(float(when))
+    n = page.js("return window.ptnsbViewer.followerCount;")
+    for i in range(n):
+        got = [tuple(p) for p in page.js("return window.ptnsbViewer.way(arguments[0]);", i)]
+        want = [(float(numpy.float32(x)), float(numpy.float32(y)))  # the page's float32
+                for x, y in ways[when].get(i + 1, [])]
+        check(got == want, f"follower {i + 1}'s way at t = {when} is {got}, ways.csv has {want}")
+    page.remember()
+    x, y = page.project(*rows[when][agent])
+    w, h = page.size()
+    ActionChains(page.d).move_to_element_with_offset(page.canvas, int(x - w / 2), int(y - h / 2)) \
+        .click().perform()
+    page.drawn()
+    check(page.js("return window.ptnsbViewer.selected();") == agent - 1,
+          f"a click on follower {agent} did not select it")
+    count, pixels = page.changed_pixels(20000)
+    corners = [page.project(*c) for c in ways[when][agent]]
+    legs = list(zip([(x, y)] + corners[:-1], corners))
+    for a, b in legs:
+        middle = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+        check(any(distance(p, middle) <= 4 for p in pixels),
+              f"nothing drawn near the middle {middle} of the way's leg {a} -> {b}")
+    text = page.js("return window.ptnsbViewer.info();")
+    check(f"way: {len(corners)} corner" in text, f"the info box does not give the way: {text!r}")
+    print(f"way: follower {agent} at t = {when}, {len(corners)} corners drawn and listed")
     errors = page.console_errors()
     check(not errors, f"console errors: {errors}")
 

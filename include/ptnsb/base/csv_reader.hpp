@@ -3,6 +3,7 @@
 /// figures and `ptnsb render`'s frames (render/trajectory_table.hpp) and viewer.html
 /// (workflow/viewer.hpp), so that a file one of them draws the other does not refuse. The columns
 /// are csv_schema.hpp's.
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -115,6 +116,20 @@ std::vector<ContactRow> read_contacts_csv(const std::filesystem::path& file, std
 std::vector<float> read_received_csv(const std::filesystem::path& file,
                                      std::span<const std::pair<std::string, std::string>> ends,
                                      long samples, const std::function<bool(long)>& keep);
+
+/// ways.csv of a run folder, read for the viewer, at the steps `times` holds (increasing: the
+/// kept frames' times, as trajectory.csv gives them); rows at other times are skipped. Frame k's
+/// rows are [starts[k], starts[k + 1]) of `agents` (follower indices from 0) and `points` (x, y
+/// float32 pairs), each follower's corners in order. Valid as contacts.csv is: a regular file,
+/// kWaysHeader, 5 fields per row, t not decreasing, agent a follower's number in [1, followers],
+/// corners 0, 1, ... for each follower and step, x and y finite. Throws CsvError naming the line.
+struct WaysFrames {
+  std::vector<std::uint32_t> starts;
+  std::vector<std::uint32_t> agents;
+  std::vector<float> points;
+};
+WaysFrames read_ways_csv(const std::filesystem::path& file, int followers,
+                         std::span<const double> times);
 
 /// Splits one CSV line into fields per RFC 4180 (quoted fields, doubled quotes); false when a
 /// quote is not closed.

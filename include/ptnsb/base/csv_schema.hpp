@@ -54,6 +54,12 @@ inline constexpr std::string_view kLinksHeader =
 /// sender (now minus the step it was sent at).
 inline constexpr std::string_view kReceivedHeader = "t,sender,receiver,age";
 
+/// ways.csv's header line, without the newline: per step trajectory.csv records, one row per
+/// corner still ahead of each follower that the way-finding layer steers along a way, in the
+/// way's order (corner 0 is the one (7) steers towards now; the last is the way's end). A
+/// follower steered by the paper's (7) has no rows.
+inline constexpr std::string_view kWaysHeader = "t,agent,corner,x,y";
+
 /// Appends `text` as one CSV field per RFC 4180: as it is, unless it holds a comma, a double
 /// quote, CR or LF; then inside double quotes, each double quote doubled (`a,"b` -> `"a,""b"`).
 /// Every CSV writer puts text fields (names) through here, so no name can shift a column.

@@ -72,6 +72,18 @@ class ReceivedRecorder : public SampledCsvRecorder {
   void format(const Snapshot& snapshot, std::string& line) override;
 };
 
+/// Streams `ways.csv` (csv::kWaysHeader) for a model with obstacles and the way-finding layer on:
+/// per recorded step, the corners still ahead of each follower steered along a way this step
+/// (FollowerCommand::way_steered), from the one it steers towards to the way's end. The viewer
+/// draws the selected follower's.
+class WaysRecorder : public SampledCsvRecorder {
+ public:
+  WaysRecorder(const std::filesystem::path& path, long every = 1);
+
+ private:
+  void format(const Snapshot& snapshot, std::string& line) override;
+};
+
 /// Writes contacts.csv at the end of the run (write_contacts_csv); never stops the run.
 class ContactsRecorder : public Monitor {
  public:
