@@ -109,6 +109,33 @@ obstacles:
   EXPECT_GE(*m.time_to_formation, *m.formation_lower_bound);
 }
 
+// The time to formation is the first sample from which every follower stays within the tolerance,
+// so it cannot come before the last sample at which a target lies where no body can be within the
+// tolerance of it. One follower starts on its target (-1, 0) behind a leader at 0.5 m/s along
+// y = 0, whose target the leader carries through a pillar of radius 0.4 at (3, 0.1). With r = 0.1
+// and the tolerance 0.05, no body is within the tolerance of a target nearer the centre than
+// 0.4 + 0.1 - 0.05 = 0.45: until x = 3 + sqrt(0.45^2 - 0.1^2), at t = (4 + sqrt(0.1925)) / 0.5 =
+// 8.8775 s, to within one step. The straight bound alone was 0 (it starts on its target).
+TEST(WayBound, NoFormationBeforeTheTargetLeavesAnObstacle) {
+  const Model model = load_scene_text(R"(time: {dt: 0.001, duration: 16}
+parameters: {gamma: 1, safety: true, max_speed: 1, convergence_tolerance: 0.05}
+leader: {start: [0, 0], input: ["0.5", "0"]}
+followers:
+  - {name: a, start: [-1, 0], offset: [-1, 0], radius: 0.1}
+graph: {edges: [[L, a]]}
+obstacles:
+  - {type: circle, center: [3, 0.1], radius: 0.4}
+)",
+                                      "pillar.yaml");
+  const double last_inside = (4 + std::sqrt(0.45 * 0.45 - 0.1 * 0.1)) / 0.5;
+  const RunMetrics m = testing::run_metrics(model);
+  ASSERT_TRUE(m.formation_lower_bound.has_value());
+  EXPECT_LE(*m.formation_lower_bound, last_inside);
+  EXPECT_GE(*m.formation_lower_bound, last_inside - 0.001);
+  ASSERT_TRUE(m.time_to_formation.has_value());
+  EXPECT_GE(*m.time_to_formation, *m.formation_lower_bound);
+}
+
 // A goal inside a closed box has no way; one within the clearance of a wall is refused as such.
 TEST(WayPlanner, AClosedBoxIsUnreachable) {
   const std::vector<Obstacle> box = {

@@ -221,6 +221,24 @@ double geodesic_deficit(const Model& model, int i, const Vec2& offset, double re
   return model.params.R;
 }
 
+// True when no point within `tolerance` of `target` is one that follower i's controlled point
+// q_i can be at without its body overlapping an obstacle: the target lies deeper than the
+// tolerance inside some obstacle grown by the body's contact distance less its look-ahead (the
+// body's centre is within l_i of q_i). One obstacle-index query about the target.
+bool target_out_of_tolerance_reach(const Model& model, int i, const Vec2& target,
+                                   double tolerance) {
+  const Follower& f = model.followers[i];
+  const double body = f.radius - f.robot.lookahead;
+  const double depth = obstacle_contact_distance(ObstacleShape::polygon, body) - tolerance;
+  if (!(depth > 0)) return false;
+  bool inside = false;
+  model.obstacle_index.for_each_surface_near(
+      model.obstacles, target, depth, [&](int, ObstacleShape shape, const SurfacePoint& surface) {
+        inside = inside || surface.distance < obstacle_contact_distance(shape, body) - tolerance;
+      });
+  return inside;
+}
+
 // The straight-line bound (RunMetrics::formation_lower_bound), over the interval from the
 // previous sample to this one: O(followers still out of reach) per step, no allocation after the
 // first.
@@ -299,6 +317,18 @@ void MetricsMonitor::update_lower_bound(const Snapshot& s) {
       lower_bound_ = std::max(lower_bound_, previous_time_ + *s_reached - t0);
     }
     out_of_reach_.resize(kept);
+  }
+  if (model.has_obstacles()) {
+    // The time to formation is the first sample from which every follower stays within the
+    // tolerance: not before the last sample at which some target is where no body can be within
+    // the tolerance of it (a target the leader carries through an obstacle). Every follower, at
+    // every sample: one obstacle-index query each.
+    for (int i = 0; i < model.follower_count(); ++i) {
+      const Vec2 target = state.leader_position + target_offset(model, state, i);
+      if (target_out_of_tolerance_reach(model, i, target, tolerance)) {
+        lower_bound_ = std::max(lower_bound_, state.time - t0);
+      }
+    }
   }
   previous_time_ = state.time;
   previous_leader_position_ = state.leader_position;

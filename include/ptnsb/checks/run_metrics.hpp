@@ -88,7 +88,10 @@ struct RunMetrics {
   /// inflated by the follower's clearance (way_clearance()), the distance is the geodesic, the
   /// length of the shortest way in their free space (plan_way(), an any-angle search on a grid: at
   /// most about 1% longer than the exact one), and the time is that of the first sample at which
-  /// it is within reach. A target with no way to it is not within reach.
+  /// it is within reach. A target with no way to it is not within reach. Among obstacles, too, the
+  /// bound is at least the last sample time (less t0) at which some follower's target lies deeper
+  /// than the tolerance inside an obstacle grown by the body's contact distance: no follower can
+  /// be within the tolerance of it then, so the formation cannot yet be one that holds to the end.
   /// None when max_speed is unlimited (the bound would be 0 and say nothing) or some follower
   /// could not be within reach by the end of the run.
   std::optional<double> formation_lower_bound;
