@@ -294,7 +294,7 @@ TEST(BadScenes, AMappingOverrideMergesIntoTheScenesMappingKeyByKey) {
 TEST(BadScenes, MissingFilesAndDirectoriesAreNamed) {
   EXPECT_EQ(
       error_of_load("no/such.yaml"),
-      "no/such.yaml: no such scene file, and not a shipped scene (shipped: corridor, "
+      "no/such.yaml: no such scene file, and not a shipped scene (shipped: aisle-grid, corridor, "
       "corridor-single-file, crossing-4, crowd-antipodal, crowd-antipodal-diff-drive, "
       "crowd-crossing, crowd-noisy, crowd-permutation, doorway, doorway-narrow, "
       "doorway-squeeze, leader-from-data, paper, paper-corrected, paper-delay, paper-latency, "

@@ -224,6 +224,13 @@ TEST_P(WayfindingScene, EveryFollowerFormsContactFree) {
   expect_every_follower_forms(testing::scene(GetParam()));
 }
 
+// The warehouse: nine followers cross rows of shelves by the cross-aisles, among 1000 shelves.
+// It forms with the layer off too (sliding along the shelves finds the cross-aisles), so it is
+// not among the scenes above.
+TEST(Wayfinding, TheAisleGridFormsContactFree) {
+  expect_every_follower_forms(testing::scene("aisle-grid"));
+}
+
 // The check can fail: with the layer off (the code before it) the same scenes do not form.
 TEST_P(WayfindingScene, WithoutTheLayerItDoesNotForm) {
   const RunMetrics m =
