@@ -10,8 +10,9 @@ between two markers that name its script:
 
 `--write` runs every row and rewrites the table in place; `--check` runs the rows and compares
 them with the document, cell by cell (`--rows cheap` only the rows marked cheap: the ctest
-`docs.tables`; the others are the `long` label's). A cell that is a wall time is written but not
-compared: it is the machine's, not the program's.
+`docs.tables`; the others are the `long` label's; `--only TEXT` only those whose first cell
+contains TEXT, the others kept as the document has them). A cell that is a wall time is written
+but not compared: it is the machine's, not the program's.
 
 A row that is not one `ptnsb run` (a benchmark program, a sweep, a script of tests/bench/)
 names a `Program` instead of a scene. A table with rows that only `long` runs says below it, inside
@@ -294,6 +295,8 @@ def main(name, document, header, rows):
     mode.add_argument("--write", action="store_true", help="run every row and rewrite the table")
     mode.add_argument("--check", action="store_true", help="compare the rows with the document")
     parser.add_argument("--rows", choices=["cheap", "all"], default="all")
+    parser.add_argument("--only", metavar="TEXT", help="only the rows whose first cell contains "
+                        "TEXT (of those --rows chooses); the others keep the document's cells")
     args = parser.parse_args()
     script = os.path.basename(sys.argv[0])
     begin, end = markers(name, script)
@@ -310,7 +313,8 @@ def main(name, document, header, rows):
     for line in shown:
         cells = split_row(line)
         shown_by_label[tuple(cells[:len(rows[0].labels)])] = cells
-    chosen = [r for r in rows if args.rows == "all" or r.cheap]
+    chosen = [r for r in rows if (args.rows == "all" or r.cheap) and
+              (args.only is None or args.only in r.labels[0])]
     lines, failures = [], []
     for row in rows:
         if row not in chosen:
@@ -335,7 +339,7 @@ def main(name, document, header, rows):
         table = "\n".join([markdown_row(header), "|" + "---|" * len(header)] + lines) + "\n"
         if not all(r.cheap for r in rows):
             dated = [line for line in text[start:stop].splitlines() if line.startswith(DATED)]
-            if args.rows == "all":
+            if args.rows == "all" and args.only is None:
                 dated = [DATED + datetime.date.today().isoformat() + "."]
             if dated:
                 table += "\n" + dated[0] + "\n"
