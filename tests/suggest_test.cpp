@@ -61,12 +61,13 @@ TEST(Suggest, UnknownKeysAndScenesSuggestTheNearest) {
             std::string::npos);
   const std::string scene = load_error_of("dorway", {});
   EXPECT_NE(scene.find("dorway: no such scene file, and not a shipped scene; did you mean "
-                       "'doorway'? (shipped: corridor, corridor-single-file, crossing-4, "),
+                       "'doorway'? (shipped: aisle-grid, corridor, corridor-single-file, "),
             std::string::npos)
       << scene;
-  EXPECT_NE(load_error_of("zzz", {}).find(
-                "zzz: no such scene file, and not a shipped scene (shipped: corridor, "),
-            std::string::npos);
+  EXPECT_NE(
+      load_error_of("zzz", {}).find(
+          "zzz: no such scene file, and not a shipped scene (shipped: aisle-grid, corridor, "),
+      std::string::npos);
   try {
     load_scene("paper", std::vector<Override>{{"gama", "6"}});
     FAIL() << "no error";
