@@ -116,6 +116,7 @@ ${embedded_files}    {\"\", \"\"}};
 " @ONLY)
 
 add_library(ptnsb_scene STATIC scene/scene.cpp scene/procedural.cpp scene/sensing_reader.cpp scene/sweep.cpp
+  scene/worlds.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenes.cpp)
 target_link_libraries(ptnsb_scene PUBLIC ptnsb_model PRIVATE yaml-cpp $<BUILD_INTERFACE:ptnsb_warnings>)
 
@@ -135,7 +136,7 @@ target_link_libraries(ptnsb_io PUBLIC ptnsb_checks nlohmann_json::nlohmann_json
 
 # A recorded run (the recorders, the Box2D run, summary.json): what `ptnsb run` and the Python
 # module's run() both call, so they write the same run folder.
-add_library(ptnsb_runner STATIC runner/record.cpp)
+add_library(ptnsb_runner STATIC runner/batch.cpp runner/record.cpp)
 target_link_libraries(ptnsb_runner PUBLIC ptnsb_plant ptnsb_io
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 

@@ -68,6 +68,13 @@ target_link_libraries(ptnsb_sim_tests PRIVATE ptnsb_sim ptnsb_scene ptnsb_checks
 target_compile_definitions(ptnsb_sim_tests PRIVATE PTNSB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(ptnsb_sim_tests DISCOVERY_TIMEOUT 60)
 
+# Many worlds in one process (ptnsb/runner/batch.hpp): its own small program, so that it builds
+# without every other test.
+add_executable(ptnsb_batch_tests batch_test.cpp)
+target_link_libraries(ptnsb_batch_tests PRIVATE ptnsb_runner ptnsb_scene GTest::gtest_main
+  ptnsb_warnings)
+gtest_discover_tests(ptnsb_batch_tests DISCOVERY_TIMEOUT 60)
+
 # The layering rule (tests/layering/check_layers.cmake): a wrong include fails this test.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.cmake)

@@ -45,9 +45,10 @@ int ThreadPool::useful_threads(int requested, std::int64_t items) {
 }
 
 void ThreadPool::parallel_for(std::int64_t n,
-                              const std::function<void(std::int64_t, std::int64_t)>& fn) {
+                              const std::function<void(std::int64_t, std::int64_t)>& fn,
+                              std::int64_t minimum_per_thread) {
   const int parts = threads();
-  if (parts == 1 || n < parts * kMinimumPerThread) {
+  if (parts == 1 || n < parts * minimum_per_thread) {
     if (n > 0) fn(0, n);
     return;
   }

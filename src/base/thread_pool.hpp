@@ -27,7 +27,13 @@ class ThreadPool {
   std::uint64_t dispatches() const { return generation_; }
 
   /// Calls fn(begin, end) for each block of [0, n); not reentrant.
-  void parallel_for(std::int64_t n, const std::function<void(std::int64_t, std::int64_t)>& fn);
+  void parallel_for(std::int64_t n, const std::function<void(std::int64_t, std::int64_t)>& fn) {
+    parallel_for(n, fn, kMinimumPerThread);
+  }
+  /// The same, run on the calling thread alone below `minimum_per_thread` items per thread: a
+  /// batch's worlds (runner/batch.hpp) are items heavy enough to hand out one each.
+  void parallel_for(std::int64_t n, const std::function<void(std::int64_t, std::int64_t)>& fn,
+                    std::int64_t minimum_per_thread);
 
   /// Threads to use for `requested`: requested itself if >= 1, else the hardware concurrency.
   static int resolve(int requested);
