@@ -47,7 +47,7 @@ message(STATUS "ptnsb Python module for ${Python3_EXECUTABLE} (Python ${Python3_
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/ptnsb)
 # NO_EXTRAS: no link-time optimisation of the module (the libraries are not built for it).
 pybind11_add_module(ptnsb_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp src/scene.cpp
-  src/run.cpp src/simulation.cpp src/controller.cpp src/safety.cpp)
+  src/run.cpp src/simulation.cpp src/controller.cpp src/safety.cpp src/batch.cpp)
 target_link_libraries(ptnsb_python PRIVATE ptnsb_core ptnsb_warnings)
 # Internal headers of the layers it shares with the program (workflow/run_folder.hpp).
 target_include_directories(ptnsb_python PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -114,8 +114,8 @@ void expect_each_world_is_the_scene_alone(const std::string& scene,
     const WorldVerdict verdict = batch.verdict(w);
     const RunMetrics& expected = alone[w].metrics;
     EXPECT_TRUE(verdict.done);
-    EXPECT_EQ(verdict.status, alone[w].end.status);
-    EXPECT_EQ(verdict.steps, alone[w].end.steps);
+    EXPECT_EQ(verdict.end.status, alone[w].end.status);
+    EXPECT_EQ(verdict.end.steps, alone[w].end.steps);
     EXPECT_EQ(verdict.metrics.contacts, expected.contacts) << w;
     EXPECT_EQ(verdict.metrics.time_to_formation, expected.time_to_formation) << w;
     EXPECT_EQ(verdict.metrics.max_formation_error_final, expected.max_formation_error_final) << w;

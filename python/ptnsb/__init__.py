@@ -11,6 +11,7 @@ The Python face of the C++ library (docs/python.md):
     sim = ptnsb.Simulation(scene, controller=f)   # your f(view) -> (N, 2) nominal commands
     ptnsb.run(scene, out="runs/f", controller=f)  # the same run folder, from f's commands
     sim.summary()                            # summary.json's verdicts so far
+    batch = ptnsb.Batch(scene, worlds=64, seeds=range(64))   # many worlds, stepped together
     ptnsb.safe_commands(positions, radii, nominal, dt)   # the safety layer as a function
     run = ptnsb.load_run("runs/a")           # trajectory, contacts, summary
 
@@ -23,6 +24,7 @@ import math as _math
 import os as _os
 
 from ._core import (
+    Batch as _Batch,
     CheckError,
     ControllerView,
     Graph,
@@ -40,6 +42,7 @@ from . import _core
 from ._runs import RunFolder, RunResult, load_run
 
 __all__ = [
+    "Batch",
     "CheckError",
     "ControllerView",
     "Graph",
@@ -274,6 +277,68 @@ def run(scene, out=None, threads=1, every=1, force=False, strict=False, controll
         _drawn(video, "video"), _drawn(figures, "figures"),
     )
     return RunResult(scene, out_text, data)
+
+
+class Batch(_Batch):
+    __doc__ = _Batch.__doc__
+
+    def __init__(self, scene, worlds, overrides=None, seeds=None, threads=1, plant="box2d"):
+        """scene: a ptnsb.Scene or a scene's name or file. worlds: W >= 1. overrides: None, or
+        one entry per world, each what ptnsb.load_scene's overrides= takes (a dict, (key, value)
+        pairs or 'key=value' strings; None or {} for none), applied after the scene's own.
+        seeds: None (every world keeps the scene's seeds), or one integer >= 0 per world; a
+        world's seed s sets the `seed` of each of the scene's generate:, network:, sensing: and
+        actuation: sections to s (after the world's overrides), and adds no section. threads:
+        the worlds are spread over this many threads (0: all hardware threads); the results are
+        the same for any value. plant: 'box2d' (as ptnsb.run and Simulation) or 'integrator'
+        (exact integration of the velocities, no contacts)."""
+        scene = _scene(scene)
+        if overrides is not None:
+            overrides = list(overrides)
+            if len(overrides) != int(worlds):
+                raise ValueError(
+                    "Batch: expected one entry of overrides per world (%d), got %d"
+                    % (int(worlds), len(overrides))
+                )
+            items = []
+            for world, entry in enumerate(overrides):
+                try:
+                    items.append(_override_items(entry))
+                except (TypeError, ValueError) as e:
+                    raise type(e)("Batch: overrides[%d]: %s" % (world, e)) from None
+            overrides = items
+        if seeds is not None:
+            seeds = [int(s) for s in seeds]
+        super().__init__(scene, int(worlds), overrides, seeds, int(threads), str(plant))
+        self._scene = scene
+
+    @property
+    def scene(self):
+        """The ptnsb.Scene the worlds are made of (before their own overrides and seeds)."""
+        return self._scene
+
+    def step(self, n=1, commands=None):
+        """Takes up to n steps of every world that is not done (without the GIL, over the
+        batch's threads) and returns the world-steps taken; a world is done as soon as its last
+        step is taken (or a non-finite value stopped it), and is not stepped again. commands: a
+        (W, N, 2) array of nominal velocities (m/s) for these n steps in every world instead of
+        its law, filtered as the law's would be, as Simulation.step(commands=) takes them."""
+        return super().step(int(n), commands)
+
+    def reset(self, seed=None):
+        """Every world at t0 again. seed: None keeps the worlds' seeds; an integer s gives world
+        w the seed s + w; a list gives one per world (as seeds= takes them)."""
+        if seed is not None and not isinstance(seed, int):
+            seed = [int(s) for s in seed]
+        super().reset(seed)
+
+    def verdicts(self):
+        """One dict per world with summary.json's fields (docs/outputs.md) as if its run ended
+        at its current step: contacts, time_to_formation, formation_error_final,
+        formation_error_at_prescribed_time, ..., status ('running' until done), and world
+        (its index) and done; the scene's check (ptnsb.check(scene)) is left out, being the
+        scene's."""
+        return super().verdicts()
 
 
 class Simulation(_Simulation):

@@ -55,6 +55,7 @@ void bind_scene(py::module_& m);
 void bind_run(py::module_& m);
 void bind_simulation(py::module_& m);
 void bind_safety(py::module_& m);
+void bind_batch(py::module_& m);
 
 }  // namespace ptnsb::python
 

@@ -12,6 +12,7 @@ PYBIND11_MODULE(_core, m) {
   python::bind_run(m);
   python::bind_simulation(m);
   python::bind_safety(m);
+  python::bind_batch(m);
   m.attr("__version__") = std::string(ptnsb::version());
   m.attr("git_commit") = std::string(ptnsb::git_commit());
 }

@@ -250,9 +250,7 @@ WorldVerdict Batch::verdict(int w) const {
   metrics.on_end(world.stepper->snapshot(), end);
   WorldVerdict verdict;
   verdict.done = world.done;
-  verdict.status = world.done ? world.status : RunStatus::completed;
-  verdict.reason = world.reason;
-  verdict.steps = world.stepper->state().step;
+  verdict.end = end;
   verdict.metrics = metrics.metrics();
   return verdict;
 }

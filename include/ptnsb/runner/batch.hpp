@@ -46,9 +46,9 @@ struct BatchDef {
 /// How a world's run stands, and what it achieved so far.
 struct WorldVerdict {
   bool done = false;  ///< the run has ended (its last step, or a monitor stopped it)
-  RunStatus status = RunStatus::completed;  ///< how it ended (completed while not done)
-  std::string reason;                       ///< why it failed ('' otherwise)
-  long steps = 0;                           ///< steps taken since t0
+  /// How it ended (status completed while not done), its steps, threads and network counters, as
+  /// run_simulation's RunEnd (wall_seconds 0).
+  RunEnd end;
   /// summary.json's metrics (checks/run_metrics.hpp), as if the run ended at the current step:
   /// contacts, time_to_formation, max_formation_error_final, ...
   RunMetrics metrics;
