@@ -16,7 +16,8 @@ The Python face of the C++ library (docs/python.md):
     run = ptnsb.load_run("runs/a")           # trajectory, contacts, summary
 
 Every array handed out is a copy (NumPy float64, C order): it never changes behind your back
-and writing to it changes nothing in ptnsb.
+and writing to it changes nothing in ptnsb; but a Batch's, which are read-only views of its
+buffers, written in place by its step() and reset() (docs/python.md, "Many worlds").
 """
 
 import json as _json

@@ -49,3 +49,10 @@ target_link_libraries(ptnsb_network_bench PRIVATE ptnsb_core ptnsb_warnings)
 target_include_directories(ptnsb_network_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the estimate
 target_compile_definitions(ptnsb_network_bench PRIVATE
   PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# Many worlds in one process: a Batch's env steps per second at 1 to 1024 worlds, 1 and 2 threads,
+# both plants (docs/benchmarks.md, "Many worlds in one process").
+add_executable(ptnsb_batch_bench batch_bench.cpp)
+target_link_libraries(ptnsb_batch_bench PRIVATE ptnsb_core ptnsb_warnings)
+target_compile_definitions(ptnsb_batch_bench PRIVATE
+  PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -1,0 +1,86 @@
+// ptnsb_batch_bench: environment steps per second (world-steps/s) of a Batch of the paper scene
+// (4 followers) at W worlds, on 1 and 2 threads, on both plants. Prints a Markdown table.
+//
+//   ptnsb_batch_bench [--steps K] [--repeats R] [--sizes 1,64,1024]
+//
+// --sizes are the world counts. Each cell makes the batch (not timed: compiling the worlds and
+// making their plants), then times one Batch::step(K) of every world (K below the scene's 6000
+// steps, so no world ends); medians of R repeats, each a new batch. env steps/s is by the wall
+// clock; env steps per CPU-s by the process's CPU time (all threads), which a shared machine's
+// other jobs do not inflate: at T threads on T free cores, env steps/s would be about T times it.
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include "bench_args.hpp"
+#include "ptnsb/runner/batch.hpp"
+#include "ptnsb/scene/worlds.hpp"
+
+namespace {
+
+// The process's CPU time (every thread's), s: on a shared machine the wall time also counts the
+// time the other jobs had the cores.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+struct Timing {
+  double wall = 0, cpu = 0;
+};
+
+// Wall and CPU seconds of one step(steps) of a new batch of `worlds` worlds of the paper scene.
+Timing timed_batch(int worlds, int threads, ptnsb::BatchPlant plant, long steps) {
+  ptnsb::WorldsDef def;
+  def.source = "paper";
+  def.worlds = worlds;
+  ptnsb::Batch batch({ptnsb::compile_worlds(def), threads, plant});
+  const double cpu_start = cpu_seconds();
+  const auto start = std::chrono::steady_clock::now();
+  const long taken = batch.step(steps);
+  Timing timing;
+  timing.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  timing.cpu = cpu_seconds() - cpu_start;
+  if (taken != steps * worlds) std::fprintf(stderr, "a world ended early: %ld steps\n", taken);
+  return timing;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ptnsb::bench::Args args;
+  args.steps = 1000;
+  args.repeats = 1;
+  args.sizes = {"1", "64", "1024"};
+  if (!ptnsb::bench::read_shared_options(argc, argv, args)) return 2;
+  std::printf(
+      "paper scene (4 followers), %ld steps per world, repeats: %d, medians; "
+      "env steps/s = world-steps per second of Batch::step\n\n",
+      args.steps, args.repeats);
+  std::printf(
+      "| plant | worlds | threads | env steps/s | ns per env step | env steps per CPU-s |\n"
+      "|---|---|---|---|---|---|\n");
+  for (const ptnsb::BatchPlant plant : {ptnsb::BatchPlant::box2d, ptnsb::BatchPlant::integrator}) {
+    for (const std::string& size : args.sizes) {
+      const int worlds = std::stoi(size);
+      for (const int threads : {1, 2}) {
+        std::vector<double> wall, cpu;
+        for (int r = 0; r < args.repeats; ++r) {
+          const Timing timing = timed_batch(worlds, threads, plant, args.steps);
+          wall.push_back(timing.wall);
+          cpu.push_back(timing.cpu);
+        }
+        const double env_steps = static_cast<double>(worlds) * static_cast<double>(args.steps);
+        const double rate = env_steps / ptnsb::bench::median(wall);
+        std::printf("| %s | %d | %d | %.3g | %.0f | %.3g |\n",
+                    plant == ptnsb::BatchPlant::box2d ? "box2d" : "integrator", worlds, threads,
+                    rate, 1e9 / rate, env_steps / ptnsb::bench::median(cpu));
+        std::fflush(stdout);
+      }
+    }
+  }
+  return 0;
+}
