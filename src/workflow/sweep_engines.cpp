@@ -238,6 +238,11 @@ void filter_joblog(const fs::path& dir, long chunk, long runs) {
   write_file_atomically(joblog, kept);
 }
 
+// What parallel sends its jobs when it is stopped: SIGTERM, then a day's wait before SIGKILL. Its
+// default (TERM, then KILL within 375 ms) killed a task still cleaning up on a loaded machine, and
+// left the interrupted run's partial directory behind; a task stops its run at once on SIGTERM.
+constexpr const char* kTaskTermSequence = "TERM,86400000,KILL,25";
+
 int run_parallel(const fs::path& dir, const Manifest& m, const SweepDef& c, long chunk) {
   // The job list never changes (parallel's --resume counts jobs by their line number), so the
   // chunk is fixed per directory: a different --chunk starts a new joblog.
@@ -253,14 +258,24 @@ int run_parallel(const fs::path& dir, const Manifest& m, const SweepDef& c, long
   filter_joblog(dir, chunk, m.runs);
   const int jobs =
       c.jobs > 0 ? c.jobs : std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
-  std::vector<std::string> argv{"parallel",  "--will-cite",
-                                "--jobs",    std::to_string(jobs),
-                                "--joblog",  (dir / "parallel.joblog").string(),
-                                "--resume",  "--halt",
-                                "never",     "--line-buffer",
-                                "-n",        std::to_string(chunk),
-                                "-a",        (dir / "jobs.txt").string(),
-                                m.ptnsb,     "sweep-task",
+  std::vector<std::string> argv{"parallel",
+                                "--will-cite",
+                                "--jobs",
+                                std::to_string(jobs),
+                                "--joblog",
+                                (dir / "parallel.joblog").string(),
+                                "--resume",
+                                "--halt",
+                                "never",
+                                "--termseq",
+                                kTaskTermSequence,
+                                "--line-buffer",
+                                "-n",
+                                std::to_string(chunk),
+                                "-a",
+                                (dir / "jobs.txt").string(),
+                                m.ptnsb,
+                                "sweep-task",
                                 dir.string()};
   std::fprintf(stderr, "ptnsb: %s\n", shell_line(argv).c_str());
   g_forward_as.store(SIGTERM);  // parallel would let its jobs run to their end on SIGINT

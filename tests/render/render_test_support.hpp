@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wconversion"
 #pragma GCC diagnostic ignored "-Wsign-conversion"
@@ -91,11 +93,14 @@ inline void drive(Monitor& recorder, const Model& model, double dt, long steps,
   }
 }
 
-/// A fresh, empty directory under the build's temporary area.
+/// A fresh, empty directory of this test process under the temporary area: with the process id in
+/// its name, so that two suites run at once (two build trees on one machine) never share one (a
+/// fixed name let one remove the other's frames mid-write).
 inline std::filesystem::path fresh_directory(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "ptnsb_render_tests" /
+      std::filesystem::temp_directory_path() /
+      ("ptnsb_render_tests_" + std::to_string(::getpid())) /
       (std::string(info->test_suite_name()) + "." + info->name() + "." + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
