@@ -4,12 +4,12 @@ overrides are each world's own; the arrays are read-only views written in place;
 the GIL; bad input names the world and the key. Every wait is on an event, none on time."""
 
 import _thread
-import threading
 
 import numpy as np
 import pytest
 
 import ptnsb
+from test_gil import watch_while_stepping
 
 # The seed keys a world's seed stands for, in each scene (the sections it has).
 SEED_KEYS = {
@@ -149,20 +149,8 @@ def test_bad_input_names_the_world_and_the_key():
 def test_step_releases_the_gil_and_ctrl_c_stops_it():
     scene = ptnsb.load_scene("paper-corrected", overrides={"duration": 3000})  # 3e6 steps
     batch = ptnsb.Batch(scene, worlds=2)
-    record = {"refused": None, "finished": threading.Event()}
-
-    def watch():
-        # Refused only while step() runs in the main thread without the GIL.
-        while not record["finished"].is_set():
-            try:
-                batch.verdicts()
-            except RuntimeError as e:
-                record["refused"] = str(e)
-                _thread.interrupt_main()  # as Ctrl-C
-                return
-
-    thread = threading.Thread(target=watch)
-    thread.start()
+    # Refused only while step() runs in the main thread without the GIL; then Ctrl-C.
+    thread, record = watch_while_stepping(batch.verdicts, _thread.interrupt_main)
     try:
         with pytest.raises(KeyboardInterrupt):
             batch.step(scene.step_count)

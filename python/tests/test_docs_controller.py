@@ -22,9 +22,11 @@ def section_blocks(text, heading):
     return blocks
 
 
-def test_your_own_controller_runs_as_written(source_dir, monkeypatch):
-    blocks = section_blocks((source_dir / "docs/python.md").read_text(), "Your own controller")
-    assert len(blocks) >= 3 and all(expected is not None for _, expected in blocks)
+def run_section_as_written(source_dir, monkeypatch, heading, least_blocks):
+    """Runs the Python blocks of docs/python.md's section `heading` in order, in one namespace
+    from the checkout's root, each printing exactly the output block that follows it."""
+    blocks = section_blocks((source_dir / "docs/python.md").read_text(), heading)
+    assert len(blocks) >= least_blocks and all(expected is not None for _, expected in blocks)
     monkeypatch.chdir(source_dir)
     namespace = {"__name__": "docs_python_md"}
     for number, (code, expected) in enumerate(blocks, 1):
@@ -32,3 +34,7 @@ def test_your_own_controller_runs_as_written(source_dir, monkeypatch):
         with contextlib.redirect_stdout(printed):
             exec(compile(code, "docs/python.md block %d" % number, "exec"), namespace)
         assert printed.getvalue() == expected, "block %d" % number
+
+
+def test_your_own_controller_runs_as_written(source_dir, monkeypatch):
+    run_section_as_written(source_dir, monkeypatch, "Your own controller", 3)

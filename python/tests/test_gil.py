@@ -14,15 +14,16 @@ import ptnsb
 LONG = {"duration": 3000}  # 3e6 steps: far longer than any of these tests lets it run
 
 
-def watch_while_stepping(sim, action):
-    """Starts a thread that calls sim.t until it is refused (which it can only be while step()
-    runs in the main thread without the GIL), then calls action(); returns (thread, record)."""
+def watch_while_stepping(probe, action):
+    """Starts a thread that calls probe() (sim.t, say) until it is refused (which it can only be
+    while step() runs in the main thread without the GIL), then calls action(); returns (thread,
+    record)."""
     record = {"refused": None, "finished": threading.Event()}
 
     def watch():
         while not record["finished"].is_set():
             try:
-                sim.t
+                probe()
             except RuntimeError as e:
                 record["refused"] = str(e)
                 action()
@@ -38,7 +39,7 @@ def test_another_thread_runs_while_step_runs_and_ctrl_c_stops_it(paper_corrected
     scene = paper_corrected.with_overrides(LONG)
     controller = (lambda view: view.nominal) if with_controller else None
     sim = ptnsb.Simulation(scene, controller=controller)
-    thread, record = watch_while_stepping(sim, _thread.interrupt_main)  # as Ctrl-C
+    thread, record = watch_while_stepping(lambda: sim.t, _thread.interrupt_main)  # as Ctrl-C
     try:
         with pytest.raises(KeyboardInterrupt):
             sim.step(scene.step_count)
@@ -70,7 +71,7 @@ def test_another_threads_step_and_reset_are_refused_while_one_steps(paper_correc
                 refusals.append(str(e))
         _thread.interrupt_main()
 
-    thread, record = watch_while_stepping(sim, then_try_to_change_it)
+    thread, record = watch_while_stepping(lambda: sim.t, then_try_to_change_it)
     try:
         with pytest.raises(KeyboardInterrupt):
             sim.step(scene.step_count)
