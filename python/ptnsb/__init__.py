@@ -12,6 +12,7 @@ The Python face of the C++ library (docs/python.md):
     ptnsb.run(scene, out="runs/f", controller=f)  # the same run folder, from f's commands
     sim.summary()                            # summary.json's verdicts so far
     batch = ptnsb.Batch(scene, worlds=64, seeds=range(64))   # many worlds, stepped together
+    table = ptnsb.monte_carlo(scene, seeds=range(1000))    # run to the end: a results DataFrame
     ptnsb.safe_commands(positions, radii, nominal, dt)   # the safety layer as a function
     run = ptnsb.load_run("runs/a")           # trajectory, contacts, summary
 
@@ -40,6 +41,7 @@ from ._core import (
     shipped_scenes,
 )
 from . import _core
+from ._monte_carlo import monte_carlo
 from ._runs import RunFolder, RunResult, load_run
 
 __all__ = [
@@ -58,6 +60,7 @@ __all__ = [
     "load_run",
     "load_scene",
     "load_scene_text",
+    "monte_carlo",
     "run",
     "safe_commands",
     "shipped_scenes",

@@ -15,6 +15,7 @@
 #include "ptnsb/runner/record.hpp"
 #include "ptnsb/scene/scene.hpp"
 #include "python_controller.hpp"
+#include "workflow/collect.hpp"
 #include "workflow/finish_run_folder.hpp"
 #include "workflow/render_plan.hpp"
 #include "workflow/run_folder.hpp"
@@ -351,6 +352,11 @@ void bind_run(py::module_& m) {
   m.def("_run", &run, py::arg("scene"), py::arg("out"), py::arg("threads"), py::arg("every"),
         py::arg("force"), py::arg("strict"), py::arg("controller") = py::none(),
         py::arg("video") = "off", py::arg("figures") = "off");
+  // results.csv's column order of summary metrics, for ptnsb.monte_carlo's DataFrame.
+  m.def("_order_result_metrics", [](std::vector<std::string> metrics) {
+    workflow::order_result_metrics(metrics);
+    return metrics;
+  });
 }
 
 }  // namespace ptnsb::python

@@ -341,30 +341,6 @@ void read_summary(const fs::path& dir, long i, Row& row, MetricColumns& columns)
   }
 }
 
-// The paper's metrics first (README, "Results"), then every other field in name order.
-void order_metrics(std::vector<std::string>& metrics) {
-  static const std::vector<std::string> kFirst = {"contacts",
-                                                  "collision_free",
-                                                  "min_distance",
-                                                  "min_clearance",
-                                                  "observer_error_at_prescribed_time",
-                                                  "max_observer_error_after_prescribed_time",
-                                                  "formation_error_at_prescribed_time",
-                                                  "max_formation_error_after_prescribed_time",
-                                                  "max_input_norm",
-                                                  "time_to_formation",
-                                                  "formation_lower_bound",
-                                                  "efficiency",
-                                                  "converged_fraction_at_prescribed_time",
-                                                  "nonfinite_values"};
-  std::stable_sort(metrics.begin(), metrics.end(), [&](const std::string& a, const std::string& b) {
-    const auto rank = [&](const std::string& k) {
-      return std::find(kFirst.begin(), kFirst.end(), k) - kFirst.begin();
-    };
-    return rank(a) < rank(b);
-  });
-}
-
 // Every run, read from the sweep directory.
 struct CollectedRuns {
   std::vector<Row> rows;
@@ -389,7 +365,7 @@ CollectedRuns read_rows(const fs::path& dir, const Manifest& m) {
     if (row.status != "completed") out.failed.push_back(i);
   }
   out.metrics = std::move(columns.names);
-  order_metrics(out.metrics);
+  order_result_metrics(out.metrics);
   return out;
 }
 
@@ -471,6 +447,29 @@ void print_counts(const fs::path& dir, const Manifest& m, const CollectedRuns& c
 }
 
 }  // namespace
+
+void order_result_metrics(std::vector<std::string>& metrics) {
+  static const std::vector<std::string> kFirst = {"contacts",
+                                                  "collision_free",
+                                                  "min_distance",
+                                                  "min_clearance",
+                                                  "observer_error_at_prescribed_time",
+                                                  "max_observer_error_after_prescribed_time",
+                                                  "formation_error_at_prescribed_time",
+                                                  "max_formation_error_after_prescribed_time",
+                                                  "max_input_norm",
+                                                  "time_to_formation",
+                                                  "formation_lower_bound",
+                                                  "efficiency",
+                                                  "converged_fraction_at_prescribed_time",
+                                                  "nonfinite_values"};
+  std::stable_sort(metrics.begin(), metrics.end(), [&](const std::string& a, const std::string& b) {
+    const auto rank = [&](const std::string& k) {
+      return std::find(kFirst.begin(), kFirst.end(), k) - kFirst.begin();
+    };
+    return rank(a) < rank(b);
+  });
+}
 
 int collect(const CollectDef& c) {
   const fs::path dir = c.dir;
