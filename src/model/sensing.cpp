@@ -35,34 +35,43 @@ double kappa_cap(const Sensing& sensing, long delay_steps) {
   return kInfinity;
 }
 
-namespace {
+DiscNoise::DiscNoise(bool active, bool gaussian, double bound, double sigma)
+    : active_(active), gaussian_(gaussian), bound_(bound), sigma_(sigma) {
+  // The Rayleigh law's mass on [0, bound], inverted by draw(): once per run, not per draw.
+  if (active_ && gaussian_ && std::isfinite(bound_)) {
+    mass_ = -std::expm1(-bound_ * bound_ / (2 * sigma_ * sigma_));
+  }
+}
+
+DiscNoise::DiscNoise(const LocalisationNoise& noise)
+    : DiscNoise(noise.active(), noise.kind == LocalisationNoise::Kind::gaussian, noise.bound,
+                noise.sigma) {}
+
+DiscNoise::DiscNoise(const PositionNoise& noise)
+    : DiscNoise(noise.random(), noise.kind == PositionNoise::Kind::gaussian, noise.bound,
+                noise.sigma) {}
 
 // A point of the disc of radius `bound` from two uniform numbers: uniform in it, or a Gaussian
 // N(0, sigma^2 I_2) truncated to it (unbounded for an infinite bound).
-Vec2 disc_sample(bool gaussian, double bound, double sigma, const std::array<double, 2>& u) {
+Vec2 DiscNoise::draw(std::uint64_t seed, long step, int follower, RandomStream stream) const {
+  if (!active_) return Vec2::Zero();
+  const std::array<double, 2> u = counter_uniform(seed, static_cast<std::uint64_t>(step),
+                                                  static_cast<std::uint32_t>(follower), stream);
   double radius = 0;
-  if (!gaussian) {
-    radius = bound * std::sqrt(u[0]);  // uniform in the disc: P(r <= s) = (s / b)^2
+  if (!gaussian_) {
+    radius = bound_ * std::sqrt(u[0]);  // uniform in the disc: P(r <= s) = (s / b)^2
   } else {
     // |n| of N(0, sigma^2 I_2) is Rayleigh, P(r <= s) = 1 - exp(-s^2 / (2 sigma^2)): inverted on
     // [0, bound], so the truncation takes one draw and no rejection.
-    const double mass =
-        std::isfinite(bound) ? -std::expm1(-bound * bound / (2 * sigma * sigma)) : 1.0;
-    radius = sigma * std::sqrt(-2 * std::log1p(-u[0] * mass));
+    radius = sigma_ * std::sqrt(-2 * std::log1p(-u[0] * mass_));
   }
   const double angle = 2 * M_PI * u[1];
   return {radius * std::cos(angle), radius * std::sin(angle)};
 }
 
-}  // namespace
-
 Vec2 localisation_noise(const Sensing& sensing, long step, int follower) {
-  const LocalisationNoise& noise = sensing.localisation_noise;
-  if (!noise.active()) return Vec2::Zero();
-  return disc_sample(
-      noise.kind == LocalisationNoise::Kind::gaussian, noise.bound, noise.sigma,
-      counter_uniform(sensing.seed, static_cast<std::uint64_t>(step),
-                      static_cast<std::uint32_t>(follower), RandomStream::localisation_noise));
+  return DiscNoise(sensing.localisation_noise)
+      .draw(sensing.seed, step, follower, RandomStream::localisation_noise);
 }
 
 long sensing_delay_steps(const Sensing& sensing, double dt) {
@@ -78,12 +87,8 @@ bool measures_seen_positions(const Sensing& sensing, double dt) {
 }
 
 Vec2 position_noise(const Sensing& sensing, long step, int follower) {
-  const PositionNoise& noise = sensing.position_noise;
-  if (!noise.random()) return Vec2::Zero();
-  return disc_sample(
-      noise.kind == PositionNoise::Kind::gaussian, noise.bound, noise.sigma,
-      counter_uniform(sensing.seed, static_cast<std::uint64_t>(step),
-                      static_cast<std::uint32_t>(follower), RandomStream::position_noise));
+  return DiscNoise(sensing.position_noise)
+      .draw(sensing.seed, step, follower, RandomStream::position_noise);
 }
 
 double sensing_error_bound(const Sensing& sensing, double dt, double body_speed) {

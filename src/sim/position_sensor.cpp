@@ -19,6 +19,7 @@ PositionSensor::PositionSensor(const Model& model, Of what) : model_(model), wha
       what == Of::own ? localisation_delay_steps(s, model.dt) : sensing_delay_steps(s, model.dt);
   if (delay_ > model.step_count()) active_ = false;  // refused by validate() next
   if (!active_) return;
+  noise_ = what == Of::own ? DiscNoise(s.localisation_noise) : DiscNoise(s.position_noise);
   slots_ = static_cast<std::size_t>(delay_) + 1;
   ring_.resize(slots_ * static_cast<std::size_t>(model.follower_count()));
 }
@@ -34,11 +35,12 @@ void PositionSensor::measure(const State& state, std::vector<Vec2>& measured) {
                          ? ring_.data() + (static_cast<std::size_t>(k - delay_) % slots_) * n
                          : start_.data();
   measured.resize(n);
-  const Sensing& s = model_.sensing;
+  const std::uint64_t seed = model_.sensing.seed;
+  const RandomStream stream =
+      what_ == Of::own ? RandomStream::localisation_noise : RandomStream::position_noise;
   for (std::size_t i = 0; i < n; ++i) {
-    const int follower = static_cast<int>(i);
-    measured[i] = late[i] + (what_ == Of::own ? localisation_noise(s, k, follower)
-                                              : position_noise(s, k, follower));
+    // Zero is added without noise too: a -0 coordinate reads +0, as it always has.
+    measured[i] = late[i] + noise_.draw(seed, k, static_cast<int>(i), stream);
   }
 }
 

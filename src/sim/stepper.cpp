@@ -24,6 +24,30 @@ std::string nonfinite_input(long k, double t, const std::string& what, double va
   return msg.str();
 }
 
+// Stage 2's view under `sensing:` when the neighbours are seen late or noisy: the seen positions
+// swapped into the state for the guard's life and back (when stage 2 throws too), so that no
+// State is copied per step. (7) then reads its own position as the sensor measured it, or the
+// true one (swapped into State::own_position) when the run measures none.
+class SeenPositionsSwappedIn {
+ public:
+  SeenPositionsSwappedIn(State& state, std::vector<Vec2>& seen)
+      : state_(state), seen_(seen), own_borrowed_(state.own_position.empty()) {
+    std::swap(state_.position, seen_);  // seen_ now holds the true positions
+    if (own_borrowed_) std::swap(state_.own_position, seen_);
+  }
+  ~SeenPositionsSwappedIn() {
+    if (own_borrowed_) std::swap(state_.own_position, seen_);
+    std::swap(state_.position, seen_);
+  }
+  SeenPositionsSwappedIn(const SeenPositionsSwappedIn&) = delete;
+  SeenPositionsSwappedIn& operator=(const SeenPositionsSwappedIn&) = delete;
+
+ private:
+  State& state_;
+  std::vector<Vec2>& seen_;
+  bool own_borrowed_;
+};
+
 }  // namespace
 
 int Stepper::threads() const {
@@ -252,39 +276,35 @@ void Stepper::compute_stages() {
   network_.exchange(state_, workspace_.pool.get());
   // With `sensing:` seeing the neighbours late or noisy, the law, the safety stage and a
   // controller of one's own read the seen positions (docs/imperfect-information.md).
-  const State& seen = perceived_state();
-  controller_->compute(model_, seen, workspace_, commands_);
-  // Stage 2b: the safety stage (docs/safety.md), per follower from the same snapshot and the
-  // stage's committed state, so the result does not depend on follower order or thread count
-  // either. A law that gives final velocities (ORCA, the CBF-QP) keeps its own constraints: of
-  // the stage only its deadlock detection runs, which changes no command (docs/baselines.md).
-  const bool final_velocity = controller_->output() == NominalController::Output::final_velocity;
-  if (safety_.active() || final_velocity) {
-    const int n = model_.follower_count();
-    if (!final_velocity) safety_.prepare(seen);
-    auto block = [&](std::int64_t begin, std::int64_t end) {
-      for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
-        if (final_velocity) {
-          safety_.detect_deadlock(seen, i, commands_[i]);
-        } else {
-          safety_.apply(seen, i, commands_[i]);
+  const bool sensed = seen_position_sensor_.active();
+  {
+    std::optional<SeenPositionsSwappedIn> seen_in;
+    if (sensed) seen_in.emplace(state_, seen_position_);
+    const State& seen = state_;
+    controller_->compute(model_, seen, workspace_, commands_);
+    // Stage 2b: the safety stage (docs/safety.md), per follower from the same snapshot and the
+    // stage's committed state, so the result does not depend on follower order or thread count
+    // either. A law that gives final velocities (ORCA, the CBF-QP) keeps its own constraints: of
+    // the stage only its deadlock detection runs, which changes no command (docs/baselines.md).
+    const bool final_velocity = controller_->output() == NominalController::Output::final_velocity;
+    if (safety_.active() || final_velocity) {
+      const int n = model_.follower_count();
+      if (!final_velocity) safety_.prepare(seen);
+      auto block = [&](std::int64_t begin, std::int64_t end) {
+        for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
+          if (final_velocity) {
+            safety_.detect_deadlock(seen, i, commands_[i]);
+          } else {
+            safety_.apply(seen, i, commands_[i]);
+          }
         }
-      }
-    };
-    for_each_follower(workspace_.pool.get(), n, block);
+      };
+      for_each_follower(workspace_.pool.get(), n, block);
+    }
   }
-  if (&seen != &state_) record_true_distances();
+  if (sensed) record_true_distances();
   set_plant_velocities();
   prepared_ = true;
-}
-
-const State& Stepper::perceived_state() {
-  if (!seen_position_sensor_.active()) return state_;
-  perceived_ = state_;  // same sizes from the second step on: no allocation
-  perceived_.position = seen_position_;
-  // (7) still reads its own position as `sensing.localisation_*` make it, the true one without.
-  if (perceived_.own_position.empty()) perceived_.own_position = state_.position;
-  return perceived_;
 }
 
 // The judge's view of what stage 2 computed from seen positions: the nearest follower, its

@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "ptnsb/base/counter_random.hpp"
 #include "ptnsb/geometry/vec2.hpp"
 
 namespace ptnsb {
@@ -102,6 +103,26 @@ bool senses_neighbours(const Sensing& sensing, double dt);
 /// True when they read positions other than the true ones (a delay, or random position noise):
 /// the Stepper then measures every follower's seen position (NeighbourSensor).
 bool measures_seen_positions(const Sensing& sensing, double dt);
+
+/// One disc noise of `sensing:` (uniform in the disc, or a Gaussian truncated to it) with its
+/// constants worked out once, for a loop that draws it for every follower at every step: draw()
+/// gives what position_noise() and localisation_noise() give, bit for bit.
+class DiscNoise {
+ public:
+  DiscNoise() = default;  ///< no noise: draw() is zero
+  explicit DiscNoise(const LocalisationNoise& noise);
+  /// Zero for the worst case too (it is not drawn: the safety layer widens by its bound).
+  explicit DiscNoise(const PositionNoise& noise);
+  bool active() const { return active_; }
+  /// The error for (seed; step, follower) on `stream`; zero when not active.
+  Vec2 draw(std::uint64_t seed, long step, int follower, RandomStream stream) const;
+
+ private:
+  DiscNoise(bool active, bool gaussian, double bound, double sigma);
+  bool active_ = false, gaussian_ = false;
+  double bound_ = 0, sigma_ = 0;
+  double mass_ = 1;  // a truncated Gaussian's: P(|n| <= bound) of the untruncated one
+};
 
 /// The displacement follower j is seen with at step k by everyone who measures it (m): a pure
 /// function of (seed; step, follower), RandomStream::position_noise. Zero unless random.

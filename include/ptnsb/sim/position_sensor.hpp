@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "ptnsb/model/sensing.hpp"
 #include "ptnsb/model/state.hpp"
 
 namespace ptnsb {
@@ -36,6 +37,7 @@ class PositionSensor {
   Of what_;
   bool active_ = false;
   long delay_ = 0;
+  DiscNoise noise_;          // the sensing noise of this use, its constants worked out once
   std::size_t slots_ = 1;    // d + 1 positions per follower
   std::vector<Vec2> ring_;   // step k's positions at slot k % slots_, followers contiguous
   std::vector<Vec2> start_;  // the positions of step 0: the measurement before t0 + d dt

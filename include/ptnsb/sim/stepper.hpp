@@ -28,8 +28,8 @@
 ///                 time becomes t_{k+1}; with `sensing:`, each follower's own position as its (7)
 ///                 will read it is measured (PositionSensor::Of::own, State::own_position), and
 ///                 with `sensing.delay` or `position_noise` the positions everyone is seen at
-///                 (PositionSensor::Of::seen): stage 2 then reads a copy of the state with those
-///                 positions, and the commands' distances are the true ones again after it.
+///                 (PositionSensor::Of::seen): stage 2 then reads the state with those positions
+///                 swapped in, and the commands' distances are the true ones again after it.
 ///
 /// After step k returns, state() is State_{k+1}: there is no deferred half-step. A program that
 /// steps its own Box2D world (FormationPlugin) calls the phases itself: prepare() (1-2 with its own
@@ -139,9 +139,6 @@ class Stepper {
   void compute_stages();
   void set_plant_velocities();
   void read_plant();
-  // The state stage 2 reads: state_, or with `sensing:` seeing the neighbours late or noisy a
-  // copy of it with the seen positions (perceived_).
-  const State& perceived_state();
   // The commands' judge fields (nearest, distances, overlaps) from the true positions, after a
   // stage 2 that read seen ones.
   void record_true_distances();
@@ -156,8 +153,7 @@ class Stepper {
   NetworkStage network_;
   PositionSensor own_position_sensor_;   // `sensing:`: what (7) reads as p_i
   PositionSensor seen_position_sensor_;  // `sensing:`: where (6) and the safety layer see
-  std::vector<Vec2> seen_position_;      // each follower, for this step
-  State perceived_;                      // state_ with seen_position_ (when seen late/noisy)
+  std::vector<Vec2> seen_position_;      // each follower, for this step (swapped in for stage 2)
   NeighbourGrid true_grid_;              // on the true positions, for the judge fields
   // `actuation:`: a = exp(-dt / lag), and the actuator velocities of this step (committed into
   // State::actuator_velocity).
