@@ -6,14 +6,17 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "ptnsb/checks/assumptions.hpp"
 #include "ptnsb/controller/scale.hpp"
 #include "ptnsb/io/check_report.hpp"
+#include "ptnsb/model/actuation.hpp"
 #include "ptnsb/model/sensing.hpp"
 #include "test_support.hpp"
 #include "workflow/output_estimate.hpp"
@@ -287,6 +290,107 @@ TEST(Sensing, TheSeedAloneChoosesTheNoiseAndThreadsChangeNoBit) {
   EXPECT_TRUE(same_sensing_bits(s1.positions, s2.positions));
   EXPECT_TRUE(same_sensing_bits(s1.own_positions, s2.own_positions));
   EXPECT_TRUE(same_sensing_bits(s1.inputs, s2.inputs));
+}
+
+// The laws of the disc noises, from 200 steps of 200 followers (40000 draws, the seeds fixed):
+// the radius's distribution function against the law's at 19 points within the Kolmogorov-
+// Smirnov bound of the 1 % level, 1.63 / sqrt(n); the direction uniform (eight sectors, each
+// within five standard deviations of n / 8) and independent of the radius (the sectors of the
+// draws inside the median radius, likewise); no draw beyond the bound.
+struct DiscLaw {
+  std::string what;
+  std::function<Vec2(long, int)> draw;
+  double bound;                              // m (or m/s); infinite for an untruncated Gaussian
+  std::function<double(double)> radius_cdf;  // P(|n| <= r)
+  double median;                             // radius_cdf(median) = 1/2
+};
+
+void expect_disc_law(const DiscLaw& law) {
+  std::vector<Vec2> draws;
+  for (long k = 0; k < 200; ++k) {
+    for (int i = 0; i < 200; ++i) draws.push_back(law.draw(k, i));
+  }
+  const double n = static_cast<double>(draws.size());
+  double largest = 0;
+  for (const Vec2& d : draws) largest = std::max(largest, d.norm());
+  EXPECT_LE(largest, law.bound * (1 + 1e-12)) << law.what;
+  const double scale = std::isfinite(law.bound) ? law.bound : 4 * law.median;
+  double worst = 0;
+  for (int q = 1; q < 20; ++q) {
+    const double r = scale * q / 20.0;
+    const double inside = static_cast<double>(
+        std::count_if(draws.begin(), draws.end(), [&](const Vec2& d) { return d.norm() <= r; }));
+    worst = std::max(worst, std::abs(inside / n - law.radius_cdf(r)));
+  }
+  EXPECT_LT(worst, 1.63 / std::sqrt(n)) << law.what << ": the radius's law";
+  const auto sector = [](const Vec2& d) {
+    return std::min(7, static_cast<int>((std::atan2(d.y(), d.x()) + M_PI) / (M_PI / 4)));
+  };
+  std::array<double, 8> all{}, near{};
+  double near_count = 0;
+  for (const Vec2& d : draws) {
+    all[static_cast<std::size_t>(sector(d))] += 1;
+    if (d.norm() <= law.median) {
+      near[static_cast<std::size_t>(sector(d))] += 1;
+      near_count += 1;
+    }
+  }
+  EXPECT_NEAR(near_count / n, 0.5, 5 * 0.5 / std::sqrt(n)) << law.what << ": the median";
+  for (std::size_t s = 0; s < 8; ++s) {
+    EXPECT_NEAR(all[s], n / 8, 5 * std::sqrt(n / 8 * 7 / 8)) << law.what << ": sector " << s;
+    EXPECT_NEAR(near[s], near_count / 8, 5 * std::sqrt(near_count / 8 * 7 / 8))
+        << law.what << ": sector " << s << " inside the median";
+  }
+}
+
+TEST(Sensing, TheDiscNoisesHaveTheirLaws) {
+  const auto uniform = [](double b) {
+    return [b](double r) { return std::min(1.0, r * r / (b * b)); };
+  };
+  // The Rayleigh law of |N(0, sigma^2 I_2)|, conditioned on |n| <= b.
+  const auto rayleigh = [](double sigma, double b) {
+    return [sigma, b](double r) {
+      const double mass = std::isfinite(b) ? -std::expm1(-b * b / (2 * sigma * sigma)) : 1.0;
+      return std::min(1.0, -std::expm1(-r * r / (2 * sigma * sigma)) / mass);
+    };
+  };
+  const auto rayleigh_median = [](double sigma, double b) {
+    const double mass = std::isfinite(b) ? -std::expm1(-b * b / (2 * sigma * sigma)) : 1.0;
+    return sigma * std::sqrt(-2 * std::log1p(-0.5 * mass));
+  };
+  Sensing own;
+  own.seed = 3;
+  own.localisation_noise = {LocalisationNoise::Kind::uniform, 0.01, 0};
+  Sensing seen;
+  seen.seed = 5;
+  seen.position_noise = {PositionNoise::Kind::uniform, 0.02, 0};
+  Sensing truncated = seen;
+  truncated.position_noise = {PositionNoise::Kind::gaussian, 0.005, 0.004};
+  Sensing unbounded = seen;
+  unbounded.position_noise = {PositionNoise::Kind::gaussian, kInfinity, 0.004};
+  Sensing own_gaussian = own;
+  own_gaussian.localisation_noise = {LocalisationNoise::Kind::gaussian, 0.01, 0.01};
+  Actuation actuation;
+  actuation.noise = 0.05;
+  actuation.seed = 9;
+  const std::vector<DiscLaw> laws = {
+      {"localisation_noise: 0.01", [&](long k, int i) { return localisation_noise(own, k, i); },
+       0.01, uniform(0.01), 0.01 / std::sqrt(2.0)},
+      {"localisation_noise: {gaussian: 0.01, bound: 0.01}",
+       [&](long k, int i) { return localisation_noise(own_gaussian, k, i); }, 0.01,
+       rayleigh(0.01, 0.01), rayleigh_median(0.01, 0.01)},
+      {"position_noise: 0.02", [&](long k, int i) { return position_noise(seen, k, i); }, 0.02,
+       uniform(0.02), 0.02 / std::sqrt(2.0)},
+      {"position_noise: {gaussian: 0.004, bound: 0.005}",
+       [&](long k, int i) { return position_noise(truncated, k, i); }, 0.005,
+       rayleigh(0.004, 0.005), rayleigh_median(0.004, 0.005)},
+      {"position_noise: {gaussian: 0.004}",
+       [&](long k, int i) { return position_noise(unbounded, k, i); }, kInfinity,
+       rayleigh(0.004, kInfinity), rayleigh_median(0.004, kInfinity)},
+      {"actuation.noise: 0.05", [&](long k, int i) { return actuation_noise(actuation, k, i); },
+       0.05, uniform(0.05), 0.05 / std::sqrt(2.0)},
+  };
+  for (const DiscLaw& law : laws) expect_disc_law(law);
 }
 
 // The run's memory estimate (docs/bounds.md) counts the d + 1 past positions the sensor keeps per

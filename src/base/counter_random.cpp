@@ -29,4 +29,21 @@ std::array<double, 2> counter_uniform(std::uint64_t seed, std::uint64_t step, st
           static_cast<double>(bits(w[2], w[3]) & ((1ull << 53) - 1)) * scale};
 }
 
+std::array<double, 2> counter_unit_disc(std::uint64_t seed, std::uint64_t step, std::uint32_t index,
+                                        RandomStream stream) {
+  // A word w as (w + 1/2) 2^-31 - 1: exact, symmetric about 0 and never 0 or +-1.
+  constexpr double scale = 1.0 / 2147483648.0;
+  const auto coordinate = [](std::uint32_t w) {
+    return (static_cast<double>(w) + 0.5) * scale - 1;
+  };
+  for (std::uint32_t lane = 0; lane <= 0xffffu; ++lane) {
+    const std::array<std::uint32_t, 4> w = counter_random_words(seed, step, index, stream, lane);
+    for (int pair = 0; pair < 2; ++pair) {
+      const double x = coordinate(w[2 * pair]), y = coordinate(w[2 * pair + 1]);
+      if (x * x + y * y < 1) return {x, y};
+    }
+  }
+  return {0.5, 0};  // 2^17 misses in a row, each of chance 1 - pi/4: never in practice
+}
+
 }  // namespace ptnsb

@@ -15,12 +15,11 @@ double lag_factor(const Actuation& actuation, double dt) {
 
 Vec2 actuation_noise(const Actuation& actuation, long step, int follower) {
   if (!(actuation.noise > 0)) return Vec2::Zero();
-  const std::array<double, 2> u =
-      counter_uniform(actuation.seed, static_cast<std::uint64_t>(step),
-                      static_cast<std::uint32_t>(follower), RandomStream::actuation_noise);
-  const double radius = actuation.noise * std::sqrt(u[0]);  // uniform in the disc
-  const double angle = 2 * M_PI * u[1];
-  return {radius * std::cos(angle), radius * std::sin(angle)};
+  // Uniform in the disc of radius `noise`.
+  const std::array<double, 2> p =
+      counter_unit_disc(actuation.seed, static_cast<std::uint64_t>(step),
+                        static_cast<std::uint32_t>(follower), RandomStream::actuation_noise);
+  return {actuation.noise * p[0], actuation.noise * p[1]};
 }
 
 void check_actuation(const Actuation& a) {

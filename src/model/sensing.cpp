@@ -51,22 +51,19 @@ DiscNoise::DiscNoise(const PositionNoise& noise)
     : DiscNoise(noise.random(), noise.kind == PositionNoise::Kind::gaussian, noise.bound,
                 noise.sigma) {}
 
-// A point of the disc of radius `bound` from two uniform numbers: uniform in it, or a Gaussian
-// N(0, sigma^2 I_2) truncated to it (unbounded for an infinite bound).
+// A point of the disc of radius `bound`: uniform in it, or a Gaussian N(0, sigma^2 I_2) truncated
+// to it (unbounded for an infinite bound), from a point p uniform in the unit disc.
 Vec2 DiscNoise::draw(std::uint64_t seed, long step, int follower, RandomStream stream) const {
   if (!active_) return Vec2::Zero();
-  const std::array<double, 2> u = counter_uniform(seed, static_cast<std::uint64_t>(step),
-                                                  static_cast<std::uint32_t>(follower), stream);
-  double radius = 0;
-  if (!gaussian_) {
-    radius = bound_ * std::sqrt(u[0]);  // uniform in the disc: P(r <= s) = (s / b)^2
-  } else {
-    // |n| of N(0, sigma^2 I_2) is Rayleigh, P(r <= s) = 1 - exp(-s^2 / (2 sigma^2)): inverted on
-    // [0, bound], so the truncation takes one draw and no rejection.
-    radius = sigma_ * std::sqrt(-2 * std::log1p(-u[0] * mass_));
-  }
-  const double angle = 2 * M_PI * u[1];
-  return {radius * std::cos(angle), radius * std::sin(angle)};
+  const std::array<double, 2> p = counter_unit_disc(seed, static_cast<std::uint64_t>(step),
+                                                    static_cast<std::uint32_t>(follower), stream);
+  if (!gaussian_) return {bound_ * p[0], bound_ * p[1]};  // uniform in the disc of radius bound
+  // |n| of N(0, sigma^2 I_2) is Rayleigh, P(r <= s) = 1 - exp(-s^2 / (2 sigma^2)): inverted on
+  // [0, bound] at s = |p|^2, which is uniform in (0, 1) and independent of p's direction, so the
+  // truncation takes one point and the direction is p / |p|.
+  const double s = p[0] * p[0] + p[1] * p[1];
+  const double scale = sigma_ * std::sqrt(-2 * std::log1p(-s * mass_) / s);
+  return {scale * p[0], scale * p[1]};
 }
 
 Vec2 localisation_noise(const Sensing& sensing, long step, int follower) {

@@ -32,4 +32,12 @@ std::array<std::uint32_t, 4> counter_random_words(std::uint64_t seed, std::uint6
 std::array<double, 2> counter_uniform(std::uint64_t seed, std::uint64_t step, std::uint32_t index,
                                       RandomStream stream, std::uint32_t lane = 0);
 
+/// A point uniform in the open unit disc, never its centre, for (seed; step, index, stream): by
+/// rejection from the square (-1, 1)^2, two candidates of 32-bit coordinates per four words, the
+/// next lanes only when both miss (about 1 point in 22). No sine, cosine or square root: the
+/// direction and s = x^2 + y^2 (uniform in (0, 1), independent of the direction) are what a disc
+/// noise's radius is made from.
+std::array<double, 2> counter_unit_disc(std::uint64_t seed, std::uint64_t step, std::uint32_t index,
+                                        RandomStream stream);
+
 }  // namespace ptnsb
