@@ -18,7 +18,8 @@
 namespace ptnsb {
 namespace {
 
-// Every follower's within-R set and nearest neighbour, by brute force and by the grid.
+// Every follower's within-R set and nearest neighbour, by brute force and by the grid (searched
+// from scratch, and from a first guess).
 void expect_grid_matches_brute_force(const std::vector<Vec2>& points, double R) {
   NeighbourGrid grid;
   grid.build(points, R);
@@ -28,6 +29,23 @@ void expect_grid_matches_brute_force(const std::vector<Vec2>& points, double R) 
     const NeighbourGrid::Nearest slow = reference::nearest_brute_force(points, i);
     ASSERT_EQ(fast.index, slow.index) << "point " << i;
     ASSERT_EQ(fast.distance, slow.distance) << "point " << i;
+    // Searched from a guess (none, itself, the answer, the second to fifth nearest, a neighbour in
+    // index, a far one): the same point and distance, ties to the lowest index too (the lattices
+    // below are full of ties).
+    std::vector<int> by_distance;
+    for (int j = 0; j < n; ++j) {
+      if (j != i) by_distance.push_back(j);
+    }
+    std::sort(by_distance.begin(), by_distance.end(), [&](int a, int b) {
+      return (points[a] - points[i]).squaredNorm() < (points[b] - points[i]).squaredNorm();
+    });
+    std::vector<int> hints = {-1, i, slow.index, (i + 1) % n, (i * 7919 + 13) % n, n - 1 - i};
+    for (std::size_t r = 1; r < 5 && r < by_distance.size(); ++r) hints.push_back(by_distance[r]);
+    for (int hint : hints) {
+      const NeighbourGrid::Nearest guided = grid.nearest(i, hint);
+      ASSERT_EQ(guided.index, slow.index) << "point " << i << " from " << hint;
+      ASSERT_EQ(guided.distance, slow.distance) << "point " << i << " from " << hint;
+    }
     std::set<int> within, expected;
     grid.for_each_within(i, R, [&](int j, double d) {
       EXPECT_EQ(d, (points[j] - points[i]).norm());

@@ -113,4 +113,38 @@ NeighbourGrid::Nearest NeighbourGrid::nearest(int i) const {
   return out;
 }
 
+// With the guess at distance D, every point that can be nearer (or tie with it) lies in the cells
+// that the square of half-width D around p meets: those alone are scanned, with no ring search.
+// The square is widened by `slack` for the round-off of the cell a point was put in. A guess
+// farther than the 3 x 3 cells around p leaves the ring search to nearest(i).
+NeighbourGrid::Nearest NeighbourGrid::nearest(int i, int hint) const {
+  const Vec2& p = (*points_)[i];
+  if (!p.allFinite()) return {};
+  if (hint < 0 || hint == i || static_cast<std::size_t>(hint) >= points_->size()) {
+    return nearest(i);
+  }
+  // As scan() computes it (the sorted points are copies): a non-finite one never wins there.
+  double best_d2 = ((*points_)[hint] - p).squaredNorm();
+  if (!std::isfinite(best_d2)) return nearest(i);
+  int best = hint;
+  const double slack =
+      1e-9 * (cell_ + std::abs(min_x_) + std::abs(min_y_) + std::abs(p.x()) + std::abs(p.y()));
+  const double reach = std::sqrt(best_d2) + slack;
+  const auto cell_of = [&](double v, double low, std::int64_t count) {
+    const double c = std::floor((v - low) / cell_);
+    return c < 0                                 ? std::int64_t{0}
+           : c >= static_cast<double>(count - 1) ? count - 1
+                                                 : static_cast<std::int64_t>(c);
+  };
+  const std::int64_t x0 = cell_of(p.x() - reach, min_x_, nx_);
+  const std::int64_t x1 = cell_of(p.x() + reach, min_x_, nx_);
+  const std::int64_t y0 = cell_of(p.y() - reach, min_y_, ny_);
+  const std::int64_t y1 = cell_of(p.y() + reach, min_y_, ny_);
+  if ((x1 - x0 + 1) * (y1 - y0 + 1) > 25) return nearest(i);
+  for (std::int64_t cy = y0; cy <= y1; ++cy) {
+    scan(cell_start_[cell_key(x0, cy)], cell_start_[cell_key(x1, cy) + 1], i, p, best_d2, best);
+  }
+  return {best, std::sqrt(best_d2)};
+}
+
 }  // namespace ptnsb

@@ -316,8 +316,10 @@ void Stepper::record_true_distances() {
   auto block = [&](std::int64_t begin, std::int64_t end) {
     for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
       FollowerCommand& cmd = commands_[i];
+      // From the neighbour stage 2 saw nearest: the true nearest is at most as far as it, so the
+      // search scans only the cells within that distance.
       const NeighbourGrid::Nearest nearest =
-          n > 1 ? true_grid_.nearest(i) : NeighbourGrid::Nearest{};
+          n > 1 ? true_grid_.nearest(i, cmd.nearest) : NeighbourGrid::Nearest{};
       cmd.nearest = nearest.index;
       cmd.nearest_distance = nearest.distance;
       cmd.contact =

@@ -22,6 +22,10 @@ class NeighbourGrid {
   /// The nearest other point to points[i] (ties: the lowest index). Searches rings of cells
   /// outwards until no closer point can exist, so it is exact at any distance.
   Nearest nearest(int i) const;
+  /// nearest(i) from a first guess, `hint` (another point's index, or -1): only the cells within
+  /// the guess's distance of points[i] are scanned, so a near guess leaves a few cells and no
+  /// ring search. The same point and distance as nearest(i), bit for bit.
+  Nearest nearest(int i, int hint) const;
 
   /// Calls fn(j, distance) for every other point within `radius` of points[i] (any order).
   template <class Fn>
