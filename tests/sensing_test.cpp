@@ -393,6 +393,35 @@ TEST(Sensing, TheDiscNoisesHaveTheirLaws) {
   for (const DiscLaw& law : laws) expect_disc_law(law);
 }
 
+// A loop over every follower draws four at a time (AVX2 where the processor has it): the same
+// points, bit for bit, as one draw at a time, the one in 22 that needs a second block of words
+// included, at counts that are not a multiple of four.
+TEST(Sensing, DrawingEveryFollowerAtOnceGivesEachOnesDraw) {
+  Sensing seen;
+  seen.seed = 11;
+  seen.position_noise = {PositionNoise::Kind::gaussian, 0.005, 0.004};
+  Actuation actuation;
+  actuation.noise = 0.05;
+  actuation.seed = 12;
+  const DiscNoise noise(seen.position_noise);
+  for (const std::size_t n : {0u, 1u, 3u, 4u, 7u, 1001u}) {
+    std::vector<Vec2> all(n), velocity(n);
+    for (long k = 0; k < 20; ++k) {
+      noise.draw_all(seen.seed, k, RandomStream::position_noise, all);
+      actuation_noises(actuation, k, velocity);
+      for (std::size_t i = 0; i < n; ++i) {
+        const int follower = static_cast<int>(i);
+        const Vec2 one = position_noise(seen, k, follower);
+        ASSERT_EQ(std::memcmp(all[i].data(), one.data(), sizeof(Vec2)), 0)
+            << "step " << k << " follower " << i;
+        const Vec2 body = actuation_noise(actuation, k, follower);
+        ASSERT_EQ(std::memcmp(velocity[i].data(), body.data(), sizeof(Vec2)), 0)
+            << "step " << k << " follower " << i;
+      }
+    }
+  }
+}
+
 // The run's memory estimate (docs/bounds.md) counts the d + 1 past positions the sensor keeps per
 // follower, so that `ptnsb run` refuses a delay whose ring does not fit before it starts.
 TEST(Sensing, TheMemoryEstimateCountsTheSensorsRing) {

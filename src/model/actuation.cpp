@@ -1,5 +1,6 @@
 #include "ptnsb/model/actuation.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -20,6 +21,23 @@ Vec2 actuation_noise(const Actuation& actuation, long step, int follower) {
       counter_unit_disc(actuation.seed, static_cast<std::uint64_t>(step),
                         static_cast<std::uint32_t>(follower), RandomStream::actuation_noise);
   return {actuation.noise * p[0], actuation.noise * p[1]};
+}
+
+void actuation_noises(const Actuation& actuation, long step, std::span<Vec2> out) {
+  if (!(actuation.noise > 0)) {
+    std::fill(out.begin(), out.end(), Vec2::Zero());
+    return;
+  }
+  std::size_t i = 0;
+  for (; i + 4 <= out.size(); i += 4) {
+    const auto points =
+        counter_unit_disc4(actuation.seed, static_cast<std::uint64_t>(step),
+                           static_cast<std::uint32_t>(i), RandomStream::actuation_noise);
+    for (std::size_t j = 0; j < 4; ++j) {
+      out[i + j] = {actuation.noise * points[j][0], actuation.noise * points[j][1]};
+    }
+  }
+  for (; i < out.size(); ++i) out[i] = actuation_noise(actuation, step, static_cast<int>(i));
 }
 
 void check_actuation(const Actuation& a) {

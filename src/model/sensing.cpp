@@ -1,5 +1,6 @@
 #include "ptnsb/model/sensing.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <type_traits>
@@ -55,8 +56,26 @@ DiscNoise::DiscNoise(const PositionNoise& noise)
 // to it (unbounded for an infinite bound), from a point p uniform in the unit disc.
 Vec2 DiscNoise::draw(std::uint64_t seed, long step, int follower, RandomStream stream) const {
   if (!active_) return Vec2::Zero();
-  const std::array<double, 2> p = counter_unit_disc(seed, static_cast<std::uint64_t>(step),
-                                                    static_cast<std::uint32_t>(follower), stream);
+  return from_unit_disc(counter_unit_disc(seed, static_cast<std::uint64_t>(step),
+                                          static_cast<std::uint32_t>(follower), stream));
+}
+
+void DiscNoise::draw_all(std::uint64_t seed, long step, RandomStream stream,
+                         std::span<Vec2> out) const {
+  if (!active_) {
+    std::fill(out.begin(), out.end(), Vec2::Zero());
+    return;
+  }
+  const auto k = static_cast<std::uint64_t>(step);
+  std::size_t i = 0;
+  for (; i + 4 <= out.size(); i += 4) {
+    const auto points = counter_unit_disc4(seed, k, static_cast<std::uint32_t>(i), stream);
+    for (std::size_t j = 0; j < 4; ++j) out[i + j] = from_unit_disc(points[j]);
+  }
+  for (; i < out.size(); ++i) out[i] = draw(seed, step, static_cast<int>(i), stream);
+}
+
+Vec2 DiscNoise::from_unit_disc(const std::array<double, 2>& p) const {
   if (!gaussian_) return {bound_ * p[0], bound_ * p[1]};  // uniform in the disc of radius bound
   // |n| of N(0, sigma^2 I_2) is Rayleigh, P(r <= s) = 1 - exp(-s^2 / (2 sigma^2)): inverted on
   // [0, bound] at s = |p|^2, which is uniform in (0, 1) and independent of p's direction, so the

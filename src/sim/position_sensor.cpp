@@ -38,10 +38,10 @@ void PositionSensor::measure(const State& state, std::vector<Vec2>& measured) {
   const std::uint64_t seed = model_.sensing.seed;
   const RandomStream stream =
       what_ == Of::own ? RandomStream::localisation_noise : RandomStream::position_noise;
-  for (std::size_t i = 0; i < n; ++i) {
-    // Zero is added without noise too: a -0 coordinate reads +0, as it always has.
-    measured[i] = late[i] + noise_.draw(seed, k, static_cast<int>(i), stream);
-  }
+  draws_.resize(n);
+  noise_.draw_all(seed, k, stream, draws_);
+  // Zero is added without noise too: a -0 coordinate reads +0, as it always has.
+  for (std::size_t i = 0; i < n; ++i) measured[i] = late[i] + draws_[i];
 }
 
 }  // namespace ptnsb

@@ -366,6 +366,11 @@ void Stepper::set_plant_velocities() {
   const double turn_limit = plant_.max_rotation_per_step();
   const bool lagged = !state_.actuator_velocity.empty();
   const double a = lag_factor_;
+  const bool noisy = model_.actuation.noise > 0;
+  if (noisy) {
+    actuation_noise_.resize(velocity_.size());
+    actuation_noises(model_.actuation, state_.step, actuation_noise_);
+  }
   for (std::size_t i = 0; i < velocity_.size(); ++i) {
     if (lagged) {
       // `actuation.lag`: x_k = a x_{k-1} + (1 - a) u_k, committed with the step.
@@ -374,9 +379,7 @@ void Stepper::set_plant_velocities() {
     } else {
       velocity_[i] = commands_[i].input + disturbance_[i];
     }
-    if (model_.actuation.noise > 0) {
-      velocity_[i] += actuation_noise(model_.actuation, state_.step, static_cast<int>(i));
-    }
+    if (noisy) velocity_[i] += actuation_noise_[i];
     Vec2 body_velocity = velocity_[i];
     if (turning_) {
       const Robot& robot = model_.followers[i].robot;

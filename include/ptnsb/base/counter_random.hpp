@@ -40,4 +40,10 @@ std::array<double, 2> counter_uniform(std::uint64_t seed, std::uint64_t step, st
 std::array<double, 2> counter_unit_disc(std::uint64_t seed, std::uint64_t step, std::uint32_t index,
                                         RandomStream stream);
 
+/// counter_unit_disc() of the four indices first, first + 1, first + 2, first + 3: the same
+/// points, bit for bit, with the four first blocks of words made in one pass where the processor
+/// has AVX2 (a loop over every follower draws them four at a time).
+std::array<std::array<double, 2>, 4> counter_unit_disc4(std::uint64_t seed, std::uint64_t step,
+                                                        std::uint32_t first, RandomStream stream);
+
 }  // namespace ptnsb

@@ -3,6 +3,7 @@
 /// docs/imperfect-information.md, "Actuation"): a first-order lag from the command to the velocity
 /// and a bounded velocity error. Absent, every run is bit-identical to a run without the section.
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -32,6 +33,10 @@ double lag_factor(const Actuation& actuation, double dt);
 /// The velocity error of follower i's body at step k (m/s): a pure function of (seed; step,
 /// follower), uniform in the disc of radius `noise`. Zero without noise.
 Vec2 actuation_noise(const Actuation& actuation, long step, int follower);
+
+/// actuation_noise() of the followers 0, 1, ..., out.size() - 1 at step k, into `out`, bit for
+/// bit (four at a time).
+void actuation_noises(const Actuation& actuation, long step, std::span<Vec2> out);
 
 /// Throws ModelError (`actuation.noise`, `actuation.lag`) for values that are negative or not
 /// finite.

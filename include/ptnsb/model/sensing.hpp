@@ -4,7 +4,9 @@
 /// late and with noise; (6), the safety layer and the liveness rule read relative positions, and
 /// the judge (contacts, verdicts, errors) the true ones. Absent, every run is bit-identical to a
 /// run without the section.
+#include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -116,8 +118,12 @@ class DiscNoise {
   bool active() const { return active_; }
   /// The error for (seed; step, follower) on `stream`; zero when not active.
   Vec2 draw(std::uint64_t seed, long step, int follower, RandomStream stream) const;
+  /// draw() of the followers 0, 1, ..., out.size() - 1 at one step, into `out`, bit for bit
+  /// (four at a time: counter_unit_disc4()).
+  void draw_all(std::uint64_t seed, long step, RandomStream stream, std::span<Vec2> out) const;
 
  private:
+  Vec2 from_unit_disc(const std::array<double, 2>& p) const;
   DiscNoise(bool active, bool gaussian, double bound, double sigma);
   bool active_ = false, gaussian_ = false;
   double bound_ = 0, sigma_ = 0;

@@ -38,6 +38,7 @@ class PositionSensor {
   bool active_ = false;
   long delay_ = 0;
   DiscNoise noise_;          // the sensing noise of this use, its constants worked out once
+  std::vector<Vec2> draws_;  // this step's noise of every follower
   std::size_t slots_ = 1;    // d + 1 positions per follower
   std::vector<Vec2> ring_;   // step k's positions at slot k % slots_, followers contiguous
   std::vector<Vec2> start_;  // the positions of step 0: the measurement before t0 + d dt

@@ -159,6 +159,7 @@ class Stepper {
   // State::actuator_velocity).
   double lag_factor_ = 0;
   std::vector<Vec2> next_actuator_velocity_;
+  std::vector<Vec2> actuation_noise_;  // `actuation.noise`: this step's velocity error of each body
   std::vector<FollowerCommand> commands_;
   std::vector<Vec2> disturbance_, velocity_;
   // Robots that turn (only when some follower does): the axle points read from the plant, the
