@@ -275,8 +275,8 @@ TEST(ImperfectSafety, BadValuesNameTheirKeyPath) {
 }
 
 // The run's memory estimate counts the seen-position sensor's ring (d + 1 positions per
-// follower) and the state copy stage 2 reads at no less than measured: 2033 bytes per follower at
-// a delay of 80 steps (output_estimate.cpp says how).
+// follower) and the rest the seen positions take at no less than measured: 1963 bytes per follower
+// at a delay of 80 steps (output_estimate.cpp says how).
 TEST(ImperfectSafety, TheMemoryEstimateCountsTheSeenPositions) {
   const Model plain = testing::scene("swarm-1k");
   const Model late =
@@ -284,7 +284,7 @@ TEST(ImperfectSafety, TheMemoryEstimateCountsTheSeenPositions) {
   ASSERT_EQ(sensing_delay_steps(late.sensing, late.dt), 80);
   const double without = workflow::estimate_outputs(workflow::run_size_of(plain)).memory_bytes;
   const double with = workflow::estimate_outputs(workflow::run_size_of(late)).memory_bytes;
-  EXPECT_GE(with - without, 2033.0 * late.follower_count());
+  EXPECT_GE(with - without, 1963.0 * late.follower_count());
 }
 
 }  // namespace

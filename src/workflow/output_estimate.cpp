@@ -59,11 +59,11 @@ constexpr double kFollowersHeaderBytes = 104;
 // broad-phase proxies and contacts.
 constexpr double kRunBytesPerFollower = 2000;
 // Neighbours seen late or noisy (`sensing.delay`, `position_noise`): besides the sensor's ring of
-// d + 1 positions (16 bytes each), the copy of the state stage 2 reads, the seen positions and
-// their start. `ptnsb run swarm-100k --duration 0.5 --no-trajectory --no-video --no-figures
-// --no-viewer --set 'sensing={delay: 0.4, position_noise: 0.001}'` (80 steps) peaked 203.3 MB
-// above `--set 'sensing={delay: 0}'`: 2033 bytes per follower, 81 x 16 for the ring and 737 for
-// the rest. Rounded up.
+// d + 1 positions (16 bytes each), the seen positions, their start, each step's noise and the
+// judge's grid on the true positions. `ptnsb run swarm-100k --duration 0.5 --no-trajectory
+// --no-video --no-figures --no-viewer --set 'sensing={delay: 0.4, position_noise: 0.001}'` (80
+// steps) peaked 196.3 MB above `--set 'sensing={delay: 0}'`: 1963 bytes per follower, 81 x 16 for
+// the ring and 667 for the rest. Rounded up.
 constexpr double kPerceivedBytesPerFollower = 800;
 // An obstacle's Box2D fixture, its entry in the obstacle index and its place in the model: 520
 // to 730 bytes each, measured with `ptnsb run` of 2 followers among 1e4, 1e5 and 1e6 generated
