@@ -4,10 +4,13 @@
 /// late and with noise; (6), the safety layer and the liveness rule read relative positions, and
 /// the judge (contacts, verdicts, errors) the true ones. Absent, every run is bit-identical to a
 /// run without the section.
+#include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
+#include "ptnsb/base/counter_random.hpp"
 #include "ptnsb/geometry/vec2.hpp"
 
 namespace ptnsb {
@@ -102,6 +105,30 @@ bool senses_neighbours(const Sensing& sensing, double dt);
 /// True when they read positions other than the true ones (a delay, or random position noise):
 /// the Stepper then measures every follower's seen position (NeighbourSensor).
 bool measures_seen_positions(const Sensing& sensing, double dt);
+
+/// One disc noise of `sensing:` (uniform in the disc, or a Gaussian truncated to it) with its
+/// constants worked out once, for a loop that draws it for every follower at every step: draw()
+/// gives what position_noise() and localisation_noise() give, bit for bit.
+class DiscNoise {
+ public:
+  DiscNoise() = default;  ///< no noise: draw() is zero
+  explicit DiscNoise(const LocalisationNoise& noise);
+  /// Zero for the worst case too (it is not drawn: the safety layer widens by its bound).
+  explicit DiscNoise(const PositionNoise& noise);
+  bool active() const { return active_; }
+  /// The error for (seed; step, follower) on `stream`; zero when not active.
+  Vec2 draw(std::uint64_t seed, long step, int follower, RandomStream stream) const;
+  /// draw() of the followers 0, 1, ..., out.size() - 1 at one step, into `out`, bit for bit
+  /// (four at a time: counter_unit_disc4()).
+  void draw_all(std::uint64_t seed, long step, RandomStream stream, std::span<Vec2> out) const;
+
+ private:
+  Vec2 from_unit_disc(const std::array<double, 2>& p) const;
+  DiscNoise(bool active, bool gaussian, double bound, double sigma);
+  bool active_ = false, gaussian_ = false;
+  double bound_ = 0, sigma_ = 0;
+  double mass_ = 1;  // a truncated Gaussian's: P(|n| <= bound) of the untruncated one
+};
 
 /// The displacement follower j is seen with at step k by everyone who measures it (m): a pure
 /// function of (seed; step, follower), RandomStream::position_noise. Zero unless random.
