@@ -3,13 +3,12 @@
 overrides are each world's own; the arrays are read-only views written in place; step() releases
 the GIL; bad input names the world and the key. Every wait is on an event, none on time."""
 
-import _thread
 
 import numpy as np
 import pytest
 
 import ptnsb
-from test_gil import watch_while_stepping
+from test_gil import interrupted_while_stepping
 
 # The seed keys a world's seed stands for, in each scene (the sections it has).
 SEED_KEYS = {
@@ -150,14 +149,8 @@ def test_step_releases_the_gil_and_ctrl_c_stops_it():
     scene = ptnsb.load_scene("paper-corrected", overrides={"duration": 3000})  # 3e6 steps
     batch = ptnsb.Batch(scene, worlds=2)
     # Refused only while step() runs in the main thread without the GIL; then Ctrl-C.
-    thread, record = watch_while_stepping(batch.verdicts, _thread.interrupt_main)
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            batch.step(scene.step_count)
-    finally:
-        record["finished"].set()
-        thread.join()
-    assert record["refused"] is not None, "the other thread never ran while step() ran"
-    assert "called while Batch.step() runs in another thread" in record["refused"]
+    refused = interrupted_while_stepping(batch.verdicts, lambda: batch.step(scene.step_count))
+    assert refused is not None, "the other thread never ran while step() ran"
+    assert "called while Batch.step() runs in another thread" in refused
     steps = batch.step_index
     assert 0 < steps[0] < scene.step_count and steps[0] == steps[1]

@@ -34,20 +34,28 @@ def watch_while_stepping(probe, action):
     return thread, record
 
 
+def interrupted_while_stepping(probe, step):
+    """Runs step() while another thread calls probe() until it is refused, then presses Ctrl-C
+    (interrupt_main): step() must raise KeyboardInterrupt. Returns what the probe was refused with
+    (None if it never ran while step() ran)."""
+    thread, record = watch_while_stepping(probe, _thread.interrupt_main)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            step()
+    finally:
+        record["finished"].set()
+        thread.join()
+    return record["refused"]
+
+
 @pytest.mark.parametrize("with_controller", [False, True])
 def test_another_thread_runs_while_step_runs_and_ctrl_c_stops_it(paper_corrected, with_controller):
     scene = paper_corrected.with_overrides(LONG)
     controller = (lambda view: view.nominal) if with_controller else None
     sim = ptnsb.Simulation(scene, controller=controller)
-    thread, record = watch_while_stepping(lambda: sim.t, _thread.interrupt_main)  # as Ctrl-C
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            sim.step(scene.step_count)
-    finally:
-        record["finished"].set()
-        thread.join()
-    assert record["refused"] is not None, "the other thread never ran while step() ran"
-    assert "called from another thread while Simulation.step() runs" in record["refused"]
+    refused = interrupted_while_stepping(lambda: sim.t, lambda: sim.step(scene.step_count))
+    assert refused is not None, "the other thread never ran while step() ran"
+    assert "called from another thread while Simulation.step() runs" in refused
     assert 0 < sim.step_index < scene.step_count and not sim.done
     # The Simulation goes on where Ctrl-C stopped it, as one never interrupted would.
     at = sim.step_index
