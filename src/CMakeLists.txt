@@ -154,8 +154,8 @@ add_custom_command(OUTPUT ${embedded_viewer_cpp}
     -P ${PROJECT_SOURCE_DIR}/render/viewer/embed_viewer.cmake
   DEPENDS ${viewer_sources} ${PROJECT_SOURCE_DIR}/render/viewer/embed_viewer.cmake
   COMMENT "Embedding the viewer's page" VERBATIM)
-add_library(ptnsb_workflow STATIC workflow/collect.cpp workflow/directory_lock.cpp
-  workflow/output_estimate.cpp workflow/process.cpp workflow/render_plan.cpp workflow/run_folder.cpp
+add_library(ptnsb_workflow STATIC workflow/batch_memory.cpp workflow/collect.cpp
+  workflow/directory_lock.cpp workflow/output_estimate.cpp workflow/process.cpp workflow/render_plan.cpp workflow/run_folder.cpp
   workflow/sweep_directory.cpp workflow/sweep_engines.cpp workflow/folder_text.cpp
   workflow/render_folder.cpp workflow/viewer.cpp workflow/finish_run_folder.cpp
   ${embedded_viewer_cpp})

@@ -17,6 +17,8 @@
 #include "ptnsb/scene/scene.hpp"
 #include "ptnsb/scene/worlds.hpp"
 #include "ptnsb/sim/stepper.hpp"
+#include "workflow/batch_memory.hpp"
+#include "workflow/run_folder.hpp"
 
 namespace ptnsb::python {
 namespace {
@@ -50,6 +52,13 @@ class PythonBatch {
     def.models = compile();
     def.threads = threads;
     def.plant = plant == "box2d" ? BatchPlant::box2d : BatchPlant::integrator;
+    memory_bytes_ = workflow::batch_memory_bytes(def);
+    try {
+      workflow::check_batch_fits(def, "Batch: ");
+    } catch (const workflow::RunRefused& e) {
+      PyErr_SetString(PyExc_MemoryError, e.what());
+      throw py::error_already_set();
+    }
     batch_ = std::make_unique<Batch>(std::move(def));
   }
 
@@ -124,6 +133,7 @@ class PythonBatch {
 
   const Batch& batch() const { return *batch_; }
   const Scene& scene() const { return scene_; }
+  double memory_estimate() const { return memory_bytes_; }
   // Seeds of the worlds, None when they are the scene's own.
   py::object seeds() const {
     if (worlds_.seeds.empty()) return py::none();
@@ -204,6 +214,7 @@ class PythonBatch {
   Scene scene_;
   WorldsDef worlds_;
   std::unique_ptr<Batch> batch_;
+  double memory_bytes_ = 0;  // workflow::batch_memory_bytes, what the refusal compared
   mutable std::atomic<bool> busy_{false};
 };
 
@@ -254,6 +265,11 @@ void bind_batch(py::module_& m) {
                              [](const PythonBatch& b) { return b.batch().followers(); })
       .def_property_readonly("threads", [](const PythonBatch& b) { return b.batch().threads(); })
       .def_property_readonly("seeds", &PythonBatch::seeds)
+      .def_property_readonly(
+          "memory_estimate", &PythonBatch::memory_estimate,
+          "bytes: the memory the worlds were estimated to need before they were made (per world, "
+          "the run's estimate with no outputs plus its own plant; docs/bounds.md); a batch whose "
+          "estimate exceeds the memory available raises MemoryError instead")
       .def_property_readonly("_scene_now", &PythonBatch::scene)
       .def_property_readonly(
           "step_index",

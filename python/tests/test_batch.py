@@ -154,3 +154,21 @@ def test_step_releases_the_gil_and_ctrl_c_stops_it():
     assert "called while Batch.step() runs in another thread" in refused
     steps = batch.step_index
     assert 0 < steps[0] < scene.step_count and steps[0] == steps[1]
+
+
+def test_a_batch_that_would_not_fit_in_memory_is_refused_before_it_is_made(monkeypatch):
+    scene = ptnsb.load_scene("paper", overrides={"duration": 0.01})
+    estimate = ptnsb.Batch(scene, worlds=64).memory_estimate
+    one = ptnsb.Batch(scene, worlds=1).memory_estimate
+    assert 100e3 < one < 200e3  # the run's estimate for 4 followers, plus a b2World
+    assert estimate == pytest.approx(64 * one)
+    assert ptnsb.Batch(scene, worlds=64, plant="integrator").memory_estimate < estimate
+    monkeypatch.setenv("PTNSB_TEST_AVAILABLE_MEMORY_BYTES", "%.0f" % estimate)
+    ptnsb.Batch(scene, worlds=64)  # fits exactly
+    monkeypatch.setenv("PTNSB_TEST_AVAILABLE_MEMORY_BYTES", "%.0f" % (estimate - 1))
+    with pytest.raises(MemoryError, match=r"^Batch: 64 worlds would need about .* per world of 4 "
+                       r"followers on the box2d plant\), more than the .* available \(MemAvailable "
+                       r"in /proc/meminfo\); at most 63 such worlds fit: make fewer worlds"):
+        ptnsb.Batch(scene, worlds=64)
+    with pytest.raises(MemoryError, match="at most 63 such worlds fit"):
+        ptnsb.monte_carlo(scene, seeds=range(64))

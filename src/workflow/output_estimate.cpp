@@ -103,6 +103,15 @@ constexpr double kFigureMemoryBytesPerRow = 200;
 // (three copies of the page at most), bounded by the page's limit.
 constexpr double kViewerMemoryCopies = 4;
 
+// One world of a Batch besides its followers: what a run's estimate leaves out, as a process has
+// it once. `PYTHONPATH=build/release/python python3 tests/bench/batch_memory.py` (the resident
+// memory 256 worlds add, per world, after each ran to its end): 106.6 kB per world of paper (4
+// followers, whose share of the estimate is 9 kB) with Box2D and 32.6 kB with the integrator;
+// 247.5 and 107.9 kB on crowd-permutation (100 followers, 211 kB of estimate). A b2World holds a
+// 100 kB stack allocator, which a small world touches most of. Rounded up.
+constexpr double kBox2DWorldFixedBytes = 120e3;
+constexpr double kIntegratorWorldFixedBytes = 40e3;
+
 // A number from the environment, or NaN when the variable is unset or not a number.
 double from_environment(const char* name) {
   const char* text = std::getenv(name);
@@ -175,6 +184,11 @@ OutputEstimate estimate_outputs(const RunSize& s) {
   // The figures are drawn after the run, but the model is still loaded: counted on top.
   if (s.figures) e.memory_bytes += e.trajectory_rows * kFigureMemoryBytesPerRow;
   return e;
+}
+
+double world_memory_bytes(const Model& model, bool box2d_plant) {
+  return estimate_outputs(run_size_of(model)).memory_bytes +
+         (box2d_plant ? kBox2DWorldFixedBytes : kIntegratorWorldFixedBytes);
 }
 
 double free_disk_bytes(const fs::path& out) {

@@ -65,6 +65,12 @@ struct OutputEstimate {
 
 OutputEstimate estimate_outputs(const RunSize& size);
 
+/// The memory of one world of a Batch (runner/batch.hpp) of `model`: the run's own memory with no
+/// outputs (estimate_outputs of run_size_of(model)), plus what a run shares with its process but
+/// a world has of its own: its plant (with Box2D, a b2World and its allocators) and its stepper's
+/// fixed buffers.
+double world_memory_bytes(const Model& model, bool box2d_plant);
+
 /// Bytes an unprivileged writer may still write to the file system that will hold `out`:
 /// std::filesystem::space(...).available of `out` or of its nearest existing parent; -1 if unknown
 /// (also on a pseudo file system such as /proc, which reports no capacity).
