@@ -42,13 +42,17 @@ from ._core import (
 )
 from . import _core
 from ._monte_carlo import monte_carlo
+from ._parallel_env import Box, ParallelEnv
 from ._runs import RunFolder, RunResult, load_run
 
 __all__ = [
     "Batch",
+    "BatchView",
+    "Box",
     "CheckError",
     "ControllerView",
     "Graph",
+    "ParallelEnv",
     "RunFolder",
     "RunResult",
     "Scene",
@@ -283,10 +287,38 @@ def run(scene, out=None, threads=1, every=1, force=False, strict=False, controll
     return RunResult(scene, out_text, data)
 
 
+class BatchView:
+    """What a controller over a ptnsb.Batch reads at one step, every world at once (docs/python.md,
+    "Many worlds", "A controller over the batch"). The arrays are read-only and hold this step's
+    values during the controller's call only (positions, velocities, estimates, formation_errors,
+    leader_positions and done are the batch's own views; copy one to keep it).
+
+    t, dt, step (W,): each world's time, step length and step index; positions, velocities,
+    estimates, offsets (delta_i(t)), targets (p_L + delta_i) (W, N, 2); radii (W, N): r_i (r_i +
+    l_i for a robot that turns); formation_errors (W, N); leader_positions (W, 2); done (W,)."""
+
+    __slots__ = ("t", "dt", "step", "positions", "velocities", "estimates", "offsets", "targets",
+                 "radii", "formation_errors", "leader_positions", "done")
+
+    def __init__(self, batch):
+        self.t, self.dt, self.offsets, self.radii = batch._controller_state()
+        self.step = batch.step_index
+        self.positions = batch.positions
+        self.velocities = batch.velocities
+        self.estimates = batch.estimates
+        self.formation_errors = batch.formation_errors
+        self.leader_positions = batch.leader_positions
+        self.done = batch.done
+        self.targets = self.leader_positions[:, None, :] + self.offsets
+        for name in ("t", "dt", "step", "offsets", "radii", "targets"):
+            getattr(self, name).flags.writeable = False
+
+
 class Batch(_Batch):
     __doc__ = _Batch.__doc__
 
-    def __init__(self, scene, worlds, overrides=None, seeds=None, threads=1, plant="box2d"):
+    def __init__(self, scene, worlds, overrides=None, seeds=None, threads=1, plant="box2d",
+                 controller=None):
         """scene: a ptnsb.Scene or a scene's name or file. worlds: W >= 1. overrides: None, or
         one entry per world, each what ptnsb.load_scene's overrides= takes (a dict, (key, value)
         pairs or 'key=value' strings; None or {} for none), applied after the scene's own.
@@ -295,7 +327,13 @@ class Batch(_Batch):
         actuation: sections to s (after the world's overrides), and adds no section. threads:
         the worlds are spread over this many threads (0: all hardware threads); the results are
         the same for any value. plant: 'box2d' (as ptnsb.run and Simulation) or 'integrator'
-        (exact integration of the velocities, no contacts)."""
+        (exact integration of the velocities, no contacts). controller: None (each world's
+        scene law), or f(view) called once before every step with a ptnsb.BatchView of every
+        world, returning the (W, N, 2) nominal commands of that step (m/s), filtered as the
+        law's would be (the rows of done worlds are not used)."""
+        if controller is not None and not callable(controller):
+            raise TypeError("Batch: controller must be callable as f(view), got %r"
+                            % type(controller).__name__)
         scene = _scene(scene)
         if overrides is not None:
             overrides = list(overrides)
@@ -315,6 +353,13 @@ class Batch(_Batch):
             seeds = [int(s) for s in seeds]
         super().__init__(scene, int(worlds), overrides, seeds, int(threads), str(plant))
         self._scene = scene
+        self._controller = controller
+        self._in_controller = False
+
+    @property
+    def controller(self):
+        """The f(view) called before every step, or None for each world's scene law."""
+        return self._controller
 
     @property
     def scene(self):
@@ -326,12 +371,37 @@ class Batch(_Batch):
         batch's threads) and returns the world-steps taken; a world is done as soon as its last
         step is taken (or a non-finite value stopped it), and is not stepped again. commands: a
         (W, N, 2) array of nominal velocities (m/s) for these n steps in every world instead of
-        its law, filtered as the law's would be, as Simulation.step(commands=) takes them."""
-        return super().step(int(n), commands)
+        its law, filtered as the law's would be, as Simulation.step(commands=) takes them.
+        With the batch's controller, the commands of each step are its f(view)'s (commands= is
+        then an error)."""
+        n = int(n)
+        if self._controller is None:
+            return super().step(n, commands)
+        if commands is not None:
+            raise ValueError("Batch.step: commands= given to a batch with a controller; its "
+                             "controller gives every step's commands")
+        if n < 0:
+            return super().step(n)  # the C++ step's error
+        if self._in_controller:
+            raise RuntimeError("Batch.step() called from the batch's own controller; return the "
+                               "step's commands instead")
+        taken = 0
+        for _ in range(n):
+            if self.done.all():
+                break
+            self._in_controller = True
+            try:
+                commands = self._controller(BatchView(self))
+            finally:
+                self._in_controller = False
+            taken += super().step(1, commands)
+        return taken
 
     def reset(self, seed=None):
         """Every world at t0 again. seed: None keeps the worlds' seeds; an integer s gives world
         w the seed s + w; a list gives one per world (as seeds= takes them)."""
+        if self._in_controller:
+            raise RuntimeError("Batch.reset() called from the batch's own controller")
         if seed is not None and not isinstance(seed, int):
             seed = [int(s) for s in seed]
         super().reset(seed)
