@@ -244,6 +244,32 @@ void build_world_layer(const FrameScene& scene, const FrameState& state, const T
     polyline(trails.leader, state.leader, kLeaderColour);
   }
 
+  // The selected follower's planned way: dashes in its colour from it through each corner ahead
+  // to its target, 10 units on and 6 off along the whole line, so that it reads apart from the
+  // trails and edges whatever the corners' spacing.
+  if (!state.way.empty() && state.way_follower >= 0 && state.way_follower < n) {
+    const auto fi = static_cast<std::size_t>(state.way_follower);
+    const Colour colour = colour_of(state.way_follower).with_alpha(230);
+    const double on = 10 * unit, period = 16 * unit;
+    double along = 0;  // pixels of the line drawn before the current piece
+    Vec2 from = camera.to_pixel(state.positions[fi]);
+    for (const Vec2& corner : state.way) {
+      const Vec2 to = camera.to_pixel(corner);
+      const double length = (to - from).norm();
+      if (length > 0) {
+        const Vec2 u = (to - from) / length;
+        // the dashes of the period that run over this piece, each clipped to it
+        for (double start = std::floor(along / period) * period - along; start < length;
+             start += period) {
+          const double a = std::max(0.0, start), b = std::min(length, start + on);
+          if (b > a) mesh.line(from + a * u, from + b * u, 2 * unit, colour);
+        }
+      }
+      along += length;
+      from = to;
+    }
+  }
+
   // Directed edges sender -> receiver: a thin line from the sender's rim to the receiver's rim
   // with an arrowhead at the receiver.
   if (layer.show_edges) {

@@ -12,6 +12,7 @@ namespace ptnsb::render {
 
 FrameScene FrameRecorder::scene_from(const Model& model, const RenderOptions& options) {
   FrameScene scene;
+  scene.way_follower = options.way_follower;
   scene.title = options.title.empty() ? model.name : options.title;
   for (const Follower& f : model.followers) {
     scene.names.push_back(f.name.empty() ? std::to_string(scene.names.size() + 1) : f.name);
@@ -74,6 +75,10 @@ FrameRecorder::FrameRecorder(const Model& model, RenderOptions options)
       throw RenderError("render: edge " + std::to_string(e.sender) + " -> " +
                         std::to_string(e.receiver) + " names a follower outside 0.." +
                         std::to_string(model.follower_count() - 1) + " (sender -1 = leader)");
+  if (options_.way_follower < -1 || options_.way_follower >= model.follower_count())
+    throw RenderError("render: way_follower must be a follower, 0.." +
+                      std::to_string(model.follower_count() - 1) + ", or -1 for none, got " +
+                      std::to_string(options_.way_follower));
   camera_ = fit_camera(model, options_);
   FrameScene scene = scene_from(model, options_);
   // The info panel and the legend clear of the scene: in the corners, or down the left side with
@@ -150,6 +155,12 @@ void FrameRecorder::take(const Snapshot& snapshot) {
     max_error = std::max(max_error, formation_error(snapshot.model, state, static_cast<int>(i)));
   request.state.max_formation_error = max_error;
   request.state.contact_count = static_cast<long>(snapshot.contacts.size());
+  if (options_.way_follower >= 0) {
+    const std::span<const Vec2> way =
+        way_ahead(snapshot, static_cast<std::size_t>(options_.way_follower));
+    request.state.way_follower = options_.way_follower;
+    request.state.way.assign(way.begin(), way.end());
+  }
   for (std::size_t c = contacts_sent_; c < snapshot.contacts.size(); ++c)
     request.new_contact_points.push_back(snapshot.contacts[c].point);
   contacts_sent_ = snapshot.contacts.size();

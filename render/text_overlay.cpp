@@ -181,7 +181,15 @@ struct LegendShape {
   int columns = 1, rows = 0, bar_rows = 0;
   double column_w = 0, box_w = 0, box_h = 0;
 };
-const std::vector<std::string> kLegendTail = {"leader", "target p_L + delta_i"};
+// The rows after the followers': the leader, the targets, and the planned way when one is drawn.
+std::vector<std::string> legend_tail(const FrameScene& scene) {
+  std::vector<std::string> tail = {"leader", "target p_L + delta_i"};
+  if (scene.way_follower >= 0 && scene.way_follower < scene.follower_count()) {
+    tail.push_back("planned way of follower " +
+                   scene.names[static_cast<std::size_t>(scene.way_follower)]);
+  }
+  return tail;
+}
 
 LegendShape legend_shape(const FrameScene& scene, double scale) {
   const double line = 12 * scale, pad = 8 * scale, swatch = 8 * scale;
@@ -199,14 +207,16 @@ LegendShape legend_shape(const FrameScene& scene, double scale) {
   }
   shape.column_w += swatch + 2 * pad;
   double w = shape.columns * shape.column_w;
-  for (const auto& l : kLegendTail) w = std::max(w, text_width(l, scale) + swatch + 2 * pad);
+  const std::vector<std::string> tail = legend_tail(scene);
+  for (const auto& l : tail) w = std::max(w, text_width(l, scale) + swatch + 2 * pad);
   if (!shape.palette && n > 0) {
     w = std::max(w, text_width("followers by index (" + std::to_string(n) + "):", scale));
     w = std::max(w, 120 * scale + 2 * pad + text_width(scene.names.front(), scale) +
                         text_width(scene.names.back(), scale));
   }
   shape.box_w = w + 2 * pad;
-  shape.box_h = static_cast<double>(shape.rows + shape.bar_rows + 2) * line + pad;
+  shape.box_h =
+      static_cast<double>(shape.rows + shape.bar_rows + static_cast<int>(tail.size())) * line + pad;
   return shape;
 }
 
@@ -315,7 +325,7 @@ void build_overlay(const FrameScene& scene, const FrameState& state, const Camer
       bar_first = scene.names.front();
       bar_last = scene.names.back();
     }
-    const std::vector<std::string>& tail = kLegendTail;
+    const std::vector<std::string> tail = legend_tail(scene);
     double column_w = 0;
     for (const Entry& e : followers) column_w = std::max(column_w, text_width(e.label, scale));
     column_w += swatch + 2 * pad;
@@ -328,7 +338,8 @@ void build_overlay(const FrameScene& scene, const FrameState& state, const Camer
     }
     const int bar_rows = palette ? 0 : 2;
     const double box_w = w + 2 * pad;
-    const double box_h = static_cast<double>(rows + bar_rows + 2) * line + pad;
+    const double box_h =
+        static_cast<double>(rows + bar_rows + static_cast<int>(tail.size())) * line + pad;
     // Top right, or below the info panel down the left side (place_panels()).
     const Vec2 q0 = scene.panels_in_column ? Vec2(pad, pad + info_size(scene, scale).y() + pad)
                                            : Vec2(width - pad - box_w, pad);
@@ -365,10 +376,15 @@ void build_overlay(const FrameScene& scene, const FrameState& state, const Camer
       if (k == 0) {
         const double h = 0.6 * swatch;
         mesh.quad(c + Vec2(0, -h), c + Vec2(h, 0), c + Vec2(0, h), c + Vec2(-h, 0), kLeaderColour);
-      } else {
+      } else if (k == 1) {
         const double h = 0.45 * swatch;
         mesh.line(c - Vec2(h, h), c + Vec2(h, h), scale, kTextColour);
         mesh.line(c - Vec2(h, -h), c + Vec2(h, -h), scale, kTextColour);
+      } else {  // the planned way: two dashes in the follower's colour
+        const Colour colour = follower_colour(scene.way_follower, n).with_alpha(230);
+        const double h = 0.7 * swatch;
+        mesh.line(c - Vec2(h, 0), c - Vec2(0.15 * h, 0), 1.5 * scale, colour);
+        mesh.line(c + Vec2(0.15 * h, 0), c + Vec2(h, 0), 1.5 * scale, colour);
       }
       draw_text(mesh, tail[k], q0.x() + 2 * pad + swatch, y + 0.3 * scale, scale, kTextColour);
     }

@@ -161,11 +161,12 @@ if(TARGET ptnsb_render)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(STB_ROBOT_FRAMES REQUIRED IMPORTED_TARGET stb)
   add_executable(ptnsb_render_loop_tests render_loop_test.cpp robot_frames_test.cpp
-    overlay_placement_test.cpp)
+    overlay_placement_test.cpp way_frames_test.cpp)
   target_link_libraries(ptnsb_render_loop_tests PRIVATE ptnsb_core ptnsb_render GTest::gtest_main
     PkgConfig::STB_ROBOT_FRAMES ptnsb_warnings)
   target_compile_definitions(ptnsb_render_loop_tests PRIVATE
-    PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+    PTNSB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes" PTNSB_BINARY="$<TARGET_FILE:ptnsb>")
+  add_dependencies(ptnsb_render_loop_tests ptnsb)
   gtest_discover_tests(ptnsb_render_loop_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
 endif()
 

@@ -92,6 +92,10 @@ void add_frame_options(CLI::App* app, ptnsb::workflow::RenderRequest& r) {
   app->add_flag("--axes", r.axes,
                 "draw a grid in metres with its coordinates on the frames and the video (a scale "
                 "bar is always drawn)");
+  app->add_option("--way", r.way,
+                  "draw this follower's planned way round the obstacles (its name, or its number "
+                  "from 1) dashed on the frames and the video")
+      ->type_name("FOLLOWER");
   app->add_option("--width", r.width, "frame width in pixels (default 1280)");
   app->add_option("--height", r.height, "frame height in pixels (default 720)");
   ptnsb::app::add_enum_option(app, "--camera", r.camera,

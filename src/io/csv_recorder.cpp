@@ -146,22 +146,15 @@ WaysRecorder::WaysRecorder(const std::filesystem::path& path, long every)
     : SampledCsvRecorder(path, every, csv::kWaysHeader) {}
 
 void WaysRecorder::format(const Snapshot& s, std::string& line) {
-  const State& state = s.state;
   for (std::size_t i = 0; i < s.commands.size(); ++i) {
-    const FollowerCommand& c = s.commands[i];
-    if (!c.way_steered) continue;
-    // The way this step steers along: a new one, or the state's.
-    const WayPlan* way = c.way_update == WayUpdate::planned ? c.way_plan.get()
-                         : i < state.way_plan.size()        ? state.way_plan[i].get()
-                                                            : nullptr;
-    if (way == nullptr || c.way_next < 0) continue;
-    for (std::size_t k = static_cast<std::size_t>(c.way_next); k < way->points.size(); ++k) {
-      append_number(line, state.time);
+    const std::span<const Vec2> corners = way_ahead(s, i);
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      append_number(line, s.state.time);
       line += ',';
       line += std::to_string(i + 1);
       line += ',';
-      line += std::to_string(k - static_cast<std::size_t>(c.way_next));
-      for (double v : {way->points[k].x(), way->points[k].y()}) {
+      line += std::to_string(k);
+      for (double v : {corners[k].x(), corners[k].y()}) {
         line += ',';
         append_number(line, v);
       }

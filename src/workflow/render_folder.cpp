@@ -1,9 +1,11 @@
 #include "workflow/render_folder.hpp"
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <system_error>
 
+#include "ptnsb/base/csv_reader.hpp"
 #include "ptnsb/scene/scene.hpp"
 #include "workflow/directory_lock.hpp"
 #include "workflow/output_estimate.hpp"
@@ -59,6 +61,15 @@ void draw_frames(const fs::path& dir, const Model& model, const RenderRequest& r
   std::vector<Vec2> leader_path;
   for (std::size_t k = 0; k < table.times.size(); ++k)
     leader_path.push_back(table.at(k, 0).position);
+  // --way: the corners ways.csv recorded at each of the trajectory's times, handed to the
+  // recorder as the commands of a step steered along a way (Snapshot's way_ahead()).
+  const int way = way_follower(request, model);
+  csv::WaysFrames ways;
+  std::vector<FollowerCommand> commands;
+  if (way >= 0) {
+    ways = csv::read_ways_csv(dir / "ways.csv", model.follower_count(), table.times);
+    commands.resize(static_cast<std::size_t>(model.follower_count()));
+  }
   const auto recorder = make_frame_recorder(request, model, dir, plan, std::move(leader_path));
   State state = State::initial(model);
   std::size_t seen = 0;
@@ -75,7 +86,19 @@ void draw_frames(const fs::path& dir, const Model& model, const RenderRequest& r
       if (!state.offset.empty()) state.offset[i] = model.offset_at(static_cast<int>(i), state.time);
     }
     while (seen < contacts.size() && contacts[seen].time <= state.time + 1e-12) ++seen;
-    const Snapshot snapshot{model, state, {}, Vec2(0, 0), std::span(contacts.data(), seen)};
+    if (way >= 0) {
+      auto plan_of_frame = std::make_shared<WayPlan>();
+      for (std::uint32_t row = ways.starts[k]; row < ways.starts[k + 1]; ++row) {
+        if (ways.agents[row] != static_cast<std::uint32_t>(way)) continue;
+        plan_of_frame->points.emplace_back(ways.points[2 * row], ways.points[2 * row + 1]);
+      }
+      FollowerCommand& c = commands[static_cast<std::size_t>(way)];
+      c.way_steered = !plan_of_frame->points.empty();
+      c.way_update = WayUpdate::planned;
+      c.way_next = 0;
+      c.way_plan = std::move(plan_of_frame);
+    }
+    const Snapshot snapshot{model, state, commands, Vec2(0, 0), std::span(contacts.data(), seen)};
     if (k + 1 < table.times.size()) {
       recorder->on_step(snapshot);
     } else {
@@ -122,6 +145,11 @@ void check_folder(const RenderFolderDef& def) {
     need(dir, "trajectory.csv", what, trajectory_expected);
     need(dir, "scene.yaml", what,
          "the scene.yaml the run wrote (a run of a scene made from text in Python has none)");
+    if (!def.render.way.empty()) {
+      need(dir, "ways.csv", "--way",
+           "the ways.csv of a run with the way-finding layer among obstacles (a run with "
+           "--no-trajectory, or without obstacles, has none)");
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "workflow/viewer.hpp"
@@ -48,6 +49,21 @@ bool plan_viewer(Output wanted, bool have_trajectory, int followers,
 
 }  // namespace
 
+int way_follower(const RenderRequest& c, const Model& model) {
+  if (c.way.empty()) return -1;
+  for (int i = 0; i < model.follower_count(); ++i) {
+    if (model.followers[static_cast<std::size_t>(i)].name == c.way) return i;
+  }
+  char* end = nullptr;
+  const long number = std::strtol(c.way.c_str(), &end, 10);
+  if (*end == '\0' && number >= 1 && number <= model.follower_count()) {
+    return static_cast<int>(number - 1);
+  }
+  throw std::invalid_argument("--way: no follower '" + c.way + "' in the scene '" + model.name +
+                              "'; expected a follower's name or its number, 1 to " +
+                              std::to_string(model.follower_count()));
+}
+
 #if PTNSB_HAVE_RENDER
 namespace {
 
@@ -76,9 +92,10 @@ std::vector<Vec2> sample_leader_path(const Model& model) {
 // options checked while planning are the ones the recorder gets. The renderer's default border
 // is shrunk on frames so small that it would leave no image (it must stay below half the shorter
 // side): every size from 16 pixels on can be drawn.
-render::RenderOptions frame_options(const RenderRequest& c, const std::filesystem::path& out,
-                                    bool video, bool png) {
+render::RenderOptions frame_options(const RenderRequest& c, const Model& model,
+                                    const std::filesystem::path& out, bool video, bool png) {
   render::RenderOptions o;
+  o.way_follower = way_follower(c, model);
   o.out_dir = out;
   o.video = video;
   o.png = png;
@@ -155,10 +172,24 @@ RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_tra
                          " frames (" + std::to_string(static_cast<int>(c.video_fps)) +
                          " per simulated second); ask for it with --video");
   }
+  if (!c.way.empty()) {
+    way_follower(c, model);  // names a follower, or throws
+    if (!(model.params.wayfinding && model.has_obstacles())) {
+      throw std::invalid_argument(
+          "--way " + c.way + ": the scene '" + model.name +
+          "' has no way-finding layer (it needs obstacles and parameters.wayfinding true), so "
+          "no follower has a planned way to draw");
+    }
+    if (!plan.video && !plan.frames) {
+      throw std::invalid_argument("--way " + c.way +
+                                  " draws the planned way on the frames and the video, and "
+                                  "neither is drawn: add --frames or --video");
+    }
+  }
   if (plan.video || plan.frames) {
     // out "": the real one is made only after every check has passed
     try {
-      render::validate(frame_options(c, ".", plan.video, plan.frames));
+      render::validate(frame_options(c, model, ".", plan.video, plan.frames));
     } catch (const render::RenderError& e) {
       throw std::invalid_argument(e.what());
     }
@@ -195,7 +226,7 @@ std::unique_ptr<Monitor> make_frame_recorder(const RenderRequest& c, const Model
                                              const fs::path& out, const RenderPlan& plan,
                                              std::vector<Vec2> leader_path) {
   if (!plan.video && !plan.frames) return nullptr;
-  render::RenderOptions o = frame_options(c, out, plan.video, plan.frames);
+  render::RenderOptions o = frame_options(c, model, out, plan.video, plan.frames);
   o.leader_path = leader_path.empty() ? sample_leader_path(model) : std::move(leader_path);
   return std::make_unique<render::ModuleFrameRecorder>(model, o);
 }
@@ -241,7 +272,7 @@ std::string make_run_figures(const fs::path& out) {
 #else  // built without the renderer (-DPTNSB_BUILD_RENDER=OFF)
 
 RenderPlan plan_render(const RenderRequest& c, const Model& model, bool have_trajectory) {
-  if (c.video == Output::on || c.figures == Output::on || c.frames) {
+  if (c.video == Output::on || c.figures == Output::on || c.frames || !c.way.empty()) {
     throw std::invalid_argument("this ptnsb was built without the renderer (PTNSB_BUILD_RENDER)");
   }
   RenderPlan plan;

@@ -30,6 +30,9 @@ struct RenderRequest {
   int width = 1280, height = 720;
   render::CameraMode camera = render::CameraMode::fit;
   std::string title;  ///< the frames' overlay: the scene and its overrides
+  /// --way: the follower (its name, or its number from 1) whose planned way the frames and the
+  /// video draw (render::RenderOptions::way_follower); "" none.
+  std::string way;
   /// The recorder's on_end does not wait for the video: finish_frame_recorder() does, so that the
   /// figures are made while it is finished (`ptnsb run`, through finish_run_folder).
   bool finish_later = false;
@@ -58,6 +61,10 @@ inline constexpr int kMaxFollowersToDraw = 200;
 /// std::invalid_argument naming what is wrong (an explicitly requested output whose program is
 /// missing, a bad size or fps, more than kMaxFrames frames, no usable render module).
 RenderPlan plan_render(const RenderRequest& request, const Model& model, bool have_trajectory);
+
+/// request.way's follower (0-based): the one of that name, else of that number from 1; -1 when
+/// request.way is "". Throws std::invalid_argument naming the scene's followers otherwise.
+int way_follower(const RenderRequest& request, const Model& model);
 
 /// The video/frame recorder for the plan (nullptr when neither is wanted). The fitted camera
 /// contains `leader_path` (the leader's recorded positions, when redrawing a run folder), or the

@@ -26,6 +26,8 @@ struct FrameScene {
   /// The info panel and the legend stacked down the left side, beside the scene, instead of in
   /// the top corners over it (render/text_overlay.hpp, place_panels()).
   bool panels_in_column = false;
+  /// RenderOptions::way_follower: the legend names the follower whose planned way is drawn.
+  int way_follower = -1;
   int follower_count() const { return static_cast<int>(radii.size()); }
 };
 
@@ -41,6 +43,10 @@ struct FrameState {
   std::vector<Vec2> offsets;
   double max_formation_error = 0;  ///< max_i |positions_i - p_L - delta_i|
   long contact_count = 0;          ///< contacts begun so far
+  /// RenderOptions::way_follower's planned way: the corners still ahead of it (ways.csv's rows of
+  /// this time), nearest first; empty when it heads straight for its target (or none is drawn).
+  int way_follower = -1;
+  std::vector<Vec2> way;
 };
 
 /// One point of an agent's trail: the recorder keeps one whenever the agent has moved half a

@@ -59,6 +59,10 @@ struct RenderOptions {
   /// Edges to draw; when unset, the model's graph edges (model.graph.edges()) are drawn.
   std::optional<std::vector<Edge>> edges;
   std::string title;  ///< first overlay line; empty: the model's name
+  /// A follower (0-based) whose planned way the frames draw: a dashed line in its colour from it
+  /// through the corners still ahead of it to its target, at every frame where the way-finding
+  /// layer steers it along one (docs/obstacles.md); -1: none. At most the model's follower count.
+  int way_follower = -1;
 
   /// Multisample anti-aliasing samples; 0 (default) uses the mesh's 1-pixel alpha fringe instead,
   /// which looks alike and is ~5x cheaper on llvmpipe. Falls back to 0 if refused.

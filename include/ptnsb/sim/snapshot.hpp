@@ -19,4 +19,19 @@ struct Snapshot {
   std::span<const Vec2> disturbance = {};     ///< w_i(t), applied with u_i (empty if unknown)
 };
 
+/// The corners still ahead of follower i on the way the way-finding layer steers it along at
+/// this step (a new plan, or the state's), nearest first, ending at its target: what ways.csv
+/// records of the step. Empty where (7) heads straight for the target.
+inline std::span<const Vec2> way_ahead(const Snapshot& snapshot, std::size_t i) {
+  if (i >= snapshot.commands.size()) return {};
+  const FollowerCommand& c = snapshot.commands[i];
+  if (!c.way_steered || c.way_next < 0) return {};
+  const WayPlan* way = c.way_update == WayUpdate::planned   ? c.way_plan.get()
+                       : i < snapshot.state.way_plan.size() ? snapshot.state.way_plan[i].get()
+                                                            : nullptr;
+  const auto next = static_cast<std::size_t>(c.way_next);
+  if (way == nullptr || next > way->points.size()) return {};
+  return std::span<const Vec2>(way->points).subspan(next);
+}
+
 }  // namespace ptnsb
