@@ -40,33 +40,13 @@ fs::path outputs_dir(const std::string& name) {
   return dir;
 }
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
+using Result = testing::ProgramResult;
 
 /// Runs the real binary with `args` (no shell), stdout and stderr to files in `dir`; `env` is
 /// added to the environment of the child only.
 Result ptnsb(const fs::path& dir, std::vector<std::string> args,
              const std::map<std::string, std::string>& env = {}) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (!std::freopen((dir / "stdout.txt").c_str(), "w", stdout) ||
-        !std::freopen((dir / "stderr.txt").c_str(), "w", stderr)) {
-      ::_exit(127);
-    }
-    for (const auto& [key, value] : env) ::setenv(key.c_str(), value.c_str(), 1);
-    static std::string binary = PTNSB_BINARY;
-    std::vector<char*> argv{binary.data()};
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(binary.c_str(), argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, testing::read_file(dir / "stdout.txt"),
-          testing::read_file(dir / "stderr.txt")};
+  return testing::run_program(PTNSB_BINARY, dir, std::move(args), env);
 }
 
 /// One CSV record per RFC 4180 (no embedded newlines in our files): fields split at commas

@@ -1,7 +1,13 @@
 #pragma once
 // Shared helpers for the tests: scenes as YAML text, runs through the library API.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <vector>
 
 #include <filesystem>
 #include <fstream>
@@ -73,6 +79,38 @@ inline std::string scene_error_of(const std::string& yaml) {
     return e.what();
   }
   return "no error";
+}
+
+/// How a program run by run_program() ended: its exit status (-1 when a signal ended it), stdout
+/// and stderr.
+struct ProgramResult {
+  int status = -1;
+  std::string out, err;
+};
+
+/// Runs `binary` with `args` (no shell) and waits for it, its stdout and stderr to files in
+/// `dir`; `env` is added to the environment of the child only.
+inline ProgramResult run_program(const std::string& binary, const std::filesystem::path& dir,
+                                 std::vector<std::string> args,
+                                 const std::map<std::string, std::string>& env = {}) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (!std::freopen((dir / "stdout.txt").c_str(), "w", stdout) ||
+        !std::freopen((dir / "stderr.txt").c_str(), "w", stderr)) {
+      ::_exit(127);
+    }
+    for (const auto& [key, value] : env) ::setenv(key.c_str(), value.c_str(), 1);
+    std::string program = binary;
+    std::vector<char*> argv{program.data()};
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(program.c_str(), argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(dir / "stdout.txt"),
+          read_file(dir / "stderr.txt")};
 }
 
 }  // namespace ptnsb::testing

@@ -3,8 +3,6 @@
 // the commands and by `ptnsb render` from ways.csv; a --way that cannot be drawn is refused before
 // anything is written.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +17,7 @@
 #include "ptnsb/render/palette.hpp"
 #include "ptnsb/render/render_error.hpp"
 #include "render/render_test_support.hpp"
+#include "test_support.hpp"
 
 namespace ptnsb::render {
 namespace {
@@ -138,29 +137,9 @@ TEST(WayFrames, AWayFollowerOutsideTheModelIsRefused) {
   }
 }
 
-struct Outcome {
-  int status = -1;
-  std::string err;
-};
-
-// The real program with `args` (no shell), its stderr kept.
-Outcome ptnsb(const fs::path& dir, std::vector<std::string> args) {
-  const fs::path err = dir / "stderr.txt";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (!std::freopen(err.c_str(), "w", stderr) || !std::freopen("/dev/null", "w", stdout)) {
-      ::_exit(127);
-    }
-    static std::string binary = PTNSB_BINARY;
-    std::vector<char*> argv{binary.data()};
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(binary.c_str(), argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ptnsb::testing::read_file(err)};
+// The real program with `args` (no shell).
+ptnsb::testing::ProgramResult ptnsb(const fs::path& dir, std::vector<std::string> args) {
+  return ptnsb::testing::run_program(PTNSB_BINARY, dir, std::move(args));
 }
 
 // Pixels that differ between two frames, and how many of them are follower 1's colour with the
@@ -195,20 +174,20 @@ TEST(WayFrames, RunAndRenderDrawTheWayOfTheFollowerNamed) {
   with_args.insert(with_args.end(), {"--out", (dir / "with").string(), "--way", "1"});
   auto without_args = run;
   without_args.insert(without_args.end(), {"--out", (dir / "without").string()});
-  const Outcome with_run = ptnsb(dir, with_args);
+  const auto with_run = ptnsb(dir, with_args);
   ASSERT_EQ(with_run.status, 0) << with_run.err;
-  const Outcome without_run = ptnsb(dir, without_args);
+  const auto without_run = ptnsb(dir, without_args);
   ASSERT_EQ(without_run.status, 0) << without_run.err;
   const Difference in_run = difference(testing::load_png(dir / "with/frames/frame_000002.png"),
                                        testing::load_png(dir / "without/frames/frame_000002.png"));
   EXPECT_GT(in_run.coloured, 200) << in_run.pixels << " pixels differ";
   // Drawn again from the folder: ways.csv's corners, as the run recorded them.
   fs::remove_all(dir / "with/frames");
-  const Outcome redraw =
+  const auto redraw =
       ptnsb(dir, {"render", (dir / "with").string(), "--frames", "--fps", "1", "--way", "1"});
   ASSERT_EQ(redraw.status, 0) << redraw.err;
   fs::remove_all(dir / "without/frames");
-  const Outcome redraw_without =
+  const auto redraw_without =
       ptnsb(dir, {"render", (dir / "without").string(), "--frames", "--fps", "1"});
   ASSERT_EQ(redraw_without.status, 0) << redraw_without.err;
   const Difference offline = difference(testing::load_png(dir / "with/frames/frame_000002.png"),
@@ -221,7 +200,7 @@ TEST(WayFrames, RunAndRenderDrawTheWayOfTheFollowerNamed) {
 TEST(WayFrames, AWayThatCannotBeDrawnIsRefusedBeforeAnythingIsWritten) {
   const fs::path dir = testing::fresh_directory("refused");
   auto refused = [&](std::vector<std::string> args, const std::string& message) {
-    const Outcome o = ptnsb(dir, std::move(args));
+    const auto o = ptnsb(dir, std::move(args));
     EXPECT_EQ(o.status, 2) << o.err;
     EXPECT_NE(o.err.find(message), std::string::npos) << o.err;
   };
@@ -235,8 +214,8 @@ TEST(WayFrames, AWayThatCannotBeDrawnIsRefusedBeforeAnythingIsWritten) {
           "--way 1 draws the planned way on the frames and the video, and neither is drawn: add "
           "--frames or --video");
   EXPECT_FALSE(fs::exists(out));
-  const Outcome plain = ptnsb(dir, {"run", "room-door", "--duration", "0.2", "--no-video",
-                                    "--no-figures", "--no-viewer", "--out", out, "-q"});
+  const auto plain = ptnsb(dir, {"run", "room-door", "--duration", "0.2", "--no-video",
+                                 "--no-figures", "--no-viewer", "--out", out, "-q"});
   ASSERT_EQ(plain.status, 0) << plain.err;
   fs::remove(dir / "out/ways.csv");
   refused({"render", out, "--frames", "--way", "1"}, "has no ways.csv, which --way needs");
