@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <stdexcept>
@@ -29,6 +30,7 @@ struct Batch::World {
   bool done = false;
   RunStatus status = RunStatus::completed;
   std::string reason;
+  double seconds = 0;  // wall time of this world's steps, as run_simulation's wall_seconds
 
   // One Stepper::step; returns whether the state moved (Simulation's advance()).
   bool advance() {
@@ -132,6 +134,7 @@ void Batch::start(World& world, std::shared_ptr<const Model> model) {
   world.done = false;
   world.status = RunStatus::completed;
   world.reason.clear();
+  world.seconds = 0;
 }
 
 void Batch::reset(std::optional<std::vector<std::shared_ptr<const Model>>> models) {
@@ -198,6 +201,7 @@ long Batch::step(long n, std::span<const Vec2> commands) {
     for (std::size_t k = next++; k < live.size(); k = next++) {
       const int w = live[k];
       World& world = *worlds_[static_cast<std::size_t>(w)];
+      const auto started = std::chrono::steady_clock::now();
       try {
         if (commands.empty()) {
           mine += world.run(n);
@@ -215,6 +219,8 @@ long Batch::step(long n, std::span<const Vec2> commands) {
       } catch (...) {
         errors[k] = std::current_exception();
       }
+      world.seconds +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       gather(w);
     }
     taken += mine;
@@ -245,8 +251,9 @@ WorldVerdict Batch::verdict(int w) const {
   const World& world = world_at(w);
   // The monitor's copy is ended at the current state, as Simulation.summary() ends it.
   MetricsMonitor metrics = *world.metrics;
-  const RunEnd end =
+  RunEnd end =
       run_end_of(*world.stepper, world.done ? world.status : RunStatus::completed, world.reason);
+  end.wall_seconds = world.seconds;
   metrics.on_end(world.stepper->snapshot(), end);
   WorldVerdict verdict;
   verdict.done = world.done;

@@ -47,7 +47,8 @@ struct BatchDef {
 struct WorldVerdict {
   bool done = false;  ///< the run has ended (its last step, or a monitor stopped it)
   /// How it ended (status completed while not done), its steps, threads and network counters, as
-  /// run_simulation's RunEnd (wall_seconds 0).
+  /// run_simulation's RunEnd; wall_seconds is the wall time its steps took so far (on whichever
+  /// thread stepped it).
   RunEnd end;
   /// summary.json's metrics (checks/run_metrics.hpp), as if the run ended at the current step:
   /// contacts, time_to_formation, max_formation_error_final, ...

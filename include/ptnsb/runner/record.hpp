@@ -18,6 +18,8 @@
 
 namespace ptnsb {
 
+class Batch;
+
 struct RecordOptions {
   /// The run folder, which must exist: trajectory.csv, contacts.csv, followers.csv and summary.json
   /// are written in it. Empty: no file is written (the summary is still made and returned).
@@ -54,6 +56,37 @@ struct RecordedRun {
 /// Simulation.summary() returns for the run so far.
 nlohmann::json run_summary(const Model& model, const RunMetrics& metrics, const RunEnd& end,
                            const CheckReport& report, const RunProvenance& provenance);
+
+/// What a run's recorders hold when its loop has ended, for finish_recording().
+struct LoopEnd {
+  RunEnd end;          ///< how the loop ended (run_simulation's, or a Batch world's verdict)
+  RunMetrics metrics;  ///< what MetricsMonitor measured, after its on_end
+  /// The recorders' and the caller's errors, in order ("" for none): the first fails a run that
+  /// had completed.
+  std::vector<std::string> errors;
+  bool trajectory_written = false;  ///< trajectory.csv was recorded without an error
+  /// received.csv and ways.csv were recorded; when not, an earlier run's in the folder is removed.
+  bool received = false, ways = false;
+};
+
+/// The end of record_run, after the loop: folds `loop.errors` into its status, writes
+/// followers.csv and links.csv (removing an earlier run's links.csv, received.csv and ways.csv
+/// this run did not record) when options.out is set, makes the summary (run_summary) and writes
+/// summary.json. One function for record_run and record_world, so that a run and a Batch's world
+/// of the same Model write the same files. Throws std::runtime_error if summary.json cannot be
+/// written.
+RecordedRun finish_recording(const Model& model, const CheckReport& report,
+                             const RecordOptions& options, LoopEnd loop);
+
+/// The run folder of world `w` of `batch` (ptnsb/runner/batch.hpp), which has ended: what
+/// record_run writes for the same Model with options.every = 0 (no trajectory): contacts.csv (a
+/// ContactsRecorder at the world's final state), followers.csv, links.csv and summary.json, the
+/// same bytes but for summary.json's process measurements (wall_seconds is the world's own
+/// stepping time; peak_rss_bytes the process's). The sweep's batch engine writes each run with it.
+/// Throws std::invalid_argument for options.every != 0, caller's monitors or a world not done;
+/// otherwise as finish_recording.
+RecordedRun record_world(const Batch& batch, int w, const CheckReport& report,
+                         const RecordOptions& options);
 
 /// Runs `model` on Box2D (run_simulation of ptnsb/plant/box2d_simulation.hpp) with the recorders
 /// of `ptnsb run`, then makes the summary (make_summary, with "check": summary_check_json of
