@@ -158,6 +158,7 @@ add_library(ptnsb_workflow STATIC workflow/collect.cpp workflow/directory_lock.c
   workflow/output_estimate.cpp workflow/process.cpp workflow/render_plan.cpp workflow/run_folder.cpp
   workflow/sweep_directory.cpp workflow/sweep_engines.cpp workflow/folder_text.cpp
   workflow/render_folder.cpp workflow/viewer.cpp workflow/finish_run_folder.cpp
+  workflow/batch_runs.cpp
   ${embedded_viewer_cpp})
 target_link_libraries(ptnsb_workflow PUBLIC ptnsb_runner ptnsb_scene
   PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)

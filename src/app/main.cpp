@@ -255,12 +255,15 @@ void add_sweep(CLI::App& app, Subcommands& s) {
   ptnsb::app::add_enum_option(
       sweep_app, "--engine", sweep_command.engine,
       ptnsb::workflow::enum_names(ptnsb::workflow::SweepEngine{}),
-      "serial (default), parallel (GNU parallel) or slurm (a job array via sbatch)");
+      "serial (default), parallel (GNU parallel), slurm (a job array via sbatch) or batch (the "
+      "runs as worlds of batches in this process; no trajectory, figures or video)");
   sweep_app
-      ->add_option("--jobs,-j", sweep_command.jobs,
-                   "parallel: simultaneous runs (default: the online CPUs; at most the hardware "
-                   "threads unless --jobs-over-cores)")
-      ->check(CLI::Range(1, 4096));
+      ->add_option(
+          "--jobs,-j", sweep_command.jobs,
+          "parallel: simultaneous jobs (default or 0: the online CPUs); batch: threads the "
+          "worlds are stepped on (default or 0: all hardware threads); at most the "
+          "hardware threads unless --jobs-over-cores")
+      ->check(CLI::Range(0, 4096));
   sweep_app->add_flag("--jobs-over-cores", s.jobs_over_cores,
                       "parallel: allow --jobs above the hardware threads (runs then contend for "
                       "the same cores)");
@@ -269,6 +272,9 @@ void add_sweep(CLI::App& app, Subcommands& s) {
                    "runs per parallel job or Slurm array task (default 1; Slurm: enough for at "
                    "most 1000 tasks)")
       ->check(CLI::Range(1L, 1000000L));
+  sweep_app->add_flag("--batch", sweep_command.batch,
+                      "parallel, slurm: each job or array task runs its chunk of runs as one batch "
+                      "(as --engine batch does), not one `ptnsb run` each");
   sweep_app->add_flag("--retry-failed", sweep_command.retry_failed,
                       "run the runs that failed again (completed runs are always skipped)");
   sweep_app->add_option("--partition", sweep_command.partition, "slurm: #SBATCH --partition");
@@ -298,6 +304,8 @@ void add_sweep_task_and_collect(CLI::App& app, Subcommands& s) {
       ->check(CLI::NonNegativeNumber);
   task_app->add_option("--chunk", task_command.chunk, "runs per array task (C)")
       ->check(CLI::Range(1L, 1000000L));
+  task_app->add_flag("--batch", task_command.batch,
+                     "run them as worlds of one batch on one thread (as --engine batch does)");
 
   ptnsb::workflow::CollectDef& collect_command = s.collect_command;
   auto* collect_app = s.collect_app = app.add_subcommand(

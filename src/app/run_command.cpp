@@ -205,8 +205,8 @@ void print_outputs(const fs::path& out, const PreparedRun& p, const workflow::Fi
 int exit_code(const RunCommand& c, const RecordedRun& recorded) {
   const RunEnd& end = recorded.end;
   if (c.fail_on_contact && recorded.metrics.contacts > 0 && end.status == RunStatus::completed) {
-    std::fprintf(stderr, "ptnsb: --fail-on-contact: Box2D reported %ld contact(s)\n",
-                 recorded.metrics.contacts);
+    std::fprintf(stderr, "ptnsb: %s\n",
+                 workflow::fail_on_contact_message(recorded.metrics.contacts).c_str());
     return 1;
   }
   switch (end.status) {

@@ -101,6 +101,10 @@ OptionWords python_words() {
   return words;
 }
 
+std::string fail_on_contact_message(long contacts) {
+  return "--fail-on-contact: Box2D reported " + std::to_string(contacts) + " contact(s)";
+}
+
 std::string override_text(const Override& o) {
   return o.key + "=" + o.value;
 }

@@ -103,6 +103,12 @@ struct RunFolderDef {
 /// left.
 std::filesystem::path default_run_folder(std::string_view scene_name);
 
+/// What `--fail-on-contact` says of a run that completed with `contacts` (> 0) Box2D contacts, and
+/// exits 1 for: "--fail-on-contact: Box2D reported 3 contact(s)". `ptnsb run` prints it last (so
+/// it is a sweep run's reason), and the sweep's batch engine writes it last in such a run's
+/// run.log.
+std::string fail_on_contact_message(long contacts);
+
 /// "gamma=6": an override as the command line's --set takes it.
 std::string override_text(const Override& o);
 

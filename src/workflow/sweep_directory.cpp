@@ -281,6 +281,38 @@ Outcome finish_attempt(const fs::path& dir, long index, const fs::path& partial,
   return outcome;
 }
 
+nlohmann::json attempt_marker(const Manifest& m, long index, const std::vector<std::string>& values,
+                              const AttemptEnd& attempt) {
+  nlohmann::json values_json = nlohmann::json::object();
+  for (std::size_t k = 0; k < m.columns.size(); ++k) values_json[m.columns[k]] = values[k];
+  return {{"index", index},
+          {"status", to_string(attempt.outcome)},
+          {"exit_code", attempt.exit_code},
+          {"reason", attempt.reason},
+          {"values", values_json},
+          {"seconds", attempt.seconds},
+          {"host", hostname()}};
+}
+
+std::string failure_reason(const fs::path& partial, int exit_code) {
+  std::string reason;
+  try {
+    const nlohmann::json summary = nlohmann::json::parse(read_text(partial / "summary.json"));
+    if (summary.is_object()) reason = summary.value("reason", std::string());
+  } catch (const std::exception&) {
+  }
+  if (reason.empty()) {
+    // The last non-empty line of the run's log: the reason ptnsb run gave when it wrote no
+    // summary.
+    std::ifstream in(partial / "run.log");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.find_first_not_of(" \t\r") != std::string::npos) reason = line;
+    }
+  }
+  return reason.empty() ? "exit " + std::to_string(exit_code) : reason;
+}
+
 long forget_failed_runs(const fs::path& dir, long runs) {
   long forgotten = 0;
   for (long i = 0; i < runs; ++i) {

@@ -71,6 +71,24 @@ void clean_partials(const fs::path& dir);
 enum class Outcome { completed, failed, interrupted, duplicate };
 std::string to_string(Outcome o);
 
+/// How one attempt of a run ended: its sweep-run.json's fields and the report line's.
+struct AttemptEnd {
+  Outcome outcome = Outcome::failed;
+  int exit_code = 0;
+  std::string reason;  ///< empty when completed
+  double seconds = 0;  ///< wall time of the attempt
+};
+
+/// The sweep-run.json of an attempt of run `index`, whose column values are `values` (its row of
+/// read_runs()): index, status, exit_code, reason, values, seconds, host.
+nlohmann::json attempt_marker(const Manifest& m, long index, const std::vector<std::string>& values,
+                              const AttemptEnd& attempt);
+
+/// The reason of a run in `partial` that ended by itself with `exit_code` != 0: its summary's
+/// `reason` when it has one, else the last non-empty line of its run.log (what `ptnsb run` said
+/// last), else "exit N".
+std::string failure_reason(const fs::path& partial, int exit_code);
+
 /// Ends the attempt in `partial`: an interrupted one is discarded (it runs again on resume); any
 /// other gets its sweep-run.json `marker` and is renamed to runs/<index> in one rename. Returns
 /// Outcome::duplicate when another attempt finished the run first, else `outcome`. Each ending

@@ -20,6 +20,7 @@
 #include "ptnsb/base/output_directory.hpp"
 #include "ptnsb/base/shell_quote.hpp"
 #include "ptnsb/scene/sweep.hpp"
+#include "workflow/batch_runs.hpp"
 #include "workflow/directory_lock.hpp"
 #include "workflow/folder_text.hpp"
 #include "workflow/process.hpp"
@@ -33,22 +34,7 @@ using namespace sweep;
 // The largest Slurm job array index allowed by default (MaxArraySize = 1001).
 constexpr long kMaxArrayTasks = 1000;
 
-struct Result {
-  Outcome outcome = Outcome::failed;
-  int exit_code = 0;
-  std::string reason;
-  double seconds = 0;
-};
-
-// The last non-empty line of a run's log: the reason ptnsb run gave when it wrote no summary.
-std::string last_line(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line)) {
-    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
-  }
-  return last;
-}
+using Result = AttemptEnd;
 
 // How the runs of `m` are started: fork_no_exec when m.ptnsb is this program, unless the
 // environment sets PTNSB_SWEEP_EXEC (to anything but 0), which exec's every run. For ptnsb the
@@ -66,12 +52,6 @@ Launch run_launch(const Manifest& m) {
 // What waitpid's `status` and the run's summary say of how it ended.
 Result judge(int status, const fs::path& partial) {
   Result result;
-  std::string said;
-  try {
-    const nlohmann::json summary = nlohmann::json::parse(read_text(partial / "summary.json"));
-    if (summary.is_object()) said = summary.value("reason", std::string());
-  } catch (const std::exception&) {
-  }
   if (WIFSIGNALED(status)) {
     const int s = WTERMSIG(status);
     const bool crash = s == SIGSEGV || s == SIGABRT || s == SIGFPE || s == SIGBUS || s == SIGILL;
@@ -94,8 +74,7 @@ Result judge(int status, const fs::path& partial) {
       break;
     default:
       result.outcome = Outcome::failed;
-      result.reason = !said.empty() ? said : last_line(partial / "run.log");
-      if (result.reason.empty()) result.reason = "exit " + std::to_string(result.exit_code);
+      result.reason = failure_reason(partial, result.exit_code);
   }
   return result;
 }
@@ -113,16 +92,8 @@ Result execute(const fs::path& dir, const Manifest& m, long index,
   const int status = spawn_and_wait({argv, partial / "run.log", {}, run_launch(m)});
   Result result = judge(status, partial);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  nlohmann::json values_json = nlohmann::json::object();
-  for (std::size_t k = 0; k < m.columns.size(); ++k) values_json[m.columns[k]] = values[k];
-  const nlohmann::json marker = {{"index", index},
-                                 {"status", to_string(result.outcome)},
-                                 {"exit_code", result.exit_code},
-                                 {"reason", result.reason},
-                                 {"values", values_json},
-                                 {"seconds", result.seconds},
-                                 {"host", hostname()}};
-  result.outcome = finish_attempt(dir, index, partial, result.outcome, marker);
+  result.outcome =
+      finish_attempt(dir, index, partial, result.outcome, attempt_marker(m, index, values, result));
   return result;
 }
 
@@ -213,6 +184,20 @@ int run_serial(const fs::path& dir, const Manifest& m, const std::vector<long>& 
   return finish(dir, m);
 }
 
+// The batch engine: the pending runs as worlds of Batches in this process (batch_runs.hpp), on
+// `threads` threads; a progress line per run as the serial engine prints.
+int run_batch_engine(const fs::path& dir, const Manifest& m, const std::vector<long>& pending,
+                     int threads) {
+  const std::vector<std::vector<std::string>> values = read_runs(dir, m);
+  long count = 0;
+  run_batches(dir, m, values, pending, threads, [&](long index, const Result& r) {
+    if (r.outcome == Outcome::duplicate) return;
+    if (r.outcome != Outcome::interrupted) ++count;
+    report_line(count, static_cast<long>(pending.size()), index, r);
+  });
+  return finish(dir, m);
+}
+
 // Drops the joblog lines of jobs whose runs are not all done (killed or interrupted jobs, or a
 // lost run directory), so that `parallel --resume` runs exactly the jobs still to do.
 void filter_joblog(const fs::path& dir, long chunk, long runs) {
@@ -277,6 +262,7 @@ int run_parallel(const fs::path& dir, const Manifest& m, const SweepDef& c, long
                                 m.ptnsb,
                                 "sweep-task",
                                 dir.string()};
+  if (c.batch) argv.emplace_back("--batch");  // before the indices parallel appends
   std::fprintf(stderr, "ptnsb: %s\n", shell_line(argv).c_str());
   g_forward_as.store(SIGTERM);  // parallel would let its jobs run to their end on SIGINT
   const int status = spawn_and_wait({argv, {}, {}, Launch::exec});
@@ -358,10 +344,10 @@ int run_slurm(const fs::path& dir, const Manifest& m, const SweepDef& c, long ch
             std::to_string(chunk) + " per array task; task T runs those of T*" +
             std::to_string(chunk) + " .. T*" + std::to_string(chunk) + "+" +
             std::to_string(chunk - 1) + " not done yet (a resubmission skips the done ones)\n";
-  script += "exec " +
-            shell_line(
-                {m.ptnsb, "sweep-task", abs.string(), "--chunk", std::to_string(chunk), "--task"}) +
-            " \"$SLURM_ARRAY_TASK_ID\"\n";
+  std::vector<std::string> task{m.ptnsb, "sweep-task", abs.string()};
+  if (c.batch) task.emplace_back("--batch");
+  task.insert(task.end(), {"--chunk", std::to_string(chunk), "--task"});
+  script += "exec " + shell_line(task) + " \"$SLURM_ARRAY_TASK_ID\"\n";
   const fs::path path = dir / "slurm" / "sweep.sbatch";
   write_file_atomically(path, script);
   std::vector<std::string> argv{"sbatch", "--parsable"};
@@ -405,6 +391,19 @@ int run_sweep(const SweepDef& c) {
     }
   }
   const Manifest m = make_manifest(spec, self_path());
+  if (c.batch && c.engine != SweepEngine::parallel && c.engine != SweepEngine::slurm) {
+    std::fprintf(stderr,
+                 "ptnsb: sweep: --batch runs each job of --engine parallel or slurm as one batch; "
+                 "--engine batch runs the whole sweep as batches\n");
+    return 2;
+  }
+  if (c.engine == SweepEngine::batch || c.batch) {
+    // At load, before the directory is made: a sweep the batch engine cannot run writes nothing.
+    if (const BatchRefusal refusal = batch_refusal(m); !refusal.key.empty()) {
+      throw SceneError(spec.source, 0, 0, refusal.key,
+                       refusal.why + (c.batch ? " (without --batch)" : ""));
+    }
+  }
   if (c.dry_run) {
     print_plan(spec, m, c.out);
     return 0;
@@ -430,7 +429,8 @@ int run_sweep(const SweepDef& c) {
                    forget_failed_runs(dir, m.runs));
     }
     const std::vector<long> pending = pending_runs(dir, m.runs);
-    const std::string engine(to_name(enum_names(c.engine), c.engine));
+    const std::string engine =
+        std::string(to_name(enum_names(c.engine), c.engine)) + (c.batch ? ", batch tasks" : "");
     std::fprintf(stderr, "ptnsb: sweep '%s': %ld runs, %ld done, %zu to run (engine %s) -> %s\n",
                  m.name.c_str(), m.runs, m.runs - static_cast<long>(pending.size()), pending.size(),
                  engine.c_str(), dir.c_str());
@@ -443,6 +443,8 @@ int run_sweep(const SweepDef& c) {
     switch (c.engine) {
       case SweepEngine::serial:
         return run_serial(dir, m, pending);
+      case SweepEngine::batch:
+        return run_batch_engine(dir, m, pending, c.jobs);
       case SweepEngine::parallel:
         if (chunk <= 0) chunk = std::clamp(m.runs / (10 * slots), 1L, 20L);
         return run_parallel(dir, m, c, chunk);
@@ -478,6 +480,20 @@ int run_sweep_task(const SweepTaskDef& c) {
   if (lock >= 0) flock(lock, LOCK_SH);
   const std::vector<std::vector<std::string>> values = read_runs(dir, m);
   long count = 0;
+  if (c.batch) {
+    // The chunk as the batch engine runs its runs, on one thread: the task is one job slot.
+    try {
+      run_batches(dir, m, values, indices, 1, [&](long index, const Result& r) {
+        if (r.outcome != Outcome::duplicate) {
+          report_line(++count, static_cast<long>(indices.size()), index, r);
+        }
+      });
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "ptnsb: sweep-task --batch: %s\n", e.what());
+      return 2;
+    }
+    return g_stop_signal.load() != 0 ? 128 + g_stop_signal.load() : 0;
+  }
   for (long index : indices) {
     if (g_stop_signal.load() != 0) return 128 + g_stop_signal.load();
     const Result r = execute(dir, m, index, values[static_cast<std::size_t>(index)]);
