@@ -214,7 +214,11 @@ add_test(NAME sweep.untrusted
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/untrusted_sweep.sh $<TARGET_FILE:ptnsb>)
 add_test(NAME sweep.plot
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/plot_sweep.sh $<TARGET_FILE:ptnsb>)
-set_tests_properties(sweep.serial sweep.parallel sweep.untrusted sweep.plot PROPERTIES LABELS sweep
+# The batch engine (and parallel's --batch tasks) against the serial engine, resume, refusals,
+# SIGINT.
+add_test(NAME sweep.batch
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/batch_sweep.sh $<TARGET_FILE:ptnsb>)
+set_tests_properties(sweep.serial sweep.parallel sweep.untrusted sweep.plot sweep.batch PROPERTIES LABELS sweep
   TIMEOUT 300)
 add_test(NAME slurm.sweep
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep.sh $<TARGET_FILE:ptnsb>)
