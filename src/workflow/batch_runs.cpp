@@ -38,8 +38,8 @@ constexpr std::size_t kMaxBlockWorlds = 256;
 // A world's memory beyond what estimate_outputs() counts for a run of its followers: Box2D's
 // world (its stack allocator alone is 100 kB), the stepper's stages and the metrics. The peak
 // RSS (/usr/bin/time -f %M) of `ptnsb sweep --engine batch --jobs 1` over 256 against 1 run of
-// paper-random-starts (0.1 s) grew by 131 kB a world, whose estimate is 8.5 kB; of 144 followers
-// of crowd-permutation by 323 kB, estimated 307 kB. Rounded up from the first.
+// paper-random-starts (0.1 s) grew by 131 kB a world, whose estimate is 9 kB; of 144 followers
+// of crowd-permutation by 323 kB, estimated 324 kB. Rounded up from the first.
 constexpr double kBatchWorldBytes = 150e3;
 // Each Batch::step call is sized to take about this long, so that a stop is honoured within it.
 constexpr double kStepCallSeconds = 0.1;
