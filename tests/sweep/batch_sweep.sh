@@ -5,9 +5,9 @@
 # command line, for sweeps with repeats over a random network's seed and an axis, over crowds of two
 # sizes (two Batches in one block), and with runs failing --fail-on-contact; a resume of a
 # directory some of whose runs forked children did; --retry-failed; the refusal, at load, of a
-# sweep that keeps a trajectory (or asks for --every, or --batch without parallel or slurm); and
-# SIGINT while a run steps: the runs that ended are kept, the one stepping is discarded and logged
-# interrupted, nothing partial is left. Every wait is on an event (tests/shell/event_wait.sh).
+# sweep that keeps a trajectory (or asks for --every, or --batch without parallel or slurm); Slurm's
+# array script with --batch; and SIGINT while a run steps: the runs that ended are kept, the one
+# stepping is discarded and logged interrupted, nothing partial is left. Every wait is on an event (tests/shell/event_wait.sh).
 # Usage: batch_sweep.sh PTNSB
 source "$(dirname "$0")/sweep_test_support.sh"
 scenes="$(cd "$(dirname "$0")/../../scenes" && pwd)"
@@ -115,6 +115,12 @@ grep -q '^2,false,"\[""0"", ""0""\]",failed,1,.*fail-on-contact: Box2D reported 
 sweep_and_collect "$work/lossy.yaml" "$work/lossy-parallel" --engine parallel --jobs 2 --chunk 4 --batch
 grep -q "sweep-task .*--batch" "$work/lossy-parallel.txt" || fail "no --batch task: $(cat "$work/lossy-parallel.txt")"
 same_runs "$work/lossy-serial" "$work/lossy-parallel"
+
+# Slurm's tasks with --batch: the array script runs `sweep-task DIR --batch`.
+"$ptnsb" sweep "$work/lossy.yaml" --out "$work/lossy-slurm" --engine slurm --chunk 3 --batch --emit-only \
+  >"$work/lossy-slurm.txt" 2>&1 || fail "slurm --emit-only --batch: $(cat "$work/lossy-slurm.txt")"
+grep -q "^exec .* sweep-task .*/lossy-slurm --batch --chunk 3 --task \"\$SLURM_ARRAY_TASK_ID\"$" \
+  "$work/lossy-slurm/slurm/sweep.sbatch" || fail "sweep.sbatch: $(cat "$work/lossy-slurm/slurm/sweep.sbatch")"
 
 # --retry-failed runs exactly the two failed runs again, as batches.
 "$ptnsb" sweep "$work/contact.yaml" --out "$work/contact-batch" --engine batch --retry-failed \
