@@ -437,7 +437,8 @@ int run_sweep(const SweepDef& c) {
     install_signal_forwarding();
     // Default chunks: Slurm's array at most kMaxArrayTasks long; for GNU parallel about 10 jobs
     // per job slot, at most 20 runs each, since every job starts one more process (sweep-task,
-    // ~20 ms of CPU) beside its runs.
+    // ~20 ms of CPU) beside its runs; with --batch about 4 jobs per slot, at most 256 runs each
+    // (a batch engine's block), since a job's runs share its process.
     const long slots = c.jobs > 0 ? c.jobs : std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
     long chunk = c.chunk;
     switch (c.engine) {
@@ -446,7 +447,10 @@ int run_sweep(const SweepDef& c) {
       case SweepEngine::batch:
         return run_batch_engine(dir, m, pending, c.jobs);
       case SweepEngine::parallel:
-        if (chunk <= 0) chunk = std::clamp(m.runs / (10 * slots), 1L, 20L);
+        if (chunk <= 0) {
+          chunk = c.batch ? std::clamp(m.runs / (4 * slots), 1L, 256L)
+                          : std::clamp(m.runs / (10 * slots), 1L, 20L);
+        }
         return run_parallel(dir, m, c, chunk);
       case SweepEngine::slurm:
         if (chunk <= 0) chunk = (m.runs + kMaxArrayTasks - 1) / kMaxArrayTasks;
