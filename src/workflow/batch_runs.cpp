@@ -35,12 +35,6 @@ double seconds_since(BatchClock::time_point start) {
 // At most this many worlds at once: enough for every thread to have many, so that the block's
 // end waits little on its last world; more would only hold more runs' memory.
 constexpr std::size_t kMaxBlockWorlds = 256;
-// A world's memory beyond what estimate_outputs() counts for a run of its followers: Box2D's
-// world (its stack allocator alone is 100 kB), the stepper's stages and the metrics. The peak
-// RSS (/usr/bin/time -f %M) of `ptnsb sweep --engine batch --jobs 1` over 256 against 1 run of
-// paper-random-starts (0.1 s) grew by 131 kB a world, whose estimate is 9 kB; of 144 followers
-// of crowd-permutation by 323 kB, estimated 324 kB. Rounded up from the first.
-constexpr double kBatchWorldBytes = 150e3;
 // Each Batch::step call is sized to take about this long, so that a stop is honoured within it.
 constexpr double kStepCallSeconds = 0.1;
 
@@ -114,14 +108,6 @@ BatchRun prepare_batch_run(const Manifest& m, long index, const std::vector<std:
   if (run.refused_exit != 0) run.model.reset();
   run.seconds = seconds_since(start);
   return run;
-}
-
-// The memory a world of `model` holds while it steps: the run's estimate without outputs, and the
-// Batch's own share.
-double world_bytes(const Model& model) {
-  RunSize size = run_size_of(model);
-  size.every = 0;
-  return estimate_outputs(size).memory_bytes + kBatchWorldBytes;
 }
 
 // Writes the run's log and marker into `partial` and moves it into place; then reports it.
@@ -307,7 +293,7 @@ void run_batches(const fs::path& dir, const Manifest& m,
                           report);
         continue;
       }
-      bytes += world_bytes(*run.model);
+      bytes += world_memory_bytes(*run.model, true);
       block.push_back(std::move(run));
     }
     // One Batch per follower count (a Batch's worlds share one), in the order of their first run.

@@ -105,11 +105,14 @@ constexpr double kViewerMemoryCopies = 4;
 
 // One world of a Batch besides its followers: what a run's estimate leaves out, as a process has
 // it once. `PYTHONPATH=build/release/python python3 tests/bench/batch_memory.py` (the resident
-// memory 256 worlds add, per world, after each ran to its end): 106.6 kB per world of paper (4
-// followers, whose share of the estimate is 9 kB) with Box2D and 32.6 kB with the integrator;
-// 247.5 and 107.9 kB on crowd-permutation (100 followers, 211 kB of estimate). A b2World holds a
-// 100 kB stack allocator, which a small world touches most of. Rounded up.
-constexpr double kBox2DWorldFixedBytes = 120e3;
+// memory 1024 worlds add, per world, after each ran to its end): 106.5 kB per world of paper (4
+// followers, whose share of the estimate is 9 kB) with Box2D and 32.5 kB with the integrator;
+// 247.1 and 107.5 kB on crowd-permutation (100 followers, 211 kB of estimate). The peak RSS
+// (/usr/bin/time -f %M) of `ptnsb sweep --engine batch --jobs 1` over 256 against 1 run of
+// paper-random-starts (0.1 s), each world's folder written as it ends, grew by 131 kB a world; of
+// 144 followers of crowd-permutation by 323 kB, estimated 324 kB. A b2World holds a 100 kB stack
+// allocator, which a small world touches most of. Rounded up from the sweep's.
+constexpr double kBox2DWorldFixedBytes = 150e3;
 constexpr double kIntegratorWorldFixedBytes = 40e3;
 
 // A number from the environment, or NaN when the variable is unset or not a number.
