@@ -104,6 +104,11 @@ if(PTNSB_BUILD_TESTS)
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 600)
+  # Box2D's step timers are ptnsb's in the module too (src/plant/box2d_timer.cpp): opened by
+  # dlopen, the module comes before its dependency libbox2d.so where that library's calls bind.
+  add_test(NAME python.box2d_timers COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/box2d_timers.sh
+    $<TARGET_FILE:ptnsb_python> ${Python3_EXECUTABLE} -c "import ptnsb")
+  set_tests_properties(python.box2d_timers PROPERTIES ENVIRONMENT "${python_env}")
   # examples/plot_fig3.py, run so that it keeps working; it writes the PNG here.
   add_test(NAME example.plot_fig3
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/plot_fig3.py

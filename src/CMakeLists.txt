@@ -125,7 +125,7 @@ add_library(ptnsb_checks STATIC checks/assumptions.cpp checks/leader_path.cpp
 target_link_libraries(ptnsb_checks PUBLIC ptnsb_sim PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 
 add_library(ptnsb_plant STATIC
-  plant/box2d_plant.cpp plant/box2d_simulation.cpp plant/contact_listener.cpp
+  plant/box2d_plant.cpp plant/box2d_simulation.cpp plant/box2d_timer.cpp plant/contact_listener.cpp
   plant/formation_plugin.cpp)
 target_link_libraries(ptnsb_plant PUBLIC ptnsb_sim box2d::box2d PRIVATE $<BUILD_INTERFACE:ptnsb_warnings>)
 

@@ -70,7 +70,7 @@ gtest_discover_tests(ptnsb_sim_tests DISCOVERY_TIMEOUT 60)
 
 # Many worlds in one process (ptnsb/runner/batch.hpp): its own small program, so that it builds
 # without every other test.
-add_executable(ptnsb_batch_tests batch_test.cpp)
+add_executable(ptnsb_batch_tests batch_test.cpp box2d_timer_test.cpp)
 target_link_libraries(ptnsb_batch_tests PRIVATE ptnsb_runner ptnsb_scene GTest::gtest_main
   ptnsb_warnings)
 gtest_discover_tests(ptnsb_batch_tests DISCOVERY_TIMEOUT 60)
@@ -78,6 +78,16 @@ gtest_discover_tests(ptnsb_batch_tests DISCOVERY_TIMEOUT 60)
 # The layering rule (tests/layering/check_layers.cmake): a wrong include fails this test.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.cmake)
+
+# Box2D's step timers are ptnsb's (src/plant/box2d_timer.cpp) in the program and in the test
+# programs that link the plant layer: libbox2d.so's calls to b2Timer bind to theirs
+# (the Python module's: python/CMakeLists.txt, python.box2d_timers).
+add_test(NAME box2d_timers.ptnsb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/box2d_timers.sh
+  $<TARGET_FILE:ptnsb> $<TARGET_FILE:ptnsb> --version)
+foreach(program ptnsb_tests ptnsb_batch_tests)
+  add_test(NAME box2d_timers.${program} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/box2d_timers.sh
+    $<TARGET_FILE:${program}> $<TARGET_FILE:${program}> --gtest_list_tests)
+endforeach()
 
 # `ptnsb --version`: exit 0 and the project's version.
 add_test(NAME app.version COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:ptnsb>

@@ -9,6 +9,8 @@
 #include <box2d/b2_polygon_shape.h>
 #include <cmath>
 
+#include "plant/box2d_timer.hpp"
+
 namespace ptnsb {
 
 std::vector<b2Body*> create_follower_bodies(b2World& world, const Model& model,
@@ -107,6 +109,8 @@ static_assert(static_cast<float>(kMaxRotationPerStep) == static_cast<float>(b2_m
 Box2DPlant::Box2DPlant(const Model& model, const PlantDef& def)
     : def_(def), owned_world_(std::make_unique<b2World>(b2Vec2(0.0f, 0.0f))) {
   world_ = owned_world_.get();
+  // Box2D's step timers are ptnsb's, reading 0 (box2d_timer.cpp); naming them links them in.
+  static_cast<void>(box2d_timers_read_zero());
   // A body that Box2D puts to sleep has its velocity zeroed after the step; the controller sets
   // velocities every step, so sleeping would only add a one-step lag on slow followers.
   world_->SetAllowSleeping(false);
