@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -29,6 +30,10 @@ void expect_grid_matches_brute_force(const std::vector<Vec2>& points, double R) 
     const NeighbourGrid::Nearest slow = reference::nearest_brute_force(points, i);
     ASSERT_EQ(fast.index, slow.index) << "point " << i;
     ASSERT_EQ(fast.distance, slow.distance) << "point " << i;
+    // The scan the controller uses for a few followers: the grid's answer, bit for bit.
+    const NeighbourGrid::Nearest scanned = nearest_by_scan(points, i);
+    ASSERT_EQ(scanned.index, fast.index) << "point " << i;
+    ASSERT_EQ(scanned.distance, fast.distance) << "point " << i;
     // Searched from a guess (none, itself, the answer, the second to fifth nearest, a neighbour in
     // index, a far one): the same point and distance, ties to the lowest index too (the lattices
     // below are full of ties).
@@ -85,6 +90,24 @@ TEST(NeighbourGrid, AgreesWithBruteForceAtExactlyR) {
   // A sparse cloud far apart: the grid grows its cells but stays exact.
   std::vector<Vec2> sparse = {{0, 0}, {1e4, 0}, {1e4, 0.5}, {-3e3, 7e3}, {0.5, 0}};
   expect_grid_matches_brute_force(sparse, 0.5);
+}
+
+TEST(NeighbourGrid, ScanAgreesWithTheGridOnPointsThatAreNotFinite) {
+  // Not finite points are never nearest, and have none; ties (0 and 4 from 1) go to the lowest
+  // index.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<Vec2> points = {{0, 0}, {1, 0}, {nan, 0}, {inf, 1}, {2, 0}, {0.5, -inf}};
+  NeighbourGrid grid;
+  grid.build(points, 0.5);
+  for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+    const NeighbourGrid::Nearest fast = grid.nearest(i);
+    const NeighbourGrid::Nearest scanned = nearest_by_scan(points, i);
+    EXPECT_EQ(scanned.index, fast.index) << "point " << i;
+    EXPECT_EQ(scanned.distance, fast.distance) << "point " << i;
+  }
+  EXPECT_EQ(nearest_by_scan(points, 1).index, 0);
+  EXPECT_EQ(nearest_by_scan(points, 2).index, -1);
 }
 
 TEST(ThreadPool, CoversEveryIndexOnceWithAStaticSplit) {

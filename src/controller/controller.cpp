@@ -45,8 +45,17 @@ StepGains gains_at(const Model& model, double t) {
   return gains;
 }
 
+// Whether compute_commands finds each nearest follower by nearest_by_scan() (a few followers, and
+// no `neighbours: all`, whose within-R query needs the grid) rather than by the grid, which is
+// then not built: the same neighbour, bit for bit.
+bool nearest_by_scan_only(const Model& model) {
+  const Parameters& p = model.params;
+  const bool all = p.neighbours == NeighbourRule::all && p.avoidance;
+  return !all && static_cast<std::size_t>(model.follower_count()) <= kNearestByScanMax;
+}
+
 FollowerCommand command_for(const Model& model, const State& state, const NeighbourGrid& grid,
-                            const StepGains& gains, int i) {
+                            bool by_scan, const StepGains& gains, int i) {
   const Parameters& p = model.params;
   const double dt = model.dt;
   FollowerCommand cmd;
@@ -60,8 +69,9 @@ FollowerCommand command_for(const Model& model, const State& state, const Neighb
   // (6): collision avoidance against the nearest other follower p*_i (the paper's rule), or
   // against every follower within R (below).
   AvoidanceVelocity avoidance;
-  const NeighbourGrid::Nearest nearest =
-      model.follower_count() > 1 ? grid.nearest(i) : NeighbourGrid::Nearest{};
+  const NeighbourGrid::Nearest nearest = model.follower_count() <= 1 ? NeighbourGrid::Nearest{}
+                                         : by_scan ? nearest_by_scan(state.position, i)
+                                                   : grid.nearest(i);
   // No neighbour: N = 1, or positions that are not finite (the run's check reports those).
   if (nearest.index >= 0) {
     cmd.nearest = nearest.index;
@@ -224,12 +234,13 @@ void compute_commands(const Model& model, const State& state, ControllerWorkspac
                                 ", own positions " + std::to_string(state.own_position.size()) +
                                 " (or none)");
   }
-  if (n > 1) workspace.grid.build(state.position, model.params.R);
+  const bool by_scan = nearest_by_scan_only(model);
+  if (n > 1 && !by_scan) workspace.grid.build(state.position, model.params.R);
   const StepGains gains = gains_at(model, state.time);
   const NeighbourGrid& grid = workspace.grid;
   auto block = [&](std::int64_t begin, std::int64_t end) {
     for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
-      out[i] = command_for(model, state, grid, gains, i);
+      out[i] = command_for(model, state, grid, by_scan, gains, i);
     }
   };
   for_each_follower(workspace.pool.get(), n, block);

@@ -40,7 +40,9 @@ void describe_followers(const Model& model, const State& state, ControllerWorksp
                                 ", estimates " + std::to_string(state.estimate.size()));
   }
   const Parameters& p = model.params;
-  if (n > 1) workspace.grid.build(state.position, p.R);
+  // A few followers: each nearest by a scan, the grid's neighbour bit for bit, without the grid.
+  const bool by_scan = count <= kNearestByScanMax;
+  if (n > 1 && !by_scan) workspace.grid.build(state.position, p.R);
   const double decay = observer_unit_decay(p, state.time, model.dt);
   const NeighbourGrid& grid = workspace.grid;
   for_each_follower(workspace.pool.get(), n, [&](std::int64_t begin, std::int64_t end) {
@@ -48,7 +50,8 @@ void describe_followers(const Model& model, const State& state, ControllerWorksp
       FollowerCommand cmd;
       cmd.next_estimate = observer_step_with_decay(model, state, i, decay);
       if (n > 1) {
-        const NeighbourGrid::Nearest nearest = grid.nearest(i);
+        const NeighbourGrid::Nearest nearest =
+            by_scan ? nearest_by_scan(state.position, i) : grid.nearest(i);
         if (nearest.index >= 0) {
           cmd.nearest = nearest.index;
           cmd.nearest_distance = nearest.distance;

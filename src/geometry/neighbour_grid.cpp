@@ -147,4 +147,23 @@ NeighbourGrid::Nearest NeighbourGrid::nearest(int i, int hint) const {
   return {best, std::sqrt(best_d2)};
 }
 
+NeighbourGrid::Nearest nearest_by_scan(std::span<const Vec2> points, int i) {
+  const Vec2& p = points[static_cast<std::size_t>(i)];
+  if (!p.allFinite()) return {};
+  // As NeighbourGrid::scan() compares them: the same squared distances, so the same winner.
+  double best_d2 = kInfinity;
+  int best = -1;
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    if (static_cast<int>(j) == i) continue;
+    const double d2 = (points[j] - p).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = static_cast<int>(j);
+    }
+  }
+  NeighbourGrid::Nearest out;
+  if (best >= 0) out = {best, std::sqrt(best_d2)};
+  return out;
+}
+
 }  // namespace ptnsb

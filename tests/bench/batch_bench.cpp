@@ -1,13 +1,15 @@
 // ptnsb_batch_bench: environment steps per second (world-steps/s) of a Batch of the paper scene
 // (4 followers) at W worlds, on 1 and 2 threads, on both plants. Prints a Markdown table.
 //
-//   ptnsb_batch_bench [--steps K] [--repeats R] [--sizes 1,64,1024]
+//   ptnsb_batch_bench [--steps K] [--repeats R] [--sizes 1,64,1024] [--plants box2d,integrator]
+//                     [--threads 1,2]
 //
-// --sizes are the world counts. Each cell makes the batch (not timed: compiling the worlds and
-// making their plants), then times one Batch::step(K) of every world (K below the scene's 6000
-// steps, so no world ends); medians of R repeats, each a new batch. env steps/s is by the wall
-// clock; env steps per CPU-s by the process's CPU time (all threads), which a shared machine's
-// other jobs do not inflate: at T threads on T free cores, env steps/s would be about T times it.
+// --sizes are the world counts, --plants the plants and --threads the thread counts measured. Each
+// cell makes the batch (not timed: compiling the worlds and making their plants), then times one
+// Batch::step(K) of every world (K below the scene's 6000 steps, so no world ends); medians of R
+// repeats, each a new batch. env steps/s is by the wall clock; env steps per CPU-s by the process's
+// CPU time (all threads), which a shared machine's other jobs do not inflate: at T threads on T
+// free cores, env steps/s would be about T times it.
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -48,6 +50,17 @@ Timing timed_batch(int worlds, int threads, ptnsb::BatchPlant plant, long steps)
   return timing;
 }
 
+// The comma-separated items of `list`.
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> items;
+  for (std::size_t p = 0; p != std::string::npos;) {
+    const std::size_t q = list.find(',', p);
+    items.push_back(list.substr(p, q == std::string::npos ? q : q - p));
+    p = q == std::string::npos ? q : q + 1;
+  }
+  return items;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -55,7 +68,37 @@ int main(int argc, char** argv) {
   args.steps = 1000;
   args.repeats = 1;
   args.sizes = {"1", "64", "1024"};
-  if (!ptnsb::bench::read_shared_options(argc, argv, args)) return 2;
+  std::vector<ptnsb::BatchPlant> plants = {ptnsb::BatchPlant::box2d, ptnsb::BatchPlant::integrator};
+  std::vector<int> thread_counts = {1, 2};
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    bool known = true;
+    if (arg == "--plants" && a + 1 < argc) {
+      plants.clear();
+      for (const std::string& plant : split_list(argv[++a])) {
+        if (plant == "box2d") {
+          plants.push_back(ptnsb::BatchPlant::box2d);
+        } else if (plant == "integrator") {
+          plants.push_back(ptnsb::BatchPlant::integrator);
+        } else {
+          std::fprintf(stderr, "--plants: expected box2d or integrator, got '%s'\n", plant.c_str());
+          known = false;
+        }
+      }
+    } else if (arg == "--threads" && a + 1 < argc) {
+      thread_counts.clear();
+      for (const std::string& t : split_list(argv[++a])) thread_counts.push_back(std::stoi(t));
+    } else {
+      known = ptnsb::bench::read_shared_option(argc, argv, &a, args);
+    }
+    if (!known) {
+      std::fprintf(stderr,
+                   "usage: %s [--steps K] [--repeats R] [--sizes 1,64,1024] "
+                   "[--plants box2d,integrator] [--threads 1,2]\n",
+                   argv[0]);
+      return 2;
+    }
+  }
   std::printf(
       "paper scene (4 followers), %ld steps per world, repeats: %d, medians; "
       "env steps/s = world-steps per second of Batch::step\n\n",
@@ -63,10 +106,10 @@ int main(int argc, char** argv) {
   std::printf(
       "| plant | worlds | threads | env steps/s | ns per env step | env steps per CPU-s |\n"
       "|---|---|---|---|---|---|\n");
-  for (const ptnsb::BatchPlant plant : {ptnsb::BatchPlant::box2d, ptnsb::BatchPlant::integrator}) {
+  for (const ptnsb::BatchPlant plant : plants) {
     for (const std::string& size : args.sizes) {
       const int worlds = std::stoi(size);
-      for (const int threads : {1, 2}) {
+      for (const int threads : thread_counts) {
         std::vector<double> wall, cpu;
         for (int r = 0; r < args.repeats; ++r) {
           const Timing timing = timed_batch(worlds, threads, plant, args.steps);

@@ -1,7 +1,9 @@
 #pragma once
 /// Nearest-neighbour queries for the collision-avoidance behaviour (6), near O(N) per step.
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "ptnsb/geometry/vec2.hpp"
@@ -45,6 +47,15 @@ class NeighbourGrid {
   std::vector<std::int64_t> point_cell_;
   std::vector<std::int64_t> scratch_;
 };
+
+/// Up to this many points, nearest_by_scan() is quicker than building the grid and searching it
+/// (the paper's 4 followers: no cells to fill or rings to search).
+inline constexpr std::size_t kNearestByScanMax = 16;
+
+/// NeighbourGrid::nearest(i) of the same points, bit for bit, by scanning every other point in
+/// index order: the one of least squared distance (ties: the lowest index), at the square root
+/// of it; none for a point i that is not finite (a point that is not finite is never nearest).
+NeighbourGrid::Nearest nearest_by_scan(std::span<const Vec2> points, int i);
 
 template <class Fn>
 void NeighbourGrid::for_each_within(int i, double radius, Fn&& fn) const {
