@@ -2,9 +2,11 @@
 // (4 followers) at W worlds, on 1 and 2 threads, on both plants. Prints a Markdown table.
 //
 //   ptnsb_batch_bench [--steps K] [--repeats R] [--sizes 1,64,1024] [--plants box2d,integrator]
-//                     [--threads 1,2]
+//                     [--threads 1,2] [--one-step-calls]
 //
-// --sizes are the world counts, --plants the plants and --threads the thread counts measured. Each
+// --sizes are the world counts, --plants the plants and --threads the thread counts measured.
+// --one-step-calls times K calls of Batch::step(1) instead of one Batch::step(K): a learning
+// loop's env.step, which python/bench/batch_step_bench.py times from Python in the same way. Each
 // cell makes the batch (not timed: compiling the worlds and making their plants), then times one
 // Batch::step(K) of every world (K below the scene's 6000 steps, so no world ends); medians of R
 // repeats, each a new batch. env steps/s is by the wall clock; env steps per CPU-s by the process's
@@ -34,15 +36,22 @@ struct Timing {
   double wall = 0, cpu = 0;
 };
 
-// Wall and CPU seconds of one step(steps) of a new batch of `worlds` worlds of the paper scene.
-Timing timed_batch(int worlds, int threads, ptnsb::BatchPlant plant, long steps) {
+// Wall and CPU seconds of one step(steps), or of `steps` calls of step(1), of a new batch of
+// `worlds` worlds of the paper scene.
+Timing timed_batch(int worlds, int threads, ptnsb::BatchPlant plant, long steps,
+                   bool one_step_calls) {
   ptnsb::WorldsDef def;
   def.source = "paper";
   def.worlds = worlds;
   ptnsb::Batch batch({ptnsb::compile_worlds(def), threads, plant});
   const double cpu_start = cpu_seconds();
   const auto start = std::chrono::steady_clock::now();
-  const long taken = batch.step(steps);
+  long taken = 0;
+  if (one_step_calls) {
+    for (long k = 0; k < steps; ++k) taken += batch.step(1);
+  } else {
+    taken = batch.step(steps);
+  }
   Timing timing;
   timing.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   timing.cpu = cpu_seconds() - cpu_start;
@@ -70,6 +79,7 @@ int main(int argc, char** argv) {
   args.sizes = {"1", "64", "1024"};
   std::vector<ptnsb::BatchPlant> plants = {ptnsb::BatchPlant::box2d, ptnsb::BatchPlant::integrator};
   std::vector<int> thread_counts = {1, 2};
+  bool one_step_calls = false;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     bool known = true;
@@ -88,21 +98,23 @@ int main(int argc, char** argv) {
     } else if (arg == "--threads" && a + 1 < argc) {
       thread_counts.clear();
       for (const std::string& t : split_list(argv[++a])) thread_counts.push_back(std::stoi(t));
+    } else if (arg == "--one-step-calls") {
+      one_step_calls = true;
     } else {
       known = ptnsb::bench::read_shared_option(argc, argv, &a, args);
     }
     if (!known) {
       std::fprintf(stderr,
                    "usage: %s [--steps K] [--repeats R] [--sizes 1,64,1024] "
-                   "[--plants box2d,integrator] [--threads 1,2]\n",
+                   "[--plants box2d,integrator] [--threads 1,2] [--one-step-calls]\n",
                    argv[0]);
       return 2;
     }
   }
   std::printf(
-      "paper scene (4 followers), %ld steps per world, repeats: %d, medians; "
+      "paper scene (4 followers), %ld steps per world%s, repeats: %d, medians; "
       "env steps/s = world-steps per second of Batch::step\n\n",
-      args.steps, args.repeats);
+      args.steps, one_step_calls ? " as that many calls of step(1)" : " in one step()", args.repeats);
   std::printf(
       "| plant | worlds | threads | env steps/s | ns per env step | env steps per CPU-s |\n"
       "|---|---|---|---|---|---|\n");
@@ -112,7 +124,7 @@ int main(int argc, char** argv) {
       for (const int threads : thread_counts) {
         std::vector<double> wall, cpu;
         for (int r = 0; r < args.repeats; ++r) {
-          const Timing timing = timed_batch(worlds, threads, plant, args.steps);
+          const Timing timing = timed_batch(worlds, threads, plant, args.steps, one_step_calls);
           wall.push_back(timing.wall);
           cpu.push_back(timing.cpu);
         }
