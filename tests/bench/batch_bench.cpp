@@ -114,7 +114,8 @@ int main(int argc, char** argv) {
   std::printf(
       "paper scene (4 followers), %ld steps per world%s, repeats: %d, medians; "
       "env steps/s = world-steps per second of Batch::step\n\n",
-      args.steps, one_step_calls ? " as that many calls of step(1)" : " in one step()", args.repeats);
+      args.steps, one_step_calls ? " as that many calls of step(1)" : " in one step()",
+      args.repeats);
   std::printf(
       "| plant | worlds | threads | env steps/s | ns per env step | env steps per CPU-s |\n"
       "|---|---|---|---|---|---|\n");

@@ -1,6 +1,8 @@
 #pragma once
 /// Box2D as the plant (1): circular dynamic bodies whose velocity the closed loop sets each step,
 /// and Box2D's own contact reports as the collision check that does not trust the controller.
+/// Box2D's step timers are ptnsb's, reading 0 (src/plant/box2d_timer.cpp): b2World's profile is
+/// all zeros in any program that links this layer.
 #include <box2d/b2_world.h>
 
 #include <memory>

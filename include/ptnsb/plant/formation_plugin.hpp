@@ -18,6 +18,9 @@
 ///
 /// It is a thin facade over the closed-loop Stepper (ptnsb/sim/stepper.hpp) on a Box2DPlant of the
 /// user's bodies: before_step() is Stepper::prepare(), after_step() is Stepper::commit().
+///
+/// A program that links ptnsb's plant layer gets ptnsb's b2Timer, whose time reads 0
+/// (src/plant/box2d_timer.cpp): that program's b2World::GetProfile() then reads 0 too.
 #include <box2d/b2_body.h>
 
 #include <memory>
