@@ -139,6 +139,40 @@ TEST(Batch, EachWorldOfANoisyCrowdIsTheSceneRunAloneAtOneAndTwoThreads) {
   }
 }
 
+TEST(Batch, WorldsThatShareAModelAreEachTheSceneRunAlone) {
+  // Four worlds of one Model share its per-step values (u_L(t) and w(t) of the paper's formulas,
+  // the prescribed gains): whichever reaches a step first computes them for the others. Stepped
+  // in uneven chunks, so that one world is many steps ahead of another on two threads, every
+  // world is still the scene alone, bit for bit, at every sample compared.
+  const AloneRun alone = run_alone("paper", {}, BatchPlant::integrator);
+  for (const BatchPlant plant : {BatchPlant::box2d, BatchPlant::integrator}) {
+    const AloneRun& expected =
+        plant == BatchPlant::integrator ? alone : run_alone("paper", {}, BatchPlant::box2d);
+    for (const int threads : {1, 2}) {
+      WorldsDef def;
+      def.source = "paper";
+      def.worlds = 4;
+      const auto models = compile_worlds(def);
+      ASSERT_EQ(models[0], models[3]);  // one Model
+      Batch batch({models, threads, plant});
+      long step = 0;
+      for (const long chunk : {1L, 7L, 500L, 1L, 1492L, 3999L}) {
+        batch.step(chunk);
+        step += chunk;
+        for (int w = 0; w < batch.worlds(); ++w) {
+          ASSERT_EQ(world_positions(batch, w), expected.samples[static_cast<std::size_t>(step)])
+              << "world " << w << ", step " << step << ", threads " << threads;
+        }
+      }
+      ASSERT_TRUE(batch.all_done());
+      for (int w = 0; w < batch.worlds(); ++w) {
+        EXPECT_EQ(batch.verdict(w).metrics.max_formation_error_final,
+                  expected.metrics.max_formation_error_final);
+      }
+    }
+  }
+}
+
 TEST(Batch, AWorldsSeedSetsTheSeedOfEverySectionTheSceneHasAndAddsNone) {
   WorldsDef lossy;
   lossy.source = "paper-lossy";

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/shared_step_values.hpp"
 #include "base/thread_pool.hpp"
 #include "ptnsb/controller/behaviours.hpp"
 #include "ptnsb/controller/observer.hpp"
@@ -52,6 +53,17 @@ bool nearest_by_scan_only(const Model& model) {
   const Parameters& p = model.params;
   const bool all = p.neighbours == NeighbourRule::all && p.avoidance;
   return !all && static_cast<std::size_t>(model.follower_count()) <= kNearestByScanMax;
+}
+
+// gains_at(model, state.time), read from `shared` when another world of the Model has reached
+// this step (with state.time = model.time_at(state.step): the same t, so the same bits).
+StepGains shared_gains_at(const Model& model, const State& state, SharedStepValues& shared) {
+  const SharedStepValues::Values v = shared.get(state.step, [&] {
+    const StepGains g = gains_at(model, state.time);
+    return SharedStepValues::Values{g.observer_unit_decay, g.avoidance, g.formation_free,
+                                    g.formation_latched};
+  });
+  return {v[0], v[1], v[2], v[3]};
 }
 
 FollowerCommand command_for(const Model& model, const State& state, const NeighbourGrid& grid,
@@ -236,7 +248,9 @@ void compute_commands(const Model& model, const State& state, ControllerWorkspac
   }
   const bool by_scan = nearest_by_scan_only(model);
   if (n > 1 && !by_scan) workspace.grid.build(state.position, model.params.R);
-  const StepGains gains = gains_at(model, state.time);
+  const StepGains gains = workspace.shared_gains && state.time == model.time_at(state.step)
+                              ? shared_gains_at(model, state, *workspace.shared_gains)
+                              : gains_at(model, state.time);
   const NeighbourGrid& grid = workspace.grid;
   auto block = [&](std::int64_t begin, std::int64_t end) {
     for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {

@@ -4,9 +4,11 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <map>
 #include <stdexcept>
 #include <utility>
 
+#include "base/shared_step_values.hpp"
 #include "base/thread_pool.hpp"
 #include "ptnsb/controller/nominal_controller.hpp"
 #include "ptnsb/model/compile.hpp"
@@ -109,9 +111,31 @@ Batch::Batch(BatchDef def) : plant_(def.plant) {
     start(*worlds_.back(), std::move(def.models[w]));
     gather(static_cast<int>(w));
   }
+  share_step_values();
 }
 
 Batch::~Batch() = default;
+
+// The worlds that share a Model share its per-step values (Stepper::share_step_values): what the
+// first of them computes at a step, the others read, the bits they would have computed. A Model
+// of one world has none.
+void Batch::share_step_values() {
+  std::map<const Model*, int> worlds_of;
+  for (const auto& world : worlds_) ++worlds_of[world->model.get()];
+  std::map<const Model*,
+           std::pair<std::shared_ptr<SharedStepValues>, std::shared_ptr<SharedStepValues>>>
+      tables;
+  for (const auto& world : worlds_) {
+    const Model* model = world->model.get();
+    if (worlds_of[model] < 2) continue;
+    auto& [inputs, gains] = tables[model];
+    if (!inputs) {
+      inputs = std::make_shared<SharedStepValues>(model->step_count());
+      gains = std::make_shared<SharedStepValues>(model->step_count());
+    }
+    world->stepper->share_step_values(inputs, gains);
+  }
+}
 
 int Batch::threads() const {
   return pool_->threads();
@@ -146,6 +170,7 @@ void Batch::reset(std::optional<std::vector<std::shared_ptr<const Model>>> model
     start(world, models ? std::move((*models)[w]) : world.model);
     gather(static_cast<int>(w));
   }
+  share_step_values();
 }
 
 void Batch::gather(int w) {
@@ -183,8 +208,11 @@ long Batch::step(long n, std::span<const Vec2> commands) {
       worlds_[w]->external->set(commands.subspan(w * per_world, per_world));
     }
   }
-  // The worlds still running, handed out one at a time to whichever thread is free: a world is
-  // stepped by one task, so the thread count and the order change no bit.
+  // The worlds still running, handed out a run of neighbours at a time to whichever thread is
+  // free: a world is stepped by one task, so the thread count and the order change no bit. Runs of
+  // neighbours, so that two threads seldom write the same cache lines of the gathered arrays (a
+  // world's positions are 64 bytes, its done flag one) and take the counter less often; a few per
+  // thread, so that the threads end together.
   std::vector<int> live;
   for (std::size_t w = 0; w < worlds_.size(); ++w) {
     if (!worlds_[w]->done) live.push_back(static_cast<int>(w));
@@ -193,29 +221,34 @@ long Batch::step(long n, std::span<const Vec2> commands) {
   std::atomic<std::size_t> next{0};
   std::atomic<long> taken{0};
   std::vector<std::exception_ptr> errors(live.size());
+  const std::size_t run = std::clamp<std::size_t>(
+      live.size() / (8 * static_cast<std::size_t>(pool_->threads())), 1, 16);
   const auto run_worlds = [&](std::int64_t, std::int64_t) {
     long mine = 0;
-    for (std::size_t k = next++; k < live.size(); k = next++) {
-      const int w = live[k];
-      World& world = *worlds_[static_cast<std::size_t>(w)];
-      try {
-        if (commands.empty()) {
-          mine += world.run(n);
-        } else {
-          // The commands replace the world's law for these steps; the law keeps its state.
-          const std::shared_ptr<NominalController> law = world.stepper->controller();
-          world.stepper->set_controller(world.external);
-          struct Restore {
-            Stepper& stepper;
-            const std::shared_ptr<NominalController>& law;
-            ~Restore() { stepper.set_controller(law); }
-          } restore{*world.stepper, law};
-          mine += world.run(n);
+    for (std::size_t first = next.fetch_add(run); first < live.size();
+         first = next.fetch_add(run)) {
+      for (std::size_t k = first; k < std::min(first + run, live.size()); ++k) {
+        const int w = live[k];
+        World& world = *worlds_[static_cast<std::size_t>(w)];
+        try {
+          if (commands.empty()) {
+            mine += world.run(n);
+          } else {
+            // The commands replace the world's law for these steps; the law keeps its state.
+            const std::shared_ptr<NominalController> law = world.stepper->controller();
+            world.stepper->set_controller(world.external);
+            struct Restore {
+              Stepper& stepper;
+              const std::shared_ptr<NominalController>& law;
+              ~Restore() { stepper.set_controller(law); }
+            } restore{*world.stepper, law};
+            mine += world.run(n);
+          }
+        } catch (...) {
+          errors[k] = std::current_exception();
         }
-      } catch (...) {
-        errors[k] = std::current_exception();
+        gather(w);
       }
-      gather(w);
     }
     taken += mine;
   };

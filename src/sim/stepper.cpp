@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "base/shared_step_values.hpp"
 #include "base/thread_pool.hpp"
 #include "ptnsb/model/compile.hpp"
 
@@ -140,6 +141,12 @@ void Stepper::set_controller(std::shared_ptr<NominalController> controller) {
   controller_ = std::move(law);
 }
 
+void Stepper::share_step_values(std::shared_ptr<SharedStepValues> inputs,
+                                std::shared_ptr<SharedStepValues> gains) {
+  shared_inputs_ = std::move(inputs);
+  workspace_.shared_gains = std::move(gains);
+}
+
 void Stepper::set_leader_input(std::optional<Vec2> input) {
   if (input && !input->allFinite()) {
     throw std::invalid_argument("Stepper::set_leader_input: expected a finite u_L, got (" +
@@ -163,12 +170,23 @@ std::string Stepper::evaluate_inputs() {
   const Model& m = model_;
   const long k = state_.step;
   const double t = state_.time;
+  std::optional<Vec2> shared_disturbance;  // w(t_k) read with u_L(t_k) from shared_inputs_
   if (leader_input_override_) {
     leader_input_ = *leader_input_override_;  // finite: set_leader_input() checked it
   } else if (m.leader_path) {
     // A recorded path: u_L held over the step is the mean of p_L' over it, so that the leader
     // is on the path at every step (commit() puts it there, without the round-off of a sum).
     leader_input_ = (m.leader_path->position(m.time_at(k + 1)) - m.leader_path->position(t)) / m.dt;
+  } else if (shared_inputs_ && !per_follower_disturbance_ && t == m.time_at(k)) {
+    // u_L(t_k) and the common w(t_k), as another world of the Model computed them at this step
+    // (the same formulas at the same t: the same bits), or computed here for the others.
+    const SharedStepValues::Values v = shared_inputs_->get(k, [&] {
+      return SharedStepValues::Values{
+          formulas_[leader_formulas_.x](t), formulas_[leader_formulas_.y](t),
+          formulas_[disturbance_formulas_.x](t), formulas_[disturbance_formulas_.y](t)};
+    });
+    leader_input_ = Vec2(v[0], v[1]);
+    shared_disturbance = Vec2(v[2], v[3]);
   } else {
     leader_input_ = Vec2(formulas_[leader_formulas_.x](t), formulas_[leader_formulas_.y](t));
   }
@@ -178,7 +196,9 @@ std::string Stepper::evaluate_inputs() {
                              leader_input_[c], c == 0 ? *m.leader_input.x : *m.leader_input.y);
     }
   }
-  if (!per_follower_disturbance_) {
+  if (shared_disturbance) {
+    std::fill(disturbance_.begin(), disturbance_.end(), *shared_disturbance);
+  } else if (!per_follower_disturbance_) {
     const Vec2 common(formulas_[disturbance_formulas_.x](t), formulas_[disturbance_formulas_.y](t));
     std::fill(disturbance_.begin(), disturbance_.end(), common);
   } else {

@@ -15,6 +15,11 @@ namespace ptnsb {
 /// FormationPlugin) makes one from its thread count; a workspace without one runs on the caller.
 class ThreadPool;
 
+/// Values that every world of one Model has at one step, computed by the first world that reaches
+/// the step (internal: src/base/shared_step_values.hpp). A Batch gives one to the worlds that
+/// share a Model.
+class SharedStepValues;
+
 /// Scratch memory reused across steps (the neighbour grid) and the threads the per-follower loop
 /// runs on. Holds no state of the run: the commands depend only on the model and the state, and are
 /// bit-identical for any thread count.
@@ -22,6 +27,9 @@ struct ControllerWorkspace {
   NeighbourGrid grid;
   /// Threads for the loop over followers; null runs it on the calling thread.
   std::shared_ptr<ThreadPool> pool;
+  /// The prescribed gains of each step, shared by the worlds of one Model (the same bits as
+  /// computing them: they are a pure function of the Model and the step); null: computed.
+  std::shared_ptr<SharedStepValues> shared_gains;
 };
 
 /// The nearest obstacle of follower i by gap within R (nearest_obstacle_by_gap), recorded in cmd:

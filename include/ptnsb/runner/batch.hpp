@@ -110,6 +110,7 @@ class Batch {
  private:
   struct World;
   void start(World& world, std::shared_ptr<const Model> model);
+  void share_step_values();
   void gather(int w);
   const World& world_at(int w) const;
 

@@ -99,6 +99,14 @@ class Stepper {
   /// steering the leader); std::nullopt returns to the formula. Throws std::invalid_argument for
   /// a non-finite input.
   void set_leader_input(std::optional<Vec2> input);
+  /// Tables shared with the other Steppers of the same Model, stepped in the same way (a Batch's
+  /// worlds that share one): `inputs` holds u_L(t_k) and w(t_k) of the formulas (when w is the
+  /// same for every follower and no leader path or set_leader_input() replaces them), `gains`
+  /// the paper's law's prescribed gains of step k. Whichever Stepper reaches a step first computes
+  /// it for the others, which read the bits they would have computed (the values are a pure
+  /// function of the Model and k). Null: computed by this Stepper alone.
+  void share_step_values(std::shared_ptr<SharedStepValues> inputs,
+                         std::shared_ptr<SharedStepValues> gains);
 
   /// The snapshot of the current step: State_k with the commands prepare() computed from it.
   Snapshot snapshot() const;
@@ -146,7 +154,8 @@ class Stepper {
   const Model& model_;
   Plant& plant_;
   State state_;
-  ControllerWorkspace workspace_;
+  ControllerWorkspace workspace_;                    // with the shared gains of share_step_values()
+  std::shared_ptr<SharedStepValues> shared_inputs_;  // share_step_values()'s u_L and w
   std::shared_ptr<NominalController> controller_;
   std::optional<Vec2> leader_input_override_;
   SafetyStage safety_;
