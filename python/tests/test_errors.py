@@ -117,15 +117,26 @@ def test_ctrl_c_stops_the_run_and_keeps_the_outputs(tmp_path):
     import json
     import threading
 
-    # About 3 s of stepping; a SIGINT-like interrupt arrives after 0.3 s.
-    scene = ptnsb.load_scene("paper-corrected", overrides={"duration": 300})
-    timer = threading.Timer(0.3, _thread.interrupt_main)
-    timer.start()
+    # 3e6 steps, far longer than the test lets it run; a SIGINT-like interrupt once the run has
+    # written its first rows (an event, not a time: how fast the run steps does not matter).
+    scene = ptnsb.load_scene("paper-corrected", overrides={"duration": 3000})
+    trajectory = tmp_path / "r/trajectory.csv"
+    finished = threading.Event()
+
+    def interrupt_once_stepping():
+        while not finished.is_set():
+            if trajectory.exists() and trajectory.stat().st_size > 0:
+                _thread.interrupt_main()
+                return
+
+    watcher = threading.Thread(target=interrupt_once_stepping)
+    watcher.start()
     try:
         with pytest.raises(KeyboardInterrupt):
             ptnsb.run(scene, out=tmp_path / "r", every=100)
     finally:
-        timer.cancel()
+        finished.set()
+        watcher.join()
     summary = json.loads((tmp_path / "r/summary.json").read_text())
     assert summary["status"] == "interrupted"
     assert 0 < summary["steps"] < scene.step_count
