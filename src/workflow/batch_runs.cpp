@@ -197,6 +197,7 @@ bool step_batch(const fs::path& dir, const Manifest& m, const BatchJudging& judg
                 const std::function<void(long, const AttemptEnd&)>& report) {
   BatchDef def;
   def.threads = threads;
+  def.time_worlds = true;  // summary.json's wall_seconds: the world's own steps
   for (const BatchRun* run : runs) def.models.push_back(run->model);
   Batch batch(std::move(def));
   long steps = 16;  // per call, adapted to kStepCallSeconds

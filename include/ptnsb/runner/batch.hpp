@@ -41,6 +41,9 @@ struct BatchDef {
   /// Results are bit-identical for any value.
   int threads = 1;
   BatchPlant plant = BatchPlant::box2d;
+  /// Measure each world's own stepping time (verdict().end.wall_seconds, else 0): two clock reads
+  /// per world and step() call, which a step(1) of small worlds would feel.
+  bool time_worlds = false;
 };
 
 /// How a world's run stands, and what it achieved so far.
@@ -48,7 +51,7 @@ struct WorldVerdict {
   bool done = false;  ///< the run has ended (its last step, or a monitor stopped it)
   /// How it ended (status completed while not done), its steps, threads and network counters, as
   /// run_simulation's RunEnd; wall_seconds is the wall time its steps took so far (on whichever
-  /// thread stepped it).
+  /// thread stepped it) with BatchDef::time_worlds, else 0.
   RunEnd end;
   /// summary.json's metrics (checks/run_metrics.hpp), as if the run ended at the current step:
   /// contacts, time_to_formation, max_formation_error_final, ...
@@ -111,10 +114,12 @@ class Batch {
  private:
   struct World;
   void start(World& world, std::shared_ptr<const Model> model);
+  void share_step_values();
   void gather(int w);
   const World& world_at(int w) const;
 
   BatchPlant plant_ = BatchPlant::box2d;
+  bool time_worlds_ = false;
   int followers_ = 0;
   std::vector<std::unique_ptr<World>> worlds_;
   std::unique_ptr<ThreadPool> pool_;
