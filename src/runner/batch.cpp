@@ -233,8 +233,9 @@ long Batch::step(long n, std::span<const Vec2> commands) {
       for (std::size_t k = first; k < std::min(first + run, live.size()); ++k) {
         const int w = live[k];
         World& world = *worlds_[static_cast<std::size_t>(w)];
-        // Two clock reads per world and call cost about a tenth of a small world's step(1): only
-        // when asked (BatchDef::time_worlds).
+        // Two clock reads per world and call: 11 % more time per env step with Box2D, 18 % with
+        // the integrator, on step(1) of 1024 paper worlds (ptnsb_batch_bench --one-step-calls
+        // --sizes 1024 --threads 1, with and without): only when asked (BatchDef::time_worlds).
         const auto started = time_worlds_ ? std::chrono::steady_clock::now()
                                           : std::chrono::steady_clock::time_point{};
         try {
