@@ -1,14 +1,16 @@
 // ptnsb_batch_bench: environment steps per second (world-steps/s) of a Batch of the paper scene
-// (4 followers) at W worlds, on 1 and 2 threads, on both plants. Prints a Markdown table.
+// (4 followers) or another at W worlds, on 1 and 2 threads, on both plants. Prints a Markdown
+// table.
 //
 //   ptnsb_batch_bench [--steps K] [--repeats R] [--sizes 1,64,1024] [--plants box2d,integrator]
-//                     [--threads 1,2] [--one-step-calls]
+//                     [--threads 1,2] [--scene paper] [--one-step-calls]
 //
-// --sizes are the world counts, --plants the plants and --threads the thread counts measured.
+// --sizes are the world counts, --plants the plants and --threads the thread counts measured;
+// --scene a shipped scene or a file (its every world the same).
 // --one-step-calls times K calls of Batch::step(1) instead of one Batch::step(K): a learning
 // loop's env.step, which python/bench/batch_step_bench.py times from Python in the same way. Each
 // cell makes the batch (not timed: compiling the worlds and making their plants), then times one
-// Batch::step(K) of every world (K below the scene's 6000 steps, so no world ends); medians of R
+// Batch::step(K) of every world (K below the scene's step count, so no world ends); medians of R
 // repeats, each a new batch. env steps/s is by the wall clock; env steps per CPU-s by the process's
 // CPU time (all threads), which a shared machine's other jobs do not inflate: at T threads on T
 // free cores, env steps/s would be about T times it.
@@ -37,11 +39,11 @@ struct Timing {
 };
 
 // Wall and CPU seconds of one step(steps), or of `steps` calls of step(1), of a new batch of
-// `worlds` worlds of the paper scene.
-Timing timed_batch(int worlds, int threads, ptnsb::BatchPlant plant, long steps,
-                   bool one_step_calls) {
+// `worlds` worlds of `scene`.
+Timing timed_batch(const std::string& scene, int worlds, int threads, ptnsb::BatchPlant plant,
+                   long steps, bool one_step_calls) {
   ptnsb::WorldsDef def;
-  def.source = "paper";
+  def.source = scene;
   def.worlds = worlds;
   ptnsb::Batch batch({ptnsb::compile_worlds(def), threads, plant});
   const double cpu_start = cpu_seconds();
@@ -80,6 +82,7 @@ int main(int argc, char** argv) {
   std::vector<ptnsb::BatchPlant> plants = {ptnsb::BatchPlant::box2d, ptnsb::BatchPlant::integrator};
   std::vector<int> thread_counts = {1, 2};
   bool one_step_calls = false;
+  std::string scene = "paper";
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     bool known = true;
@@ -98,6 +101,8 @@ int main(int argc, char** argv) {
     } else if (arg == "--threads" && a + 1 < argc) {
       thread_counts.clear();
       for (const std::string& t : split_list(argv[++a])) thread_counts.push_back(std::stoi(t));
+    } else if (arg == "--scene" && a + 1 < argc) {
+      scene = argv[++a];
     } else if (arg == "--one-step-calls") {
       one_step_calls = true;
     } else {
@@ -106,16 +111,17 @@ int main(int argc, char** argv) {
     if (!known) {
       std::fprintf(stderr,
                    "usage: %s [--steps K] [--repeats R] [--sizes 1,64,1024] "
-                   "[--plants box2d,integrator] [--threads 1,2] [--one-step-calls]\n",
+                   "[--plants box2d,integrator] [--threads 1,2] [--scene paper] "
+                   "[--one-step-calls]\n",
                    argv[0]);
       return 2;
     }
   }
   std::printf(
-      "paper scene (4 followers), %ld steps per world%s, repeats: %d, medians; "
+      "scene %s, %ld steps per world%s, repeats: %d, medians; "
       "env steps/s = world-steps per second of Batch::step\n\n",
-      args.steps, one_step_calls ? " as that many calls of step(1)" : " in one step()",
-      args.repeats);
+      scene.c_str(), args.steps,
+      one_step_calls ? " as that many calls of step(1)" : " in one step()", args.repeats);
   std::printf(
       "| plant | worlds | threads | env steps/s | ns per env step | env steps per CPU-s |\n"
       "|---|---|---|---|---|---|\n");
@@ -125,7 +131,8 @@ int main(int argc, char** argv) {
       for (const int threads : thread_counts) {
         std::vector<double> wall, cpu;
         for (int r = 0; r < args.repeats; ++r) {
-          const Timing timing = timed_batch(worlds, threads, plant, args.steps, one_step_calls);
+          const Timing timing =
+              timed_batch(scene, worlds, threads, plant, args.steps, one_step_calls);
           wall.push_back(timing.wall);
           cpu.push_back(timing.cpu);
         }
