@@ -3,7 +3,8 @@
 followers) and a crowd (crowd-permutation, 100 followers) as a Batch at W = 1, 64, 1024 and 16384
 worlds on 1 and 2 threads and both plants (ptnsb_batch_bench), beside a process per run (`ptnsb
 run` one after another, as the serial sweep engine starts them) and a Python loop over
-ptnsb.Simulation (one after another, each stepped to its end). Prints one Markdown table
+ptnsb.Simulation (one after another), every way stepping each world through the same first
+steps of the scene (1000 of the paper's, 100 of the crowd's). Prints one Markdown table
 (docs/benchmarks.md, "Many worlds in one process", "Every way in one run").
 
     PYTHONPATH=build/release/python python3 tests/bench/batch_table.py [--build build/release]
@@ -20,8 +21,8 @@ import sys
 import tempfile
 import time
 
-# scene, steps per world in a Batch's cell, runs of each loop
-SCENES = [("paper", 1000, 20), ("crowd-permutation", 20, 4)]
+# scene, steps per world (every way steps the same first steps of the scene), runs of each loop
+SCENES = [("paper", 1000, 20), ("crowd-permutation", 100, 10)]
 SIZES = "1,64,1024,16384"
 
 
@@ -37,16 +38,18 @@ def batch_rows(bench, scene, steps):
     return rows
 
 
-def process_per_run(program, scene, runs):
-    """`ptnsb run SCENE` `runs` times, one after another: env steps per wall and CPU second."""
+def process_per_run(program, scene, steps, runs):
+    """`ptnsb run SCENE` for its first `steps` steps, `runs` times, one after another: env steps per
+    wall and CPU second."""
     import ptnsb
 
-    steps = ptnsb.load_scene(scene).step_count
+    duration = "%.17g" % (steps * ptnsb.load_scene(scene).dt)
     with tempfile.TemporaryDirectory() as tmp:
         before = os.times()
         start = time.perf_counter()
         for r in range(runs):
-            subprocess.run([program, "run", scene, "--out", os.path.join(tmp, str(r)),
+            subprocess.run([program, "run", scene, "--duration", duration,
+                            "--out", os.path.join(tmp, str(r)),
                             "--no-trajectory", "--no-video", "--no-figures", "--no-viewer", "-q"],
                            check=True, stderr=subprocess.DEVNULL)
         wall = time.perf_counter() - start
@@ -57,12 +60,12 @@ def process_per_run(program, scene, runs):
             runs * steps / cpu)
 
 
-def simulation_loop(scene, runs):
-    """ptnsb.Simulation of SCENE made and stepped to its end `runs` times, one after another."""
+def simulation_loop(scene, steps, runs):
+    """ptnsb.Simulation of SCENE made and stepped its first `steps` steps, `runs` times, one after
+    another."""
     import ptnsb
 
     loaded = ptnsb.load_scene(scene)
-    steps = loaded.step_count
     cpu_start = time.process_time()
     start = time.perf_counter()
     for _ in range(runs):
@@ -83,8 +86,8 @@ def main():
     print("|---|---|---|---|---|---|---|")
     for scene, steps, runs in SCENES:
         rows = batch_rows(bench, scene, steps)
-        rows.append(process_per_run(program, scene, runs))
-        rows.append(simulation_loop(scene, runs))
+        rows.append(process_per_run(program, scene, steps, runs))
+        rows.append(simulation_loop(scene, steps, runs))
         for way, plant, worlds, threads, rate, per_cpu in rows:
             print("| %s | %s | %s | %s | %s | %.3g | %.3g |" % (scene, way, plant, worlds, threads,
                                                                rate, per_cpu))
