@@ -148,7 +148,8 @@ class ParallelEnv:
             raise ValueError("ParallelEnv.reset: expected no options, got %r" % (options,))
         self._batch.reset(seed=None if seed is None else [int(seed)])
         self.agents = list(self.possible_agents)
-        return self._observations(), self._infos(done=False)
+        state = self._batch._controller_state()
+        return self._observations(state), self._infos(state, done=False)
 
     def step(self, actions):
         """One step with every live agent's action; returns (observations, rewards,
@@ -185,7 +186,8 @@ class ParallelEnv:
         last = self._batch.step_index[0] >= self.scene.step_count
         truncations = {a: done and last for a in self.possible_agents}
         terminations = {a: done and not last for a in self.possible_agents}
-        observations, infos = self._observations(), self._infos(done)
+        state = self._batch._controller_state()  # t, dt, offsets, extents: once a step
+        observations, infos = self._observations(state), self._infos(state, done)
         if done:
             self.agents = []
         return observations, rewards, terminations, truncations, infos
@@ -211,10 +213,10 @@ class ParallelEnv:
         np.fill_diagonal(touching, False)
         return touching.sum(axis=1)
 
-    def _observations(self):
+    def _observations(self, state):
         b = self._batch
         positions, velocities = b.positions[0], b.velocities[0]
-        t, _, offsets, _ = b._controller_state()
+        t, _, offsets, _ = state
         target_error = b.estimates[0] + offsets[0] - positions
         elapsed = np.full((len(positions), 1), t[0] - self.scene.t0)
         parts = [target_error, velocities, positions, elapsed]
@@ -230,9 +232,9 @@ class ParallelEnv:
         observation = np.hstack(parts)
         return {a: observation[i] for i, a in enumerate(self.possible_agents)}
 
-    def _infos(self, done):
+    def _infos(self, state, done):
         b = self._batch
-        t = float(b._controller_state()[0][0])
+        t = float(state[0][0])
         infos = {a: {"formation_error": float(b.formation_errors[0, i]), "t": t}
                  for i, a in enumerate(self.possible_agents)}
         if done:
