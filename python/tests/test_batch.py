@@ -161,7 +161,12 @@ def test_a_batch_that_would_not_fit_in_memory_is_refused_before_it_is_made(monke
     estimate = ptnsb.Batch(scene, worlds=64).memory_estimate
     one = ptnsb.Batch(scene, worlds=1).memory_estimate
     assert 100e3 < one < 200e3  # the run's estimate for 4 followers, plus a b2World
-    assert estimate == pytest.approx(64 * one)
+    # the worlds, and the two tables of per-step values they share (33 bytes a step, 11 steps)
+    assert estimate == pytest.approx(64 * one + 2 * 11 * 33, rel=1e-12)
+    # a run longer than the tables' 2^18 steps shares none: its worlds alone
+    long_run = scene.with_overrides({"duration": 300})  # 300000 steps
+    assert ptnsb.Batch(long_run, worlds=2, plant="integrator").memory_estimate == pytest.approx(
+        2 * ptnsb.Batch(long_run, worlds=1, plant="integrator").memory_estimate, rel=1e-12)
     assert ptnsb.Batch(scene, worlds=64, plant="integrator").memory_estimate < estimate
     monkeypatch.setenv("PTNSB_TEST_AVAILABLE_MEMORY_BYTES", "%.0f" % estimate)
     ptnsb.Batch(scene, worlds=64)  # fits exactly

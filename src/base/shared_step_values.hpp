@@ -16,6 +16,14 @@ class SharedStepValues {
  public:
   using Values = std::array<double, 4>;
 
+  /// Most steps a table is made for: a record is 33 bytes, so a Model of 2^18 steps shares two
+  /// tables of 8.7 MB; a longer run (up to 1e9 steps, docs/bounds.md) computes its own values.
+  static constexpr long kMaxSteps = 1L << 18;
+  /// The bytes of a table of `steps` steps.
+  static constexpr double bytes(long steps) {
+    return (static_cast<double>(steps) + 1) * (sizeof(Values) + 1);
+  }
+
   explicit SharedStepValues(long steps)
       : size_(steps < 0 ? 0 : static_cast<std::size_t>(steps) + 1),
         state_(std::make_unique<std::atomic<unsigned char>[]>(size_)),

@@ -120,7 +120,8 @@ Batch::~Batch() = default;
 
 // The worlds that share a Model share its per-step values (Stepper::share_step_values): what the
 // first of them computes at a step, the others read, the bits they would have computed. A Model
-// of one world has none.
+// of one world has none, nor one of more than SharedStepValues::kMaxSteps steps (its tables would
+// grow with the run: a billion steps would be 66 GB).
 void Batch::share_step_values() {
   std::map<const Model*, int> worlds_of;
   for (const auto& world : worlds_) ++worlds_of[world->model.get()];
@@ -129,7 +130,7 @@ void Batch::share_step_values() {
       tables;
   for (const auto& world : worlds_) {
     const Model* model = world->model.get();
-    if (worlds_of[model] < 2) continue;
+    if (worlds_of[model] < 2 || model->step_count() > SharedStepValues::kMaxSteps) continue;
     auto& [inputs, gains] = tables[model];
     if (!inputs) {
       inputs = std::make_shared<SharedStepValues>(model->step_count());

@@ -1,6 +1,9 @@
 #include "workflow/batch_memory.hpp"
 
 #include <cstdio>
+#include <map>
+
+#include "base/shared_step_values.hpp"
 
 #include "workflow/output_estimate.hpp"
 #include "workflow/run_folder.hpp"
@@ -10,10 +13,15 @@ namespace ptnsb::workflow {
 double batch_memory_bytes(const BatchDef& def) {
   const bool box2d = def.plant == BatchPlant::box2d;
   double bytes = 0;
+  std::map<const Model*, int> worlds_of;
   for (const std::shared_ptr<const Model>& model : def.models) {
     if (model == nullptr) continue;  // Batch's own check names the world
     // positions, velocities, estimates (2 doubles each), formation errors, done, and the leader
     bytes += world_memory_bytes(*model, box2d) + model->follower_count() * 7.0 * 8 + 17;
+    // A Model of several worlds: its two tables of shared per-step values (Batch).
+    if (++worlds_of[model.get()] == 2 && model->step_count() <= SharedStepValues::kMaxSteps) {
+      bytes += 2 * SharedStepValues::bytes(model->step_count());
+    }
   }
   return bytes;
 }
