@@ -191,7 +191,7 @@ TEST(WayCheck, TheSearchForUnreachableTargetsKeepsToItsBudget) {
   };
   const std::string note = budget_note(check_scene(testing::scene("pillars-1k")));
   // docs/obstacles.md gives the count.
-  EXPECT_TRUE(testing::contains(note, "after 9 of 1000 followers")) << note;
+  EXPECT_TRUE(testing::contains(note, "after 2 of 1000 followers")) << note;
   EXPECT_EQ(budget_note(check_scene(testing::scene("pillars-gaps"))), "");
 }
 

@@ -751,9 +751,11 @@ bool crosses(const Obstacle& obstacle, const Vec2& from, const Vec2& to) {
 // check (0.5 s before the searches). Their visibility tests' work (way_blocked()'s index queries
 // and obstacles measured) is shared the same way: a small piece in a large region makes one test
 // cost up to 1e5 queries, which the grid points alone do not bound (a fuzzed scene's check ran
-// for minutes). Followers beyond either budget are not searched, and the check says so.
+// for minutes; at 5e7 units a 500-follower pillars-1k took 11 s under the fuzzers' sanitizers,
+// 0.45 s in release, against 0.18 s now). Followers beyond either budget are not searched, and the
+// check says so.
 constexpr std::size_t kCheckWaySearchBudget = 400'000;
-constexpr std::size_t kCheckWayVisibilityBudget = 50'000'000;
+constexpr std::size_t kCheckWayVisibilityBudget = 10'000'000;
 
 // Targets at the end of the run cut off from their followers' starts: one way search each (the
 // way-finding layer's planner, plan_way()), which returns at once where the segment is clear. A
