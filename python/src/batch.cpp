@@ -135,6 +135,27 @@ class PythonBatch {
   const Batch& batch() const { return *batch_; }
   const Scene& scene() const { return scene_; }
   double memory_estimate() const { return memory_bytes_; }
+
+  // What a controller over the batch reads beside the views: each world's time and step length,
+  // and each follower's delta_i(t) and r_i (r_i + l_i), as Simulation's view has them.
+  py::tuple controller_state() const {
+    const int worlds = batch_->worlds(), followers = batch_->followers();
+    std::vector<double> t, dt, offsets, radii;
+    for (int w = 0; w < worlds; ++w) {
+      const Model& model = batch_->model(w);
+      const State& state = batch_->stepper(w).state();
+      t.push_back(model.time_at(state.step));
+      dt.push_back(model.dt);
+      for (int i = 0; i < followers; ++i) {
+        const Vec2& offset = target_offset(model, state, i);
+        offsets.insert(offsets.end(), {offset.x(), offset.y()});
+        radii.push_back(model.followers[static_cast<std::size_t>(i)].extent());
+      }
+    }
+    return py::make_tuple(to_array(t, {worlds}), to_array(dt, {worlds}),
+                          to_array(offsets, {worlds, followers, 2}),
+                          to_array(radii, {worlds, followers}));
+  }
   // Seeds of the worlds, None when they are the scene's own.
   py::object seeds() const {
     if (worlds_.seeds.empty()) return py::none();
@@ -282,28 +303,7 @@ void bind_batch(py::module_& m) {
             return to_array(steps, {b.batch().worlds()});
           },
           "copy, shape (W,): the steps each world has taken since t0")
-      .def("_controller_state",
-           [](const PythonBatch& b) {
-             // What a controller over the batch reads beside the views: each world's time and
-             // step length, and each follower's delta_i(t) and r_i, as Simulation's view has them.
-             const Batch& worlds_of = b.batch();
-             const int worlds = worlds_of.worlds(), followers = worlds_of.followers();
-             std::vector<double> t, dt, offsets, radii;
-             for (int w = 0; w < worlds; ++w) {
-               const Model& model = worlds_of.model(w);
-               const State& state = worlds_of.stepper(w).state();
-               t.push_back(model.time_at(state.step));
-               dt.push_back(model.dt);
-               for (int i = 0; i < followers; ++i) {
-                 const Vec2& offset = target_offset(model, state, i);
-                 offsets.insert(offsets.end(), {offset.x(), offset.y()});
-                 radii.push_back(model.followers[static_cast<std::size_t>(i)].extent());
-               }
-             }
-             return py::make_tuple(to_array(t, {worlds}), to_array(dt, {worlds}),
-                                   to_array(offsets, {worlds, followers, 2}),
-                                   to_array(radii, {worlds, followers}));
-           })
+      .def("_controller_state", &PythonBatch::controller_state)
       .def_property_readonly(
           "positions",
           [](py::object self) {
