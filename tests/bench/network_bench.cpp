@@ -2,7 +2,9 @@
 // on, on the swarm scenes, and the memory their buffers take per follower. Prints a Markdown
 // table.
 //
-//   ptnsb_network_bench [--steps K] [--repeats R] [--sizes 1k,100k]
+//   ptnsb_network_bench [--steps K] [--repeats R] [--sizes 1k,100k] [--profile off|on]
+//
+// --profile runs only the one kind, R times, and prints nothing: for a profiler to see it alone.
 //
 // off: the scene as shipped (no `network:`, `sensing:` or `actuation:`). on:
 //   network: every message delayed uniformly 5 to 20 ms (1 to 4 steps at dt = 5e-3), lost by a
@@ -56,7 +58,27 @@ int main(int argc, char** argv) {
   ptnsb::bench::Args args;
   args.steps = 100;
   args.sizes = {"1k", "100k"};
-  if (!ptnsb::bench::read_shared_options(argc, argv, args)) return 2;
+  std::string profile;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--profile" && a + 1 < argc &&
+        (std::string(argv[a + 1]) == "off" || std::string(argv[a + 1]) == "on")) {
+      profile = argv[++a];
+    } else if (!ptnsb::bench::read_shared_option(argc, argv, &a, args)) {
+      std::fprintf(stderr,
+                   "usage: %s [--steps K] [--repeats R] [--sizes 1k,100k] [--profile off|on]\n",
+                   argv[0]);
+      return 2;
+    }
+  }
+  if (!profile.empty()) {
+    for (const std::string& size : args.sizes) {
+      const ptnsb::Model model = swarm(size, args.steps, profile == "on");
+      ptnsb::RunMetrics metrics;
+      for (int r = 0; r < args.repeats; ++r) ptnsb::bench::timed_run(model, &metrics);
+    }
+    return 0;
+  }
   std::printf("steps per run: %ld, repeats: %d, 1 thread, medians; ns per follower-step\n\n",
               args.steps, args.repeats);
   std::printf(
