@@ -25,6 +25,7 @@ void NeighbourGrid::build(const std::vector<Vec2>& points, double cell) {
   while ((std::floor(width / cell_) + 1) * (std::floor(height / cell_) + 1) > max_cells) {
     cell_ *= 2;
   }
+  inverse_cell_ = 1 / cell_;
   min_x_ = min_x;
   min_y_ = min_y;
   nx_ = static_cast<std::int64_t>(width / cell_) + 1;
@@ -52,8 +53,10 @@ void NeighbourGrid::build(const std::vector<Vec2>& points, double cell) {
   for (std::int64_t s = 0; s < n; ++s) sorted_points_[s] = points[sorted_[s]];
 }
 
-void NeighbourGrid::scan(std::int64_t begin, std::int64_t end, int i, const Vec2& p,
-                         double& best_d2, int& best) const {
+// Inlined into each search: it runs a few times per follower and step, on a handful of points.
+[[gnu::always_inline]] inline void NeighbourGrid::scan(std::int64_t begin, std::int64_t end, int i,
+                                                       const Vec2& p, double& best_d2,
+                                                       int& best) const {
   for (std::int64_t s = begin; s < end; ++s) {
     const double d2 = (sorted_points_[s] - p).squaredNorm();
     if (d2 < best_d2 || (d2 == best_d2 && sorted_[s] < best)) {
@@ -130,8 +133,10 @@ NeighbourGrid::Nearest NeighbourGrid::nearest(int i, int hint) const {
   const double slack =
       1e-9 * (cell_ + std::abs(min_x_) + std::abs(min_y_) + std::abs(p.x()) + std::abs(p.y()));
   const double reach = std::sqrt(best_d2) + slack;
+  // A product by 1 / cell_ may round differently from the quotient by a few ulps, which the
+  // slack covers; a truncation is the floor of what is not clamped to cell 0.
   const auto cell_of = [&](double v, double low, std::int64_t count) {
-    const double c = std::floor((v - low) / cell_);
+    const double c = (v - low) * inverse_cell_;
     return c < 0                                 ? std::int64_t{0}
            : c >= static_cast<double>(count - 1) ? count - 1
                                                  : static_cast<std::int64_t>(c);

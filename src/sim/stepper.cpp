@@ -94,6 +94,7 @@ Stepper::Stepper(const Model& model, Plant& plant, int threads,
   if (own_position_sensor_.active()) own_position_sensor_.measure(state_, state_.own_position);
   if (seen_position_sensor_.active()) seen_position_sensor_.measure(state_, seen_position_);
   lag_factor_ = lag_factor(model_.actuation, model_.dt);
+  max_extent_ = model_.max_radius();
   if (!state_.actuator_velocity.empty()) next_actuator_velocity_ = state_.actuator_velocity;
   commands_.resize(n);
   disturbance_.assign(n, Vec2::Zero());
@@ -342,9 +343,11 @@ void Stepper::record_true_distances() {
           n > 1 ? true_grid_.nearest(i, cmd.nearest) : NeighbourGrid::Nearest{};
       cmd.nearest = nearest.index;
       cmd.nearest_distance = nearest.distance;
-      cmd.contact =
-          nearest.index >= 0 && nearest.distance <= model_.followers[i].extent() +
-                                                        model_.followers[nearest.index].extent();
+      // A neighbour farther than r_i plus the largest extent cannot overlap: its own extent,
+      // a read of a Follower that is rarely in the cache in a large swarm, is not needed.
+      const double own = model_.followers[i].extent();
+      cmd.contact = nearest.index >= 0 && nearest.distance <= own + max_extent_ &&
+                    nearest.distance <= own + model_.followers[nearest.index].extent();
       if (!model_.has_obstacles()) continue;
       cmd.obstacle_contact = false;
       observe_nearest_obstacle(model_, state_, i, cmd);

@@ -39,7 +39,7 @@ class NeighbourGrid {
   void scan(std::int64_t begin, std::int64_t end, int i, const Vec2& p, double& best_d2,
             int& best) const;
   const std::vector<Vec2>* points_ = nullptr;
-  double cell_ = 1, min_x_ = 0, min_y_ = 0;
+  double cell_ = 1, inverse_cell_ = 1, min_x_ = 0, min_y_ = 0;
   std::int64_t nx_ = 1, ny_ = 1;
   std::vector<std::int64_t> cell_start_;  // size nx*ny + 1
   std::vector<int> sorted_;               // point indices by cell

@@ -164,6 +164,7 @@ class Stepper {
   PositionSensor seen_position_sensor_;  // `sensing:`: where (6) and the safety layer see
   std::vector<Vec2> seen_position_;      // each follower, for this step (swapped in for stage 2)
   NeighbourGrid true_grid_;              // on the true positions, for the judge fields
+  double max_extent_ = 0;                // the largest r_i + l_i, for the judge's overlap test
   // `actuation:`: a = exp(-dt / lag), and the actuator velocities of this step (committed into
   // State::actuator_velocity).
   double lag_factor_ = 0;
