@@ -1,8 +1,13 @@
 // Scale functions (3), sampled gains, and the behaviours (6)-(8).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "ptnsb/controller/behaviours.hpp"
 #include "ptnsb/controller/reference.hpp"
@@ -197,6 +202,38 @@ TEST(Switching, ModesBehaveAsDocumented) {
   EXPECT_EQ(switching(SignMode::implicit, 1.0, 0.2, 0.04, 0.1), 1.0);
   EXPECT_DOUBLE_EQ(switching(SignMode::boundary_layer, 0.05, 9.0, 1.0, 0.1), 0.5);
   EXPECT_EQ(switching(SignMode::boundary_layer, -5.0, 9.0, 1.0, 0.1), -1.0);
+}
+
+TEST(Switching, TheBranchFreeClampIsStdClampBitForBit) {
+  // unit_clamp() replaces std::clamp(v, -1, 1) in (5)-(7): the same bits for every value, the
+  // signed zeros, the bounds and their neighbours, the infinities and NaN included.
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                1.0,
+                                -1.0,
+                                inf,
+                                -inf,
+                                0.5,
+                                -0.5,
+                                1e300,
+                                -1e-300,
+                                std::nextafter(1.0, 2.0),
+                                std::nextafter(1.0, 0.0),
+                                std::nextafter(-1.0, -2.0),
+                                std::nextafter(-1.0, 0.0)};
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> spread(-3, 3);
+  for (int k = 0; k < 1000; ++k) values.push_back(spread(random));
+  // Read at run time: the compiler folds a constant NaN through _mm_max_sd by its own rule.
+  volatile double stored_nan = std::numeric_limits<double>::quiet_NaN();
+  const double nan = stored_nan;
+  values.push_back(nan);
+  values.push_back(-nan);
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  for (const double v : values) {
+    EXPECT_EQ(bits(unit_clamp(v)), bits(std::clamp(v, -1.0, 1.0))) << v;
+  }
 }
 
 TEST(Formation, DriveTheErrorByTheSampledGain) {
