@@ -573,7 +573,7 @@ TEST(ResultLine, SaysTheVerdictFirst) {
   const auto crowd = nlohmann::json::parse(testing::read_file(dir / "crowd" / "summary.json"));
   char expected[128];
   std::snprintf(expected, sizeof expected,
-                "\n  formed at t = %.4g s, efficiency %.3gx the straight-line bound; min distance",
+                "\n  formed at t = %.4g s, efficiency %.3gx the shortest-path bound; min distance",
                 crowd.at("time_to_formation").get<double>(), crowd.at("efficiency").get<double>());
   EXPECT_NE(formed.err.find(expected), std::string::npos) << formed.err;
   EXPECT_EQ(crowd.at("followers_away_final"), 0);

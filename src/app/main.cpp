@@ -349,7 +349,7 @@ int run_subcommand(Subcommands& s) {
     if (s.sweep_command.jobs > cores && !s.jobs_over_cores) {
       std::fprintf(stderr,
                    "ptnsb: sweep: --jobs: expected 1 to %d (the hardware threads of this "
-                   "machine; --jobs-over-cores allows more), got '%d'\n",
+                   "machine; 0 for all of them; --jobs-over-cores allows more), got '%d'\n",
                    cores, s.sweep_command.jobs);
       return 2;
     }

@@ -420,7 +420,7 @@ std::string formation_verdict(const RunMetrics& m) {
     std::snprintf(text, sizeof text, "formed at t = %.4g s", *m.time_to_formation);
     if (const std::optional<double> efficiency = m.efficiency()) {
       const std::size_t used = std::strlen(text);
-      std::snprintf(text + used, sizeof text - used, ", efficiency %.3gx the straight-line bound",
+      std::snprintf(text + used, sizeof text - used, ", efficiency %.3gx the shortest-path bound",
                     *efficiency);
     }
     const long contacts = m.contacts + m.obstacle_contacts;

@@ -26,7 +26,7 @@ status=0
 "$ptnsb" sweep "$work/tiny.yaml" --out "$work/j" --engine parallel --jobs 4096 2>"$work/jobs.txt" ||
   status=$?
 [ "$status" -eq 2 ] || fail "--jobs 4096 exit $status: $(cat "$work/jobs.txt")"
-grep -q -- "--jobs: expected 1 to [0-9]* (the hardware threads of this machine; --jobs-over-cores" \
+grep -q -- "--jobs: expected 1 to [0-9]* (the hardware threads of this machine; 0 for all of them; --jobs-over-cores" \
   "$work/jobs.txt" || fail "--jobs 4096: $(cat "$work/jobs.txt")"
 
 "$ptnsb" sweep "$work/tiny.yaml" --out "$work/s" >"$work/sweep.txt" 2>&1 || fail "sweep: $(cat "$work/sweep.txt")"

@@ -103,9 +103,9 @@ struct RunMetrics {
 
 /// The run's verdict in words, for the result line: "formed at t = 4.23 s" when every follower
 /// was within the convergence tolerance from that sample to the end (", efficiency 1.23x the
-/// straight-line bound" when it is known, ", but C contacts" when Box2D reported any), else "not
-/// formed: K followers away, D unresolved deadlocks, C contacts" (C counts follower and obstacle
-/// contacts).
+/// shortest-path bound" when it is known: the straight line, or the geodesic among obstacles, ",
+/// but C contacts" when Box2D reported any), else "not formed: K followers away, D unresolved
+/// deadlocks, C contacts" (C counts follower and obstacle contacts).
 std::string formation_verdict(const RunMetrics& metrics);
 
 /// Deadlock events listed one by one in the metrics (all are counted).
