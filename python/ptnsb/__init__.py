@@ -293,15 +293,20 @@ class BatchView:
     values during the controller's call only (positions, velocities, estimates, formation_errors,
     leader_positions and done are the batch's own views; copy one to keep it).
 
-    t, dt, step (W,): each world's time, step length and step index; positions, velocities,
-    estimates, offsets (delta_i(t)), targets (p_L + delta_i) (W, N, 2); radii (W, N): r_i (r_i +
-    l_i for a robot that turns); formation_errors (W, N); leader_positions (W, 2); done (W,)."""
+    t, dt, step (W,): each world's time, step length and step index; positions (the true ones),
+    velocities, estimates, offsets (delta_i(t)), targets (p_L + delta_i) (W, N, 2);
+    seen_positions and own_positions (W, N, 2): where each follower is seen by the others and
+    sees itself under the scene's sensing: section (ControllerView's positions and
+    own_positions; the true positions without it); radii (W, N): r_i (r_i + l_i for a robot that
+    turns); formation_errors (W, N); leader_positions (W, 2); done (W,)."""
 
     __slots__ = ("t", "dt", "step", "positions", "velocities", "estimates", "offsets", "targets",
-                 "radii", "formation_errors", "leader_positions", "done")
+                 "radii", "formation_errors", "leader_positions", "done", "seen_positions",
+                 "own_positions")
 
     def __init__(self, batch):
-        self.t, self.dt, self.offsets, self.radii = batch._controller_state()
+        (self.t, self.dt, self.offsets, self.radii, self.seen_positions,
+         self.own_positions) = batch._controller_state()
         self.step = batch.step_index
         self.positions = batch.positions
         self.velocities = batch.velocities
@@ -310,7 +315,8 @@ class BatchView:
         self.leader_positions = batch.leader_positions
         self.done = batch.done
         self.targets = self.leader_positions[:, None, :] + self.offsets
-        for name in ("t", "dt", "step", "offsets", "radii", "targets"):
+        for name in ("t", "dt", "step", "offsets", "radii", "targets", "seen_positions",
+                     "own_positions"):
             getattr(self, name).flags.writeable = False
 
 

@@ -14,6 +14,8 @@ import numpy as np
 # An agent's observation, in order: its estimated target error phat_i + delta_i - p_i (2), its
 # velocity over the last step (2), its position p_i (2), t - t0 (1), and per nearest other
 # follower (K of them, nearest first) p_j - p_i (2) and the gap |p_j - p_i| - r_i - r_j (1).
+# Under a scene's sensing: section, p_i is where the follower measures itself (as (7) reads it)
+# and the neighbours are where they are seen (as (6) and the safety layer see them).
 OWN_FEATURES = 7
 NEIGHBOUR_FEATURES = 3
 
@@ -84,7 +86,9 @@ class ParallelEnv:
     Agents are the followers' names. An action is the follower's nominal velocity (2,) in m/s
     for the next step; its space is bounded by the scene's max_speed when it has one. A follower's
     observation (OWN_FEATURES + 3 K values): phat_i + delta_i - p_i, its velocity, p_i, t - t0,
-    then for each of the K nearest followers p_j - p_i and the gap |p_j - p_i| - r_i - r_j. Its
+    then for each of the K nearest followers p_j - p_i and the gap |p_j - p_i| - r_i - r_j, as
+    the follower senses them under the scene's sensing: section (ptnsb.BatchView's own_positions
+    for p_i in the first three, seen_positions for the neighbours' part). Its
     reward for a step: -dt |p_i - p_L - delta_i| - overlap_penalty x (overlapping followers).
     Truncation: the scene's last step taken; termination: the run stopped before (a non-finite
     value). infos[agent]: formation_error and t; at the end also verdict, summary.json's fields
@@ -186,7 +190,7 @@ class ParallelEnv:
         last = self._batch.step_index[0] >= self.scene.step_count
         truncations = {a: done and last for a in self.possible_agents}
         terminations = {a: done and not last for a in self.possible_agents}
-        state = self._batch._controller_state()  # t, dt, offsets, extents: once a step
+        state = self._batch._controller_state()  # once a step
         observations, infos = self._observations(state), self._infos(state, done)
         if done:
             self.agents = []
@@ -215,13 +219,14 @@ class ParallelEnv:
 
     def _observations(self, state):
         b = self._batch
-        positions, velocities = b.positions[0], b.velocities[0]
-        t, _, offsets, _ = state
+        velocities = b.velocities[0]
+        t, _, offsets, _, seen, own = state  # what each follower senses (the truth without it)
+        positions, seen = own[0], seen[0]
         target_error = b.estimates[0] + offsets[0] - positions
         elapsed = np.full((len(positions), 1), t[0] - self.scene.t0)
         parts = [target_error, velocities, positions, elapsed]
         if self.neighbours:
-            relative = positions[None, :, :] - positions[:, None, :]  # [i, j] = p_j - p_i
+            relative = seen[None, :, :] - seen[:, None, :]  # [i, j] = p_j - p_i
             distance = np.linalg.norm(relative, axis=2)
             np.fill_diagonal(distance, np.inf)
             nearest = np.argsort(distance, axis=1, kind="stable")[:, :self.neighbours]

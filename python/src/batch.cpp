@@ -137,24 +137,31 @@ class PythonBatch {
   double memory_estimate() const { return memory_bytes_; }
 
   // What a controller over the batch reads beside the views: each world's time and step length,
-  // and each follower's delta_i(t) and r_i (r_i + l_i), as Simulation's view has them.
+  // each follower's delta_i(t) and r_i (r_i + l_i), and where it is seen and sees itself, as
+  // Simulation's view has them (positions and own_positions there).
   py::tuple controller_state() const {
     const int worlds = batch_->worlds(), followers = batch_->followers();
-    std::vector<double> t, dt, offsets, radii;
+    std::vector<double> t, dt, offsets, radii, seen, own;
     for (int w = 0; w < worlds; ++w) {
       const Model& model = batch_->model(w);
-      const State& state = batch_->stepper(w).state();
+      const Stepper& stepper = batch_->stepper(w);
+      const State& state = stepper.state();
       t.push_back(model.time_at(state.step));
       dt.push_back(model.dt);
       for (int i = 0; i < followers; ++i) {
+        const auto at = static_cast<std::size_t>(i);
         const Vec2& offset = target_offset(model, state, i);
         offsets.insert(offsets.end(), {offset.x(), offset.y()});
-        radii.push_back(model.followers[static_cast<std::size_t>(i)].extent());
+        radii.push_back(model.followers[at].extent());
+        seen.insert(seen.end(),
+                    {stepper.seen_positions()[at].x(), stepper.seen_positions()[at].y()});
+        own.insert(own.end(), {stepper.own_positions()[at].x(), stepper.own_positions()[at].y()});
       }
     }
-    return py::make_tuple(to_array(t, {worlds}), to_array(dt, {worlds}),
-                          to_array(offsets, {worlds, followers, 2}),
-                          to_array(radii, {worlds, followers}));
+    return py::make_tuple(
+        to_array(t, {worlds}), to_array(dt, {worlds}), to_array(offsets, {worlds, followers, 2}),
+        to_array(radii, {worlds, followers}), to_array(seen, {worlds, followers, 2}),
+        to_array(own, {worlds, followers, 2}));
   }
   // Seeds of the worlds, None when they are the scene's own.
   py::object seeds() const {

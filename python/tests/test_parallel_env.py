@@ -147,3 +147,63 @@ def test_a_controller_over_the_batch_gives_each_world_the_run_alone(monkeypatch)
     assert inner.step_index[0] == 0
     with pytest.raises(TypeError, match="controller must be callable as f\\(view\\), got 'int'"):
         ptnsb.Batch(scene, worlds=1, controller=3)
+
+
+def test_a_controller_over_the_batch_reads_what_each_follower_senses():
+    # Neighbours seen late and noisy, the own position noisy too: a law that reads the view's
+    # seen_positions and own_positions is, in every world, the same law alone over
+    # ControllerView.positions and own_positions, bit for bit.
+    scene = ptnsb.load_scene("crowd-noisy", overrides={"duration": 0.3,
+                                                       "sensing.localisation_noise": 0.01})
+    seen_differs = []
+
+    def batch_law(view):
+        seen_differs.append(not np.array_equal(view.seen_positions, view.positions))
+        assert view.seen_positions.shape == (2, 16, 2) and not view.own_positions.flags.writeable
+        return straight_at(view.targets, view.own_positions) + 0.1 * view.seen_positions[:, ::-1]
+
+    batch = ptnsb.Batch(scene, worlds=2, seeds=[7, 8], controller=batch_law)
+    batch.step(10**6)
+    assert all(seen_differs[1:]), "the seen positions were the true ones"
+    for w, seed in enumerate([7, 8]):
+        keys = {"generate.seed": seed, "sensing.seed": seed, "actuation.seed": seed}
+        sim = ptnsb.Simulation(
+            scene.with_overrides(keys),
+            controller=lambda v: straight_at(v.targets, v.own_positions) + 0.1 * v.positions[::-1])
+        sim.step(10**6)
+        assert np.array_equal(batch.positions[w], sim.positions[1:]), "world %d" % w
+
+
+def test_the_observation_is_what_each_follower_senses():
+    # Under sensing: the own part of the observation is where the follower measures itself and
+    # the neighbours' part where it sees them: ControllerView's own_positions and positions of
+    # the same run (a Simulation driven by the same actions through a controller).
+    scene = ptnsb.load_scene("crowd-noisy", overrides={"duration": 0.1,
+                                                       "sensing.localisation_noise": 0.01})
+    env = ptnsb.ParallelEnv(scene, neighbours=2)
+    views, pending = [], {}
+
+    def replay(view):  # also called after the last step, for the final row's commands
+        views.append((view.own_positions, view.positions, view.estimates, view.offsets))
+        return pending["commands"]
+
+    sim = ptnsb.Simulation(scene, controller=replay)
+    observations, _ = env.reset()
+    names = env.possible_agents
+    sensed_apart = 0
+    for k in range(scene.step_count):
+        pending["commands"] = np.stack([0.5 * observations[a][0:2] for a in names])
+        sim.step(1)
+        own, seen, estimates, offsets = views[k]
+        sensed_apart += not np.array_equal(own, env._batch.positions[0])
+        for i, agent in enumerate(names):
+            observation = observations[agent]
+            assert np.array_equal(observation[4:6], own[i]), agent
+            assert np.array_equal(observation[0:2], estimates[i] + offsets[i] - own[i]), agent
+            relative = seen - seen[i]
+            distance = np.linalg.norm(relative, axis=1)
+            distance[i] = np.inf
+            nearest = np.argsort(distance, kind="stable")[0]
+            assert np.array_equal(observation[7:9], relative[nearest]), agent
+        observations, *_ = env.step(dict(zip(names, pending["commands"])))
+    assert sensed_apart == scene.step_count, "the own positions were the true ones"

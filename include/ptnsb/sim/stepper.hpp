@@ -112,6 +112,17 @@ class Stepper {
   Snapshot snapshot() const;
   const Model& model() const { return model_; }
   const State& state() const { return state_; }
+  /// Where the next step's stage 2 sees each follower (`sensing:`'s delay and position noise;
+  /// the state's positions without them): what (6), the safety layer and a controller of one's
+  /// own read as p_j.
+  const std::vector<Vec2>& seen_positions() const {
+    return seen_position_sensor_.active() ? seen_position_ : state_.position;
+  }
+  /// Each follower's measurement of its own position for the next step, as (7) reads it
+  /// (`sensing:`'s localisation delay and noise; the state's positions without them).
+  const std::vector<Vec2>& own_positions() const {
+    return state_.own_position.empty() ? state_.position : state_.own_position;
+  }
   std::span<const FollowerCommand> commands() const { return commands_; }
   std::span<const Vec2> disturbance() const { return disturbance_; }
   /// The velocities set on the plant by the last prepare() (u_i + w_i, held over the step); zero
