@@ -36,6 +36,7 @@ add_executable(ptnsb_tests
   finish_run_folder_test.cpp
   trajectory_reader_test.cpp
   moving_targets_test.cpp
+  counter_random_test.cpp
   network_test.cpp
   sensing_test.cpp
   imperfect_safety_test.cpp

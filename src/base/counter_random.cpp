@@ -2,6 +2,8 @@
 
 #include <Random123/philox.h>
 
+#include <algorithm>
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -54,41 +56,96 @@ bool unit_disc_candidate(const std::array<std::uint32_t, 4>& w, std::array<doubl
 }
 
 #if defined(__x86_64__)
-// Philox4x32-10 of the four counters (c0, c1, first + j, c3), j = 0..3, as Random123's
-// philox4x32 makes each: every word of the four counters in a 64-bit lane, so that one
-// _mm256_mul_epu32 gives the four 32 x 32 -> 64-bit products of a round's multiplier.
-__attribute__((target("avx2"))) void philox4x32_four(
-    std::uint32_t k0, std::uint32_t k1, std::uint32_t c0, std::uint32_t c1, std::uint32_t first,
-    std::uint32_t c3, std::array<std::array<std::uint32_t, 4>, 4>& out) {
+// Philox4x32-10 of `Chains` x 4 counters in place, as Random123's philox4x32 makes each: x[q][c]
+// holds word q of four counters, one in each 64-bit lane, so that one _mm256_mul_epu32 gives the
+// four 32 x 32 -> 64-bit products of a round's multiplier; the chains are independent, so their
+// rounds overlap where one chain alone waits on its multiplies.
+template <int Chains>
+__attribute__((target("avx2"), always_inline)) inline void philox_avx2(std::uint32_t k0,
+                                                                       std::uint32_t k1,
+                                                                       __m256i (&x)[4][Chains]) {
   const __m256i low = _mm256_set1_epi64x(0xffffffffLL);
   const __m256i m0 = _mm256_set1_epi64x(PHILOX_M4x32_0), m1 = _mm256_set1_epi64x(PHILOX_M4x32_1);
-  __m256i x0 = _mm256_set1_epi64x(c0), x1 = _mm256_set1_epi64x(c1), x3 = _mm256_set1_epi64x(c3);
-  __m256i x2 = _mm256_setr_epi64x(first, static_cast<std::uint32_t>(first + 1),
-                                  static_cast<std::uint32_t>(first + 2),
-                                  static_cast<std::uint32_t>(first + 3));
+  // The key in vector registers, bumped there (32-bit sums in the low words, whose high words
+  // stay 0), so no round waits on a scalar's broadcast.
+  __m256i key0 = _mm256_set1_epi64x(k0), key1 = _mm256_set1_epi64x(k1);
+  const __m256i bump0 = _mm256_set1_epi64x(PHILOX_W32_0), bump1 = _mm256_set1_epi64x(PHILOX_W32_1);
+#pragma GCC unroll 10
   for (int round = 0; round < 10; ++round) {
     if (round > 0) {  // the key's bump before every round but the first
-      k0 += PHILOX_W32_0;
-      k1 += PHILOX_W32_1;
+      key0 = _mm256_add_epi32(key0, bump0);
+      key1 = _mm256_add_epi32(key1, bump1);
     }
-    const __m256i p0 = _mm256_mul_epu32(m0, x0), p1 = _mm256_mul_epu32(m1, x2);
-    const __m256i y0 =
-        _mm256_xor_si256(_mm256_xor_si256(_mm256_srli_epi64(p1, 32), x1), _mm256_set1_epi64x(k0));
-    const __m256i y2 =
-        _mm256_xor_si256(_mm256_xor_si256(_mm256_srli_epi64(p0, 32), x3), _mm256_set1_epi64x(k1));
-    x1 = _mm256_and_si256(p1, low);
-    x3 = _mm256_and_si256(p0, low);
-    x0 = y0;
-    x2 = y2;
+    for (int c = 0; c < Chains; ++c) {
+      const __m256i p0 = _mm256_mul_epu32(m0, x[0][c]), p1 = _mm256_mul_epu32(m1, x[2][c]);
+      // The key's exclusive-or first, while the products are made: the rounds' chain is then a
+      // multiply, a shift and one exclusive-or.
+      x[0][c] = _mm256_xor_si256(_mm256_srli_epi64(p1, 32), _mm256_xor_si256(x[1][c], key0));
+      x[2][c] = _mm256_xor_si256(_mm256_srli_epi64(p0, 32), _mm256_xor_si256(x[3][c], key1));
+      x[1][c] = _mm256_and_si256(p1, low);
+      x[3][c] = _mm256_and_si256(p0, low);
+    }
   }
-  alignas(32) std::uint64_t words[4][4];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(words[0]), x0);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(words[1]), x1);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(words[2]), x2);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(words[3]), x3);
-  for (std::size_t j = 0; j < 4; ++j) {
-    for (std::size_t q = 0; q < 4; ++q) out[j][q] = static_cast<std::uint32_t>(words[q][j]);
+}
+
+// Pairs (a[j], b[j]) of four lanes stored as out[2 j], out[2 j + 1].
+__attribute__((target("avx2"), always_inline)) inline void store_pairs(__m256d a, __m256d b,
+                                                                       double* out) {
+  const __m256d lo = _mm256_unpacklo_pd(a, b), hi = _mm256_unpackhi_pd(a, b);
+  _mm256_storeu_pd(out, _mm256_permute2f128_pd(lo, hi, 0x20));
+  _mm256_storeu_pd(out + 4, _mm256_permute2f128_pd(lo, hi, 0x31));
+}
+
+// A 64-bit lane's 32-bit word as a double, exactly: 2^52 + w read from the bits, less 2^52.
+__attribute__((target("avx2"), always_inline)) inline __m256d word_to_double(__m256i w) {
+  const __m256i exponent = _mm256_set1_epi64x(0x4330000000000000LL);
+  return _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(w, exponent)),
+                       _mm256_set1_pd(4503599627370496.0));
+}
+
+// disc_coordinate() of four words: the same operations in the same order, so the same bits.
+__attribute__((target("avx2"), always_inline)) inline __m256d disc_coordinates(__m256i w) {
+  return _mm256_sub_pd(_mm256_mul_pd(_mm256_add_pd(word_to_double(w), _mm256_set1_pd(0.5)),
+                                     _mm256_set1_pd(1.0 / 2147483648.0)),
+                       _mm256_set1_pd(1.0));
+}
+
+// Counters made per pass of counter_unit_discs(): four chains of four.
+constexpr int kDiscChains = 4;
+constexpr std::size_t kDiscBlock = 4 * kDiscChains;
+
+// unit_disc_candidate() of lane 0 of the counters (c0, c1, first + j, c3), j < kDiscBlock, into
+// points[j] (x then y, kDiscBlock pairs); bit j of the result is set where both candidates missed.
+__attribute__((target("avx2"))) unsigned unit_disc_block_avx2(std::uint32_t k0, std::uint32_t k1,
+                                                              std::uint32_t c0, std::uint32_t c1,
+                                                              std::uint32_t first, std::uint32_t c3,
+                                                              double* points) {
+  __m256i x[4][kDiscChains];
+  for (int c = 0; c < kDiscChains; ++c) {
+    const auto base = first + static_cast<std::uint32_t>(4 * c);
+    x[0][c] = _mm256_set1_epi64x(c0);
+    x[1][c] = _mm256_set1_epi64x(c1);
+    x[2][c] = _mm256_setr_epi64x(base, static_cast<std::uint32_t>(base + 1),
+                                 static_cast<std::uint32_t>(base + 2),
+                                 static_cast<std::uint32_t>(base + 3));
+    x[3][c] = _mm256_set1_epi64x(c3);
   }
+  philox_avx2<kDiscChains>(k0, k1, x);
+  unsigned missed = 0;
+  const __m256d one = _mm256_set1_pd(1.0);
+  for (int c = 0; c < kDiscChains; ++c) {
+    const __m256d x0 = disc_coordinates(x[0][c]), y0 = disc_coordinates(x[1][c]);
+    const __m256d x1 = disc_coordinates(x[2][c]), y1 = disc_coordinates(x[3][c]);
+    const __m256d in0 =
+        _mm256_cmp_pd(_mm256_add_pd(_mm256_mul_pd(x0, x0), _mm256_mul_pd(y0, y0)), one, _CMP_LT_OQ);
+    const __m256d in1 =
+        _mm256_cmp_pd(_mm256_add_pd(_mm256_mul_pd(x1, x1), _mm256_mul_pd(y1, y1)), one, _CMP_LT_OQ);
+    // The first candidate where it is inside, else the second (where both miss, the caller's).
+    const __m256d px = _mm256_blendv_pd(x1, x0, in0), py = _mm256_blendv_pd(y1, y0, in0);
+    missed |= static_cast<unsigned>(_mm256_movemask_pd(_mm256_or_pd(in0, in1)) ^ 0xf) << (4 * c);
+    store_pairs(px, py, points + 8 * c);
+  }
+  return missed;
 }
 
 bool has_avx2() {
@@ -110,28 +167,33 @@ std::array<double, 2> counter_unit_disc(std::uint64_t seed, std::uint64_t step, 
   return {0.5, 0};  // 2^17 misses in a row, each of chance 1 - pi/4: never in practice
 }
 
-std::array<std::array<double, 2>, 4> counter_unit_disc4(std::uint64_t seed, std::uint64_t step,
-                                                        std::uint32_t first, RandomStream stream) {
-  std::array<std::array<double, 2>, 4> points{};
+void counter_unit_discs(std::uint64_t seed, std::uint64_t step, std::uint32_t first,
+                        RandomStream stream, std::span<std::array<double, 2>> out) {
 #if defined(__x86_64__)
   if (has_avx2()) {
-    std::array<std::array<std::uint32_t, 4>, 4> words;
-    philox4x32_four(static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                    static_cast<std::uint32_t>(step), static_cast<std::uint32_t>(step >> 32), first,
-                    static_cast<std::uint32_t>(stream) << 16, words);
-    for (std::size_t j = 0; j < 4; ++j) {
+    const auto k0 = static_cast<std::uint32_t>(seed), k1 = static_cast<std::uint32_t>(seed >> 32);
+    const auto c0 = static_cast<std::uint32_t>(step), c1 = static_cast<std::uint32_t>(step >> 32);
+    const std::uint32_t c3 = static_cast<std::uint32_t>(stream) << 16;
+    alignas(32) std::array<std::array<double, 2>, kDiscBlock> last;
+    for (std::size_t i = 0; i < out.size(); i += kDiscBlock) {
+      const std::size_t count = std::min(kDiscBlock, out.size() - i);
+      // A whole block straight into `out`, the last part-block through `last`.
+      std::array<double, 2>* points = count == kDiscBlock ? out.data() + i : last.data();
+      const auto index = first + static_cast<std::uint32_t>(i);
+      unsigned missed = unit_disc_block_avx2(k0, k1, c0, c1, index, c3, points->data());
       // Both of lane 0's candidates missed (about 1 in 22): the next lanes one by one.
-      if (!unit_disc_candidate(words[j], points[j])) {
-        points[j] = counter_unit_disc(seed, step, first + static_cast<std::uint32_t>(j), stream);
+      for (; missed != 0; missed &= missed - 1) {
+        const auto j = static_cast<std::size_t>(__builtin_ctz(missed));
+        points[j] = counter_unit_disc(seed, step, index + static_cast<std::uint32_t>(j), stream);
       }
+      if (count < kDiscBlock) std::copy_n(last.begin(), count, out.begin() + i);
     }
-    return points;
+    return;
   }
 #endif
-  for (std::size_t j = 0; j < 4; ++j) {
-    points[j] = counter_unit_disc(seed, step, first + static_cast<std::uint32_t>(j), stream);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i] = counter_unit_disc(seed, step, first + static_cast<std::uint32_t>(i), stream);
   }
-  return points;
 }
 
 }  // namespace ptnsb

@@ -28,16 +28,17 @@ void actuation_noises(const Actuation& actuation, long step, std::span<Vec2> out
     std::fill(out.begin(), out.end(), Vec2::Zero());
     return;
   }
-  std::size_t i = 0;
-  for (; i + 4 <= out.size(); i += 4) {
-    const auto points =
-        counter_unit_disc4(actuation.seed, static_cast<std::uint64_t>(step),
-                           static_cast<std::uint32_t>(i), RandomStream::actuation_noise);
-    for (std::size_t j = 0; j < 4; ++j) {
+  // A stack's worth of unit points at a time.
+  std::array<std::array<double, 2>, 64> points;
+  for (std::size_t i = 0; i < out.size(); i += points.size()) {
+    const std::size_t count = std::min(points.size(), out.size() - i);
+    counter_unit_discs(actuation.seed, static_cast<std::uint64_t>(step),
+                       static_cast<std::uint32_t>(i), RandomStream::actuation_noise,
+                       std::span(points).first(count));
+    for (std::size_t j = 0; j < count; ++j) {
       out[i + j] = {actuation.noise * points[j][0], actuation.noise * points[j][1]};
     }
   }
-  for (; i < out.size(); ++i) out[i] = actuation_noise(actuation, step, static_cast<int>(i));
 }
 
 void check_actuation(const Actuation& a) {

@@ -66,13 +66,14 @@ void DiscNoise::draw_all(std::uint64_t seed, long step, RandomStream stream,
     std::fill(out.begin(), out.end(), Vec2::Zero());
     return;
   }
-  const auto k = static_cast<std::uint64_t>(step);
-  std::size_t i = 0;
-  for (; i + 4 <= out.size(); i += 4) {
-    const auto points = counter_unit_disc4(seed, k, static_cast<std::uint32_t>(i), stream);
-    for (std::size_t j = 0; j < 4; ++j) out[i + j] = from_unit_disc(points[j]);
+  // A stack's worth of unit points at a time.
+  std::array<std::array<double, 2>, 64> points;
+  for (std::size_t i = 0; i < out.size(); i += points.size()) {
+    const std::size_t count = std::min(points.size(), out.size() - i);
+    counter_unit_discs(seed, static_cast<std::uint64_t>(step), static_cast<std::uint32_t>(i),
+                       stream, std::span(points).first(count));
+    for (std::size_t j = 0; j < count; ++j) out[i + j] = from_unit_disc(points[j]);
   }
-  for (; i < out.size(); ++i) out[i] = draw(seed, step, static_cast<int>(i), stream);
 }
 
 Vec2 DiscNoise::from_unit_disc(const std::array<double, 2>& p) const {

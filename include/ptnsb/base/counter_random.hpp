@@ -6,6 +6,7 @@
 /// or follower, and a stream (which random quantity), so two quantities never share a value.
 #include <array>
 #include <cstdint>
+#include <span>
 
 namespace ptnsb {
 
@@ -40,10 +41,11 @@ std::array<double, 2> counter_uniform(std::uint64_t seed, std::uint64_t step, st
 std::array<double, 2> counter_unit_disc(std::uint64_t seed, std::uint64_t step, std::uint32_t index,
                                         RandomStream stream);
 
-/// counter_unit_disc() of the four indices first, first + 1, first + 2, first + 3: the same
-/// points, bit for bit, with the four first blocks of words made in one pass where the processor
-/// has AVX2 (a loop over every follower draws them four at a time).
-std::array<std::array<double, 2>, 4> counter_unit_disc4(std::uint64_t seed, std::uint64_t step,
-                                                        std::uint32_t first, RandomStream stream);
+/// counter_unit_disc() of the indices first, first + 1, ..., first + out.size() - 1: the same
+/// points, bit for bit, with the first block of words of sixteen indices made in one pass where
+/// the processor has AVX2 and the disc's test made without a branch (a loop over every follower
+/// draws them).
+void counter_unit_discs(std::uint64_t seed, std::uint64_t step, std::uint32_t first,
+                        RandomStream stream, std::span<std::array<double, 2>> out);
 
 }  // namespace ptnsb

@@ -119,7 +119,7 @@ class DiscNoise {
   /// The error for (seed; step, follower) on `stream`; zero when not active.
   Vec2 draw(std::uint64_t seed, long step, int follower, RandomStream stream) const;
   /// draw() of the followers 0, 1, ..., out.size() - 1 at one step, into `out`, bit for bit
-  /// (four at a time: counter_unit_disc4()).
+  /// (sixteen at a time: counter_unit_discs()).
   void draw_all(std::uint64_t seed, long step, RandomStream stream, std::span<Vec2> out) const;
 
  private:
