@@ -74,3 +74,30 @@ TEST(CounterRandom, UnitDiscsAreTheScalarPointsBitForBit) {
   // The rejection's fallback was taken (about 1 point in 22), many times.
   EXPECT_GT(past_lane_zero, compared / 40) << compared;
 }
+
+// Indices in any order (repeated, near the 32-bit wrap), every stream and lengths 0 to 70 (whole
+// and part blocks of sixteen), against counter_uniform()'s first number of each.
+TEST(CounterRandom, FirstUniformsAreTheScalarNumbersBitForBit) {
+  std::uint32_t next = 12345;
+  const auto pick = [&next] { return next = next * 1664525u + 1013904223u; };
+  for (const std::uint64_t seed : {std::uint64_t{1}, std::uint64_t{0x9e3779b97f4a7c15ull}}) {
+    for (const std::uint64_t step :
+         {std::uint64_t{0}, std::uint64_t{99}, std::uint64_t{(1ull << 33) + 1}}) {
+      for (const RandomStream stream : kEveryStream) {
+        for (std::size_t n = 0; n <= 70; ++n) {
+          std::vector<std::uint32_t> indices(n);
+          for (std::size_t j = 0; j < n; ++j) {
+            indices[j] = j % 5 == 0 ? 0xffffffffu - static_cast<std::uint32_t>(j) : pick() % 3000;
+          }
+          std::vector<double> out(n);
+          counter_first_uniforms(seed, step, stream, indices, out);
+          for (std::size_t j = 0; j < n; ++j) {
+            const double expected = counter_uniform(seed, step, indices[j], stream)[0];
+            ASSERT_EQ(std::memcmp(&out[j], &expected, sizeof expected), 0)
+                << "seed " << seed << " step " << step << " n " << n << " j " << j;
+          }
+        }
+      }
+    }
+  }
+}

@@ -96,6 +96,49 @@ __attribute__((target("avx2"), always_inline)) inline void store_pairs(__m256d a
   _mm256_storeu_pd(out + 4, _mm256_permute2f128_pd(lo, hi, 0x31));
 }
 
+// counter_uniform()'s first number of the words high and low of four counters, as a double:
+// its 53-bit integer's two halves converted exactly and summed (below 2^53, so exactly), then
+// scaled by 2^-53 (exactly).
+__attribute__((target("avx2"), always_inline)) inline __m256d first_uniforms(__m256i high,
+                                                                             __m256i low) {
+  const __m256i bits =
+      _mm256_and_si256(_mm256_xor_si256(_mm256_slli_epi64(high, 21), _mm256_srli_epi64(low, 11)),
+                       _mm256_set1_epi64x((1LL << 53) - 1));
+  const __m256i exponent = _mm256_set1_epi64x(0x4330000000000000LL);
+  const __m256d two52 = _mm256_set1_pd(4503599627370496.0);
+  const __m256d upper = _mm256_sub_pd(
+      _mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64(bits, 32), exponent)), two52);
+  const __m256d lower =
+      _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(
+                        _mm256_and_si256(bits, _mm256_set1_epi64x(0xffffffffLL)), exponent)),
+                    two52);
+  return _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(upper, _mm256_set1_pd(4294967296.0)), lower),
+                       _mm256_set1_pd(1.0 / 9007199254740992.0));
+}
+
+// Counters made per pass of counter_first_uniforms(): four chains of four.
+constexpr int kUniformChains = 4;
+constexpr std::size_t kUniformBlock = 4 * kUniformChains;
+
+// counter_uniform(seed, step, index[j], stream)[0] for j < kUniformBlock, into out.
+__attribute__((target("avx2"))) void first_uniform_block_avx2(std::uint32_t k0, std::uint32_t k1,
+                                                              std::uint32_t c0, std::uint32_t c1,
+                                                              const std::uint32_t* index,
+                                                              std::uint32_t c3, double* out) {
+  __m256i x[4][kUniformChains];
+  for (int c = 0; c < kUniformChains; ++c) {
+    x[0][c] = _mm256_set1_epi64x(c0);
+    x[1][c] = _mm256_set1_epi64x(c1);
+    x[2][c] =
+        _mm256_cvtepu32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(index + 4 * c)));
+    x[3][c] = _mm256_set1_epi64x(c3);
+  }
+  philox_avx2<kUniformChains>(k0, k1, x);
+  for (int c = 0; c < kUniformChains; ++c) {
+    _mm256_storeu_pd(out + 4 * c, first_uniforms(x[0][c], x[1][c]));
+  }
+}
+
 // A 64-bit lane's 32-bit word as a double, exactly: 2^52 + w read from the bits, less 2^52.
 __attribute__((target("avx2"), always_inline)) inline __m256d word_to_double(__m256i w) {
   const __m256i exponent = _mm256_set1_epi64x(0x4330000000000000LL);
@@ -193,6 +236,33 @@ void counter_unit_discs(std::uint64_t seed, std::uint64_t step, std::uint32_t fi
 #endif
   for (std::size_t i = 0; i < out.size(); ++i) {
     out[i] = counter_unit_disc(seed, step, first + static_cast<std::uint32_t>(i), stream);
+  }
+}
+
+void counter_first_uniforms(std::uint64_t seed, std::uint64_t step, RandomStream stream,
+                            std::span<const std::uint32_t> indices, std::span<double> out) {
+#if defined(__x86_64__)
+  if (has_avx2()) {
+    const auto k0 = static_cast<std::uint32_t>(seed), k1 = static_cast<std::uint32_t>(seed >> 32);
+    const auto c0 = static_cast<std::uint32_t>(step), c1 = static_cast<std::uint32_t>(step >> 32);
+    const std::uint32_t c3 = static_cast<std::uint32_t>(stream) << 16;
+    std::size_t i = 0;
+    for (; i + kUniformBlock <= indices.size(); i += kUniformBlock) {
+      first_uniform_block_avx2(k0, k1, c0, c1, indices.data() + i, c3, out.data() + i);
+    }
+    if (i < indices.size()) {  // the last part-block, its missing indices 0
+      const std::size_t count = indices.size() - i;
+      std::array<std::uint32_t, kUniformBlock> last_indices{};
+      std::array<double, kUniformBlock> last;
+      std::copy_n(indices.begin() + static_cast<std::ptrdiff_t>(i), count, last_indices.begin());
+      first_uniform_block_avx2(k0, k1, c0, c1, last_indices.data(), c3, last.data());
+      std::copy_n(last.begin(), count, out.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+    return;
+  }
+#endif
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    out[i] = counter_uniform(seed, step, indices[i], stream)[0];
   }
 }
 

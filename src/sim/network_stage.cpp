@@ -73,14 +73,54 @@ void NetworkStage::exchange(State& state, ThreadPool* pool) {
   });
   // Links, by receiver: send, then deliver what arrives.
   for_each_follower(pool, n, [&](std::int64_t begin, std::int64_t end) {
-    for (auto i = static_cast<int>(begin); i < static_cast<int>(end); ++i) carry(state, i);
+    MessageDraws draws;
+    constexpr int kReceiversPerDraw = 256;
+    for (auto i = static_cast<int>(begin); i < static_cast<int>(end); i += kReceiversPerDraw) {
+      const int stop = std::min(static_cast<int>(end), i + kReceiversPerDraw);
+      draw_messages(k, i, stop, draws);
+      for (int r = i; r < stop; ++r) carry(state, r, draws);
+    }
   });
   if (net.switches()) count_unreachable();
 }
 
-void NetworkStage::carry(State& state, int receiver) {
+void NetworkStage::draw_messages(std::int64_t step, int begin, int end, MessageDraws& draws) const {
   const NetworkModel& net = model_.network;
-  const std::uint64_t seed = net.def.seed;
+  const Graph& g = model_.graph;
+  draws.links.clear();
+  draws.next = 0;
+  bool chain = false, varies = false;
+  const auto send = [&](std::size_t l) {
+    const NetworkLink& link = net.links[l];
+    if (broadcast_[static_cast<std::size_t>(sender_slot(model_, link.sender))] == 0) return;
+    draws.links.push_back(link_word(l));
+    chain = chain || link.loss.kind == MessageLoss::Kind::gilbert_elliott;
+    varies = varies || link.max_delay_steps > link.min_delay_steps;
+  };
+  for (int receiver = begin; receiver < end; ++receiver) {
+    for (std::int64_t s = g.first_slot(receiver); s < g.first_slot(receiver + 1); ++s) {
+      send(static_cast<std::size_t>(s));
+    }
+    if (const int l = net.leader_link[receiver]; l >= 0) send(static_cast<std::size_t>(l));
+  }
+  // Only the streams some message reads (a chain's draw only for Gilbert-Elliott links, a
+  // delay's only for links whose delays vary): the others' values are never looked at.
+  const std::size_t sent = draws.links.size();
+  const auto k = static_cast<std::uint64_t>(step);
+  draws.loss.resize(sent);
+  counter_first_uniforms(net.def.seed, k, RandomStream::message_loss, draws.links, draws.loss);
+  if (chain) {
+    draws.chain.resize(sent);
+    counter_first_uniforms(net.def.seed, k, RandomStream::loss_state, draws.links, draws.chain);
+  }
+  if (varies) {
+    draws.delay.resize(sent);
+    counter_first_uniforms(net.def.seed, k, RandomStream::message_delay, draws.links, draws.delay);
+  }
+}
+
+void NetworkStage::carry(State& state, int receiver, MessageDraws& draws) {
+  const NetworkModel& net = model_.network;
   const std::int64_t k = state.step;
   const auto window = static_cast<std::size_t>(window_);
   const Graph& g = model_.graph;
@@ -93,23 +133,21 @@ void NetworkStage::carry(State& state, int receiver) {
     const auto sender = static_cast<std::size_t>(sender_slot(model_, link.sender));
     if (broadcast_[sender] != 0) {
       ++count.sent;
-      const std::array<double, 2> draw = counter_uniform(seed, static_cast<std::uint64_t>(k),
-                                                         link_word(l), RandomStream::message_loss);
+      const std::size_t message = draws.next++;  // draw_messages() saw the same sends
       bool lost = false;
       switch (link.loss.kind) {
         case MessageLoss::Kind::none:
           break;
         case MessageLoss::Kind::bernoulli:
-          lost = draw[0] < link.loss.probability;
+          lost = draws.loss[message] < link.loss.probability;
           break;
         case MessageLoss::Kind::gilbert_elliott: {
           // The chain moves once per message, then the state's loss rate applies.
           const double move =
               bad_state_[l] != 0 ? link.loss.p_bad_to_good : link.loss.p_good_to_bad;
-          const double turn = counter_uniform(seed, static_cast<std::uint64_t>(k), link_word(l),
-                                              RandomStream::loss_state)[0];
-          if (turn < move) bad_state_[l] = bad_state_[l] != 0 ? 0 : 1;
-          lost = draw[0] < (bad_state_[l] != 0 ? link.loss.loss_bad : link.loss.loss_good);
+          if (draws.chain[message] < move) bad_state_[l] = bad_state_[l] != 0 ? 0 : 1;
+          lost =
+              draws.loss[message] < (bad_state_[l] != 0 ? link.loss.loss_bad : link.loss.loss_good);
           break;
         }
       }
@@ -118,8 +156,7 @@ void NetworkStage::carry(State& state, int receiver) {
       } else {
         std::int64_t delay = link.min_delay_steps;
         if (link.max_delay_steps > link.min_delay_steps) {
-          const double u = counter_uniform(seed, static_cast<std::uint64_t>(k), link_word(l),
-                                           RandomStream::message_delay)[0];
+          const double u = draws.delay[message];
           const std::int64_t span = link.max_delay_steps - link.min_delay_steps + 1;
           delay += std::min(span - 1, static_cast<std::int64_t>(u * static_cast<double>(span)));
         }

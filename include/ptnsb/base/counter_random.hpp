@@ -48,4 +48,10 @@ std::array<double, 2> counter_unit_disc(std::uint64_t seed, std::uint64_t step, 
 void counter_unit_discs(std::uint64_t seed, std::uint64_t step, std::uint32_t first,
                         RandomStream stream, std::span<std::array<double, 2>> out);
 
+/// counter_uniform(seed, step, indices[j], stream)[0] into out[j] for every j (out as long as
+/// indices): the same numbers, bit for bit, sixteen counters a pass where the processor has AVX2
+/// (a step's messages, one stream at a time).
+void counter_first_uniforms(std::uint64_t seed, std::uint64_t step, RandomStream stream,
+                            std::span<const std::uint32_t> indices, std::span<double> out);
+
 }  // namespace ptnsb

@@ -60,7 +60,15 @@ class NetworkStage {
 
  private:
   void send(const State& state, std::int64_t begin, std::int64_t end);
-  void carry(State& state, int receiver);
+  // The random draws of the messages sent at one step over the links of a run of receivers, in
+  // the order carry() visits them: each stream's made for all at once (counter_first_uniforms()).
+  struct MessageDraws {
+    std::vector<std::uint32_t> links;
+    std::vector<double> loss, chain, delay;  // streams message_loss, loss_state, message_delay
+    std::size_t next = 0;                    // the next message's draws
+  };
+  void draw_messages(std::int64_t step, int begin, int end, MessageDraws& draws) const;
+  void carry(State& state, int receiver, MessageDraws& draws);
   bool link_in_range(const State& state, const NetworkLink& link) const;
   void count_unreachable();
 
