@@ -153,9 +153,10 @@ class PythonBatch {
         const Vec2& offset = target_offset(model, state, i);
         offsets.insert(offsets.end(), {offset.x(), offset.y()});
         radii.push_back(model.followers[at].extent());
-        seen.insert(seen.end(),
-                    {stepper.seen_positions()[at].x(), stepper.seen_positions()[at].y()});
-        own.insert(own.end(), {stepper.own_positions()[at].x(), stepper.own_positions()[at].y()});
+        const Vec2& seen_at = stepper.seen_positions()[at];  // as (6) sees it
+        seen.insert(seen.end(), {seen_at.x(), seen_at.y()});
+        const Vec2& measured = own_position(state, i);  // as (7) reads it
+        own.insert(own.end(), {measured.x(), measured.y()});
       }
     }
     return py::make_tuple(

@@ -118,11 +118,6 @@ class Stepper {
   const std::vector<Vec2>& seen_positions() const {
     return seen_position_sensor_.active() ? seen_position_ : state_.position;
   }
-  /// Each follower's measurement of its own position for the next step, as (7) reads it
-  /// (`sensing:`'s localisation delay and noise; the state's positions without them).
-  const std::vector<Vec2>& own_positions() const {
-    return state_.own_position.empty() ? state_.position : state_.own_position;
-  }
   std::span<const FollowerCommand> commands() const { return commands_; }
   std::span<const Vec2> disturbance() const { return disturbance_; }
   /// The velocities set on the plant by the last prepare() (u_i + w_i, held over the step); zero
